@@ -1,0 +1,75 @@
+//! Human-readable text and a simple JSON view of trees, with scenario names.
+
+use crate::Node;
+use obtea_scenario::Scenario;
+
+/// An indented drawing:
+/// ```text
+/// Fallback
+/// ├─ Condition On(Coffee,Table1)
+/// └─ Sequence  (cost to goal 20)
+///    ├─ Condition Holding(Coffee) & RobotNear(Table1)
+///    └─ Action PutDown(Coffee,Table1)  [cost 20]
+/// ```
+pub fn to_text(root: &Node, sc: &Scenario) -> String {
+    let mut out = String::new();
+    line(root, sc, "", "", &mut out);
+    out
+}
+
+fn label(n: &Node, sc: &Scenario) -> String {
+    let cost = |c: &Option<u64>| c.map_or(String::new(), |c| format!("  (cost to goal {c})"));
+    match n {
+        Node::Condition(l) if l.is_empty() => "Condition True".into(),
+        Node::Condition(l) => {
+            format!("Condition {}", l.iter().map(|&x| sc.literal_name(x)).collect::<Vec<_>>().join(" & "))
+        }
+        Node::Action(a) => {
+            let a = &sc.actions[*a as usize];
+            format!("Action {}  [cost {}]", a.name, a.cost)
+        }
+        Node::Sequence { cost: c, .. } => format!("Sequence{}", cost(c)),
+        Node::Fallback { cost: c, .. } => format!("Fallback{}", cost(c)),
+        Node::Inverter(_) => "Inverter".into(),
+    }
+}
+
+fn line(n: &Node, sc: &Scenario, first: &str, rest: &str, out: &mut String) {
+    out.push_str(first);
+    out.push_str(&label(n, sc));
+    out.push('\n');
+    let kids = n.children();
+    for (i, c) in kids.iter().enumerate() {
+        let last = i + 1 == kids.len();
+        let (f, r) = if last { ("└─ ", "   ") } else { ("├─ ", "│  ") };
+        line(c, sc, &format!("{rest}{f}"), &format!("{rest}{r}"), out);
+    }
+}
+
+/// A tree with names instead of ids, for JSON output.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum JsonNode {
+    Condition { literals: Vec<String> },
+    Action { name: String, cost: u64 },
+    Sequence { children: Vec<JsonNode>, #[serde(skip_serializing_if = "Option::is_none", default)] cost: Option<u64> },
+    Fallback { children: Vec<JsonNode>, #[serde(skip_serializing_if = "Option::is_none", default)] cost: Option<u64> },
+    Inverter { child: Box<JsonNode> },
+}
+
+pub fn to_json(n: &Node, sc: &Scenario) -> JsonNode {
+    match n {
+        Node::Condition(l) => JsonNode::Condition { literals: l.iter().map(|&x| sc.literal_name(x)).collect() },
+        Node::Action(a) => {
+            let a = &sc.actions[*a as usize];
+            JsonNode::Action { name: a.name.clone(), cost: a.cost }
+        }
+        Node::Sequence { children, cost } => {
+            JsonNode::Sequence { children: children.iter().map(|c| to_json(c, sc)).collect(), cost: *cost }
+        }
+        Node::Fallback { children, cost } => {
+            JsonNode::Fallback { children: children.iter().map(|c| to_json(c, sc)).collect(), cost: *cost }
+        }
+        Node::Inverter(c) => JsonNode::Inverter { child: Box::new(to_json(c, sc)) },
+    }
+}

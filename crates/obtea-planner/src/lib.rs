@@ -1,0 +1,212 @@
+//! Behavior-tree planners: OBTEA (Chen, Cai et al., IJCAI 2024) — a uniform-cost backward
+//! expansion over conditions whose tree is optimal and reactive — and its baseline, BT Expansion
+//! (Cai et al., AAAI 2021), the same expansion first-in-first-out and blind to costs.
+//!
+//! For each DNF sub-goal the search pops the cheapest unexpanded condition `c`, appends
+//! `Sequence(c, a)` to `Fallback(goal, …)` (with `a` the action that regressed `c`'s parent to
+//! `c`), and stops when `c` holds in the start state. Because conditions are appended in
+//! ascending cost-to-goal, the first condition that holds in any state is the cheapest way on,
+//! and each executed action reaches a condition earlier in the list, so the tree stays on an
+//! optimal path and recovers from disturbances. Compaction then factors shared literals out of
+//! adjacent sequences without changing behavior; sub-trees are ordered by cost.
+
+mod compact;
+mod search;
+
+pub use compact::compact;
+pub use search::{search_subgoal, SearchOutcome, SubgoalSearch};
+
+use obtea_bt::Node;
+use obtea_scenario::{ActionId, Condition, Scenario, State};
+use std::time::{Duration, Instant};
+
+/// Which expansion order to use.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Algorithm {
+    /// Uniform-cost order: optimal trees.
+    #[default]
+    Obtea,
+    /// First-in-first-out order, costs ignored (the AAAI 2021 baseline): sound, complete, not optimal.
+    BtExpansion,
+}
+
+impl std::str::FromStr for Algorithm {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "obtea" => Ok(Algorithm::Obtea),
+            "bt-expansion" => Ok(Algorithm::BtExpansion),
+            _ => Err(format!("unknown planner `{s}` (choose obtea or bt-expansion)")),
+        }
+    }
+}
+
+impl std::fmt::Display for Algorithm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Algorithm::Obtea => "obtea",
+            Algorithm::BtExpansion => "bt-expansion",
+        })
+    }
+}
+
+/// Default bound on how many successive merges compaction may nest.
+pub const DEFAULT_COMPACTION_DEPTH: usize = 4;
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PlannerConfig {
+    pub algorithm: Algorithm,
+    /// 0 disables compaction.
+    pub compaction_depth: usize,
+    /// Per sub-goal bound on expanded conditions.
+    pub max_expanded: Option<usize>,
+    /// Bound on the whole call's wall-clock time.
+    pub timeout: Option<Duration>,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        PlannerConfig {
+            algorithm: Algorithm::Obtea,
+            compaction_depth: DEFAULT_COMPACTION_DEPTH,
+            max_expanded: Some(1_000_000),
+            timeout: None,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SubgoalStatus {
+    /// Already true in the start state: the tree is the goal condition alone.
+    AlreadyTrue,
+    Planned,
+    /// No sequence of actions reaches it from the start state.
+    Unreachable,
+}
+
+/// What planning one DNF term gave.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SubgoalReport {
+    /// Index of the term in the goal's DNF.
+    pub index: usize,
+    pub goal: Condition,
+    pub status: SubgoalStatus,
+    /// Cost of the tree's path from the start state (optimal for OBTEA).
+    pub cost: Option<u64>,
+    /// The actions that path takes from the start state.
+    pub path: Vec<ActionId>,
+    pub expanded: usize,
+    pub explored: usize,
+    #[serde(serialize_with = "ser_duration")]
+    pub time: Duration,
+    #[serde(skip)]
+    pub tree: Option<Node>,
+}
+
+/// A planned behavior tree and how it was found.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct PlanResult {
+    #[serde(skip)]
+    pub tree: Node,
+    /// The cheapest reachable sub-goal's cost: what executing the tree from the start costs.
+    pub cost: u64,
+    /// In DNF order.
+    pub subgoals: Vec<SubgoalReport>,
+    pub expanded: usize,
+    pub explored: usize,
+    #[serde(serialize_with = "ser_duration")]
+    pub time: Duration,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Limit {
+    Expanded,
+    Time,
+}
+
+#[derive(Clone, Debug, thiserror::Error)]
+pub enum PlanError {
+    #[error("no sub-goal is reachable from the start state ({} sub-goal(s) tried)", .subgoals.len())]
+    Unreachable { subgoals: Vec<SubgoalReport> },
+    #[error("{} limit reached while planning sub-goal {subgoal} ({expanded} conditions expanded, {explored} explored, {:.3} s)",
+        match limit { Limit::Expanded => "expansion", Limit::Time => "time" }, elapsed.as_secs_f64())]
+    LimitReached { limit: Limit, subgoal: usize, expanded: usize, explored: usize, elapsed: Duration },
+    #[error("the goal has no sub-goals")]
+    EmptyGoal,
+}
+
+fn ser_duration<S: serde::Serializer>(d: &Duration, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_f64(d.as_secs_f64())
+}
+
+/// Plans a tree for the disjunction of `subgoals` from `start`.
+///
+/// Each sub-goal is planned on its own; unreachable ones are reported and left out; the
+/// reachable ones' trees are ordered by cost under one Fallback. Errors if none is reachable or
+/// a limit is hit (then no tree is returned: a partial search proves nothing about optimality).
+pub fn plan(
+    sc: &Scenario,
+    subgoals: &[Condition],
+    start: &State,
+    cfg: &PlannerConfig,
+) -> Result<PlanResult, PlanError> {
+    if subgoals.is_empty() {
+        return Err(PlanError::EmptyGoal);
+    }
+    let t0 = Instant::now();
+    let deadline = cfg.timeout.map(|t| t0 + t);
+    let index = search::ActionIndex::new(sc);
+    let mut reports = Vec::with_capacity(subgoals.len());
+    for (i, g) in subgoals.iter().enumerate() {
+        let s = search_subgoal(sc, &index, g, start, cfg, deadline);
+        let (status, cost, path, tree) = match s.outcome {
+            SearchOutcome::Found { cost, path, tree } => {
+                let status = if path.is_empty() { SubgoalStatus::AlreadyTrue } else { SubgoalStatus::Planned };
+                (status, Some(cost), path, Some(tree))
+            }
+            SearchOutcome::Unreachable => (SubgoalStatus::Unreachable, None, vec![], None),
+            SearchOutcome::LimitReached(limit) => {
+                return Err(PlanError::LimitReached {
+                    limit,
+                    subgoal: i,
+                    expanded: s.expanded,
+                    explored: s.explored,
+                    elapsed: t0.elapsed(),
+                })
+            }
+        };
+        reports.push(SubgoalReport {
+            index: i,
+            goal: g.clone(),
+            status,
+            cost,
+            path,
+            expanded: s.expanded,
+            explored: s.explored,
+            time: s.time,
+            tree,
+        });
+    }
+    let mut planned: Vec<&SubgoalReport> = reports.iter().filter(|r| r.tree.is_some()).collect();
+    if planned.is_empty() {
+        return Err(PlanError::Unreachable { subgoals: reports });
+    }
+    planned.sort_by_key(|r| r.cost); // stable: ties keep DNF order
+    let cost = planned[0].cost.unwrap_or(0);
+    let tree = if planned.len() == 1 {
+        planned[0].tree.clone().expect("planned")
+    } else {
+        Node::Fallback { children: planned.iter().map(|r| r.tree.clone().expect("planned")).collect(), cost: Some(cost) }
+    };
+    Ok(PlanResult {
+        tree,
+        cost,
+        expanded: reports.iter().map(|r| r.expanded).sum(),
+        explored: reports.iter().map(|r| r.explored).sum(),
+        subgoals: reports,
+        time: t0.elapsed(),
+    })
+}

@@ -1,0 +1,180 @@
+//! The BTPG café benchmark (210 goals with their optimal action sequences): every OBTEA tree,
+//! simulated from the initial state, reaches its goal at the listed optimal cost, and stays
+//! reactive from random states where one of its conditions holds.
+
+use obtea_bt::{simulate, Node, SimOutcome};
+use obtea_planner::{plan, Algorithm, PlannerConfig};
+use obtea_scenario::{datasets, Scenario, State};
+use rand::{Rng, SeedableRng};
+use std::path::PathBuf;
+
+fn cafe() -> Scenario {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/cafe.toml");
+    Scenario::from_file(p).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn rw_goals() -> Vec<(String, datasets::BenchmarkGoal)> {
+    let mut all = Vec::new();
+    for set in ["single", "multi", "mix"] {
+        let path = datasets::default_dir().join(format!("btpg/RW_{set}_100_processed_data.txt"));
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("dataset {} missing: {e}", path.display()));
+        for g in datasets::parse_btpg_goals(&text).unwrap() {
+            all.push((format!("RW_{set}#{}", g.id), g));
+        }
+    }
+    assert_eq!(all.len(), 210, "the three RW goal sets hold 210 goals");
+    all
+}
+
+/// Cost of the dataset's optimal sequence under our model, checking it is valid and reaches the goal.
+fn reference_cost(sc: &Scenario, g: &datasets::BenchmarkGoal, goal: &obtea_scenario::Goal) -> u64 {
+    let ids: Vec<u32> = g
+        .optimal_actions
+        .iter()
+        .map(|a| sc.action_by_any_name(a).unwrap_or_else(|| panic!("unknown action {a}")))
+        .collect();
+    let mut s = sc.initial_state.clone();
+    let cost = sc.execute_plan(&mut s, &ids).unwrap_or_else(|a| panic!("reference plan: {} not applicable", sc.actions[a as usize].name));
+    assert!(goal.dnf.eval(|&a| s.contains(a)), "reference plan does not reach {}", g.goal);
+    cost
+}
+
+#[test]
+fn obtea_trees_reach_every_rw_goal_at_the_optimal_cost() {
+    let sc = cafe();
+    let cfg = PlannerConfig::default();
+    for (name, g) in rw_goals() {
+        let goal = sc.parse_goal(&g.goal).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let want = reference_cost(&sc, &g, &goal);
+        let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(r.cost, want, "{name}: planned cost");
+        let sim = simulate(&r.tree, &sc, sc.initial_state.clone(), 1000);
+        assert_eq!(sim.outcome, SimOutcome::Success, "{name}: simulation");
+        assert!(goal.dnf.eval(|&a| sim.final_state.contains(a)), "{name}: goal not reached");
+        assert_eq!(sim.cost, want, "{name}: executed cost");
+    }
+}
+
+#[test]
+fn bt_expansion_trees_reach_every_rw_goal_at_no_less_than_the_optimal_cost() {
+    let sc = cafe();
+    let cfg = PlannerConfig { algorithm: Algorithm::BtExpansion, ..Default::default() };
+    let mut worse = 0;
+    for (name, g) in rw_goals() {
+        let goal = sc.parse_goal(&g.goal).unwrap();
+        let want = reference_cost(&sc, &g, &goal);
+        let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let sim = simulate(&r.tree, &sc, sc.initial_state.clone(), 1000);
+        assert_eq!(sim.outcome, SimOutcome::Success, "{name}");
+        assert!(sim.cost >= want, "{name}: baseline beat the optimum");
+        worse += usize::from(sim.cost > want);
+    }
+    eprintln!("baseline above optimum on {worse} of 210 goals");
+}
+
+/// A random state in which the given condition holds (other atoms random).
+fn random_state_satisfying(sc: &Scenario, lits: &[obtea_scenario::Literal], rng: &mut impl Rng) -> State {
+    let mut s = sc.initial_state.clone();
+    for a in 0..sc.n_atoms() {
+        s.0.set(a, rng.gen_bool(0.1));
+    }
+    for l in lits {
+        s.0.set(l.atom as usize, l.positive);
+    }
+    s
+}
+
+#[test]
+fn trees_are_reactive_from_random_states_where_a_condition_holds() {
+    let sc = cafe();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    for depth in [0, 4] {
+        let cfg = PlannerConfig { compaction_depth: depth, ..Default::default() };
+        for (name, g) in rw_goals() {
+            let goal = sc.parse_goal(&g.goal).unwrap();
+            let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap();
+            // Conditions of the uncompacted tree are the expanded ones: sample among those.
+            let flat = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig { compaction_depth: 0, ..cfg.clone() }).unwrap();
+            let conds: Vec<Vec<obtea_scenario::Literal>> = flat.tree.conditions().iter().map(|c| c.to_vec()).collect();
+            for _ in 0..20 {
+                let c = &conds[rng.gen_range(0..conds.len())];
+                let s = random_state_satisfying(&sc, c, &mut rng);
+                let sim = simulate(&r.tree, &sc, s.clone(), 1000);
+                assert_eq!(sim.outcome, SimOutcome::Success, "{name} (depth {depth}) from {:?}", sc.state_names(&s));
+                assert!(goal.dnf.eval(|&a| sim.final_state.contains(a)), "{name}: goal not reached");
+            }
+        }
+    }
+}
+
+#[test]
+fn compaction_keeps_behavior_and_never_adds_condition_ticks() {
+    let sc = cafe();
+    for (name, g) in rw_goals() {
+        let goal = sc.parse_goal(&g.goal).unwrap();
+        let sub = goal.subgoals(sc.n_atoms());
+        let flat = plan(&sc, &sub, &sc.initial_state, &PlannerConfig { compaction_depth: 0, ..Default::default() }).unwrap();
+        let a = simulate(&flat.tree, &sc, sc.initial_state.clone(), 1000);
+        for depth in [1, 2, 4, 15] {
+            let r = plan(&sc, &sub, &sc.initial_state, &PlannerConfig { compaction_depth: depth, ..Default::default() }).unwrap();
+            let b = simulate(&r.tree, &sc, sc.initial_state.clone(), 1000);
+            assert_eq!(a.actions, b.actions, "{name}: depth {depth} changed the actions");
+            assert!(b.counters.condition_ticks <= a.counters.condition_ticks, "{name}: depth {depth} added ticks");
+        }
+    }
+}
+
+#[test]
+fn disjunctive_goals_are_planned_per_subgoal_cheapest_first() {
+    let sc = cafe();
+    // Water must be made (5) before it can be carried; yogurt exists already.
+    for text in ["On(Water,Table2) | On(Yogurt,Table2)", "(On(Water,Table2) | On(Yogurt,Table2)) & Active(AC)"] {
+        let goal = sc.parse_goal(text).unwrap();
+        assert_eq!(goal.dnf.terms.len(), 2);
+        let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig::default()).unwrap();
+        assert_eq!(r.subgoals.len(), 2);
+        let costs: Vec<u64> = r.subgoals.iter().map(|s| s.cost.unwrap()).collect();
+        let Node::Fallback { children, .. } = &r.tree else { panic!("root must be a Fallback") };
+        assert_eq!(children.len(), 2);
+        // The first child is the cheaper sub-goal's tree: its first node is that sub-goal's condition.
+        let cheapest = r.subgoals.iter().min_by_key(|s| s.cost).unwrap();
+        assert_eq!(children[0].children()[0], Node::Condition(cheapest.goal.literals()), "{text}");
+        assert_eq!(r.cost, *costs.iter().min().unwrap());
+        let sim = simulate(&r.tree, &sc, sc.initial_state.clone(), 100);
+        assert_eq!(sim.cost, r.cost);
+    }
+}
+
+#[test]
+fn goal_already_true_gives_a_trivial_tree() {
+    let sc = cafe();
+    let goal = sc.parse_goal("RobotNear(Bar) & Holding(Nothing)").unwrap();
+    let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig::default()).unwrap();
+    assert_eq!(r.cost, 0);
+    assert!(matches!(r.tree, Node::Condition(_)));
+}
+
+#[test]
+fn unreachable_subgoals_are_reported_and_the_others_planned() {
+    let sc = cafe();
+    // Nothing makes chips appear on a table they cannot be put down at (CoffeeTable is no ServingPlace).
+    let goal = sc.parse_goal("On(Chips,CoffeeTable) | On(Chips,Table1)").unwrap();
+    let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig::default()).unwrap();
+    let statuses: Vec<_> = r.subgoals.iter().map(|s| s.status.clone()).collect();
+    assert_eq!(statuses, vec![obtea_planner::SubgoalStatus::Unreachable, obtea_planner::SubgoalStatus::Planned]);
+    let only = sc.parse_goal("On(Chips,CoffeeTable)").unwrap();
+    let e = plan(&sc, &only.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig::default()).unwrap_err();
+    assert!(matches!(e, obtea_planner::PlanError::Unreachable { .. }), "{e}");
+}
+
+#[test]
+fn limits_give_limit_reached() {
+    let sc = cafe();
+    let goal = sc.parse_goal("On(Coffee,Table1) & On(Water,Table2) & On(Dessert,Table3)").unwrap();
+    let cfg = PlannerConfig { max_expanded: Some(10), ..Default::default() };
+    let e = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_err();
+    assert!(matches!(e, obtea_planner::PlanError::LimitReached { limit: obtea_planner::Limit::Expanded, expanded: 10, .. }), "{e}");
+    let cfg = PlannerConfig { timeout: Some(std::time::Duration::ZERO), ..Default::default() };
+    let e = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_err();
+    assert!(matches!(e, obtea_planner::PlanError::LimitReached { limit: obtea_planner::Limit::Time, .. }), "{e}");
+}

@@ -1,0 +1,604 @@
+//! Validation and grounding: raw TOML → `Scenario`. Every problem is collected, none stops the
+//! others from being found, and each carries its file:line:col.
+
+use crate::model::*;
+use crate::pattern::{parse_pattern, Pattern, PatternArg};
+use crate::raw::{Name, RawScenario};
+use crate::source::{Diagnostic, SourceFile};
+use crate::ScenarioError;
+use fixedbitset::FixedBitSet;
+use std::collections::HashSet;
+
+pub(crate) fn build(file: &SourceFile) -> Result<Scenario, ScenarioError> {
+    let raw: RawScenario = toml::from_str(file.text()).map_err(|e| {
+        let location = file.location(e.span().map_or(0, |s| s.start));
+        ScenarioError::Invalid {
+            diagnostics: vec![Diagnostic { location, message: e.message().trim().to_string() }],
+        }
+    })?;
+    let mut b = Builder { file, diags: Vec::new(), broken_predicates: HashSet::new(), broken_vars: Vec::new() };
+    let scenario = b.scenario(raw);
+    if b.diags.is_empty() {
+        Ok(scenario)
+    } else {
+        b.diags.sort_by(|a, b| (a.location.line, a.location.column).cmp(&(b.location.line, b.location.column)));
+        Err(ScenarioError::Invalid { diagnostics: b.diags })
+    }
+}
+
+struct Builder<'a> {
+    file: &'a SourceFile,
+    diags: Vec<Diagnostic>,
+    /// Predicates whose declaration was rejected: literals using them are not reported again.
+    broken_predicates: HashSet<String>,
+    /// Variables of the current action whose type was rejected (likewise not reported again).
+    broken_vars: Vec<String>,
+}
+
+/// What a name in an action's literal refers to.
+#[derive(Clone, Copy)]
+enum Slot {
+    Var(usize),
+    Object(ObjectId),
+    Any,
+}
+
+struct CompiledLiteral {
+    positive: bool,
+    predicate: PredicateId,
+    args: Vec<Slot>,
+}
+
+impl<'a> Builder<'a> {
+    fn error(&mut self, offset: usize, message: impl Into<String>) {
+        self.diags.push(Diagnostic { location: self.file.location(offset), message: message.into() });
+    }
+
+    /// Byte offset of `inner` bytes into the string value `s`: exact when the TOML string has no
+    /// escapes (the common case), else the start of the string.
+    fn inner_offset(&self, s: &Name, inner: usize) -> usize {
+        let span = s.span();
+        let raw = &self.file.text()[span.clone()];
+        let quoted = raw.len() == s.get_ref().len() + 2;
+        if quoted {
+            span.start + 1 + inner
+        } else {
+            span.start
+        }
+    }
+
+    fn scenario(&mut self, raw: RawScenario) -> Scenario {
+        let mut sc = Scenario {
+            name: raw.scenario.name.clone(),
+            description: raw.scenario.description.clone(),
+            source: raw.scenario.source.clone(),
+            types: vec![],
+            objects: vec![],
+            predicates: vec![],
+            schemas: vec![],
+            atoms: vec![],
+            actions: vec![],
+            initial_state: State(FixedBitSet::new()),
+            default_goal: None,
+            aliases: vec![],
+            examples: vec![],
+            index: Index::default(),
+        };
+        self.types_and_objects(&raw, &mut sc);
+        self.predicates(&raw, &mut sc);
+        self.ground_atoms(&mut sc);
+        self.aliases(&raw, &mut sc);
+        self.actions(&raw, &mut sc);
+        self.initial(&raw, &mut sc);
+        if let Some(g) = &raw.goal.default {
+            if let Err(e) = sc.parse_goal(g.get_ref()) {
+                self.goal_error(g, &e, "default goal");
+            }
+            sc.default_goal = Some(g.get_ref().clone());
+        }
+        for ex in &raw.examples {
+            if let Err(e) = sc.parse_goal(ex.goal.get_ref()) {
+                self.goal_error(&ex.goal, &e, "example goal");
+            }
+            sc.examples.push(Example {
+                instruction: ex.instruction.get_ref().clone(),
+                goal: ex.goal.get_ref().clone(),
+            });
+        }
+        sc
+    }
+
+    fn goal_error(&mut self, g: &Name, e: &crate::GoalError, what: &str) {
+        for issue in e.issues() {
+            let off = self.inner_offset(g, issue.offset);
+            self.error(off, format!("{what}: {}", issue.message));
+        }
+    }
+
+    fn types_and_objects(&mut self, raw: &RawScenario, sc: &mut Scenario) {
+        // Plain types list objects; an object listed under several types has them all.
+        for (tname, members) in &raw.types {
+            if sc.index.types.contains_key(tname.get_ref()) {
+                self.error(tname.span().start, format!("type `{}` is declared twice", tname.get_ref()));
+                continue;
+            }
+            let tid = sc.types.len() as TypeId;
+            sc.index.types.insert(tname.get_ref().clone(), tid);
+            let mut objs = Vec::new();
+            for m in members.get_ref() {
+                let name = m.get_ref();
+                if !is_identifier(name) {
+                    self.error(m.span().start, format!("`{name}` is not a valid object name (letters, digits, `_`, `-`; starting with a letter)"));
+                    continue;
+                }
+                let oid = match sc.index.objects.get(name) {
+                    Some(&o) => o,
+                    None => {
+                        let o = sc.objects.len() as ObjectId;
+                        sc.objects.push(Object { name: name.clone(), types: vec![] });
+                        sc.index.objects.insert(name.clone(), o);
+                        o
+                    }
+                };
+                if objs.contains(&oid) {
+                    self.error(m.span().start, format!("object `{name}` is listed twice in type `{}`", tname.get_ref()));
+                    continue;
+                }
+                objs.push(oid);
+                sc.objects[oid as usize].types.push(tid);
+            }
+            sc.types.push(ObjectType { name: tname.get_ref().clone(), objects: objs });
+        }
+        // Supertypes are unions of earlier-declared types or supertypes, so no cycles can form.
+        for (tname, members) in &raw.supertypes {
+            if sc.index.types.contains_key(tname.get_ref()) {
+                self.error(tname.span().start, format!("type `{}` is declared twice", tname.get_ref()));
+                continue;
+            }
+            let tid = sc.types.len() as TypeId;
+            let mut objs: Vec<ObjectId> = Vec::new();
+            for m in members.get_ref() {
+                match sc.index.types.get(m.get_ref()) {
+                    Some(&t) => {
+                        for &o in &sc.types[t as usize].objects {
+                            if !objs.contains(&o) {
+                                objs.push(o);
+                            }
+                        }
+                    }
+                    None => {
+                        let hint = suggest(m.get_ref(), sc.index.types.keys());
+                        self.error(m.span().start, format!("unknown type `{}` in supertype `{}`{hint}", m.get_ref(), tname.get_ref()));
+                    }
+                }
+            }
+            for &o in &objs {
+                sc.objects[o as usize].types.push(tid);
+            }
+            sc.index.types.insert(tname.get_ref().clone(), tid);
+            sc.types.push(ObjectType { name: tname.get_ref().clone(), objects: objs });
+        }
+        for (tname, _) in raw.types.iter().chain(raw.supertypes.iter()) {
+            if sc.index.objects.contains_key(tname.get_ref()) {
+                self.error(tname.span().start, format!("`{}` is both a type and an object", tname.get_ref()));
+            }
+        }
+    }
+
+    fn predicates(&mut self, raw: &RawScenario, sc: &mut Scenario) {
+        for (pname, params) in &raw.predicates {
+            if !is_identifier(pname.get_ref()) || pname.get_ref().contains('_') {
+                self.error(pname.span().start, format!("`{}` is not a valid predicate name (letters and digits, no `_`: the dataset form `On_Coffee_Table3` splits on `_`)", pname.get_ref()));
+            }
+            let mut tys = Vec::new();
+            for p in params.get_ref() {
+                match sc.index.types.get(p.get_ref()) {
+                    Some(&t) => tys.push(t),
+                    None => {
+                        let hint = suggest(p.get_ref(), sc.index.types.keys());
+                        self.error(p.span().start, format!("unknown type `{}` in predicate `{}`{hint}", p.get_ref(), pname.get_ref()));
+                    }
+                }
+            }
+            if tys.len() != params.get_ref().len() {
+                self.broken_predicates.insert(pname.get_ref().clone());
+                continue;
+            }
+            sc.index.predicates.insert(pname.get_ref().clone(), sc.predicates.len() as PredicateId);
+            sc.predicates.push(Predicate { name: pname.get_ref().clone(), params: tys });
+        }
+    }
+
+    /// Every type-correct grounding of every condition predicate is an atom.
+    fn ground_atoms(&mut self, sc: &mut Scenario) {
+        for (pid, pred) in sc.predicates.iter().enumerate() {
+            let domains: Vec<&[ObjectId]> = pred.params.iter().map(|&t| sc.types[t as usize].objects.as_slice()).collect();
+            for_each_tuple(&domains, |args| {
+                let id = sc.atoms.len() as AtomId;
+                let name = atom_name(&pred.name, args.iter().map(|&o| sc.objects[o as usize].name.as_str()));
+                sc.atoms.push(AtomInfo { predicate: pid as PredicateId, args: args.to_vec(), name });
+                sc.index.atoms.insert((pid as PredicateId, args.to_vec()), id);
+            });
+        }
+    }
+
+    fn aliases(&mut self, raw: &RawScenario, sc: &mut Scenario) {
+        for (alias, target) in &raw.aliases {
+            if sc.index.objects.contains_key(alias.get_ref()) {
+                self.error(alias.span().start, format!("alias `{}` is already an object name", alias.get_ref()));
+                continue;
+            }
+            match sc.index.objects.get(target.get_ref()) {
+                Some(&o) => sc.aliases.push((alias.get_ref().clone(), o)),
+                None => {
+                    let hint = suggest(target.get_ref(), sc.index.objects.keys());
+                    self.error(target.span().start, format!("alias `{}` names unknown object `{}`{hint}", alias.get_ref(), target.get_ref()));
+                }
+            }
+        }
+    }
+
+    fn actions(&mut self, raw: &RawScenario, sc: &mut Scenario) {
+        let n = sc.atoms.len();
+        for ra in &raw.actions {
+            self.broken_vars.clear();
+            let sig_text = ra.signature.get_ref();
+            let sig = match parse_pattern(sig_text) {
+                Ok(p) if p.positive => p,
+                Ok(_) => {
+                    self.error(ra.signature.span().start, "an action signature cannot be negated");
+                    continue;
+                }
+                Err((off, msg)) => {
+                    let o = self.inner_offset(&ra.signature, off);
+                    self.error(o, format!("action signature: {msg}"));
+                    continue;
+                }
+            };
+            if sig.predicate.contains('_') {
+                let o = self.inner_offset(&ra.signature, sig.predicate_offset);
+                self.error(o, format!("action name `{}` may not contain `_` (the dataset form `PickUp_Coffee` splits on it)", sig.predicate));
+            }
+            let cost = *ra.cost.get_ref();
+            // Signature slots: typed variables or constant objects.
+            let mut vars: Vec<(String, TypeId)> = Vec::new();
+            let mut slots: Vec<Slot> = Vec::new();
+            let mut ok = true;
+            if cost < 0 {
+                // Not `continue`: the rest of the action is still checked.
+                self.error(ra.cost.span().start, format!("cost must be a non-negative integer, found {cost}"));
+                ok = false;
+            }
+            for arg in &sig.args {
+                match arg {
+                    PatternArg::Typed { name, ty, offset, ty_offset } => {
+                        if sc.index.objects.contains_key(name) {
+                            let o = self.inner_offset(&ra.signature, *offset);
+                            self.error(o, format!("variable `{name}` has the name of an object; rename it"));
+                            ok = false;
+                        }
+                        if vars.iter().any(|(v, _)| v == name) {
+                            let o = self.inner_offset(&ra.signature, *offset);
+                            self.error(o, format!("variable `{name}` is declared twice"));
+                            ok = false;
+                        }
+                        match sc.index.types.get(ty) {
+                            Some(&t) => {
+                                slots.push(Slot::Var(vars.len()));
+                                vars.push((name.clone(), t));
+                            }
+                            None => {
+                                let hint = suggest(ty, sc.index.types.keys());
+                                let o = self.inner_offset(&ra.signature, *ty_offset);
+                                self.error(o, format!("unknown type `{ty}`{hint}"));
+                                self.broken_vars.push(name.clone());
+                                ok = false;
+                            }
+                        }
+                    }
+                    PatternArg::Name { name, offset } => match sc.index.objects.get(name) {
+                        Some(&o) => slots.push(Slot::Object(o)),
+                        None => {
+                            let hint = suggest(name, sc.index.objects.keys());
+                            let o = self.inner_offset(&ra.signature, *offset);
+                            self.error(o, format!("unknown object `{name}` in the signature (write `{name}: Type` for a parameter){hint}"));
+                            ok = false;
+                        }
+                    },
+                    PatternArg::Any { offset } => {
+                        let o = self.inner_offset(&ra.signature, *offset);
+                        self.error(o, "`*` is not allowed in a signature");
+                        ok = false;
+                    }
+                }
+            }
+            let pre = self.compile_list(&ra.pre, &vars, sc, "precondition", false);
+            let add = self.compile_list(&ra.add, &vars, sc, "add effect", false);
+            let del = self.compile_list(&ra.del, &vars, sc, "delete effect", true);
+            let (Some(pre), Some(add), Some(del)) = (pre, add, del) else { continue };
+            if !ok {
+                continue;
+            }
+            let schema = sc.schemas.len();
+            sc.schemas.push(ActionSchema { predicate: sig.predicate.clone(), signature: sig_text.clone(), cost: cost as u64 });
+            let domains: Vec<&[ObjectId]> = vars.iter().map(|&(_, t)| sc.types[t as usize].objects.as_slice()).collect();
+            let mut grounded = Vec::new();
+            let mut contradictions = Vec::new();
+            for_each_tuple(&domains, |binding| {
+                let args: Vec<ObjectId> = slots
+                    .iter()
+                    .map(|s| match *s {
+                        Slot::Var(i) => binding[i],
+                        Slot::Object(o) => o,
+                        Slot::Any => unreachable!("rejected above"),
+                    })
+                    .collect();
+                let mut pre_c = Condition::empty(n);
+                let mut add_s = FixedBitSet::with_capacity(n);
+                let mut del_s = FixedBitSet::with_capacity(n);
+                for l in &pre {
+                    instantiate(sc, l, binding, &mut |a| {
+                        if l.positive { pre_c.pos.insert(a) } else { pre_c.neg.insert(a) }
+                    });
+                }
+                for l in &add {
+                    instantiate(sc, l, binding, &mut |a| add_s.insert(a));
+                }
+                for l in &del {
+                    instantiate(sc, l, binding, &mut |a| del_s.insert(a));
+                }
+                // "Delete every other grounding": what the action adds it does not delete.
+                del_s.difference_with(&add_s);
+                let name = atom_name(&sig.predicate, args.iter().map(|&o| sc.objects[o as usize].name.as_str()));
+                if pre_c.is_contradictory() {
+                    contradictions.push(name.clone());
+                }
+                grounded.push(GroundAction { name, schema, args, pre: pre_c, add: add_s, del: del_s, cost: cost as u64 });
+            });
+            for c in contradictions {
+                self.error(ra.signature.span().start, format!("ground action `{c}` has contradictory preconditions (p and ~p)"));
+            }
+            for g in grounded {
+                if sc.index.actions.contains_key(&g.name) {
+                    self.error(ra.signature.span().start, format!("ground action `{}` is defined twice", g.name));
+                    continue;
+                }
+                sc.index.actions.insert(g.name.clone(), sc.actions.len() as ActionId);
+                sc.actions.push(g);
+            }
+        }
+        self.broken_vars.clear();
+    }
+
+    /// Resolves names in an action's literal list. `*` only where `allow_any`.
+    fn compile_list(
+        &mut self,
+        list: &[Name],
+        vars: &[(String, TypeId)],
+        sc: &Scenario,
+        what: &str,
+        allow_any: bool,
+    ) -> Option<Vec<CompiledLiteral>> {
+        let before = self.diags.len();
+        let mut out = Vec::new();
+        for s in list {
+            let p = match parse_pattern(s.get_ref()) {
+                Ok(p) => p,
+                Err((off, msg)) => {
+                    let o = self.inner_offset(s, off);
+                    self.error(o, format!("{what}: {msg}"));
+                    continue;
+                }
+            };
+            if !p.positive && what != "precondition" {
+                self.error(s.span().start, format!("{what}: effects list atoms; write deletions under `del` without `~`"));
+                continue;
+            }
+            if let Some(l) = self.compile_literal(s, &p, vars, sc, what, allow_any) {
+                out.push(l);
+            }
+        }
+        (self.diags.len() == before).then_some(out)
+    }
+
+    fn compile_literal(
+        &mut self,
+        s: &Name,
+        p: &Pattern,
+        vars: &[(String, TypeId)],
+        sc: &Scenario,
+        what: &str,
+        allow_any: bool,
+    ) -> Option<CompiledLiteral> {
+        let Some(&pid) = sc.index.predicates.get(&p.predicate) else {
+            if self.broken_predicates.contains(&p.predicate) {
+                return None; // its declaration is already reported
+            }
+            let hint = suggest(&p.predicate, sc.index.predicates.keys());
+            let o = self.inner_offset(s, p.predicate_offset);
+            self.error(o, format!("{what}: unknown predicate `{}`{hint}", p.predicate));
+            return None;
+        };
+        let pred = &sc.predicates[pid as usize];
+        if pred.params.len() != p.args.len() {
+            let o = self.inner_offset(s, p.predicate_offset);
+            self.error(o, format!("{what}: `{}` takes {} argument(s), found {}", pred.name, pred.params.len(), p.args.len()));
+            return None;
+        }
+        let mut args = Vec::new();
+        let mut ok = true;
+        for (i, a) in p.args.iter().enumerate() {
+            let want = pred.params[i];
+            let want_objs = &sc.types[want as usize].objects;
+            let want_name = &sc.types[want as usize].name;
+            match a {
+                PatternArg::Any { offset } => {
+                    if !allow_any {
+                        let o = self.inner_offset(s, *offset);
+                        self.error(o, format!("{what}: `*` is only allowed in delete effects"));
+                        ok = false;
+                    }
+                    args.push(Slot::Any);
+                }
+                PatternArg::Typed { offset, .. } => {
+                    let o = self.inner_offset(s, *offset);
+                    self.error(o, format!("{what}: `name: Type` belongs in the signature"));
+                    ok = false;
+                }
+                PatternArg::Name { name, offset } => {
+                    if let Some(v) = vars.iter().position(|(n, _)| n == name) {
+                        let vt = vars[v].1;
+                        // Every value the variable can take must be a valid argument here.
+                        let bad = sc.types[vt as usize].objects.iter().find(|o| !want_objs.contains(o));
+                        if let Some(&bad) = bad {
+                            let o = self.inner_offset(s, *offset);
+                            self.error(o, format!(
+                                "{what}: argument {} of `{}` must be of type `{want_name}`, but `{name}: {}` can be `{}`, which is not",
+                                i + 1, pred.name, sc.types[vt as usize].name, sc.objects[bad as usize].name
+                            ));
+                            ok = false;
+                        }
+                        args.push(Slot::Var(v));
+                    } else if self.broken_vars.contains(name) {
+                        ok = false; // its type is already reported
+                    } else if let Some(&obj) = sc.index.objects.get(name) {
+                        if !want_objs.contains(&obj) {
+                            let o = self.inner_offset(s, *offset);
+                            self.error(o, format!("{what}: argument {} of `{}` must be of type `{want_name}`; `{name}` is not", i + 1, pred.name));
+                            ok = false;
+                        }
+                        args.push(Slot::Object(obj));
+                    } else {
+                        let hint = suggest(name, vars.iter().map(|(n, _)| n).chain(sc.index.objects.keys()));
+                        let o = self.inner_offset(s, *offset);
+                        self.error(o, format!("{what}: unknown variable or object `{name}`{hint}"));
+                        ok = false;
+                    }
+                }
+            }
+        }
+        ok.then_some(CompiledLiteral { positive: p.positive, predicate: pid, args })
+    }
+
+    fn initial(&mut self, raw: &RawScenario, sc: &mut Scenario) {
+        let mut s = FixedBitSet::with_capacity(sc.atoms.len());
+        let mut seen = HashSet::new();
+        for a in &raw.initial.state {
+            let p = match parse_pattern(a.get_ref()) {
+                Ok(p) if p.positive => p,
+                Ok(_) => {
+                    self.error(a.span().start, "initial state: list the true atoms only (closed world: unlisted atoms are false)");
+                    continue;
+                }
+                Err((off, msg)) => {
+                    let o = self.inner_offset(a, off);
+                    self.error(o, format!("initial state: {msg}"));
+                    continue;
+                }
+            };
+            if let Some(l) = self.compile_literal(a, &p, &[], sc, "initial state", false) {
+                let ids: Vec<ObjectId> = l.args.iter().map(|s| match s { Slot::Object(o) => *o, _ => unreachable!() }).collect();
+                let atom = sc.index.atoms[&(l.predicate, ids)];
+                if !seen.insert(atom) {
+                    self.error(a.span().start, format!("initial state: `{}` is listed twice", sc.atoms[atom as usize].name));
+                }
+                s.insert(atom as usize);
+            }
+        }
+        sc.initial_state = State(s);
+    }
+}
+
+/// Calls `f` on every atom a compiled literal stands for under `binding` (`*` expands over the
+/// predicate's parameter type).
+fn instantiate(sc: &Scenario, l: &CompiledLiteral, binding: &[ObjectId], f: &mut impl FnMut(usize)) {
+    let pred = &sc.predicates[l.predicate as usize];
+    let domains: Vec<Vec<ObjectId>> = l
+        .args
+        .iter()
+        .enumerate()
+        .map(|(i, s)| match *s {
+            Slot::Var(v) => vec![binding[v]],
+            Slot::Object(o) => vec![o],
+            Slot::Any => sc.types[pred.params[i] as usize].objects.clone(),
+        })
+        .collect();
+    let refs: Vec<&[ObjectId]> = domains.iter().map(Vec::as_slice).collect();
+    for_each_tuple(&refs, |args| {
+        let id = sc.index.atoms[&(l.predicate, args.to_vec())];
+        f(id as usize);
+    });
+}
+
+/// Cartesian product in odometer order (last position fastest).
+fn for_each_tuple(domains: &[&[ObjectId]], mut f: impl FnMut(&[ObjectId])) {
+    if domains.iter().any(|d| d.is_empty()) {
+        return;
+    }
+    let mut idx = vec![0usize; domains.len()];
+    let mut cur: Vec<ObjectId> = domains.iter().map(|d| d[0]).collect();
+    loop {
+        f(&cur);
+        let mut k = domains.len();
+        loop {
+            if k == 0 {
+                return;
+            }
+            k -= 1;
+            idx[k] += 1;
+            if idx[k] < domains[k].len() {
+                cur[k] = domains[k][idx[k]];
+                break;
+            }
+            idx[k] = 0;
+            cur[k] = domains[k][0];
+        }
+    }
+}
+
+pub(crate) fn atom_name<'s>(pred: &str, args: impl Iterator<Item = &'s str>) -> String {
+    let args: Vec<&str> = args.collect();
+    if args.is_empty() {
+        pred.to_string()
+    } else {
+        format!("{pred}({})", args.join(","))
+    }
+}
+
+fn is_identifier(s: &str) -> bool {
+    let mut cs = s.chars();
+    cs.next().is_some_and(|c| c.is_ascii_alphabetic()) && cs.all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
+/// ", did you mean `X`?" for the closest name within a small edit distance, else "".
+pub fn suggest<'n>(name: &str, candidates: impl IntoIterator<Item = &'n String>) -> String {
+    closest(name, candidates).map_or(String::new(), |c| format!(" (did you mean `{c}`?)"))
+}
+
+/// The candidate closest to `name` (case-insensitive edit distance), if close enough to help.
+pub fn closest<'n>(name: &str, candidates: impl IntoIterator<Item = &'n String>) -> Option<&'n String> {
+    let lower = name.to_ascii_lowercase();
+    let mut best: Option<(usize, &String)> = None;
+    for c in candidates {
+        let d = levenshtein(&lower, &c.to_ascii_lowercase());
+        if best.is_none_or(|(bd, bc)| d < bd || (d == bd && c < bc)) {
+            best = Some((d, c));
+        }
+    }
+    let limit = (name.chars().count() / 2).max(2);
+    best.filter(|&(d, _)| d <= limit).map(|(_, c)| c)
+}
+
+fn levenshtein(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, &cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != cb)).min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+

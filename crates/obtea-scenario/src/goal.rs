@@ -1,0 +1,200 @@
+//! Goal formulas checked against a scenario: syntax (obtea-logic's parser), then semantics (known
+//! predicate and objects, arity, argument types), then DNF over atom ids. This is the checker the
+//! LLM loop uses, so every issue names what is wrong and the closest valid name.
+
+use crate::build::closest;
+use crate::model::*;
+use obtea_logic::{Atom, Dnf, Formula, ParseError};
+
+/// What is wrong with one atom of a goal.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum GoalIssueKind {
+    UnknownPredicate { name: String },
+    UnknownObject { name: String },
+    WrongArity { predicate: String, expected: usize, found: usize },
+    WrongType { predicate: String, position: usize, object: String, expected_type: String },
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct GoalIssue {
+    /// Byte offset into the goal text.
+    pub offset: usize,
+    /// 1-based character column in the goal text.
+    pub column: usize,
+    pub kind: GoalIssueKind,
+    pub message: String,
+    pub suggestion: Option<String>,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum GoalError {
+    #[error("goal syntax error at {0}")]
+    Syntax(ParseError),
+    #[error("{}", .0.iter().map(|i| format!("column {}: {}", i.column, i.message)).collect::<Vec<_>>().join("; "))]
+    Semantic(Vec<GoalIssue>),
+    #[error("the goal is contradictory: every disjunct requires some p and ~p")]
+    Contradiction,
+    #[error("{0}")]
+    TooManyTerms(String),
+}
+
+impl GoalError {
+    /// The issues as (offset, message) pairs, for pointing into a file.
+    pub fn issues(&self) -> Vec<GoalIssue> {
+        match self {
+            GoalError::Semantic(v) => v.clone(),
+            GoalError::Syntax(p) => vec![GoalIssue {
+                offset: p.offset,
+                column: p.column,
+                kind: GoalIssueKind::UnknownPredicate { name: String::new() },
+                message: format!("syntax error: expected {}, found {}", p.expected, p.found),
+                suggestion: None,
+            }],
+            other => vec![GoalIssue {
+                offset: 0,
+                column: 1,
+                kind: GoalIssueKind::UnknownPredicate { name: String::new() },
+                message: other.to_string(),
+                suggestion: None,
+            }],
+        }
+    }
+}
+
+/// A checked goal: its formula (aliases resolved) and its DNF over atom ids. Each DNF term is a
+/// sub-goal.
+#[derive(Clone, Debug)]
+pub struct Goal {
+    pub text: String,
+    pub formula: Formula,
+    pub dnf: Dnf<AtomId>,
+}
+
+impl Goal {
+    /// The sub-goals as conditions.
+    pub fn subgoals(&self, n_atoms: usize) -> Vec<Condition> {
+        self.dnf.terms.iter().map(|t| Condition::from_literals(n_atoms, t)).collect()
+    }
+}
+
+impl Scenario {
+    /// Parses and checks a goal with the default DNF term cap.
+    pub fn parse_goal(&self, text: &str) -> Result<Goal, GoalError> {
+        self.parse_goal_with_cap(text, obtea_logic::DEFAULT_MAX_DNF_TERMS)
+    }
+
+    pub fn parse_goal_with_cap(&self, text: &str, max_terms: usize) -> Result<Goal, GoalError> {
+        let formula = obtea_logic::parse_formula(text).map_err(GoalError::Syntax)?;
+        self.goal_from_formula(text, formula, max_terms)
+    }
+
+    pub fn goal_from_formula(&self, text: &str, formula: Formula, max_terms: usize) -> Result<Goal, GoalError> {
+        let issues = self.check_formula(text, &formula);
+        if !issues.is_empty() {
+            return Err(GoalError::Semantic(issues));
+        }
+        let formula = formula.map_atoms(&mut |a| self.resolve_aliases(a));
+        let dnf = to_atom_dnf(self, &formula, max_terms)?;
+        if dnf.is_contradiction() {
+            return Err(GoalError::Contradiction);
+        }
+        Ok(Goal { text: text.to_string(), formula, dnf })
+    }
+
+    fn resolve_aliases(&self, mut a: Atom) -> Atom {
+        for arg in &mut a.args {
+            if let Some(id) = self.object_id(arg) {
+                *arg = self.objects[id as usize].name.clone();
+            }
+        }
+        a
+    }
+
+    /// Every semantic issue of a parsed formula, in source order.
+    pub fn check_formula(&self, text: &str, formula: &Formula) -> Vec<GoalIssue> {
+        let mut issues = Vec::new();
+        for atom in formula.atoms() {
+            self.check_atom(text, atom, &mut issues);
+        }
+        issues
+    }
+
+    fn check_atom(&self, text: &str, atom: &Atom, issues: &mut Vec<GoalIssue>) {
+        let offset = atom.span.start;
+        let column = atom.span.column(text);
+        let mut push = |kind: GoalIssueKind, message: String, suggestion: Option<String>| {
+            let message = match &suggestion {
+                Some(s) => format!("{message} (did you mean `{s}`?)"),
+                None => message,
+            };
+            issues.push(GoalIssue { offset, column, kind, message, suggestion });
+        };
+        let Some(pid) = self.predicate_id(&atom.predicate) else {
+            let names: Vec<&String> = self.predicates.iter().map(|p| &p.name).collect();
+            let s = closest(&atom.predicate, names).cloned();
+            push(
+                GoalIssueKind::UnknownPredicate { name: atom.predicate.clone() },
+                format!("unknown predicate `{}` in `{}`", atom.predicate, atom.key()),
+                s,
+            );
+            return;
+        };
+        let pred = &self.predicates[pid as usize];
+        if pred.params.len() != atom.args.len() {
+            let sig = format!(
+                "{}({})",
+                pred.name,
+                pred.params.iter().map(|&t| self.types[t as usize].name.as_str()).collect::<Vec<_>>().join(", ")
+            );
+            push(
+                GoalIssueKind::WrongArity { predicate: pred.name.clone(), expected: pred.params.len(), found: atom.args.len() },
+                format!("`{}` takes {} argument(s) ({sig}), found {} in `{}`", pred.name, pred.params.len(), atom.args.len(), atom.key()),
+                None,
+            );
+            return;
+        }
+        for (i, arg) in atom.args.iter().enumerate() {
+            let ty = &self.types[pred.params[i] as usize];
+            match self.object_id(arg) {
+                None => {
+                    let cands: Vec<&String> = ty.objects.iter().map(|&o| &self.objects[o as usize].name).collect();
+                    let s = closest(arg, cands).cloned();
+                    push(
+                        GoalIssueKind::UnknownObject { name: arg.clone() },
+                        format!("unknown object `{arg}` in `{}`", atom.key()),
+                        s,
+                    );
+                }
+                Some(o) if !ty.objects.contains(&o) => {
+                    let cands: Vec<&String> = ty.objects.iter().map(|&o| &self.objects[o as usize].name).collect();
+                    let s = closest(arg, cands).cloned();
+                    push(
+                        GoalIssueKind::WrongType {
+                            predicate: pred.name.clone(),
+                            position: i + 1,
+                            object: arg.clone(),
+                            expected_type: ty.name.clone(),
+                        },
+                        format!("argument {} of `{}` must be a {}; `{arg}` is not (in `{}`)", i + 1, pred.name, ty.name, atom.key()),
+                        s,
+                    );
+                }
+                Some(_) => {}
+            }
+        }
+    }
+}
+
+/// DNF over atom ids. The formula is already checked, so every atom resolves; an atom that does
+/// not is reported as a semantic issue rather than trusted.
+fn to_atom_dnf(sc: &Scenario, f: &Formula, max_terms: usize) -> Result<Dnf<AtomId>, GoalError> {
+    let lookup = |a: &Atom| -> Result<AtomId, GoalError> {
+        let atom = sc.predicate_id(&a.predicate).and_then(|p| {
+            let args: Option<Vec<ObjectId>> = a.args.iter().map(|x| sc.object_id(x)).collect();
+            sc.atom_id(p, &args?)
+        });
+        atom.ok_or_else(|| GoalError::Semantic(sc.check_formula("", &Formula::Atom(a.clone()))))
+    };
+    obtea_logic::to_dnf(f, lookup, max_terms)?.map_err(|e| GoalError::TooManyTerms(e.to_string()))
+}

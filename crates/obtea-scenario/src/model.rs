@@ -1,0 +1,294 @@
+//! The grounded scenario: what planners, checkers and exporters read.
+
+use fixedbitset::FixedBitSet;
+use std::collections::HashMap;
+
+pub type ObjectId = u32;
+pub type TypeId = u32;
+pub type PredicateId = u32;
+pub type AtomId = u32;
+pub type ActionId = u32;
+
+/// A literal over a ground atom.
+pub type Literal = obtea_logic::Literal<AtomId>;
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ObjectType {
+    pub name: String,
+    /// Objects of this type (including those of the types it unions), in declaration order.
+    pub objects: Vec<ObjectId>,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Object {
+    pub name: String,
+    /// Every type the object belongs to: an object may have several.
+    pub types: Vec<TypeId>,
+}
+
+/// A condition predicate with typed parameters (`On(Item, Place)`).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Predicate {
+    pub name: String,
+    pub params: Vec<TypeId>,
+}
+
+/// One ground atom, e.g. `On(Coffee,Table3)`.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct AtomInfo {
+    pub predicate: PredicateId,
+    pub args: Vec<ObjectId>,
+    pub name: String,
+}
+
+/// A conjunction of literals as two bitsets over atoms: what must be true and what must be false.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+pub struct Condition {
+    pub pos: FixedBitSet,
+    pub neg: FixedBitSet,
+}
+
+impl Condition {
+    pub fn empty(n_atoms: usize) -> Self {
+        Condition { pos: FixedBitSet::with_capacity(n_atoms), neg: FixedBitSet::with_capacity(n_atoms) }
+    }
+
+    pub fn from_literals(n_atoms: usize, literals: &[Literal]) -> Self {
+        let mut c = Condition::empty(n_atoms);
+        for l in literals {
+            if l.positive {
+                c.pos.insert(l.atom as usize);
+            } else {
+                c.neg.insert(l.atom as usize);
+            }
+        }
+        c
+    }
+
+    /// Literals sorted by atom, positive before negative for the same atom.
+    pub fn literals(&self) -> Vec<Literal> {
+        let mut v: Vec<Literal> = self
+            .pos
+            .ones()
+            .map(|a| Literal { atom: a as AtomId, positive: true })
+            .chain(self.neg.ones().map(|a| Literal { atom: a as AtomId, positive: false }))
+            .collect();
+        v.sort_by_key(|l| (l.atom, !l.positive));
+        v
+    }
+
+    pub fn len(&self) -> usize {
+        self.pos.count_ones(..) + self.neg.count_ones(..)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_clear() && self.neg.is_clear()
+    }
+
+    /// p and ~p both required.
+    pub fn is_contradictory(&self) -> bool {
+        !self.pos.is_disjoint(&self.neg)
+    }
+
+    pub fn holds_in(&self, state: &State) -> bool {
+        self.pos.is_subset(&state.0) && self.neg.is_disjoint(&state.0)
+    }
+
+    pub fn is_subset(&self, other: &Condition) -> bool {
+        self.pos.is_subset(&other.pos) && self.neg.is_subset(&other.neg)
+    }
+}
+
+/// A complete state under the closed-world assumption: the set of true atoms.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub struct State(pub FixedBitSet);
+
+impl State {
+    pub fn contains(&self, atom: AtomId) -> bool {
+        self.0.contains(atom as usize)
+    }
+    pub fn atoms(&self) -> impl Iterator<Item = AtomId> + '_ {
+        self.0.ones().map(|a| a as AtomId)
+    }
+    pub fn literal_holds(&self, l: Literal) -> bool {
+        self.contains(l.atom) == l.positive
+    }
+}
+
+/// A ground action: `s' = (s \ del) ∪ add` when `pre` holds in `s`.
+/// Invariant: `add` and `del` are disjoint (grounding removes added atoms from deletions).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct GroundAction {
+    pub name: String,
+    /// Index into `Scenario::schemas`.
+    pub schema: usize,
+    pub args: Vec<ObjectId>,
+    pub pre: Condition,
+    pub add: FixedBitSet,
+    pub del: FixedBitSet,
+    pub cost: u64,
+}
+
+impl GroundAction {
+    pub fn applicable(&self, state: &State) -> bool {
+        self.pre.holds_in(state)
+    }
+    pub fn apply(&self, state: &mut State) {
+        state.0.difference_with(&self.del);
+        state.0.union_with(&self.add);
+    }
+}
+
+/// An action schema as declared (kept for prompts, PDDL export and display).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ActionSchema {
+    /// The action predicate (`PickUp`).
+    pub predicate: String,
+    /// The declared signature text (`PickUp(x: Item)`).
+    pub signature: String,
+    pub cost: u64,
+}
+
+/// An instruction → goal example, for few-shot prompts.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Example {
+    pub instruction: String,
+    pub goal: String,
+}
+
+/// A validated, grounded scenario. Atom and action ids index `atoms` and `actions`.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Scenario {
+    pub name: String,
+    pub description: String,
+    /// Where the model comes from (citation).
+    pub source: String,
+    pub types: Vec<ObjectType>,
+    pub objects: Vec<Object>,
+    pub predicates: Vec<Predicate>,
+    pub schemas: Vec<ActionSchema>,
+    pub atoms: Vec<AtomInfo>,
+    pub actions: Vec<GroundAction>,
+    pub initial_state: State,
+    pub default_goal: Option<String>,
+    /// Alternative object names (e.g. the dataset's `WindowTable6` for `BrightTable6`).
+    pub aliases: Vec<(String, ObjectId)>,
+    pub examples: Vec<Example>,
+    #[serde(skip)]
+    pub(crate) index: Index,
+}
+
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Index {
+    pub objects: HashMap<String, ObjectId>,
+    pub types: HashMap<String, TypeId>,
+    pub predicates: HashMap<String, PredicateId>,
+    pub atoms: HashMap<(PredicateId, Vec<ObjectId>), AtomId>,
+    pub actions: HashMap<String, ActionId>,
+}
+
+impl Scenario {
+    pub fn n_atoms(&self) -> usize {
+        self.atoms.len()
+    }
+
+    pub fn object_id(&self, name: &str) -> Option<ObjectId> {
+        self.index.objects.get(name).copied().or_else(|| {
+            self.aliases.iter().find(|(a, _)| a == name).map(|&(_, id)| id)
+        })
+    }
+
+    pub fn type_id(&self, name: &str) -> Option<TypeId> {
+        self.index.types.get(name).copied()
+    }
+
+    pub fn predicate_id(&self, name: &str) -> Option<PredicateId> {
+        self.index.predicates.get(name).copied()
+    }
+
+    pub fn atom_id(&self, predicate: PredicateId, args: &[ObjectId]) -> Option<AtomId> {
+        self.index.atoms.get(&(predicate, args.to_vec())).copied()
+    }
+
+    /// Looks an atom up by its canonical name, `On(Coffee,Table3)`.
+    pub fn atom_by_name(&self, name: &str) -> Option<AtomId> {
+        let (pred, rest) = name.split_once('(').unwrap_or((name, ")"));
+        let args = rest.strip_suffix(')')?;
+        let p = self.predicate_id(pred.trim())?;
+        let ids: Option<Vec<ObjectId>> = if args.trim().is_empty() {
+            Some(vec![])
+        } else {
+            args.split(',').map(|a| self.object_id(a.trim())).collect()
+        };
+        self.atom_id(p, &ids?)
+    }
+
+    pub fn action_by_name(&self, name: &str) -> Option<ActionId> {
+        self.index.actions.get(name).copied()
+    }
+
+    /// Looks up a ground action written either `PickUp(Coffee)` or in the dataset form `PickUp_Coffee`.
+    pub fn action_by_any_name(&self, name: &str) -> Option<ActionId> {
+        let name = name.trim();
+        if let Some(id) = self.action_by_name(name) {
+            return Some(id);
+        }
+        let mut parts = name.split('_');
+        let pred = parts.next()?;
+        let args: Vec<&str> = parts.collect();
+        let canonical =
+            if args.is_empty() { pred.to_string() } else { format!("{pred}({})", args.join(",")) };
+        self.action_by_name(&canonical)
+    }
+
+    pub fn atom_name(&self, atom: AtomId) -> &str {
+        &self.atoms[atom as usize].name
+    }
+
+    pub fn literal_name(&self, l: Literal) -> String {
+        if l.positive {
+            self.atom_name(l.atom).to_string()
+        } else {
+            format!("~{}", self.atom_name(l.atom))
+        }
+    }
+
+    /// `A & ~B`, or `True` for the empty condition.
+    pub fn condition_text(&self, c: &Condition) -> String {
+        let lits = c.literals();
+        if lits.is_empty() {
+            return "True".into();
+        }
+        lits.iter().map(|&l| self.literal_name(l)).collect::<Vec<_>>().join(" & ")
+    }
+
+    pub fn state_from_names<'a>(
+        &self,
+        names: impl IntoIterator<Item = &'a str>,
+    ) -> Result<State, String> {
+        let mut s = FixedBitSet::with_capacity(self.n_atoms());
+        for n in names {
+            let a = self.atom_by_name(n).ok_or_else(|| format!("unknown atom `{n}`"))?;
+            s.insert(a as usize);
+        }
+        Ok(State(s))
+    }
+
+    pub fn state_names(&self, s: &State) -> Vec<String> {
+        s.atoms().map(|a| self.atom_name(a).to_string()).collect()
+    }
+
+    /// Total cost of a sequence of actions, or the first action that is not applicable.
+    pub fn execute_plan(&self, state: &mut State, plan: &[ActionId]) -> Result<u64, ActionId> {
+        let mut cost = 0;
+        for &a in plan {
+            let act = &self.actions[a as usize];
+            if !act.applicable(state) {
+                return Err(a);
+            }
+            act.apply(state);
+            cost += act.cost;
+        }
+        Ok(cost)
+    }
+}

@@ -1,0 +1,75 @@
+//! Byte offsets → `file:line:col`, so every diagnostic can point into the scenario file.
+
+use std::fmt;
+
+/// A position in a source file, 1-based like compilers print them.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+pub struct Location {
+    pub file: String,
+    pub line: usize,
+    pub column: usize,
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}:{}", self.file, self.line, self.column)
+    }
+}
+
+/// The text of one source file with its line starts, for offset → location.
+#[derive(Clone, Debug)]
+pub struct SourceFile {
+    pub name: String,
+    text: String,
+    line_starts: Vec<usize>,
+}
+
+impl SourceFile {
+    pub fn new(name: impl Into<String>, text: impl Into<String>) -> Self {
+        let text = text.into();
+        let mut line_starts = vec![0];
+        line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        SourceFile { name: name.into(), text, line_starts }
+    }
+
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// Location of a byte offset; offsets past the end clamp to the end.
+    pub fn location(&self, offset: usize) -> Location {
+        let offset = offset.min(self.text.len());
+        let line = self.line_starts.partition_point(|&s| s <= offset) - 1;
+        let start = self.line_starts[line];
+        // Columns count characters, not bytes, so non-ASCII text points at the right place.
+        let column = self.text.get(start..offset).map_or(offset - start, |s| s.chars().count()) + 1;
+        Location { file: self.name.clone(), line: line + 1, column }
+    }
+}
+
+/// A problem found in a scenario, with where it is.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Diagnostic {
+    pub location: Location,
+    pub message: String,
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.location, self.message)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn offsets_map_to_lines_and_columns() {
+        let src = SourceFile::new("f.toml", "ab\ncdé\nx");
+        assert_eq!(src.location(0).to_string(), "f.toml:1:1");
+        assert_eq!(src.location(3).to_string(), "f.toml:2:1");
+        assert_eq!(src.location(7).to_string(), "f.toml:2:4"); // after the two-byte é
+        assert_eq!(src.location(999).to_string(), "f.toml:3:2");
+    }
+}
