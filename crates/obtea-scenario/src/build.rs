@@ -211,15 +211,7 @@ impl<'a> Builder<'a> {
 
     /// Every type-correct grounding of every condition predicate is an atom.
     fn ground_atoms(&mut self, sc: &mut Scenario) {
-        for (pid, pred) in sc.predicates.iter().enumerate() {
-            let domains: Vec<&[ObjectId]> = pred.params.iter().map(|&t| sc.types[t as usize].objects.as_slice()).collect();
-            for_each_tuple(&domains, |args| {
-                let id = sc.atoms.len() as AtomId;
-                let name = atom_name(&pred.name, args.iter().map(|&o| sc.objects[o as usize].name.as_str()));
-                sc.atoms.push(AtomInfo { predicate: pid as PredicateId, args: args.to_vec(), name });
-                sc.index.atoms.insert((pid as PredicateId, args.to_vec()), id);
-            });
-        }
+        crate::builder::ground_all_atoms(sc);
     }
 
     fn aliases(&mut self, raw: &RawScenario, sc: &mut Scenario) {
@@ -531,7 +523,7 @@ fn instantiate(sc: &Scenario, l: &CompiledLiteral, binding: &[ObjectId], f: &mut
 }
 
 /// Cartesian product in odometer order (last position fastest).
-fn for_each_tuple(domains: &[&[ObjectId]], mut f: impl FnMut(&[ObjectId])) {
+pub(crate) fn for_each_tuple(domains: &[&[ObjectId]], mut f: impl FnMut(&[ObjectId])) {
     if domains.iter().any(|d| d.is_empty()) {
         return;
     }

@@ -6,6 +6,7 @@
 //! `file:line:col`; a `Scenario` that exists is valid (every id in it resolves).
 
 mod build;
+mod builder;
 pub mod datasets;
 mod goal;
 mod model;
@@ -14,6 +15,7 @@ mod raw;
 mod source;
 
 pub use build::{closest, suggest};
+pub use builder::ScenarioBuilder;
 pub use goal::{Goal, GoalError, GoalIssue, GoalIssueKind};
 pub use model::*;
 pub use source::{Diagnostic, Location, SourceFile};

@@ -107,21 +107,21 @@ fn unknown_object_in_a_literal() {
 
 #[test]
 fn unknown_object_in_a_signature() {
-    let text = VALID.replace("Pick(x: Item, y: Place)", "Pick(x: Item, shelve)");
-    expect(&text, &[("f.toml:11:28", &["unknown object `shelve` in the signature", "x: Type", "did you mean `shelf`?"])]);
+    let text = format!("{VALID}\n[[action]]\nsignature = \"Shelve(x: Item, shelve)\"\ncost = 1\n");
+    expect(&text, &[("f.toml:21:30", &["unknown object `shelve` in the signature", "`shelve: Type`", "did you mean `shelf`?"])]);
 }
 
 #[test]
 fn unknown_predicate_in_pre_add_and_del() {
     let text = VALID
         .replace(r#"pre = ["HandFree", "On(x, y)"]"#, r#"pre = ["HandsFree", "On(x, y)"]"#)
-        .replace(r#"add = ["Holding(x)"]"#, r#"add = ["Hold(x)"]"#)
+        .replace(r#"add = ["Holding(x)"]"#, r#"add = ["Holdng(x)"]"#)
         .replace(r#"del = ["HandFree", "On(x, *)"]"#, r#"del = ["HandFree", "Onn(x, *)"]"#);
     expect(
         &text,
         &[
             ("f.toml:13:9", &["precondition: unknown predicate `HandsFree`", "did you mean `HandFree`?"]),
-            ("f.toml:14:9", &["add effect: unknown predicate `Hold`", "did you mean `Holding`?"]),
+            ("f.toml:14:9", &["add effect: unknown predicate `Holdng`", "did you mean `Holding`?"]),
             ("f.toml:15:21", &["delete effect: unknown predicate `Onn`", "did you mean `On`?"]),
         ],
     );
@@ -183,8 +183,8 @@ fn wildcard_outside_delete_effects() {
             ("f.toml:14:17", &["add effect: `*` is only allowed in delete effects"]),
         ],
     );
-    let text = VALID.replace("Pick(x: Item, y: Place)", "Pick(x: Item, *)");
-    expect(&text, &[("f.toml:11:28", &["`*` is not allowed in a signature"])]);
+    let text = format!("{VALID}\n[[action]]\nsignature = \"Shelve(x: Item, *)\"\ncost = 1\n");
+    expect(&text, &[("f.toml:21:30", &["`*` is not allowed in a signature"])]);
     let text = VALID.replace(r#"state = ["HandFree", "On(cup, table)"]"#, r#"state = ["HandFree", "On(cup, *)"]"#);
     expect(&text, &[("f.toml:18:31", &["initial state: `*` is only allowed in delete effects"])]);
 }
@@ -199,7 +199,8 @@ fn a_type_that_is_also_an_object() {
 
 #[test]
 fn a_variable_named_like_an_object() {
-    let text = VALID.replace("Pick(x: Item, y: Place)", "Pick(cup: Item, y: Place)");
+    let text = VALID.replace("(x", "(cup");
+    assert!(text.contains("Pick(cup: Item, y: Place)") && text.contains("On(cup, *)"));
     expect(&text, &[("f.toml:11:19", &["variable `cup` has the name of an object; rename it"])]);
 }
 
@@ -214,7 +215,7 @@ fn alias_to_an_unknown_object() {
 #[test]
 fn invalid_default_goal_names_the_closest_predicate() {
     let text = format!("{VALID}\n[goal]\ndefault = \"On(cup,shelf) & Holdin(book)\"\n");
-    expect(&text, &[("f.toml:21:29", &["default goal: unknown predicate `Holdin`", "did you mean `Holding`?"])]);
+    expect(&text, &[("f.toml:21:28", &["default goal: unknown predicate `Holdin`", "did you mean `Holding`?"])]);
     // Syntax errors in example goals point into the string, too.
     let text = format!("{VALID}\n[[example]]\ninstruction = \"Shelve the cup.\"\ngoal = \"On(cup,shelf) &\"\n");
     expect(&text, &[("f.toml:22:24", &["example goal: syntax error"])]);
@@ -229,9 +230,9 @@ fn initial_state_with_an_unknown_and_a_duplicated_atom() {
     expect(
         &text,
         &[
-            ("f.toml:18:48", &["initial state: unknown variable or object `sofa`"]),
-            ("f.toml:18:56", &["initial state: `HandFree` is listed twice"]),
-            ("f.toml:18:68", &["list the true atoms only", "closed world"]),
+            ("f.toml:18:49", &["initial state: unknown variable or object `sofa`"]),
+            ("f.toml:18:57", &["initial state: `HandFree` is listed twice"]),
+            ("f.toml:18:69", &["list the true atoms only", "closed world"]),
         ],
     );
 }
@@ -297,10 +298,13 @@ default = "Holdng(cup)"
         ("f.toml:10:15", "unknown type `Plaec` in predicate `On`"),
         ("f.toml:15:22", "unknown type `Itm`"),
         ("f.toml:22:8", "cost must be a non-negative integer"),
+        // The rest of an action with a bad cost is still checked.
+        ("f.toml:24:29", "add effect: `*` is only allowed in delete effects"),
+        ("f.toml:25:9", "delete effect: `Holding` takes 1 argument(s), found 2"),
         ("f.toml:30:9", "precondition: unknown predicate `Hand`"),
-        ("f.toml:30:22", "argument 1 of `Holding` must be of type `Item`; `table` is not"),
+        ("f.toml:30:30", "argument 1 of `Holding` must be of type `Item`; `table` is not"),
         ("f.toml:33:22", "`HandFree` is listed twice"),
-        ("f.toml:33:42", "unknown variable or object `spoon`"),
+        ("f.toml:33:43", "unknown variable or object `spoon`"),
         ("f.toml:36:12", "default goal: unknown predicate `Holdng`"),
     ];
     assert!(got.len() >= 5);
@@ -308,4 +312,34 @@ default = "Holdng(cup)"
     for (g, (loc, msg)) in got.iter().zip(want) {
         assert!(g.starts_with(&format!("{loc}: ")) && g.contains(msg), "wanted `{loc}: …{msg}…`, got `{g}`\nall:\n{}", got.join("\n"));
     }
+}
+
+/// Every prefix of a valid file (cut at any character) loads or fails with diagnostics; none
+/// panics.
+#[test]
+fn truncated_files_never_panic() {
+    let full = format!("{VALID}\n[aliases]\nmug = \"cup\"\n\n[goal]\ndefault = \"On_mug_shelf & ~Holding(book)\"\n");
+    assert!(Scenario::from_toml("f.toml", &full).is_ok());
+    for (i, _) in full.char_indices() {
+        if let Err(e) = Scenario::from_toml("f.toml", &full[..i]) {
+            assert!(!e.diagnostics().is_empty(), "no diagnostic for the prefix of {i} bytes");
+        }
+    }
+}
+
+/// The complete example of docs/scenario-format.md loads and has the counts the text states.
+#[test]
+fn the_format_docs_example_loads() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scenario-format.md");
+    let doc = std::fs::read_to_string(path).unwrap();
+    let start = doc.find("```toml\n").expect("a ```toml block") + "```toml\n".len();
+    let block = &doc[start..start + doc[start..].find("```").unwrap()];
+    let sc = Scenario::from_toml("scenario-format.md", block).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(sc.n_atoms(), 11);
+    assert_eq!(sc.actions.len(), 10);
+    let go = &sc.actions[sc.action_by_name("Go(table)").unwrap() as usize];
+    let del: Vec<&str> = go.del.ones().map(|a| sc.atom_name(a as u32)).collect();
+    assert_eq!(del, ["Near(cup)", "Near(book)", "Near(shelf)"]);
+    assert!(sc.action_by_name("Put(cup,shelf)").is_some());
+    assert!(sc.parse_goal(&sc.examples[0].goal).is_ok());
 }
