@@ -121,15 +121,17 @@ impl Scenario {
     }
 
     fn check_atom(&self, text: &str, atom: &Atom, issues: &mut Vec<GoalIssue>) {
-        let offset = atom.span.start;
-        let column = atom.span.column(text);
-        let mut push = |kind: GoalIssueKind, message: String, suggestion: Option<String>| {
+        let arg_offsets = argument_offsets(text, atom);
+        let mut push_at = |offset: usize, kind: GoalIssueKind, message: String, suggestion: Option<String>| {
             let message = match &suggestion {
                 Some(s) => format!("{message} (did you mean `{s}`?)"),
                 None => message,
             };
+            let column = text.get(..offset).map_or(1, |p| p.chars().count() + 1);
             issues.push(GoalIssue { offset, column, kind, message, suggestion });
         };
+        let offset = atom.span.start;
+        let mut push = |kind, message, suggestion| push_at(offset, kind, message, suggestion);
         let Some(pid) = self.predicate_id(&atom.predicate) else {
             let names: Vec<&String> = self.predicates.iter().map(|p| &p.name).collect();
             let s = closest(&atom.predicate, names).cloned();
@@ -156,11 +158,13 @@ impl Scenario {
         }
         for (i, arg) in atom.args.iter().enumerate() {
             let ty = &self.types[pred.params[i] as usize];
+            let at = arg_offsets.get(i).copied().unwrap_or(atom.span.start);
             match self.object_id(arg) {
                 None => {
                     let cands: Vec<&String> = ty.objects.iter().map(|&o| &self.objects[o as usize].name).collect();
                     let s = closest(arg, cands).cloned();
-                    push(
+                    push_at(
+                        at,
                         GoalIssueKind::UnknownObject { name: arg.clone() },
                         format!("unknown object `{arg}` in `{}`", atom.key()),
                         s,
@@ -169,14 +173,15 @@ impl Scenario {
                 Some(o) if !ty.objects.contains(&o) => {
                     let cands: Vec<&String> = ty.objects.iter().map(|&o| &self.objects[o as usize].name).collect();
                     let s = closest(arg, cands).cloned();
-                    push(
+                    push_at(
+                        at,
                         GoalIssueKind::WrongType {
                             predicate: pred.name.clone(),
                             position: i + 1,
                             object: arg.clone(),
                             expected_type: ty.name.clone(),
                         },
-                        format!("argument {} of `{}` must be a {}; `{arg}` is not (in `{}`)", i + 1, pred.name, ty.name, atom.key()),
+                        format!("argument {} of `{}` must be of type `{}`; `{arg}` is not (in `{}`)", i + 1, pred.name, ty.name, atom.key()),
                         s,
                     );
                 }
@@ -184,6 +189,31 @@ impl Scenario {
             }
         }
     }
+}
+
+/// Byte offsets of an atom's arguments in the goal text, for both literal forms; empty if the
+/// text does not match the atom (e.g. a formula built in code).
+fn argument_offsets(text: &str, atom: &Atom) -> Vec<usize> {
+    let Some(src) = text.get(atom.span.start..atom.span.end) else { return vec![] };
+    let base = atom.span.start;
+    let mut out = Vec::new();
+    if let Some(open) = src.find('(') {
+        let mut pos = open + 1;
+        for part in src[open + 1..].trim_end_matches(')').split(',') {
+            let lead = part.len() - part.trim_start().len();
+            out.push(base + pos + lead);
+            pos += part.len() + 1;
+        }
+    } else {
+        let mut pos = 0;
+        for (k, part) in src.split('_').enumerate() {
+            if k > 0 {
+                out.push(base + pos);
+            }
+            pos += part.len() + 1;
+        }
+    }
+    out
 }
 
 /// DNF over atom ids. The formula is already checked, so every atom resolves; an atom that does
