@@ -11,10 +11,14 @@
 //! adjacent sequences without changing behavior; sub-trees are ordered by cost.
 
 mod compact;
+mod context;
+mod forward;
 mod search;
 
 pub use compact::compact;
-pub use search::{search_subgoal, SearchOutcome, SubgoalSearch};
+pub use forward::{optimal_forward, ForwardOutcome, ForwardResult};
+pub use context::PlanningContext;
+pub use search::{regress, search_subgoal, SearchOutcome, SubgoalSearch};
 
 use obtea_bt::Node;
 use obtea_scenario::{ActionId, Condition, Scenario, State};
@@ -29,6 +33,10 @@ pub enum Algorithm {
     Obtea,
     /// First-in-first-out order, costs ignored (the AAAI 2021 baseline): sound, complete, not optimal.
     BtExpansion,
+    /// Cost plus an admissible, consistent heuristic (h_max from the start): the same optimal
+    /// cost and a valid reactive tree (conditions re-sorted by cost-to-goal), usually with
+    /// fewer expansions.
+    ObteaAstar,
 }
 
 impl std::str::FromStr for Algorithm {
@@ -37,7 +45,8 @@ impl std::str::FromStr for Algorithm {
         match s {
             "obtea" => Ok(Algorithm::Obtea),
             "bt-expansion" => Ok(Algorithm::BtExpansion),
-            _ => Err(format!("unknown planner `{s}` (choose obtea or bt-expansion)")),
+            "obtea-astar" => Ok(Algorithm::ObteaAstar),
+            _ => Err(format!("unknown planner `{s}` (choose obtea, obtea-astar or bt-expansion)")),
         }
     }
 }
@@ -47,12 +56,16 @@ impl std::fmt::Display for Algorithm {
         f.write_str(match self {
             Algorithm::Obtea => "obtea",
             Algorithm::BtExpansion => "bt-expansion",
+            Algorithm::ObteaAstar => "obtea-astar",
         })
     }
 }
 
 /// Default bound on how many successive merges compaction may nest.
 pub const DEFAULT_COMPACTION_DEPTH: usize = 4;
+
+/// Default per-sub-goal memory bound: 4 GiB.
+pub const DEFAULT_MAX_MEMORY: usize = 4 << 30;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct PlannerConfig {
@@ -63,6 +76,8 @@ pub struct PlannerConfig {
     pub max_expanded: Option<usize>,
     /// Bound on the whole call's wall-clock time.
     pub timeout: Option<Duration>,
+    /// Bound on the bytes one sub-goal's search may hold (approximate, checked every 64 expansions).
+    pub max_memory: Option<usize>,
 }
 
 impl Default for PlannerConfig {
@@ -72,6 +87,7 @@ impl Default for PlannerConfig {
             compaction_depth: DEFAULT_COMPACTION_DEPTH,
             max_expanded: Some(1_000_000),
             timeout: None,
+            max_memory: Some(DEFAULT_MAX_MEMORY),
         }
     }
 }
@@ -99,6 +115,8 @@ pub struct SubgoalReport {
     pub path: Vec<ActionId>,
     pub expanded: usize,
     pub explored: usize,
+    /// Approximate peak bytes the search held.
+    pub peak_bytes: usize,
     #[serde(serialize_with = "ser_duration")]
     pub time: Duration,
     #[serde(skip)]
@@ -125,6 +143,7 @@ pub struct PlanResult {
 pub enum Limit {
     Expanded,
     Time,
+    Memory,
 }
 
 #[derive(Clone, Debug, thiserror::Error)]
@@ -132,7 +151,7 @@ pub enum PlanError {
     #[error("no sub-goal is reachable from the start state ({} sub-goal(s) tried)", .subgoals.len())]
     Unreachable { subgoals: Vec<SubgoalReport> },
     #[error("{} limit reached while planning sub-goal {subgoal} ({expanded} conditions expanded, {explored} explored, {:.3} s)",
-        match limit { Limit::Expanded => "expansion", Limit::Time => "time" }, elapsed.as_secs_f64())]
+        match limit { Limit::Expanded => "expansion", Limit::Time => "time", Limit::Memory => "memory" }, elapsed.as_secs_f64())]
     LimitReached { limit: Limit, subgoal: usize, expanded: usize, explored: usize, elapsed: Duration },
     #[error("the goal has no sub-goals")]
     EmptyGoal,
@@ -153,15 +172,24 @@ pub fn plan(
     start: &State,
     cfg: &PlannerConfig,
 ) -> Result<PlanResult, PlanError> {
+    plan_with_context(sc, &PlanningContext::new(sc, start), subgoals, cfg)
+}
+
+/// `plan` with a precomputed context, for planning many goals from the same start state.
+pub fn plan_with_context(
+    sc: &Scenario,
+    ctx: &PlanningContext,
+    subgoals: &[Condition],
+    cfg: &PlannerConfig,
+) -> Result<PlanResult, PlanError> {
     if subgoals.is_empty() {
         return Err(PlanError::EmptyGoal);
     }
     let t0 = Instant::now();
     let deadline = cfg.timeout.map(|t| t0 + t);
-    let index = search::ActionIndex::new(sc);
     let mut reports = Vec::with_capacity(subgoals.len());
     for (i, g) in subgoals.iter().enumerate() {
-        let s = search_subgoal(sc, &index, g, start, cfg, deadline);
+        let s = search_subgoal(sc, ctx, g, cfg, deadline);
         let (status, cost, path, tree) = match s.outcome {
             SearchOutcome::Found { cost, path, tree } => {
                 let status = if path.is_empty() { SubgoalStatus::AlreadyTrue } else { SubgoalStatus::Planned };
@@ -186,6 +214,7 @@ pub fn plan(
             path,
             expanded: s.expanded,
             explored: s.explored,
+            peak_bytes: s.peak_bytes,
             time: s.time,
             tree,
         });

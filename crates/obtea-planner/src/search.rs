@@ -1,36 +1,19 @@
 //! The backward expansion over conditions, for one sub-goal.
+//!
+//! Conditions live in one flat arena of words (required-true bits, then required-false bits);
+//! a hash table over arena slices finds a condition's cheapest copy, and a dominance index
+//! finds an expanded condition that is a subset of a new one without scanning them all: each
+//! expanded condition is filed under its rarest literal, so a query only visits conditions
+//! whose rarest literal it contains. The hot loop allocates nothing per condition.
 
+use crate::context::{ones, PlanningContext};
 use crate::{compact, Algorithm, Limit, PlannerConfig};
-use fixedbitset::FixedBitSet;
+use hashbrown::HashTable;
 use obtea_bt::Node;
-use obtea_scenario::{ActionId, Condition, GroundAction, Scenario, State};
+use obtea_scenario::{ActionId, Condition, GroundAction, Scenario};
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
 use std::time::{Duration, Instant};
-
-/// For each atom, the actions that add it and those that delete it: an expansion of `c` only
-/// visits actions that achieve one of `c`'s literals.
-pub struct ActionIndex {
-    adders: Vec<Vec<ActionId>>,
-    deleters: Vec<Vec<ActionId>>,
-}
-
-impl ActionIndex {
-    pub fn new(sc: &Scenario) -> Self {
-        let n = sc.n_atoms();
-        let mut adders = vec![Vec::new(); n];
-        let mut deleters = vec![Vec::new(); n];
-        for (i, a) in sc.actions.iter().enumerate() {
-            for p in a.add.ones() {
-                adders[p].push(i as ActionId);
-            }
-            for p in a.del.ones() {
-                deleters[p].push(i as ActionId);
-            }
-        }
-        ActionIndex { adders, deleters }
-    }
-}
 
 pub enum SearchOutcome {
     Found { cost: u64, path: Vec<ActionId>, tree: Node },
@@ -40,19 +23,14 @@ pub enum SearchOutcome {
 
 pub struct SubgoalSearch {
     pub outcome: SearchOutcome,
+    /// Conditions expanded (they are the tree's conditions).
     pub expanded: usize,
+    /// Conditions generated (pushed to the queue).
     pub explored: usize,
+    /// Approximate peak bytes held by the search.
+    pub peak_bytes: usize,
     pub time: Duration,
 }
-
-struct SearchNode {
-    cond: Condition,
-    cost: u64,
-    parent: u32,
-    action: ActionId,
-}
-
-const ROOT: u32 = u32::MAX;
 
 /// The regression of `c` through `a`: `pre(a) ∪ (c \ effects(a))`, if `a` achieves part of `c`,
 /// contradicts none of it, and the result is consistent.
@@ -73,102 +51,280 @@ pub fn regress(c: &Condition, a: &GroundAction) -> Option<Condition> {
     Some(Condition { pos, neg })
 }
 
+const ROOT: u32 = u32::MAX;
+
+struct Nodes {
+    /// Words per condition: `w` required-true words, then `w` required-false words.
+    stride: usize,
+    w: usize,
+    conds: Vec<u64>,
+    cost: Vec<u64>,
+    parent: Vec<u32>,
+    action: Vec<ActionId>,
+}
+
+impl Nodes {
+    #[inline]
+    fn cond(&self, i: u32) -> &[u64] {
+        let s = i as usize * self.stride;
+        &self.conds[s..s + self.stride]
+    }
+    fn push(&mut self, cond: &[u64], cost: u64, parent: u32, action: ActionId) -> u32 {
+        self.conds.extend_from_slice(cond);
+        self.cost.push(cost);
+        self.parent.push(parent);
+        self.action.push(action);
+        (self.cost.len() - 1) as u32
+    }
+    fn len(&self) -> usize {
+        self.cost.len()
+    }
+    fn bytes(&self) -> usize {
+        self.conds.capacity() * 8 + self.cost.capacity() * 8 + self.parent.capacity() * 4 + self.action.capacity() * 4
+    }
+    fn to_condition(&self, i: u32, n: usize) -> Condition {
+        let mut c = Condition::empty(n);
+        let words = self.cond(i);
+        for p in ones(&words[..self.w]) {
+            c.pos.insert(p);
+        }
+        for p in ones(&words[self.w..]) {
+            c.neg.insert(p);
+        }
+        c
+    }
+}
+
+#[inline]
+fn hash_words(words: &[u64]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &w in words {
+        h = (h.rotate_left(5) ^ w).wrapping_mul(0x5851_f42d_4c95_7f2d);
+    }
+    h ^ (h >> 29)
+}
+
+#[inline]
+fn is_subset(a: &[u64], b: &[u64]) -> bool {
+    a.iter().zip(b).all(|(x, y)| x & !y == 0)
+}
+
+/// Expanded conditions filed under their rarest literal (literal ids: atom p true = p,
+/// false = n + p).
+struct Dominance {
+    lists: Vec<Vec<u32>>,
+    freq: Vec<u32>,
+    /// An expanded empty condition (it holds everywhere), with its cost.
+    empty: Option<u64>,
+    n: usize,
+    w: usize,
+}
+
+impl Dominance {
+    fn new(n: usize, w: usize) -> Self {
+        Dominance { lists: vec![Vec::new(); 2 * n], freq: vec![0; 2 * n], empty: None, n, w }
+    }
+
+    fn literals(&self, cond: &[u64]) -> impl Iterator<Item = usize> + '_ {
+        let n = self.n;
+        ones(&cond[..self.w]).chain(ones(&cond[self.w..]).map(move |p| n + p)).collect::<Vec<_>>().into_iter()
+    }
+
+    fn insert(&mut self, id: u32, cond: &[u64], cost: u64) {
+        let lits: Vec<usize> = self.literals(cond).collect();
+        match lits.iter().min_by_key(|&&l| self.freq[l]) {
+            Some(&key) => self.lists[key].push(id),
+            None => self.empty = Some(self.empty.map_or(cost, |c| c.min(cost))),
+        }
+        for l in lits {
+            self.freq[l] += 1;
+        }
+    }
+
+    /// Some expanded `e ⊆ cond` whose cost is at most `max_cost`.
+    fn dominated(&self, cond: &[u64], nodes: &Nodes, max_cost: u64) -> bool {
+        if self.empty.is_some_and(|c| c <= max_cost) {
+            return true;
+        }
+        let w = self.w;
+        let check = |list: &Vec<u32>| list.iter().any(|&e| nodes.cost[e as usize] <= max_cost && is_subset(nodes.cond(e), cond));
+        for p in ones(&cond[..w]) {
+            if check(&self.lists[p]) {
+                return true;
+            }
+        }
+        for p in ones(&cond[w..]) {
+            if check(&self.lists[self.n + p]) {
+                return true;
+            }
+        }
+        false
+    }
+
+    fn bytes(&self) -> usize {
+        self.lists.iter().map(|l| l.capacity() * 4).sum::<usize>() + self.freq.capacity() * 4
+    }
+}
+
 /// Runs the expansion for one sub-goal and builds its tree.
 pub fn search_subgoal(
     sc: &Scenario,
-    index: &ActionIndex,
+    ctx: &PlanningContext,
     goal: &Condition,
-    start: &State,
     cfg: &PlannerConfig,
     deadline: Option<Instant>,
 ) -> SubgoalSearch {
     let t0 = Instant::now();
-    let mut nodes = vec![SearchNode { cond: goal.clone(), cost: 0, parent: ROOT, action: 0 }];
-    let mut best: HashMap<Condition, u64> = HashMap::new();
-    best.insert(goal.clone(), 0);
+    let n = ctx.n_atoms;
+    let w = ctx.words;
+    let stride = 2 * w;
+    let mut nodes = Nodes { stride, w, conds: Vec::new(), cost: Vec::new(), parent: Vec::new(), action: Vec::new() };
+    let mut goal_words = vec![0u64; stride];
+    for p in goal.pos.ones() {
+        goal_words[p / 64] |= 1 << (p % 64);
+    }
+    for p in goal.neg.ones() {
+        goal_words[w + p / 64] |= 1 << (p % 64);
+    }
+    let done = |outcome, expanded: usize, nodes: &Nodes, extra: usize| SubgoalSearch {
+        outcome,
+        expanded,
+        explored: nodes.len(),
+        peak_bytes: nodes.bytes() + extra,
+        time: t0.elapsed(),
+    };
+    nodes.push(&goal_words, 0, ROOT, 0);
+    // A goal no reachable state satisfies needs no search.
+    if !ctx.pos_possible(&goal_words[..w]) || !goal.pos.is_disjoint(&goal.neg) {
+        return done(SearchOutcome::Unreachable, 0, &nodes, 0);
+    }
+    let fifo = cfg.algorithm == Algorithm::BtExpansion;
+    let astar = cfg.algorithm == Algorithm::ObteaAstar;
+    // Cheapest known copy of each condition, by node id.
+    let mut table: HashTable<u32> = HashTable::new();
+    table.insert_unique(hash_words(&goal_words), 0, |&i| hash_words(nodes.cond(i)));
     // (priority, insertion order): ties pop first-in-first-out, so runs are deterministic.
     let mut queue: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
-    queue.push(Reverse((0, 0)));
+    queue.push(Reverse((if astar { ctx.h(&goal_words[..w]) } else { 0 }, 0)));
     let mut expanded: Vec<u32> = Vec::new();
-    let mut expanded_conds: Vec<Condition> = Vec::new();
-    let mut seen = FixedBitSet::with_capacity(sc.actions.len());
-    let fifo = cfg.algorithm == Algorithm::BtExpansion;
+    let mut dom = Dominance::new(n, w);
+    let mut seen = vec![0u32; ctx.actions.len()];
+    let mut stamp = 0u32;
+    let mut scratch = vec![0u64; stride];
+    let mut peak = 0usize;
     let found = 'search: loop {
         let Some(Reverse((_, id))) = queue.pop() else { break 'search None };
-        let n = &nodes[id as usize];
-        if !fifo && best.get(&n.cond).is_some_and(|&b| b < n.cost) {
+        let cost = nodes.cost[id as usize];
+        let h = hash_words(nodes.cond(id));
+        let best = *table.find(h, |&j| nodes.cond(j) == nodes.cond(id)).expect("queued conditions are in the table");
+        if !fifo && best != id {
             continue; // a cheaper copy was queued later
         }
-        if expanded_conds.iter().any(|e| e.is_subset(&n.cond)) {
-            continue; // every state it covers is covered earlier in the tree
+        // Every state it covers is covered earlier in the tree (at no higher cost).
+        if dom.dominated(nodes.cond(id), &nodes, if fifo { u64::MAX } else { cost }) {
+            continue;
         }
         expanded.push(id);
-        expanded_conds.push(n.cond.clone());
-        if n.cond.holds_in(start) {
+        let cond = nodes.cond(id).to_vec();
+        dom.insert(id, &cond, cost);
+        if holds(&cond, &ctx.start, w) {
             break 'search Some(id);
         }
         if cfg.max_expanded.is_some_and(|m| expanded.len() >= m) {
-            return limit(Limit::Expanded, &expanded, &nodes, t0);
+            return done(SearchOutcome::LimitReached(Limit::Expanded), expanded.len(), &nodes, dom.bytes());
         }
-        if expanded.len() % 64 == 0 && deadline.is_some_and(|d| Instant::now() >= d) {
-            return limit(Limit::Time, &expanded, &nodes, t0);
+        if expanded.len() % 64 == 0 {
+            if deadline.is_some_and(|d| Instant::now() >= d) {
+                return done(SearchOutcome::LimitReached(Limit::Time), expanded.len(), &nodes, dom.bytes());
+            }
+            let bytes = nodes.bytes() + dom.bytes() + table.capacity() * 4 + queue.capacity() * 16;
+            peak = peak.max(bytes);
+            if cfg.max_memory.is_some_and(|m| bytes > m) {
+                return done(SearchOutcome::LimitReached(Limit::Memory), expanded.len(), &nodes, dom.bytes());
+            }
         }
+        stamp += 1;
+        let (pos, neg) = cond.split_at(w);
         // Actions that add a required atom or delete a forbidden one.
-        seen.clear();
-        let cond = n.cond.clone();
-        let cost = n.cost;
-        let candidates = cond
-            .pos
-            .ones()
-            .flat_map(|p| index.adders[p].iter())
-            .chain(cond.neg.ones().flat_map(|p| index.deleters[p].iter()));
-        let mut fresh = Vec::new();
+        let candidates = ones(pos).flat_map(|p| ctx.adders[p].iter()).chain(ones(neg).flat_map(|p| ctx.deleters[p].iter()));
         for &a in candidates {
-            if seen.put(a as usize) {
+            if seen[a as usize] == stamp {
                 continue;
             }
-            let act = &sc.actions[a as usize];
-            let Some(c2) = regress(&cond, act) else { continue };
-            if expanded_conds.iter().any(|e| e.is_subset(&c2)) {
+            seen[a as usize] = stamp;
+            let act = &ctx.actions[a as usize];
+            // Contradicts none of c: deletes no required atom, adds no forbidden one.
+            let clash = (0..w).any(|k| act.del[k] & pos[k] != 0 || act.add[k] & neg[k] != 0);
+            if clash {
+                continue;
+            }
+            // c' = pre(a) ∪ (c \ effects(a)), consistent.
+            let mut bad = false;
+            for k in 0..w {
+                let p2 = (pos[k] & !act.add[k]) | act.pre_pos[k];
+                let n2 = (neg[k] & !act.del[k]) | act.pre_neg[k];
+                bad |= p2 & n2 != 0;
+                scratch[k] = p2;
+                scratch[w + k] = n2;
+            }
+            if bad || !ctx.pos_possible(&scratch[..w]) {
                 continue;
             }
             let c2_cost = cost + act.cost;
-            match best.get(&c2) {
-                Some(&b) if fifo || b <= c2_cost => continue,
-                _ => {}
+            if dom.dominated(&scratch, &nodes, if fifo { u64::MAX } else { c2_cost }) {
+                continue;
             }
-            best.insert(c2.clone(), c2_cost);
-            fresh.push(SearchNode { cond: c2, cost: c2_cost, parent: id, action: a });
-        }
-        for f in fresh {
-            let nid = nodes.len() as u32;
-            let prio = if fifo { 0 } else { f.cost };
-            nodes.push(f);
+            let h2 = hash_words(&scratch);
+            let existing = table.find(h2, |&j| nodes.cond(j) == scratch.as_slice()).copied();
+            if let Some(j) = existing {
+                if fifo || nodes.cost[j as usize] <= c2_cost {
+                    continue;
+                }
+            }
+            let nid = nodes.push(&scratch, c2_cost, id, a);
+            match table.find_mut(h2, |&j| nodes.cond(j) == nodes.cond(nid)) {
+                Some(slot) => *slot = nid,
+                None => {
+                    table.insert_unique(h2, nid, |&i| hash_words(nodes.cond(i)));
+                }
+            }
+            let prio = if fifo {
+                0
+            } else if astar {
+                c2_cost + ctx.h(&scratch[..w])
+            } else {
+                c2_cost
+            };
             queue.push(Reverse((prio, nid)));
         }
     };
-    let explored = nodes.len();
+    let peak_bytes = peak.max(nodes.bytes() + dom.bytes());
     let Some(found) = found else {
-        return SubgoalSearch { outcome: SearchOutcome::Unreachable, expanded: expanded.len(), explored, time: t0.elapsed() };
+        let mut s = done(SearchOutcome::Unreachable, expanded.len(), &nodes, dom.bytes());
+        s.peak_bytes = peak_bytes;
+        return s;
     };
     // The path from the start: the found condition's action leads to its parent, and so on.
     let mut path = Vec::new();
     let mut cur = found;
-    while nodes[cur as usize].parent != ROOT {
-        path.push(nodes[cur as usize].action);
-        cur = nodes[cur as usize].parent;
+    while nodes.parent[cur as usize] != ROOT {
+        path.push(nodes.action[cur as usize]);
+        cur = nodes.parent[cur as usize];
     }
     let cost = path.iter().map(|&a| sc.actions[a as usize].cost).sum();
+    // The tree lists conditions by cost-to-goal. Uniform-cost order already is that order;
+    // A* expands by cost plus heuristic, so sort (stably: a parent precedes its children).
+    let mut order: Vec<u32> = expanded[1..].to_vec();
+    if astar {
+        order.sort_by_key(|&e| nodes.cost[e as usize]);
+    }
     let goal_node = Node::Condition(goal.literals());
-    let tree = if expanded.len() == 1 {
+    let tree = if order.is_empty() {
         goal_node
     } else {
-        let items: Vec<(Condition, Node, u64)> = expanded[1..]
+        let items: Vec<(Condition, Node, u64)> = order
             .iter()
-            .map(|&e| {
-                let n = &nodes[e as usize];
-                (n.cond.clone(), Node::Action(n.action), n.cost)
-            })
+            .map(|&e| (nodes.to_condition(e, n), Node::Action(nodes.action[e as usize]), nodes.cost[e as usize]))
             .collect();
         let mut children = vec![goal_node];
         children.extend(compact(items, cfg.compaction_depth));
@@ -177,11 +333,13 @@ pub fn search_subgoal(
     SubgoalSearch {
         outcome: SearchOutcome::Found { cost, path, tree },
         expanded: expanded.len(),
-        explored,
+        explored: nodes.len(),
+        peak_bytes,
         time: t0.elapsed(),
     }
 }
 
-fn limit(l: Limit, expanded: &[u32], nodes: &[SearchNode], t0: Instant) -> SubgoalSearch {
-    SubgoalSearch { outcome: SearchOutcome::LimitReached(l), expanded: expanded.len(), explored: nodes.len(), time: t0.elapsed() }
+#[inline]
+fn holds(cond: &[u64], state: &[u64], w: usize) -> bool {
+    (0..w).all(|k| cond[k] & !state[k] == 0 && cond[w + k] & state[k] == 0)
 }

@@ -9,19 +9,28 @@ use rand::{Rng, SeedableRng};
 use std::path::PathBuf;
 
 fn cafe() -> Scenario {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/cafe.toml");
+    scenario("cafe.toml")
+}
+
+fn scenario(file: &str) -> Scenario {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(file);
     Scenario::from_file(p).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn rw_goals() -> Vec<(String, datasets::BenchmarkGoal)> {
+fn goals(prefix: &str) -> Vec<(String, datasets::BenchmarkGoal)> {
     let mut all = Vec::new();
     for set in ["single", "multi", "mix"] {
-        let path = datasets::default_dir().join(format!("btpg/RW_{set}_100_processed_data.txt"));
+        let path = datasets::default_dir().join(format!("btpg/{prefix}_{set}_100_processed_data.txt"));
         let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("dataset {} missing: {e}", path.display()));
         for g in datasets::parse_btpg_goals(&text).unwrap() {
-            all.push((format!("RW_{set}#{}", g.id), g));
+            all.push((format!("{prefix}_{set}#{}", g.id), g));
         }
     }
+    all
+}
+
+fn rw_goals() -> Vec<(String, datasets::BenchmarkGoal)> {
+    let all = goals("RW");
     assert_eq!(all.len(), 210, "the three RW goal sets hold 210 goals");
     all
 }
@@ -177,4 +186,65 @@ fn limits_give_limit_reached() {
     let cfg = PlannerConfig { timeout: Some(std::time::Duration::ZERO), ..Default::default() };
     let e = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_err();
     assert!(matches!(e, obtea_planner::PlanError::LimitReached { limit: obtea_planner::Limit::Time, .. }), "{e}");
+}
+
+/// Issue 7: VirtualHome (with the SwitchOn fix) and RobotHow-small, 600 goals, and the café,
+/// with both exact planners: the tree reaches the goal at the dataset's optimal cost.
+#[test]
+fn every_benchmark_goal_is_planned_optimally_by_every_exact_variant() {
+    for (file, prefix, n) in [("cafe.toml", "RW", 210), ("virtualhome.toml", "VH", 300), ("robothow_small.toml", "RHS", 300)] {
+        let sc = scenario(file);
+        let ctx = obtea_planner::PlanningContext::new(&sc, &sc.initial_state);
+        let all = goals(prefix);
+        assert_eq!(all.len(), n);
+        for algorithm in [Algorithm::Obtea, Algorithm::ObteaAstar] {
+            let cfg = PlannerConfig { algorithm, ..Default::default() };
+            let mut expanded = 0;
+            for (name, g) in &all {
+                let goal = sc.parse_goal(&g.goal).unwrap_or_else(|e| panic!("{name}: {e}"));
+                let want = reference_cost(&sc, g, &goal);
+                let r = obtea_planner::plan_with_context(&sc, &ctx, &goal.subgoals(sc.n_atoms()), &cfg)
+                    .unwrap_or_else(|e| panic!("{name} ({algorithm}): {e}"));
+                assert_eq!(r.cost, want, "{name} ({algorithm}): planned cost");
+                let sim = simulate(&r.tree, &sc, sc.initial_state.clone(), 1000);
+                assert_eq!(sim.outcome, SimOutcome::Success, "{name} ({algorithm})");
+                assert!(goal.dnf.eval(|&a| sim.final_state.contains(a)), "{name} ({algorithm}): goal not reached");
+                assert_eq!(sim.cost, want, "{name} ({algorithm}): executed cost");
+                expanded += r.expanded;
+            }
+            eprintln!("{prefix} {algorithm}: {expanded} conditions expanded over {n} goals");
+        }
+    }
+}
+
+/// The A* variant's trees are reactive too: from random states where one of its conditions
+/// holds they reach the goal.
+#[test]
+fn astar_trees_are_reactive() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    for (file, prefix) in [("cafe.toml", "RW"), ("robothow_small.toml", "RHS"), ("virtualhome.toml", "VH")] {
+        let sc = scenario(file);
+        let cfg = PlannerConfig { algorithm: Algorithm::ObteaAstar, ..Default::default() };
+        for (name, g) in goals(prefix).iter().step_by(3) {
+            let goal = sc.parse_goal(&g.goal).unwrap();
+            let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig { compaction_depth: 0, ..cfg.clone() }).unwrap();
+            let conds: Vec<Vec<obtea_scenario::Literal>> = r.tree.conditions().iter().map(|c| c.to_vec()).collect();
+            for _ in 0..5 {
+                let c = &conds[rng.gen_range(0..conds.len())];
+                let s = random_state_satisfying(&sc, c, &mut rng);
+                let sim = simulate(&r.tree, &sc, s, 1000);
+                assert_eq!(sim.outcome, SimOutcome::Success, "{name}");
+                assert!(goal.dnf.eval(|&a| sim.final_state.contains(a)), "{name}: goal not reached");
+            }
+        }
+    }
+}
+
+#[test]
+fn memory_limit_gives_limit_reached() {
+    let sc = cafe();
+    let goal = sc.parse_goal("On(Coffee,Table1) & On(Water,Table2) & On(Dessert,Table3) & On(Yogurt,Bar)").unwrap();
+    let cfg = PlannerConfig { max_memory: Some(1), ..Default::default() };
+    let e = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_err();
+    assert!(matches!(e, obtea_planner::PlanError::LimitReached { limit: obtea_planner::Limit::Memory, .. }), "{e}");
 }
