@@ -61,80 +61,194 @@ pub(crate) struct FastAction {
     pub cost: u64,
 }
 
-/// Precomputed per (scenario, start state). Reuse it to plan many goals from the same start.
-pub struct PlanningContext {
-    pub(crate) words: usize,
-    pub(crate) actions: Vec<FastAction>,
-    /// Actions that add atom p / delete atom p, restricted to actions executable from the start.
-    pub(crate) adders: Vec<Vec<ActionId>>,
-    pub(crate) deleters: Vec<Vec<ActionId>>,
+/// The search's view of a problem: only the atoms relevant to the goal (renumbered densely)
+/// and the executable actions that achieve them, as word slices, with h¹/h² reachability and
+/// h_max from the start over those atoms.
+#[derive(Clone)]
+pub(crate) struct Projection {
+    pub words: usize,
+    /// Compact atom → scenario atom (ascending).
+    pub atoms: Vec<u32>,
+    /// Compact action → scenario action.
+    pub action_ids: Vec<ActionId>,
+    pub actions: Vec<FastAction>,
+    /// Compact actions that add / delete a compact atom.
+    pub adders: Vec<Vec<u32>>,
+    pub deleters: Vec<Vec<u32>>,
     /// Atoms true in some reachable state (h¹).
-    pub(crate) reachable: Vec<u64>,
-    /// Row p: atoms q such that p and q are true together in no reachable state (h²).
-    pub(crate) mutex: BitRows,
-    /// h_max cost from the start of each atom (u64::MAX: unreachable).
-    pub(crate) hmax: Vec<u64>,
-    pub(crate) start: Vec<u64>,
-    pub(crate) n_atoms: usize,
-    /// Executable actions.
-    pub(crate) live_actions: usize,
+    pub reachable: Vec<u64>,
+    /// Row p: atoms never true together with p in a reachable state (h²); `None` when the
+    /// projection is too large for a dense pair matrix.
+    pub mutex: Option<BitRows>,
+    /// h_max from the start (u64::MAX: unreachable).
+    pub hmax: Vec<u64>,
+    pub start: Vec<u64>,
 }
 
-pub(crate) fn words_of(bits: &fixedbitset::FixedBitSet, words: usize) -> Vec<u64> {
-    let mut v = vec![0u64; words];
-    for i in bits.ones() {
-        set(&mut v, i);
-    }
-    v
+/// Largest projection for which the dense h² matrix is built (n² bits: 8 MiB at most).
+const MAX_MUTEX_ATOMS: usize = 8192;
+/// Scenarios up to this many atoms get one shared projection over all atoms.
+const MAX_SHARED_ATOMS: usize = 4096;
+
+/// Precomputed per (scenario, start state). Reuse it to plan many goals from the same start.
+pub struct PlanningContext {
+    n_atoms: usize,
+    start: fixedbitset::FixedBitSet,
+    /// Scenario actions adding / deleting each atom.
+    adders: Vec<Vec<ActionId>>,
+    deleters: Vec<Vec<ActionId>>,
+    /// The projection onto every atom, for scenarios small enough to share one.
+    shared: Option<Projection>,
 }
 
 impl PlanningContext {
     pub fn new(sc: &Scenario, start: &State) -> Self {
         let n = sc.n_atoms();
-        let words = n.div_ceil(64).max(1);
-        let actions: Vec<FastAction> = sc
-            .actions
-            .iter()
-            .map(|a| FastAction {
-                pre_pos: words_of(&a.pre.pos, words),
-                pre_neg: words_of(&a.pre.neg, words),
-                add: words_of(&a.add, words),
-                del: words_of(&a.del, words),
-                cost: a.cost,
-            })
-            .collect();
-        let start_w = words_of(&start.0, words);
-        let (reachable, mutex, executable) = reachability(&actions, &start_w, n, words);
-        let hmax = h_max(&actions, &start_w, n);
         let mut adders = vec![Vec::new(); n];
         let mut deleters = vec![Vec::new(); n];
-        for (i, a) in actions.iter().enumerate() {
-            if !executable[i] {
-                continue; // its preconditions never hold together: it can never run
-            }
-            for p in ones(&a.add) {
+        for (i, a) in sc.actions.iter().enumerate() {
+            for p in a.add.ones() {
                 adders[p].push(i as ActionId);
             }
-            for p in ones(&a.del) {
+            for p in a.del.ones() {
                 deleters[p].push(i as ActionId);
             }
         }
-        let live_actions = executable.iter().filter(|&&e| e).count();
-        PlanningContext { words, actions, adders, deleters, reachable, mutex, hmax, start: start_w, n_atoms: n, live_actions }
+        let mut ctx = PlanningContext { n_atoms: n, start: start.0.clone(), adders, deleters, shared: None };
+        if n <= MAX_SHARED_ATOMS {
+            let all: Vec<u32> = (0..n as u32).collect();
+            let acts: Vec<ActionId> = (0..sc.actions.len() as ActionId).collect();
+            ctx.shared = Some(Projection::new(sc, &ctx.start, all, acts));
+        }
+        ctx
     }
 
-    /// Whether some reachable state could satisfy the positive part `pos` (h² test).
+    pub fn n_atoms(&self) -> usize {
+        self.n_atoms
+    }
+
+    /// The projection a search for `goal` uses: the shared one, or one over the atoms relevant
+    /// to `goal`. Conditions the search builds never contain other atoms, so nothing is lost.
+    pub(crate) fn projection_for(&self, sc: &Scenario, goal: &obtea_scenario::Condition) -> std::borrow::Cow<'_, Projection> {
+        if let Some(p) = &self.shared {
+            return std::borrow::Cow::Borrowed(p);
+        }
+        let (atoms, acts) = self.relevant(sc, goal);
+        std::borrow::Cow::Owned(Projection::new(sc, &self.start, atoms, acts))
+    }
+
+    /// Backward relevance: the goal's atoms, and the preconditions of every action that adds
+    /// or deletes a relevant atom, to a fixpoint. Returns relevant atoms and actions, sorted.
+    pub fn relevant(&self, sc: &Scenario, goal: &obtea_scenario::Condition) -> (Vec<u32>, Vec<ActionId>) {
+        let mut in_r = vec![false; self.n_atoms];
+        let mut act_seen = vec![false; sc.actions.len()];
+        let mut stack: Vec<usize> = goal.pos.ones().chain(goal.neg.ones()).collect();
+        for &p in &stack {
+            in_r[p] = true;
+        }
+        while let Some(p) = stack.pop() {
+            for &a in self.adders[p].iter().chain(&self.deleters[p]) {
+                if std::mem::replace(&mut act_seen[a as usize], true) {
+                    continue;
+                }
+                let act = &sc.actions[a as usize];
+                for q in act.pre.pos.ones().chain(act.pre.neg.ones()) {
+                    if !std::mem::replace(&mut in_r[q], true) {
+                        stack.push(q);
+                    }
+                }
+            }
+        }
+        let atoms = (0..self.n_atoms as u32).filter(|&p| in_r[p as usize]).collect();
+        let acts = (0..sc.actions.len() as ActionId).filter(|&a| act_seen[a as usize]).collect();
+        (atoms, acts)
+    }
+
+    /// Ground actions that can ever run from the start, when the scenario is small enough for
+    /// a shared projection (else `None`: large scenarios are only analysed per goal).
+    pub fn executable_actions(&self) -> Option<usize> {
+        self.shared.as_ref().map(|p| p.actions.len())
+    }
+}
+
+impl Projection {
+    fn new(sc: &Scenario, start: &fixedbitset::FixedBitSet, atoms: Vec<u32>, acts: Vec<ActionId>) -> Self {
+        let m = atoms.len();
+        let words = m.div_ceil(64).max(1);
+        let mut index = vec![u32::MAX; sc.n_atoms()];
+        for (c, &p) in atoms.iter().enumerate() {
+            index[p as usize] = c as u32;
+        }
+        let project = |bits: &fixedbitset::FixedBitSet| {
+            let mut v = vec![0u64; words];
+            for p in bits.ones() {
+                let c = index[p];
+                if c != u32::MAX {
+                    set(&mut v, c as usize);
+                }
+            }
+            v
+        };
+        let start_w = project(start);
+        let all: Vec<FastAction> = acts
+            .iter()
+            .map(|&a| {
+                let a = &sc.actions[a as usize];
+                FastAction { pre_pos: project(&a.pre.pos), pre_neg: project(&a.pre.neg), add: project(&a.add), del: project(&a.del), cost: a.cost }
+            })
+            .collect();
+        let (reachable, mutex, executable) = reachability(&all, &start_w, m, words, m <= MAX_MUTEX_ATOMS);
+        let hmax = h_max(&all, &start_w, m);
+        // Keep executable actions only: the others' preconditions never hold together.
+        let mut action_ids = Vec::new();
+        let mut actions = Vec::new();
+        for ((a, fast), ok) in acts.iter().zip(all).zip(&executable) {
+            if *ok {
+                action_ids.push(*a);
+                actions.push(fast);
+            }
+        }
+        let mut adders = vec![Vec::new(); m];
+        let mut deleters = vec![Vec::new(); m];
+        for (i, a) in actions.iter().enumerate() {
+            for p in ones(&a.add) {
+                adders[p].push(i as u32);
+            }
+            for p in ones(&a.del) {
+                deleters[p].push(i as u32);
+            }
+        }
+        Projection { words, atoms, action_ids, actions, adders, deleters, reachable, mutex, hmax, start: start_w }
+    }
+
+    /// Compact word form (required-true words, then required-false words) of a scenario
+    /// condition, or `None` if it uses an atom outside the projection.
+    pub fn project(&self, c: &obtea_scenario::Condition) -> Option<Vec<u64>> {
+        let w = self.words;
+        let mut out = vec![0u64; 2 * w];
+        for (half, bits) in [(0, &c.pos), (w, &c.neg)] {
+            for p in bits.ones() {
+                let k = self.atoms.binary_search(&(p as u32)).ok()?;
+                out[half + k / 64] |= 1 << (k % 64);
+            }
+        }
+        Some(out)
+    }
+
+    /// Whether some reachable state could satisfy the positive part `pos` (h¹, h² tests).
     #[inline]
-    pub(crate) fn pos_possible(&self, pos: &[u64]) -> bool {
+    pub fn pos_possible(&self, pos: &[u64]) -> bool {
         for (w, &x) in pos.iter().enumerate() {
             if x & !self.reachable[w] != 0 {
                 return false;
             }
         }
-        for p in ones(pos) {
-            let row = self.mutex.row(p);
-            if row.iter().zip(pos).any(|(m, x)| m & x != 0) {
-                return false;
+        if let Some(mutex) = &self.mutex {
+            for p in ones(pos) {
+                let row = mutex.row(p);
+                if row.iter().zip(pos).any(|(m, x)| m & x != 0) {
+                    return false;
+                }
             }
         }
         true
@@ -142,20 +256,19 @@ impl PlanningContext {
 
     /// h_max of a condition: the costliest of its positive atoms to reach from the start.
     #[inline]
-    pub(crate) fn h(&self, pos: &[u64]) -> u64 {
+    pub fn h(&self, pos: &[u64]) -> u64 {
         ones(pos).map(|p| self.hmax[p]).max().unwrap_or(0)
-    }
-
-    /// Number of ground actions that can ever run from the start.
-    pub fn executable_actions(&self) -> usize {
-        self.live_actions
     }
 }
 
 /// h¹ and h² reachability (Haslum & Geffner), ignoring negative preconditions, which only
 /// over-approximates what is reachable and so keeps every conclusion sound. Returns the
 /// reachable atoms, the mutex rows, and which actions can ever execute.
-fn reachability(actions: &[FastAction], start: &[u64], n: usize, words: usize) -> (Vec<u64>, BitRows, Vec<bool>) {
+fn reachability(actions: &[FastAction], start: &[u64], n: usize, words: usize, pairs: bool) -> (Vec<u64>, Option<BitRows>, Vec<bool>) {
+    if !pairs {
+        let (reach, executable) = reach_h1(actions, start);
+        return (reach, None, executable);
+    }
     let mut reach = start.to_vec();
     let mut pair = BitRows::new(n, words);
     for p in ones(start) {
@@ -226,7 +339,29 @@ fn reachability(actions: &[FastAction], start: &[u64], n: usize, words: usize) -
         }
         row[p / 64] &= !(1 << (p % 64));
     }
-    (reach, mutex, executable)
+    (reach, Some(mutex), executable)
+}
+
+/// h¹ alone: atoms reachable ignoring deletes and negative preconditions.
+fn reach_h1(actions: &[FastAction], start: &[u64]) -> (Vec<u64>, Vec<bool>) {
+    let mut reach = start.to_vec();
+    let mut executable = vec![false; actions.len()];
+    loop {
+        let mut changed = false;
+        for (i, a) in actions.iter().enumerate() {
+            if executable[i] || a.pre_pos.iter().zip(&reach).any(|(p, r)| p & !r != 0) {
+                continue;
+            }
+            executable[i] = true;
+            for (r, x) in reach.iter_mut().zip(&a.add) {
+                changed |= x & !*r != 0;
+                *r |= x;
+            }
+        }
+        if !changed {
+            return (reach, executable);
+        }
+    }
 }
 
 /// h_max from the start: cost of an atom = cheapest action adding it plus the costliest of that

@@ -22,6 +22,7 @@ pub use search::{regress, search_subgoal, SearchOutcome, SubgoalSearch};
 
 use obtea_bt::Node;
 use obtea_scenario::{ActionId, Condition, Scenario, State};
+use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
 /// Which expansion order to use.
@@ -187,9 +188,14 @@ pub fn plan_with_context(
     }
     let t0 = Instant::now();
     let deadline = cfg.timeout.map(|t| t0 + t);
+    // Sub-goals are independent searches: run them on rayon's pool, keep DNF order.
+    let searches: Vec<SubgoalSearch> = if subgoals.len() > 1 {
+        subgoals.par_iter().map(|g| search_subgoal(sc, ctx, g, cfg, deadline)).collect()
+    } else {
+        subgoals.iter().map(|g| search_subgoal(sc, ctx, g, cfg, deadline)).collect()
+    };
     let mut reports = Vec::with_capacity(subgoals.len());
-    for (i, g) in subgoals.iter().enumerate() {
-        let s = search_subgoal(sc, ctx, g, cfg, deadline);
+    for (i, (g, s)) in subgoals.iter().zip(searches).enumerate() {
         let (status, cost, path, tree) = match s.outcome {
             SearchOutcome::Found { cost, path, tree } => {
                 let status = if path.is_empty() { SubgoalStatus::AlreadyTrue } else { SubgoalStatus::Planned };
@@ -238,4 +244,15 @@ pub fn plan_with_context(
         subgoals: reports,
         time: t0.elapsed(),
     })
+}
+
+/// Plans many goals (each a list of sub-goals) from the context's start state, in parallel on
+/// rayon's pool; results come back in input order.
+pub fn plan_batch(
+    sc: &Scenario,
+    ctx: &PlanningContext,
+    goals: &[Vec<Condition>],
+    cfg: &PlannerConfig,
+) -> Vec<Result<PlanResult, PlanError>> {
+    goals.par_iter().map(|g| plan_with_context(sc, ctx, g, cfg)).collect()
 }

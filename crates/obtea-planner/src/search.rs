@@ -6,7 +6,7 @@
 //! expanded condition is filed under its rarest literal, so a query only visits conditions
 //! whose rarest literal it contains. The hot loop allocates nothing per condition.
 
-use crate::context::{ones, PlanningContext};
+use crate::context::{ones, PlanningContext, Projection};
 use crate::{compact, Algorithm, Limit, PlannerConfig};
 use hashbrown::HashTable;
 use obtea_bt::Node;
@@ -82,14 +82,15 @@ impl Nodes {
     fn bytes(&self) -> usize {
         self.conds.capacity() * 8 + self.cost.capacity() * 8 + self.parent.capacity() * 4 + self.action.capacity() * 4
     }
-    fn to_condition(&self, i: u32, n: usize) -> Condition {
+    /// Back to scenario atom ids.
+    fn to_condition(&self, i: u32, n: usize, proj: &Projection) -> Condition {
         let mut c = Condition::empty(n);
         let words = self.cond(i);
         for p in ones(&words[..self.w]) {
-            c.pos.insert(p);
+            c.pos.insert(proj.atoms[p] as usize);
         }
         for p in ones(&words[self.w..]) {
-            c.neg.insert(p);
+            c.neg.insert(proj.atoms[p] as usize);
         }
         c
     }
@@ -175,17 +176,14 @@ pub fn search_subgoal(
     deadline: Option<Instant>,
 ) -> SubgoalSearch {
     let t0 = Instant::now();
-    let n = ctx.n_atoms;
+    let proj = ctx.projection_for(sc, goal);
+    let ctx: &Projection = &proj;
+    let n = sc.n_atoms();
+    let m = ctx.atoms.len();
     let w = ctx.words;
     let stride = 2 * w;
     let mut nodes = Nodes { stride, w, conds: Vec::new(), cost: Vec::new(), parent: Vec::new(), action: Vec::new() };
-    let mut goal_words = vec![0u64; stride];
-    for p in goal.pos.ones() {
-        goal_words[p / 64] |= 1 << (p % 64);
-    }
-    for p in goal.neg.ones() {
-        goal_words[w + p / 64] |= 1 << (p % 64);
-    }
+    let goal_words = ctx.project(goal).expect("the projection holds the goal's atoms");
     let done = |outcome, expanded: usize, nodes: &Nodes, extra: usize| SubgoalSearch {
         outcome,
         expanded,
@@ -207,7 +205,7 @@ pub fn search_subgoal(
     let mut queue: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
     queue.push(Reverse((if astar { ctx.h(&goal_words[..w]) } else { 0 }, 0)));
     let mut expanded: Vec<u32> = Vec::new();
-    let mut dom = Dominance::new(n, w);
+    let mut dom = Dominance::new(m, w);
     let mut seen = vec![0u32; ctx.actions.len()];
     let mut stamp = 0u32;
     let mut scratch = vec![0u64; stride];
@@ -308,7 +306,7 @@ pub fn search_subgoal(
     let mut path = Vec::new();
     let mut cur = found;
     while nodes.parent[cur as usize] != ROOT {
-        path.push(nodes.action[cur as usize]);
+        path.push(ctx.action_ids[nodes.action[cur as usize] as usize]);
         cur = nodes.parent[cur as usize];
     }
     let cost = path.iter().map(|&a| sc.actions[a as usize].cost).sum();
@@ -324,7 +322,7 @@ pub fn search_subgoal(
     } else {
         let items: Vec<(Condition, Node, u64)> = order
             .iter()
-            .map(|&e| (nodes.to_condition(e, n), Node::Action(nodes.action[e as usize]), nodes.cost[e as usize]))
+            .map(|&e| (nodes.to_condition(e, n, ctx), Node::Action(ctx.action_ids[nodes.action[e as usize] as usize]), nodes.cost[e as usize]))
             .collect();
         let mut children = vec![goal_node];
         children.extend(compact(items, cfg.compaction_depth));

@@ -1,0 +1,84 @@
+//! PDDL import of the test domains, the café's export → import round trip, located errors.
+
+use obtea_bt::simulate;
+use obtea_pddl::*;
+use obtea_planner::{plan, PlannerConfig};
+use obtea_scenario::Scenario;
+use std::path::PathBuf;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn optimal(sc: &Scenario, goal: &obtea_scenario::Goal) -> u64 {
+    let r = plan(sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig::default()).unwrap();
+    let s = simulate(&r.tree, sc, sc.initial_state.clone(), 1000);
+    assert!(goal.dnf.eval(|&a| s.final_state.contains(a)));
+    assert_eq!(s.cost, r.cost);
+    r.cost
+}
+
+#[test]
+fn test_domains_import_and_plan() {
+    // Optimal costs, checked against Fast Downward by tests/python/test_fast_downward.py.
+    for (name, cost) in [("blocksworld", 6), ("gripper", 9), ("logistics", 7), ("lights", 6), ("travel", 8)] {
+        let dir = root().join("tests/pddl");
+        let imp = from_files(&dir.join(format!("{name}-domain.pddl")), &dir.join(format!("{name}-p1.pddl"))).unwrap();
+        let goal = imp.scenario.goal_from_formula(&imp.goal.to_string(), imp.goal.clone(), 64).unwrap();
+        assert_eq!(optimal(&imp.scenario, &goal), cost, "{name}");
+    }
+}
+
+#[test]
+fn cafe_export_import_round_trip() {
+    let sc = Scenario::from_file(root().join("scenarios/cafe.toml")).unwrap();
+    for g in ["On_Coffee_Table1", "On(Coffee,Table1) & ~Active(AC)", "Holding(Dessert) | On(Yogurt,Bar)", "Exists_Water & IsClean_Floor & Active_HallLight"] {
+        let goal = sc.parse_goal(g).unwrap();
+        let (d, p) = scenario_to_pddl(&sc, &goal.dnf);
+        assert!(d.contains("(:constants") && d.contains(":action-costs"));
+        let imp = to_scenario(&parse_domain("d.pddl", &d).unwrap(), &parse_problem("p.pddl", &p).unwrap()).unwrap();
+        assert_eq!(imp.scenario.actions.len(), sc.actions.len());
+        let g2 = imp.scenario.goal_from_formula(&imp.goal.to_string(), imp.goal.clone(), 64).unwrap();
+        assert_eq!(optimal(&imp.scenario, &g2), optimal(&sc, &goal), "{g}");
+        if let Ok(dir) = std::env::var("OBTEA_PDDL_DUMP") {
+            std::fs::write(format!("{dir}/cafe-domain.pddl"), &d).unwrap();
+            std::fs::write(format!("{dir}/cafe-problem.pddl"), &p).unwrap();
+        }
+    }
+}
+
+#[test]
+fn malformed_inputs_give_located_errors_never_panics() {
+    let cases = [
+        ("(define (domain d) (:requirements :strips :adl))", "d.pddl:1:20: unsupported requirement(s) :adl"),
+        ("(define (domain d)\n (:action a :parameters (?x) :precondition (p ?y) :effect (p ?x)))", "d.pddl:2:"),
+        ("(define (domain d) (:types a - (either b c)))", "either"),
+        ("(define (domain d)", "d.pddl:1:1: this `(` is never closed"),
+        ("(define (problem d))", "expected `(domain NAME)`"),
+        ("(define (domain d) (:action a :effect (when (p) (q))))", "unsupported effect `when`"),
+        ("(define (domain d) (:action a :effect (increase (fuel) 3)))", "total-cost"),
+    ];
+    for (text, want) in cases {
+        let e = parse_domain("d.pddl", text).expect_err(want).to_string();
+        assert!(e.contains(want), "{e:?} lacks {want:?}");
+    }
+    let d = std::fs::read_to_string(root().join("tests/pddl/travel-domain.pddl")).unwrap();
+    let p = std::fs::read_to_string(root().join("tests/pddl/travel-p1.pddl")).unwrap();
+    for i in 0..d.len() {
+        if d.is_char_boundary(i) {
+            if let Ok(dd) = parse_domain("d", &d[..i]) {
+                if let Ok(pp) = parse_problem("p", &p) {
+                    let _ = to_scenario(&dd, &pp);
+                }
+            }
+        }
+    }
+    for i in 0..p.len() {
+        if let Ok(pp) = parse_problem("p", &p[..i]) {
+            let _ = to_scenario(&parse_domain("d", &d).unwrap(), &pp);
+        }
+    }
+    let e = parse_problem("p.pddl", "(define (problem x) (:domain travel) (:objects a - city) (:goal (at b)))").unwrap();
+    let err = to_scenario(&parse_domain("d", &d).unwrap(), &e).err().unwrap().to_string();
+    assert!(err.contains("p.pddl:1:") && err.contains("unknown object or constant `b`"), "{err}");
+}

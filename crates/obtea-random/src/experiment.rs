@@ -1,0 +1,315 @@
+//! Plans a random problem with the baseline (BT Expansion), OBTEA and OBTEA without compaction,
+//! executes the three trees from the start state, and checks them against an exact optimum.
+//!
+//! Two condition-tick measures are recorded:
+//! - `paper_condition_ticks`: for every condition node ticked, all its literals — what the
+//!   authors' `cost_tick_cond` counts (`cond += len(self.content)`), so the one to compare
+//!   with the paper's figures. Compaction can never increase it.
+//! - `condition_ticks` / `condition_node_ticks`: the tick engine's counters (literals evaluated
+//!   with short-circuit, and condition nodes ticked).
+
+use crate::{RandomProblem, RandomSetting};
+use obtea_bt::{simulate, Node, SimOutcome, Status};
+use obtea_planner::{optimal_forward, plan, Algorithm, ForwardOutcome, PlannerConfig};
+use obtea_scenario::{ActionId, Condition, Scenario, State};
+use std::time::Duration;
+
+#[derive(Clone, Debug)]
+pub struct ExperimentConfig {
+    /// OBTEA's compaction depth.
+    pub compaction_depth: usize,
+    /// The baseline's (0: the AAAI 2021 algorithm has no compaction).
+    pub baseline_compaction_depth: usize,
+    /// Per sub-goal bound of both backward planners.
+    pub max_expanded: usize,
+    /// Bound of the exact forward search; `0` skips it.
+    pub forward_max_expanded: usize,
+    /// Execution step limit (the authors' script stops at 500).
+    pub max_steps: usize,
+}
+
+impl Default for ExperimentConfig {
+    fn default() -> Self {
+        ExperimentConfig {
+            compaction_depth: obtea_planner::DEFAULT_COMPACTION_DEPTH,
+            baseline_compaction_depth: 0,
+            max_expanded: 1_000_000,
+            forward_max_expanded: 200_000,
+            max_steps: 500,
+        }
+    }
+}
+
+/// One planned tree, executed from the start state.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Execution {
+    /// Reached the goal with Success.
+    pub success: bool,
+    /// Total cost of the executed actions.
+    pub cost: u64,
+    pub steps: usize,
+    pub paper_condition_ticks: u64,
+    pub condition_ticks: u64,
+    pub condition_node_ticks: u64,
+    pub tree_nodes: usize,
+    pub expanded: usize,
+    #[serde(serialize_with = "ser_secs")]
+    pub plan_time: Duration,
+}
+
+fn ser_secs<S: serde::Serializer>(d: &Duration, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_f64(d.as_secs_f64())
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ProblemResult {
+    pub seed: u64,
+    pub literals: usize,
+    pub reached_states: usize,
+    pub actions: usize,
+    pub baseline: Option<Execution>,
+    pub obtea: Option<Execution>,
+    pub obtea_nc: Option<Execution>,
+    /// Exact optimum (forward search), if it finished.
+    pub optimum: Option<u64>,
+    pub forward_gave_up: bool,
+    /// Every property that failed (empty on a correct run).
+    pub violations: Vec<String>,
+}
+
+/// Ticks like the tick engine but counts every literal of every condition node ticked.
+fn tick_paper(node: &Node, sc: &Scenario, s: &State, lits: &mut u64) -> (Status, Option<ActionId>) {
+    match node {
+        Node::Condition(l) => {
+            *lits += l.len() as u64;
+            if l.iter().all(|&x| s.literal_holds(x)) {
+                (Status::Success, None)
+            } else {
+                (Status::Failure, None)
+            }
+        }
+        Node::Action(a) => {
+            if sc.actions[*a as usize].applicable(s) {
+                (Status::Running, Some(*a))
+            } else {
+                (Status::Failure, None)
+            }
+        }
+        Node::Sequence { children, .. } => {
+            for c in children {
+                match tick_paper(c, sc, s, lits) {
+                    (Status::Success, _) => continue,
+                    other => return other,
+                }
+            }
+            (Status::Success, None)
+        }
+        Node::Fallback { children, .. } => {
+            for c in children {
+                match tick_paper(c, sc, s, lits) {
+                    (Status::Failure, _) => continue,
+                    other => return other,
+                }
+            }
+            (Status::Failure, None)
+        }
+        Node::Inverter(c) => match tick_paper(c, sc, s, lits) {
+            (Status::Success, _) => (Status::Failure, None),
+            (Status::Failure, _) => (Status::Success, None),
+            r => r,
+        },
+    }
+}
+
+/// The authors' condition-tick measure of executing `tree` from `start`, and the cost.
+pub fn paper_condition_ticks(tree: &Node, sc: &Scenario, start: &State, max_steps: usize) -> (u64, u64) {
+    let mut s = start.clone();
+    let mut lits = 0;
+    let mut cost = 0;
+    for _ in 0..=max_steps {
+        match tick_paper(tree, sc, &s, &mut lits) {
+            (Status::Running, Some(a)) => {
+                let act = &sc.actions[a as usize];
+                act.apply(&mut s);
+                cost += act.cost;
+            }
+            _ => break,
+        }
+    }
+    (lits, cost)
+}
+
+/// Executes `tree` from `start` and measures it.
+pub fn execute(tree: &Node, sc: &Scenario, start: &State, goal: &Condition, max_steps: usize) -> Execution {
+    let sim = simulate(tree, sc, start.clone(), max_steps);
+    let (paper, _) = paper_condition_ticks(tree, sc, start, max_steps);
+    Execution {
+        success: sim.outcome == SimOutcome::Success && goal.holds_in(&sim.final_state),
+        cost: sim.cost,
+        steps: sim.actions.len(),
+        paper_condition_ticks: paper,
+        condition_ticks: sim.counters.condition_ticks,
+        condition_node_ticks: sim.counters.condition_node_ticks,
+        tree_nodes: tree.counts().nodes,
+        expanded: 0,
+        plan_time: Duration::ZERO,
+    }
+}
+
+/// Plans with `algorithm` at `compaction_depth` and executes the tree.
+pub fn plan_and_execute(
+    p: &RandomProblem,
+    algorithm: Algorithm,
+    compaction_depth: usize,
+    cfg: &ExperimentConfig,
+) -> Result<Execution, String> {
+    let pc = PlannerConfig { algorithm, compaction_depth, max_expanded: Some(cfg.max_expanded), timeout: None, ..Default::default() };
+    let r = plan(&p.scenario, std::slice::from_ref(&p.goal), &p.start, &pc).map_err(|e| format!("{algorithm}: {e}"))?;
+    let mut e = execute(&r.tree, &p.scenario, &p.start, &p.goal, cfg.max_steps);
+    e.plan_time = r.time;
+    e.expanded = r.expanded;
+    Ok(e)
+}
+
+/// Runs the three planners and the exact search on one problem and checks the properties:
+/// every tree reaches the goal; OBTEA's executed cost is the optimum and ≤ the baseline's;
+/// compaction changes neither the executed cost nor increases the paper's condition ticks.
+pub fn run_problem(p: &RandomProblem, cfg: &ExperimentConfig) -> ProblemResult {
+    let mut violations = Vec::new();
+    let mut run = |alg, depth, what: &str| match plan_and_execute(p, alg, depth, cfg) {
+        Ok(e) => {
+            if !e.success {
+                violations.push(format!("{what}: tree did not reach the goal"));
+            }
+            Some(e)
+        }
+        Err(msg) => {
+            violations.push(format!("{what}: {msg}"));
+            None
+        }
+    };
+    let baseline = run(Algorithm::BtExpansion, cfg.baseline_compaction_depth, "baseline");
+    let obtea = run(Algorithm::Obtea, cfg.compaction_depth, "obtea");
+    let obtea_nc = run(Algorithm::Obtea, 0, "obtea-nc");
+    let (optimum, gave_up) = if cfg.forward_max_expanded > 0 {
+        let f = optimal_forward(&p.scenario, std::slice::from_ref(&p.goal), &p.start, cfg.forward_max_expanded);
+        match f.outcome {
+            ForwardOutcome::Optimal { cost, .. } => (Some(cost), false),
+            ForwardOutcome::Unreachable => {
+                violations.push("forward search: goal unreachable (generator bug)".into());
+                (None, false)
+            }
+            ForwardOutcome::GaveUp => (None, true),
+        }
+    } else {
+        (None, false)
+    };
+    if let Some(o) = &obtea {
+        if let Some(opt) = optimum {
+            if o.cost != opt {
+                violations.push(format!("obtea cost {} ≠ optimum {opt}", o.cost));
+            }
+        }
+        if let Some(b) = &baseline {
+            if o.cost > b.cost {
+                violations.push(format!("obtea cost {} > baseline cost {}", o.cost, b.cost));
+            }
+        }
+        if let Some(nc) = &obtea_nc {
+            if o.cost != nc.cost {
+                violations.push(format!("compaction changed the cost: {} vs {}", o.cost, nc.cost));
+            }
+            if o.paper_condition_ticks > nc.paper_condition_ticks {
+                violations.push(format!(
+                    "compaction increased condition ticks: {} > {}",
+                    o.paper_condition_ticks, nc.paper_condition_ticks
+                ));
+            }
+        }
+    }
+    ProblemResult {
+        seed: p.seed,
+        literals: p.literals,
+        reached_states: p.reached_states,
+        actions: p.actions,
+        baseline,
+        obtea,
+        obtea_nc,
+        optimum,
+        forward_gave_up: gave_up,
+        violations,
+    }
+}
+
+/// Means over one setting's problems: one row of the table.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SettingSummary {
+    pub setting: RandomSetting,
+    pub problems: usize,
+    pub literals: f64,
+    pub states: f64,
+    pub actions: f64,
+    pub cost_baseline: f64,
+    pub cost_obtea: f64,
+    /// The paper's measure (all literals of each condition node ticked).
+    pub ticks_baseline: f64,
+    pub ticks_obtea: f64,
+    pub ticks_obtea_nc: f64,
+    /// The tick engine's short-circuit literal counts.
+    pub engine_ticks_baseline: f64,
+    pub engine_ticks_obtea: f64,
+    pub engine_ticks_obtea_nc: f64,
+    /// Condition nodes ticked.
+    pub node_ticks_baseline: f64,
+    pub node_ticks_obtea: f64,
+    pub node_ticks_obtea_nc: f64,
+    pub tree_nodes_baseline: f64,
+    pub tree_nodes_obtea: f64,
+    pub time_ms_baseline: f64,
+    pub time_ms_obtea: f64,
+    /// Problems whose executed cost equals the exact optimum.
+    pub optimal_baseline: usize,
+    pub optimal_obtea: usize,
+    /// Problems where the exact search hit its bound (not counted as optimal for anyone).
+    pub forward_gave_up: usize,
+    /// Problems with at least one violated property.
+    pub violating_problems: usize,
+    /// Generation time per problem (ms), measured by the caller.
+    pub generate_ms: f64,
+}
+
+impl SettingSummary {
+    pub fn from_results(setting: &RandomSetting, rs: &[ProblemResult], generate_ms: f64) -> Self {
+        let n = rs.len().max(1) as f64;
+        let mean = |f: &dyn Fn(&ProblemResult) -> f64| rs.iter().map(f).sum::<f64>() / n;
+        let ex = |e: &Option<Execution>, f: &dyn Fn(&Execution) -> f64| e.as_ref().map(f).unwrap_or(f64::NAN);
+        let is_opt = |e: &Option<Execution>, o: Option<u64>| matches!((e, o), (Some(e), Some(o)) if e.success && e.cost == o);
+        SettingSummary {
+            setting: setting.clone(),
+            problems: rs.len(),
+            literals: mean(&|r| r.literals as f64),
+            states: mean(&|r| r.reached_states as f64),
+            actions: mean(&|r| r.actions as f64),
+            cost_baseline: mean(&|r| ex(&r.baseline, &|e| e.cost as f64)),
+            cost_obtea: mean(&|r| ex(&r.obtea, &|e| e.cost as f64)),
+            ticks_baseline: mean(&|r| ex(&r.baseline, &|e| e.paper_condition_ticks as f64)),
+            ticks_obtea: mean(&|r| ex(&r.obtea, &|e| e.paper_condition_ticks as f64)),
+            ticks_obtea_nc: mean(&|r| ex(&r.obtea_nc, &|e| e.paper_condition_ticks as f64)),
+            engine_ticks_baseline: mean(&|r| ex(&r.baseline, &|e| e.condition_ticks as f64)),
+            engine_ticks_obtea: mean(&|r| ex(&r.obtea, &|e| e.condition_ticks as f64)),
+            engine_ticks_obtea_nc: mean(&|r| ex(&r.obtea_nc, &|e| e.condition_ticks as f64)),
+            node_ticks_baseline: mean(&|r| ex(&r.baseline, &|e| e.condition_node_ticks as f64)),
+            node_ticks_obtea: mean(&|r| ex(&r.obtea, &|e| e.condition_node_ticks as f64)),
+            node_ticks_obtea_nc: mean(&|r| ex(&r.obtea_nc, &|e| e.condition_node_ticks as f64)),
+            tree_nodes_baseline: mean(&|r| ex(&r.baseline, &|e| e.tree_nodes as f64)),
+            tree_nodes_obtea: mean(&|r| ex(&r.obtea, &|e| e.tree_nodes as f64)),
+            time_ms_baseline: mean(&|r| ex(&r.baseline, &|e| e.plan_time.as_secs_f64() * 1e3)),
+            time_ms_obtea: mean(&|r| ex(&r.obtea, &|e| e.plan_time.as_secs_f64() * 1e3)),
+            optimal_baseline: rs.iter().filter(|r| is_opt(&r.baseline, r.optimum)).count(),
+            optimal_obtea: rs.iter().filter(|r| is_opt(&r.obtea, r.optimum)).count(),
+            forward_gave_up: rs.iter().filter(|r| r.forward_gave_up).count(),
+            violating_problems: rs.iter().filter(|r| !r.violations.is_empty()).count(),
+            generate_ms,
+        }
+    }
+}

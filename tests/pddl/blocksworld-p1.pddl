@@ -1,0 +1,5 @@
+(define (problem bw-3)
+  (:domain blocksworld)
+  (:objects a b c - block)
+  (:init (clear c) (on c a) (ontable a) (clear b) (ontable b) (handempty))
+  (:goal (and (on a b) (on b c))))

@@ -1,0 +1,5 @@
+(define (problem lights-2)
+  (:domain lights)
+  (:objects hall desk - lamp)
+  (:init (breaker-on) (broken main) (lit desk))
+  (:goal (and (lit main) (not (lit desk)) (or (lit hall) (not (breaker-on))))))

@@ -1,0 +1,6 @@
+(define (problem logistics-2cities)
+  (:domain logistics)
+  (:objects c1 c2 - city p1-post - location a1 a2 - airport t1 t2 - truck plane - airplane pkg - package)
+  (:init (in-city p1-post c1) (in-city a1 c1) (in-city a2 c2)
+         (at t1 p1-post) (at t2 a2) (at plane a2) (at pkg p1-post))
+  (:goal (at pkg a2)))
