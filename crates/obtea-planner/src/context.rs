@@ -102,7 +102,19 @@ pub struct PlanningContext {
 }
 
 impl PlanningContext {
+    /// For planning many goals: analyses the whole scenario once (when it has at most 4096
+    /// atoms; larger ones are analysed per goal).
     pub fn new(sc: &Scenario, start: &State) -> Self {
+        Self::build(sc, start, sc.n_atoms() <= MAX_SHARED_ATOMS)
+    }
+
+    /// For planning one goal: analyses only the atoms and actions relevant to each goal, which
+    /// is much cheaper than the whole scenario when the goal is small.
+    pub fn per_goal(sc: &Scenario, start: &State) -> Self {
+        Self::build(sc, start, false)
+    }
+
+    fn build(sc: &Scenario, start: &State, shared: bool) -> Self {
         let n = sc.n_atoms();
         let mut adders = vec![Vec::new(); n];
         let mut deleters = vec![Vec::new(); n];
@@ -115,7 +127,7 @@ impl PlanningContext {
             }
         }
         let mut ctx = PlanningContext { n_atoms: n, start: start.0.clone(), adders, deleters, shared: None };
-        if n <= MAX_SHARED_ATOMS {
+        if shared {
             let all: Vec<u32> = (0..n as u32).collect();
             let acts: Vec<ActionId> = (0..sc.actions.len() as ActionId).collect();
             ctx.shared = Some(Projection::new(sc, &ctx.start, all, acts));
@@ -137,29 +149,35 @@ impl PlanningContext {
         std::borrow::Cow::Owned(Projection::new(sc, &self.start, atoms, acts))
     }
 
-    /// Backward relevance: the goal's atoms, and the preconditions of every action that adds
-    /// or deletes a relevant atom, to a fixpoint. Returns relevant atoms and actions, sorted.
+    /// Backward relevance, by polarity: an atom the goal needs true is achieved only by actions
+    /// that add it, one it needs false only by actions that delete it; a relevant action makes
+    /// its preconditions relevant (positive ones as true, negative ones as false), to a
+    /// fixpoint. The search regresses only through such actions and only ever builds
+    /// conditions over these atoms. Returns relevant atoms and actions, sorted.
     pub fn relevant(&self, sc: &Scenario, goal: &obtea_scenario::Condition) -> (Vec<u32>, Vec<ActionId>) {
-        let mut in_r = vec![false; self.n_atoms];
+        // Literal ids: 2p = "p true", 2p + 1 = "p false".
+        let mut seen_lit = vec![false; 2 * self.n_atoms];
         let mut act_seen = vec![false; sc.actions.len()];
-        let mut stack: Vec<usize> = goal.pos.ones().chain(goal.neg.ones()).collect();
-        for &p in &stack {
-            in_r[p] = true;
+        let mut stack: Vec<usize> = goal.pos.ones().map(|p| 2 * p).chain(goal.neg.ones().map(|p| 2 * p + 1)).collect();
+        for &l in &stack {
+            seen_lit[l] = true;
         }
-        while let Some(p) = stack.pop() {
-            for &a in self.adders[p].iter().chain(&self.deleters[p]) {
+        while let Some(l) = stack.pop() {
+            let p = l / 2;
+            let achievers = if l % 2 == 0 { &self.adders[p] } else { &self.deleters[p] };
+            for &a in achievers {
                 if std::mem::replace(&mut act_seen[a as usize], true) {
                     continue;
                 }
                 let act = &sc.actions[a as usize];
-                for q in act.pre.pos.ones().chain(act.pre.neg.ones()) {
-                    if !std::mem::replace(&mut in_r[q], true) {
-                        stack.push(q);
+                for l2 in act.pre.pos.ones().map(|q| 2 * q).chain(act.pre.neg.ones().map(|q| 2 * q + 1)) {
+                    if !std::mem::replace(&mut seen_lit[l2], true) {
+                        stack.push(l2);
                     }
                 }
             }
         }
-        let atoms = (0..self.n_atoms as u32).filter(|&p| in_r[p as usize]).collect();
+        let atoms = (0..self.n_atoms as u32).filter(|&p| seen_lit[2 * p as usize] || seen_lit[2 * p as usize + 1]).collect();
         let acts = (0..sc.actions.len() as ActionId).filter(|&a| act_seen[a as usize]).collect();
         (atoms, acts)
     }

@@ -173,7 +173,7 @@ pub fn plan(
     start: &State,
     cfg: &PlannerConfig,
 ) -> Result<PlanResult, PlanError> {
-    plan_with_context(sc, &PlanningContext::new(sc, start), subgoals, cfg)
+    plan_with_context(sc, &PlanningContext::per_goal(sc, start), subgoals, cfg)
 }
 
 /// `plan` with a precomputed context, for planning many goals from the same start state.

@@ -231,7 +231,7 @@ pub fn search_subgoal(
         if cfg.max_expanded.is_some_and(|m| expanded.len() >= m) {
             return done(SearchOutcome::LimitReached(Limit::Expanded), expanded.len(), &nodes, dom.bytes());
         }
-        if expanded.len() % 64 == 0 {
+        if expanded.len() % 64 == 1 {
             if deadline.is_some_and(|d| Instant::now() >= d) {
                 return done(SearchOutcome::LimitReached(Limit::Time), expanded.len(), &nodes, dom.bytes());
             }
