@@ -37,6 +37,11 @@ pub struct BtpgArgs {
     /// Time each goal this many times and keep the fastest (less noise on busy machines).
     #[arg(long, default_value_t = 1)]
     pub repeat: usize,
+    /// Time each goal as a single `plan()` call does, including the per-goal relevance and
+    /// reachability analysis (default: one analysis of the whole scenario, shared by all goals
+    /// and not timed).
+    #[arg(long)]
+    pub one_shot: bool,
     /// Write the table also as .md, .csv or .json (repeatable).
     #[arg(long)]
     pub out: Vec<PathBuf>,
@@ -146,7 +151,11 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
                 let mut result = None;
                 for _ in 0..a.repeat {
                     let t = Instant::now();
-                    let r = plan_with_context(&sc, &ctx, &sub, &cfg);
+                    let r = if a.one_shot {
+                        plan_with_context(&sc, &PlanningContext::per_goal(&sc, &sc.initial_state), &sub, &cfg)
+                    } else {
+                        plan_with_context(&sc, &ctx, &sub, &cfg)
+                    };
                     best = best.min(t.elapsed().as_secs_f64());
                     result = Some(r);
                 }
@@ -198,8 +207,8 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
     }
     progress.finish();
     let executable = ctx.executable_actions().map_or_else(String::new, |n| format!(" ({n} executable from the start)"));
-    println!("Scenario {}: {} ground actions{executable}, {} atoms; context built in {ctx_ms:.2} ms (once, not in the per-goal times)",
-        sc.name, sc.actions.len(), sc.n_atoms());
+    let timing = if a.one_shot { "per-goal analysis included in the times".to_string() } else { format!("shared analysis built in {ctx_ms:.2} ms, once, not in the per-goal times") };
+    println!("Scenario {}: {} ground actions{executable}, {} atoms; {timing}", sc.name, sc.actions.len(), sc.n_atoms());
     print!("{}", table.markdown());
     if let Some(rss) = peak_rss_mib() {
         println!("Peak resident memory of the whole run: {rss:.1} MiB");
