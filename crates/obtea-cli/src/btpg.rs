@@ -10,7 +10,7 @@ use obtea_bt::simulate;
 use obtea_planner::{plan_batch, plan_with_context, Algorithm, PlannerConfig, PlanningContext};
 use obtea_scenario::{datasets, Goal, Scenario};
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 #[derive(Args)]
@@ -58,33 +58,84 @@ pub struct GoalFileEntry {
     pub optimal_actions: Option<Vec<String>>,
 }
 
-pub fn read_goal_file(path: &PathBuf) -> CliResult<Vec<GoalFileEntry>> {
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::new(Code::InvalidInput, format!("cannot read {}: {e}", path.display())))?;
+pub fn read_goal_file(path: &Path) -> CliResult<Vec<GoalFileEntry>> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        CliError::new(
+            Code::InvalidInput,
+            format!("cannot read {}: {e}", path.display()),
+        )
+    })?;
     if text.lines().any(|l| l.trim_start().starts_with("Goals:")) {
-        let goals = datasets::parse_btpg_goals(&text).map_err(|e| CliError::new(Code::InvalidInput, format!("{}: {e}", path.display())))?;
-        return Ok(goals.into_iter().map(|g| GoalFileEntry { line: g.line, goal: g.goal, optimal_actions: Some(g.optimal_actions) }).collect());
+        let goals = datasets::parse_btpg_goals(&text)
+            .map_err(|e| CliError::new(Code::InvalidInput, format!("{}: {e}", path.display())))?;
+        return Ok(goals
+            .into_iter()
+            .map(|g| GoalFileEntry {
+                line: g.line,
+                goal: g.goal,
+                optimal_actions: Some(g.optimal_actions),
+            })
+            .collect());
     }
     Ok(text
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-        .map(|(i, l)| GoalFileEntry { line: i + 1, goal: l.trim().to_string(), optimal_actions: None })
+        .map(|(i, l)| GoalFileEntry {
+            line: i + 1,
+            goal: l.trim().to_string(),
+            optimal_actions: None,
+        })
         .collect())
 }
 
-fn parse_entry(sc: &Scenario, path: &PathBuf, e: &GoalFileEntry) -> CliResult<Goal> {
-    sc.parse_goal(&e.goal).map_err(|err| CliError::new(Code::InvalidInput, goal_error_message(&format!("{} line {}", path.display(), e.line), &e.goal, &err)))
+fn parse_entry(sc: &Scenario, path: &Path, e: &GoalFileEntry) -> CliResult<Goal> {
+    sc.parse_goal(&e.goal).map_err(|err| {
+        CliError::new(
+            Code::InvalidInput,
+            goal_error_message(
+                &format!("{} line {}", path.display(), e.line),
+                &e.goal,
+                &err,
+            ),
+        )
+    })
 }
 
 /// Cost of the file's optimal action sequence under the scenario, checked to reach the goal.
-fn reference_cost(sc: &Scenario, path: &PathBuf, e: &GoalFileEntry, goal: &Goal) -> CliResult<Option<u64>> {
-    let Some(actions) = &e.optimal_actions else { return Ok(None) };
-    let bad = |m: String| CliError::new(Code::InvalidInput, format!("{}:{}: {m}", path.display(), e.line));
-    let ids: Vec<u32> = actions.iter().map(|a| sc.action_by_any_name(a).ok_or_else(|| bad(format!("unknown action `{a}`")))).collect::<CliResult<_>>()?;
+fn reference_cost(
+    sc: &Scenario,
+    path: &Path,
+    e: &GoalFileEntry,
+    goal: &Goal,
+) -> CliResult<Option<u64>> {
+    let Some(actions) = &e.optimal_actions else {
+        return Ok(None);
+    };
+    let bad = |m: String| {
+        CliError::new(
+            Code::InvalidInput,
+            format!("{}:{}: {m}", path.display(), e.line),
+        )
+    };
+    let ids: Vec<u32> = actions
+        .iter()
+        .map(|a| {
+            sc.action_by_any_name(a)
+                .ok_or_else(|| bad(format!("unknown action `{a}`")))
+        })
+        .collect::<CliResult<_>>()?;
     let mut s = sc.initial_state.clone();
-    let cost = sc.execute_plan(&mut s, &ids).map_err(|a| bad(format!("listed plan: `{}` is not applicable", sc.actions[a as usize].name)))?;
+    let cost = sc.execute_plan(&mut s, &ids).map_err(|a| {
+        bad(format!(
+            "listed plan: `{}` is not applicable",
+            sc.actions[a as usize].name
+        ))
+    })?;
     if !goal.dnf.eval(|&a| s.contains(a)) {
-        return Err(bad("the listed optimal actions do not reach the goal".into()));
+        return Err(bad(
+            "the listed optimal actions do not reach the goal".into()
+        ));
     }
     Ok(Some(cost))
 }
@@ -99,7 +150,13 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
 /// Peak resident memory of this process so far (Linux), in MiB.
 fn peak_rss_mib() -> Option<f64> {
     let s = std::fs::read_to_string("/proc/self/status").ok()?;
-    let kb: f64 = s.lines().find(|l| l.starts_with("VmHWM:"))?.split_whitespace().nth(1)?.parse().ok()?;
+    let kb: f64 = s
+        .lines()
+        .find(|l| l.starts_with("VmHWM:"))?
+        .split_whitespace()
+        .nth(1)?
+        .parse()
+        .ok()?;
     Some(kb / 1024.0)
 }
 
@@ -121,15 +178,34 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
             let want = reference_cost(&sc, p, e, &g)?;
             parsed.push((g, want));
         }
-        sets.push((p.file_name().map_or_else(|| p.display().to_string(), |f| f.to_string_lossy().into_owned()), parsed));
+        sets.push((
+            p.file_name().map_or_else(
+                || p.display().to_string(),
+                |f| f.to_string_lossy().into_owned(),
+            ),
+            parsed,
+        ));
     }
     let total: usize = sets.iter().map(|(_, g)| g.len()).sum::<usize>() * a.planners.len();
     let mut progress = Progress::new("planning".into(), total, a.quiet);
     let mut done = 0;
     let mut table = Table {
-        header: ["goal set", "planner", "goals", "solved", "cost = listed optimum", "mean ms", "median ms", "max ms", "mean expanded", "max expanded", "mean tree nodes", "max search MiB"]
-            .map(String::from)
-            .to_vec(),
+        header: [
+            "goal set",
+            "planner",
+            "goals",
+            "solved",
+            "cost = listed optimum",
+            "mean ms",
+            "median ms",
+            "max ms",
+            "mean expanded",
+            "max expanded",
+            "mean tree nodes",
+            "max search MiB",
+        ]
+        .map(String::from)
+        .to_vec(),
         rows: vec![],
     };
     let mut json_rows = Vec::new();
@@ -143,7 +219,8 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
                 timeout: Some(Duration::from_secs_f64(a.timeout.max(0.0))),
                 max_memory: Some(a.max_memory.saturating_mul(1 << 20)),
             };
-            let (mut times, mut expanded, mut nodes, mut peak) = (Vec::new(), Vec::new(), Vec::new(), 0usize);
+            let (mut times, mut expanded, mut nodes, mut peak) =
+                (Vec::new(), Vec::new(), Vec::new(), 0usize);
             let (mut solved, mut optimal, mut with_ref) = (0, 0, 0);
             for (i, (g, want)) in goals.iter().enumerate() {
                 let sub = g.subgoals(sc.n_atoms());
@@ -152,7 +229,12 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
                 for _ in 0..a.repeat {
                     let t = Instant::now();
                     let r = if a.one_shot {
-                        plan_with_context(&sc, &PlanningContext::per_goal(&sc, &sc.initial_state), &sub, &cfg)
+                        plan_with_context(
+                            &sc,
+                            &PlanningContext::per_goal(&sc, &sc.initial_state),
+                            &sub,
+                            &cfg,
+                        )
                     } else {
                         plan_with_context(&sc, &ctx, &sub, &cfg)
                     };
@@ -172,7 +254,11 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
                             if sim.cost == *w && g.dnf.eval(|&x| sim.final_state.contains(x)) {
                                 optimal += 1;
                             } else {
-                                failures.push(format!("{name} #{} ({planner}): simulated cost {} vs listed {w}", i + 1, sim.cost));
+                                failures.push(format!(
+                                    "{name} #{} ({planner}): simulated cost {} vs listed {w}",
+                                    i + 1,
+                                    sim.cost
+                                ));
                             }
                         }
                     }
@@ -183,14 +269,24 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
             }
             let mut sorted = times.clone();
             sorted.sort_by(f64::total_cmp);
-            let mean = |v: &[usize]| if v.is_empty() { 0.0 } else { v.iter().sum::<usize>() as f64 / v.len() as f64 };
+            let mean = |v: &[usize]| {
+                if v.is_empty() {
+                    0.0
+                } else {
+                    v.iter().sum::<usize>() as f64 / v.len() as f64
+                }
+            };
             let mean_ms = sorted.iter().sum::<f64>() / sorted.len().max(1) as f64;
             let row = vec![
                 name.clone(),
                 planner.to_string(),
                 goals.len().to_string(),
                 solved.to_string(),
-                if with_ref > 0 { format!("{optimal}/{with_ref}") } else { "n/a".into() },
+                if with_ref > 0 {
+                    format!("{optimal}/{with_ref}")
+                } else {
+                    "n/a".into()
+                },
                 format!("{mean_ms:.3}"),
                 format!("{:.3}", percentile(&sorted, 0.5)),
                 format!("{:.3}", sorted.last().copied().unwrap_or(0.0)),
@@ -206,29 +302,55 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
         }
     }
     progress.finish();
-    let executable = ctx.executable_actions().map_or_else(String::new, |n| format!(" ({n} executable from the start)"));
-    let timing = if a.one_shot { "per-goal analysis included in the times".to_string() } else { format!("shared analysis built in {ctx_ms:.2} ms, once, not in the per-goal times") };
-    println!("Scenario {}: {} ground actions{executable}, {} atoms; {timing}", sc.name, sc.actions.len(), sc.n_atoms());
+    let executable = ctx
+        .executable_actions()
+        .map_or_else(String::new, |n| format!(" ({n} executable from the start)"));
+    let timing = if a.one_shot {
+        "per-goal analysis included in the times".to_string()
+    } else {
+        format!("shared analysis built in {ctx_ms:.2} ms, once, not in the per-goal times")
+    };
+    println!(
+        "Scenario {}: {} ground actions{executable}, {} atoms; {timing}",
+        sc.name,
+        sc.actions.len(),
+        sc.n_atoms()
+    );
     print!("{}", table.markdown());
     if let Some(rss) = peak_rss_mib() {
         println!("Peak resident memory of the whole run: {rss:.1} MiB");
     }
-    let json = json!({"scenario": sc.name, "context_ms": ctx_ms, "rows": json_rows, "failures": failures});
+    let json =
+        json!({"scenario": sc.name, "context_ms": ctx_ms, "rows": json_rows, "failures": failures});
     write_outputs(&a.out, &table, &json)?;
     if !failures.is_empty() {
         for f in &failures {
             eprintln!("  {f}");
         }
-        return Err(CliError::new(Code::SimulationFailed, format!("{} goal(s) not planned at the listed optimal cost", failures.len())));
+        return Err(CliError::new(
+            Code::SimulationFailed,
+            format!(
+                "{} goal(s) not planned at the listed optimal cost",
+                failures.len()
+            ),
+        ));
     }
     Ok(())
 }
 
 /// `obtea plan --goals FILE`: every goal of the file, planned in parallel; one line (or JSON
 /// object) per goal, in file order.
-pub fn run_plan_batch(sc: &Scenario, path: &PathBuf, cfg: &PlannerConfig, json_out: bool) -> CliResult {
+pub fn run_plan_batch(
+    sc: &Scenario,
+    path: &Path,
+    cfg: &PlannerConfig,
+    json_out: bool,
+) -> CliResult {
     let entries = read_goal_file(path)?;
-    let goals: Vec<Goal> = entries.iter().map(|e| parse_entry(sc, path, e)).collect::<CliResult<_>>()?;
+    let goals: Vec<Goal> = entries
+        .iter()
+        .map(|e| parse_entry(sc, path, e))
+        .collect::<CliResult<_>>()?;
     let ctx = PlanningContext::new(sc, &sc.initial_state);
     let subgoals: Vec<_> = goals.iter().map(|g| g.subgoals(sc.n_atoms())).collect();
     let t = Instant::now();
@@ -239,26 +361,47 @@ pub fn run_plan_batch(sc: &Scenario, path: &PathBuf, cfg: &PlannerConfig, json_o
         match r {
             Ok(r) => {
                 if json_out {
-                    println!("{}", json!({"line": e.line, "goal": g.formula.to_string(), "cost": r.cost, "expanded": r.expanded,
-                        "tree_nodes": r.tree.counts().nodes, "time_s": r.time.as_secs_f64(), "tree": obtea_bt::to_json(&r.tree, sc)}));
+                    println!(
+                        "{}",
+                        json!({"line": e.line, "goal": g.formula.to_string(), "cost": r.cost, "expanded": r.expanded,
+                        "tree_nodes": r.tree.counts().nodes, "time_s": r.time.as_secs_f64(), "tree": obtea_bt::to_json(&r.tree, sc)})
+                    );
                 } else {
-                    println!("line {:>4}: cost {:>5}  {:>7} expanded  {:>6} nodes  {:>9.3} ms  {}", e.line, r.cost, r.expanded, r.tree.counts().nodes, r.time.as_secs_f64() * 1e3, g.formula);
+                    println!(
+                        "line {:>4}: cost {:>5}  {:>7} expanded  {:>6} nodes  {:>9.3} ms  {}",
+                        e.line,
+                        r.cost,
+                        r.expanded,
+                        r.tree.counts().nodes,
+                        r.time.as_secs_f64() * 1e3,
+                        g.formula
+                    );
                 }
             }
             Err(err) => {
                 failed += 1;
                 if json_out {
-                    println!("{}", json!({"line": e.line, "goal": g.formula.to_string(), "error": err.to_string()}));
+                    println!(
+                        "{}",
+                        json!({"line": e.line, "goal": g.formula.to_string(), "error": err.to_string()})
+                    );
                 } else {
                     println!("line {:>4}: {err}  {}", e.line, g.formula);
                 }
             }
         }
     }
-    eprintln!("{} goal(s) planned in {:.1} ms wall time on {} thread(s); {failed} failed", goals.len(), wall.as_secs_f64() * 1e3, std::thread::available_parallelism().map_or(1, |n| n.get()));
+    eprintln!(
+        "{} goal(s) planned in {:.1} ms wall time on {} thread(s); {failed} failed",
+        goals.len(),
+        wall.as_secs_f64() * 1e3,
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    );
     if failed > 0 {
-        return Err(CliError::new(Code::Unreachable, format!("{failed} goal(s) could not be planned")));
+        return Err(CliError::new(
+            Code::Unreachable,
+            format!("{failed} goal(s) could not be planned"),
+        ));
     }
     Ok(())
 }
-

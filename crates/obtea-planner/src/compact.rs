@@ -26,13 +26,19 @@ pub fn compact(items: Vec<(Condition, Node, u64)>, max_depth: usize) -> Vec<Node
                     let s2 = guarded(minus(&c2, &inter), b2, cost2);
                     // Fallback(Fallback(x, y), z) ticks as Fallback(x, y, z): keep the tree flat.
                     let children = match s1 {
-                        Node::Fallback { mut children, cost: None } => {
+                        Node::Fallback {
+                            mut children,
+                            cost: None,
+                        } => {
                             children.push(s2);
                             children
                         }
                         s1 => vec![s1, s2],
                     };
-                    let body = Node::Fallback { children, cost: None };
+                    let body = Node::Fallback {
+                        children,
+                        cost: None,
+                    };
                     stack.push((inter, body, cost1, depth + 1));
                     continue;
                 }
@@ -40,7 +46,10 @@ pub fn compact(items: Vec<(Condition, Node, u64)>, max_depth: usize) -> Vec<Node
         }
         stack.push((c2, b2, cost2, 0));
     }
-    stack.into_iter().map(|(c, b, cost, _)| guarded(c, b, cost)).collect()
+    stack
+        .into_iter()
+        .map(|(c, b, cost, _)| guarded(c, b, cost))
+        .collect()
 }
 
 fn minus(c: &Condition, i: &Condition) -> Condition {
@@ -55,6 +64,9 @@ fn guarded(c: Condition, body: Node, cost: u64) -> Node {
     if c.is_empty() {
         body
     } else {
-        Node::Sequence { children: vec![Node::Condition(c.literals()), body], cost: Some(cost) }
+        Node::Sequence {
+            children: vec![Node::Condition(c.literals()), body],
+            cost: Some(cost),
+        }
     }
 }

@@ -14,7 +14,10 @@ pub(crate) struct BitRows {
 
 impl BitRows {
     fn new(rows: usize, words: usize) -> Self {
-        BitRows { words, data: vec![0; rows * words] }
+        BitRows {
+            words,
+            data: vec![0; rows * words],
+        }
     }
     #[inline]
     pub fn row(&self, r: usize) -> &[u64] {
@@ -126,7 +129,13 @@ impl PlanningContext {
                 deleters[p].push(i as ActionId);
             }
         }
-        let mut ctx = PlanningContext { n_atoms: n, start: start.0.clone(), adders, deleters, shared: None };
+        let mut ctx = PlanningContext {
+            n_atoms: n,
+            start: start.0.clone(),
+            adders,
+            deleters,
+            shared: None,
+        };
         if shared {
             let all: Vec<u32> = (0..n as u32).collect();
             let acts: Vec<ActionId> = (0..sc.actions.len() as ActionId).collect();
@@ -141,7 +150,11 @@ impl PlanningContext {
 
     /// The projection a search for `goal` uses: the shared one, or one over the atoms relevant
     /// to `goal`. Conditions the search builds never contain other atoms, so nothing is lost.
-    pub(crate) fn projection_for(&self, sc: &Scenario, goal: &obtea_scenario::Condition) -> std::borrow::Cow<'_, Projection> {
+    pub(crate) fn projection_for(
+        &self,
+        sc: &Scenario,
+        goal: &obtea_scenario::Condition,
+    ) -> std::borrow::Cow<'_, Projection> {
         if let Some(p) = &self.shared {
             return std::borrow::Cow::Borrowed(p);
         }
@@ -154,31 +167,54 @@ impl PlanningContext {
     /// its preconditions relevant (positive ones as true, negative ones as false), to a
     /// fixpoint. The search regresses only through such actions and only ever builds
     /// conditions over these atoms. Returns relevant atoms and actions, sorted.
-    pub fn relevant(&self, sc: &Scenario, goal: &obtea_scenario::Condition) -> (Vec<u32>, Vec<ActionId>) {
+    pub fn relevant(
+        &self,
+        sc: &Scenario,
+        goal: &obtea_scenario::Condition,
+    ) -> (Vec<u32>, Vec<ActionId>) {
         // Literal ids: 2p = "p true", 2p + 1 = "p false".
         let mut seen_lit = vec![false; 2 * self.n_atoms];
         let mut act_seen = vec![false; sc.actions.len()];
-        let mut stack: Vec<usize> = goal.pos.ones().map(|p| 2 * p).chain(goal.neg.ones().map(|p| 2 * p + 1)).collect();
+        let mut stack: Vec<usize> = goal
+            .pos
+            .ones()
+            .map(|p| 2 * p)
+            .chain(goal.neg.ones().map(|p| 2 * p + 1))
+            .collect();
         for &l in &stack {
             seen_lit[l] = true;
         }
         while let Some(l) = stack.pop() {
             let p = l / 2;
-            let achievers = if l % 2 == 0 { &self.adders[p] } else { &self.deleters[p] };
+            let achievers = if l % 2 == 0 {
+                &self.adders[p]
+            } else {
+                &self.deleters[p]
+            };
             for &a in achievers {
                 if std::mem::replace(&mut act_seen[a as usize], true) {
                     continue;
                 }
                 let act = &sc.actions[a as usize];
-                for l2 in act.pre.pos.ones().map(|q| 2 * q).chain(act.pre.neg.ones().map(|q| 2 * q + 1)) {
+                for l2 in act
+                    .pre
+                    .pos
+                    .ones()
+                    .map(|q| 2 * q)
+                    .chain(act.pre.neg.ones().map(|q| 2 * q + 1))
+                {
                     if !std::mem::replace(&mut seen_lit[l2], true) {
                         stack.push(l2);
                     }
                 }
             }
         }
-        let atoms = (0..self.n_atoms as u32).filter(|&p| seen_lit[2 * p as usize] || seen_lit[2 * p as usize + 1]).collect();
-        let acts = (0..sc.actions.len() as ActionId).filter(|&a| act_seen[a as usize]).collect();
+        let atoms = (0..self.n_atoms as u32)
+            .filter(|&p| seen_lit[2 * p as usize] || seen_lit[2 * p as usize + 1])
+            .collect();
+        let acts = (0..sc.actions.len() as ActionId)
+            .filter(|&a| act_seen[a as usize])
+            .collect();
         (atoms, acts)
     }
 
@@ -190,7 +226,12 @@ impl PlanningContext {
 }
 
 impl Projection {
-    fn new(sc: &Scenario, start: &fixedbitset::FixedBitSet, atoms: Vec<u32>, acts: Vec<ActionId>) -> Self {
+    fn new(
+        sc: &Scenario,
+        start: &fixedbitset::FixedBitSet,
+        atoms: Vec<u32>,
+        acts: Vec<ActionId>,
+    ) -> Self {
         let m = atoms.len();
         let words = m.div_ceil(64).max(1);
         let mut index = vec![u32::MAX; sc.n_atoms()];
@@ -212,10 +253,17 @@ impl Projection {
             .iter()
             .map(|&a| {
                 let a = &sc.actions[a as usize];
-                FastAction { pre_pos: project(&a.pre.pos), pre_neg: project(&a.pre.neg), add: project(&a.add), del: project(&a.del), cost: a.cost }
+                FastAction {
+                    pre_pos: project(&a.pre.pos),
+                    pre_neg: project(&a.pre.neg),
+                    add: project(&a.add),
+                    del: project(&a.del),
+                    cost: a.cost,
+                }
             })
             .collect();
-        let (reachable, mutex, executable) = reachability(&all, &start_w, m, words, m <= MAX_MUTEX_ATOMS);
+        let (reachable, mutex, executable) =
+            reachability(&all, &start_w, m, words, m <= MAX_MUTEX_ATOMS);
         let hmax = h_max(&all, &start_w, m);
         // Keep executable actions only: the others' preconditions never hold together.
         let mut action_ids = Vec::new();
@@ -236,7 +284,18 @@ impl Projection {
                 deleters[p].push(i as u32);
             }
         }
-        Projection { words, atoms, action_ids, actions, adders, deleters, reachable, mutex, hmax, start: start_w }
+        Projection {
+            words,
+            atoms,
+            action_ids,
+            actions,
+            adders,
+            deleters,
+            reachable,
+            mutex,
+            hmax,
+            start: start_w,
+        }
     }
 
     /// Compact word form (required-true words, then required-false words) of a scenario
@@ -282,7 +341,13 @@ impl Projection {
 /// h¹ and h² reachability (Haslum & Geffner), ignoring negative preconditions, which only
 /// over-approximates what is reachable and so keeps every conclusion sound. Returns the
 /// reachable atoms, the mutex rows, and which actions can ever execute.
-fn reachability(actions: &[FastAction], start: &[u64], n: usize, words: usize, pairs: bool) -> (Vec<u64>, Option<BitRows>, Vec<bool>) {
+fn reachability(
+    actions: &[FastAction],
+    start: &[u64],
+    n: usize,
+    words: usize,
+    pairs: bool,
+) -> (Vec<u64>, Option<BitRows>, Vec<bool>) {
     if !pairs {
         let (reach, executable) = reach_h1(actions, start);
         return (reach, None, executable);
@@ -304,7 +369,10 @@ fn reachability(actions: &[FastAction], start: &[u64], n: usize, words: usize, p
                 continue;
             }
             let pre = &pres[i];
-            if pre.iter().any(|&p| a.pre_pos.iter().zip(pair.row(p)).any(|(x, r)| x & !r != 0)) {
+            if pre
+                .iter()
+                .any(|&p| a.pre_pos.iter().zip(pair.row(p)).any(|(x, r)| x & !r != 0))
+            {
                 continue;
             }
             executable[i] = true;
@@ -316,8 +384,8 @@ fn reachability(actions: &[FastAction], start: &[u64], n: usize, words: usize, p
                     *qw &= rw;
                 }
             }
-            for w in 0..words {
-                q[w] = (q[w] & !a.del[w] & !a.add[w]) | a.add[w];
+            for ((qw, d), ad) in q.iter_mut().zip(&a.del).zip(&a.add) {
+                *qw = (*qw & !d & !ad) | ad;
             }
             for p in ones(&a.add) {
                 if !get(&reach, p) {

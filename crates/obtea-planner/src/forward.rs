@@ -65,9 +65,15 @@ fn holds(s: &FixedBitSet, pos: &[u32], neg: &[u32]) -> bool {
 
 /// Minimal-cost plan from `start` to a state where one of `goals` holds, expanding at most
 /// `max_expanded` states.
-pub fn optimal_forward(sc: &Scenario, goals: &[Condition], start: &State, max_expanded: usize) -> ForwardResult {
+pub fn optimal_forward(
+    sc: &Scenario,
+    goals: &[Condition],
+    start: &State,
+    max_expanded: usize,
+) -> ForwardResult {
     let n = sc.n_atoms();
-    let positive = goals.iter().all(|g| g.neg.is_clear()) && sc.actions.iter().all(|a| a.pre.neg.is_clear());
+    let positive =
+        goals.iter().all(|g| g.neg.is_clear()) && sc.actions.iter().all(|a| a.pre.neg.is_clear());
     // Relevant atoms and actions.
     let (relevant, rel_actions): (FixedBitSet, Vec<usize>) = if positive {
         let mut adders: Vec<Vec<u32>> = vec![Vec::new(); n];
@@ -110,7 +116,12 @@ pub fn optimal_forward(sc: &Scenario, goals: &[Condition], start: &State, max_ex
         dense_of[p] = m;
         m += 1;
     }
-    let map = |b: &FixedBitSet| -> Vec<u32> { b.ones().filter(|&p| dense_of[p] != u32::MAX).map(|p| dense_of[p]).collect() };
+    let map = |b: &FixedBitSet| -> Vec<u32> {
+        b.ones()
+            .filter(|&p| dense_of[p] != u32::MAX)
+            .map(|p| dense_of[p])
+            .collect()
+    };
     let actions: Vec<DenseAction> = rel_actions
         .iter()
         .map(|&i| {
@@ -125,7 +136,13 @@ pub fn optimal_forward(sc: &Scenario, goals: &[Condition], start: &State, max_ex
             }
         })
         .collect();
-    let dgoals: Vec<DenseGoal> = goals.iter().map(|g| DenseGoal { pos: map(&g.pos), neg: map(&g.neg) }).collect();
+    let dgoals: Vec<DenseGoal> = goals
+        .iter()
+        .map(|g| DenseGoal {
+            pos: map(&g.pos),
+            neg: map(&g.neg),
+        })
+        .collect();
     let mut s0 = FixedBitSet::with_capacity(m as usize);
     for p in start.0.ones() {
         if p < n && dense_of[p] != u32::MAX {
@@ -138,7 +155,11 @@ pub fn optimal_forward(sc: &Scenario, goals: &[Condition], start: &State, max_ex
         parent: u32,
         action: ActionId,
     }
-    let mut nodes = vec![Node { state: s0.clone(), parent: u32::MAX, action: 0 }];
+    let mut nodes = vec![Node {
+        state: s0.clone(),
+        parent: u32::MAX,
+        action: 0,
+    }];
     let mut best: HashMap<FixedBitSet, u64> = HashMap::new();
     best.insert(s0, 0);
     let mut queue: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
@@ -191,7 +212,11 @@ pub fn optimal_forward(sc: &Scenario, goals: &[Condition], start: &State, max_ex
             }
             best.insert(s2.clone(), c2);
             let nid = nodes.len() as u32;
-            nodes.push(Node { state: s2, parent: id, action: a.id });
+            nodes.push(Node {
+                state: s2,
+                parent: id,
+                action: a.id,
+            });
             queue.push(Reverse((c2, nid)));
         }
     }
@@ -207,7 +232,10 @@ mod tests {
     fn toy() -> Scenario {
         let mut b = ScenarioBuilder::new("toy");
         b.add_type("T", &["x"]);
-        b.add_predicate("A", &["T"]).add_predicate("B", &["T"]).add_predicate("G", &["T"]).add_predicate("N", &["T"]);
+        b.add_predicate("A", &["T"])
+            .add_predicate("B", &["T"])
+            .add_predicate("G", &["T"])
+            .add_predicate("N", &["T"]);
         b.add_action("Direct(x)", &[], &["G(x)"], &[], 10);
         b.add_action("StepA(x)", &[], &["A(x)"], &[], 2);
         b.add_action("StepB(x)", &["A(x)"], &["B(x)"], &[], 2);
@@ -221,9 +249,14 @@ mod tests {
         let sc = toy();
         let g = sc.parse_goal("G(x)").unwrap().subgoals(sc.n_atoms());
         let r = optimal_forward(&sc, &g, &sc.initial_state, 1000);
-        let ForwardOutcome::Optimal { cost, plan } = &r.outcome else { panic!("{:?}", r.outcome) };
+        let ForwardOutcome::Optimal { cost, plan } = &r.outcome else {
+            panic!("{:?}", r.outcome)
+        };
         assert_eq!(*cost, 7);
-        let names: Vec<&str> = plan.iter().map(|&a| sc.actions[a as usize].name.as_str()).collect();
+        let names: Vec<&str> = plan
+            .iter()
+            .map(|&a| sc.actions[a as usize].name.as_str())
+            .collect();
         assert_eq!(names, ["StepA(x)", "StepB(x)", "Finish(x)"]);
         assert_eq!(r.relevant_actions, 4, "Noise adds nothing the goal needs");
     }
@@ -231,10 +264,19 @@ mod tests {
     #[test]
     fn unreachable_and_bounded() {
         let sc = toy();
-        let g = sc.parse_goal("G(x) & ~A(x) & B(x)").unwrap().subgoals(sc.n_atoms());
+        let g = sc
+            .parse_goal("G(x) & ~A(x) & B(x)")
+            .unwrap()
+            .subgoals(sc.n_atoms());
         // B needs A and nothing deletes A: unreachable (negative literal: no pruning).
-        assert_eq!(optimal_forward(&sc, &g, &sc.initial_state, 1000).outcome, ForwardOutcome::Unreachable);
+        assert_eq!(
+            optimal_forward(&sc, &g, &sc.initial_state, 1000).outcome,
+            ForwardOutcome::Unreachable
+        );
         let g = sc.parse_goal("G(x)").unwrap().subgoals(sc.n_atoms());
-        assert_eq!(optimal_forward(&sc, &g, &sc.initial_state, 0).outcome, ForwardOutcome::GaveUp);
+        assert_eq!(
+            optimal_forward(&sc, &g, &sc.initial_state, 0).outcome,
+            ForwardOutcome::GaveUp
+        );
     }
 }

@@ -16,8 +16,8 @@ mod forward;
 mod search;
 
 pub use compact::compact;
-pub use forward::{optimal_forward, ForwardOutcome, ForwardResult};
 pub use context::PlanningContext;
+pub use forward::{optimal_forward, ForwardOutcome, ForwardResult};
 pub use search::{regress, search_subgoal, SearchOutcome, SubgoalSearch};
 
 use obtea_bt::Node;
@@ -26,7 +26,9 @@ use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
 /// Which expansion order to use.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum Algorithm {
     /// Uniform-cost order: optimal trees.
@@ -47,7 +49,9 @@ impl std::str::FromStr for Algorithm {
             "obtea" => Ok(Algorithm::Obtea),
             "bt-expansion" => Ok(Algorithm::BtExpansion),
             "obtea-astar" => Ok(Algorithm::ObteaAstar),
-            _ => Err(format!("unknown planner `{s}` (choose obtea, obtea-astar or bt-expansion)")),
+            _ => Err(format!(
+                "unknown planner `{s}` (choose obtea, obtea-astar or bt-expansion)"
+            )),
         }
     }
 }
@@ -153,7 +157,13 @@ pub enum PlanError {
     Unreachable { subgoals: Vec<SubgoalReport> },
     #[error("{} limit reached while planning sub-goal {subgoal} ({expanded} conditions expanded, {explored} explored, {:.3} s)",
         match limit { Limit::Expanded => "expansion", Limit::Time => "time", Limit::Memory => "memory" }, elapsed.as_secs_f64())]
-    LimitReached { limit: Limit, subgoal: usize, expanded: usize, explored: usize, elapsed: Duration },
+    LimitReached {
+        limit: Limit,
+        subgoal: usize,
+        expanded: usize,
+        explored: usize,
+        elapsed: Duration,
+    },
     #[error("the goal has no sub-goals")]
     EmptyGoal,
 }
@@ -190,15 +200,25 @@ pub fn plan_with_context(
     let deadline = cfg.timeout.map(|t| t0 + t);
     // Sub-goals are independent searches: run them on rayon's pool, keep DNF order.
     let searches: Vec<SubgoalSearch> = if subgoals.len() > 1 {
-        subgoals.par_iter().map(|g| search_subgoal(sc, ctx, g, cfg, deadline)).collect()
+        subgoals
+            .par_iter()
+            .map(|g| search_subgoal(sc, ctx, g, cfg, deadline))
+            .collect()
     } else {
-        subgoals.iter().map(|g| search_subgoal(sc, ctx, g, cfg, deadline)).collect()
+        subgoals
+            .iter()
+            .map(|g| search_subgoal(sc, ctx, g, cfg, deadline))
+            .collect()
     };
     let mut reports = Vec::with_capacity(subgoals.len());
     for (i, (g, s)) in subgoals.iter().zip(searches).enumerate() {
         let (status, cost, path, tree) = match s.outcome {
             SearchOutcome::Found { cost, path, tree } => {
-                let status = if path.is_empty() { SubgoalStatus::AlreadyTrue } else { SubgoalStatus::Planned };
+                let status = if path.is_empty() {
+                    SubgoalStatus::AlreadyTrue
+                } else {
+                    SubgoalStatus::Planned
+                };
                 (status, Some(cost), path, Some(tree))
             }
             SearchOutcome::Unreachable => (SubgoalStatus::Unreachable, None, vec![], None),
@@ -234,7 +254,13 @@ pub fn plan_with_context(
     let tree = if planned.len() == 1 {
         planned[0].tree.clone().expect("planned")
     } else {
-        Node::Fallback { children: planned.iter().map(|r| r.tree.clone().expect("planned")).collect(), cost: Some(cost) }
+        Node::Fallback {
+            children: planned
+                .iter()
+                .map(|r| r.tree.clone().expect("planned"))
+                .collect(),
+            cost: Some(cost),
+        }
     };
     Ok(PlanResult {
         tree,
@@ -254,5 +280,8 @@ pub fn plan_batch(
     goals: &[Vec<Condition>],
     cfg: &PlannerConfig,
 ) -> Vec<Result<PlanResult, PlanError>> {
-    goals.par_iter().map(|g| plan_with_context(sc, ctx, g, cfg)).collect()
+    goals
+        .par_iter()
+        .map(|g| plan_with_context(sc, ctx, g, cfg))
+        .collect()
 }

@@ -16,7 +16,11 @@ use std::collections::BinaryHeap;
 use std::time::{Duration, Instant};
 
 pub enum SearchOutcome {
-    Found { cost: u64, path: Vec<ActionId>, tree: Node },
+    Found {
+        cost: u64,
+        path: Vec<ActionId>,
+        tree: Node,
+    },
     Unreachable,
     LimitReached(Limit),
 }
@@ -80,7 +84,10 @@ impl Nodes {
         self.cost.len()
     }
     fn bytes(&self) -> usize {
-        self.conds.capacity() * 8 + self.cost.capacity() * 8 + self.parent.capacity() * 4 + self.action.capacity() * 4
+        self.conds.capacity() * 8
+            + self.cost.capacity() * 8
+            + self.parent.capacity() * 4
+            + self.action.capacity() * 4
     }
     /// Back to scenario atom ids.
     fn to_condition(&self, i: u32, n: usize, proj: &Projection) -> Condition {
@@ -123,12 +130,21 @@ struct Dominance {
 
 impl Dominance {
     fn new(n: usize, w: usize) -> Self {
-        Dominance { lists: vec![Vec::new(); 2 * n], freq: vec![0; 2 * n], empty: None, n, w }
+        Dominance {
+            lists: vec![Vec::new(); 2 * n],
+            freq: vec![0; 2 * n],
+            empty: None,
+            n,
+            w,
+        }
     }
 
     fn literals(&self, cond: &[u64]) -> impl Iterator<Item = usize> + '_ {
         let n = self.n;
-        ones(&cond[..self.w]).chain(ones(&cond[self.w..]).map(move |p| n + p)).collect::<Vec<_>>().into_iter()
+        ones(&cond[..self.w])
+            .chain(ones(&cond[self.w..]).map(move |p| n + p))
+            .collect::<Vec<_>>()
+            .into_iter()
     }
 
     fn insert(&mut self, id: u32, cond: &[u64], cost: u64) {
@@ -148,7 +164,10 @@ impl Dominance {
             return true;
         }
         let w = self.w;
-        let check = |list: &Vec<u32>| list.iter().any(|&e| nodes.cost[e as usize] <= max_cost && is_subset(nodes.cond(e), cond));
+        let check = |list: &Vec<u32>| {
+            list.iter()
+                .any(|&e| nodes.cost[e as usize] <= max_cost && is_subset(nodes.cond(e), cond))
+        };
         for p in ones(&cond[..w]) {
             if check(&self.lists[p]) {
                 return true;
@@ -182,8 +201,17 @@ pub fn search_subgoal(
     let m = ctx.atoms.len();
     let w = ctx.words;
     let stride = 2 * w;
-    let mut nodes = Nodes { stride, w, conds: Vec::new(), cost: Vec::new(), parent: Vec::new(), action: Vec::new() };
-    let goal_words = ctx.project(goal).expect("the projection holds the goal's atoms");
+    let mut nodes = Nodes {
+        stride,
+        w,
+        conds: Vec::new(),
+        cost: Vec::new(),
+        parent: Vec::new(),
+        action: Vec::new(),
+    };
+    let goal_words = ctx
+        .project(goal)
+        .expect("the projection holds the goal's atoms");
     let done = |outcome, expanded: usize, nodes: &Nodes, extra: usize| SubgoalSearch {
         outcome,
         expanded,
@@ -203,7 +231,10 @@ pub fn search_subgoal(
     table.insert_unique(hash_words(&goal_words), 0, |&i| hash_words(nodes.cond(i)));
     // (priority, insertion order): ties pop first-in-first-out, so runs are deterministic.
     let mut queue: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
-    queue.push(Reverse((if astar { ctx.h(&goal_words[..w]) } else { 0 }, 0)));
+    queue.push(Reverse((
+        if astar { ctx.h(&goal_words[..w]) } else { 0 },
+        0,
+    )));
     let mut expanded: Vec<u32> = Vec::new();
     let mut dom = Dominance::new(m, w);
     let mut seen = vec![0u32; ctx.actions.len()];
@@ -211,10 +242,14 @@ pub fn search_subgoal(
     let mut scratch = vec![0u64; stride];
     let mut peak = 0usize;
     let found = 'search: loop {
-        let Some(Reverse((_, id))) = queue.pop() else { break 'search None };
+        let Some(Reverse((_, id))) = queue.pop() else {
+            break 'search None;
+        };
         let cost = nodes.cost[id as usize];
         let h = hash_words(nodes.cond(id));
-        let best = *table.find(h, |&j| nodes.cond(j) == nodes.cond(id)).expect("queued conditions are in the table");
+        let best = *table
+            .find(h, |&j| nodes.cond(j) == nodes.cond(id))
+            .expect("queued conditions are in the table");
         if !fifo && best != id {
             continue; // a cheaper copy was queued later
         }
@@ -229,22 +264,39 @@ pub fn search_subgoal(
             break 'search Some(id);
         }
         if cfg.max_expanded.is_some_and(|m| expanded.len() >= m) {
-            return done(SearchOutcome::LimitReached(Limit::Expanded), expanded.len(), &nodes, dom.bytes());
+            return done(
+                SearchOutcome::LimitReached(Limit::Expanded),
+                expanded.len(),
+                &nodes,
+                dom.bytes(),
+            );
         }
         if expanded.len() % 64 == 1 {
             if deadline.is_some_and(|d| Instant::now() >= d) {
-                return done(SearchOutcome::LimitReached(Limit::Time), expanded.len(), &nodes, dom.bytes());
+                return done(
+                    SearchOutcome::LimitReached(Limit::Time),
+                    expanded.len(),
+                    &nodes,
+                    dom.bytes(),
+                );
             }
             let bytes = nodes.bytes() + dom.bytes() + table.capacity() * 4 + queue.capacity() * 16;
             peak = peak.max(bytes);
             if cfg.max_memory.is_some_and(|m| bytes > m) {
-                return done(SearchOutcome::LimitReached(Limit::Memory), expanded.len(), &nodes, dom.bytes());
+                return done(
+                    SearchOutcome::LimitReached(Limit::Memory),
+                    expanded.len(),
+                    &nodes,
+                    dom.bytes(),
+                );
             }
         }
         stamp += 1;
         let (pos, neg) = cond.split_at(w);
         // Actions that add a required atom or delete a forbidden one.
-        let candidates = ones(pos).flat_map(|p| ctx.adders[p].iter()).chain(ones(neg).flat_map(|p| ctx.deleters[p].iter()));
+        let candidates = ones(pos)
+            .flat_map(|p| ctx.adders[p].iter())
+            .chain(ones(neg).flat_map(|p| ctx.deleters[p].iter()));
         for &a in candidates {
             if seen[a as usize] == stamp {
                 continue;
@@ -273,7 +325,9 @@ pub fn search_subgoal(
                 continue;
             }
             let h2 = hash_words(&scratch);
-            let existing = table.find(h2, |&j| nodes.cond(j) == scratch.as_slice()).copied();
+            let existing = table
+                .find(h2, |&j| nodes.cond(j) == scratch.as_slice())
+                .copied();
             if let Some(j) = existing {
                 if fifo || nodes.cost[j as usize] <= c2_cost {
                     continue;
@@ -298,7 +352,12 @@ pub fn search_subgoal(
     };
     let peak_bytes = peak.max(nodes.bytes() + dom.bytes());
     let Some(found) = found else {
-        let mut s = done(SearchOutcome::Unreachable, expanded.len(), &nodes, dom.bytes());
+        let mut s = done(
+            SearchOutcome::Unreachable,
+            expanded.len(),
+            &nodes,
+            dom.bytes(),
+        );
         s.peak_bytes = peak_bytes;
         return s;
     };
@@ -322,11 +381,20 @@ pub fn search_subgoal(
     } else {
         let items: Vec<(Condition, Node, u64)> = order
             .iter()
-            .map(|&e| (nodes.to_condition(e, n, ctx), Node::Action(ctx.action_ids[nodes.action[e as usize] as usize]), nodes.cost[e as usize]))
+            .map(|&e| {
+                (
+                    nodes.to_condition(e, n, ctx),
+                    Node::Action(ctx.action_ids[nodes.action[e as usize] as usize]),
+                    nodes.cost[e as usize],
+                )
+            })
             .collect();
         let mut children = vec![goal_node];
         children.extend(compact(items, cfg.compaction_depth));
-        Node::Fallback { children, cost: Some(cost) }
+        Node::Fallback {
+            children,
+            cost: Some(cost),
+        }
     };
     SubgoalSearch {
         outcome: SearchOutcome::Found { cost, path, tree },

@@ -2,9 +2,9 @@
 //! simulated from the initial state, reaches its goal at the listed optimal cost, and stays
 //! reactive from random states where one of its conditions holds.
 
-use obtea_bt::{simulate, Node, SimOutcome};
-use obtea_planner::{plan, Algorithm, PlannerConfig};
-use obtea_scenario::{datasets, Scenario, State};
+use obtea_bt::{simulate, Node, SimOutcome, SimulationResult};
+use obtea_planner::{plan, Algorithm, PlanResult, PlannerConfig};
+use obtea_scenario::{datasets, Goal, Scenario, State};
 use rand::{Rng, SeedableRng};
 use std::path::PathBuf;
 
@@ -13,15 +13,19 @@ fn cafe() -> Scenario {
 }
 
 fn scenario(file: &str) -> Scenario {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(file);
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(file);
     Scenario::from_file(p).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn goals(prefix: &str) -> Vec<(String, datasets::BenchmarkGoal)> {
     let mut all = Vec::new();
     for set in ["single", "multi", "mix"] {
-        let path = datasets::default_dir().join(format!("btpg/{prefix}_{set}_100_processed_data.txt"));
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("dataset {} missing: {e}", path.display()));
+        let path =
+            datasets::default_dir().join(format!("btpg/{prefix}_{set}_100_processed_data.txt"));
+        let text = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("dataset {} missing: {e}", path.display()));
         for g in datasets::parse_btpg_goals(&text).unwrap() {
             all.push((format!("{prefix}_{set}#{}", g.id), g));
         }
@@ -40,26 +44,84 @@ fn reference_cost(sc: &Scenario, g: &datasets::BenchmarkGoal, goal: &obtea_scena
     let ids: Vec<u32> = g
         .optimal_actions
         .iter()
-        .map(|a| sc.action_by_any_name(a).unwrap_or_else(|| panic!("unknown action {a}")))
+        .map(|a| {
+            sc.action_by_any_name(a)
+                .unwrap_or_else(|| panic!("unknown action {a}"))
+        })
         .collect();
     let mut s = sc.initial_state.clone();
-    let cost = sc.execute_plan(&mut s, &ids).unwrap_or_else(|a| panic!("reference plan: {} not applicable", sc.actions[a as usize].name));
-    assert!(goal.dnf.eval(|&a| s.contains(a)), "reference plan does not reach {}", g.goal);
+    let cost = sc.execute_plan(&mut s, &ids).unwrap_or_else(|a| {
+        panic!(
+            "reference plan: {} not applicable",
+            sc.actions[a as usize].name
+        )
+    });
+    assert!(
+        goal.dnf.eval(|&a| s.contains(a)),
+        "reference plan does not reach {}",
+        g.goal
+    );
     cost
+}
+
+/// Plans `goal` with `cfg` from the initial state, panicking with `name` on error.
+fn plan_goal(sc: &Scenario, goal: &Goal, cfg: &PlannerConfig, name: &str) -> PlanResult {
+    plan(sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, cfg)
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// Simulates `tree` from `start`; asserts it succeeds with the goal true.
+fn assert_reaches(
+    sc: &Scenario,
+    tree: &Node,
+    goal: &Goal,
+    start: State,
+    name: &str,
+) -> SimulationResult {
+    let sim = simulate(tree, sc, start, 1000);
+    assert_eq!(sim.outcome, SimOutcome::Success, "{name}: simulation");
+    assert!(
+        goal.dnf.eval(|&a| sim.final_state.contains(a)),
+        "{name}: goal not reached"
+    );
+    sim
+}
+
+/// From `samples` random states, each satisfying a random condition of `conditions_of`,
+/// `tree` reaches the goal.
+fn assert_reactive(
+    sc: &Scenario,
+    tree: &Node,
+    conditions_of: &Node,
+    goal: &Goal,
+    rng: &mut impl Rng,
+    samples: usize,
+    name: &str,
+) {
+    let conds: Vec<Vec<obtea_scenario::Literal>> = conditions_of
+        .conditions()
+        .iter()
+        .map(|c| c.to_vec())
+        .collect();
+    for _ in 0..samples {
+        let c = &conds[rng.gen_range(0..conds.len())];
+        let s = random_state_satisfying(sc, c, rng);
+        let from = format!("{name} from {:?}", sc.state_names(&s));
+        assert_reaches(sc, tree, goal, s, &from);
+    }
 }
 
 #[test]
 fn obtea_trees_reach_every_rw_goal_at_the_optimal_cost() {
     let sc = cafe();
-    let cfg = PlannerConfig::default();
     for (name, g) in rw_goals() {
-        let goal = sc.parse_goal(&g.goal).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let goal = sc
+            .parse_goal(&g.goal)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
         let want = reference_cost(&sc, &g, &goal);
-        let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let r = plan_goal(&sc, &goal, &PlannerConfig::default(), &name);
         assert_eq!(r.cost, want, "{name}: planned cost");
-        let sim = simulate(&r.tree, &sc, sc.initial_state.clone(), 1000);
-        assert_eq!(sim.outcome, SimOutcome::Success, "{name}: simulation");
-        assert!(goal.dnf.eval(|&a| sim.final_state.contains(a)), "{name}: goal not reached");
+        let sim = assert_reaches(&sc, &r.tree, &goal, sc.initial_state.clone(), &name);
         assert_eq!(sim.cost, want, "{name}: executed cost");
     }
 }
@@ -67,14 +129,16 @@ fn obtea_trees_reach_every_rw_goal_at_the_optimal_cost() {
 #[test]
 fn bt_expansion_trees_reach_every_rw_goal_at_no_less_than_the_optimal_cost() {
     let sc = cafe();
-    let cfg = PlannerConfig { algorithm: Algorithm::BtExpansion, ..Default::default() };
+    let cfg = PlannerConfig {
+        algorithm: Algorithm::BtExpansion,
+        ..Default::default()
+    };
     let mut worse = 0;
     for (name, g) in rw_goals() {
         let goal = sc.parse_goal(&g.goal).unwrap();
         let want = reference_cost(&sc, &g, &goal);
-        let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let sim = simulate(&r.tree, &sc, sc.initial_state.clone(), 1000);
-        assert_eq!(sim.outcome, SimOutcome::Success, "{name}");
+        let r = plan_goal(&sc, &goal, &cfg, &name);
+        let sim = assert_reaches(&sc, &r.tree, &goal, sc.initial_state.clone(), &name);
         assert!(sim.cost >= want, "{name}: baseline beat the optimum");
         worse += usize::from(sim.cost > want);
     }
@@ -82,7 +146,11 @@ fn bt_expansion_trees_reach_every_rw_goal_at_no_less_than_the_optimal_cost() {
 }
 
 /// A random state in which the given condition holds (other atoms random).
-fn random_state_satisfying(sc: &Scenario, lits: &[obtea_scenario::Literal], rng: &mut impl Rng) -> State {
+fn random_state_satisfying(
+    sc: &Scenario,
+    lits: &[obtea_scenario::Literal],
+    rng: &mut impl Rng,
+) -> State {
     let mut s = sc.initial_state.clone();
     for a in 0..sc.n_atoms() {
         s.0.set(a, rng.gen_bool(0.1));
@@ -98,20 +166,32 @@ fn trees_are_reactive_from_random_states_where_a_condition_holds() {
     let sc = cafe();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     for depth in [0, 4] {
-        let cfg = PlannerConfig { compaction_depth: depth, ..Default::default() };
+        let cfg = PlannerConfig {
+            compaction_depth: depth,
+            ..Default::default()
+        };
         for (name, g) in rw_goals() {
             let goal = sc.parse_goal(&g.goal).unwrap();
-            let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap();
+            let r = plan_goal(&sc, &goal, &cfg, &name);
             // Conditions of the uncompacted tree are the expanded ones: sample among those.
-            let flat = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig { compaction_depth: 0, ..cfg.clone() }).unwrap();
-            let conds: Vec<Vec<obtea_scenario::Literal>> = flat.tree.conditions().iter().map(|c| c.to_vec()).collect();
-            for _ in 0..20 {
-                let c = &conds[rng.gen_range(0..conds.len())];
-                let s = random_state_satisfying(&sc, c, &mut rng);
-                let sim = simulate(&r.tree, &sc, s.clone(), 1000);
-                assert_eq!(sim.outcome, SimOutcome::Success, "{name} (depth {depth}) from {:?}", sc.state_names(&s));
-                assert!(goal.dnf.eval(|&a| sim.final_state.contains(a)), "{name}: goal not reached");
-            }
+            let flat = plan_goal(
+                &sc,
+                &goal,
+                &PlannerConfig {
+                    compaction_depth: 0,
+                    ..cfg.clone()
+                },
+                &name,
+            );
+            assert_reactive(
+                &sc,
+                &r.tree,
+                &flat.tree,
+                &goal,
+                &mut rng,
+                20,
+                &format!("{name} (depth {depth})"),
+            );
         }
     }
 }
@@ -122,13 +202,37 @@ fn compaction_keeps_behavior_and_never_adds_condition_ticks() {
     for (name, g) in rw_goals() {
         let goal = sc.parse_goal(&g.goal).unwrap();
         let sub = goal.subgoals(sc.n_atoms());
-        let flat = plan(&sc, &sub, &sc.initial_state, &PlannerConfig { compaction_depth: 0, ..Default::default() }).unwrap();
+        let flat = plan(
+            &sc,
+            &sub,
+            &sc.initial_state,
+            &PlannerConfig {
+                compaction_depth: 0,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         let a = simulate(&flat.tree, &sc, sc.initial_state.clone(), 1000);
         for depth in [1, 2, 4, 15] {
-            let r = plan(&sc, &sub, &sc.initial_state, &PlannerConfig { compaction_depth: depth, ..Default::default() }).unwrap();
+            let r = plan(
+                &sc,
+                &sub,
+                &sc.initial_state,
+                &PlannerConfig {
+                    compaction_depth: depth,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
             let b = simulate(&r.tree, &sc, sc.initial_state.clone(), 1000);
-            assert_eq!(a.actions, b.actions, "{name}: depth {depth} changed the actions");
-            assert!(b.counters.condition_ticks <= a.counters.condition_ticks, "{name}: depth {depth} added ticks");
+            assert_eq!(
+                a.actions, b.actions,
+                "{name}: depth {depth} changed the actions"
+            );
+            assert!(
+                b.counters.condition_ticks <= a.counters.condition_ticks,
+                "{name}: depth {depth} added ticks"
+            );
         }
     }
 }
@@ -137,17 +241,32 @@ fn compaction_keeps_behavior_and_never_adds_condition_ticks() {
 fn disjunctive_goals_are_planned_per_subgoal_cheapest_first() {
     let sc = cafe();
     // Water must be made (5) before it can be carried; yogurt exists already.
-    for text in ["On(Water,Table2) | On(Yogurt,Table2)", "(On(Water,Table2) | On(Yogurt,Table2)) & Active(AC)"] {
+    for text in [
+        "On(Water,Table2) | On(Yogurt,Table2)",
+        "(On(Water,Table2) | On(Yogurt,Table2)) & Active(AC)",
+    ] {
         let goal = sc.parse_goal(text).unwrap();
         assert_eq!(goal.dnf.terms.len(), 2);
-        let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig::default()).unwrap();
+        let r = plan(
+            &sc,
+            &goal.subgoals(sc.n_atoms()),
+            &sc.initial_state,
+            &PlannerConfig::default(),
+        )
+        .unwrap();
         assert_eq!(r.subgoals.len(), 2);
         let costs: Vec<u64> = r.subgoals.iter().map(|s| s.cost.unwrap()).collect();
-        let Node::Fallback { children, .. } = &r.tree else { panic!("root must be a Fallback") };
+        let Node::Fallback { children, .. } = &r.tree else {
+            panic!("root must be a Fallback")
+        };
         assert_eq!(children.len(), 2);
         // The first child is the cheaper sub-goal's tree: its first node is that sub-goal's condition.
         let cheapest = r.subgoals.iter().min_by_key(|s| s.cost).unwrap();
-        assert_eq!(children[0].children()[0], Node::Condition(cheapest.goal.literals()), "{text}");
+        assert_eq!(
+            children[0].children()[0],
+            Node::Condition(cheapest.goal.literals()),
+            "{text}"
+        );
         assert_eq!(r.cost, *costs.iter().min().unwrap());
         let sim = simulate(&r.tree, &sc, sc.initial_state.clone(), 100);
         assert_eq!(sim.cost, r.cost);
@@ -158,7 +277,13 @@ fn disjunctive_goals_are_planned_per_subgoal_cheapest_first() {
 fn goal_already_true_gives_a_trivial_tree() {
     let sc = cafe();
     let goal = sc.parse_goal("RobotNear(Bar) & Holding(Nothing)").unwrap();
-    let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig::default()).unwrap();
+    let r = plan(
+        &sc,
+        &goal.subgoals(sc.n_atoms()),
+        &sc.initial_state,
+        &PlannerConfig::default(),
+    )
+    .unwrap();
     assert_eq!(r.cost, 0);
     assert!(matches!(r.tree, Node::Condition(_)));
 }
@@ -167,49 +292,108 @@ fn goal_already_true_gives_a_trivial_tree() {
 fn unreachable_subgoals_are_reported_and_the_others_planned() {
     let sc = cafe();
     // Nothing makes chips appear on a table they cannot be put down at (CoffeeTable is no ServingPlace).
-    let goal = sc.parse_goal("On(Chips,CoffeeTable) | On(Chips,Table1)").unwrap();
-    let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig::default()).unwrap();
+    let goal = sc
+        .parse_goal("On(Chips,CoffeeTable) | On(Chips,Table1)")
+        .unwrap();
+    let r = plan(
+        &sc,
+        &goal.subgoals(sc.n_atoms()),
+        &sc.initial_state,
+        &PlannerConfig::default(),
+    )
+    .unwrap();
     let statuses: Vec<_> = r.subgoals.iter().map(|s| s.status.clone()).collect();
-    assert_eq!(statuses, vec![obtea_planner::SubgoalStatus::Unreachable, obtea_planner::SubgoalStatus::Planned]);
+    assert_eq!(
+        statuses,
+        vec![
+            obtea_planner::SubgoalStatus::Unreachable,
+            obtea_planner::SubgoalStatus::Planned
+        ]
+    );
     let only = sc.parse_goal("On(Chips,CoffeeTable)").unwrap();
-    let e = plan(&sc, &only.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig::default()).unwrap_err();
-    assert!(matches!(e, obtea_planner::PlanError::Unreachable { .. }), "{e}");
+    let e = plan(
+        &sc,
+        &only.subgoals(sc.n_atoms()),
+        &sc.initial_state,
+        &PlannerConfig::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, obtea_planner::PlanError::Unreachable { .. }),
+        "{e}"
+    );
 }
 
 #[test]
 fn limits_give_limit_reached() {
     let sc = cafe();
-    let goal = sc.parse_goal("On(Coffee,Table1) & On(Water,Table2) & On(Dessert,Table3)").unwrap();
-    let cfg = PlannerConfig { max_expanded: Some(10), ..Default::default() };
+    let goal = sc
+        .parse_goal("On(Coffee,Table1) & On(Water,Table2) & On(Dessert,Table3)")
+        .unwrap();
+    let cfg = PlannerConfig {
+        max_expanded: Some(10),
+        ..Default::default()
+    };
     let e = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_err();
-    assert!(matches!(e, obtea_planner::PlanError::LimitReached { limit: obtea_planner::Limit::Expanded, expanded: 10, .. }), "{e}");
-    let cfg = PlannerConfig { timeout: Some(std::time::Duration::ZERO), ..Default::default() };
+    assert!(
+        matches!(
+            e,
+            obtea_planner::PlanError::LimitReached {
+                limit: obtea_planner::Limit::Expanded,
+                expanded: 10,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let cfg = PlannerConfig {
+        timeout: Some(std::time::Duration::ZERO),
+        ..Default::default()
+    };
     let e = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_err();
-    assert!(matches!(e, obtea_planner::PlanError::LimitReached { limit: obtea_planner::Limit::Time, .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            obtea_planner::PlanError::LimitReached {
+                limit: obtea_planner::Limit::Time,
+                ..
+            }
+        ),
+        "{e}"
+    );
 }
 
 /// Issue 7: VirtualHome (with the SwitchOn fix) and RobotHow-small, 600 goals, and the café,
 /// with both exact planners: the tree reaches the goal at the dataset's optimal cost.
 #[test]
 fn every_benchmark_goal_is_planned_optimally_by_every_exact_variant() {
-    for (file, prefix, n) in [("cafe.toml", "RW", 210), ("virtualhome.toml", "VH", 300), ("robothow_small.toml", "RHS", 300)] {
+    for (file, prefix, n) in [
+        ("cafe.toml", "RW", 210),
+        ("virtualhome.toml", "VH", 300),
+        ("robothow_small.toml", "RHS", 300),
+    ] {
         let sc = scenario(file);
         let ctx = obtea_planner::PlanningContext::new(&sc, &sc.initial_state);
         let all = goals(prefix);
         assert_eq!(all.len(), n);
         for algorithm in [Algorithm::Obtea, Algorithm::ObteaAstar] {
-            let cfg = PlannerConfig { algorithm, ..Default::default() };
+            let cfg = PlannerConfig {
+                algorithm,
+                ..Default::default()
+            };
             let mut expanded = 0;
             for (name, g) in &all {
-                let goal = sc.parse_goal(&g.goal).unwrap_or_else(|e| panic!("{name}: {e}"));
+                let goal = sc
+                    .parse_goal(&g.goal)
+                    .unwrap_or_else(|e| panic!("{name}: {e}"));
                 let want = reference_cost(&sc, g, &goal);
-                let r = obtea_planner::plan_with_context(&sc, &ctx, &goal.subgoals(sc.n_atoms()), &cfg)
-                    .unwrap_or_else(|e| panic!("{name} ({algorithm}): {e}"));
+                let r =
+                    obtea_planner::plan_with_context(&sc, &ctx, &goal.subgoals(sc.n_atoms()), &cfg)
+                        .unwrap_or_else(|e| panic!("{name} ({algorithm}): {e}"));
                 assert_eq!(r.cost, want, "{name} ({algorithm}): planned cost");
-                let sim = simulate(&r.tree, &sc, sc.initial_state.clone(), 1000);
-                assert_eq!(sim.outcome, SimOutcome::Success, "{name} ({algorithm})");
-                assert!(goal.dnf.eval(|&a| sim.final_state.contains(a)), "{name} ({algorithm}): goal not reached");
-                assert_eq!(sim.cost, want, "{name} ({algorithm}): executed cost");
+                let label = format!("{name} ({algorithm})");
+                let sim = assert_reaches(&sc, &r.tree, &goal, sc.initial_state.clone(), &label);
+                assert_eq!(sim.cost, want, "{label}: executed cost");
                 expanded += r.expanded;
             }
             eprintln!("{prefix} {algorithm}: {expanded} conditions expanded over {n} goals");
@@ -222,20 +406,28 @@ fn every_benchmark_goal_is_planned_optimally_by_every_exact_variant() {
 #[test]
 fn astar_trees_are_reactive() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-    for (file, prefix) in [("cafe.toml", "RW"), ("robothow_small.toml", "RHS"), ("virtualhome.toml", "VH")] {
+    for (file, prefix) in [
+        ("cafe.toml", "RW"),
+        ("robothow_small.toml", "RHS"),
+        ("virtualhome.toml", "VH"),
+    ] {
         let sc = scenario(file);
-        let cfg = PlannerConfig { algorithm: Algorithm::ObteaAstar, ..Default::default() };
+        let cfg = PlannerConfig {
+            algorithm: Algorithm::ObteaAstar,
+            ..Default::default()
+        };
         for (name, g) in goals(prefix).iter().step_by(3) {
             let goal = sc.parse_goal(&g.goal).unwrap();
-            let r = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig { compaction_depth: 0, ..cfg.clone() }).unwrap();
-            let conds: Vec<Vec<obtea_scenario::Literal>> = r.tree.conditions().iter().map(|c| c.to_vec()).collect();
-            for _ in 0..5 {
-                let c = &conds[rng.gen_range(0..conds.len())];
-                let s = random_state_satisfying(&sc, c, &mut rng);
-                let sim = simulate(&r.tree, &sc, s, 1000);
-                assert_eq!(sim.outcome, SimOutcome::Success, "{name}");
-                assert!(goal.dnf.eval(|&a| sim.final_state.contains(a)), "{name}: goal not reached");
-            }
+            let r = plan_goal(
+                &sc,
+                &goal,
+                &PlannerConfig {
+                    compaction_depth: 0,
+                    ..cfg.clone()
+                },
+                name,
+            );
+            assert_reactive(&sc, &r.tree, &r.tree, &goal, &mut rng, 5, name);
         }
     }
 }
@@ -243,8 +435,22 @@ fn astar_trees_are_reactive() {
 #[test]
 fn memory_limit_gives_limit_reached() {
     let sc = cafe();
-    let goal = sc.parse_goal("On(Coffee,Table1) & On(Water,Table2) & On(Dessert,Table3) & On(Yogurt,Bar)").unwrap();
-    let cfg = PlannerConfig { max_memory: Some(1), ..Default::default() };
+    let goal = sc
+        .parse_goal("On(Coffee,Table1) & On(Water,Table2) & On(Dessert,Table3) & On(Yogurt,Bar)")
+        .unwrap();
+    let cfg = PlannerConfig {
+        max_memory: Some(1),
+        ..Default::default()
+    };
     let e = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_err();
-    assert!(matches!(e, obtea_planner::PlanError::LimitReached { limit: obtea_planner::Limit::Memory, .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            obtea_planner::PlanError::LimitReached {
+                limit: obtea_planner::Limit::Memory,
+                ..
+            }
+        ),
+        "{e}"
+    );
 }

@@ -13,16 +13,28 @@ pub(crate) fn build(file: &SourceFile) -> Result<Scenario, ScenarioError> {
     let raw: RawScenario = toml::from_str(file.text()).map_err(|e| {
         let location = file.location(e.span().map_or(0, |s| s.start));
         ScenarioError::Invalid {
-            diagnostics: vec![Diagnostic { location, message: e.message().trim().to_string() }],
+            diagnostics: vec![Diagnostic {
+                location,
+                message: e.message().trim().to_string(),
+            }],
         }
     })?;
-    let mut b = Builder { file, diags: Vec::new(), broken_predicates: HashSet::new(), broken_vars: Vec::new() };
+    let mut b = Builder {
+        file,
+        diags: Vec::new(),
+        broken_predicates: HashSet::new(),
+        broken_vars: Vec::new(),
+    };
     let scenario = b.scenario(raw);
     if b.diags.is_empty() {
         Ok(scenario)
     } else {
-        b.diags.sort_by(|a, b| (a.location.line, a.location.column).cmp(&(b.location.line, b.location.column)));
-        Err(ScenarioError::Invalid { diagnostics: b.diags })
+        b.diags.sort_by(|a, b| {
+            (a.location.line, a.location.column).cmp(&(b.location.line, b.location.column))
+        });
+        Err(ScenarioError::Invalid {
+            diagnostics: b.diags,
+        })
     }
 }
 
@@ -51,7 +63,10 @@ struct CompiledLiteral {
 
 impl<'a> Builder<'a> {
     fn error(&mut self, offset: usize, message: impl Into<String>) {
-        self.diags.push(Diagnostic { location: self.file.location(offset), message: message.into() });
+        self.diags.push(Diagnostic {
+            location: self.file.location(offset),
+            message: message.into(),
+        });
     }
 
     /// Byte offset of `inner` bytes into the string value `s`: exact when the TOML string has no
@@ -68,22 +83,7 @@ impl<'a> Builder<'a> {
     }
 
     fn scenario(&mut self, raw: RawScenario) -> Scenario {
-        let mut sc = Scenario {
-            name: raw.scenario.name.clone(),
-            description: raw.scenario.description.clone(),
-            source: raw.scenario.source.clone(),
-            types: vec![],
-            objects: vec![],
-            predicates: vec![],
-            schemas: vec![],
-            atoms: vec![],
-            actions: vec![],
-            initial_state: State(FixedBitSet::new()),
-            default_goal: None,
-            aliases: vec![],
-            examples: vec![],
-            index: Index::default(),
-        };
+        let mut sc = Scenario::empty(&raw.scenario.name, &raw.scenario.description, &raw.scenario.source);
         self.types_and_objects(&raw, &mut sc);
         self.predicates(&raw, &mut sc);
         self.ground_atoms(&mut sc);
@@ -119,7 +119,10 @@ impl<'a> Builder<'a> {
         // Plain types list objects; an object listed under several types has them all.
         for (tname, members) in &raw.types {
             if sc.index.types.contains_key(tname.get_ref()) {
-                self.error(tname.span().start, format!("type `{}` is declared twice", tname.get_ref()));
+                self.error(
+                    tname.span().start,
+                    format!("type `{}` is declared twice", tname.get_ref()),
+                );
                 continue;
             }
             let tid = sc.types.len() as TypeId;
@@ -135,24 +138,39 @@ impl<'a> Builder<'a> {
                     Some(&o) => o,
                     None => {
                         let o = sc.objects.len() as ObjectId;
-                        sc.objects.push(Object { name: name.clone(), types: vec![] });
+                        sc.objects.push(Object {
+                            name: name.clone(),
+                            types: vec![],
+                        });
                         sc.index.objects.insert(name.clone(), o);
                         o
                     }
                 };
                 if objs.contains(&oid) {
-                    self.error(m.span().start, format!("object `{name}` is listed twice in type `{}`", tname.get_ref()));
+                    self.error(
+                        m.span().start,
+                        format!(
+                            "object `{name}` is listed twice in type `{}`",
+                            tname.get_ref()
+                        ),
+                    );
                     continue;
                 }
                 objs.push(oid);
                 sc.objects[oid as usize].types.push(tid);
             }
-            sc.types.push(ObjectType { name: tname.get_ref().clone(), objects: objs });
+            sc.types.push(ObjectType {
+                name: tname.get_ref().clone(),
+                objects: objs,
+            });
         }
         // Supertypes are unions of earlier-declared types or supertypes, so no cycles can form.
         for (tname, members) in &raw.supertypes {
             if sc.index.types.contains_key(tname.get_ref()) {
-                self.error(tname.span().start, format!("type `{}` is declared twice", tname.get_ref()));
+                self.error(
+                    tname.span().start,
+                    format!("type `{}` is declared twice", tname.get_ref()),
+                );
                 continue;
             }
             let tid = sc.types.len() as TypeId;
@@ -168,7 +186,14 @@ impl<'a> Builder<'a> {
                     }
                     None => {
                         let hint = suggest(m.get_ref(), sc.index.types.keys());
-                        self.error(m.span().start, format!("unknown type `{}` in supertype `{}`{hint}", m.get_ref(), tname.get_ref()));
+                        self.error(
+                            m.span().start,
+                            format!(
+                                "unknown type `{}` in supertype `{}`{hint}",
+                                m.get_ref(),
+                                tname.get_ref()
+                            ),
+                        );
                     }
                 }
             }
@@ -176,11 +201,17 @@ impl<'a> Builder<'a> {
                 sc.objects[o as usize].types.push(tid);
             }
             sc.index.types.insert(tname.get_ref().clone(), tid);
-            sc.types.push(ObjectType { name: tname.get_ref().clone(), objects: objs });
+            sc.types.push(ObjectType {
+                name: tname.get_ref().clone(),
+                objects: objs,
+            });
         }
         for (tname, _) in raw.types.iter().chain(raw.supertypes.iter()) {
             if sc.index.objects.contains_key(tname.get_ref()) {
-                self.error(tname.span().start, format!("`{}` is both a type and an object", tname.get_ref()));
+                self.error(
+                    tname.span().start,
+                    format!("`{}` is both a type and an object", tname.get_ref()),
+                );
             }
         }
     }
@@ -196,7 +227,14 @@ impl<'a> Builder<'a> {
                     Some(&t) => tys.push(t),
                     None => {
                         let hint = suggest(p.get_ref(), sc.index.types.keys());
-                        self.error(p.span().start, format!("unknown type `{}` in predicate `{}`{hint}", p.get_ref(), pname.get_ref()));
+                        self.error(
+                            p.span().start,
+                            format!(
+                                "unknown type `{}` in predicate `{}`{hint}",
+                                p.get_ref(),
+                                pname.get_ref()
+                            ),
+                        );
                     }
                 }
             }
@@ -204,8 +242,13 @@ impl<'a> Builder<'a> {
                 self.broken_predicates.insert(pname.get_ref().clone());
                 continue;
             }
-            sc.index.predicates.insert(pname.get_ref().clone(), sc.predicates.len() as PredicateId);
-            sc.predicates.push(Predicate { name: pname.get_ref().clone(), params: tys });
+            sc.index
+                .predicates
+                .insert(pname.get_ref().clone(), sc.predicates.len() as PredicateId);
+            sc.predicates.push(Predicate {
+                name: pname.get_ref().clone(),
+                params: tys,
+            });
         }
     }
 
@@ -217,14 +260,24 @@ impl<'a> Builder<'a> {
     fn aliases(&mut self, raw: &RawScenario, sc: &mut Scenario) {
         for (alias, target) in &raw.aliases {
             if sc.index.objects.contains_key(alias.get_ref()) {
-                self.error(alias.span().start, format!("alias `{}` is already an object name", alias.get_ref()));
+                self.error(
+                    alias.span().start,
+                    format!("alias `{}` is already an object name", alias.get_ref()),
+                );
                 continue;
             }
             match sc.index.objects.get(target.get_ref()) {
                 Some(&o) => sc.aliases.push((alias.get_ref().clone(), o)),
                 None => {
                     let hint = suggest(target.get_ref(), sc.index.objects.keys());
-                    self.error(target.span().start, format!("alias `{}` names unknown object `{}`{hint}", alias.get_ref(), target.get_ref()));
+                    self.error(
+                        target.span().start,
+                        format!(
+                            "alias `{}` names unknown object `{}`{hint}",
+                            alias.get_ref(),
+                            target.get_ref()
+                        ),
+                    );
                 }
             }
         }
@@ -238,7 +291,10 @@ impl<'a> Builder<'a> {
             let sig = match parse_pattern(sig_text) {
                 Ok(p) if p.positive => p,
                 Ok(_) => {
-                    self.error(ra.signature.span().start, "an action signature cannot be negated");
+                    self.error(
+                        ra.signature.span().start,
+                        "an action signature cannot be negated",
+                    );
                     continue;
                 }
                 Err((off, msg)) => {
@@ -258,15 +314,26 @@ impl<'a> Builder<'a> {
             let mut ok = true;
             if cost < 0 {
                 // Not `continue`: the rest of the action is still checked.
-                self.error(ra.cost.span().start, format!("cost must be a non-negative integer, found {cost}"));
+                self.error(
+                    ra.cost.span().start,
+                    format!("cost must be a non-negative integer, found {cost}"),
+                );
                 ok = false;
             }
             for arg in &sig.args {
                 match arg {
-                    PatternArg::Typed { name, ty, offset, ty_offset } => {
+                    PatternArg::Typed {
+                        name,
+                        ty,
+                        offset,
+                        ty_offset,
+                    } => {
                         if sc.index.objects.contains_key(name) {
                             let o = self.inner_offset(&ra.signature, *offset);
-                            self.error(o, format!("variable `{name}` has the name of an object; rename it"));
+                            self.error(
+                                o,
+                                format!("variable `{name}` has the name of an object; rename it"),
+                            );
                             ok = false;
                         }
                         if vars.iter().any(|(v, _)| v == name) {
@@ -307,13 +374,22 @@ impl<'a> Builder<'a> {
             let pre = self.compile_list(&ra.pre, &vars, sc, "precondition", false);
             let add = self.compile_list(&ra.add, &vars, sc, "add effect", false);
             let del = self.compile_list(&ra.del, &vars, sc, "delete effect", true);
-            let (Some(pre), Some(add), Some(del)) = (pre, add, del) else { continue };
+            let (Some(pre), Some(add), Some(del)) = (pre, add, del) else {
+                continue;
+            };
             if !ok {
                 continue;
             }
             let schema = sc.schemas.len();
-            sc.schemas.push(ActionSchema { predicate: sig.predicate.clone(), signature: sig_text.clone(), cost: cost as u64 });
-            let domains: Vec<&[ObjectId]> = vars.iter().map(|&(_, t)| sc.types[t as usize].objects.as_slice()).collect();
+            sc.schemas.push(ActionSchema {
+                predicate: sig.predicate.clone(),
+                signature: sig_text.clone(),
+                cost: cost as u64,
+            });
+            let domains: Vec<&[ObjectId]> = vars
+                .iter()
+                .map(|&(_, t)| sc.types[t as usize].objects.as_slice())
+                .collect();
             let mut grounded = Vec::new();
             let mut contradictions = Vec::new();
             for_each_tuple(&domains, |binding| {
@@ -330,7 +406,11 @@ impl<'a> Builder<'a> {
                 let mut del_s = FixedBitSet::with_capacity(n);
                 for l in &pre {
                     instantiate(sc, l, binding, &mut |a| {
-                        if l.positive { pre_c.pos.insert(a) } else { pre_c.neg.insert(a) }
+                        if l.positive {
+                            pre_c.pos.insert(a)
+                        } else {
+                            pre_c.neg.insert(a)
+                        }
                     });
                 }
                 for l in &add {
@@ -341,21 +421,40 @@ impl<'a> Builder<'a> {
                 }
                 // "Delete every other grounding": what the action adds it does not delete.
                 del_s.difference_with(&add_s);
-                let name = atom_name(&sig.predicate, args.iter().map(|&o| sc.objects[o as usize].name.as_str()));
+                let name = atom_name(
+                    &sig.predicate,
+                    args.iter().map(|&o| sc.objects[o as usize].name.as_str()),
+                );
                 if pre_c.is_contradictory() {
                     contradictions.push(name.clone());
                 }
-                grounded.push(GroundAction { name, schema, args, pre: pre_c, add: add_s, del: del_s, cost: cost as u64 });
+                grounded.push(GroundAction {
+                    name,
+                    schema,
+                    args,
+                    pre: pre_c,
+                    add: add_s,
+                    del: del_s,
+                    cost: cost as u64,
+                });
             });
             for c in contradictions {
-                self.error(ra.signature.span().start, format!("ground action `{c}` has contradictory preconditions (p and ~p)"));
+                self.error(
+                    ra.signature.span().start,
+                    format!("ground action `{c}` has contradictory preconditions (p and ~p)"),
+                );
             }
             for g in grounded {
                 if sc.index.actions.contains_key(&g.name) {
-                    self.error(ra.signature.span().start, format!("ground action `{}` is defined twice", g.name));
+                    self.error(
+                        ra.signature.span().start,
+                        format!("ground action `{}` is defined twice", g.name),
+                    );
                     continue;
                 }
-                sc.index.actions.insert(g.name.clone(), sc.actions.len() as ActionId);
+                sc.index
+                    .actions
+                    .insert(g.name.clone(), sc.actions.len() as ActionId);
                 sc.actions.push(g);
             }
         }
@@ -383,7 +482,10 @@ impl<'a> Builder<'a> {
                 }
             };
             if !p.positive && what != "precondition" {
-                self.error(s.span().start, format!("{what}: effects list atoms; write deletions under `del` without `~`"));
+                self.error(
+                    s.span().start,
+                    format!("{what}: effects list atoms; write deletions under `del` without `~`"),
+                );
                 continue;
             }
             if let Some(l) = self.compile_literal(s, &p, vars, sc, what, allow_any) {
@@ -408,13 +510,24 @@ impl<'a> Builder<'a> {
             }
             let hint = suggest(&p.predicate, sc.index.predicates.keys());
             let o = self.inner_offset(s, p.predicate_offset);
-            self.error(o, format!("{what}: unknown predicate `{}`{hint}", p.predicate));
+            self.error(
+                o,
+                format!("{what}: unknown predicate `{}`{hint}", p.predicate),
+            );
             return None;
         };
         let pred = &sc.predicates[pid as usize];
         if pred.params.len() != p.args.len() {
             let o = self.inner_offset(s, p.predicate_offset);
-            self.error(o, format!("{what}: `{}` takes {} argument(s), found {}", pred.name, pred.params.len(), p.args.len()));
+            self.error(
+                o,
+                format!(
+                    "{what}: `{}` takes {} argument(s), found {}",
+                    pred.name,
+                    pred.params.len(),
+                    p.args.len()
+                ),
+            );
             return None;
         }
         let mut args = Vec::new();
@@ -441,7 +554,10 @@ impl<'a> Builder<'a> {
                     if let Some(v) = vars.iter().position(|(n, _)| n == name) {
                         let vt = vars[v].1;
                         // Every value the variable can take must be a valid argument here.
-                        let bad = sc.types[vt as usize].objects.iter().find(|o| !want_objs.contains(o));
+                        let bad = sc.types[vt as usize]
+                            .objects
+                            .iter()
+                            .find(|o| !want_objs.contains(o));
                         if let Some(&bad) = bad {
                             let o = self.inner_offset(s, *offset);
                             self.error(o, format!(
@@ -461,15 +577,25 @@ impl<'a> Builder<'a> {
                         }
                         args.push(Slot::Object(obj));
                     } else {
-                        let hint = suggest(name, vars.iter().map(|(n, _)| n).chain(sc.index.objects.keys()));
+                        let hint = suggest(
+                            name,
+                            vars.iter().map(|(n, _)| n).chain(sc.index.objects.keys()),
+                        );
                         let o = self.inner_offset(s, *offset);
-                        self.error(o, format!("{what}: unknown variable or object `{name}`{hint}"));
+                        self.error(
+                            o,
+                            format!("{what}: unknown variable or object `{name}`{hint}"),
+                        );
                         ok = false;
                     }
                 }
             }
         }
-        ok.then_some(CompiledLiteral { positive: p.positive, predicate: pid, args })
+        ok.then_some(CompiledLiteral {
+            positive: p.positive,
+            predicate: pid,
+            args,
+        })
     }
 
     fn initial(&mut self, raw: &RawScenario, sc: &mut Scenario) {
@@ -489,10 +615,23 @@ impl<'a> Builder<'a> {
                 }
             };
             if let Some(l) = self.compile_literal(a, &p, &[], sc, "initial state", false) {
-                let ids: Vec<ObjectId> = l.args.iter().map(|s| match s { Slot::Object(o) => *o, _ => unreachable!() }).collect();
+                let ids: Vec<ObjectId> = l
+                    .args
+                    .iter()
+                    .map(|s| match s {
+                        Slot::Object(o) => *o,
+                        _ => unreachable!(),
+                    })
+                    .collect();
                 let atom = sc.index.atoms[&(l.predicate, ids)];
                 if !seen.insert(atom) {
-                    self.error(a.span().start, format!("initial state: `{}` is listed twice", sc.atoms[atom as usize].name));
+                    self.error(
+                        a.span().start,
+                        format!(
+                            "initial state: `{}` is listed twice",
+                            sc.atoms[atom as usize].name
+                        ),
+                    );
                 }
                 s.insert(atom as usize);
             }
@@ -503,7 +642,12 @@ impl<'a> Builder<'a> {
 
 /// Calls `f` on every atom a compiled literal stands for under `binding` (`*` expands over the
 /// predicate's parameter type).
-fn instantiate(sc: &Scenario, l: &CompiledLiteral, binding: &[ObjectId], f: &mut impl FnMut(usize)) {
+fn instantiate(
+    sc: &Scenario,
+    l: &CompiledLiteral,
+    binding: &[ObjectId],
+    f: &mut impl FnMut(usize),
+) {
     let pred = &sc.predicates[l.predicate as usize];
     let domains: Vec<Vec<ObjectId>> = l
         .args
@@ -559,7 +703,8 @@ pub(crate) fn atom_name<'s>(pred: &str, args: impl Iterator<Item = &'s str>) -> 
 
 fn is_identifier(s: &str) -> bool {
     let mut cs = s.chars();
-    cs.next().is_some_and(|c| c.is_ascii_alphabetic()) && cs.all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    cs.next().is_some_and(|c| c.is_ascii_alphabetic())
+        && cs.all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
 /// ", did you mean `X`?" for the closest name within a small edit distance, else "".
@@ -568,7 +713,10 @@ pub fn suggest<'n>(name: &str, candidates: impl IntoIterator<Item = &'n String>)
 }
 
 /// The candidate closest to `name` (case-insensitive edit distance), if close enough to help.
-pub fn closest<'n>(name: &str, candidates: impl IntoIterator<Item = &'n String>) -> Option<&'n String> {
+pub fn closest<'n>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'n String>,
+) -> Option<&'n String> {
     let lower = name.to_ascii_lowercase();
     let mut best: Option<(usize, &String)> = None;
     for c in candidates {
@@ -587,10 +735,11 @@ fn levenshtein(a: &str, b: &str) -> usize {
     for (i, ca) in a.chars().enumerate() {
         let mut cur = vec![i + 1; b.len() + 1];
         for (j, &cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != cb)).min(prev[j + 1] + 1).min(cur[j] + 1);
+            cur[j + 1] = (prev[j] + usize::from(ca != cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
         }
         prev = cur;
     }
     prev[b.len()]
 }
-

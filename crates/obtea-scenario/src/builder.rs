@@ -18,13 +18,16 @@ use std::collections::HashMap;
 /// assert_eq!(sc.actions.len(), 1);
 /// assert!(sc.parse_goal("On(L1)").is_ok());
 /// ```
+/// A ground action as given: name, preconditions, adds, deletes (atom names), cost.
+type ActionSpec = (String, Vec<String>, Vec<String>, Vec<String>, u64);
+
 #[derive(Default)]
 pub struct ScenarioBuilder {
     name: String,
     description: String,
     types: Vec<(String, Vec<String>)>,
     predicates: Vec<(String, Vec<String>)>,
-    actions: Vec<(String, Vec<String>, Vec<String>, Vec<String>, u64)>,
+    actions: Vec<ActionSpec>,
     initial: Vec<String>,
     default_goal: Option<String>,
     aliases: Vec<(String, String)>,
@@ -32,7 +35,10 @@ pub struct ScenarioBuilder {
 
 impl ScenarioBuilder {
     pub fn new(name: &str) -> Self {
-        ScenarioBuilder { name: name.to_string(), ..Default::default() }
+        ScenarioBuilder {
+            name: name.to_string(),
+            ..Default::default()
+        }
     }
     pub fn description(&mut self, d: &str) -> &mut Self {
         self.description = d.to_string();
@@ -40,17 +46,27 @@ impl ScenarioBuilder {
     }
     /// Adds a type with its objects; an object may be listed under several types.
     pub fn add_type(&mut self, name: &str, objects: &[&str]) -> &mut Self {
-        self.types.push((name.into(), objects.iter().map(|s| s.to_string()).collect()));
+        self.types
+            .push((name.into(), objects.iter().map(|s| s.to_string()).collect()));
         self
     }
     pub fn add_predicate(&mut self, name: &str, params: &[&str]) -> &mut Self {
-        self.predicates.push((name.into(), params.iter().map(|s| s.to_string()).collect()));
+        self.predicates
+            .push((name.into(), params.iter().map(|s| s.to_string()).collect()));
         self
     }
     /// A ground action; literals are atom names (`On(L1)`), preconditions may be negated (`~On(L1)`).
-    pub fn add_action(&mut self, name: &str, pre: &[&str], add: &[&str], del: &[&str], cost: u64) -> &mut Self {
+    pub fn add_action(
+        &mut self,
+        name: &str,
+        pre: &[&str],
+        add: &[&str],
+        del: &[&str],
+        cost: u64,
+    ) -> &mut Self {
         let v = |x: &[&str]| x.iter().map(|s| s.to_string()).collect();
-        self.actions.push((name.into(), v(pre), v(add), v(del), cost));
+        self.actions
+            .push((name.into(), v(pre), v(add), v(del), cost));
         self
     }
     pub fn initial(&mut self, atoms: &[&str]) -> &mut Self {
@@ -69,22 +85,7 @@ impl ScenarioBuilder {
     /// Grounds and checks; every problem is reported (one message per line).
     pub fn finish(self) -> Result<Scenario, Vec<String>> {
         let mut errs = Vec::new();
-        let mut sc = Scenario {
-            name: self.name,
-            description: self.description,
-            source: String::new(),
-            types: vec![],
-            objects: vec![],
-            predicates: vec![],
-            schemas: vec![],
-            atoms: vec![],
-            actions: vec![],
-            initial_state: State(FixedBitSet::new()),
-            default_goal: None,
-            aliases: vec![],
-            examples: vec![],
-            index: Index::default(),
-        };
+        let mut sc = Scenario::empty(&self.name, &self.description, "");
         for (t, objs) in &self.types {
             if sc.index.types.contains_key(t) {
                 errs.push(format!("type `{t}` declared twice"));
@@ -94,7 +95,10 @@ impl ScenarioBuilder {
             let mut ids = Vec::new();
             for o in objs {
                 let id = *sc.index.objects.entry(o.clone()).or_insert_with(|| {
-                    sc.objects.push(Object { name: o.clone(), types: vec![] });
+                    sc.objects.push(Object {
+                        name: o.clone(),
+                        types: vec![],
+                    });
                     (sc.objects.len() - 1) as ObjectId
                 });
                 if !ids.contains(&id) {
@@ -103,15 +107,28 @@ impl ScenarioBuilder {
                 }
             }
             sc.index.types.insert(t.clone(), tid);
-            sc.types.push(ObjectType { name: t.clone(), objects: ids });
+            sc.types.push(ObjectType {
+                name: t.clone(),
+                objects: ids,
+            });
         }
         for (p, params) in &self.predicates {
-            let tys: Result<Vec<TypeId>, String> =
-                params.iter().map(|t| sc.type_id(t).ok_or_else(|| format!("predicate `{p}`: unknown type `{t}`"))).collect();
+            let tys: Result<Vec<TypeId>, String> = params
+                .iter()
+                .map(|t| {
+                    sc.type_id(t)
+                        .ok_or_else(|| format!("predicate `{p}`: unknown type `{t}`"))
+                })
+                .collect();
             match tys {
                 Ok(tys) if !sc.index.predicates.contains_key(p) => {
-                    sc.index.predicates.insert(p.clone(), sc.predicates.len() as PredicateId);
-                    sc.predicates.push(Predicate { name: p.clone(), params: tys });
+                    sc.index
+                        .predicates
+                        .insert(p.clone(), sc.predicates.len() as PredicateId);
+                    sc.predicates.push(Predicate {
+                        name: p.clone(),
+                        params: tys,
+                    });
                 }
                 Ok(_) => errs.push(format!("predicate `{p}` declared twice")),
                 Err(e) => errs.push(e),
@@ -125,7 +142,11 @@ impl ScenarioBuilder {
             }
         }
         let n = sc.n_atoms();
-        let resolve = |sc: &Scenario, name: &str, errs: &mut Vec<String>, what: &str| -> Option<(bool, usize)> {
+        let resolve = |sc: &Scenario,
+                       name: &str,
+                       errs: &mut Vec<String>,
+                       what: &str|
+         -> Option<(bool, usize)> {
             let (positive, atom) = match name.trim().strip_prefix('~') {
                 Some(rest) => (false, rest.trim()),
                 None => (true, name.trim()),
@@ -144,7 +165,11 @@ impl ScenarioBuilder {
             let mut p = Condition::empty(n);
             for l in pre {
                 if let Some((pos, a)) = resolve(&sc, l, &mut errs, &what) {
-                    if pos { p.pos.insert(a) } else { p.neg.insert(a) }
+                    if pos {
+                        p.pos.insert(a)
+                    } else {
+                        p.neg.insert(a)
+                    }
                 }
             }
             let mut a_set = FixedBitSet::with_capacity(n);
@@ -169,11 +194,25 @@ impl ScenarioBuilder {
             }
             let pred = name.split('(').next().unwrap_or(name).to_string();
             let schema = *schema_of.entry(pred.clone()).or_insert_with(|| {
-                sc.schemas.push(ActionSchema { predicate: pred.clone(), signature: pred.clone(), cost: *cost });
+                sc.schemas.push(ActionSchema {
+                    predicate: pred.clone(),
+                    signature: pred.clone(),
+                    cost: *cost,
+                });
                 sc.schemas.len() - 1
             });
-            sc.index.actions.insert(name.clone(), sc.actions.len() as ActionId);
-            sc.actions.push(GroundAction { name: name.clone(), schema, args: vec![], pre: p, add: a_set, del: d_set, cost: *cost });
+            sc.index
+                .actions
+                .insert(name.clone(), sc.actions.len() as ActionId);
+            sc.actions.push(GroundAction {
+                name: name.clone(),
+                schema,
+                args: vec![],
+                pre: p,
+                add: a_set,
+                del: d_set,
+                cost: *cost,
+            });
         }
         let mut init = FixedBitSet::with_capacity(n);
         for a in &self.initial {
@@ -199,12 +238,25 @@ impl ScenarioBuilder {
 /// Every type-correct grounding of every predicate, in predicate order then odometer order.
 pub(crate) fn ground_all_atoms(sc: &mut Scenario) {
     for (pid, pred) in sc.predicates.iter().enumerate() {
-        let domains: Vec<&[ObjectId]> = pred.params.iter().map(|&t| sc.types[t as usize].objects.as_slice()).collect();
+        let domains: Vec<&[ObjectId]> = pred
+            .params
+            .iter()
+            .map(|&t| sc.types[t as usize].objects.as_slice())
+            .collect();
         crate::build::for_each_tuple(&domains, |args| {
             let id = sc.atoms.len() as AtomId;
-            let name = atom_name(&pred.name, args.iter().map(|&o| sc.objects[o as usize].name.as_str()));
-            sc.atoms.push(AtomInfo { predicate: pid as PredicateId, args: args.to_vec(), name });
-            sc.index.atoms.insert((pid as PredicateId, args.to_vec()), id);
+            let name = atom_name(
+                &pred.name,
+                args.iter().map(|&o| sc.objects[o as usize].name.as_str()),
+            );
+            sc.atoms.push(AtomInfo {
+                predicate: pid as PredicateId,
+                args: args.to_vec(),
+                name,
+            });
+            sc.index
+                .atoms
+                .insert((pid as PredicateId, args.to_vec()), id);
         });
     }
 }

@@ -27,9 +27,21 @@ pub fn parse_btpg_goals(text: &str) -> Result<Vec<BenchmarkGoal>, String> {
         } else if let Some(g) = line.strip_prefix("Goals:") {
             pending = Some((g.trim().to_string(), i + 1));
         } else if let Some(a) = line.strip_prefix("Optimal Actions:") {
-            let (goal, gl) = pending.take().ok_or_else(|| format!("line {}: `Optimal Actions` without `Goals`", i + 1))?;
-            let actions = a.split(',').map(str::trim).filter(|s| !s.is_empty()).map(String::from).collect();
-            out.push(BenchmarkGoal { id: id.unwrap_or(out.len() + 1), goal, optimal_actions: actions, line: gl });
+            let (goal, gl) = pending
+                .take()
+                .ok_or_else(|| format!("line {}: `Optimal Actions` without `Goals`", i + 1))?;
+            let actions = a
+                .split(',')
+                .map(str::trim)
+                .filter(|s| !s.is_empty())
+                .map(String::from)
+                .collect();
+            out.push(BenchmarkGoal {
+                id: id.unwrap_or(out.len() + 1),
+                goal,
+                optimal_actions: actions,
+                line: gl,
+            });
         }
     }
     if pending.is_some() {
@@ -55,8 +67,14 @@ pub fn parse_instruction_pairs(text: &str) -> Result<Vec<InstructionPair>, Strin
         if let Some(s) = line.strip_prefix("Instruction:") {
             instr = Some((s.trim().to_string(), i + 1));
         } else if let Some(g) = line.strip_prefix("Goal:") {
-            let (instruction, l) = instr.take().ok_or_else(|| format!("line {}: `Goal` without `Instruction`", i + 1))?;
-            out.push(InstructionPair { instruction, goal: g.trim().to_string(), line: l });
+            let (instruction, l) = instr
+                .take()
+                .ok_or_else(|| format!("line {}: `Goal` without `Instruction`", i + 1))?;
+            out.push(InstructionPair {
+                instruction,
+                goal: g.trim().to_string(),
+                line: l,
+            });
         }
     }
     Ok(out)

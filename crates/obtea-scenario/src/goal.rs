@@ -10,10 +10,23 @@ use obtea_logic::{Atom, Dnf, Formula, ParseError};
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum GoalIssueKind {
-    UnknownPredicate { name: String },
-    UnknownObject { name: String },
-    WrongArity { predicate: String, expected: usize, found: usize },
-    WrongType { predicate: String, position: usize, object: String, expected_type: String },
+    UnknownPredicate {
+        name: String,
+    },
+    UnknownObject {
+        name: String,
+    },
+    WrongArity {
+        predicate: String,
+        expected: usize,
+        found: usize,
+    },
+    WrongType {
+        predicate: String,
+        position: usize,
+        object: String,
+        expected_type: String,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
@@ -47,14 +60,18 @@ impl GoalError {
             GoalError::Syntax(p) => vec![GoalIssue {
                 offset: p.offset,
                 column: p.column,
-                kind: GoalIssueKind::UnknownPredicate { name: String::new() },
+                kind: GoalIssueKind::UnknownPredicate {
+                    name: String::new(),
+                },
                 message: format!("syntax error: expected {}, found {}", p.expected, p.found),
                 suggestion: None,
             }],
             other => vec![GoalIssue {
                 offset: 0,
                 column: 1,
-                kind: GoalIssueKind::UnknownPredicate { name: String::new() },
+                kind: GoalIssueKind::UnknownPredicate {
+                    name: String::new(),
+                },
                 message: other.to_string(),
                 suggestion: None,
             }],
@@ -74,7 +91,11 @@ pub struct Goal {
 impl Goal {
     /// The sub-goals as conditions.
     pub fn subgoals(&self, n_atoms: usize) -> Vec<Condition> {
-        self.dnf.terms.iter().map(|t| Condition::from_literals(n_atoms, t)).collect()
+        self.dnf
+            .terms
+            .iter()
+            .map(|t| Condition::from_literals(n_atoms, t))
+            .collect()
     }
 }
 
@@ -89,7 +110,12 @@ impl Scenario {
         self.goal_from_formula(text, formula, max_terms)
     }
 
-    pub fn goal_from_formula(&self, text: &str, formula: Formula, max_terms: usize) -> Result<Goal, GoalError> {
+    pub fn goal_from_formula(
+        &self,
+        text: &str,
+        formula: Formula,
+        max_terms: usize,
+    ) -> Result<Goal, GoalError> {
         let issues = self.check_formula(text, &formula);
         if !issues.is_empty() {
             return Err(GoalError::Semantic(issues));
@@ -99,7 +125,11 @@ impl Scenario {
         if dnf.is_contradiction() {
             return Err(GoalError::Contradiction);
         }
-        Ok(Goal { text: text.to_string(), formula, dnf })
+        Ok(Goal {
+            text: text.to_string(),
+            formula,
+            dnf,
+        })
     }
 
     fn resolve_aliases(&self, mut a: Atom) -> Atom {
@@ -122,21 +152,30 @@ impl Scenario {
 
     fn check_atom(&self, text: &str, atom: &Atom, issues: &mut Vec<GoalIssue>) {
         let arg_offsets = argument_offsets(text, atom);
-        let mut push_at = |offset: usize, kind: GoalIssueKind, message: String, suggestion: Option<String>| {
-            let message = match &suggestion {
-                Some(s) => format!("{message} (did you mean `{s}`?)"),
-                None => message,
+        let mut push_at =
+            |offset: usize, kind: GoalIssueKind, message: String, suggestion: Option<String>| {
+                let message = match &suggestion {
+                    Some(s) => format!("{message} (did you mean `{s}`?)"),
+                    None => message,
+                };
+                let column = text.get(..offset).map_or(1, |p| p.chars().count() + 1);
+                issues.push(GoalIssue {
+                    offset,
+                    column,
+                    kind,
+                    message,
+                    suggestion,
+                });
             };
-            let column = text.get(..offset).map_or(1, |p| p.chars().count() + 1);
-            issues.push(GoalIssue { offset, column, kind, message, suggestion });
-        };
         let offset = atom.span.start;
         let mut push = |kind, message, suggestion| push_at(offset, kind, message, suggestion);
         let Some(pid) = self.predicate_id(&atom.predicate) else {
             let names: Vec<&String> = self.predicates.iter().map(|p| &p.name).collect();
             let s = closest(&atom.predicate, names).cloned();
             push(
-                GoalIssueKind::UnknownPredicate { name: atom.predicate.clone() },
+                GoalIssueKind::UnknownPredicate {
+                    name: atom.predicate.clone(),
+                },
                 format!("unknown predicate `{}` in `{}`", atom.predicate, atom.key()),
                 s,
             );
@@ -147,11 +186,25 @@ impl Scenario {
             let sig = format!(
                 "{}({})",
                 pred.name,
-                pred.params.iter().map(|&t| self.types[t as usize].name.as_str()).collect::<Vec<_>>().join(", ")
+                pred.params
+                    .iter()
+                    .map(|&t| self.types[t as usize].name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             );
             push(
-                GoalIssueKind::WrongArity { predicate: pred.name.clone(), expected: pred.params.len(), found: atom.args.len() },
-                format!("`{}` takes {} argument(s) ({sig}), found {} in `{}`", pred.name, pred.params.len(), atom.args.len(), atom.key()),
+                GoalIssueKind::WrongArity {
+                    predicate: pred.name.clone(),
+                    expected: pred.params.len(),
+                    found: atom.args.len(),
+                },
+                format!(
+                    "`{}` takes {} argument(s) ({sig}), found {} in `{}`",
+                    pred.name,
+                    pred.params.len(),
+                    atom.args.len(),
+                    atom.key()
+                ),
                 None,
             );
             return;
@@ -161,7 +214,11 @@ impl Scenario {
             let at = arg_offsets.get(i).copied().unwrap_or(atom.span.start);
             match self.object_id(arg) {
                 None => {
-                    let cands: Vec<&String> = ty.objects.iter().map(|&o| &self.objects[o as usize].name).collect();
+                    let cands: Vec<&String> = ty
+                        .objects
+                        .iter()
+                        .map(|&o| &self.objects[o as usize].name)
+                        .collect();
                     let s = closest(arg, cands).cloned();
                     push_at(
                         at,
@@ -171,7 +228,11 @@ impl Scenario {
                     );
                 }
                 Some(o) if !ty.objects.contains(&o) => {
-                    let cands: Vec<&String> = ty.objects.iter().map(|&o| &self.objects[o as usize].name).collect();
+                    let cands: Vec<&String> = ty
+                        .objects
+                        .iter()
+                        .map(|&o| &self.objects[o as usize].name)
+                        .collect();
                     let s = closest(arg, cands).cloned();
                     push_at(
                         at,
@@ -181,7 +242,13 @@ impl Scenario {
                             object: arg.clone(),
                             expected_type: ty.name.clone(),
                         },
-                        format!("argument {} of `{}` must be of type `{}`; `{arg}` is not (in `{}`)", i + 1, pred.name, ty.name, atom.key()),
+                        format!(
+                            "argument {} of `{}` must be of type `{}`; `{arg}` is not (in `{}`)",
+                            i + 1,
+                            pred.name,
+                            ty.name,
+                            atom.key()
+                        ),
                         s,
                     );
                 }
@@ -194,7 +261,9 @@ impl Scenario {
 /// Byte offsets of an atom's arguments in the goal text, for both literal forms; empty if the
 /// text does not match the atom (e.g. a formula built in code).
 fn argument_offsets(text: &str, atom: &Atom) -> Vec<usize> {
-    let Some(src) = text.get(atom.span.start..atom.span.end) else { return vec![] };
+    let Some(src) = text.get(atom.span.start..atom.span.end) else {
+        return vec![];
+    };
     let base = atom.span.start;
     let mut out = Vec::new();
     if let Some(open) = src.find('(') {

@@ -42,7 +42,9 @@ pub struct AtomInfo {
 }
 
 /// A conjunction of literals as two bitsets over atoms: what must be true and what must be false.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub struct Condition {
     pub pos: FixedBitSet,
     pub neg: FixedBitSet,
@@ -50,7 +52,10 @@ pub struct Condition {
 
 impl Condition {
     pub fn empty(n_atoms: usize) -> Self {
-        Condition { pos: FixedBitSet::with_capacity(n_atoms), neg: FixedBitSet::with_capacity(n_atoms) }
+        Condition {
+            pos: FixedBitSet::with_capacity(n_atoms),
+            neg: FixedBitSet::with_capacity(n_atoms),
+        }
     }
 
     pub fn from_literals(n_atoms: usize, literals: &[Literal]) -> Self {
@@ -70,8 +75,14 @@ impl Condition {
         let mut v: Vec<Literal> = self
             .pos
             .ones()
-            .map(|a| Literal { atom: a as AtomId, positive: true })
-            .chain(self.neg.ones().map(|a| Literal { atom: a as AtomId, positive: false }))
+            .map(|a| Literal {
+                atom: a as AtomId,
+                positive: true,
+            })
+            .chain(self.neg.ones().map(|a| Literal {
+                atom: a as AtomId,
+                positive: false,
+            }))
             .collect();
         v.sort_by_key(|l| (l.atom, !l.positive));
         v
@@ -188,13 +199,36 @@ pub(crate) struct Index {
 }
 
 impl Scenario {
+    /// A scenario with nothing in it yet, for the loaders to fill.
+    pub(crate) fn empty(name: &str, description: &str, source: &str) -> Scenario {
+        Scenario {
+            name: name.to_string(),
+            description: description.to_string(),
+            source: source.to_string(),
+            types: vec![],
+            objects: vec![],
+            predicates: vec![],
+            schemas: vec![],
+            atoms: vec![],
+            actions: vec![],
+            initial_state: State(FixedBitSet::new()),
+            default_goal: None,
+            aliases: vec![],
+            examples: vec![],
+            index: Index::default(),
+        }
+    }
+
     pub fn n_atoms(&self) -> usize {
         self.atoms.len()
     }
 
     pub fn object_id(&self, name: &str) -> Option<ObjectId> {
         self.index.objects.get(name).copied().or_else(|| {
-            self.aliases.iter().find(|(a, _)| a == name).map(|&(_, id)| id)
+            self.aliases
+                .iter()
+                .find(|(a, _)| a == name)
+                .map(|&(_, id)| id)
         })
     }
 
@@ -236,8 +270,11 @@ impl Scenario {
         let mut parts = name.split('_');
         let pred = parts.next()?;
         let args: Vec<&str> = parts.collect();
-        let canonical =
-            if args.is_empty() { pred.to_string() } else { format!("{pred}({})", args.join(",")) };
+        let canonical = if args.is_empty() {
+            pred.to_string()
+        } else {
+            format!("{pred}({})", args.join(","))
+        };
         self.action_by_name(&canonical)
     }
 
@@ -259,7 +296,10 @@ impl Scenario {
         if lits.is_empty() {
             return "True".into();
         }
-        lits.iter().map(|&l| self.literal_name(l)).collect::<Vec<_>>().join(" & ")
+        lits.iter()
+            .map(|&l| self.literal_name(l))
+            .collect::<Vec<_>>()
+            .join(" & ")
     }
 
     pub fn state_from_names<'a>(
@@ -268,7 +308,9 @@ impl Scenario {
     ) -> Result<State, String> {
         let mut s = FixedBitSet::with_capacity(self.n_atoms());
         for n in names {
-            let a = self.atom_by_name(n).ok_or_else(|| format!("unknown atom `{n}`"))?;
+            let a = self
+                .atom_by_name(n)
+                .ok_or_else(|| format!("unknown atom `{n}`"))?;
             s.insert(a as usize);
         }
         Ok(State(s))

@@ -7,7 +7,12 @@ pub(crate) enum PatternArg {
     /// A name: a variable of the action, or an object.
     Name { name: String, offset: usize },
     /// `name: Type` — only in signatures.
-    Typed { name: String, ty: String, offset: usize, ty_offset: usize },
+    Typed {
+        name: String,
+        ty: String,
+        offset: usize,
+        ty_offset: usize,
+    },
     /// `*`: every object of the parameter's type (deletions only).
     Any { offset: usize },
 }
@@ -27,7 +32,12 @@ pub(crate) fn parse_pattern(text: &str) -> Result<Pattern, (usize, String)> {
     let positive = !(p.eat('~') || p.eat('!'));
     p.ws();
     let predicate_offset = p.pos;
-    let predicate = p.ident().ok_or_else(|| (p.pos, format!("expected a predicate name, found {}", p.found())))?;
+    let predicate = p.ident().ok_or_else(|| {
+        (
+            p.pos,
+            format!("expected a predicate name, found {}", p.found()),
+        )
+    })?;
     p.ws();
     let mut args = Vec::new();
     if p.eat('(') {
@@ -40,16 +50,24 @@ pub(crate) fn parse_pattern(text: &str) -> Result<Pattern, (usize, String)> {
                     args.push(PatternArg::Any { offset });
                 } else {
                     let name = p.ident().ok_or_else(|| {
-                        (p.pos, format!("expected an argument name or `*`, found {}", p.found()))
+                        (
+                            p.pos,
+                            format!("expected an argument name or `*`, found {}", p.found()),
+                        )
                     })?;
                     p.ws();
                     if p.eat(':') {
                         p.ws();
                         let ty_offset = p.pos;
-                        let ty = p
-                            .ident()
-                            .ok_or_else(|| (p.pos, format!("expected a type name, found {}", p.found())))?;
-                        args.push(PatternArg::Typed { name, ty, offset, ty_offset });
+                        let ty = p.ident().ok_or_else(|| {
+                            (p.pos, format!("expected a type name, found {}", p.found()))
+                        })?;
+                        args.push(PatternArg::Typed {
+                            name,
+                            ty,
+                            offset,
+                            ty_offset,
+                        });
                     } else {
                         args.push(PatternArg::Name { name, offset });
                     }
@@ -68,7 +86,12 @@ pub(crate) fn parse_pattern(text: &str) -> Result<Pattern, (usize, String)> {
     if p.pos < text.len() {
         return Err((p.pos, format!("unexpected {} after the literal", p.found())));
     }
-    Ok(Pattern { positive, predicate, predicate_offset, args })
+    Ok(Pattern {
+        positive,
+        predicate,
+        predicate_offset,
+        args,
+    })
 }
 
 struct Cursor<'a> {
@@ -99,7 +122,10 @@ impl Cursor<'_> {
             Some(c) if c.is_ascii_alphabetic() || c == '_' => {}
             _ => return None,
         }
-        while self.peek().is_some_and(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+        while self
+            .peek()
+            .is_some_and(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        {
             self.pos += 1;
         }
         Some(self.text[start..self.pos].to_string())

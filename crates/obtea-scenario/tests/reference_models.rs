@@ -14,22 +14,41 @@ type Sig = (BTreeSet<String>, BTreeSet<String>, BTreeSet<String>, u64);
 
 fn reference(name: &str) -> (BTreeMap<String, Sig>, BTreeSet<String>) {
     let path = datasets::default_dir().join("btpg").join(name);
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("reference model {} missing: {e}", path.display()));
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("reference model {} missing: {e}", path.display()));
     let v: Value = serde_json::from_str(&text).unwrap();
-    let set = |x: &Value| -> BTreeSet<String> { x.as_array().unwrap().iter().map(|s| s.as_str().unwrap().to_string()).collect() };
+    let set = |x: &Value| -> BTreeSet<String> {
+        x.as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s.as_str().unwrap().to_string())
+            .collect()
+    };
     let mut actions = BTreeMap::new();
     for a in v["actions"].as_array().unwrap() {
-        let sig = (set(&a["pre"]), set(&a["add"]), set(&a["del"]), a["cost"].as_u64().unwrap());
-        assert!(actions.insert(a["name"].as_str().unwrap().to_string(), sig).is_none());
+        let sig = (
+            set(&a["pre"]),
+            set(&a["add"]),
+            set(&a["del"]),
+            a["cost"].as_u64().unwrap(),
+        );
+        assert!(actions
+            .insert(a["name"].as_str().unwrap().to_string(), sig)
+            .is_none());
     }
     (actions, set(&v["initial_state"]))
 }
 
 fn ours(file: &str) -> (BTreeMap<String, Sig>, BTreeSet<String>, Scenario) {
-    let sc = Scenario::from_file(root().join("scenarios").join(file)).unwrap_or_else(|e| panic!("{e}"));
+    let sc =
+        Scenario::from_file(root().join("scenarios").join(file)).unwrap_or_else(|e| panic!("{e}"));
     let mut actions = BTreeMap::new();
     for a in &sc.actions {
-        let names = |b: &fixedbitset::FixedBitSet| b.ones().map(|i| sc.atoms[i].name.clone()).collect::<BTreeSet<_>>();
+        let names = |b: &fixedbitset::FixedBitSet| {
+            b.ones()
+                .map(|i| sc.atoms[i].name.clone())
+                .collect::<BTreeSet<_>>()
+        };
         let mut pre = names(&a.pre.pos);
         pre.extend(a.pre.neg.ones().map(|i| format!("~{}", sc.atoms[i].name)));
         actions.insert(a.name.clone(), (pre, names(&a.add), names(&a.del), a.cost));
@@ -39,9 +58,20 @@ fn ours(file: &str) -> (BTreeMap<String, Sig>, BTreeSet<String>, Scenario) {
 }
 
 fn assert_same(mut want: BTreeMap<String, Sig>, got: BTreeMap<String, Sig>) {
-    let missing: Vec<_> = want.keys().filter(|k| !got.contains_key(*k)).cloned().collect();
-    let extra: Vec<_> = got.keys().filter(|k| !want.contains_key(*k)).cloned().collect();
-    assert!(missing.is_empty() && extra.is_empty(), "missing actions {missing:?}, extra actions {extra:?}");
+    let missing: Vec<_> = want
+        .keys()
+        .filter(|k| !got.contains_key(*k))
+        .cloned()
+        .collect();
+    let extra: Vec<_> = got
+        .keys()
+        .filter(|k| !want.contains_key(*k))
+        .cloned()
+        .collect();
+    assert!(
+        missing.is_empty() && extra.is_empty(),
+        "missing actions {missing:?}, extra actions {extra:?}"
+    );
     for (name, g) in got {
         let w = want.remove(&name).unwrap();
         assert_eq!(g, w, "action {name} differs (pre, add, del, cost)");
@@ -63,7 +93,13 @@ fn split_atom(lit: &str) -> (String, Vec<String>) {
     match lit.split_once('(') {
         Some((p, rest)) => {
             let args = rest.strip_suffix(')').unwrap();
-            (p.to_string(), args.split(',').filter(|s| !s.is_empty()).map(String::from).collect())
+            (
+                p.to_string(),
+                args.split(',')
+                    .filter(|s| !s.is_empty())
+                    .map(String::from)
+                    .collect(),
+            )
         }
         None => (lit.to_string(), vec![]),
     }
@@ -74,8 +110,15 @@ fn rename_object(lits: &BTreeSet<String>, from: &str, to: &str) -> BTreeSet<Stri
     lits.iter()
         .map(|l| {
             let (p, args) = split_atom(l);
-            let args: Vec<&str> = args.iter().map(|a| if a == from { to } else { a.as_str() }).collect();
-            if args.is_empty() { p } else { format!("{p}({})", args.join(",")) }
+            let args: Vec<&str> = args
+                .iter()
+                .map(|a| if a == from { to } else { a.as_str() })
+                .collect();
+            if args.is_empty() {
+                p
+            } else {
+                format!("{p}({})", args.join(","))
+            }
         })
         .collect()
 }
@@ -94,23 +137,41 @@ fn virtualhome_grounds_to_the_reference_model_with_the_switchon_fix() {
     // The correction: the three SwitchOn actions get the preconditions of an ordinary SwitchOn
     // (derived from SwitchOn(coffeemaker) by renaming its object) plus IsClose(x).
     let normal = &reference["SwitchOn(coffeemaker)"].0;
-    assert!(normal.contains("IsNear(self,coffeemaker)"), "SwitchOn(coffeemaker) is not the ordinary pattern: {normal:?}");
+    assert!(
+        normal.contains("IsNear(self,coffeemaker)"),
+        "SwitchOn(coffeemaker) is not the ordinary pattern: {normal:?}"
+    );
     let mut want = reference.clone();
     for x in SWITCHON_FIXED {
         let name = format!("SwitchOn({x})");
         let entry = want.get_mut(&name).unwrap();
-        assert_eq!(entry.0, BTreeSet::from([format!("IsClose({x})")]), "the reference quirk of {name} changed");
+        assert_eq!(
+            entry.0,
+            BTreeSet::from([format!("IsClose({x})")]),
+            "the reference quirk of {name} changed"
+        );
         let mut pre = rename_object(normal, "coffeemaker", x);
         pre.insert(format!("IsClose({x})"));
         entry.0 = pre;
     }
     // Without the correction, exactly those three actions differ (and only in `pre`).
-    let differing: BTreeSet<String> = got.iter().filter(|(k, v)| reference.get(*k) != Some(*v)).map(|(k, _)| k.clone()).collect();
-    let expected: BTreeSet<String> = SWITCHON_FIXED.iter().map(|x| format!("SwitchOn({x})")).collect();
+    let differing: BTreeSet<String> = got
+        .iter()
+        .filter(|(k, v)| reference.get(*k) != Some(*v))
+        .map(|(k, _)| k.clone())
+        .collect();
+    let expected: BTreeSet<String> = SWITCHON_FIXED
+        .iter()
+        .map(|x| format!("SwitchOn({x})"))
+        .collect();
     assert_eq!(differing, expected);
     for name in &expected {
         let (g, r) = (&got[name], &reference[name]);
-        assert_eq!((&g.1, &g.2, g.3), (&r.1, &r.2, r.3), "{name}: only the preconditions may differ");
+        assert_eq!(
+            (&g.1, &g.2, g.3),
+            (&r.1, &r.2, r.3),
+            "{name}: only the preconditions may differ"
+        );
     }
     assert_same(want, got);
     assert_atoms_are_the_references(&sc, "VH_grounded.json");
@@ -146,27 +207,42 @@ fn assert_atoms_are_the_references(sc: &Scenario, file: &str) {
     let got: BTreeSet<String> = sc.atoms.iter().map(|a| a.name.clone()).collect();
     let extra: Vec<_> = got.difference(&want).collect();
     let missing: Vec<_> = want.difference(&got).collect();
-    assert!(extra.is_empty() && missing.is_empty(), "{file}: extra atoms {extra:?}, missing atoms {missing:?}");
+    assert!(
+        extra.is_empty() && missing.is_empty(),
+        "{file}: extra atoms {extra:?}, missing atoms {missing:?}"
+    );
 }
 
 #[test]
 fn dataset_goals_check_against_their_scenarios() {
     let dir = datasets::default_dir().join("btpg");
-    for (prefix, file) in [("RW", "cafe.toml"), ("VH", "virtualhome.toml"), ("RHS", "robothow_small.toml")] {
+    for (prefix, file) in [
+        ("RW", "cafe.toml"),
+        ("VH", "virtualhome.toml"),
+        ("RHS", "robothow_small.toml"),
+    ] {
         let (_, _, sc) = ours(file);
         // The dataset form `IsIn_milk_fridge` splits on `_`: no object name may contain one.
         for o in &sc.objects {
-            assert!(!o.name.contains('_'), "{file}: object `{}` would break the dataset form", o.name);
+            assert!(
+                !o.name.contains('_'),
+                "{file}: object `{}` would break the dataset form",
+                o.name
+            );
         }
         let mut n = 0;
         for kind in ["single", "multi", "mix"] {
             let name = format!("{prefix}_{kind}_100_processed_data.txt");
-            let text = std::fs::read_to_string(dir.join(&name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let text =
+                std::fs::read_to_string(dir.join(&name)).unwrap_or_else(|e| panic!("{name}: {e}"));
             let goals = datasets::parse_btpg_goals(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
             assert!(!goals.is_empty(), "{name}: no goals");
             for g in goals {
                 if let Err(e) = sc.parse_goal(&g.goal) {
-                    panic!("{name}:{}: goal `{}` rejected by {file}: {e}", g.line, g.goal);
+                    panic!(
+                        "{name}:{}: goal `{}` rejected by {file}: {e}",
+                        g.line, g.goal
+                    );
                 }
                 n += 1;
             }
