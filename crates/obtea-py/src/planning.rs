@@ -1,0 +1,249 @@
+//! `plan(...)` and its result.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use obtea_planner::{self as planner, Algorithm, PlannerConfig, SubgoalStatus};
+use obtea_scenario as sc;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use crate::errors;
+use crate::scenario::{state_from_py, PyGoal, PyScenario};
+use crate::tree::PyBehaviorTree;
+
+/// What planning one DNF term (sub-goal) gave.
+#[pyclass(frozen, module = "obtea_rs", name = "Subgoal")]
+#[derive(Clone)]
+pub struct PySubgoal {
+    /// Index of the term in the goal's DNF.
+    #[pyo3(get)]
+    index: usize,
+    /// The term's literals.
+    #[pyo3(get)]
+    literals: Vec<String>,
+    /// 'already_true', 'planned' or 'unreachable'.
+    #[pyo3(get)]
+    status: &'static str,
+    /// Cost of the tree's path from the start state; None when unreachable.
+    #[pyo3(get)]
+    cost: Option<u64>,
+    /// The actions that path takes from the start state.
+    #[pyo3(get)]
+    path: Vec<String>,
+    #[pyo3(get)]
+    expanded: usize,
+    #[pyo3(get)]
+    explored: usize,
+    /// Seconds.
+    #[pyo3(get)]
+    time: f64,
+}
+
+impl PySubgoal {
+    pub fn new(s: &sc::Scenario, r: &planner::SubgoalReport) -> Self {
+        PySubgoal {
+            index: r.index,
+            literals: r
+                .goal
+                .literals()
+                .into_iter()
+                .map(|l| s.literal_name(l))
+                .collect(),
+            status: match r.status {
+                SubgoalStatus::AlreadyTrue => "already_true",
+                SubgoalStatus::Planned => "planned",
+                SubgoalStatus::Unreachable => "unreachable",
+            },
+            cost: r.cost,
+            path: r
+                .path
+                .iter()
+                .map(|&a| s.actions[a as usize].name.clone())
+                .collect(),
+            expanded: r.expanded,
+            explored: r.explored,
+            time: r.time.as_secs_f64(),
+        }
+    }
+}
+
+#[pymethods]
+impl PySubgoal {
+    #[getter]
+    fn goal(&self) -> String {
+        if self.literals.is_empty() {
+            "True".into()
+        } else {
+            self.literals.join(" & ")
+        }
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Subgoal({}: {:?}, status={:?}, cost={})",
+            self.index,
+            self.goal(),
+            self.status,
+            self.cost.map_or("None".into(), |c| c.to_string())
+        )
+    }
+}
+
+/// A planned tree and how it was found.
+#[pyclass(frozen, module = "obtea_rs", name = "PlanResult")]
+pub struct PyPlanResult {
+    #[pyo3(get)]
+    tree: Py<PyBehaviorTree>,
+    #[pyo3(get)]
+    goal: Py<PyGoal>,
+    /// Cost of executing the tree from the start state (the cheapest reachable sub-goal).
+    #[pyo3(get)]
+    cost: u64,
+    /// Per sub-goal (DNF order) cost; None for unreachable ones.
+    #[pyo3(get)]
+    costs: Vec<Option<u64>>,
+    #[pyo3(get)]
+    subgoals: Vec<PySubgoal>,
+    #[pyo3(get)]
+    planner: String,
+    #[pyo3(get)]
+    compaction_depth: usize,
+    #[pyo3(get)]
+    expanded: usize,
+    #[pyo3(get)]
+    explored: usize,
+    /// Seconds spent in the planner (wall clock, GIL released).
+    #[pyo3(get)]
+    time: f64,
+    nodes: obtea_bt::NodeCounts,
+}
+
+#[pymethods]
+impl PyPlanResult {
+    /// expanded, explored, time (s) and the tree's size figures, as one dict.
+    #[getter]
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let d = pyo3::types::PyDict::new(py);
+        d.set_item("expanded", self.expanded)?;
+        d.set_item("explored", self.explored)?;
+        d.set_item("time", self.time)?;
+        d.set_item("nodes", self.nodes.nodes)?;
+        d.set_item("conditions", self.nodes.conditions)?;
+        d.set_item("literals", self.nodes.literals)?;
+        d.set_item("actions", self.nodes.actions)?;
+        d.set_item("depth", self.nodes.depth)?;
+        Ok(d)
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "<PlanResult cost={} subgoals={} nodes={} expanded={} time={:.3} ms>",
+            self.cost,
+            self.subgoals.len(),
+            self.nodes.nodes,
+            self.expanded,
+            self.time * 1e3
+        )
+    }
+}
+
+/// Plans an optimal reactive behavior tree for `goal` (a Goal, a formula string, or None for the
+/// scenario's default goal) from `start` (atom names; default: the initial state).
+///
+/// `planner` is 'obtea' (optimal), 'obtea-astar' (optimal, h_max-guided) or 'bt-expansion' (the AAAI 2021 baseline); compaction_depth
+/// 0 disables compaction; `max_expanded` bounds expanded conditions per sub-goal (None: no
+/// bound); `timeout` is in seconds; `max_memory` bounds the bytes one sub-goal's search may hold
+/// (None: no bound). The GIL is released while planning.
+#[pyfunction]
+#[pyo3(signature = (
+    scenario, goal = None, *, planner = "obtea", compaction_depth = obtea_planner::DEFAULT_COMPACTION_DEPTH,
+    max_expanded = Some(1_000_000), timeout = None, max_memory = Some(obtea_planner::DEFAULT_MAX_MEMORY), start = None,
+    max_dnf_terms = obtea_logic::DEFAULT_MAX_DNF_TERMS
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn plan(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyScenario>,
+    goal: Option<&Bound<'_, PyAny>>,
+    planner: &str,
+    compaction_depth: usize,
+    max_expanded: Option<usize>,
+    timeout: Option<f64>,
+    max_memory: Option<usize>,
+    start: Option<&Bound<'_, PyAny>>,
+    max_dnf_terms: usize,
+) -> PyResult<PyPlanResult> {
+    let scen = scenario.get();
+    let algorithm: Algorithm = planner.parse().map_err(PyValueError::new_err)?;
+    let timeout = match timeout {
+        Some(t) if !(t.is_finite() && t >= 0.0) => {
+            return Err(PyValueError::new_err(format!(
+                "timeout must be a non-negative number of seconds, not {t}"
+            )))
+        }
+        t => t.map(Duration::from_secs_f64),
+    };
+    let goal: PyGoal = match goal {
+        Some(g) if !g.is_none() => match g.cast::<PyGoal>() {
+            Ok(g) => g.get().clone(),
+            Err(_) => {
+                let text: String = g.extract().map_err(|_| {
+                    pyo3::exceptions::PyTypeError::new_err(
+                        "goal must be a Goal, a formula string or None",
+                    )
+                })?;
+                PyGoal::checked(py, scen, &text, max_dnf_terms)?
+            }
+        },
+        _ => match &scen.inner.default_goal {
+            Some(text) => PyGoal::checked(py, scen, text, max_dnf_terms)?,
+            None => {
+                return Err(errors::GoalError::new_err(format!(
+                    "no goal: pass one, or give scenario `{}` a [goal] default",
+                    scen.inner.name
+                )))
+            }
+        },
+    };
+    let checked = goal.for_scenario(py, scen)?;
+    let start = state_from_py(&scen.inner, start)?;
+    let cfg = PlannerConfig {
+        algorithm,
+        compaction_depth,
+        max_expanded,
+        timeout,
+        max_memory,
+    };
+    let s: &sc::Scenario = &scen.inner;
+    let subgoals = checked.subgoals(s.n_atoms());
+    let result = py
+        .detach(|| planner::plan_with_context(s, &scen.context(&start), &subgoals, &cfg))
+        .map_err(|e| errors::plan_error(py, s, e))?;
+    let goal = PyGoal {
+        checked: Some((scen.inner.clone(), checked)),
+        raw_dnf: None,
+        ..goal
+    };
+    Ok(PyPlanResult {
+        nodes: result.tree.counts(),
+        tree: Py::new(
+            py,
+            PyBehaviorTree {
+                scenario: scen.inner.clone(),
+                root: Arc::new(result.tree),
+            },
+        )?,
+        goal: Py::new(py, goal)?,
+        cost: result.cost,
+        costs: result.subgoals.iter().map(|r| r.cost).collect(),
+        subgoals: result
+            .subgoals
+            .iter()
+            .map(|r| PySubgoal::new(s, r))
+            .collect(),
+        planner: algorithm.to_string(),
+        compaction_depth,
+        expanded: result.expanded,
+        explored: result.explored,
+        time: result.time.as_secs_f64(),
+    })
+}
