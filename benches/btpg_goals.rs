@@ -11,7 +11,10 @@ fn family(c: &mut Criterion, file: &str, prefix: &str, algorithms: &[Algorithm])
     let sc = scenario(file);
     let ctx = PlanningContext::new(&sc, &sc.initial_state);
     for &algorithm in algorithms {
-        let cfg = PlannerConfig { algorithm, ..Default::default() };
+        let cfg = PlannerConfig {
+            algorithm,
+            ..Default::default()
+        };
         let mut group = c.benchmark_group(format!("{prefix}_{algorithm}"));
         for set in ["single", "multi", "mix"] {
             let goals = goal_set(&sc, prefix, set);
@@ -29,14 +32,35 @@ fn family(c: &mut Criterion, file: &str, prefix: &str, algorithms: &[Algorithm])
 }
 
 fn benches(c: &mut Criterion) {
-    family(c, "cafe.toml", "RW", &[Algorithm::Obtea, Algorithm::ObteaAstar, Algorithm::BtExpansion]);
-    family(c, "virtualhome.toml", "VH", &[Algorithm::Obtea, Algorithm::ObteaAstar]);
-    family(c, "robothow_small.toml", "RHS", &[Algorithm::Obtea, Algorithm::ObteaAstar]);
+    family(
+        c,
+        "cafe.toml",
+        "RW",
+        &[
+            Algorithm::Obtea,
+            Algorithm::ObteaAstar,
+            Algorithm::BtExpansion,
+        ],
+    );
+    family(
+        c,
+        "virtualhome.toml",
+        "VH",
+        &[Algorithm::Obtea, Algorithm::ObteaAstar],
+    );
+    family(
+        c,
+        "robothow_small.toml",
+        "RHS",
+        &[Algorithm::Obtea, Algorithm::ObteaAstar],
+    );
 }
 
 fn context(c: &mut Criterion) {
     let sc = scenario("virtualhome.toml");
-    c.bench_function("VH_context", |b| b.iter(|| PlanningContext::new(&sc, &sc.initial_state)));
+    c.bench_function("VH_context", |b| {
+        b.iter(|| PlanningContext::new(&sc, &sc.initial_state))
+    });
 }
 
 criterion_group!(name = btpg; config = Criterion::default().sample_size(20); targets = benches, context);

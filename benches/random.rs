@@ -20,8 +20,16 @@ fn bench(c: &mut Criterion) {
     for s in &settings {
         let problems = generate_many(s, 8, 1);
         for alg in [Algorithm::BtExpansion, Algorithm::Obtea] {
-            let depth = if alg == Algorithm::Obtea { obtea_planner::DEFAULT_COMPACTION_DEPTH } else { 0 };
-            let cfg = PlannerConfig { algorithm: alg, compaction_depth: depth, ..Default::default() };
+            let depth = if alg == Algorithm::Obtea {
+                obtea_planner::DEFAULT_COMPACTION_DEPTH
+            } else {
+                0
+            };
+            let cfg = PlannerConfig {
+                algorithm: alg,
+                compaction_depth: depth,
+                ..Default::default()
+            };
             let mut i = 0;
             g.bench_function(format!("{alg}/{s}"), |b| {
                 b.iter_batched(
@@ -29,7 +37,13 @@ fn bench(c: &mut Criterion) {
                         i = (i + 1) % problems.len();
                         &problems[i]
                     },
-                    |p| black_box(plan(&p.scenario, std::slice::from_ref(&p.goal), &p.start, &cfg).unwrap().cost),
+                    |p| {
+                        black_box(
+                            plan(&p.scenario, std::slice::from_ref(&p.goal), &p.start, &cfg)
+                                .unwrap()
+                                .cost,
+                        )
+                    },
                     BatchSize::SmallInput,
                 )
             });

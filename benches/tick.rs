@@ -12,11 +12,16 @@ use std::hint::black_box;
 fn bench(c: &mut Criterion) {
     // The problem with the largest tree among the first few seeds.
     let s = RandomSetting::new(100, 50, 50, 5);
-    let cfg = PlannerConfig { compaction_depth: 0, ..Default::default() };
+    let cfg = PlannerConfig {
+        compaction_depth: 0,
+        ..Default::default()
+    };
     let (p, tree) = (0..20)
         .map(|seed| {
             let p = generate(&s, seed);
-            let t = plan(&p.scenario, std::slice::from_ref(&p.goal), &p.start, &cfg).unwrap().tree;
+            let t = plan(&p.scenario, std::slice::from_ref(&p.goal), &p.start, &cfg)
+                .unwrap()
+                .tree;
             (p, t)
         })
         .max_by_key(|(_, t)| t.counts().nodes)
@@ -42,7 +47,11 @@ fn bench(c: &mut Criterion) {
     }
     eprintln!(
         "tree: {} nodes, {} conditions, {} literals; one pass = {} condition nodes, {} literals",
-        counts.nodes, counts.conditions, counts.literals, per_pass.condition_node_ticks, per_pass.condition_ticks
+        counts.nodes,
+        counts.conditions,
+        counts.literals,
+        per_pass.condition_node_ticks,
+        per_pass.condition_ticks
     );
     let mut g = c.benchmark_group("tick");
     g.throughput(Throughput::Elements(per_pass.condition_node_ticks));

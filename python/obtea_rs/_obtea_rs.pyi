@@ -26,6 +26,46 @@ class ScenarioError(ObteaError):
     path: str | None
     """Set when the file could not be read."""
 
+class PddlError(ScenarioError):
+    """A PDDL domain or problem cannot be read, is malformed or uses an unsupported construct;
+    the message starts with `file:line:col` when the problem has a location."""
+
+    file: str | None
+    """The domain or problem source name the problem is in, when known."""
+    line: int | None
+    column: int | None
+
+class TreeImportError(ObteaError):
+    """A JSON tree document (`BehaviorTree.from_json_document`) cannot be imported."""
+
+    source: str
+    """The source name given to `from_json_document`."""
+    line: int | None
+    """Set for JSON syntax errors (with `column`)."""
+    column: int | None
+    json_path: str | None
+    """Set for content that does not fit the scenario, e.g. `tree.children[1].name`."""
+
+class LlmError(ObteaError):
+    """The language-model server could not be used (after the retries, for transport faults)."""
+
+    kind: Literal["transport", "rejected"]
+    url: str
+    attempts: int
+    status: int | None
+    """The HTTP status of a rejected request."""
+    transcript: list[dict[str, Any]] | None
+    """The rounds completed before the failure (None if no request was made)."""
+
+class NoValidGoal(ObteaError):
+    """No answer of the model passed the checker within `max_feedback` feedback rounds."""
+
+    rounds: int
+    last_answer: str
+    last_error: str
+    transcript: list[dict[str, Any]]
+    """Every round: answer, errors, feedback sent back."""
+
 class GoalError(ObteaError):
     """A goal cannot be planned for (raised itself for contradictory goals and DNF blow-ups)."""
 
@@ -145,6 +185,27 @@ class Scenario:
         default_goal: str | None = None,
     ) -> Scenario:
         """Builds a scenario in code; `actions` are `(name, pre, add, delete, cost)`."""
+    @staticmethod
+    def from_pddl(
+        domain: str | PathLike[str], problem: str | PathLike[str], *, max_dnf_terms: int = 4096
+    ) -> tuple[Scenario, Goal]:
+        """Grounds a PDDL domain and problem; returns the scenario and the problem's goal.
+        The scenario's `default_goal` is the goal's text, or None when PDDL names with `-` make
+        it unreadable as goal syntax (plan with the returned Goal). Raises PddlError (located),
+        GoalError."""
+    @staticmethod
+    def from_pddl_text(
+        domain: str,
+        problem: str,
+        *,
+        domain_name: str = "domain.pddl",
+        problem_name: str = "problem.pddl",
+        max_dnf_terms: int = 4096,
+    ) -> tuple[Scenario, Goal]:
+        """`from_pddl` for texts; the names are used in error locations."""
+    def to_pddl(self, goal: Goal | str | None = None, *, max_dnf_terms: int = 4096) -> tuple[str, str]:
+        """`(domain_text, problem_text)` with one parameterless action per ground action; `goal`
+        defaults to the scenario's default goal (GoalError if it has none)."""
     @property
     def name(self) -> str: ...
     @property
@@ -317,6 +378,24 @@ class BehaviorTree:
     def to_json(self, *, indent: int | None = None) -> str: ...
     def to_dict(self) -> dict[str, Any]: ...
     def to_text(self) -> str: ...
+    def to_btcpp(self, tree_id: str | None = None) -> str:
+        """BehaviorTree.CPP v4 XML (ReactiveSequence/ReactiveFallback, one Condition per literal)."""
+    def to_dot(self) -> str:
+        """Graphviz dot text."""
+    def to_json_document(self) -> str:
+        """The versioned `obtea-tree` JSON document; `from_json_document` reads it back."""
+    @staticmethod
+    def from_json_document(scenario: Scenario, text: str, *, source: str = "<string>") -> BehaviorTree:
+        """Imports an `obtea-tree` JSON document for `scenario`. Raises TreeImportError."""
+    def to_py_trees_module(self) -> str:
+        """A py_trees module whose `create_root(check, act)` builds the tree."""
+    def to_py_trees(
+        self,
+        condition_fn: Callable[[str], object],
+        action_fn: Callable[[str], ActionReturn | Any],
+    ) -> Any:
+        """A live py_trees (2.x) root behaviour; `action_fn` may also return a py_trees Status.
+        Raises ImportError when py_trees is not installed."""
     def nodes(self) -> list[TreeNode]: ...
     def __iter__(self) -> Iterator[TreeNode]: ...
     def __len__(self) -> int: ...
@@ -388,6 +467,58 @@ def plan(
 
     Raises GoalSyntaxError / GoalSemanticError / GoalError, UnreachableGoal, LimitReached,
     ValueError (bad planner name, negative timeout, unknown atom in `start`)."""
+
+# ---------------------------------------------------------------- instructions (LLM)
+
+@final
+class Interpretation:
+    """An instruction's accepted goal and the conversation that led to it."""
+
+    @property
+    def goal(self) -> Goal:
+        """Checked against the scenario; ready for `plan`."""
+    @property
+    def rounds(self) -> int:
+        """Feedback rounds it took (0: the first answer was accepted)."""
+    @property
+    def answer(self) -> str:
+        """The accepted answer, cleaned of code fences and labels."""
+    @property
+    def instruction(self) -> str: ...
+    @property
+    def backend(self) -> str:
+        """Server URL and model; never the API key."""
+    @property
+    def grammar(self) -> bool: ...
+    @property
+    def transcript(self) -> list[dict[str, Any]]:
+        """One dict per answer: round, raw_answer, cleaned, valid, errors, feedback, blacklists,
+        finish_reason, attempts, elapsed_s."""
+    @property
+    def messages(self) -> list[dict[str, str]]:
+        """The whole conversation as `{"role", "content"}` dicts."""
+
+def interpret(
+    scenario: Scenario,
+    instruction: str,
+    *,
+    url: str | None = None,
+    model: str | None = None,
+    max_feedback: int = 5,
+    grammar: bool = False,
+    shots: int = 5,
+    temperature: float = 0.0,
+    seed: int | None = None,
+    max_tokens: int = 128,
+    timeout: float = 60.0,
+    retries: int = 3,
+    api_key: str | None = None,
+) -> Interpretation:
+    """Instruction → checked goal through an OpenAI-compatible server, with reflective feedback.
+
+    `url` / `model` default to $OBTEA_LLM_URL / $OBTEA_LLM_MODEL; the key to `api_key`, else
+    $OBTEA_API_KEY or $OPENAI_API_KEY. Releases the GIL. Raises LlmError (server unusable),
+    NoValidGoal (no accepted answer), ValueError (bad URL, temperature or timeout)."""
 
 # ---------------------------------------------------------------- random benchmark problems
 

@@ -7,8 +7,14 @@ pub enum Node {
     /// A conjunction of literals; the empty conjunction always succeeds.
     Condition(Vec<Literal>),
     Action(ActionId),
-    Sequence { children: Vec<Node>, cost: Option<u64> },
-    Fallback { children: Vec<Node>, cost: Option<u64> },
+    Sequence {
+        children: Vec<Node>,
+        cost: Option<u64>,
+    },
+    Fallback {
+        children: Vec<Node>,
+        cost: Option<u64>,
+    },
     Inverter(Box<Node>),
 }
 
@@ -25,10 +31,16 @@ pub struct NodeCounts {
 
 impl Node {
     pub fn sequence(children: Vec<Node>) -> Node {
-        Node::Sequence { children, cost: None }
+        Node::Sequence {
+            children,
+            cost: None,
+        }
     }
     pub fn fallback(children: Vec<Node>) -> Node {
-        Node::Fallback { children, cost: None }
+        Node::Fallback {
+            children,
+            cost: None,
+        }
     }
 
     pub fn children(&self) -> &[Node] {

@@ -22,7 +22,13 @@ fn label(n: &Node, sc: &Scenario) -> String {
     match n {
         Node::Condition(l) if l.is_empty() => "Condition True".into(),
         Node::Condition(l) => {
-            format!("Condition {}", l.iter().map(|&x| sc.literal_name(x)).collect::<Vec<_>>().join(" & "))
+            format!(
+                "Condition {}",
+                l.iter()
+                    .map(|&x| sc.literal_name(x))
+                    .collect::<Vec<_>>()
+                    .join(" & ")
+            )
         }
         Node::Action(a) => {
             let a = &sc.actions[*a as usize];
@@ -41,7 +47,11 @@ fn line(n: &Node, sc: &Scenario, first: &str, rest: &str, out: &mut String) {
     let kids = n.children();
     for (i, c) in kids.iter().enumerate() {
         let last = i + 1 == kids.len();
-        let (f, r) = if last { ("└─ ", "   ") } else { ("├─ ", "│  ") };
+        let (f, r) = if last {
+            ("└─ ", "   ")
+        } else {
+            ("├─ ", "│  ")
+        };
         line(c, sc, &format!("{rest}{f}"), &format!("{rest}{r}"), out);
     }
 }
@@ -50,26 +60,50 @@ fn line(n: &Node, sc: &Scenario, first: &str, rest: &str, out: &mut String) {
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum JsonNode {
-    Condition { literals: Vec<String> },
-    Action { name: String, cost: u64 },
-    Sequence { children: Vec<JsonNode>, #[serde(skip_serializing_if = "Option::is_none", default)] cost: Option<u64> },
-    Fallback { children: Vec<JsonNode>, #[serde(skip_serializing_if = "Option::is_none", default)] cost: Option<u64> },
-    Inverter { child: Box<JsonNode> },
+    Condition {
+        literals: Vec<String>,
+    },
+    Action {
+        name: String,
+        cost: u64,
+    },
+    Sequence {
+        children: Vec<JsonNode>,
+        #[serde(skip_serializing_if = "Option::is_none", default)]
+        cost: Option<u64>,
+    },
+    Fallback {
+        children: Vec<JsonNode>,
+        #[serde(skip_serializing_if = "Option::is_none", default)]
+        cost: Option<u64>,
+    },
+    Inverter {
+        child: Box<JsonNode>,
+    },
 }
 
 pub fn to_json(n: &Node, sc: &Scenario) -> JsonNode {
     match n {
-        Node::Condition(l) => JsonNode::Condition { literals: l.iter().map(|&x| sc.literal_name(x)).collect() },
+        Node::Condition(l) => JsonNode::Condition {
+            literals: l.iter().map(|&x| sc.literal_name(x)).collect(),
+        },
         Node::Action(a) => {
             let a = &sc.actions[*a as usize];
-            JsonNode::Action { name: a.name.clone(), cost: a.cost }
+            JsonNode::Action {
+                name: a.name.clone(),
+                cost: a.cost,
+            }
         }
-        Node::Sequence { children, cost } => {
-            JsonNode::Sequence { children: children.iter().map(|c| to_json(c, sc)).collect(), cost: *cost }
-        }
-        Node::Fallback { children, cost } => {
-            JsonNode::Fallback { children: children.iter().map(|c| to_json(c, sc)).collect(), cost: *cost }
-        }
-        Node::Inverter(c) => JsonNode::Inverter { child: Box::new(to_json(c, sc)) },
+        Node::Sequence { children, cost } => JsonNode::Sequence {
+            children: children.iter().map(|c| to_json(c, sc)).collect(),
+            cost: *cost,
+        },
+        Node::Fallback { children, cost } => JsonNode::Fallback {
+            children: children.iter().map(|c| to_json(c, sc)).collect(),
+            cost: *cost,
+        },
+        Node::Inverter(c) => JsonNode::Inverter {
+            child: Box::new(to_json(c, sc)),
+        },
     }
 }

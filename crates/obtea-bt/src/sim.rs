@@ -16,7 +16,13 @@ pub struct SymbolicWorld<'s> {
 
 impl<'s> SymbolicWorld<'s> {
     pub fn new(scenario: &'s Scenario, state: State) -> Self {
-        SymbolicWorld { scenario, state, executed: Vec::new(), cost: 0, inapplicable: None }
+        SymbolicWorld {
+            scenario,
+            state,
+            executed: Vec::new(),
+            cost: 0,
+            inapplicable: None,
+        }
     }
 }
 
@@ -56,7 +62,12 @@ pub struct SimulationResult {
 }
 
 /// Runs the tree from `state` until it returns Success or Failure, or `max_steps` actions ran.
-pub fn simulate(root: &Node, scenario: &Scenario, state: State, max_steps: usize) -> SimulationResult {
+pub fn simulate(
+    root: &Node,
+    scenario: &Scenario,
+    state: State,
+    max_steps: usize,
+) -> SimulationResult {
     let mut world = SymbolicWorld::new(scenario, state);
     let mut counters = TickCounters::default();
     let outcome = loop {

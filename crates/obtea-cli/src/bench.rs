@@ -2,13 +2,15 @@
 //! compaction-depth ablation on a scenario and a goal set).
 
 use crate::exit::{CliError, Code};
+use crate::progress::Progress;
 use crate::CliResult;
 use clap::{Args, Subcommand, ValueEnum};
 use obtea_bt::simulate;
 use obtea_planner::{plan, Algorithm, PlannerConfig};
-use obtea_random::experiment::{paper_condition_ticks, run_problem, ExperimentConfig, ProblemResult, SettingSummary};
+use obtea_random::experiment::{
+    paper_condition_ticks, run_problem, ExperimentConfig, ProblemResult, SettingSummary,
+};
 use obtea_random::{generate, problem_seed, RandomSetting};
-use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -100,35 +102,6 @@ pub fn run_bench(a: BenchArgs) -> CliResult {
     }
 }
 
-/// `\r[#####     ] 412/1000` on stderr, at most every 100 ms, only when stderr is a terminal.
-pub(crate) struct Progress {
-    label: String,
-    total: usize,
-    last: Option<Instant>,
-    on: bool,
-}
-
-impl Progress {
-    pub(crate) fn new(label: String, total: usize, quiet: bool) -> Self {
-        Progress { label, total, last: None, on: !quiet && std::io::stderr().is_terminal() }
-    }
-    pub(crate) fn update(&mut self, done: usize) {
-        if !self.on || self.last.is_some_and(|t| t.elapsed().as_millis() < 100 && done < self.total) {
-            return;
-        }
-        self.last = Some(Instant::now());
-        let w = 30;
-        let filled = (done * w).checked_div(self.total).unwrap_or(w).min(w);
-        let _ = write!(std::io::stderr(), "\r{} [{}{}] {done}/{}", self.label, "#".repeat(filled), " ".repeat(w - filled), self.total);
-        let _ = std::io::stderr().flush();
-    }
-    pub(crate) fn finish(&mut self) {
-        if self.on {
-            let _ = write!(std::io::stderr(), "\r{}\r", " ".repeat(self.label.len() + 50));
-        }
-    }
-}
-
 pub(crate) fn internal(e: impl std::fmt::Display) -> CliError {
     CliError::new(Code::Internal, e.to_string())
 }
@@ -141,14 +114,24 @@ pub(crate) struct Table {
 
 impl Table {
     pub(crate) fn markdown(&self) -> String {
-        let mut s = format!("| {} |\n|{}\n", self.header.join(" | "), "---|".repeat(self.header.len()));
+        let mut s = format!(
+            "| {} |\n|{}\n",
+            self.header.join(" | "),
+            "---|".repeat(self.header.len())
+        );
         for r in &self.rows {
             s.push_str(&format!("| {} |\n", r.join(" | ")));
         }
         s
     }
     fn csv(&self) -> String {
-        let q = |c: &String| if c.contains(',') || c.contains('"') { format!("\"{}\"", c.replace('"', "\"\"")) } else { c.clone() };
+        let q = |c: &String| {
+            if c.contains(',') || c.contains('"') {
+                format!("\"{}\"", c.replace('"', "\"\""))
+            } else {
+                c.clone()
+            }
+        };
         let mut s = self.header.iter().map(q).collect::<Vec<_>>().join(",") + "\n";
         for r in &self.rows {
             s.push_str(&(r.iter().map(q).collect::<Vec<_>>().join(",") + "\n"));
@@ -157,15 +140,26 @@ impl Table {
     }
 }
 
-pub(crate) fn write_outputs(outs: &[PathBuf], table: &Table, json: &serde_json::Value) -> CliResult {
+pub(crate) fn write_outputs(
+    outs: &[PathBuf],
+    table: &Table,
+    json: &serde_json::Value,
+) -> CliResult {
     for p in outs {
         let text = match p.extension().and_then(|e| e.to_str()) {
             Some("csv") => table.csv(),
             Some("json") => serde_json::to_string_pretty(json).map_err(internal)? + "\n",
             Some("md") => table.markdown(),
-            _ => return Err(CliError::new(Code::Usage, format!("--out {}: use a .csv, .json or .md file name", p.display()))),
+            _ => {
+                return Err(CliError::new(
+                    Code::Usage,
+                    format!("--out {}: use a .csv, .json or .md file name", p.display()),
+                ))
+            }
         };
-        std::fs::write(p, text).map_err(|e| CliError::new(Code::Internal, format!("cannot write {}: {e}", p.display())))?;
+        std::fs::write(p, text).map_err(|e| {
+            CliError::new(Code::Internal, format!("cannot write {}: {e}", p.display()))
+        })?;
     }
     Ok(())
 }
@@ -176,8 +170,14 @@ fn f1(x: f64) -> String {
 
 pub(crate) fn check_out_names(outs: &[PathBuf]) -> CliResult {
     for p in outs {
-        if !matches!(p.extension().and_then(|e| e.to_str()), Some("csv" | "json" | "md")) {
-            return Err(CliError::new(Code::Usage, format!("--out {}: use a .csv, .json or .md file name", p.display())));
+        if !matches!(
+            p.extension().and_then(|e| e.to_str()),
+            Some("csv" | "json" | "md")
+        ) {
+            return Err(CliError::new(
+                Code::Usage,
+                format!("--out {}: use a .csv, .json or .md file name", p.display()),
+            ));
         }
     }
     Ok(())
@@ -196,9 +196,14 @@ pub fn run_random(a: RandomArgs) -> CliResult {
         }],
     };
     for s in &settings {
-        s.validate().map_err(|e| CliError::new(Code::Usage, format!("setting {s}: {e}")))?;
+        s.validate()
+            .map_err(|e| CliError::new(Code::Usage, format!("setting {s}: {e}")))?;
     }
-    let cfg = ExperimentConfig { compaction_depth: a.compaction_depth, forward_max_expanded: a.exact_limit, ..Default::default() };
+    let cfg = ExperimentConfig {
+        compaction_depth: a.compaction_depth,
+        forward_max_expanded: a.exact_limit,
+        ..Default::default()
+    };
     let mut summaries = Vec::new();
     let mut violations: Vec<String> = Vec::new();
     for s in &settings {
@@ -212,13 +217,20 @@ pub fn run_random(a: RandomArgs) -> CliResult {
             gen_time += t.elapsed().as_secs_f64();
             let r = run_problem(&p, &cfg);
             for v in &r.violations {
-                violations.push(format!("setting {s}, problem {i} (seed {:#x}): {v}", r.seed));
+                violations.push(format!(
+                    "setting {s}, problem {i} (seed {:#x}): {v}",
+                    r.seed
+                ));
             }
             results.push(r);
         }
         progress.update(a.problems);
         progress.finish();
-        summaries.push(SettingSummary::from_results(s, &results, gen_time * 1e3 / a.problems.max(1) as f64));
+        summaries.push(SettingSummary::from_results(
+            s,
+            &results,
+            gen_time * 1e3 / a.problems.max(1) as f64,
+        ));
     }
     let table = random_table(&summaries, cfg.forward_max_expanded > 0);
     print!("{}", table.markdown());
@@ -237,42 +249,80 @@ node ticked during execution (the authors' measure). Optimal: executed cost = ex
         for v in violations.iter().take(20) {
             eprintln!("violation: {v}");
         }
-        return Err(CliError::new(Code::SimulationFailed, format!("{} property violation(s); see above", violations.len())));
+        return Err(CliError::new(
+            Code::SimulationFailed,
+            format!("{} property violation(s); see above", violations.len()),
+        ));
     }
     Ok(())
 }
 
 fn random_table(sums: &[SettingSummary], exact: bool) -> Table {
     let header = [
-        "(|O|,|Pc|,|Pa|,MAC)", "problems", "literals", "states", "actions",
-        "cost BL", "cost OBTEA", "ticks BL", "ticks OBTEA", "ticks OBTEA-NC",
-        "time BL (ms)", "time OBTEA (ms)", "optimal BL", "optimal OBTEA", "exact gave up",
+        "(|O|,|Pc|,|Pa|,MAC)",
+        "problems",
+        "literals",
+        "states",
+        "actions",
+        "cost BL",
+        "cost OBTEA",
+        "ticks BL",
+        "ticks OBTEA",
+        "ticks OBTEA-NC",
+        "time BL (ms)",
+        "time OBTEA (ms)",
+        "optimal BL",
+        "optimal OBTEA",
+        "exact gave up",
     ];
     let rows = sums
         .iter()
         .map(|s| {
             let opt = |k: usize| if exact { k.to_string() } else { "-".into() };
             vec![
-                format!("{}", s.setting), s.problems.to_string(), f1(s.literals), f1(s.states), f1(s.actions),
-                f1(s.cost_baseline), f1(s.cost_obtea), f1(s.ticks_baseline), f1(s.ticks_obtea), f1(s.ticks_obtea_nc),
-                format!("{:.3}", s.time_ms_baseline), format!("{:.3}", s.time_ms_obtea),
-                opt(s.optimal_baseline), opt(s.optimal_obtea), opt(s.forward_gave_up),
+                format!("{}", s.setting),
+                s.problems.to_string(),
+                f1(s.literals),
+                f1(s.states),
+                f1(s.actions),
+                f1(s.cost_baseline),
+                f1(s.cost_obtea),
+                f1(s.ticks_baseline),
+                f1(s.ticks_obtea),
+                f1(s.ticks_obtea_nc),
+                format!("{:.3}", s.time_ms_baseline),
+                format!("{:.3}", s.time_ms_obtea),
+                opt(s.optimal_baseline),
+                opt(s.optimal_obtea),
+                opt(s.forward_gave_up),
             ]
         })
         .collect();
-    Table { header: header.iter().map(|h| h.to_string()).collect(), rows }
+    Table {
+        header: header.iter().map(|h| h.to_string()).collect(),
+        rows,
+    }
 }
 
 /// Goals from a BTPG processed-data file, or one formula per line (`#` starts a comment).
 fn read_goals(path: &Path) -> CliResult<Vec<String>> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::new(Code::InvalidInput, format!("cannot read {}: {e}", path.display())))?;
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        CliError::new(
+            Code::InvalidInput,
+            format!("cannot read {}: {e}", path.display()),
+        )
+    })?;
     if text.contains("Goals:") {
         let items = obtea_scenario::datasets::parse_btpg_goals(&text)
             .map_err(|e| CliError::new(Code::InvalidInput, format!("{}: {e}", path.display())))?;
         return Ok(items.into_iter().map(|g| g.goal).collect());
     }
-    Ok(text.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with('#')).map(String::from).collect())
+    Ok(text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+        .map(String::from)
+        .collect())
 }
 
 #[derive(Default, Clone, serde::Serialize)]
@@ -295,7 +345,12 @@ pub fn run_compaction(a: CompactionArgs) -> CliResult {
     let mut goals = Vec::new();
     let mut skipped = 0;
     for (i, t) in texts.iter().enumerate() {
-        match crate::plan::parse_goal(&sc, t, &format!("{}: goal {}", a.goals.display(), i + 1), obtea_logic::DEFAULT_MAX_DNF_TERMS) {
+        match crate::plan::parse_goal(
+            &sc,
+            t,
+            &format!("{}: goal {}", a.goals.display(), i + 1),
+            obtea_logic::DEFAULT_MAX_DNF_TERMS,
+        ) {
             Ok(g) => goals.push(g),
             Err(e) => {
                 skipped += 1;
@@ -306,18 +361,30 @@ pub fn run_compaction(a: CompactionArgs) -> CliResult {
         }
     }
     if goals.is_empty() {
-        return Err(CliError::new(Code::InvalidInput, format!("{}: no usable goal", a.goals.display())));
+        return Err(CliError::new(
+            Code::InvalidInput,
+            format!("{}: no usable goal", a.goals.display()),
+        ));
     }
     let mut rows: Vec<DepthRow> = Vec::new();
     // Per goal, the cost at depth 0: compaction must not change it.
     let mut base_cost: Vec<Option<u64>> = vec![None; goals.len()];
     let mut cost_changes = 0;
-    let mut progress = Progress::new("compaction".into(), (a.max_depth + 1) * goals.len(), a.quiet);
+    let mut progress = Progress::new("compaction", (a.max_depth + 1) * goals.len(), a.quiet);
     for depth in 0..=a.max_depth {
-        let mut row = DepthRow { depth, ..Default::default() };
+        let mut row = DepthRow {
+            depth,
+            ..Default::default()
+        };
         for (gi, g) in goals.iter().enumerate() {
             progress.update(depth * goals.len() + gi);
-            let cfg = PlannerConfig { algorithm: Algorithm::Obtea, compaction_depth: depth, max_expanded: Some(a.max_expanded), timeout: None, ..Default::default() };
+            let cfg = PlannerConfig {
+                algorithm: Algorithm::Obtea,
+                compaction_depth: depth,
+                max_expanded: Some(a.max_expanded),
+                timeout: None,
+                ..Default::default()
+            };
             let subgoals = g.subgoals(sc.n_atoms());
             let Ok(r) = plan(&sc, &subgoals, &sc.initial_state, &cfg) else {
                 row.failures += 1;
@@ -344,23 +411,47 @@ pub fn run_compaction(a: CompactionArgs) -> CliResult {
             row.time_ms += r.time.as_secs_f64() * 1e3;
         }
         let n = row.goals.max(1) as f64;
-        for x in [&mut row.paper_condition_ticks, &mut row.condition_ticks, &mut row.condition_node_ticks, &mut row.cost, &mut row.tree_nodes, &mut row.time_ms] {
+        for x in [
+            &mut row.paper_condition_ticks,
+            &mut row.condition_ticks,
+            &mut row.condition_node_ticks,
+            &mut row.cost,
+            &mut row.tree_nodes,
+            &mut row.time_ms,
+        ] {
             *x /= n;
         }
         rows.push(row);
     }
     progress.finish();
     let table = Table {
-        header: ["depth", "goals", "cond. ticks (paper)", "literals evaluated", "cond. nodes ticked", "cost", "tree nodes", "time (ms)", "failed"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect(),
+        header: [
+            "depth",
+            "goals",
+            "cond. ticks (paper)",
+            "literals evaluated",
+            "cond. nodes ticked",
+            "cost",
+            "tree nodes",
+            "time (ms)",
+            "failed",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
         rows: rows
             .iter()
             .map(|r| {
                 vec![
-                    r.depth.to_string(), r.goals.to_string(), f1(r.paper_condition_ticks), f1(r.condition_ticks),
-                    f1(r.condition_node_ticks), f1(r.cost), f1(r.tree_nodes), format!("{:.3}", r.time_ms), r.failures.to_string(),
+                    r.depth.to_string(),
+                    r.goals.to_string(),
+                    f1(r.paper_condition_ticks),
+                    f1(r.condition_ticks),
+                    f1(r.condition_node_ticks),
+                    f1(r.cost),
+                    f1(r.tree_nodes),
+                    format!("{:.3}", r.time_ms),
+                    r.failures.to_string(),
                 ]
             })
             .collect(),
@@ -378,7 +469,10 @@ Cost changed with depth on {cost_changes} goal-depth pair(s).",
     });
     write_outputs(&a.out, &table, &json)?;
     if cost_changes > 0 {
-        return Err(CliError::new(Code::SimulationFailed, format!("compaction changed the executed cost on {cost_changes} goal-depth pair(s)")));
+        return Err(CliError::new(
+            Code::SimulationFailed,
+            format!("compaction changed the executed cost on {cost_changes} goal-depth pair(s)"),
+        ));
     }
     Ok(())
 }

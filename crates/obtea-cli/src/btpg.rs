@@ -1,9 +1,10 @@
 //! `obtea bench btpg` (per-goal-set planning statistics on the BTPG benchmark files) and
 //! `obtea plan --goals FILE` (many goals planned across cores).
 
-use crate::bench::{check_out_names, write_outputs, Progress, Table};
+use crate::bench::{check_out_names, write_outputs, Table};
 use crate::exit::{CliError, Code};
 use crate::plan::{goal_error_message, load};
+use crate::progress::Progress;
 use crate::CliResult;
 use clap::Args;
 use obtea_bt::simulate;
@@ -187,7 +188,7 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
         ));
     }
     let total: usize = sets.iter().map(|(_, g)| g.len()).sum::<usize>() * a.planners.len();
-    let mut progress = Progress::new("planning".into(), total, a.quiet);
+    let mut progress = Progress::new("planning", total, a.quiet);
     let mut done = 0;
     let mut table = Table {
         header: [

@@ -16,6 +16,10 @@ pub enum Code {
     LimitReached = 5,
     /// A planned tree failed in simulation (a planner bug; please report it).
     SimulationFailed = 6,
+    /// The LLM server could not be reached or failed (refused, timeout, HTTP errors) after retries.
+    LlmUnavailable = 7,
+    /// The LLM gave no valid goal within the feedback rounds.
+    NoValidGoal = 8,
 }
 
 /// An error the binary reports: message (possibly several lines) and exit code.
@@ -27,7 +31,10 @@ pub struct CliError {
 
 impl CliError {
     pub fn new(code: Code, message: impl Into<String>) -> Self {
-        CliError { code, message: message.into() }
+        CliError {
+            code,
+            message: message.into(),
+        }
     }
 }
 

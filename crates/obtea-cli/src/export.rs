@@ -11,7 +11,10 @@ use std::path::{Path, PathBuf};
 
 /// Whether `format` is one of the tree exports handled here.
 pub fn is_tree_export(format: Format) -> bool {
-    matches!(format, Format::Btcpp | Format::PyTrees | Format::Dot | Format::Svg | Format::TreeJson)
+    matches!(
+        format,
+        Format::Btcpp | Format::PyTrees | Format::Dot | Format::Svg | Format::TreeJson
+    )
 }
 
 /// The exported text of `tree` in `format` (one of [`is_tree_export`]).
@@ -28,14 +31,24 @@ pub fn render_tree(format: Format, tree: &Node, sc: &Scenario) -> CliResult<Stri
             CliError::new(code, e.to_string())
         })?,
         Format::TreeJson => obtea_export::to_json_string(tree, sc),
-        other => return Err(CliError::new(Code::Internal, format!("format {other:?} is not a tree export"))),
+        other => {
+            return Err(CliError::new(
+                Code::Internal,
+                format!("format {other:?} is not a tree export"),
+            ))
+        }
     })
 }
 
 /// A scenario read from PDDL, with the problem's goal as obtea goal text.
 pub fn load_pddl(domain: &Path, problem: &Path) -> CliResult<(Scenario, obtea_logic::Formula)> {
     let read = |p: &Path| {
-        std::fs::read_to_string(p).map_err(|e| CliError::new(Code::InvalidInput, format!("cannot read {}: {e}", p.display())))
+        std::fs::read_to_string(p).map_err(|e| {
+            CliError::new(
+                Code::InvalidInput,
+                format!("cannot read {}: {e}", p.display()),
+            )
+        })
     };
     let (dt, pt) = (read(domain)?, read(problem)?);
     let d = obtea_pddl::parse_domain(&domain.display().to_string(), &dt).map_err(pddl_err)?;
@@ -65,9 +78,18 @@ pub fn run_export_pddl(a: ExportPddlArgs) -> CliResult {
     let sc = crate::plan::load(&a.scenario)?;
     let (text, source) = match (&a.goal, &sc.default_goal) {
         (Some(g), _) => (g.clone(), "--goal".to_string()),
-        (None, Some(g)) => (g.clone(), format!("{} [goal] default", a.scenario.display())),
+        (None, Some(g)) => (
+            g.clone(),
+            format!("{} [goal] default", a.scenario.display()),
+        ),
         (None, None) => {
-            return Err(CliError::new(Code::InvalidInput, format!("no goal: pass --goal, or give {} a [goal] default", a.scenario.display())))
+            return Err(CliError::new(
+                Code::InvalidInput,
+                format!(
+                    "no goal: pass --goal, or give {} a [goal] default",
+                    a.scenario.display()
+                ),
+            ))
         }
     };
     let goal = crate::plan::parse_goal(&sc, &text, &source, obtea_logic::DEFAULT_MAX_DNF_TERMS)?;
@@ -75,11 +97,18 @@ pub fn run_export_pddl(a: ExportPddlArgs) -> CliResult {
     match &a.out_dir {
         None => print!("{domain}\n{problem}"),
         Some(dir) => {
-            std::fs::create_dir_all(dir).map_err(|e| CliError::new(Code::Internal, format!("cannot create {}: {e}", dir.display())))?;
+            std::fs::create_dir_all(dir).map_err(|e| {
+                CliError::new(
+                    Code::Internal,
+                    format!("cannot create {}: {e}", dir.display()),
+                )
+            })?;
             let stem = obtea_export::bt_ident(&sc.name);
             for (kind, body) in [("domain", &domain), ("problem", &problem)] {
                 let p = dir.join(format!("{stem}-{kind}.pddl"));
-                std::fs::write(&p, body).map_err(|e| CliError::new(Code::Internal, format!("cannot write {}: {e}", p.display())))?;
+                std::fs::write(&p, body).map_err(|e| {
+                    CliError::new(Code::Internal, format!("cannot write {}: {e}", p.display()))
+                })?;
                 eprintln!("wrote {}", p.display());
             }
         }

@@ -1,17 +1,27 @@
 //! `obtea`: check scenarios, plan optimal reactive behavior trees, simulate them.
 
+mod bench;
+mod btpg;
 mod exit;
+mod export;
+mod llm;
 mod plan;
+mod progress;
 
 use clap::{Parser, Subcommand};
 use exit::{CliError, Code};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "obtea", version, about = "Optimal, reactive behavior trees from goal formulas (OBTEA)",
+#[command(
+    name = "obtea",
+    version,
+    about = "Optimal, reactive behavior trees from goal formulas (OBTEA)",
     long_about = "Plans behavior trees that reach a goal at minimal cost and stay reactive, by OBTEA \
 (Chen, Cai et al., IJCAI 2024).\n\nExit codes: 0 ok, 1 internal error, 2 bad command line, 3 invalid input \
-(scenario, goal, file), 4 goal unreachable, 5 limit reached, 6 simulation failed.")]
+(scenario, goal, file), 4 goal unreachable, 5 limit reached, 6 simulation failed, 7 LLM server unreachable or failing, 8 no valid goal \
+from the LLM within the feedback rounds."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -23,6 +33,14 @@ enum Command {
     Plan(plan::PlanArgs),
     /// Validate a scenario file and summarise it.
     Check(plan::CheckArgs),
+    /// Benchmarks: the paper's random-problem table, the compaction-depth ablation.
+    Bench(bench::BenchArgs),
+    /// Write a scenario and goal as a PDDL domain and problem.
+    ExportPddl(export::ExportPddlArgs),
+    /// Turn a natural-language instruction into a checked goal formula with an LLM.
+    Interpret(llm::InterpretArgs),
+    /// Evaluate the LLM stage on instruction→goal datasets (GA/IA as in the paper, strict IA, end-to-end).
+    EvalLlm(llm::EvalLlmArgs),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +55,10 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Plan(a) => plan::run_plan(a),
         Command::Check(a) => plan::run_check(a),
+        Command::Bench(a) => bench::run_bench(a),
+        Command::ExportPddl(a) => export::run_export_pddl(a),
+        Command::Interpret(a) => llm::run_interpret(a),
+        Command::EvalLlm(a) => llm::run_eval_llm(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

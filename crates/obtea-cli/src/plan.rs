@@ -14,17 +14,45 @@ use std::time::Duration;
 pub enum Format {
     Text,
     Json,
+    /// BehaviorTree.CPP v4 XML (plan only).
+    Btcpp,
+    /// A py_trees Python module with `create_root()` (plan only).
+    #[value(name = "py_trees", alias = "py-trees")]
+    PyTrees,
+    /// Graphviz dot (plan only).
+    Dot,
+    /// SVG drawn by Graphviz `dot`, which must be on PATH (plan only).
+    Svg,
+    /// The versioned `obtea-tree` JSON document, importable again (plan only).
+    TreeJson,
 }
 
 #[derive(Args)]
 pub struct PlanArgs {
-    /// Scenario file (TOML; see docs/scenario-format.md).
-    pub scenario: PathBuf,
+    /// Scenario file (TOML; see docs/scenario-format.md). Omit it with --domain/--problem.
+    #[arg(required_unless_present = "domain", conflicts_with = "domain")]
+    pub scenario: Option<PathBuf>,
+    /// PDDL domain file (STRIPS, :typing, :negative-preconditions, :action-costs); needs --problem.
+    #[arg(long, requires = "problem", value_name = "FILE")]
+    pub domain: Option<PathBuf>,
+    /// PDDL problem file; its :goal is the goal unless --goal is given.
+    #[arg(long, requires = "domain", value_name = "FILE")]
+    pub problem: Option<PathBuf>,
     /// Goal formula, e.g. "On(Coffee,Table3) & ~Active(AC)" or the dataset form "On_Coffee_Table3".
     /// Defaults to the scenario's [goal] default.
     #[arg(long, short)]
     pub goal: Option<String>,
-    /// Planner: obtea (optimal) or bt-expansion (the AAAI 2021 baseline).
+    /// Natural-language instruction, turned into a checked goal by an LLM (see `obtea interpret`).
+    #[arg(long, conflicts_with = "goal")]
+    pub instruction: Option<String>,
+    /// Plan every goal of FILE across all cores (BTPG `Goals:` entries, or one formula per
+    /// line); prints one line per goal (JSON lines with --format json).
+    #[arg(long = "goals", value_name = "FILE", conflicts_with_all = ["goal", "instruction", "simulate"])]
+    pub goals_file: Option<PathBuf>,
+    #[command(flatten)]
+    pub llm: crate::llm::LlmGoalArgs,
+    /// Planner: obtea (optimal), obtea-astar (optimal, h_max-guided: fewer expansions) or
+    /// bt-expansion (the AAAI 2021 baseline: sound, not optimal).
     #[arg(long, default_value_t = Algorithm::Obtea, value_parser = parse_algorithm)]
     pub planner: Algorithm,
     /// Maximum successive merges when compacting shared conditions (0 = no compaction).
@@ -36,6 +64,9 @@ pub struct PlanArgs {
     /// Stop with "limit reached" after this many seconds.
     #[arg(long, value_name = "SECONDS")]
     pub timeout: Option<f64>,
+    /// Stop with "limit reached" when one sub-goal's search holds more than this many MiB.
+    #[arg(long = "max-memory", value_name = "MIB", default_value_t = obtea_planner::DEFAULT_MAX_MEMORY >> 20)]
+    pub max_memory_mib: usize,
     /// Refuse goals whose DNF has more terms than this.
     #[arg(long, default_value_t = obtea_logic::DEFAULT_MAX_DNF_TERMS)]
     pub max_dnf_terms: usize,
@@ -69,13 +100,20 @@ pub fn load(path: &PathBuf) -> CliResult<Scenario> {
 pub fn goal_error_message(source: &str, text: &str, e: &GoalError) -> String {
     let mut m = match e {
         GoalError::Syntax(_) => format!("invalid goal formula ({source})"),
-        GoalError::Semantic(_) => format!("goal names things the scenario does not have ({source})"),
+        GoalError::Semantic(_) => {
+            format!("goal names things the scenario does not have ({source})")
+        }
         _ => format!("unusable goal ({source})"),
     };
     match e {
         GoalError::Syntax(_) | GoalError::Semantic(_) => {
             for issue in e.issues() {
-                m.push_str(&format!("\n  {source}:1:{}: {}\n    {text}\n    {}^", issue.column, issue.message, " ".repeat(issue.column - 1)));
+                m.push_str(&format!(
+                    "\n  {source}:1:{}: {}\n    {text}\n    {}^",
+                    issue.column,
+                    issue.message,
+                    " ".repeat(issue.column - 1)
+                ));
             }
         }
         other => m.push_str(&format!(": {other}")),
@@ -89,25 +127,82 @@ pub fn parse_goal(sc: &Scenario, text: &str, source: &str, max_terms: usize) -> 
 }
 
 pub fn run_plan(a: PlanArgs) -> CliResult {
-    let sc = load(&a.scenario)?;
-    let (text, source) = match (&a.goal, &sc.default_goal) {
-        (Some(g), _) => (g.clone(), "--goal".to_string()),
-        (None, Some(g)) => (g.clone(), format!("{} [goal] default", a.scenario.display())),
-        (None, None) => {
-            return Err(CliError::new(Code::InvalidInput, format!("no goal: pass --goal, or give {} a [goal] default", a.scenario.display())))
+    let (sc, pddl_goal) = match (&a.scenario, &a.domain, &a.problem) {
+        (_, Some(d), Some(p)) => {
+            let (sc, g) = crate::export::load_pddl(d, p)?;
+            (sc, Some((g, p.display().to_string())))
+        }
+        (Some(s), _, _) => (load(s)?, None),
+        _ => {
+            return Err(CliError::new(
+                Code::Usage,
+                "give a scenario file, or --domain and --problem",
+            ))
         }
     };
-    let goal = parse_goal(&sc, &text, &source, a.max_dnf_terms)?;
+    let scenario_name = a
+        .scenario
+        .as_ref()
+        .map_or_else(|| sc.name.clone(), |s| s.display().to_string());
     let timeout = match a.timeout {
-        Some(t) if !(t.is_finite() && t >= 0.0) => return Err(CliError::new(Code::Usage, format!("--timeout must be a non-negative number of seconds, not {t}"))),
+        Some(t) if !(t.is_finite() && t >= 0.0) => {
+            return Err(CliError::new(
+                Code::Usage,
+                format!("--timeout must be a non-negative number of seconds, not {t}"),
+            ))
+        }
         t => t.map(Duration::from_secs_f64),
     };
-    let cfg = PlannerConfig { algorithm: a.planner, compaction_depth: a.compaction_depth, max_expanded: Some(a.max_expanded), timeout };
+    let cfg = PlannerConfig {
+        algorithm: a.planner,
+        compaction_depth: a.compaction_depth,
+        max_expanded: Some(a.max_expanded),
+        timeout,
+        max_memory: Some(a.max_memory_mib.saturating_mul(1 << 20)),
+    };
+    if let Some(file) = &a.goals_file {
+        return crate::btpg::run_plan_batch(&sc, file, &cfg, a.format == Format::Json);
+    }
+    let goal = match (&a.goal, pddl_goal, &sc.default_goal) {
+        _ if a.instruction.is_some() => crate::llm::goal_from_instruction(
+            &sc,
+            a.instruction.as_deref().unwrap_or_default(),
+            &a.llm,
+        )?,
+        (Some(g), _, _) => parse_goal(&sc, g, "--goal", a.max_dnf_terms)?,
+        (None, Some((f, file)), _) => {
+            let text = f.to_string();
+            sc.goal_from_formula(&text, f, a.max_dnf_terms)
+                .map_err(|e| {
+                    CliError::new(
+                        Code::InvalidInput,
+                        goal_error_message(&format!("{file} :goal"), &text, &e),
+                    )
+                })?
+        }
+        (None, None, Some(g)) => parse_goal(
+            &sc,
+            g,
+            &format!("{scenario_name} [goal] default"),
+            a.max_dnf_terms,
+        )?,
+        (None, None, None) => {
+            return Err(CliError::new(
+                Code::InvalidInput,
+                format!("no goal: pass --goal, or give {scenario_name} a [goal] default"),
+            ))
+        }
+    };
     let subgoals = goal.subgoals(sc.n_atoms());
     let result = plan(&sc, &subgoals, &sc.initial_state, &cfg)?;
-    let sim = a.simulate.then(|| simulate(&result.tree, &sc, sc.initial_state.clone(), a.max_steps));
+    let sim = a
+        .simulate
+        .then(|| simulate(&result.tree, &sc, sc.initial_state.clone(), a.max_steps));
     let counts = result.tree.counts();
     match a.format {
+        f if crate::export::is_tree_export(f) => {
+            print!("{}", crate::export::render_tree(f, &result.tree, &sc)?);
+        }
         Format::Json => {
             let subgoals: Vec<_> = result
                 .subgoals
@@ -129,20 +224,38 @@ pub fn run_plan(a: PlanArgs) -> CliResult {
                     "cost": s.cost, "ticks": s.counters.ticks, "condition_ticks": s.counters.condition_ticks,
                     "condition_node_ticks": s.counters.condition_node_ticks});
             }
-            println!("{}", serde_json::to_string_pretty(&out).map_err(|e| CliError::new(Code::Internal, e.to_string()))?);
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&out)
+                    .map_err(|e| CliError::new(Code::Internal, e.to_string()))?
+            );
         }
-        Format::Text => {
-            println!("Scenario {}: {} ground actions, {} atoms", sc.name, sc.actions.len(), sc.n_atoms());
+        _ => {
+            println!(
+                "Scenario {}: {} ground actions, {} atoms",
+                sc.name,
+                sc.actions.len(),
+                sc.n_atoms()
+            );
             println!("Goal: {}", goal.formula);
-            println!("Planner: {} (compaction depth {})", a.planner, a.compaction_depth);
+            println!(
+                "Planner: {} (compaction depth {})",
+                a.planner, a.compaction_depth
+            );
             for s in &result.subgoals {
                 let what = match s.status {
                     SubgoalStatus::AlreadyTrue => "already true".to_string(),
                     SubgoalStatus::Planned => format!("cost {}", s.cost.unwrap_or(0)),
                     SubgoalStatus::Unreachable => "UNREACHABLE from the initial state".to_string(),
                 };
-                println!("  sub-goal {}: {}  —  {what}; {} expanded, {} explored, {:.3} ms",
-                    s.index + 1, sc.condition_text(&s.goal), s.expanded, s.explored, s.time.as_secs_f64() * 1e3);
+                println!(
+                    "  sub-goal {}: {}  —  {what}; {} expanded, {} explored, {:.3} ms",
+                    s.index + 1,
+                    sc.condition_text(&s.goal),
+                    s.expanded,
+                    s.explored,
+                    s.time.as_secs_f64() * 1e3
+                );
             }
             println!("Tree: cost {}, {} nodes ({} conditions, {} actions), depth {}, planned in {:.3} ms",
                 result.cost, counts.nodes, counts.conditions, counts.actions, counts.depth, result.time.as_secs_f64() * 1e3);
@@ -161,7 +274,13 @@ pub fn run_plan(a: PlanArgs) -> CliResult {
     if let Some(s) = sim {
         let reached = goal.dnf.eval(|&x| s.final_state.contains(x));
         if s.outcome != SimOutcome::Success || !reached {
-            return Err(CliError::new(Code::SimulationFailed, format!("the tree did not reach the goal in simulation ({:?})", s.outcome)));
+            return Err(CliError::new(
+                Code::SimulationFailed,
+                format!(
+                    "the tree did not reach the goal in simulation ({:?})",
+                    s.outcome
+                ),
+            ));
         }
     }
     Ok(())
@@ -169,8 +288,20 @@ pub fn run_plan(a: PlanArgs) -> CliResult {
 
 pub fn run_check(a: CheckArgs) -> CliResult {
     let sc = load(&a.scenario)?;
-    let per_schema: Vec<usize> = (0..sc.schemas.len()).map(|i| sc.actions.iter().filter(|x| x.schema == i).count()).collect();
+    let per_schema: Vec<usize> = (0..sc.schemas.len())
+        .map(|i| sc.actions.iter().filter(|x| x.schema == i).count())
+        .collect();
     match a.format {
+        f if crate::export::is_tree_export(f) => {
+            return Err(CliError::new(
+                Code::Usage,
+                format!(
+                    "--format {} applies to `obtea plan` only",
+                    f.to_possible_value()
+                        .map_or_else(String::new, |v| v.get_name().to_string())
+                ),
+            ));
+        }
         Format::Json => {
             let out = json!({
                 "name": sc.name, "valid": true,
@@ -181,9 +312,13 @@ pub fn run_check(a: CheckArgs) -> CliResult {
                 "ground_actions": sc.actions.len(), "atoms": sc.n_atoms(),
                 "initial_state": sc.state_names(&sc.initial_state), "default_goal": sc.default_goal,
             });
-            println!("{}", serde_json::to_string_pretty(&out).map_err(|e| CliError::new(Code::Internal, e.to_string()))?);
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&out)
+                    .map_err(|e| CliError::new(Code::Internal, e.to_string()))?
+            );
         }
-        Format::Text => {
+        _ => {
             println!("{}: valid scenario `{}`", a.scenario.display(), sc.name);
             if !sc.description.is_empty() {
                 println!("  {}", sc.description);
@@ -195,16 +330,27 @@ pub fn run_check(a: CheckArgs) -> CliResult {
             println!("Objects: {}", sc.objects.len());
             println!("Condition predicates ({}):", sc.predicates.len());
             for p in &sc.predicates {
-                let params: Vec<&str> = p.params.iter().map(|&t| sc.types[t as usize].name.as_str()).collect();
+                let params: Vec<&str> = p
+                    .params
+                    .iter()
+                    .map(|&t| sc.types[t as usize].name.as_str())
+                    .collect();
                 println!("  {}({})", p.name, params.join(", "));
             }
             println!("Action schemas ({}):", sc.schemas.len());
             for (s, n) in sc.schemas.iter().zip(&per_schema) {
-                println!("  {:<36} cost {:>3}  → {n} ground action(s)", s.signature, s.cost);
+                println!(
+                    "  {:<36} cost {:>3}  → {n} ground action(s)",
+                    s.signature, s.cost
+                );
             }
             println!("Ground actions: {}", sc.actions.len());
             println!("Atoms: {}", sc.n_atoms());
-            println!("Initial state ({} atoms): {}", sc.initial_state.atoms().count(), sc.state_names(&sc.initial_state).join(", "));
+            println!(
+                "Initial state ({} atoms): {}",
+                sc.initial_state.atoms().count(),
+                sc.state_names(&sc.initial_state).join(", ")
+            );
             if let Some(g) = &sc.default_goal {
                 println!("Default goal: {g}");
             }

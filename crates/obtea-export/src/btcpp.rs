@@ -55,7 +55,10 @@ re-tick from the first child. A condition over several literals is a ReactiveSeq
 Conditions; IDs are mangled ground names, the ground name is in `name`. -->",
         xml_escape(&sc.name).replace("--", "- -")
     );
-    let _ = writeln!(out, "<root BTCPP_format=\"4\" main_tree_to_execute=\"{tree_id}\">");
+    let _ = writeln!(
+        out,
+        "<root BTCPP_format=\"4\" main_tree_to_execute=\"{tree_id}\">"
+    );
     let _ = writeln!(out, "  <BehaviorTree ID=\"{tree_id}\">");
     node(root, sc, &ids, 2, &mut out);
     out.push_str("  </BehaviorTree>\n");
@@ -87,29 +90,62 @@ fn composite_name(kind: &str, cost: &Option<u64>) -> String {
 fn node(n: &Node, sc: &Scenario, ids: &NodeIds, d: usize, out: &mut String) {
     indent(out, d);
     match n {
-        Node::Condition(lits) if lits.is_empty() => out.push_str("<AlwaysSuccess name=\"True\"/>\n"),
+        Node::Condition(lits) if lits.is_empty() => {
+            out.push_str("<AlwaysSuccess name=\"True\"/>\n")
+        }
         Node::Condition(lits) if lits.len() == 1 => {
-            let _ = writeln!(out, "<{} name=\"{}\"/>", ids.literal(lits[0]), xml_escape(&sc.literal_name(lits[0])));
+            let _ = writeln!(
+                out,
+                "<{} name=\"{}\"/>",
+                ids.literal(lits[0]),
+                xml_escape(&sc.literal_name(lits[0]))
+            );
         }
         Node::Condition(lits) => {
-            let text = lits.iter().map(|&l| sc.literal_name(l)).collect::<Vec<_>>().join(" & ");
+            let text = lits
+                .iter()
+                .map(|&l| sc.literal_name(l))
+                .collect::<Vec<_>>()
+                .join(" & ");
             let _ = writeln!(out, "<ReactiveSequence name=\"{}\">", xml_escape(&text));
             for &l in lits {
                 indent(out, d + 1);
-                let _ = writeln!(out, "<{} name=\"{}\"/>", ids.literal(l), xml_escape(&sc.literal_name(l)));
+                let _ = writeln!(
+                    out,
+                    "<{} name=\"{}\"/>",
+                    ids.literal(l),
+                    xml_escape(&sc.literal_name(l))
+                );
             }
             indent(out, d);
             out.push_str("</ReactiveSequence>\n");
         }
         Node::Action(a) => {
             let act = &sc.actions[*a as usize];
-            let _ = writeln!(out, "<{} name=\"{}\"/>", ids.action(*a), xml_escape(&act.name));
+            let _ = writeln!(
+                out,
+                "<{} name=\"{}\"/>",
+                ids.action(*a),
+                xml_escape(&act.name)
+            );
         }
-        Node::Sequence { children, .. } if children.is_empty() => out.push_str("<AlwaysSuccess name=\"empty Sequence\"/>\n"),
-        Node::Fallback { children, .. } if children.is_empty() => out.push_str("<AlwaysFailure name=\"empty Fallback\"/>\n"),
+        Node::Sequence { children, .. } if children.is_empty() => {
+            out.push_str("<AlwaysSuccess name=\"empty Sequence\"/>\n")
+        }
+        Node::Fallback { children, .. } if children.is_empty() => {
+            out.push_str("<AlwaysFailure name=\"empty Fallback\"/>\n")
+        }
         Node::Sequence { children, cost } | Node::Fallback { children, cost } => {
-            let (tag, kind) = if matches!(n, Node::Sequence { .. }) { ("ReactiveSequence", "Sequence") } else { ("ReactiveFallback", "Fallback") };
-            let _ = writeln!(out, "<{tag} name=\"{}\">", xml_escape(&composite_name(kind, cost)));
+            let (tag, kind) = if matches!(n, Node::Sequence { .. }) {
+                ("ReactiveSequence", "Sequence")
+            } else {
+                ("ReactiveFallback", "Fallback")
+            };
+            let _ = writeln!(
+                out,
+                "<{tag} name=\"{}\">",
+                xml_escape(&composite_name(kind, cost))
+            );
             for c in children {
                 node(c, sc, ids, d + 1, out);
             }

@@ -31,7 +31,14 @@ fn emit(n: &Node, sc: &Scenario, k: &mut usize, o: &mut String) -> usize {
     let cost = |c: &Option<u64>| c.map_or(String::new(), |c| format!("\\ncost {c}"));
     match n {
         Node::Condition(lits) => {
-            let text = if lits.is_empty() { "True".to_string() } else { lits.iter().map(|&l| esc(&sc.literal_name(l))).collect::<Vec<_>>().join("\\n") };
+            let text = if lits.is_empty() {
+                "True".to_string()
+            } else {
+                lits.iter()
+                    .map(|&l| esc(&sc.literal_name(l)))
+                    .collect::<Vec<_>>()
+                    .join("\\n")
+            };
             let _ = writeln!(o, "  n{me} [shape=ellipse, label=\"{text}\"];");
         }
         Node::Action(a) => {
@@ -39,13 +46,24 @@ fn emit(n: &Node, sc: &Scenario, k: &mut usize, o: &mut String) -> usize {
             let _ = writeln!(o, "  n{me} [shape=box, style=\"rounded,filled\", fillcolor=\"#d8e8ff\", label=\"{}\\n[cost {}]\"];", esc(&a.name), a.cost);
         }
         Node::Sequence { cost: c, .. } => {
-            let _ = writeln!(o, "  n{me} [shape=box, label=\"→{}\", tooltip=\"Sequence\"];", cost(c));
+            let _ = writeln!(
+                o,
+                "  n{me} [shape=box, label=\"→{}\", tooltip=\"Sequence\"];",
+                cost(c)
+            );
         }
         Node::Fallback { cost: c, .. } => {
-            let _ = writeln!(o, "  n{me} [shape=box, label=\"?{}\", tooltip=\"Fallback\"];", cost(c));
+            let _ = writeln!(
+                o,
+                "  n{me} [shape=box, label=\"?{}\", tooltip=\"Fallback\"];",
+                cost(c)
+            );
         }
         Node::Inverter(_) => {
-            let _ = writeln!(o, "  n{me} [shape=diamond, label=\"¬\", tooltip=\"Inverter\"];");
+            let _ = writeln!(
+                o,
+                "  n{me} [shape=diamond, label=\"¬\", tooltip=\"Inverter\"];"
+            );
         }
     }
     for c in n.children() {
@@ -57,18 +75,31 @@ fn emit(n: &Node, sc: &Scenario, k: &mut usize, o: &mut String) -> usize {
 
 /// Renders dot text to SVG with the Graphviz `dot` program.
 pub fn render_svg(dot: &str) -> Result<String, ExportError> {
-    let mut child = match Command::new("dot").arg("-Tsvg").stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn() {
+    let mut child = match Command::new("dot")
+        .arg("-Tsvg")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+    {
         Ok(c) => c,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Err(ExportError::DotNotFound),
         Err(e) => return Err(ExportError::DotFailed(e.to_string())),
     };
     let input = dot.as_bytes().to_vec();
-    let mut stdin = child.stdin.take().ok_or_else(|| ExportError::DotFailed("no stdin".into()))?;
+    let mut stdin = child
+        .stdin
+        .take()
+        .ok_or_else(|| ExportError::DotFailed("no stdin".into()))?;
     let writer = std::thread::spawn(move || stdin.write_all(&input));
-    let out = child.wait_with_output().map_err(|e| ExportError::DotFailed(e.to_string()))?;
+    let out = child
+        .wait_with_output()
+        .map_err(|e| ExportError::DotFailed(e.to_string()))?;
     let _ = writer.join();
     if !out.status.success() {
-        return Err(ExportError::DotFailed(String::from_utf8_lossy(&out.stderr).trim().to_string()));
+        return Err(ExportError::DotFailed(
+            String::from_utf8_lossy(&out.stderr).trim().to_string(),
+        ));
     }
     String::from_utf8(out.stdout).map_err(|e| ExportError::DotFailed(e.to_string()))
 }

@@ -4,14 +4,59 @@ use std::collections::HashMap;
 /// Node names of BT.CPP's built-in nodes (and a few more reserved words): a mangled ground name
 /// equal to one of them gets a suffix so that it cannot shadow the built-in.
 const RESERVED: &[&str] = &[
-    "Sequence", "ReactiveSequence", "SequenceWithMemory", "Fallback", "ReactiveFallback", "Parallel",
-    "ParallelAll", "Inverter", "AlwaysSuccess", "AlwaysFailure", "ForceSuccess", "ForceFailure",
-    "Repeat", "RetryUntilSuccessful", "KeepRunningUntilFailure", "Delay", "Timeout", "RunOnce",
-    "SubTree", "Script", "ScriptCondition", "SetBlackboard", "Sleep", "Switch2", "Switch3", "Switch4",
-    "Switch5", "Switch6", "IfThenElse", "WhileDoElse", "Precondition", "TestNode", "WasEntryUpdated",
-    "SkipUnlessUpdated", "WaitValueUpdate", "LoopInt", "LoopBool", "LoopDouble", "LoopString",
-    "EntryUpdated", "UnsetBlackboard", "PopFromQueue", "QueueSize", "ManualSelector", "Root",
-    "BehaviorTree", "TreeNodesModel", "Action", "Condition", "Decorator", "Control", "None", "True",
+    "Sequence",
+    "ReactiveSequence",
+    "SequenceWithMemory",
+    "Fallback",
+    "ReactiveFallback",
+    "Parallel",
+    "ParallelAll",
+    "Inverter",
+    "AlwaysSuccess",
+    "AlwaysFailure",
+    "ForceSuccess",
+    "ForceFailure",
+    "Repeat",
+    "RetryUntilSuccessful",
+    "KeepRunningUntilFailure",
+    "Delay",
+    "Timeout",
+    "RunOnce",
+    "SubTree",
+    "Script",
+    "ScriptCondition",
+    "SetBlackboard",
+    "Sleep",
+    "Switch2",
+    "Switch3",
+    "Switch4",
+    "Switch5",
+    "Switch6",
+    "IfThenElse",
+    "WhileDoElse",
+    "Precondition",
+    "TestNode",
+    "WasEntryUpdated",
+    "SkipUnlessUpdated",
+    "WaitValueUpdate",
+    "LoopInt",
+    "LoopBool",
+    "LoopDouble",
+    "LoopString",
+    "EntryUpdated",
+    "UnsetBlackboard",
+    "PopFromQueue",
+    "QueueSize",
+    "ManualSelector",
+    "Root",
+    "BehaviorTree",
+    "TreeNodesModel",
+    "Action",
+    "Condition",
+    "Decorator",
+    "Control",
+    "None",
+    "True",
     "False",
 ];
 
@@ -70,7 +115,11 @@ impl NodeIds {
         };
         let actions = sc.actions.iter().map(|a| take(bt_ident(&a.name))).collect();
         let pos = sc.atoms.iter().map(|a| take(bt_ident(&a.name))).collect();
-        let neg = sc.atoms.iter().map(|a| take(format!("Not_{}", bt_ident(&a.name)))).collect();
+        let neg = sc
+            .atoms
+            .iter()
+            .map(|a| take(format!("Not_{}", bt_ident(&a.name))))
+            .collect();
         NodeIds { actions, pos, neg }
     }
 

@@ -39,7 +39,9 @@ pub const VERSION: u32 = 1;
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TreeNode {
-    Condition { literals: Vec<String> },
+    Condition {
+        literals: Vec<String>,
+    },
     Action {
         name: String,
         #[serde(skip_serializing_if = "Option::is_none", default)]
@@ -55,7 +57,9 @@ pub enum TreeNode {
         #[serde(skip_serializing_if = "Option::is_none", default)]
         cost: Option<u64>,
     },
-    Inverter { child: Box<TreeNode> },
+    Inverter {
+        child: Box<TreeNode>,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -84,14 +88,27 @@ pub struct TreeDocument {
 
 fn node_to_json(n: &Node, sc: &Scenario) -> TreeNode {
     match n {
-        Node::Condition(l) => TreeNode::Condition { literals: l.iter().map(|&x| sc.literal_name(x)).collect() },
+        Node::Condition(l) => TreeNode::Condition {
+            literals: l.iter().map(|&x| sc.literal_name(x)).collect(),
+        },
         Node::Action(a) => {
             let a = &sc.actions[*a as usize];
-            TreeNode::Action { name: a.name.clone(), cost: Some(a.cost) }
+            TreeNode::Action {
+                name: a.name.clone(),
+                cost: Some(a.cost),
+            }
         }
-        Node::Sequence { children, cost } => TreeNode::Sequence { children: children.iter().map(|c| node_to_json(c, sc)).collect(), cost: *cost },
-        Node::Fallback { children, cost } => TreeNode::Fallback { children: children.iter().map(|c| node_to_json(c, sc)).collect(), cost: *cost },
-        Node::Inverter(c) => TreeNode::Inverter { child: Box::new(node_to_json(c, sc)) },
+        Node::Sequence { children, cost } => TreeNode::Sequence {
+            children: children.iter().map(|c| node_to_json(c, sc)).collect(),
+            cost: *cost,
+        },
+        Node::Fallback { children, cost } => TreeNode::Fallback {
+            children: children.iter().map(|c| node_to_json(c, sc)).collect(),
+            cost: *cost,
+        },
+        Node::Inverter(c) => TreeNode::Inverter {
+            child: Box::new(node_to_json(c, sc)),
+        },
     }
 }
 
@@ -99,7 +116,11 @@ fn node_to_json(n: &Node, sc: &Scenario) -> TreeNode {
 pub fn to_document(root: &Node, sc: &Scenario) -> TreeDocument {
     let ids = NodeIds::new(sc);
     let (acts, lits) = used_leaves(root);
-    let names = |b: &fixedbitset::FixedBitSet| -> Vec<String> { b.ones().map(|x| sc.atom_name(x as u32).to_string()).collect() };
+    let names = |b: &fixedbitset::FixedBitSet| -> Vec<String> {
+        b.ones()
+            .map(|x| sc.atom_name(x as u32).to_string())
+            .collect()
+    };
     let actions = acts
         .iter()
         .map(|&a| {
@@ -108,13 +129,21 @@ pub fn to_document(root: &Node, sc: &Scenario) -> TreeDocument {
                 name: g.name.clone(),
                 id: ids.action(a).to_string(),
                 cost: g.cost,
-                pre: g.pre.literals().iter().map(|&l| sc.literal_name(l)).collect(),
+                pre: g
+                    .pre
+                    .literals()
+                    .iter()
+                    .map(|&l| sc.literal_name(l))
+                    .collect(),
                 add: names(&g.add),
                 del: names(&g.del),
             }
         })
         .collect();
-    let conditions = lits.iter().map(|&l| (ids.literal(l).to_string(), sc.literal_name(l))).collect();
+    let conditions = lits
+        .iter()
+        .map(|&l| (ids.literal(l).to_string(), sc.literal_name(l)))
+        .collect();
     TreeDocument {
         schema: SCHEMA.into(),
         version: VERSION,
@@ -135,9 +164,18 @@ pub fn to_json_string(root: &Node, sc: &Scenario) -> String {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ImportError {
     #[error("{source_name}:{line}:{column}: {message}")]
-    Syntax { source_name: String, line: usize, column: usize, message: String },
+    Syntax {
+        source_name: String,
+        line: usize,
+        column: usize,
+        message: String,
+    },
     #[error("{source_name}: {path}: {message}")]
-    Invalid { source_name: String, path: String, message: String },
+    Invalid {
+        source_name: String,
+        path: String,
+        message: String,
+    },
 }
 
 /// Reads a tree document and resolves it against `sc`. `source_name` (a file name) is used in
@@ -147,24 +185,52 @@ pub fn from_json(source_name: &str, text: &str, sc: &Scenario) -> Result<Node, I
         source_name: source_name.into(),
         line: e.line(),
         column: e.column(),
-        message: e.to_string().split(" at line ").next().unwrap_or_default().to_string(),
+        message: e
+            .to_string()
+            .split(" at line ")
+            .next()
+            .unwrap_or_default()
+            .to_string(),
     })?;
-    let invalid = |path: &str, message: String| ImportError::Invalid { source_name: source_name.into(), path: path.into(), message };
+    let invalid = |path: &str, message: String| ImportError::Invalid {
+        source_name: source_name.into(),
+        path: path.into(),
+        message,
+    };
     if doc.schema != SCHEMA {
-        return Err(invalid("schema", format!("expected \"{SCHEMA}\", found {:?}", doc.schema)));
+        return Err(invalid(
+            "schema",
+            format!("expected \"{SCHEMA}\", found {:?}", doc.schema),
+        ));
     }
     if doc.version != VERSION {
-        return Err(invalid("version", format!("unsupported version {} (this obtea reads version {VERSION})", doc.version)));
+        return Err(invalid(
+            "version",
+            format!(
+                "unsupported version {} (this obtea reads version {VERSION})",
+                doc.version
+            ),
+        ));
     }
     if doc.scenario != sc.name {
-        return Err(invalid("scenario", format!("the tree is for scenario `{}`, not `{}`", doc.scenario, sc.name)));
+        return Err(invalid(
+            "scenario",
+            format!(
+                "the tree is for scenario `{}`, not `{}`",
+                doc.scenario, sc.name
+            ),
+        ));
     }
     resolve(&doc.tree, sc, "tree").map_err(|(p, m)| invalid(&p, m))
 }
 
 fn resolve(n: &TreeNode, sc: &Scenario, path: &str) -> Result<Node, (String, String)> {
     let kids = |children: &[TreeNode]| -> Result<Vec<Node>, (String, String)> {
-        children.iter().enumerate().map(|(i, c)| resolve(c, sc, &format!("{path}.children[{i}]"))).collect()
+        children
+            .iter()
+            .enumerate()
+            .map(|(i, c)| resolve(c, sc, &format!("{path}.children[{i}]")))
+            .collect()
     };
     Ok(match n {
         TreeNode::Condition { literals } => {
@@ -174,23 +240,41 @@ fn resolve(n: &TreeNode, sc: &Scenario, path: &str) -> Result<Node, (String, Str
                     Some(a) => (false, a.trim()),
                     None => (true, l.trim()),
                 };
-                let atom = sc.atom_by_name(atom).ok_or_else(|| (format!("{path}.literals[{i}]"), format!("unknown atom `{atom}`")))?;
+                let atom = sc.atom_by_name(atom).ok_or_else(|| {
+                    (
+                        format!("{path}.literals[{i}]"),
+                        format!("unknown atom `{atom}`"),
+                    )
+                })?;
                 v.push(Literal { atom, positive });
             }
             Node::Condition(v)
         }
         TreeNode::Action { name, cost } => {
-            let a = sc.action_by_name(name).ok_or_else(|| (format!("{path}.name"), format!("unknown action `{name}`")))?;
+            let a = sc
+                .action_by_name(name)
+                .ok_or_else(|| (format!("{path}.name"), format!("unknown action `{name}`")))?;
             if let Some(c) = cost {
                 let real = sc.actions[a as usize].cost;
                 if *c != real {
-                    return Err((format!("{path}.cost"), format!("action `{name}` costs {real} in the scenario, not {c}")));
+                    return Err((
+                        format!("{path}.cost"),
+                        format!("action `{name}` costs {real} in the scenario, not {c}"),
+                    ));
                 }
             }
             Node::Action(a)
         }
-        TreeNode::Sequence { children, cost } => Node::Sequence { children: kids(children)?, cost: *cost },
-        TreeNode::Fallback { children, cost } => Node::Fallback { children: kids(children)?, cost: *cost },
-        TreeNode::Inverter { child } => Node::Inverter(Box::new(resolve(child, sc, &format!("{path}.child"))?)),
+        TreeNode::Sequence { children, cost } => Node::Sequence {
+            children: kids(children)?,
+            cost: *cost,
+        },
+        TreeNode::Fallback { children, cost } => Node::Fallback {
+            children: kids(children)?,
+            cost: *cost,
+        },
+        TreeNode::Inverter { child } => {
+            Node::Inverter(Box::new(resolve(child, sc, &format!("{path}.child"))?))
+        }
     })
 }

@@ -32,7 +32,10 @@ mod pytrees;
 pub use btcpp::to_btcpp_xml;
 pub use dot::{render_svg, to_dot};
 pub use ids::{bt_ident, NodeIds};
-pub use json::{from_json, to_document, to_json_string, ActionDef, ImportError, TreeDocument, TreeNode, SCHEMA, VERSION};
+pub use json::{
+    from_json, to_document, to_json_string, ActionDef, ImportError, TreeDocument, TreeNode, SCHEMA,
+    VERSION,
+};
 pub use pytrees::to_py_trees_module;
 
 /// An export that could not be produced.

@@ -28,7 +28,11 @@ pub fn to_py_trees_module(root: &Node, sc: &Scenario) -> String {
     let ids = NodeIds::new(sc);
     let (acts, lits) = used_leaves(root);
     let mut o = String::new();
-    let _ = writeln!(o, "\"\"\"Behavior tree for scenario {} exported by obtea (py_trees).", py_str(&sc.name).trim_matches('"'));
+    let _ = writeln!(
+        o,
+        "\"\"\"Behavior tree for scenario {} exported by obtea (py_trees).",
+        py_str(&sc.name).trim_matches('"')
+    );
     o.push_str(
         "\nUsage: `root = create_root(check, act)`; then `root.tick_once()` until the root's status\n\
 is SUCCESS or FAILURE. `py-trees-render <module>.create_root` draws it.\n\
@@ -37,11 +41,22 @@ import py_trees\n\n",
     );
     o.push_str("ACTIONS = {\n");
     for a in &acts {
-        let _ = writeln!(o, "    {}: {},", py_str(ids.action(*a)), py_str(&sc.actions[*a as usize].name));
+        let _ = writeln!(
+            o,
+            "    {}: {},",
+            py_str(ids.action(*a)),
+            py_str(&sc.actions[*a as usize].name)
+        );
     }
     o.push_str("}\n\nCONDITIONS = {\n");
     for l in &lits {
-        let _ = writeln!(o, "    {}: ({}, {}),", py_str(ids.literal(*l)), py_str(sc.atom_name(l.atom)), if l.positive { "True" } else { "False" });
+        let _ = writeln!(
+            o,
+            "    {}: ({}, {}),",
+            py_str(ids.literal(*l)),
+            py_str(sc.atom_name(l.atom)),
+            if l.positive { "True" } else { "False" }
+        );
     }
     o.push_str(
         r#"}
@@ -107,14 +122,25 @@ fn emit(n: &Node, sc: &Scenario, ids: &NodeIds, k: &mut usize, o: &mut String) -
     };
     let leaf = |l, k: &mut usize, o: &mut String| {
         let v = fresh(k);
-        let _ = writeln!(o, "    {v} = Condition({}, {}, check)", py_str(ids.literal(l)), py_str(&sc.literal_name(l)));
+        let _ = writeln!(
+            o,
+            "    {v} = Condition({}, {}, check)",
+            py_str(ids.literal(l)),
+            py_str(&sc.literal_name(l))
+        );
         v
     };
-    let composite = |class: &str, name: String, kids: Vec<String>, k: &mut usize, o: &mut String| {
-        let v = fresh(k);
-        let _ = writeln!(o, "    {v} = py_trees.composites.{class}(name={}, memory=False, children=[{}])", py_str(&name), kids.join(", "));
-        v
-    };
+    let composite =
+        |class: &str, name: String, kids: Vec<String>, k: &mut usize, o: &mut String| {
+            let v = fresh(k);
+            let _ = writeln!(
+                o,
+                "    {v} = py_trees.composites.{class}(name={}, memory=False, children=[{}])",
+                py_str(&name),
+                kids.join(", ")
+            );
+            v
+        };
     match n {
         Node::Condition(lits) if lits.is_empty() => {
             let v = fresh(k);
@@ -124,12 +150,21 @@ fn emit(n: &Node, sc: &Scenario, ids: &NodeIds, k: &mut usize, o: &mut String) -
         Node::Condition(lits) if lits.len() == 1 => leaf(lits[0], k, o),
         Node::Condition(lits) => {
             let kids: Vec<String> = lits.iter().map(|&l| leaf(l, k, o)).collect();
-            let text = lits.iter().map(|&l| sc.literal_name(l)).collect::<Vec<_>>().join(" & ");
+            let text = lits
+                .iter()
+                .map(|&l| sc.literal_name(l))
+                .collect::<Vec<_>>()
+                .join(" & ");
             composite("Sequence", text, kids, k, o)
         }
         Node::Action(a) => {
             let v = fresh(k);
-            let _ = writeln!(o, "    {v} = Action({}, {}, act)", py_str(ids.action(*a)), py_str(&sc.actions[*a as usize].name));
+            let _ = writeln!(
+                o,
+                "    {v} = Action({}, {}, act)",
+                py_str(ids.action(*a)),
+                py_str(&sc.actions[*a as usize].name)
+            );
             v
         }
         Node::Sequence { children, cost } => {
@@ -143,7 +178,10 @@ fn emit(n: &Node, sc: &Scenario, ids: &NodeIds, k: &mut usize, o: &mut String) -
         Node::Inverter(c) => {
             let ch = emit(c, sc, ids, k, o);
             let v = fresh(k);
-            let _ = writeln!(o, "    {v} = py_trees.decorators.Inverter(name=\"Inverter\", child={ch})");
+            let _ = writeln!(
+                o,
+                "    {v} = py_trees.decorators.Inverter(name=\"Inverter\", child={ch})"
+            );
             v
         }
     }

@@ -11,7 +11,16 @@ use std::fmt::Write as _;
 /// (predicates, objects, actions), indexed like the scenario's vectors.
 pub fn pddl_names(sc: &Scenario) -> (Vec<String>, Vec<String>, Vec<String>) {
     fn mangle(s: &str) -> String {
-        let mut o: String = s.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
+        let mut o: String = s
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
         let o2 = o.trim_end_matches('_').to_string();
         if !o2.is_empty() {
             o = o2;
@@ -38,16 +47,44 @@ pub fn pddl_names(sc: &Scenario) -> (Vec<String>, Vec<String>, Vec<String>) {
             .collect()
     };
     let reserved = [
-        "and", "or", "not", "imply", "exists", "forall", "when", "preference", "either", "object", "number",
-        "total-cost", "increase", "decrease", "assign", "scale-up", "scale-down", "minimize", "maximize",
-        "define", "domain", "problem",
+        "and",
+        "or",
+        "not",
+        "imply",
+        "exists",
+        "forall",
+        "when",
+        "preference",
+        "either",
+        "object",
+        "number",
+        "total-cost",
+        "increase",
+        "decrease",
+        "assign",
+        "scale-up",
+        "scale-down",
+        "minimize",
+        "maximize",
+        "define",
+        "domain",
+        "problem",
     ];
     // One name space for all three: PDDL allows a predicate and an object of the same name, but
     // some readers (unified-planning) do not.
     let mut used: HashSet<String> = reserved.iter().map(|s| s.to_string()).collect();
-    let preds = uniq(sc.predicates.iter().map(|p| p.name.clone()).collect(), &mut used);
-    let objs = uniq(sc.objects.iter().map(|o| o.name.clone()).collect(), &mut used);
-    let acts = uniq(sc.actions.iter().map(|a| a.name.clone()).collect(), &mut used);
+    let preds = uniq(
+        sc.predicates.iter().map(|p| p.name.clone()).collect(),
+        &mut used,
+    );
+    let objs = uniq(
+        sc.objects.iter().map(|o| o.name.clone()).collect(),
+        &mut used,
+    );
+    let acts = uniq(
+        sc.actions.iter().map(|a| a.name.clone()).collect(),
+        &mut used,
+    );
     (preds, objs, acts)
 }
 
@@ -70,17 +107,32 @@ pub fn scenario_to_pddl(sc: &Scenario, goal: &Dnf<AtomId>) -> (String, String) {
         s.push(')');
         s
     };
-    let lit = |l: Literal| if l.positive { atom(l.atom) } else { format!("(not {})", atom(l.atom)) };
-    let neg = sc.actions.iter().any(|a| !a.pre.neg.is_clear()) || goal.terms.iter().flatten().any(|l| !l.positive);
+    let lit = |l: Literal| {
+        if l.positive {
+            atom(l.atom)
+        } else {
+            format!("(not {})", atom(l.atom))
+        }
+    };
+    let neg = sc.actions.iter().any(|a| !a.pre.neg.is_clear())
+        || goal.terms.iter().flatten().any(|l| !l.positive);
     let disj = goal.terms.len() > 1;
     let mut d = String::new();
-    let _ = writeln!(d, "; Exported by obtea from scenario `{}`: one parameterless action per ground action.", sc.name);
+    let _ = writeln!(
+        d,
+        "; Exported by obtea from scenario `{}`: one parameterless action per ground action.",
+        sc.name
+    );
     let _ = writeln!(d, "(define (domain {dname})");
     let _ = writeln!(
         d,
         "  (:requirements :strips{}{} :action-costs)",
         if neg { " :negative-preconditions" } else { "" },
-        if disj { " :disjunctive-preconditions" } else { "" }
+        if disj {
+            " :disjunctive-preconditions"
+        } else {
+            ""
+        }
     );
     // Ground actions name objects, so every object is a domain constant (before :predicates,
     // the order PDDL's grammar prescribes).
@@ -114,14 +166,35 @@ pub fn scenario_to_pddl(sc: &Scenario, goal: &Dnf<AtomId>) -> (String, String) {
         let _ = write!(p, "\n    {}", atom(a));
     }
     p.push_str(")\n");
-    let term = |t: &Vec<Literal>| format!("(and {})", t.iter().map(|&l| lit(l)).collect::<Vec<_>>().join(" "));
-    let g = if disj { format!("(or {})", goal.terms.iter().map(term).collect::<Vec<_>>().join(" ")) } else { goal.terms.first().map_or("(and)".into(), term) };
+    let term = |t: &Vec<Literal>| {
+        format!(
+            "(and {})",
+            t.iter().map(|&l| lit(l)).collect::<Vec<_>>().join(" ")
+        )
+    };
+    let g = if disj {
+        format!(
+            "(or {})",
+            goal.terms.iter().map(term).collect::<Vec<_>>().join(" ")
+        )
+    } else {
+        goal.terms.first().map_or("(and)".into(), term)
+    };
     let _ = writeln!(p, "  (:goal {g})\n  (:metric minimize (total-cost)))");
     (d, p)
 }
 
 fn pddl_names_one(s: &str) -> String {
-    let o: String = s.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
+    let o: String = s
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
     if o.starts_with(|c: char| c.is_ascii_alphabetic()) {
         o
     } else {

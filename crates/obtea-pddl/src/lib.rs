@@ -35,7 +35,14 @@ impl PddlError {
     }
 }
 
-const SUPPORTED: &[&str] = &[":strips", ":typing", ":negative-preconditions", ":action-costs", ":equality", ":disjunctive-preconditions"];
+const SUPPORTED: &[&str] = &[
+    ":strips",
+    ":typing",
+    ":negative-preconditions",
+    ":action-costs",
+    ":equality",
+    ":disjunctive-preconditions",
+];
 
 /// An argument of an atom: a variable `?x` or an object/constant name.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -126,7 +133,10 @@ impl P<'_> {
     }
     fn name(&self, e: &Sexp, what: &str) -> Result<String, PddlError> {
         let s = self.sym(e, what)?;
-        if s.starts_with(|c: char| c.is_ascii_alphabetic()) && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+        if s.starts_with(|c: char| c.is_ascii_alphabetic())
+            && s.chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+        {
             Ok(s.to_string())
         } else {
             self.err(e, format!("`{s}` is not a valid {what}"))
@@ -138,10 +148,18 @@ impl P<'_> {
         if v.first().and_then(Sexp::sym) != Some("define") {
             return self.err(top, "expected `(define …)`");
         }
-        let head = v.get(1).map(|h| self.list(h, &format!("`({kind} NAME)`"))).transpose()?;
+        let head = v
+            .get(1)
+            .map(|h| self.list(h, &format!("`({kind} NAME)`")))
+            .transpose()?;
         match head {
-            Some([k, n]) if k.sym() == Some(kind) => Ok((self.name(n, &format!("{kind} name"))?, &v[2..])),
-            _ => self.err(v.get(1).unwrap_or(top), format!("expected `({kind} NAME)` after `define`")),
+            Some([k, n]) if k.sym() == Some(kind) => {
+                Ok((self.name(n, &format!("{kind} name"))?, &v[2..]))
+            }
+            _ => self.err(
+                v.get(1).unwrap_or(top),
+                format!("expected `({kind} NAME)` after `define`"),
+            ),
         }
     }
     /// `a b - t c` → [(a,t),(b,t),(c,object)].
@@ -151,7 +169,9 @@ impl P<'_> {
         let mut i = 0;
         while i < items.len() {
             if items[i].sym() == Some("-") {
-                let t = items.get(i + 1).ok_or_else(|| PddlError::at(self.file, items[i].loc(), "`-` without a type".into()))?;
+                let t = items.get(i + 1).ok_or_else(|| {
+                    PddlError::at(self.file, items[i].loc(), "`-` without a type".into())
+                })?;
                 if t.head() == Some("either") {
                     return self.err(t, "`either` types are not supported");
                 }
@@ -160,7 +180,14 @@ impl P<'_> {
                 i += 2;
             } else {
                 let s = self.sym(&items[i], what)?;
-                let n = if let Some(v) = s.strip_prefix('?') { format!("?{}", self.name(&Sexp::Sym(v.into(), items[i].loc().clone()), what)?) } else { self.name(&items[i], what)? };
+                let n = if let Some(v) = s.strip_prefix('?') {
+                    format!(
+                        "?{}",
+                        self.name(&Sexp::Sym(v.into(), items[i].loc().clone()), what)?
+                    )
+                } else {
+                    self.name(&items[i], what)?
+                };
                 pending.push(n);
                 i += 1;
             }
@@ -170,34 +197,69 @@ impl P<'_> {
     }
     fn term(&self, e: &Sexp) -> Result<Term, PddlError> {
         let s = self.sym(e, "a variable or an object")?;
-        Ok(if s.starts_with('?') { Term::Var(s.to_string()) } else { Term::Obj(self.name(e, "object name")?) })
+        Ok(if s.starts_with('?') {
+            Term::Var(s.to_string())
+        } else {
+            Term::Obj(self.name(e, "object name")?)
+        })
     }
     fn atom(&self, e: &Sexp) -> Result<AtomT, PddlError> {
         let v = self.list(e, "an atom `(predicate args…)`")?;
-        let Some(first) = v.first() else { return self.err(e, "empty atom `()`") };
+        let Some(first) = v.first() else {
+            return self.err(e, "empty atom `()`");
+        };
         let predicate = self.name(first, "predicate name")?;
-        let args = v[1..].iter().map(|a| self.term(a)).collect::<Result<_, _>>()?;
-        Ok(AtomT { predicate, args, loc: e.loc().clone() })
+        let args = v[1..]
+            .iter()
+            .map(|a| self.term(a))
+            .collect::<Result<_, _>>()?;
+        Ok(AtomT {
+            predicate,
+            args,
+            loc: e.loc().clone(),
+        })
     }
     fn cond(&self, e: &Sexp, in_goal: bool) -> Result<Cond, PddlError> {
         let v = self.list(e, "a condition")?;
         match e.head() {
-            Some("and") => Ok(Cond::And(v[1..].iter().map(|c| self.cond(c, in_goal)).collect::<Result<_, _>>()?)),
-            Some("or") if in_goal => Ok(Cond::Or(v[1..].iter().map(|c| self.cond(c, in_goal)).collect::<Result<_, _>>()?)),
-            Some("or") => self.err(e, "`or` in action preconditions is not supported (only in the goal)"),
+            Some("and") => Ok(Cond::And(
+                v[1..]
+                    .iter()
+                    .map(|c| self.cond(c, in_goal))
+                    .collect::<Result<_, _>>()?,
+            )),
+            Some("or") if in_goal => Ok(Cond::Or(
+                v[1..]
+                    .iter()
+                    .map(|c| self.cond(c, in_goal))
+                    .collect::<Result<_, _>>()?,
+            )),
+            Some("or") => self.err(
+                e,
+                "`or` in action preconditions is not supported (only in the goal)",
+            ),
             Some("not") if v.len() == 2 => Ok(Cond::Not(Box::new(self.cond(&v[1], in_goal)?))),
             Some("not") => self.err(e, "`not` takes exactly one condition"),
             Some("=") if v.len() == 3 => Ok(Cond::Eq(self.term(&v[1])?, self.term(&v[2])?)),
-            Some(k @ ("imply" | "forall" | "exists" | "when" | "preference" | ">" | "<" | ">=" | "<=")) => {
-                self.err(e, format!("`{k}` is not supported (STRIPS with negative preconditions only)"))
-            }
+            Some(
+                k @ ("imply" | "forall" | "exists" | "when" | "preference" | ">" | "<" | ">="
+                | "<="),
+            ) => self.err(
+                e,
+                format!("`{k}` is not supported (STRIPS with negative preconditions only)"),
+            ),
             _ if v.is_empty() => Ok(Cond::And(vec![])),
             _ => Ok(Cond::Atom(self.atom(e)?)),
         }
     }
 }
 
-fn flatten_pre(c: &Cond, pos: bool, out: &mut Vec<(bool, Cond)>, file: &str) -> Result<(), PddlError> {
+fn flatten_pre(
+    c: &Cond,
+    pos: bool,
+    out: &mut Vec<(bool, Cond)>,
+    file: &str,
+) -> Result<(), PddlError> {
     match c {
         Cond::And(v) if pos => v.iter().try_for_each(|x| flatten_pre(x, pos, out, file)),
         Cond::Not(x) => flatten_pre(x, !pos, out, file),
@@ -205,7 +267,9 @@ fn flatten_pre(c: &Cond, pos: bool, out: &mut Vec<(bool, Cond)>, file: &str) -> 
             out.push((pos, c.clone()));
             Ok(())
         }
-        Cond::And(_) | Cond::Or(_) => Err(PddlError(format!("{file}: a negated conjunction in a precondition is not supported"))),
+        Cond::And(_) | Cond::Or(_) => Err(PddlError(format!(
+            "{file}: a negated conjunction in a precondition is not supported"
+        ))),
     }
 }
 
@@ -214,7 +278,15 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
     let p = P { file };
     let top = sexp::parse(file, text)?;
     let (name, sections) = p.define(&top, "domain")?;
-    let mut d = Domain { file: file.into(), name, requirements: vec![":strips".into()], types: vec![], constants: vec![], predicates: vec![], actions: vec![] };
+    let mut d = Domain {
+        file: file.into(),
+        name,
+        requirements: vec![":strips".into()],
+        types: vec![],
+        constants: vec![],
+        predicates: vec![],
+        actions: vec![],
+    };
     for s in sections {
         let v = p.list(s, "a domain section `(:… )`")?;
         match s.head() {
@@ -229,7 +301,14 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
                     }
                 }
                 if !bad.is_empty() {
-                    return p.err(s, format!("unsupported requirement(s) {} (supported: {})", bad.join(", "), SUPPORTED.join(" ")));
+                    return p.err(
+                        s,
+                        format!(
+                            "unsupported requirement(s) {} (supported: {})",
+                            bad.join(", "),
+                            SUPPORTED.join(" ")
+                        ),
+                    );
                 }
             }
             Some(":types") => d.types = p.typed_list(&v[1..], "type name")?,
@@ -237,10 +316,13 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
             Some(":predicates") => {
                 for pr in &v[1..] {
                     let pv = p.list(pr, "a predicate declaration")?;
-                    let Some(first) = pv.first() else { return p.err(pr, "empty predicate declaration") };
+                    let Some(first) = pv.first() else {
+                        return p.err(pr, "empty predicate declaration");
+                    };
                     let pname = p.name(first, "predicate name")?;
                     let params = p.typed_list(&pv[1..], "parameter")?;
-                    d.predicates.push((pname, params.into_iter().map(|(_, t)| t).collect()));
+                    d.predicates
+                        .push((pname, params.into_iter().map(|(_, t)| t).collect()));
                 }
             }
             Some(":functions") => {
@@ -261,16 +343,35 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
 
 fn parse_action(p: &P, s: &Sexp, v: &[Sexp]) -> Result<ActionDef, PddlError> {
     let name = p.name(v.get(1).unwrap_or(s), "action name")?;
-    let mut a = ActionDef { name, params: vec![], pre: vec![], pre_formula: None, add: vec![], del: vec![], cost: None, loc: s.loc().clone() };
+    let mut a = ActionDef {
+        name,
+        params: vec![],
+        pre: vec![],
+        pre_formula: None,
+        add: vec![],
+        del: vec![],
+        cost: None,
+        loc: s.loc().clone(),
+    };
     let mut i = 2;
     while i < v.len() {
         let key = p.sym(&v[i], "`:parameters`, `:precondition` or `:effect`")?;
-        let Some(val) = v.get(i + 1) else { return p.err(&v[i], format!("`{key}` without a value")) };
+        let Some(val) = v.get(i + 1) else {
+            return p.err(&v[i], format!("`{key}` without a value"));
+        };
         match key {
-            ":parameters" => a.params = p.typed_list(p.list(val, "a parameter list")?, "parameter")?,
+            ":parameters" => {
+                a.params = p.typed_list(p.list(val, "a parameter list")?, "parameter")?
+            }
             ":precondition" => {
                 let c = p.cond(val, false)?;
-                flatten_pre(&c, true, &mut a.pre, p.file).map_err(|_| PddlError::at(p.file, val.loc(), "a negated conjunction in a precondition is not supported".into()))?;
+                flatten_pre(&c, true, &mut a.pre, p.file).map_err(|_| {
+                    PddlError::at(
+                        p.file,
+                        val.loc(),
+                        "a negated conjunction in a precondition is not supported".into(),
+                    )
+                })?;
                 a.pre_formula = Some(c);
             }
             ":effect" => effect(p, val, &mut a)?,
@@ -280,7 +381,11 @@ fn parse_action(p: &P, s: &Sexp, v: &[Sexp]) -> Result<ActionDef, PddlError> {
     }
     let declared: HashSet<&str> = a.params.iter().map(|(n, _)| n.as_str()).collect();
     let check = |t: &Term, at: &Loc| match t {
-        Term::Var(x) if !declared.contains(x.as_str()) => Err(PddlError::at(p.file, at, format!("variable `{x}` is not a parameter of `{}`", a.name))),
+        Term::Var(x) if !declared.contains(x.as_str()) => Err(PddlError::at(
+            p.file,
+            at,
+            format!("variable `{x}` is not a parameter of `{}`", a.name),
+        )),
         _ => Ok(()),
     };
     for (_, c) in &a.pre {
@@ -339,7 +444,16 @@ pub fn parse_problem(file: &str, text: &str) -> Result<Problem, PddlError> {
     let p = P { file };
     let top = sexp::parse(file, text)?;
     let (name, sections) = p.define(&top, "problem")?;
-    let mut pr = Problem { file: file.into(), name, domain: String::new(), objects: vec![], init: vec![], values: HashMap::new(), goal: Cond::And(vec![]), metric: false };
+    let mut pr = Problem {
+        file: file.into(),
+        name,
+        domain: String::new(),
+        objects: vec![],
+        init: vec![],
+        values: HashMap::new(),
+        goal: Cond::And(vec![]),
+        metric: false,
+    };
     let mut has_goal = false;
     for s in sections {
         let v = p.list(s, "a problem section `(:… )`")?;
@@ -351,10 +465,22 @@ pub fn parse_problem(file: &str, text: &str) -> Result<Problem, PddlError> {
                 for f in &v[1..] {
                     if f.head() == Some("=") {
                         let fv = f.list().unwrap_or_default();
-                        let (Some(lhs), Some(val)) = (fv.get(1), fv.get(2)) else { return p.err(f, "expected `(= (f …) N)`") };
+                        let (Some(lhs), Some(val)) = (fv.get(1), fv.get(2)) else {
+                            return p.err(f, "expected `(= (f …) N)`");
+                        };
                         let at = p.atom(lhs)?;
-                        let n: u64 = p.sym(val, "a number")?.parse().or_else(|_| p.err(val, "expected a non-negative integer"))?;
-                        let args = at.args.iter().map(|t| match t { Term::Obj(o) => Ok(o.clone()), Term::Var(x) => p.err(lhs, format!("variable `{x}` in :init")) }).collect::<Result<Vec<_>, _>>()?;
+                        let n: u64 = p
+                            .sym(val, "a number")?
+                            .parse()
+                            .or_else(|_| p.err(val, "expected a non-negative integer"))?;
+                        let args = at
+                            .args
+                            .iter()
+                            .map(|t| match t {
+                                Term::Obj(o) => Ok(o.clone()),
+                                Term::Var(x) => p.err(lhs, format!("variable `{x}` in :init")),
+                            })
+                            .collect::<Result<Vec<_>, _>>()?;
                         pr.values.insert((at.predicate, args), n);
                     } else if f.head() == Some("not") {
                         // Closed world: negative initial facts are the default.
@@ -372,7 +498,9 @@ pub fn parse_problem(file: &str, text: &str) -> Result<Problem, PddlError> {
                 has_goal = true;
             }
             Some(":metric") => {
-                let ok = v.len() == 3 && v[1].sym() == Some("minimize") && v[2].head() == Some("total-cost");
+                let ok = v.len() == 3
+                    && v[1].sym() == Some("minimize")
+                    && v[2].head() == Some("total-cost");
                 if !ok {
                     return p.err(s, "only `(:metric minimize (total-cost))` is supported");
                 }
@@ -406,7 +534,10 @@ fn atom_name(pred: &str, args: &[String]) -> String {
 pub fn to_scenario(d: &Domain, pr: &Problem) -> Result<Imported, PddlError> {
     let ferr = |m: String| PddlError(format!("{}: {m}", pr.file));
     if !pr.domain.is_empty() && pr.domain != d.name {
-        return Err(ferr(format!("the problem is for domain `{}`, not `{}`", pr.domain, d.name)));
+        return Err(ferr(format!(
+            "the problem is for domain `{}`, not `{}`",
+            pr.domain, d.name
+        )));
     }
     // Types and their ancestors.
     let mut parent: BTreeMap<String, String> = BTreeMap::new();
@@ -429,7 +560,10 @@ pub fn to_scenario(d: &Domain, pr: &Problem) -> Result<Imported, PddlError> {
         let mut cur = t.to_string();
         while let Some(p) = parent.get(&cur) {
             if v.contains(p) {
-                return Err(PddlError(format!("{}: the type hierarchy has a cycle through `{p}`", d.file)));
+                return Err(PddlError(format!(
+                    "{}: the type hierarchy has a cycle through `{p}`",
+                    d.file
+                )));
             }
             v.push(p.clone());
             cur = p.clone();
@@ -449,7 +583,8 @@ pub fn to_scenario(d: &Domain, pr: &Problem) -> Result<Imported, PddlError> {
         }
         objects.push((o.clone(), t.clone()));
     }
-    let mut members: BTreeMap<String, Vec<String>> = all_types.iter().map(|t| (t.clone(), vec![])).collect();
+    let mut members: BTreeMap<String, Vec<String>> =
+        all_types.iter().map(|t| (t.clone(), vec![])).collect();
     for (o, t) in &objects {
         for a in ancestors(t)? {
             members.entry(a).or_default().push(o.clone());
@@ -465,24 +600,65 @@ pub fn to_scenario(d: &Domain, pr: &Problem) -> Result<Imported, PddlError> {
     let mut pred_types: HashMap<&str, &[String]> = HashMap::new();
     for (p, params) in &d.predicates {
         if let Some(t) = params.iter().find(|t| !known(t)) {
-            return Err(PddlError(format!("{}: predicate `{p}` has undeclared type `{t}`", d.file)));
+            return Err(PddlError(format!(
+                "{}: predicate `{p}` has undeclared type `{t}`",
+                d.file
+            )));
         }
         let ps: Vec<&str> = params.iter().map(String::as_str).collect();
         b.add_predicate(p, &ps);
         pred_types.insert(p, params);
     }
     // Static predicates: in no action's effects.
-    let dynamic: HashSet<&str> = d.actions.iter().flat_map(|a| a.add.iter().chain(&a.del)).map(|x| x.predicate.as_str()).collect();
-    let init: HashSet<String> = pr.init.iter().map(|a| atom_name(&a.predicate, &a.args.iter().map(|t| match t { Term::Obj(o) | Term::Var(o) => o.clone() }).collect::<Vec<_>>())).collect();
+    let dynamic: HashSet<&str> = d
+        .actions
+        .iter()
+        .flat_map(|a| a.add.iter().chain(&a.del))
+        .map(|x| x.predicate.as_str())
+        .collect();
+    let init: HashSet<String> = pr
+        .init
+        .iter()
+        .map(|a| {
+            atom_name(
+                &a.predicate,
+                &a.args
+                    .iter()
+                    .map(|t| match t {
+                        Term::Obj(o) | Term::Var(o) => o.clone(),
+                    })
+                    .collect::<Vec<_>>(),
+            )
+        })
+        .collect();
     let check_atom = |a: &AtomT, file: &str| -> Result<(), PddlError> {
-        let Some(tys) = pred_types.get(a.predicate.as_str()) else { return Err(PddlError::at(file, &a.loc, format!("unknown predicate `{}`", a.predicate))) };
+        let Some(tys) = pred_types.get(a.predicate.as_str()) else {
+            return Err(PddlError::at(
+                file,
+                &a.loc,
+                format!("unknown predicate `{}`", a.predicate),
+            ));
+        };
         if tys.len() != a.args.len() {
-            return Err(PddlError::at(file, &a.loc, format!("`{}` takes {} argument(s), not {}", a.predicate, tys.len(), a.args.len())));
+            return Err(PddlError::at(
+                file,
+                &a.loc,
+                format!(
+                    "`{}` takes {} argument(s), not {}",
+                    a.predicate,
+                    tys.len(),
+                    a.args.len()
+                ),
+            ));
         }
         for t in &a.args {
             if let Term::Obj(o) = t {
                 if !obj_set.contains(o.as_str()) {
-                    return Err(PddlError::at(file, &a.loc, format!("unknown object or constant `{o}`")));
+                    return Err(PddlError::at(
+                        file,
+                        &a.loc,
+                        format!("unknown object or constant `{o}`"),
+                    ));
                 }
             }
         }
@@ -506,27 +682,48 @@ pub fn to_scenario(d: &Domain, pr: &Problem) -> Result<Imported, PddlError> {
         let mut domains = Vec::new();
         for (v, t) in &act.params {
             if !known(t) {
-                return Err(PddlError::at(&d.file, &act.loc, format!("parameter `{v}` of `{}` has undeclared type `{t}`", act.name)));
+                return Err(PddlError::at(
+                    &d.file,
+                    &act.loc,
+                    format!(
+                        "parameter `{v}` of `{}` has undeclared type `{t}`",
+                        act.name
+                    ),
+                ));
             }
             domains.push(members[t].clone());
         }
         let total: f64 = domains.iter().map(|x| x.len() as f64).product();
         if total > 5e6 {
-            return Err(PddlError::at(&d.file, &act.loc, format!("grounding `{}` would enumerate {total:.0} argument tuples (limit 5000000)", act.name)));
+            return Err(PddlError::at(
+                &d.file,
+                &act.loc,
+                format!(
+                    "grounding `{}` would enumerate {total:.0} argument tuples (limit 5000000)",
+                    act.name
+                ),
+            ));
         }
         let mut idx = vec![0usize; domains.len()];
         if domains.iter().any(Vec::is_empty) {
             continue;
         }
         loop {
-            let binding: HashMap<&str, &str> = act.params.iter().zip(&idx).zip(&domains).map(|(((v, _), &i), dom)| (v.as_str(), dom[i].as_str())).collect();
+            let binding: HashMap<&str, &str> = act
+                .params
+                .iter()
+                .zip(&idx)
+                .zip(&domains)
+                .map(|(((v, _), &i), dom)| (v.as_str(), dom[i].as_str()))
+                .collect();
             let val = |t: &Term| -> String {
                 match t {
                     Term::Var(x) => binding[x.as_str()].to_string(),
                     Term::Obj(o) => o.clone(),
                 }
             };
-            let ground = |a: &AtomT| atom_name(&a.predicate, &a.args.iter().map(val).collect::<Vec<_>>());
+            let ground =
+                |a: &AtomT| atom_name(&a.predicate, &a.args.iter().map(val).collect::<Vec<_>>());
             let mut ok = true;
             let mut pre = Vec::new();
             for (pos, c) in &act.pre {
@@ -547,7 +744,11 @@ pub fn to_scenario(d: &Domain, pr: &Problem) -> Result<Imported, PddlError> {
                 }
             }
             if ok {
-                let args: Vec<String> = idx.iter().zip(&domains).map(|(&i, dom)| dom[i].clone()).collect();
+                let args: Vec<String> = idx
+                    .iter()
+                    .zip(&domains)
+                    .map(|(&i, dom)| dom[i].clone())
+                    .collect();
                 let name = atom_name(&act.name, &args);
                 let cost = if !use_costs {
                     1
@@ -557,15 +758,33 @@ pub fn to_scenario(d: &Domain, pr: &Problem) -> Result<Imported, PddlError> {
                         Some(CostExpr::Const(c)) => *c,
                         Some(CostExpr::Fn(f, fargs, loc)) => {
                             let key = (f.clone(), fargs.iter().map(val).collect::<Vec<_>>());
-                            *pr.values.get(&key).ok_or_else(|| PddlError::at(&d.file, loc, format!("no value for `{}` in :init (needed by {name})", atom_name(f, &key.1))))?
+                            *pr.values.get(&key).ok_or_else(|| {
+                                PddlError::at(
+                                    &d.file,
+                                    loc,
+                                    format!(
+                                        "no value for `{}` in :init (needed by {name})",
+                                        atom_name(f, &key.1)
+                                    ),
+                                )
+                            })?
                         }
                     }
                 };
-                let (add, del): (Vec<String>, Vec<String>) = (act.add.iter().map(ground).collect(), act.del.iter().map(ground).collect());
+                let (add, del): (Vec<String>, Vec<String>) = (
+                    act.add.iter().map(ground).collect(),
+                    act.del.iter().map(ground).collect(),
+                );
                 let pre_r: Vec<&str> = pre.iter().map(String::as_str).collect();
                 let contradictory = pre.iter().any(|l| pre.contains(&format!("~{l}")));
                 if !contradictory {
-                    b.add_action(&name, &pre_r, &add.iter().map(String::as_str).collect::<Vec<_>>(), &del.iter().map(String::as_str).collect::<Vec<_>>(), cost);
+                    b.add_action(
+                        &name,
+                        &pre_r,
+                        &add.iter().map(String::as_str).collect::<Vec<_>>(),
+                        &del.iter().map(String::as_str).collect::<Vec<_>>(),
+                        cost,
+                    );
                     n_ground += 1;
                 }
             }
@@ -593,7 +812,11 @@ pub fn to_scenario(d: &Domain, pr: &Problem) -> Result<Imported, PddlError> {
     Ok(Imported { scenario, goal })
 }
 
-fn goal_formula(c: &Cond, file: &str, check: &dyn Fn(&AtomT, &str) -> Result<(), PddlError>) -> Result<Formula, PddlError> {
+fn goal_formula(
+    c: &Cond,
+    file: &str,
+    check: &dyn Fn(&AtomT, &str) -> Result<(), PddlError>,
+) -> Result<Formula, PddlError> {
     Ok(match c {
         Cond::Atom(a) => {
             check(a, file)?;
@@ -602,21 +825,47 @@ fn goal_formula(c: &Cond, file: &str, check: &dyn Fn(&AtomT, &str) -> Result<(),
                 .iter()
                 .map(|t| match t {
                     Term::Obj(o) => Ok(o.clone()),
-                    Term::Var(x) => Err(PddlError::at(file, &a.loc, format!("variable `{x}` in the goal"))),
+                    Term::Var(x) => Err(PddlError::at(
+                        file,
+                        &a.loc,
+                        format!("variable `{x}` in the goal"),
+                    )),
                 })
                 .collect::<Result<_, _>>()?;
-            Formula::Atom(Atom { predicate: a.predicate.clone(), args, span: Span::default() })
+            Formula::Atom(Atom {
+                predicate: a.predicate.clone(),
+                args,
+                span: Span::default(),
+            })
         }
         Cond::Not(x) => Formula::Not(Box::new(goal_formula(x, file, check)?)),
-        Cond::And(v) => Formula::And(v.iter().map(|x| goal_formula(x, file, check)).collect::<Result<_, _>>()?),
-        Cond::Or(v) => Formula::Or(v.iter().map(|x| goal_formula(x, file, check)).collect::<Result<_, _>>()?),
-        Cond::Eq(..) => return Err(PddlError(format!("{file}: `=` in the goal is not supported"))),
+        Cond::And(v) => Formula::And(
+            v.iter()
+                .map(|x| goal_formula(x, file, check))
+                .collect::<Result<_, _>>()?,
+        ),
+        Cond::Or(v) => Formula::Or(
+            v.iter()
+                .map(|x| goal_formula(x, file, check))
+                .collect::<Result<_, _>>()?,
+        ),
+        Cond::Eq(..) => {
+            return Err(PddlError(format!(
+                "{file}: `=` in the goal is not supported"
+            )))
+        }
     })
 }
 
 /// Reads both files and grounds them.
-pub fn from_files(domain: &std::path::Path, problem: &std::path::Path) -> Result<Imported, PddlError> {
-    let read = |p: &std::path::Path| std::fs::read_to_string(p).map_err(|e| PddlError(format!("cannot read {}: {e}", p.display())));
+pub fn from_files(
+    domain: &std::path::Path,
+    problem: &std::path::Path,
+) -> Result<Imported, PddlError> {
+    let read = |p: &std::path::Path| {
+        std::fs::read_to_string(p)
+            .map_err(|e| PddlError(format!("cannot read {}: {e}", p.display())))
+    };
     let d = parse_domain(&domain.display().to_string(), &read(domain)?)?;
     let p = parse_problem(&problem.display().to_string(), &read(problem)?)?;
     to_scenario(&d, &p)

@@ -81,17 +81,27 @@ pub fn parse(file: &str, text: &str) -> Result<Sexp, PddlError> {
                 chars.next();
                 col += 1;
                 if top.is_some() {
-                    return Err(err(here.line, here.col, "text after the end of the definition".into()));
+                    return Err(err(
+                        here.line,
+                        here.col,
+                        "text after the end of the definition".into(),
+                    ));
                 }
                 if stack.len() >= MAX_DEPTH {
-                    return Err(err(here.line, here.col, format!("nesting deeper than {MAX_DEPTH}")));
+                    return Err(err(
+                        here.line,
+                        here.col,
+                        format!("nesting deeper than {MAX_DEPTH}"),
+                    ));
                 }
                 stack.push((Vec::new(), here));
             }
             ')' => {
                 chars.next();
                 col += 1;
-                let (items, loc) = stack.pop().ok_or_else(|| err(here.line, here.col, "unbalanced `)`".into()))?;
+                let (items, loc) = stack
+                    .pop()
+                    .ok_or_else(|| err(here.line, here.col, "unbalanced `)`".into()))?;
                 let e = Sexp::List(items, loc);
                 match stack.last_mut() {
                     Some((v, _)) => v.push(e),
@@ -110,7 +120,13 @@ pub fn parse(file: &str, text: &str) -> Result<Sexp, PddlError> {
                 }
                 match stack.last_mut() {
                     Some((v, _)) => v.push(Sexp::Sym(s, here)),
-                    None => return Err(err(here.line, here.col, format!("expected `(`, found `{s}`"))),
+                    None => {
+                        return Err(err(
+                            here.line,
+                            here.col,
+                            format!("expected `(`, found `{s}`"),
+                        ))
+                    }
                 }
             }
         }

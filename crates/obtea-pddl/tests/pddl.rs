@@ -11,7 +11,13 @@ fn root() -> PathBuf {
 }
 
 fn optimal(sc: &Scenario, goal: &obtea_scenario::Goal) -> u64 {
-    let r = plan(sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &PlannerConfig::default()).unwrap();
+    let r = plan(
+        sc,
+        &goal.subgoals(sc.n_atoms()),
+        &sc.initial_state,
+        &PlannerConfig::default(),
+    )
+    .unwrap();
     let s = simulate(&r.tree, sc, sc.initial_state.clone(), 1000);
     assert!(goal.dnf.eval(|&a| s.final_state.contains(a)));
     assert_eq!(s.cost, r.cost);
@@ -21,10 +27,23 @@ fn optimal(sc: &Scenario, goal: &obtea_scenario::Goal) -> u64 {
 #[test]
 fn test_domains_import_and_plan() {
     // Optimal costs, checked against Fast Downward by tests/python/test_fast_downward.py.
-    for (name, cost) in [("blocksworld", 6), ("gripper", 9), ("logistics", 7), ("lights", 6), ("travel", 8)] {
+    for (name, cost) in [
+        ("blocksworld", 6),
+        ("gripper", 9),
+        ("logistics", 7),
+        ("lights", 6),
+        ("travel", 8),
+    ] {
         let dir = root().join("tests/pddl");
-        let imp = from_files(&dir.join(format!("{name}-domain.pddl")), &dir.join(format!("{name}-p1.pddl"))).unwrap();
-        let goal = imp.scenario.goal_from_formula(&imp.goal.to_string(), imp.goal.clone(), 64).unwrap();
+        let imp = from_files(
+            &dir.join(format!("{name}-domain.pddl")),
+            &dir.join(format!("{name}-p1.pddl")),
+        )
+        .unwrap();
+        let goal = imp
+            .scenario
+            .goal_from_formula(&imp.goal.to_string(), imp.goal.clone(), 64)
+            .unwrap();
         assert_eq!(optimal(&imp.scenario, &goal), cost, "{name}");
     }
 }
@@ -32,13 +51,25 @@ fn test_domains_import_and_plan() {
 #[test]
 fn cafe_export_import_round_trip() {
     let sc = Scenario::from_file(root().join("scenarios/cafe.toml")).unwrap();
-    for g in ["On_Coffee_Table1", "On(Coffee,Table1) & ~Active(AC)", "Holding(Dessert) | On(Yogurt,Bar)", "Exists_Water & IsClean_Floor & Active_HallLight"] {
+    for g in [
+        "On_Coffee_Table1",
+        "On(Coffee,Table1) & ~Active(AC)",
+        "Holding(Dessert) | On(Yogurt,Bar)",
+        "Exists_Water & IsClean_Floor & Active_HallLight",
+    ] {
         let goal = sc.parse_goal(g).unwrap();
         let (d, p) = scenario_to_pddl(&sc, &goal.dnf);
         assert!(d.contains("(:constants") && d.contains(":action-costs"));
-        let imp = to_scenario(&parse_domain("d.pddl", &d).unwrap(), &parse_problem("p.pddl", &p).unwrap()).unwrap();
+        let imp = to_scenario(
+            &parse_domain("d.pddl", &d).unwrap(),
+            &parse_problem("p.pddl", &p).unwrap(),
+        )
+        .unwrap();
         assert_eq!(imp.scenario.actions.len(), sc.actions.len());
-        let g2 = imp.scenario.goal_from_formula(&imp.goal.to_string(), imp.goal.clone(), 64).unwrap();
+        let g2 = imp
+            .scenario
+            .goal_from_formula(&imp.goal.to_string(), imp.goal.clone(), 64)
+            .unwrap();
         assert_eq!(optimal(&imp.scenario, &g2), optimal(&sc, &goal), "{g}");
         if let Ok(dir) = std::env::var("OBTEA_PDDL_DUMP") {
             std::fs::write(format!("{dir}/cafe-domain.pddl"), &d).unwrap();
@@ -78,7 +109,17 @@ fn malformed_inputs_give_located_errors_never_panics() {
             let _ = to_scenario(&parse_domain("d", &d).unwrap(), &pp);
         }
     }
-    let e = parse_problem("p.pddl", "(define (problem x) (:domain travel) (:objects a - city) (:goal (at b)))").unwrap();
-    let err = to_scenario(&parse_domain("d", &d).unwrap(), &e).err().unwrap().to_string();
-    assert!(err.contains("p.pddl:1:") && err.contains("unknown object or constant `b`"), "{err}");
+    let e = parse_problem(
+        "p.pddl",
+        "(define (problem x) (:domain travel) (:objects a - city) (:goal (at b)))",
+    )
+    .unwrap();
+    let err = to_scenario(&parse_domain("d", &d).unwrap(), &e)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("p.pddl:1:") && err.contains("unknown object or constant `b`"),
+        "{err}"
+    );
 }

@@ -182,28 +182,7 @@ pub fn plan(
         }
         t => t.map(Duration::from_secs_f64),
     };
-    let goal: PyGoal = match goal {
-        Some(g) if !g.is_none() => match g.cast::<PyGoal>() {
-            Ok(g) => g.get().clone(),
-            Err(_) => {
-                let text: String = g.extract().map_err(|_| {
-                    pyo3::exceptions::PyTypeError::new_err(
-                        "goal must be a Goal, a formula string or None",
-                    )
-                })?;
-                PyGoal::checked(py, scen, &text, max_dnf_terms)?
-            }
-        },
-        _ => match &scen.inner.default_goal {
-            Some(text) => PyGoal::checked(py, scen, text, max_dnf_terms)?,
-            None => {
-                return Err(errors::GoalError::new_err(format!(
-                    "no goal: pass one, or give scenario `{}` a [goal] default",
-                    scen.inner.name
-                )))
-            }
-        },
-    };
+    let goal: PyGoal = crate::scenario::goal_arg(py, scen, goal, max_dnf_terms)?;
     let checked = goal.for_scenario(py, scen)?;
     let start = state_from_py(&scen.inner, start)?;
     let cfg = PlannerConfig {

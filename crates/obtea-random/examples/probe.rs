@@ -4,7 +4,10 @@ use obtea_random::{generate, problem_seed, RandomSetting};
 use std::time::Instant;
 
 fn main() {
-    let a: Vec<usize> = std::env::args().skip(1).map(|x| x.parse().expect("number")).collect();
+    let a: Vec<usize> = std::env::args()
+        .skip(1)
+        .map(|x| x.parse().expect("number"))
+        .collect();
     let s = RandomSetting::new(a[0], a[1], a[2], a[3]);
     let n = a.get(4).copied().unwrap_or(20);
     let cfg = ExperimentConfig::default();

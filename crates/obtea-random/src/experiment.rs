@@ -122,7 +122,12 @@ fn tick_paper(node: &Node, sc: &Scenario, s: &State, lits: &mut u64) -> (Status,
 }
 
 /// The authors' condition-tick measure of executing `tree` from `start`, and the cost.
-pub fn paper_condition_ticks(tree: &Node, sc: &Scenario, start: &State, max_steps: usize) -> (u64, u64) {
+pub fn paper_condition_ticks(
+    tree: &Node,
+    sc: &Scenario,
+    start: &State,
+    max_steps: usize,
+) -> (u64, u64) {
     let mut s = start.clone();
     let mut lits = 0;
     let mut cost = 0;
@@ -140,7 +145,13 @@ pub fn paper_condition_ticks(tree: &Node, sc: &Scenario, start: &State, max_step
 }
 
 /// Executes `tree` from `start` and measures it.
-pub fn execute(tree: &Node, sc: &Scenario, start: &State, goal: &Condition, max_steps: usize) -> Execution {
+pub fn execute(
+    tree: &Node,
+    sc: &Scenario,
+    start: &State,
+    goal: &Condition,
+    max_steps: usize,
+) -> Execution {
     let sim = simulate(tree, sc, start.clone(), max_steps);
     let (paper, _) = paper_condition_ticks(tree, sc, start, max_steps);
     Execution {
@@ -163,8 +174,15 @@ pub fn plan_and_execute(
     compaction_depth: usize,
     cfg: &ExperimentConfig,
 ) -> Result<Execution, String> {
-    let pc = PlannerConfig { algorithm, compaction_depth, max_expanded: Some(cfg.max_expanded), timeout: None, ..Default::default() };
-    let r = plan(&p.scenario, std::slice::from_ref(&p.goal), &p.start, &pc).map_err(|e| format!("{algorithm}: {e}"))?;
+    let pc = PlannerConfig {
+        algorithm,
+        compaction_depth,
+        max_expanded: Some(cfg.max_expanded),
+        timeout: None,
+        ..Default::default()
+    };
+    let r = plan(&p.scenario, std::slice::from_ref(&p.goal), &p.start, &pc)
+        .map_err(|e| format!("{algorithm}: {e}"))?;
     let mut e = execute(&r.tree, &p.scenario, &p.start, &p.goal, cfg.max_steps);
     e.plan_time = r.time;
     e.expanded = r.expanded;
@@ -188,11 +206,20 @@ pub fn run_problem(p: &RandomProblem, cfg: &ExperimentConfig) -> ProblemResult {
             None
         }
     };
-    let baseline = run(Algorithm::BtExpansion, cfg.baseline_compaction_depth, "baseline");
+    let baseline = run(
+        Algorithm::BtExpansion,
+        cfg.baseline_compaction_depth,
+        "baseline",
+    );
     let obtea = run(Algorithm::Obtea, cfg.compaction_depth, "obtea");
     let obtea_nc = run(Algorithm::Obtea, 0, "obtea-nc");
     let (optimum, gave_up) = if cfg.forward_max_expanded > 0 {
-        let f = optimal_forward(&p.scenario, std::slice::from_ref(&p.goal), &p.start, cfg.forward_max_expanded);
+        let f = optimal_forward(
+            &p.scenario,
+            std::slice::from_ref(&p.goal),
+            &p.start,
+            cfg.forward_max_expanded,
+        );
         match f.outcome {
             ForwardOutcome::Optimal { cost, .. } => (Some(cost), false),
             ForwardOutcome::Unreachable => {
@@ -217,7 +244,10 @@ pub fn run_problem(p: &RandomProblem, cfg: &ExperimentConfig) -> ProblemResult {
         }
         if let Some(nc) = &obtea_nc {
             if o.cost != nc.cost {
-                violations.push(format!("compaction changed the cost: {} vs {}", o.cost, nc.cost));
+                violations.push(format!(
+                    "compaction changed the cost: {} vs {}",
+                    o.cost, nc.cost
+                ));
             }
             if o.paper_condition_ticks > nc.paper_condition_ticks {
                 violations.push(format!(
@@ -282,7 +312,9 @@ impl SettingSummary {
     pub fn from_results(setting: &RandomSetting, rs: &[ProblemResult], generate_ms: f64) -> Self {
         let n = rs.len().max(1) as f64;
         let mean = |f: &dyn Fn(&ProblemResult) -> f64| rs.iter().map(f).sum::<f64>() / n;
-        let ex = |e: &Option<Execution>, f: &dyn Fn(&Execution) -> f64| e.as_ref().map(f).unwrap_or(f64::NAN);
+        let ex = |e: &Option<Execution>, f: &dyn Fn(&Execution) -> f64| {
+            e.as_ref().map(f).unwrap_or(f64::NAN)
+        };
         let is_opt = |e: &Option<Execution>, o: Option<u64>| matches!((e, o), (Some(e), Some(o)) if e.success && e.cost == o);
         SettingSummary {
             setting: setting.clone(),

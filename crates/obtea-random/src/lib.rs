@@ -41,8 +41,19 @@ pub struct RandomSetting {
 }
 
 impl RandomSetting {
-    pub fn new(objects: usize, cond_predicates: usize, action_predicates: usize, max_action_copies: usize) -> Self {
-        RandomSetting { objects, cond_predicates, action_predicates, max_action_copies, depth: 10 }
+    pub fn new(
+        objects: usize,
+        cond_predicates: usize,
+        action_predicates: usize,
+        max_action_copies: usize,
+    ) -> Self {
+        RandomSetting {
+            objects,
+            cond_predicates,
+            action_predicates,
+            max_action_copies,
+            depth: 10,
+        }
     }
 
     /// The ten settings of the paper's table, as `(|O|, |Pc|, |Pa|, MAC)`, depth 10.
@@ -87,7 +98,11 @@ impl RandomSetting {
 
 impl std::fmt::Display for RandomSetting {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "({},{},{},{})", self.objects, self.cond_predicates, self.action_predicates, self.max_action_copies)?;
+        write!(
+            f,
+            "({},{},{},{})",
+            self.objects, self.cond_predicates, self.action_predicates, self.max_action_copies
+        )?;
         if self.depth != 10 {
             write!(f, " d={}", self.depth)?;
         }
@@ -142,7 +157,10 @@ fn random_state(rng: &mut ChaCha8Rng, n: usize) -> FixedBitSet {
 /// A uniformly sized (`0..=len`) uniformly random subset of `from`, sorted.
 fn random_subset(rng: &mut ChaCha8Rng, from: &[usize]) -> Vec<usize> {
     let k = rng.gen_range(0..=from.len());
-    let mut v: Vec<usize> = sample(rng, from.len(), k).into_iter().map(|i| from[i]).collect();
+    let mut v: Vec<usize> = sample(rng, from.len(), k)
+        .into_iter()
+        .map(|i| from[i])
+        .collect();
     v.sort_unstable();
     v
 }
@@ -174,7 +192,13 @@ fn proto_from_state(
         v.sort_unstable();
         v
     };
-    ProtoAction { pre, add, del, cost, objects }
+    ProtoAction {
+        pre,
+        add,
+        del,
+        cost,
+        objects,
+    }
 }
 
 fn transition(state: &FixedBitSet, a: &ProtoAction) -> FixedBitSet {
@@ -190,7 +214,10 @@ fn transition(state: &FixedBitSet, a: &ProtoAction) -> FixedBitSet {
 
 /// The seed of problem `index` of a batch started from `seed` (SplitMix64 of both).
 pub fn problem_seed(seed: u64, index: usize) -> u64 {
-    let mut z = seed ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(0xD1B5_4A32_D192_ED03);
+    let mut z = seed
+        ^ (index as u64)
+            .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            .wrapping_add(0xD1B5_4A32_D192_ED03);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
@@ -206,7 +233,11 @@ pub fn generate(setting: &RandomSetting, seed: u64) -> RandomProblem {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let n = setting.cond_predicates;
     let start = random_state(&mut rng, n);
-    let object = if setting.objects <= 1 { 0 } else { rng.gen_range(0..setting.objects) };
+    let object = if setting.objects <= 1 {
+        0
+    } else {
+        rng.gen_range(0..setting.objects)
+    };
     let mut states: Vec<FixedBitSet> = vec![start.clone()];
     let mut reached_states = 0usize;
     let mut protos: Vec<ProtoAction> = Vec::with_capacity(setting.action_predicates);
@@ -249,15 +280,21 @@ pub fn generate(setting: &RandomSetting, seed: u64) -> RandomProblem {
     }
 
     // Grounding.
-    let obj_names: Vec<String> = (0..setting.objects.max(1)).map(|j| format!("o{j}")).collect();
+    let obj_names: Vec<String> = (0..setting.objects.max(1))
+        .map(|j| format!("o{j}"))
+        .collect();
     let pred_names: Vec<String> = (0..n).map(|i| format!("P{i}")).collect();
     let n_obj = obj_names.len();
     // Every atom name once (the builder takes names); `atom(p, o)` is `P<p>(o<o>)`.
-    let atom_names: Vec<String> =
-        (0..n).flat_map(|p| obj_names.iter().map(move |o| (p, o))).map(|(p, o)| format!("P{p}({o})")).collect();
+    let atom_names: Vec<String> = (0..n)
+        .flat_map(|p| obj_names.iter().map(move |o| (p, o)))
+        .map(|(p, o)| format!("P{p}({o})"))
+        .collect();
     let atom = |p: usize, o: usize| -> &str { &atom_names[p * n_obj + o] };
     let mut b = ScenarioBuilder::new(&format!("random{setting}#{seed:016x}"));
-    b.description(&format!("random problem, setting (|O|,|Pc|,|Pa|,MAC) = {setting}, seed {seed}"));
+    b.description(&format!(
+        "random problem, setting (|O|,|Pc|,|Pa|,MAC) = {setting}, seed {seed}"
+    ));
     let obj_refs: Vec<&str> = obj_names.iter().map(String::as_str).collect();
     b.add_type("Obj", &obj_refs);
     for p in &pred_names {
@@ -265,13 +302,14 @@ pub fn generate(setting: &RandomSetting, seed: u64) -> RandomProblem {
     }
     let mut touched: Vec<FixedBitSet> = vec![FixedBitSet::with_capacity(n); setting.objects.max(1)];
     let mut n_actions = 0usize;
-    let mut add_ground = |b: &mut ScenarioBuilder, name: &str, a: &ProtoAction, o: usize, cost: u64| {
-        let pre: Vec<&str> = a.pre.iter().map(|&p| atom(p, o)).collect();
-        let add: Vec<&str> = a.add.iter().map(|&p| atom(p, o)).collect();
-        let del: Vec<&str> = a.del.iter().map(|&p| atom(p, o)).collect();
-        b.add_action(&format!("{name}({})", obj_names[o]), &pre, &add, &del, cost);
-        n_actions += 1;
-    };
+    let mut add_ground =
+        |b: &mut ScenarioBuilder, name: &str, a: &ProtoAction, o: usize, cost: u64| {
+            let pre: Vec<&str> = a.pre.iter().map(|&p| atom(p, o)).collect();
+            let add: Vec<&str> = a.add.iter().map(|&p| atom(p, o)).collect();
+            let del: Vec<&str> = a.del.iter().map(|&p| atom(p, o)).collect();
+            b.add_action(&format!("{name}({})", obj_names[o]), &pre, &add, &del, cost);
+            n_actions += 1;
+        };
     for (k, a) in protos.iter().enumerate() {
         let name = format!("A{}", k + 1);
         for &o in &a.objects {
@@ -282,11 +320,19 @@ pub fn generate(setting: &RandomSetting, seed: u64) -> RandomProblem {
         }
     }
     for (c, &(k, cost)) in copies.iter().enumerate() {
-        add_ground(&mut b, &format!("A{}c{}", k + 1, c + 1), &protos[k], object, cost);
+        add_ground(
+            &mut b,
+            &format!("A{}c{}", k + 1, c + 1),
+            &protos[k],
+            object,
+            cost,
+        );
     }
     let start_atoms: Vec<&str> = start.ones().map(|p| atom(p, object)).collect();
     b.initial(&start_atoms);
-    let scenario = b.finish().unwrap_or_else(|e| panic!("generated scenario is invalid: {}", e.join("; ")));
+    let scenario = b
+        .finish()
+        .unwrap_or_else(|e| panic!("generated scenario is invalid: {}", e.join("; ")));
     let goal_atoms: Vec<usize> = goal_state
         .ones()
         .map(|p| scenario.atom_by_name(atom(p, object)).expect("grounded") as usize)
@@ -312,5 +358,7 @@ pub fn generate(setting: &RandomSetting, seed: u64) -> RandomProblem {
 
 /// `count` problems; problem `i` is `generate(setting, problem_seed(seed, i))`.
 pub fn generate_many(setting: &RandomSetting, count: usize, seed: u64) -> Vec<RandomProblem> {
-    (0..count).map(|i| generate(setting, problem_seed(seed, i))).collect()
+    (0..count)
+        .map(|i| generate(setting, problem_seed(seed, i)))
+        .collect()
 }

@@ -18,11 +18,21 @@ fn deterministic_per_setting_and_seed() {
     assert_eq!(a.start, b.start);
     assert_eq!(a.scenario.actions.len(), b.scenario.actions.len());
     for (x, y) in a.scenario.actions.iter().zip(&b.scenario.actions) {
-        assert_eq!((&x.name, &x.pre, &x.add, &x.del, x.cost), (&y.name, &y.pre, &y.add, &y.del, y.cost));
+        assert_eq!(
+            (&x.name, &x.pre, &x.add, &x.del, x.cost),
+            (&y.name, &y.pre, &y.add, &y.del, y.cost)
+        );
     }
-    assert_eq!((a.literals, a.reached_states), (b.literals, b.reached_states));
+    assert_eq!(
+        (a.literals, a.reached_states),
+        (b.literals, b.reached_states)
+    );
     let c = generate(&s, 43);
-    assert!(c.goal != a.goal || c.start != a.start || c.scenario.actions.len() != a.scenario.actions.len());
+    assert!(
+        c.goal != a.goal
+            || c.start != a.start
+            || c.scenario.actions.len() != a.scenario.actions.len()
+    );
     let many = generate_many(&s, 3, 7);
     assert_eq!(many[2].goal, generate(&s, problem_seed(7, 2)).goal);
 }
@@ -44,14 +54,22 @@ fn protocol_shape() {
         assert!(p.goal.neg.is_clear());
         // Each main-path predicate A1..A10 is grounded at o*, on 1..|O| objects.
         for k in 1..=s.depth {
-            let n = sc.actions.iter().filter(|a| a.name.starts_with(&format!("A{k}("))).count();
+            let n = sc
+                .actions
+                .iter()
+                .filter(|a| a.name.starts_with(&format!("A{k}(")))
+                .count();
             assert!((1..=s.objects).contains(&n));
             assert!(sc.action_by_name(&format!("A{k}{ostar}")).is_some());
         }
         // Copies: at o*, 0..=MAC per main-path action, same pre/effects as the original.
         for k in 1..=s.depth {
             let orig = &sc.actions[sc.action_by_name(&format!("A{k}{ostar}")).unwrap() as usize];
-            let copies: Vec<_> = sc.actions.iter().filter(|a| a.name.starts_with(&format!("A{k}c"))).collect();
+            let copies: Vec<_> = sc
+                .actions
+                .iter()
+                .filter(|a| a.name.starts_with(&format!("A{k}c")))
+                .collect();
             assert!(copies.len() <= s.max_action_copies);
             for c in copies {
                 assert!(c.name.ends_with(&ostar));
@@ -63,11 +81,18 @@ fn protocol_shape() {
             assert!((1..=100).contains(&a.cost));
             assert!(a.pre.neg.is_clear());
             assert!(a.add.is_disjoint(&a.del));
-            assert!(a.pre.pos.is_disjoint(&a.add), "adds are drawn from predicates not in the preconditions");
+            assert!(
+                a.pre.pos.is_disjoint(&a.add),
+                "adds are drawn from predicates not in the preconditions"
+            );
         }
         // The main path reaches the goal, so the exact search finds it.
         let f = optimal_forward(sc, std::slice::from_ref(&p.goal), &p.start, 1_000_000);
-        assert!(matches!(f.outcome, ForwardOutcome::Optimal { .. }), "seed {seed}: {:?}", f.outcome);
+        assert!(
+            matches!(f.outcome, ForwardOutcome::Optimal { .. }),
+            "seed {seed}: {:?}",
+            f.outcome
+        );
     }
 }
 
@@ -92,11 +117,18 @@ fn paper_cases_are_the_ten_settings() {
 #[test]
 fn end_to_end_properties() {
     let cfg = ExperimentConfig::default();
-    for s in [RandomSetting::new(20, 10, 20, 3), RandomSetting::new(30, 10, 10, 0)] {
+    for s in [
+        RandomSetting::new(20, 10, 20, 3),
+        RandomSetting::new(30, 10, 10, 0),
+    ] {
         let mut optimal_baseline = 0;
         for (i, p) in generate_many(&s, 50, 2024).iter().enumerate() {
             let r = run_problem(p, &cfg);
-            assert!(r.violations.is_empty(), "setting {s}, problem {i}: {:?}", r.violations);
+            assert!(
+                r.violations.is_empty(),
+                "setting {s}, problem {i}: {:?}",
+                r.violations
+            );
             let (b, o, nc) = (r.baseline.unwrap(), r.obtea.unwrap(), r.obtea_nc.unwrap());
             assert!(b.success && o.success && nc.success);
             let opt = r.optimum.expect("exact search finished");
@@ -105,6 +137,9 @@ fn end_to_end_properties() {
             assert!(o.paper_condition_ticks <= nc.paper_condition_ticks);
             optimal_baseline += usize::from(b.cost == opt);
         }
-        assert!(optimal_baseline < 50, "the baseline should miss the optimum sometimes");
+        assert!(
+            optimal_baseline < 50,
+            "the baseline should miss the optimum sometimes"
+        );
     }
 }

@@ -83,7 +83,11 @@ impl<'a> Builder<'a> {
     }
 
     fn scenario(&mut self, raw: RawScenario) -> Scenario {
-        let mut sc = Scenario::empty(&raw.scenario.name, &raw.scenario.description, &raw.scenario.source);
+        let mut sc = Scenario::empty(
+            &raw.scenario.name,
+            &raw.scenario.description,
+            &raw.scenario.source,
+        );
         self.types_and_objects(&raw, &mut sc);
         self.predicates(&raw, &mut sc);
         self.ground_atoms(&mut sc);
@@ -729,7 +733,8 @@ pub fn closest<'n>(
     best.filter(|&(d, _)| d <= limit).map(|(_, c)| c)
 }
 
-fn levenshtein(a: &str, b: &str) -> usize {
+/// Edit distance (insertions, deletions, substitutions) between two strings, by characters.
+pub fn levenshtein(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
     let mut prev: Vec<usize> = (0..=b.len()).collect();
     for (i, ca) in a.chars().enumerate() {

@@ -14,7 +14,7 @@ mod pattern;
 mod raw;
 mod source;
 
-pub use build::{closest, suggest};
+pub use build::{closest, levenshtein, suggest};
 pub use builder::ScenarioBuilder;
 pub use goal::{Goal, GoalError, GoalIssue, GoalIssueKind};
 pub use model::*;

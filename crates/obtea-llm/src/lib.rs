@@ -1,0 +1,93 @@
+//! Intent understanding for OBTEA (Chen, Cai et al., IJCAI 2024): a natural-language
+//! instruction becomes a goal formula that the scenario's checker accepts, through any
+//! OpenAI-compatible chat-completions endpoint (OpenAI, vLLM, Ollama, llama.cpp).
+//!
+//! - [`Client`]: the HTTP client, with bounded retries for transport faults; the API key never
+//!   leaves the request headers.
+//! - [`system_prompt`]: [Condition Predicates], [Objects], [System] and [Few-shot
+//!   Demonstrations] built from the scenario only.
+//! - [`check_answer`]: answer cleaning, then the scenario's syntax and semantic checks.
+//! - [`interpret`]: the reflective feedback loop, keeping the whole conversation.
+//! - [`gbnf`]: a grammar of the scenario's valid literals for constrained decoding.
+//! - [`eval`]: GA/IA as in the paper, strict IA by logical equivalence, and end-to-end success.
+//!
+//! The planner is never handed an unchecked goal: [`Interpretation::result`] holds either a
+//! [`obtea_scenario::Goal`] that passed every check or an error.
+
+mod check;
+mod clean;
+mod client;
+pub mod eval;
+mod feedback;
+mod grammar;
+mod prompt;
+
+pub use check::{answer_errors, check_answer, feedback_message, AnswerError, Blacklists, Checked};
+pub use clean::clean_answer;
+pub use client::{
+    ChatBackend, ChatMessage, ChatResponse, Client, LlmConfig, LlmError, DEFAULT_BASE_URL,
+    ENV_API_KEY, ENV_MODEL, ENV_OPENAI_API_KEY, ENV_URL, MAX_BACKOFF,
+};
+pub use feedback::{
+    interpret, Accepted, Interpretation, LoopOptions, Round, Transcript, DEFAULT_MAX_FEEDBACK,
+};
+pub use grammar::{gbnf, shape_fits, Grammar, GrammarOptions};
+pub use prompt::{
+    example_goal, normalize_instruction, parse_examples, select_examples, system_prompt,
+    user_prompt, Syntax,
+};
+
+use obtea_scenario::{Example, Scenario};
+
+/// Everything needed to interpret instructions for one scenario.
+pub struct Interpreter<'a> {
+    pub scenario: &'a Scenario,
+    pub backend: &'a dyn ChatBackend,
+    /// Demonstrations to draw from (the scenario's `[[example]]`s by default).
+    pub examples: Vec<Example>,
+    pub shots: usize,
+    pub syntax: Syntax,
+    pub max_feedback: usize,
+    /// The grammar, when decoding is constrained.
+    pub grammar: Option<Grammar>,
+}
+
+impl<'a> Interpreter<'a> {
+    pub fn new(scenario: &'a Scenario, backend: &'a dyn ChatBackend) -> Self {
+        Interpreter {
+            scenario,
+            backend,
+            examples: scenario.examples.clone(),
+            shots: 5,
+            syntax: Syntax::for_scenario(scenario),
+            max_feedback: DEFAULT_MAX_FEEDBACK,
+            grammar: None,
+        }
+    }
+
+    /// Turns grammar-constrained decoding on.
+    pub fn with_grammar(mut self) -> Self {
+        self.grammar = Some(gbnf(self.scenario, self.syntax, GrammarOptions::default()));
+        self
+    }
+
+    /// The system message for an instruction (the instruction itself is never a demonstration).
+    pub fn system_message(&self, instruction: &str) -> String {
+        let ex = select_examples(&self.examples, self.shots, Some(instruction));
+        system_prompt(self.scenario, &ex, self.syntax)
+    }
+
+    pub fn interpret(&self, instruction: &str) -> Interpretation {
+        let opts = LoopOptions {
+            max_feedback: self.max_feedback,
+            grammar: self.grammar.as_ref().map(|g| g.text.clone()),
+        };
+        interpret(
+            self.backend,
+            self.scenario,
+            &self.system_message(instruction),
+            instruction,
+            &opts,
+        )
+    }
+}

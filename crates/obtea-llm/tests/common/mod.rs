@@ -1,0 +1,199 @@
+//! A scripted OpenAI-compatible server for exact tests: each connection gets the next scripted
+//! reply (`GET …/models` is answered without using the script) and every request is recorded.
+#![allow(dead_code)]
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::{TcpListener, TcpStream};
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+#[derive(Clone, Debug)]
+pub enum Reply {
+    /// Status and body (JSON content type).
+    Json(u16, String),
+    /// Status, extra headers, body.
+    WithHeaders(u16, Vec<(String, String)>, String),
+    /// Wait, then reply.
+    Delay(Duration, Box<Reply>),
+    /// Close the connection without answering.
+    Close,
+    /// Reply with the request's headers echoed in the body (to test that secrets are scrubbed).
+    EchoHeaders(u16),
+}
+
+#[derive(Clone, Debug)]
+pub struct Recorded {
+    pub method: String,
+    pub path: String,
+    pub headers: Vec<(String, String)>,
+    pub body: String,
+}
+
+impl Recorded {
+    pub fn json(&self) -> serde_json::Value {
+        serde_json::from_str(&self.body).expect("request body is JSON")
+    }
+    pub fn header(&self, name: &str) -> Option<&str> {
+        self.headers
+            .iter()
+            .find(|(k, _)| k.eq_ignore_ascii_case(name))
+            .map(|(_, v)| v.as_str())
+    }
+}
+
+pub struct FakeServer {
+    pub url: String,
+    pub requests: Arc<Mutex<Vec<Recorded>>>,
+}
+
+impl FakeServer {
+    pub fn start(script: Vec<Reply>) -> FakeServer {
+        let listener = TcpListener::bind("127.0.0.1:0").expect("bind");
+        let url = format!("http://{}/v1", listener.local_addr().unwrap());
+        let requests = Arc::new(Mutex::new(Vec::new()));
+        let script = Arc::new(Mutex::new(std::collections::VecDeque::from(script)));
+        let reqs = requests.clone();
+        std::thread::spawn(move || {
+            for stream in listener.incoming() {
+                let Ok(stream) = stream else { continue };
+                let reqs = reqs.clone();
+                let script = script.clone();
+                std::thread::spawn(move || handle(stream, &reqs, &script));
+            }
+        });
+        FakeServer { url, requests }
+    }
+
+    /// Chat-completion requests only, in arrival order.
+    pub fn chat_requests(&self) -> Vec<Recorded> {
+        self.requests
+            .lock()
+            .unwrap()
+            .iter()
+            .filter(|r| r.path.ends_with("/chat/completions"))
+            .cloned()
+            .collect()
+    }
+}
+
+/// A successful chat completion whose answer is `content`.
+pub fn chat(content: &str) -> Reply {
+    Reply::Json(
+        200,
+        serde_json::json!({
+            "id": "chatcmpl-test", "object": "chat.completion", "model": "fake-model",
+            "choices": [{"index": 0, "message": {"role": "assistant", "content": content}, "finish_reason": "stop"}]
+        })
+        .to_string(),
+    )
+}
+
+fn handle(
+    mut stream: TcpStream,
+    reqs: &Mutex<Vec<Recorded>>,
+    script: &Mutex<std::collections::VecDeque<Reply>>,
+) {
+    let _ = stream.set_read_timeout(Some(Duration::from_secs(10)));
+    let mut reader = BufReader::new(stream.try_clone().unwrap());
+    let mut line = String::new();
+    if reader.read_line(&mut line).unwrap_or(0) == 0 {
+        return;
+    }
+    let mut parts = line.split_whitespace();
+    let method = parts.next().unwrap_or("").to_string();
+    let path = parts.next().unwrap_or("").to_string();
+    let mut headers = Vec::new();
+    let mut len = 0usize;
+    loop {
+        let mut h = String::new();
+        if reader.read_line(&mut h).unwrap_or(0) == 0 {
+            break;
+        }
+        let h = h.trim_end();
+        if h.is_empty() {
+            break;
+        }
+        if let Some((k, v)) = h.split_once(':') {
+            if k.eq_ignore_ascii_case("content-length") {
+                len = v.trim().parse().unwrap_or(0);
+            }
+            headers.push((k.trim().to_string(), v.trim().to_string()));
+        }
+    }
+    let mut body = vec![0u8; len];
+    let _ = reader.read_exact(&mut body);
+    let rec = Recorded {
+        method,
+        path: path.clone(),
+        headers,
+        body: String::from_utf8_lossy(&body).into_owned(),
+    };
+    reqs.lock().unwrap().push(rec.clone());
+    let reply = if path.ends_with("/models") {
+        Reply::Json(
+            200,
+            r#"{"object":"list","data":[{"id":"fake-model","object":"model"}]}"#.into(),
+        )
+    } else {
+        script
+            .lock()
+            .unwrap()
+            .pop_front()
+            .unwrap_or(Reply::Json(500, r#"{"error":"script exhausted"}"#.into()))
+    };
+    respond(&mut stream, reply, &rec);
+}
+
+fn respond(stream: &mut TcpStream, reply: Reply, rec: &Recorded) {
+    match reply {
+        Reply::Close => {
+            let _ = stream.shutdown(std::net::Shutdown::Both);
+        }
+        Reply::Delay(d, r) => {
+            std::thread::sleep(d);
+            respond(stream, *r, rec);
+        }
+        Reply::Json(status, body) => write(stream, status, &[], &body),
+        Reply::WithHeaders(status, h, body) => write(stream, status, &h, &body),
+        Reply::EchoHeaders(status) => {
+            let body = rec
+                .headers
+                .iter()
+                .map(|(k, v)| format!("{k}: {v}"))
+                .collect::<Vec<_>>()
+                .join("\n");
+            write(stream, status, &[], &body)
+        }
+    }
+}
+
+fn write(stream: &mut TcpStream, status: u16, headers: &[(String, String)], body: &str) {
+    let mut r = format!(
+        "HTTP/1.1 {status} X\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n",
+        body.len()
+    );
+    for (k, v) in headers {
+        r.push_str(&format!("{k}: {v}\r\n"));
+    }
+    r.push_str("\r\n");
+    r.push_str(body);
+    let _ = stream.write_all(r.as_bytes());
+    let _ = stream.flush();
+}
+
+/// A port nothing listens on.
+pub fn refused_url() -> String {
+    let l = TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = l.local_addr().unwrap().port();
+    drop(l);
+    format!("http://127.0.0.1:{port}/v1")
+}
+
+pub fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+pub fn cafe() -> obtea_scenario::Scenario {
+    obtea_scenario::Scenario::from_file(repo().join("scenarios/cafe.toml")).expect("cafe scenario")
+}

@@ -1,0 +1,476 @@
+//! Every Rust error becomes a Python exception here, and only here. Messages are the ones the CLI
+//! prints (`obtea plan` / `obtea check`); the structured parts (locations, issues, limits) are set
+//! as attributes on the exception instance.
+
+use obtea_planner::{Limit, PlanError as RsPlanError};
+use obtea_scenario::{
+    GoalError as RsGoalError, GoalIssueKind, Scenario, ScenarioError as RsScenarioError,
+};
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::types::PyList;
+
+use crate::planning::PySubgoal;
+
+pyo3::create_exception!(
+    obtea_rs,
+    ObteaError,
+    PyException,
+    "Base class of every error raised by obtea_rs."
+);
+pyo3::create_exception!(
+    obtea_rs,
+    ScenarioError,
+    ObteaError,
+    "A scenario file cannot be read or is invalid. `.diagnostics` lists every problem with its location; `.path` is set for I/O errors."
+);
+pyo3::create_exception!(
+    obtea_rs,
+    PddlError,
+    ScenarioError,
+    "A PDDL domain or problem cannot be read, is malformed or uses an unsupported construct. `.file`, `.line`, `.column` locate the problem when known (also as the single entry of `.diagnostics`); `.path` is set when a file cannot be read."
+);
+pyo3::create_exception!(
+    obtea_rs,
+    TreeImportError,
+    ObteaError,
+    "A JSON tree document cannot be imported. `.source` names the text; syntax errors set `.line` / `.column`, invalid content sets `.json_path` (e.g. `tree.children[1].name`)."
+);
+pyo3::create_exception!(
+    obtea_rs,
+    LlmError,
+    ObteaError,
+    "The language-model server could not be used: refused, timed out, HTTP 429/5xx or malformed answers after every retry (`.kind == 'transport'`), or a request it rejected (`.kind == 'rejected'`, `.status`). `.url` is the server; `.transcript` what happened before (never the API key)."
+);
+pyo3::create_exception!(
+    obtea_rs,
+    NoValidGoal,
+    ObteaError,
+    "The model gave no goal the scenario's checker accepts within `max_feedback` feedback rounds. `.rounds`, `.last_answer`, `.last_error`; `.transcript` lists every round."
+);
+pyo3::create_exception!(
+    obtea_rs,
+    GoalError,
+    ObteaError,
+    "A goal cannot be planned for: base of GoalSyntaxError and GoalSemanticError; raised itself for contradictory goals and DNF blow-ups. `.text` is the goal, `.issues` the located problems."
+);
+pyo3::create_exception!(
+    obtea_rs,
+    GoalSyntaxError,
+    GoalError,
+    "The goal text is not a well-formed formula; `.column` / `.offset` point at the problem."
+);
+pyo3::create_exception!(
+    obtea_rs,
+    GoalSemanticError,
+    GoalError,
+    "The goal names predicates or objects the scenario does not have, or uses them with the wrong arity or types."
+);
+pyo3::create_exception!(
+    obtea_rs,
+    PlanError,
+    ObteaError,
+    "Planning failed: base of UnreachableGoal and LimitReached."
+);
+pyo3::create_exception!(
+    obtea_rs,
+    UnreachableGoal,
+    PlanError,
+    "No sub-goal of the goal is reachable from the start state; `.subgoals` has the per-sub-goal reports."
+);
+pyo3::create_exception!(
+    obtea_rs,
+    LimitReached,
+    PlanError,
+    "An expansion or time limit was reached before a tree was found; `.limit` is 'expanded', 'time' or 'memory'."
+);
+
+/// A problem in a scenario file, with where it is.
+#[pyclass(frozen, module = "obtea_rs", name = "Diagnostic")]
+#[derive(Clone)]
+pub struct PyDiagnostic {
+    #[pyo3(get)]
+    pub file: String,
+    #[pyo3(get)]
+    pub line: usize,
+    #[pyo3(get)]
+    pub column: usize,
+    #[pyo3(get)]
+    pub message: String,
+}
+
+#[pymethods]
+impl PyDiagnostic {
+    /// `file:line:col`, as compilers print it.
+    #[getter]
+    fn location(&self) -> String {
+        format!("{}:{}:{}", self.file, self.line, self.column)
+    }
+    fn __str__(&self) -> String {
+        format!("{}: {}", self.location(), self.message)
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Diagnostic({:?}, line={}, column={}, message={:?})",
+            self.file, self.line, self.column, self.message
+        )
+    }
+}
+
+/// One located problem of a goal text.
+#[pyclass(frozen, module = "obtea_rs", name = "GoalIssue")]
+#[derive(Clone)]
+pub struct PyGoalIssue {
+    /// Byte offset into the goal text.
+    #[pyo3(get)]
+    pub offset: usize,
+    /// 1-based character column.
+    #[pyo3(get)]
+    pub column: usize,
+    /// 'syntax', 'unknown_predicate', 'unknown_object', 'wrong_arity', 'wrong_type' or 'other'.
+    #[pyo3(get)]
+    pub kind: String,
+    #[pyo3(get)]
+    pub message: String,
+    #[pyo3(get)]
+    pub suggestion: Option<String>,
+}
+
+#[pymethods]
+impl PyGoalIssue {
+    fn __str__(&self) -> String {
+        format!("column {}: {}", self.column, self.message)
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "GoalIssue(column={}, kind={:?}, message={:?})",
+            self.column, self.kind, self.message
+        )
+    }
+}
+
+fn with_attrs(py: Python<'_>, err: PyErr, attrs: &[(&str, Bound<'_, PyAny>)]) -> PyErr {
+    let v = err.value(py);
+    for (k, x) in attrs {
+        if let Err(e) = v.setattr(*k, x) {
+            return e;
+        }
+    }
+    err
+}
+
+pub fn scenario_error(py: Python<'_>, e: RsScenarioError) -> PyErr {
+    let diags: Vec<PyDiagnostic> = e
+        .diagnostics()
+        .iter()
+        .map(|d| PyDiagnostic {
+            file: d.location.file.clone(),
+            line: d.location.line,
+            column: d.location.column,
+            message: d.message.clone(),
+        })
+        .collect();
+    let path = match &e {
+        RsScenarioError::Io { path, .. } => Some(path.clone()),
+        RsScenarioError::Invalid { .. } => None,
+    };
+    let err = ScenarioError::new_err(e.to_string());
+    let build = || -> PyResult<Vec<(&'static str, Bound<'_, PyAny>)>> {
+        Ok(vec![
+            ("diagnostics", PyList::new(py, diags)?.into_any()),
+            ("path", path.into_pyobject(py)?.into_any()),
+        ])
+    };
+    match build() {
+        Ok(attrs) => with_attrs(py, err, &attrs),
+        Err(e) => e,
+    }
+}
+
+/// `ScenarioBuilder` errors: one message per problem, no file.
+pub fn builder_error(messages: Vec<String>) -> PyErr {
+    ScenarioError::new_err(messages.join("\n"))
+}
+
+/// The CLI's goal message (`invalid goal formula (goal)` + `goal:1:COL: …` lines with a caret),
+/// as `obtea plan --goal` prints it, with `goal` as the source name.
+pub fn goal_error_message(source: &str, text: &str, e: &RsGoalError) -> String {
+    let mut m = match e {
+        RsGoalError::Syntax(_) => format!("invalid goal formula ({source})"),
+        RsGoalError::Semantic(_) => {
+            format!("goal names things the scenario does not have ({source})")
+        }
+        _ => format!("unusable goal ({source})"),
+    };
+    match e {
+        RsGoalError::Syntax(_) | RsGoalError::Semantic(_) => {
+            for issue in e.issues() {
+                m.push_str(&format!(
+                    "\n  {source}:1:{}: {}\n    {text}\n    {}^",
+                    issue.column,
+                    issue.message,
+                    " ".repeat(issue.column.saturating_sub(1))
+                ));
+            }
+        }
+        other => m.push_str(&format!(": {other}")),
+    }
+    m
+}
+
+pub fn goal_error(py: Python<'_>, text: &str, e: &RsGoalError) -> PyErr {
+    let msg = goal_error_message("goal", text, e);
+    let issues: Vec<PyGoalIssue> = e
+        .issues()
+        .into_iter()
+        .map(|i| PyGoalIssue {
+            offset: i.offset,
+            column: i.column,
+            kind: match (e, &i.kind) {
+                (RsGoalError::Syntax(_), _) => "syntax",
+                (RsGoalError::Semantic(_), GoalIssueKind::UnknownPredicate { .. }) => {
+                    "unknown_predicate"
+                }
+                (RsGoalError::Semantic(_), GoalIssueKind::UnknownObject { .. }) => "unknown_object",
+                (RsGoalError::Semantic(_), GoalIssueKind::WrongArity { .. }) => "wrong_arity",
+                (RsGoalError::Semantic(_), GoalIssueKind::WrongType { .. }) => "wrong_type",
+                _ => "other",
+            }
+            .to_string(),
+            message: i.message,
+            suggestion: i.suggestion,
+        })
+        .collect();
+    let (column, offset) = issues.first().map_or((1, 0), |i| (i.column, i.offset));
+    let err = match e {
+        RsGoalError::Syntax(_) => GoalSyntaxError::new_err(msg),
+        RsGoalError::Semantic(_) => GoalSemanticError::new_err(msg),
+        RsGoalError::Contradiction | RsGoalError::TooManyTerms(_) => GoalError::new_err(msg),
+    };
+    let build = || -> PyResult<Vec<(&'static str, Bound<'_, PyAny>)>> {
+        Ok(vec![
+            ("text", text.into_pyobject(py)?.into_any()),
+            ("issues", PyList::new(py, issues)?.into_any()),
+            ("column", column.into_pyobject(py)?.into_any()),
+            ("offset", offset.into_pyobject(py)?.into_any()),
+        ])
+    };
+    match build() {
+        Ok(attrs) => with_attrs(py, err, &attrs),
+        Err(e) => e,
+    }
+}
+
+pub fn plan_error(py: Python<'_>, sc: &Scenario, e: RsPlanError) -> PyErr {
+    let msg = e.to_string();
+    let build = || -> PyResult<PyErr> {
+        Ok(match e {
+            RsPlanError::Unreachable { subgoals } => {
+                let reports: Vec<PySubgoal> =
+                    subgoals.iter().map(|s| PySubgoal::new(sc, s)).collect();
+                with_attrs(
+                    py,
+                    UnreachableGoal::new_err(msg),
+                    &[("subgoals", PyList::new(py, reports)?.into_any())],
+                )
+            }
+            RsPlanError::LimitReached {
+                limit,
+                subgoal,
+                expanded,
+                explored,
+                elapsed,
+            } => {
+                let limit = match limit {
+                    Limit::Expanded => "expanded",
+                    Limit::Time => "time",
+                    Limit::Memory => "memory",
+                };
+                with_attrs(
+                    py,
+                    LimitReached::new_err(msg),
+                    &[
+                        ("limit", limit.into_pyobject(py)?.into_any()),
+                        ("subgoal", subgoal.into_pyobject(py)?.into_any()),
+                        ("expanded", expanded.into_pyobject(py)?.into_any()),
+                        ("explored", explored.into_pyobject(py)?.into_any()),
+                        (
+                            "elapsed",
+                            elapsed.as_secs_f64().into_pyobject(py)?.into_any(),
+                        ),
+                    ],
+                )
+            }
+            RsPlanError::EmptyGoal => GoalError::new_err(msg),
+        })
+    };
+    build().unwrap_or_else(|e| e)
+}
+
+/// Splits `FILE:LINE:COL: message` (how obtea-pddl locates its errors) for one of `files`.
+fn pddl_location<'a>(msg: &'a str, files: &[&str]) -> Option<(String, usize, usize, &'a str)> {
+    for f in files {
+        let Some(rest) = msg.strip_prefix(f).and_then(|r| r.strip_prefix(':')) else {
+            continue;
+        };
+        let mut it = rest.splitn(3, ':');
+        let (Some(l), Some(c), Some(m)) = (it.next(), it.next(), it.next()) else {
+            continue;
+        };
+        if let (Ok(l), Ok(c)) = (l.trim().parse(), c.trim().parse()) {
+            return Some((f.to_string(), l, c, m.trim_start()));
+        }
+    }
+    None
+}
+
+/// A PDDL import error; `files` are the source names passed to the parser (to find the
+/// location), `path` the file that could not be read, if that was the problem.
+pub fn pddl_error(
+    py: Python<'_>,
+    e: obtea_pddl::PddlError,
+    files: &[&str],
+    path: Option<std::path::PathBuf>,
+) -> PyErr {
+    let msg = e.to_string();
+    let loc = pddl_location(&msg, files);
+    let diags: Vec<PyDiagnostic> = loc
+        .iter()
+        .map(|(file, line, column, m)| PyDiagnostic {
+            file: file.clone(),
+            line: *line,
+            column: *column,
+            message: m.to_string(),
+        })
+        .collect();
+    // Unlocated messages of the grounding stage start with `FILE: `.
+    let file = loc.as_ref().map(|l| l.0.clone()).or_else(|| {
+        files
+            .iter()
+            .find(|f| msg.starts_with(&format!("{f}: ")))
+            .map(|f| f.to_string())
+    });
+    let err = PddlError::new_err(msg.clone());
+    let build = || -> PyResult<Vec<(&'static str, Bound<'_, PyAny>)>> {
+        Ok(vec![
+            ("diagnostics", PyList::new(py, diags)?.into_any()),
+            ("path", path.clone().into_pyobject(py)?.into_any()),
+            ("file", file.clone().into_pyobject(py)?.into_any()),
+            (
+                "line",
+                loc.as_ref().map(|l| l.1).into_pyobject(py)?.into_any(),
+            ),
+            (
+                "column",
+                loc.as_ref().map(|l| l.2).into_pyobject(py)?.into_any(),
+            ),
+        ])
+    };
+    match build() {
+        Ok(attrs) => with_attrs(py, err, &attrs),
+        Err(e) => e,
+    }
+}
+
+pub fn tree_import_error(py: Python<'_>, e: obtea_export::ImportError) -> PyErr {
+    use obtea_export::ImportError as E;
+    let msg = e.to_string();
+    let (source, line, column, json_path) = match e {
+        E::Syntax {
+            source_name,
+            line,
+            column,
+            ..
+        } => (source_name, Some(line), Some(column), None),
+        E::Invalid {
+            source_name, path, ..
+        } => (source_name, None, None, Some(path)),
+    };
+    let build = || -> PyResult<Vec<(&'static str, Bound<'_, PyAny>)>> {
+        Ok(vec![
+            ("source", source.into_pyobject(py)?.into_any()),
+            ("line", line.into_pyobject(py)?.into_any()),
+            ("column", column.into_pyobject(py)?.into_any()),
+            ("json_path", json_path.into_pyobject(py)?.into_any()),
+        ])
+    };
+    match build() {
+        Ok(attrs) => with_attrs(py, TreeImportError::new_err(msg), &attrs),
+        Err(e) => e,
+    }
+}
+
+/// The interpretation loop's failures. `transcript` (the rounds, as dicts) is attached to the
+/// exception. Configuration errors (bad URL, temperature) are `ValueError`s.
+pub fn llm_error(py: Python<'_>, e: obtea_llm::LlmError, transcript: Bound<'_, PyAny>) -> PyErr {
+    use obtea_llm::LlmError as E;
+    let msg = e.to_string();
+    let build = || -> PyResult<PyErr> {
+        let none = || py.None().into_bound(py);
+        Ok(match e {
+            E::Transport {
+                url,
+                attempts,
+                last: _,
+            } => with_attrs(
+                py,
+                LlmError::new_err(format!(
+                    "{msg}\n  (start a server, e.g. `scripts/llm-server.sh start`, or pass url= / set OBTEA_LLM_URL)"
+                )),
+                &[
+                    ("kind", "transport".into_pyobject(py)?.into_any()),
+                    ("url", url.into_pyobject(py)?.into_any()),
+                    ("attempts", attempts.into_pyobject(py)?.into_any()),
+                    ("status", none()),
+                    ("transcript", transcript),
+                ],
+            ),
+            E::Rejected { url, status, .. } => with_attrs(
+                py,
+                LlmError::new_err(msg),
+                &[
+                    ("kind", "rejected".into_pyobject(py)?.into_any()),
+                    ("url", url.into_pyobject(py)?.into_any()),
+                    ("attempts", 1u32.into_pyobject(py)?.into_any()),
+                    ("status", status.into_pyobject(py)?.into_any()),
+                    ("transcript", transcript),
+                ],
+            ),
+            E::NoValidGoal {
+                rounds,
+                last_answer,
+                last_error,
+            } => with_attrs(
+                py,
+                NoValidGoal::new_err(msg),
+                &[
+                    ("rounds", rounds.into_pyobject(py)?.into_any()),
+                    ("last_answer", last_answer.into_pyobject(py)?.into_any()),
+                    ("last_error", last_error.into_pyobject(py)?.into_any()),
+                    ("transcript", transcript),
+                ],
+            ),
+            E::Config(m) => pyo3::exceptions::PyValueError::new_err(m),
+        })
+    };
+    build().unwrap_or_else(|e| e)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("ObteaError", py.get_type::<ObteaError>())?;
+    m.add("ScenarioError", py.get_type::<ScenarioError>())?;
+    m.add("PddlError", py.get_type::<PddlError>())?;
+    m.add("TreeImportError", py.get_type::<TreeImportError>())?;
+    m.add("LlmError", py.get_type::<LlmError>())?;
+    m.add("NoValidGoal", py.get_type::<NoValidGoal>())?;
+    m.add("GoalError", py.get_type::<GoalError>())?;
+    m.add("GoalSyntaxError", py.get_type::<GoalSyntaxError>())?;
+    m.add("GoalSemanticError", py.get_type::<GoalSemanticError>())?;
+    m.add("PlanError", py.get_type::<PlanError>())?;
+    m.add("UnreachableGoal", py.get_type::<UnreachableGoal>())?;
+    m.add("LimitReached", py.get_type::<LimitReached>())?;
+    m.add_class::<PyDiagnostic>()?;
+    m.add_class::<PyGoalIssue>()?;
+    Ok(())
+}
