@@ -40,6 +40,16 @@ export OBTEA_BIN=$root/target/release/obtea
 step "Python module obtea_rs: build, pytest, evaluation scripts"
 bash python/run_tests.sh
 
+if ! command -v dot >/dev/null 2>&1; then
+    step "Graphviz (for obtea plan --format svg)"
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+        (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq graphviz >/dev/null) ||
+            echo "warning: could not install graphviz; the svg test then checks the error message instead"
+    else
+        echo "note: graphviz is not installed; the svg test checks the error message instead"
+    fi
+fi
+
 step "Interoperability: BehaviorTree.CPP, py_trees, Fast Downward (pytest tests/python)"
 "$venv/bin/python" -m pytest tests/python -q
 

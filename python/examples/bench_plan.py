@@ -5,7 +5,7 @@ same call measured inside Rust, and against the authors' Python implementation.
 For every goal and round it records
 - the wall time of `plan(cafe, goal)` seen from Python (`time.perf_counter_ns`), and
 - the planner's own `PlanResult.time`, measured in Rust around `obtea_planner::plan` (the same
-  call `cargo bench -p obtea-benches --bench rw_goals` times);
+  call `cargo bench -p obtea-benches --bench btpg_goals` times);
 the difference is the binding's overhead (argument conversion, releasing and re-taking the GIL,
 building the result objects). Goals are parsed once beforehand (`--parse-in-loop` includes it).
 The CPU time per goal (`time.process_time`) is compared with the authors' 22.6 ms CPU per RW
