@@ -21,4 +21,5 @@ VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" "$venv/bin/maturin" develop --release
 "$py" python/examples/reproduce_table.py --problems 20 --out-dir "$plots"
 "$py" python/examples/compaction_ablation.py --out-dir "$plots"
 "$py" python/examples/bench_plan.py --rounds 5 --out "$plots/bench_plan.md"
-"$py" python/examples/llm_eval.py --out-dir "$plots"
+# A few instructions only: the full evaluation takes an hour on a small CPU model (docs/results.md).
+"$py" python/examples/llm_eval.py --limit 2 --shots 5 --grammar --out-dir "$plots"

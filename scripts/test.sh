@@ -34,7 +34,8 @@ step "Rust workspace tests (release)"
 cargo test --workspace --release --exclude obtea-py
 
 step "obtea binary for the Python-side tests"
-cargo build --release -p obtea-cli
+# Same package set as the tests above, so nothing is rebuilt: this only makes sure the binary exists.
+cargo build --release --workspace --exclude obtea-py
 export OBTEA_BIN=$root/target/release/obtea
 
 step "Python module obtea_rs: build, pytest, evaluation scripts"
