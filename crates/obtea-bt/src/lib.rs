@@ -5,7 +5,8 @@
 //! order and returns the first non-Success; a Fallback returns the first non-Failure; both
 //! restart from the first child on every tick (reactive, no memory), which is what OBTEA's
 //! correctness argument assumes. A Condition is a conjunction of literals, evaluated in order
-//! and stopping at the first false one; each literal evaluated counts as one condition tick.
+//! and stopping at the first false one. Counters: literals evaluated (short-circuit), and the
+//! paper's measure (all literals of every condition node ticked).
 
 mod node;
 mod render;
@@ -40,8 +41,12 @@ pub trait World {
 pub struct TickCounters {
     /// Ticks of the root.
     pub ticks: u64,
-    /// Literals evaluated, summed over all condition nodes and ticks (the paper's measure).
+    /// Literals evaluated, stopping at a condition's first false literal, summed over all
+    /// ticks (what a BT.CPP export of the tree, one node per literal, ticks).
     pub condition_ticks: u64,
+    /// Every literal of every condition node ticked, false or not, summed over all ticks: the
+    /// authors' measure (`cond += len(content)`), which compaction can never increase.
+    pub paper_condition_ticks: u64,
     /// Condition nodes ticked.
     pub condition_node_ticks: u64,
     /// Action nodes ticked.
@@ -58,6 +63,7 @@ fn tick_node(node: &Node, world: &mut impl World, c: &mut TickCounters) -> Statu
     match node {
         Node::Condition(lits) => {
             c.condition_node_ticks += 1;
+            c.paper_condition_ticks += lits.len() as u64;
             for &l in lits {
                 c.condition_ticks += 1;
                 if !world.check(l) {

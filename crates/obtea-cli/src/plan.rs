@@ -222,7 +222,8 @@ pub fn run_plan(a: PlanArgs) -> CliResult {
             if let Some(s) = &sim {
                 out["simulation"] = json!({"outcome": s.outcome, "actions": s.actions.iter().map(|&x| &sc.actions[x as usize].name).collect::<Vec<_>>(),
                     "cost": s.cost, "ticks": s.counters.ticks, "condition_ticks": s.counters.condition_ticks,
-                    "condition_node_ticks": s.counters.condition_node_ticks});
+                    "condition_node_ticks": s.counters.condition_node_ticks,
+                    "paper_condition_ticks": s.counters.paper_condition_ticks});
             }
             println!(
                 "{}",
@@ -266,8 +267,8 @@ pub fn run_plan(a: PlanArgs) -> CliResult {
                     let act = &sc.actions[x as usize];
                     println!("  {:>3}. {} [{}]", i + 1, act.name, act.cost);
                 }
-                println!("  total cost {}; {} ticks; {} condition ticks (literals evaluated) in {} condition-node ticks",
-                    s.cost, s.counters.ticks, s.counters.condition_ticks, s.counters.condition_node_ticks);
+                println!("  total cost {}; {} ticks; condition ticks: {} literals evaluated (short-circuit) in {} condition-node ticks, {} counted as the paper does (every literal of every condition ticked)",
+                    s.cost, s.counters.ticks, s.counters.condition_ticks, s.counters.condition_node_ticks, s.counters.paper_condition_ticks);
             }
         }
     }

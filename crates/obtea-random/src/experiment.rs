@@ -9,9 +9,9 @@
 //!   with short-circuit, and condition nodes ticked).
 
 use crate::{RandomProblem, RandomSetting};
-use obtea_bt::{simulate, Node, SimOutcome, Status};
+use obtea_bt::{simulate, Node, SimOutcome};
 use obtea_planner::{optimal_forward, plan, Algorithm, ForwardOutcome, PlannerConfig};
-use obtea_scenario::{ActionId, Condition, Scenario, State};
+use obtea_scenario::{Condition, Scenario, State};
 use std::time::Duration;
 
 #[derive(Clone, Debug)]
@@ -77,50 +77,6 @@ pub struct ProblemResult {
     pub violations: Vec<String>,
 }
 
-/// Ticks like the tick engine but counts every literal of every condition node ticked.
-fn tick_paper(node: &Node, sc: &Scenario, s: &State, lits: &mut u64) -> (Status, Option<ActionId>) {
-    match node {
-        Node::Condition(l) => {
-            *lits += l.len() as u64;
-            if l.iter().all(|&x| s.literal_holds(x)) {
-                (Status::Success, None)
-            } else {
-                (Status::Failure, None)
-            }
-        }
-        Node::Action(a) => {
-            if sc.actions[*a as usize].applicable(s) {
-                (Status::Running, Some(*a))
-            } else {
-                (Status::Failure, None)
-            }
-        }
-        Node::Sequence { children, .. } => {
-            for c in children {
-                match tick_paper(c, sc, s, lits) {
-                    (Status::Success, _) => continue,
-                    other => return other,
-                }
-            }
-            (Status::Success, None)
-        }
-        Node::Fallback { children, .. } => {
-            for c in children {
-                match tick_paper(c, sc, s, lits) {
-                    (Status::Failure, _) => continue,
-                    other => return other,
-                }
-            }
-            (Status::Failure, None)
-        }
-        Node::Inverter(c) => match tick_paper(c, sc, s, lits) {
-            (Status::Success, _) => (Status::Failure, None),
-            (Status::Failure, _) => (Status::Success, None),
-            r => r,
-        },
-    }
-}
-
 /// The authors' condition-tick measure of executing `tree` from `start`, and the cost.
 pub fn paper_condition_ticks(
     tree: &Node,
@@ -128,20 +84,8 @@ pub fn paper_condition_ticks(
     start: &State,
     max_steps: usize,
 ) -> (u64, u64) {
-    let mut s = start.clone();
-    let mut lits = 0;
-    let mut cost = 0;
-    for _ in 0..=max_steps {
-        match tick_paper(tree, sc, &s, &mut lits) {
-            (Status::Running, Some(a)) => {
-                let act = &sc.actions[a as usize];
-                act.apply(&mut s);
-                cost += act.cost;
-            }
-            _ => break,
-        }
-    }
-    (lits, cost)
+    let sim = simulate(tree, sc, start.clone(), max_steps);
+    (sim.counters.paper_condition_ticks, sim.cost)
 }
 
 /// Executes `tree` from `start` and measures it.
@@ -153,7 +97,7 @@ pub fn execute(
     max_steps: usize,
 ) -> Execution {
     let sim = simulate(tree, sc, start.clone(), max_steps);
-    let (paper, _) = paper_condition_ticks(tree, sc, start, max_steps);
+    let paper = sim.counters.paper_condition_ticks;
     Execution {
         success: sim.outcome == SimOutcome::Success && goal.holds_in(&sim.final_state),
         cost: sim.cost,
