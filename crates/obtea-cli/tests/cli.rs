@@ -287,3 +287,27 @@ fn help_explains_the_commands() {
     let o = obtea(&["plan", "--help"]);
     assert!(text(&o).0.contains("--compaction-depth"));
 }
+
+#[test]
+fn a_closed_output_pipe_ends_the_process_without_a_panic() {
+    use std::io::Read;
+    let goals = obtea_scenario_datasets().join("btpg/RW_multi_100_processed_data.txt");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_obtea"))
+        .args(["plan", "scenarios/cafe.toml", "--format", "json", "--goals"])
+        .arg(&goals)
+        .current_dir(root())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap(); // then the pipe is dropped
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+fn obtea_scenario_datasets() -> PathBuf {
+    std::env::var_os("OBTEA_DATASETS")
+        .map_or_else(|| root().join("../shared/datasets"), PathBuf::from)
+}
