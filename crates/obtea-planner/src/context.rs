@@ -97,9 +97,6 @@ const MAX_SHARED_ATOMS: usize = 4096;
 pub struct PlanningContext {
     n_atoms: usize,
     start: fixedbitset::FixedBitSet,
-    /// Scenario actions adding / deleting each atom.
-    adders: Vec<Vec<ActionId>>,
-    deleters: Vec<Vec<ActionId>>,
     /// The projection onto every atom, for scenarios small enough to share one.
     shared: Option<Projection>,
 }
@@ -119,21 +116,9 @@ impl PlanningContext {
 
     fn build(sc: &Scenario, start: &State, shared: bool) -> Self {
         let n = sc.n_atoms();
-        let mut adders = vec![Vec::new(); n];
-        let mut deleters = vec![Vec::new(); n];
-        for (i, a) in sc.actions.iter().enumerate() {
-            for p in a.add.ones() {
-                adders[p].push(i as ActionId);
-            }
-            for p in a.del.ones() {
-                deleters[p].push(i as ActionId);
-            }
-        }
         let mut ctx = PlanningContext {
             n_atoms: n,
             start: start.0.clone(),
-            adders,
-            deleters,
             shared: None,
         };
         if shared {
@@ -187,9 +172,9 @@ impl PlanningContext {
         while let Some(l) = stack.pop() {
             let p = l / 2;
             let achievers = if l % 2 == 0 {
-                &self.adders[p]
+                sc.adders(p as u32)
             } else {
-                &self.deleters[p]
+                sc.deleters(p as u32)
             };
             for &a in achievers {
                 if std::mem::replace(&mut act_seen[a as usize], true) {

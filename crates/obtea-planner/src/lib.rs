@@ -183,7 +183,11 @@ pub fn plan(
     start: &State,
     cfg: &PlannerConfig,
 ) -> Result<PlanResult, PlanError> {
-    plan_with_context(sc, &PlanningContext::per_goal(sc, start), subgoals, cfg)
+    // The reported time covers the whole call, the per-goal analysis included.
+    let t0 = Instant::now();
+    let mut r = plan_with_context(sc, &PlanningContext::per_goal(sc, start), subgoals, cfg)?;
+    r.time = t0.elapsed();
+    Ok(r)
 }
 
 /// `plan` with a precomputed context, for planning many goals from the same start state.

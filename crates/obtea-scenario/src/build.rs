@@ -93,6 +93,7 @@ impl<'a> Builder<'a> {
         self.ground_atoms(&mut sc);
         self.aliases(&raw, &mut sc);
         self.actions(&raw, &mut sc);
+        sc.finish_index();
         self.initial(&raw, &mut sc);
         if let Some(g) = &raw.goal.default {
             if let Err(e) = sc.parse_goal(g.get_ref()) {

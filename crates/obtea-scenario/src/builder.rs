@@ -214,6 +214,7 @@ impl ScenarioBuilder {
                 cost: *cost,
             });
         }
+        sc.finish_index();
         let mut init = FixedBitSet::with_capacity(n);
         for a in &self.initial {
             if let Some((_, id)) = resolve(&sc, a, &mut errs, "initial state") {

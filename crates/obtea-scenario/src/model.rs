@@ -196,6 +196,9 @@ pub(crate) struct Index {
     pub predicates: HashMap<String, PredicateId>,
     pub atoms: HashMap<(PredicateId, Vec<ObjectId>), AtomId>,
     pub actions: HashMap<String, ActionId>,
+    /// Per atom, the actions that add it and those that delete it (built once by `finish_index`).
+    pub adders: Vec<Vec<ActionId>>,
+    pub deleters: Vec<Vec<ActionId>>,
 }
 
 impl Scenario {
@@ -221,6 +224,33 @@ impl Scenario {
 
     pub fn n_atoms(&self) -> usize {
         self.atoms.len()
+    }
+
+    /// Builds the per-atom achiever lists; the loaders call it once the actions are final.
+    pub(crate) fn finish_index(&mut self) {
+        let n = self.n_atoms();
+        let mut adders = vec![Vec::new(); n];
+        let mut deleters = vec![Vec::new(); n];
+        for (i, a) in self.actions.iter().enumerate() {
+            for p in a.add.ones() {
+                adders[p].push(i as ActionId);
+            }
+            for p in a.del.ones() {
+                deleters[p].push(i as ActionId);
+            }
+        }
+        self.index.adders = adders;
+        self.index.deleters = deleters;
+    }
+
+    /// The ground actions that add `atom`.
+    pub fn adders(&self, atom: AtomId) -> &[ActionId] {
+        &self.index.adders[atom as usize]
+    }
+
+    /// The ground actions that delete `atom`.
+    pub fn deleters(&self, atom: AtomId) -> &[ActionId] {
+        &self.index.deleters[atom as usize]
     }
 
     pub fn object_id(&self, name: &str) -> Option<ObjectId> {
