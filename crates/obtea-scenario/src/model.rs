@@ -179,6 +179,8 @@ pub struct Scenario {
     pub predicates: Vec<Predicate>,
     pub schemas: Vec<ActionSchema>,
     pub atoms: Vec<AtomInfo>,
+    /// Ground actions. Built by the loaders, which index them (`adders`, `deleters`): a scenario
+    /// with other actions is made through `ScenarioBuilder`, not by editing this list.
     pub actions: Vec<GroundAction>,
     pub initial_state: State,
     pub default_goal: Option<String>,
