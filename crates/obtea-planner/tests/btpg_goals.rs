@@ -324,42 +324,47 @@ fn unreachable_subgoals_are_reported_and_the_others_planned() {
     );
 }
 
+/// The limit a plan of `goal` under `cfg` hits (panics if it hits none).
+fn limit_hit(goal: &str, cfg: PlannerConfig) -> (obtea_planner::Limit, usize) {
+    let sc = cafe();
+    let goal = sc.parse_goal(goal).unwrap();
+    match plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg) {
+        Err(obtea_planner::PlanError::LimitReached {
+            limit, expanded, ..
+        }) => (limit, expanded),
+        other => panic!("expected a limit, got {:?}", other.map(|r| r.cost)),
+    }
+}
+
 #[test]
 fn limits_give_limit_reached() {
-    let sc = cafe();
-    let goal = sc
-        .parse_goal("On(Coffee,Table1) & On(Water,Table2) & On(Dessert,Table3)")
-        .unwrap();
-    let cfg = PlannerConfig {
-        max_expanded: Some(10),
-        ..Default::default()
-    };
-    let e = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_err();
-    assert!(
-        matches!(
-            e,
-            obtea_planner::PlanError::LimitReached {
-                limit: obtea_planner::Limit::Expanded,
-                expanded: 10,
-                ..
+    use obtea_planner::Limit;
+    let goal = "On(Coffee,Table1) & On(Water,Table2) & On(Dessert,Table3)";
+    assert_eq!(
+        limit_hit(
+            goal,
+            PlannerConfig {
+                max_expanded: Some(10),
+                ..Default::default()
             }
         ),
-        "{e}"
+        (Limit::Expanded, 10)
     );
-    let cfg = PlannerConfig {
+    let zero = PlannerConfig {
         timeout: Some(std::time::Duration::ZERO),
         ..Default::default()
     };
-    let e = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_err();
-    assert!(
-        matches!(
-            e,
-            obtea_planner::PlanError::LimitReached {
-                limit: obtea_planner::Limit::Time,
-                ..
+    assert_eq!(limit_hit(goal, zero).0, Limit::Time);
+    assert_eq!(
+        limit_hit(
+            goal,
+            PlannerConfig {
+                max_memory: Some(1),
+                ..Default::default()
             }
-        ),
-        "{e}"
+        )
+        .0,
+        Limit::Memory
     );
 }
 
@@ -430,27 +435,4 @@ fn astar_trees_are_reactive() {
             assert_reactive(&sc, &r.tree, &r.tree, &goal, &mut rng, 5, name);
         }
     }
-}
-
-#[test]
-fn memory_limit_gives_limit_reached() {
-    let sc = cafe();
-    let goal = sc
-        .parse_goal("On(Coffee,Table1) & On(Water,Table2) & On(Dessert,Table3) & On(Yogurt,Bar)")
-        .unwrap();
-    let cfg = PlannerConfig {
-        max_memory: Some(1),
-        ..Default::default()
-    };
-    let e = plan(&sc, &goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg).unwrap_err();
-    assert!(
-        matches!(
-            e,
-            obtea_planner::PlanError::LimitReached {
-                limit: obtea_planner::Limit::Memory,
-                ..
-            }
-        ),
-        "{e}"
-    );
 }

@@ -212,14 +212,17 @@ impl Scenario {
         for (i, arg) in atom.args.iter().enumerate() {
             let ty = &self.types[pred.params[i] as usize];
             let at = arg_offsets.get(i).copied().unwrap_or(atom.span.start);
+            // The suggestion for a bad argument: the closest object of the right type.
+            let nearest_of_type = || {
+                closest(
+                    arg,
+                    ty.objects.iter().map(|&o| &self.objects[o as usize].name),
+                )
+                .cloned()
+            };
             match self.object_id(arg) {
                 None => {
-                    let cands: Vec<&String> = ty
-                        .objects
-                        .iter()
-                        .map(|&o| &self.objects[o as usize].name)
-                        .collect();
-                    let s = closest(arg, cands).cloned();
+                    let s = nearest_of_type();
                     push_at(
                         at,
                         GoalIssueKind::UnknownObject { name: arg.clone() },
@@ -228,12 +231,7 @@ impl Scenario {
                     );
                 }
                 Some(o) if !ty.objects.contains(&o) => {
-                    let cands: Vec<&String> = ty
-                        .objects
-                        .iter()
-                        .map(|&o| &self.objects[o as usize].name)
-                        .collect();
-                    let s = closest(arg, cands).cloned();
+                    let s = nearest_of_type();
                     push_at(
                         at,
                         GoalIssueKind::WrongType {
