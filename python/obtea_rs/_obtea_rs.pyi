@@ -326,9 +326,12 @@ class SimulationResult:
     def ticks(self) -> int: ...
     @property
     def condition_ticks(self) -> int:
-        """Literals evaluated over all condition nodes and ticks (the paper's measure)."""
+        """Literals evaluated, stopping at each condition's first false literal, over all ticks."""
     @property
     def condition_node_ticks(self) -> int: ...
+    @property
+    def paper_condition_ticks(self) -> int:
+        """Every literal of every condition node ticked (the authors' measure)."""
     @property
     def action_ticks(self) -> int: ...
     @property

@@ -27,6 +27,7 @@ def test_problems_are_seeded_and_solvable():
             assert sim.succeeded and p.goal.holds(sim.final_state), name
             ticks, cost = r.tree.paper_condition_ticks(p.start)
             assert cost == sim.cost
+            assert ticks == sim.paper_condition_ticks >= sim.condition_ticks
             results[name] = (sim.cost, ticks)
         assert results["obtea"][0] <= results["baseline"][0]
         assert results["obtea"][0] == results["obtea_nc"][0]

@@ -247,13 +247,7 @@ fn disjunctive_goals_are_planned_per_subgoal_cheapest_first() {
     ] {
         let goal = sc.parse_goal(text).unwrap();
         assert_eq!(goal.dnf.terms.len(), 2);
-        let r = plan(
-            &sc,
-            &goal.subgoals(sc.n_atoms()),
-            &sc.initial_state,
-            &PlannerConfig::default(),
-        )
-        .unwrap();
+        let r = plan_goal(&sc, &goal, &PlannerConfig::default(), "goal");
         assert_eq!(r.subgoals.len(), 2);
         let costs: Vec<u64> = r.subgoals.iter().map(|s| s.cost.unwrap()).collect();
         let Node::Fallback { children, .. } = &r.tree else {
@@ -277,13 +271,7 @@ fn disjunctive_goals_are_planned_per_subgoal_cheapest_first() {
 fn goal_already_true_gives_a_trivial_tree() {
     let sc = cafe();
     let goal = sc.parse_goal("RobotNear(Bar) & Holding(Nothing)").unwrap();
-    let r = plan(
-        &sc,
-        &goal.subgoals(sc.n_atoms()),
-        &sc.initial_state,
-        &PlannerConfig::default(),
-    )
-    .unwrap();
+    let r = plan_goal(&sc, &goal, &PlannerConfig::default(), "goal");
     assert_eq!(r.cost, 0);
     assert!(matches!(r.tree, Node::Condition(_)));
 }
@@ -295,13 +283,7 @@ fn unreachable_subgoals_are_reported_and_the_others_planned() {
     let goal = sc
         .parse_goal("On(Chips,CoffeeTable) | On(Chips,Table1)")
         .unwrap();
-    let r = plan(
-        &sc,
-        &goal.subgoals(sc.n_atoms()),
-        &sc.initial_state,
-        &PlannerConfig::default(),
-    )
-    .unwrap();
+    let r = plan_goal(&sc, &goal, &PlannerConfig::default(), "goal");
     let statuses: Vec<_> = r.subgoals.iter().map(|s| s.status.clone()).collect();
     assert_eq!(
         statuses,

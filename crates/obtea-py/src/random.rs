@@ -158,14 +158,3 @@ pub fn paper_settings() -> Vec<(usize, usize, usize, usize, usize)> {
         })
         .collect()
 }
-
-/// The authors' condition-tick measure (`cost_tick_cond`): executing `tree` from `state`, every
-/// condition node ticked counts all its literals (no short-circuit). Returns `(ticks, cost)`.
-pub fn paper_condition_ticks(
-    tree: &obtea_bt::Node,
-    s: &sc::Scenario,
-    start: &sc::State,
-    max_steps: usize,
-) -> (u64, u64) {
-    rnd::experiment::paper_condition_ticks(tree, s, start, max_steps)
-}

@@ -206,11 +206,14 @@ pub struct PySimulationResult {
     /// Ticks of the root.
     #[pyo3(get)]
     ticks: u64,
-    /// Literals evaluated over all condition nodes and ticks (the paper's measure).
+    /// Literals evaluated, stopping at each condition's first false literal, over all ticks.
     #[pyo3(get)]
     condition_ticks: u64,
     #[pyo3(get)]
     condition_node_ticks: u64,
+    /// Every literal of every condition node ticked (the authors' measure).
+    #[pyo3(get)]
+    paper_condition_ticks: u64,
     #[pyo3(get)]
     action_ticks: u64,
     #[pyo3(get)]
@@ -383,6 +386,7 @@ impl PyBehaviorTree {
             ticks: r.counters.ticks,
             condition_ticks: r.counters.condition_ticks,
             condition_node_ticks: r.counters.condition_node_ticks,
+            paper_condition_ticks: r.counters.paper_condition_ticks,
             action_ticks: r.counters.action_ticks,
             final_state: state_to_py(py, scen, &r.final_state)?.unbind(),
             inapplicable: r.inapplicable.map(name),
@@ -402,7 +406,8 @@ impl PyBehaviorTree {
     ) -> PyResult<(u64, u64)> {
         let s = state_from_py(&self.scenario, state)?;
         let (scen, root) = (&*self.scenario, &*self.root);
-        Ok(py.detach(|| crate::random::paper_condition_ticks(root, scen, &s, max_steps)))
+        let r = py.detach(|| bt::simulate(root, scen, s, max_steps));
+        Ok((r.counters.paper_condition_ticks, r.cost))
     }
 
     /// Drives the tree with a robot's own callbacks: `condition_fn(atom: str) -> bool` says
