@@ -10,25 +10,10 @@ use std::fmt::Write as _;
 /// a later name equal to an earlier one of any kind (ignoring case) gets `_2`, `_3`, … Returned as
 /// (predicates, objects, actions), indexed like the scenario's vectors.
 pub fn pddl_names(sc: &Scenario) -> (Vec<String>, Vec<String>, Vec<String>) {
+    // Trailing characters that would become `_` are dropped (unless that leaves nothing).
     fn mangle(s: &str) -> String {
-        let mut o: String = s
-            .chars()
-            .map(|c| {
-                if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                    c
-                } else {
-                    '_'
-                }
-            })
-            .collect();
-        let o2 = o.trim_end_matches('_').to_string();
-        if !o2.is_empty() {
-            o = o2;
-        }
-        if !o.starts_with(|c: char| c.is_ascii_alphabetic()) {
-            o.insert(0, 'x');
-        }
-        o
+        let t = s.trim_end_matches(|c: char| !(c.is_ascii_alphanumeric() || c == '-'));
+        identifier(if t.is_empty() { s } else { t })
     }
     let uniq = |names: Vec<String>, used: &mut HashSet<String>| -> Vec<String> {
         names
@@ -96,7 +81,7 @@ pub fn pddl_names(sc: &Scenario) -> (Vec<String>, Vec<String>, Vec<String>) {
 /// (an `or` of `and`s when the DNF has several terms) and `(:metric minimize (total-cost))`.
 pub fn scenario_to_pddl(sc: &Scenario, goal: &Dnf<AtomId>) -> (String, String) {
     let (preds, objs, acts) = pddl_names(sc);
-    let dname = pddl_names_one(&sc.name);
+    let dname = identifier(&sc.name);
     let atom = |a: AtomId| -> String {
         let info = &sc.atoms[a as usize];
         let mut s = format!("({}", preds[info.predicate as usize]);
@@ -184,7 +169,9 @@ pub fn scenario_to_pddl(sc: &Scenario, goal: &Dnf<AtomId>) -> (String, String) {
     (d, p)
 }
 
-fn pddl_names_one(s: &str) -> String {
+/// `s` as a PDDL name: characters other than letters, digits, `-` and `_` become `_`, and a
+/// name that does not start with a letter gets an `x` in front.
+fn identifier(s: &str) -> String {
     let o: String = s
         .chars()
         .map(|c| {
