@@ -329,6 +329,20 @@ pub struct PyBehaviorTree {
     pub root: Arc<Node>,
 }
 
+impl PyBehaviorTree {
+    /// The symbolic simulation from `state` (default: the initial state), without the GIL.
+    fn run(
+        &self,
+        py: Python<'_>,
+        state: Option<&Bound<'_, PyAny>>,
+        max_steps: usize,
+    ) -> PyResult<bt::SimulationResult> {
+        let s = state_from_py(&self.scenario, state)?;
+        let (scen, root) = (&*self.scenario, &*self.root);
+        Ok(py.detach(|| bt::simulate(root, scen, s, max_steps)))
+    }
+}
+
 #[pymethods]
 impl PyBehaviorTree {
     #[getter]
@@ -371,9 +385,8 @@ impl PyBehaviorTree {
         state: Option<&Bound<'_, PyAny>>,
         max_steps: usize,
     ) -> PyResult<PySimulationResult> {
-        let s = state_from_py(&self.scenario, state)?;
-        let (scen, root) = (&*self.scenario, &*self.root);
-        let r = py.detach(|| bt::simulate(root, scen, s, max_steps));
+        let r = self.run(py, state, max_steps)?;
+        let scen = &*self.scenario;
         let name = |a: ActionId| scen.actions[a as usize].name.clone();
         Ok(PySimulationResult {
             outcome: match r.outcome {
@@ -404,9 +417,7 @@ impl PyBehaviorTree {
         state: Option<&Bound<'_, PyAny>>,
         max_steps: usize,
     ) -> PyResult<(u64, u64)> {
-        let s = state_from_py(&self.scenario, state)?;
-        let (scen, root) = (&*self.scenario, &*self.root);
-        let r = py.detach(|| bt::simulate(root, scen, s, max_steps));
+        let r = self.run(py, state, max_steps)?;
         Ok((r.counters.paper_condition_ticks, r.cost))
     }
 
