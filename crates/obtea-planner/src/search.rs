@@ -117,6 +117,11 @@ fn is_subset(a: &[u64], b: &[u64]) -> bool {
     a.iter().zip(b).all(|(x, y)| x & !y == 0)
 }
 
+/// Literal ids of a condition over `n` atoms of `w` words: atom p true = p, false = n + p.
+fn literal_ids(n: usize, w: usize, cond: &[u64]) -> impl Iterator<Item = usize> + '_ {
+    ones(&cond[..w]).chain(ones(&cond[w..]).map(move |p| n + p))
+}
+
 /// Expanded conditions filed under their rarest literal (literal ids: atom p true = p,
 /// false = n + p).
 struct Dominance {
@@ -139,21 +144,12 @@ impl Dominance {
         }
     }
 
-    fn literals(&self, cond: &[u64]) -> impl Iterator<Item = usize> + '_ {
-        let n = self.n;
-        ones(&cond[..self.w])
-            .chain(ones(&cond[self.w..]).map(move |p| n + p))
-            .collect::<Vec<_>>()
-            .into_iter()
-    }
-
     fn insert(&mut self, id: u32, cond: &[u64], cost: u64) {
-        let lits: Vec<usize> = self.literals(cond).collect();
-        match lits.iter().min_by_key(|&&l| self.freq[l]) {
-            Some(&key) => self.lists[key].push(id),
+        match literal_ids(self.n, self.w, cond).min_by_key(|&l| self.freq[l]) {
+            Some(key) => self.lists[key].push(id),
             None => self.empty = Some(self.empty.map_or(cost, |c| c.min(cost))),
         }
-        for l in lits {
+        for l in literal_ids(self.n, self.w, cond) {
             self.freq[l] += 1;
         }
     }
@@ -240,6 +236,7 @@ pub fn search_subgoal(
     let mut seen = vec![0u32; ctx.actions.len()];
     let mut stamp = 0u32;
     let mut scratch = vec![0u64; stride];
+    let mut current: Vec<u64> = Vec::with_capacity(stride);
     let mut peak = 0usize;
     let found = 'search: loop {
         let Some(Reverse((_, id))) = queue.pop() else {
@@ -258,9 +255,12 @@ pub fn search_subgoal(
             continue;
         }
         expanded.push(id);
-        let cond = nodes.cond(id).to_vec();
-        dom.insert(id, &cond, cost);
-        if holds(&cond, &ctx.start, w) {
+        // A copy, since `nodes` grows below; the buffer is reused, so no allocation here.
+        current.clear();
+        current.extend_from_slice(nodes.cond(id));
+        let cond = current.as_slice();
+        dom.insert(id, cond, cost);
+        if holds(cond, &ctx.start, w) {
             break 'search Some(id);
         }
         if cfg.max_expanded.is_some_and(|m| expanded.len() >= m) {
