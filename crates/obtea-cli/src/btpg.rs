@@ -3,7 +3,7 @@
 
 use crate::bench::{check_out_names, write_outputs, Table};
 use crate::exit::{CliError, Code};
-use crate::plan::{goal_error_message, load};
+use crate::plan::load;
 use crate::progress::Progress;
 use crate::CliResult;
 use clap::Args;
@@ -94,11 +94,7 @@ fn parse_entry(sc: &Scenario, path: &Path, e: &GoalFileEntry) -> CliResult<Goal>
     sc.parse_goal(&e.goal).map_err(|err| {
         CliError::new(
             Code::InvalidInput,
-            goal_error_message(
-                &format!("{} line {}", path.display(), e.line),
-                &e.goal,
-                &err,
-            ),
+            err.report(&format!("{} line {}", path.display(), e.line), &e.goal),
         )
     })
 }

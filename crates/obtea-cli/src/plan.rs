@@ -5,7 +5,7 @@ use crate::CliResult;
 use clap::{Args, ValueEnum};
 use obtea_bt::{simulate, to_json, to_text, SimOutcome};
 use obtea_planner::{plan, Algorithm, PlannerConfig, SubgoalStatus};
-use obtea_scenario::{Goal, GoalError, Scenario};
+use obtea_scenario::{Goal, Scenario};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -96,34 +96,9 @@ pub fn load(path: &PathBuf) -> CliResult<Scenario> {
     Ok(Scenario::from_file(path)?)
 }
 
-/// A goal error as lines pointing into the goal text.
-pub fn goal_error_message(source: &str, text: &str, e: &GoalError) -> String {
-    let mut m = match e {
-        GoalError::Syntax(_) => format!("invalid goal formula ({source})"),
-        GoalError::Semantic(_) => {
-            format!("goal names things the scenario does not have ({source})")
-        }
-        _ => format!("unusable goal ({source})"),
-    };
-    match e {
-        GoalError::Syntax(_) | GoalError::Semantic(_) => {
-            for issue in e.issues() {
-                m.push_str(&format!(
-                    "\n  {source}:1:{}: {}\n    {text}\n    {}^",
-                    issue.column,
-                    issue.message,
-                    " ".repeat(issue.column - 1)
-                ));
-            }
-        }
-        other => m.push_str(&format!(": {other}")),
-    }
-    m
-}
-
 pub fn parse_goal(sc: &Scenario, text: &str, source: &str, max_terms: usize) -> CliResult<Goal> {
     sc.parse_goal_with_cap(text, max_terms)
-        .map_err(|e| CliError::new(Code::InvalidInput, goal_error_message(source, text, &e)))
+        .map_err(|e| CliError::new(Code::InvalidInput, e.report(source, text)))
 }
 
 pub fn run_plan(a: PlanArgs) -> CliResult {
@@ -176,7 +151,7 @@ pub fn run_plan(a: PlanArgs) -> CliResult {
                 .map_err(|e| {
                     CliError::new(
                         Code::InvalidInput,
-                        goal_error_message(&format!("{file} :goal"), &text, &e),
+                        e.report(&format!("{file} :goal"), &text),
                     )
                 })?
         }

@@ -192,53 +192,34 @@ pub fn builder_error(messages: Vec<String>) -> PyErr {
     ScenarioError::new_err(messages.join("\n"))
 }
 
-/// The CLI's goal message (`invalid goal formula (goal)` + `goal:1:COL: …` lines with a caret),
-/// as `obtea plan --goal` prints it, with `goal` as the source name.
-pub fn goal_error_message(source: &str, text: &str, e: &RsGoalError) -> String {
-    let mut m = match e {
-        RsGoalError::Syntax(_) => format!("invalid goal formula ({source})"),
-        RsGoalError::Semantic(_) => {
-            format!("goal names things the scenario does not have ({source})")
-        }
-        _ => format!("unusable goal ({source})"),
-    };
-    match e {
-        RsGoalError::Syntax(_) | RsGoalError::Semantic(_) => {
-            for issue in e.issues() {
-                m.push_str(&format!(
-                    "\n  {source}:1:{}: {}\n    {text}\n    {}^",
-                    issue.column,
-                    issue.message,
-                    " ".repeat(issue.column.saturating_sub(1))
-                ));
-            }
-        }
-        other => m.push_str(&format!(": {other}")),
-    }
-    m
-}
-
 pub fn goal_error(py: Python<'_>, text: &str, e: &RsGoalError) -> PyErr {
-    let msg = goal_error_message("goal", text, e);
+    // The same report as `obtea plan --goal`, with `goal` as the source name.
+    let msg = e.report("goal", text);
+    let semantic: &[obtea_scenario::GoalIssue] = match e {
+        RsGoalError::Semantic(v) => v,
+        _ => &[],
+    };
     let issues: Vec<PyGoalIssue> = e
-        .issues()
+        .located()
         .into_iter()
-        .map(|i| PyGoalIssue {
-            offset: i.offset,
-            column: i.column,
-            kind: match (e, &i.kind) {
+        .enumerate()
+        .map(|(k, l)| {
+            let issue = semantic.get(k);
+            let kind = match (e, issue.map(|i| &i.kind)) {
                 (RsGoalError::Syntax(_), _) => "syntax",
-                (RsGoalError::Semantic(_), GoalIssueKind::UnknownPredicate { .. }) => {
-                    "unknown_predicate"
-                }
-                (RsGoalError::Semantic(_), GoalIssueKind::UnknownObject { .. }) => "unknown_object",
-                (RsGoalError::Semantic(_), GoalIssueKind::WrongArity { .. }) => "wrong_arity",
-                (RsGoalError::Semantic(_), GoalIssueKind::WrongType { .. }) => "wrong_type",
+                (_, Some(GoalIssueKind::UnknownPredicate { .. })) => "unknown_predicate",
+                (_, Some(GoalIssueKind::UnknownObject { .. })) => "unknown_object",
+                (_, Some(GoalIssueKind::WrongArity { .. })) => "wrong_arity",
+                (_, Some(GoalIssueKind::WrongType { .. })) => "wrong_type",
                 _ => "other",
+            };
+            PyGoalIssue {
+                offset: l.offset,
+                column: l.column,
+                kind: kind.to_string(),
+                message: l.message,
+                suggestion: issue.and_then(|i| i.suggestion.clone()),
             }
-            .to_string(),
-            message: i.message,
-            suggestion: i.suggestion,
         })
         .collect();
     let (column, offset) = issues.first().map_or((1, 0), |i| (i.column, i.offset));

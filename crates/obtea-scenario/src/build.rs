@@ -114,7 +114,7 @@ impl<'a> Builder<'a> {
     }
 
     fn goal_error(&mut self, g: &Name, e: &crate::GoalError, what: &str) {
-        for issue in e.issues() {
+        for issue in e.located() {
             let off = self.inner_offset(g, issue.offset);
             self.error(off, format!("{what}: {}", issue.message));
         }

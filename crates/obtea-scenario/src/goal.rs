@@ -52,30 +52,60 @@ pub enum GoalError {
     TooManyTerms(String),
 }
 
+/// Where a goal error points in the goal text, and what it says there.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Located {
+    /// Byte offset into the goal text.
+    pub offset: usize,
+    /// 1-based character column.
+    pub column: usize,
+    pub message: String,
+}
+
 impl GoalError {
-    /// The issues as (offset, message) pairs, for pointing into a file.
-    pub fn issues(&self) -> Vec<GoalIssue> {
+    /// Every problem with its position; a contradictory or too large goal points at column 1.
+    pub fn located(&self) -> Vec<Located> {
         match self {
-            GoalError::Semantic(v) => v.clone(),
-            GoalError::Syntax(p) => vec![GoalIssue {
+            GoalError::Semantic(v) => v
+                .iter()
+                .map(|i| Located {
+                    offset: i.offset,
+                    column: i.column,
+                    message: i.message.clone(),
+                })
+                .collect(),
+            GoalError::Syntax(p) => vec![Located {
                 offset: p.offset,
                 column: p.column,
-                kind: GoalIssueKind::UnknownPredicate {
-                    name: String::new(),
-                },
                 message: format!("syntax error: expected {}, found {}", p.expected, p.found),
-                suggestion: None,
             }],
-            other => vec![GoalIssue {
+            other => vec![Located {
                 offset: 0,
                 column: 1,
-                kind: GoalIssueKind::UnknownPredicate {
-                    name: String::new(),
-                },
                 message: other.to_string(),
-                suggestion: None,
             }],
         }
+    }
+
+    /// The report the CLI prints and the Python module raises: a headline naming `source`,
+    /// then each syntax or semantic problem as `source:1:COL: message` over the goal text
+    /// with a caret under the column.
+    pub fn report(&self, source: &str, text: &str) -> String {
+        let mut m = match self {
+            GoalError::Syntax(_) => format!("invalid goal formula ({source})"),
+            GoalError::Semantic(_) => {
+                format!("goal names things the scenario does not have ({source})")
+            }
+            other => return format!("unusable goal ({source}): {other}"),
+        };
+        for l in self.located() {
+            let pad = " ".repeat(l.column.saturating_sub(1));
+            m.push_str(&format!(
+                "\n  {source}:1:{}: {}\n    {text}\n    {pad}^",
+                l.column, l.message
+            ));
+        }
+        m
     }
 }
 

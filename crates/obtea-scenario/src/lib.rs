@@ -16,7 +16,7 @@ mod source;
 
 pub use build::{closest, levenshtein, suggest};
 pub use builder::ScenarioBuilder;
-pub use goal::{Goal, GoalError, GoalIssue, GoalIssueKind};
+pub use goal::{Goal, GoalError, GoalIssue, GoalIssueKind, Located};
 pub use model::*;
 pub use source::{Diagnostic, Location, SourceFile};
 
