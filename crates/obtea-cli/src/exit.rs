@@ -45,12 +45,9 @@ impl fmt::Display for CliError {
 }
 
 impl From<obtea_scenario::ScenarioError> for CliError {
+    /// An unreadable file and an invalid one are both invalid input.
     fn from(e: obtea_scenario::ScenarioError) -> Self {
-        let code = match e {
-            obtea_scenario::ScenarioError::Io { .. } => Code::InvalidInput,
-            obtea_scenario::ScenarioError::Invalid { .. } => Code::InvalidInput,
-        };
-        CliError::new(code, e.to_string())
+        CliError::new(Code::InvalidInput, e.to_string())
     }
 }
 
