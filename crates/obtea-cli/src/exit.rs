@@ -1,10 +1,13 @@
-//! Exit codes (documented in the README). Every failure maps to exactly one.
+//! Exit codes (documented in the README) and the one place where errors become them: every
+//! `From<…Error> for CliError` of the binary lives here.
 
+use crate::input::InputError;
+use crate::output::OutputError;
 use std::fmt;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Code {
-    /// A bug or an environment failure (e.g. cannot write output).
+    /// A bug or an environment failure (e.g. cannot write output, Graphviz missing).
     Internal = 1,
     /// Bad command line (clap uses 2 as well).
     Usage = 2,
@@ -12,7 +15,7 @@ pub enum Code {
     InvalidInput = 3,
     /// No sub-goal can be reached from the start state.
     Unreachable = 4,
-    /// An expansion, time or memory limit was reached before a tree was found.
+    /// An expansion, time, memory or simulation-step limit was reached.
     LimitReached = 5,
     /// A planned tree failed in simulation (a planner bug; please report it).
     SimulationFailed = 6,
@@ -21,6 +24,27 @@ pub enum Code {
     /// The LLM gave no valid goal within the feedback rounds.
     NoValidGoal = 8,
 }
+
+impl Code {
+    /// Rank used when one run has several failures (`plan --goals`): the exit code is the most
+    /// severe one. Input the user must fix outranks a limit they may raise, which outranks a
+    /// goal that cannot be reached at all; a planner bug or an environment failure outranks all.
+    pub fn severity(self) -> u8 {
+        match self {
+            Code::Unreachable => 1,
+            Code::LimitReached => 2,
+            Code::InvalidInput => 3,
+            Code::NoValidGoal => 4,
+            Code::LlmUnavailable => 5,
+            Code::Usage => 6,
+            Code::SimulationFailed => 7,
+            Code::Internal => 8,
+        }
+    }
+}
+
+/// A result whose error the binary reports with its exit code.
+pub type CliResult<T = ()> = Result<T, CliError>;
 
 /// An error the binary reports: message (possibly several lines) and exit code.
 #[derive(Debug)]
@@ -44,6 +68,31 @@ impl fmt::Display for CliError {
     }
 }
 
+impl From<InputError> for CliError {
+    /// Unreadable, refused, oversized or malformed input files are all invalid input.
+    fn from(e: InputError) -> Self {
+        CliError::new(Code::InvalidInput, e.to_string())
+    }
+}
+
+impl From<OutputError> for CliError {
+    /// A malformed `--out` name is a usage error; every failure to write is an environment one.
+    fn from(e: OutputError) -> Self {
+        let code = match e {
+            OutputError::BadOutName(_) => Code::Usage,
+            _ => Code::Internal,
+        };
+        CliError::new(code, e.to_string())
+    }
+}
+
+impl From<std::fmt::Error> for CliError {
+    /// Formatting into a `String` cannot fail; this exists so rendering can use `?`.
+    fn from(e: std::fmt::Error) -> Self {
+        CliError::new(Code::Internal, format!("cannot format output: {e}"))
+    }
+}
+
 impl From<obtea_scenario::ScenarioError> for CliError {
     /// An unreadable file and an invalid one are both invalid input.
     fn from(e: obtea_scenario::ScenarioError) -> Self {
@@ -53,11 +102,39 @@ impl From<obtea_scenario::ScenarioError> for CliError {
 
 impl From<obtea_planner::PlanError> for CliError {
     fn from(e: obtea_planner::PlanError) -> Self {
-        let code = match e {
-            obtea_planner::PlanError::Unreachable { .. } => Code::Unreachable,
-            obtea_planner::PlanError::LimitReached { .. } => Code::LimitReached,
-            obtea_planner::PlanError::EmptyGoal => Code::InvalidInput,
+        CliError::new(plan_error_code(&e), e.to_string())
+    }
+}
+
+/// The exit code of one planning failure (also used per goal by `plan --goals`).
+pub fn plan_error_code(e: &obtea_planner::PlanError) -> Code {
+    match e {
+        obtea_planner::PlanError::Unreachable { .. } => Code::Unreachable,
+        obtea_planner::PlanError::LimitReached { .. } => Code::LimitReached,
+        obtea_planner::PlanError::EmptyGoal => Code::InvalidInput,
+    }
+}
+
+impl From<obtea_export::ExportError> for CliError {
+    /// A missing or failing Graphviz is an environment failure (README: exit 1), not bad usage.
+    fn from(e: obtea_export::ExportError) -> Self {
+        CliError::new(Code::Internal, e.to_string())
+    }
+}
+
+impl From<obtea_llm::LlmError> for CliError {
+    /// 7 for failures to talk to the server, 8 when no valid goal came back.
+    fn from(e: obtea_llm::LlmError) -> Self {
+        use obtea_llm::LlmError;
+        let code = match &e {
+            LlmError::Transport { .. } | LlmError::Rejected { .. } => Code::LlmUnavailable,
+            LlmError::NoValidGoal { .. } => Code::NoValidGoal,
+            LlmError::Config(_) => Code::Usage,
         };
-        CliError::new(code, e.to_string())
+        let hint = match &e {
+            LlmError::Transport { .. } => "\n  (start the local server with `scripts/llm-server.sh start`, or set OBTEA_LLM_URL / --llm-url)",
+            _ => "",
+        };
+        CliError::new(code, format!("{e}{hint}"))
     }
 }

@@ -1,25 +1,20 @@
-//! `obtea interpret`, `obtea eval-llm` and the `--instruction` path of `obtea plan`: a
-//! natural-language instruction becomes a checked goal through an OpenAI-compatible LLM
-//! (crate obtea-llm). The planner only ever sees goals that passed the checker.
+//! What the LLM commands share (`interpret`, `eval-llm`, `plan --instruction`): connection and
+//! loop options, the client built from them, and one interpretation with its transcript. The
+//! planner only ever sees goals that passed the checker.
 
-use crate::exit::{CliError, Code};
-use crate::progress::Progress;
-use crate::CliResult;
-use clap::{Args, ValueEnum};
-use obtea_llm::eval::{aggregate, score, RunScore, Table};
-use obtea_llm::{parse_examples, Client, Interpretation, Interpreter, LlmConfig, LlmError};
-use obtea_scenario::datasets::parse_instruction_pairs;
+use crate::args::{parse_positive_seconds, parse_seconds};
+use crate::exit::CliResult;
+use crate::input::Inputs;
+use crate::output::{note, pretty_json, write_file};
+use clap::Args;
+use obtea_llm::{Client, Interpretation, Interpreter, LlmConfig};
 use obtea_scenario::{Example, Goal, Scenario};
-use serde_json::json;
-use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
-pub enum LlmFormat {
-    Text,
-    Json,
-}
+/// Default of `--llm-deadline`: the whole interpretation of one instruction, every request,
+/// retry and feedback round included.
+pub const DEFAULT_LLM_DEADLINE_S: &str = "45";
 
 /// Connection and sampling settings. Environment: OBTEA_LLM_URL, OBTEA_LLM_MODEL, and the API
 /// key in OBTEA_API_KEY or OPENAI_API_KEY (there is deliberately no flag for the key).
@@ -41,9 +36,13 @@ pub struct ConnArgs {
     /// Maximum tokens per answer (with --grammar raised to the grammar's longest answer).
     #[arg(long, default_value_t = 128)]
     pub max_tokens: u32,
-    /// Timeout of one HTTP request, in seconds.
-    #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
-    pub llm_timeout: f64,
+    /// Timeout of one HTTP request, in seconds (more than 0, at most one year).
+    #[arg(long, value_name = "SECONDS", default_value = "60", value_parser = parse_positive_seconds)]
+    pub llm_timeout: Duration,
+    /// Deadline of the whole interpretation of one instruction (every request, retry and
+    /// feedback round), in seconds; reaching it is an LLM failure (exit 7).
+    #[arg(long, value_name = "SECONDS", default_value = DEFAULT_LLM_DEADLINE_S, value_parser = parse_seconds)]
+    pub llm_deadline: Duration,
     /// Retries of a request after a transport fault (refused, timeout, 429, 5xx, malformed
     /// answer), with exponential backoff; separate from feedback rounds.
     #[arg(long, default_value_t = 3)]
@@ -72,55 +71,13 @@ pub struct LlmGoalArgs {
     pub transcript: Option<PathBuf>,
 }
 
-#[derive(Args)]
-pub struct InterpretArgs {
-    /// Scenario file (TOML).
-    pub scenario: PathBuf,
-    /// The instruction, e.g. "Bring a coffee to table 3 and switch the AC off".
-    #[arg(long, short)]
-    pub instruction: String,
-    #[command(flatten)]
-    pub llm: LlmGoalArgs,
-    #[arg(long, value_enum, default_value_t = LlmFormat::Text)]
-    pub format: LlmFormat,
-}
-
-#[derive(Args)]
-pub struct EvalLlmArgs {
-    /// Scenario file (TOML).
-    pub scenario: PathBuf,
-    /// Dataset file(s) of `Instruction:`/`Goal:` blocks (e.g. ../shared/datasets/llm-obtea/hard.txt);
-    /// one table row per file and shot count, named after the file.
-    #[arg(long, required = true, value_name = "FILE")]
-    pub dataset: Vec<PathBuf>,
-    /// Few-shot counts, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "0,5")]
-    pub shots: Vec<usize>,
-    /// Feedback rounds; the table shows GA/IA after 0, 1 and this many.
-    #[arg(long, default_value_t = obtea_llm::DEFAULT_MAX_FEEDBACK)]
-    pub max_feedback: usize,
-    /// Runs per instruction (seed + repeat each).
-    #[arg(long, default_value_t = 1)]
-    pub repeats: usize,
-    /// Only the first N instructions of each file.
-    #[arg(long, value_name = "N")]
-    pub limit: Option<usize>,
-    /// Demonstrations file instead of the scenario's [[example]]s (the evaluated item is always
-    /// left out).
-    #[arg(long, value_name = "FILE")]
-    pub examples: Option<PathBuf>,
-    #[arg(long)]
-    pub grammar: bool,
-    /// Write one JSON line per run (scores and full transcript) to FILE.
-    #[arg(long, value_name = "FILE")]
-    pub out: Option<PathBuf>,
-    #[command(flatten)]
-    pub conn: ConnArgs,
-    #[arg(long, value_enum, default_value_t = LlmFormat::Text)]
-    pub format: LlmFormat,
-}
-
-fn client(conn: &ConnArgs, grammar_chars: Option<usize>, seed: Option<u64>) -> CliResult<Client> {
+/// A client for `conn`; `grammar_chars` raises the token budget to fit the grammar's longest
+/// answer, `seed` overrides `--llm-seed`.
+pub fn client(
+    conn: &ConnArgs,
+    grammar_chars: Option<usize>,
+    seed: Option<u64>,
+) -> CliResult<Client> {
     let mut cfg = LlmConfig::from_env();
     if let Some(u) = &conn.llm_url {
         cfg.base_url = u.clone();
@@ -128,74 +85,33 @@ fn client(conn: &ConnArgs, grammar_chars: Option<usize>, seed: Option<u64>) -> C
     if let Some(m) = &conn.llm_model {
         cfg.model = Some(m.clone());
     }
-    if !(conn.llm_timeout.is_finite() && conn.llm_timeout > 0.0) {
-        return Err(CliError::new(
-            Code::Usage,
-            format!(
-                "--llm-timeout must be a positive number of seconds, not {}",
-                conn.llm_timeout
-            ),
-        ));
-    }
     cfg.temperature = conn.temperature;
     cfg.seed = seed.or(conn.llm_seed);
     cfg.max_tokens = match grammar_chars {
         Some(c) => conn.max_tokens.max(u32::try_from(c).unwrap_or(u32::MAX)),
         None => conn.max_tokens,
     };
-    cfg.timeout = Duration::from_secs_f64(conn.llm_timeout);
+    cfg.timeout = conn.llm_timeout;
     cfg.retries = conn.llm_retries;
-    Client::new(cfg).map_err(llm_error)
+    Ok(Client::new(cfg)?)
 }
 
-/// Exit codes: 7 for failures to talk to the server, 8 when no valid goal came back.
-pub fn llm_error(e: LlmError) -> CliError {
-    let code = match &e {
-        LlmError::Transport { .. } | LlmError::Rejected { .. } => Code::LlmUnavailable,
-        LlmError::NoValidGoal { .. } => Code::NoValidGoal,
-        LlmError::Config(_) => Code::Usage,
-    };
-    let hint = match &e {
-        LlmError::Transport { .. } => "\n  (start the local server with `scripts/llm-server.sh start`, or set OBTEA_LLM_URL / --llm-url)",
-        _ => "",
-    };
-    CliError::new(code, format!("{e}{hint}"))
-}
-
-fn read_examples(sc: &Scenario, file: &Option<PathBuf>) -> CliResult<Vec<Example>> {
-    match file {
-        None => Ok(sc.examples.clone()),
-        Some(p) => {
-            let text = std::fs::read_to_string(p).map_err(|e| {
-                CliError::new(
-                    Code::InvalidInput,
-                    format!("cannot read {}: {e}", p.display()),
-                )
-            })?;
-            parse_examples(&text)
-                .map_err(|e| CliError::new(Code::InvalidInput, format!("{}: {e}", p.display())))
-        }
-    }
-}
-
-fn write_json(path: &Path, v: &impl serde::Serialize) -> CliResult {
-    let text = serde_json::to_string_pretty(v)
-        .map_err(|e| CliError::new(Code::Internal, e.to_string()))?;
-    std::fs::write(path, text + "\n").map_err(|e| {
-        CliError::new(
-            Code::Internal,
-            format!("cannot write {}: {e}", path.display()),
-        )
+/// The demonstrations: the file's, or the scenario's `[[example]]`s.
+pub fn examples(sc: &Scenario, inputs: &Inputs, file: Option<&Path>) -> CliResult<Vec<Example>> {
+    Ok(match file {
+        None => sc.examples.clone(),
+        Some(p) => inputs.examples(p)?,
     })
 }
 
 /// Runs the loop for one instruction; writes the transcript if asked.
-fn run_one(
+pub fn run_one(
     sc: &Scenario,
+    inputs: &Inputs,
     instruction: &str,
     a: &LlmGoalArgs,
 ) -> CliResult<(Interpretation, Client)> {
-    let examples = read_examples(sc, &a.examples)?;
+    let examples = examples(sc, inputs, a.examples.as_deref())?;
     let grammar = a
         .grammar
         .then(|| obtea_llm::gbnf(sc, obtea_llm::Syntax::for_scenario(sc), Default::default()));
@@ -206,311 +122,28 @@ fn run_one(
         it.shots = a.shots;
         it.max_feedback = a.max_feedback;
         it.grammar = grammar;
+        it.deadline = Some(a.conn.llm_deadline);
         it.interpret(instruction)
     };
     if let Some(p) = &a.transcript {
-        write_json(p, &out.transcript)?;
+        let v = serde_json::to_value(&out.transcript).unwrap_or_default();
+        write_file(p, &(pretty_json(&v) + "\n"))?;
     }
     Ok((out, client))
 }
 
 /// The goal for `plan --instruction`: interpreted and checked, or exit 7/8.
-pub fn goal_from_instruction(sc: &Scenario, instruction: &str, a: &LlmGoalArgs) -> CliResult<Goal> {
-    let (out, _) = run_one(sc, instruction, a)?;
-    let acc = out.result.map_err(llm_error)?;
-    eprintln!(
+pub fn goal_from_instruction(
+    sc: &Scenario,
+    inputs: &Inputs,
+    instruction: &str,
+    a: &LlmGoalArgs,
+) -> CliResult<Goal> {
+    let (out, _) = run_one(sc, inputs, instruction, a)?;
+    let acc = out.result?;
+    note(format!(
         "instruction interpreted as `{}` ({} feedback round(s))",
         acc.goal.formula, acc.rounds
-    );
+    ));
     Ok(acc.goal)
-}
-
-fn dnf_text(sc: &Scenario, g: &Goal) -> Vec<Vec<String>> {
-    g.dnf
-        .terms
-        .iter()
-        .map(|t| t.iter().map(|&l| sc.literal_name(l)).collect())
-        .collect()
-}
-
-pub fn run_interpret(a: InterpretArgs) -> CliResult {
-    let sc = crate::plan::load(&a.scenario)?;
-    let (out, client) = run_one(&sc, &a.instruction, &a.llm)?;
-    let backend = obtea_llm::ChatBackend::describe(&client);
-    let acc = match out.result {
-        Ok(acc) => acc,
-        Err(e) => {
-            if a.format == LlmFormat::Json {
-                let v = json!({"instruction": a.instruction, "backend": backend, "error": e.to_string(),
-                    "rounds": out.transcript.rounds.len().saturating_sub(1), "answers": out.transcript.rounds.iter().map(|r| &r.raw_answer).collect::<Vec<_>>()});
-                println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
-            }
-            return Err(llm_error(e));
-        }
-    };
-    match a.format {
-        LlmFormat::Json => {
-            let v = json!({
-                "instruction": a.instruction, "backend": backend, "answer": acc.answer,
-                "goal": acc.goal.formula.to_string(), "dnf": dnf_text(&sc, &acc.goal), "rounds": acc.rounds,
-                "grammar": a.llm.grammar, "shots": a.llm.shots,
-            });
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&v)
-                    .map_err(|e| CliError::new(Code::Internal, e.to_string()))?
-            );
-        }
-        LlmFormat::Text => {
-            println!("Instruction: {}", a.instruction);
-            println!("Model: {backend}");
-            println!("Answer: {}", acc.answer);
-            println!("Goal: {}", acc.goal.formula);
-            println!(
-                "DNF: {}",
-                acc.goal
-                    .dnf
-                    .terms
-                    .iter()
-                    .map(|t| {
-                        let lits: Vec<String> = t.iter().map(|&l| sc.literal_name(l)).collect();
-                        if acc.goal.dnf.terms.len() > 1 && lits.len() > 1 {
-                            format!("({})", lits.join(" & "))
-                        } else {
-                            lits.join(" & ")
-                        }
-                    })
-                    .collect::<Vec<_>>()
-                    .join(" | ")
-            );
-            println!(
-                "Rounds: {} feedback round(s), {} answer(s)",
-                acc.rounds,
-                acc.rounds + 1
-            );
-        }
-    }
-    Ok(())
-}
-
-struct Row {
-    difficulty: String,
-    shots: usize,
-    table: Table,
-    seconds: f64,
-    invalid_references: usize,
-}
-
-pub fn run_eval_llm(a: EvalLlmArgs) -> CliResult {
-    let sc = crate::plan::load(&a.scenario)?;
-    if a.repeats == 0 {
-        return Err(CliError::new(Code::Usage, "--repeats must be at least 1"));
-    }
-    let pool = read_examples(&sc, &a.examples)?;
-    let mut sets = Vec::new();
-    for path in &a.dataset {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            CliError::new(
-                Code::InvalidInput,
-                format!("cannot read {}: {e}", path.display()),
-            )
-        })?;
-        let mut items = parse_instruction_pairs(&text)
-            .map_err(|e| CliError::new(Code::InvalidInput, format!("{}: {e}", path.display())))?;
-        if let Some(n) = a.limit {
-            items.truncate(n);
-        }
-        let name = path.file_stem().map_or_else(
-            || path.display().to_string(),
-            |s| s.to_string_lossy().into_owned(),
-        );
-        sets.push((name, path.display().to_string(), items));
-    }
-    for &k in &a.shots {
-        let available = pool.len().saturating_sub(usize::from(a.examples.is_some()));
-        if k > available {
-            return Err(CliError::new(Code::Usage, format!("--shots {k}: only {available} demonstration(s) available (add [[example]]s or pass --examples)")));
-        }
-    }
-    let grammar = a.grammar.then(|| {
-        obtea_llm::gbnf(
-            &sc,
-            obtea_llm::Syntax::for_scenario(&sc),
-            Default::default(),
-        )
-    });
-    let mut out = match &a.out {
-        Some(p) => Some(std::io::BufWriter::new(std::fs::File::create(p).map_err(
-            |e| {
-                CliError::new(
-                    Code::Internal,
-                    format!("cannot create {}: {e}", p.display()),
-                )
-            },
-        )?)),
-        None => None,
-    };
-    let ks: Vec<usize> = {
-        let mut v = vec![0, 1, a.max_feedback];
-        v.retain(|&k| k <= a.max_feedback);
-        v.dedup();
-        v
-    };
-    let total = sets.iter().map(|s| s.2.len()).sum::<usize>() * a.shots.len() * a.repeats;
-    let mut progress = Progress::new("evaluating", total, false);
-    let mut rows = Vec::new();
-    let mut backend = String::new();
-    let t_all = Instant::now();
-    for (name, file, items) in &sets {
-        for &shots in &a.shots {
-            let t0 = Instant::now();
-            let mut scores: Vec<RunScore> = Vec::new();
-            let mut invalid_references = 0;
-            for rep in 0..a.repeats {
-                let seed = a.conn.llm_seed.unwrap_or(0) + rep as u64;
-                let client = client(&a.conn, grammar.as_ref().map(|g| g.max_chars), Some(seed))?;
-                let mut it = Interpreter::new(&sc, &client);
-                it.examples = pool.clone();
-                it.shots = shots;
-                it.max_feedback = a.max_feedback;
-                it.grammar = grammar.clone();
-                for (idx, item) in items.iter().enumerate() {
-                    let reference = sc.parse_goal(&item.goal);
-                    let interp = it.interpret(&item.instruction);
-                    if backend.is_empty() {
-                        backend = obtea_llm::ChatBackend::describe(&client);
-                    }
-                    let s = match &reference {
-                        Ok(r) => score(&sc, r, &interp),
-                        Err(_) => {
-                            invalid_references += 1;
-                            RunScore {
-                                accepted_round: interp.result.as_ref().ok().map(|x| x.rounds),
-                                answer: interp
-                                    .result
-                                    .as_ref()
-                                    .ok()
-                                    .map(|x| x.goal.formula.to_string()),
-                                ia_paper: false,
-                                ia_strict: Some(false),
-                                end_to_end: false,
-                                end_to_end_note: Some(
-                                    "the reference goal does not pass the checker".into(),
-                                ),
-                                transport_error: interp
-                                    .result
-                                    .as_ref()
-                                    .err()
-                                    .filter(|e| e.is_transport())
-                                    .map(|e| e.to_string()),
-                            }
-                        }
-                    };
-                    if let Some(e) = &s.transport_error {
-                        // A dead server makes the rest of the evaluation meaningless: stop, exit 7.
-                        return Err(CliError::new(
-                            Code::LlmUnavailable,
-                            format!("{file}:{}: {e}", item.line),
-                        ));
-                    }
-                    if let Some(w) = out.as_mut() {
-                        let line = json!({
-                            "dataset": file, "difficulty": name, "shots": shots, "repeat": rep, "seed": seed,
-                            "index": idx, "line": item.line, "instruction": item.instruction, "reference": item.goal,
-                            "reference_valid": reference.is_ok(), "score": s, "transcript": interp.transcript,
-                        });
-                        // One flushed line per run, so an interrupted evaluation leaves usable data.
-                        writeln!(w, "{line}").and_then(|_| w.flush()).map_err(|e| {
-                            CliError::new(
-                                Code::Internal,
-                                format!("cannot write the transcript: {e}"),
-                            )
-                        })?;
-                    }
-                    scores.push(s);
-                    progress.tick(&format!("{name} shots={shots}"));
-                }
-            }
-            rows.push(Row {
-                difficulty: name.clone(),
-                shots,
-                table: aggregate(&scores, &ks),
-                seconds: t0.elapsed().as_secs_f64(),
-                invalid_references,
-            });
-        }
-    }
-    if let Some(mut w) = out {
-        w.flush()
-            .map_err(|e| CliError::new(Code::Internal, e.to_string()))?;
-    }
-    print_rows(&a, &sc, &backend, &ks, &rows, t_all.elapsed().as_secs_f64());
-    Ok(())
-}
-
-fn print_rows(
-    a: &EvalLlmArgs,
-    sc: &Scenario,
-    backend: &str,
-    ks: &[usize],
-    rows: &[Row],
-    seconds: f64,
-) {
-    if a.format == LlmFormat::Json {
-        let v: Vec<_> = rows
-            .iter()
-            .map(|r| json!({"difficulty": r.difficulty, "shots": r.shots, "seconds": r.seconds, "invalid_references": r.invalid_references, "table": r.table}))
-            .collect();
-        let doc = json!({"scenario": sc.name, "backend": backend, "grammar": a.grammar, "max_feedback": a.max_feedback,
-            "repeats": a.repeats, "seconds": seconds, "rows": v});
-        println!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
-        return;
-    }
-    println!(
-        "LLM intent understanding on scenario `{}`: {backend}; grammar {}; max feedback {}; {} repeat(s); {:.0} s in all",
-        sc.name,
-        if a.grammar { "on" } else { "off" },
-        a.max_feedback,
-        a.repeats,
-        seconds
-    );
-    let kcols = |prefix: &str| {
-        ks.iter()
-            .map(|k| format!("{prefix}-{k}F"))
-            .collect::<Vec<_>>()
-    };
-    let mut head = vec!["difficulty".to_string(), "shots".into(), "runs".into()];
-    head.extend(kcols("GA"));
-    head.extend(kcols("IA"));
-    head.extend(ks.iter().map(|k| format!("IA≡-{k}F")));
-    head.extend(["E2E".to_string(), "rounds".into(), "time s".into()]);
-    println!("| {} |", head.join(" | "));
-    println!(
-        "|{}|",
-        head.iter().map(|_| "---").collect::<Vec<_>>().join("|")
-    );
-    for r in rows {
-        let t = &r.table;
-        let mut cells = vec![
-            r.difficulty.clone(),
-            r.shots.to_string(),
-            t.runs.to_string(),
-        ];
-        cells.extend(t.ga.iter().map(|x| format!("{x:.1}")));
-        cells.extend(t.ia_paper.iter().map(|x| format!("{x:.1}")));
-        cells.extend(t.ia_strict.iter().map(|x| format!("{x:.1}")));
-        cells.push(format!("{:.1}", t.end_to_end));
-        cells.push(format!("{:.2}", t.mean_rounds));
-        cells.push(format!("{:.0}", r.seconds));
-        println!("| {} |", cells.join(" | "));
-    }
-    println!(
-        "GA-kF: answers passing the checker within k feedback rounds. IA-kF: the paper's test (reference DNF literals ⊆ answer \
-         literals). IA≡-kF: logical equivalence with the reference. E2E: the answer's planned tree, simulated from the initial \
-         state, satisfies the reference goal. rounds: mean feedback rounds of accepted answers. All in % of runs."
-    );
-    let bad: usize = rows.iter().map(|r| r.invalid_references).sum();
-    if bad > 0 {
-        println!("{bad} run(s) had a reference goal that does not pass the checker (scored as failures).");
-    }
 }

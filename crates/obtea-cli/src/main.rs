@@ -1,15 +1,28 @@
-//! `obtea`: check scenarios, plan optimal reactive behavior trees, simulate them.
+//! `obtea`: check scenarios, plan optimal reactive behavior trees, simulate them. This file
+//! holds the command line's top level and the dispatch to one file per command.
+//!
+//! Module layers (no file imports one above it): `exit`, `args`, `input`, `output`,
+//! `progress` are shared; `llm` is shared by the LLM commands; every other file is one command.
 
+mod args;
 mod bench;
-mod btpg;
+mod bench_btpg;
+mod bench_compaction;
+mod bench_random;
+mod check;
+mod eval_llm;
 mod exit;
-mod export;
+mod export_pddl;
+mod input;
+mod interpret;
 mod llm;
+mod output;
 mod plan;
+mod plan_goals;
 mod progress;
 
 use clap::{Parser, Subcommand};
-use exit::{CliError, Code};
+use exit::Code;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -18,11 +31,14 @@ use std::process::ExitCode;
     version,
     about = "Optimal, reactive behavior trees from goal formulas (OBTEA)",
     long_about = "Plans behavior trees that reach a goal at minimal cost and stay reactive, by OBTEA \
-(Chen, Cai et al., IJCAI 2024).\n\nExit codes: 0 ok, 1 internal error, 2 bad command line, 3 invalid input \
-(scenario, goal, file), 4 goal unreachable, 5 limit reached, 6 simulation failed, 7 LLM server unreachable or failing, 8 no valid goal \
-from the LLM within the feedback rounds."
+(Chen, Cai et al., IJCAI 2024).\n\nExit codes: 0 ok, 1 internal or environment error (e.g. output cannot be written), \
+2 bad command line, 3 invalid input (scenario, goal, file), 4 goal unreachable, 5 limit reached, \
+6 simulation failed, 7 LLM server unreachable or failing, 8 no valid goal from the LLM within the feedback rounds."
 )]
 struct Cli {
+    /// Largest input file accepted (scenario, PDDL, goal, dataset, demonstrations), in bytes.
+    #[arg(long, global = true, value_name = "BYTES", default_value_t = input::DEFAULT_MAX_INPUT_BYTES)]
+    max_input_bytes: u64,
     #[command(subcommand)]
     command: Command,
 }
@@ -32,25 +48,18 @@ enum Command {
     /// Plan a behavior tree for a goal and print it (optionally simulate it).
     Plan(plan::PlanArgs),
     /// Validate a scenario file and summarise it.
-    Check(plan::CheckArgs),
-    /// Benchmarks: the paper's random-problem table, the compaction-depth ablation.
+    Check(check::CheckArgs),
+    /// Benchmarks: the paper's random-problem table, the compaction-depth ablation, BTPG goal sets.
     Bench(bench::BenchArgs),
     /// Write a scenario and goal as a PDDL domain and problem.
-    ExportPddl(export::ExportPddlArgs),
+    ExportPddl(export_pddl::ExportPddlArgs),
     /// Turn a natural-language instruction into a checked goal formula with an LLM.
-    Interpret(llm::InterpretArgs),
+    Interpret(interpret::InterpretArgs),
     /// Evaluate the LLM stage on instruction→goal datasets (GA/IA as in the paper, strict IA, end-to-end).
-    EvalLlm(llm::EvalLlmArgs),
+    EvalLlm(eval_llm::EvalLlmArgs),
 }
 
 fn main() -> ExitCode {
-    // Rust ignores SIGPIPE, so writing to a closed pipe (`obtea plan … | head`) would make
-    // println! panic; with the default action the process ends quietly, like other Unix tools.
-    #[cfg(unix)]
-    // SAFETY: called once at start-up, before any thread exists; SIG_DFL is a valid handler.
-    unsafe {
-        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
-    }
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -59,21 +68,22 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    let inputs = input::Inputs {
+        max_bytes: cli.max_input_bytes,
+    };
     let result = match cli.command {
-        Command::Plan(a) => plan::run_plan(a),
-        Command::Check(a) => plan::run_check(a),
-        Command::Bench(a) => bench::run_bench(a),
-        Command::ExportPddl(a) => export::run_export_pddl(a),
-        Command::Interpret(a) => llm::run_interpret(a),
-        Command::EvalLlm(a) => llm::run_eval_llm(a),
+        Command::Plan(a) => plan::run_plan(a, &inputs),
+        Command::Check(a) => check::run_check(a, &inputs),
+        Command::Bench(a) => bench::run_bench(a, &inputs),
+        Command::ExportPddl(a) => export_pddl::run_export_pddl(a, &inputs),
+        Command::Interpret(a) => interpret::run_interpret(a, &inputs),
+        Command::EvalLlm(a) => eval_llm::run_eval_llm(a, &inputs),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", e.message);
+            output::note(format!("error: {}", e.message));
             ExitCode::from(e.code as u8)
         }
     }
 }
-
-pub(crate) type CliResult<T = ()> = Result<T, CliError>;

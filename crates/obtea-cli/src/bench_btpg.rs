@@ -1,18 +1,19 @@
-//! `obtea bench btpg` (per-goal-set planning statistics on the BTPG benchmark files) and
-//! `obtea plan --goals FILE` (many goals planned across cores).
+//! `obtea bench btpg`: per-goal-set planning statistics on the BTPG benchmark files (time,
+//! expansions, tree size, search memory, and whether the cost equals the listed optimum).
 
-use crate::bench::{check_out_names, write_outputs, Table};
-use crate::exit::{CliError, Code};
-use crate::plan::load;
-use crate::progress::Progress;
-use crate::CliResult;
+use crate::args::{parse_algorithm, SearchArgs, DEFAULT_MAX_STEPS};
+use crate::exit::{CliError, CliResult, Code};
+use crate::input::{parse_goal_entry, GoalFileEntry, Inputs};
+use crate::output::{check_out_names, note, write_outputs, write_stdout, Table};
+use crate::progress;
 use clap::Args;
 use obtea_bt::simulate;
-use obtea_planner::{plan_batch, plan_with_context, Algorithm, PlannerConfig, PlanningContext};
-use obtea_scenario::{datasets, Goal, Scenario};
+use obtea_planner::{plan_with_context, Algorithm, PlanningContext};
+use obtea_scenario::{Goal, Scenario};
 use serde_json::json;
+use std::fmt::Write;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 #[derive(Args)]
 pub struct BtpgArgs {
@@ -22,19 +23,11 @@ pub struct BtpgArgs {
     #[arg(long, required = true, num_args = 1..)]
     pub goals: Vec<PathBuf>,
     /// Planners to run (repeat the flag): obtea, obtea-astar, bt-expansion.
-    #[arg(long = "planner", default_values_t = [Algorithm::Obtea, Algorithm::ObteaAstar], value_parser = |s: &str| s.parse::<Algorithm>())]
+    #[arg(long = "planner", default_values_t = [Algorithm::Obtea, Algorithm::ObteaAstar], value_parser = parse_algorithm)]
     pub planners: Vec<Algorithm>,
-    #[arg(long, default_value_t = obtea_planner::DEFAULT_COMPACTION_DEPTH)]
-    pub compaction_depth: usize,
-    /// Per-goal bound on expanded conditions.
-    #[arg(long, default_value_t = 1_000_000)]
-    pub max_expanded: usize,
-    /// Per-goal time limit in seconds.
-    #[arg(long, default_value_t = 60.0)]
-    pub timeout: f64,
-    /// Per-sub-goal memory bound in MiB.
-    #[arg(long, default_value_t = obtea_planner::DEFAULT_MAX_MEMORY >> 20)]
-    pub max_memory: usize,
+    /// Per-goal search options and limits.
+    #[command(flatten)]
+    pub search: SearchArgs,
     /// Time each goal this many times and keep the fastest (less noise on busy machines).
     #[arg(long, default_value_t = 1)]
     pub repeat: usize,
@@ -49,54 +42,6 @@ pub struct BtpgArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
-}
-
-/// Goals of a file: BTPG blocks (with optimal action sequences), or one formula per line
-/// (blank lines and `#` comments skipped).
-pub struct GoalFileEntry {
-    pub line: usize,
-    pub goal: String,
-    pub optimal_actions: Option<Vec<String>>,
-}
-
-pub fn read_goal_file(path: &Path) -> CliResult<Vec<GoalFileEntry>> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        CliError::new(
-            Code::InvalidInput,
-            format!("cannot read {}: {e}", path.display()),
-        )
-    })?;
-    if text.lines().any(|l| l.trim_start().starts_with("Goals:")) {
-        let goals = datasets::parse_btpg_goals(&text)
-            .map_err(|e| CliError::new(Code::InvalidInput, format!("{}: {e}", path.display())))?;
-        return Ok(goals
-            .into_iter()
-            .map(|g| GoalFileEntry {
-                line: g.line,
-                goal: g.goal,
-                optimal_actions: Some(g.optimal_actions),
-            })
-            .collect());
-    }
-    Ok(text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-        .map(|(i, l)| GoalFileEntry {
-            line: i + 1,
-            goal: l.trim().to_string(),
-            optimal_actions: None,
-        })
-        .collect())
-}
-
-fn parse_entry(sc: &Scenario, path: &Path, e: &GoalFileEntry) -> CliResult<Goal> {
-    sc.parse_goal(&e.goal).map_err(|err| {
-        CliError::new(
-            Code::InvalidInput,
-            err.report(&format!("{} line {}", path.display(), e.line), &e.goal),
-        )
-    })
 }
 
 /// Cost of the file's optimal action sequence under the scenario, checked to reach the goal.
@@ -157,21 +102,21 @@ fn peak_rss_mib() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
-pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
+pub fn run(a: BtpgArgs, inputs: &Inputs) -> CliResult {
     check_out_names(&a.out)?;
     if a.repeat == 0 {
         return Err(CliError::new(Code::Usage, "--repeat must be at least 1"));
     }
-    let sc = load(&a.scenario)?;
+    let sc = inputs.scenario(&a.scenario)?;
     let ctx_t = Instant::now();
     let ctx = PlanningContext::new(&sc, &sc.initial_state);
     let ctx_ms = ctx_t.elapsed().as_secs_f64() * 1e3;
     let mut sets = Vec::new();
     for p in &a.goals {
-        let entries = read_goal_file(p)?;
+        let entries = inputs.goal_file(p)?;
         let mut parsed = Vec::new();
         for e in &entries {
-            let g = parse_entry(&sc, p, e)?;
+            let g = parse_goal_entry(&sc, p, e, a.search.limits.max_dnf_terms)?;
             let want = reference_cost(&sc, p, e, &g)?;
             parsed.push((g, want));
         }
@@ -184,7 +129,7 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
         ));
     }
     let total: usize = sets.iter().map(|(_, g)| g.len()).sum::<usize>() * a.planners.len();
-    let mut progress = Progress::new("planning", total, a.quiet);
+    let bar = progress::bar("planning", total, a.quiet);
     let mut done = 0;
     let mut table = Table {
         header: [
@@ -209,13 +154,7 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
     let mut failures = Vec::new();
     for (name, goals) in &sets {
         for &planner in &a.planners {
-            let cfg = PlannerConfig {
-                algorithm: planner,
-                compaction_depth: a.compaction_depth,
-                max_expanded: Some(a.max_expanded),
-                timeout: Some(Duration::from_secs_f64(a.timeout.max(0.0))),
-                max_memory: Some(a.max_memory.saturating_mul(1 << 20)),
-            };
+            let cfg = a.search.config(planner);
             let (mut times, mut expanded, mut nodes, mut peak) =
                 (Vec::new(), Vec::new(), Vec::new(), 0usize);
             let (mut solved, mut optimal, mut with_ref) = (0, 0, 0);
@@ -245,7 +184,8 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
                         expanded.push(r.expanded);
                         nodes.push(r.tree.counts().nodes);
                         peak = peak.max(r.subgoals.iter().map(|s| s.peak_bytes).max().unwrap_or(0));
-                        let sim = simulate(&r.tree, &sc, sc.initial_state.clone(), 10_000);
+                        let sim =
+                            simulate(&r.tree, &sc, sc.initial_state.clone(), DEFAULT_MAX_STEPS);
                         if let Some(w) = want {
                             with_ref += 1;
                             if sim.cost == *w && g.dnf.eval(|&x| sim.final_state.contains(x)) {
@@ -262,7 +202,7 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
                     Err(e) => failures.push(format!("{name} #{} ({planner}): {e}", i + 1)),
                 }
                 done += 1;
-                progress.update(done);
+                bar.set_position(done as u64);
             }
             let mut sorted = times.clone();
             sorted.sort_by(f64::total_cmp);
@@ -298,7 +238,7 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
             table.rows.push(row);
         }
     }
-    progress.finish();
+    bar.finish_and_clear();
     let executable = ctx
         .executable_actions()
         .map_or_else(String::new, |n| format!(" ({n} executable from the start)"));
@@ -307,22 +247,23 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
     } else {
         format!("shared analysis built in {ctx_ms:.2} ms, once, not in the per-goal times")
     };
-    println!(
-        "Scenario {}: {} ground actions{executable}, {} atoms; {timing}",
+    let mut text = format!(
+        "Scenario {}: {} ground actions{executable}, {} atoms; {timing}\n{}",
         sc.name,
         sc.actions.len(),
-        sc.n_atoms()
+        sc.n_atoms(),
+        table.markdown()
     );
-    print!("{}", table.markdown());
     if let Some(rss) = peak_rss_mib() {
-        println!("Peak resident memory of the whole run: {rss:.1} MiB");
+        writeln!(text, "Peak resident memory of the whole run: {rss:.1} MiB")?;
     }
+    write_stdout(&text)?;
     let json =
         json!({"scenario": sc.name, "context_ms": ctx_ms, "rows": json_rows, "failures": failures});
     write_outputs(&a.out, &table, &json)?;
     if !failures.is_empty() {
         for f in &failures {
-            eprintln!("  {f}");
+            note(format!("  {f}"));
         }
         return Err(CliError::new(
             Code::SimulationFailed,
@@ -330,74 +271,6 @@ pub fn run_bench_btpg(a: BtpgArgs) -> CliResult {
                 "{} goal(s) not planned at the listed optimal cost",
                 failures.len()
             ),
-        ));
-    }
-    Ok(())
-}
-
-/// `obtea plan --goals FILE`: every goal of the file, planned in parallel; one line (or JSON
-/// object) per goal, in file order.
-pub fn run_plan_batch(
-    sc: &Scenario,
-    path: &Path,
-    cfg: &PlannerConfig,
-    json_out: bool,
-) -> CliResult {
-    let entries = read_goal_file(path)?;
-    let goals: Vec<Goal> = entries
-        .iter()
-        .map(|e| parse_entry(sc, path, e))
-        .collect::<CliResult<_>>()?;
-    let ctx = PlanningContext::new(sc, &sc.initial_state);
-    let subgoals: Vec<_> = goals.iter().map(|g| g.subgoals(sc.n_atoms())).collect();
-    let t = Instant::now();
-    let results = plan_batch(sc, &ctx, &subgoals, cfg);
-    let wall = t.elapsed();
-    let mut failed = 0;
-    for ((e, g), r) in entries.iter().zip(&goals).zip(&results) {
-        match r {
-            Ok(r) => {
-                if json_out {
-                    println!(
-                        "{}",
-                        json!({"line": e.line, "goal": g.formula.to_string(), "cost": r.cost, "expanded": r.expanded,
-                        "tree_nodes": r.tree.counts().nodes, "time_s": r.time.as_secs_f64(), "tree": obtea_bt::to_json(&r.tree, sc)})
-                    );
-                } else {
-                    println!(
-                        "line {:>4}: cost {:>5}  {:>7} expanded  {:>6} nodes  {:>9.3} ms  {}",
-                        e.line,
-                        r.cost,
-                        r.expanded,
-                        r.tree.counts().nodes,
-                        r.time.as_secs_f64() * 1e3,
-                        g.formula
-                    );
-                }
-            }
-            Err(err) => {
-                failed += 1;
-                if json_out {
-                    println!(
-                        "{}",
-                        json!({"line": e.line, "goal": g.formula.to_string(), "error": err.to_string()})
-                    );
-                } else {
-                    println!("line {:>4}: {err}  {}", e.line, g.formula);
-                }
-            }
-        }
-    }
-    eprintln!(
-        "{} goal(s) planned in {:.1} ms wall time on {} thread(s); {failed} failed",
-        goals.len(),
-        wall.as_secs_f64() * 1e3,
-        std::thread::available_parallelism().map_or(1, |n| n.get())
-    );
-    if failed > 0 {
-        return Err(CliError::new(
-            Code::Unreachable,
-            format!("{failed} goal(s) could not be planned"),
         ));
     }
     Ok(())

@@ -1,0 +1,108 @@
+//! Command-line options shared by several commands: the search limits and planner options that
+//! every planning command flattens (one conversion to [`PlannerConfig`]), and the parser of
+//! seconds-valued options, so every duration is checked once, at parse time (exit 2).
+
+use clap::Args;
+use obtea_planner::{Algorithm, PlannerConfig};
+use std::time::Duration;
+
+/// Default of `--max-expanded`: conditions expanded per sub-goal before "limit reached".
+pub const DEFAULT_MAX_EXPANDED: usize = 1_000_000;
+
+/// Default simulation step limit (`plan --max-steps`, and the benchmarks' simulations).
+pub const DEFAULT_MAX_STEPS: usize = 10_000;
+
+/// Longest duration any option accepts: one year. Far beyond any useful limit, and small
+/// enough that adding it to the current instant can never overflow.
+pub const MAX_SECONDS: f64 = 365.0 * 24.0 * 3600.0;
+
+/// Parses a duration in seconds: finite, `0 ≤ s ≤` [`MAX_SECONDS`].
+pub fn parse_seconds(s: &str) -> Result<Duration, String> {
+    let x: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number of seconds"))?;
+    if !(x.is_finite() && (0.0..=MAX_SECONDS).contains(&x)) {
+        return Err(format!(
+            "{s} seconds: give a number from 0 to {MAX_SECONDS} (one year)"
+        ));
+    }
+    Ok(Duration::from_secs_f64(x))
+}
+
+/// Parses a duration in seconds that must be more than zero.
+pub fn parse_positive_seconds(s: &str) -> Result<Duration, String> {
+    let d = parse_seconds(s)?;
+    if d.is_zero() {
+        return Err(format!("{s} seconds: must be more than 0"));
+    }
+    Ok(d)
+}
+
+/// The algorithm names accepted by `--planner`.
+pub fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
+    s.parse()
+}
+
+/// Bounds on one planning call.
+#[derive(Args, Clone, Debug)]
+pub struct LimitArgs {
+    /// Stop with "limit reached" after expanding this many conditions for one sub-goal.
+    #[arg(long, default_value_t = DEFAULT_MAX_EXPANDED)]
+    pub max_expanded: usize,
+    /// Stop with "limit reached" after this many seconds (at most one year).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    pub timeout: Option<Duration>,
+    /// Stop with "limit reached" when one sub-goal's search holds more than this many MiB.
+    #[arg(long = "max-memory", value_name = "MIB", default_value_t = obtea_planner::DEFAULT_MAX_MEMORY >> 20)]
+    pub max_memory_mib: usize,
+    /// Refuse goals whose DNF has more terms than this.
+    #[arg(long, default_value_t = obtea_logic::DEFAULT_MAX_DNF_TERMS)]
+    pub max_dnf_terms: usize,
+}
+
+impl LimitArgs {
+    /// The planner configuration: these limits, `algorithm` and `compaction_depth`.
+    pub fn config(&self, algorithm: Algorithm, compaction_depth: usize) -> PlannerConfig {
+        PlannerConfig {
+            algorithm,
+            compaction_depth,
+            max_expanded: Some(self.max_expanded),
+            timeout: self.timeout,
+            max_memory: Some(self.max_memory_mib.saturating_mul(1 << 20)),
+        }
+    }
+}
+
+/// The planner options of `obtea plan` (and of subcommands that plan one goal at a time).
+#[derive(Args, Clone, Debug)]
+pub struct PlannerArgs {
+    /// Planner: obtea (optimal), obtea-astar (optimal, h_max-guided: fewer expansions) or
+    /// bt-expansion (the AAAI 2021 baseline: sound, not optimal).
+    #[arg(long, default_value_t = Algorithm::Obtea, value_parser = parse_algorithm)]
+    pub planner: Algorithm,
+    #[command(flatten)]
+    pub search: SearchArgs,
+}
+
+impl PlannerArgs {
+    pub fn config(&self) -> PlannerConfig {
+        self.search.config(self.planner)
+    }
+}
+
+/// Everything but the choice of planner, for commands that run several planners.
+#[derive(Args, Clone, Debug)]
+pub struct SearchArgs {
+    /// Maximum successive merges when compacting shared conditions (0 = no compaction).
+    #[arg(long, default_value_t = obtea_planner::DEFAULT_COMPACTION_DEPTH)]
+    pub compaction_depth: usize,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+impl SearchArgs {
+    pub fn config(&self, algorithm: Algorithm) -> PlannerConfig {
+        self.limits.config(algorithm, self.compaction_depth)
+    }
+}

@@ -1,0 +1,277 @@
+//! `obtea eval-llm`: the LLM stage scored on instruction→goal datasets (GA/IA as in the paper,
+//! strict IA by logical equivalence, end-to-end success), one table row per file and shot count.
+
+use crate::exit::{CliError, CliResult, Code};
+use crate::input::Inputs;
+use crate::llm::{client, examples, ConnArgs};
+use crate::output::{pretty_json, write_stdout, OutputError, ReportFormat};
+use crate::progress;
+use clap::Args;
+use obtea_llm::eval::{aggregate, score, RunScore, Table};
+use obtea_llm::Interpreter;
+use obtea_scenario::Scenario;
+use serde_json::json;
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Args)]
+pub struct EvalLlmArgs {
+    /// Scenario file (TOML).
+    pub scenario: PathBuf,
+    /// Dataset file(s) of `Instruction:`/`Goal:` blocks (e.g. ../shared/datasets/llm-obtea/hard.txt);
+    /// one table row per file and shot count, named after the file.
+    #[arg(long, required = true, value_name = "FILE")]
+    pub dataset: Vec<PathBuf>,
+    /// Few-shot counts, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "0,5")]
+    pub shots: Vec<usize>,
+    /// Feedback rounds; the table shows GA/IA after 0, 1 and this many.
+    #[arg(long, default_value_t = obtea_llm::DEFAULT_MAX_FEEDBACK)]
+    pub max_feedback: usize,
+    /// Runs per instruction (seed + repeat each).
+    #[arg(long, default_value_t = 1)]
+    pub repeats: usize,
+    /// Only the first N instructions of each file.
+    #[arg(long, value_name = "N")]
+    pub limit: Option<usize>,
+    /// Demonstrations file instead of the scenario's [[example]]s (the evaluated item is always
+    /// left out).
+    #[arg(long, value_name = "FILE")]
+    pub examples: Option<PathBuf>,
+    #[arg(long)]
+    pub grammar: bool,
+    /// Write one JSON line per run (scores and full transcript) to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub conn: ConnArgs,
+    #[arg(long, value_enum, default_value_t = ReportFormat::Text)]
+    pub format: ReportFormat,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+struct Row {
+    difficulty: String,
+    shots: usize,
+    table: Table,
+    seconds: f64,
+    invalid_references: usize,
+}
+
+pub fn run_eval_llm(a: EvalLlmArgs, inputs: &Inputs) -> CliResult {
+    let sc = inputs.scenario(&a.scenario)?;
+    if a.repeats == 0 {
+        return Err(CliError::new(Code::Usage, "--repeats must be at least 1"));
+    }
+    let pool = examples(&sc, inputs, a.examples.as_deref())?;
+    let mut sets = Vec::new();
+    for path in &a.dataset {
+        let mut items = inputs.instruction_pairs(path)?;
+        if let Some(n) = a.limit {
+            items.truncate(n);
+        }
+        let name = path.file_stem().map_or_else(
+            || path.display().to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        );
+        sets.push((name, path.display().to_string(), items));
+    }
+    for &k in &a.shots {
+        let available = pool.len().saturating_sub(usize::from(a.examples.is_some()));
+        if k > available {
+            return Err(CliError::new(Code::Usage, format!("--shots {k}: only {available} demonstration(s) available (add [[example]]s or pass --examples)")));
+        }
+    }
+    let grammar = a.grammar.then(|| {
+        obtea_llm::gbnf(
+            &sc,
+            obtea_llm::Syntax::for_scenario(&sc),
+            Default::default(),
+        )
+    });
+    let mut out = match &a.out {
+        Some(p) => Some(std::io::BufWriter::new(std::fs::File::create(p).map_err(
+            |source| OutputError::File {
+                path: p.clone(),
+                source,
+            },
+        )?)),
+        None => None,
+    };
+    let ks: Vec<usize> = {
+        let mut v = vec![0, 1, a.max_feedback];
+        v.retain(|&k| k <= a.max_feedback);
+        v.dedup();
+        v
+    };
+    let total = sets.iter().map(|s| s.2.len()).sum::<usize>() * a.shots.len() * a.repeats;
+    let bar = progress::bar("evaluating", total, a.quiet);
+    let mut rows = Vec::new();
+    let mut backend = String::new();
+    let t_all = Instant::now();
+    for (name, file, items) in &sets {
+        for &shots in &a.shots {
+            let t0 = Instant::now();
+            let mut scores: Vec<RunScore> = Vec::new();
+            let mut invalid_references = 0;
+            for rep in 0..a.repeats {
+                let seed = a.conn.llm_seed.unwrap_or(0) + rep as u64;
+                let client = client(&a.conn, grammar.as_ref().map(|g| g.max_chars), Some(seed))?;
+                let mut it = Interpreter::new(&sc, &client);
+                it.examples = pool.clone();
+                it.shots = shots;
+                it.max_feedback = a.max_feedback;
+                it.grammar = grammar.clone();
+                it.deadline = Some(a.conn.llm_deadline);
+                for (idx, item) in items.iter().enumerate() {
+                    let reference = sc.parse_goal(&item.goal);
+                    let interp = it.interpret(&item.instruction);
+                    if backend.is_empty() {
+                        backend = obtea_llm::ChatBackend::describe(&client);
+                    }
+                    let s = match &reference {
+                        Ok(r) => score(&sc, r, &interp),
+                        Err(_) => {
+                            invalid_references += 1;
+                            RunScore {
+                                accepted_round: interp.result.as_ref().ok().map(|x| x.rounds),
+                                answer: interp
+                                    .result
+                                    .as_ref()
+                                    .ok()
+                                    .map(|x| x.goal.formula.to_string()),
+                                ia_paper: false,
+                                ia_strict: Some(false),
+                                end_to_end: false,
+                                end_to_end_note: Some(
+                                    "the reference goal does not pass the checker".into(),
+                                ),
+                                transport_error: interp
+                                    .result
+                                    .as_ref()
+                                    .err()
+                                    .filter(|e| e.is_transport())
+                                    .map(|e| e.to_string()),
+                            }
+                        }
+                    };
+                    if let Some(e) = &s.transport_error {
+                        // A dead server makes the rest of the evaluation meaningless: stop, exit 7.
+                        return Err(CliError::new(
+                            Code::LlmUnavailable,
+                            format!("{file}:{}: {e}", item.line),
+                        ));
+                    }
+                    if let Some(w) = out.as_mut() {
+                        let line = json!({
+                            "dataset": file, "difficulty": name, "shots": shots, "repeat": rep, "seed": seed,
+                            "index": idx, "line": item.line, "instruction": item.instruction, "reference": item.goal,
+                            "reference_valid": reference.is_ok(), "score": s, "transcript": interp.transcript,
+                        });
+                        // One flushed line per run, so an interrupted evaluation leaves usable data.
+                        writeln!(w, "{line}")
+                            .and_then(|_| w.flush())
+                            .map_err(|source| OutputError::File {
+                                path: a.out.clone().unwrap_or_default(),
+                                source,
+                            })?;
+                    }
+                    scores.push(s);
+                    bar.set_message(format!("{name} shots={shots}"));
+                    bar.inc(1);
+                }
+            }
+            rows.push(Row {
+                difficulty: name.clone(),
+                shots,
+                table: aggregate(&scores, &ks),
+                seconds: t0.elapsed().as_secs_f64(),
+                invalid_references,
+            });
+        }
+    }
+    bar.finish_and_clear();
+    if let (Some(mut w), Some(path)) = (out, &a.out) {
+        w.flush().map_err(|source| OutputError::File {
+            path: path.clone(),
+            source,
+        })?;
+    }
+    let text = render_rows(&a, &sc, &backend, &ks, &rows, t_all.elapsed().as_secs_f64())?;
+    write_stdout(&text)?;
+    Ok(())
+}
+
+fn render_rows(
+    a: &EvalLlmArgs,
+    sc: &Scenario,
+    backend: &str,
+    ks: &[usize],
+    rows: &[Row],
+    seconds: f64,
+) -> Result<String, std::fmt::Error> {
+    if a.format == ReportFormat::Json {
+        let v: Vec<_> = rows
+            .iter()
+            .map(|r| json!({"difficulty": r.difficulty, "shots": r.shots, "seconds": r.seconds, "invalid_references": r.invalid_references, "table": r.table}))
+            .collect();
+        let doc = json!({"scenario": sc.name, "backend": backend, "grammar": a.grammar, "max_feedback": a.max_feedback,
+            "repeats": a.repeats, "seconds": seconds, "rows": v});
+        return Ok(pretty_json(&doc) + "\n");
+    }
+    let mut o = String::new();
+    writeln!(
+        o,
+        "LLM intent understanding on scenario `{}`: {backend}; grammar {}; max feedback {}; {} repeat(s); {:.0} s in all",
+        sc.name,
+        if a.grammar { "on" } else { "off" },
+        a.max_feedback,
+        a.repeats,
+        seconds
+    )?;
+    let kcols = |prefix: &str| {
+        ks.iter()
+            .map(|k| format!("{prefix}-{k}F"))
+            .collect::<Vec<_>>()
+    };
+    let mut head = vec!["difficulty".to_string(), "shots".into(), "runs".into()];
+    head.extend(kcols("GA"));
+    head.extend(kcols("IA"));
+    head.extend(ks.iter().map(|k| format!("IA≡-{k}F")));
+    head.extend(["E2E".to_string(), "rounds".into(), "time s".into()]);
+    writeln!(o, "| {} |", head.join(" | "))?;
+    writeln!(
+        o,
+        "|{}|",
+        head.iter().map(|_| "---").collect::<Vec<_>>().join("|")
+    )?;
+    for r in rows {
+        let t = &r.table;
+        let mut cells = vec![
+            r.difficulty.clone(),
+            r.shots.to_string(),
+            t.runs.to_string(),
+        ];
+        cells.extend(t.ga.iter().map(|x| format!("{x:.1}")));
+        cells.extend(t.ia_paper.iter().map(|x| format!("{x:.1}")));
+        cells.extend(t.ia_strict.iter().map(|x| format!("{x:.1}")));
+        cells.push(format!("{:.1}", t.end_to_end));
+        cells.push(format!("{:.2}", t.mean_rounds));
+        cells.push(format!("{:.0}", r.seconds));
+        writeln!(o, "| {} |", cells.join(" | "))?;
+    }
+    writeln!(
+        o,
+        "GA-kF: answers passing the checker within k feedback rounds. IA-kF: the paper's test (reference DNF literals ⊆ answer \
+         literals). IA≡-kF: logical equivalence with the reference. E2E: the answer's planned tree, simulated from the initial \
+         state, satisfies the reference goal. rounds: mean feedback rounds of accepted answers. All in % of runs."
+    )?;
+    let bad: usize = rows.iter().map(|r| r.invalid_references).sum();
+    if bad > 0 {
+        writeln!(o, "{bad} run(s) had a reference goal that does not pass the checker (scored as failures).")?;
+    }
+    Ok(o)
+}

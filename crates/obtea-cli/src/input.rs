@@ -1,0 +1,241 @@
+//! Everything the CLI reads: one bounded file reader (regular files only, size-capped, checked
+//! before opening so a FIFO or a device never blocks or floods memory) and, on top of it, the
+//! loaders for scenarios, PDDL, goal files, demonstrations and datasets, and goal parsing with
+//! located reports. Errors are [`InputError`]s; `exit.rs` maps them to exit code 3.
+
+use obtea_scenario::{datasets, Goal, GoalError, Scenario};
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+/// Default of `--max-input-bytes`: no input file may be larger than this (64 MiB).
+pub const DEFAULT_MAX_INPUT_BYTES: u64 = 64 << 20;
+
+#[derive(Debug, thiserror::Error)]
+pub enum InputError {
+    #[error("cannot read {path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot read {path}: it is {kind}, not a regular file")]
+    NotAFile { path: PathBuf, kind: &'static str },
+    #[error("cannot read {path}: it has {size} bytes, more than the input limit of {max} bytes (raise it with --max-input-bytes)")]
+    TooLarge { path: PathBuf, size: u64, max: u64 },
+    #[error("{0}")]
+    Scenario(#[from] obtea_scenario::ScenarioError),
+    #[error("{0}")]
+    Pddl(#[from] obtea_pddl::PddlError),
+    /// A goal report, already located (`source:line:col: …`).
+    #[error("{0}")]
+    Goal(String),
+    /// A dataset, demonstrations or goal file whose structure is wrong.
+    #[error("{path}: {message}")]
+    Malformed { path: PathBuf, message: String },
+}
+
+/// The reader every command uses for its input files.
+#[derive(Clone, Copy, Debug)]
+pub struct Inputs {
+    /// Largest file accepted, in bytes.
+    pub max_bytes: u64,
+}
+
+/// One goal of a goal file.
+#[derive(Clone, Debug)]
+pub struct GoalFileEntry {
+    /// 1-based line and character column of the goal text in the file.
+    pub line: usize,
+    pub column: usize,
+    pub goal: String,
+    /// The listed optimal action sequence (BTPG files only).
+    pub optimal_actions: Option<Vec<String>>,
+}
+
+impl Inputs {
+    /// The text of `path`, which must be a regular file of at most `max_bytes` bytes. The file
+    /// type and size are checked on its metadata before it is opened (opening a FIFO with no
+    /// writer would block), and the read itself stops after `max_bytes + 1` bytes in case the
+    /// file grows meanwhile.
+    pub fn read(&self, path: &Path) -> Result<String, InputError> {
+        let io = |source| InputError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        let meta = std::fs::metadata(path).map_err(io)?;
+        if !meta.is_file() {
+            return Err(InputError::NotAFile {
+                path: path.to_path_buf(),
+                kind: file_kind(&meta),
+            });
+        }
+        let too_large = |size| InputError::TooLarge {
+            path: path.to_path_buf(),
+            size,
+            max: self.max_bytes,
+        };
+        if meta.len() > self.max_bytes {
+            return Err(too_large(meta.len()));
+        }
+        let mut bytes = Vec::with_capacity(usize::try_from(meta.len()).unwrap_or(0));
+        std::fs::File::open(path)
+            .map_err(io)?
+            .take(self.max_bytes.saturating_add(1))
+            .read_to_end(&mut bytes)
+            .map_err(io)?;
+        if bytes.len() as u64 > self.max_bytes {
+            return Err(too_large(bytes.len() as u64));
+        }
+        String::from_utf8(bytes).map_err(|e| {
+            io(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+            ))
+        })
+    }
+
+    /// A scenario file (TOML), validated.
+    pub fn scenario(&self, path: &Path) -> Result<Scenario, InputError> {
+        let text = self.read(path)?;
+        Ok(Scenario::from_toml(&path.display().to_string(), &text)?)
+    }
+
+    /// A scenario read from a PDDL domain and problem, with the problem's goal.
+    pub fn pddl(
+        &self,
+        domain: &Path,
+        problem: &Path,
+    ) -> Result<(Scenario, obtea_logic::Formula), InputError> {
+        let (dt, pt) = (self.read(domain)?, self.read(problem)?);
+        let d = obtea_pddl::parse_domain(&domain.display().to_string(), &dt)?;
+        let p = obtea_pddl::parse_problem(&problem.display().to_string(), &pt)?;
+        let imported = obtea_pddl::to_scenario(&d, &p)?;
+        Ok((imported.scenario, imported.goal))
+    }
+
+    /// The goals of a goal file. A file with a line starting with `Goals:` is a BTPG
+    /// `*_processed_data.txt` file (goals with their optimal action sequences); any other file
+    /// has one formula per line, blank lines and `#` comments skipped.
+    pub fn goal_file(&self, path: &Path) -> Result<Vec<GoalFileEntry>, InputError> {
+        let text = self.read(path)?;
+        let lines: Vec<&str> = text.lines().collect();
+        if !lines.iter().any(|l| l.trim_start().starts_with("Goals:")) {
+            return Ok(lines
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+                .map(|(i, l)| GoalFileEntry {
+                    line: i + 1,
+                    column: leading_chars(l, l.trim_start()),
+                    goal: l.trim().to_string(),
+                    optimal_actions: None,
+                })
+                .collect());
+        }
+        let goals = datasets::parse_btpg_goals(&text).map_err(|message| InputError::Malformed {
+            path: path.to_path_buf(),
+            message,
+        })?;
+        Ok(goals
+            .into_iter()
+            .map(|g| {
+                let raw = lines.get(g.line - 1).copied().unwrap_or_default();
+                let after_key = raw.trim_start().strip_prefix("Goals:").unwrap_or(raw);
+                GoalFileEntry {
+                    line: g.line,
+                    column: leading_chars(raw, after_key.trim_start()),
+                    goal: g.goal,
+                    optimal_actions: Some(g.optimal_actions),
+                }
+            })
+            .collect())
+    }
+
+    /// Demonstrations (`Instruction:`/`Goal:` blocks) for the LLM prompt.
+    pub fn examples(&self, path: &Path) -> Result<Vec<obtea_scenario::Example>, InputError> {
+        let text = self.read(path)?;
+        obtea_llm::parse_examples(&text).map_err(|message| InputError::Malformed {
+            path: path.to_path_buf(),
+            message,
+        })
+    }
+
+    /// An instruction→goal dataset (`Instruction:`/`Goal:` blocks).
+    pub fn instruction_pairs(
+        &self,
+        path: &Path,
+    ) -> Result<Vec<datasets::InstructionPair>, InputError> {
+        let text = self.read(path)?;
+        datasets::parse_instruction_pairs(&text).map_err(|message| InputError::Malformed {
+            path: path.to_path_buf(),
+            message,
+        })
+    }
+}
+
+/// 1-based character column where `rest` (a suffix of `line`) starts.
+fn leading_chars(line: &str, rest: &str) -> usize {
+    line[..line.len() - rest.len()].chars().count() + 1
+}
+
+fn file_kind(meta: &std::fs::Metadata) -> &'static str {
+    if meta.is_dir() {
+        return "a directory";
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        let t = meta.file_type();
+        if t.is_fifo() {
+            return "a FIFO (named pipe)";
+        }
+        if t.is_char_device() {
+            return "a character device";
+        }
+        if t.is_block_device() {
+            return "a block device";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    "a special file"
+}
+
+/// A goal given as one piece of text (`--goal`, a default goal); errors are reported as
+/// `source:1:COL`.
+pub fn parse_goal(
+    sc: &Scenario,
+    text: &str,
+    source: &str,
+    max_terms: usize,
+) -> Result<Goal, InputError> {
+    sc.parse_goal_with_cap(text, max_terms)
+        .map_err(|e| InputError::Goal(e.report(source, text)))
+}
+
+/// A goal of a goal file; every problem is reported as `FILE:LINE:COL: message` over the line.
+pub fn parse_goal_entry(
+    sc: &Scenario,
+    file: &Path,
+    entry: &GoalFileEntry,
+    max_terms: usize,
+) -> Result<Goal, InputError> {
+    sc.parse_goal_with_cap(&entry.goal, max_terms)
+        .map_err(|e| InputError::Goal(located_in_file(&e, file, entry)))
+}
+
+fn located_in_file(e: &GoalError, file: &Path, entry: &GoalFileEntry) -> String {
+    let mut report = Vec::new();
+    for l in e.located() {
+        let column = entry.column + l.column.saturating_sub(1);
+        let pad = " ".repeat(l.column.saturating_sub(1));
+        report.push(format!(
+            "{}:{}:{column}: {}\n    {}\n    {pad}^",
+            file.display(),
+            entry.line,
+            l.message,
+            entry.goal
+        ));
+    }
+    report.join("\n")
+}
