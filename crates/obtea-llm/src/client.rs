@@ -314,7 +314,7 @@ impl Client {
             .0;
         let id = list.data.into_iter().next().map(|m| m.id).ok_or_else(|| {
             LlmError::Config(format!(
-                "{url} lists no model; pass --model or set {ENV_MODEL}"
+                "{url} lists no model; pass --llm-model or set {ENV_MODEL}"
             ))
         })?;
         let _ = self.model.set(id.clone());

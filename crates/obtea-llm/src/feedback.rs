@@ -18,6 +18,9 @@ pub struct LoopOptions {
     pub max_feedback: usize,
     /// GBNF grammar sent with every request.
     pub grammar: Option<String>,
+    /// Overall deadline of the whole interpretation, every request and retry included
+    /// (`None` = only the per-request timeout bounds it).
+    pub deadline: Option<std::time::Duration>,
 }
 
 impl Default for LoopOptions {
@@ -25,6 +28,7 @@ impl Default for LoopOptions {
         LoopOptions {
             max_feedback: DEFAULT_MAX_FEEDBACK,
             grammar: None,
+            deadline: None,
         }
     }
 }

@@ -50,6 +50,8 @@ pub struct Interpreter<'a> {
     pub max_feedback: usize,
     /// The grammar, when decoding is constrained.
     pub grammar: Option<Grammar>,
+    /// Overall deadline of one interpretation ([`LoopOptions::deadline`]).
+    pub deadline: Option<std::time::Duration>,
 }
 
 impl<'a> Interpreter<'a> {
@@ -62,6 +64,7 @@ impl<'a> Interpreter<'a> {
             syntax: Syntax::for_scenario(scenario),
             max_feedback: DEFAULT_MAX_FEEDBACK,
             grammar: None,
+            deadline: None,
         }
     }
 
@@ -81,6 +84,7 @@ impl<'a> Interpreter<'a> {
         let opts = LoopOptions {
             max_feedback: self.max_feedback,
             grammar: self.grammar.as_ref().map(|g| g.text.clone()),
+            deadline: self.deadline,
         };
         interpret(
             self.backend,

@@ -155,8 +155,9 @@ pub enum Limit {
 pub enum PlanError {
     #[error("no sub-goal is reachable from the start state ({} sub-goal(s) tried)", .subgoals.len())]
     Unreachable { subgoals: Vec<SubgoalReport> },
-    #[error("{} limit reached while planning sub-goal {subgoal} ({expanded} conditions expanded, {explored} explored, {:.3} s)",
-        match limit { Limit::Expanded => "expansion", Limit::Time => "time", Limit::Memory => "memory" }, elapsed.as_secs_f64())]
+    // Sub-goals are counted from 1 in messages, as in listings; `subgoal` is the 0-based index.
+    #[error("{} limit reached while planning sub-goal {} ({expanded} conditions expanded, {explored} explored, {:.3} s)",
+        match limit { Limit::Expanded => "expansion", Limit::Time => "time", Limit::Memory => "memory" }, subgoal + 1, elapsed.as_secs_f64())]
     LimitReached {
         limit: Limit,
         subgoal: usize,
