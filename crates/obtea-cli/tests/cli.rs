@@ -311,3 +311,342 @@ fn obtea_scenario_datasets() -> PathBuf {
     std::env::var_os("OBTEA_DATASETS")
         .map_or_else(|| root().join("../shared/datasets"), PathBuf::from)
 }
+
+// ---- Hardening regressions (issue #10): each of these failed before the fix. ----
+
+/// Runs obtea with stdout sent to `stdout` and extra environment variables.
+fn obtea_with(args: &[&str], stdout: std::process::Stdio, env: &[(&str, &str)]) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_obtea"));
+    c.args(args).current_dir(root()).stdout(stdout);
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    c.output().expect("run obtea")
+}
+
+fn assert_exit(o: &Output, code: i32, needles: &[&str]) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(code), "stderr: {err}");
+    for n in needles {
+        assert!(err.contains(n), "stderr lacks {n:?}:\n{err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn huge_or_invalid_durations_are_usage_errors_not_panics() {
+    for t in ["1e19", "1e300", "inf", "NaN", "-1"] {
+        let timeout = format!("--timeout={t}");
+        expect_error(
+            &["plan", "scenarios/cafe.toml", &timeout],
+            2,
+            &["--timeout"],
+        );
+    }
+    for flag in ["--llm-timeout", "--llm-deadline"] {
+        let arg = format!("{flag}=1e300");
+        expect_error(
+            &["interpret", "scenarios/cafe.toml", "-i", "coffee", &arg],
+            2,
+            &[flag, "one year"],
+        );
+    }
+    expect_error(
+        &[
+            "interpret",
+            "scenarios/cafe.toml",
+            "-i",
+            "x",
+            "--llm-timeout=0",
+        ],
+        2,
+        &["--llm-timeout"],
+    );
+}
+
+#[test]
+fn writing_to_a_full_device_is_an_environment_error() {
+    let goals = tmp_file("full-goals.txt", "On_Coffee_Table1\nActive(AC)\n");
+    let goals = goals.to_str().unwrap();
+    let cases: [&[&str]; 6] = [
+        &["plan", "scenarios/cafe.toml"],
+        &["plan", "scenarios/cafe.toml", "--format", "json"],
+        &["plan", "scenarios/cafe.toml", "--format", "tree-json"],
+        &["plan", "scenarios/cafe.toml", "--goals", goals],
+        &["check", "scenarios/cafe.toml"],
+        &["export-pddl", "scenarios/cafe.toml"],
+    ];
+    for args in cases {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full");
+        let o = obtea_with(args, full.into(), &[]);
+        assert_exit(&o, 1, &["cannot write output"]);
+    }
+}
+
+#[test]
+fn a_closed_stdout_is_an_error_not_a_silent_success() {
+    let o = Command::new("sh")
+        .args(["-c", "exec \"$0\" check scenarios/cafe.toml >&-"])
+        .arg(env!("CARGO_BIN_EXE_obtea"))
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert_exit(&o, 1, &["standard output is closed"]);
+}
+
+#[test]
+fn special_files_are_refused_without_reading_them() {
+    expect_error(
+        &["check", "/dev/zero"],
+        3,
+        &["/dev/zero", "not a regular file"],
+    );
+    expect_error(&["check", "scenarios"], 3, &["scenarios", "directory"]);
+    let fifo = std::env::temp_dir().join(format!("obtea-cli-fifo-{}", std::process::id()));
+    let _ = std::fs::remove_file(&fifo);
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    // Nobody ever writes to the FIFO: opening it to read would block forever.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_obtea"))
+        .arg("check")
+        .arg(&fifo)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut waited = 0;
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        // A watchdog so the test fails instead of hanging; not a speed assertion.
+        if waited > 600 {
+            let _ = child.kill();
+            let _ = std::fs::remove_file(&fifo);
+            panic!("obtea blocked on a FIFO with no writer");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        waited += 1;
+    };
+    let _ = std::fs::remove_file(&fifo);
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(status.code(), Some(3), "{err}");
+    assert!(
+        err.contains("FIFO") && err.contains(fifo.to_str().unwrap()),
+        "{err}"
+    );
+}
+
+#[test]
+fn input_files_are_size_capped() {
+    expect_error(
+        &["check", "scenarios/cafe.toml", "--max-input-bytes", "100"],
+        3,
+        &[
+            "scenarios/cafe.toml",
+            "more than the input limit of 100 bytes",
+            "--max-input-bytes",
+        ],
+    );
+    // The scenario (about 5 KB) fits under the cap, the goal file (7.7 KB) does not.
+    let goals = tmp_file("capped-goals.txt", &"Active(AC)\n".repeat(700));
+    expect_error(
+        &[
+            "--max-input-bytes",
+            "6000",
+            "plan",
+            "scenarios/cafe.toml",
+            "--goals",
+            goals.to_str().unwrap(),
+        ],
+        3,
+        &["capped-goals.txt"],
+    );
+}
+
+#[test]
+fn a_goal_file_reports_every_bad_line_and_plans_the_rest() {
+    let p = tmp_file(
+        "mixed-goals.txt",
+        "On_Coffee_Table1\n  On(Coffe,Table1)\nOn(Coffee,Table1) & | Active(AC)\n\n# comment\nActive(AC)\n",
+    );
+    let o = obtea(&[
+        "plan",
+        "scenarios/cafe.toml",
+        "--goals",
+        p.to_str().unwrap(),
+    ]);
+    let (out, err) = text(&o);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    let file = p.display().to_string();
+    // Line 2: the object starts at column 6 of the file line (two leading blanks).
+    assert!(
+        err.contains(&format!("{file}:2:6: unknown object `Coffe`")),
+        "{err}"
+    );
+    assert!(err.contains(&format!("{file}:3:21: syntax error")), "{err}");
+    assert!(!err.contains("line 2:"), "{err}");
+    assert!(out.contains("line    1: cost    57"), "{out}");
+    assert!(out.contains("line    6: cost     3"), "{out}");
+}
+
+#[test]
+fn a_goal_file_whose_goals_all_hit_a_limit_exits_with_the_limit_code() {
+    let p = tmp_file(
+        "limit-goals.txt",
+        "On(Coffee,Table1)\nOn(Water,Table2) & On(Coffee,Table1)\n",
+    );
+    let o = obtea(&[
+        "plan",
+        "scenarios/cafe.toml",
+        "--goals",
+        p.to_str().unwrap(),
+        "--max-expanded",
+        "1",
+    ]);
+    assert_exit(&o, 5, &["2 of 2 goal(s)"]);
+    // A limit outranks an unreachable goal.
+    let p = tmp_file(
+        "limit-unreachable-goals.txt",
+        "On(Chips,CoffeeTable)\nOn(Water,Table2) & On(Coffee,Table1)\n",
+    );
+    let o = obtea(&[
+        "plan",
+        "scenarios/cafe.toml",
+        "--goals",
+        p.to_str().unwrap(),
+        "--max-expanded",
+        "1",
+    ]);
+    assert_exit(&o, 5, &[]);
+}
+
+#[test]
+fn goal_files_refuse_tree_formats() {
+    let p = tmp_file("dot-goals.txt", "Active(AC)\n");
+    expect_error(
+        &[
+            "plan",
+            "scenarios/cafe.toml",
+            "--goals",
+            p.to_str().unwrap(),
+            "--format",
+            "dot",
+        ],
+        2,
+        &["--format dot", "--goals", "text or json"],
+    );
+}
+
+/// A directory holding only a fake `dot` that exits at once without reading its input.
+fn fake_dot_dir() -> PathBuf {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = std::env::temp_dir().join(format!("obtea-cli-fake-dot-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let dot = dir.join("dot");
+    std::fs::write(&dot, "#!/bin/sh\nexit 0\n").unwrap();
+    std::fs::set_permissions(&dot, std::fs::Permissions::from_mode(0o755)).unwrap();
+    dir
+}
+
+#[test]
+fn svg_failures_are_environment_errors() {
+    let empty = std::env::temp_dir().join(format!("obtea-cli-empty-path-{}", std::process::id()));
+    std::fs::create_dir_all(&empty).unwrap();
+    let args = ["plan", "scenarios/cafe.toml", "--format", "svg"];
+    let o = obtea_with(
+        &args,
+        std::process::Stdio::piped(),
+        &[("PATH", empty.to_str().unwrap())],
+    );
+    assert_exit(&o, 1, &["Graphviz `dot` program was not found"]);
+    // A `dot` that exits early: a clear error, not a death by SIGPIPE or an empty drawing.
+    let path = format!(
+        "{}:{}",
+        fake_dot_dir().display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let o = obtea_with(&args, std::process::Stdio::piped(), &[("PATH", &path)]);
+    assert_exit(&o, 1, &["Graphviz `dot` failed"]);
+    assert!(o.stdout.is_empty());
+}
+
+#[test]
+fn the_simulation_step_limit_is_a_limit() {
+    expect_error(
+        &[
+            "plan",
+            "scenarios/cafe.toml",
+            "--goal",
+            "On_Coffee_Table1",
+            "--simulate",
+            "--max-steps",
+            "1",
+        ],
+        5,
+        &["--max-steps 1"],
+    );
+}
+
+#[test]
+fn limit_messages_count_sub_goals_from_one() {
+    expect_error(
+        &[
+            "plan",
+            "scenarios/cafe.toml",
+            "--goal",
+            "On(Coffee,Table1) & On(Water,Table2)",
+            "--max-expanded",
+            "5",
+        ],
+        5,
+        &["while planning sub-goal 1 "],
+    );
+}
+
+/// A server whose model list is empty; answers every request the same way.
+fn server_with_no_model() -> String {
+    use std::io::{Read, Write};
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let url = format!("http://{}/v1", listener.local_addr().unwrap());
+    std::thread::spawn(move || {
+        for mut s in listener.incoming().flatten() {
+            let mut buf = [0u8; 4096];
+            let _ = s.read(&mut buf);
+            let body = r#"{"object":"list","data":[]}"#;
+            let _ = write!(
+                s,
+                "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{body}",
+                body.len()
+            );
+        }
+    });
+    url
+}
+
+#[test]
+fn the_no_model_hint_names_the_real_flag() {
+    let url = server_with_no_model();
+    let o = obtea_with(
+        &[
+            "interpret",
+            "scenarios/cafe.toml",
+            "-i",
+            "coffee",
+            "--llm-url",
+            &url,
+        ],
+        std::process::Stdio::piped(),
+        &[("OBTEA_LLM_MODEL", "")],
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("lists no model"), "{err}");
+    assert!(err.contains("--llm-model"), "{err}");
+    assert!(!err.contains("--model "), "{err}");
+}
