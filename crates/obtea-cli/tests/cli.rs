@@ -1,4 +1,6 @@
-//! The `obtea` binary end to end: outputs, located errors and exit codes for bad input.
+//! The `obtea` binary end to end: outputs, located errors and exit codes for bad input, and the
+//! hardening regressions of issue #10. Over 600 lines because it is one job, every exit-code
+//! case of the binary in one place over one set of helpers (splitting would copy the helpers).
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -32,13 +34,7 @@ fn tmp_file(name: &str, content: &str) -> PathBuf {
 
 /// Asserts the exit code, that stderr has each needle, and that nothing panicked.
 fn expect_error(args: &[&str], code: i32, needles: &[&str]) {
-    let o = obtea(args);
-    let (_, err) = text(&o);
-    assert_eq!(o.status.code(), Some(code), "args {args:?}: stderr {err}");
-    for n in needles {
-        assert!(err.contains(n), "args {args:?}: stderr lacks {n:?}:\n{err}");
-    }
-    assert!(!err.contains("panicked"), "{err}");
+    assert_exit(&obtea(args), code, needles);
 }
 
 #[test]
@@ -470,18 +466,27 @@ fn input_files_are_size_capped() {
     );
 }
 
-#[test]
-fn a_goal_file_reports_every_bad_line_and_plans_the_rest() {
-    let p = tmp_file(
-        "mixed-goals.txt",
-        "On_Coffee_Table1\n  On(Coffe,Table1)\nOn(Coffee,Table1) & | Active(AC)\n\n# comment\nActive(AC)\n",
-    );
-    let o = obtea(&[
+/// `obtea plan scenarios/cafe.toml --goals FILE …` with FILE written from `content`.
+fn plan_goal_file(name: &str, content: &str, extra: &[&str]) -> (PathBuf, Output) {
+    let p = tmp_file(name, content);
+    let mut args = vec![
         "plan",
         "scenarios/cafe.toml",
         "--goals",
         p.to_str().unwrap(),
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    let o = obtea(&args);
+    (p, o)
+}
+
+#[test]
+fn a_goal_file_reports_every_bad_line_and_plans_the_rest() {
+    let (p, o) = plan_goal_file(
+        "mixed-goals.txt",
+        "On_Coffee_Table1\n  On(Coffe,Table1)\nOn(Coffee,Table1) & | Active(AC)\n\n# comment\nActive(AC)\n",
+        &[],
+    );
     let (out, err) = text(&o);
     assert_eq!(o.status.code(), Some(3), "{err}");
     let file = p.display().to_string();
@@ -498,50 +503,27 @@ fn a_goal_file_reports_every_bad_line_and_plans_the_rest() {
 
 #[test]
 fn a_goal_file_whose_goals_all_hit_a_limit_exits_with_the_limit_code() {
-    let p = tmp_file(
+    let hard = "On(Water,Table2) & On(Coffee,Table1)";
+    let limit = ["--max-expanded", "1"];
+    let (_, o) = plan_goal_file(
         "limit-goals.txt",
-        "On(Coffee,Table1)\nOn(Water,Table2) & On(Coffee,Table1)\n",
+        &format!("On(Coffee,Table1)\n{hard}\n"),
+        &limit,
     );
-    let o = obtea(&[
-        "plan",
-        "scenarios/cafe.toml",
-        "--goals",
-        p.to_str().unwrap(),
-        "--max-expanded",
-        "1",
-    ]);
     assert_exit(&o, 5, &["2 of 2 goal(s)"]);
     // A limit outranks an unreachable goal.
-    let p = tmp_file(
-        "limit-unreachable-goals.txt",
-        "On(Chips,CoffeeTable)\nOn(Water,Table2) & On(Coffee,Table1)\n",
+    let (_, o) = plan_goal_file(
+        "limit-unreachable.txt",
+        &format!("On(Chips,CoffeeTable)\n{hard}\n"),
+        &limit,
     );
-    let o = obtea(&[
-        "plan",
-        "scenarios/cafe.toml",
-        "--goals",
-        p.to_str().unwrap(),
-        "--max-expanded",
-        "1",
-    ]);
     assert_exit(&o, 5, &[]);
 }
 
 #[test]
 fn goal_files_refuse_tree_formats() {
-    let p = tmp_file("dot-goals.txt", "Active(AC)\n");
-    expect_error(
-        &[
-            "plan",
-            "scenarios/cafe.toml",
-            "--goals",
-            p.to_str().unwrap(),
-            "--format",
-            "dot",
-        ],
-        2,
-        &["--format dot", "--goals", "text or json"],
-    );
+    let (_, o) = plan_goal_file("dot-goals.txt", "Active(AC)\n", &["--format", "dot"]);
+    assert_exit(&o, 2, &["--format dot", "--goals", "text or json"]);
 }
 
 /// A directory holding only a fake `dot` that exits at once without reading its input.
