@@ -3,6 +3,7 @@
 
 mod errors;
 mod llm;
+mod pickle;
 mod planning;
 mod random;
 mod scenario;
@@ -36,5 +37,6 @@ fn _obtea_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<random::PyRandomProblem>()?;
     m.add_function(wrap_pyfunction!(random::random_problems, m)?)?;
     m.add_function(wrap_pyfunction!(random::paper_settings, m)?)?;
+    m.add_function(wrap_pyfunction!(pickle::unpickle, m)?)?;
     Ok(())
 }

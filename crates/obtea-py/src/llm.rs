@@ -22,23 +22,23 @@ fn to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py,
 pub struct PyInterpretation {
     /// The checked goal (planning-ready).
     #[pyo3(get)]
-    goal: Py<PyGoal>,
+    pub(crate) goal: Py<PyGoal>,
     /// Feedback rounds it took (0: the first answer was accepted).
     #[pyo3(get)]
-    rounds: usize,
+    pub(crate) rounds: usize,
     /// The cleaned answer that was accepted, as the model wrote it.
     #[pyo3(get)]
-    answer: String,
+    pub(crate) answer: String,
     #[pyo3(get)]
-    instruction: String,
+    pub(crate) instruction: String,
     /// Server URL and model (never the API key).
     #[pyo3(get)]
-    backend: String,
+    pub(crate) backend: String,
     /// Whether decoding was grammar-constrained.
     #[pyo3(get)]
-    grammar: bool,
-    transcript_json: String,
-    messages_json: String,
+    pub(crate) grammar: bool,
+    pub(crate) transcript_json: String,
+    pub(crate) messages_json: String,
 }
 
 #[pymethods]

@@ -18,26 +18,26 @@ use crate::tree::PyBehaviorTree;
 pub struct PySubgoal {
     /// Index of the term in the goal's DNF.
     #[pyo3(get)]
-    index: usize,
+    pub(crate) index: usize,
     /// The term's literals.
     #[pyo3(get)]
-    literals: Vec<String>,
+    pub(crate) literals: Vec<String>,
     /// 'already_true', 'planned' or 'unreachable'.
     #[pyo3(get)]
-    status: &'static str,
+    pub(crate) status: &'static str,
     /// Cost of the tree's path from the start state; None when unreachable.
     #[pyo3(get)]
-    cost: Option<u64>,
+    pub(crate) cost: Option<u64>,
     /// The actions that path takes from the start state.
     #[pyo3(get)]
-    path: Vec<String>,
+    pub(crate) path: Vec<String>,
     #[pyo3(get)]
-    expanded: usize,
+    pub(crate) expanded: usize,
     #[pyo3(get)]
-    explored: usize,
+    pub(crate) explored: usize,
     /// Seconds.
     #[pyo3(get)]
-    time: f64,
+    pub(crate) time: f64,
 }
 
 impl PySubgoal {
@@ -93,29 +93,29 @@ impl PySubgoal {
 #[pyclass(frozen, module = "obtea_rs", name = "PlanResult")]
 pub struct PyPlanResult {
     #[pyo3(get)]
-    tree: Py<PyBehaviorTree>,
+    pub(crate) tree: Py<PyBehaviorTree>,
     #[pyo3(get)]
-    goal: Py<PyGoal>,
+    pub(crate) goal: Py<PyGoal>,
     /// Cost of executing the tree from the start state (the cheapest reachable sub-goal).
     #[pyo3(get)]
-    cost: u64,
+    pub(crate) cost: u64,
     /// Per sub-goal (DNF order) cost; None for unreachable ones.
     #[pyo3(get)]
-    costs: Vec<Option<u64>>,
+    pub(crate) costs: Vec<Option<u64>>,
     #[pyo3(get)]
-    subgoals: Vec<PySubgoal>,
+    pub(crate) subgoals: Vec<PySubgoal>,
     #[pyo3(get)]
-    planner: String,
+    pub(crate) planner: String,
     #[pyo3(get)]
-    compaction_depth: usize,
+    pub(crate) compaction_depth: usize,
     #[pyo3(get)]
-    expanded: usize,
+    pub(crate) expanded: usize,
     #[pyo3(get)]
-    explored: usize,
+    pub(crate) explored: usize,
     /// Seconds spent in the planner (wall clock, GIL released).
     #[pyo3(get)]
-    time: f64,
-    nodes: obtea_bt::NodeCounts,
+    pub(crate) time: f64,
+    pub(crate) nodes: obtea_bt::NodeCounts,
 }
 
 #[pymethods]

@@ -16,29 +16,29 @@ use crate::scenario::{state_to_py, PyGoal, PyScenario};
 #[pyclass(frozen, module = "obtea_rs", name = "RandomProblem")]
 pub struct PyRandomProblem {
     #[pyo3(get)]
-    scenario: PyScenario,
+    pub(crate) scenario: PyScenario,
     #[pyo3(get)]
-    goal: PyGoal,
+    pub(crate) goal: PyGoal,
     #[pyo3(get)]
-    start: Py<PyFrozenSet>,
+    pub(crate) start: Py<PyFrozenSet>,
     #[pyo3(get)]
-    seed: u64,
+    pub(crate) seed: u64,
     /// `(objects, cond_predicates, action_predicates, max_action_copies, depth)`.
     #[pyo3(get)]
-    setting: (usize, usize, usize, usize, usize),
+    pub(crate) setting: (usize, usize, usize, usize, usize),
     /// Distinct ground literals in the actions (the authors' `literals_obj`).
     #[pyo3(get)]
-    literals: usize,
+    pub(crate) literals: usize,
     /// The authors' state count.
     #[pyo3(get)]
-    reached_states: usize,
+    pub(crate) reached_states: usize,
     #[pyo3(get)]
-    distinct_states: usize,
+    pub(crate) distinct_states: usize,
     /// Ground actions.
     #[pyo3(get)]
-    actions: usize,
+    pub(crate) actions: usize,
     #[pyo3(get)]
-    action_predicates: usize,
+    pub(crate) action_predicates: usize,
 }
 
 #[pymethods]

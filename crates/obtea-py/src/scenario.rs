@@ -12,6 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFrozenSet};
 
 use crate::errors;
+use crate::pickle;
 
 /// A state as Python sees it: the set of true atom names.
 pub fn state_to_py<'py>(
@@ -70,10 +71,10 @@ pub fn state_from_py(sc: &sc::Scenario, state: Option<&Bound<'_, PyAny>>) -> PyR
 #[derive(Clone)]
 pub struct PyPredicate {
     #[pyo3(get)]
-    name: String,
+    pub(crate) name: String,
     /// Parameter type names.
     #[pyo3(get)]
-    params: Vec<String>,
+    pub(crate) params: Vec<String>,
 }
 
 #[pymethods]
@@ -91,20 +92,20 @@ impl PyPredicate {
 #[derive(Clone)]
 pub struct PyAction {
     #[pyo3(get)]
-    name: String,
+    pub(crate) name: String,
     /// The action predicate (schema name), e.g. `PickUp`.
     #[pyo3(get)]
-    schema: String,
+    pub(crate) schema: String,
     #[pyo3(get)]
-    args: Vec<String>,
+    pub(crate) args: Vec<String>,
     #[pyo3(get)]
-    pre: Vec<String>,
+    pub(crate) pre: Vec<String>,
     #[pyo3(get)]
-    add: Vec<String>,
+    pub(crate) add: Vec<String>,
     #[pyo3(get)]
-    delete: Vec<String>,
+    pub(crate) delete: Vec<String>,
     #[pyo3(get)]
-    cost: u64,
+    pub(crate) cost: u64,
 }
 
 #[pymethods]
@@ -194,7 +195,8 @@ impl PyScenario {
 }
 
 impl PyScenario {
-    fn pddl(
+    /// Grounds PDDL texts (recorded for pickling) and checks the problem's goal.
+    pub(crate) fn pddl(
         py: Python<'_>,
         dn: &str,
         dt: &str,
@@ -223,6 +225,16 @@ impl PyScenario {
             scen.default_goal = Some(text.clone());
         }
         let scen = Arc::new(scen);
+        pickle::remember(
+            &scen,
+            pickle::Document::Pddl {
+                domain_name: dn.to_string(),
+                domain: dt.to_string(),
+                problem_name: pn.to_string(),
+                problem: pt.to_string(),
+                max_dnf_terms: max_terms,
+            },
+        );
         Ok((
             PyScenario::new(scen.clone()),
             PyGoal {
@@ -270,9 +282,15 @@ impl PyScenario {
     /// Reads and validates a scenario TOML file (see docs/scenario-format.md).
     #[staticmethod]
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
-        let r = py.detach(|| sc::Scenario::from_file(&path));
-        r.map(|s| PyScenario::new(Arc::new(s)))
-            .map_err(|e| errors::scenario_error(py, e))
+        // Read here rather than by `Scenario::from_file` so the text is kept for pickling;
+        // that function still makes the error when the file cannot be read.
+        match std::fs::read_to_string(&path) {
+            Ok(text) => Self::from_toml(py, text, path.display().to_string()),
+            Err(_) => match py.detach(|| sc::Scenario::from_file(&path)) {
+                Ok(s) => Ok(PyScenario::new(Arc::new(s))),
+                Err(e) => Err(errors::scenario_error(py, e)),
+            },
+        }
     }
 
     /// Validates a scenario given as TOML text; `name` is the file name used in locations.
@@ -280,8 +298,9 @@ impl PyScenario {
     #[pyo3(signature = (text, name = "<string>".to_string()))]
     fn from_toml(py: Python<'_>, text: String, name: String) -> PyResult<Self> {
         let r = py.detach(|| sc::Scenario::from_toml(&name, &text));
-        r.map(|s| PyScenario::new(Arc::new(s)))
-            .map_err(|e| errors::scenario_error(py, e))
+        let scen = Arc::new(r.map_err(|e| errors::scenario_error(py, e))?);
+        pickle::remember(&scen, pickle::Document::Toml { name, text });
+        Ok(PyScenario::new(scen))
     }
 
     /// Builds a scenario in code: `types` maps type names to object names, `predicates` maps
@@ -575,7 +594,7 @@ impl PyGoal {
         })
     }
 
-    fn unchecked(py: Python<'_>, text: &str, max_terms: usize) -> PyResult<Self> {
+    pub(crate) fn unchecked(py: Python<'_>, text: &str, max_terms: usize) -> PyResult<Self> {
         let formula = obtea_logic::parse_formula(text)
             .map_err(|e| errors::goal_error(py, text, &sc::GoalError::Syntax(e)))?;
         let dnf = formula.dnf(max_terms).map_err(|e| {
@@ -691,14 +710,14 @@ pub fn parse_goal(
 #[derive(Clone)]
 pub struct PyBenchmarkGoal {
     #[pyo3(get)]
-    id: usize,
+    pub(crate) id: usize,
     #[pyo3(get)]
-    goal: String,
+    pub(crate) goal: String,
     /// Ground action names in the dataset form (`PickUp_Coffee`).
     #[pyo3(get)]
-    optimal_actions: Vec<String>,
+    pub(crate) optimal_actions: Vec<String>,
     #[pyo3(get)]
-    line: usize,
+    pub(crate) line: usize,
 }
 
 #[pymethods]

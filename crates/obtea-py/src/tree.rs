@@ -92,11 +92,11 @@ fn status_from_py(v: &Bound<'_, PyAny>) -> PyResult<bt::Status> {
 /// A node of a tree, for inspection.
 #[pyclass(frozen, module = "obtea_rs", name = "TreeNode")]
 pub struct PyTreeNode {
-    scenario: Arc<sc::Scenario>,
-    node: Node,
+    pub(crate) scenario: Arc<sc::Scenario>,
+    pub(crate) node: Node,
     /// Depth below the root (0 for the root).
     #[pyo3(get)]
-    depth: usize,
+    pub(crate) depth: usize,
 }
 
 #[pymethods]
@@ -165,18 +165,18 @@ impl PyTreeNode {
 #[pyclass(frozen, module = "obtea_rs", name = "TickResult")]
 pub struct PyTickResult {
     #[pyo3(get)]
-    status: PyStatus,
+    pub(crate) status: PyStatus,
     /// The action applied during this tick, if any.
     #[pyo3(get)]
-    action: Option<String>,
+    pub(crate) action: Option<String>,
     /// The state after the tick (the action's effects applied).
     #[pyo3(get)]
-    state: Py<PyFrozenSet>,
+    pub(crate) state: Py<PyFrozenSet>,
     #[pyo3(get)]
-    condition_ticks: u64,
+    pub(crate) condition_ticks: u64,
     /// An action ticked whose preconditions did not hold.
     #[pyo3(get)]
-    inapplicable: Option<String>,
+    pub(crate) inapplicable: Option<String>,
 }
 
 #[pymethods]
@@ -198,28 +198,28 @@ impl PyTickResult {
 pub struct PySimulationResult {
     /// 'success', 'failure' or 'step_limit'.
     #[pyo3(get)]
-    outcome: &'static str,
+    pub(crate) outcome: &'static str,
     #[pyo3(get)]
-    actions: Vec<String>,
+    pub(crate) actions: Vec<String>,
     #[pyo3(get)]
-    cost: u64,
+    pub(crate) cost: u64,
     /// Ticks of the root.
     #[pyo3(get)]
-    ticks: u64,
+    pub(crate) ticks: u64,
     /// Literals evaluated, stopping at each condition's first false literal, over all ticks.
     #[pyo3(get)]
-    condition_ticks: u64,
+    pub(crate) condition_ticks: u64,
     #[pyo3(get)]
-    condition_node_ticks: u64,
+    pub(crate) condition_node_ticks: u64,
     /// Every literal of every condition node ticked (the authors' measure).
     #[pyo3(get)]
-    paper_condition_ticks: u64,
+    pub(crate) paper_condition_ticks: u64,
     #[pyo3(get)]
-    action_ticks: u64,
+    pub(crate) action_ticks: u64,
     #[pyo3(get)]
-    final_state: Py<PyFrozenSet>,
+    pub(crate) final_state: Py<PyFrozenSet>,
     #[pyo3(get)]
-    inapplicable: Option<String>,
+    pub(crate) inapplicable: Option<String>,
 }
 
 #[pymethods]
@@ -244,18 +244,18 @@ impl PySimulationResult {
 #[pyclass(frozen, module = "obtea_rs", name = "RunResult")]
 pub struct PyRunResult {
     #[pyo3(get)]
-    status: PyStatus,
+    pub(crate) status: PyStatus,
     #[pyo3(get)]
-    ticks: u64,
+    pub(crate) ticks: u64,
     #[pyo3(get)]
-    condition_ticks: u64,
+    pub(crate) condition_ticks: u64,
     #[pyo3(get)]
-    condition_node_ticks: u64,
+    pub(crate) condition_node_ticks: u64,
     #[pyo3(get)]
-    action_ticks: u64,
+    pub(crate) action_ticks: u64,
     /// Every action callback invocation, in order.
     #[pyo3(get)]
-    actions: Vec<String>,
+    pub(crate) actions: Vec<String>,
 }
 
 #[pymethods]

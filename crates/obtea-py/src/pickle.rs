@@ -1,0 +1,944 @@
+//! Pickling: every data-holding class of the module reduces to `_unpickle(kind, state)`, so
+//! scenarios, goals, trees and results cross process boundaries (multiprocessing, Ray).
+//!
+//! A scenario travels as its source document, never as grounded tables: the TOML text (or the
+//! PDDL domain and problem texts) it was read from, recorded when it was loaded, or, for one
+//! made by `Scenario.build` or the random generator, a `ScenarioBuilder` JSON document derived
+//! from it. Unpickling grounds a document once per process: an alive scenario grounded from
+//! the same document is reused (so results sent back to the process that loaded the scenario
+//! refer to the very same scenario), and the last few re-grounded ones are kept alive so a
+//! stream of results does not re-ground for each item. Trees travel as the versioned
+//! `obtea-tree` JSON document of obtea-export.
+//!
+//! The `__reduce__` methods live here (pyo3's `multiple-pymethods`), next to their inverse.
+
+use std::collections::{HashMap, VecDeque};
+use std::sync::{Arc, Mutex, Weak};
+
+use obtea_bt::{Node, NodeCounts};
+use obtea_logic::{Atom, Formula, Span};
+use obtea_scenario as sc;
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyFrozenSet, PyTuple};
+use pyo3::IntoPyObjectExt;
+
+use crate::errors::{self, PyDiagnostic, PyGoalIssue};
+use crate::llm::PyInterpretation;
+use crate::planning::{PyPlanResult, PySubgoal};
+use crate::random::PyRandomProblem;
+use crate::scenario::{PyAction, PyBenchmarkGoal, PyGoal, PyPredicate, PyScenario};
+use crate::tree::{
+    PyBehaviorTree, PyRunResult, PySimulationResult, PyStatus, PyTickResult, PyTreeNode,
+};
+
+/// What a scenario is re-grounded from.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Document {
+    /// Scenario TOML and the name used in its locations (the file path for `from_file`).
+    Toml { name: String, text: String },
+    Pddl {
+        domain_name: String,
+        domain: String,
+        problem_name: String,
+        problem: String,
+        max_dnf_terms: usize,
+    },
+    /// A `BuiltScenario` as JSON.
+    Built(String),
+}
+
+/// A scenario as `ScenarioBuilder` input: what `Scenario.build` takes, plus description and
+/// aliases. The builder grounds it to the same atoms and actions, in the same order, as the
+/// scenario it was derived from when that one was built by the builder too.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct BuiltScenario {
+    schema: String,
+    version: u32,
+    name: String,
+    description: String,
+    types: Vec<(String, Vec<String>)>,
+    predicates: Vec<(String, Vec<String>)>,
+    actions: Vec<(String, Vec<String>, Vec<String>, Vec<String>, u64)>,
+    initial: Vec<String>,
+    default_goal: Option<String>,
+    aliases: Vec<(String, String)>,
+}
+
+const BUILT_SCHEMA: &str = "obtea-built-scenario";
+
+impl BuiltScenario {
+    fn of(s: &sc::Scenario) -> Self {
+        let names = |b: &fixedbitset::FixedBitSet| -> Vec<String> {
+            b.ones()
+                .map(|a| s.atom_name(a as sc::AtomId).to_string())
+                .collect()
+        };
+        let object = |o: &sc::ObjectId| s.objects[*o as usize].name.clone();
+        BuiltScenario {
+            schema: BUILT_SCHEMA.into(),
+            version: 1,
+            name: s.name.clone(),
+            description: s.description.clone(),
+            types: s
+                .types
+                .iter()
+                .map(|t| (t.name.clone(), t.objects.iter().map(object).collect()))
+                .collect(),
+            predicates: s
+                .predicates
+                .iter()
+                .map(|p| {
+                    let params = p.params.iter().map(|&t| s.types[t as usize].name.clone());
+                    (p.name.clone(), params.collect())
+                })
+                .collect(),
+            actions: s
+                .actions
+                .iter()
+                .map(|a| {
+                    let pre = a.pre.literals().into_iter().map(|l| s.literal_name(l));
+                    (
+                        a.name.clone(),
+                        pre.collect(),
+                        names(&a.add),
+                        names(&a.del),
+                        a.cost,
+                    )
+                })
+                .collect(),
+            initial: s.state_names(&s.initial_state),
+            default_goal: s.default_goal.clone(),
+            aliases: s
+                .aliases
+                .iter()
+                .map(|(a, o)| (a.clone(), object(o)))
+                .collect(),
+        }
+    }
+
+    fn build(&self) -> Result<sc::Scenario, Vec<String>> {
+        fn refs(v: &[String]) -> Vec<&str> {
+            v.iter().map(String::as_str).collect()
+        }
+        let mut b = sc::ScenarioBuilder::new(&self.name);
+        b.description(&self.description);
+        for (t, objs) in &self.types {
+            b.add_type(t, &refs(objs));
+        }
+        for (p, params) in &self.predicates {
+            b.add_predicate(p, &refs(params));
+        }
+        for (n, pre, add, del, cost) in &self.actions {
+            b.add_action(n, &refs(pre), &refs(add), &refs(del), *cost);
+        }
+        b.initial(&refs(&self.initial));
+        if let Some(g) = &self.default_goal {
+            b.default_goal(g);
+        }
+        for (alias, object) in &self.aliases {
+            b.alias(alias, object);
+        }
+        b.finish()
+    }
+}
+
+/// How many re-grounded scenarios are kept alive when nothing else holds them.
+const KEEP_ALIVE: usize = 4;
+
+struct Entry {
+    scenario: Weak<sc::Scenario>,
+    document: Arc<Document>,
+    /// The document as the Python tuple `__reduce__` returns, made once per scenario so one
+    /// pickle holding several objects of the scenario stores the text once (pickle's memo).
+    tuple: Option<Py<PyTuple>>,
+}
+
+#[derive(Default)]
+struct Registry {
+    /// Keyed by the scenario's address; `scenario` tells whether it is still that scenario.
+    by_address: HashMap<usize, Entry>,
+    by_document: HashMap<Arc<Document>, Weak<sc::Scenario>>,
+    recent: VecDeque<Arc<sc::Scenario>>,
+}
+
+impl Registry {
+    fn prune(&mut self) {
+        self.by_address.retain(|_, e| e.scenario.strong_count() > 0);
+        self.by_document.retain(|_, w| w.strong_count() > 0);
+    }
+    fn insert(&mut self, scen: &Arc<sc::Scenario>, document: Arc<Document>) {
+        self.prune();
+        self.by_document
+            .insert(document.clone(), Arc::downgrade(scen));
+        self.by_address.insert(
+            Arc::as_ptr(scen) as usize,
+            Entry {
+                scenario: Arc::downgrade(scen),
+                document,
+                tuple: None,
+            },
+        );
+    }
+    fn entry(&mut self, scen: &Arc<sc::Scenario>) -> Option<&mut Entry> {
+        self.by_address
+            .get_mut(&(Arc::as_ptr(scen) as usize))
+            .filter(|e| e.scenario.upgrade().is_some_and(|s| Arc::ptr_eq(&s, scen)))
+    }
+}
+
+static REGISTRY: Mutex<Option<Registry>> = Mutex::new(None);
+
+fn with_registry<T>(f: impl FnOnce(&mut Registry) -> T) -> T {
+    let mut guard = REGISTRY.lock().unwrap_or_else(|e| e.into_inner());
+    f(guard.get_or_insert_with(Registry::default))
+}
+
+/// Records the document `scen` was grounded from (the loaders call this).
+pub fn remember(scen: &Arc<sc::Scenario>, document: Document) {
+    with_registry(|r| r.insert(scen, Arc::new(document)));
+}
+
+fn document_tuple<'py>(py: Python<'py>, d: &Document) -> PyResult<Bound<'py, PyTuple>> {
+    match d {
+        Document::Toml { name, text } => ("toml", name, text).into_pyobject(py),
+        Document::Pddl {
+            domain_name,
+            domain,
+            problem_name,
+            problem,
+            max_dnf_terms,
+        } => (
+            "pddl",
+            domain_name,
+            domain,
+            problem_name,
+            problem,
+            *max_dnf_terms,
+        )
+            .into_pyobject(py),
+        Document::Built(json) => ("built", json).into_pyobject(py),
+    }
+}
+
+/// The source document of `scen`, as the tuple pickles store.
+fn scenario_state(py: Python<'_>, scen: &Arc<sc::Scenario>) -> PyResult<Py<PyTuple>> {
+    if let Some(t) = with_registry(|r| {
+        r.entry(scen)
+            .and_then(|e| e.tuple.as_ref().map(|t| t.clone_ref(py)))
+    }) {
+        return Ok(t);
+    }
+    let document = match with_registry(|r| r.entry(scen).map(|e| e.document.clone())) {
+        Some(d) => d,
+        None => {
+            let json = serde_json::to_string(&BuiltScenario::of(scen))
+                .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            let d = Arc::new(Document::Built(json));
+            with_registry(|r| r.insert(scen, d.clone()));
+            d
+        }
+    };
+    let tuple = document_tuple(py, &document)?.unbind();
+    with_registry(|r| {
+        if let Some(e) = r.entry(scen) {
+            e.tuple = Some(tuple.clone_ref(py));
+        }
+    });
+    Ok(tuple)
+}
+
+fn document_from(state: &Bound<'_, PyAny>) -> PyResult<Document> {
+    let kind: String = state.get_item(0)?.extract()?;
+    Ok(match kind.as_str() {
+        "toml" => {
+            let (_, name, text): (String, String, String) = state.extract()?;
+            Document::Toml { name, text }
+        }
+        "pddl" => {
+            let (_, domain_name, domain, problem_name, problem, max_dnf_terms) =
+                state.extract::<(String, String, String, String, String, usize)>()?;
+            Document::Pddl {
+                domain_name,
+                domain,
+                problem_name,
+                problem,
+                max_dnf_terms,
+            }
+        }
+        "built" => Document::Built(state.get_item(1)?.extract()?),
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "unknown scenario document kind {other:?}"
+            )))
+        }
+    })
+}
+
+/// The scenario of a document: one already grounded from it in this process, or a new one.
+fn ground(py: Python<'_>, document: Document) -> PyResult<Arc<sc::Scenario>> {
+    let alive = with_registry(|r| r.by_document.get(&document).and_then(Weak::upgrade));
+    if let Some(s) = alive {
+        return Ok(s);
+    }
+    let scen = match &document {
+        Document::Toml { name, text } => Arc::new(
+            py.detach(|| sc::Scenario::from_toml(name, text))
+                .map_err(|e| errors::scenario_error(py, e))?,
+        ),
+        Document::Pddl {
+            domain_name,
+            domain,
+            problem_name,
+            problem,
+            max_dnf_terms,
+        } => {
+            PyScenario::pddl(
+                py,
+                domain_name,
+                domain,
+                problem_name,
+                problem,
+                *max_dnf_terms,
+            )?
+            .0
+            .inner
+        }
+        Document::Built(json) => {
+            let built: BuiltScenario = serde_json::from_str(json)
+                .map_err(|e| PyValueError::new_err(format!("bad scenario document: {e}")))?;
+            if built.schema != BUILT_SCHEMA || built.version != 1 {
+                return Err(PyValueError::new_err(format!(
+                    "unsupported scenario document {:?} version {}",
+                    built.schema, built.version
+                )));
+            }
+            Arc::new(built.build().map_err(errors::builder_error)?)
+        }
+    };
+    with_registry(|r| {
+        r.insert(&scen, Arc::new(document));
+        r.recent.push_back(scen.clone());
+        if r.recent.len() > KEEP_ALIVE {
+            r.recent.pop_front();
+        }
+    });
+    Ok(scen)
+}
+
+fn scenario_of(state: &Bound<'_, PyAny>) -> PyResult<Arc<sc::Scenario>> {
+    ground(state.py(), document_from(state)?)
+}
+
+// ---------------------------------------------------------------- goals and trees
+
+fn formula_state<'py>(py: Python<'py>, f: &Formula) -> PyResult<Bound<'py, PyAny>> {
+    let list = |v: &[Formula]| -> PyResult<Vec<Bound<'py, PyAny>>> {
+        v.iter().map(|x| formula_state(py, x)).collect()
+    };
+    Ok(match f {
+        Formula::Atom(a) => ("atom", &a.predicate, &a.args, a.span.start, a.span.end)
+            .into_pyobject(py)?
+            .into_any(),
+        Formula::Not(x) => ("not", formula_state(py, x)?).into_pyobject(py)?.into_any(),
+        Formula::And(v) => ("and", list(v)?).into_pyobject(py)?.into_any(),
+        Formula::Or(v) => ("or", list(v)?).into_pyobject(py)?.into_any(),
+    })
+}
+
+fn formula_from(state: &Bound<'_, PyAny>) -> PyResult<Formula> {
+    let kind: String = state.get_item(0)?.extract()?;
+    let children = || -> PyResult<Vec<Formula>> {
+        state
+            .get_item(1)?
+            .try_iter()?
+            .map(|x| formula_from(&x?))
+            .collect()
+    };
+    Ok(match kind.as_str() {
+        "atom" => {
+            let (_, predicate, args, start, end): (String, String, Vec<String>, usize, usize) =
+                state.extract()?;
+            Formula::Atom(Atom {
+                predicate,
+                args,
+                span: Span { start, end },
+            })
+        }
+        "not" => Formula::Not(Box::new(formula_from(&state.get_item(1)?)?)),
+        "and" => Formula::And(children()?),
+        "or" => Formula::Or(children()?),
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "unknown formula node {other:?}"
+            )))
+        }
+    })
+}
+
+/// A goal without its scenario: (text, formula, max_dnf_terms).
+fn goal_parts<'py>(py: Python<'py>, g: &PyGoal) -> PyResult<Bound<'py, PyTuple>> {
+    (&g.text, formula_state(py, &g.formula)?, g.max_dnf_terms).into_pyobject(py)
+}
+
+fn goal_from_parts(
+    py: Python<'_>,
+    scen: Option<Arc<sc::Scenario>>,
+    parts: &Bound<'_, PyAny>,
+) -> PyResult<PyGoal> {
+    let text: String = parts.get_item(0)?.extract()?;
+    let formula = formula_from(&parts.get_item(1)?)?;
+    let max_dnf_terms: usize = parts.get_item(2)?.extract()?;
+    match scen {
+        Some(s) => {
+            let checked = s
+                .goal_from_formula(&text, formula.clone(), max_dnf_terms)
+                .map_err(|e| errors::goal_error(py, &text, &e))?;
+            Ok(PyGoal {
+                text,
+                formula,
+                checked: Some((s, checked)),
+                raw_dnf: None,
+                max_dnf_terms,
+            })
+        }
+        None => PyGoal::unchecked(py, &text, max_dnf_terms),
+    }
+}
+
+fn goal_scenario_state(py: Python<'_>, g: &PyGoal) -> PyResult<Option<Py<PyTuple>>> {
+    g.checked
+        .as_ref()
+        .map(|(s, _)| scenario_state(py, s))
+        .transpose()
+}
+
+fn tree_json(root: &Node, scen: &sc::Scenario) -> PyResult<String> {
+    serde_json::to_string(&obtea_export::to_document(root, scen))
+        .map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+fn tree_from_json(py: Python<'_>, scen: &sc::Scenario, json: &str) -> PyResult<Node> {
+    obtea_export::from_json("<pickle>", json, scen).map_err(|e| errors::tree_import_error(py, e))
+}
+
+// ---------------------------------------------------------------- the reduce side
+
+type Reduced<'py> = (Bound<'py, PyAny>, (&'static str, Bound<'py, PyAny>));
+
+fn reduced<'py>(
+    py: Python<'py>,
+    kind: &'static str,
+    state: impl IntoPyObject<'py>,
+) -> PyResult<Reduced<'py>> {
+    let f = py.import("obtea_rs._obtea_rs")?.getattr("_unpickle")?;
+    let state = state.into_bound_py_any(py)?;
+    Ok((f, (kind, state)))
+}
+
+fn status_name(s: PyStatus) -> &'static str {
+    match s {
+        PyStatus::Success => "success",
+        PyStatus::Failure => "failure",
+        PyStatus::Running => "running",
+    }
+}
+
+fn status_from(name: &str) -> PyResult<PyStatus> {
+    match name {
+        "success" => Ok(PyStatus::Success),
+        "failure" => Ok(PyStatus::Failure),
+        "running" => Ok(PyStatus::Running),
+        _ => Err(PyValueError::new_err(format!("unknown status {name:?}"))),
+    }
+}
+
+/// One of `options` equal to `s` (the classes keep such fields as `&'static str`).
+fn one_of(s: &str, options: &[&'static str]) -> PyResult<&'static str> {
+    options
+        .iter()
+        .find(|o| **o == s)
+        .copied()
+        .ok_or_else(|| PyValueError::new_err(format!("unexpected value {s:?}")))
+}
+
+#[pymethods]
+impl PyScenario {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        reduced(py, "Scenario", scenario_state(py, &self.inner)?)
+    }
+}
+
+#[pymethods]
+impl PyPredicate {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        reduced(py, "Predicate", (&self.name, &self.params))
+    }
+}
+
+#[pymethods]
+impl PyAction {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        let state = (
+            &self.name,
+            &self.schema,
+            &self.args,
+            &self.pre,
+            &self.add,
+            &self.delete,
+            self.cost,
+        );
+        reduced(py, "Action", state)
+    }
+}
+
+#[pymethods]
+impl PyGoal {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        reduced(
+            py,
+            "Goal",
+            (goal_scenario_state(py, self)?, goal_parts(py, self)?),
+        )
+    }
+}
+
+#[pymethods]
+impl PyBenchmarkGoal {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        let state = (self.id, &self.goal, &self.optimal_actions, self.line);
+        reduced(py, "BenchmarkGoal", state)
+    }
+}
+
+#[pymethods]
+impl PyDiagnostic {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        let state = (&self.file, self.line, self.column, &self.message);
+        reduced(py, "Diagnostic", state)
+    }
+}
+
+#[pymethods]
+impl PyGoalIssue {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        let state = (
+            self.offset,
+            self.column,
+            &self.kind,
+            &self.message,
+            &self.suggestion,
+        );
+        reduced(py, "GoalIssue", state)
+    }
+}
+
+#[pymethods]
+impl PyStatus {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        reduced(py, "Status", status_name(*self))
+    }
+}
+
+#[pymethods]
+impl PyTreeNode {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        let state = (
+            scenario_state(py, &self.scenario)?,
+            tree_json(&self.node, &self.scenario)?,
+            self.depth,
+        );
+        reduced(py, "TreeNode", state)
+    }
+}
+
+#[pymethods]
+impl PyTickResult {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        let state = (
+            status_name(self.status),
+            &self.action,
+            self.state.clone_ref(py),
+            self.condition_ticks,
+            &self.inapplicable,
+        );
+        reduced(py, "TickResult", state)
+    }
+}
+
+#[pymethods]
+impl PySimulationResult {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        let counters = (
+            self.ticks,
+            self.condition_ticks,
+            self.condition_node_ticks,
+            self.paper_condition_ticks,
+            self.action_ticks,
+        );
+        let state = (
+            self.outcome,
+            &self.actions,
+            self.cost,
+            counters,
+            self.final_state.clone_ref(py),
+            &self.inapplicable,
+        );
+        reduced(py, "SimulationResult", state)
+    }
+}
+
+#[pymethods]
+impl PyRunResult {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        let state = (
+            status_name(self.status),
+            self.ticks,
+            self.condition_ticks,
+            self.condition_node_ticks,
+            self.action_ticks,
+            &self.actions,
+        );
+        reduced(py, "RunResult", state)
+    }
+}
+
+#[pymethods]
+impl PyBehaviorTree {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        let state = (
+            scenario_state(py, &self.scenario)?,
+            tree_json(&self.root, &self.scenario)?,
+        );
+        reduced(py, "BehaviorTree", state)
+    }
+}
+
+#[pymethods]
+impl PySubgoal {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        let state = (
+            self.index,
+            &self.literals,
+            self.status,
+            self.cost,
+            &self.path,
+            self.expanded,
+            self.explored,
+            self.time,
+        );
+        reduced(py, "Subgoal", state)
+    }
+}
+
+#[pymethods]
+impl PyPlanResult {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        let n = &self.nodes;
+        let state = (
+            self.tree.clone_ref(py),
+            self.goal.clone_ref(py),
+            (self.cost, &self.costs, self.subgoals.clone()),
+            (&self.planner, self.compaction_depth),
+            (self.expanded, self.explored, self.time),
+            (n.nodes, n.conditions, n.literals, n.actions, n.depth),
+        );
+        reduced(py, "PlanResult", state)
+    }
+}
+
+#[pymethods]
+impl PyInterpretation {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        let state = (
+            self.goal.clone_ref(py),
+            self.rounds,
+            (&self.answer, &self.instruction, &self.backend, self.grammar),
+            (&self.transcript_json, &self.messages_json),
+        );
+        reduced(py, "Interpretation", state)
+    }
+}
+
+#[pymethods]
+impl PyRandomProblem {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
+        let state = (
+            self.scenario.clone(),
+            self.goal.clone(),
+            self.start.clone_ref(py),
+            self.seed,
+            self.setting,
+            (
+                self.literals,
+                self.reached_states,
+                self.distinct_states,
+                self.actions,
+                self.action_predicates,
+            ),
+        );
+        reduced(py, "RandomProblem", state)
+    }
+}
+
+// ---------------------------------------------------------------- the unpickle side
+
+/// Rebuilds an object from what its `__reduce__` returned (not for direct use).
+#[pyfunction]
+#[pyo3(name = "_unpickle")]
+pub fn unpickle(py: Python<'_>, kind: &str, state: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
+    let item = |i: usize| state.get_item(i);
+    match kind {
+        "Scenario" => Ok(Py::new(py, PyScenario::new(scenario_of(state)?))?.into_any()),
+        "Predicate" => {
+            let (name, params) = state.extract()?;
+            Ok(Py::new(py, PyPredicate { name, params })?.into_any())
+        }
+        "Action" => {
+            let (name, schema, args, pre, add, delete, cost) = state.extract()?;
+            let a = PyAction {
+                name,
+                schema,
+                args,
+                pre,
+                add,
+                delete,
+                cost,
+            };
+            Ok(Py::new(py, a)?.into_any())
+        }
+        "Goal" => {
+            let scen_state = item(0)?;
+            let scen = if scen_state.is_none() {
+                None
+            } else {
+                Some(scenario_of(&scen_state)?)
+            };
+            Ok(Py::new(py, goal_from_parts(py, scen, &item(1)?)?)?.into_any())
+        }
+        "BenchmarkGoal" => {
+            let (id, goal, optimal_actions, line) = state.extract()?;
+            let g = PyBenchmarkGoal {
+                id,
+                goal,
+                optimal_actions,
+                line,
+            };
+            Ok(Py::new(py, g)?.into_any())
+        }
+        "Diagnostic" => {
+            let (file, line, column, message) = state.extract()?;
+            let d = PyDiagnostic {
+                file,
+                line,
+                column,
+                message,
+            };
+            Ok(Py::new(py, d)?.into_any())
+        }
+        "GoalIssue" => {
+            let (offset, column, kind, message, suggestion) = state.extract()?;
+            let g = PyGoalIssue {
+                offset,
+                column,
+                kind,
+                message,
+                suggestion,
+            };
+            Ok(Py::new(py, g)?.into_any())
+        }
+        "Status" => Ok(Py::new(py, status_from(&state.extract::<String>()?)?)?.into_any()),
+        "TreeNode" => {
+            let scenario = scenario_of(&item(0)?)?;
+            let node = tree_from_json(py, &scenario, &item(1)?.extract::<String>()?)?;
+            let depth = item(2)?.extract()?;
+            let n = PyTreeNode {
+                scenario,
+                node,
+                depth,
+            };
+            Ok(Py::new(py, n)?.into_any())
+        }
+        "TickResult" => {
+            let (status, action, st, condition_ticks, inapplicable): (
+                String,
+                Option<String>,
+                Bound<'_, PyFrozenSet>,
+                u64,
+                Option<String>,
+            ) = state.extract()?;
+            let t = PyTickResult {
+                status: status_from(&status)?,
+                action,
+                state: st.unbind(),
+                condition_ticks,
+                inapplicable,
+            };
+            Ok(Py::new(py, t)?.into_any())
+        }
+        "SimulationResult" => {
+            #[allow(clippy::type_complexity)]
+            let (outcome, actions, cost, counters, final_state, inapplicable): (
+                String,
+                Vec<String>,
+                u64,
+                (u64, u64, u64, u64, u64),
+                Bound<'_, PyFrozenSet>,
+                Option<String>,
+            ) = state.extract()?;
+            let (ticks, condition_ticks, condition_node_ticks, paper_condition_ticks, action_ticks) =
+                counters;
+            let r = PySimulationResult {
+                outcome: one_of(&outcome, &["success", "failure", "step_limit"])?,
+                actions,
+                cost,
+                ticks,
+                condition_ticks,
+                condition_node_ticks,
+                paper_condition_ticks,
+                action_ticks,
+                final_state: final_state.unbind(),
+                inapplicable,
+            };
+            Ok(Py::new(py, r)?.into_any())
+        }
+        "RunResult" => {
+            let (status, ticks, condition_ticks, condition_node_ticks, action_ticks, actions): (
+                String,
+                u64,
+                u64,
+                u64,
+                u64,
+                Vec<String>,
+            ) = state.extract()?;
+            let r = PyRunResult {
+                status: status_from(&status)?,
+                ticks,
+                condition_ticks,
+                condition_node_ticks,
+                action_ticks,
+                actions,
+            };
+            Ok(Py::new(py, r)?.into_any())
+        }
+        "BehaviorTree" => {
+            let scenario = scenario_of(&item(0)?)?;
+            let root = tree_from_json(py, &scenario, &item(1)?.extract::<String>()?)?;
+            let t = PyBehaviorTree {
+                scenario,
+                root: Arc::new(root),
+            };
+            Ok(Py::new(py, t)?.into_any())
+        }
+        "Subgoal" => {
+            #[allow(clippy::type_complexity)]
+            let (index, literals, status, cost, path, expanded, explored, time): (
+                usize,
+                Vec<String>,
+                String,
+                Option<u64>,
+                Vec<String>,
+                usize,
+                usize,
+                f64,
+            ) = state.extract()?;
+            let s = PySubgoal {
+                index,
+                literals,
+                status: one_of(&status, &["already_true", "planned", "unreachable"])?,
+                cost,
+                path,
+                expanded,
+                explored,
+                time,
+            };
+            Ok(Py::new(py, s)?.into_any())
+        }
+        "PlanResult" => {
+            #[allow(clippy::type_complexity)]
+            let (
+                tree,
+                goal,
+                (cost, costs, subgoals),
+                (planner, compaction_depth),
+                (expanded, explored, time),
+                (nodes, conditions, literals, actions, depth),
+            ): (
+                Py<PyBehaviorTree>,
+                Py<PyGoal>,
+                (u64, Vec<Option<u64>>, Vec<PySubgoal>),
+                (String, usize),
+                (usize, usize, f64),
+                (usize, usize, usize, usize, usize),
+            ) = state.extract()?;
+            let r = PyPlanResult {
+                tree,
+                goal,
+                cost,
+                costs,
+                subgoals,
+                planner,
+                compaction_depth,
+                expanded,
+                explored,
+                time,
+                nodes: NodeCounts {
+                    nodes,
+                    conditions,
+                    literals,
+                    actions,
+                    depth,
+                },
+            };
+            Ok(Py::new(py, r)?.into_any())
+        }
+        "Interpretation" => {
+            #[allow(clippy::type_complexity)]
+            let (goal, rounds, (answer, instruction, backend, grammar), (tj, mj)): (
+                Py<PyGoal>,
+                usize,
+                (String, String, String, bool),
+                (String, String),
+            ) = state.extract()?;
+            let i = PyInterpretation {
+                goal,
+                rounds,
+                answer,
+                instruction,
+                backend,
+                grammar,
+                transcript_json: tj,
+                messages_json: mj,
+            };
+            Ok(Py::new(py, i)?.into_any())
+        }
+        "RandomProblem" => {
+            #[allow(clippy::type_complexity)]
+            let (scenario, goal, start, seed, setting, counts): (
+                PyScenario,
+                PyGoal,
+                Bound<'_, PyFrozenSet>,
+                u64,
+                (usize, usize, usize, usize, usize),
+                (usize, usize, usize, usize, usize),
+            ) = state.extract()?;
+            let (literals, reached_states, distinct_states, actions, action_predicates) = counts;
+            let p = PyRandomProblem {
+                scenario,
+                goal,
+                start: start.unbind(),
+                seed,
+                setting,
+                literals,
+                reached_states,
+                distinct_states,
+                actions,
+                action_predicates,
+            };
+            Ok(Py::new(py, p)?.into_any())
+        }
+        other => Err(PyTypeError::new_err(format!(
+            "_unpickle: unknown kind {other:?}"
+        ))),
+    }
+}
