@@ -7,6 +7,7 @@ mod pickle;
 mod planning;
 mod random;
 mod scenario;
+mod scenario_document;
 mod tree;
 
 use pyo3::prelude::*;

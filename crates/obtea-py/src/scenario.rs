@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFrozenSet};
 
 use crate::errors;
-use crate::pickle;
+use crate::scenario_document as document;
 
 /// A state as Python sees it: the set of true atom names.
 pub fn state_to_py<'py>(
@@ -225,9 +225,9 @@ impl PyScenario {
             scen.default_goal = Some(text.clone());
         }
         let scen = Arc::new(scen);
-        pickle::remember(
+        document::remember(
             &scen,
-            pickle::Document::Pddl {
+            document::Document::Pddl {
                 domain_name: dn.to_string(),
                 domain: dt.to_string(),
                 problem_name: pn.to_string(),
@@ -299,7 +299,7 @@ impl PyScenario {
     fn from_toml(py: Python<'_>, text: String, name: String) -> PyResult<Self> {
         let r = py.detach(|| sc::Scenario::from_toml(&name, &text));
         let scen = Arc::new(r.map_err(|e| errors::scenario_error(py, e))?);
-        pickle::remember(&scen, pickle::Document::Toml { name, text });
+        document::remember(&scen, document::Document::Toml { name, text });
         Ok(PyScenario::new(scen))
     }
 
@@ -312,28 +312,13 @@ impl PyScenario {
         name: String,
         types: Vec<(String, Vec<String>)>,
         predicates: Vec<(String, Vec<String>)>,
-        actions: Vec<(String, Vec<String>, Vec<String>, Vec<String>, u64)>,
+        actions: Vec<document::ActionSpec>,
         initial: Vec<String>,
         default_goal: Option<String>,
     ) -> PyResult<Self> {
-        fn refs(v: &[String]) -> Vec<&str> {
-            v.iter().map(String::as_str).collect()
-        }
-        let mut b = sc::ScenarioBuilder::new(&name);
-        for (t, objs) in &types {
-            b.add_type(t, &refs(objs));
-        }
-        for (p, params) in &predicates {
-            b.add_predicate(p, &refs(params));
-        }
-        for (n, pre, add, del, cost) in &actions {
-            b.add_action(n, &refs(pre), &refs(add), &refs(del), *cost);
-        }
-        b.initial(&refs(&initial));
-        if let Some(g) = &default_goal {
-            b.default_goal(g);
-        }
-        b.finish()
+        // The same document a pickled built scenario is re-grounded from.
+        document::BuiltScenario::new(name, types, predicates, actions, initial, default_goal)
+            .build()
             .map(|s| PyScenario::new(Arc::new(s)))
             .map_err(errors::builder_error)
     }
