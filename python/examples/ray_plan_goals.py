@@ -1,0 +1,173 @@
+#!/usr/bin/env python3
+"""Plans all BTPG goal sets (RW: café, VH: VirtualHome, RHS: RoboTHOR-small; 810 goals) over a
+Ray cluster, or a local process pool, through `obtea_rs.parallel`, and prints a table per goal
+file: goals planned, failures, mean cost, how many costs equal the dataset's reference plan's
+(`Scenario.execute` of its `Optimal Actions`), planner time.
+
+`--compare` also plans every goal in this process (`obtea_rs.plan` in a loop), checks that the
+costs are identical, and times both side by side over `--rounds` passes with the workers kept
+warm (pool start-up is reported separately), printing the throughput ratio and the load.
+
+    python python/examples/ray_plan_goals.py --backend ray --workers 2 --compare --rounds 5
+    python python/examples/ray_plan_goals.py --backend process --sets RW --limit 20
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+from _common import REPO, datasets_dir
+
+import obtea_rs
+from obtea_rs import parallel
+
+SETS = {"RW": "cafe.toml", "VH": "virtualhome.toml", "RHS": "robothow_small.toml"}
+
+
+def load(sets: list[str], limit: int):
+    scenarios = {k: obtea_rs.Scenario.from_file(REPO / "scenarios" / SETS[k]) for k in sets}
+    items, files, refs = [], [], []
+    for k in sets:
+        for kind in ("single", "multi", "mix"):
+            name = f"{k}_{kind}_100_processed_data.txt"
+            goals = obtea_rs.parse_btpg_goals((datasets_dir() / "btpg" / name).read_text())
+            for g in goals[: limit or None]:
+                items.append((k, g.goal))
+                files.append(name.removesuffix("_100_processed_data.txt"))
+                try:
+                    refs.append(scenarios[k].execute(g.optimal_actions)[0])
+                except (ValueError, KeyError):
+                    refs.append(None)
+    return scenarios, items, files, refs
+
+
+def table(items, files, refs, results) -> str:
+    rows = {}
+    for (_, _), f, ref, r in zip(items, files, refs, results):
+        row = rows.setdefault(f, {"n": 0, "ok": 0, "failed": 0, "costs": [], "same": 0, "ms": 0.0})
+        row["n"] += 1
+        if r.ok:
+            row["ok"] += 1
+            row["costs"].append(r.value.cost)
+            row["same"] += ref == r.value.cost
+            row["ms"] += r.value.time * 1e3
+        else:
+            row["failed"] += 1
+    lines = [
+        "| goal file | goals | planned | failed | mean cost | cost = BTPG reference | planner ms (sum) |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for f, row in rows.items():
+        mean = statistics.mean(row["costs"]) if row["costs"] else float("nan")
+        lines.append(f"| {f} | {row['n']} | {row['ok']} | {row['failed']} | {mean:.1f} | {row['same']} | {row['ms']:.1f} |")
+    return "\n".join(lines)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--backend", choices=parallel.BACKENDS, default="ray", help="default: ray")
+    ap.add_argument("--workers", type=int, help="worker processes / actors (default: all CPUs)")
+    ap.add_argument("--address", help="Ray cluster address (default: start a local runtime)")
+    ap.add_argument("--sets", default="RW,VH,RHS", help="goal sets (default RW,VH,RHS)")
+    ap.add_argument("--limit", type=int, default=0, help="first N goals per file (0: all)")
+    ap.add_argument("--chunk-size", type=int, help="goals per task call (default: ~8 chunks per worker)")
+    ap.add_argument("--compare", action="store_true", help="also plan in this process, compare costs and throughput")
+    ap.add_argument("--rounds", type=int, default=3, help="timed passes for --compare (default 3)")
+    ap.add_argument("--progress", action="store_true", help="tqdm progress bar on stderr")
+    ap.add_argument("--out", type=Path, help="also write the tables here (Markdown)")
+    a = ap.parse_args()
+
+    sets = a.sets.split(",")
+    unknown = [s for s in sets if s not in SETS]
+    if unknown:
+        ap.error(f"unknown goal set(s) {unknown}; known: {', '.join(SETS)}")
+    scenarios, items, files, refs = load(sets, a.limit)
+    options = {}
+    if a.backend == "ray":
+        import ray
+
+        if not ray.is_initialized():
+            ray.init(address=a.address, num_cpus=None if a.address else a.workers, include_dashboard=False, log_to_driver=False)
+    started = time.perf_counter()
+    with parallel.WorkerPool(scenarios, backend=a.backend, workers=a.workers, **options) as pool:
+        run = lambda progress=False: list(pool.plan_goals(items, chunk_size=a.chunk_size, progress=progress))  # noqa: E731
+        results = run(a.progress)
+        first = time.perf_counter() - started
+        out = [f"{len(items)} BTPG goals, backend {a.backend} ({pool.workers} workers): first pass {first:.2f} s "
+               "(worker start-up included)", "", table(items, files, refs, results)]
+        assert [r.index for r in results] == list(range(len(items)))
+        failures = [r for r in results if not r.ok]
+        for r in failures[:5]:
+            print(f"goal {r.index} ({items[r.index][1]}): {r.error}", file=sys.stderr)
+        if a.compare:
+            out += ["", compare(pool, run, scenarios, items, results, a.rounds)]
+    text = "\n".join(out)
+    print(text)
+    if a.out:
+        a.out.parent.mkdir(parents=True, exist_ok=True)
+        a.out.write_text(text + "\n")
+    return 0
+
+
+def compare(pool, run, scenarios, items, results, rounds: int) -> str:
+    """Costs of the in-process loop against the pool's; both timed in alternation."""
+
+    def loop():
+        nonlocal loop_cpu
+        cpu = time.thread_time()
+        out = []
+        for k, g in items:
+            try:
+                out.append(obtea_rs.plan(scenarios[k], g).cost)
+            except obtea_rs.ObteaError:
+                out.append(None)
+        loop_cpu.append(time.thread_time() - cpu)
+        return out
+
+    loop_cpu: list[float] = []
+    local = loop()
+    theirs = [r.value.cost if r.ok else None for r in results]
+    same = sum(x == y for x, y in zip(local, theirs))
+    if same != len(items):
+        raise SystemExit(f"costs differ on {len(items) - same} of {len(items)} goals")
+    load_before = os.getloadavg()
+    t_loop, t_pool, projected = [], [], []
+    for _ in range(rounds):
+        t = time.perf_counter()
+        loop()
+        t_loop.append(time.perf_counter() - t)
+        t, cpu = time.perf_counter(), time.thread_time()
+        again = run()
+        t_pool.append(time.perf_counter() - t)
+        driver_cpu = time.thread_time() - cpu
+        assert [r.value.cost if r.ok else None for r in again] == local
+        per_worker: dict[str, float] = {}
+        for r in again:
+            per_worker[r.worker] = per_worker.get(r.worker, 0.0) + r.cpu
+        # On idle cores a pass takes at least its busiest worker's CPU time, and at least all
+        # CPU time (workers' and driver's) spread over the cores.
+        busy = max(max(per_worker.values()), (sum(per_worker.values()) + driver_cpu) / (os.cpu_count() or 1))
+        projected.append(loop_cpu[-1] / busy)
+    load_after = os.getloadavg()
+    n = len(items)
+    lp, pp = statistics.median(t_loop), statistics.median(t_pool)
+    return "\n".join([
+        f"costs: identical on all {n} goals (in-process loop vs {pool.backend} workers)",
+        f"| run ({rounds} passes, median) | s per pass | goals/s |",
+        "|---|---:|---:|",
+        f"| single-process loop | {lp:.3f} | {n / lp:.0f} |",
+        f"| {pool.backend}, {pool.workers} workers (warm) | {pp:.3f} | {n / pp:.0f} |",
+        "",
+        f"throughput ratio (wall clock): {lp / pp:.2f}x; load average (1 min) {load_before[0]:.2f} before, "
+        f"{load_after[0]:.2f} after, on {os.cpu_count()} CPUs",
+        f"CPU-time projection for idle cores (loop CPU / the pass's critical CPU path): {statistics.median(projected):.2f}x",
+    ])
+
+
+if __name__ == "__main__":
+    sys.exit(main())
