@@ -20,9 +20,10 @@ state) for all its items: the batch state lives in the worker. Items travel in c
 when items are cheap) and results come back as :class:`ItemResult` records, in submission
 order (``ordered=True``) or as they finish. A failing item gives an :class:`ItemError` record
 and the run goes on. A worker that dies (killed, out of memory) loses nothing: the chunks it
-held are submitted again, split into single items, and each item is reported exactly once;
-an item that was in flight when ``max_attempts`` workers died is given up with an error
-record of type ``"WorkerLost"``.
+held are submitted again, item by item, and each item is reported exactly once. An item whose
+worker died ``max_attempts`` times while running it (a process pool, which breaks as a whole,
+runs such items alone to tell which one it was) is given up with an error record of type
+``"WorkerLost"``.
 
 Work is described by a *task*, a picklable object with ``setup(scenarios, worker) -> state``
 (run once per worker; ``worker`` is its index) and ``run(state, item) -> value``;
@@ -239,6 +240,8 @@ class Pool(Protocol):
 
     workers: int
     name: str
+    isolates_failures: bool
+    """Whether a worker's death fails only the chunks that worker held."""
 
     def submit(self, task: Task, chunk: list[tuple[int, Any]]) -> Any: ...
     def wait(self, handles: list[Any]) -> list[tuple[Any, Any]]: ...
@@ -261,9 +264,11 @@ def _run_in_process_worker(task, chunk):
 
 
 class ProcessPool:
-    """A concurrent.futures process pool, re-created when a worker dies (which breaks it)."""
+    """A concurrent.futures process pool, re-created when a worker dies (which breaks it and
+    fails every chunk in flight: `isolates_failures` is False)."""
 
     name = "process"
+    isolates_failures = False
 
     def __init__(self, scenarios, workers: int | None, mp_context=None):
         self.workers = workers or os.cpu_count() or 1
@@ -321,6 +326,7 @@ class SerialPool:
 
     name = "serial"
     workers = 1
+    isolates_failures = True
 
     def __init__(self, scenarios):
         self._worker = WorkerState(scenarios, 0, "serial")
@@ -346,6 +352,8 @@ class SerialPool:
 class _Chunk:
     items: list[tuple[int, Any]]
     attempts: int = 1
+    solo: bool = False
+    """Submitted while nothing else ran, so a loss is its own doing."""
 
 
 def drive(
@@ -368,6 +376,11 @@ def drive(
     by_index: dict[int, Any] = {}
     pending: dict[Any, _Chunk] = {}
     retry: collections.deque[_Chunk] = collections.deque()
+    # Items that were in flight when a worker died. When one death fails every chunk in flight
+    # (a process pool breaks as a whole), they run one at a time with nothing else, so a death
+    # is blamed on the item that caused it and innocent neighbours are not given up.
+    suspects: collections.deque[_Chunk] = collections.deque()
+    precise = getattr(pool, "isolates_failures", False)
     finished: dict[int, ItemResult] = {}
     reported: set[int] = set()
     next_index = 0
@@ -377,6 +390,15 @@ def drive(
     def fill():
         nonlocal exhausted
         while len(pending) < window:
+            if any(c.solo for c in pending.values()):
+                return
+            if suspects:
+                if pending:
+                    return  # drain, then run the suspect alone
+                chunk = suspects.popleft()
+                chunk.solo = True
+                pending[pool.submit(task, chunk.items)] = chunk
+                return
             if retry:
                 chunk = retry.popleft()
             elif not exhausted:
@@ -403,14 +425,14 @@ def drive(
             for handle, outcome in pool.wait(list(pending)) if pending else []:
                 chunk = pending.pop(handle)
                 if isinstance(outcome, Lost):
-                    if len(chunk.items) > 1:  # isolate the item that kills its worker
-                        retry.extendleft(_Chunk([it], chunk.attempts + 1) for it in reversed(chunk.items))
-                    elif chunk.attempts < max_attempts:
-                        retry.appendleft(_Chunk(chunk.items, chunk.attempts + 1))
-                    else:
+                    blamed = precise or chunk.solo
+                    if len(chunk.items) == 1 and blamed and chunk.attempts >= max_attempts:
                         (index, item), = chunk.items
                         err = ItemError("WorkerLost", f"the worker died {chunk.attempts} times while running this item ({outcome})")
                         finish(ItemResult(index, item, error=err, attempts=chunk.attempts))
+                    else:  # again, item by item, to isolate the one that kills its worker
+                        again = [_Chunk([it], chunk.attempts + 1) for it in chunk.items]
+                        (retry if precise else suspects).extendleft(reversed(again))
                 elif isinstance(outcome, BaseException):
                     err = ItemError.from_exception(outcome)
                     for index, item in chunk.items:

@@ -71,6 +71,7 @@ class RayPool:
     by the driver's window, sent to the actor with the fewest in flight."""
 
     name = "ray"
+    isolates_failures = True
 
     def __init__(self, scenarios, workers: int | None = None, *, address: str | None = None, actor_options: dict | None = None):
         if not ray.is_initialized():

@@ -1,0 +1,48 @@
+"""Tasks for test_parallel.py and test_ray.py: a module of its own so worker processes and Ray
+actors can import them (the test modules put this directory on the workers' path)."""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+
+@dataclass
+class Echo:
+    """`(item * 2, pid)` after `delay` seconds; raises ValueError for items in `bad`."""
+
+    delay: float = 0.0
+    bad: tuple = ()
+
+    def setup(self, scenarios, worker):
+        return worker
+
+    def run(self, worker, item):
+        if item in self.bad:
+            raise ValueError(f"item {item} is bad")
+        time.sleep(self.delay)
+        return item * 2, os.getpid()
+
+
+@dataclass
+class DieOn:
+    """Kills its worker process on item `target`: once (while `marker` does not exist) or,
+    without a marker, every time."""
+
+    target: int
+    marker: str | None = None
+
+    def setup(self, scenarios, worker):
+        return None
+
+    def run(self, state, item):
+        if item == self.target:
+            if self.marker is None:
+                os._exit(3)
+            if not Path(self.marker).exists():
+                Path(self.marker).write_text("died once")
+                os._exit(3)
+        time.sleep(0.01)
+        return item * 2

@@ -1,0 +1,117 @@
+"""obtea_rs.parallel without Ray: the serial and process-pool backends give the in-process
+costs in submission order, report failing items without stopping, and lose or duplicate no
+item when a worker process is killed mid-run."""
+
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+from pathlib import Path
+
+import pytest
+
+import obtea_rs
+from obtea_rs import parallel
+from parallel_tasks import DieOn, Echo
+
+HERE = Path(__file__).resolve().parent
+
+
+def goals(rw, n=40):
+    return [g.goal for _, g in rw[:n]]
+
+
+@pytest.mark.parametrize("backend", ["serial", "process"])
+def test_plan_goals_matches_the_in_process_loop(cafe, rw, backend):
+    texts = goals(rw)
+    want = [obtea_rs.plan(cafe, g).cost for g in texts]
+    got = list(parallel.plan_goals(cafe, texts, backend=backend, workers=2, chunk_size=7))
+    assert [r.index for r in got] == list(range(len(texts)))
+    assert [r.item for r in got] == [("cafe", g) for g in texts]
+    assert all(r.ok for r in got)
+    assert [r.value.cost for r in got] == want
+    assert {r.value.scenario for r in got} == {"cafe"}
+    if backend == "process":
+        assert {r.pid for r in got} - {os.getpid()} and all(r.worker.startswith("process-") for r in got)
+
+
+def test_failing_items_are_records_not_fatal(cafe, rw):
+    texts = goals(rw, 10)
+    texts[3] = "On(Coffee,"  # syntax error
+    texts[6] = "On(Cofee,Table1)"  # unknown object
+    got = list(parallel.plan_goals(cafe, texts, backend="process", workers=2, chunk_size=3))
+    assert [r.ok for r in got] == [i not in (3, 6) for i in range(10)]
+    assert got[3].error.type == "GoalSyntaxError" and isinstance(got[3].error.exception, obtea_rs.GoalSyntaxError)
+    assert got[6].error.type == "GoalSemanticError" and got[6].error.exception.issues[0].kind == "unknown_object"
+    assert "Traceback" in got[3].error.traceback
+
+
+def test_several_scenarios_full_results_and_trees(repo, cafe, rw):
+    vh = obtea_rs.Scenario.from_file(repo / "scenarios" / "virtualhome.toml")
+    items = [("RW", g) for g in goals(rw, 5)] + [("VH", vh.atoms[0]), ("RW", "On(Coffee,Table1)")]
+    with parallel.WorkerPool({"RW": cafe, "VH": vh}, backend="process", workers=2) as pool:
+        full = list(pool.plan_goals(items, full=True))
+        trees = list(pool.plan_goals(["On(Coffee,Table1)"], scenario="RW", keep_trees=True))
+    for (key, g), r in zip(items, full):
+        sc = {"RW": cafe, "VH": vh}[key]
+        if r.ok:
+            local = obtea_rs.plan(sc, g)
+            assert isinstance(r.value, obtea_rs.PlanResult)
+            assert r.value.tree.to_text() == local.tree.to_text() and r.value.cost == local.cost
+        else:
+            with pytest.raises(obtea_rs.ObteaError):
+                obtea_rs.plan(sc, g)
+    tree = obtea_rs.BehaviorTree.from_json_document(cafe, trees[0].value.tree)
+    assert tree.simulate().cost == trees[0].value.cost
+
+
+def test_unordered_results_cover_every_item_once():
+    got = list(parallel.map_items(Echo(0.005), {}, list(range(30)), backend="process", workers=2, chunk_size=2, ordered=False))
+    assert sorted(r.index for r in got) == list(range(30))
+    assert all(r.value[0] == 2 * r.item for r in got)
+
+
+def test_a_worker_killed_mid_run_loses_and_duplicates_nothing():
+    items = list(range(40))
+    seen = []
+    killed = None
+    for r in parallel.map_items(Echo(0.03), {}, items, backend="process", workers=2, chunk_size=2):
+        seen.append(r)
+        if killed is None:
+            killed = r.value[1]
+            os.kill(killed, signal.SIGKILL)
+    assert [r.index for r in seen] == items
+    assert all(r.ok and r.value[0] == 2 * r.item for r in seen), [r.error for r in seen if not r.ok]
+    assert any(r.attempts > 1 for r in seen), "the kill should have hit items in flight"
+    assert killed not in {r.value[1] for r in seen if r.attempts > 1}
+
+
+def test_an_item_that_kills_its_worker_once_is_retried(tmp_path):
+    marker = tmp_path / "died"
+    got = list(parallel.map_items(DieOn(5, str(marker)), {}, list(range(12)), backend="process", workers=2, chunk_size=4))
+    assert marker.exists()
+    assert [r.index for r in got] == list(range(12))
+    assert all(r.ok and r.value == 2 * r.item for r in got)
+    assert got[5].attempts > 1
+
+
+def test_an_item_that_always_kills_its_worker_is_given_up():
+    got = list(parallel.map_items(DieOn(2), {}, list(range(6)), backend="process", workers=2, chunk_size=3, max_attempts=2))
+    assert [r.index for r in got] == list(range(6))
+    assert [r.ok for r in got] == [True, True, False, True, True, True]
+    assert got[2].error.type == "WorkerLost"
+
+
+def test_records_pickle(cafe, rw):
+    got = list(parallel.plan_goals(cafe, goals(rw, 3) + ["On(Coffee,"], backend="serial", keep_trees=True))
+    back = pickle.loads(pickle.dumps(got))
+    assert [r.value for r in back[:3]] == [r.value for r in got[:3]]
+    assert back[3].error.type == "GoalSyntaxError" and back[3].index == 3
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError, match="unknown backend"):
+        parallel.WorkerPool({}, backend="dask")
+    with pytest.raises(KeyError):
+        parallel.WorkerPool({}, backend="serial").plan_goals(["x"], scenario="nope")
