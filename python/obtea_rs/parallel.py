@@ -21,8 +21,9 @@ when items are cheap) and results come back as :class:`ItemResult` records, in s
 order (``ordered=True``) or as they finish. A failing item gives an :class:`ItemError` record
 and the run goes on. A worker that dies (killed, out of memory) loses nothing: the chunks it
 held are submitted again, item by item, and each item is reported exactly once. An item whose
-worker died ``max_attempts`` times while running it (a process pool, which breaks as a whole,
-runs such items alone to tell which one it was) is given up with an error record of type
+worker died ``max_attempts`` times while running it (such items run alone after a death, since
+a broken process pool or a dead actor also fails the work queued with it, to tell which one
+it was) is given up with an error record of type
 ``"WorkerLost"``.
 
 Work is described by a *task*, a picklable object with ``setup(scenarios, worker) -> state``

@@ -15,9 +15,9 @@ left running for later calls.
 Each worker is an actor (one CPU by default, ``actor_options`` to change it) built once with
 the scenarios (sent as their source documents and re-grounded once per actor), so the scenario
 analysis and the planner's precomputation stay in the actor for all its chunks and runs.
-An actor that dies is restarted by Ray (``max_restarts=-1``); the chunks it held are submitted
-again by the driver (not retried by Ray: ``max_task_retries=0``), so every item is reported
-exactly once. An actor that keeps failing is replaced by a new one.
+An actor that dies is replaced by a new one (built from the same scenarios), and the chunks it
+held are submitted again by the driver, keyed by item index (Ray's own restarts and retries
+are off: ``max_restarts=0``, ``max_task_retries=0``), so every item is reported exactly once.
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ from .parallel import (  # noqa: F401 - the records and tasks, re-exported
     WorkerState,
 )
 
-ACTOR_OPTIONS = {"num_cpus": 1, "max_restarts": -1, "max_task_retries": 0}
+ACTOR_OPTIONS = {"num_cpus": 1, "max_restarts": 0, "max_task_retries": 0}
 """Defaults of each worker actor (``actor_options`` overrides them)."""
 
 # Errors meaning "the worker (or the object holding its result) is gone", not "the item failed".
@@ -71,7 +71,8 @@ class RayPool:
     by the driver's window, sent to the actor with the fewest in flight."""
 
     name = "ray"
-    isolates_failures = True
+    # An actor's death also fails the calls queued behind the one that killed it.
+    isolates_failures = False
 
     def __init__(self, scenarios, workers: int | None = None, *, address: str | None = None, actor_options: dict | None = None):
         if not ray.is_initialized():
@@ -83,32 +84,30 @@ class RayPool:
         self._scenarios = scenarios
         self._actors = [self._spawn(i) for i in range(self.workers)]
         self._in_flight = [0] * self.workers
-        self._losses = [0] * self.workers
-        self._where: dict[Any, int] = {}
+        self._where: dict[Any, tuple[int, Any]] = {}
 
     def _spawn(self, i: int):
         return _RemoteWorker.options(**self._options).remote(self._scenarios, i)
 
     def submit(self, task, chunk):
         i = min(range(self.workers), key=lambda k: self._in_flight[k])
-        ref = self._actors[i].run.remote(task, chunk)
+        actor = self._actors[i]
+        ref = actor.run.remote(task, chunk)
         self._in_flight[i] += 1
-        self._where[ref] = i
+        self._where[ref] = (i, actor)
         return ref
 
     def wait(self, handles):
         ready, _ = ray.wait(handles, num_returns=1)
         out = []
         for ref in ready:
-            i = self._where.pop(ref)
+            i, actor = self._where.pop(ref)
             self._in_flight[i] -= 1
             try:
                 out.append((ref, ray.get(ref)))
-                self._losses[i] = 0
             except _LOST as e:
                 out.append((ref, Lost(f"ray actor {i} died: {type(e).__name__}")))
-                self._losses[i] += 1
-                if self._losses[i] >= 2:  # failed twice in a row: start a fresh actor
+                if actor is self._actors[i]:
                     self._replace(i)
             except ray.exceptions.RayTaskError as e:
                 out.append((ref, e.as_instanceof_cause() if hasattr(e, "as_instanceof_cause") else e))
@@ -120,7 +119,6 @@ class RayPool:
         except Exception:  # already gone
             pass
         self._actors[i] = self._spawn(i)
-        self._losses[i] = 0
 
     def close(self):
         for a in self._actors:

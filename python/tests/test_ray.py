@@ -1,0 +1,137 @@
+"""obtea_rs.ray on a local Ray runtime (`ray.init(num_cpus=2)`): both examples run on small
+inputs, results match the in-process ones, and killing an actor mid-run loses and duplicates
+no item. Skipped when Ray is not installed; the LLM example against the real server runs when
+OBTEA_LLM_URL is set (and must, with OBTEA_REQUIRE_LLM=1)."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+import urllib.request
+from http.server import HTTPServer
+from pathlib import Path
+
+import pytest
+
+ray = pytest.importorskip("ray")
+
+import obtea_rs  # noqa: E402
+from obtea_rs import ray as obtea_ray  # noqa: E402
+from parallel_tasks import DieOn, Echo  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+EXAMPLES = HERE.parent / "examples"
+
+
+@pytest.fixture(scope="module")
+def local_ray():
+    started = not ray.is_initialized()
+    if started:
+        # The actors import the test tasks from this directory.
+        ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": {"PYTHONPATH": str(HERE)}})
+    yield
+    if started:
+        ray.shutdown()
+
+
+def example(script: str, *args: str, env: dict | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, str(EXAMPLES / script), *args],
+        capture_output=True, text=True, timeout=600, env={**os.environ, **(env or {})}, check=False,
+    )
+
+
+def test_plan_goals_on_ray_matches_in_process(local_ray, cafe, rw):
+    texts = [g.goal for _, g in rw[:30]]
+    got = list(obtea_ray.plan_goals(cafe, texts, chunk_size=4, progress=False))
+    assert [r.index for r in got] == list(range(30))
+    assert [r.value.cost for r in got] == [obtea_rs.plan(cafe, g).cost for g in texts]
+    assert {r.worker for r in got} <= {"ray-0", "ray-1"} and all(r.pid != os.getpid() for r in got)
+
+
+def test_a_killed_actor_loses_and_duplicates_nothing(local_ray):
+    items = list(range(40))
+    seen, killed = [], None
+    with obtea_ray.worker_pool({}, workers=2) as pool:
+        for r in pool.map(Echo(0.03), items, chunk_size=2):
+            seen.append(r)
+            if killed is None:
+                killed = r.value[1]
+                os.kill(killed, signal.SIGKILL)
+    assert [r.index for r in seen] == items
+    assert all(r.ok and r.value[0] == 2 * r.item for r in seen), [r.error for r in seen if not r.ok]
+    assert any(r.attempts > 1 for r in seen)
+
+
+def test_an_item_that_kills_its_actor_is_retried_then_given_up(local_ray, tmp_path):
+    marker = tmp_path / "died"
+    once = list(obtea_ray.map_items(DieOn(3, str(marker)), {}, list(range(8)), workers=2, chunk_size=2))
+    assert [r.index for r in once] == list(range(8)) and all(r.ok for r in once) and once[3].attempts > 1
+    always = list(obtea_ray.map_items(DieOn(1), {}, list(range(5)), workers=2, chunk_size=5, max_attempts=2))
+    assert [r.index for r in always] == list(range(5))
+    assert [r.ok for r in always] == [True, False, True, True, True] and always[1].error.type == "WorkerLost"
+
+
+def test_ray_plan_goals_example_small(tmp_path):
+    out = tmp_path / "table.md"
+    r = example("ray_plan_goals.py", "--backend", "ray", "--workers", "2", "--limit", "5", "--compare", "--rounds", "1", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    text = out.read_text()
+    assert "45 BTPG goals, backend ray (2 workers)" in text
+    assert "| VH_multi | 5 | 5 | 0 |" in text and "costs: identical on all 45 goals" in text
+
+
+def test_ray_plan_goals_example_help():
+    r = example("ray_plan_goals.py", "--help")
+    assert r.returncode == 0 and "--backend" in r.stdout
+
+
+def test_ray_eval_llm_example_against_a_fake_endpoint(tmp_path):
+    from test_scripts import _FakeLLM
+
+    server = HTTPServer(("127.0.0.1", 0), _FakeLLM)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    try:
+        url = f"http://127.0.0.1:{server.server_address[1]}/v1"
+        out = tmp_path / "llm.md"
+        r = example("ray_eval_llm.py", "--llm-url", url, "--levels", "easy", "--limit", "2", "--shots", "0", "--workers", "2", "--out", str(out))
+    finally:
+        server.shutdown()
+    assert r.returncode == 0, r.stderr
+    # The fake answers wrong first and right after one round of feedback (see test_scripts.py).
+    assert "| easy | 2 | 0.0 | 100.0 | 100.0 |" in out.read_text()
+
+
+def _llm_url() -> str | None:
+    url = os.environ.get("OBTEA_LLM_URL", "").strip()
+    if not url:
+        return None
+    try:
+        with urllib.request.urlopen(url.rstrip("/") + "/models", timeout=5):
+            return url
+    except OSError:
+        return None
+
+
+def test_ray_eval_llm_example_against_the_local_server(tmp_path):
+    url = _llm_url()
+    if url is None:
+        if os.environ.get("OBTEA_REQUIRE_LLM") == "1":
+            pytest.fail(f"OBTEA_REQUIRE_LLM=1 but no LLM server answers at {os.environ.get('OBTEA_LLM_URL')!r}")
+        pytest.skip("no LLM server (set OBTEA_LLM_URL, e.g. to http://127.0.0.1:8765/v1)")
+    out = tmp_path / "llm.md"
+    r = example("ray_eval_llm.py", "--llm-url", url, "--levels", "easy", "--limit", "1", "--shots", "0",
+                "--max-feedback", "0", "--workers", "2", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    text = out.read_text()
+    assert "| easy | 1 |" in text and "failed instructions:" in text
+
+
+def test_without_an_endpoint_the_llm_example_skips_or_fails_when_required():
+    env = {"OBTEA_LLM_URL": "", "OBTEA_REQUIRE_LLM": "0"}
+    assert "skipped" in example("ray_eval_llm.py", env=env).stdout
+    r = example("ray_eval_llm.py", env={**env, "OBTEA_REQUIRE_LLM": "1"})
+    assert r.returncode == 1 and "OBTEA_REQUIRE_LLM" in r.stdout
