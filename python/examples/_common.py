@@ -50,3 +50,11 @@ def pyplot():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def report(text: str, out: Path | None) -> None:
+    """Prints `text` and, with `out`, also writes it there (creating its directory)."""
+    print(text)
+    if out:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(text + "\n")

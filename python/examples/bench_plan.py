@@ -22,7 +22,7 @@ import sys
 import time
 from pathlib import Path
 
-from _common import REPO, datasets_dir, progress
+from _common import REPO, datasets_dir, progress, report
 
 import obtea_rs
 
@@ -85,10 +85,7 @@ def main() -> int:
         f"{AUTHORS_MS_PER_GOAL} ms → speed-up ×{AUTHORS_MS_PER_GOAL / cpu_ms_per_goal:.0f}.",
     ]
     text = "\n".join(lines)
-    print(text)
-    if a.out:
-        a.out.parent.mkdir(parents=True, exist_ok=True)
-        a.out.write_text(text + "\n")
+    report(text, a.out)
     return 0
 
 

@@ -19,7 +19,7 @@ import sys
 import urllib.request
 from pathlib import Path
 
-from _common import REPO, datasets_dir
+from _common import REPO, datasets_dir, report
 
 import obtea_rs
 from obtea_rs import parallel
@@ -103,10 +103,7 @@ def main() -> int:
     lines.append("")
     lines.append("failed instructions: " + (", ".join(f"{n} {t}" for t, n in sorted(failures.items())) or "none"))
     text = "\n".join(lines)
-    print(text)
-    if a.out:
-        a.out.parent.mkdir(parents=True, exist_ok=True)
-        a.out.write_text(text + "\n")
+    report(text, a.out)
     return 0
 
 

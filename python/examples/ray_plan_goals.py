@@ -21,7 +21,7 @@ import sys
 import time
 from pathlib import Path
 
-from _common import REPO, datasets_dir
+from _common import REPO, datasets_dir, report
 
 import obtea_rs
 from obtea_rs import parallel
@@ -107,10 +107,7 @@ def main() -> int:
         if a.compare:
             out += ["", compare(pool, run, scenarios, items, results, a.rounds)]
     text = "\n".join(out)
-    print(text)
-    if a.out:
-        a.out.parent.mkdir(parents=True, exist_ok=True)
-        a.out.write_text(text + "\n")
+    report(text, a.out)
     return 0
 
 

@@ -4,6 +4,7 @@ actors can import them (the test modules put this directory on the workers' path
 from __future__ import annotations
 
 import os
+import signal
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -46,3 +47,15 @@ class DieOn:
                 os._exit(3)
         time.sleep(0.01)
         return item * 2
+
+
+def kill_first_worker(results) -> tuple[list, int]:
+    """Consumes `results` of an Echo run, SIGKILLing the worker of the first result as soon
+    as it arrives; returns every result and the killed pid."""
+    seen, killed = [], None
+    for r in results:
+        seen.append(r)
+        if killed is None:
+            killed = r.value[1]
+            os.kill(killed, signal.SIGKILL)
+    return seen, killed

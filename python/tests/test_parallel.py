@@ -6,14 +6,13 @@ from __future__ import annotations
 
 import os
 import pickle
-import signal
 from pathlib import Path
 
 import pytest
 
 import obtea_rs
 from obtea_rs import parallel
-from parallel_tasks import DieOn, Echo
+from parallel_tasks import DieOn, Echo, kill_first_worker
 
 HERE = Path(__file__).resolve().parent
 
@@ -74,13 +73,7 @@ def test_unordered_results_cover_every_item_once():
 
 def test_a_worker_killed_mid_run_loses_and_duplicates_nothing():
     items = list(range(40))
-    seen = []
-    killed = None
-    for r in parallel.map_items(Echo(0.03), {}, items, backend="process", workers=2, chunk_size=2):
-        seen.append(r)
-        if killed is None:
-            killed = r.value[1]
-            os.kill(killed, signal.SIGKILL)
+    seen, killed = kill_first_worker(parallel.map_items(Echo(0.03), {}, items, backend="process", workers=2, chunk_size=2))
     assert [r.index for r in seen] == items
     assert all(r.ok and r.value[0] == 2 * r.item for r in seen), [r.error for r in seen if not r.ok]
     assert any(r.attempts > 1 for r in seen), "the kill should have hit items in flight"

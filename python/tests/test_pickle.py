@@ -12,12 +12,13 @@ import pickle
 import subprocess
 import sys
 import threading
-from http.server import BaseHTTPRequestHandler, HTTPServer
+from http.server import HTTPServer
 from pathlib import Path
 
 import pytest
 
 import obtea_rs
+from test_scripts import _FakeLLM as ScriptedLLM
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
@@ -97,28 +98,14 @@ def describe(x, depth: int = 0):
 # ---------------------------------------------------------------- samples of every class
 
 
-class _FakeLLM(BaseHTTPRequestHandler):
+class _FakeLLM(ScriptedLLM):
     """Answers `On_Coffee_Table1` to instructions saying 'coffee', nonsense otherwise."""
-
-    def do_GET(self):  # noqa: N802 - http.server API
-        self.reply({"data": [{"id": "fake"}]})
 
     def do_POST(self):  # noqa: N802 - http.server API
         body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
         asked = body["messages"][-1]["content"]
         answer = "On_Coffee_Table1" if "coffee" in asked.lower() else "Nonsense(("
         self.reply({"choices": [{"message": {"role": "assistant", "content": answer}}]})
-
-    def reply(self, body):
-        data = json.dumps(body).encode()
-        self.send_response(200)
-        self.send_header("Content-Type", "application/json")
-        self.send_header("Content-Length", str(len(data)))
-        self.end_headers()
-        self.wfile.write(data)
-
-    def log_message(self, *args):
-        pass
 
 
 def _raised(f) -> BaseException:

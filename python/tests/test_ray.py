@@ -6,7 +6,6 @@ OBTEA_LLM_URL is set (and must, with OBTEA_REQUIRE_LLM=1)."""
 from __future__ import annotations
 
 import os
-import signal
 import subprocess
 import sys
 import threading
@@ -20,7 +19,7 @@ ray = pytest.importorskip("ray")
 
 import obtea_rs  # noqa: E402
 from obtea_rs import ray as obtea_ray  # noqa: E402
-from parallel_tasks import DieOn, Echo  # noqa: E402
+from parallel_tasks import DieOn, Echo, kill_first_worker  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 EXAMPLES = HERE.parent / "examples"
@@ -54,13 +53,8 @@ def test_plan_goals_on_ray_matches_in_process(local_ray, cafe, rw):
 
 def test_a_killed_actor_loses_and_duplicates_nothing(local_ray):
     items = list(range(40))
-    seen, killed = [], None
     with obtea_ray.worker_pool({}, workers=2) as pool:
-        for r in pool.map(Echo(0.03), items, chunk_size=2):
-            seen.append(r)
-            if killed is None:
-                killed = r.value[1]
-                os.kill(killed, signal.SIGKILL)
+        seen, killed = kill_first_worker(pool.map(Echo(0.03), items, chunk_size=2))
     assert [r.index for r in seen] == items
     assert all(r.ok and r.value[0] == 2 * r.item for r in seen), [r.error for r in seen if not r.ok]
     assert any(r.attempts > 1 for r in seen)
