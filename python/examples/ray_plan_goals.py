@@ -115,7 +115,6 @@ def compare(pool, run, scenarios, items, results, rounds: int) -> str:
     """Costs of the in-process loop against the pool's; both timed in alternation."""
 
     def loop():
-        nonlocal loop_cpu
         cpu = time.thread_time()
         out = []
         for k, g in items:

@@ -22,14 +22,13 @@ are off: ``max_restarts=0``, ``max_task_retries=0``), so every item is reported 
 
 from __future__ import annotations
 
-from typing import Any
-
 try:
-    import ray
+    import ray  # noqa: F401 - only to fail early, with the install hint
 except ImportError as e:  # pragma: no cover - depends on the environment
     raise ImportError("obtea_rs.ray needs Ray: pip install 'obtea-rs[ray]' (or pip install ray)") from e
 
 from . import parallel
+from ._ray_pool import ACTOR_OPTIONS, RayPool  # noqa: F401 - part of this module's API
 from .parallel import (  # noqa: F401 - the records and tasks, re-exported
     InterpretRecord,
     InterpretTask,
@@ -37,96 +36,13 @@ from .parallel import (  # noqa: F401 - the records and tasks, re-exported
     ItemResult,
     PlanRecord,
     PlanTask,
-    Lost,
     WorkerPool,
-    WorkerState,
 )
 
-ACTOR_OPTIONS = {"num_cpus": 1, "max_restarts": 0, "max_task_retries": 0}
-"""Defaults of each worker actor (``actor_options`` overrides them)."""
-
-# Errors meaning "the worker (or the object holding its result) is gone", not "the item failed".
-_LOST = tuple(
-    getattr(ray.exceptions, n)
-    for n in ("RayActorError", "ActorDiedError", "ActorUnavailableError", "WorkerCrashedError", "ObjectLostError", "NodeDiedError")
-    if hasattr(ray.exceptions, n)
-)
-
-
-class _Worker:
-    """One actor: the scenarios, grounded once, and the tasks' per-worker states."""
-
-    def __init__(self, scenarios, index: int):
-        self._state = WorkerState(scenarios, index, f"ray-{index}")
-
-    def run(self, task, chunk):
-        return self._state.run_chunk(task, chunk)
-
-
-_RemoteWorker = ray.remote(_Worker)
-
-
-class RayPool:
-    """The :class:`obtea_rs.parallel.Pool` of Ray actors; at most two chunks queued per actor
-    by the driver's window, sent to the actor with the fewest in flight."""
-
-    name = "ray"
-    # An actor's death also fails the calls queued behind the one that killed it.
-    isolates_failures = False
-
-    def __init__(self, scenarios, workers: int | None = None, *, address: str | None = None, actor_options: dict | None = None):
-        if not ray.is_initialized():
-            ray.init(address=address, include_dashboard=False)
-        self.workers = workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
-        self._options = {**ACTOR_OPTIONS, **(actor_options or {})}
-        # Passed by value (small documents, inlined in the actor's creation task) rather than
-        # put in the object store, so a restarted actor can always re-read them.
-        self._scenarios = scenarios
-        self._actors = [self._spawn(i) for i in range(self.workers)]
-        self._in_flight = [0] * self.workers
-        self._where: dict[Any, tuple[int, Any]] = {}
-
-    def _spawn(self, i: int):
-        return _RemoteWorker.options(**self._options).remote(self._scenarios, i)
-
-    def submit(self, task, chunk):
-        i = min(range(self.workers), key=lambda k: self._in_flight[k])
-        actor = self._actors[i]
-        ref = actor.run.remote(task, chunk)
-        self._in_flight[i] += 1
-        self._where[ref] = (i, actor)
-        return ref
-
-    def wait(self, handles):
-        ready, _ = ray.wait(handles, num_returns=1)
-        out = []
-        for ref in ready:
-            i, actor = self._where.pop(ref)
-            self._in_flight[i] -= 1
-            try:
-                out.append((ref, ray.get(ref)))
-            except _LOST as e:
-                out.append((ref, Lost(f"ray actor {i} died: {type(e).__name__}")))
-                if actor is self._actors[i]:
-                    self._replace(i)
-            except ray.exceptions.RayTaskError as e:
-                out.append((ref, e.as_instanceof_cause() if hasattr(e, "as_instanceof_cause") else e))
-        return out
-
-    def _replace(self, i: int):
-        try:
-            ray.kill(self._actors[i], no_restart=True)
-        except Exception:  # already gone
-            pass
-        self._actors[i] = self._spawn(i)
-
-    def close(self):
-        for a in self._actors:
-            try:
-                ray.kill(a, no_restart=True)
-            except Exception:  # already gone
-                pass
-        self._actors = []
+__all__ = [
+    "ACTOR_OPTIONS", "InterpretRecord", "InterpretTask", "ItemError", "ItemResult", "PlanRecord", "PlanTask",
+    "RayPool", "WorkerPool", "interpret_instructions", "map_items", "plan_goals", "worker_pool",
+]
 
 
 def worker_pool(scenarios, **options) -> WorkerPool:

@@ -210,6 +210,12 @@ def samples():
     finally:
         server.shutdown()
     s["BenchmarkGoal"] = _benchmark_goals()
+    # An exception class without a sample from a real failure still gets a plain instance
+    # (exceptions pickle their message and attributes); any other class must have samples.
+    for name in stub_classes():
+        cls = getattr(obtea_rs, name)
+        if not s.get(name) and isinstance(cls, type) and issubclass(cls, BaseException):
+            s[name] = [cls(f"a {name}")]
     return s
 
 
