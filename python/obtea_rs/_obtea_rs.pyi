@@ -1,7 +1,9 @@
 """Type stubs of the Rust extension `obtea_rs._obtea_rs` (re-exported by `obtea_rs`).
 
 python/tests/test_stubs.py checks that every public name of the extension is declared here and
-listed in `obtea_rs.__all__`.
+listed in `obtea_rs.__all__`. Every class here that holds data pickles (scenarios as their
+source document, trees as their `obtea-tree` JSON document); python/tests/test_pickle.py needs a
+sample of each.
 """
 
 from collections.abc import Callable, Iterable, Iterator
