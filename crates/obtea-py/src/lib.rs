@@ -3,9 +3,11 @@
 
 mod errors;
 mod llm;
+mod pickle;
 mod planning;
 mod random;
 mod scenario;
+mod scenario_document;
 mod tree;
 
 use pyo3::prelude::*;
@@ -36,5 +38,6 @@ fn _obtea_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<random::PyRandomProblem>()?;
     m.add_function(wrap_pyfunction!(random::random_problems, m)?)?;
     m.add_function(wrap_pyfunction!(random::paper_settings, m)?)?;
+    m.add_function(wrap_pyfunction!(pickle::unpickle, m)?)?;
     Ok(())
 }
