@@ -13,7 +13,7 @@ mod render;
 mod sim;
 
 pub use node::{Node, NodeCounts};
-pub use render::{to_json, to_text, JsonNode};
+pub use render::to_text;
 pub use sim::{simulate, SimOutcome, SimulationResult, SymbolicWorld};
 
 use obtea_scenario::{ActionId, Literal};

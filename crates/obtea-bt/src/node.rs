@@ -1,3 +1,5 @@
+//! The behavior-tree node type (`Node`) and its structural figures (`NodeCounts`: size, depth).
+
 use obtea_scenario::{ActionId, Literal};
 
 /// A behavior-tree node. `cost` on composites is the cost-to-goal from a state where the node's

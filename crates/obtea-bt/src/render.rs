@@ -1,4 +1,5 @@
-//! Human-readable text and a simple JSON view of trees, with scenario names.
+//! Human-readable indented text of trees, with scenario names. (The JSON form of a tree is
+//! obtea-export's versioned `obtea-tree` document, the one JSON shape.)
 
 use crate::Node;
 use obtea_scenario::Scenario;
@@ -53,57 +54,5 @@ fn line(n: &Node, sc: &Scenario, first: &str, rest: &str, out: &mut String) {
             ("├─ ", "│  ")
         };
         line(c, sc, &format!("{rest}{f}"), &format!("{rest}{r}"), out);
-    }
-}
-
-/// A tree with names instead of ids, for JSON output.
-#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case")]
-pub enum JsonNode {
-    Condition {
-        literals: Vec<String>,
-    },
-    Action {
-        name: String,
-        cost: u64,
-    },
-    Sequence {
-        children: Vec<JsonNode>,
-        #[serde(skip_serializing_if = "Option::is_none", default)]
-        cost: Option<u64>,
-    },
-    Fallback {
-        children: Vec<JsonNode>,
-        #[serde(skip_serializing_if = "Option::is_none", default)]
-        cost: Option<u64>,
-    },
-    Inverter {
-        child: Box<JsonNode>,
-    },
-}
-
-pub fn to_json(n: &Node, sc: &Scenario) -> JsonNode {
-    match n {
-        Node::Condition(l) => JsonNode::Condition {
-            literals: l.iter().map(|&x| sc.literal_name(x)).collect(),
-        },
-        Node::Action(a) => {
-            let a = &sc.actions[*a as usize];
-            JsonNode::Action {
-                name: a.name.clone(),
-                cost: a.cost,
-            }
-        }
-        Node::Sequence { children, cost } => JsonNode::Sequence {
-            children: children.iter().map(|c| to_json(c, sc)).collect(),
-            cost: *cost,
-        },
-        Node::Fallback { children, cost } => JsonNode::Fallback {
-            children: children.iter().map(|c| to_json(c, sc)).collect(),
-            cost: *cost,
-        },
-        Node::Inverter(c) => JsonNode::Inverter {
-            child: Box::new(to_json(c, sc)),
-        },
     }
 }

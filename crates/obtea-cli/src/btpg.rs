@@ -361,7 +361,7 @@ pub fn run_plan_batch(
                     println!(
                         "{}",
                         json!({"line": e.line, "goal": g.formula.to_string(), "cost": r.cost, "expanded": r.expanded,
-                        "tree_nodes": r.tree.counts().nodes, "time_s": r.time.as_secs_f64(), "tree": obtea_bt::to_json(&r.tree, sc)})
+                        "tree_nodes": r.tree.counts().nodes, "time_s": r.time.as_secs_f64(), "tree": obtea_export::tree_node(&r.tree, sc)})
                     );
                 } else {
                     println!(

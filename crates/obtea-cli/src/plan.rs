@@ -3,7 +3,7 @@
 use crate::exit::{CliError, Code};
 use crate::CliResult;
 use clap::{Args, ValueEnum};
-use obtea_bt::{simulate, to_json, to_text, SimOutcome};
+use obtea_bt::{simulate, to_text, SimOutcome};
 use obtea_planner::{plan, Algorithm, PlannerConfig, SubgoalStatus};
 use obtea_scenario::{Goal, Scenario};
 use serde_json::json;
@@ -192,7 +192,7 @@ pub fn run_plan(a: PlanArgs) -> CliResult {
                 "scenario": sc.name, "goal": goal.formula.to_string(), "dnf": goal.dnf.terms.iter().map(|t| t.iter().map(|&l| sc.literal_name(l)).collect::<Vec<_>>()).collect::<Vec<_>>(),
                 "planner": a.planner.to_string(), "compaction_depth": a.compaction_depth,
                 "cost": result.cost, "subgoals": subgoals, "expanded": result.expanded, "explored": result.explored,
-                "time_s": result.time.as_secs_f64(), "tree_size": counts, "tree": to_json(&result.tree, &sc),
+                "time_s": result.time.as_secs_f64(), "tree_size": counts, "tree": obtea_export::tree_node(&result.tree, &sc),
             });
             if let Some(s) = &sim {
                 out["simulation"] = json!({"outcome": s.outcome, "actions": s.actions.iter().map(|&x| &sc.actions[x as usize].name).collect::<Vec<_>>(),

@@ -1,3 +1,6 @@
+//! Behavior-tree node IDs: ground names mangled into identifiers every export target accepts,
+//! unique over a scenario, with reserved BT.CPP names avoided.
+
 use obtea_scenario::{ActionId, AtomId, Literal, Scenario};
 use std::collections::HashMap;
 

@@ -86,7 +86,9 @@ pub struct TreeDocument {
     pub initial_state: Vec<String>,
 }
 
-fn node_to_json(n: &Node, sc: &Scenario) -> TreeNode {
+/// The `tree` part of the document alone: what `obtea plan --format json` and the Python
+/// binding's `BehaviorTree.to_json` embed. Action nodes carry their cost.
+pub fn tree_node(n: &Node, sc: &Scenario) -> TreeNode {
     match n {
         Node::Condition(l) => TreeNode::Condition {
             literals: l.iter().map(|&x| sc.literal_name(x)).collect(),
@@ -99,15 +101,15 @@ fn node_to_json(n: &Node, sc: &Scenario) -> TreeNode {
             }
         }
         Node::Sequence { children, cost } => TreeNode::Sequence {
-            children: children.iter().map(|c| node_to_json(c, sc)).collect(),
+            children: children.iter().map(|c| tree_node(c, sc)).collect(),
             cost: *cost,
         },
         Node::Fallback { children, cost } => TreeNode::Fallback {
-            children: children.iter().map(|c| node_to_json(c, sc)).collect(),
+            children: children.iter().map(|c| tree_node(c, sc)).collect(),
             cost: *cost,
         },
         Node::Inverter(c) => TreeNode::Inverter {
-            child: Box::new(node_to_json(c, sc)),
+            child: Box::new(tree_node(c, sc)),
         },
     }
 }
@@ -148,7 +150,7 @@ pub fn to_document(root: &Node, sc: &Scenario) -> TreeDocument {
         schema: SCHEMA.into(),
         version: VERSION,
         scenario: sc.name.clone(),
-        tree: node_to_json(root, sc),
+        tree: tree_node(root, sc),
         actions,
         conditions,
         initial_state: sc.state_names(&sc.initial_state),

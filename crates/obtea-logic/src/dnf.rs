@@ -1,3 +1,6 @@
+//! Disjunctive normal form of goal formulas: literals, the `Dnf` type and its invariants, and the
+//! bounded expansion (`to_dnf`) with contradiction, duplicate and absorption removal.
+
 use std::fmt::{self, Display, Formatter};
 
 use crate::formula::{Atom, Formula};

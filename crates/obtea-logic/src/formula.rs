@@ -1,3 +1,6 @@
+//! The goal-formula syntax tree (`Formula`, `Atom`, `Span`) as written, with evaluation,
+//! traversal and display.
+
 use std::fmt::{self, Display, Formatter, Write as _};
 
 /// Byte range into the source text.

@@ -473,7 +473,7 @@ impl PyBehaviorTree {
     /// The tree as JSON text, with scenario names (`{"type": "fallback", "children": [...]}`).
     #[pyo3(signature = (*, indent = None))]
     fn to_json(&self, indent: Option<usize>) -> PyResult<String> {
-        let j = bt::to_json(&self.root, &self.scenario);
+        let j = obtea_export::tree_node(&self.root, &self.scenario);
         let r = match indent {
             None => serde_json::to_string(&j),
             Some(n) => {
