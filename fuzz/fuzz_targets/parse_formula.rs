@@ -30,7 +30,7 @@ fn check(text: &str) {
                 assert_eq!(f.eval(&mut |_| v), d.eval(|_| v), "{text:?} vs {d}");
             }
         }
-        Err(DnfError::TooManyTerms { .. }) => {}
+        Err(DnfError::TooManyTerms { .. } | DnfError::TooManyLiterals { .. } | DnfError::DeadlineReached) => {}
     }
     let shown = f.to_string();
     let again = parse_formula(&shown)

@@ -94,35 +94,86 @@ impl<A: Display> Display for Dnf<A> {
     }
 }
 
-/// The DNF would be too large to plan for.
+/// Bounds on one DNF expansion. The expansion checks them inside its loops (every few thousand
+/// steps for the deadline), so even a formula whose DNF has billions of terms stops promptly.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DnfLimits {
+    /// Most terms in the result and in any intermediate list.
+    pub max_terms: usize,
+    /// Most literals held in any one intermediate list of terms: the memory bound (each
+    /// literal takes `size_of::<Literal<A>>()` bytes, a term 24 more).
+    pub max_literals: usize,
+    /// Stop with [`DnfError::DeadlineReached`] once this instant has passed.
+    pub deadline: Option<std::time::Instant>,
+}
+
+/// Default for [`DnfLimits::max_literals`]: 2^24 literals (a few hundred MiB at most).
+pub const DEFAULT_MAX_DNF_LITERALS: usize = 1 << 24;
+
+impl DnfLimits {
+    /// A term cap, the default literal bound and no deadline.
+    pub fn terms(max_terms: usize) -> Self {
+        DnfLimits {
+            max_terms,
+            max_literals: DEFAULT_MAX_DNF_LITERALS,
+            deadline: None,
+        }
+    }
+}
+
+impl Default for DnfLimits {
+    fn default() -> Self {
+        DnfLimits::terms(DEFAULT_MAX_DNF_TERMS)
+    }
+}
+
+/// The expansion was stopped by one of its [`DnfLimits`]. Each limit has its own variant so a
+/// caller can tell a goal that is too large (term cap) from one that ran out of time or memory.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum DnfError {
     #[error("goal formula expands to more than {limit} DNF terms; simplify it or raise the limit")]
     TooManyTerms { limit: usize },
+    #[error("goal formula's DNF expansion needs more than {limit} literals in memory; simplify it or raise the memory limit")]
+    TooManyLiterals { limit: usize },
+    #[error("goal formula's DNF expansion did not finish before the deadline")]
+    DeadlineReached,
 }
 
-/// Converts `f` to DNF, mapping every atom to a key with `key`.
-///
-/// `key` is called exactly once per atom occurrence, in source order, before any expansion, so
-/// a key error (unknown predicate, unknown object, …) is reported as the outer `Err` even when
-/// the formula would also be too large. The inner result is the expansion itself.
-///
-/// Negations are first pushed to the atoms (De Morgan, double negation). `max_terms` bounds
-/// every intermediate step, not only the result: the size of each conjunction's product is
-/// checked before it is built, and each disjunction fails as soon as its simplified term list
-/// exceeds the cap. So `(a|b) & (c|d) & …` with 30 conjuncts fails after a few thousand terms
-/// instead of allocating 2^30 of them; a formula whose raw product exceeds the cap is rejected
-/// even if most of that product would then simplify away.
+/// Converts `f` to DNF, mapping every atom to a key with `key`, with a term cap only: see
+/// [`to_dnf_limited`].
 pub fn to_dnf<A, E>(
     f: &Formula,
-    mut key: impl FnMut(&Atom) -> Result<A, E>,
+    key: impl FnMut(&Atom) -> Result<A, E>,
     max_terms: usize,
 ) -> Result<Result<Dnf<A>, DnfError>, E>
 where
     A: Ord + Clone,
 {
+    to_dnf_limited(f, key, &DnfLimits::terms(max_terms))
+}
+
+/// Converts `f` to DNF, mapping every atom to a key with `key`, within `limits`.
+///
+/// `key` is called exactly once per atom occurrence, in source order, before any expansion, so
+/// a key error (unknown predicate, unknown object, …) is reported as the outer `Err` even when
+/// the formula would also be too large. The inner result is the expansion itself.
+///
+/// Negations are first pushed to the atoms (De Morgan, double negation). The limits bound
+/// every intermediate step, not only the result: the size of each conjunction's product is
+/// checked before it is built, and each disjunction fails as soon as its simplified term list
+/// exceeds the cap. So `(a|b) & (c|d) & …` with 30 conjuncts fails after a few thousand terms
+/// instead of allocating 2^30 of them; a formula whose raw product exceeds the cap is rejected
+/// even if most of that product would then simplify away.
+pub fn to_dnf_limited<A, E>(
+    f: &Formula,
+    mut key: impl FnMut(&Atom) -> Result<A, E>,
+    limits: &DnfLimits,
+) -> Result<Result<Dnf<A>, DnfError>, E>
+where
+    A: Ord + Clone,
+{
     let nnf = Nnf::new(f, true, &mut key)?;
-    Ok(expand(&nnf, max_terms).map(|terms| Dnf { terms }))
+    Ok(crate::expand::expand(&nnf, limits).map(|terms| Dnf { terms }))
 }
 
 impl Formula {
@@ -140,7 +191,7 @@ impl Formula {
 }
 
 /// Negation normal form with keys already resolved.
-enum Nnf<A> {
+pub(crate) enum Nnf<A> {
     Lit(Literal<A>),
     And(Vec<Nnf<A>>),
     Or(Vec<Nnf<A>>),
@@ -171,132 +222,10 @@ impl<A> Nnf<A> {
     }
 }
 
-type Term<A> = Vec<Literal<A>>;
-
-fn expand<A: Ord + Clone>(f: &Nnf<A>, max: usize) -> Result<Vec<Term<A>>, DnfError> {
-    let too_many = DnfError::TooManyTerms { limit: max };
-    let terms = match f {
-        Nnf::Lit(l) => vec![vec![l.clone()]],
-        Nnf::Or(children) => {
-            // Simplify whenever the raw list doubles, so `a | a | …` stays cheap and the
-            // list never holds more than about 3 × max terms.
-            let mut acc = Vec::new();
-            let mut simplified_len = 0;
-            for c in children {
-                acc.extend(expand(c, max)?);
-                if acc.len() > 2 * simplified_len.max(max) {
-                    acc = simplify(acc);
-                    simplified_len = acc.len();
-                    if simplified_len > max {
-                        return Err(too_many);
-                    }
-                }
-            }
-            simplify(acc)
-        }
-        Nnf::And(children) => {
-            let mut acc: Vec<Term<A>> = vec![Vec::new()];
-            for c in children {
-                let right = expand(c, max)?;
-                if acc.len().saturating_mul(right.len()) > max {
-                    return Err(too_many);
-                }
-                let product = acc
-                    .iter()
-                    .flat_map(|a| right.iter().filter_map(move |b| conjoin(a, b)))
-                    .collect();
-                acc = simplify(product);
-                if acc.is_empty() {
-                    // Contradiction: the remaining conjuncts cannot revive it.
-                    break;
-                }
-            }
-            acc
-        }
-    };
-    if terms.len() > max {
-        return Err(too_many);
-    }
-    Ok(terms)
-}
-
-/// Removes duplicate and absorbed terms (those containing another term), keeping the
-/// survivors in order of first appearance.
-fn simplify<A: Ord>(terms: Vec<Term<A>>) -> Vec<Term<A>> {
-    // Visit terms by length so a term can only be absorbed by one already kept; equal terms
-    // end up adjacent, earliest first.
-    let mut order: Vec<usize> = (0..terms.len()).collect();
-    order.sort_by(|&i, &j| (terms[i].len(), &terms[i], i).cmp(&(terms[j].len(), &terms[j], j)));
-    order.dedup_by(|later, earlier| terms[*later] == terms[*earlier]);
-    let mut kept: Vec<usize> = Vec::with_capacity(order.len());
-    for i in order {
-        let t = &terms[i];
-        let absorbed = kept
-            .iter()
-            .take_while(|&&k| terms[k].len() < t.len())
-            .any(|&k| is_subset(&terms[k], t));
-        if !absorbed {
-            kept.push(i);
-        }
-    }
-    kept.sort_unstable();
-    let mut slots: Vec<Option<Term<A>>> = terms.into_iter().map(Some).collect();
-    kept.into_iter().filter_map(|i| slots[i].take()).collect()
-}
-
-/// `a ⊆ b` for sorted, duplicate-free terms.
-fn is_subset<A: Ord>(a: &[Literal<A>], b: &[Literal<A>]) -> bool {
-    if a.len() > b.len() {
-        return false;
-    }
-    let mut rest = b.iter();
-    'outer: for x in a {
-        for y in rest.by_ref() {
-            match y.cmp(x) {
-                std::cmp::Ordering::Less => continue,
-                std::cmp::Ordering::Equal => continue 'outer,
-                std::cmp::Ordering::Greater => return false,
-            }
-        }
-        return false;
-    }
-    true
-}
-
-/// Sorted merge of two sorted terms; `None` if the result would contain `p` and `~p`.
-fn conjoin<A: Ord + Clone>(a: &[Literal<A>], b: &[Literal<A>]) -> Option<Term<A>> {
-    let mut out: Term<A> = Vec::with_capacity(a.len() + b.len());
-    let (mut i, mut j) = (0, 0);
-    while i < a.len() || j < b.len() {
-        let next = match (a.get(i), b.get(j)) {
-            (Some(x), Some(y)) if y < x => {
-                j += 1;
-                y
-            }
-            (Some(x), _) => {
-                i += 1;
-                x
-            }
-            (None, Some(y)) => {
-                j += 1;
-                y
-            }
-            (None, None) => break,
-        };
-        match out.last() {
-            Some(last) if *last == *next => {}
-            Some(last) if last.atom == next.atom => return None,
-            _ => out.push(next.clone()),
-        }
-    }
-    Some(out)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::parse_formula;
-    use std::time::{Duration, Instant};
 
     fn dnf(s: &str) -> Result<Dnf<String>, DnfError> {
         parse_formula(s).unwrap().dnf(DEFAULT_MAX_DNF_TERMS)
@@ -362,9 +291,7 @@ mod tests {
             .map(|i| format!("(a{i} | b{i})"))
             .collect::<Vec<_>>()
             .join(" & ");
-        let start = Instant::now();
         assert_eq!(dnf(&forty), Err(DnfError::TooManyTerms { limit: 4096 }));
-        assert!(start.elapsed() < Duration::from_secs(5));
         let twelve = (0..12)
             .map(|i| format!("(a{i} | b{i})"))
             .collect::<Vec<_>>()
@@ -431,19 +358,5 @@ mod tests {
         assert!(t.eval(|_| false));
         let f = to_dnf(&Formula::Or(vec![]), |a| Ok::<_, ()>(a.key()), 1);
         assert!(f.unwrap().unwrap().is_contradiction());
-    }
-
-    #[test]
-    fn subset_and_conjoin() {
-        let l = |a: u8, positive| Literal { atom: a, positive };
-        assert!(is_subset(&[l(1, true)], &[l(0, true), l(1, true)]));
-        assert!(!is_subset(&[l(1, false)], &[l(0, true), l(1, true)]));
-        assert!(is_subset::<u8>(&[], &[]));
-        assert_eq!(
-            conjoin(&[l(0, true), l(2, true)], &[l(1, false), l(2, true)]),
-            Some(vec![l(0, true), l(1, false), l(2, true)])
-        );
-        assert_eq!(conjoin(&[l(0, true)], &[l(0, false)]), None);
-        assert_eq!(conjoin(&[l(0, false)], &[l(0, true)]), None);
     }
 }

@@ -3,7 +3,8 @@
 //! Goals arrive as text — hand-written in scenarios, copied from the BTPG / LLM-OBTEA datasets or
 //! produced by a language model — so the parser is strict about syntax but gives precise,
 //! column-based errors, and never panics on any input. The planner works on a DNF (one plan
-//! per alternative term), which [`to_dnf`] computes with a hard cap on the expansion size.
+//! per alternative term), which [`to_dnf`] / [`to_dnf_limited`] compute within a term cap, a literal (memory) bound and
+//! an optional deadline. Errors that quote user text go through [`excerpt`] / [`echo`].
 //!
 //! ```
 //! use obtea_logic::{parse_formula, to_dnf, DEFAULT_MAX_DNF_TERMS};
@@ -18,9 +19,15 @@
 //! ```
 
 mod dnf;
+mod echo;
+mod expand;
 mod formula;
 mod parse;
 
-pub use dnf::{to_dnf, Dnf, DnfError, Literal, DEFAULT_MAX_DNF_TERMS};
+pub use dnf::{
+    to_dnf, to_dnf_limited, Dnf, DnfError, DnfLimits, Literal, DEFAULT_MAX_DNF_LITERALS,
+    DEFAULT_MAX_DNF_TERMS,
+};
+pub use echo::{echo, excerpt, Excerpt, MAX_ECHO_CHARS};
 pub use formula::{Atom, Formula, Span};
 pub use parse::{parse_formula, ParseError, MAX_NESTING};

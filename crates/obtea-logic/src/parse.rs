@@ -7,10 +7,15 @@
 //! and     := unary ('&' unary)*
 //! unary   := ('~' | '!') unary | '(' formula ')' | literal
 //! literal := IDENT '(' WORD (',' WORD)* ')'      Pred(a, b)    arguments kept verbatim
+//!          | IDENT '(' ')'                       Busy()        0-ary, as in scenario files
 //!          | IDENT                               Pred_a_b      split on `_`; `Foo` is 0-ary
-//! IDENT   := ASCII letter, then ASCII letters, digits or `_`
-//! WORD    := one or more ASCII letters, digits or `_`
+//! IDENT   := ASCII letter, then ASCII letters, digits, `_` or `-`
+//! WORD    := an ASCII letter, digit or `_`, then ASCII letters, digits, `_` or `-`
 //! ```
+//!
+//! `-` inside a name (`Ice-Cream`, `Table-1`, PDDL's `pick-up`) is part of it, as in scenario
+//! files and PDDL; it is no operator (negation is `~` or `!`), so it never starts a token and
+//! `a -b` is still an error at the `-`. In the underscore form a segment may not start with `-`.
 
 use crate::formula::{Atom, Formula, Span};
 
@@ -104,7 +109,7 @@ impl Parser<'_> {
             '(' => Kind::LParen,
             ')' => Kind::RParen,
             ',' => Kind::Comma,
-            c if is_word_char(c) => {
+            c if is_word_start(c) => {
                 let len = self.src.as_bytes()[i..]
                     .iter()
                     .take_while(|&&b| is_word_char(b as char))
@@ -139,8 +144,8 @@ impl Parser<'_> {
     fn describe(&self, t: Tok) -> String {
         match t.kind {
             Kind::End => "end of input".to_owned(),
-            Kind::Other(c) => format!("`{}`", c.escape_debug()),
-            _ => format!("`{}`", self.text(t)),
+            Kind::Other(c) => format!("`{}`", crate::echo(&c.to_string())),
+            _ => format!("`{}`", crate::echo(self.text(t))),
         }
     }
 
@@ -245,6 +250,19 @@ impl Parser<'_> {
         let open = self.peek();
         if open.kind == Kind::LParen {
             self.bump(open);
+            let close = self.peek();
+            if close.kind == Kind::RParen {
+                // `Busy()`: a 0-ary literal written with parentheses.
+                self.bump(close);
+                return Ok(Atom {
+                    predicate: self.text(name).to_owned(),
+                    args: Vec::new(),
+                    span: Span {
+                        start: name.start,
+                        end: close.end,
+                    },
+                });
+            }
             let mut args = Vec::new();
             loop {
                 let arg = self.peek();
@@ -275,12 +293,13 @@ impl Parser<'_> {
         let mut segments = Vec::new();
         let mut seg_start = name.start;
         for seg in self.text(name).split('_') {
-            if seg.is_empty() {
-                // Only a segment after a `_` can be empty: names start with a letter.
-                let found = if seg_start < name.end {
-                    "`_`".to_owned()
-                } else {
-                    self.describe(self.lex(seg_start))
+            if seg.is_empty() || seg.starts_with('-') {
+                // Only a segment after a `_` can be empty or start with `-`: names start with
+                // a letter.
+                let found = match seg.chars().next() {
+                    Some(c) => format!("`{c}`"),
+                    None if seg_start < name.end => "`_`".to_owned(),
+                    None => self.describe(self.lex(seg_start)),
                 };
                 return Err(self.error(seg_start, "a name after `_`", found));
             }
@@ -299,8 +318,13 @@ impl Parser<'_> {
     }
 }
 
-fn is_word_char(c: char) -> bool {
+/// What may start a name or argument: not `-`, so `-` can never be read as an operator.
+fn is_word_start(c: char) -> bool {
     c.is_ascii_alphanumeric() || c == '_'
+}
+
+fn is_word_char(c: char) -> bool {
+    is_word_start(c) || c == '-'
 }
 
 #[cfg(test)]
@@ -347,6 +371,46 @@ mod tests {
     }
 
     #[test]
+    fn hyphenated_names_and_empty_parentheses() {
+        let atom = |s: &str| match parse_formula(s).unwrap() {
+            Formula::Atom(a) => (a.predicate, a.args, a.span),
+            f => panic!("{f:?}"),
+        };
+        let v = |x: &[&str]| x.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        let (p, args, _) = atom("On(Ice-Cream,Table-1)");
+        assert_eq!((p.as_str(), args), ("On", v(&["Ice-Cream", "Table-1"])));
+        assert_eq!(atom("at-robot(room-a)").0, "at-robot");
+        assert_eq!(atom("On_Ice-Cream_Table-1").1, v(&["Ice-Cream", "Table-1"]));
+        assert_eq!(
+            atom("Busy()"),
+            ("Busy".into(), vec![], Span { start: 0, end: 6 })
+        );
+        assert_eq!(atom(" Busy ( ) ").2, Span { start: 1, end: 9 });
+        let f = parse_formula("~Busy() & On(a-1,b) | !x-y").unwrap();
+        assert_eq!(f.to_string(), "~Busy & On(a-1,b) | ~x-y");
+        assert_eq!(
+            parse_formula(&f.to_string()).unwrap().to_string(),
+            f.to_string()
+        );
+        // `-` never starts a token, so it is no operator.
+        assert_eq!(err("a -b"), e(3, "`&`, `|` or end of input", "`-`"));
+        assert_eq!(err("-a"), e(1, EXPECT_OPERAND, "`-`"));
+        assert_eq!(err("On(-a)"), e(4, "an argument", "`-`"));
+        assert_eq!(err("On_-a"), e(4, "a name after `_`", "`-`"));
+        assert_eq!(err("On(,)"), e(4, "an argument", "`,`"));
+    }
+
+    #[test]
+    fn echoed_text_is_escaped_and_capped() {
+        let e1 = parse_formula("a & \u{1b}[2J").unwrap_err();
+        assert_eq!(e1.found, "`\\u{1b}`");
+        let long = format!("a b{}", "c".repeat(100_000));
+        let e2 = parse_formula(&long).unwrap_err();
+        assert!(e2.found.chars().count() < 300, "{}", e2.found.len());
+        assert!(e2.found.ends_with("…`"));
+    }
+
+    #[test]
     fn precedence_and_flattening() {
         let f = parse_formula("a | b & ~c | d").unwrap();
         let Formula::Or(v) = &f else { panic!() };
@@ -379,7 +443,6 @@ mod tests {
         assert_eq!(err("(a b)"), e(4, "`&`, `|` or `)`", "`b`"));
         assert_eq!(err("On(a b)"), e(6, "`,` or `)`", "`b`"));
         assert_eq!(err("On(a,"), e(6, "an argument", "end of input"));
-        assert_eq!(err("On()"), e(4, "an argument", "`)`"));
         assert_eq!(err("On(a,)"), e(6, "an argument", "`)`"));
         assert_eq!(err("3x"), e(1, operand, "`3x`"));
         assert_eq!(err("_x"), e(1, operand, "`_x`"));

@@ -1,0 +1,101 @@
+//! Echoing user text in messages safely: control characters (ESC, BEL, CR, …) become visible
+//! escapes such as `\u{1b}` so a goal, file name or model answer cannot drive the terminal, and
+//! long text is cut to a window around the point of interest, with `…` where it was cut.
+//! Every crate that quotes user input in an error uses [`excerpt`] (or [`echo`], its short form).
+
+/// Most characters of user text an error message quotes (before escaping).
+pub const MAX_ECHO_CHARS: usize = 200;
+
+/// A quoted piece of user text, ready to print.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Excerpt {
+    /// The window of text, control characters escaped, `…` at each end that was cut.
+    pub text: String,
+    /// 1-based character column in `text` of the focus column given to [`excerpt`], for
+    /// drawing a caret under it.
+    pub caret: usize,
+}
+
+/// At most `max_chars` characters of `text` around the 1-based character `column`, with control
+/// characters escaped (`\u{1b}`, `\t`, `\n`, …) and `…` marking a cut. Never panics: a column
+/// past the end points just after the last character.
+pub fn excerpt(text: &str, column: usize, max_chars: usize) -> Excerpt {
+    let chars: Vec<char> = text.chars().collect();
+    let focus = column.saturating_sub(1).min(chars.len());
+    let max_chars = max_chars.max(1);
+    let (start, end) = if chars.len() <= max_chars {
+        (0, chars.len())
+    } else {
+        // Keep a quarter of the window before the focus, the rest after it.
+        let before = max_chars / 4;
+        let start = focus.saturating_sub(before).min(chars.len() - max_chars);
+        (start, start + max_chars)
+    };
+    let mut out = String::new();
+    let mut caret = 1;
+    if start > 0 {
+        out.push('…');
+    }
+    for (i, &c) in chars[start..end].iter().enumerate() {
+        if start + i == focus {
+            caret = out.chars().count() + 1;
+        }
+        push_visible(&mut out, c);
+    }
+    if focus >= end {
+        caret = out.chars().count() + 1;
+    }
+    if end < chars.len() {
+        out.push('…');
+    }
+    Excerpt { text: out, caret }
+}
+
+/// `text` as it may appear in a message: [`excerpt`] from its start, [`MAX_ECHO_CHARS`] long.
+pub fn echo(text: &str) -> String {
+    excerpt(text, 1, MAX_ECHO_CHARS).text
+}
+
+fn push_visible(out: &mut String, c: char) {
+    if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}' | '\u{202a}'..='\u{202e}') {
+        // `escape_debug` gives `\t`, `\n`, `\r`, `\0` or `\u{…}` for these.
+        out.extend(c.escape_debug());
+    } else {
+        out.push(c);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn control_characters_are_escaped() {
+        assert_eq!(echo("a\u{1b}[31mb\u{7}"), "a\\u{1b}[31mb\\u{7}");
+        assert_eq!(echo("x\ty\r\n"), "x\\ty\\r\\n");
+        assert_eq!(echo("Café 🦀"), "Café 🦀");
+        assert_eq!(echo("\u{202e}evil"), "\\u{202e}evil");
+    }
+
+    #[test]
+    fn long_text_is_cut_around_the_column() {
+        let long = "x".repeat(1000) + "HERE" + &"y".repeat(1000);
+        let e = excerpt(&long, 1001, 40);
+        assert!(
+            e.text.starts_with('…') && e.text.ends_with('…'),
+            "{}",
+            e.text
+        );
+        assert_eq!(e.text.chars().count(), 42);
+        let at: String = e.text.chars().skip(e.caret - 1).take(4).collect();
+        assert_eq!(at, "HERE");
+        let short = excerpt("a & b", 3, 40);
+        assert_eq!((short.text.as_str(), short.caret), ("a & b", 3));
+        // The caret counts escapes as what they print.
+        let esc = excerpt("\u{1b}x", 2, 40);
+        assert_eq!(esc.caret, 7);
+        assert_eq!(excerpt("ab", 99, 40).caret, 3);
+        assert_eq!(echo(&"z".repeat(5000)).chars().count(), MAX_ECHO_CHARS + 1);
+        assert_eq!(excerpt("", 1, 0).text, "");
+    }
+}
