@@ -45,9 +45,15 @@ impl fmt::Display for CliError {
 }
 
 impl From<obtea_scenario::ScenarioError> for CliError {
-    /// An unreadable file and an invalid one are both invalid input.
+    /// An unreadable file and an invalid one are both invalid input; a file over the size cap
+    /// or a grounding limit is a limit.
     fn from(e: obtea_scenario::ScenarioError) -> Self {
-        CliError::new(Code::InvalidInput, e.to_string())
+        let code = if e.is_limit() {
+            Code::LimitReached
+        } else {
+            Code::InvalidInput
+        };
+        CliError::new(code, e.to_string())
     }
 }
 

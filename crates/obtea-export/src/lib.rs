@@ -33,8 +33,8 @@ pub use btcpp::to_btcpp_xml;
 pub use dot::{render_svg, to_dot};
 pub use ids::{bt_ident, NodeIds};
 pub use json::{
-    from_json, to_document, to_json_string, tree_node, ActionDef, ImportError, TreeDocument, TreeNode, SCHEMA,
-    VERSION,
+    from_json, to_document, to_json_string, tree_node, ActionDef, ImportError, TreeDocument,
+    TreeNode, SCHEMA, VERSION,
 };
 pub use pytrees::to_py_trees_module;
 

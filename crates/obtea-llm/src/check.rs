@@ -58,6 +58,7 @@ pub fn answer_errors(sc: &Scenario, cleaned: &str, e: &GoalError) -> Vec<AnswerE
             suggestion: None,
         }],
         GoalError::TooManyTerms(m) => vec![AnswerError { kind: "too_large".into(), message: m.clone(), suggestion: None }],
+        GoalError::LimitReached(l) => vec![AnswerError { kind: "too_large".into(), message: l.to_string(), suggestion: None }],
     }
 }
 
@@ -183,7 +184,10 @@ impl Blacklists {
             }
         }
         match e {
-            GoalError::Syntax(_) | GoalError::Contradiction | GoalError::TooManyTerms(_) => {
+            GoalError::Syntax(_)
+            | GoalError::Contradiction
+            | GoalError::TooManyTerms(_)
+            | GoalError::LimitReached(_) => {
                 let shown = if cleaned.trim().is_empty() {
                     "(empty answer)".to_string()
                 } else {

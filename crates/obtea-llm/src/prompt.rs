@@ -248,7 +248,8 @@ fn example_atom(sc: &Scenario, syntax: Syntax) -> String {
 
 /// Reads demonstrations in the dataset format (`Instruction: …` / `Goal: …` blocks).
 pub fn parse_examples(text: &str) -> Result<Vec<Example>, String> {
-    let pairs = obtea_scenario::datasets::parse_instruction_pairs(text)?;
+    let pairs =
+        obtea_scenario::datasets::parse_instruction_pairs(text).map_err(|e| e.to_string())?;
     Ok(pairs
         .into_iter()
         .map(|p| Example {

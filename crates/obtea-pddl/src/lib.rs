@@ -808,7 +808,7 @@ pub fn to_scenario(d: &Domain, pr: &Problem) -> Result<Imported, PddlError> {
     let _ = n_ground;
     b.initial(&init_names);
     let goal = goal_formula(&pr.goal, &pr.file, &check_atom)?;
-    let scenario = b.finish().map_err(|e| ferr(e.join("\n")))?;
+    let scenario = b.finish().map_err(|e| ferr(e.to_string()))?;
     Ok(Imported { scenario, goal })
 }
 

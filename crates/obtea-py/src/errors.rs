@@ -171,8 +171,8 @@ pub fn scenario_error(py: Python<'_>, e: RsScenarioError) -> PyErr {
         })
         .collect();
     let path = match &e {
-        RsScenarioError::Io { path, .. } => Some(path.clone()),
-        RsScenarioError::Invalid { .. } => None,
+        RsScenarioError::Read(r) => Some(r.path().to_string()),
+        RsScenarioError::Invalid { .. } | RsScenarioError::Limit { .. } => None,
     };
     let err = ScenarioError::new_err(e.to_string());
     let build = || -> PyResult<Vec<(&'static str, Bound<'_, PyAny>)>> {
@@ -188,8 +188,8 @@ pub fn scenario_error(py: Python<'_>, e: RsScenarioError) -> PyErr {
 }
 
 /// `ScenarioBuilder` errors: one message per problem, no file.
-pub fn builder_error(messages: Vec<String>) -> PyErr {
-    ScenarioError::new_err(messages.join("\n"))
+pub fn builder_error(e: obtea_scenario::BuildError) -> PyErr {
+    ScenarioError::new_err(e.to_string())
 }
 
 pub fn goal_error(py: Python<'_>, text: &str, e: &RsGoalError) -> PyErr {
@@ -226,7 +226,9 @@ pub fn goal_error(py: Python<'_>, text: &str, e: &RsGoalError) -> PyErr {
     let err = match e {
         RsGoalError::Syntax(_) => GoalSyntaxError::new_err(msg),
         RsGoalError::Semantic(_) => GoalSemanticError::new_err(msg),
-        RsGoalError::Contradiction | RsGoalError::TooManyTerms(_) => GoalError::new_err(msg),
+        RsGoalError::Contradiction | RsGoalError::TooManyTerms(_) | RsGoalError::LimitReached(_) => {
+            GoalError::new_err(msg)
+        }
     };
     let build = || -> PyResult<Vec<(&'static str, Bound<'_, PyAny>)>> {
         Ok(vec![

@@ -332,7 +332,7 @@ pub fn generate(setting: &RandomSetting, seed: u64) -> RandomProblem {
     b.initial(&start_atoms);
     let scenario = b
         .finish()
-        .unwrap_or_else(|e| panic!("generated scenario is invalid: {}", e.join("; ")));
+        .unwrap_or_else(|e| panic!("generated scenario is invalid: {e}"));
     let goal_atoms: Vec<usize> = goal_state
         .ones()
         .map(|p| scenario.atom_by_name(atom(p, object)).expect("grounded") as usize)

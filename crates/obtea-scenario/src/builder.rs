@@ -1,10 +1,55 @@
 //! Building a scenario in code (random problems, PDDL import, bindings) with the same checks
-//! and the same grounded result as a TOML file.
+//! and the same grounded result as a TOML file; problems come back as a structured
+//! [`BuildError`].
 
-use crate::build::atom_name;
+use crate::ground::{
+    count_given_action, ground_all_atoms, Budget, GroundingLimit, GroundingLimits,
+};
 use crate::model::*;
+use crate::{GoalError, MAX_ACTION_COST};
 use fixedbitset::FixedBitSet;
+use obtea_logic::echo;
 use std::collections::HashMap;
+
+/// One problem `ScenarioBuilder::finish` found. Names are echoed safely in messages.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum BuildIssue {
+    #[error("type `{}` declared twice", echo(.0))]
+    DuplicateType(String),
+    #[error("predicate `{}` declared twice", echo(.0))]
+    DuplicatePredicate(String),
+    #[error("predicate `{}`: unknown type `{}`", echo(.predicate), echo(.ty))]
+    UnknownType { predicate: String, ty: String },
+    #[error("alias `{}`: unknown object `{}`", echo(.alias), echo(.object))]
+    UnknownAliasTarget { alias: String, object: String },
+    /// `context` is `action `NAME`` or `initial state`.
+    #[error("{}: unknown atom `{}`", echo(.context), echo(.atom))]
+    UnknownAtom { context: String, atom: String },
+    /// A `~` where only atoms are allowed (effects, initial state).
+    #[error("{}: `~{}`: effects and the initial state list atoms, not negations", echo(.context), echo(.atom))]
+    NegatedAtom { context: String, atom: String },
+    #[error("action `{}`: contradictory preconditions", echo(.action))]
+    ContradictoryPreconditions { action: String },
+    #[error("action `{}`: defined twice", echo(.action))]
+    DuplicateAction { action: String },
+    #[error("action `{}`: cost {cost} is larger than the maximum action cost {MAX_ACTION_COST} (2^40)", echo(.action))]
+    CostTooLarge { action: String, cost: u64 },
+    #[error("default goal: {0}")]
+    DefaultGoal(GoalError),
+    /// Grounding stopped; no other issue is looked for after it.
+    #[error("{0}")]
+    Limit(GroundingLimit),
+}
+
+/// Every problem `ScenarioBuilder::finish` found, one per line in the message.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{}", .issues.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n"))]
+pub struct BuildError {
+    pub issues: Vec<BuildIssue>,
+}
+
+/// A ground action as given: name, preconditions, adds, deletes (atom names), cost.
+type ActionSpec = (String, Vec<String>, Vec<String>, Vec<String>, u64);
 
 /// Collects types, predicates and ground actions; `finish` grounds atoms and resolves names.
 ///
@@ -18,9 +63,6 @@ use std::collections::HashMap;
 /// assert_eq!(sc.actions.len(), 1);
 /// assert!(sc.parse_goal("On(L1)").is_ok());
 /// ```
-/// A ground action as given: name, preconditions, adds, deletes (atom names), cost.
-type ActionSpec = (String, Vec<String>, Vec<String>, Vec<String>, u64);
-
 #[derive(Default)]
 pub struct ScenarioBuilder {
     name: String,
@@ -31,6 +73,7 @@ pub struct ScenarioBuilder {
     initial: Vec<String>,
     default_goal: Option<String>,
     aliases: Vec<(String, String)>,
+    limits: GroundingLimits,
 }
 
 impl ScenarioBuilder {
@@ -81,14 +124,20 @@ impl ScenarioBuilder {
         self.aliases.push((alias.into(), object.into()));
         self
     }
+    /// Bounds on the atoms and ground actions `finish` makes (default: `GroundingLimits::default()`).
+    pub fn limits(&mut self, limits: GroundingLimits) -> &mut Self {
+        self.limits = limits;
+        self
+    }
 
-    /// Grounds and checks; every problem is reported (one message per line).
-    pub fn finish(self) -> Result<Scenario, Vec<String>> {
-        let mut errs = Vec::new();
+    /// Grounds and checks; every problem is reported, except that a grounding limit stops the
+    /// build at once.
+    pub fn finish(self) -> Result<Scenario, BuildError> {
+        let mut errs: Vec<BuildIssue> = Vec::new();
         let mut sc = Scenario::empty(&self.name, &self.description, "");
         for (t, objs) in &self.types {
             if sc.index.types.contains_key(t) {
-                errs.push(format!("type `{t}` declared twice"));
+                errs.push(BuildIssue::DuplicateType(t.clone()));
                 continue;
             }
             let tid = sc.types.len() as TypeId;
@@ -113,11 +162,13 @@ impl ScenarioBuilder {
             });
         }
         for (p, params) in &self.predicates {
-            let tys: Result<Vec<TypeId>, String> = params
+            let tys: Result<Vec<TypeId>, BuildIssue> = params
                 .iter()
                 .map(|t| {
-                    sc.type_id(t)
-                        .ok_or_else(|| format!("predicate `{p}`: unknown type `{t}`"))
+                    sc.type_id(t).ok_or_else(|| BuildIssue::UnknownType {
+                        predicate: p.clone(),
+                        ty: t.clone(),
+                    })
                 })
                 .collect();
             match tys {
@@ -130,41 +181,67 @@ impl ScenarioBuilder {
                         params: tys,
                     });
                 }
-                Ok(_) => errs.push(format!("predicate `{p}` declared twice")),
+                Ok(_) => errs.push(BuildIssue::DuplicatePredicate(p.clone())),
                 Err(e) => errs.push(e),
             }
         }
-        ground_all_atoms(&mut sc);
+        let stop = |limit| BuildError {
+            issues: vec![BuildIssue::Limit(limit)],
+        };
+        ground_all_atoms(&mut sc, &self.limits).map_err(|(_, limit)| stop(limit))?;
         for (alias, obj) in &self.aliases {
             match sc.index.objects.get(obj) {
                 Some(&o) => sc.aliases.push((alias.clone(), o)),
-                None => errs.push(format!("alias `{alias}`: unknown object `{obj}`")),
+                None => errs.push(BuildIssue::UnknownAliasTarget {
+                    alias: alias.clone(),
+                    object: obj.clone(),
+                }),
             }
         }
         let n = sc.n_atoms();
+        // A literal's polarity and atom; `~` only where `negation_allowed` (preconditions).
         let resolve = |sc: &Scenario,
                        name: &str,
-                       errs: &mut Vec<String>,
-                       what: &str|
+                       errs: &mut Vec<BuildIssue>,
+                       context: &str,
+                       negation_allowed: bool|
          -> Option<(bool, usize)> {
             let (positive, atom) = match name.trim().strip_prefix('~') {
                 Some(rest) => (false, rest.trim()),
                 None => (true, name.trim()),
             };
+            if !positive && !negation_allowed {
+                errs.push(BuildIssue::NegatedAtom {
+                    context: context.to_string(),
+                    atom: atom.to_string(),
+                });
+                return None;
+            }
             match sc.atom_by_name(atom) {
                 Some(a) => Some((positive, a as usize)),
                 None => {
-                    errs.push(format!("{what}: unknown atom `{atom}`"));
+                    errs.push(BuildIssue::UnknownAtom {
+                        context: context.to_string(),
+                        atom: atom.to_string(),
+                    });
                     None
                 }
             }
         };
+        let mut budget = Budget::new(self.limits);
         let mut schema_of: HashMap<String, usize> = HashMap::new();
         for (name, pre, add, del, cost) in &self.actions {
+            count_given_action(&mut budget, n).map_err(stop)?;
             let what = format!("action `{name}`");
+            if *cost > MAX_ACTION_COST {
+                errs.push(BuildIssue::CostTooLarge {
+                    action: name.clone(),
+                    cost: *cost,
+                });
+            }
             let mut p = Condition::empty(n);
             for l in pre {
-                if let Some((pos, a)) = resolve(&sc, l, &mut errs, &what) {
+                if let Some((pos, a)) = resolve(&sc, l, &mut errs, &what, true) {
                     if pos {
                         p.pos.insert(a)
                     } else {
@@ -174,22 +251,26 @@ impl ScenarioBuilder {
             }
             let mut a_set = FixedBitSet::with_capacity(n);
             for l in add {
-                if let Some((true, a)) = resolve(&sc, l, &mut errs, &what) {
+                if let Some((_, a)) = resolve(&sc, l, &mut errs, &what, false) {
                     a_set.insert(a);
                 }
             }
             let mut d_set = FixedBitSet::with_capacity(n);
             for l in del {
-                if let Some((true, a)) = resolve(&sc, l, &mut errs, &what) {
+                if let Some((_, a)) = resolve(&sc, l, &mut errs, &what, false) {
                     d_set.insert(a);
                 }
             }
             d_set.difference_with(&a_set);
             if p.is_contradictory() {
-                errs.push(format!("{what}: contradictory preconditions"));
+                errs.push(BuildIssue::ContradictoryPreconditions {
+                    action: name.clone(),
+                });
             }
             if sc.index.actions.contains_key(name) {
-                errs.push(format!("{what}: defined twice"));
+                errs.push(BuildIssue::DuplicateAction {
+                    action: name.clone(),
+                });
                 continue;
             }
             let pred = name.split('(').next().unwrap_or(name).to_string();
@@ -217,47 +298,21 @@ impl ScenarioBuilder {
         sc.finish_index();
         let mut init = FixedBitSet::with_capacity(n);
         for a in &self.initial {
-            if let Some((_, id)) = resolve(&sc, a, &mut errs, "initial state") {
+            if let Some((_, id)) = resolve(&sc, a, &mut errs, "initial state", false) {
                 init.insert(id);
             }
         }
         sc.initial_state = State(init);
         if let Some(g) = &self.default_goal {
             if let Err(e) = sc.parse_goal(g) {
-                errs.push(format!("default goal: {e}"));
+                errs.push(BuildIssue::DefaultGoal(e));
             }
             sc.default_goal = Some(g.clone());
         }
         if errs.is_empty() {
             Ok(sc)
         } else {
-            Err(errs)
+            Err(BuildError { issues: errs })
         }
-    }
-}
-
-/// Every type-correct grounding of every predicate, in predicate order then odometer order.
-pub(crate) fn ground_all_atoms(sc: &mut Scenario) {
-    for (pid, pred) in sc.predicates.iter().enumerate() {
-        let domains: Vec<&[ObjectId]> = pred
-            .params
-            .iter()
-            .map(|&t| sc.types[t as usize].objects.as_slice())
-            .collect();
-        crate::build::for_each_tuple(&domains, |args| {
-            let id = sc.atoms.len() as AtomId;
-            let name = atom_name(
-                &pred.name,
-                args.iter().map(|&o| sc.objects[o as usize].name.as_str()),
-            );
-            sc.atoms.push(AtomInfo {
-                predicate: pid as PredicateId,
-                args: args.to_vec(),
-                name,
-            });
-            sc.index
-                .atoms
-                .insert((pid as PredicateId, args.to_vec()), id);
-        });
     }
 }

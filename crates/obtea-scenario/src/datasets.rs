@@ -3,6 +3,28 @@
 
 use std::path::PathBuf;
 
+/// What is wrong in a dataset file, and on which line (1-based).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum DatasetError {
+    #[error("line {line}: `Optimal Actions` without `Goals`")]
+    ActionsWithoutGoal { line: usize },
+    #[error("line {line}: this `Goals` entry has no `Optimal Actions`")]
+    GoalWithoutActions { line: usize },
+    #[error("line {line}: `Goal` without `Instruction`")]
+    GoalWithoutInstruction { line: usize },
+}
+
+impl DatasetError {
+    /// The 1-based line the error is about.
+    pub fn line(&self) -> usize {
+        match self {
+            DatasetError::ActionsWithoutGoal { line }
+            | DatasetError::GoalWithoutActions { line }
+            | DatasetError::GoalWithoutInstruction { line } => *line,
+        }
+    }
+}
+
 /// One BTPG benchmark item: a goal and an optimal action sequence that reaches it.
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
 pub struct BenchmarkGoal {
@@ -16,7 +38,7 @@ pub struct BenchmarkGoal {
 }
 
 /// Parses a `*_processed_data.txt` file of BTPG. Errors name the line.
-pub fn parse_btpg_goals(text: &str) -> Result<Vec<BenchmarkGoal>, String> {
+pub fn parse_btpg_goals(text: &str) -> Result<Vec<BenchmarkGoal>, DatasetError> {
     let mut out = Vec::new();
     let mut id = None;
     let mut pending: Option<(String, usize)> = None;
@@ -25,11 +47,14 @@ pub fn parse_btpg_goals(text: &str) -> Result<Vec<BenchmarkGoal>, String> {
         if let Ok(n) = line.parse::<usize>() {
             id = Some(n);
         } else if let Some(g) = line.strip_prefix("Goals:") {
+            if let Some((_, line)) = pending {
+                return Err(DatasetError::GoalWithoutActions { line });
+            }
             pending = Some((g.trim().to_string(), i + 1));
         } else if let Some(a) = line.strip_prefix("Optimal Actions:") {
             let (goal, gl) = pending
                 .take()
-                .ok_or_else(|| format!("line {}: `Optimal Actions` without `Goals`", i + 1))?;
+                .ok_or(DatasetError::ActionsWithoutGoal { line: i + 1 })?;
             let actions = a
                 .split(',')
                 .map(str::trim)
@@ -44,8 +69,8 @@ pub fn parse_btpg_goals(text: &str) -> Result<Vec<BenchmarkGoal>, String> {
             });
         }
     }
-    if pending.is_some() {
-        return Err("last `Goals` entry has no `Optimal Actions`".into());
+    if let Some((_, line)) = pending {
+        return Err(DatasetError::GoalWithoutActions { line });
     }
     Ok(out)
 }
@@ -59,7 +84,7 @@ pub struct InstructionPair {
 }
 
 /// Parses blocks of `Instruction: …` / `Goal: …` separated by blank lines.
-pub fn parse_instruction_pairs(text: &str) -> Result<Vec<InstructionPair>, String> {
+pub fn parse_instruction_pairs(text: &str) -> Result<Vec<InstructionPair>, DatasetError> {
     let mut out = Vec::new();
     let mut instr: Option<(String, usize)> = None;
     for (i, line) in text.lines().enumerate() {
@@ -69,7 +94,7 @@ pub fn parse_instruction_pairs(text: &str) -> Result<Vec<InstructionPair>, Strin
         } else if let Some(g) = line.strip_prefix("Goal:") {
             let (instruction, l) = instr
                 .take()
-                .ok_or_else(|| format!("line {}: `Goal` without `Instruction`", i + 1))?;
+                .ok_or(DatasetError::GoalWithoutInstruction { line: i + 1 })?;
             out.push(InstructionPair {
                 instruction,
                 goal: g.trim().to_string(),
@@ -85,5 +110,27 @@ pub fn default_dir() -> PathBuf {
     match std::env::var_os("OBTEA_DATASETS") {
         Some(d) => PathBuf::from(d),
         None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/datasets"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_name_their_line() {
+        let e = parse_btpg_goals("1\nGoals: A\nOptimal Actions: X\n\nOptimal Actions: Y\n");
+        assert_eq!(e, Err(DatasetError::ActionsWithoutGoal { line: 5 }));
+        let e = parse_btpg_goals("1\nGoals: A\n2\nGoals: B\nOptimal Actions: X\n");
+        assert_eq!(e, Err(DatasetError::GoalWithoutActions { line: 2 }));
+        let e = parse_btpg_goals("Goals: A\nOptimal Actions: X\nGoals: B\n").unwrap_err();
+        assert_eq!((e.line(), e.to_string().starts_with("line 3:")), (3, true));
+        let e = parse_instruction_pairs("Instruction: a\nGoal: A\n\nGoal: B\n");
+        assert_eq!(e, Err(DatasetError::GoalWithoutInstruction { line: 4 }));
+        let ok = parse_btpg_goals("7\nGoals: A\nOptimal Actions: X, Y\n").unwrap();
+        assert_eq!(
+            (ok[0].id, ok[0].line, ok[0].optimal_actions.len()),
+            (7, 2, 2)
+        );
     }
 }

@@ -2,9 +2,11 @@
 //! predicate and objects, arity, argument types), then DNF over atom ids. This is the checker the
 //! LLM loop uses, so every issue names what is wrong and the closest valid name.
 
-use crate::build::closest;
 use crate::model::*;
-use obtea_logic::{Atom, Dnf, Formula, ParseError};
+use crate::suggest::closest;
+use obtea_logic::{
+    echo, excerpt, Atom, Dnf, DnfError, DnfLimits, Formula, ParseError, MAX_ECHO_CHARS,
+};
 
 /// What is wrong with one atom of a goal.
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
@@ -48,8 +50,13 @@ pub enum GoalError {
     Semantic(Vec<GoalIssue>),
     #[error("the goal is contradictory: every disjunct requires some p and ~p")]
     Contradiction,
+    /// The DNF has more terms than the term cap (the goal is too large to plan for).
     #[error("{0}")]
     TooManyTerms(String),
+    /// The DNF expansion ran out of time or memory ([`DnfError::DeadlineReached`],
+    /// [`DnfError::TooManyLiterals`]): a resource limit, not a defect of the goal.
+    #[error("{0}")]
+    LimitReached(DnfError),
 }
 
 /// Where a goal error points in the goal text, and what it says there.
@@ -63,6 +70,11 @@ pub struct Located {
 }
 
 impl GoalError {
+    /// True when a resource limit (deadline, memory) stopped the DNF expansion.
+    pub fn is_limit(&self) -> bool {
+        matches!(self, GoalError::LimitReached(_))
+    }
+
     /// Every problem with its position; a contradictory or too large goal points at column 1.
     pub fn located(&self) -> Vec<Located> {
         match self {
@@ -89,8 +101,11 @@ impl GoalError {
 
     /// The report the CLI prints and the Python module raises: a headline naming `source`,
     /// then each syntax or semantic problem as `source:1:COL: message` over the goal text
-    /// with a caret under the column.
+    /// with a caret under the column. The goal text is quoted as an [`excerpt`] around the
+    /// column (control characters escaped, at most [`MAX_ECHO_CHARS`] characters), so a
+    /// hostile or huge goal cannot drive the terminal or flood the output.
     pub fn report(&self, source: &str, text: &str) -> String {
+        let source = echo(source);
         let mut m = match self {
             GoalError::Syntax(_) => format!("invalid goal formula ({source})"),
             GoalError::Semantic(_) => {
@@ -99,10 +114,11 @@ impl GoalError {
             other => return format!("unusable goal ({source}): {other}"),
         };
         for l in self.located() {
-            let pad = " ".repeat(l.column.saturating_sub(1));
+            let quoted = excerpt(text, l.column, MAX_ECHO_CHARS);
+            let pad = " ".repeat(quoted.caret.saturating_sub(1));
             m.push_str(&format!(
-                "\n  {source}:1:{}: {}\n    {text}\n    {pad}^",
-                l.column, l.message
+                "\n  {source}:1:{}: {}\n    {}\n    {pad}^",
+                l.column, l.message, quoted.text
             ));
         }
         m
@@ -130,28 +146,49 @@ impl Goal {
 }
 
 impl Scenario {
-    /// Parses and checks a goal with the default DNF term cap.
+    /// Parses and checks a goal within the default [`DnfLimits`].
     pub fn parse_goal(&self, text: &str) -> Result<Goal, GoalError> {
-        self.parse_goal_with_cap(text, obtea_logic::DEFAULT_MAX_DNF_TERMS)
+        self.parse_goal_with_limits(text, &DnfLimits::default())
     }
 
+    /// Parses and checks a goal with a DNF term cap (default literal bound, no deadline).
     pub fn parse_goal_with_cap(&self, text: &str, max_terms: usize) -> Result<Goal, GoalError> {
-        let formula = obtea_logic::parse_formula(text).map_err(GoalError::Syntax)?;
-        self.goal_from_formula(text, formula, max_terms)
+        self.parse_goal_with_limits(text, &DnfLimits::terms(max_terms))
     }
 
+    /// Parses and checks a goal, expanding its DNF within `limits`.
+    pub fn parse_goal_with_limits(
+        &self,
+        text: &str,
+        limits: &DnfLimits,
+    ) -> Result<Goal, GoalError> {
+        let formula = obtea_logic::parse_formula(text).map_err(GoalError::Syntax)?;
+        self.goal_from_formula_with_limits(text, formula, limits)
+    }
+
+    /// Checks an already parsed goal (e.g. a PDDL goal) with a DNF term cap.
     pub fn goal_from_formula(
         &self,
         text: &str,
         formula: Formula,
         max_terms: usize,
     ) -> Result<Goal, GoalError> {
+        self.goal_from_formula_with_limits(text, formula, &DnfLimits::terms(max_terms))
+    }
+
+    /// Checks an already parsed goal, expanding its DNF within `limits`.
+    pub fn goal_from_formula_with_limits(
+        &self,
+        text: &str,
+        formula: Formula,
+        limits: &DnfLimits,
+    ) -> Result<Goal, GoalError> {
         let issues = self.check_formula(text, &formula);
         if !issues.is_empty() {
             return Err(GoalError::Semantic(issues));
         }
         let formula = formula.map_atoms(&mut |a| self.resolve_aliases(a));
-        let dnf = to_atom_dnf(self, &formula, max_terms)?;
+        let dnf = to_atom_dnf(self, &formula, limits)?;
         if dnf.is_contradiction() {
             return Err(GoalError::Contradiction);
         }
@@ -188,6 +225,8 @@ impl Scenario {
                     Some(s) => format!("{message} (did you mean `{s}`?)"),
                     None => message,
                 };
+                // Names in a formula built in code (PDDL import) may hold anything.
+                let message = excerpt(&message, 1, 2 * MAX_ECHO_CHARS).text;
                 let column = text.get(..offset).map_or(1, |p| p.chars().count() + 1);
                 issues.push(GoalIssue {
                     offset,
@@ -315,7 +354,7 @@ fn argument_offsets(text: &str, atom: &Atom) -> Vec<usize> {
 
 /// DNF over atom ids. The formula is already checked, so every atom resolves; an atom that does
 /// not is reported as a semantic issue rather than trusted.
-fn to_atom_dnf(sc: &Scenario, f: &Formula, max_terms: usize) -> Result<Dnf<AtomId>, GoalError> {
+fn to_atom_dnf(sc: &Scenario, f: &Formula, limits: &DnfLimits) -> Result<Dnf<AtomId>, GoalError> {
     let lookup = |a: &Atom| -> Result<AtomId, GoalError> {
         let atom = sc.predicate_id(&a.predicate).and_then(|p| {
             let args: Option<Vec<ObjectId>> = a.args.iter().map(|x| sc.object_id(x)).collect();
@@ -323,5 +362,8 @@ fn to_atom_dnf(sc: &Scenario, f: &Formula, max_terms: usize) -> Result<Dnf<AtomI
         });
         atom.ok_or_else(|| GoalError::Semantic(sc.check_formula("", &Formula::Atom(a.clone()))))
     };
-    obtea_logic::to_dnf(f, lookup, max_terms)?.map_err(|e| GoalError::TooManyTerms(e.to_string()))
+    obtea_logic::to_dnf_limited(f, lookup, limits)?.map_err(|e| match e {
+        DnfError::TooManyTerms { .. } => GoalError::TooManyTerms(e.to_string()),
+        other => GoalError::LimitReached(other),
+    })
 }

@@ -12,7 +12,14 @@ pub struct Location {
 
 impl fmt::Display for Location {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}:{}", self.file, self.line, self.column)
+        // The file name is user text too.
+        write!(
+            f,
+            "{}:{}:{}",
+            obtea_logic::echo(&self.file),
+            self.line,
+            self.column
+        )
     }
 }
 

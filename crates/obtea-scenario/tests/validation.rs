@@ -1,13 +1,15 @@
 //! Bad scenario files: every problem is reported, at once, with its exact `file:line:col` and a
 //! message a person can act on; nothing panics.
 
-use obtea_scenario::{Scenario, ScenarioError};
+use obtea_scenario::{ReadError, Scenario, ScenarioError};
 
 /// Loads `text` as `f.toml`; it must fail. Returns the diagnostics as `file:line:col: message`.
 fn diagnostics(text: &str) -> Vec<String> {
     match Scenario::from_toml("f.toml", text) {
         Ok(_) => panic!("accepted an invalid scenario:\n{text}"),
-        Err(e @ ScenarioError::Io { .. }) => panic!("unexpected I/O error: {e}"),
+        Err(e @ (ScenarioError::Read(_) | ScenarioError::Limit { .. })) => {
+            panic!("unexpected read or limit error: {e}")
+        }
         Err(e) => {
             let d: Vec<String> = e.diagnostics().iter().map(ToString::to_string).collect();
             // The error's Display is the same list, one per line.
@@ -423,7 +425,7 @@ fn initial_state_with_an_unknown_and_a_duplicated_atom() {
 fn a_missing_file_is_an_io_error() {
     let path = std::env::temp_dir().join("obtea-scenario-no-such-dir/none.toml");
     match Scenario::from_file(&path) {
-        Err(e @ ScenarioError::Io { .. }) => {
+        Err(e @ ScenarioError::Read(ReadError::Io { .. })) => {
             assert!(e.diagnostics().is_empty());
             let msg = e.to_string();
             assert!(

@@ -1,21 +1,31 @@
-//! Validation and grounding: raw TOML → `Scenario`. Every problem is collected, none stops the
-//! others from being found, and each carries its file:line:col.
+//! Validation of a scenario file: raw TOML → `Scenario`, with names resolved, types checked
+//! and the grounding (`ground.rs`) driven schema by schema. Every problem is collected, none
+//! stops the others from being found, and each carries its file:line:col; a grounding limit
+//! stops the load at once, located at the predicate or action that reached it.
 
+use crate::ground::{
+    ground_all_atoms, ground_schema, Budget, CompiledLiteral, CompiledSchema, GroundingLimit,
+    GroundingLimits, Slot,
+};
 use crate::model::*;
 use crate::pattern::{parse_pattern, Pattern, PatternArg};
 use crate::raw::{Name, RawScenario};
 use crate::source::{Diagnostic, SourceFile};
-use crate::ScenarioError;
+use crate::suggest::suggest;
+use crate::{ScenarioError, MAX_ACTION_COST};
 use fixedbitset::FixedBitSet;
 use std::collections::HashSet;
 
-pub(crate) fn build(file: &SourceFile) -> Result<Scenario, ScenarioError> {
+pub(crate) fn validate(
+    file: &SourceFile,
+    limits: &GroundingLimits,
+) -> Result<Scenario, ScenarioError> {
     let raw: RawScenario = toml::from_str(file.text()).map_err(|e| {
         let location = file.location(e.span().map_or(0, |s| s.start));
         ScenarioError::Invalid {
             diagnostics: vec![Diagnostic {
                 location,
-                message: e.message().trim().to_string(),
+                message: obtea_logic::echo(e.message().trim()),
             }],
         }
     })?;
@@ -24,8 +34,14 @@ pub(crate) fn build(file: &SourceFile) -> Result<Scenario, ScenarioError> {
         diags: Vec::new(),
         broken_predicates: HashSet::new(),
         broken_vars: Vec::new(),
+        limits: *limits,
     };
-    let scenario = b.scenario(raw);
+    let scenario = b
+        .scenario(raw)
+        .map_err(|(offset, limit)| ScenarioError::Limit {
+            location: file.location(offset),
+            limit,
+        })?;
     if b.diags.is_empty() {
         Ok(scenario)
     } else {
@@ -45,27 +61,20 @@ struct Builder<'a> {
     broken_predicates: HashSet<String>,
     /// Variables of the current action whose type was rejected (likewise not reported again).
     broken_vars: Vec<String>,
+    limits: GroundingLimits,
 }
 
-/// What a name in an action's literal refers to.
-#[derive(Clone, Copy)]
-enum Slot {
-    Var(usize),
-    Object(ObjectId),
-    Any,
-}
-
-struct CompiledLiteral {
-    positive: bool,
-    predicate: PredicateId,
-    args: Vec<Slot>,
-}
+/// A grounding limit reached, and the byte offset of what reached it.
+type LimitAt = (usize, GroundingLimit);
 
 impl<'a> Builder<'a> {
+    /// Records a problem. Messages quote names from the file, so they are echoed safely
+    /// (control characters escaped, length capped).
     fn error(&mut self, offset: usize, message: impl Into<String>) {
+        let message = message.into();
         self.diags.push(Diagnostic {
             location: self.file.location(offset),
-            message: message.into(),
+            message: obtea_logic::excerpt(&message, 1, 2 * obtea_logic::MAX_ECHO_CHARS).text,
         });
     }
 
@@ -82,7 +91,7 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn scenario(&mut self, raw: RawScenario) -> Scenario {
+    fn scenario(&mut self, raw: RawScenario) -> Result<Scenario, LimitAt> {
         let mut sc = Scenario::empty(
             &raw.scenario.name,
             &raw.scenario.description,
@@ -90,9 +99,20 @@ impl<'a> Builder<'a> {
         );
         self.types_and_objects(&raw, &mut sc);
         self.predicates(&raw, &mut sc);
-        self.ground_atoms(&mut sc);
+        ground_all_atoms(&mut sc, &self.limits).map_err(|(pid, limit)| {
+            let offset = raw
+                .predicates
+                .keys()
+                .find(|k| {
+                    sc.predicates
+                        .get(pid)
+                        .is_some_and(|p| &p.name == k.get_ref())
+                })
+                .map_or(0, |k| k.span().start);
+            (offset, limit)
+        })?;
         self.aliases(&raw, &mut sc);
-        self.actions(&raw, &mut sc);
+        self.actions(&raw, &mut sc)?;
         sc.finish_index();
         self.initial(&raw, &mut sc);
         if let Some(g) = &raw.goal.default {
@@ -110,7 +130,7 @@ impl<'a> Builder<'a> {
                 goal: ex.goal.get_ref().clone(),
             });
         }
-        sc
+        Ok(sc)
     }
 
     fn goal_error(&mut self, g: &Name, e: &crate::GoalError, what: &str) {
@@ -257,11 +277,6 @@ impl<'a> Builder<'a> {
         }
     }
 
-    /// Every type-correct grounding of every condition predicate is an atom.
-    fn ground_atoms(&mut self, sc: &mut Scenario) {
-        crate::builder::ground_all_atoms(sc);
-    }
-
     fn aliases(&mut self, raw: &RawScenario, sc: &mut Scenario) {
         for (alias, target) in &raw.aliases {
             if sc.index.objects.contains_key(alias.get_ref()) {
@@ -288,8 +303,8 @@ impl<'a> Builder<'a> {
         }
     }
 
-    fn actions(&mut self, raw: &RawScenario, sc: &mut Scenario) {
-        let n = sc.atoms.len();
+    fn actions(&mut self, raw: &RawScenario, sc: &mut Scenario) -> Result<(), LimitAt> {
+        let mut budget = Budget::new(self.limits);
         for ra in &raw.actions {
             self.broken_vars.clear();
             let sig_text = ra.signature.get_ref();
@@ -322,6 +337,12 @@ impl<'a> Builder<'a> {
                 self.error(
                     ra.cost.span().start,
                     format!("cost must be a non-negative integer, found {cost}"),
+                );
+                ok = false;
+            } else if cost as u64 > MAX_ACTION_COST {
+                self.error(
+                    ra.cost.span().start,
+                    format!("cost {cost} is larger than the maximum action cost {MAX_ACTION_COST} (2^40), which keeps every plan's cost sum exact"),
                 );
                 ok = false;
             }
@@ -391,58 +412,23 @@ impl<'a> Builder<'a> {
                 signature: sig_text.clone(),
                 cost: cost as u64,
             });
-            let domains: Vec<&[ObjectId]> = vars
+            let compiled = CompiledSchema {
+                predicate: &sig.predicate,
+                vars: vars.iter().map(|&(_, t)| t).collect(),
+                slots,
+                pre,
+                add,
+                del,
+                cost: cost as u64,
+                schema,
+            };
+            let grounded = ground_schema(sc, &compiled, &mut budget)
+                .map_err(|limit| (ra.signature.span().start, limit))?;
+            let contradictions: Vec<String> = grounded
                 .iter()
-                .map(|&(_, t)| sc.types[t as usize].objects.as_slice())
+                .filter(|g| g.pre.is_contradictory())
+                .map(|g| g.name.clone())
                 .collect();
-            let mut grounded = Vec::new();
-            let mut contradictions = Vec::new();
-            for_each_tuple(&domains, |binding| {
-                let args: Vec<ObjectId> = slots
-                    .iter()
-                    .map(|s| match *s {
-                        Slot::Var(i) => binding[i],
-                        Slot::Object(o) => o,
-                        Slot::Any => unreachable!("rejected above"),
-                    })
-                    .collect();
-                let mut pre_c = Condition::empty(n);
-                let mut add_s = FixedBitSet::with_capacity(n);
-                let mut del_s = FixedBitSet::with_capacity(n);
-                for l in &pre {
-                    instantiate(sc, l, binding, &mut |a| {
-                        if l.positive {
-                            pre_c.pos.insert(a)
-                        } else {
-                            pre_c.neg.insert(a)
-                        }
-                    });
-                }
-                for l in &add {
-                    instantiate(sc, l, binding, &mut |a| add_s.insert(a));
-                }
-                for l in &del {
-                    instantiate(sc, l, binding, &mut |a| del_s.insert(a));
-                }
-                // "Delete every other grounding": what the action adds it does not delete.
-                del_s.difference_with(&add_s);
-                let name = atom_name(
-                    &sig.predicate,
-                    args.iter().map(|&o| sc.objects[o as usize].name.as_str()),
-                );
-                if pre_c.is_contradictory() {
-                    contradictions.push(name.clone());
-                }
-                grounded.push(GroundAction {
-                    name,
-                    schema,
-                    args,
-                    pre: pre_c,
-                    add: add_s,
-                    del: del_s,
-                    cost: cost as u64,
-                });
-            });
             for c in contradictions {
                 self.error(
                     ra.signature.span().start,
@@ -464,6 +450,7 @@ impl<'a> Builder<'a> {
             }
         }
         self.broken_vars.clear();
+        Ok(())
     }
 
     /// Resolves names in an action's literal list. `*` only where `allow_any`.
@@ -620,15 +607,20 @@ impl<'a> Builder<'a> {
                 }
             };
             if let Some(l) = self.compile_literal(a, &p, &[], sc, "initial state", false) {
-                let ids: Vec<ObjectId> = l
+                // Without variables every argument is an object, and a type-correct literal
+                // is an atom; anything else was reported by `compile_literal`.
+                let ids: Option<Vec<ObjectId>> = l
                     .args
                     .iter()
                     .map(|s| match s {
-                        Slot::Object(o) => *o,
-                        _ => unreachable!(),
+                        Slot::Object(o) => Some(*o),
+                        _ => None,
                     })
                     .collect();
-                let atom = sc.index.atoms[&(l.predicate, ids)];
+                let Some(&atom) = ids.and_then(|ids| sc.index.atoms.get(&(l.predicate, ids)))
+                else {
+                    continue;
+                };
                 if !seen.insert(atom) {
                     self.error(
                         a.span().start,
@@ -645,107 +637,8 @@ impl<'a> Builder<'a> {
     }
 }
 
-/// Calls `f` on every atom a compiled literal stands for under `binding` (`*` expands over the
-/// predicate's parameter type).
-fn instantiate(
-    sc: &Scenario,
-    l: &CompiledLiteral,
-    binding: &[ObjectId],
-    f: &mut impl FnMut(usize),
-) {
-    let pred = &sc.predicates[l.predicate as usize];
-    let domains: Vec<Vec<ObjectId>> = l
-        .args
-        .iter()
-        .enumerate()
-        .map(|(i, s)| match *s {
-            Slot::Var(v) => vec![binding[v]],
-            Slot::Object(o) => vec![o],
-            Slot::Any => sc.types[pred.params[i] as usize].objects.clone(),
-        })
-        .collect();
-    let refs: Vec<&[ObjectId]> = domains.iter().map(Vec::as_slice).collect();
-    for_each_tuple(&refs, |args| {
-        let id = sc.index.atoms[&(l.predicate, args.to_vec())];
-        f(id as usize);
-    });
-}
-
-/// Cartesian product in odometer order (last position fastest).
-pub(crate) fn for_each_tuple(domains: &[&[ObjectId]], mut f: impl FnMut(&[ObjectId])) {
-    if domains.iter().any(|d| d.is_empty()) {
-        return;
-    }
-    let mut idx = vec![0usize; domains.len()];
-    let mut cur: Vec<ObjectId> = domains.iter().map(|d| d[0]).collect();
-    loop {
-        f(&cur);
-        let mut k = domains.len();
-        loop {
-            if k == 0 {
-                return;
-            }
-            k -= 1;
-            idx[k] += 1;
-            if idx[k] < domains[k].len() {
-                cur[k] = domains[k][idx[k]];
-                break;
-            }
-            idx[k] = 0;
-            cur[k] = domains[k][0];
-        }
-    }
-}
-
-pub(crate) fn atom_name<'s>(pred: &str, args: impl Iterator<Item = &'s str>) -> String {
-    let args: Vec<&str> = args.collect();
-    if args.is_empty() {
-        pred.to_string()
-    } else {
-        format!("{pred}({})", args.join(","))
-    }
-}
-
 fn is_identifier(s: &str) -> bool {
     let mut cs = s.chars();
     cs.next().is_some_and(|c| c.is_ascii_alphabetic())
         && cs.all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-}
-
-/// ", did you mean `X`?" for the closest name within a small edit distance, else "".
-pub fn suggest<'n>(name: &str, candidates: impl IntoIterator<Item = &'n String>) -> String {
-    closest(name, candidates).map_or(String::new(), |c| format!(" (did you mean `{c}`?)"))
-}
-
-/// The candidate closest to `name` (case-insensitive edit distance), if close enough to help.
-pub fn closest<'n>(
-    name: &str,
-    candidates: impl IntoIterator<Item = &'n String>,
-) -> Option<&'n String> {
-    let lower = name.to_ascii_lowercase();
-    let mut best: Option<(usize, &String)> = None;
-    for c in candidates {
-        let d = levenshtein(&lower, &c.to_ascii_lowercase());
-        if best.is_none_or(|(bd, bc)| d < bd || (d == bd && c < bc)) {
-            best = Some((d, c));
-        }
-    }
-    let limit = (name.chars().count() / 2).max(2);
-    best.filter(|&(d, _)| d <= limit).map(|(_, c)| c)
-}
-
-/// Edit distance (insertions, deletions, substitutions) between two strings, by characters.
-pub fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, &cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != cb))
-                .min(prev[j + 1] + 1)
-                .min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }

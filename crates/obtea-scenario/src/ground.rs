@@ -1,0 +1,322 @@
+//! Grounding: every type-correct instance of the predicates (atoms) and of an action schema
+//! (ground actions with bitset conditions and effects), within [`GroundingLimits`]. Shared by
+//! the TOML loader (`validate.rs`) and `ScenarioBuilder`; knows nothing about TOML.
+
+use crate::model::*;
+use fixedbitset::FixedBitSet;
+use std::time::Instant;
+
+/// Bounds on grounding, so a small file cannot make the loader run away (a few types of a
+/// thousand objects and a four-parameter schema are 10^12 ground actions).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GroundingLimits {
+    /// Most atoms (ground predicate instances). Default [`DEFAULT_MAX_ATOMS`].
+    pub max_atoms: usize,
+    /// Most ground actions. Default [`DEFAULT_MAX_GROUND_ACTIONS`].
+    pub max_ground_actions: usize,
+    /// Most bytes the ground actions' bitsets may take (four bitsets of one bit per atom per
+    /// action). Default [`DEFAULT_MAX_GROUNDING_BYTES`].
+    pub max_bytes: usize,
+    /// Stop with [`GroundingLimit::Deadline`] once this instant has passed.
+    pub deadline: Option<Instant>,
+}
+
+/// Default [`GroundingLimits::max_atoms`]: 2^20.
+pub const DEFAULT_MAX_ATOMS: usize = 1 << 20;
+/// Default [`GroundingLimits::max_ground_actions`]: 2^20.
+pub const DEFAULT_MAX_GROUND_ACTIONS: usize = 1 << 20;
+/// Default [`GroundingLimits::max_bytes`]: 2 GiB.
+pub const DEFAULT_MAX_GROUNDING_BYTES: usize = 2 << 30;
+
+impl Default for GroundingLimits {
+    fn default() -> Self {
+        GroundingLimits {
+            max_atoms: DEFAULT_MAX_ATOMS,
+            max_ground_actions: DEFAULT_MAX_GROUND_ACTIONS,
+            max_bytes: DEFAULT_MAX_GROUNDING_BYTES,
+            deadline: None,
+        }
+    }
+}
+
+/// Which grounding limit was reached.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum GroundingLimit {
+    #[error("grounding makes more than {limit} atoms (the atom limit)")]
+    TooManyAtoms { limit: usize },
+    #[error("grounding makes more than {limit} ground actions (the ground-action limit)")]
+    TooManyActions { limit: usize },
+    #[error("the ground actions would take more than {limit} bytes (the grounding memory limit)")]
+    TooMuchMemory { limit: usize },
+    #[error("grounding did not finish before the deadline")]
+    Deadline,
+}
+
+/// Counts what grounding has made against the limits.
+pub(crate) struct Budget {
+    limits: GroundingLimits,
+    actions: usize,
+    bytes: usize,
+}
+
+impl Budget {
+    pub(crate) fn new(limits: GroundingLimits) -> Self {
+        Budget {
+            limits,
+            actions: 0,
+            bytes: 0,
+        }
+    }
+
+    fn deadline_passed(&self) -> bool {
+        self.limits.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
+    /// Accounts for one more ground action over `n_atoms` atoms.
+    fn add_action(&mut self, n_atoms: usize) -> Result<(), GroundingLimit> {
+        self.actions += 1;
+        if self.actions > self.limits.max_ground_actions {
+            return Err(GroundingLimit::TooManyActions {
+                limit: self.limits.max_ground_actions,
+            });
+        }
+        // Four bitsets (pre +, pre −, add, del) plus the name, ids and vector headers.
+        self.bytes = self.bytes.saturating_add(4 * n_atoms.div_ceil(8) + 192);
+        if self.bytes > self.limits.max_bytes {
+            return Err(GroundingLimit::TooMuchMemory {
+                limit: self.limits.max_bytes,
+            });
+        }
+        // Reading the clock costs less than building one ground action.
+        if self.deadline_passed() {
+            return Err(GroundingLimit::Deadline);
+        }
+        Ok(())
+    }
+}
+
+/// What a name in an action's literal refers to.
+#[derive(Clone, Copy)]
+pub(crate) enum Slot {
+    Var(usize),
+    Object(ObjectId),
+    Any,
+}
+
+/// A literal of an action schema with its names resolved.
+pub(crate) struct CompiledLiteral {
+    pub positive: bool,
+    pub predicate: PredicateId,
+    pub args: Vec<Slot>,
+}
+
+/// An action schema with its names resolved, ready to ground.
+pub(crate) struct CompiledSchema<'a> {
+    pub predicate: &'a str,
+    /// Type of each variable, in signature order.
+    pub vars: Vec<TypeId>,
+    /// The signature's arguments (variables or constant objects; never `Any`).
+    pub slots: Vec<Slot>,
+    pub pre: Vec<CompiledLiteral>,
+    pub add: Vec<CompiledLiteral>,
+    pub del: Vec<CompiledLiteral>,
+    pub cost: u64,
+    /// Index into `Scenario::schemas`.
+    pub schema: usize,
+}
+
+/// Cartesian product in odometer order (last position fastest); stops at the first `Err`.
+pub(crate) fn for_each_tuple<E>(
+    domains: &[&[ObjectId]],
+    mut f: impl FnMut(&[ObjectId]) -> Result<(), E>,
+) -> Result<(), E> {
+    if domains.iter().any(|d| d.is_empty()) {
+        return Ok(());
+    }
+    let mut idx = vec![0usize; domains.len()];
+    let mut cur: Vec<ObjectId> = domains.iter().map(|d| d[0]).collect();
+    loop {
+        f(&cur)?;
+        let mut k = domains.len();
+        loop {
+            if k == 0 {
+                return Ok(());
+            }
+            k -= 1;
+            idx[k] += 1;
+            if idx[k] < domains[k].len() {
+                cur[k] = domains[k][idx[k]];
+                break;
+            }
+            idx[k] = 0;
+            cur[k] = domains[k][0];
+        }
+    }
+}
+
+/// `Pred(a,b)`, or `Pred` without arguments.
+pub(crate) fn atom_name<'s>(pred: &str, args: impl Iterator<Item = &'s str>) -> String {
+    let args: Vec<&str> = args.collect();
+    if args.is_empty() {
+        pred.to_string()
+    } else {
+        format!("{pred}({})", args.join(","))
+    }
+}
+
+/// How many groundings the domains have, saturating.
+fn product_size(domains: &[&[ObjectId]]) -> usize {
+    domains
+        .iter()
+        .fold(1usize, |n, d| n.saturating_mul(d.len()))
+}
+
+/// Every type-correct grounding of every predicate, in predicate order then odometer order.
+/// On a limit, returns the index of the predicate whose grounding reached it.
+pub(crate) fn ground_all_atoms(
+    sc: &mut Scenario,
+    limits: &GroundingLimits,
+) -> Result<(), (usize, GroundingLimit)> {
+    let mut total = 0usize;
+    for pid in 0..sc.predicates.len() {
+        let domains: Vec<&[ObjectId]> = sc.predicates[pid]
+            .params
+            .iter()
+            .map(|&t| sc.types[t as usize].objects.as_slice())
+            .collect();
+        // The count is known before any atom is made, so the check costs nothing.
+        total = total.saturating_add(product_size(&domains));
+        if total > limits.max_atoms {
+            return Err((
+                pid,
+                GroundingLimit::TooManyAtoms {
+                    limit: limits.max_atoms,
+                },
+            ));
+        }
+        if limits.deadline.is_some_and(|d| Instant::now() >= d) {
+            return Err((pid, GroundingLimit::Deadline));
+        }
+        let mut made = Vec::new();
+        let pred_name = &sc.predicates[pid].name;
+        for_each_tuple(&domains, |args| {
+            let name = atom_name(
+                pred_name,
+                args.iter().map(|&o| sc.objects[o as usize].name.as_str()),
+            );
+            made.push((args.to_vec(), name));
+            Ok::<_, ()>(())
+        })
+        .ok();
+        for (args, name) in made {
+            let id = sc.atoms.len() as AtomId;
+            sc.index
+                .atoms
+                .insert((pid as PredicateId, args.clone()), id);
+            sc.atoms.push(AtomInfo {
+                predicate: pid as PredicateId,
+                args,
+                name,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Calls `f` on every atom a compiled literal stands for under `binding` (`*` expands over the
+/// predicate's parameter type).
+fn instantiate(
+    sc: &Scenario,
+    l: &CompiledLiteral,
+    binding: &[ObjectId],
+    f: &mut impl FnMut(usize),
+) {
+    let pred = &sc.predicates[l.predicate as usize];
+    let domains: Vec<&[ObjectId]> = l
+        .args
+        .iter()
+        .enumerate()
+        .map(|(i, s)| match *s {
+            Slot::Var(v) => std::slice::from_ref(&binding[v]),
+            Slot::Object(ref o) => std::slice::from_ref(o),
+            Slot::Any => sc.types[pred.params[i] as usize].objects.as_slice(),
+        })
+        .collect();
+    let _ = for_each_tuple(&domains, |args| {
+        // Every type-correct tuple is an atom: the schema was checked against the types.
+        if let Some(&id) = sc.index.atoms.get(&(l.predicate, args.to_vec())) {
+            f(id as usize);
+        }
+        Ok::<_, ()>(())
+    });
+}
+
+/// Every ground action of `schema`, in odometer order of its variables. What an action adds
+/// it does not delete ("delete every other grounding").
+pub(crate) fn ground_schema(
+    sc: &Scenario,
+    schema: &CompiledSchema,
+    budget: &mut Budget,
+) -> Result<Vec<GroundAction>, GroundingLimit> {
+    let n = sc.n_atoms();
+    let domains: Vec<&[ObjectId]> = schema
+        .vars
+        .iter()
+        .map(|&t| sc.types[t as usize].objects.as_slice())
+        .collect();
+    let mut grounded = Vec::new();
+    for_each_tuple(&domains, |binding| {
+        budget.add_action(n)?;
+        let args: Vec<ObjectId> = schema
+            .slots
+            .iter()
+            .filter_map(|s| match *s {
+                Slot::Var(i) => Some(binding[i]),
+                Slot::Object(o) => Some(o),
+                Slot::Any => None,
+            })
+            .collect();
+        let mut pre = Condition::empty(n);
+        let mut add = FixedBitSet::with_capacity(n);
+        let mut del = FixedBitSet::with_capacity(n);
+        for l in &schema.pre {
+            instantiate(sc, l, binding, &mut |a| {
+                if l.positive {
+                    pre.pos.insert(a)
+                } else {
+                    pre.neg.insert(a)
+                }
+            });
+        }
+        for l in &schema.add {
+            instantiate(sc, l, binding, &mut |a| add.insert(a));
+        }
+        for l in &schema.del {
+            instantiate(sc, l, binding, &mut |a| del.insert(a));
+        }
+        del.difference_with(&add);
+        let name = atom_name(
+            schema.predicate,
+            args.iter().map(|&o| sc.objects[o as usize].name.as_str()),
+        );
+        grounded.push(GroundAction {
+            name,
+            schema: schema.schema,
+            args,
+            pre,
+            add,
+            del,
+            cost: schema.cost,
+        });
+        Ok(())
+    })?;
+    Ok(grounded)
+}
+
+/// Accounts for ground actions made elsewhere (`ScenarioBuilder` receives them ground).
+pub(crate) fn count_given_action(
+    budget: &mut Budget,
+    n_atoms: usize,
+) -> Result<(), GroundingLimit> {
+    budget.add_action(n_atoms)
+}
