@@ -30,7 +30,7 @@
 
 use crate::ids::{used_leaves, NodeIds};
 use obtea_bt::Node;
-use obtea_scenario::{Literal, Scenario};
+use obtea_scenario::{echo, Literal, Scenario};
 use std::collections::BTreeMap;
 
 pub const SCHEMA: &str = "obtea-tree";
@@ -162,17 +162,18 @@ pub fn to_json_string(root: &Node, sc: &Scenario) -> String {
     serde_json::to_string_pretty(&to_document(root, sc)).unwrap_or_default() + "\n"
 }
 
-/// A JSON tree that cannot be imported; the message says where.
+/// A JSON tree that cannot be imported; the message says where. The file name and message
+/// quote the user's text, so they are echoed safely (control characters escaped, capped).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ImportError {
-    #[error("{source_name}:{line}:{column}: {message}")]
+    #[error("{}:{line}:{column}: {}", echo(source_name), echo(message))]
     Syntax {
         source_name: String,
         line: usize,
         column: usize,
         message: String,
     },
-    #[error("{source_name}: {path}: {message}")]
+    #[error("{}: {path}: {}", echo(source_name), echo(message))]
     Invalid {
         source_name: String,
         path: String,
