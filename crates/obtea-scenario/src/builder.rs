@@ -2,11 +2,12 @@
 //! and the same grounded result as a TOML file; problems come back as a structured
 //! [`BuildError`].
 
+use crate::goal::GoalError;
 use crate::ground::{
     count_given_action, ground_all_atoms, Budget, GroundingLimit, GroundingLimits,
 };
 use crate::model::*;
-use crate::{GoalError, MAX_ACTION_COST};
+use crate::MAX_ACTION_COST;
 use fixedbitset::FixedBitSet;
 use obtea_logic::echo;
 use std::collections::HashMap;

@@ -1,5 +1,7 @@
-//! Byte offsets → `file:line:col`, so every diagnostic can point into the scenario file.
+//! Byte offsets → `file:line:col`, so every diagnostic can point into the scenario file, and
+//! the `Reporter` that collects a file's diagnostics.
 
+use crate::raw::Name;
 use std::fmt;
 
 /// A position in a source file, 1-based like compilers print them.
@@ -76,6 +78,37 @@ pub struct Diagnostic {
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}: {}", self.location, self.message)
+    }
+}
+
+/// Collects the diagnostics of one source file.
+pub(crate) struct Reporter<'a> {
+    pub file: &'a SourceFile,
+    pub diags: Vec<Diagnostic>,
+}
+
+impl Reporter<'_> {
+    /// Records a problem. Messages quote names from the file, so they are echoed safely
+    /// (control characters escaped, length capped).
+    pub(crate) fn error(&mut self, offset: usize, message: impl Into<String>) {
+        let message = message.into();
+        self.diags.push(Diagnostic {
+            location: self.file.location(offset),
+            message: obtea_logic::excerpt(&message, 1, 2 * obtea_logic::MAX_ECHO_CHARS).text,
+        });
+    }
+
+    /// Byte offset of `inner` bytes into the string value `s`: exact when the TOML string has no
+    /// escapes (the common case), else the start of the string.
+    pub(crate) fn inner_offset(&self, s: &Name, inner: usize) -> usize {
+        let span = s.span();
+        let raw = &self.file.text()[span.clone()];
+        let quoted = raw.len() == s.get_ref().len() + 2;
+        if quoted {
+            span.start + 1 + inner
+        } else {
+            span.start
+        }
     }
 }
 

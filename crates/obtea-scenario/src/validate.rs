@@ -3,16 +3,17 @@
 //! stops the others from being found, and each carries its file:line:col; a grounding limit
 //! stops the load at once, located at the predicate or action that reached it.
 
+use crate::error::ScenarioError;
 use crate::ground::{
-    ground_all_atoms, ground_schema, Budget, CompiledLiteral, CompiledSchema, GroundingLimit,
-    GroundingLimits, Slot,
+    ground_all_atoms, ground_schema, Budget, CompiledSchema, GroundingLimit, GroundingLimits, Slot,
 };
+use crate::literals::{compile_list, compile_literal, Scope};
 use crate::model::*;
-use crate::pattern::{parse_pattern, Pattern, PatternArg};
+use crate::pattern::{parse_pattern, PatternArg};
 use crate::raw::{Name, RawScenario};
-use crate::source::{Diagnostic, SourceFile};
+use crate::source::{Diagnostic, Reporter, SourceFile};
 use crate::suggest::suggest;
-use crate::{ScenarioError, MAX_ACTION_COST};
+use crate::MAX_ACTION_COST;
 use fixedbitset::FixedBitSet;
 use std::collections::HashSet;
 
@@ -30,8 +31,10 @@ pub(crate) fn validate(
         }
     })?;
     let mut b = Builder {
-        file,
-        diags: Vec::new(),
+        rep: Reporter {
+            file,
+            diags: Vec::new(),
+        },
         broken_predicates: HashSet::new(),
         broken_vars: Vec::new(),
         limits: *limits,
@@ -42,21 +45,20 @@ pub(crate) fn validate(
             location: file.location(offset),
             limit,
         })?;
-    if b.diags.is_empty() {
+    if b.rep.diags.is_empty() {
         Ok(scenario)
     } else {
-        b.diags.sort_by(|a, b| {
+        b.rep.diags.sort_by(|a, b| {
             (a.location.line, a.location.column).cmp(&(b.location.line, b.location.column))
         });
         Err(ScenarioError::Invalid {
-            diagnostics: b.diags,
+            diagnostics: b.rep.diags,
         })
     }
 }
 
 struct Builder<'a> {
-    file: &'a SourceFile,
-    diags: Vec<Diagnostic>,
+    rep: Reporter<'a>,
     /// Predicates whose declaration was rejected: literals using them are not reported again.
     broken_predicates: HashSet<String>,
     /// Variables of the current action whose type was rejected (likewise not reported again).
@@ -68,29 +70,6 @@ struct Builder<'a> {
 type LimitAt = (usize, GroundingLimit);
 
 impl<'a> Builder<'a> {
-    /// Records a problem. Messages quote names from the file, so they are echoed safely
-    /// (control characters escaped, length capped).
-    fn error(&mut self, offset: usize, message: impl Into<String>) {
-        let message = message.into();
-        self.diags.push(Diagnostic {
-            location: self.file.location(offset),
-            message: obtea_logic::excerpt(&message, 1, 2 * obtea_logic::MAX_ECHO_CHARS).text,
-        });
-    }
-
-    /// Byte offset of `inner` bytes into the string value `s`: exact when the TOML string has no
-    /// escapes (the common case), else the start of the string.
-    fn inner_offset(&self, s: &Name, inner: usize) -> usize {
-        let span = s.span();
-        let raw = &self.file.text()[span.clone()];
-        let quoted = raw.len() == s.get_ref().len() + 2;
-        if quoted {
-            span.start + 1 + inner
-        } else {
-            span.start
-        }
-    }
-
     fn scenario(&mut self, raw: RawScenario) -> Result<Scenario, LimitAt> {
         let mut sc = Scenario::empty(
             &raw.scenario.name,
@@ -133,10 +112,10 @@ impl<'a> Builder<'a> {
         Ok(sc)
     }
 
-    fn goal_error(&mut self, g: &Name, e: &crate::GoalError, what: &str) {
+    fn goal_error(&mut self, g: &Name, e: &crate::goal::GoalError, what: &str) {
         for issue in e.located() {
-            let off = self.inner_offset(g, issue.offset);
-            self.error(off, format!("{what}: {}", issue.message));
+            let off = self.rep.inner_offset(g, issue.offset);
+            self.rep.error(off, format!("{what}: {}", issue.message));
         }
     }
 
@@ -144,7 +123,7 @@ impl<'a> Builder<'a> {
         // Plain types list objects; an object listed under several types has them all.
         for (tname, members) in &raw.types {
             if sc.index.types.contains_key(tname.get_ref()) {
-                self.error(
+                self.rep.error(
                     tname.span().start,
                     format!("type `{}` is declared twice", tname.get_ref()),
                 );
@@ -156,7 +135,7 @@ impl<'a> Builder<'a> {
             for m in members.get_ref() {
                 let name = m.get_ref();
                 if !is_identifier(name) {
-                    self.error(m.span().start, format!("`{name}` is not a valid object name (letters, digits, `_`, `-`; starting with a letter)"));
+                    self.rep.error(m.span().start, format!("`{name}` is not a valid object name (letters, digits, `_`, `-`; starting with a letter)"));
                     continue;
                 }
                 let oid = match sc.index.objects.get(name) {
@@ -172,7 +151,7 @@ impl<'a> Builder<'a> {
                     }
                 };
                 if objs.contains(&oid) {
-                    self.error(
+                    self.rep.error(
                         m.span().start,
                         format!(
                             "object `{name}` is listed twice in type `{}`",
@@ -192,7 +171,7 @@ impl<'a> Builder<'a> {
         // Supertypes are unions of earlier-declared types or supertypes, so no cycles can form.
         for (tname, members) in &raw.supertypes {
             if sc.index.types.contains_key(tname.get_ref()) {
-                self.error(
+                self.rep.error(
                     tname.span().start,
                     format!("type `{}` is declared twice", tname.get_ref()),
                 );
@@ -211,7 +190,7 @@ impl<'a> Builder<'a> {
                     }
                     None => {
                         let hint = suggest(m.get_ref(), sc.index.types.keys());
-                        self.error(
+                        self.rep.error(
                             m.span().start,
                             format!(
                                 "unknown type `{}` in supertype `{}`{hint}",
@@ -233,7 +212,7 @@ impl<'a> Builder<'a> {
         }
         for (tname, _) in raw.types.iter().chain(raw.supertypes.iter()) {
             if sc.index.objects.contains_key(tname.get_ref()) {
-                self.error(
+                self.rep.error(
                     tname.span().start,
                     format!("`{}` is both a type and an object", tname.get_ref()),
                 );
@@ -244,7 +223,7 @@ impl<'a> Builder<'a> {
     fn predicates(&mut self, raw: &RawScenario, sc: &mut Scenario) {
         for (pname, params) in &raw.predicates {
             if !is_identifier(pname.get_ref()) || pname.get_ref().contains('_') {
-                self.error(pname.span().start, format!("`{}` is not a valid predicate name (letters and digits, no `_`: the dataset form `On_Coffee_Table3` splits on `_`)", pname.get_ref()));
+                self.rep.error(pname.span().start, format!("`{}` is not a valid predicate name (letters and digits, no `_`: the dataset form `On_Coffee_Table3` splits on `_`)", pname.get_ref()));
             }
             let mut tys = Vec::new();
             for p in params.get_ref() {
@@ -252,7 +231,7 @@ impl<'a> Builder<'a> {
                     Some(&t) => tys.push(t),
                     None => {
                         let hint = suggest(p.get_ref(), sc.index.types.keys());
-                        self.error(
+                        self.rep.error(
                             p.span().start,
                             format!(
                                 "unknown type `{}` in predicate `{}`{hint}",
@@ -280,7 +259,7 @@ impl<'a> Builder<'a> {
     fn aliases(&mut self, raw: &RawScenario, sc: &mut Scenario) {
         for (alias, target) in &raw.aliases {
             if sc.index.objects.contains_key(alias.get_ref()) {
-                self.error(
+                self.rep.error(
                     alias.span().start,
                     format!("alias `{}` is already an object name", alias.get_ref()),
                 );
@@ -290,7 +269,7 @@ impl<'a> Builder<'a> {
                 Some(&o) => sc.aliases.push((alias.get_ref().clone(), o)),
                 None => {
                     let hint = suggest(target.get_ref(), sc.index.objects.keys());
-                    self.error(
+                    self.rep.error(
                         target.span().start,
                         format!(
                             "alias `{}` names unknown object `{}`{hint}",
@@ -311,21 +290,21 @@ impl<'a> Builder<'a> {
             let sig = match parse_pattern(sig_text) {
                 Ok(p) if p.positive => p,
                 Ok(_) => {
-                    self.error(
+                    self.rep.error(
                         ra.signature.span().start,
                         "an action signature cannot be negated",
                     );
                     continue;
                 }
                 Err((off, msg)) => {
-                    let o = self.inner_offset(&ra.signature, off);
-                    self.error(o, format!("action signature: {msg}"));
+                    let o = self.rep.inner_offset(&ra.signature, off);
+                    self.rep.error(o, format!("action signature: {msg}"));
                     continue;
                 }
             };
             if sig.predicate.contains('_') {
-                let o = self.inner_offset(&ra.signature, sig.predicate_offset);
-                self.error(o, format!("action name `{}` may not contain `_` (the dataset form `PickUp_Coffee` splits on it)", sig.predicate));
+                let o = self.rep.inner_offset(&ra.signature, sig.predicate_offset);
+                self.rep.error(o, format!("action name `{}` may not contain `_` (the dataset form `PickUp_Coffee` splits on it)", sig.predicate));
             }
             let cost = *ra.cost.get_ref();
             // Signature slots: typed variables or constant objects.
@@ -334,13 +313,13 @@ impl<'a> Builder<'a> {
             let mut ok = true;
             if cost < 0 {
                 // Not `continue`: the rest of the action is still checked.
-                self.error(
+                self.rep.error(
                     ra.cost.span().start,
                     format!("cost must be a non-negative integer, found {cost}"),
                 );
                 ok = false;
             } else if cost as u64 > MAX_ACTION_COST {
-                self.error(
+                self.rep.error(
                     ra.cost.span().start,
                     format!("cost {cost} is larger than the maximum action cost {MAX_ACTION_COST} (2^40), which keeps every plan's cost sum exact"),
                 );
@@ -355,16 +334,17 @@ impl<'a> Builder<'a> {
                         ty_offset,
                     } => {
                         if sc.index.objects.contains_key(name) {
-                            let o = self.inner_offset(&ra.signature, *offset);
-                            self.error(
+                            let o = self.rep.inner_offset(&ra.signature, *offset);
+                            self.rep.error(
                                 o,
                                 format!("variable `{name}` has the name of an object; rename it"),
                             );
                             ok = false;
                         }
                         if vars.iter().any(|(v, _)| v == name) {
-                            let o = self.inner_offset(&ra.signature, *offset);
-                            self.error(o, format!("variable `{name}` is declared twice"));
+                            let o = self.rep.inner_offset(&ra.signature, *offset);
+                            self.rep
+                                .error(o, format!("variable `{name}` is declared twice"));
                             ok = false;
                         }
                         match sc.index.types.get(ty) {
@@ -374,8 +354,8 @@ impl<'a> Builder<'a> {
                             }
                             None => {
                                 let hint = suggest(ty, sc.index.types.keys());
-                                let o = self.inner_offset(&ra.signature, *ty_offset);
-                                self.error(o, format!("unknown type `{ty}`{hint}"));
+                                let o = self.rep.inner_offset(&ra.signature, *ty_offset);
+                                self.rep.error(o, format!("unknown type `{ty}`{hint}"));
                                 self.broken_vars.push(name.clone());
                                 ok = false;
                             }
@@ -385,21 +365,27 @@ impl<'a> Builder<'a> {
                         Some(&o) => slots.push(Slot::Object(o)),
                         None => {
                             let hint = suggest(name, sc.index.objects.keys());
-                            let o = self.inner_offset(&ra.signature, *offset);
-                            self.error(o, format!("unknown object `{name}` in the signature (write `{name}: Type` for a parameter){hint}"));
+                            let o = self.rep.inner_offset(&ra.signature, *offset);
+                            self.rep.error(o, format!("unknown object `{name}` in the signature (write `{name}: Type` for a parameter){hint}"));
                             ok = false;
                         }
                     },
                     PatternArg::Any { offset } => {
-                        let o = self.inner_offset(&ra.signature, *offset);
-                        self.error(o, "`*` is not allowed in a signature");
+                        let o = self.rep.inner_offset(&ra.signature, *offset);
+                        self.rep.error(o, "`*` is not allowed in a signature");
                         ok = false;
                     }
                 }
             }
-            let pre = self.compile_list(&ra.pre, &vars, sc, "precondition", false);
-            let add = self.compile_list(&ra.add, &vars, sc, "add effect", false);
-            let del = self.compile_list(&ra.del, &vars, sc, "delete effect", true);
+            let scope = Scope {
+                sc,
+                vars: &vars,
+                broken_predicates: &self.broken_predicates,
+                broken_vars: &self.broken_vars,
+            };
+            let pre = compile_list(&mut self.rep, &scope, &ra.pre, "precondition", false);
+            let add = compile_list(&mut self.rep, &scope, &ra.add, "add effect", false);
+            let del = compile_list(&mut self.rep, &scope, &ra.del, "delete effect", true);
             let (Some(pre), Some(add), Some(del)) = (pre, add, del) else {
                 continue;
             };
@@ -430,14 +416,14 @@ impl<'a> Builder<'a> {
                 .map(|g| g.name.clone())
                 .collect();
             for c in contradictions {
-                self.error(
+                self.rep.error(
                     ra.signature.span().start,
                     format!("ground action `{c}` has contradictory preconditions (p and ~p)"),
                 );
             }
             for g in grounded {
                 if sc.index.actions.contains_key(&g.name) {
-                    self.error(
+                    self.rep.error(
                         ra.signature.span().start,
                         format!("ground action `{}` is defined twice", g.name),
                     );
@@ -453,143 +439,6 @@ impl<'a> Builder<'a> {
         Ok(())
     }
 
-    /// Resolves names in an action's literal list. `*` only where `allow_any`.
-    fn compile_list(
-        &mut self,
-        list: &[Name],
-        vars: &[(String, TypeId)],
-        sc: &Scenario,
-        what: &str,
-        allow_any: bool,
-    ) -> Option<Vec<CompiledLiteral>> {
-        let before = self.diags.len();
-        let mut out = Vec::new();
-        for s in list {
-            let p = match parse_pattern(s.get_ref()) {
-                Ok(p) => p,
-                Err((off, msg)) => {
-                    let o = self.inner_offset(s, off);
-                    self.error(o, format!("{what}: {msg}"));
-                    continue;
-                }
-            };
-            if !p.positive && what != "precondition" {
-                self.error(
-                    s.span().start,
-                    format!("{what}: effects list atoms; write deletions under `del` without `~`"),
-                );
-                continue;
-            }
-            if let Some(l) = self.compile_literal(s, &p, vars, sc, what, allow_any) {
-                out.push(l);
-            }
-        }
-        (self.diags.len() == before).then_some(out)
-    }
-
-    fn compile_literal(
-        &mut self,
-        s: &Name,
-        p: &Pattern,
-        vars: &[(String, TypeId)],
-        sc: &Scenario,
-        what: &str,
-        allow_any: bool,
-    ) -> Option<CompiledLiteral> {
-        let Some(&pid) = sc.index.predicates.get(&p.predicate) else {
-            if self.broken_predicates.contains(&p.predicate) {
-                return None; // its declaration is already reported
-            }
-            let hint = suggest(&p.predicate, sc.index.predicates.keys());
-            let o = self.inner_offset(s, p.predicate_offset);
-            self.error(
-                o,
-                format!("{what}: unknown predicate `{}`{hint}", p.predicate),
-            );
-            return None;
-        };
-        let pred = &sc.predicates[pid as usize];
-        if pred.params.len() != p.args.len() {
-            let o = self.inner_offset(s, p.predicate_offset);
-            self.error(
-                o,
-                format!(
-                    "{what}: `{}` takes {} argument(s), found {}",
-                    pred.name,
-                    pred.params.len(),
-                    p.args.len()
-                ),
-            );
-            return None;
-        }
-        let mut args = Vec::new();
-        let mut ok = true;
-        for (i, a) in p.args.iter().enumerate() {
-            let want = pred.params[i];
-            let want_objs = &sc.types[want as usize].objects;
-            let want_name = &sc.types[want as usize].name;
-            match a {
-                PatternArg::Any { offset } => {
-                    if !allow_any {
-                        let o = self.inner_offset(s, *offset);
-                        self.error(o, format!("{what}: `*` is only allowed in delete effects"));
-                        ok = false;
-                    }
-                    args.push(Slot::Any);
-                }
-                PatternArg::Typed { offset, .. } => {
-                    let o = self.inner_offset(s, *offset);
-                    self.error(o, format!("{what}: `name: Type` belongs in the signature"));
-                    ok = false;
-                }
-                PatternArg::Name { name, offset } => {
-                    if let Some(v) = vars.iter().position(|(n, _)| n == name) {
-                        let vt = vars[v].1;
-                        // Every value the variable can take must be a valid argument here.
-                        let bad = sc.types[vt as usize]
-                            .objects
-                            .iter()
-                            .find(|o| !want_objs.contains(o));
-                        if let Some(&bad) = bad {
-                            let o = self.inner_offset(s, *offset);
-                            self.error(o, format!(
-                                "{what}: argument {} of `{}` must be of type `{want_name}`, but `{name}: {}` can be `{}`, which is not",
-                                i + 1, pred.name, sc.types[vt as usize].name, sc.objects[bad as usize].name
-                            ));
-                            ok = false;
-                        }
-                        args.push(Slot::Var(v));
-                    } else if self.broken_vars.contains(name) {
-                        ok = false; // its type is already reported
-                    } else if let Some(&obj) = sc.index.objects.get(name) {
-                        if !want_objs.contains(&obj) {
-                            let o = self.inner_offset(s, *offset);
-                            self.error(o, format!("{what}: argument {} of `{}` must be of type `{want_name}`; `{name}` is not", i + 1, pred.name));
-                            ok = false;
-                        }
-                        args.push(Slot::Object(obj));
-                    } else {
-                        let hint = suggest(
-                            name,
-                            vars.iter().map(|(n, _)| n).chain(sc.index.objects.keys()),
-                        );
-                        let o = self.inner_offset(s, *offset);
-                        self.error(
-                            o,
-                            format!("{what}: unknown variable or object `{name}`{hint}"),
-                        );
-                        ok = false;
-                    }
-                }
-            }
-        }
-        ok.then_some(CompiledLiteral {
-            positive: p.positive,
-            predicate: pid,
-            args,
-        })
-    }
-
     fn initial(&mut self, raw: &RawScenario, sc: &mut Scenario) {
         let mut s = FixedBitSet::with_capacity(sc.atoms.len());
         let mut seen = HashSet::new();
@@ -597,16 +446,22 @@ impl<'a> Builder<'a> {
             let p = match parse_pattern(a.get_ref()) {
                 Ok(p) if p.positive => p,
                 Ok(_) => {
-                    self.error(a.span().start, "initial state: list the true atoms only (closed world: unlisted atoms are false)");
+                    self.rep.error(a.span().start, "initial state: list the true atoms only (closed world: unlisted atoms are false)");
                     continue;
                 }
                 Err((off, msg)) => {
-                    let o = self.inner_offset(a, off);
-                    self.error(o, format!("initial state: {msg}"));
+                    let o = self.rep.inner_offset(a, off);
+                    self.rep.error(o, format!("initial state: {msg}"));
                     continue;
                 }
             };
-            if let Some(l) = self.compile_literal(a, &p, &[], sc, "initial state", false) {
+            let scope = Scope {
+                sc,
+                vars: &[],
+                broken_predicates: &self.broken_predicates,
+                broken_vars: &self.broken_vars,
+            };
+            if let Some(l) = compile_literal(&mut self.rep, &scope, a, &p, "initial state", false) {
                 // Without variables every argument is an object, and a type-correct literal
                 // is an atom; anything else was reported by `compile_literal`.
                 let ids: Option<Vec<ObjectId>> = l
@@ -622,7 +477,7 @@ impl<'a> Builder<'a> {
                     continue;
                 };
                 if !seen.insert(atom) {
-                    self.error(
+                    self.rep.error(
                         a.span().start,
                         format!(
                             "initial state: `{}` is listed twice",
