@@ -31,6 +31,12 @@ pub enum InputError {
     /// A dataset, demonstrations or goal file whose structure is wrong.
     #[error("{path}: {message}")]
     Malformed { path: PathBuf, message: String },
+    /// A dataset file whose blocks are out of order, at a line of the file.
+    #[error("{}: {source}", path.display())]
+    Dataset {
+        path: PathBuf,
+        source: datasets::DatasetError,
+    },
 }
 
 /// The reader every command uses for its input files.
@@ -131,9 +137,9 @@ impl Inputs {
                 })
                 .collect());
         }
-        let goals = datasets::parse_btpg_goals(&text).map_err(|message| InputError::Malformed {
+        let goals = datasets::parse_btpg_goals(&text).map_err(|source| InputError::Dataset {
             path: path.to_path_buf(),
-            message,
+            source,
         })?;
         Ok(goals
             .into_iter()
@@ -165,9 +171,9 @@ impl Inputs {
         path: &Path,
     ) -> Result<Vec<datasets::InstructionPair>, InputError> {
         let text = self.read(path)?;
-        datasets::parse_instruction_pairs(&text).map_err(|message| InputError::Malformed {
+        datasets::parse_instruction_pairs(&text).map_err(|source| InputError::Dataset {
             path: path.to_path_buf(),
-            message,
+            source,
         })
     }
 }

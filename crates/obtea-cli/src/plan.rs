@@ -7,7 +7,7 @@ use crate::exit::{CliError, CliResult, Code};
 use crate::input::{parse_goal, InputError, Inputs};
 use crate::output::{pretty_json, render_tree, write_stdout, Format};
 use clap::Args;
-use obtea_bt::{simulate, to_json, to_text, SimOutcome, SimulationResult};
+use obtea_bt::{simulate, to_text, SimOutcome, SimulationResult};
 use obtea_planner::{plan, PlanResult, SubgoalStatus};
 use obtea_scenario::{Goal, Scenario};
 use serde_json::json;
@@ -175,7 +175,7 @@ fn plan_json(
         "scenario": sc.name, "goal": goal.formula.to_string(), "dnf": dnf,
         "planner": a.planner.planner.to_string(), "compaction_depth": a.planner.search.compaction_depth,
         "cost": result.cost, "subgoals": subgoals, "expanded": result.expanded, "explored": result.explored,
-        "time_s": result.time.as_secs_f64(), "tree_size": result.tree.counts(), "tree": to_json(&result.tree, sc),
+        "time_s": result.time.as_secs_f64(), "tree_size": result.tree.counts(), "tree": obtea_export::tree_node(&result.tree, sc),
     });
     if let Some(s) = sim {
         out["simulation"] = json!({"outcome": s.outcome, "actions": names(&s.actions),

@@ -74,7 +74,7 @@ pub fn run(
                 out,
                 "{}",
                 json!({"line": line, "goal": g.formula.to_string(), "cost": r.cost, "expanded": r.expanded,
-                    "tree_nodes": r.tree.counts().nodes, "time_s": r.time.as_secs_f64(), "tree": obtea_bt::to_json(&r.tree, sc)})
+                    "tree_nodes": r.tree.counts().nodes, "time_s": r.time.as_secs_f64(), "tree": obtea_export::tree_node(&r.tree, sc)})
             )?,
             Ok(r) => writeln!(
                 out,

@@ -3,58 +3,40 @@
 //! atoms with bitset conditions and states.
 //!
 //! Invariants: loading never panics; every problem in a file is reported at once with its
-//! `file:line:col`; a `Scenario` that exists is valid (every id in it resolves).
+//! `file:line:col`; a `Scenario` that exists is valid (every id in it resolves); reading and
+//! grounding are bounded (file size cap, [`GroundingLimits`]), and an error that quotes user
+//! text escapes control characters and caps the quote ([`echo`], [`excerpt`]).
 
-mod build;
 mod builder;
 pub mod datasets;
+mod error;
 mod goal;
+mod ground;
+mod literals;
+mod load;
 mod model;
 mod pattern;
 mod raw;
+mod read;
 mod source;
+mod suggest;
+mod validate;
 
-pub use build::{closest, levenshtein, suggest};
-pub use builder::ScenarioBuilder;
+pub use builder::{BuildError, BuildIssue, ScenarioBuilder};
+pub use error::ScenarioError;
 pub use goal::{Goal, GoalError, GoalIssue, GoalIssueKind, Located};
+pub use ground::{
+    GroundingLimit, GroundingLimits, DEFAULT_MAX_ATOMS, DEFAULT_MAX_GROUNDING_BYTES,
+    DEFAULT_MAX_GROUND_ACTIONS,
+};
+pub use load::LoadLimits;
 pub use model::*;
+pub use obtea_logic::{echo, excerpt, DnfLimits, Excerpt, MAX_ECHO_CHARS};
+pub use read::{read_file_capped, ReadError, DEFAULT_MAX_FILE_BYTES};
 pub use source::{Diagnostic, Location, SourceFile};
+pub use suggest::{closest, levenshtein, suggest};
 
-use std::path::Path;
-
-#[derive(Debug, thiserror::Error)]
-pub enum ScenarioError {
-    #[error("cannot read {path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
-    #[error("{}", diagnostics.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n"))]
-    Invalid { diagnostics: Vec<Diagnostic> },
-}
-
-impl ScenarioError {
-    pub fn diagnostics(&self) -> &[Diagnostic] {
-        match self {
-            ScenarioError::Invalid { diagnostics } => diagnostics,
-            ScenarioError::Io { .. } => &[],
-        }
-    }
-}
-
-impl Scenario {
-    /// Reads and validates a scenario file.
-    pub fn from_file(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
-        Scenario::from_toml(&path.display().to_string(), &text)
-    }
-
-    /// Validates a scenario given as TOML text; `name` is used in locations.
-    pub fn from_toml(name: &str, text: &str) -> Result<Scenario, ScenarioError> {
-        build::build(&SourceFile::new(name, text))
-    }
-}
+/// The largest action cost accepted anywhere (TOML, `ScenarioBuilder`, PDDL import): 2^40.
+/// A plan's cost is a sum of action costs, and sums of up to 2^23 such costs still fit in a
+/// `u64`, so no realistic plan can overflow; beyond that the planner uses checked arithmetic.
+pub const MAX_ACTION_COST: u64 = 1 << 40;
