@@ -131,7 +131,7 @@ impl BuiltScenario {
     }
 
     /// Grounds the document with `ScenarioBuilder`; every problem is one message.
-    pub fn build(&self) -> Result<sc::Scenario, Vec<String>> {
+    pub fn build(&self) -> Result<sc::Scenario, sc::BuildError> {
         fn refs(v: &[String]) -> Vec<&str> {
             v.iter().map(String::as_str).collect()
         }
