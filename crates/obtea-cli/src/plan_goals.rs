@@ -36,40 +36,38 @@ pub fn run(
     let json_out = format == Format::Json;
     let cfg = planner.config();
     let entries = inputs.goal_file(path)?;
-    // The worst failure so far and how many goals failed.
-    let mut worst: Option<Code> = None;
-    let mut failed = 0;
-    let mut fail = |code: Code| {
-        failed += 1;
-        worst = Some(worst.map_or(code, |w: Code| {
-            if code.severity() > w.severity() {
-                code
-            } else {
-                w
-            }
-        }));
-    };
-    let mut goals: Vec<(usize, Goal)> = Vec::new();
-    for e in &entries {
-        match parse_goal_entry(sc, path, e, planner.search.limits.max_dnf_terms) {
-            Ok(g) => goals.push((e.line, g)),
-            Err(err) => {
-                note(format!("error: {err}"));
-                fail(Code::InvalidInput);
-            }
-        }
-    }
-    let ctx = PlanningContext::new(sc, &sc.initial_state);
-    let subgoals: Vec<_> = goals
+    // The exit code of every goal that failed.
+    let mut failures: Vec<Code> = Vec::new();
+    // Per entry, in file order: its goal, or the report of why it is not one.
+    let parsed: Vec<Result<Goal, String>> = entries
         .iter()
-        .map(|(_, g)| g.subgoals(sc.n_atoms()))
+        .map(|e| {
+            parse_goal_entry(sc, path, e, planner.search.limits.max_dnf_terms)
+                .map_err(|err| err.to_string())
+        })
         .collect();
+    let goals: Vec<&Goal> = parsed.iter().filter_map(|p| p.as_ref().ok()).collect();
+    let ctx = PlanningContext::new(sc, &sc.initial_state);
+    let subgoals: Vec<_> = goals.iter().map(|g| g.subgoals(sc.n_atoms())).collect();
     let t = Instant::now();
-    let results = plan_batch(sc, &ctx, &subgoals, &cfg);
+    let mut results = plan_batch(sc, &ctx, &subgoals, &cfg).into_iter();
     let wall = t.elapsed();
     let mut out = String::new();
-    for ((line, g), r) in goals.iter().zip(&results) {
-        match r {
+    for (e, p) in entries.iter().zip(&parsed) {
+        let line = e.line;
+        let g = match p {
+            Ok(g) => g,
+            Err(report) => {
+                note(format!("error: {report}"));
+                failures.push(Code::InvalidInput);
+                if json_out {
+                    writeln!(out, "{}", json!({"line": line, "error": report}))?;
+                }
+                continue;
+            }
+        };
+        let Some(r) = results.next() else { break };
+        match &r {
             Ok(r) if json_out => writeln!(
                 out,
                 "{}",
@@ -87,7 +85,7 @@ pub fn run(
                 g.formula
             )?,
             Err(err) => {
-                fail(plan_error_code(err));
+                failures.push(plan_error_code(err));
                 if json_out {
                     writeln!(
                         out,
@@ -102,17 +100,19 @@ pub fn run(
     }
     write_stdout(&out)?;
     note(format!(
-        "{} goal(s) planned in {:.1} ms wall time on {} thread(s); {failed} of {} failed",
+        "{} goal(s) planned in {:.1} ms wall time on {} thread(s); {} of {} failed",
         goals.len(),
         wall.as_secs_f64() * 1e3,
         std::thread::available_parallelism().map_or(1, |n| n.get()),
+        failures.len(),
         entries.len()
     ));
-    match worst {
-        Some(code) => Err(CliError::new(
+    match failures.iter().max_by_key(|c| c.severity()) {
+        Some(&code) => Err(CliError::new(
             code,
             format!(
-                "{failed} of {} goal(s) of {} could not be planned",
+                "{} of {} goal(s) of {} could not be planned",
+                failures.len(),
                 entries.len(),
                 path.display()
             ),

@@ -499,6 +499,19 @@ fn a_goal_file_reports_every_bad_line_and_plans_the_rest() {
     assert!(!err.contains("line 2:"), "{err}");
     assert!(out.contains("line    1: cost    57"), "{out}");
     assert!(out.contains("line    6: cost     3"), "{out}");
+    // JSON lines keep file order, bad lines included.
+    let content = std::fs::read_to_string(&p).unwrap();
+    let (_, o) = plan_goal_file("mixed-goals.json.txt", &content, &["--format", "json"]);
+    let lines: Vec<serde_json::Value> = o
+        .stdout
+        .split(|&b| b == b'\n')
+        .filter(|l| !l.is_empty())
+        .map(|l| serde_json::from_slice(l).unwrap())
+        .collect();
+    let numbers: Vec<_> = lines.iter().map(|v| v["line"].as_u64().unwrap()).collect();
+    assert_eq!(numbers, [1, 2, 3, 6]);
+    assert!(lines[1]["error"].as_str().unwrap().contains(":2:6:"));
+    assert_eq!(lines[3]["cost"], 3);
 }
 
 #[test]
