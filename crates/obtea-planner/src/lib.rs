@@ -202,7 +202,8 @@ pub fn plan_with_context(
         return Err(PlanError::EmptyGoal);
     }
     let t0 = Instant::now();
-    let deadline = cfg.timeout.map(|t| t0 + t);
+    // A timeout too far away to add to the clock is no deadline at all (never a panic).
+    let deadline = cfg.timeout.and_then(|t| t0.checked_add(t));
     // Sub-goals are independent searches: run them on rayon's pool, keep DNF order.
     let searches: Vec<SubgoalSearch> = if subgoals.len() > 1 {
         subgoals
