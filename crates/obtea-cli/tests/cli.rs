@@ -240,7 +240,8 @@ fn limit_reached_has_its_own_exit_code() {
             "5",
         ],
         5,
-        &["expansion limit reached"],
+        // Sub-goals are counted from 1, as in listings.
+        &["expansion limit reached while planning sub-goal 1 "],
     );
     expect_error(
         &[
@@ -586,22 +587,6 @@ fn the_simulation_step_limit_is_a_limit() {
         ],
         5,
         &["--max-steps 1"],
-    );
-}
-
-#[test]
-fn limit_messages_count_sub_goals_from_one() {
-    expect_error(
-        &[
-            "plan",
-            "scenarios/cafe.toml",
-            "--goal",
-            "On(Coffee,Table1) & On(Water,Table2)",
-            "--max-expanded",
-            "5",
-        ],
-        5,
-        &["while planning sub-goal 1 "],
     );
 }
 
