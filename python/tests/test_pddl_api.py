@@ -20,13 +20,11 @@ def test_from_pddl_plans_at_the_optimal_cost(repo, name, cost):
     assert r.cost == cost
     sim = r.tree.simulate()
     assert sim.succeeded and sim.cost == cost and goal.holds(sim.final_state)
+    # The default goal is the problem's, also with PDDL's `-` in names (`breaker-on`).
+    assert sc.default_goal == goal.text
+    assert obtea_rs.plan(sc).cost == cost
     if name == "lights":
-        # `(breaker-on)`: goal syntax has no `-` in names, so there is no default goal text.
-        assert "breaker-on" in str(goal) and sc.default_goal is None
-    else:
-        # The default goal is the problem's.
-        assert sc.default_goal == goal.text
-        assert obtea_rs.plan(sc).cost == cost
+        assert "breaker-on" in str(goal)
 
 
 def test_from_pddl_text_matches_from_pddl(repo):

@@ -214,8 +214,8 @@ impl PyScenario {
         let goal = scen
             .goal_from_formula(&text, imported.goal.clone(), max_terms)
             .map_err(|e| errors::goal_error(py, &text, &e))?;
-        // PDDL names may hold `-`, which goal text cannot: the default goal is only set when
-        // its text reads back as the same goal.
+        // The default goal is only set when its text reads back as the same goal (goal syntax
+        // reads PDDL's `-` in names; this guards any name it still cannot read).
         if scen
             .parse_goal_with_cap(&text, max_terms)
             .is_ok_and(|g| g.dnf == goal.dnf)
@@ -322,8 +322,8 @@ impl PyScenario {
     /// Reads a PDDL domain and problem (STRIPS, typing, negative preconditions, equality,
     /// action costs; see the obtea-pddl docs) and grounds them. Returns `(scenario, goal)`: the
     /// problem's goal, checked against the scenario. The scenario's `default_goal` is the goal's
-    /// text (so `plan(scenario)` plans for it) unless PDDL names with `-` make the text
-    /// unreadable as goal syntax; then it is None. Raises PddlError with `file:line:col`.
+    /// text (so `plan(scenario)` plans for it) unless a name makes the text unreadable as goal
+    /// syntax (PDDL's `-` in names is read); then it is None. Raises PddlError with `file:line:col`.
     #[staticmethod]
     #[pyo3(signature = (domain, problem, *, max_dnf_terms = obtea_logic::DEFAULT_MAX_DNF_TERMS))]
     fn from_pddl(
