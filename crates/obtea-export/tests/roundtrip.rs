@@ -112,9 +112,14 @@ fn malformed_json_gives_located_errors() {
     }
     // Names quoted back from the document are echoed safely.
     let hostile = good.replacen("On(Coffee,Table1)", "\\u001b]0;x\\u0007", 1);
-    let e = from_json("t\u{1b}.json", &hostile, &sc).unwrap_err().to_string();
+    let e = from_json("t\u{1b}.json", &hostile, &sc)
+        .unwrap_err()
+        .to_string();
     assert!(!e.contains('\u{1b}') && !e.contains('\u{7}'), "{e:?}");
-    assert!(e.contains("\\u{1b}]0;x\\u{7}") && e.starts_with("t\\u{1b}.json"), "{e}");
+    assert!(
+        e.contains("\\u{1b}]0;x\\u{7}") && e.starts_with("t\\u{1b}.json"),
+        "{e}"
+    );
     // The plan JSON's `tree` (what the CLI and Python embed) is the document's tree.
     assert_eq!(tree_node(&r.tree, &sc), to_document(&r.tree, &sc).tree);
     // Every truncation and byte flip errs or succeeds, never panics.
