@@ -4,7 +4,22 @@
 
 use clap::Args;
 use obtea_planner::{Algorithm, PlannerConfig};
-use std::time::Duration;
+use obtea_logic::DnfLimits;
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+/// When the command started: `--timeout` bounds the whole call from here (reading, DNF,
+/// analyses, search), not only the search.
+static CALL_STARTED: OnceLock<Instant> = OnceLock::new();
+
+/// Records the start of the call; `main` calls it first thing (later calls change nothing).
+pub fn mark_call_start() {
+    CALL_STARTED.get_or_init(Instant::now);
+}
+
+fn call_started() -> Instant {
+    *CALL_STARTED.get_or_init(Instant::now)
+}
 
 /// Default of `--max-expanded`: conditions expanded per sub-goal before "limit reached".
 pub const DEFAULT_MAX_EXPANDED: usize = 1_000_000;
@@ -56,19 +71,43 @@ pub struct LimitArgs {
     /// Stop with "limit reached" when one sub-goal's search holds more than this many MiB.
     #[arg(long = "max-memory", value_name = "MIB", default_value_t = obtea_planner::DEFAULT_MAX_MEMORY >> 20)]
     pub max_memory_mib: usize,
-    /// Refuse goals whose DNF has more terms than this.
+    /// Refuse goals whose DNF has more terms than this (exit 3; the expansion is also bounded by
+    /// --timeout and --max-memory, exit 5).
     #[arg(long, default_value_t = obtea_logic::DEFAULT_MAX_DNF_TERMS)]
     pub max_dnf_terms: usize,
 }
 
 impl LimitArgs {
-    /// The planner configuration: these limits, `algorithm` and `compaction_depth`.
+    /// The instant by which the whole call must end (`--timeout` counted from the start).
+    pub fn deadline(&self) -> Option<Instant> {
+        self.timeout.and_then(|t| call_started().checked_add(t))
+    }
+
+    /// What is left of `--timeout` now (zero once it has passed).
+    pub fn remaining(&self) -> Option<Duration> {
+        self.deadline()
+            .map(|d| d.saturating_duration_since(Instant::now()))
+    }
+
+    /// Bounds on the goal's DNF expansion: the term cap, a literal bound derived from
+    /// `--max-memory` (about 32 bytes per literal held, transient copies included) and the
+    /// call's deadline.
+    pub fn dnf_limits(&self) -> DnfLimits {
+        DnfLimits {
+            max_terms: self.max_dnf_terms,
+            max_literals: self.max_memory_mib.saturating_mul(1 << 20) / 32,
+            deadline: self.deadline(),
+        }
+    }
+
+    /// The planner configuration: these limits, `algorithm` and `compaction_depth`; the
+    /// timeout is what remains of `--timeout` when the planner starts.
     pub fn config(&self, algorithm: Algorithm, compaction_depth: usize) -> PlannerConfig {
         PlannerConfig {
             algorithm,
             compaction_depth,
             max_expanded: Some(self.max_expanded),
-            timeout: self.timeout,
+            timeout: self.remaining(),
             max_memory: Some(self.max_memory_mib.saturating_mul(1 << 20)),
         }
     }

@@ -116,7 +116,7 @@ pub fn run(a: BtpgArgs, inputs: &Inputs) -> CliResult {
         let entries = inputs.goal_file(p)?;
         let mut parsed = Vec::new();
         for e in &entries {
-            let g = parse_goal_entry(&sc, p, e, a.search.limits.max_dnf_terms)?;
+            let g = parse_goal_entry(&sc, p, e, &a.search.limits.dnf_limits())?;
             let want = reference_cost(&sc, p, e, &g)?;
             parsed.push((g, want));
         }

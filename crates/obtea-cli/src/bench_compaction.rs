@@ -51,7 +51,7 @@ pub fn run(a: CompactionArgs, inputs: &Inputs) -> CliResult {
     let mut goals = Vec::new();
     let mut skipped = 0;
     for e in inputs.goal_file(&a.goals)? {
-        match parse_goal_entry(&sc, &a.goals, &e, a.limits.max_dnf_terms) {
+        match parse_goal_entry(&sc, &a.goals, &e, &a.limits.dnf_limits()) {
             Ok(g) => goals.push(g),
             Err(err) => {
                 skipped += 1;

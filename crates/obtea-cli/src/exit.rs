@@ -69,9 +69,21 @@ impl fmt::Display for CliError {
 }
 
 impl From<InputError> for CliError {
-    /// Unreadable, refused, oversized or malformed input files are all invalid input.
+    /// Unreadable, refused or malformed input is invalid input (3); an input stopped by a
+    /// limit (file size cap, DNF deadline or memory, grounding bound) is a limit (5).
     fn from(e: InputError) -> Self {
-        CliError::new(Code::InvalidInput, e.to_string())
+        let limit = match &e {
+            InputError::Read { source } => source.is_limit(),
+            InputError::Scenario(s) => s.is_limit(),
+            InputError::Goal { limit, .. } => *limit,
+            _ => false,
+        };
+        let code = if limit {
+            Code::LimitReached
+        } else {
+            Code::InvalidInput
+        };
+        CliError::new(code, e.to_string())
     }
 }
 

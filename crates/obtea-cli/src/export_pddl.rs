@@ -40,7 +40,7 @@ pub fn run_export_pddl(a: ExportPddlArgs, inputs: &Inputs) -> CliResult {
             ))
         }
     };
-    let goal = parse_goal(&sc, &text, &source, a.max_dnf_terms)?;
+    let goal = parse_goal(&sc, &text, &source, &obtea_logic::DnfLimits::terms(a.max_dnf_terms))?;
     let (domain, problem) = obtea_pddl::scenario_to_pddl(&sc, &goal.dnf);
     let Some(dir) = &a.out_dir else {
         write_stdout(&format!("{domain}\n{problem}"))?;

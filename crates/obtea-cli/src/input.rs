@@ -3,8 +3,8 @@
 //! loaders for scenarios, PDDL, goal files, demonstrations and datasets, and goal parsing with
 //! located reports. Errors are [`InputError`]s; `exit.rs` maps them to exit code 3.
 
+use obtea_logic::DnfLimits;
 use obtea_scenario::{datasets, Goal, GoalError, Scenario};
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 /// Default of `--max-input-bytes`: no input file may be larger than this (64 MiB).
@@ -12,22 +12,20 @@ pub const DEFAULT_MAX_INPUT_BYTES: u64 = 64 << 20;
 
 #[derive(Debug, thiserror::Error)]
 pub enum InputError {
-    #[error("cannot read {path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
+    /// Missing, unreadable, not a regular file, not UTF-8, or over `--max-input-bytes`.
+    #[error("{source}{}", if source.is_limit() { " (raise it with --max-input-bytes)" } else { "" })]
+    Read {
+        #[from]
+        source: obtea_scenario::ReadError,
     },
-    #[error("cannot read {path}: it is {kind}, not a regular file")]
-    NotAFile { path: PathBuf, kind: &'static str },
-    #[error("cannot read {path}: it has {size} bytes, more than the input limit of {max} bytes (raise it with --max-input-bytes)")]
-    TooLarge { path: PathBuf, size: u64, max: u64 },
     #[error("{0}")]
     Scenario(#[from] obtea_scenario::ScenarioError),
     #[error("{0}")]
     Pddl(#[from] obtea_pddl::PddlError),
-    /// A goal report, already located (`source:line:col: …`).
-    #[error("{0}")]
-    Goal(String),
+    /// A goal report, already located (`source:line:col: …`); `limit` when a DNF limit
+    /// (deadline, memory) stopped it rather than a defect of the goal.
+    #[error("{report}")]
+    Goal { report: String, limit: bool },
     /// A dataset, demonstrations or goal file whose structure is wrong.
     #[error("{path}: {message}")]
     Malformed { path: PathBuf, message: String },
@@ -63,40 +61,7 @@ impl Inputs {
     /// writer would block), and the read itself stops after `max_bytes + 1` bytes in case the
     /// file grows meanwhile.
     pub fn read(&self, path: &Path) -> Result<String, InputError> {
-        let io = |source| InputError::Io {
-            path: path.to_path_buf(),
-            source,
-        };
-        let meta = std::fs::metadata(path).map_err(io)?;
-        if !meta.is_file() {
-            return Err(InputError::NotAFile {
-                path: path.to_path_buf(),
-                kind: file_kind(&meta),
-            });
-        }
-        let too_large = |size| InputError::TooLarge {
-            path: path.to_path_buf(),
-            size,
-            max: self.max_bytes,
-        };
-        if meta.len() > self.max_bytes {
-            return Err(too_large(meta.len()));
-        }
-        let mut bytes = Vec::with_capacity(usize::try_from(meta.len()).unwrap_or(0));
-        std::fs::File::open(path)
-            .map_err(io)?
-            .take(self.max_bytes.saturating_add(1))
-            .read_to_end(&mut bytes)
-            .map_err(io)?;
-        if bytes.len() as u64 > self.max_bytes {
-            return Err(too_large(bytes.len() as u64));
-        }
-        String::from_utf8(bytes).map_err(|e| {
-            io(std::io::Error::new(
-                std::io::ErrorKind::InvalidData,
-                format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
-            ))
-        })
+        Ok(obtea_scenario::read_file_capped(path, self.max_bytes)?)
     }
 
     /// A scenario file (TOML), validated.
@@ -183,40 +148,24 @@ fn leading_chars(line: &str, rest: &str) -> usize {
     line[..line.len() - rest.len()].chars().count() + 1
 }
 
-fn file_kind(meta: &std::fs::Metadata) -> &'static str {
-    if meta.is_dir() {
-        return "a directory";
-    }
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::FileTypeExt;
-        let t = meta.file_type();
-        if t.is_fifo() {
-            return "a FIFO (named pipe)";
-        }
-        if t.is_char_device() {
-            return "a character device";
-        }
-        if t.is_block_device() {
-            return "a block device";
-        }
-        if t.is_socket() {
-            return "a socket";
-        }
-    }
-    "a special file"
-}
-
 /// A goal given as one piece of text (`--goal`, a default goal); errors are reported as
 /// `source:1:COL`.
 pub fn parse_goal(
     sc: &Scenario,
     text: &str,
     source: &str,
-    max_terms: usize,
+    limits: &DnfLimits,
 ) -> Result<Goal, InputError> {
-    sc.parse_goal_with_cap(text, max_terms)
-        .map_err(|e| InputError::Goal(e.report(source, text)))
+    sc.parse_goal_with_limits(text, limits)
+        .map_err(|e| goal_error(&e, e.report(source, text)))
+}
+
+/// The error for a goal that did not check, with its report.
+pub fn goal_error(e: &GoalError, report: String) -> InputError {
+    InputError::Goal {
+        report,
+        limit: e.is_limit(),
+    }
 }
 
 /// A goal of a goal file; every problem is reported as `FILE:LINE:COL: message` over the line.
@@ -224,23 +173,25 @@ pub fn parse_goal_entry(
     sc: &Scenario,
     file: &Path,
     entry: &GoalFileEntry,
-    max_terms: usize,
+    limits: &DnfLimits,
 ) -> Result<Goal, InputError> {
-    sc.parse_goal_with_cap(&entry.goal, max_terms)
-        .map_err(|e| InputError::Goal(located_in_file(&e, file, entry)))
+    sc.parse_goal_with_limits(&entry.goal, limits)
+        .map_err(|e| goal_error(&e, located_in_file(&e, file, entry)))
 }
 
 fn located_in_file(e: &GoalError, file: &Path, entry: &GoalFileEntry) -> String {
     let mut report = Vec::new();
     for l in e.located() {
         let column = entry.column + l.column.saturating_sub(1);
-        let pad = " ".repeat(l.column.saturating_sub(1));
+        // The quoted line is escaped and cut like every echo of user text.
+        let shown = obtea_logic::excerpt(&entry.goal, l.column, obtea_logic::MAX_ECHO_CHARS);
+        let pad = " ".repeat(shown.caret.saturating_sub(1));
         report.push(format!(
             "{}:{}:{column}: {}\n    {}\n    {pad}^",
-            file.display(),
+            obtea_logic::echo(&file.display().to_string()),
             entry.line,
             l.message,
-            entry.goal
+            shown.text
         ));
     }
     report.join("\n")

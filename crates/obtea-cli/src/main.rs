@@ -60,6 +60,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    args::mark_call_start();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

@@ -4,7 +4,7 @@
 
 use crate::args::{PlannerArgs, DEFAULT_MAX_STEPS};
 use crate::exit::{CliError, CliResult, Code};
-use crate::input::{parse_goal, InputError, Inputs};
+use crate::input::{goal_error, parse_goal, Inputs};
 use crate::output::{pretty_json, render_tree, write_stdout, Format};
 use clap::Args;
 use obtea_bt::{simulate, to_text, SimOutcome, SimulationResult};
@@ -80,7 +80,7 @@ pub fn run_plan(a: PlanArgs, inputs: &Inputs) -> CliResult {
         .scenario
         .as_ref()
         .map_or_else(|| sc.name.clone(), |s| s.display().to_string());
-    let max_terms = a.planner.search.limits.max_dnf_terms;
+    let limits = a.planner.search.limits.dnf_limits();
     let goal = match (&a.goal, pddl_goal, &sc.default_goal) {
         _ if a.instruction.is_some() => crate::llm::goal_from_instruction(
             &sc,
@@ -88,17 +88,17 @@ pub fn run_plan(a: PlanArgs, inputs: &Inputs) -> CliResult {
             a.instruction.as_deref().unwrap_or_default(),
             &a.llm,
         )?,
-        (Some(g), _, _) => parse_goal(&sc, g, "--goal", max_terms)?,
+        (Some(g), _, _) => parse_goal(&sc, g, "--goal", &limits)?,
         (None, Some((f, file)), _) => {
             let text = f.to_string();
-            sc.goal_from_formula(&text, f, max_terms)
-                .map_err(|e| InputError::Goal(e.report(&format!("{file} :goal"), &text)))?
+            sc.goal_from_formula_with_limits(&text, f, &limits)
+                .map_err(|e| goal_error(&e, e.report(&format!("{file} :goal"), &text)))?
         }
         (None, None, Some(g)) => parse_goal(
             &sc,
             g,
             &format!("{scenario_name} [goal] default"),
-            max_terms,
+            &limits,
         )?,
         (None, None, None) => {
             return Err(CliError::new(

@@ -42,7 +42,7 @@ pub fn run(
     let parsed: Vec<Result<Goal, String>> = entries
         .iter()
         .map(|e| {
-            parse_goal_entry(sc, path, e, planner.search.limits.max_dnf_terms)
+            parse_goal_entry(sc, path, e, &planner.search.limits.dnf_limits())
                 .map_err(|err| err.to_string())
         })
         .collect();

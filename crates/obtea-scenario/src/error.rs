@@ -34,7 +34,8 @@ impl ScenarioError {
     pub fn is_limit(&self) -> bool {
         matches!(
             self,
-            ScenarioError::Limit { .. } | ScenarioError::Read(ReadError::TooLarge { .. })
+            ScenarioError::Limit { .. }
+        ) || matches!(self, ScenarioError::Read(e) if e.is_limit()
         )
     }
 }

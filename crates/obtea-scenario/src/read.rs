@@ -42,6 +42,11 @@ impl ReadError {
             | ReadError::NotUtf8 { path, .. } => path,
         }
     }
+
+    /// The file is over the size cap: a limit (exit 5 in the CLI), not a defect of the input.
+    pub fn is_limit(&self) -> bool {
+        matches!(self, ReadError::TooLarge { .. })
+    }
 }
 
 fn kind_of(t: std::fs::FileType) -> &'static str {
