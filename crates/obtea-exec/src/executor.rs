@@ -1,0 +1,528 @@
+//! The executor: one [`Executor::step`] observes the world, ticks the current tree on the
+//! observed state, and starts or continues the action the tree returns; when the tree cannot
+//! continue it replans from the observed state. [`Executor::run`] steps until a [`Finish`].
+//!
+//! "Cannot continue" means exactly two things: the tree returned Failure (no condition holds
+//! in the observed state), or the action it chose failed more than `retry_bound` times in a row
+//! (the tree would only choose it again). Anything else — the world moved somewhere a
+//! condition still covers, an action failed once — is left to the tree's reactivity, which is
+//! what keeps the cost optimal from wherever the world went.
+
+use crate::LiveWorld;
+use obtea_bt::{tick, Node, Status, TickCounters, World};
+use obtea_planner::{plan_with_context, PlanError, PlannerConfig, PlanningContext};
+use obtea_scenario::{ActionId, Condition, Goal, Literal, Scenario, State};
+use std::collections::VecDeque;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// Bounds and planner settings of a run.
+#[derive(Clone, Debug)]
+pub struct ExecConfig {
+    pub planner: PlannerConfig,
+    /// Consecutive failures of one action that are retried; the next one makes the executor
+    /// replan.
+    pub retry_bound: u32,
+    /// Ticks of the tree before the run ends with [`Finish::TickLimit`].
+    pub max_ticks: u64,
+    /// Replans (after the first plan; goal changes not counted) before [`Finish::ReplanLimit`].
+    pub max_replans: u32,
+    /// Wall-clock bound of the whole run, planning included.
+    pub time_limit: Option<Duration>,
+    /// Planning contexts kept, keyed by start state (a world that returns to a state it was
+    /// in replans from it without redoing the analysis).
+    pub context_cache: usize,
+}
+
+impl Default for ExecConfig {
+    fn default() -> Self {
+        ExecConfig {
+            planner: PlannerConfig::default(),
+            retry_bound: 2,
+            max_ticks: 10_000,
+            max_replans: 100,
+            time_limit: None,
+            context_cache: 16,
+        }
+    }
+}
+
+/// Why a tree was (re)planned.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ReplanReason {
+    /// The first tree of the run.
+    Initial,
+    /// The tree returned Failure: no condition holds in the observed state.
+    NoConditionHolds,
+    /// `action` failed `attempts` times in a row, more than the retry bound.
+    ActionFailed { action: ActionId, attempts: u32 },
+    /// A new goal preempted the running one.
+    GoalChanged,
+}
+
+impl ReplanReason {
+    /// Whether the replan happened because the tree could not continue (the two cases the
+    /// executor replans for on its own).
+    pub fn is_failure(&self) -> bool {
+        matches!(
+            self,
+            ReplanReason::NoConditionHolds | ReplanReason::ActionFailed { .. }
+        )
+    }
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Finish {
+    /// The goal holds in the observed state.
+    Success,
+    /// No sub-goal is reachable from the observed state.
+    Unreachable,
+    TickLimit,
+    ReplanLimit,
+    TimeLimit,
+    /// The planner hit one of its own limits (expansions, time, memory).
+    PlanLimit {
+        message: String,
+    },
+}
+
+/// One step of a run, as the executor saw it. Ids index the scenario; [`Event::to_json`]
+/// names them.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(tag = "event", rename_all = "snake_case")]
+pub enum Event {
+    /// The tree was ticked on the observed state; `action` is what it returned, if any.
+    Tick {
+        tick: u64,
+        status: Status,
+        action: Option<ActionId>,
+    },
+    /// The tree chose an action other than the one it ran on the previous tick.
+    ActionStarted {
+        tick: u64,
+        action: ActionId,
+    },
+    /// What the world said about the action this tick.
+    ActionResult {
+        tick: u64,
+        action: ActionId,
+        status: Status,
+    },
+    /// The tree cannot continue; a replan follows.
+    TreeFailed {
+        tick: u64,
+        reason: ReplanReason,
+    },
+    /// A tree was planned from the observed state.
+    Replan {
+        tick: u64,
+        reason: ReplanReason,
+        #[serde(serialize_with = "ser_secs")]
+        latency: Duration,
+        /// Cost from the observed state (`None` when planning failed).
+        cost: Option<u64>,
+        expanded: usize,
+    },
+    GoalChanged {
+        tick: u64,
+        goal: String,
+    },
+    Finished {
+        tick: u64,
+        finish: Finish,
+    },
+}
+
+fn ser_secs<S: serde::Serializer>(d: &Duration, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_f64(d.as_secs_f64())
+}
+
+impl Event {
+    /// The event as JSON with action names instead of ids (`"event"` says which kind).
+    pub fn to_json(&self, sc: &Scenario) -> serde_json::Value {
+        let mut v = serde_json::to_value(self).unwrap_or(serde_json::Value::Null);
+        name_actions(&mut v, sc);
+        v
+    }
+}
+
+/// Replaces every `"action": id` (at any depth) by the action's name.
+fn name_actions(v: &mut serde_json::Value, sc: &Scenario) {
+    match v {
+        serde_json::Value::Object(m) => {
+            for (k, x) in m.iter_mut() {
+                if k == "action" {
+                    if let Some(a) = x.as_u64().and_then(|a| sc.actions.get(a as usize)) {
+                        *x = serde_json::Value::String(a.name.clone());
+                        continue;
+                    }
+                }
+                name_actions(x, sc);
+            }
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(|x| name_actions(x, sc)),
+        _ => {}
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ExecError {
+    #[error("the world failed: {0}")]
+    World(#[source] Box<dyn std::error::Error + Send + Sync>),
+    #[error("the world returned a state over {got} atoms; the scenario has {expected}")]
+    StateSize { got: usize, expected: usize },
+    #[error("the run has already finished ({0:?}); set a new goal to go on")]
+    Finished(Finish),
+}
+
+/// Totals of a run.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct RunReport {
+    pub ticks: u64,
+    /// Trees planned, the first one and goal changes included.
+    pub plans: u32,
+    /// Replans because the tree could not continue.
+    pub replans: u32,
+    pub goal_changes: u32,
+    /// Actions the world reported done.
+    pub actions_done: u64,
+    /// Action results that were Failure.
+    pub action_failures: u64,
+    /// Latency of every planning call, in order.
+    #[serde(skip)]
+    pub plan_latencies: Vec<Duration>,
+    /// Latency of the replans only (failure-caused).
+    #[serde(skip)]
+    pub replan_latencies: Vec<Duration>,
+    pub counters: TickCounters,
+    pub finish: Option<Finish>,
+}
+
+/// Planning contexts for recent start states (least recently used dropped first).
+pub struct ContextCache {
+    entries: VecDeque<(State, Arc<PlanningContext>)>,
+    capacity: usize,
+}
+
+impl ContextCache {
+    pub fn new(capacity: usize) -> Self {
+        ContextCache {
+            entries: VecDeque::new(),
+            capacity,
+        }
+    }
+
+    /// The context for `start`: cached, or built (per goal: the planner analyses only the
+    /// atoms relevant to the goal, which on replanning is cheaper than the whole scenario).
+    pub fn get(&mut self, sc: &Scenario, start: &State) -> Arc<PlanningContext> {
+        if let Some(i) = self.entries.iter().position(|(s, _)| s == start) {
+            let e = self.entries.remove(i).expect("position is in range");
+            let c = e.1.clone();
+            self.entries.push_front(e);
+            return c;
+        }
+        let c = Arc::new(PlanningContext::per_goal(sc, start));
+        if self.capacity > 0 {
+            if self.entries.len() >= self.capacity {
+                self.entries.pop_back();
+            }
+            self.entries.push_front((start.clone(), c.clone()));
+        }
+        c
+    }
+}
+
+/// The observed state as the tree sees it: conditions read it, and the action the tree returns
+/// is recorded instead of run (the executor runs it against the real world).
+struct Snapshot<'a> {
+    state: &'a State,
+    chosen: Option<ActionId>,
+}
+
+impl World for Snapshot<'_> {
+    fn check(&mut self, literal: Literal) -> bool {
+        self.state.literal_holds(literal)
+    }
+    fn act(&mut self, action: ActionId) -> Status {
+        self.chosen = Some(action);
+        Status::Running
+    }
+}
+
+/// Runs a goal against a [`LiveWorld`], replanning when the tree cannot continue.
+pub struct Executor<'s> {
+    sc: &'s Scenario,
+    cfg: ExecConfig,
+    goal_text: String,
+    subgoals: Vec<Condition>,
+    tree: Option<Node>,
+    pending_goal_change: bool,
+    contexts: ContextCache,
+    /// The action running on the previous tick, and its consecutive failures.
+    running: Option<ActionId>,
+    failures: (Option<ActionId>, u32),
+    started: Option<Instant>,
+    report: RunReport,
+}
+
+impl<'s> Executor<'s> {
+    pub fn new(sc: &'s Scenario, goal: &Goal, cfg: ExecConfig) -> Self {
+        Executor {
+            sc,
+            contexts: ContextCache::new(cfg.context_cache),
+            cfg,
+            goal_text: goal.text.clone(),
+            subgoals: goal.subgoals(sc.n_atoms()),
+            tree: None,
+            pending_goal_change: false,
+            running: None,
+            failures: (None, 0),
+            started: None,
+            report: RunReport::default(),
+        }
+    }
+
+    pub fn scenario(&self) -> &'s Scenario {
+        self.sc
+    }
+
+    /// The tree being run (none before the first step or after a failed plan).
+    pub fn tree(&self) -> Option<&Node> {
+        self.tree.as_ref()
+    }
+
+    pub fn goal(&self) -> &str {
+        &self.goal_text
+    }
+
+    pub fn report(&self) -> &RunReport {
+        &self.report
+    }
+
+    /// Preempts the running goal: the next step plans for `goal` from the observed state. A
+    /// finished run can be continued this way.
+    pub fn set_goal(&mut self, goal: &Goal) {
+        self.goal_text = goal.text.clone();
+        self.subgoals = goal.subgoals(self.sc.n_atoms());
+        self.pending_goal_change = true;
+        self.report.finish = None;
+    }
+
+    /// Steps until the run finishes; `on_event` sees every event.
+    pub fn run<W: LiveWorld>(
+        &mut self,
+        world: &mut W,
+        mut on_event: impl FnMut(&Event),
+    ) -> Result<RunReport, ExecError> {
+        loop {
+            if self.step(world, &mut on_event)?.is_some() {
+                return Ok(self.report.clone());
+            }
+        }
+    }
+
+    /// One tick: observe, (re)plan if needed, tick the tree, act. Returns the finish once the
+    /// run has ended.
+    pub fn step<W: LiveWorld>(
+        &mut self,
+        world: &mut W,
+        on_event: &mut impl FnMut(&Event),
+    ) -> Result<Option<Finish>, ExecError> {
+        if let Some(f) = &self.report.finish {
+            return Err(ExecError::Finished(f.clone()));
+        }
+        let started = *self.started.get_or_insert_with(Instant::now);
+        let t = self.report.ticks;
+        if self.cfg.time_limit.is_some_and(|l| started.elapsed() >= l) {
+            return Ok(Some(self.finish(Finish::TimeLimit, on_event)));
+        }
+        if t >= self.cfg.max_ticks {
+            return Ok(Some(self.finish(Finish::TickLimit, on_event)));
+        }
+        let state = world.observe().map_err(|e| ExecError::World(Box::new(e)))?;
+        if state.0.len() != self.sc.n_atoms() {
+            return Err(ExecError::StateSize {
+                got: state.0.len(),
+                expected: self.sc.n_atoms(),
+            });
+        }
+        if std::mem::take(&mut self.pending_goal_change) {
+            self.report.goal_changes += 1;
+            on_event(&Event::GoalChanged {
+                tick: t,
+                goal: self.goal_text.clone(),
+            });
+            if let Some(f) = self.replan(&state, ReplanReason::GoalChanged, on_event) {
+                return Ok(Some(f));
+            }
+        } else if self.tree.is_none() {
+            if let Some(f) = self.replan(&state, ReplanReason::Initial, on_event) {
+                return Ok(Some(f));
+            }
+        }
+        let (mut status, mut chosen) = self.tick_tree(&state);
+        if status == Status::Failure {
+            let reason = ReplanReason::NoConditionHolds;
+            on_event(&Event::TreeFailed {
+                tick: t,
+                reason: reason.clone(),
+            });
+            if let Some(f) = self.replan(&state, reason, on_event) {
+                return Ok(Some(f));
+            }
+            (status, chosen) = self.tick_tree(&state);
+        }
+        self.report.ticks += 1;
+        on_event(&Event::Tick {
+            tick: t,
+            status,
+            action: chosen,
+        });
+        let action = match (status, chosen) {
+            (Status::Success, _) => return Ok(Some(self.finish(Finish::Success, on_event))),
+            (Status::Running, Some(a)) => a,
+            // A tree planned from this very state fails on it, or runs without an action
+            // (not something OBTEA builds): nothing to act on, so count it against the bound.
+            _ => {
+                self.tree = None;
+                return Ok(None);
+            }
+        };
+        if self.running != Some(action) {
+            on_event(&Event::ActionStarted { tick: t, action });
+        }
+        let result = world
+            .act(action)
+            .map_err(|e| ExecError::World(Box::new(e)))?;
+        on_event(&Event::ActionResult {
+            tick: t,
+            action,
+            status: result,
+        });
+        self.running = (result == Status::Running).then_some(action);
+        match result {
+            Status::Success => {
+                self.report.actions_done += 1;
+                self.failures = (None, 0);
+            }
+            Status::Running => {}
+            Status::Failure => {
+                self.report.action_failures += 1;
+                let n = if self.failures.0 == Some(action) {
+                    self.failures.1 + 1
+                } else {
+                    1
+                };
+                self.failures = (Some(action), n);
+                if n > self.cfg.retry_bound {
+                    let reason = ReplanReason::ActionFailed {
+                        action,
+                        attempts: n,
+                    };
+                    on_event(&Event::TreeFailed {
+                        tick: t,
+                        reason: reason.clone(),
+                    });
+                    self.failures = (None, 0);
+                    let state = world.observe().map_err(|e| ExecError::World(Box::new(e)))?;
+                    if let Some(f) = self.replan(&state, reason, on_event) {
+                        return Ok(Some(f));
+                    }
+                }
+            }
+        }
+        Ok(None)
+    }
+
+    fn tick_tree(&mut self, state: &State) -> (Status, Option<ActionId>) {
+        let Some(tree) = &self.tree else {
+            return (Status::Failure, None);
+        };
+        let mut snap = Snapshot {
+            state,
+            chosen: None,
+        };
+        let status = tick(tree, &mut snap, &mut self.report.counters);
+        // `tick` counts root ticks itself; the report counts executor ticks.
+        self.report.counters.ticks -= 1;
+        (status, snap.chosen)
+    }
+
+    /// Plans from `state`; returns a finish if the run cannot go on.
+    fn replan(
+        &mut self,
+        state: &State,
+        reason: ReplanReason,
+        on_event: &mut impl FnMut(&Event),
+    ) -> Option<Finish> {
+        let t = self.report.ticks;
+        if reason.is_failure() {
+            if self.report.replans >= self.cfg.max_replans {
+                return Some(self.finish(Finish::ReplanLimit, on_event));
+            }
+            self.report.replans += 1;
+        }
+        self.report.plans += 1;
+        let mut pcfg = self.cfg.planner.clone();
+        if let (Some(limit), Some(started)) = (self.cfg.time_limit, self.started) {
+            let left = limit.saturating_sub(started.elapsed());
+            pcfg.timeout = Some(pcfg.timeout.map_or(left, |t| t.min(left)));
+        }
+        let t0 = Instant::now();
+        let ctx = self.contexts.get(self.sc, state);
+        let result = plan_with_context(self.sc, &ctx, &self.subgoals, &pcfg);
+        let latency = t0.elapsed();
+        self.report.plan_latencies.push(latency);
+        if reason.is_failure() {
+            self.report.replan_latencies.push(latency);
+        }
+        self.running = None;
+        self.failures = (None, 0);
+        let (cost, expanded, finish) = match result {
+            Ok(r) => {
+                self.tree = Some(r.tree);
+                (Some(r.cost), r.expanded, None)
+            }
+            Err(e) => {
+                self.tree = None;
+                let f = match e {
+                    PlanError::Unreachable { .. } | PlanError::EmptyGoal => Finish::Unreachable,
+                    PlanError::LimitReached {
+                        limit: obtea_planner::Limit::Time,
+                        ..
+                    } if self
+                        .cfg
+                        .time_limit
+                        .is_some_and(|l| self.started.is_some_and(|s| s.elapsed() >= l)) =>
+                    {
+                        Finish::TimeLimit
+                    }
+                    e @ PlanError::LimitReached { .. } => Finish::PlanLimit {
+                        message: e.to_string(),
+                    },
+                };
+                (None, 0, Some(f))
+            }
+        };
+        on_event(&Event::Replan {
+            tick: t,
+            reason,
+            latency,
+            cost,
+            expanded,
+        });
+        finish.map(|f| self.finish(f, on_event))
+    }
+
+    fn finish(&mut self, f: Finish, on_event: &mut impl FnMut(&Event)) -> Finish {
+        self.report.finish = Some(f.clone());
+        on_event(&Event::Finished {
+            tick: self.report.ticks,
+            finish: f.clone(),
+        });
+        f
+    }
+}

@@ -1,0 +1,99 @@
+//! The disturbance experiment, bounded: every café goal and a sample of VirtualHome goals run in
+//! seeded disturbed worlds (events at 0.2 per action, failures at 0.1). Whenever the goal is
+//! reachable after the last disturbance the run succeeds and the cost executed after it is the
+//! exact optimum from that state; every replan has a failure reason. No timing is asserted.
+
+use obtea_exec::{run_disturbed, DisturbConfig, ExecConfig, Finish, OptimalityCheck};
+use obtea_scenario::{datasets, Goal, Scenario};
+use std::path::PathBuf;
+
+fn scenario(file: &str) -> Scenario {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(file);
+    Scenario::from_file(p).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn goals(sc: &Scenario, prefix: &str) -> Vec<(String, Goal)> {
+    let mut all = Vec::new();
+    for set in ["single", "multi", "mix"] {
+        let path =
+            datasets::default_dir().join(format!("btpg/{prefix}_{set}_100_processed_data.txt"));
+        let text = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("dataset {} missing: {e}", path.display()));
+        for g in datasets::parse_btpg_goals(&text).unwrap() {
+            let goal = sc.parse_goal(&g.goal).unwrap();
+            all.push((format!("{prefix}_{set}#{}", g.id), goal));
+        }
+    }
+    all
+}
+
+/// Runs every goal with `seeds` seeds; asserts success, optimality and counts what was checked.
+fn check(sc: &Scenario, goals: &[(String, Goal)], seeds: u64) -> (usize, usize) {
+    let dcfg = DisturbConfig {
+        event_rate: 0.2,
+        failure_rate: 0.1,
+        max_disturbances: 10,
+    };
+    let (mut checked, mut disturbed) = (0, 0);
+    for (name, goal) in goals {
+        for seed in 0..seeds {
+            let r = run_disturbed(sc, goal, &ExecConfig::default(), dcfg, seed, 2_000_000).unwrap();
+            assert!(
+                r.inapplicable == 0,
+                "{name} seed {seed}: the tree ran an inapplicable action"
+            );
+            match r.check {
+                OptimalityCheck::Checked { executed, optimal } => {
+                    assert_eq!(r.finish, Finish::Success, "{name} seed {seed}: {r:?}");
+                    assert_eq!(
+                        executed, optimal,
+                        "{name} seed {seed}: cost after the last disturbance is not optimal: {:?}",
+                        r.disturbances
+                    );
+                    checked += 1;
+                }
+                OptimalityCheck::Unreachable => {
+                    assert_eq!(r.finish, Finish::Unreachable, "{name} seed {seed}: {r:?}")
+                }
+                OptimalityCheck::GaveUp => {}
+            }
+            assert_eq!(
+                r.replans,
+                r.replans_no_condition + r.replans_action_failed,
+                "{name}: a replan without a failure reason"
+            );
+            disturbed += usize::from(!r.disturbances.is_empty());
+        }
+    }
+    (checked, disturbed)
+}
+
+#[test]
+fn cafe_goals_survive_disturbances_optimally() {
+    let sc = scenario("cafe.toml");
+    let goals = goals(&sc, "RW");
+    assert_eq!(goals.len(), 210);
+    let (checked, disturbed) = check(&sc, &goals, 2);
+    // The check must have had something to check.
+    assert!(checked >= goals.len(), "only {checked} runs checked");
+    assert!(
+        disturbed >= goals.len() / 2,
+        "only {disturbed} runs were disturbed"
+    );
+}
+
+#[test]
+fn virtualhome_sample_survives_disturbances_optimally() {
+    let sc = scenario("virtualhome.toml");
+    let all = goals(&sc, "VH");
+    assert_eq!(all.len(), 300);
+    let sample: Vec<_> = all.into_iter().step_by(10).collect();
+    let (checked, disturbed) = check(&sc, &sample, 2);
+    assert!(checked >= sample.len(), "only {checked} runs checked");
+    assert!(
+        disturbed >= sample.len() / 2,
+        "only {disturbed} runs were disturbed"
+    );
+}
