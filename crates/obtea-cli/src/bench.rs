@@ -28,6 +28,8 @@ pub enum BenchCommand {
     Compaction(CompactionArgs),
     /// BTPG goal sets: planning time, expansions, tree size, memory and optimality per set.
     Btpg(crate::btpg::BtpgArgs),
+    /// Disturbances: goals run by the executor in seeded disturbed worlds (success, replans, optimality).
+    Disturb(crate::disturb::DisturbArgs),
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -99,6 +101,7 @@ pub fn run_bench(a: BenchArgs) -> CliResult {
         BenchCommand::Random(r) => run_random(r),
         BenchCommand::Compaction(c) => run_compaction(c),
         BenchCommand::Btpg(b) => crate::btpg::run_bench_btpg(b),
+        BenchCommand::Disturb(d) => crate::disturb::run_bench_disturb(d),
     }
 }
 

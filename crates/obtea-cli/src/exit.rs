@@ -20,6 +20,8 @@ pub enum Code {
     LlmUnavailable = 7,
     /// The LLM gave no valid goal within the feedback rounds.
     NoValidGoal = 8,
+    /// The world of `obtea run --world stdio` broke the protocol, closed it, or stopped answering.
+    WorldProtocol = 10,
 }
 
 /// An error the binary reports: message (possibly several lines) and exit code.

@@ -2,11 +2,13 @@
 
 mod bench;
 mod btpg;
+mod disturb;
 mod exit;
 mod export;
 mod llm;
 mod plan;
 mod progress;
+mod run;
 
 use clap::{Parser, Subcommand};
 use exit::{CliError, Code};
@@ -20,7 +22,7 @@ use std::process::ExitCode;
     long_about = "Plans behavior trees that reach a goal at minimal cost and stay reactive, by OBTEA \
 (Chen, Cai et al., IJCAI 2024).\n\nExit codes: 0 ok, 1 internal error, 2 bad command line, 3 invalid input \
 (scenario, goal, file), 4 goal unreachable, 5 limit reached, 6 simulation failed, 7 LLM server unreachable or failing, 8 no valid goal \
-from the LLM within the feedback rounds."
+from the LLM within the feedback rounds, 10 the world (run --world stdio) broke the protocol or stopped answering."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -41,6 +43,8 @@ enum Command {
     Interpret(llm::InterpretArgs),
     /// Evaluate the LLM stage on instruction→goal datasets (GA/IA as in the paper, strict IA, end-to-end).
     EvalLlm(llm::EvalLlmArgs),
+    /// Run a goal against a live world (JSON lines on stdin/stdout), replanning when the tree cannot continue.
+    Run(run::RunArgs),
 }
 
 fn main() -> ExitCode {
@@ -66,6 +70,7 @@ fn main() -> ExitCode {
         Command::ExportPddl(a) => export::run_export_pddl(a),
         Command::Interpret(a) => llm::run_interpret(a),
         Command::EvalLlm(a) => llm::run_eval_llm(a),
+        Command::Run(a) => run::run_run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

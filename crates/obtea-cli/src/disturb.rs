@@ -1,0 +1,267 @@
+//! `obtea bench disturb`: every goal of one or more goal files run by the executor in seeded
+//! disturbed worlds (obtea-exec's `run_disturbed`); one table row per goal file with the
+//! success rate, ticks, replans, replan latency and the optimality of the cost executed after
+//! the last disturbance (checked by exact forward search).
+
+use crate::bench::{check_out_names, write_outputs, Table};
+use crate::btpg::read_goal_file;
+use crate::exit::{CliError, Code};
+use crate::plan::{load, parse_goal};
+use crate::progress::Progress;
+use crate::CliResult;
+use clap::Args;
+use obtea_exec::{run_disturbed, DisturbConfig, DisturbedRun, ExecConfig, Finish};
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Duration;
+
+#[derive(Args)]
+pub struct DisturbArgs {
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// Goal files (BTPG `Goals:` entries, or one formula per line); one table row each.
+    #[arg(long, required = true, num_args = 1..)]
+    pub goals: Vec<PathBuf>,
+    /// Probability of an exogenous event after each action.
+    #[arg(long, default_value_t = 0.1)]
+    pub event_rate: f64,
+    /// Probability that an action fails.
+    #[arg(long, default_value_t = 0.1)]
+    pub failure_rate: f64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Runs (seeds) per goal.
+    #[arg(long, default_value_t = 1)]
+    pub runs: u64,
+    /// Disturbances (events and failures) per run at most.
+    #[arg(long, default_value_t = 20)]
+    pub max_disturbances: usize,
+    /// Consecutive failures of one action retried before replanning.
+    #[arg(long, default_value_t = 2)]
+    pub retry_bound: u32,
+    /// Ticks per run at most.
+    #[arg(long, default_value_t = 10_000)]
+    pub max_ticks: u64,
+    /// Replans per run at most.
+    #[arg(long, default_value_t = 100)]
+    pub max_replans: u32,
+    /// Expansion bound of the exact forward search that checks optimality.
+    #[arg(long, default_value_t = 2_000_000)]
+    pub forward_limit: usize,
+    /// Write the table also as .md, .csv or .json (repeatable).
+    #[arg(long)]
+    pub out: Vec<PathBuf>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Default, serde::Serialize)]
+struct SetRow {
+    set: String,
+    goals: usize,
+    runs: usize,
+    /// Runs where the goal was reachable after the last disturbance.
+    reachable: usize,
+    /// Reachable runs that reached the goal.
+    success: usize,
+    /// Runs where the forward search gave up (reachability unknown).
+    unknown: usize,
+    /// Runs that ended by a bound (ticks, replans, time, planner limit).
+    bounded: usize,
+    /// Successful runs whose cost after the last disturbance was checked, and those optimal.
+    optimal_checked: usize,
+    optimal: usize,
+    mean_disturbances: f64,
+    mean_ticks: f64,
+    mean_replans: f64,
+    replans_no_condition: u64,
+    replans_action_failed: u64,
+    replan_latency_mean_ms: f64,
+    replan_latency_p99_ms: f64,
+    replan_latency_max_ms: f64,
+}
+
+fn percentile(sorted: &[Duration], q: f64) -> Duration {
+    if sorted.is_empty() {
+        return Duration::ZERO;
+    }
+    let i = ((sorted.len() as f64 * q).ceil() as usize).clamp(1, sorted.len()) - 1;
+    sorted[i]
+}
+
+fn summarise(set: String, goals: usize, runs: &[DisturbedRun]) -> SetRow {
+    let n = runs.len().max(1) as f64;
+    let mut lat: Vec<Duration> = runs
+        .iter()
+        .flat_map(|r| r.replan_latencies.iter().copied())
+        .collect();
+    lat.sort();
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    SetRow {
+        set,
+        goals,
+        runs: runs.len(),
+        reachable: runs.iter().filter(|r| r.reachable() == Some(true)).count(),
+        success: runs
+            .iter()
+            .filter(|r| r.reachable() == Some(true) && r.finish == Finish::Success)
+            .count(),
+        unknown: runs.iter().filter(|r| r.reachable().is_none()).count(),
+        bounded: runs
+            .iter()
+            .filter(|r| !matches!(r.finish, Finish::Success | Finish::Unreachable))
+            .count(),
+        optimal_checked: runs.iter().filter(|r| r.optimal().is_some()).count(),
+        optimal: runs.iter().filter(|r| r.optimal() == Some(true)).count(),
+        mean_disturbances: runs.iter().map(|r| r.disturbances.len()).sum::<usize>() as f64 / n,
+        mean_ticks: runs.iter().map(|r| r.ticks).sum::<u64>() as f64 / n,
+        mean_replans: runs.iter().map(|r| r.replans as u64).sum::<u64>() as f64 / n,
+        replans_no_condition: runs.iter().map(|r| r.replans_no_condition as u64).sum(),
+        replans_action_failed: runs.iter().map(|r| r.replans_action_failed as u64).sum(),
+        replan_latency_mean_ms: if lat.is_empty() {
+            0.0
+        } else {
+            ms(lat.iter().sum::<Duration>()) / lat.len() as f64
+        },
+        replan_latency_p99_ms: ms(percentile(&lat, 0.99)),
+        replan_latency_max_ms: ms(lat.last().copied().unwrap_or_default()),
+    }
+}
+
+fn table(rows: &[SetRow]) -> Table {
+    let header = [
+        "goal set",
+        "runs",
+        "reachable",
+        "success",
+        "optimal after last disturbance",
+        "disturbances/run",
+        "ticks/run",
+        "replans/run",
+        "replans (no condition / action failed)",
+        "replan mean ms",
+        "replan p99 ms",
+    ];
+    Table {
+        header: header.iter().map(|h| h.to_string()).collect(),
+        rows: rows
+            .iter()
+            .map(|r| {
+                vec![
+                    r.set.clone(),
+                    r.runs.to_string(),
+                    format!(
+                        "{}{}",
+                        r.reachable,
+                        if r.unknown > 0 {
+                            format!(" (+{} unknown)", r.unknown)
+                        } else {
+                            String::new()
+                        }
+                    ),
+                    format!(
+                        "{}/{} ({:.1} %)",
+                        r.success,
+                        r.reachable,
+                        100.0 * r.success as f64 / r.reachable.max(1) as f64
+                    ),
+                    format!("{}/{}", r.optimal, r.optimal_checked),
+                    format!("{:.2}", r.mean_disturbances),
+                    format!("{:.1}", r.mean_ticks),
+                    format!("{:.2}", r.mean_replans),
+                    format!("{} / {}", r.replans_no_condition, r.replans_action_failed),
+                    format!("{:.3}", r.replan_latency_mean_ms),
+                    format!("{:.3}", r.replan_latency_p99_ms),
+                ]
+            })
+            .collect(),
+    }
+}
+
+pub fn run_bench_disturb(a: DisturbArgs) -> CliResult {
+    check_out_names(&a.out)?;
+    for (flag, p) in [
+        ("--event-rate", a.event_rate),
+        ("--failure-rate", a.failure_rate),
+    ] {
+        if !(0.0..=1.0).contains(&p) {
+            return Err(CliError::new(
+                Code::Usage,
+                format!("{flag} must be a probability in [0, 1], not {p}"),
+            ));
+        }
+    }
+    if a.runs == 0 {
+        return Err(CliError::new(Code::Usage, "--runs must be at least 1"));
+    }
+    let sc = load(&a.scenario)?;
+    let mut sets = Vec::new();
+    for path in &a.goals {
+        let entries = read_goal_file(path)?;
+        let mut goals = Vec::new();
+        for e in entries {
+            let source = format!("{}:{}", path.display(), e.line);
+            goals.push(parse_goal(
+                &sc,
+                &e.goal,
+                &source,
+                obtea_logic::DEFAULT_MAX_DNF_TERMS,
+            )?);
+        }
+        let name = path
+            .file_stem()
+            .map(|s| {
+                s.to_string_lossy()
+                    .trim_end_matches("_processed_data")
+                    .to_string()
+            })
+            .unwrap_or_default();
+        sets.push((name, goals));
+    }
+    let exec = ExecConfig {
+        retry_bound: a.retry_bound,
+        max_ticks: a.max_ticks,
+        max_replans: a.max_replans,
+        ..Default::default()
+    };
+    let dcfg = DisturbConfig {
+        event_rate: a.event_rate,
+        failure_rate: a.failure_rate,
+        max_disturbances: a.max_disturbances,
+    };
+    let total: usize = sets.iter().map(|(_, g)| g.len()).sum::<usize>() * a.runs as usize;
+    let mut progress = Progress::new("disturb", total, a.quiet);
+    let mut rows = Vec::new();
+    for (name, goals) in &sets {
+        let mut runs = Vec::new();
+        for (gi, goal) in goals.iter().enumerate() {
+            for k in 0..a.runs {
+                // One seed per (run, goal), derived from --seed, so sets and runs are independent.
+                let seed = a
+                    .seed
+                    .wrapping_mul(1_000_003)
+                    .wrapping_add(k * 100_003 + gi as u64);
+                let r = run_disturbed(&sc, goal, &exec, dcfg, seed, a.forward_limit)
+                    .map_err(|e| CliError::new(Code::Internal, e.to_string()))?;
+                runs.push(r);
+                progress.tick(name);
+            }
+        }
+        rows.push(summarise(name.clone(), goals.len(), &runs));
+    }
+    progress.finish();
+    let t = table(&rows);
+    print!("{}", t.markdown());
+    let doc = json!({
+        "scenario": sc.name,
+        "event_rate": a.event_rate,
+        "failure_rate": a.failure_rate,
+        "seed": a.seed,
+        "runs_per_goal": a.runs,
+        "max_disturbances": a.max_disturbances,
+        "retry_bound": a.retry_bound,
+        "sets": rows,
+    });
+    write_outputs(&a.out, &t, &doc)
+}

@@ -1,0 +1,260 @@
+//! `obtea run <scenario> --goal G | --instruction "…" --world stdio`: runs the goal against a
+//! world that speaks the JSON-lines protocol of docs/protocol.md on stdin/stdout (obtea-exec's
+//! `protocol::Session` checks every message), replanning when the tree cannot continue.
+//!
+//! stdout carries protocol messages only; events (`--events`) and the summary go to stderr.
+//! A world that breaks the protocol, closes the connection or stays silent longer than
+//! `--world-timeout` ends the run with exit code 10, after an `error` message to the world.
+
+use crate::exit::{CliError, Code};
+use crate::plan::{load, parse_goal};
+use crate::CliResult;
+use clap::{Args, ValueEnum};
+use obtea_bt::Status;
+use obtea_exec::protocol::{ProtocolError, Session, ToWorld};
+use obtea_exec::{ExecConfig, ExecError, Executor, Finish, LiveWorld};
+use obtea_scenario::{ActionId, Scenario, State};
+use std::io::{BufRead, Write};
+use std::path::PathBuf;
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
+use std::time::Duration;
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum WorldKind {
+    /// JSON lines on stdin/stdout (docs/protocol.md).
+    Stdio,
+}
+
+#[derive(Args)]
+pub struct RunArgs {
+    /// Scenario file (TOML).
+    pub scenario: PathBuf,
+    /// Goal formula; defaults to the scenario's [goal] default.
+    #[arg(long, short)]
+    pub goal: Option<String>,
+    /// Natural-language instruction, turned into a checked goal by an LLM first.
+    #[arg(long, conflicts_with = "goal")]
+    pub instruction: Option<String>,
+    #[command(flatten)]
+    pub llm: crate::llm::LlmGoalArgs,
+    /// Where the world is.
+    #[arg(long, value_enum, default_value_t = WorldKind::Stdio)]
+    pub world: WorldKind,
+    /// Seconds to wait for each world message before giving up (exit 10).
+    #[arg(long, default_value_t = 30.0, value_name = "SECONDS")]
+    pub world_timeout: f64,
+    /// Consecutive failures of one action retried before replanning.
+    #[arg(long, default_value_t = 2)]
+    pub retry_bound: u32,
+    /// Ticks at most (exit 5 when reached).
+    #[arg(long, default_value_t = 10_000)]
+    pub max_ticks: u64,
+    /// Replans at most (exit 5 when reached).
+    #[arg(long, default_value_t = 100)]
+    pub max_replans: u32,
+    /// Wall-clock bound of the whole run in seconds (exit 5 when reached).
+    #[arg(long, value_name = "SECONDS")]
+    pub timeout: Option<f64>,
+    /// Print every executor event to stderr as a JSON line.
+    #[arg(long)]
+    pub events: bool,
+}
+
+/// The world at the other end of stdin/stdout. Lines are read on a thread so that a silent
+/// world times out instead of blocking the run.
+struct StdioWorld<'s> {
+    session: Session<'s>,
+    lines: Receiver<std::io::Result<String>>,
+    timeout: Duration,
+    /// A goal the world sent with its last result.
+    new_goal: Option<String>,
+}
+
+impl<'s> StdioWorld<'s> {
+    fn new(sc: &'s Scenario, timeout: Duration) -> Self {
+        let (tx, rx) = mpsc::channel();
+        std::thread::spawn(move || {
+            for line in std::io::stdin().lock().lines() {
+                if tx.send(line).is_err() {
+                    return;
+                }
+            }
+        });
+        StdioWorld {
+            session: Session::new(sc),
+            lines: rx,
+            timeout,
+            new_goal: None,
+        }
+    }
+
+    fn send(&mut self, m: &ToWorld) -> Result<(), ProtocolError> {
+        let mut out = std::io::stdout().lock();
+        writeln!(out, "{}", m.to_line())
+            .and_then(|_| out.flush())
+            .map_err(|e| ProtocolError::Io(e.to_string()))
+    }
+
+    fn receive(&mut self) -> Result<String, ProtocolError> {
+        let expected = self.session.expected();
+        match self.lines.recv_timeout(self.timeout) {
+            Ok(Ok(line)) => Ok(line),
+            Ok(Err(e)) => Err(ProtocolError::Io(e.to_string())),
+            Err(RecvTimeoutError::Timeout) => Err(ProtocolError::Timeout {
+                seconds: self.timeout.as_secs_f64(),
+                expected,
+            }),
+            Err(RecvTimeoutError::Disconnected) => Err(ProtocolError::Closed { expected }),
+        }
+    }
+
+    fn start(&mut self, goal: &str) -> Result<(), ProtocolError> {
+        let hello = self.session.hello(goal);
+        self.send(&hello)?;
+        let line = self.receive()?;
+        self.session.on_ready(&line)
+    }
+}
+
+impl LiveWorld for StdioWorld<'_> {
+    type Error = ProtocolError;
+
+    fn observe(&mut self) -> Result<State, ProtocolError> {
+        Ok(self.session.state().clone())
+    }
+
+    fn act(&mut self, action: ActionId) -> Result<Status, ProtocolError> {
+        let m = self.session.act(action);
+        self.send(&m)?;
+        let line = self.receive()?;
+        let outcome = self.session.on_result(&line)?;
+        if outcome.goal.is_some() {
+            self.new_goal = outcome.goal;
+        }
+        Ok(outcome.status)
+    }
+}
+
+fn protocol_error(world: &mut StdioWorld, e: ProtocolError) -> CliError {
+    // Tell the world why, if it still listens; the exit code says it either way.
+    let _ = world.send(&ToWorld::Error {
+        message: e.to_string(),
+    });
+    CliError::new(Code::WorldProtocol, format!("world protocol: {e}"))
+}
+
+fn positive_seconds(flag: &str, s: f64) -> CliResult<Duration> {
+    if !(s.is_finite() && s > 0.0) {
+        return Err(CliError::new(
+            Code::Usage,
+            format!("{flag} must be a positive number of seconds, not {s}"),
+        ));
+    }
+    Ok(Duration::from_secs_f64(s))
+}
+
+pub fn run_run(a: RunArgs) -> CliResult {
+    let world_timeout = positive_seconds("--world-timeout", a.world_timeout)?;
+    let time_limit = a
+        .timeout
+        .map(|t| positive_seconds("--timeout", t))
+        .transpose()?;
+    let sc = load(&a.scenario)?;
+    let source = a.scenario.display().to_string();
+    let goal =
+        match (&a.goal, &a.instruction) {
+            (Some(g), _) => parse_goal(&sc, g, "--goal", obtea_logic::DEFAULT_MAX_DNF_TERMS)?,
+            (None, Some(i)) => crate::llm::goal_from_instruction(&sc, i, &a.llm)?,
+            (None, None) => match &sc.default_goal {
+                Some(g) => parse_goal(&sc, g, &source, obtea_logic::DEFAULT_MAX_DNF_TERMS)?,
+                None => return Err(CliError::new(
+                    Code::Usage,
+                    "no goal: give --goal or --instruction (the scenario has no [goal] default)",
+                )),
+            },
+        };
+    let cfg = ExecConfig {
+        retry_bound: a.retry_bound,
+        max_ticks: a.max_ticks,
+        max_replans: a.max_replans,
+        time_limit,
+        ..Default::default()
+    };
+    let mut world = StdioWorld::new(&sc, world_timeout);
+    if let Err(e) = world.start(&goal.formula.to_string()) {
+        return Err(protocol_error(&mut world, e));
+    }
+    let mut ex = Executor::new(&sc, &goal, cfg);
+    let log = a.events;
+    let mut on_event = |e: &obtea_exec::Event| {
+        if log {
+            eprintln!("{}", e.to_json(&sc));
+        }
+    };
+    let finish = loop {
+        let step = ex.step(&mut world, &mut on_event);
+        let finished = match step {
+            Ok(f) => f,
+            Err(ExecError::World(e)) => {
+                let e = match e.downcast::<ProtocolError>() {
+                    Ok(p) => *p,
+                    Err(e) => ProtocolError::Io(e.to_string()),
+                };
+                return Err(protocol_error(&mut world, e));
+            }
+            Err(e) => return Err(CliError::new(Code::Internal, e.to_string())),
+        };
+        if let Some(text) = world.new_goal.take() {
+            match sc.parse_goal(&text) {
+                Ok(g) => ex.set_goal(&g),
+                Err(e) => {
+                    let msg = ProtocolError::Invalid {
+                        line: 0,
+                        message: format!("bad `goal`: {}", e.report("goal", &text)),
+                    };
+                    return Err(protocol_error(&mut world, msg));
+                }
+            }
+            continue;
+        }
+        if let Some(f) = finished {
+            break f;
+        }
+    };
+    let r = ex.report();
+    let outcome = match &finish {
+        Finish::Success => "success",
+        Finish::Unreachable => "unreachable",
+        Finish::TickLimit => "tick_limit",
+        Finish::ReplanLimit => "replan_limit",
+        Finish::TimeLimit => "time_limit",
+        Finish::PlanLimit { .. } => "plan_limit",
+    };
+    let done = ToWorld::Done {
+        outcome: outcome.to_string(),
+        ticks: r.ticks,
+        replans: r.replans,
+    };
+    if let Err(e) = world.send(&done) {
+        return Err(protocol_error(&mut world, e));
+    }
+    eprintln!(
+        "{outcome}: {} tick(s), {} action(s) done, {} failure(s), {} replan(s), {} goal change(s)",
+        r.ticks, r.actions_done, r.action_failures, r.replans, r.goal_changes
+    );
+    match finish {
+        Finish::Success => Ok(()),
+        Finish::Unreachable => Err(CliError::new(
+            Code::Unreachable,
+            format!(
+                "goal `{}` is unreachable from the observed state",
+                ex.goal()
+            ),
+        )),
+        Finish::PlanLimit { message } => Err(CliError::new(Code::LimitReached, message)),
+        _ => Err(CliError::new(
+            Code::LimitReached,
+            format!("the run reached its bound ({outcome})"),
+        )),
+    }
+}
