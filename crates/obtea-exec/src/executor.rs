@@ -13,6 +13,7 @@ use obtea_bt::{tick, Node, Status, TickCounters, World};
 use obtea_planner::{plan_with_context, PlanError, PlannerConfig, PlanningContext};
 use obtea_scenario::{ActionId, Condition, Goal, Literal, Scenario, State};
 use std::collections::VecDeque;
+use std::ops::Deref;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -252,9 +253,10 @@ impl World for Snapshot<'_> {
     }
 }
 
-/// Runs a goal against a [`LiveWorld`], replanning when the tree cannot continue.
-pub struct Executor<'s> {
-    sc: &'s Scenario,
+/// Runs a goal against a [`LiveWorld`], replanning when the tree cannot continue. `S` is how
+/// the scenario is held: `&Scenario`, or `Arc<Scenario>` for an executor that owns its share.
+pub struct Executor<S: Deref<Target = Scenario>> {
+    sc: S,
     cfg: ExecConfig,
     goal_text: String,
     subgoals: Vec<Condition>,
@@ -268,14 +270,14 @@ pub struct Executor<'s> {
     report: RunReport,
 }
 
-impl<'s> Executor<'s> {
-    pub fn new(sc: &'s Scenario, goal: &Goal, cfg: ExecConfig) -> Self {
+impl<S: Deref<Target = Scenario>> Executor<S> {
+    pub fn new(sc: S, goal: &Goal, cfg: ExecConfig) -> Self {
         Executor {
+            subgoals: goal.subgoals(sc.n_atoms()),
             sc,
             contexts: ContextCache::new(cfg.context_cache),
             cfg,
             goal_text: goal.text.clone(),
-            subgoals: goal.subgoals(sc.n_atoms()),
             tree: None,
             pending_goal_change: false,
             running: None,
@@ -285,8 +287,8 @@ impl<'s> Executor<'s> {
         }
     }
 
-    pub fn scenario(&self) -> &'s Scenario {
-        self.sc
+    pub fn scenario(&self) -> &Scenario {
+        &self.sc
     }
 
     /// The tree being run (none before the first step or after a failed plan).
@@ -472,8 +474,8 @@ impl<'s> Executor<'s> {
             pcfg.timeout = Some(pcfg.timeout.map_or(left, |t| t.min(left)));
         }
         let t0 = Instant::now();
-        let ctx = self.contexts.get(self.sc, state);
-        let result = plan_with_context(self.sc, &ctx, &self.subgoals, &pcfg);
+        let ctx = self.contexts.get(&self.sc, state);
+        let result = plan_with_context(&self.sc, &ctx, &self.subgoals, &pcfg);
         let latency = t0.elapsed();
         self.report.plan_latencies.push(latency);
         if reason.is_failure() {

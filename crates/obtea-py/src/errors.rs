@@ -437,6 +437,16 @@ pub fn llm_error(py: Python<'_>, e: obtea_llm::LlmError, transcript: Bound<'_, P
     build().unwrap_or_else(|e| e)
 }
 
+/// Executor errors other than a failing callback (whose own exception propagates unchanged).
+pub fn exec_error(e: obtea_exec::ExecError) -> PyErr {
+    match e {
+        obtea_exec::ExecError::StateSize { .. } => {
+            pyo3::exceptions::PyValueError::new_err(e.to_string())
+        }
+        _ => pyo3::exceptions::PyRuntimeError::new_err(e.to_string()),
+    }
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("ObteaError", py.get_type::<ObteaError>())?;

@@ -2,6 +2,7 @@
 //! Errors are mapped to Python exceptions in `errors.rs` only.
 
 mod errors;
+mod executor;
 mod llm;
 mod planning;
 mod random;
@@ -36,5 +37,6 @@ fn _obtea_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<random::PyRandomProblem>()?;
     m.add_function(wrap_pyfunction!(random::random_problems, m)?)?;
     m.add_function(wrap_pyfunction!(random::paper_settings, m)?)?;
+    m.add_class::<executor::PyExecutor>()?;
     Ok(())
 }

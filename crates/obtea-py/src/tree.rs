@@ -56,7 +56,7 @@ impl From<PyStatus> for bt::Status {
 
 /// What an action callback may return: a Status, 'success'/'failure'/'running', a bool
 /// (True → SUCCESS, False → FAILURE) or None (→ RUNNING: the action ran; tick again).
-fn status_from_py(v: &Bound<'_, PyAny>) -> PyResult<bt::Status> {
+pub(crate) fn status_from_py(v: &Bound<'_, PyAny>) -> PyResult<bt::Status> {
     if v.is_none() {
         return Ok(bt::Status::Running);
     }
