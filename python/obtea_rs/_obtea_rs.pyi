@@ -569,3 +569,47 @@ def random_problems(
 
 def paper_settings() -> list[tuple[int, int, int, int, int]]:
     """The ten settings of the paper's table: (objects, cond_predicates, action_predicates, max_action_copies, depth)."""
+
+# ---------------------------------------------------------------- execution against a live world
+
+class Executor:
+    """Runs a goal against a world given by callbacks, replanning from the observed state only
+    when the tree cannot continue (no condition holds, or an action failed more than
+    `retry_bound` times in a row). The GIL is released while it runs; callbacks take it back.
+    An exception raised by a callback stops the run and propagates unchanged.
+
+    Events are dicts: {"event": "tick" | "action_started" | "action_result" | "tree_failed" |
+    "replan" | "goal_changed" | "finished", "tick": int, ...}; actions are named; a replan
+    carries "reason" ({"kind": "initial" | "no_condition_holds" | "action_failed" |
+    "goal_changed"}), "latency" (seconds), "cost" and "expanded"."""
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        goal: Goal | str | None = None,
+        *,
+        observe: Callable[[], StateLike],
+        act: Callable[[str], Status | str | bool | None],
+        on_event: Callable[[dict[str, Any]], object] | None = None,
+        retry_bound: int = 2,
+        max_ticks: int = 10000,
+        max_replans: int = 100,
+        timeout: float | None = None,
+        planner: Literal["obtea", "obtea-astar", "bt-expansion"] = "obtea",
+        max_expanded: int | None = 1000000,
+    ) -> None: ...
+    def run(self) -> dict[str, Any]:
+        """Runs to the end; returns the report: finish ('success', 'unreachable', 'tick_limit',
+        'replan_limit', 'time_limit', 'plan_limit'), ticks, plans, replans, goal_changes,
+        actions_done, action_failures, plan_latencies, replan_latencies (seconds)."""
+    def step(self) -> str | None:
+        """One tick; None while the run goes on, else how it finished (see `run`)."""
+    def set_goal(self, goal: Goal | str) -> None:
+        """Preempts the running goal; the next step plans for it from the observed state."""
+    @property
+    def tree(self) -> BehaviorTree | None: ...
+    @property
+    def goal(self) -> str: ...
+    @property
+    def events(self) -> list[dict[str, Any]]: ...
+    def report(self) -> dict[str, Any]: ...
