@@ -11,6 +11,7 @@ use crate::progress::Progress;
 use crate::CliResult;
 use clap::Args;
 use obtea_exec::{run_disturbed, DisturbConfig, DisturbedRun, ExecConfig, Finish};
+use obtea_planner::{Algorithm, PlannerConfig};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -45,6 +46,11 @@ pub struct DisturbArgs {
     /// Replans per run at most.
     #[arg(long, default_value_t = 100)]
     pub max_replans: u32,
+    /// Planner for every (re)plan: obtea (uniform cost: its trees are optimal from every state
+    /// a condition covers) or obtea-astar (h_max-guided, from the observed state: much faster
+    /// replans, fewer conditions per tree).
+    #[arg(long, default_value_t = Algorithm::Obtea, value_parser = |s: &str| s.parse::<Algorithm>())]
+    pub planner: Algorithm,
     /// Expansion bound of the exact forward search that checks optimality.
     #[arg(long, default_value_t = 2_000_000)]
     pub forward_limit: usize,
@@ -220,6 +226,10 @@ pub fn run_bench_disturb(a: DisturbArgs) -> CliResult {
         sets.push((name, goals));
     }
     let exec = ExecConfig {
+        planner: PlannerConfig {
+            algorithm: a.planner,
+            ..Default::default()
+        },
         retry_bound: a.retry_bound,
         max_ticks: a.max_ticks,
         max_replans: a.max_replans,
@@ -261,6 +271,7 @@ pub fn run_bench_disturb(a: DisturbArgs) -> CliResult {
         "runs_per_goal": a.runs,
         "max_disturbances": a.max_disturbances,
         "retry_bound": a.retry_bound,
+        "planner": a.planner.to_string(),
         "sets": rows,
     });
     write_outputs(&a.out, &t, &doc)

@@ -13,6 +13,7 @@ use clap::{Args, ValueEnum};
 use obtea_bt::Status;
 use obtea_exec::protocol::{ProtocolError, Session, ToWorld};
 use obtea_exec::{ExecConfig, ExecError, Executor, Finish, LiveWorld};
+use obtea_planner::{Algorithm, PlannerConfig};
 use obtea_scenario::{ActionId, Scenario, State};
 use std::io::{BufRead, Write};
 use std::path::PathBuf;
@@ -55,6 +56,9 @@ pub struct RunArgs {
     /// Wall-clock bound of the whole run in seconds (exit 5 when reached).
     #[arg(long, value_name = "SECONDS")]
     pub timeout: Option<f64>,
+    /// Planner for every (re)plan: obtea, or obtea-astar (faster replans; see docs/protocol.md).
+    #[arg(long, default_value_t = Algorithm::Obtea, value_parser = |s: &str| s.parse::<Algorithm>())]
+    pub planner: Algorithm,
     /// Print every executor event to stderr as a JSON line.
     #[arg(long)]
     pub events: bool,
@@ -174,6 +178,10 @@ pub fn run_run(a: RunArgs) -> CliResult {
             },
         };
     let cfg = ExecConfig {
+        planner: PlannerConfig {
+            algorithm: a.planner,
+            ..Default::default()
+        },
         retry_bound: a.retry_bound,
         max_ticks: a.max_ticks,
         max_replans: a.max_replans,
