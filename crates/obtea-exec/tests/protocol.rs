@@ -62,7 +62,8 @@ fn hello_act_and_results_update_the_state() {
 fn every_protocol_error_is_reported_with_the_message_number() {
     let sc = cafe();
     let a = sc.action_by_name("Make(Coffee)").unwrap();
-    let cases: Vec<(&str, fn(&ProtocolError) -> bool)> = vec![
+    type Expect = fn(&ProtocolError) -> bool;
+    let cases: Vec<(&str, Expect)> = vec![
         (r#"{"type":"result","seq":1,"status":"success""#, |e| {
             matches!(e, ProtocolError::Json { line: 2, .. })
         }),
