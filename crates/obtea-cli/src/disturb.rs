@@ -10,8 +10,7 @@ use crate::plan::{load, parse_goal};
 use crate::progress::Progress;
 use crate::CliResult;
 use clap::Args;
-use obtea_exec::{run_disturbed, DisturbConfig, DisturbedRun, ExecConfig, Finish};
-use obtea_planner::{Algorithm, PlannerConfig};
+use obtea_exec::{run_disturbed, DisturbConfig, DisturbedRun, Finish};
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -37,20 +36,8 @@ pub struct DisturbArgs {
     /// Disturbances (events and failures) per run at most.
     #[arg(long, default_value_t = 20)]
     pub max_disturbances: usize,
-    /// Consecutive failures of one action retried before replanning.
-    #[arg(long, default_value_t = 2)]
-    pub retry_bound: u32,
-    /// Ticks per run at most.
-    #[arg(long, default_value_t = 10_000)]
-    pub max_ticks: u64,
-    /// Replans per run at most.
-    #[arg(long, default_value_t = 100)]
-    pub max_replans: u32,
-    /// Planner for every (re)plan: obtea (uniform cost: its trees are optimal from every state
-    /// a condition covers) or obtea-astar (h_max-guided, from the observed state: much faster
-    /// replans, fewer conditions per tree).
-    #[arg(long, default_value_t = Algorithm::Obtea, value_parser = |s: &str| s.parse::<Algorithm>())]
-    pub planner: Algorithm,
+    #[command(flatten)]
+    pub exec: crate::run::ExecArgs,
     /// Expansion bound of the exact forward search that checks optimality.
     #[arg(long, default_value_t = 2_000_000)]
     pub forward_limit: usize,
@@ -225,16 +212,7 @@ pub fn run_bench_disturb(a: DisturbArgs) -> CliResult {
             .unwrap_or_default();
         sets.push((name, goals));
     }
-    let exec = ExecConfig {
-        planner: PlannerConfig {
-            algorithm: a.planner,
-            ..Default::default()
-        },
-        retry_bound: a.retry_bound,
-        max_ticks: a.max_ticks,
-        max_replans: a.max_replans,
-        ..Default::default()
-    };
+    let exec = a.exec.config(None);
     let dcfg = DisturbConfig {
         event_rate: a.event_rate,
         failure_rate: a.failure_rate,
@@ -270,8 +248,8 @@ pub fn run_bench_disturb(a: DisturbArgs) -> CliResult {
         "seed": a.seed,
         "runs_per_goal": a.runs,
         "max_disturbances": a.max_disturbances,
-        "retry_bound": a.retry_bound,
-        "planner": a.planner.to_string(),
+        "retry_bound": a.exec.retry_bound,
+        "planner": a.exec.planner.to_string(),
         "sets": rows,
     });
     write_outputs(&a.out, &t, &doc)

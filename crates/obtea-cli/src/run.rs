@@ -44,24 +44,49 @@ pub struct RunArgs {
     /// Seconds to wait for each world message before giving up (exit 10).
     #[arg(long, default_value_t = 30.0, value_name = "SECONDS")]
     pub world_timeout: f64,
-    /// Consecutive failures of one action retried before replanning.
-    #[arg(long, default_value_t = 2)]
-    pub retry_bound: u32,
-    /// Ticks at most (exit 5 when reached).
-    #[arg(long, default_value_t = 10_000)]
-    pub max_ticks: u64,
-    /// Replans at most (exit 5 when reached).
-    #[arg(long, default_value_t = 100)]
-    pub max_replans: u32,
+    #[command(flatten)]
+    pub exec: ExecArgs,
     /// Wall-clock bound of the whole run in seconds (exit 5 when reached).
     #[arg(long, value_name = "SECONDS")]
     pub timeout: Option<f64>,
-    /// Planner for every (re)plan: obtea, or obtea-astar (faster replans; see docs/protocol.md).
-    #[arg(long, default_value_t = Algorithm::Obtea, value_parser = |s: &str| s.parse::<Algorithm>())]
-    pub planner: Algorithm,
     /// Print every executor event to stderr as a JSON line.
     #[arg(long)]
     pub events: bool,
+}
+
+/// The executor's bounds and planner, shared by `obtea run` and `obtea bench disturb`.
+#[derive(Args)]
+pub struct ExecArgs {
+    /// Consecutive failures of one action retried before replanning.
+    #[arg(long, default_value_t = 2)]
+    pub retry_bound: u32,
+    /// Ticks per run at most (`run`: exit 5 when reached).
+    #[arg(long, default_value_t = 10_000)]
+    pub max_ticks: u64,
+    /// Replans per run at most (`run`: exit 5 when reached).
+    #[arg(long, default_value_t = 100)]
+    pub max_replans: u32,
+    /// Planner for every (re)plan: obtea (uniform cost: its trees are optimal from every state
+    /// a condition covers) or obtea-astar (h_max-guided: much faster replans, optimal from the
+    /// replanning state, fewer conditions per tree).
+    #[arg(long, default_value_t = Algorithm::Obtea, value_parser = |s: &str| s.parse::<Algorithm>())]
+    pub planner: Algorithm,
+}
+
+impl ExecArgs {
+    pub fn config(&self, time_limit: Option<Duration>) -> ExecConfig {
+        ExecConfig {
+            planner: PlannerConfig {
+                algorithm: self.planner,
+                ..Default::default()
+            },
+            retry_bound: self.retry_bound,
+            max_ticks: self.max_ticks,
+            max_replans: self.max_replans,
+            time_limit,
+            ..Default::default()
+        }
+    }
 }
 
 /// The world at the other end of stdin/stdout. Lines are read on a thread so that a silent
@@ -177,17 +202,7 @@ pub fn run_run(a: RunArgs) -> CliResult {
                 )),
             },
         };
-    let cfg = ExecConfig {
-        planner: PlannerConfig {
-            algorithm: a.planner,
-            ..Default::default()
-        },
-        retry_bound: a.retry_bound,
-        max_ticks: a.max_ticks,
-        max_replans: a.max_replans,
-        time_limit,
-        ..Default::default()
-    };
+    let cfg = a.exec.config(time_limit);
     let mut world = StdioWorld::new(&sc, world_timeout);
     if let Err(e) = world.start(&goal.formula.to_string()) {
         return Err(protocol_error(&mut world, e));
@@ -230,14 +245,7 @@ pub fn run_run(a: RunArgs) -> CliResult {
         }
     };
     let r = ex.report();
-    let outcome = match &finish {
-        Finish::Success => "success",
-        Finish::Unreachable => "unreachable",
-        Finish::TickLimit => "tick_limit",
-        Finish::ReplanLimit => "replan_limit",
-        Finish::TimeLimit => "time_limit",
-        Finish::PlanLimit { .. } => "plan_limit",
-    };
+    let outcome = finish.name();
     let done = ToWorld::Done {
         outcome: outcome.to_string(),
         ticks: r.ticks,

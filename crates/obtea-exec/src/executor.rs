@@ -90,6 +90,21 @@ pub enum Finish {
     },
 }
 
+impl Finish {
+    /// The snake-case name (`success`, `unreachable`, `tick_limit`, `replan_limit`,
+    /// `time_limit`, `plan_limit`), as in the protocol's `done` message.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Finish::Success => "success",
+            Finish::Unreachable => "unreachable",
+            Finish::TickLimit => "tick_limit",
+            Finish::ReplanLimit => "replan_limit",
+            Finish::TimeLimit => "time_limit",
+            Finish::PlanLimit { .. } => "plan_limit",
+        }
+    }
+}
+
 /// One step of a run, as the executor saw it. Ids index the scenario; [`Event::to_json`]
 /// names them.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]

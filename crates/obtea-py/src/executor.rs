@@ -53,14 +53,7 @@ impl LiveWorld for PyCallbacks {
 }
 
 fn finish_name(f: &Finish) -> &'static str {
-    match f {
-        Finish::Success => "success",
-        Finish::Unreachable => "unreachable",
-        Finish::TickLimit => "tick_limit",
-        Finish::ReplanLimit => "replan_limit",
-        Finish::TimeLimit => "time_limit",
-        Finish::PlanLimit { .. } => "plan_limit",
-    }
+    f.name()
 }
 
 /// Runs a goal against a world given by two callbacks, replanning from the observed state when
@@ -211,8 +204,9 @@ impl PyExecutor {
     /// observed state. A finished executor can go on this way.
     fn set_goal(&mut self, py: Python<'_>, goal: &Bound<'_, PyAny>) -> PyResult<()> {
         let scen = PyScenario::new(self.scenario.clone());
-        let g = crate::scenario::goal_arg(py, &scen, Some(goal), obtea_logic::DEFAULT_MAX_DNF_TERMS)?
-            .for_scenario(py, &scen)?;
+        let g =
+            crate::scenario::goal_arg(py, &scen, Some(goal), obtea_logic::DEFAULT_MAX_DNF_TERMS)?
+                .for_scenario(py, &scen)?;
         self.inner.set_goal(&g);
         Ok(())
     }
