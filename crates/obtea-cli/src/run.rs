@@ -232,7 +232,7 @@ pub fn run_run(a: RunArgs) -> CliResult {
                 Ok(g) => ex.set_goal(&g),
                 Err(e) => {
                     let msg = ProtocolError::Invalid {
-                        line: 0,
+                        line: world.session.messages_read(),
                         message: format!("bad `goal`: {}", e.report("goal", &text)),
                     };
                     return Err(protocol_error(&mut world, msg));

@@ -171,6 +171,11 @@ impl<'s> Session<'s> {
         &self.state
     }
 
+    /// How many world messages were read (the number error messages cite).
+    pub fn messages_read(&self) -> usize {
+        self.line
+    }
+
     /// The message the session waits for, by its `type` (for timeout messages).
     pub fn expected(&self) -> &'static str {
         match self.expect {

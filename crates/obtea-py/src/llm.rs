@@ -12,7 +12,10 @@ use crate::errors;
 use crate::scenario::{PyGoal, PyScenario};
 
 /// JSON-serialisable Rust value → Python (dicts, lists, str, numbers, None).
-pub(crate) fn to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn to_py<'py>(
+    py: Python<'py>,
+    v: &impl serde::Serialize,
+) -> PyResult<Bound<'py, PyAny>> {
     let text = serde_json::to_string(v).map_err(|e| PyValueError::new_err(e.to_string()))?;
     py.import("json")?.call_method1("loads", (text,))
 }
