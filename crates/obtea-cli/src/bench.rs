@@ -18,6 +18,8 @@ pub enum BenchCommand {
     Compaction(crate::bench_compaction::CompactionArgs),
     /// BTPG goal sets: planning time, expansions, tree size, memory and optimality per set.
     Btpg(crate::bench_btpg::BtpgArgs),
+    /// Disturbances: goals run by the executor in seeded disturbed worlds (success, replans, optimality).
+    Disturb(crate::disturb::DisturbArgs),
 }
 
 pub fn run_bench(a: BenchArgs, inputs: &Inputs) -> CliResult {
@@ -25,5 +27,6 @@ pub fn run_bench(a: BenchArgs, inputs: &Inputs) -> CliResult {
         BenchCommand::Random(r) => crate::bench_random::run(r),
         BenchCommand::Compaction(c) => crate::bench_compaction::run(c, inputs),
         BenchCommand::Btpg(b) => crate::bench_btpg::run(b, inputs),
+        BenchCommand::Disturb(d) => crate::disturb::run_bench_disturb(d, inputs),
     }
 }

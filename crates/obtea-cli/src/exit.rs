@@ -23,6 +23,8 @@ pub enum Code {
     LlmUnavailable = 7,
     /// The LLM gave no valid goal within the feedback rounds.
     NoValidGoal = 8,
+    /// The world of `obtea run --world stdio` broke the protocol, closed it, or stopped answering.
+    WorldProtocol = 10,
 }
 
 impl Code {
@@ -36,6 +38,7 @@ impl Code {
             Code::InvalidInput => 3,
             Code::NoValidGoal => 4,
             Code::LlmUnavailable => 5,
+            Code::WorldProtocol => 5,
             Code::Usage => 6,
             Code::SimulationFailed => 7,
             Code::Internal => 8,

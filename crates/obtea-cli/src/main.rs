@@ -10,6 +10,7 @@ mod bench_btpg;
 mod bench_compaction;
 mod bench_random;
 mod check;
+mod disturb;
 mod eval_llm;
 mod exit;
 mod export_pddl;
@@ -20,6 +21,7 @@ mod output;
 mod plan;
 mod plan_goals;
 mod progress;
+mod run;
 
 use clap::{Parser, Subcommand};
 use exit::Code;
@@ -33,7 +35,8 @@ use std::process::ExitCode;
     long_about = "Plans behavior trees that reach a goal at minimal cost and stay reactive, by OBTEA \
 (Chen, Cai et al., IJCAI 2024).\n\nExit codes: 0 ok, 1 internal or environment error (e.g. output cannot be written), \
 2 bad command line, 3 invalid input (scenario, goal, file), 4 goal unreachable, 5 limit reached, \
-6 simulation failed, 7 LLM server unreachable or failing, 8 no valid goal from the LLM within the feedback rounds."
+6 simulation failed, 7 LLM server unreachable or failing, 8 no valid goal from the LLM within the feedback rounds, \
+10 the world (run --world stdio) broke the protocol or stopped answering."
 )]
 struct Cli {
     /// Largest input file accepted (scenario, PDDL, goal, dataset, demonstrations), in bytes.
@@ -57,6 +60,8 @@ enum Command {
     Interpret(interpret::InterpretArgs),
     /// Evaluate the LLM stage on instruction→goal datasets (GA/IA as in the paper, strict IA, end-to-end).
     EvalLlm(eval_llm::EvalLlmArgs),
+    /// Run a goal against a live world (JSON lines on stdin/stdout), replanning when the tree cannot continue.
+    Run(run::RunArgs),
 }
 
 fn main() -> ExitCode {
@@ -79,6 +84,7 @@ fn main() -> ExitCode {
         Command::ExportPddl(a) => export_pddl::run_export_pddl(a, &inputs),
         Command::Interpret(a) => interpret::run_interpret(a, &inputs),
         Command::EvalLlm(a) => eval_llm::run_eval_llm(a, &inputs),
+        Command::Run(a) => run::run_run(a, &inputs),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -2,6 +2,7 @@
 //! Errors are mapped to Python exceptions in `errors.rs` only.
 
 mod errors;
+mod executor;
 mod llm;
 mod pickle;
 mod planning;
@@ -39,5 +40,6 @@ fn _obtea_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(random::random_problems, m)?)?;
     m.add_function(wrap_pyfunction!(random::paper_settings, m)?)?;
     m.add_function(wrap_pyfunction!(pickle::unpickle, m)?)?;
+    m.add_class::<executor::PyExecutor>()?;
     Ok(())
 }
