@@ -253,7 +253,8 @@ fn limit_reached_has_its_own_exit_code() {
             "0",
         ],
         5,
-        &["time limit reached"],
+        // --timeout bounds the whole call: here it runs out while the goal is expanded to DNF.
+        &["before the deadline"],
     );
 }
 
@@ -444,10 +445,11 @@ fn special_files_are_refused_without_reading_them() {
 fn input_files_are_size_capped() {
     expect_error(
         &["check", "scenarios/cafe.toml", "--max-input-bytes", "100"],
-        3,
+        // A file over the cap is a limit the user may raise: exit 5, like every limit.
+        5,
         &[
             "scenarios/cafe.toml",
-            "more than the input limit of 100 bytes",
+            "more than the limit of 100 bytes",
             "--max-input-bytes",
         ],
     );
@@ -462,7 +464,7 @@ fn input_files_are_size_capped() {
             "--goals",
             goals.to_str().unwrap(),
         ],
-        3,
+        5,
         &["capped-goals.txt"],
     );
 }
