@@ -401,6 +401,9 @@ fn parse_action(p: &P, s: &Sexp, v: &[Sexp]) -> Result<ActionDef, PddlError> {
     for at in a.add.iter().chain(&a.del) {
         at.args.iter().try_for_each(|t| check(t, &at.loc))?;
     }
+    if let Some(CostExpr::Fn(_, args, loc)) = &a.cost {
+        args.iter().try_for_each(|t| check(t, loc))?;
+    }
     Ok(a)
 }
 
