@@ -1,9 +1,21 @@
 //! The answer checker (cleaning, then the scenario's syntax and semantic checks) and the
 //! feedback it produces: every error with the closest valid name, and cumulative blacklists.
+//! Everything quoted from an answer is escaped (no raw control characters) and capped, and
+//! the feedback lists a bounded number of errors and blacklist entries, so one huge or hostile
+//! answer cannot make the conversation grow without bound.
 
 use crate::clean::clean_answer;
+use crate::safe_text::{escape_control, excerpt, MAX_EXCERPT_CHARS};
+use obtea_logic::Atom;
 use obtea_scenario::{Goal, GoalError, GoalIssue, GoalIssueKind, Scenario};
 use serde::Serialize;
+
+/// Most errors listed in one feedback message (the rest are counted).
+pub const MAX_LISTED_ERRORS: usize = 20;
+/// Most entries kept in each blacklist (the first seen).
+pub const MAX_BLACKLIST_ENTRIES: usize = 40;
+/// Longest blacklist entry, in characters.
+const MAX_ENTRY_CHARS: usize = 120;
 
 /// A checked answer.
 #[derive(Clone, Debug)]
@@ -37,7 +49,16 @@ pub struct AnswerError {
 /// The errors of a failed check, in source order.
 /// Every semantic error carries a suggestion: the scenario's "did you mean" when it has one,
 /// else the closest valid name of the right kind (containment first, then edit distance).
+/// Messages are escaped and capped at [`MAX_EXCERPT_CHARS`].
 pub fn answer_errors(sc: &Scenario, cleaned: &str, e: &GoalError) -> Vec<AnswerError> {
+    let mut errors = raw_answer_errors(sc, cleaned, e);
+    for x in &mut errors {
+        x.message = excerpt(&x.message, MAX_EXCERPT_CHARS);
+    }
+    errors
+}
+
+fn raw_answer_errors(sc: &Scenario, cleaned: &str, e: &GoalError) -> Vec<AnswerError> {
     if cleaned.trim().is_empty() {
         return vec![AnswerError {
             kind: "empty".into(),
@@ -51,7 +72,10 @@ pub fn answer_errors(sc: &Scenario, cleaned: &str, e: &GoalError) -> Vec<AnswerE
             message: format!("syntax error at column {}: expected {}, found {}", p.column, p.expected, p.found),
             suggestion: None,
         }],
-        GoalError::Semantic(issues) => issues.iter().map(|i| issue_error(sc, cleaned, i)).collect(),
+        GoalError::Semantic(issues) => {
+            let atoms = Atoms::of(cleaned);
+            issues.iter().map(|i| issue_error(sc, atoms.at(i.offset), i)).collect()
+        }
         GoalError::Contradiction => vec![AnswerError {
             kind: "contradiction".into(),
             message: "the formula is contradictory: every alternative requires some literal and its negation".into(),
@@ -61,7 +85,7 @@ pub fn answer_errors(sc: &Scenario, cleaned: &str, e: &GoalError) -> Vec<AnswerE
     }
 }
 
-fn issue_error(sc: &Scenario, cleaned: &str, i: &GoalIssue) -> AnswerError {
+fn issue_error(sc: &Scenario, atom: Option<&Atom>, i: &GoalIssue) -> AnswerError {
     let kind = match i.kind {
         GoalIssueKind::UnknownPredicate { .. } => "unknown_predicate",
         GoalIssueKind::UnknownObject { .. } => "unknown_object",
@@ -71,7 +95,7 @@ fn issue_error(sc: &Scenario, cleaned: &str, i: &GoalIssue) -> AnswerError {
     let mut message = format!("column {}: {}", i.column, i.message);
     let mut suggestion = i.suggestion.clone();
     if suggestion.is_none() {
-        suggestion = fallback_suggestion(sc, cleaned, i);
+        suggestion = fallback_suggestion(sc, atom, i);
         if let Some(s) = &suggestion {
             let what = if matches!(i.kind, GoalIssueKind::WrongArity { .. }) {
                 "write it as"
@@ -88,12 +112,11 @@ fn issue_error(sc: &Scenario, cleaned: &str, i: &GoalIssue) -> AnswerError {
     }
 }
 
-fn fallback_suggestion(sc: &Scenario, cleaned: &str, i: &GoalIssue) -> Option<String> {
+/// `atom` is the atom the issue points at (to find which argument slot holds a name).
+fn fallback_suggestion(sc: &Scenario, atom: Option<&Atom>, i: &GoalIssue) -> Option<String> {
     let syntax = crate::prompt::Syntax::for_scenario(sc);
-    // The atom the issue points at, and which argument slot holds `name`.
-    let atom = atom_at(cleaned, i.offset);
     let type_names = |name: &str| -> Vec<String> {
-        let slot = atom.as_ref().and_then(|a| {
+        let slot = atom.and_then(|a| {
             let pid = sc.predicate_id(&a.predicate)?;
             let pos = a.args.iter().position(|x| x == name)?;
             sc.predicates[pid as usize].params.get(pos).copied()
@@ -175,10 +198,12 @@ impl Blacklists {
         self.syntax.is_empty() && self.predicate.is_empty() && self.object.is_empty()
     }
 
-    /// Adds what is wrong in one answer.
+    /// Adds what is wrong in one answer (escaped, capped; at most [`MAX_BLACKLIST_ENTRIES`]
+    /// per list).
     pub fn add(&mut self, cleaned: &str, e: &GoalError) {
         fn push(v: &mut Vec<String>, s: String) {
-            if !s.is_empty() && !v.contains(&s) {
+            let s = excerpt(&s, MAX_ENTRY_CHARS);
+            if !s.is_empty() && v.len() < MAX_BLACKLIST_ENTRIES && !v.contains(&s) {
                 v.push(s);
             }
         }
@@ -187,13 +212,15 @@ impl Blacklists {
                 let shown = if cleaned.trim().is_empty() {
                     "(empty answer)".to_string()
                 } else {
-                    crate::client::shorten(cleaned, 120)
+                    cleaned.to_string()
                 };
                 push(&mut self.syntax, shown)
             }
             GoalError::Semantic(issues) => {
+                let atoms = Atoms::of(cleaned);
                 for i in issues {
-                    let atom = atom_at(cleaned, i.offset)
+                    let atom = atoms
+                        .at(i.offset)
                         .and_then(|a| {
                             cleaned
                                 .get(a.span.start..a.span.end)
@@ -216,16 +243,25 @@ impl Blacklists {
     }
 }
 
-/// The atom whose source span contains `offset` (issues may point at the atom or at one of
-/// its arguments).
-fn atom_at(text: &str, offset: usize) -> Option<obtea_logic::Atom> {
-    let f = obtea_logic::parse_formula(text).ok()?;
-    let found = f
-        .atoms()
-        .into_iter()
-        .find(|a| a.span.start <= offset && offset < a.span.end.max(a.span.start + 1))
-        .cloned();
-    found
+/// The atoms of an answer by source position (the answer is parsed once per check).
+struct Atoms(Vec<Atom>);
+
+impl Atoms {
+    fn of(text: &str) -> Atoms {
+        let mut atoms: Vec<Atom> = obtea_logic::parse_formula(text)
+            .map(|f| f.atoms().into_iter().cloned().collect())
+            .unwrap_or_default();
+        atoms.sort_by_key(|a| a.span.start);
+        Atoms(atoms)
+    }
+
+    /// The atom whose source span contains `offset` (issues may point at the atom or at one
+    /// of its arguments).
+    fn at(&self, offset: usize) -> Option<&Atom> {
+        let after = self.0.partition_point(|a| a.span.start <= offset);
+        let a = self.0.get(after.checked_sub(1)?)?;
+        (offset < a.span.end.max(a.span.start + 1)).then_some(a)
+    }
 }
 
 /// The literal written at `offset` (up to the next operator or space).
@@ -253,22 +289,32 @@ fn atom_text_at(text: &str, offset: usize) -> String {
     rest[..end].trim().to_string()
 }
 
-/// The feedback message for a rejected answer: each error, then the cumulative blacklists.
+/// The feedback message for a rejected answer: each error (at most [`MAX_LISTED_ERRORS`]),
+/// then the cumulative blacklists. The answer is quoted escaped and capped.
 pub fn feedback_message(cleaned: &str, errors: &[AnswerError], bl: &Blacklists) -> String {
     let mut m = if cleaned.trim().is_empty() {
         "Your answer contained no goal formula.\n".to_string()
     } else {
-        format!("Your answer `{cleaned}` is not a valid goal formula.\n")
+        format!(
+            "Your answer `{}` is not a valid goal formula.\n",
+            excerpt(cleaned, MAX_EXCERPT_CHARS)
+        )
     };
     m.push_str("[Errors]\n");
-    for e in errors {
-        m.push_str(&format!("- {}\n", e.message));
+    for e in errors.iter().take(MAX_LISTED_ERRORS) {
+        m.push_str(&format!("- {}\n", excerpt(&e.message, MAX_EXCERPT_CHARS)));
+    }
+    if errors.len() > MAX_LISTED_ERRORS {
+        m.push_str(&format!(
+            "- … and {} more error(s)\n",
+            errors.len() - MAX_LISTED_ERRORS
+        ));
     }
     let list = |v: &[String]| {
         if v.is_empty() {
             "(none)".to_string()
         } else {
-            v.join(", ")
+            escape_control(&v.join(", "))
         }
     };
     m.push_str(&format!("[Syntax Blacklist] {}\n", list(&bl.syntax)));

@@ -1,14 +1,22 @@
 //! A minimal OpenAI-compatible chat-completions client (OpenAI, vLLM, Ollama, llama.cpp).
 //!
 //! Transport faults — refused connection, timeout, HTTP 429 and 5xx, a body that is not the
-//! expected JSON — are retried with exponential backoff up to `retries` extra attempts; that
-//! budget is separate from the feedback rounds of the interpretation loop. Other 4xx answers
-//! (bad request, unauthorised) are not retried. The API key is sent as a bearer token and never
-//! appears in `Debug` output, error messages or transcripts: any text that came back from the
-//! server is scrubbed of it before it is stored or shown.
+//! expected JSON or longer than [`LlmConfig::max_body_bytes`] — are retried with exponential
+//! backoff up to `retries` extra attempts; that budget is separate from the feedback rounds of
+//! the interpretation loop. Other 4xx answers (bad request, unauthorised) are not retried. A
+//! [`Deadline`] bounds all attempts together: each request's timeout shrinks to the time left.
+//!
+//! The base URL is parsed as a URL: its query parameters are kept on every request and the
+//! endpoint paths are appended as path segments. Credentials never appear in `Debug` output,
+//! error messages or transcripts: the API key (sent as a bearer token), the URL's password
+//! (sent as HTTP basic auth when there is no API key) and secret-looking query values are
+//! redacted from the URL wherever it is shown and from any text that came back from the server.
 
+use crate::safe_text::{display_url, excerpt, Secrets, MAX_EXCERPT_CHARS};
+use reqwest::Url;
 use serde::{Deserialize, Serialize};
 use std::fmt;
+use std::io::Read;
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
@@ -19,23 +27,32 @@ pub const ENV_URL: &str = "OBTEA_LLM_URL";
 pub const ENV_MODEL: &str = "OBTEA_LLM_MODEL";
 pub const ENV_API_KEY: &str = "OBTEA_API_KEY";
 pub const ENV_OPENAI_API_KEY: &str = "OPENAI_API_KEY";
+/// Default [`LlmConfig::max_body_bytes`]: 2 MiB, far above any answer of `max_tokens` tokens.
+pub const DEFAULT_MAX_BODY_BYTES: usize = 2 << 20;
+/// Longest per-request timeout used, whatever is configured (longer values are clamped).
+pub const MAX_REQUEST_TIMEOUT: Duration = Duration::from_secs(24 * 3600);
 
 /// Connection and sampling settings.
 #[derive(Clone)]
 pub struct LlmConfig {
-    /// Base URL up to and including `/v1` (`…/chat/completions` and `…/models` are appended).
+    /// Base URL up to and including `/v1` (`chat/completions` and `models` are appended as
+    /// path segments; a query such as `?api-version=…` is kept on every request).
     pub base_url: String,
     /// Model name; `None` asks the server (`GET /models`) and takes the first one.
     pub model: Option<String>,
     pub temperature: f64,
     pub seed: Option<u64>,
     pub max_tokens: u32,
-    /// Per-request timeout (connect + response).
+    /// Per-request timeout (connect + response), at most [`MAX_REQUEST_TIMEOUT`].
     pub timeout: Duration,
     /// Extra attempts after the first one for transport faults.
     pub retries: u32,
     /// Delay before the first retry; doubled each time, at most [`MAX_BACKOFF`].
     pub backoff: Duration,
+    /// Largest response body read, in bytes: the body is read with this limit (a server that
+    /// ignores `max_tokens` cannot make the client buffer more), and a longer one is a
+    /// transport fault.
+    pub max_body_bytes: usize,
     api_key: Option<String>,
 }
 
@@ -53,6 +70,7 @@ impl Default for LlmConfig {
             timeout: Duration::from_secs(60),
             retries: 3,
             backoff: Duration::from_millis(500),
+            max_body_bytes: DEFAULT_MAX_BODY_BYTES,
             api_key: None,
         }
     }
@@ -61,7 +79,7 @@ impl Default for LlmConfig {
 impl fmt::Debug for LlmConfig {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("LlmConfig")
-            .field("base_url", &self.base_url)
+            .field("base_url", &self.display_url())
             .field("model", &self.model)
             .field("temperature", &self.temperature)
             .field("seed", &self.seed)
@@ -69,6 +87,7 @@ impl fmt::Debug for LlmConfig {
             .field("timeout", &self.timeout)
             .field("retries", &self.retries)
             .field("backoff", &self.backoff)
+            .field("max_body_bytes", &self.max_body_bytes)
             .field("api_key", &self.api_key.as_ref().map(|_| "[redacted]"))
             .finish()
     }
@@ -97,18 +116,53 @@ impl LlmConfig {
         self.api_key.is_some()
     }
 
-    /// `text` with every occurrence of the API key replaced by `[redacted]`.
+    /// `text` with every secret of this configuration — the API key, the base URL's password
+    /// and its secret-looking query values (`api_key`, `token`, …), as written and
+    /// percent-decoded — replaced by `[redacted]`.
     pub fn redact(&self, text: &str) -> String {
-        match &self.api_key {
-            Some(k) if !k.is_empty() && text.contains(k.as_str()) => {
-                text.replace(k.as_str(), "[redacted]")
-            }
-            _ => text.to_string(),
-        }
+        self.secrets().redact(text)
     }
 
-    fn endpoint(&self, path: &str) -> String {
-        format!("{}/{}", self.base_url.trim_end_matches('/'), path)
+    /// The base URL as it may be shown (password and query secrets redacted).
+    pub fn display_url(&self) -> String {
+        display_url(&self.base_url)
+    }
+
+    fn secrets(&self) -> Secrets {
+        Secrets::new(self.api_key.as_deref(), &self.base_url)
+    }
+}
+
+/// When an interpretation must be over: every attempt of every request before it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Deadline {
+    pub at: Instant,
+    /// The whole budget (for messages).
+    pub budget: Duration,
+}
+
+impl Deadline {
+    /// `budget` from now; `None` when that instant cannot be represented (no deadline).
+    pub fn after(budget: Duration) -> Option<Deadline> {
+        Instant::now()
+            .checked_add(budget)
+            .map(|at| Deadline { at, budget })
+    }
+
+    pub fn remaining(&self) -> Duration {
+        self.at.saturating_duration_since(Instant::now())
+    }
+
+    pub fn passed(&self) -> bool {
+        self.remaining().is_zero()
+    }
+
+    /// What is said when the deadline stopped the work.
+    pub fn message(&self, last: &str) -> String {
+        format!(
+            "the interpretation deadline of {:.1} s passed (last: {last})",
+            self.budget.as_secs_f64()
+        )
     }
 }
 
@@ -157,10 +211,12 @@ fn ser_secs<S: serde::Serializer>(d: &Duration, s: S) -> Result<S::Ok, S::Error>
     s.serialize_f64(d.as_secs_f64())
 }
 
-/// Failures of the language-model stage.
+/// Failures of the language-model stage. Every text field is safe to print: secrets are
+/// redacted, control characters escaped and quoted server or model text capped.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum LlmError {
-    /// Refused, timed out, 429/5xx or malformed answers, after every retry.
+    /// Refused, timed out, 429/5xx or malformed answers, after every retry (or when the
+    /// interpretation deadline passed).
     #[error("LLM server {url} failed after {attempts} attempt(s): {last}")]
     Transport {
         url: String,
@@ -174,7 +230,7 @@ pub enum LlmError {
         status: u16,
         body: String,
     },
-    /// The feedback loop ran out of rounds.
+    /// The feedback loop ran out of rounds (or of time: the interpretation deadline).
     #[error(
         "no valid goal after {rounds} feedback round(s); last answer `{last_answer}`: {last_error}"
     )]
@@ -203,6 +259,17 @@ pub trait ChatBackend {
         messages: &[ChatMessage],
         grammar: Option<&str>,
     ) -> Result<ChatResponse, LlmError>;
+    /// [`ChatBackend::complete`] that gives up when `deadline` passes. Backends that cannot
+    /// bound their work ignore it (the default); the loop still checks it between rounds.
+    fn complete_by(
+        &self,
+        messages: &[ChatMessage],
+        grammar: Option<&str>,
+        deadline: Option<Deadline>,
+    ) -> Result<ChatResponse, LlmError> {
+        let _ = deadline;
+        self.complete(messages, grammar)
+    }
     /// A short description for transcripts (URL and model), never containing secrets.
     fn describe(&self) -> String {
         String::new()
@@ -218,6 +285,13 @@ pub struct Client {
     cfg: LlmConfig,
     http: reqwest::blocking::Client,
     model: OnceLock<String>,
+    chat_url: Url,
+    models_url: Url,
+    /// The base URL as shown in messages.
+    shown_url: String,
+    secrets: Secrets,
+    /// User name and password of the URL, sent as basic auth when there is no API key.
+    userinfo: Option<(String, Option<String>)>,
 }
 
 #[derive(Serialize)]
@@ -267,12 +341,33 @@ enum Attempt {
     Fatal(LlmError),
 }
 
+/// `base` with `segments` appended to its path (query kept, fragment dropped).
+fn endpoint(base: &Url, segments: &[&str]) -> Url {
+    let mut u = base.clone();
+    if let Ok(mut path) = u.path_segments_mut() {
+        path.pop_if_empty().extend(segments);
+    }
+    u.set_fragment(None);
+    u
+}
+
+fn percent_decoded(s: &str) -> String {
+    percent_encoding::percent_decode_str(s)
+        .decode_utf8_lossy()
+        .into_owned()
+}
+
 impl Client {
     pub fn new(cfg: LlmConfig) -> Result<Client, LlmError> {
-        if !(cfg.base_url.starts_with("http://") || cfg.base_url.starts_with("https://")) {
+        let shown_url = cfg.display_url();
+        let mut base = Url::parse(cfg.base_url.trim()).map_err(|e| {
+            LlmError::Config(format!(
+                "LLM base URL `{shown_url}` is not a valid URL: {e}"
+            ))
+        })?;
+        if !matches!(base.scheme(), "http" | "https") || base.cannot_be_a_base() {
             return Err(LlmError::Config(format!(
-                "LLM base URL must start with http:// or https://, not `{}`",
-                cfg.base_url
+                "LLM base URL must start with http:// or https://, not `{shown_url}`"
             )));
         }
         if !cfg.temperature.is_finite() || cfg.temperature < 0.0 {
@@ -281,8 +376,17 @@ impl Client {
                 cfg.temperature
             )));
         }
+        let userinfo = (!base.username().is_empty() || base.password().is_some()).then(|| {
+            (
+                percent_decoded(base.username()),
+                base.password().map(percent_decoded),
+            )
+        });
+        // Credentials go in the Authorization header only, never in the request line.
+        let _ = base.set_username("");
+        let _ = base.set_password(None);
         let http = reqwest::blocking::Client::builder()
-            .timeout(cfg.timeout)
+            .timeout(None)
             .connect_timeout(cfg.timeout.min(Duration::from_secs(10)))
             .build()
             .map_err(|e| LlmError::Config(format!("cannot build the HTTP client: {e}")))?;
@@ -290,7 +394,16 @@ impl Client {
         if let Some(m) = &cfg.model {
             let _ = model.set(m.clone());
         }
-        Ok(Client { cfg, http, model })
+        Ok(Client {
+            secrets: cfg.secrets(),
+            chat_url: endpoint(&base, &["chat", "completions"]),
+            models_url: endpoint(&base, &["models"]),
+            shown_url,
+            userinfo,
+            cfg,
+            http,
+            model,
+        })
     }
 
     pub fn config(&self) -> &LlmConfig {
@@ -299,22 +412,28 @@ impl Client {
 
     /// The model name: the configured one, or the first the server lists.
     pub fn model(&self) -> Result<String, LlmError> {
+        self.model_by(None)
+    }
+
+    fn model_by(&self, deadline: Option<Deadline>) -> Result<String, LlmError> {
         if let Some(m) = self.model.get() {
             return Ok(m.clone());
         }
-        let url = self.cfg.endpoint("models");
+        let url = &self.models_url;
+        let shown = display_url(url.as_str());
         let list: ModelList = self
-            .with_retries(&url, || {
+            .with_retries(&shown, deadline, |timeout| {
                 let resp = self
-                    .authed(self.http.get(&url))
+                    .authed(self.http.get(url.clone()))
+                    .timeout(timeout)
                     .send()
-                    .map_err(|e| self.classify_send(e))?;
+                    .map_err(|e| self.classify_send(e, timeout))?;
                 self.read_json(resp)
             })?
             .0;
         let id = list.data.into_iter().next().map(|m| m.id).ok_or_else(|| {
             LlmError::Config(format!(
-                "{url} lists no model; pass --model or set {ENV_MODEL}"
+                "{shown} lists no model; pass --llm-model (Python: model=) or set {ENV_MODEL}"
             ))
         })?;
         let _ = self.model.set(id.clone());
@@ -322,22 +441,62 @@ impl Client {
     }
 
     fn authed(&self, rb: reqwest::blocking::RequestBuilder) -> reqwest::blocking::RequestBuilder {
-        match &self.cfg.api_key {
-            Some(k) => rb.bearer_auth(k),
-            None => rb,
+        match (&self.cfg.api_key, &self.userinfo) {
+            (Some(k), _) => rb.bearer_auth(k),
+            (None, Some((user, password))) => rb.basic_auth(user, password.as_ref()),
+            (None, None) => rb,
         }
     }
 
-    fn classify_send(&self, e: reqwest::Error) -> Attempt {
+    /// Text from the server (or about the request) as it may be shown.
+    fn safe(&self, text: &str) -> String {
+        excerpt(&self.secrets.redact(text), MAX_EXCERPT_CHARS)
+    }
+
+    fn classify_send(&self, e: reqwest::Error, timeout: Duration) -> Attempt {
         let what = if e.is_timeout() {
-            format!("timed out after {:.1} s", self.cfg.timeout.as_secs_f64())
+            format!("timed out after {:.1} s", timeout.as_secs_f64())
         } else if e.is_connect() {
             "connection refused or unreachable (is the server running? see scripts/llm-server.sh)"
                 .to_string()
         } else {
             format!("request failed: {}", error_chain(&e))
         };
-        Attempt::Retry(self.cfg.redact(&what), None)
+        Attempt::Retry(self.safe(&what), None)
+    }
+
+    /// The body, read with the [`LlmConfig::max_body_bytes`] limit.
+    fn read_body(&self, resp: reqwest::blocking::Response) -> Result<String, Attempt> {
+        let limit = self.cfg.max_body_bytes;
+        let too_long = |n: String| {
+            Attempt::Retry(
+                format!(
+                    "the answer is {n} bytes long, more than the limit of {limit} \
+                     (does the server ignore max_tokens?)"
+                ),
+                None,
+            )
+        };
+        if let Some(len) = resp.content_length().filter(|&l| l > limit as u64) {
+            return Err(too_long(len.to_string()));
+        }
+        let mut buf = Vec::new();
+        if let Err(e) = resp.take(limit as u64 + 1).read_to_end(&mut buf) {
+            let timed_out = e.kind() == std::io::ErrorKind::TimedOut
+                || e.get_ref()
+                    .and_then(|inner| inner.downcast_ref::<reqwest::Error>())
+                    .is_some_and(reqwest::Error::is_timeout);
+            let what = if timed_out {
+                "timed out reading the answer".to_string()
+            } else {
+                format!("cannot read the answer: {}", error_chain(&e))
+            };
+            return Err(Attempt::Retry(self.safe(&what), None));
+        }
+        if buf.len() > limit {
+            return Err(too_long("over".into()));
+        }
+        Ok(String::from_utf8_lossy(&buf).into_owned())
     }
 
     fn read_json<T: serde::de::DeserializeOwned>(
@@ -351,20 +510,10 @@ impl Client {
             .and_then(|v| v.to_str().ok())
             .and_then(|v| v.trim().parse::<f64>().ok())
             .filter(|s| s.is_finite() && *s >= 0.0)
-            .map(|s| Duration::from_secs_f64(s).min(MAX_BACKOFF));
-        let url = resp.url().to_string();
-        let body = match resp.text() {
-            Ok(b) => b,
-            Err(e) => {
-                let what = if e.is_timeout() {
-                    "timed out reading the answer".to_string()
-                } else {
-                    format!("cannot read the answer: {}", error_chain(&e))
-                };
-                return Err(Attempt::Retry(what, None));
-            }
-        };
-        let snippet = self.cfg.redact(&shorten(&body, 300));
+            .map(|s| Duration::from_secs_f64(s.min(MAX_BACKOFF.as_secs_f64())));
+        let url = display_url(resp.url().as_str());
+        let body = self.read_body(resp)?;
+        let snippet = self.safe(&body);
         if status.as_u16() == 429 || status.is_server_error() {
             return Err(Attempt::Retry(
                 format!("HTTP {}: {snippet}", status.as_u16()),
@@ -378,31 +527,61 @@ impl Client {
                 body: snippet,
             }));
         }
-        serde_json::from_str(&body)
-            .map_err(|e| Attempt::Retry(format!("malformed JSON answer ({e}): {snippet}"), None))
+        serde_json::from_str(&body).map_err(|e| {
+            Attempt::Retry(
+                format!(
+                    "malformed JSON answer ({}): {snippet}",
+                    self.safe(&e.to_string())
+                ),
+                None,
+            )
+        })
     }
 
+    /// Runs `once(timeout)` until it succeeds, fails for good, runs out of retries or
+    /// `deadline` passes; `timeout` is the per-request timeout, shrunk to the time left.
     fn with_retries<T>(
         &self,
-        url: &str,
-        mut once: impl FnMut() -> Result<T, Attempt>,
+        shown_url: &str,
+        deadline: Option<Deadline>,
+        mut once: impl FnMut(Duration) -> Result<T, Attempt>,
     ) -> Result<(T, u32), LlmError> {
         let mut delay = self.cfg.backoff;
         let mut attempts = 0;
+        let mut last = String::from("no attempt was made");
+        let out_of_time = |attempts: u32, last: &str, d: &Deadline| LlmError::Transport {
+            url: shown_url.to_string(),
+            attempts,
+            last: d.message(last),
+        };
         loop {
+            let mut timeout = self.cfg.timeout.min(MAX_REQUEST_TIMEOUT);
+            if let Some(d) = &deadline {
+                if d.passed() {
+                    return Err(out_of_time(attempts, &last, d));
+                }
+                timeout = timeout.min(d.remaining());
+            }
             attempts += 1;
-            match once() {
+            match once(timeout) {
                 Ok(v) => return Ok((v, attempts)),
                 Err(Attempt::Fatal(e)) => return Err(e),
-                Err(Attempt::Retry(last, retry_after)) => {
+                Err(Attempt::Retry(what, retry_after)) => {
+                    last = what;
                     if attempts > self.cfg.retries {
                         return Err(LlmError::Transport {
-                            url: url.to_string(),
+                            url: shown_url.to_string(),
                             attempts,
                             last,
                         });
                     }
-                    std::thread::sleep(retry_after.unwrap_or(delay).min(MAX_BACKOFF));
+                    let wait = retry_after.unwrap_or(delay).min(MAX_BACKOFF);
+                    if let Some(d) = &deadline {
+                        if d.remaining() <= wait {
+                            return Err(out_of_time(attempts, &last, d));
+                        }
+                    }
+                    std::thread::sleep(wait);
                     delay = (delay * 2).min(MAX_BACKOFF);
                 }
             }
@@ -416,9 +595,18 @@ impl ChatBackend for Client {
         messages: &[ChatMessage],
         grammar: Option<&str>,
     ) -> Result<ChatResponse, LlmError> {
+        self.complete_by(messages, grammar, None)
+    }
+
+    fn complete_by(
+        &self,
+        messages: &[ChatMessage],
+        grammar: Option<&str>,
+        deadline: Option<Deadline>,
+    ) -> Result<ChatResponse, LlmError> {
         let t0 = Instant::now();
-        let model = self.model()?;
-        let url = self.cfg.endpoint("chat/completions");
+        let model = self.model_by(deadline)?;
+        let url = &self.chat_url;
         let body = RequestBody {
             model: Some(&model),
             messages,
@@ -428,37 +616,41 @@ impl ChatBackend for Client {
             stream: false,
             grammar,
         };
-        let (resp, attempts) = self.with_retries(&url, || {
+        let shown = display_url(url.as_str());
+        let (resp, attempts) = self.with_retries(&shown, deadline, |timeout| {
             let resp = self
-                .authed(self.http.post(&url))
+                .authed(self.http.post(url.clone()))
+                .timeout(timeout)
                 .json(&body)
                 .send()
-                .map_err(|e| self.classify_send(e))?;
+                .map_err(|e| self.classify_send(e, timeout))?;
             let parsed: ResponseBody = self.read_json(resp)?;
-            if parsed.choices.is_empty() {
-                return Err(Attempt::Retry("answer has no choices".into(), None));
+            match parsed.choices.into_iter().next() {
+                Some(choice) => Ok((choice, parsed.model)),
+                None => Err(Attempt::Retry("answer has no choices".into(), None)),
             }
-            Ok(parsed)
         })?;
-        let choice = resp.choices.into_iter().next().expect("checked non-empty");
+        let (choice, served_by) = resp;
         Ok(ChatResponse {
-            content: self.cfg.redact(&choice.message.content.unwrap_or_default()),
+            content: self
+                .secrets
+                .redact(&choice.message.content.unwrap_or_default()),
             finish_reason: choice.finish_reason,
             attempts,
-            model: resp.model.or(Some(model)),
+            model: served_by.or(Some(model)),
             elapsed: t0.elapsed(),
         })
     }
 
     fn describe(&self) -> String {
         match self.model.get() {
-            Some(m) => format!("{} (model {m})", self.cfg.base_url),
-            None => self.cfg.base_url.clone(),
+            Some(m) => format!("{} (model {})", self.shown_url, self.safe(m)),
+            None => self.shown_url.clone(),
         }
     }
 
     fn redact(&self, text: &str) -> String {
-        self.cfg.redact(text)
+        self.secrets.redact(text)
     }
 }
 
@@ -474,14 +666,4 @@ fn error_chain(e: &dyn std::error::Error) -> String {
         src = x.source();
     }
     s
-}
-
-/// At most `n` characters, with an ellipsis when cut.
-pub(crate) fn shorten(s: &str, n: usize) -> String {
-    let s = s.trim();
-    if s.chars().count() <= n {
-        s.to_string()
-    } else {
-        format!("{}…", s.chars().take(n).collect::<String>())
-    }
 }

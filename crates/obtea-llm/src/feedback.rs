@@ -2,15 +2,30 @@
 //! stays in it, and each rejected answer is followed by a user message naming its errors and the
 //! cumulative blacklists, so the model sees its own history (the authors' released script
 //! rebuilt the message list each round, so its feedback never reached the model).
+//!
+//! The loop's work is bounded: every answer is cut to [`LoopOptions::max_answer_bytes`] as it
+//! arrives (before it is cleaned, checked, quoted or stored), and [`LoopOptions::deadline`]
+//! bounds all rounds and all retries together.
 
 use crate::check::{answer_errors, check_answer, feedback_message, AnswerError, Blacklists};
-use crate::client::{ChatBackend, ChatMessage, LlmError};
+use crate::client::{ChatBackend, ChatMessage, Deadline, LlmError};
 use crate::prompt::user_prompt;
+use crate::safe_text::{excerpt, prefix_within};
 use obtea_scenario::{Goal, Scenario};
 use serde::Serialize;
+use std::time::Duration;
 
 /// Default number of feedback rounds.
 pub const DEFAULT_MAX_FEEDBACK: usize = 5;
+/// Default [`LoopOptions::max_answer_bytes`]: 4 KiB, far longer than any goal formula of a
+/// scenario (a grammar-constrained answer is at most [`crate::Grammar::max_chars`]).
+pub const DEFAULT_MAX_ANSWER_BYTES: usize = 4096;
+/// Default [`LoopOptions::deadline`]: 45 s for the whole interpretation.
+pub const DEFAULT_DEADLINE: Duration = Duration::from_secs(45);
+/// Longest excerpt of an answer quoted in an error.
+const MAX_QUOTED_ANSWER_CHARS: usize = 200;
+/// Most errors of the last answer named in [`LlmError::NoValidGoal`].
+const MAX_SUMMARISED_ERRORS: usize = 3;
 
 #[derive(Clone, Debug)]
 pub struct LoopOptions {
@@ -18,6 +33,14 @@ pub struct LoopOptions {
     pub max_feedback: usize,
     /// GBNF grammar sent with every request.
     pub grammar: Option<String>,
+    /// Overall deadline of the interpretation: every round and every transport retry, on top
+    /// of the client's per-request timeout (which shrinks to the time left). When it passes the
+    /// loop stops with [`LlmError::NoValidGoal`] if the model answered at least once, else with
+    /// [`LlmError::Transport`]. `None`: no overall deadline. Default [`DEFAULT_DEADLINE`].
+    pub deadline: Option<Duration>,
+    /// Answers longer than this many bytes are cut (at a character boundary) right after they
+    /// arrive; the feedback then says so. Default [`DEFAULT_MAX_ANSWER_BYTES`].
+    pub max_answer_bytes: usize,
 }
 
 impl Default for LoopOptions {
@@ -25,6 +48,8 @@ impl Default for LoopOptions {
         LoopOptions {
             max_feedback: DEFAULT_MAX_FEEDBACK,
             grammar: None,
+            deadline: Some(DEFAULT_DEADLINE),
+            max_answer_bytes: DEFAULT_MAX_ANSWER_BYTES,
         }
     }
 }
@@ -34,7 +59,11 @@ impl Default for LoopOptions {
 pub struct Round {
     /// 0 for the first answer, `r` for the answer after the `r`-th feedback.
     pub round: usize,
+    /// The answer as kept: secrets redacted, cut to [`LoopOptions::max_answer_bytes`].
     pub raw_answer: String,
+    /// The answer's length in bytes when it was cut, else absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub truncated_from: Option<usize>,
     pub cleaned: String,
     pub finish_reason: Option<String>,
     /// HTTP attempts (transport retries + 1).
@@ -79,7 +108,7 @@ pub struct Interpretation {
 }
 
 /// Asks for a goal for `instruction`, checks every answer and feeds errors back, up to
-/// `opts.max_feedback` rounds. `system` is the system message (see [`crate::system_prompt`]).
+/// `opts.max_feedback` rounds or until `opts.deadline` passes. `system` is the system message (see [`crate::system_prompt`]).
 pub fn interpret(
     backend: &dyn ChatBackend,
     sc: &Scenario,
@@ -105,11 +134,24 @@ pub fn interpret(
         goal,
         error: error.map(|e| backend.redact(&e)),
     };
+    let deadline = opts.deadline.and_then(Deadline::after);
+    // The last rejected answer (excerpt) and what was wrong with it.
     let mut last: Option<(String, String)> = None;
+    let mut answered_rounds = 0;
+    let mut out_of_time: Option<Deadline> = None;
     for round in 0..=opts.max_feedback {
-        let resp = match backend.complete(&messages, opts.grammar.as_deref()) {
+        if let Some(d) = deadline.filter(|d| d.passed()) {
+            out_of_time = Some(d);
+            break;
+        }
+        let resp = match backend.complete_by(&messages, opts.grammar.as_deref(), deadline) {
             Ok(r) => r,
             Err(e) => {
+                if let (Some(d), true) = (deadline.filter(|d| d.passed()), last.is_some()) {
+                    // The model did answer, wrongly, and time ran out waiting for the next one.
+                    out_of_time = Some(d);
+                    break;
+                }
                 let t = transcript(messages, rounds, None, Some(e.to_string()));
                 return Interpretation {
                     result: Err(e),
@@ -117,12 +159,17 @@ pub fn interpret(
                 };
             }
         };
-        let raw = backend.redact(&resp.content);
+        answered_rounds = round;
+        let full = backend.redact(&resp.content);
+        let raw = prefix_within(&full, opts.max_answer_bytes).to_string();
+        let truncated_from = (raw.len() < full.len()).then_some(full.len());
+        drop(full);
         messages.push(ChatMessage::assistant(raw.trim()));
         let checked = check_answer(sc, &raw);
         let mut rec = Round {
             round,
-            raw_answer: raw.clone(),
+            raw_answer: raw,
+            truncated_from,
             cleaned: checked.cleaned.clone(),
             finish_reason: resp.finish_reason.clone(),
             attempts: resp.attempts,
@@ -150,14 +197,27 @@ pub fn interpret(
                 let errors = answer_errors(sc, &checked.cleaned, &e);
                 blacklists.add(&checked.cleaned, &e);
                 rec.blacklists = blacklists.clone();
-                let summary = errors
+                let mut summary = errors
                     .iter()
+                    .take(MAX_SUMMARISED_ERRORS)
                     .map(|x| x.message.as_str())
                     .collect::<Vec<_>>()
                     .join("; ");
-                last = Some((checked.cleaned.clone(), summary));
+                if errors.len() > MAX_SUMMARISED_ERRORS {
+                    let more = errors.len() - MAX_SUMMARISED_ERRORS;
+                    summary.push_str(&format!("; and {more} more error(s)"));
+                }
+                last = Some((excerpt(&checked.cleaned, MAX_QUOTED_ANSWER_CHARS), summary));
                 if round < opts.max_feedback {
-                    let fb = feedback_message(&checked.cleaned, &errors, &blacklists);
+                    let mut fb = String::new();
+                    if let Some(n) = truncated_from {
+                        fb.push_str(&format!(
+                            "Your answer was {n} bytes long; only its first {} bytes were read. \
+                             Answer with the goal formula only.\n",
+                            opts.max_answer_bytes
+                        ));
+                    }
+                    fb.push_str(&feedback_message(&checked.cleaned, &errors, &blacklists));
                     messages.push(ChatMessage::user(fb.clone()));
                     rec.feedback = Some(fb);
                 }
@@ -166,11 +226,27 @@ pub fn interpret(
             }
         }
     }
-    let (last_answer, last_error) = last.unwrap_or_default();
-    let err = LlmError::NoValidGoal {
-        rounds: opts.max_feedback,
-        last_answer,
-        last_error,
+    let err = match (last, out_of_time) {
+        (None, Some(d)) => LlmError::Transport {
+            url: backend.describe(),
+            attempts: 0,
+            last: d.message("no answer yet"),
+        },
+        (last, out_of_time) => {
+            let (last_answer, last_error) = last.unwrap_or_default();
+            LlmError::NoValidGoal {
+                rounds: if out_of_time.is_some() {
+                    answered_rounds
+                } else {
+                    opts.max_feedback
+                },
+                last_answer,
+                last_error: match out_of_time {
+                    Some(d) => d.message(&last_error),
+                    None => last_error,
+                },
+            }
+        }
     };
     let t = transcript(messages, rounds, None, Some(err.to_string()));
     Interpretation {

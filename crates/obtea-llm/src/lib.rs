@@ -21,21 +21,25 @@ pub mod eval;
 mod feedback;
 mod grammar;
 mod prompt;
+mod safe_text;
 
 pub use check::{answer_errors, check_answer, feedback_message, AnswerError, Blacklists, Checked};
 pub use clean::clean_answer;
 pub use client::{
-    ChatBackend, ChatMessage, ChatResponse, Client, LlmConfig, LlmError, DEFAULT_BASE_URL,
-    ENV_API_KEY, ENV_MODEL, ENV_OPENAI_API_KEY, ENV_URL, MAX_BACKOFF,
+    ChatBackend, ChatMessage, ChatResponse, Client, Deadline, LlmConfig, LlmError,
+    DEFAULT_BASE_URL, DEFAULT_MAX_BODY_BYTES, ENV_API_KEY, ENV_MODEL, ENV_OPENAI_API_KEY, ENV_URL,
+    MAX_BACKOFF, MAX_REQUEST_TIMEOUT,
 };
 pub use feedback::{
-    interpret, Accepted, Interpretation, LoopOptions, Round, Transcript, DEFAULT_MAX_FEEDBACK,
+    interpret, Accepted, Interpretation, LoopOptions, Round, Transcript, DEFAULT_DEADLINE,
+    DEFAULT_MAX_ANSWER_BYTES, DEFAULT_MAX_FEEDBACK,
 };
 pub use grammar::{gbnf, shape_fits, Grammar, GrammarOptions};
 pub use prompt::{
     example_goal, normalize_instruction, parse_examples, select_examples, system_prompt,
     user_prompt, Syntax,
 };
+pub use safe_text::{display_url, escape_control, excerpt, is_secret_name, MAX_EXCERPT_CHARS};
 
 use obtea_scenario::{Example, Scenario};
 
@@ -50,6 +54,10 @@ pub struct Interpreter<'a> {
     pub max_feedback: usize,
     /// The grammar, when decoding is constrained.
     pub grammar: Option<Grammar>,
+    /// Overall deadline of one interpretation ([`LoopOptions::deadline`]).
+    pub deadline: Option<std::time::Duration>,
+    /// Answers are cut to this many bytes as they arrive ([`LoopOptions::max_answer_bytes`]).
+    pub max_answer_bytes: usize,
 }
 
 impl<'a> Interpreter<'a> {
@@ -62,6 +70,8 @@ impl<'a> Interpreter<'a> {
             syntax: Syntax::for_scenario(scenario),
             max_feedback: DEFAULT_MAX_FEEDBACK,
             grammar: None,
+            deadline: Some(DEFAULT_DEADLINE),
+            max_answer_bytes: DEFAULT_MAX_ANSWER_BYTES,
         }
     }
 
@@ -81,6 +91,8 @@ impl<'a> Interpreter<'a> {
         let opts = LoopOptions {
             max_feedback: self.max_feedback,
             grammar: self.grammar.as_ref().map(|g| g.text.clone()),
+            deadline: self.deadline,
+            max_answer_bytes: self.max_answer_bytes,
         };
         interpret(
             self.backend,

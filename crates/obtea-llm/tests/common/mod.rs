@@ -20,6 +20,10 @@ pub enum Reply {
     Close,
     /// Reply with the request's headers echoed in the body (to test that secrets are scrubbed).
     EchoHeaders(u16),
+    /// Read the request, then never answer (the connection stays open for a minute).
+    Hang,
+    /// Status 200 and a body with no Content-Length (read until the connection closes).
+    Unsized(String),
 }
 
 #[derive(Clone, Debug)]
@@ -47,8 +51,22 @@ pub struct FakeServer {
     pub requests: Arc<Mutex<Vec<Recorded>>>,
 }
 
+/// The answer to `GET …/models` unless told otherwise.
+pub const MODELS: &str = r#"{"object":"list","data":[{"id":"fake-model","object":"model"}]}"#;
+
+/// The path of a request target without its query.
+pub fn path_only(target: &str) -> &str {
+    target.split('?').next().unwrap_or(target)
+}
+
 impl FakeServer {
     pub fn start(script: Vec<Reply>) -> FakeServer {
+        FakeServer::start_with_models(MODELS, script)
+    }
+
+    /// A server whose `GET …/models` answers `models` (a JSON body).
+    pub fn start_with_models(models: &str, script: Vec<Reply>) -> FakeServer {
+        let models = models.to_string();
         let listener = TcpListener::bind("127.0.0.1:0").expect("bind");
         let url = format!("http://{}/v1", listener.local_addr().unwrap());
         let requests = Arc::new(Mutex::new(Vec::new()));
@@ -59,7 +77,8 @@ impl FakeServer {
                 let Ok(stream) = stream else { continue };
                 let reqs = reqs.clone();
                 let script = script.clone();
-                std::thread::spawn(move || handle(stream, &reqs, &script));
+                let models = models.clone();
+                std::thread::spawn(move || handle(stream, &reqs, &script, &models));
             }
         });
         FakeServer { url, requests }
@@ -71,7 +90,7 @@ impl FakeServer {
             .lock()
             .unwrap()
             .iter()
-            .filter(|r| r.path.ends_with("/chat/completions"))
+            .filter(|r| path_only(&r.path).ends_with("/chat/completions"))
             .cloned()
             .collect()
     }
@@ -93,6 +112,7 @@ fn handle(
     mut stream: TcpStream,
     reqs: &Mutex<Vec<Recorded>>,
     script: &Mutex<std::collections::VecDeque<Reply>>,
+    models: &str,
 ) {
     let _ = stream.set_read_timeout(Some(Duration::from_secs(10)));
     let mut reader = BufReader::new(stream.try_clone().unwrap());
@@ -130,11 +150,8 @@ fn handle(
         body: String::from_utf8_lossy(&body).into_owned(),
     };
     reqs.lock().unwrap().push(rec.clone());
-    let reply = if path.ends_with("/models") {
-        Reply::Json(
-            200,
-            r#"{"object":"list","data":[{"id":"fake-model","object":"model"}]}"#.into(),
-        )
+    let reply = if path_only(&path).ends_with("/models") {
+        Reply::Json(200, models.to_string())
     } else {
         script
             .lock()
@@ -155,6 +172,14 @@ fn respond(stream: &mut TcpStream, reply: Reply, rec: &Recorded) {
             respond(stream, *r, rec);
         }
         Reply::Json(status, body) => write(stream, status, &[], &body),
+        Reply::Hang => std::thread::sleep(Duration::from_secs(60)),
+        Reply::Unsized(body) => {
+            let head =
+                "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nConnection: close\r\n\r\n";
+            let _ = stream.write_all(head.as_bytes());
+            let _ = stream.write_all(body.as_bytes());
+            let _ = stream.shutdown(std::net::Shutdown::Both);
+        }
         Reply::WithHeaders(status, h, body) => write(stream, status, &h, &body),
         Reply::EchoHeaders(status) => {
             let body = rec
