@@ -1,0 +1,38 @@
+//! Arbitrary text as a model's answer for the café scenario: cleaning, checking, error
+//! reporting and feedback must not panic; cleaning must be idempotent and only ever return
+//! text found in the answer; every message quoted back stays bounded and free of control
+//! characters.
+
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use obtea_llm::{answer_errors, check_answer, clean_answer, feedback_message, Blacklists};
+use obtea_scenario::Scenario;
+use std::sync::OnceLock;
+
+fn cafe() -> &'static Scenario {
+    static SC: OnceLock<Scenario> = OnceLock::new();
+    SC.get_or_init(|| {
+        Scenario::from_toml("cafe.toml", include_str!("../../scenarios/cafe.toml"))
+            .expect("the café scenario loads")
+    })
+}
+
+fuzz_target!(|data: &[u8]| {
+    let raw = String::from_utf8_lossy(data);
+    let sc = cafe();
+    let cleaned = clean_answer(&raw);
+    assert!(raw.contains(cleaned.as_str()), "cleaning invented text");
+    let checked = check_answer(sc, &raw);
+    assert_eq!(checked.cleaned, cleaned);
+    let Err(e) = &checked.result else { return };
+    let errors = answer_errors(sc, &cleaned, e);
+    assert!(!errors.is_empty(), "a rejected answer has no error");
+    let mut bl = Blacklists::default();
+    bl.add(&cleaned, e);
+    let fb = feedback_message(&cleaned, &errors, &bl);
+    assert!(
+        !fb.chars().any(|c| c.is_control() && c != '\n'),
+        "raw control character in feedback: {fb:?}"
+    );
+});

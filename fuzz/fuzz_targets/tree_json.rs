@@ -1,0 +1,28 @@
+//! Arbitrary text as a tree document for the café scenario: import must not panic, and an
+//! imported tree must export and re-import to the same tree.
+
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use obtea_scenario::Scenario;
+use std::sync::OnceLock;
+
+fn cafe() -> &'static Scenario {
+    static SC: OnceLock<Scenario> = OnceLock::new();
+    SC.get_or_init(|| {
+        Scenario::from_toml("cafe.toml", include_str!("../../scenarios/cafe.toml"))
+            .expect("the café scenario loads")
+    })
+}
+
+fuzz_target!(|data: &[u8]| {
+    let text = String::from_utf8_lossy(data);
+    let sc = cafe();
+    let Ok(tree) = obtea_export::from_json("fuzz.json", &text, sc) else {
+        return;
+    };
+    let shown = obtea_export::to_json_string(&tree, sc);
+    let again = obtea_export::from_json("again.json", &shown, sc)
+        .unwrap_or_else(|e| panic!("an imported tree re-exports as invalid JSON: {e}\n{shown}"));
+    assert_eq!(again, tree, "export/import round trip changed the tree");
+});
