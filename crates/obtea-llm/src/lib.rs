@@ -2,8 +2,9 @@
 //! instruction becomes a goal formula that the scenario's checker accepts, through any
 //! OpenAI-compatible chat-completions endpoint (OpenAI, vLLM, Ollama, llama.cpp).
 //!
-//! - [`Client`]: the HTTP client, with bounded retries for transport faults; the API key never
-//!   leaves the request headers.
+//! - [`Client`]: the HTTP client, with bounded retries for transport faults and a
+//!   [`Deadline`]; credentials (API key, URL password) never leave the request headers and
+//!   are redacted from everything shown ([`display_url`], [`LlmConfig::redact`]).
 //! - [`system_prompt`]: [Condition Predicates], [Objects], [System] and [Few-shot
 //!   Demonstrations] built from the scenario only.
 //! - [`check_answer`]: answer cleaning, then the scenario's syntax and semantic checks.

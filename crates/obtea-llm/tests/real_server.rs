@@ -65,6 +65,9 @@ fn with_the_grammar_every_answer_passes_at_round_0() {
     cfg.max_tokens = cfg.max_tokens.max(grammar.max_chars as u32);
     let client = Client::new(cfg).unwrap();
     let mut it = Interpreter::new(&sc, &client);
+    // Each request has its own (generous) timeout; on a loaded CI machine a whole
+    // interpretation may take longer than the default overall deadline.
+    it.deadline = None;
     it.grammar = Some(grammar);
     it.max_feedback = 2;
     for instr in instructions() {
@@ -85,6 +88,7 @@ fn without_the_grammar_feedback_runs_and_every_returned_goal_is_valid() {
     let sc = cafe();
     let client = Client::new(cfg).unwrap();
     let mut it = Interpreter::new(&sc, &client);
+    it.deadline = None;
     // One feedback round is enough to show the loop at work and keeps the test short.
     it.max_feedback = 1;
     let mut multi_round = 0;
