@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# A short fuzz run of every cargo-fuzz target in fuzz/ (30 s each by default), starting from
+# the seed corpora kept in fuzz/seeds/<target>/. Needs a nightly toolchain and cargo-fuzz:
+# without them it prints why it skips and exits 0 (missing tools never fail CI). It fails when
+# a target does not build or when any run finds a crash, a timeout (10 s per input) or an
+# out-of-memory (2 GB); the input is left in fuzz/artifacts/<target>/ (see fuzz/README.md).
+#
+# Environment: FUZZ_SMOKE_SECONDS (per target, default 30), FUZZ_SMOKE_TARGETS (space-separated
+# subset, default all).
+set -uo pipefail
+cd "$(dirname "$0")/../fuzz"
+
+seconds=${FUZZ_SMOKE_SECONDS:-30}
+skip() { echo "fuzz-smoke: skipped: $*"; exit 0; }
+
+command -v cargo >/dev/null 2>&1 || skip "cargo is not installed"
+cargo +nightly --version >/dev/null 2>&1 \
+    || skip "no nightly toolchain (install one with \`rustup toolchain install nightly\`)"
+cargo +nightly fuzz --version >/dev/null 2>&1 \
+    || skip "cargo-fuzz is not installed (\`cargo install cargo-fuzz\`)"
+
+targets=${FUZZ_SMOKE_TARGETS:-$(cargo +nightly fuzz list)}
+echo "fuzz-smoke: building $(echo $targets | wc -w) target(s)"
+if ! timeout 1800 cargo +nightly fuzz build -O $targets; then
+    echo "fuzz-smoke: FAILED: the fuzz targets do not build" >&2
+    exit 1
+fi
+
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+failed=()
+for t in $targets; do
+    mkdir -p "$scratch/$t"
+    seeds=()
+    [ -d "seeds/$t" ] && seeds=("seeds/$t")
+    echo "fuzz-smoke: $t for ${seconds} s"
+    # New inputs go to the scratch corpus; the seeds are only read.
+    if timeout $((seconds + 120)) cargo +nightly fuzz run -O "$t" "$scratch/$t" "${seeds[@]}" -- \
+        -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+        >"$scratch/$t.log" 2>&1; then
+        grep -E '^(Done|stat::number_of_executed_units)' "$scratch/$t.log" | sed "s/^/  $t: /"
+    else
+        echo "fuzz-smoke: $t FAILED; the end of its log:" >&2
+        tail -n 40 "$scratch/$t.log" >&2
+        failed+=("$t")
+    fi
+done
+if [ ${#failed[@]} -gt 0 ]; then
+    echo "fuzz-smoke: FAILED: ${failed[*]} (inputs in fuzz/artifacts/<target>/)" >&2
+    exit 1
+fi
+echo "fuzz-smoke: ok ($(echo $targets | wc -w) target(s), ${seconds} s each, no crash)"
