@@ -7,16 +7,10 @@
 
 use libfuzzer_sys::fuzz_target;
 use obtea_llm::{answer_errors, check_answer, clean_answer, feedback_message, Blacklists};
-use obtea_scenario::Scenario;
-use std::sync::OnceLock;
 
-fn cafe() -> &'static Scenario {
-    static SC: OnceLock<Scenario> = OnceLock::new();
-    SC.get_or_init(|| {
-        Scenario::from_toml("cafe.toml", include_str!("../../scenarios/cafe.toml"))
-            .expect("the café scenario loads")
-    })
-}
+#[path = "common/cafe.rs"]
+mod cafe;
+use cafe::cafe;
 
 fuzz_target!(|data: &[u8]| {
     let raw = String::from_utf8_lossy(data);

@@ -4,16 +4,10 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use obtea_scenario::Scenario;
-use std::sync::OnceLock;
 
-fn cafe() -> &'static Scenario {
-    static SC: OnceLock<Scenario> = OnceLock::new();
-    SC.get_or_init(|| {
-        Scenario::from_toml("cafe.toml", include_str!("../../scenarios/cafe.toml"))
-            .expect("the café scenario loads")
-    })
-}
+#[path = "common/cafe.rs"]
+mod cafe;
+use cafe::cafe;
 
 fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);

@@ -2,19 +2,9 @@
 
 mod common;
 
-use common::{cafe, chat, refused_url, FakeServer, Reply};
-use obtea_llm::{ChatBackend, ChatMessage, Client, Interpreter, LlmConfig, LlmError};
+use common::{cafe, chat, config, refused_url, FakeServer, Reply};
+use obtea_llm::{ChatBackend, ChatMessage, Client, Interpreter, LlmError};
 use std::time::{Duration, Instant};
-
-fn config(url: &str) -> LlmConfig {
-    let mut c = LlmConfig::default();
-    c.base_url = url.to_string();
-    c.model = Some("fake-model".into());
-    c.retries = 2;
-    c.backoff = Duration::from_millis(10);
-    c.timeout = Duration::from_secs(5);
-    c
-}
 
 fn messages_of(body: &serde_json::Value) -> Vec<ChatMessage> {
     serde_json::from_value(body["messages"].clone()).expect("messages")

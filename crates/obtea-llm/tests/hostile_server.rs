@@ -5,19 +5,9 @@
 
 mod common;
 
-use common::{cafe, chat, refused_url, FakeServer, Reply};
-use obtea_llm::{ChatBackend, ChatMessage, Client, Interpreter, LlmConfig, LlmError};
+use common::{cafe, chat, config, refused_url, FakeServer, Reply};
+use obtea_llm::{ChatBackend, ChatMessage, Client, Interpreter, LlmError};
 use std::time::{Duration, Instant};
-
-fn config(url: &str) -> LlmConfig {
-    let mut c = LlmConfig::default();
-    c.base_url = url.to_string();
-    c.model = Some("fake-model".into());
-    c.retries = 2;
-    c.backoff = Duration::from_millis(10);
-    c.timeout = Duration::from_secs(5);
-    c
-}
 
 /// No raw control character other than the newlines of multi-line messages.
 fn assert_no_control(what: &str, text: &str) {

@@ -222,3 +222,14 @@ pub fn repo() -> PathBuf {
 pub fn cafe() -> obtea_scenario::Scenario {
     obtea_scenario::Scenario::from_file(repo().join("scenarios/cafe.toml")).expect("cafe scenario")
 }
+
+/// A client configuration for `url` with a fixed model and quick, bounded retries.
+pub fn config(url: &str) -> obtea_llm::LlmConfig {
+    let mut c = obtea_llm::LlmConfig::default();
+    c.base_url = url.to_string();
+    c.model = Some("fake-model".into());
+    c.retries = 2;
+    c.backoff = Duration::from_millis(10);
+    c.timeout = Duration::from_secs(5);
+    c
+}
