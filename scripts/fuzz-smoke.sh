@@ -21,10 +21,12 @@ cargo +nightly fuzz --version >/dev/null 2>&1 \
 
 targets=${FUZZ_SMOKE_TARGETS:-$(cargo +nightly fuzz list)}
 echo "fuzz-smoke: building $(echo $targets | wc -w) target(s)"
-if ! timeout 1800 cargo +nightly fuzz build -O $targets; then
-    echo "fuzz-smoke: FAILED: the fuzz targets do not build" >&2
-    exit 1
-fi
+for t in $targets; do
+    if ! timeout 1800 cargo +nightly fuzz build -O "$t"; then
+        echo "fuzz-smoke: FAILED: fuzz target $t does not build" >&2
+        exit 1
+    fi
+done
 
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
