@@ -1,0 +1,16 @@
+(define (domain d)
+  (:requirements :strips :typing :action-costs)
+  (:types c)
+  (:predicates (at ?x - c))
+  (:functions (total-cost) - number (len ?x - c) - number)
+  (:action go
+    :parameters (?a - c)
+    :precondition (at ?a)
+    :effect (and (not (at ?a)) (increase (total-cost) (len ?zz)))))
+;;PROBLEM
+(define (problem p)
+  (:domain d)
+  (:objects s - c)
+  (:init (at s) (= (len s) 1) (= (total-cost) 0))
+  (:goal (not (at s)))
+  (:metric minimize (total-cost)))
