@@ -8,7 +8,8 @@
 //! bounds all rounds and all retries together.
 
 use crate::check::{answer_errors, check_answer, feedback_message, AnswerError, Blacklists};
-use crate::client::{ChatBackend, ChatMessage, Deadline, LlmError};
+use crate::client::{ChatBackend, ChatMessage, LlmError};
+use crate::config::Deadline;
 use crate::prompt::user_prompt;
 use crate::safe_text::{excerpt, prefix_within};
 use obtea_scenario::{Goal, Scenario};

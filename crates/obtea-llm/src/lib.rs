@@ -18,6 +18,7 @@
 mod check;
 mod clean;
 mod client;
+mod config;
 pub mod eval;
 mod feedback;
 mod grammar;
@@ -26,10 +27,10 @@ mod safe_text;
 
 pub use check::{answer_errors, check_answer, feedback_message, AnswerError, Blacklists, Checked};
 pub use clean::clean_answer;
-pub use client::{
-    ChatBackend, ChatMessage, ChatResponse, Client, Deadline, LlmConfig, LlmError,
-    DEFAULT_BASE_URL, DEFAULT_MAX_BODY_BYTES, ENV_API_KEY, ENV_MODEL, ENV_OPENAI_API_KEY, ENV_URL,
-    MAX_BACKOFF, MAX_REQUEST_TIMEOUT,
+pub use client::{ChatBackend, ChatMessage, ChatResponse, Client, LlmError};
+pub use config::{
+    Deadline, LlmConfig, DEFAULT_BASE_URL, DEFAULT_MAX_BODY_BYTES, ENV_API_KEY, ENV_MODEL,
+    ENV_OPENAI_API_KEY, ENV_URL, MAX_BACKOFF, MAX_REQUEST_TIMEOUT,
 };
 pub use feedback::{
     interpret, Accepted, Interpretation, LoopOptions, Round, Transcript, DEFAULT_DEADLINE,
