@@ -2,8 +2,9 @@
 //! instruction becomes a goal formula that the scenario's checker accepts, through any
 //! OpenAI-compatible chat-completions endpoint (OpenAI, vLLM, Ollama, llama.cpp).
 //!
-//! - [`Client`]: the HTTP client, with bounded retries for transport faults; the API key never
-//!   leaves the request headers.
+//! - [`Client`]: the HTTP client, with bounded retries for transport faults and a
+//!   [`Deadline`]; credentials (API key, URL password) never leave the request headers and
+//!   are redacted from everything shown ([`display_url`], [`LlmConfig::redact`]).
 //! - [`system_prompt`]: [Condition Predicates], [Objects], [System] and [Few-shot
 //!   Demonstrations] built from the scenario only.
 //! - [`check_answer`]: answer cleaning, then the scenario's syntax and semantic checks.
@@ -17,25 +18,30 @@
 mod check;
 mod clean;
 mod client;
+mod config;
 pub mod eval;
 mod feedback;
 mod grammar;
 mod prompt;
+mod safe_text;
 
 pub use check::{answer_errors, check_answer, feedback_message, AnswerError, Blacklists, Checked};
 pub use clean::clean_answer;
-pub use client::{
-    ChatBackend, ChatMessage, ChatResponse, Client, LlmConfig, LlmError, DEFAULT_BASE_URL,
-    ENV_API_KEY, ENV_MODEL, ENV_OPENAI_API_KEY, ENV_URL, MAX_BACKOFF,
+pub use client::{ChatBackend, ChatMessage, ChatResponse, Client, LlmError};
+pub use config::{
+    Deadline, LlmConfig, DEFAULT_BASE_URL, DEFAULT_MAX_BODY_BYTES, ENV_API_KEY, ENV_MODEL,
+    ENV_OPENAI_API_KEY, ENV_URL, MAX_BACKOFF, MAX_REQUEST_TIMEOUT,
 };
 pub use feedback::{
-    interpret, Accepted, Interpretation, LoopOptions, Round, Transcript, DEFAULT_MAX_FEEDBACK,
+    interpret, Accepted, Interpretation, LoopOptions, Round, Transcript, DEFAULT_DEADLINE,
+    DEFAULT_MAX_ANSWER_BYTES, DEFAULT_MAX_FEEDBACK,
 };
 pub use grammar::{gbnf, shape_fits, Grammar, GrammarOptions};
 pub use prompt::{
     example_goal, normalize_instruction, parse_examples, select_examples, system_prompt,
     user_prompt, Syntax,
 };
+pub use safe_text::{display_url, escape_control, excerpt, is_secret_name, MAX_EXCERPT_CHARS};
 
 use obtea_scenario::{Example, Scenario};
 
@@ -52,6 +58,8 @@ pub struct Interpreter<'a> {
     pub grammar: Option<Grammar>,
     /// Overall deadline of one interpretation ([`LoopOptions::deadline`]).
     pub deadline: Option<std::time::Duration>,
+    /// Answers are cut to this many bytes as they arrive ([`LoopOptions::max_answer_bytes`]).
+    pub max_answer_bytes: usize,
 }
 
 impl<'a> Interpreter<'a> {
@@ -64,7 +72,8 @@ impl<'a> Interpreter<'a> {
             syntax: Syntax::for_scenario(scenario),
             max_feedback: DEFAULT_MAX_FEEDBACK,
             grammar: None,
-            deadline: None,
+            deadline: Some(DEFAULT_DEADLINE),
+            max_answer_bytes: DEFAULT_MAX_ANSWER_BYTES,
         }
     }
 
@@ -85,6 +94,7 @@ impl<'a> Interpreter<'a> {
             max_feedback: self.max_feedback,
             grammar: self.grammar.as_ref().map(|g| g.text.clone()),
             deadline: self.deadline,
+            max_answer_bytes: self.max_answer_bytes,
         };
         interpret(
             self.backend,
