@@ -40,25 +40,24 @@ pub fn render_tree(format: Format, tree: &Node, sc: &Scenario) -> CliResult<Stri
     })
 }
 
-/// A scenario read from PDDL, with the problem's goal as obtea goal text.
-pub fn load_pddl(domain: &Path, problem: &Path) -> CliResult<(Scenario, obtea_logic::Formula)> {
-    let read = |p: &Path| {
-        std::fs::read_to_string(p).map_err(|e| {
-            CliError::new(
-                Code::InvalidInput,
-                format!("cannot read {}: {e}", p.display()),
-            )
-        })
+/// A scenario read from PDDL, with the problem's goal (also the scenario's default goal).
+pub fn load_pddl(
+    domain: &Path,
+    problem: &Path,
+    max_dnf_terms: usize,
+) -> CliResult<(Scenario, obtea_scenario::Goal)> {
+    let opt = obtea_pddl::GroundOptions {
+        max_dnf_terms,
+        ..Default::default()
     };
-    let (dt, pt) = (read(domain)?, read(problem)?);
-    let d = obtea_pddl::parse_domain(&domain.display().to_string(), &dt).map_err(pddl_err)?;
-    let p = obtea_pddl::parse_problem(&problem.display().to_string(), &pt).map_err(pddl_err)?;
-    let imported = obtea_pddl::to_scenario(&d, &p).map_err(pddl_err)?;
+    let imported = obtea_pddl::from_files_with(domain, problem, &opt).map_err(|e| {
+        let code = match e.kind {
+            obtea_pddl::PddlErrorKind::Limit => Code::LimitReached,
+            _ => Code::InvalidInput,
+        };
+        CliError::new(code, e.to_string())
+    })?;
     Ok((imported.scenario, imported.goal))
-}
-
-fn pddl_err(e: obtea_pddl::PddlError) -> CliError {
-    CliError::new(Code::InvalidInput, e.to_string())
 }
 
 #[derive(Args)]

@@ -104,8 +104,8 @@ pub fn parse_goal(sc: &Scenario, text: &str, source: &str, max_terms: usize) -> 
 pub fn run_plan(a: PlanArgs) -> CliResult {
     let (sc, pddl_goal) = match (&a.scenario, &a.domain, &a.problem) {
         (_, Some(d), Some(p)) => {
-            let (sc, g) = crate::export::load_pddl(d, p)?;
-            (sc, Some((g, p.display().to_string())))
+            let (sc, g) = crate::export::load_pddl(d, p, a.max_dnf_terms)?;
+            (sc, Some(g))
         }
         (Some(s), _, _) => (load(s)?, None),
         _ => {
@@ -145,16 +145,7 @@ pub fn run_plan(a: PlanArgs) -> CliResult {
             &a.llm,
         )?,
         (Some(g), _, _) => parse_goal(&sc, g, "--goal", a.max_dnf_terms)?,
-        (None, Some((f, file)), _) => {
-            let text = f.to_string();
-            sc.goal_from_formula(&text, f, a.max_dnf_terms)
-                .map_err(|e| {
-                    CliError::new(
-                        Code::InvalidInput,
-                        e.report(&format!("{file} :goal"), &text),
-                    )
-                })?
-        }
+        (None, Some(g), _) => g,
         (None, None, Some(g)) => parse_goal(
             &sc,
             g,

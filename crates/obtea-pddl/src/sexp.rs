@@ -1,6 +1,6 @@
 //! S-expressions with locations: the PDDL surface syntax.
 
-use crate::PddlError;
+use crate::error::{PddlError, PddlErrorKind};
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Loc {
@@ -56,7 +56,8 @@ pub fn parse(file: &str, text: &str) -> Result<Sexp, PddlError> {
     let mut top: Option<Sexp> = None;
     let (mut line, mut col) = (1usize, 1usize);
     let mut chars = text.chars().peekable();
-    let err = |line, col, m: String| PddlError::at(file, &Loc { line, col }, m);
+    let err =
+        |line, col, m: String| PddlError::at(PddlErrorKind::Syntax, file, &Loc { line, col }, m);
     while let Some(&c) = chars.peek() {
         let here = Loc { line, col };
         match c {
@@ -132,7 +133,12 @@ pub fn parse(file: &str, text: &str) -> Result<Sexp, PddlError> {
         }
     }
     if let Some((_, loc)) = stack.last() {
-        return Err(PddlError::at(file, loc, "this `(` is never closed".into()));
+        return Err(PddlError::at(
+            PddlErrorKind::Syntax,
+            file,
+            loc,
+            "this `(` is never closed",
+        ));
     }
     top.ok_or_else(|| err(line, col, "empty input: expected `(define …)`".into()))
 }

@@ -40,11 +40,7 @@ fn test_domains_import_and_plan() {
             &dir.join(format!("{name}-p1.pddl")),
         )
         .unwrap();
-        let goal = imp
-            .scenario
-            .goal_from_formula(&imp.goal.to_string(), imp.goal.clone(), 64)
-            .unwrap();
-        assert_eq!(optimal(&imp.scenario, &goal), cost, "{name}");
+        assert_eq!(optimal(&imp.scenario, &imp.goal), cost, "{name}");
     }
 }
 
@@ -66,11 +62,11 @@ fn cafe_export_import_round_trip() {
         )
         .unwrap();
         assert_eq!(imp.scenario.actions.len(), sc.actions.len());
-        let g2 = imp
-            .scenario
-            .goal_from_formula(&imp.goal.to_string(), imp.goal.clone(), 64)
-            .unwrap();
-        assert_eq!(optimal(&imp.scenario, &g2), optimal(&sc, &goal), "{g}");
+        assert_eq!(
+            optimal(&imp.scenario, &imp.goal),
+            optimal(&sc, &goal),
+            "{g}"
+        );
         if let Ok(dir) = std::env::var("OBTEA_PDDL_DUMP") {
             std::fs::write(format!("{dir}/cafe-domain.pddl"), &d).unwrap();
             std::fs::write(format!("{dir}/cafe-problem.pddl"), &p).unwrap();
@@ -81,12 +77,11 @@ fn cafe_export_import_round_trip() {
 #[test]
 fn malformed_inputs_give_located_errors_never_panics() {
     let cases = [
-        ("(define (domain d) (:requirements :strips :adl))", "d.pddl:1:20: unsupported requirement(s) :adl"),
+        ("(define (domain d) (:requirements :strips :durative-actions))", "d.pddl:1:43: unsupported requirement :durative-actions"),
         ("(define (domain d)\n (:action a :parameters (?x) :precondition (p ?y) :effect (p ?x)))", "d.pddl:2:"),
-        ("(define (domain d) (:types a - (either b c)))", "either"),
         ("(define (domain d)", "d.pddl:1:1: this `(` is never closed"),
         ("(define (problem d))", "expected `(domain NAME)`"),
-        ("(define (domain d) (:action a :effect (when (p) (q))))", "unsupported effect `when`"),
+        ("(define (domain d) (:action a :effect (when (p) (q))))", "d.pddl:1:39: `when` effects are not supported"),
         ("(define (domain d) (:action a :effect (increase (fuel) 3)))", "total-cost"),
     ];
     for (text, want) in cases {

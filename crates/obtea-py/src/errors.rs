@@ -288,63 +288,27 @@ pub fn plan_error(py: Python<'_>, sc: &Scenario, e: RsPlanError) -> PyErr {
     build().unwrap_or_else(|e| e)
 }
 
-/// Splits `FILE:LINE:COL: message` (how obtea-pddl locates its errors) for one of `files`.
-fn pddl_location<'a>(msg: &'a str, files: &[&str]) -> Option<(String, usize, usize, &'a str)> {
-    for f in files {
-        let Some(rest) = msg.strip_prefix(f).and_then(|r| r.strip_prefix(':')) else {
-            continue;
-        };
-        let mut it = rest.splitn(3, ':');
-        let (Some(l), Some(c), Some(m)) = (it.next(), it.next(), it.next()) else {
-            continue;
-        };
-        if let (Ok(l), Ok(c)) = (l.trim().parse(), c.trim().parse()) {
-            return Some((f.to_string(), l, c, m.trim_start()));
-        }
-    }
-    None
-}
-
-/// A PDDL import error; `files` are the source names passed to the parser (to find the
-/// location), `path` the file that could not be read, if that was the problem.
-pub fn pddl_error(
-    py: Python<'_>,
-    e: obtea_pddl::PddlError,
-    files: &[&str],
-    path: Option<std::path::PathBuf>,
-) -> PyErr {
-    let msg = e.to_string();
-    let loc = pddl_location(&msg, files);
-    let diags: Vec<PyDiagnostic> = loc
-        .iter()
-        .map(|(file, line, column, m)| PyDiagnostic {
-            file: file.clone(),
-            line: *line,
-            column: *column,
-            message: m.to_string(),
-        })
-        .collect();
-    // Unlocated messages of the grounding stage start with `FILE: `.
-    let file = loc.as_ref().map(|l| l.0.clone()).or_else(|| {
-        files
-            .iter()
-            .find(|f| msg.starts_with(&format!("{f}: ")))
-            .map(|f| f.to_string())
-    });
-    let err = PddlError::new_err(msg.clone());
+/// A PDDL import error, built from its fields: `diagnostics` (one, when it has a position),
+/// `file`, `line`, `column`, and `path` for a file that could not be read.
+pub fn pddl_error(py: Python<'_>, e: obtea_pddl::PddlError) -> PyErr {
+    let diags: Vec<PyDiagnostic> = match (e.line, e.column) {
+        (Some(line), Some(column)) => vec![PyDiagnostic {
+            file: e.file.clone(),
+            line,
+            column,
+            message: e.message.clone(),
+        }],
+        _ => vec![],
+    };
+    let path = (e.kind == obtea_pddl::PddlErrorKind::Io).then(|| std::path::PathBuf::from(&e.file));
+    let err = PddlError::new_err(e.to_string());
     let build = || -> PyResult<Vec<(&'static str, Bound<'_, PyAny>)>> {
         Ok(vec![
             ("diagnostics", PyList::new(py, diags)?.into_any()),
             ("path", path.clone().into_pyobject(py)?.into_any()),
-            ("file", file.clone().into_pyobject(py)?.into_any()),
-            (
-                "line",
-                loc.as_ref().map(|l| l.1).into_pyobject(py)?.into_any(),
-            ),
-            (
-                "column",
-                loc.as_ref().map(|l| l.2).into_pyobject(py)?.into_any(),
-            ),
+            ("file", Some(e.file.clone()).into_pyobject(py)?.into_any()),
+            ("line", e.line.into_pyobject(py)?.into_any()),
+            ("column", e.column.into_pyobject(py)?.into_any()),
         ])
     };
     match build() {

@@ -202,32 +202,24 @@ impl PyScenario {
         pt: &str,
         max_terms: usize,
     ) -> PyResult<(Self, PyGoal)> {
-        let files = [dn, pn];
+        let opt = obtea_pddl::GroundOptions {
+            max_dnf_terms: max_terms,
+            ..Default::default()
+        };
         let r = py.detach(|| {
             let d = obtea_pddl::parse_domain(dn, dt)?;
             let p = obtea_pddl::parse_problem(pn, pt)?;
-            obtea_pddl::to_scenario(&d, &p)
+            obtea_pddl::to_scenario_with(&d, &p, &opt)
         });
-        let imported = r.map_err(|e| errors::pddl_error(py, e, &files, None))?;
-        let mut scen = imported.scenario;
-        let text = imported.goal.to_string();
-        let goal = scen
-            .goal_from_formula(&text, imported.goal.clone(), max_terms)
-            .map_err(|e| errors::goal_error(py, &text, &e))?;
-        // PDDL names may hold `-`, which goal text cannot: the default goal is only set when
-        // its text reads back as the same goal.
-        if scen
-            .parse_goal_with_cap(&text, max_terms)
-            .is_ok_and(|g| g.dnf == goal.dnf)
-        {
-            scen.default_goal = Some(text.clone());
-        }
+        let imported = r.map_err(|e| errors::pddl_error(py, e))?;
+        let (scen, goal) = (imported.scenario, imported.goal);
+        let text = goal.text.clone();
         let scen = Arc::new(scen);
         Ok((
             PyScenario::new(scen.clone()),
             PyGoal {
                 text,
-                formula: imported.goal,
+                formula: goal.formula.clone(),
                 checked: Some((scen, goal)),
                 raw_dnf: None,
                 max_dnf_terms: max_terms,
@@ -322,8 +314,8 @@ impl PyScenario {
     /// Reads a PDDL domain and problem (STRIPS, typing, negative preconditions, equality,
     /// action costs; see the obtea-pddl docs) and grounds them. Returns `(scenario, goal)`: the
     /// problem's goal, checked against the scenario. The scenario's `default_goal` is the goal's
-    /// text (so `plan(scenario)` plans for it) unless PDDL names with `-` make the text
-    /// unreadable as goal syntax; then it is None. Raises PddlError with `file:line:col`.
+    /// text (so `plan(scenario)` plans for it), set by obtea-pddl. Raises PddlError with
+    /// `file`, `line`, `column`.
     #[staticmethod]
     #[pyo3(signature = (domain, problem, *, max_dnf_terms = obtea_logic::DEFAULT_MAX_DNF_TERMS))]
     fn from_pddl(
@@ -334,14 +326,8 @@ impl PyScenario {
     ) -> PyResult<(Self, PyGoal)> {
         let (dn, pn) = (domain.display().to_string(), problem.display().to_string());
         let read = |p: &std::path::Path| {
-            std::fs::read_to_string(p).map_err(|e| {
-                errors::pddl_error(
-                    py,
-                    obtea_pddl::PddlError(format!("cannot read {}: {e}", p.display())),
-                    &[],
-                    Some(p.to_path_buf()),
-                )
-            })
+            std::fs::read_to_string(p)
+                .map_err(|e| errors::pddl_error(py, obtea_pddl::PddlError::io(p, &e)))
         };
         let (dt, pt) = (read(&domain)?, read(&problem)?);
         Self::pddl(py, &dn, &dt, &pn, &pt, max_dnf_terms)

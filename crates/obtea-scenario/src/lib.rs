@@ -22,6 +22,8 @@ pub use source::{Diagnostic, Location, SourceFile};
 
 use std::path::Path;
 
+pub const MAX_ACTION_COST: u64 = 1 << 40;
+
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
     #[error("cannot read {path}: {source}")]

@@ -1,0 +1,135 @@
+//! The parsed PDDL domain and problem: names as written (lower-cased), every item with its
+//! source location, nothing resolved or grounded yet.
+
+use crate::sexp::Loc;
+use std::collections::HashMap;
+
+/// A type as written: one name, or the members of `(either a b …)`.
+pub type TypeRef = Vec<String>;
+
+/// A declared name with its type: `a - t`, `?x - (either t u)`; untyped names are `object`.
+#[derive(Clone, Debug)]
+pub struct Typed {
+    pub name: String,
+    pub ty: TypeRef,
+    pub loc: Loc,
+}
+
+/// An argument of an atom: a variable `?x` or an object/constant name.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Term {
+    Var(String),
+    Obj(String),
+}
+
+/// `(predicate args…)` where it was written.
+#[derive(Clone, Debug)]
+pub struct AtomT {
+    pub predicate: String,
+    pub args: Vec<Term>,
+    pub loc: Loc,
+}
+
+/// A precondition / goal formula.
+#[derive(Clone, Debug)]
+pub enum Cond {
+    Atom(AtomT),
+    Eq(Term, Term, Loc),
+    Not(Box<Cond>),
+    And(Vec<Cond>),
+    Or(Vec<Cond>),
+}
+
+/// One literal of a conjunctive precondition.
+#[derive(Clone, Debug)]
+pub enum PreLiteral {
+    Atom(bool, AtomT),
+    Eq(bool, Term, Term, Loc),
+}
+
+/// The value of `(increase (total-cost) …)`.
+#[derive(Clone, Debug)]
+pub enum CostExpr {
+    Const(u64),
+    Fn(String, Vec<Term>),
+}
+
+#[derive(Clone, Debug)]
+pub struct ActionDef {
+    pub name: String,
+    pub params: Vec<Typed>,
+    /// The precondition as a conjunction of literals (the only shape actions may have).
+    pub pre: Vec<PreLiteral>,
+    pub add: Vec<AtomT>,
+    pub del: Vec<AtomT>,
+    /// The cost expression and where it was written.
+    pub cost: Option<(CostExpr, Loc)>,
+    pub loc: Loc,
+}
+
+#[derive(Clone, Debug)]
+pub struct PredicateDef {
+    pub name: String,
+    pub params: Vec<Typed>,
+    pub loc: Loc,
+}
+
+#[derive(Clone, Debug)]
+pub struct Domain {
+    pub file: String,
+    pub name: String,
+    pub requirements: Vec<String>,
+    /// Each declared type with its parent(s) (`(either …)` gives several).
+    pub types: Vec<Typed>,
+    pub constants: Vec<Typed>,
+    pub predicates: Vec<PredicateDef>,
+    pub actions: Vec<ActionDef>,
+}
+
+/// A numeric initial value `(= (f a b) N)`, kept as written; checked where it is used as a cost.
+#[derive(Clone, Debug)]
+pub struct NumValue {
+    pub text: String,
+    pub loc: Loc,
+}
+
+#[derive(Clone, Debug)]
+pub struct Problem {
+    pub file: String,
+    pub name: String,
+    pub domain: String,
+    pub objects: Vec<Typed>,
+    pub init: Vec<AtomT>,
+    pub values: HashMap<(String, Vec<String>), NumValue>,
+    pub goal: Cond,
+    /// Where `(:goal …)` starts.
+    pub goal_loc: Loc,
+    pub metric: bool,
+}
+
+impl Term {
+    pub fn name(&self) -> &str {
+        match self {
+            Term::Var(s) | Term::Obj(s) => s,
+        }
+    }
+}
+
+/// `pred(a,b)`: the ground name obtea gives an atom or action.
+pub fn ground_name<S: AsRef<str>>(pred: &str, args: &[S]) -> String {
+    if args.is_empty() {
+        pred.to_string()
+    } else {
+        let mut s = String::with_capacity(pred.len() + 2 + args.len() * 4);
+        s.push_str(pred);
+        s.push('(');
+        for (i, a) in args.iter().enumerate() {
+            if i > 0 {
+                s.push(',');
+            }
+            s.push_str(a.as_ref());
+        }
+        s.push(')');
+        s
+    }
+}

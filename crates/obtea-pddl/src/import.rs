@@ -1,0 +1,162 @@
+//! A domain + problem as an obtea [`Scenario`] and its goal: the vocabulary ([`Objects`]), the
+//! reachable ground actions ([`crate::ground`]) and the PDDL goal, checked against the scenario
+//! with errors located in the problem file.
+//!
+//! This is the one place the goal of an imported problem is set: the scenario's `default_goal`
+//! is the goal's text, and [`Imported::goal`] is that goal checked; the CLI and the Python
+//! binding take both from here.
+
+use crate::ast::*;
+use crate::error::{PddlError, PddlErrorKind as K};
+use crate::ground::{ground, GroundOptions, GroundStats};
+use crate::objects::Objects;
+use crate::parse::{parse_domain, parse_problem};
+use obtea_logic::{Atom, Formula, Span};
+use obtea_scenario::{Goal, GoalError, Scenario, ScenarioBuilder};
+use std::path::Path;
+
+/// A scenario imported from PDDL with the problem's goal, checked against it.
+pub struct Imported {
+    /// Its `default_goal` is `goal.text`.
+    pub scenario: Scenario,
+    pub goal: Goal,
+    pub stats: GroundStats,
+}
+
+/// Grounds with [`GroundOptions::default`].
+pub fn to_scenario(d: &Domain, pr: &Problem) -> Result<Imported, PddlError> {
+    to_scenario_with(d, pr, &GroundOptions::default())
+}
+
+/// Grounds a domain and problem into a scenario whose default goal is the problem's goal.
+pub fn to_scenario_with(
+    d: &Domain,
+    pr: &Problem,
+    opt: &GroundOptions,
+) -> Result<Imported, PddlError> {
+    let objs = Objects::new(d, pr)?;
+    let (actions, stats) = ground(d, pr, &objs, opt)?;
+    let formula = goal_formula(&pr.goal, &objs, &pr.file)?;
+    let mut b = ScenarioBuilder::new(&pr.name);
+    b.description(&format!("PDDL domain `{}`, problem `{}`", d.name, pr.name));
+    for (t, members) in &objs.members {
+        let names: Vec<&str> = members
+            .iter()
+            .map(|&o| objs.names[o as usize].as_str())
+            .collect();
+        b.add_type(t, &names);
+    }
+    // `(either …)` parameter types of predicates become types of their own.
+    let mut either_types: Vec<String> = Vec::new();
+    for p in &d.predicates {
+        for x in p.params.iter().filter(|x| x.ty.len() > 1) {
+            let name = Objects::type_name(&x.ty);
+            if !either_types.contains(&name) {
+                let names: Vec<&str> = objs
+                    .domain(&x.ty)
+                    .into_iter()
+                    .map(|o| objs.names[o as usize].as_str())
+                    .collect();
+                b.add_type(&name, &names);
+                either_types.push(name);
+            }
+        }
+        let tys: Vec<String> = p.params.iter().map(|x| Objects::type_name(&x.ty)).collect();
+        b.add_predicate(&p.name, &tys.iter().map(String::as_str).collect::<Vec<_>>());
+    }
+    for a in &actions {
+        b.add_action(&a.name, &refs(&a.pre), &refs(&a.add), &refs(&a.del), a.cost);
+    }
+    let init: Vec<String> = pr
+        .init
+        .iter()
+        .map(|a| {
+            ground_name(
+                &a.predicate,
+                &a.args.iter().map(Term::name).collect::<Vec<_>>(),
+            )
+        })
+        .collect();
+    b.initial(&refs(&init));
+    let mut scenario = b
+        .finish()
+        .map_err(|e| PddlError::in_file(K::Invalid, &pr.file, e.join("\n")))?;
+    let text = formula.to_string();
+    let goal = scenario
+        .goal_from_formula(&text, formula, opt.max_dnf_terms)
+        .map_err(|e| {
+            let kind = match e {
+                GoalError::TooManyTerms(_) => K::Limit,
+                _ => K::Invalid,
+            };
+            PddlError::at(kind, &pr.file, &pr.goal_loc, format!("the goal: {e}"))
+        })?;
+    scenario.default_goal = Some(text);
+    Ok(Imported {
+        scenario,
+        goal,
+        stats,
+    })
+}
+
+fn refs(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
+/// The PDDL goal as an obtea formula; each atom is checked (predicate, arity, objects, types)
+/// where the problem file writes it.
+fn goal_formula(c: &Cond, objs: &Objects, file: &str) -> Result<Formula, PddlError> {
+    let all = |v: &[Cond]| -> Result<Vec<Formula>, PddlError> {
+        v.iter().map(|x| goal_formula(x, objs, file)).collect()
+    };
+    Ok(match c {
+        Cond::Atom(a) => {
+            let ids = objs.check_atom(a, file)?;
+            if let Some(Term::Var(x)) = a.args.iter().find(|t| matches!(t, Term::Var(_))) {
+                return Err(PddlError::at(
+                    K::Invalid,
+                    file,
+                    &a.loc,
+                    format!("variable `{x}` in the goal"),
+                ));
+            }
+            let ids: Vec<_> = ids.into_iter().flatten().collect();
+            if let Some(m) = objs.type_error(&a.predicate, &ids) {
+                return Err(PddlError::at(K::Invalid, file, &a.loc, m));
+            }
+            Formula::Atom(Atom {
+                predicate: a.predicate.clone(),
+                args: a.args.iter().map(|t| t.name().to_string()).collect(),
+                span: Span::default(),
+            })
+        }
+        Cond::Not(x) => Formula::Not(Box::new(goal_formula(x, objs, file)?)),
+        Cond::And(v) => Formula::And(all(v)?),
+        Cond::Or(v) => Formula::Or(all(v)?),
+        Cond::Eq(_, _, loc) => {
+            return Err(PddlError::at(
+                K::Unsupported,
+                file,
+                loc,
+                "`=` in the goal is not supported",
+            ))
+        }
+    })
+}
+
+/// Reads both files and grounds them with `opt`.
+pub fn from_files_with(
+    domain: &Path,
+    problem: &Path,
+    opt: &GroundOptions,
+) -> Result<Imported, PddlError> {
+    let read = |p: &Path| std::fs::read_to_string(p).map_err(|e| PddlError::io(p, &e));
+    let d = parse_domain(&domain.display().to_string(), &read(domain)?)?;
+    let p = parse_problem(&problem.display().to_string(), &read(problem)?)?;
+    to_scenario_with(&d, &p, opt)
+}
+
+/// Reads both files and grounds them with the default limits.
+pub fn from_files(domain: &Path, problem: &Path) -> Result<Imported, PddlError> {
+    from_files_with(domain, problem, &GroundOptions::default())
+}

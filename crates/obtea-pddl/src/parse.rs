@@ -1,0 +1,544 @@
+//! PDDL text → [`Domain`] / [`Problem`]: sections, typed lists, conditions and effects of the
+//! supported STRIPS fragment, every refusal located at `file:line:col`.
+//!
+//! Requirement flags of the fragment (`:strips :typing :negative-preconditions :equality
+//! :action-costs :disjunctive-preconditions`, the last for the goal only) are accepted; so are
+//! `:adl` and the quantifier / conditional-effect flags it implies, because many STRIPS domains
+//! declare them without using them: each such construct is refused where it is written.
+//! Flags of features with no STRIPS reading (durative actions, numeric fluents, derived
+//! predicates, timed literals, preferences, constraints) are refused at the flag.
+
+use crate::ast::*;
+use crate::error::{PddlError, PddlErrorKind as K};
+use crate::sexp::{self, Loc, Sexp};
+use std::collections::{HashMap, HashSet};
+
+/// Flags accepted (see the module doc).
+const ACCEPTED: &[&str] = &[
+    ":strips",
+    ":typing",
+    ":negative-preconditions",
+    ":action-costs",
+    ":equality",
+    ":disjunctive-preconditions",
+    ":adl",
+    ":conditional-effects",
+    ":quantified-preconditions",
+    ":existential-preconditions",
+    ":universal-preconditions",
+];
+
+struct P<'a> {
+    file: &'a str,
+}
+
+impl P<'_> {
+    fn err<T>(&self, kind: K, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
+        Err(PddlError::at(kind, self.file, at.loc(), m))
+    }
+    fn syntax<T>(&self, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
+        self.err(K::Syntax, at, m)
+    }
+    fn unsupported<T>(&self, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
+        self.err(K::Unsupported, at, m)
+    }
+    fn list<'s>(&self, e: &'s Sexp, what: &str) -> Result<&'s [Sexp], PddlError> {
+        match e.list() {
+            Some(v) => Ok(v),
+            None => self.syntax(e, format!("expected {what}, found {}", e.describe())),
+        }
+    }
+    fn sym<'s>(&self, e: &'s Sexp, what: &str) -> Result<&'s str, PddlError> {
+        match e.sym() {
+            Some(s) => Ok(s),
+            None => self.syntax(e, format!("expected {what}, found {}", e.describe())),
+        }
+    }
+    fn name(&self, e: &Sexp, what: &str) -> Result<String, PddlError> {
+        let s = self.sym(e, what)?;
+        if is_name(s) {
+            Ok(s.to_string())
+        } else {
+            self.syntax(e, format!("`{s}` is not a valid {what}"))
+        }
+    }
+    /// `(define (KIND name) …)`: returns name and the sections.
+    fn define<'s>(&self, top: &'s Sexp, kind: &str) -> Result<(String, &'s [Sexp]), PddlError> {
+        let v = self.list(top, "`(define …)`")?;
+        if v.first().and_then(Sexp::sym) != Some("define") {
+            return self.syntax(top, "expected `(define …)`");
+        }
+        let head = v
+            .get(1)
+            .map(|h| self.list(h, &format!("`({kind} NAME)`")))
+            .transpose()?;
+        match head {
+            Some([k, n]) if k.sym() == Some(kind) => {
+                Ok((self.name(n, &format!("{kind} name"))?, &v[2..]))
+            }
+            _ => self.syntax(
+                v.get(1).unwrap_or(top),
+                format!("expected `({kind} NAME)` after `define`"),
+            ),
+        }
+    }
+    /// A type after `-`: a name or `(either a b …)`.
+    fn type_ref(&self, t: &Sexp) -> Result<TypeRef, PddlError> {
+        if t.head() == Some("either") {
+            let v = &self.list(t, "a type")?[1..];
+            if v.is_empty() {
+                return self.syntax(t, "`(either)` names no type");
+            }
+            v.iter().map(|x| self.name(x, "type name")).collect()
+        } else {
+            Ok(vec![self.name(t, "type name")?])
+        }
+    }
+    /// `a b - t c` → [(a,t),(b,t),(c,object)]; `?x` names for parameters.
+    fn typed_list(&self, items: &[Sexp], what: &str) -> Result<Vec<Typed>, PddlError> {
+        let mut out = Vec::new();
+        let mut pending: Vec<(String, Loc)> = Vec::new();
+        let mut i = 0;
+        while i < items.len() {
+            if items[i].sym() == Some("-") {
+                let Some(t) = items.get(i + 1) else {
+                    return self.syntax(&items[i], "`-` without a type");
+                };
+                let ty = self.type_ref(t)?;
+                out.extend(pending.drain(..).map(|(name, loc)| Typed {
+                    name,
+                    ty: ty.clone(),
+                    loc,
+                }));
+                i += 2;
+            } else {
+                let s = self.sym(&items[i], what)?;
+                let ok = match s.strip_prefix('?') {
+                    Some(v) => is_name(v),
+                    None => is_name(s),
+                };
+                if !ok {
+                    return self.syntax(&items[i], format!("`{s}` is not a valid {what}"));
+                }
+                pending.push((s.to_string(), items[i].loc().clone()));
+                i += 1;
+            }
+        }
+        out.extend(pending.into_iter().map(|(name, loc)| Typed {
+            name,
+            ty: vec!["object".into()],
+            loc,
+        }));
+        Ok(out)
+    }
+    fn term(&self, e: &Sexp) -> Result<Term, PddlError> {
+        let s = self.sym(e, "a variable or an object")?;
+        match s.strip_prefix('?') {
+            Some(v) if is_name(v) => Ok(Term::Var(s.to_string())),
+            Some(_) => self.syntax(e, format!("`{s}` is not a valid variable")),
+            None => Ok(Term::Obj(self.name(e, "object name")?)),
+        }
+    }
+    fn atom(&self, e: &Sexp) -> Result<AtomT, PddlError> {
+        let v = self.list(e, "an atom `(predicate args…)`")?;
+        let Some(first) = v.first() else {
+            return self.syntax(e, "empty atom `()`");
+        };
+        let predicate = self.name(first, "predicate name")?;
+        let args = v[1..]
+            .iter()
+            .map(|a| self.term(a))
+            .collect::<Result<_, _>>()?;
+        Ok(AtomT {
+            predicate,
+            args,
+            loc: e.loc().clone(),
+        })
+    }
+    /// A goal formula (`and`, `or`, `not`, atoms) or, with `in_goal` false, a precondition
+    /// (`and`, `not`, atoms, `=`).
+    fn cond(&self, e: &Sexp, in_goal: bool) -> Result<Cond, PddlError> {
+        let v = self.list(e, "a condition")?;
+        let subs = |v: &[Sexp]| -> Result<Vec<Cond>, PddlError> {
+            v.iter().map(|c| self.cond(c, in_goal)).collect()
+        };
+        match e.head() {
+            Some("and") => Ok(Cond::And(subs(&v[1..])?)),
+            Some("or") if in_goal => Ok(Cond::Or(subs(&v[1..])?)),
+            Some("or") => self.unsupported(
+                e,
+                "`or` in an action precondition is not supported (only in the goal)",
+            ),
+            Some("not") if v.len() == 2 => Ok(Cond::Not(Box::new(self.cond(&v[1], in_goal)?))),
+            Some("not") => self.syntax(e, "`not` takes exactly one condition"),
+            Some("=") if in_goal => self.unsupported(e, "`=` in the goal is not supported"),
+            Some("=") if v.len() == 3 => Ok(Cond::Eq(
+                self.term(&v[1])?,
+                self.term(&v[2])?,
+                e.loc().clone(),
+            )),
+            Some("=") => self.syntax(e, "`=` takes exactly two terms"),
+            Some(
+                k @ ("imply" | "forall" | "exists" | "when" | "preference" | ">" | "<" | ">="
+                | "<="),
+            ) => self.unsupported(
+                e,
+                format!(
+                    "`{k}` is not supported (STRIPS with negative preconditions and equality only)"
+                ),
+            ),
+            _ if v.is_empty() => Ok(Cond::And(vec![])),
+            _ => Ok(Cond::Atom(self.atom(e)?)),
+        }
+    }
+}
+
+/// PDDL names: a letter, then letters, digits, `-` and `_`.
+fn is_name(s: &str) -> bool {
+    s.starts_with(|c: char| c.is_ascii_alphabetic())
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+}
+
+/// A precondition as a conjunction of literals; `at` locates a refusal.
+fn flatten_pre(
+    p: &P,
+    c: &Cond,
+    pos: bool,
+    at: &Sexp,
+    out: &mut Vec<PreLiteral>,
+) -> Result<(), PddlError> {
+    match c {
+        Cond::And(v) if pos => v.iter().try_for_each(|x| flatten_pre(p, x, pos, at, out)),
+        Cond::Not(x) => flatten_pre(p, x, !pos, at, out),
+        Cond::Atom(a) => {
+            out.push(PreLiteral::Atom(pos, a.clone()));
+            Ok(())
+        }
+        Cond::Eq(x, y, l) => {
+            out.push(PreLiteral::Eq(pos, x.clone(), y.clone(), l.clone()));
+            Ok(())
+        }
+        Cond::And(_) | Cond::Or(_) => p.unsupported(
+            at,
+            "a negated conjunction in a precondition is not supported (it is a disjunction)",
+        ),
+    }
+}
+
+/// Parses a domain file; `file` names it in error locations.
+pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
+    let p = P { file };
+    let top = sexp::parse(file, text)?;
+    let (name, sections) = p.define(&top, "domain")?;
+    let mut d = Domain {
+        file: file.into(),
+        name,
+        requirements: vec![":strips".into()],
+        types: vec![],
+        constants: vec![],
+        predicates: vec![],
+        actions: vec![],
+    };
+    let mut action_names: HashSet<String> = HashSet::new();
+    for s in sections {
+        let v = p.list(s, "a domain section `(:… )`")?;
+        match s.head() {
+            Some(":requirements") => {
+                for r in &v[1..] {
+                    let flag = p.sym(r, "a requirement")?;
+                    if !ACCEPTED.contains(&flag) {
+                        return p.unsupported(
+                            r,
+                            format!(
+                                "unsupported requirement {flag} (supported: {})",
+                                ACCEPTED.join(" ")
+                            ),
+                        );
+                    }
+                    d.requirements.push(flag.to_string());
+                }
+            }
+            Some(":types") => d.types.extend(p.typed_list(&v[1..], "type name")?),
+            Some(":constants") => d.constants.extend(p.typed_list(&v[1..], "constant name")?),
+            Some(":predicates") => {
+                for pr in &v[1..] {
+                    let pv = p.list(pr, "a predicate declaration")?;
+                    let Some(first) = pv.first() else {
+                        return p.syntax(pr, "empty predicate declaration");
+                    };
+                    let name = p.name(first, "predicate name")?;
+                    if let Some(prev) = d.predicates.iter().find(|x| x.name == name) {
+                        return p.err(
+                            K::Invalid,
+                            pr,
+                            format!(
+                                "predicate `{name}` declared twice (first at {}:{})",
+                                prev.loc.line, prev.loc.col
+                            ),
+                        );
+                    }
+                    let params = p.typed_list(&pv[1..], "parameter")?;
+                    d.predicates.push(PredicateDef {
+                        name,
+                        params,
+                        loc: pr.loc().clone(),
+                    });
+                }
+            }
+            Some(":functions") => {
+                for f in &v[1..] {
+                    if f.sym() == Some("-") || f.sym() == Some("number") {
+                        continue;
+                    }
+                    p.list(f, "a function declaration")?;
+                }
+            }
+            Some(":action") => {
+                let a = parse_action(&p, s, v)?;
+                if !action_names.insert(a.name.clone()) {
+                    return p.err(K::Invalid, s, format!("action `{}` declared twice", a.name));
+                }
+                d.actions.push(a);
+            }
+            Some(
+                k @ (":durative-action" | ":derived" | ":constraints" | ":process" | ":event"),
+            ) => return p.unsupported(s, format!("`{k}` is not supported (STRIPS actions only)")),
+            Some(k) => return p.syntax(s, format!("unknown domain section `{k}`")),
+            None => return p.syntax(s, "expected a section such as `(:action …)`"),
+        }
+    }
+    Ok(d)
+}
+
+fn parse_action(p: &P, s: &Sexp, v: &[Sexp]) -> Result<ActionDef, PddlError> {
+    let name = p.name(v.get(1).unwrap_or(s), "action name")?;
+    let mut a = ActionDef {
+        name,
+        params: vec![],
+        pre: vec![],
+        add: vec![],
+        del: vec![],
+        cost: None,
+        loc: s.loc().clone(),
+    };
+    let mut i = 2;
+    while i < v.len() {
+        let key = p.sym(&v[i], "`:parameters`, `:precondition` or `:effect`")?;
+        let Some(val) = v.get(i + 1) else {
+            return p.syntax(&v[i], format!("`{key}` without a value"));
+        };
+        match key {
+            ":parameters" => {
+                a.params = p.typed_list(p.list(val, "a parameter list")?, "parameter")?;
+                let mut seen = HashSet::new();
+                if let Some(dup) = a.params.iter().find(|x| !seen.insert(x.name.as_str())) {
+                    return Err(PddlError::at(
+                        K::Invalid,
+                        p.file,
+                        &dup.loc,
+                        format!("parameter `{}` declared twice", dup.name),
+                    ));
+                }
+            }
+            ":precondition" => {
+                let c = p.cond(val, false)?;
+                flatten_pre(p, &c, true, val, &mut a.pre)?;
+            }
+            ":effect" => effect(p, val, &mut a)?,
+            k => return p.syntax(&v[i], format!("unknown action key `{k}`")),
+        }
+        i += 2;
+    }
+    let declared: HashSet<&str> = a.params.iter().map(|x| x.name.as_str()).collect();
+    let check = |t: &Term, at: &Loc| match t {
+        Term::Var(x) if !declared.contains(x.as_str()) => Err(PddlError::at(
+            K::Invalid,
+            p.file,
+            at,
+            format!("variable `{x}` is not a parameter of `{}`", a.name),
+        )),
+        _ => Ok(()),
+    };
+    for l in &a.pre {
+        match l {
+            PreLiteral::Atom(_, at) => at.args.iter().try_for_each(|t| check(t, &at.loc))?,
+            PreLiteral::Eq(_, x, y, loc) => {
+                check(x, loc)?;
+                check(y, loc)?
+            }
+        }
+    }
+    for at in a.add.iter().chain(&a.del) {
+        at.args.iter().try_for_each(|t| check(t, &at.loc))?;
+    }
+    if let Some((CostExpr::Fn(_, args), loc)) = &a.cost {
+        args.iter().try_for_each(|t| check(t, loc))?;
+    }
+    Ok(a)
+}
+
+fn effect(p: &P, e: &Sexp, a: &mut ActionDef) -> Result<(), PddlError> {
+    let v = p.list(e, "an effect")?;
+    match e.head() {
+        Some("and") => v[1..].iter().try_for_each(|x| effect(p, x, a)),
+        Some("not") if v.len() == 2 => {
+            a.del.push(p.atom(&v[1])?);
+            Ok(())
+        }
+        Some("increase") if v.len() == 3 => {
+            if v[1].head() != Some("total-cost") || v[1].list().map(<[Sexp]>::len) != Some(1) {
+                return p.unsupported(
+                    &v[1],
+                    "only `(increase (total-cost) …)` is supported (:action-costs)",
+                );
+            }
+            if a.cost.is_some() {
+                return p.err(K::Invalid, e, "a second `increase` of total-cost");
+            }
+            let cost = match &v[2] {
+                Sexp::Sym(n, _) => CostExpr::Const(parse_cost(n).ok_or_else(|| {
+                    PddlError::at(
+                        K::Invalid,
+                        p.file,
+                        v[2].loc(),
+                        format!(
+                            "`{n}` is not a cost (a non-negative integer at most {})",
+                            obtea_scenario::MAX_ACTION_COST
+                        ),
+                    )
+                })?),
+                Sexp::List(..) => {
+                    let at = p.atom(&v[2])?;
+                    CostExpr::Fn(at.predicate, at.args)
+                }
+            };
+            a.cost = Some((cost, v[2].loc().clone()));
+            Ok(())
+        }
+        Some(k @ ("forall" | "when")) => p.unsupported(
+            e,
+            format!("`{k}` effects are not supported (no conditional or universal effects)"),
+        ),
+        Some(k @ ("decrease" | "assign" | "scale-up" | "scale-down" | "increase" | "not")) => p
+            .unsupported(
+            e,
+            format!(
+                "unsupported effect `{k}` (the only numeric effect is `(increase (total-cost) …)`)"
+            ),
+        ),
+        _ if v.is_empty() => Ok(()),
+        _ => {
+            a.add.push(p.atom(e)?);
+            Ok(())
+        }
+    }
+}
+
+/// A cost as written: a non-negative integer (`5` or `5.0`) at most `MAX_ACTION_COST`.
+pub(crate) fn parse_cost(text: &str) -> Option<u64> {
+    let int = text.strip_suffix(".0").unwrap_or(text);
+    int.parse::<u64>()
+        .ok()
+        .filter(|&c| c <= obtea_scenario::MAX_ACTION_COST)
+}
+
+/// Parses a problem file; `file` names it in error locations.
+pub fn parse_problem(file: &str, text: &str) -> Result<Problem, PddlError> {
+    let p = P { file };
+    let top = sexp::parse(file, text)?;
+    let (name, sections) = p.define(&top, "problem")?;
+    let mut pr = Problem {
+        file: file.into(),
+        name,
+        domain: String::new(),
+        objects: vec![],
+        init: vec![],
+        values: HashMap::new(),
+        goal: Cond::And(vec![]),
+        goal_loc: top.loc().clone(),
+        metric: false,
+    };
+    let mut has_goal = false;
+    for s in sections {
+        let v = p.list(s, "a problem section `(:… )`")?;
+        match s.head() {
+            Some(":domain") if v.len() == 2 => pr.domain = p.name(&v[1], "domain name")?,
+            Some(":requirements") => {}
+            Some(":objects") => pr.objects.extend(p.typed_list(&v[1..], "object name")?),
+            Some(":init") => init(&p, &v[1..], &mut pr)?,
+            Some(":goal") if v.len() == 2 => {
+                pr.goal = p.cond(&v[1], true)?;
+                pr.goal_loc = v[1].loc().clone();
+                has_goal = true;
+            }
+            Some(":metric") => {
+                let ok = v.len() == 3
+                    && v[1].sym() == Some("minimize")
+                    && v[2].head() == Some("total-cost");
+                if !ok {
+                    return p.unsupported(s, "only `(:metric minimize (total-cost))` is supported");
+                }
+                pr.metric = true;
+            }
+            Some(":constraints") => return p.unsupported(s, "`:constraints` is not supported"),
+            Some(k) => return p.syntax(s, format!("unknown or malformed problem section `{k}`")),
+            None => return p.syntax(s, "expected a section such as `(:init …)`"),
+        }
+    }
+    if !has_goal {
+        return Err(PddlError::in_file(
+            K::Syntax,
+            file,
+            "the problem has no `(:goal …)`",
+        ));
+    }
+    Ok(pr)
+}
+
+fn init(p: &P, facts: &[Sexp], pr: &mut Problem) -> Result<(), PddlError> {
+    let ground = |at: &AtomT, f: &Sexp| -> Result<Vec<String>, PddlError> {
+        at.args
+            .iter()
+            .map(|t| match t {
+                Term::Obj(o) => Ok(o.clone()),
+                Term::Var(x) => p.err(K::Invalid, f, format!("variable `{x}` in :init")),
+            })
+            .collect()
+    };
+    for f in facts {
+        match f.head() {
+            Some("=") => {
+                let fv = f.list().unwrap_or_default();
+                let (Some(lhs), Some(val), 3) = (fv.get(1), fv.get(2), fv.len()) else {
+                    return p.syntax(f, "expected `(= (f …) N)`");
+                };
+                let at = p.atom(lhs)?;
+                let args = ground(&at, f)?;
+                let text = p.sym(val, "a number")?.to_string();
+                pr.values.insert(
+                    (at.predicate, args),
+                    NumValue {
+                        text,
+                        loc: val.loc().clone(),
+                    },
+                );
+            }
+            // Closed world: negative initial facts are the default.
+            Some("not") => {}
+            Some("at")
+                if f.list().is_some_and(|v| {
+                    v.len() == 3 && v[1].sym().is_some_and(|s| s.parse::<f64>().is_ok())
+                }) =>
+            {
+                return p.unsupported(f, "timed initial literals are not supported")
+            }
+            _ => {
+                let at = p.atom(f)?;
+                ground(&at, f)?;
+                pr.init.push(at);
+            }
+        }
+    }
+    Ok(())
+}
