@@ -392,6 +392,7 @@ impl Explorer<'_> {
         lo: u32,
         hi: u32,
     ) -> Result<(), PddlError> {
+        self.check_deadline(s)?;
         let mut new = Vec::new();
         let mut binding = vec![None; s.domains.len()];
         let order: &[usize] = start.map_or(&[], |k| &s.orders[k]);
@@ -440,6 +441,18 @@ impl Explorer<'_> {
             }
         }
         Ok(())
+    }
+
+    fn check_deadline(&self, s: &Schema) -> Result<(), PddlError> {
+        match self.opt.deadline {
+            Some(t) if Instant::now() >= t => Err(PddlError::at(
+                K::Limit,
+                self.file,
+                &s.def.loc,
+                "grounding reached its deadline",
+            )),
+            _ => Ok(()),
+        }
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -529,13 +542,8 @@ impl Explorer<'_> {
             return Ok(());
         }
         self.leaves += 1;
-        if self.leaves % 4096 == 0 && self.opt.deadline.is_some_and(|t| Instant::now() >= t) {
-            return Err(PddlError::at(
-                K::Limit,
-                self.file,
-                &s.def.loc,
-                "grounding reached its deadline",
-            ));
+        if self.leaves % 1024 == 0 {
+            self.check_deadline(s)?;
         }
         let args: Box<[ObjId]> = binding.iter().map(|b| b.unwrap_or(0)).collect();
         let eq_ok = s

@@ -422,11 +422,11 @@ fn effect(p: &P, e: &Sexp, a: &mut ActionDef) -> Result<(), PddlError> {
         ),
         Some(k @ ("decrease" | "assign" | "scale-up" | "scale-down" | "increase" | "not")) => p
             .unsupported(
-            e,
-            format!(
+                e,
+                format!(
                 "unsupported effect `{k}` (the only numeric effect is `(increase (total-cost) …)`)"
             ),
-        ),
+            ),
         _ if v.is_empty() => Ok(()),
         _ => {
             a.add.push(p.atom(e)?);
