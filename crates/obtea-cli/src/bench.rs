@@ -28,6 +28,9 @@ pub enum BenchCommand {
     Compaction(CompactionArgs),
     /// BTPG goal sets: planning time, expansions, tree size, memory and optimality per set.
     Btpg(crate::btpg::BtpgArgs),
+    /// PDDL instances (each in a child process, timed, memory-measured, plan validated), beside
+    /// Fast Downward when it is installed.
+    Pddl(crate::bench_pddl::BenchPddlArgs),
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -99,6 +102,7 @@ pub fn run_bench(a: BenchArgs) -> CliResult {
         BenchCommand::Random(r) => run_random(r),
         BenchCommand::Compaction(c) => run_compaction(c),
         BenchCommand::Btpg(b) => crate::btpg::run_bench_btpg(b),
+        BenchCommand::Pddl(p) => crate::bench_pddl::run_bench_pddl(p),
     }
 }
 

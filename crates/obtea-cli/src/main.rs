@@ -1,6 +1,7 @@
 //! `obtea`: check scenarios, plan optimal reactive behavior trees, simulate them.
 
 mod bench;
+mod bench_pddl;
 mod btpg;
 mod exit;
 mod export;
