@@ -1,7 +1,7 @@
 //! The parsed PDDL domain and problem: names as written (lower-cased), every item with its
 //! source location, nothing resolved or grounded yet.
 
-use crate::sexp::Loc;
+use crate::error::Loc;
 use std::collections::HashMap;
 
 /// A type as written: one name, or the members of `(either a b …)`.

@@ -1,8 +1,14 @@
 //! The one error type of PDDL import: what went wrong (a kind), where (file, line, column) and
 //! a message, kept as fields so callers (CLI, Python) never re-parse the text.
 
-use crate::sexp::Loc;
 use std::fmt;
+
+/// A 1-based position in a PDDL file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Loc {
+    pub line: usize,
+    pub col: usize,
+}
 
 /// What kind of problem a [`PddlError`] reports.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -8,9 +8,10 @@
 
 use crate::ast::*;
 use crate::error::{PddlError, PddlErrorKind as K};
-use crate::ground::{ground, GroundOptions, GroundStats};
+use crate::ground::{ground, GroundStats};
 use crate::objects::Objects;
 use crate::parse::{parse_domain, parse_problem};
+use crate::reach::GroundOptions;
 use obtea_logic::{Atom, Formula, Span};
 use obtea_scenario::{Goal, GoalError, Scenario, ScenarioBuilder};
 use std::path::Path;

@@ -13,7 +13,7 @@
 //! - [`sexp`]: text → located S-expressions;
 //! - [`parse`]: S-expressions → the [`ast`] ([`Domain`], [`Problem`]);
 //! - `objects`: types, objects and predicates resolved;
-//! - `ground`: relaxed-reachability grounding (only what can happen; static predicates
+//! - `schema`, `reach`, `ground`: relaxed-reachability grounding (only what can happen; static predicates
 //!   evaluated away; costs required of reachable actions only; bounded by [`GroundOptions`]);
 //! - `import`: the obtea [`obtea_scenario::Scenario`] and the checked goal ([`Imported`]);
 //! - `validate`: replays a plan on the PDDL task itself ([`validate_plan`]), for tests and
@@ -28,14 +28,17 @@ mod ground;
 mod import;
 mod objects;
 pub mod parse;
+mod reach;
+mod schema;
 pub mod sexp;
 mod validate;
 
 pub use ast::{Domain, Problem};
 pub use error::{PddlError, PddlErrorKind};
 pub use export::{pddl_names, scenario_to_pddl};
-pub use ground::{GroundOptions, GroundStats};
+pub use ground::GroundStats;
 pub use import::{from_files, from_files_with, to_scenario, to_scenario_with, Imported};
 pub use parse::{parse_domain, parse_problem};
+pub use reach::GroundOptions;
 pub use sexp::{Loc, Sexp};
 pub use validate::{validate_plan, PlanInvalid};

@@ -140,7 +140,7 @@ impl Objects {
         &self,
         ty: &TypeRef,
         file: &str,
-        loc: &crate::Loc,
+        loc: &crate::error::Loc,
         what: &str,
     ) -> Result<(), PddlError> {
         match ty.iter().find(|t| !self.members.contains_key(*t)) {

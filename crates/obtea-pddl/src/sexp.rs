@@ -1,12 +1,7 @@
 //! S-expressions with locations: the PDDL surface syntax.
 
+pub use crate::error::Loc;
 use crate::error::{PddlError, PddlErrorKind};
-
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Loc {
-    pub line: usize,
-    pub col: usize,
-}
 
 #[derive(Clone, Debug)]
 pub enum Sexp {

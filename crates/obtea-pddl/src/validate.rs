@@ -5,9 +5,9 @@
 //! shows up as a rejected plan.
 
 use crate::ast::*;
+use crate::error::PddlError;
 use crate::objects::{ObjId, Objects};
 use crate::parse::parse_cost;
-use crate::PddlError;
 use std::collections::{HashMap, HashSet};
 
 /// Why a plan is not a valid solution.

@@ -1,0 +1,258 @@
+//! The relaxed (delete-free) exploration: reached facts, indexed by predicate and by argument,
+//! and the semi-naive join that instantiates a schema only on facts already reached (see the
+//! `ground` module doc).
+
+use crate::error::{PddlError, PddlErrorKind as K};
+use crate::objects::{ObjId, Objects};
+use crate::schema::{action_name, value, Arg, Schema};
+use std::collections::{HashMap, HashSet};
+use std::time::Instant;
+
+/// Bounds on grounding.
+#[derive(Clone, Debug)]
+pub struct GroundOptions {
+    /// Most ground actions (reachable ones) before stopping with a limit error.
+    pub max_ground_actions: usize,
+    /// Most reached ground atoms.
+    pub max_atoms: usize,
+    /// Stop with a limit error after this instant.
+    pub deadline: Option<Instant>,
+    /// The goal's DNF term cap.
+    pub max_dnf_terms: usize,
+}
+
+impl Default for GroundOptions {
+    fn default() -> Self {
+        GroundOptions {
+            max_ground_actions: 1_000_000,
+            max_atoms: 1_000_000,
+            deadline: None,
+            max_dnf_terms: obtea_logic::DEFAULT_MAX_DNF_TERMS,
+        }
+    }
+}
+
+/// Reached facts, numbered in the order they were reached.
+#[derive(Default)]
+pub(crate) struct Facts {
+    pub atoms: Vec<(u32, Box<[ObjId]>)>,
+    pub ids: HashMap<(u32, Box<[ObjId]>), u32>,
+    pub by_pred: Vec<Vec<u32>>,
+    pub by_arg: HashMap<(u32, u32, ObjId), Vec<u32>>,
+}
+
+impl Facts {
+    pub fn insert(&mut self, pred: u32, args: &[ObjId]) -> bool {
+        let key = (pred, args.into());
+        if self.ids.contains_key(&key) {
+            return false;
+        }
+        let id = self.atoms.len() as u32;
+        self.ids.insert(key.clone(), id);
+        self.atoms.push(key);
+        self.by_pred[pred as usize].push(id);
+        for (pos, &o) in args.iter().enumerate() {
+            self.by_arg
+                .entry((pred, pos as u32, o))
+                .or_default()
+                .push(id);
+        }
+        true
+    }
+    pub fn contains(&self, pred: u32, args: &[ObjId]) -> bool {
+        self.ids.contains_key(&(pred, args.into()))
+    }
+}
+
+pub(crate) struct Explorer<'a> {
+    pub objs: &'a Objects,
+    /// The domain file, for locations.
+    pub file: &'a str,
+    pub opt: &'a GroundOptions,
+    pub facts: Facts,
+    pub seen: HashSet<(u32, Box<[ObjId]>)>,
+    /// Ground actions found: schema index and arguments.
+    pub found: Vec<(u32, Box<[ObjId]>)>,
+    pub leaves: u64,
+}
+
+impl Explorer<'_> {
+    /// Every binding of schema `s` whose join uses, for atom `start`, a fact numbered in
+    /// `lo..hi` and for the others facts below `hi` (all parameters free when `start` is None);
+    /// records new ground actions and reaches their add effects.
+    pub fn run(
+        &mut self,
+        si: usize,
+        s: &Schema,
+        start: Option<usize>,
+        lo: u32,
+        hi: u32,
+    ) -> Result<(), PddlError> {
+        self.check_deadline(s)?;
+        let mut new = Vec::new();
+        let mut binding = vec![None; s.domains.len()];
+        let order: &[usize] = start.map_or(&[], |k| &s.orders[k]);
+        self.join(s, order, 0, &mut binding, lo, hi, &mut new)?;
+        for args in new {
+            let key = (si as u32, args);
+            if self.seen.contains(&key) {
+                continue;
+            }
+            for x in &s.add {
+                let g: Vec<ObjId> = x.args.iter().map(|a| value(a, &key.1)).collect();
+                if let Some(m) = self.objs.type_error(&x.src.predicate, &g) {
+                    let name = action_name(self.objs, s.def, &key.1);
+                    return Err(PddlError::at(
+                        K::Invalid,
+                        self.file,
+                        &x.src.loc,
+                        format!("{m} (in `{name}`)"),
+                    ));
+                }
+                self.facts.insert(x.pred, &g);
+            }
+            self.seen.insert(key.clone());
+            self.found.push(key);
+            if self.found.len() > self.opt.max_ground_actions {
+                return Err(PddlError::at(
+                    K::Limit,
+                    self.file,
+                    &s.def.loc,
+                    format!(
+                        "grounding reached the limit of {} ground actions",
+                        self.opt.max_ground_actions
+                    ),
+                ));
+            }
+            if self.facts.atoms.len() > self.opt.max_atoms {
+                return Err(PddlError::at(
+                    K::Limit,
+                    self.file,
+                    &s.def.loc,
+                    format!(
+                        "grounding reached the limit of {} reachable atoms",
+                        self.opt.max_atoms
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn check_deadline(&self, s: &Schema) -> Result<(), PddlError> {
+        match self.opt.deadline {
+            Some(t) if Instant::now() >= t => Err(PddlError::at(
+                K::Limit,
+                self.file,
+                &s.def.loc,
+                "grounding reached its deadline",
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn join(
+        &mut self,
+        s: &Schema,
+        order: &[usize],
+        step: usize,
+        binding: &mut Vec<Option<ObjId>>,
+        lo: u32,
+        hi: u32,
+        out: &mut Vec<Box<[ObjId]>>,
+    ) -> Result<(), PddlError> {
+        let Some(&j) = order.get(step) else {
+            return self.leaf(s, 0, binding, out);
+        };
+        let atom = &s.join[j];
+        let known = |a: &Arg, b: &[Option<ObjId>]| match a {
+            Arg::Obj(o) => Some(*o),
+            Arg::Var(v) => b[*v],
+        };
+        let mut list: &[u32] = &self.facts.by_pred[atom.pred as usize];
+        for (pos, a) in atom.args.iter().enumerate() {
+            if let Some(o) = known(a, binding) {
+                let l = self
+                    .facts
+                    .by_arg
+                    .get(&(atom.pred, pos as u32, o))
+                    .map_or(&[][..], |v| v.as_slice());
+                if l.len() < list.len() {
+                    list = l;
+                }
+            }
+        }
+        let from = if step == 0 {
+            list.partition_point(|&x| x < lo)
+        } else {
+            0
+        };
+        let to = list.partition_point(|&x| x < hi);
+        let cands: Vec<u32> = list[from..to].to_vec();
+        let mut newly = Vec::with_capacity(atom.args.len());
+        for id in cands {
+            newly.clear();
+            let fact = self.facts.atoms[id as usize].1.clone();
+            let mut ok = true;
+            for (a, &o) in atom.args.iter().zip(fact.iter()) {
+                match *a {
+                    Arg::Obj(c) => ok = c == o,
+                    Arg::Var(v) => match binding[v] {
+                        Some(b) => ok = b == o,
+                        None if s.member[v][o as usize] => {
+                            binding[v] = Some(o);
+                            newly.push(v);
+                        }
+                        None => ok = false,
+                    },
+                }
+                if !ok {
+                    break;
+                }
+            }
+            if ok {
+                self.join(s, order, step + 1, binding, lo, hi, out)?;
+            }
+            for &v in &newly {
+                binding[v] = None;
+            }
+        }
+        Ok(())
+    }
+
+    /// Binds the free parameters over their types, then applies the checks the join cannot.
+    fn leaf(
+        &mut self,
+        s: &Schema,
+        k: usize,
+        binding: &mut Vec<Option<ObjId>>,
+        out: &mut Vec<Box<[ObjId]>>,
+    ) -> Result<(), PddlError> {
+        if let Some(&v) = s.free.get(k) {
+            for i in 0..s.domains[v].len() {
+                binding[v] = Some(s.domains[v][i]);
+                self.leaf(s, k + 1, binding, out)?;
+            }
+            binding[v] = None;
+            return Ok(());
+        }
+        self.leaves += 1;
+        if self.leaves & 1023 == 0 {
+            self.check_deadline(s)?;
+        }
+        let args: Box<[ObjId]> = binding.iter().map(|b| b.unwrap_or(0)).collect();
+        let eq_ok = s
+            .eqs
+            .iter()
+            .all(|(pos, x, y)| (value(x, &args) == value(y, &args)) == *pos);
+        let static_ok = s.neg_static.iter().all(|x| {
+            let g: Vec<ObjId> = x.args.iter().map(|a| value(a, &args)).collect();
+            !self.facts.contains(x.pred, &g)
+        });
+        if eq_ok && static_ok {
+            out.push(args);
+        }
+        Ok(())
+    }
+}
