@@ -122,17 +122,18 @@ impl Objects {
         for p in &d.predicates {
             let mut tys = Vec::new();
             for x in &p.params {
-                o.check_type(
-                    &x.ty,
-                    &d.file,
-                    &x.loc,
-                    &format!("parameter `{}` of `{}`", x.name, p.name),
-                )?;
+                o.check_param(x, &p.name, &d.file)?;
                 tys.push(x.ty.clone());
             }
             o.predicates.insert(p.name.clone(), tys);
         }
         Ok(o)
+    }
+
+    /// An error unless parameter `x` of `owner` (a predicate or action) has a known type.
+    pub fn check_param(&self, x: &Typed, owner: &str, file: &str) -> Result<(), PddlError> {
+        let what = format!("parameter `{}` of `{owner}`", x.name);
+        self.check_type(&x.ty, file, &x.loc, &what)
     }
 
     /// An error unless every member of `ty` is a known type.

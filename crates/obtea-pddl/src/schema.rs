@@ -57,12 +57,7 @@ pub(crate) fn schema<'d>(
     let mut domains = Vec::new();
     let mut member = Vec::new();
     for p in &a.params {
-        objs.check_type(
-            &p.ty,
-            &d.file,
-            &p.loc,
-            &format!("parameter `{}` of `{}`", p.name, a.name),
-        )?;
+        objs.check_param(p, &a.name, &d.file)?;
         let dom = objs.domain(&p.ty);
         let mut m = vec![false; objs.names.len()];
         for &o in &dom {

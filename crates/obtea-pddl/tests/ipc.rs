@@ -31,6 +31,22 @@ fn parsed(dir: &Path, instance: &str) -> (Domain, Problem) {
     )
 }
 
+/// Grounds, plans and executes the tree from the start state: (the executed ground action names,
+/// the tree's cost, the executed cost).
+fn plan_and_execute(d: &Domain, pr: &Problem) -> (Vec<String>, u64, u64) {
+    let imp = to_scenario(d, pr).unwrap();
+    let sc = &imp.scenario;
+    let subgoals = imp.goal.subgoals(sc.n_atoms());
+    let r = plan(sc, &subgoals, &sc.initial_state, &PlannerConfig::default()).unwrap();
+    let sim = simulate(&r.tree, sc, sc.initial_state.clone(), 10_000);
+    let actions = sim
+        .actions
+        .iter()
+        .map(|&a| sc.actions[a as usize].name.clone())
+        .collect();
+    (actions, r.cost, sim.cost)
+}
+
 #[test]
 fn every_ipc_instance_parses_and_grounds() {
     let mut n = 0;
@@ -125,24 +141,10 @@ fn planned_trees_replay_on_the_pddl_task_at_the_optimal_cost() {
         let (inst, optimum) = line.split_once(' ').unwrap();
         let (dir, name) = inst.split_once('/').unwrap();
         let (d, pr) = parsed(&ipc().join(dir), name);
-        let imp = to_scenario(&d, &pr).unwrap();
-        let sc = &imp.scenario;
-        let r = plan(
-            sc,
-            &imp.goal.subgoals(sc.n_atoms()),
-            &sc.initial_state,
-            &PlannerConfig::default(),
-        )
-        .unwrap();
-        let sim = simulate(&r.tree, sc, sc.initial_state.clone(), 10_000);
-        let actions: Vec<&str> = sim
-            .actions
-            .iter()
-            .map(|&a| sc.actions[a as usize].name.as_str())
-            .collect();
+        let (actions, tree_cost, sim_cost) = plan_and_execute(&d, &pr);
         let cost = validate_plan(&d, &pr, &actions).unwrap_or_else(|e| panic!("{inst}: {e}"));
         assert_eq!(
-            (cost, sim.cost, r.cost),
+            (cost, sim_cost, tree_cost),
             (optimum.parse().unwrap(), cost, cost),
             "{inst}"
         );
@@ -161,22 +163,9 @@ fn the_test_domains_replay_too() {
             parse_domain(&dn, &dt).unwrap(),
             parse_problem(&pn, &pt).unwrap(),
         );
-        let imp = to_scenario(&d, &pr).unwrap();
-        let sc = &imp.scenario;
-        let r = plan(
-            sc,
-            &imp.goal.subgoals(sc.n_atoms()),
-            &sc.initial_state,
-            &PlannerConfig::default(),
-        )
-        .unwrap();
-        let sim = simulate(&r.tree, sc, sc.initial_state.clone(), 10_000);
-        let actions: Vec<&str> = sim
-            .actions
-            .iter()
-            .map(|&a| sc.actions[a as usize].name.as_str())
-            .collect();
-        assert_eq!(validate_plan(&d, &pr, &actions), Ok(r.cost), "{name}");
+        let (actions, tree_cost, sim_cost) = plan_and_execute(&d, &pr);
+        assert_eq!(validate_plan(&d, &pr, &actions), Ok(tree_cost), "{name}");
+        assert_eq!(sim_cost, tree_cost, "{name}");
         // A plan missing its last step does not reach the goal.
         if let Some((_, short)) = actions.split_last() {
             assert!(validate_plan(&d, &pr, short).is_err(), "{name}");
