@@ -68,9 +68,14 @@ pub fn run_bench_pddl(a: BenchPddlArgs) -> CliResult {
             "--timeout must be a positive number of seconds",
         ));
     }
+    // `DIR/*` globs pick up READMEs and the like: files are skipped, not errors.
+    for f in a.dirs.iter().filter(|d| d.is_file()) {
+        eprintln!("skipping {}: not a directory", f.display());
+    }
     let instances = a
         .dirs
         .iter()
+        .filter(|d| !d.is_file())
         .map(|d| instances(d))
         .collect::<CliResult<Vec<_>>>()?
         .into_iter()
