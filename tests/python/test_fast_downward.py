@@ -97,11 +97,11 @@ def test_requirements_cover_the_issue():
 
 
 MALFORMED = [
-    ("(define (domain d) (:requirements :strips :conditional-effects :fluents))", r"d\.pddl:1:\d+: unsupported requirement\(s\) :conditional-effects, :fluents"),
+    ("(define (domain d) (:requirements :strips :conditional-effects :fluents))", r"d\.pddl:1:\d+: unsupported requirement :fluents"),
     ("(define (domain d)\n  (:predicates (p ?x))\n  (:action a :parameters (?x) :precondition (p ?y) :effect (p ?x))", r"d\.pddl:\d+:\d+: "),
     ("(define (domain lights) (:types lamp) (:constants main - lamp)\n  (:action a :parameters () :effect (and (p))))", r"\.pddl:\d+:\d+: unknown predicate `"),
     ("(define (domain d) (:action a :parameters (?x) :precondition (q ?y) :effect (p ?x)))", r"d\.pddl:1:\d+: "),
-    ("(define (domain d) (:action a :effect (forall (?x) (p ?x))))", r"d\.pddl:1:\d+: unsupported effect `forall`"),
+    ("(define (domain d) (:action a :effect (forall (?x) (p ?x))))", r"d\.pddl:1:\d+: `forall` effects are not supported"),
     ("", r"d\.pddl:1:1: empty input"),
     ("(define (domain d)) )", r"d\.pddl:1:\d+: unbalanced"),
     ("(" * 5000, r"d\.pddl:1:\d+: "),

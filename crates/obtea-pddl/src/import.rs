@@ -35,6 +35,16 @@ pub fn to_scenario_with(
     pr: &Problem,
     opt: &GroundOptions,
 ) -> Result<Imported, PddlError> {
+    if !pr.domain.is_empty() && pr.domain != d.name {
+        return Err(PddlError::in_file(
+            K::Invalid,
+            &pr.file,
+            format!(
+                "the problem is for domain `{}`, not `{}`",
+                pr.domain, d.name
+            ),
+        ));
+    }
     let objs = Objects::new(d, pr)?;
     let (actions, stats) = ground(d, pr, &objs, opt)?;
     let formula = goal_formula(&pr.goal, &objs, &pr.file)?;

@@ -252,6 +252,20 @@ fn grounding_stops_at_its_limits() {
 }
 
 #[test]
+fn a_problem_for_another_domain_is_refused() {
+    let e = import(
+        EITHER,
+        "(define (problem p) (:domain other) (:goal (free)))",
+    )
+    .err()
+    .unwrap();
+    assert_eq!(
+        e.to_string(),
+        "p.pddl: the problem is for domain `other`, not `shop`"
+    );
+}
+
+#[test]
 fn the_default_goal_is_the_problem_goal() {
     let p = "(define (problem p) (:domain shop) (:objects apple - fruit shelf - place)
       (:init (at apple counter) (free)) (:goal (or (at apple shelf) (not (free)))))";
