@@ -190,9 +190,8 @@ class Scenario:
         domain: str | PathLike[str], problem: str | PathLike[str], *, max_dnf_terms: int = 4096
     ) -> tuple[Scenario, Goal]:
         """Grounds a PDDL domain and problem; returns the scenario and the problem's goal.
-        The scenario's `default_goal` is the goal's text, or None when PDDL names with `-` make
-        it unreadable as goal syntax (plan with the returned Goal). Raises PddlError (located),
-        GoalError."""
+        The scenario's `default_goal` is the goal's text (set by obtea-pddl, as for the CLI).
+        Raises PddlError (located), GoalError."""
     @staticmethod
     def from_pddl_text(
         domain: str,
