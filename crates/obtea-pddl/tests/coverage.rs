@@ -252,6 +252,32 @@ fn grounding_stops_at_its_limits() {
 }
 
 #[test]
+fn grounding_joins_on_reached_facts_instead_of_enumerating_tuples() {
+    // 250 floors in a chain and a two-hop move: 15 625 000 argument tuples, 248 of them
+    // type- and link-correct, 124 reachable (the code before enumerated every tuple and refused
+    // more than 5 000 000).
+    let n = 250;
+    let d = "(define (domain hops) (:requirements :typing) (:types floor)
+      (:predicates (at ?f - floor) (link ?a ?b - floor))
+      (:action hop2 :parameters (?a ?b ?c - floor)
+        :precondition (and (at ?a) (link ?a ?b) (link ?b ?c))
+        :effect (and (at ?c) (not (at ?a)))))";
+    let floors: Vec<String> = (0..n).map(|i| format!("f{i}")).collect();
+    let links: Vec<String> = (1..n).map(|i| format!("(link f{} f{i})", i - 1)).collect();
+    let p = format!(
+        "(define (problem p) (:domain hops) (:objects {} - floor) (:init (at f0) {}) (:goal (at f{})))",
+        floors.join(" "),
+        links.join(" "),
+        n - 2
+    );
+    let imp = import(d, &p).unwrap();
+    // From f0 only the even floors are reached, so only hops from even floors exist.
+    assert_eq!(imp.stats.ground_actions, (n - 1) / 2);
+    assert!(imp.scenario.action_by_name("hop2(f0,f1,f2)").is_some());
+    assert!(imp.scenario.action_by_name("hop2(f1,f2,f3)").is_none());
+}
+
+#[test]
 fn a_problem_for_another_domain_is_refused() {
     let e = import(
         EITHER,
