@@ -1,8 +1,13 @@
-//! `obtea bench pddl DIR…`: every PDDL instance of the directories, each planned by `obtea plan`
-//! in a child process (so its peak RSS is measured with `wait4` and a runaway instance is killed
-//! at the timeout), its tree's execution replayed on the PDDL task by
+//! `obtea bench pddl DIR…`: every PDDL instance of the directories, each planned in a child
+//! process (this binary re-run as `bench pddl --run-one DOMAIN PROBLEM`, which prints a small JSON
+//! result), so its peak RSS is measured with `wait4` and a runaway instance is killed at the
+//! timeout; the tree's execution from the start state replayed on the PDDL task by
 //! [`obtea_pddl::validate_plan`], and, when Fast Downward (`up-fast-downward`) is installed for
 //! the `--fd-python` interpreter, FD `seq-opt-lmcut` on the same instance in the same run.
+//!
+//! The child's planner has no expansion cap: the time limit and the default memory limit bound it.
+//! A child's peak RSS includes the size of this (small) parent at the fork: Linux carries the
+//! parent's high-water mark into the child.
 //!
 //! Instances: in each directory, every `*.pddl` whose name does not start with `domain`, paired
 //! with `domain-NAME.pddl`, `NAME-domain.pddl` or else `domain.pddl`.
@@ -20,8 +25,11 @@ use std::time::{Duration, Instant};
 #[derive(Args)]
 pub struct BenchPddlArgs {
     /// Directories of PDDL instances (`domain.pddl` + `pN.pddl`, or `domain-pN.pddl` + `pN.pddl`).
-    #[arg(required = true)]
+    #[arg(required_unless_present = "run_one")]
     pub dirs: Vec<PathBuf>,
+    /// Internal: plan one instance and print its result as JSON (what each child runs).
+    #[arg(long, hide = true, num_args = 2, value_names = ["DOMAIN", "PROBLEM"])]
+    pub run_one: Option<Vec<PathBuf>>,
     /// Seconds per instance and planner; the child is killed 5 s after it.
     #[arg(long, default_value_t = 60.0)]
     pub timeout: f64,
@@ -67,6 +75,9 @@ pub fn run_bench_pddl(a: BenchPddlArgs) -> CliResult {
             Code::Usage,
             "--timeout must be a positive number of seconds",
         ));
+    }
+    if let Some([domain, problem]) = a.run_one.as_deref() {
+        return run_one(domain, problem, &a);
     }
     // `DIR/*` globs pick up READMEs and the like: files are skipped, not errors.
     for f in a.dirs.iter().filter(|d| d.is_file()) {
@@ -285,27 +296,60 @@ fn run_child(mut cmd: Command, limit: Duration) -> CliResult<ChildRun> {
     })
 }
 
+/// The child: grounds (deadline: the timeout), plans without an expansion cap, executes the
+/// tree from the start state; prints cost, expansions, planning time and the executed actions
+/// (a small JSON: the parent must stay small, its high-water mark is every child's floor).
+fn run_one(domain: &Path, problem: &Path, a: &BenchPddlArgs) -> CliResult {
+    let timeout = Duration::from_secs_f64(a.timeout);
+    let opt = obtea_pddl::GroundOptions {
+        deadline: Instant::now().checked_add(timeout),
+        ..Default::default()
+    };
+    let imp = obtea_pddl::from_files_with(domain, problem, &opt).map_err(|e| {
+        let code = match e.kind {
+            obtea_pddl::PddlErrorKind::Limit => Code::LimitReached,
+            _ => Code::InvalidInput,
+        };
+        CliError::new(code, e.to_string())
+    })?;
+    let algorithm = match &a.planner {
+        Some(p) => p
+            .parse()
+            .map_err(|e: String| CliError::new(Code::Usage, e))?,
+        None => obtea_planner::PlannerConfig::default().algorithm,
+    };
+    let cfg = obtea_planner::PlannerConfig {
+        algorithm,
+        max_expanded: None,
+        timeout: Some(timeout),
+        ..Default::default()
+    };
+    let sc = &imp.scenario;
+    let subgoals = imp.goal.subgoals(sc.n_atoms());
+    let r = obtea_planner::plan(sc, &subgoals, &sc.initial_state, &cfg)?;
+    let sim = obtea_bt::simulate(&r.tree, sc, sc.initial_state.clone(), 1_000_000);
+    let actions: Vec<&str> = sim
+        .actions
+        .iter()
+        .map(|&x| sc.actions[x as usize].name.as_str())
+        .collect();
+    let out = json!({"cost": r.cost, "expanded": r.expanded, "time_s": r.time.as_secs_f64(),
+        "simulated_cost": sim.cost, "actions": actions});
+    println!("{out}");
+    Ok(())
+}
+
 fn run_ours(
     exe: &Path,
     inst: &Instance,
     a: &BenchPddlArgs,
 ) -> CliResult<(ChildRun, Option<Value>)> {
     let mut cmd = Command::new(exe);
-    cmd.arg("plan")
-        .arg("--domain")
-        .arg(&inst.domain)
-        .arg("--problem")
-        .arg(&inst.problem);
-    cmd.args([
-        "--format",
-        "json",
-        "--simulate",
-        "--timeout",
-        &a.timeout.to_string(),
-    ]);
+    cmd.args(["bench", "pddl", "--timeout", &a.timeout.to_string()]);
     if let Some(p) = &a.planner {
         cmd.args(["--planner", p]);
     }
+    cmd.arg("--run-one").arg(&inst.domain).arg(&inst.problem);
     let run = run_child(cmd, Duration::from_secs_f64(a.timeout + 5.0))?;
     let parsed = serde_json::from_str(&run.stdout).ok();
     Ok((run, parsed))
@@ -396,7 +440,7 @@ fn row(
     let (run, out) = ours;
     let out = out.unwrap_or(Value::Null);
     let plan_s = out["time_s"].as_f64();
-    let actions: Vec<String> = out["simulation"]["actions"]
+    let actions: Vec<String> = out["actions"]
         .as_array()
         .map(|v| {
             v.iter()
