@@ -20,8 +20,8 @@
 //! has no value in `:init` never exists. With `(:metric minimize (total-cost))` the increase is
 //! the cost (0 without one), checked against [`obtea_scenario::MAX_ACTION_COST`]; without a
 //! metric every action costs 1 (Fast Downward's convention). [`GroundOptions`] bound the number
-//! of ground actions and reached atoms and the time spent; exceeding them is a
-//! [`PddlErrorKind::Limit`] error.
+//! of ground actions and the time spent (and, checked before grounding in `import`, the
+//! scenario's atoms); exceeding them is a [`PddlErrorKind::Limit`] error.
 
 use crate::ast::*;
 use crate::error::{PddlError, PddlErrorKind as K};

@@ -46,6 +46,28 @@ pub fn to_scenario_with(
         ));
     }
     let objs = Objects::new(d, pr)?;
+    // The scenario holds every type-correct atom of every predicate: refuse before building
+    // more of them than the atom limit allows.
+    let mut scenario_atoms = 0f64;
+    for p in &d.predicates {
+        let n: f64 = p
+            .params
+            .iter()
+            .map(|x| objs.domain(&x.ty).len() as f64)
+            .product();
+        scenario_atoms += n;
+        if scenario_atoms > opt.max_atoms as f64 {
+            return Err(PddlError::at(
+                K::Limit,
+                &d.file,
+                &p.loc,
+                format!(
+                    "the scenario would hold more than {} ground atoms (`{}` alone has {n:.0})",
+                    opt.max_atoms, p.name
+                ),
+            ));
+        }
+    }
     let (actions, stats) = ground(d, pr, &objs, opt)?;
     let formula = goal_formula(&pr.goal, &objs, &pr.file)?;
     let mut b = ScenarioBuilder::new(&pr.name);

@@ -13,7 +13,8 @@ use std::time::Instant;
 pub struct GroundOptions {
     /// Most ground actions (reachable ones) before stopping with a limit error.
     pub max_ground_actions: usize,
-    /// Most reached ground atoms.
+    /// Most ground atoms of the scenario (every type-correct atom of every predicate), checked
+    /// before grounding.
     pub max_atoms: usize,
     /// Stop with a limit error after this instant.
     pub deadline: Option<Instant>,
@@ -121,17 +122,6 @@ impl Explorer<'_> {
                     format!(
                         "grounding reached the limit of {} ground actions",
                         self.opt.max_ground_actions
-                    ),
-                ));
-            }
-            if self.facts.atoms.len() > self.opt.max_atoms {
-                return Err(PddlError::at(
-                    K::Limit,
-                    self.file,
-                    &s.def.loc,
-                    format!(
-                        "grounding reached the limit of {} reachable atoms",
-                        self.opt.max_atoms
                     ),
                 ));
             }

@@ -249,6 +249,26 @@ fn grounding_stops_at_its_limits() {
             "{e}"
         );
     }
+    // 60³ atoms of a ternary predicate exceed 100 000 before anything is grounded.
+    let d = "(define (domain big)\n (:predicates (t ?x ?y ?z)))";
+    let p = format!(
+        "(define (problem p) (:domain big) (:objects {}) (:goal (t o1 o2 o3)))",
+        objs.join(" ")
+    );
+    let (d, p) = (
+        parse_domain("d.pddl", d).unwrap(),
+        parse_problem("p.pddl", &p).unwrap(),
+    );
+    let opt = GroundOptions {
+        max_atoms: 100_000,
+        ..Default::default()
+    };
+    let e = to_scenario_with(&d, &p, &opt).err().unwrap();
+    assert_eq!(
+        (e.kind, e.line, e.column),
+        (PddlErrorKind::Limit, Some(2), Some(15)),
+        "{e}"
+    );
 }
 
 #[test]
