@@ -305,13 +305,7 @@ fn run_one(domain: &Path, problem: &Path, a: &BenchPddlArgs) -> CliResult {
         deadline: Instant::now().checked_add(timeout),
         ..Default::default()
     };
-    let imp = obtea_pddl::from_files_with(domain, problem, &opt).map_err(|e| {
-        let code = match e.kind {
-            obtea_pddl::PddlErrorKind::Limit => Code::LimitReached,
-            _ => Code::InvalidInput,
-        };
-        CliError::new(code, e.to_string())
-    })?;
+    let imp = obtea_pddl::from_files_with(domain, problem, &opt)?;
     let algorithm = match &a.planner {
         Some(p) => p
             .parse()

@@ -51,6 +51,18 @@ impl From<obtea_scenario::ScenarioError> for CliError {
     }
 }
 
+impl From<obtea_pddl::PddlError> for CliError {
+    /// A grounding limit is a limit; every other PDDL problem (unreadable, malformed,
+    /// unsupported, invalid) is invalid input.
+    fn from(e: obtea_pddl::PddlError) -> Self {
+        let code = match e.kind {
+            obtea_pddl::PddlErrorKind::Limit => Code::LimitReached,
+            _ => Code::InvalidInput,
+        };
+        CliError::new(code, e.to_string())
+    }
+}
+
 impl From<obtea_planner::PlanError> for CliError {
     fn from(e: obtea_planner::PlanError) -> Self {
         let code = match e {

@@ -50,13 +50,7 @@ pub fn load_pddl(
         max_dnf_terms,
         ..Default::default()
     };
-    let imported = obtea_pddl::from_files_with(domain, problem, &opt).map_err(|e| {
-        let code = match e.kind {
-            obtea_pddl::PddlErrorKind::Limit => Code::LimitReached,
-            _ => Code::InvalidInput,
-        };
-        CliError::new(code, e.to_string())
-    })?;
+    let imported = obtea_pddl::from_files_with(domain, problem, &opt)?;
     Ok((imported.scenario, imported.goal))
 }
 
