@@ -451,10 +451,11 @@ fn row(
     });
     if let Some((fr, cost, search)) = fd {
         let solved = cost.is_some();
-        r["fd_status"] = json!(if solved {
-            "solved".to_string()
-        } else {
-            status(fr.code.filter(|&c| c != 0))
+        // Fast Downward's exit codes 22–24: out of memory and/or time.
+        r["fd_status"] = json!(match fr.code {
+            _ if solved => "solved".to_string(),
+            Some(22..=24) => "limit".to_string(),
+            code => status(code.filter(|&c| c != 0)),
         });
         r["fd_cost"] = json!(cost);
         r["fd_search_s"] = json!(search);
