@@ -20,7 +20,7 @@ def test_from_pddl_plans_at_the_optimal_cost(repo, name, cost):
     assert r.cost == cost
     sim = r.tree.simulate()
     assert sim.succeeded and sim.cost == cost and goal.holds(sim.final_state)
-    # The default goal is the problem's, also with PDDL's `-` in names (`breaker-on`).
+    # The default goal is the problem's (set by obtea-pddl), also with PDDL's `-` in names.
     assert sc.default_goal == goal.text
     assert obtea_rs.plan(sc).cost == cost
     if name == "lights":

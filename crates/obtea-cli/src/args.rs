@@ -3,8 +3,8 @@
 //! seconds-valued options, so every duration is checked once, at parse time (exit 2).
 
 use clap::Args;
-use obtea_planner::{Algorithm, PlannerConfig};
 use obtea_logic::DnfLimits;
+use obtea_planner::{Algorithm, PlannerConfig};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
@@ -97,6 +97,15 @@ impl LimitArgs {
             max_terms: self.max_dnf_terms,
             max_literals: self.max_memory_mib.saturating_mul(1 << 20) / 32,
             deadline: self.deadline(),
+        }
+    }
+
+    /// Bounds on grounding a PDDL task: the call's deadline and the DNF term cap of its goal.
+    pub fn ground_options(&self) -> obtea_pddl::GroundOptions {
+        obtea_pddl::GroundOptions {
+            deadline: self.deadline(),
+            max_dnf_terms: self.max_dnf_terms,
+            ..Default::default()
         }
     }
 

@@ -20,6 +20,9 @@ pub enum BenchCommand {
     Btpg(crate::bench_btpg::BtpgArgs),
     /// Disturbances: goals run by the executor in seeded disturbed worlds (success, replans, optimality).
     Disturb(crate::disturb::DisturbArgs),
+    /// PDDL instances (each in a child process, timed, memory-measured, plan validated), beside
+    /// Fast Downward when it is installed.
+    Pddl(crate::bench_pddl::BenchPddlArgs),
 }
 
 pub fn run_bench(a: BenchArgs, inputs: &Inputs) -> CliResult {
@@ -28,5 +31,6 @@ pub fn run_bench(a: BenchArgs, inputs: &Inputs) -> CliResult {
         BenchCommand::Compaction(c) => crate::bench_compaction::run(c, inputs),
         BenchCommand::Btpg(b) => crate::bench_btpg::run(b, inputs),
         BenchCommand::Disturb(d) => crate::disturb::run_bench_disturb(d, inputs),
+        BenchCommand::Pddl(p) => crate::bench_pddl::run_bench_pddl(p, inputs),
     }
 }

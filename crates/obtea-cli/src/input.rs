@@ -75,11 +75,12 @@ impl Inputs {
         &self,
         domain: &Path,
         problem: &Path,
-    ) -> Result<(Scenario, obtea_logic::Formula), InputError> {
+        opt: &obtea_pddl::GroundOptions,
+    ) -> Result<(Scenario, Goal), InputError> {
         let (dt, pt) = (self.read(domain)?, self.read(problem)?);
         let d = obtea_pddl::parse_domain(&domain.display().to_string(), &dt)?;
         let p = obtea_pddl::parse_problem(&problem.display().to_string(), &pt)?;
-        let imported = obtea_pddl::to_scenario(&d, &p)?;
+        let imported = obtea_pddl::to_scenario_with(&d, &p, opt)?;
         Ok((imported.scenario, imported.goal))
     }
 

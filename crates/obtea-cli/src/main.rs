@@ -8,6 +8,7 @@ mod args;
 mod bench;
 mod bench_btpg;
 mod bench_compaction;
+mod bench_pddl;
 mod bench_random;
 mod check;
 mod disturb;

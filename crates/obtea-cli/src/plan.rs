@@ -4,7 +4,7 @@
 
 use crate::args::{PlannerArgs, DEFAULT_MAX_STEPS};
 use crate::exit::{CliError, CliResult, Code};
-use crate::input::{goal_error, parse_goal, Inputs};
+use crate::input::{parse_goal, Inputs};
 use crate::output::{pretty_json, render_tree, write_stdout, Format};
 use clap::Args;
 use obtea_bt::{simulate, to_text, SimOutcome, SimulationResult};
@@ -51,16 +51,13 @@ pub struct PlanArgs {
     pub format: Format,
 }
 
-/// The scenario of `plan`: a TOML file, or a PDDL domain and problem (with the problem's goal
-/// and the file it came from).
-pub fn load_plan_input(
-    inputs: &Inputs,
-    a: &PlanArgs,
-) -> CliResult<(Scenario, Option<(obtea_logic::Formula, String)>)> {
+/// The scenario of `plan`: a TOML file, or a PDDL domain and problem (with the problem's goal,
+/// already checked).
+pub fn load_plan_input(inputs: &Inputs, a: &PlanArgs) -> CliResult<(Scenario, Option<Goal>)> {
     match (&a.scenario, &a.domain, &a.problem) {
         (_, Some(d), Some(p)) => {
-            let (sc, g) = inputs.pddl(d, p)?;
-            Ok((sc, Some((g, p.display().to_string()))))
+            let (sc, g) = inputs.pddl(d, p, &a.planner.search.limits.ground_options())?;
+            Ok((sc, Some(g)))
         }
         (Some(s), _, _) => Ok((inputs.scenario(s)?, None)),
         _ => Err(CliError::new(
@@ -89,17 +86,10 @@ pub fn run_plan(a: PlanArgs, inputs: &Inputs) -> CliResult {
             &a.llm,
         )?,
         (Some(g), _, _) => parse_goal(&sc, g, "--goal", &limits)?,
-        (None, Some((f, file)), _) => {
-            let text = f.to_string();
-            sc.goal_from_formula_with_limits(&text, f, &limits)
-                .map_err(|e| goal_error(&e, e.report(&format!("{file} :goal"), &text)))?
+        (None, Some(g), _) => g,
+        (None, None, Some(g)) => {
+            parse_goal(&sc, g, &format!("{scenario_name} [goal] default"), &limits)?
         }
-        (None, None, Some(g)) => parse_goal(
-            &sc,
-            g,
-            &format!("{scenario_name} [goal] default"),
-            &limits,
-        )?,
         (None, None, None) => {
             return Err(CliError::new(
                 Code::InvalidInput,

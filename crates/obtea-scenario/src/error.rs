@@ -32,10 +32,8 @@ impl ScenarioError {
     /// True when a resource limit stopped the load (the file size cap or a grounding limit),
     /// rather than the file being unreadable or invalid.
     pub fn is_limit(&self) -> bool {
-        matches!(
-            self,
-            ScenarioError::Limit { .. }
-        ) || matches!(self, ScenarioError::Read(e) if e.is_limit()
-        )
+        matches!(self, ScenarioError::Limit { .. })
+            || matches!(self, ScenarioError::Read(e) if e.is_limit()
+            )
     }
 }
