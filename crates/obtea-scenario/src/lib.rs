@@ -9,6 +9,7 @@ mod build;
 mod builder;
 pub mod datasets;
 mod goal;
+mod lexicon;
 mod model;
 mod pattern;
 mod raw;
@@ -17,6 +18,7 @@ mod source;
 pub use build::{closest, levenshtein, suggest};
 pub use builder::ScenarioBuilder;
 pub use goal::{Goal, GoalError, GoalIssue, GoalIssueKind, Located};
+pub use lexicon::{LexiconEntries, LexiconObject, LexiconPhrase, Spelled};
 pub use model::*;
 pub use source::{Diagnostic, Location, SourceFile};
 
@@ -55,6 +57,9 @@ impl Scenario {
 
     /// Validates a scenario given as TOML text; `name` is used in locations.
     pub fn from_toml(name: &str, text: &str) -> Result<Scenario, ScenarioError> {
-        build::build(&SourceFile::new(name, text))
+        let file = SourceFile::new(name, text);
+        let mut sc = build::build(&file)?;
+        sc.lexicon = lexicon::read(&file);
+        Ok(sc)
     }
 }

@@ -187,6 +187,8 @@ pub struct Scenario {
     /// Alternative object names (e.g. the dataset's `WindowTable6` for `BrightTable6`).
     pub aliases: Vec<(String, ObjectId)>,
     pub examples: Vec<Example>,
+    /// The `[lexicon]` table as written, with locations (interpreted by obtea-intent).
+    pub lexicon: crate::lexicon::LexiconEntries,
     #[serde(skip)]
     pub(crate) index: Index,
 }
@@ -220,6 +222,7 @@ impl Scenario {
             default_goal: None,
             aliases: vec![],
             examples: vec![],
+            lexicon: Default::default(),
             index: Index::default(),
         }
     }

@@ -28,6 +28,30 @@ pub(crate) struct RawScenario {
     pub goal: RawGoal,
     #[serde(default, rename = "example")]
     pub examples: Vec<RawExample>,
+    /// Vocabulary for instruction understanding; kept as written (see `lexicon.rs`).
+    #[serde(default)]
+    #[allow(dead_code)] // read by `lexicon::read`, which parses the same text
+    pub lexicon: RawLexicon,
+}
+
+/// `[lexicon]`: object synonyms, words with no meaning in the scenario, phrase patterns.
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawLexicon {
+    #[serde(default)]
+    pub objects: IndexMap<Name, NameList>,
+    #[serde(default)]
+    pub ignore: Vec<Name>,
+    #[serde(default, rename = "phrase")]
+    pub phrases: Vec<RawPhrase>,
+}
+
+/// `[[lexicon.phrase]]`: a formula template over slots `{x}`, `{y}` and the ways to say it.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawPhrase {
+    pub means: Name,
+    pub say: Vec<Name>,
 }
 
 #[derive(Deserialize, Default)]
