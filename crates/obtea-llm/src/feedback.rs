@@ -18,6 +18,8 @@ pub struct LoopOptions {
     pub max_feedback: usize,
     /// GBNF grammar sent with every request.
     pub grammar: Option<String>,
+    /// When not empty, an answer naming none of these objects is sent back as feedback.
+    pub must_mention: Vec<obtea_scenario::ObjectId>,
 }
 
 impl Default for LoopOptions {
@@ -25,6 +27,7 @@ impl Default for LoopOptions {
         LoopOptions {
             max_feedback: DEFAULT_MAX_FEEDBACK,
             grammar: None,
+            must_mention: Vec::new(),
         }
     }
 }
@@ -132,6 +135,18 @@ pub fn interpret(
             feedback: None,
             blacklists: blacklists.clone(),
         };
+        let off_topic = checked
+            .result
+            .as_ref()
+            .ok()
+            .and_then(|g| names_none(sc, g, &opts.must_mention));
+        if let (Some(msg), true) = (off_topic, round < opts.max_feedback) {
+            rec.valid = false;
+            rec.feedback = Some(msg.clone());
+            messages.push(ChatMessage::user(msg));
+            rounds.push(rec);
+            continue;
+        }
         match checked.result {
             Ok(goal) => {
                 rounds.push(rec);
@@ -177,4 +192,26 @@ pub fn interpret(
         result: Err(err),
         transcript: t,
     }
+}
+
+/// Feedback for a valid answer that names none of the objects the instruction mentions.
+fn names_none(sc: &Scenario, g: &Goal, must: &[obtea_scenario::ObjectId]) -> Option<String> {
+    if must.is_empty() {
+        return None;
+    }
+    let named = g.formula.atoms().iter().any(|a| {
+        a.args
+            .iter()
+            .any(|n| sc.object_id(n).is_some_and(|o| must.contains(&o)))
+    });
+    let names: Vec<&str> = must
+        .iter()
+        .map(|&o| sc.objects[o as usize].name.as_str())
+        .collect();
+    (!named).then(|| {
+        format!(
+            "Your answer names none of the objects the instruction mentions ({}). Answer with a goal formula about them, on one line.",
+            names.join(", ")
+        )
+    })
 }

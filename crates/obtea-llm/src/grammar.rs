@@ -71,6 +71,26 @@ fn lit(s: &str) -> String {
 
 /// The grammar for `sc` in `syntax`.
 pub fn gbnf(sc: &Scenario, syntax: Syntax, opts: GrammarOptions) -> Grammar {
+    gbnf_where(sc, syntax, opts, &|_| true)
+}
+
+/// The grammar restricted to `atoms` (the candidates an instruction makes plausible): every
+/// string it accepts is a formula over those atoms only.
+pub fn gbnf_for_atoms(
+    sc: &Scenario,
+    syntax: Syntax,
+    opts: GrammarOptions,
+    atoms: &[obtea_scenario::AtomId],
+) -> Grammar {
+    gbnf_where(sc, syntax, opts, &|a| atoms.contains(&a))
+}
+
+fn gbnf_where(
+    sc: &Scenario,
+    syntax: Syntax,
+    opts: GrammarOptions,
+    keep: &dyn Fn(obtea_scenario::AtomId) -> bool,
+) -> Grammar {
     let n = opts.max_items.max(2);
     let mut rules: Vec<String> = Vec::new();
     let mut type_rules: Vec<(u32, String, usize)> = Vec::new(); // (type, rule, longest name)
@@ -87,7 +107,9 @@ pub fn gbnf(sc: &Scenario, syntax: Syntax, opts: GrammarOptions) -> Grammar {
         let atoms: Vec<&obtea_scenario::AtomInfo> = sc
             .atoms
             .iter()
-            .filter(|a| a.predicate as usize == pi)
+            .enumerate()
+            .filter(|&(i, a)| a.predicate as usize == pi && keep(i as obtea_scenario::AtomId))
+            .map(|(_, a)| a)
             .collect();
         if atoms.is_empty() {
             continue;

@@ -31,10 +31,10 @@ pub use client::{
 pub use feedback::{
     interpret, Accepted, Interpretation, LoopOptions, Round, Transcript, DEFAULT_MAX_FEEDBACK,
 };
-pub use grammar::{gbnf, shape_fits, Grammar, GrammarOptions};
+pub use grammar::{gbnf, gbnf_for_atoms, shape_fits, Grammar, GrammarOptions};
 pub use prompt::{
-    example_goal, normalize_instruction, parse_examples, select_examples, system_prompt,
-    user_prompt, Syntax,
+    candidates_block, example_goal, normalize_instruction, parse_examples, select_examples,
+    system_prompt, user_prompt, Syntax,
 };
 
 use obtea_scenario::{Example, Scenario};
@@ -81,6 +81,7 @@ impl<'a> Interpreter<'a> {
         let opts = LoopOptions {
             max_feedback: self.max_feedback,
             grammar: self.grammar.as_ref().map(|g| g.text.clone()),
+            ..Default::default()
         };
         interpret(
             self.backend,

@@ -224,6 +224,28 @@ pub fn system_prompt(sc: &Scenario, examples: &[Example], syntax: Syntax) -> Str
     s
 }
 
+/// A [Candidates] section for the system message: the literals an instruction's mentions
+/// make plausible, which the answer should be built from.
+pub fn candidates_block(sc: &Scenario, atoms: &[obtea_scenario::AtomId], syntax: Syntax) -> String {
+    let names: Vec<String> = atoms
+        .iter()
+        .map(|&a| {
+            let info = &sc.atoms[a as usize];
+            let args: Vec<&str> = info
+                .args
+                .iter()
+                .map(|&o| sc.objects[o as usize].name.as_str())
+                .collect();
+            syntax.atom(&sc.predicates[info.predicate as usize].name, &args)
+        })
+        .collect();
+    format!(
+        "\n[Candidates]\nThe objects this instruction mentions make these literals plausible; build the goal from them \
+         (with &, |, ~): {}\n",
+        names.join(", ")
+    )
+}
+
 /// The user message for an instruction.
 pub fn user_prompt(instruction: &str) -> String {
     format!("Instruction: {}\nGoal:", instruction.trim())

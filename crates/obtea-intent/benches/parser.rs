@@ -1,0 +1,35 @@
+//! Parser latency per instruction (the ≤ 1 ms target): all 100 LLM-OBTEA café instructions.
+//! `cargo bench -p obtea-intent --bench parser`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use obtea_intent::{parse, Lexicon};
+use obtea_scenario::{datasets::parse_instruction_pairs, Scenario};
+
+fn bench(c: &mut Criterion) {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let sc = Scenario::from_file(format!("{root}/scenarios/cafe.toml")).expect("cafe");
+    let lex = Lexicon::build(&sc).0;
+    let mut items = Vec::new();
+    for d in ["easy", "medium", "hard"] {
+        let p = obtea_scenario::datasets::default_dir().join(format!("llm-obtea/{d}.txt"));
+        if let Ok(t) = std::fs::read_to_string(p) {
+            items.extend(
+                parse_instruction_pairs(&t)
+                    .unwrap_or_default()
+                    .into_iter()
+                    .map(|p| p.instruction),
+            );
+        }
+    }
+    c.bench_function("parse one café instruction (mean over the dataset)", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            let r = parse(&sc, &lex, &items[i % items.len()]);
+            i += 1;
+            r
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,362 @@
+//! Clause structure: the scanned items become frames — one per phrase cue, each with the
+//! mentions it governs and the connective that joins it to the previous frame. A cue takes
+//! the mentions written right before it ("the floor is clean"), mentions before any cue wait
+//! for the sentence's first cue, a negation belongs to the next cue (or, with no cue left,
+//! to the mentions after it: "but not on the bar"), and "if there is no X" marks the frames
+//! after it as alternatives to X.
+
+use crate::lexicon::Lexicon;
+use crate::scan::{It, Item};
+use crate::vocab::Function;
+use obtea_scenario::ObjectId;
+use std::ops::Range;
+
+/// How a unit is joined to the one before it, loosest first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Default)]
+pub(crate) enum Join {
+    /// Between sentences, or `, and` / `then` / `also`.
+    Then,
+    /// `if not`, `otherwise`: an alternative to everything before.
+    Otherwise,
+    Or,
+    #[default]
+    And,
+}
+
+/// Connectives seen since the last content word.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Conns {
+    and: bool,
+    or: bool,
+    comma: bool,
+    then: bool,
+    stop: bool,
+    otherwise: bool,
+}
+
+impl Conns {
+    pub fn any(&self) -> bool {
+        self.and || self.or || self.comma || self.then || self.stop || self.otherwise
+    }
+    /// Whether these separate two items of one coordination ("A, B or C"), not two clauses.
+    pub fn is_list(&self) -> bool {
+        !(self.then || self.stop || self.otherwise)
+    }
+    pub fn join(&self) -> Join {
+        if self.otherwise {
+            Join::Otherwise
+        } else if self.or {
+            Join::Or
+        } else if self.stop || self.then || (self.comma && self.and) {
+            Join::Then
+        } else {
+            Join::And
+        }
+    }
+    pub fn is_or(&self) -> bool {
+        self.or || self.otherwise
+    }
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Arg {
+    pub ids: Vec<ObjectId>,
+    pub located: bool,
+    pub pronoun: bool,
+    pub conns: Conns,
+    pub either: bool,
+    pub span: Range<usize>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Frame {
+    /// Phrase cues `(phrase, pattern, slot first)`; empty for a frame of mentions without a cue.
+    pub senses: Vec<(usize, usize, bool)>,
+    pub cue_span: Option<Range<usize>>,
+    /// Words after the cue, up to the next frame (keys), to pick among patterns.
+    pub words: Vec<String>,
+    pub neg: bool,
+    pub either: bool,
+    pub conns: Conns,
+    pub args: Vec<Arg>,
+    pub sentence: usize,
+    /// Objects this frame is an alternative to ("if there is no yogurt, coffee is fine").
+    pub instead_of: Option<Vec<ObjectId>>,
+    /// A later cue took all its mentions: it says nothing of its own.
+    pub merged: bool,
+    /// Whether mentions after the cue are its own ("turn on {x}"), or start a new clause
+    /// ("the light is off, or the AC …").
+    pub takes_after: bool,
+}
+
+/// Whether a mention with objects `ids` fits a slot of one of the cue's phrases.
+fn fits(lex: &Lexicon, senses: &[(usize, usize, bool)], ids: &[ObjectId]) -> bool {
+    senses.iter().any(|&(p, _, _)| {
+        lex.phrases[p]
+            .slot_objects
+            .iter()
+            .any(|s| ids.iter().any(|o| s.contains(o)))
+    })
+}
+
+struct Builder<'l> {
+    lex: &'l Lexicon,
+    frames: Vec<Frame>,
+    cur: Option<usize>,
+    conns: Conns,
+    neg: bool,
+    either: bool,
+    /// Mentions not yet given to a frame, and the frame they would continue (after "and also").
+    pending: Vec<Arg>,
+    pending_conns: Conns,
+    continues: Option<usize>,
+    sentence: usize,
+    condition: Option<Vec<ObjectId>>,
+    collecting_condition: bool,
+}
+
+impl Builder<'_> {
+    /// Gives the pending mentions a home: the frame they continue, or a frame of their own.
+    fn flush(&mut self) {
+        if self.pending.is_empty() {
+            self.continues = None;
+            return;
+        }
+        let args = std::mem::take(&mut self.pending);
+        match self.continues.take() {
+            Some(c) if !self.neg => {
+                let mut args = args;
+                args[0].conns = self.pending_conns;
+                self.frames[c].args.extend(args);
+            }
+            _ => {
+                if args.iter().all(|a| a.pronoun) {
+                    return; // "appreciate it": a pronoun without a request
+                }
+                self.frames.push(Frame {
+                    neg: std::mem::take(&mut self.neg),
+                    conns: self.pending_conns,
+                    args,
+                    sentence: self.sentence,
+                    instead_of: self.condition.clone(),
+                    ..Default::default()
+                });
+                self.cur = Some(self.frames.len() - 1);
+            }
+        }
+    }
+
+    fn arg(&mut self, arg: Arg) {
+        let starts_clause = matches!(arg.conns.join(), Join::Then | Join::Otherwise);
+        match self.cur {
+            _ if !self.pending.is_empty() && !starts_clause => self.pending.push(arg),
+            _ if !self.pending.is_empty() => {
+                // A new clause: what waited before it goes home first.
+                self.flush();
+                self.arg(arg);
+            }
+            // "… is available but not on the bar": a negation no cue took starts a frame.
+            Some(c) if self.neg && !self.frames[c].neg && !self.frames[c].args.is_empty() => {
+                self.pending_conns = arg.conns;
+                let mut arg = arg;
+                arg.conns = Conns::default();
+                self.pending.push(arg);
+            }
+            // After "and also" the mentions may start a new clause or continue this one.
+            Some(c)
+                if starts_clause
+                    || (!self.frames[c].takes_after && !self.frames[c].args.is_empty()) =>
+            {
+                self.pending_conns = arg.conns;
+                let mut arg = arg;
+                arg.conns = Conns::default();
+                self.pending.push(arg);
+                self.continues = Some(c);
+                self.cur = None;
+            }
+            Some(c) => self.frames[c].args.push(arg),
+            None => {
+                self.pending_conns = arg.conns;
+                let mut arg = arg;
+                arg.conns = Conns::default();
+                self.pending.push(arg);
+            }
+        }
+    }
+
+    fn cue(&mut self, senses: &[(usize, usize, bool)], span: Range<usize>) {
+        self.collecting_condition = false;
+        let slot_first = senses.iter().any(|s| s.2);
+        let mut f = Frame {
+            senses: senses.to_vec(),
+            cue_span: Some(span),
+            either: std::mem::take(&mut self.either),
+            sentence: self.sentence,
+            instead_of: self.condition.clone(),
+            ..Default::default()
+        };
+        let adjacent = !self.conns.any();
+        let weak = adjacent
+            || (self.conns.comma && self.conns.is_list() && !self.conns.and && !self.conns.or);
+        if !self.pending.is_empty() && weak {
+            // Mentions before the clause's cue belong to it ("the floor is clean").
+            f.neg = std::mem::take(&mut self.neg);
+            f.conns = self.pending_conns;
+            f.args = std::mem::take(&mut self.pending);
+            self.continues = None;
+            f.either |= f.args[0].either;
+        } else {
+            self.flush();
+            f.neg = std::mem::take(&mut self.neg);
+            f.conns = std::mem::take(&mut self.conns);
+            if let (Some(c), true) = (self.cur, adjacent) {
+                let lex = self.lex;
+                let prev = &mut self.frames[c];
+                // A cue written after its object ("… and the tube light is on") takes the
+                // coordinated mentions right before it that fit it.
+                if slot_first {
+                    let mut start = prev.args.len();
+                    while start > 0 {
+                        let a = &prev.args[start - 1];
+                        let before_cue = prev
+                            .cue_span
+                            .as_ref()
+                            .is_some_and(|c| a.span.start < c.start);
+                        if a.pronoun || before_cue || !fits(lex, senses, &a.ids) {
+                            break;
+                        }
+                        start -= 1;
+                        if a.conns.any() && !a.conns.is_list() {
+                            break;
+                        }
+                    }
+                    if start < prev.args.len() {
+                        let mut taken: Vec<Arg> = prev.args.drain(start..).collect();
+                        f.conns = if start == 0 {
+                            prev.conns
+                        } else {
+                            taken[0].conns
+                        };
+                        f.either |= taken[0].either || (start == 0 && prev.either);
+                        taken[0].conns = Conns::default();
+                        f.args = taken;
+                        if prev.args.is_empty() {
+                            prev.merged = true;
+                        }
+                    }
+                }
+                // One clause, one negation: "don't set the temperature too low".
+                if prev.neg && !f.neg {
+                    f.neg = true;
+                }
+            }
+        }
+        let lex = self.lex;
+        let before = f.args.iter().any(|a| !a.pronoun);
+        f.takes_after = senses
+            .iter()
+            .any(|&(p, pat, first)| lex.phrases[p].open_after[pat] && (first || !before));
+        self.conns = Conns::default();
+        self.frames.push(f);
+        self.cur = Some(self.frames.len() - 1);
+    }
+}
+
+/// The frames of an instruction.
+pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
+    let mut b = Builder {
+        lex,
+        frames: Vec::new(),
+        cur: None,
+        conns: Conns::default(),
+        neg: false,
+        either: false,
+        pending: Vec::new(),
+        pending_conns: Conns::default(),
+        continues: None,
+        sentence: 0,
+        condition: None,
+        collecting_condition: false,
+    };
+    for x in items {
+        match &x.it {
+            It::Stop => {
+                b.flush();
+                b.cur = None;
+                b.conns = Conns {
+                    stop: true,
+                    ..Default::default()
+                };
+                b.neg = false;
+                b.either = false;
+                b.sentence += 1;
+                b.condition = None;
+                b.collecting_condition = false;
+            }
+            It::Comma => {
+                b.conns.comma = true;
+                b.collecting_condition = false;
+            }
+            It::Func(f) => match f {
+                Function::And => b.conns.and = true,
+                Function::Or => b.conns.or = true,
+                Function::Then => b.conns.then = true,
+                Function::Otherwise => b.conns.otherwise = true,
+                Function::Either => b.either = true,
+                Function::Neither => {
+                    b.either = true;
+                    b.neg = true;
+                }
+                Function::Not => b.neg = true,
+                Function::IfNo => {
+                    b.flush();
+                    b.collecting_condition = true;
+                    b.condition = Some(Vec::new());
+                }
+                Function::Pronoun => {
+                    if b.collecting_condition {
+                        continue;
+                    }
+                    let arg = Arg {
+                        ids: vec![],
+                        located: false,
+                        pronoun: true,
+                        conns: std::mem::take(&mut b.conns),
+                        either: std::mem::take(&mut b.either),
+                        span: x.span.clone(),
+                    };
+                    b.arg(arg);
+                }
+                Function::Det | Function::Prep | Function::Filler => {}
+            },
+            It::Mention { ids, located, .. } => {
+                if b.collecting_condition {
+                    if let Some(c) = b.condition.as_mut() {
+                        c.extend(ids.iter().copied());
+                    }
+                    continue;
+                }
+                let arg = Arg {
+                    ids: ids.clone(),
+                    located: *located,
+                    pronoun: false,
+                    conns: std::mem::take(&mut b.conns),
+                    either: std::mem::take(&mut b.either),
+                    span: x.span.clone(),
+                };
+                b.arg(arg);
+            }
+            It::Cue(senses) => b.cue(senses, x.span.clone()),
+            It::Unknown { .. } | It::Ignored => {}
+        }
+        if let (
+            Some(c),
+            It::Func(Function::Prep | Function::Filler) | It::Unknown { .. } | It::Ignored,
+        ) = (b.cur, &x.it)
+        {
+            b.frames[c].words.push(crate::words::key(&x.text));
+        }
+    }
+    b.flush();
+    b.frames
+}

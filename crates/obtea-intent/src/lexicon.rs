@@ -1,0 +1,564 @@
+//! The scenario lexicon: every way an instruction can name an object or ask for a goal.
+//!
+//! Object forms are derived from names (CamelCase and digit split, number words, ordinals,
+//! "number N", the bare head word, the name without its modifiers when that is unambiguous) and
+//! from the scenario's `[lexicon.objects]` synonyms. Phrases come from `[[lexicon.phrase]]`:
+//! a formula template over slots `{x}`, `{y}` (`means`) and the ways to say it (`say`).
+//! Building the lexicon validates the table: every problem is a [`LexiconIssue`] with the
+//! `file:line:col` of the string at fault, and the faulty entry is left out.
+
+use crate::words::{cardinal_value, key, number_words, split_name, tokenize};
+use obtea_scenario::{Location, ObjectId, PredicateId, Scenario, Spelled};
+use std::collections::{BTreeSet, HashMap, HashSet};
+
+/// A problem in the `[lexicon]` table.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct LexiconIssue {
+    pub location: Location,
+    pub message: String,
+}
+
+impl std::fmt::Display for LexiconIssue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.location, self.message)
+    }
+}
+
+/// How slots are written while `means` goes through the formula parser.
+const SLOT_PREFIX: &str = "ZzSlot";
+
+/// An argument of a template atom.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum Arg {
+    Slot(usize),
+    Object(ObjectId),
+}
+
+/// A phrase's meaning: a formula over atoms whose arguments are slots or fixed objects.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum Template {
+    Atom(PredicateId, Vec<Arg>),
+    Not(Box<Template>),
+    And(Vec<Template>),
+    Or(Vec<Template>),
+}
+
+/// A `[[lexicon.phrase]]` entry once checked.
+#[derive(Clone, Debug)]
+pub(crate) struct Phrase {
+    pub template: Template,
+    /// Slot names in order of first use in `means` (`x`, `y`).
+    pub slot_names: Vec<String>,
+    /// Per slot, the objects that fit it (intersection of the parameter types it fills).
+    pub slot_objects: Vec<BTreeSet<ObjectId>>,
+    /// Per `say` pattern: its literal word runs after the first (keys), for disambiguation.
+    pub trailing: Vec<Vec<String>>,
+    /// Per `say` pattern: the words after its last slot, which must be present ("turn {x} on").
+    pub particles: Vec<Vec<String>>,
+    /// Per `say` pattern: whether a slot follows its cue words (so mentions after the cue are its own).
+    pub open_after: Vec<bool>,
+}
+
+/// What a matched word sequence means.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum Sense {
+    /// Names one of these objects (several: a head word shared by several names).
+    Objects {
+        ids: Vec<ObjectId>,
+        numbered: Option<String>,
+    },
+    /// The cue words of these phrases (index, pattern index, whether the pattern starts with a slot).
+    Cue(Vec<(usize, usize, bool)>),
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Form {
+    pub keys: Vec<String>,
+    pub sense: Sense,
+}
+
+/// Everything the parser knows about one scenario's words.
+#[derive(Clone, Debug, Default)]
+pub struct Lexicon {
+    /// Forms by their first key, longest first.
+    pub(crate) forms: HashMap<String, Vec<Form>>,
+    pub(crate) phrases: Vec<Phrase>,
+    pub(crate) ignore: HashSet<String>,
+    /// Per object, its spoken forms (for clarification options and candidate prompts).
+    pub(crate) spoken: Vec<Vec<String>>,
+    /// `(head key, number)` → object, for "tables 1 and 3".
+    pub(crate) numbered: HashMap<(String, u32), ObjectId>,
+}
+
+/// Word-list variants of a form with a number in it: `table 3`, `table three`, `table number 3`,
+/// `table no 3`, `third table`, `3rd table`.
+fn number_variants(words: &[String]) -> Vec<Vec<String>> {
+    let mut out = vec![words.to_vec()];
+    let Some(pos) = words
+        .iter()
+        .position(|w| w.bytes().all(|b| b.is_ascii_digit()))
+    else {
+        return out;
+    };
+    let Some(n) = cardinal_value(&words[pos]) else {
+        return out;
+    };
+    let (cards, ords) = number_words(n);
+    let (pre, post) = (&words[..pos], &words[pos + 1..]);
+    let with = |mid: &[&str]| -> Vec<String> {
+        pre.iter()
+            .cloned()
+            .chain(mid.iter().map(|s| s.to_string()))
+            .chain(post.iter().cloned())
+            .collect()
+    };
+    for c in &cards {
+        out.push(with(&[c]));
+        out.push(with(&["number", c]));
+        out.push(with(&["no", c]));
+    }
+    if let Some((head, mods)) = pre.split_last() {
+        for o in &ords {
+            // "the third table", "the bright sixth table", "the sixth bright table".
+            let mut v: Vec<String> = mods.to_vec();
+            v.push(o.clone());
+            v.push(head.clone());
+            v.extend(post.iter().cloned());
+            out.push(v);
+            if !mods.is_empty() {
+                let mut v = vec![o.clone()];
+                v.extend(pre.iter().cloned());
+                v.extend(post.iter().cloned());
+                out.push(v);
+            }
+        }
+    }
+    out
+}
+
+fn words_of(text: &str) -> Vec<String> {
+    tokenize(text)
+        .into_iter()
+        .filter(|t| !t.is_punct())
+        .map(|t| t.text)
+        .collect()
+}
+
+impl Lexicon {
+    /// The lexicon of `sc`, and the problems of its `[lexicon]` table.
+    pub fn build(sc: &Scenario) -> (Lexicon, Vec<LexiconIssue>) {
+        let mut issues = Vec::new();
+        let mut lex = Lexicon {
+            spoken: vec![Vec::new(); sc.objects.len()],
+            ..Default::default()
+        };
+        // key sequence → (exact objects, head-word objects, numbered head)
+        let mut objects: HashMap<
+            Vec<String>,
+            (BTreeSet<ObjectId>, BTreeSet<ObjectId>, Option<String>),
+        > = HashMap::new();
+        let mut add_object_form =
+            |lex: &mut Lexicon, words: &[String], o: ObjectId, exact: bool| {
+                if words.is_empty() {
+                    return;
+                }
+                let numbered = words
+                    .iter()
+                    .position(|w| w.bytes().all(|b| b.is_ascii_digit()))
+                    .filter(|&p| p > 0)
+                    .map(|p| key(&words[p - 1]));
+                for v in number_variants(words) {
+                    let keys: Vec<String> = v.iter().map(|w| key(w)).collect();
+                    let e = objects.entry(keys).or_default();
+                    if exact {
+                        e.0.insert(o);
+                    } else {
+                        e.1.insert(o);
+                    }
+                    if e.2.is_none() {
+                        e.2 = numbered.clone();
+                    }
+                }
+                if exact {
+                    let s = words.join(" ");
+                    if !lex.spoken[o as usize].contains(&s) {
+                        lex.spoken[o as usize].push(s);
+                    }
+                }
+                if let (Some(h), Some(n)) = (numbered, words.last().and_then(|w| cardinal_value(w)))
+                {
+                    // `Table3` itself wins "table 3" over `BrightTable3`.
+                    if exact && words.len() == 2 {
+                        lex.numbered.insert((h, n), o);
+                    } else {
+                        lex.numbered.entry((h, n)).or_insert(o);
+                    }
+                }
+            };
+        // Only objects a condition can be about are named (not action-only arguments such as a
+        // switch mode `On`, which would shadow the preposition).
+        let in_conditions: BTreeSet<ObjectId> = sc
+            .predicates
+            .iter()
+            .flat_map(|p| p.params.iter())
+            .flat_map(|&t| sc.types[t as usize].objects.iter().copied())
+            .collect();
+        let mut names: Vec<(ObjectId, String)> = sc
+            .objects
+            .iter()
+            .enumerate()
+            .map(|(i, o)| (i as ObjectId, o.name.clone()))
+            .collect();
+        names.extend(sc.aliases.iter().map(|(a, o)| (*o, a.clone())));
+        names.retain(|(o, _)| in_conditions.contains(o));
+        let full: HashSet<Vec<String>> = names.iter().map(|(_, n)| split_name(n)).collect();
+        for (o, name) in &names {
+            let words = split_name(name);
+            add_object_form(&mut lex, &words, *o, true);
+            let num = words
+                .iter()
+                .position(|w| w.bytes().all(|b| b.is_ascii_digit()));
+            match num {
+                // `BrightTable6` is also "table 6" when no object is called that.
+                Some(p) if p >= 2 => {
+                    let short: Vec<String> = words[p - 1..].to_vec();
+                    if !full.contains(&short) {
+                        add_object_form(&mut lex, &short, *o, false);
+                    }
+                    add_object_form(&mut lex, &words[p - 1..p], *o, false);
+                }
+                Some(p) if p == 1 => add_object_form(&mut lex, &words[..1], *o, false),
+                // `VacuumCup` is also "the cup" (ambiguous when other names share the head).
+                None if words.len() >= 2 => {
+                    add_object_form(&mut lex, &words[words.len() - 1..], *o, false)
+                }
+                _ => {}
+            }
+        }
+        for entry in &sc.lexicon.objects {
+            let Some(o) = sc.object_id(&entry.name.text) else {
+                issues.push(LexiconIssue {
+                    location: entry.name.at.clone(),
+                    message: format!(
+                        "[lexicon.objects]: unknown object `{}`{}",
+                        entry.name.text,
+                        obtea_scenario::suggest(
+                            &entry.name.text,
+                            sc.objects.iter().map(|o| &o.name)
+                        )
+                    ),
+                });
+                continue;
+            };
+            for f in &entry.forms {
+                let w = words_of(&f.text);
+                if w.is_empty() {
+                    issues.push(LexiconIssue {
+                        location: f.at.clone(),
+                        message: "empty synonym".into(),
+                    });
+                    continue;
+                }
+                add_object_form(&mut lex, &w, o, true);
+            }
+        }
+        for (keys, (exact, head, numbered)) in objects {
+            let ids: Vec<ObjectId> = if exact.is_empty() {
+                head.into_iter().collect()
+            } else {
+                exact.into_iter().collect()
+            };
+            lex.push_form(Form {
+                keys,
+                sense: Sense::Objects { ids, numbered },
+            });
+        }
+        for w in &sc.lexicon.ignore {
+            for k in words_of(&w.text) {
+                lex.ignore.insert(key(&k));
+            }
+        }
+        let mut cues: HashMap<Vec<String>, Vec<(usize, usize, bool)>> = HashMap::new();
+        for p in &sc.lexicon.phrases {
+            match phrase(sc, &p.means, &p.say) {
+                Ok((ph, pattern_cues)) => {
+                    let idx = lex.phrases.len();
+                    lex.phrases.push(ph);
+                    for (pi, (keys, slot_first)) in pattern_cues.into_iter().enumerate() {
+                        cues.entry(keys).or_default().push((idx, pi, slot_first));
+                    }
+                }
+                Err(mut e) => issues.append(&mut e),
+            }
+        }
+        for (keys, v) in cues {
+            lex.push_form(Form {
+                keys,
+                sense: Sense::Cue(v),
+            });
+        }
+        for v in lex.forms.values_mut() {
+            v.sort_by(|a, b| {
+                b.keys
+                    .len()
+                    .cmp(&a.keys.len())
+                    .then_with(|| a.keys.cmp(&b.keys))
+            });
+        }
+        (lex, issues)
+    }
+
+    fn push_form(&mut self, f: Form) {
+        self.forms.entry(f.keys[0].clone()).or_default().push(f);
+    }
+
+    /// The longest forms matching `keys` from the start (a cue and an object may share words:
+    /// both are returned when equally long).
+    pub(crate) fn longest(&self, keys: &[String]) -> Vec<&Form> {
+        let Some(first) = keys.first() else {
+            return vec![];
+        };
+        let Some(cands) = self.forms.get(first) else {
+            return vec![];
+        };
+        let mut best: Vec<&Form> = Vec::new();
+        for f in cands {
+            if f.keys.len() <= keys.len() && f.keys[..] == keys[..f.keys.len()] {
+                if best.first().is_some_and(|b| b.keys.len() > f.keys.len()) {
+                    break;
+                }
+                best.push(f);
+            }
+        }
+        best
+    }
+
+    /// How object `o` is said (its first derived form).
+    pub fn spoken(&self, o: ObjectId) -> &[String] {
+        &self.spoken[o as usize]
+    }
+}
+
+/// One `means` template and its `say` patterns → a phrase and the cue keys of each pattern.
+fn phrase(
+    sc: &Scenario,
+    means: &Spelled,
+    say: &[Spelled],
+) -> Result<(Phrase, Vec<(Vec<String>, bool)>), Vec<LexiconIssue>> {
+    let err = |at: &Location, m: String| {
+        vec![LexiconIssue {
+            location: at.clone(),
+            message: m,
+        }]
+    };
+    // `{x}` → `ZzSlotx`, a placeholder name no real object is expected to have.
+    let mut text = String::new();
+    let mut slots: Vec<String> = Vec::new();
+    let mut rest = means.text.as_str();
+    while let Some(p) = rest.find('{') {
+        text.push_str(&rest[..p]);
+        let Some(q) = rest[p..].find('}') else {
+            return Err(err(&means.at, "unclosed `{` in `means`".into()));
+        };
+        let name = rest[p + 1..p + q].trim().to_string();
+        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric()) {
+            return Err(err(
+                &means.at,
+                format!("bad slot name `{{{name}}}` in `means`"),
+            ));
+        }
+        if !slots.contains(&name) {
+            slots.push(name.clone());
+        }
+        text.push_str(SLOT_PREFIX);
+        text.push_str(&name);
+        rest = &rest[p + q + 1..];
+    }
+    text.push_str(rest);
+    let f = obtea_logic::parse_formula(&text).map_err(|e| {
+        err(
+            &means.at,
+            format!(
+                "`means` does not parse: expected {}, found {} at column {}",
+                e.expected, e.found, e.column
+            ),
+        )
+    })?;
+    let mut slot_objects: Vec<Option<BTreeSet<ObjectId>>> = vec![None; slots.len()];
+    let template = template(sc, &f, &slots, &mut slot_objects).map_err(|m| err(&means.at, m))?;
+    let slot_objects: Vec<BTreeSet<ObjectId>> = slot_objects
+        .into_iter()
+        .map(Option::unwrap_or_default)
+        .collect();
+    let mut cues = Vec::new();
+    let mut trailing = Vec::new();
+    let mut particles = Vec::new();
+    let mut open_after = Vec::new();
+    let mut issues = Vec::new();
+    for s in say {
+        let mut runs: Vec<Vec<String>> = vec![Vec::new()];
+        let mut slot_first = None;
+        let mut rest = s.text.as_str();
+        let mut bad = false;
+        loop {
+            let (lit, next) = match rest.find('{') {
+                Some(p) => (&rest[..p], Some(p)),
+                None => (rest, None),
+            };
+            let w = words_of(lit);
+            if slot_first.is_none() && !w.is_empty() {
+                slot_first = Some(false);
+            }
+            runs.last_mut().unwrap().extend(w.iter().map(|x| key(x)));
+            let Some(p) = next else { break };
+            let Some(q) = rest[p..].find('}') else {
+                issues.extend(err(&s.at, "unclosed `{` in a pattern".into()));
+                bad = true;
+                break;
+            };
+            let name = rest[p + 1..p + q].trim();
+            if !slots.iter().any(|x| x == name) {
+                issues.extend(err(
+                    &s.at,
+                    format!(
+                        "pattern uses slot `{{{name}}}`, which `means` (`{}`) does not have",
+                        means.text
+                    ),
+                ));
+                bad = true;
+            }
+            slot_first.get_or_insert(true);
+            runs.push(Vec::new());
+            rest = &rest[p + q + 1..];
+        }
+        let ends_with_words = !s.text.trim_end().ends_with('}');
+        runs.retain(|r| !r.is_empty());
+        let particle = if ends_with_words && runs.len() > 1 {
+            runs.last().cloned().unwrap_or_default()
+        } else {
+            vec![]
+        };
+        if bad {
+            continue;
+        }
+        if runs.is_empty() {
+            issues.extend(err(
+                &s.at,
+                "a pattern needs at least one word besides its slots".into(),
+            ));
+            continue;
+        }
+        let first = runs.remove(0);
+        let first_at = s.text.find(|c: char| c.is_alphanumeric()).unwrap_or(0);
+        open_after.push(s.text[first_at..].contains('{'));
+        particles.push(particle);
+        cues.push((first, slot_first == Some(true)));
+        trailing.push(runs.into_iter().flatten().collect());
+    }
+    if !issues.is_empty() {
+        return Err(issues);
+    }
+    Ok((
+        Phrase {
+            template,
+            slot_names: slots,
+            slot_objects,
+            trailing,
+            particles,
+            open_after,
+        },
+        cues,
+    ))
+}
+
+fn template(
+    sc: &Scenario,
+    f: &obtea_logic::Formula,
+    slots: &[String],
+    objs: &mut [Option<BTreeSet<ObjectId>>],
+) -> Result<Template, String> {
+    use obtea_logic::Formula as F;
+    Ok(match f {
+        F::Atom(a) => {
+            let p = sc
+                .predicate_id(&a.predicate)
+                .ok_or_else(|| format!("unknown predicate `{}` in `means`", a.predicate))?;
+            let params = &sc.predicates[p as usize].params;
+            if params.len() != a.args.len() {
+                return Err(format!(
+                    "`{}` takes {} argument(s), `means` gives {}",
+                    a.predicate,
+                    params.len(),
+                    a.args.len()
+                ));
+            }
+            let mut args = Vec::new();
+            for (arg, &t) in a.args.iter().zip(params) {
+                let fits: BTreeSet<ObjectId> =
+                    sc.types[t as usize].objects.iter().copied().collect();
+                if let Some(name) = arg.strip_prefix(SLOT_PREFIX) {
+                    let i = slots
+                        .iter()
+                        .position(|s| s == name)
+                        .ok_or_else(|| format!("unknown slot `{{{name}}}`"))?;
+                    objs[i] = Some(match objs[i].take() {
+                        None => fits,
+                        Some(prev) => prev.intersection(&fits).copied().collect(),
+                    });
+                    args.push(Arg::Slot(i));
+                } else {
+                    let o = sc
+                        .object_id(arg)
+                        .ok_or_else(|| format!("unknown object `{arg}` in `means`"))?;
+                    if !fits.contains(&o) {
+                        return Err(format!(
+                            "`{arg}` is not a `{}` (argument of `{}`)",
+                            sc.types[t as usize].name, a.predicate
+                        ));
+                    }
+                    args.push(Arg::Object(o));
+                }
+            }
+            Template::Atom(p, args)
+        }
+        F::Not(x) => Template::Not(Box::new(template(sc, x, slots, objs)?)),
+        F::And(v) => Template::And(
+            v.iter()
+                .map(|x| template(sc, x, slots, objs))
+                .collect::<Result<_, _>>()?,
+        ),
+        F::Or(v) => Template::Or(
+            v.iter()
+                .map(|x| template(sc, x, slots, objs))
+                .collect::<Result<_, _>>()?,
+        ),
+    })
+}
+
+/// The problems of a scenario's `[lexicon]` table (for `obtea check`).
+pub fn check_lexicon(sc: &Scenario) -> Vec<LexiconIssue> {
+    Lexicon::build(sc).1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_said_many_ways() {
+        let v: Vec<String> = number_variants(&["table".into(), "3".into()])
+            .into_iter()
+            .map(|w| w.join(" "))
+            .collect();
+        for s in [
+            "table 3",
+            "table three",
+            "table number 3",
+            "third table",
+            "3rd table",
+            "table no 3",
+        ] {
+            assert!(v.contains(&s.to_string()), "{s} missing from {v:?}");
+        }
+    }
+}

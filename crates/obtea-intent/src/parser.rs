@@ -1,0 +1,284 @@
+//! The deterministic compositional parser: tokens → items (mention detection) → frames
+//! (clause structure) → per-frame formulas → one formula, checked by the scenario's goal
+//! checker like any LLM answer. It never guesses: a name the scenario lacks, a slot nothing
+//! fills or a mention that stays ambiguous becomes a [`Clarification`].
+
+use crate::formula::{combine, F};
+use crate::frames::{frames, Join};
+use crate::lexicon::Lexicon;
+use crate::resolve::resolve;
+use crate::scan::{scan, It};
+use crate::words::tokenize;
+use obtea_scenario::{AtomId, Goal, ObjectId, Scenario};
+use std::ops::Range;
+
+/// Why the parser asks instead of answering.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ClarifyReason {
+    /// The instruction names something the scenario does not have.
+    UnknownObject,
+    /// A request lacks an object ("bring me a coffee": where to?).
+    MissingArgument,
+    /// A name fits several objects ("the table").
+    Ambiguous,
+    /// Nothing in the instruction maps to a goal.
+    NoGoal,
+}
+
+/// A question back to the user, with the closest options the scenario offers.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Clarification {
+    pub reason: ClarifyReason,
+    pub question: String,
+    /// Object names (or goal literals) to choose from, closest first.
+    pub options: Vec<String>,
+    /// Where in the instruction the problem is (byte range).
+    pub span: Option<Range<usize>>,
+}
+
+/// What the parser made of an instruction.
+#[derive(Clone, Debug)]
+pub struct Parse {
+    /// The goal text (call form), when the parser found one and has no question.
+    pub goal_text: Option<String>,
+    /// The checked goal (`goal_text` through the scenario's checker).
+    pub goal: Option<Goal>,
+    pub clarification: Option<Clarification>,
+    /// Share of the instruction's content words the parse used, 0–1.
+    pub confidence: f64,
+    /// Spans of words the parse did not use (byte ranges into the instruction).
+    pub unaccounted: Vec<Range<usize>>,
+    /// Whether the parse accounts for the whole request: no question, no unused mention, no
+    /// unknown word in an object or action position.
+    pub complete: bool,
+    /// Objects the instruction mentions (for candidate atoms and the "names none" feedback).
+    pub mentioned: Vec<ObjectId>,
+    /// Predicates of the phrases the instruction uses.
+    pub cued_atoms: Vec<AtomId>,
+}
+
+/// Parses `text` for `sc`.
+pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
+    let tokens = tokenize(text);
+    let items = scan(lex, &tokens);
+    let fr = frames(lex, &items);
+    let mut mentioned: Vec<ObjectId> = Vec::new();
+    let mut unaccounted: Vec<Range<usize>> = Vec::new();
+    let mut clarification: Option<Clarification> = None;
+    let mut content = 0usize;
+    let mut blocking = false;
+    for x in &items {
+        match &x.it {
+            It::Mention { ids, .. } => {
+                content += 1;
+                for &o in ids {
+                    if !mentioned.contains(&o) {
+                        mentioned.push(o);
+                    }
+                }
+            }
+            It::Cue(_) => content += 1,
+            It::Unknown { object, action } => {
+                content += 1;
+                unaccounted.push(x.span.clone());
+                if *action {
+                    blocking = true;
+                }
+                if *object && clarification.is_none() {
+                    clarification = Some(Clarification {
+                        reason: ClarifyReason::UnknownObject,
+                        question: format!(
+                            "This scenario has nothing called \"{}\". Which of these did you mean?",
+                            x.text
+                        ),
+                        options: closest_objects(sc, lex, &x.text, 5),
+                        span: Some(x.span.clone()),
+                    });
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut units: Vec<(Join, bool, F)> = Vec::new();
+    let mut alternatives: Vec<(Vec<ObjectId>, F)> = Vec::new();
+    let mut cued_atoms = Vec::new();
+    let mut unused_count = 0;
+    // The join of a frame that says nothing passes to the next one ("…, or the AC isn't set
+    // low": the `or` was written before the frame that took no meaning).
+    let mut carry = Join::And;
+    for (fi, f) in fr.iter().enumerate() {
+        carry = carry.min(f.conns.join());
+        // "I'm at table 6": a place with no request is context (kept for ellipsis).
+        let context = f.senses.is_empty() && !f.neg && f.args.iter().all(|a| a.located);
+        if f.merged || context {
+            continue;
+        }
+        let r = resolve(sc, lex, &fr, fi);
+        unused_count += r.unused.len();
+        unaccounted.extend(r.unused.iter().cloned());
+        if r.empty {
+            if let Some(s) = &f.cue_span {
+                unaccounted.push(s.clone());
+            }
+            continue;
+        }
+        if clarification.is_none() && f.instead_of.is_none() {
+            if let Some(ids) = &r.ambiguous {
+                clarification = Some(Clarification {
+                    reason: ClarifyReason::Ambiguous,
+                    question: "Which one do you mean?".into(),
+                    options: ids
+                        .iter()
+                        .map(|&o| sc.objects[o as usize].name.clone())
+                        .collect(),
+                    span: f.args.first().map(|a| a.span.clone()),
+                });
+            } else if let (Some(ids), None) = (&r.missing, &r.formula) {
+                clarification = Some(Clarification {
+                    reason: ClarifyReason::MissingArgument,
+                    question: format!(
+                        "Part of the request (\"{}\") lacks an object. Which one?",
+                        span_text(text, f)
+                    ),
+                    options: ids
+                        .iter()
+                        .map(|&o| sc.objects[o as usize].name.clone())
+                        .collect(),
+                    span: f.cue_span.clone(),
+                });
+            }
+        }
+        let Some(formula) = r.formula else { continue };
+        formula.atoms(&mut cued_atoms);
+        match (&f.instead_of, f.senses.is_empty()) {
+            (Some(x), _) if !x.is_empty() => alternatives.push((x.clone(), formula)),
+            _ => {
+                let join = if units.is_empty() { Join::And } else { carry };
+                carry = Join::And;
+                units.push((join, f.either, formula));
+            }
+        }
+    }
+    let mut goal_formula = if units.is_empty() {
+        None
+    } else {
+        Some(combine(units))
+    };
+    for (x, alt) in alternatives {
+        // "if there is no X, Y": each literal about X also accepts the same with Y.
+        goal_formula = Some(match goal_formula {
+            None => alt,
+            Some(g) => {
+                let alt_atoms = {
+                    let mut v = Vec::new();
+                    alt.atoms(&mut v);
+                    v
+                };
+                let only_objects = alt_atoms
+                    .iter()
+                    .all(|&a| sc.atoms[a as usize].args.iter().any(|o| !x.contains(o)));
+                let widen = |a: AtomId| -> Option<F> {
+                    let info = &sc.atoms[a as usize];
+                    let pos = info.args.iter().position(|o| x.contains(o))?;
+                    // The alternative's objects in X's place ("coffee is fine").
+                    let subs: Vec<F> = alt_atoms
+                        .iter()
+                        .filter_map(|&b| {
+                            let bi = &sc.atoms[b as usize];
+                            let o = *bi.args.first()?;
+                            let mut args = info.args.clone();
+                            args[pos] = o;
+                            sc.atom_id(info.predicate, &args).map(F::Lit)
+                        })
+                        .collect();
+                    (!subs.is_empty() && only_objects).then(|| F::or(subs))
+                };
+                g.widen(&widen)
+            }
+        });
+    }
+    if goal_formula.is_none() && clarification.is_none() {
+        clarification = Some(Clarification {
+            reason: ClarifyReason::NoGoal,
+            question: "I could not find a goal in this instruction. What should the robot achieve?"
+                .into(),
+            options: mentioned
+                .iter()
+                .map(|&o| sc.objects[o as usize].name.clone())
+                .collect(),
+            span: None,
+        });
+    }
+    let (goal_text, goal) = match (&goal_formula, &clarification) {
+        (Some(f), None) => {
+            let t = f.text(sc);
+            let g = sc.parse_goal(&t).ok();
+            (Some(t), g)
+        }
+        _ => (None, None),
+    };
+    if goal_text.is_some() && goal.is_none() && clarification.is_none() {
+        clarification = Some(Clarification {
+            reason: ClarifyReason::NoGoal,
+            question: "The request contradicts itself. What should the robot achieve?".into(),
+            options: vec![],
+            span: None,
+        });
+    }
+    let accounted = content.saturating_sub(unaccounted.len()).min(content);
+    let confidence = if content == 0 {
+        0.0
+    } else {
+        accounted as f64 / content as f64
+    };
+    unaccounted.sort_by_key(|r| r.start);
+    unaccounted.dedup();
+    let complete = clarification.is_none() && goal.is_some() && unused_count == 0 && !blocking;
+    Parse {
+        goal: if clarification.is_none() { goal } else { None },
+        goal_text,
+        clarification,
+        confidence,
+        unaccounted,
+        complete,
+        mentioned,
+        cued_atoms,
+    }
+}
+
+fn span_text<'a>(text: &'a str, f: &crate::frames::Frame) -> &'a str {
+    let start = f
+        .cue_span
+        .as_ref()
+        .map(|s| s.start)
+        .or_else(|| f.args.first().map(|a| a.span.start))
+        .unwrap_or(0);
+    let end = f
+        .args
+        .last()
+        .map(|a| a.span.end)
+        .into_iter()
+        .chain(f.cue_span.as_ref().map(|s| s.end))
+        .max()
+        .unwrap_or(text.len());
+    text.get(start..end).unwrap_or(text)
+}
+
+/// Objects whose spoken forms are closest to `word` (edit distance), closest first.
+pub(crate) fn closest_objects(sc: &Scenario, lex: &Lexicon, word: &str, k: usize) -> Vec<String> {
+    let w = word.to_lowercase();
+    let mut scored: Vec<(usize, String)> = (0..sc.objects.len())
+        .filter_map(|o| {
+            let d = lex
+                .spoken(o as ObjectId)
+                .iter()
+                .map(|s| obtea_scenario::levenshtein(&w, s))
+                .min()?;
+            Some((d, sc.objects[o].name.clone()))
+        })
+        .collect();
+    scored.sort();
+    scored.dedup_by(|a, b| a.1 == b.1);
+    scored.into_iter().take(k).map(|(_, n)| n).collect()
+}

@@ -1,0 +1,402 @@
+//! Frames → formulas. For each frame, every candidate phrase is tried: mentions take the slots
+//! their objects fit (a mention after a preposition prefers the last slot), consecutive
+//! mentions of one slot form a coordination ("chips or fries"), a slot already taken starts a
+//! new segment ("chips to table one and milk to table two"), and a slot left empty is filled
+//! from a neighbouring segment, a pronoun's antecedent, an earlier mention, or the only object
+//! that fits it. The best-filled candidate wins; a negated frame negates each of its literals.
+
+use crate::formula::F;
+use crate::frames::{Arg, Frame, Join};
+use crate::lexicon::{Arg as TArg, Lexicon, Phrase, Template};
+use obtea_scenario::{ObjectId, Scenario};
+use std::collections::BTreeSet;
+
+/// One slot filling: objects joined by `or` (true) or `and`.
+#[derive(Clone, Debug)]
+struct Group {
+    ids: Vec<ObjectId>,
+    or: bool,
+}
+
+#[derive(Clone, Debug)]
+struct Segment {
+    slots: Vec<Option<Group>>,
+    join: Join,
+    either: bool,
+}
+
+/// What resolving a frame gave.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Resolved {
+    pub formula: Option<F>,
+    /// Mentions that fit no slot of the chosen phrase.
+    pub unused: Vec<std::ops::Range<usize>>,
+    /// A slot nothing filled: the objects it could be.
+    pub missing: Option<Vec<ObjectId>>,
+    /// A mention that stays ambiguous in its slot: the objects it could be.
+    pub ambiguous: Option<Vec<ObjectId>>,
+    /// The frame has a cue but no mention, pronoun or fixed meaning: it asked for nothing.
+    pub empty: bool,
+    pub used_objects: Vec<ObjectId>,
+}
+
+struct Attempt {
+    score: (bool, usize, usize, usize, i64),
+    resolved: Resolved,
+}
+
+/// The slot an argument takes in `p`, by type; a located mention prefers the last fitting slot.
+fn slot_of(p: &Phrase, a: &Arg) -> Option<usize> {
+    let fits: Vec<usize> = (0..p.slot_objects.len())
+        .filter(|&s| a.ids.iter().any(|o| p.slot_objects[s].contains(o)))
+        .collect();
+    if fits.is_empty() {
+        return None;
+    }
+    Some(if a.located {
+        *fits.last().unwrap()
+    } else {
+        fits[0]
+    })
+}
+
+/// Resolves `frame` (index `fi` of `all`) with the lexicon.
+pub(crate) fn resolve(sc: &Scenario, lex: &Lexicon, all: &[Frame], fi: usize) -> Resolved {
+    let frame = &all[fi];
+    let candidates: Vec<(usize, Option<usize>)> = if frame.senses.is_empty() {
+        (0..lex.phrases.len()).map(|p| (p, None)).collect()
+    } else {
+        frame
+            .senses
+            .iter()
+            .map(|&(p, pat, _)| (p, Some(pat)))
+            .collect()
+    };
+    let mut best: Option<Attempt> = None;
+    let mut seen_templates: Vec<&Template> = Vec::new();
+    for (pi, pat) in candidates {
+        let p = &lex.phrases[pi];
+        if frame.senses.is_empty() {
+            // Without a cue, only plain positive meanings are guessed, each once.
+            if !matches!(p.template, Template::Atom(..)) || seen_templates.contains(&&p.template) {
+                continue;
+            }
+            seen_templates.push(&p.template);
+        }
+        let Some(at) = attempt(sc, lex, all, fi, p, pat) else {
+            continue;
+        };
+        if frame.senses.is_empty() && (!at.score.0 || at.score.1 == 0) {
+            continue;
+        }
+        if best.as_ref().map_or(true, |b| at.score > b.score) {
+            best = Some(at);
+        } else if frame.senses.is_empty() && best.as_ref().is_some_and(|b| at.score == b.score) {
+            // Two meanings fit the mentions equally well: ask.
+            if let Some(b) = best.as_mut() {
+                b.resolved
+                    .ambiguous
+                    .get_or_insert_with(|| b.resolved.used_objects.clone());
+            }
+        }
+    }
+    match best {
+        Some(b) => b.resolved,
+        None => Resolved {
+            unused: frame
+                .args
+                .iter()
+                .filter(|a| !a.pronoun)
+                .map(|a| a.span.clone())
+                .collect(),
+            empty: frame.args.is_empty(),
+            ..Default::default()
+        },
+    }
+}
+
+fn attempt(
+    sc: &Scenario,
+    lex: &Lexicon,
+    all: &[Frame],
+    fi: usize,
+    p: &Phrase,
+    pat: Option<usize>,
+) -> Option<Attempt> {
+    let frame = &all[fi];
+    if let Some(pi) = pat {
+        if !p.particles[pi].iter().all(|w| frame.words.contains(w)) {
+            return None;
+        }
+    }
+    let n = p.slot_objects.len();
+    let mut resolved = Resolved::default();
+    // Roles of explicit mentions.
+    let mut roles: Vec<Option<usize>> = frame
+        .args
+        .iter()
+        .map(|a| if a.pronoun { None } else { slot_of(p, a) })
+        .collect();
+    let explicit: BTreeSet<usize> = roles.iter().flatten().copied().collect();
+    // A pronoun takes the first slot no mention filled; its antecedent is the latest earlier
+    // mention group that fits.
+    let mut pronoun_groups: Vec<Option<Group>> = vec![None; frame.args.len()];
+    for (k, a) in frame.args.iter().enumerate() {
+        if !a.pronoun {
+            continue;
+        }
+        let free = (0..n).find(|s| !explicit.contains(s) && p.slot_objects[*s].len() > 1);
+        if let Some(s) = free {
+            if let Some(g) = antecedent(all, fi, k, &p.slot_objects[s]) {
+                roles[k] = Some(s);
+                pronoun_groups[k] = Some(g);
+            }
+        }
+    }
+    // Groups of consecutive arguments with the same slot, then segments.
+    let mut segments: Vec<Segment> = Vec::new();
+    let mut used = 0;
+    let mut last_role: Option<usize> = None;
+    let mut ellipsis = 0i64;
+    for (k, a) in frame.args.iter().enumerate() {
+        let Some(s) = roles[k] else {
+            if !a.pronoun {
+                resolved.unused.push(a.span.clone());
+            }
+            continue;
+        };
+        used += 1;
+        let ids: Vec<ObjectId> = match &pronoun_groups[k] {
+            Some(g) => g.ids.clone(),
+            None => a
+                .ids
+                .iter()
+                .copied()
+                .filter(|o| p.slot_objects[s].contains(o))
+                .collect(),
+        };
+        if ids.len() > 1 && pronoun_groups[k].is_none() {
+            resolved.ambiguous = Some(ids.clone());
+        }
+        let ids = if pronoun_groups[k].is_none() {
+            ids.into_iter().take(1).collect()
+        } else {
+            ids
+        };
+        let same_group =
+            last_role == Some(s) && a.conns.any() && a.conns.is_list() && !segments.is_empty();
+        if same_group {
+            let g = segments.last_mut().unwrap().slots[s].as_mut().unwrap();
+            g.ids.extend(ids);
+            g.or |= a.conns.is_or();
+        } else if segments.last().map_or(true, |seg| {
+            seg.slots[s].is_some() || a.conns.join() == Join::Then
+        }) {
+            let mut slots = vec![None; n];
+            let or = pronoun_groups[k].as_ref().is_some_and(|g| g.or);
+            slots[s] = Some(Group { ids, or });
+            segments.push(Segment {
+                slots,
+                join: if segments.is_empty() {
+                    Join::And
+                } else {
+                    a.conns.join()
+                },
+                either: a.either,
+            });
+        } else {
+            let seg = segments.last_mut().unwrap();
+            let or = pronoun_groups[k].as_ref().is_some_and(|g| g.or);
+            seg.slots[s] = Some(Group { ids, or });
+            seg.either |= a.either;
+        }
+        last_role = Some(s);
+    }
+    if segments.is_empty() {
+        segments.push(Segment {
+            slots: vec![None; n],
+            join: Join::And,
+            either: false,
+        });
+    }
+    // Fill empty slots: neighbouring segment, the only object that fits, an earlier mention.
+    let mut complete = true;
+    for si in 0..segments.len() {
+        for s in 0..n {
+            if segments[si].slots[s].is_some() {
+                continue;
+            }
+            let from_prev = (0..si).rev().find_map(|j| segments[j].slots[s].clone());
+            let from_next = (si + 1..segments.len()).find_map(|j| segments[j].slots[s].clone());
+            let fill = from_prev.or(from_next).or_else(|| {
+                (p.slot_objects[s].len() == 1).then(|| Group {
+                    ids: p.slot_objects[s].iter().copied().collect(),
+                    or: false,
+                })
+            });
+            let fill = match fill {
+                Some(g) => Some(g),
+                None if used > 0 => {
+                    ellipsis += 1;
+                    antecedent(all, fi, 0, &p.slot_objects[s])
+                }
+                None => None,
+            };
+            match fill {
+                Some(g) => segments[si].slots[s] = Some(g),
+                None => {
+                    complete = false;
+                    if used > 0 {
+                        resolved.missing = Some(p.slot_objects[s].iter().copied().collect());
+                    }
+                }
+            }
+        }
+    }
+    // A mention after a preposition in the last of several slots ("not on the bar").
+    let located_last = frame
+        .args
+        .iter()
+        .zip(&roles)
+        .filter(|(a, r)| a.located && n >= 2 && **r == Some(n - 1))
+        .count();
+    let trailing_hits = pat.map_or(0, |pi| {
+        p.trailing[pi]
+            .iter()
+            .filter(|w| frame.words.contains(w))
+            .count()
+    });
+    let has_slots = n > 0;
+    if !complete {
+        resolved.empty = used == 0 && frame.args.iter().all(|a| !a.pronoun);
+        let score = (false, used, trailing_hits, 0, -ellipsis);
+        return Some(Attempt { score, resolved });
+    }
+    // Instantiate.
+    let mut units: Vec<(Join, bool, F)> = Vec::new();
+    let mut negated: Vec<F> = Vec::new();
+    for seg in &segments {
+        let groups: Vec<Group> = seg.slots.iter().map(|g| g.clone().unwrap()).collect();
+        for g in &groups {
+            resolved.used_objects.extend(g.ids.iter().copied());
+        }
+        if frame.neg {
+            for combo in combinations(&groups) {
+                if let Some(f) = instantiate(sc, &p.template, &combo) {
+                    negated.push(F::not(f));
+                }
+            }
+        } else if let Some(f) = expand(sc, &p.template, &groups, 0, &mut Vec::new()) {
+            units.push((seg.join, seg.either, f));
+        }
+    }
+    let formula = if frame.neg {
+        F::and(negated)
+    } else {
+        crate::formula::combine(units)
+    };
+    if formula.is_empty() {
+        return None;
+    }
+    resolved.formula = Some(formula);
+    let fixed = if has_slots { 0 } else { 1 };
+    Some(Attempt {
+        score: (true, used + fixed, trailing_hits, located_last, -ellipsis),
+        resolved,
+    })
+}
+
+/// The latest mention group before argument `k` of frame `fi` (this frame's earlier arguments
+/// first, then earlier frames) whose objects fit `fits`.
+fn antecedent(all: &[Frame], fi: usize, k: usize, fits: &BTreeSet<ObjectId>) -> Option<Group> {
+    let mut args: Vec<&Arg> = all[..fi].iter().flat_map(|f| f.args.iter()).collect();
+    args.extend(all[fi].args[..k].iter());
+    let mut group: Vec<ObjectId> = Vec::new();
+    let mut or = false;
+    for a in args.iter().rev() {
+        if a.pronoun {
+            continue;
+        }
+        let ids: Vec<ObjectId> = a.ids.iter().copied().filter(|o| fits.contains(o)).collect();
+        if ids.len() == 1 {
+            group.insert(0, ids[0]);
+            or |= a.conns.is_or();
+            if !(a.conns.any() && a.conns.is_list()) {
+                break;
+            }
+        } else if !group.is_empty() {
+            break;
+        }
+    }
+    (!group.is_empty()).then_some(Group { ids: group, or })
+}
+
+fn combinations(groups: &[Group]) -> Vec<Vec<ObjectId>> {
+    let mut out: Vec<Vec<ObjectId>> = vec![vec![]];
+    for g in groups {
+        out = out
+            .into_iter()
+            .flat_map(|c| {
+                g.ids.iter().map(move |&o| {
+                    let mut c = c.clone();
+                    c.push(o);
+                    c
+                })
+            })
+            .collect();
+    }
+    out
+}
+
+/// The template with each slot ranging over its group (slot 0 outermost).
+fn expand(
+    sc: &Scenario,
+    t: &Template,
+    groups: &[Group],
+    s: usize,
+    fixed: &mut Vec<ObjectId>,
+) -> Option<F> {
+    if s == groups.len() {
+        return instantiate(sc, t, fixed);
+    }
+    let mut parts = Vec::new();
+    for &o in &groups[s].ids {
+        fixed.push(o);
+        if let Some(f) = expand(sc, t, groups, s + 1, fixed) {
+            parts.push(f);
+        }
+        fixed.pop();
+    }
+    match parts.len() {
+        0 => None,
+        1 => parts.pop(),
+        _ if groups[s].or => Some(F::or(parts)),
+        _ => Some(F::and(parts)),
+    }
+}
+
+fn instantiate(sc: &Scenario, t: &Template, objs: &[ObjectId]) -> Option<F> {
+    Some(match t {
+        Template::Atom(p, args) => {
+            let ids: Vec<ObjectId> = args
+                .iter()
+                .map(|a| match a {
+                    TArg::Slot(i) => objs[*i],
+                    TArg::Object(o) => *o,
+                })
+                .collect();
+            F::Lit(sc.atom_id(*p, &ids)?)
+        }
+        Template::Not(x) => F::not(instantiate(sc, x, objs)?),
+        Template::And(v) => F::and(
+            v.iter()
+                .map(|x| instantiate(sc, x, objs))
+                .collect::<Option<Vec<_>>>()?,
+        ),
+        Template::Or(v) => F::or(
+            v.iter()
+                .map(|x| instantiate(sc, x, objs))
+                .collect::<Option<Vec<_>>>()?,
+        ),
+    })
+}

@@ -1,0 +1,199 @@
+//! Mention detection: the instruction's tokens become a sequence of [`Item`]s — object
+//! mentions, phrase cues, connectives, negations, conditions, pronouns — by longest match over
+//! the scenario lexicon and the scenario-independent vocabulary. Bare numbers after a numbered
+//! mention ("tables 1 and 3") are resolved against the same head word. Words that match
+//! nothing are kept as unknown, with whether they sit where an object name would ("a pizza").
+
+use crate::lexicon::{Lexicon, Sense};
+use crate::vocab::{function_at, Function};
+use crate::words::{cardinal_value, key, Token};
+use obtea_scenario::ObjectId;
+use std::ops::Range;
+
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum It {
+    Mention {
+        ids: Vec<ObjectId>,
+        numbered: Option<String>,
+        located: bool,
+    },
+    /// `(phrase, pattern, pattern starts with a slot)` for every phrase with these cue words.
+    Cue(Vec<(usize, usize, bool)>),
+    Func(Function),
+    /// A sentence end.
+    Stop,
+    Comma,
+    /// A word the lexicon does not know; `object`: in a noun position ("bring me a pizza").
+    Unknown {
+        object: bool,
+        action: bool,
+    },
+    Ignored,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Item {
+    pub it: It,
+    pub span: Range<usize>,
+    pub text: String,
+}
+
+/// The items of `tokens`.
+pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
+    let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
+    let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
+    let mut items: Vec<Item> = Vec::new();
+    let mut i = 0;
+    while i < tokens.len() {
+        let t = &tokens[i];
+        if t.text == "." || t.text == "," {
+            items.push(Item {
+                it: if t.text == "." { It::Stop } else { It::Comma },
+                span: t.span.clone(),
+                text: t.text.clone(),
+            });
+            i += 1;
+            continue;
+        }
+        let forms = lex.longest(&keys[i..]);
+        let lex_len = forms.first().map_or(0, |f| f.keys.len());
+        let func = function_at(&raws[i..]);
+        let func_len = func.map_or(0, |(_, n)| n);
+        let (it, n) = if lex_len > 0 && lex_len >= func_len {
+            let objects: Vec<ObjectId> = forms
+                .iter()
+                .filter_map(|f| match &f.sense {
+                    Sense::Objects { ids, .. } => Some(ids.clone()),
+                    _ => None,
+                })
+                .flatten()
+                .collect();
+            let cue = forms.iter().find_map(|f| match &f.sense {
+                Sense::Cue(v) => Some(v.clone()),
+                _ => None,
+            });
+            let numbered = forms.iter().find_map(|f| match &f.sense {
+                Sense::Objects { numbered, .. } => numbered.clone(),
+                _ => None,
+            });
+            // A word that is both (e.g. "clean" the verb and an object "clean"): the cue wins
+            // unless an object-only reading is longer, which `longest` already decided.
+            match cue {
+                Some(c) => (It::Cue(c), lex_len),
+                None => (
+                    It::Mention {
+                        ids: objects,
+                        numbered,
+                        located: false,
+                    },
+                    lex_len,
+                ),
+            }
+        } else if let Some((f, n)) = func {
+            (It::Func(f), n)
+        } else if lex.ignore.contains(&keys[i]) {
+            (It::Ignored, 1)
+        } else if let Some(n) = cardinal_value(&t.text) {
+            // "tables 1 and 3": a bare number takes the head word of the last numbered mention.
+            let head = items.iter().rev().find_map(|x| match &x.it {
+                It::Mention {
+                    numbered: Some(h), ..
+                } => Some(h.clone()),
+                _ => None,
+            });
+            match head.and_then(|h| lex.numbered.get(&(h.clone(), n)).map(|&o| (o, h))) {
+                Some((o, h)) => (
+                    It::Mention {
+                        ids: vec![o],
+                        numbered: Some(h),
+                        located: false,
+                    },
+                    1,
+                ),
+                None => (
+                    It::Unknown {
+                        object: false,
+                        action: false,
+                    },
+                    1,
+                ),
+            }
+        } else {
+            (
+                It::Unknown {
+                    object: false,
+                    action: false,
+                },
+                1,
+            )
+        };
+        let span = tokens[i].span.start..tokens[i + n - 1].span.end;
+        let text = raws[i..i + n].join(" ");
+        items.push(Item { it, span, text });
+        i += n;
+    }
+    mark_located(&mut items);
+    mark_measures(&mut items);
+    classify_unknowns(&mut items);
+    items
+}
+
+/// A mention right after a preposition (determiners and unknown modifiers between) names a
+/// place or container.
+fn mark_located(items: &mut [Item]) {
+    let mut after_prep = false;
+    for x in items.iter_mut() {
+        match &mut x.it {
+            It::Func(Function::Prep) => after_prep = true,
+            It::Func(Function::Det) | It::Unknown { .. } | It::Ignored => {}
+            It::Mention { located, .. } => {
+                *located = after_prep;
+                after_prep = false;
+            }
+            _ => after_prep = false,
+        }
+    }
+}
+
+/// "a cup of coffee", "a glass of water": a mention followed by `of` and another mention is a
+/// measure of the second; it is dropped. Unknown measure words ("a bag of") are fillers.
+fn mark_measures(items: &mut [Item]) {
+    for k in 0..items.len().saturating_sub(2) {
+        let of = items[k + 1].text == "of";
+        let next_is_mention = items[k + 2..]
+            .iter()
+            .find(|x| !matches!(x.it, It::Func(Function::Det)))
+            .is_some_and(|x| matches!(x.it, It::Mention { .. }));
+        if of && next_is_mention && matches!(items[k].it, It::Mention { .. } | It::Unknown { .. }) {
+            items[k].it = It::Ignored;
+        }
+    }
+}
+
+/// Unknown words in a noun position (the head after a determiner, or right after a cue) may
+/// name something the scenario lacks; unknown words before a determiner or pronoun may be an
+/// action the lexicon lacks.
+fn classify_unknowns(items: &mut [Item]) {
+    let n = items.len();
+    for k in 0..n {
+        if !matches!(items[k].it, It::Unknown { .. }) {
+            continue;
+        }
+        let mut j = k;
+        while j > 0 && matches!(items[j - 1].it, It::Unknown { .. }) {
+            j -= 1;
+        }
+        let opener = j > 0 && matches!(items[j - 1].it, It::Func(Function::Det) | It::Cue(_));
+        let next = items.get(k + 1).map(|x| &x.it);
+        let head = !matches!(
+            next,
+            Some(It::Unknown { .. } | It::Mention { .. } | It::Cue(_))
+        );
+        let action = matches!(next, Some(It::Func(Function::Det | Function::Pronoun)))
+            && !(j > 0 && matches!(items[j - 1].it, It::Func(Function::Det)));
+        items[k].it = It::Unknown {
+            object: opener && head,
+            action,
+        };
+    }
+}

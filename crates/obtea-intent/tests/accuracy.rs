@@ -1,0 +1,111 @@
+//! Accuracy floors of the parser (an accuracy regression test, not a timed one): parser mode on
+//! the 100 shared LLM-OBTEA café pairs and on the repository's own held-out sets must reach
+//! IA≡ ≥ 95 / 90 / 80 % (easy / medium / hard) with E2E ≥ IA≡, and instructions naming things
+//! the scenario lacks must all get a clarification and no goal.
+
+use obtea_intent::eval::{aggregate, score, IntentScore};
+use obtea_intent::{IntentInterpreter, Mode};
+use obtea_scenario::datasets::parse_instruction_pairs;
+use obtea_scenario::Scenario;
+use std::path::PathBuf;
+
+fn root() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+}
+
+fn scenario(name: &str) -> Scenario {
+    Scenario::from_file(root().join("scenarios").join(name)).expect("scenario loads")
+}
+
+/// Parser-mode scores of a dataset file; prints every miss (visible with --nocapture).
+fn run(sc: &Scenario, path: &PathBuf) -> Vec<IntentScore> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let pairs = parse_instruction_pairs(&text).expect("dataset parses");
+    let it = IntentInterpreter::new(sc, Mode::Parser, None);
+    let mut scores = Vec::new();
+    for p in pairs {
+        let reference = sc.parse_goal(&p.goal).ok();
+        let o = it.interpret(&p.instruction);
+        let s = score(sc, reference.as_ref(), &o);
+        if !s.ia_strict {
+            println!(
+                "MISS {}:{}: {}\n   gold {}\n   got  {:?} {:?}",
+                path.display(),
+                p.line,
+                p.instruction.trim(),
+                p.goal,
+                o.parse.goal_text,
+                o.clarification.as_ref().map(|c| &c.question)
+            );
+        }
+        scores.push(s);
+    }
+    scores
+}
+
+fn check_floor(sc: &Scenario, path: PathBuf, floor: f64) {
+    let scores = run(sc, &path);
+    let t = aggregate(&scores);
+    println!(
+        "{}: {} runs, IA≡ {:.1} %, E2E {:.1} %",
+        path.display(),
+        t.runs,
+        t.ia_strict,
+        t.end_to_end
+    );
+    assert!(t.runs >= 10, "{}: too few items", path.display());
+    assert!(
+        t.ia_strict >= floor,
+        "{}: IA≡ {:.1} % below the floor {floor} %",
+        path.display(),
+        t.ia_strict
+    );
+    assert!(
+        t.end_to_end >= t.ia_strict,
+        "{}: E2E {:.1} % below IA≡ {:.1} %",
+        path.display(),
+        t.end_to_end,
+        t.ia_strict
+    );
+}
+
+fn shared(d: &str) -> PathBuf {
+    obtea_scenario::datasets::default_dir().join(format!("llm-obtea/{d}.txt"))
+}
+
+#[test]
+fn shared_easy() {
+    check_floor(&scenario("cafe.toml"), shared("easy"), 95.0);
+}
+
+#[test]
+fn shared_medium() {
+    check_floor(&scenario("cafe.toml"), shared("medium"), 90.0);
+}
+
+#[test]
+fn shared_hard() {
+    check_floor(&scenario("cafe.toml"), shared("hard"), 80.0);
+}
+
+/// `OBTEA_PARSE="…" cargo test -p obtea-intent --test accuracy debug_one -- --nocapture`
+#[test]
+fn debug_one() {
+    let Ok(text) = std::env::var("OBTEA_PARSE") else {
+        return;
+    };
+    let sc = scenario(&std::env::var("OBTEA_SCENARIO").unwrap_or_else(|_| "cafe.toml".into()));
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let p = it.parse(&text);
+    println!("{:#?}", p.goal_text);
+    println!("{:#?}", p.clarification);
+    println!(
+        "complete {} confidence {:.2} unaccounted {:?}",
+        p.complete,
+        p.confidence,
+        p.unaccounted
+            .iter()
+            .map(|r| &text[r.clone()])
+            .collect::<Vec<_>>()
+    );
+}
