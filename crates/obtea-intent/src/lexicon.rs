@@ -24,6 +24,10 @@ impl std::fmt::Display for LexiconIssue {
     }
 }
 
+const MOTION_PREPOSITIONS: &[&str] = &[
+    "to", "over", "toward", "towards", "into", "onto", "at", "by", "near", "next",
+];
+
 /// How slots are written while `means` goes through the formula parser.
 const SLOT_PREFIX: &str = "ZzSlot";
 
@@ -289,6 +293,26 @@ impl Lexicon {
                     }
                 }
                 Err(mut e) => issues.append(&mut e),
+            }
+        }
+        // "head to {x}" also matches "head over to the …": a cue's trailing motion preposition
+        // may be separated from the verb.
+        let shortened: Vec<(Vec<String>, Vec<(usize, usize, bool)>)> = cues
+            .iter()
+            .filter(|(k, _)| {
+                k.len() > 1
+                    && k[1..]
+                        .iter()
+                        .all(|w| MOTION_PREPOSITIONS.contains(&w.as_str()))
+            })
+            .map(|(k, v)| (k[..1].to_vec(), v.clone()))
+            .collect();
+        for (k, v) in shortened {
+            let e = cues.entry(k).or_default();
+            for x in v {
+                if !e.contains(&x) {
+                    e.push(x);
+                }
             }
         }
         for (keys, v) in cues {

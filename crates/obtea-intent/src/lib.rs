@@ -27,4 +27,4 @@ pub mod words;
 
 pub use hybrid::{candidate_atoms, IntentInterpreter, Mode, Outcome, Source};
 pub use lexicon::{check_lexicon, Lexicon, LexiconIssue};
-pub use parser::{parse, Clarification, ClarifyReason, Parse};
+pub use parser::{explain, parse, Clarification, ClarifyReason, Parse};

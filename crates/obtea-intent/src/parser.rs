@@ -282,3 +282,19 @@ pub(crate) fn closest_objects(sc: &Scenario, lex: &Lexicon, word: &str, k: usize
     scored.dedup_by(|a, b| a.1 == b.1);
     scored.into_iter().take(k).map(|(_, n)| n).collect()
 }
+
+/// The scanned items and frames of `text`, for debugging the parser.
+#[doc(hidden)]
+pub fn explain(sc: &Scenario, lex: &Lexicon, text: &str) -> String {
+    let _ = sc;
+    let items = scan(lex, &tokenize(text));
+    let fr = frames(lex, &items);
+    let mut s = String::new();
+    for x in &items {
+        s.push_str(&format!("{:?} {:?}\n", x.text, x.it));
+    }
+    for f in &fr {
+        s.push_str(&format!("{f:?}\n"));
+    }
+    s
+}

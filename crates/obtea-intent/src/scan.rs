@@ -132,10 +132,29 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
         items.push(Item { it, span, text });
         i += n;
     }
+    demote_bare_prepositions(&mut items);
     mark_located(&mut items);
     mark_measures(&mut items);
     classify_unknowns(&mut items);
     items
+}
+
+/// A cue that is only a preposition ("{x} on {y}") needs a mention after it; otherwise the
+/// word is the particle of another phrase ("keep the toaster on").
+fn demote_bare_prepositions(items: &mut [Item]) {
+    for k in 0..items.len() {
+        if !matches!(items[k].it, It::Cue(_))
+            || function_at(&[items[k].text.as_str()]) != Some((Function::Prep, 1))
+        {
+            continue;
+        }
+        let next = items[k + 1..]
+            .iter()
+            .find(|x| !matches!(x.it, It::Func(Function::Det)));
+        if !next.is_some_and(|x| matches!(x.it, It::Mention { .. })) {
+            items[k].it = It::Func(Function::Prep);
+        }
+    }
 }
 
 /// A mention right after a preposition (determiners and unknown modifiers between) names a

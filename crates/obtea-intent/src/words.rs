@@ -154,6 +154,21 @@ fn push_word(out: &mut Vec<Token>, raw: &str, start: usize) {
 /// `-e` removed, so inflected forms meet their base. Applied to lexicon forms and to the
 /// instruction alike, so it only has to be consistent, not linguistically exact.
 pub fn key(word: &str) -> String {
+    let k = stem(word);
+    // A key never turns a word into a function word ("note" must not meet "not").
+    if k != word && PROTECTED.contains(&k.as_str()) {
+        word.to_string()
+    } else {
+        k
+    }
+}
+
+const PROTECTED: &[&str] = &[
+    "not", "no", "on", "in", "at", "to", "or", "and", "it", "is", "the", "a", "an", "of", "off",
+    "up", "be", "do", "us",
+];
+
+fn stem(word: &str) -> String {
     let mut w = word.to_string();
     let n = w.chars().count();
     if n > 3 && w.is_ascii() {

@@ -96,6 +96,7 @@ fn debug_one() {
     };
     let sc = scenario(&std::env::var("OBTEA_SCENARIO").unwrap_or_else(|_| "cafe.toml".into()));
     let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    println!("{}", obtea_intent::explain(&sc, &it.lexicon, &text));
     let p = it.parse(&text);
     println!("{:#?}", p.goal_text);
     println!("{:#?}", p.clarification);
@@ -108,4 +109,52 @@ fn debug_one() {
             .map(|r| &text[r.clone()])
             .collect::<Vec<_>>()
     );
+}
+
+fn own(name: &str) -> PathBuf {
+    root().join("datasets").join(name)
+}
+
+#[test]
+fn own_virtualhome_set() {
+    check_floor(
+        &scenario("virtualhome.toml"),
+        own("virtualhome-instructions.txt"),
+        80.0,
+    );
+}
+
+#[test]
+fn own_cafe_heldout_set() {
+    check_floor(&scenario("cafe.toml"), own("cafe-heldout.txt"), 80.0);
+}
+
+#[test]
+fn things_the_scenario_lacks_get_a_question_not_a_goal() {
+    let text = std::fs::read_to_string(own("not-in-scenario.txt")).unwrap();
+    let mut n = 0;
+    for line in text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+    {
+        let (file, instruction) = line.split_once('\t').expect("scenario<TAB>instruction");
+        let sc = scenario(file);
+        for mode in [Mode::Parser, Mode::Hybrid] {
+            let o = IntentInterpreter::new(&sc, mode, None).interpret(instruction);
+            assert!(
+                o.goal.is_none(),
+                "{file}: `{instruction}` planned {:?}",
+                o.goal.map(|g| g.formula.to_string())
+            );
+            let c = o
+                .clarification
+                .unwrap_or_else(|| panic!("{file}: `{instruction}`: no clarification"));
+            assert!(
+                !c.options.is_empty(),
+                "{file}: `{instruction}`: a clarification without options"
+            );
+        }
+        n += 1;
+    }
+    assert!(n >= 10);
 }
