@@ -61,6 +61,8 @@ pub(crate) struct Phrase {
     pub particles: Vec<Vec<String>>,
     /// Per `say` pattern: whether a slot follows its cue words (so mentions after the cue are its own).
     pub open_after: Vec<bool>,
+    /// Per `say` pattern: the slot written before the cue words ("{x} is on {y}": x), if any.
+    pub pre_slot: Vec<Option<usize>>,
 }
 
 /// What a matched word sequence means.
@@ -418,10 +420,12 @@ fn phrase(
     let mut trailing = Vec::new();
     let mut particles = Vec::new();
     let mut open_after = Vec::new();
+    let mut pre_slot = Vec::new();
     let mut issues = Vec::new();
     for s in say {
         let mut runs: Vec<Vec<String>> = vec![Vec::new()];
         let mut slot_first = None;
+        let mut first_slot: Option<usize> = None;
         let mut rest = s.text.as_str();
         let mut bad = false;
         loop {
@@ -451,6 +455,9 @@ fn phrase(
                 ));
                 bad = true;
             }
+            if slot_first.is_none() {
+                first_slot = slots.iter().position(|x| x == name);
+            }
             slot_first.get_or_insert(true);
             runs.push(Vec::new());
             rest = &rest[p + q + 1..];
@@ -476,6 +483,7 @@ fn phrase(
         let first_at = s.text.find(|c: char| c.is_alphanumeric()).unwrap_or(0);
         open_after.push(s.text[first_at..].contains('{'));
         particles.push(particle);
+        pre_slot.push(if slot_first == Some(true) { first_slot } else { None });
         cues.push((first, slot_first == Some(true)));
         trailing.push(runs.into_iter().flatten().collect());
     }
@@ -490,6 +498,7 @@ fn phrase(
             trailing,
             particles,
             open_after,
+            pre_slot,
         },
         cues,
     ))
