@@ -20,6 +20,9 @@ pub enum Code {
     LlmUnavailable = 7,
     /// The LLM gave no valid goal within the feedback rounds.
     NoValidGoal = 8,
+    /// The instruction names something the scenario lacks or stays ambiguous: a question was
+    /// printed instead of a goal.
+    NeedsClarification = 9,
 }
 
 /// An error the binary reports: message (possibly several lines) and exit code.

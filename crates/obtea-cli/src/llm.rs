@@ -7,7 +7,7 @@ use crate::progress::Progress;
 use crate::CliResult;
 use clap::{Args, ValueEnum};
 use obtea_llm::eval::{aggregate, score, RunScore, Table};
-use obtea_llm::{parse_examples, Client, Interpretation, Interpreter, LlmConfig, LlmError};
+use obtea_llm::{parse_examples, Client, Interpreter, LlmConfig, LlmError};
 use obtea_scenario::datasets::parse_instruction_pairs;
 use obtea_scenario::{Example, Goal, Scenario};
 use serde_json::json;
@@ -70,6 +70,17 @@ pub struct LlmGoalArgs {
     /// Write the conversation (every answer, check and feedback) as JSON to FILE.
     #[arg(long, value_name = "FILE")]
     pub transcript: Option<PathBuf>,
+    /// Who turns the instruction into a goal: the offline parser, the LLM (candidate-constrained),
+    /// or hybrid (the parser when it accounts for the whole instruction, else the LLM; the parser
+    /// with a warning when no server answers).
+    #[arg(long, value_enum, default_value_t = crate::intent::Interpreter::Hybrid)]
+    pub interpreter: crate::intent::Interpreter,
+}
+
+impl LlmGoalArgs {
+    pub(crate) fn llm_conn(&self) -> ConnArgs {
+        self.conn.clone()
+    }
 }
 
 #[derive(Args)]
@@ -111,6 +122,10 @@ pub struct EvalLlmArgs {
     pub examples: Option<PathBuf>,
     #[arg(long)]
     pub grammar: bool,
+    /// Evaluate an interpreter mode (parser, llm, hybrid; see `interpret --interpreter`) instead
+    /// of the plain LLM loop: GA, IA, IA≡, E2E, clarification rate and latency per file.
+    #[arg(long, value_enum)]
+    pub interpreter: Option<crate::intent::Interpreter>,
     /// Write one JSON line per run (scores and full transcript) to FILE.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -120,7 +135,7 @@ pub struct EvalLlmArgs {
     pub format: LlmFormat,
 }
 
-fn client(conn: &ConnArgs, grammar_chars: Option<usize>, seed: Option<u64>) -> CliResult<Client> {
+pub(crate) fn client(conn: &ConnArgs, grammar_chars: Option<usize>, seed: Option<u64>) -> CliResult<Client> {
     let mut cfg = LlmConfig::from_env();
     if let Some(u) = &conn.llm_url {
         cfg.base_url = u.clone();
@@ -162,7 +177,7 @@ pub fn llm_error(e: LlmError) -> CliError {
     CliError::new(code, format!("{e}{hint}"))
 }
 
-fn read_examples(sc: &Scenario, file: &Option<PathBuf>) -> CliResult<Vec<Example>> {
+pub(crate) fn read_examples(sc: &Scenario, file: &Option<PathBuf>) -> CliResult<Vec<Example>> {
     match file {
         None => Ok(sc.examples.clone()),
         Some(p) => {
@@ -178,7 +193,7 @@ fn read_examples(sc: &Scenario, file: &Option<PathBuf>) -> CliResult<Vec<Example
     }
 }
 
-fn write_json(path: &Path, v: &impl serde::Serialize) -> CliResult {
+pub(crate) fn write_json(path: &Path, v: &impl serde::Serialize) -> CliResult {
     let text = serde_json::to_string_pretty(v)
         .map_err(|e| CliError::new(Code::Internal, e.to_string()))?;
     std::fs::write(path, text + "\n").map_err(|e| {
@@ -189,108 +204,15 @@ fn write_json(path: &Path, v: &impl serde::Serialize) -> CliResult {
     })
 }
 
-/// Runs the loop for one instruction; writes the transcript if asked.
-fn run_one(
-    sc: &Scenario,
-    instruction: &str,
-    a: &LlmGoalArgs,
-) -> CliResult<(Interpretation, Client)> {
-    let examples = read_examples(sc, &a.examples)?;
-    let grammar = a
-        .grammar
-        .then(|| obtea_llm::gbnf(sc, obtea_llm::Syntax::for_scenario(sc), Default::default()));
-    let client = client(&a.conn, grammar.as_ref().map(|g| g.max_chars), None)?;
-    let out = {
-        let mut it = Interpreter::new(sc, &client);
-        it.examples = examples;
-        it.shots = a.shots;
-        it.max_feedback = a.max_feedback;
-        it.grammar = grammar;
-        it.interpret(instruction)
-    };
-    if let Some(p) = &a.transcript {
-        write_json(p, &out.transcript)?;
-    }
-    Ok((out, client))
-}
-
-/// The goal for `plan --instruction`: interpreted and checked, or exit 7/8.
+/// The goal for `plan --instruction`: interpreted (see `--interpreter`) and checked, or exit
+/// 7/8/9.
 pub fn goal_from_instruction(sc: &Scenario, instruction: &str, a: &LlmGoalArgs) -> CliResult<Goal> {
-    let (out, _) = run_one(sc, instruction, a)?;
-    let acc = out.result.map_err(llm_error)?;
-    eprintln!(
-        "instruction interpreted as `{}` ({} feedback round(s))",
-        acc.goal.formula, acc.rounds
-    );
-    Ok(acc.goal)
-}
-
-fn dnf_text(sc: &Scenario, g: &Goal) -> Vec<Vec<String>> {
-    g.dnf
-        .terms
-        .iter()
-        .map(|t| t.iter().map(|&l| sc.literal_name(l)).collect())
-        .collect()
+    crate::intent::goal(sc, instruction, a)
 }
 
 pub fn run_interpret(a: InterpretArgs) -> CliResult {
     let sc = crate::plan::load(&a.scenario)?;
-    let (out, client) = run_one(&sc, &a.instruction, &a.llm)?;
-    let backend = obtea_llm::ChatBackend::describe(&client);
-    let acc = match out.result {
-        Ok(acc) => acc,
-        Err(e) => {
-            if a.format == LlmFormat::Json {
-                let v = json!({"instruction": a.instruction, "backend": backend, "error": e.to_string(),
-                    "rounds": out.transcript.rounds.len().saturating_sub(1), "answers": out.transcript.rounds.iter().map(|r| &r.raw_answer).collect::<Vec<_>>()});
-                println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
-            }
-            return Err(llm_error(e));
-        }
-    };
-    match a.format {
-        LlmFormat::Json => {
-            let v = json!({
-                "instruction": a.instruction, "backend": backend, "answer": acc.answer,
-                "goal": acc.goal.formula.to_string(), "dnf": dnf_text(&sc, &acc.goal), "rounds": acc.rounds,
-                "grammar": a.llm.grammar, "shots": a.llm.shots,
-            });
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&v)
-                    .map_err(|e| CliError::new(Code::Internal, e.to_string()))?
-            );
-        }
-        LlmFormat::Text => {
-            println!("Instruction: {}", a.instruction);
-            println!("Model: {backend}");
-            println!("Answer: {}", acc.answer);
-            println!("Goal: {}", acc.goal.formula);
-            println!(
-                "DNF: {}",
-                acc.goal
-                    .dnf
-                    .terms
-                    .iter()
-                    .map(|t| {
-                        let lits: Vec<String> = t.iter().map(|&l| sc.literal_name(l)).collect();
-                        if acc.goal.dnf.terms.len() > 1 && lits.len() > 1 {
-                            format!("({})", lits.join(" & "))
-                        } else {
-                            lits.join(" & ")
-                        }
-                    })
-                    .collect::<Vec<_>>()
-                    .join(" | ")
-            );
-            println!(
-                "Rounds: {} feedback round(s), {} answer(s)",
-                acc.rounds,
-                acc.rounds + 1
-            );
-        }
-    }
-    Ok(())
+    crate::intent::run_interpret(&sc, &a.instruction, &a.llm, a.format == LlmFormat::Json)
 }
 
 struct Row {
@@ -303,6 +225,9 @@ struct Row {
 
 pub fn run_eval_llm(a: EvalLlmArgs) -> CliResult {
     let sc = crate::plan::load(&a.scenario)?;
+    if let Some(mode) = a.interpreter {
+        return crate::intent::run_eval(&sc, &a, mode);
+    }
     if a.repeats == 0 {
         return Err(CliError::new(Code::Usage, "--repeats must be at least 1"));
     }

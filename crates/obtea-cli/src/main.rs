@@ -4,6 +4,7 @@ mod bench;
 mod btpg;
 mod exit;
 mod export;
+mod intent;
 mod llm;
 mod plan;
 mod progress;
@@ -20,7 +21,7 @@ use std::process::ExitCode;
     long_about = "Plans behavior trees that reach a goal at minimal cost and stay reactive, by OBTEA \
 (Chen, Cai et al., IJCAI 2024).\n\nExit codes: 0 ok, 1 internal error, 2 bad command line, 3 invalid input \
 (scenario, goal, file), 4 goal unreachable, 5 limit reached, 6 simulation failed, 7 LLM server unreachable or failing, 8 no valid goal \
-from the LLM within the feedback rounds."
+from the LLM within the feedback rounds, 9 the instruction needs clarification."
 )]
 struct Cli {
     #[command(subcommand)]

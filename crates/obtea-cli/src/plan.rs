@@ -264,6 +264,7 @@ pub fn run_plan(a: PlanArgs) -> CliResult {
 
 pub fn run_check(a: CheckArgs) -> CliResult {
     let sc = load(&a.scenario)?;
+    crate::intent::check_lexicon(&sc)?;
     let per_schema: Vec<usize> = (0..sc.schemas.len())
         .map(|i| sc.actions.iter().filter(|x| x.schema == i).count())
         .collect();

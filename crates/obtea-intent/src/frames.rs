@@ -89,13 +89,11 @@ pub(crate) struct Frame {
     pub takes_after: bool,
 }
 
-/// Whether a mention with objects `ids` fits a slot of one of the cue's phrases.
+/// Whether a mention with objects `ids` fits the slot a cue's patterns write before the cue.
 fn fits(lex: &Lexicon, senses: &[(usize, usize, bool)], ids: &[ObjectId]) -> bool {
-    senses.iter().any(|&(p, _, _)| {
-        lex.phrases[p]
-            .slot_objects
-            .iter()
-            .any(|s| ids.iter().any(|o| s.contains(o)))
+    senses.iter().any(|&(p, pat, _)| {
+        let ph = &lex.phrases[p];
+        ph.pre_slot[pat].is_some_and(|s| ids.iter().any(|o| ph.slot_objects[s].contains(o)))
     })
 }
 

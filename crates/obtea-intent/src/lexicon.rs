@@ -483,7 +483,11 @@ fn phrase(
         let first_at = s.text.find(|c: char| c.is_alphanumeric()).unwrap_or(0);
         open_after.push(s.text[first_at..].contains('{'));
         particles.push(particle);
-        pre_slot.push(if slot_first == Some(true) { first_slot } else { None });
+        pre_slot.push(if slot_first == Some(true) {
+            first_slot
+        } else {
+            None
+        });
         cues.push((first, slot_first == Some(true)));
         trailing.push(runs.into_iter().flatten().collect());
     }

@@ -1,0 +1,204 @@
+//! The interpreter modes on the command line (`--interpreter parser|llm|hybrid` of
+//! `interpret`, `plan --instruction` and `eval-llm`), clarification questions (exit code 9),
+//! and the lexicon check of `obtea check`. The work is done by crate obtea-intent.
+
+use crate::exit::{CliError, Code};
+use crate::llm::{client, llm_error, read_examples, write_json, EvalLlmArgs, LlmFormat, LlmGoalArgs};
+use crate::CliResult;
+use clap::ValueEnum;
+use obtea_intent::eval::{aggregate, score, IntentScore};
+use obtea_intent::{Clarification, IntentInterpreter, Mode, Outcome, Source};
+use obtea_llm::{ChatBackend, Client};
+use obtea_scenario::datasets::parse_instruction_pairs;
+use obtea_scenario::{Goal, Scenario};
+use serde_json::json;
+use std::io::Write;
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Interpreter {
+    Parser,
+    Llm,
+    Hybrid,
+}
+
+impl Interpreter {
+    fn mode(self) -> Mode {
+        match self {
+            Interpreter::Parser => Mode::Parser,
+            Interpreter::Llm => Mode::Llm,
+            Interpreter::Hybrid => Mode::Hybrid,
+        }
+    }
+}
+
+/// `obtea check`: the `[lexicon]` table must name known objects and slots (exit 3 otherwise).
+pub fn check_lexicon(sc: &Scenario) -> CliResult {
+    let issues = obtea_intent::check_lexicon(sc);
+    if issues.is_empty() {
+        return Ok(());
+    }
+    Err(CliError::new(Code::InvalidInput, issues.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n")))
+}
+
+/// A client when the mode may need one; in hybrid mode `None` (with a warning) when the server
+/// does not answer, so the parser decides.
+fn backend(conn: &crate::llm::ConnArgs, mode: Mode, grammar: bool, warn: bool) -> CliResult<Option<Client>> {
+    if mode == Mode::Parser {
+        return Ok(None);
+    }
+    let c = client(conn, grammar.then_some(2048), None)?;
+    match (c.model(), mode) {
+        (Ok(_), _) => Ok(Some(c)),
+        (Err(e), Mode::Hybrid) => {
+            if warn {
+                eprintln!("warning: no LLM server answers ({e}); the parser decides alone");
+            }
+            Ok(None)
+        }
+        (Err(e), _) => Err(llm_error(e)),
+    }
+}
+
+fn interpret_one(sc: &Scenario, instruction: &str, a: &LlmGoalArgs) -> CliResult<Outcome> {
+    let mode = a.interpreter.mode();
+    let examples = read_examples(sc, &a.examples)?;
+    // The parser first: hybrid only contacts the server when the parse is incomplete.
+    let probe = IntentInterpreter::new(sc, Mode::Parser, None);
+    let needs_llm = mode == Mode::Llm || (mode == Mode::Hybrid && !probe.parse(instruction).complete);
+    let client = if needs_llm { backend(&a.llm_conn(), mode, true, true)? } else { None };
+    let mut it = IntentInterpreter::new(sc, mode, client.as_ref().map(|c| c as &dyn ChatBackend));
+    it.examples = examples;
+    it.shots = a.shots;
+    it.max_feedback = a.max_feedback;
+    it.grammar = true;
+    let out = it.interpret(instruction);
+    if let (Some(p), Some(t)) = (&a.transcript, out.llm.as_ref()) {
+        write_json(p, &t.transcript)?;
+    }
+    if let Some(w) = &out.warning {
+        eprintln!("warning: {w}");
+    }
+    Ok(out)
+}
+
+fn clarification_error(c: &Clarification) -> CliError {
+    CliError::new(Code::NeedsClarification, format!("the instruction needs clarification: {} (options: {})", c.question, c.options.join(", ")))
+}
+
+fn outcome_error(o: Outcome) -> CliError {
+    match (o.clarification, o.llm_error) {
+        (Some(c), _) => clarification_error(&c),
+        (None, Some(e)) => llm_error(e),
+        (None, None) => CliError::new(Code::NoValidGoal, "no goal for this instruction"),
+    }
+}
+
+/// The goal for `plan --instruction`.
+pub fn goal(sc: &Scenario, instruction: &str, a: &LlmGoalArgs) -> CliResult<Goal> {
+    let o = interpret_one(sc, instruction, a)?;
+    match o.goal.clone() {
+        Some(g) if o.clarification.is_none() => {
+            eprintln!("instruction interpreted as `{}` (by the {})", g.formula, source_name(o.source));
+            Ok(g)
+        }
+        _ => Err(outcome_error(o)),
+    }
+}
+
+fn source_name(s: Source) -> &'static str {
+    match s {
+        Source::Parser => "parser",
+        Source::Llm => "LLM",
+        Source::ParserFallback => "parser (LLM unavailable)",
+    }
+}
+
+/// `obtea interpret`.
+pub fn run_interpret(sc: &Scenario, instruction: &str, a: &LlmGoalArgs, as_json: bool) -> CliResult {
+    let o = interpret_one(sc, instruction, a)?;
+    let unaccounted: Vec<&str> = o.parse.unaccounted.iter().filter_map(|r| instruction.get(r.clone())).collect();
+    if as_json {
+        let v = json!({
+            "instruction": instruction, "interpreter": a.interpreter.mode(), "source": o.source,
+            "goal": o.goal.as_ref().map(|g| g.formula.to_string()),
+            "dnf": o.goal.as_ref().map(|g| g.dnf.terms.iter().map(|t| t.iter().map(|&l| sc.literal_name(l)).collect::<Vec<_>>()).collect::<Vec<_>>()),
+            "clarification": o.clarification, "confidence": o.parse.confidence, "unaccounted": unaccounted,
+            "rounds": o.rounds(), "warning": o.warning, "error": o.llm_error.as_ref().map(ToString::to_string),
+        });
+        println!("{}", serde_json::to_string_pretty(&v).map_err(|e| CliError::new(Code::Internal, e.to_string()))?);
+    } else {
+        println!("Instruction: {instruction}");
+        println!("Interpreter: {:?}, answered by the {}", a.interpreter, source_name(o.source));
+        match (&o.goal, &o.clarification) {
+            (Some(g), None) => {
+                println!("Goal: {}", g.formula);
+                println!("DNF: {}", g.dnf.terms.iter().map(|t| t.iter().map(|&l| sc.literal_name(l)).collect::<Vec<_>>().join(" & ")).collect::<Vec<_>>().join(" | "));
+            }
+            (_, Some(c)) => {
+                println!("Clarification: {}", c.question);
+                println!("Options: {}", c.options.join(", "));
+            }
+            _ => {}
+        }
+        println!("Confidence: {:.2}{}", o.parse.confidence, if unaccounted.is_empty() { String::new() } else { format!("; not understood: {}", unaccounted.join(", ")) });
+    }
+    if o.goal.is_some() && o.clarification.is_none() {
+        Ok(())
+    } else {
+        Err(outcome_error(o))
+    }
+}
+
+/// `obtea eval-llm --interpreter MODE`: per file GA, IA, IA≡, E2E, clarification rate, latency.
+pub fn run_eval(sc: &Scenario, a: &EvalLlmArgs, interp: Interpreter) -> CliResult {
+    let mode = interp.mode();
+    let client = backend(&a.conn, mode, true, true)?;
+    let pool = read_examples(sc, &a.examples)?;
+    let mut out = match &a.out {
+        Some(p) => Some(std::io::BufWriter::new(std::fs::File::create(p).map_err(|e| CliError::new(Code::Internal, format!("cannot create {}: {e}", p.display())))?)),
+        None => None,
+    };
+    let mut rows = Vec::new();
+    for path in &a.dataset {
+        let text = std::fs::read_to_string(path).map_err(|e| CliError::new(Code::InvalidInput, format!("cannot read {}: {e}", path.display())))?;
+        let mut items = parse_instruction_pairs(&text).map_err(|e| CliError::new(Code::InvalidInput, format!("{}: {e}", path.display())))?;
+        if let Some(n) = a.limit {
+            items.truncate(n);
+        }
+        let mut it = IntentInterpreter::new(sc, mode, client.as_ref().map(|c| c as &dyn ChatBackend));
+        it.examples = pool.clone();
+        it.shots = a.shots.first().copied().unwrap_or(5);
+        it.max_feedback = a.max_feedback;
+        let mut scores: Vec<IntentScore> = Vec::new();
+        for item in &items {
+            let reference = sc.parse_goal(&item.goal).ok();
+            let o = it.interpret(&item.instruction);
+            if let Some(e) = o.llm_error.as_ref().filter(|e| e.is_transport()) {
+                return Err(CliError::new(Code::LlmUnavailable, format!("{}:{}: {e}", path.display(), item.line)));
+            }
+            let s = score(sc, reference.as_ref(), &o);
+            if let Some(w) = out.as_mut() {
+                let line = json!({"dataset": path.display().to_string(), "line": item.line, "instruction": item.instruction,
+                    "reference": item.goal, "score": s, "clarification": o.clarification});
+                writeln!(w, "{line}").and_then(|_| w.flush()).map_err(|e| CliError::new(Code::Internal, format!("cannot write: {e}")))?;
+            }
+            scores.push(s);
+        }
+        let name = path.file_stem().map_or_else(|| path.display().to_string(), |s| s.to_string_lossy().into_owned());
+        rows.push((name, aggregate(&scores)));
+    }
+    let backend = client.as_ref().map_or_else(|| "none".to_string(), |c| c.describe());
+    if a.format == LlmFormat::Json {
+        let v: Vec<_> = rows.iter().map(|(n, t)| json!({"file": n, "table": t})).collect();
+        println!("{}", serde_json::to_string_pretty(&json!({"scenario": sc.name, "interpreter": mode, "backend": backend, "rows": v})).unwrap_or_default());
+        return Ok(());
+    }
+    println!("Intent understanding on scenario `{}`: interpreter {:?}; LLM {backend}", sc.name, interp);
+    println!("| file | runs | GA | IA | IA≡ | E2E | clarified | by LLM | mean ms | max ms |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for (n, t) in &rows {
+        println!("| {n} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {:.2} | {:.1} |", t.runs, t.ga, t.ia_paper, t.ia_strict, t.end_to_end, t.clarification, t.by_llm, t.mean_ms, t.max_ms);
+    }
+    println!("GA: a checked goal came out. IA: the paper's test (reference literals ⊆ answer literals). IA≡: logically equivalent to the reference. E2E: the planned tree reaches the reference goal. clarified: a question instead of a goal. All in % of runs; latency per instruction.");
+    Ok(())
+}
