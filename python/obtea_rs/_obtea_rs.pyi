@@ -66,6 +66,14 @@ class NoValidGoal(ObteaError):
     transcript: list[dict[str, Any]]
     """Every round: answer, errors, feedback sent back."""
 
+class NeedsClarification(ObteaError):
+    """The instruction names something the scenario lacks, or stays ambiguous: no goal was made."""
+
+    question: str
+    options: list[str]
+    """The closest choices the scenario offers."""
+    reason: Literal["unknown_object", "missing_argument", "ambiguous", "no_goal"]
+
 class GoalError(ObteaError):
     """A goal cannot be planned for (raised itself for contradictory goals and DNF blow-ups)."""
 
@@ -500,15 +508,24 @@ class Interpretation:
     @property
     def messages(self) -> list[dict[str, str]]:
         """The whole conversation as `{"role", "content"}` dicts."""
+    @property
+    def source(self) -> Literal["parser", "llm", "parser_fallback"]:
+        """Who answered (parser_fallback: hybrid without a usable server)."""
+    @property
+    def confidence(self) -> float:
+        """Share of the instruction's content words the parser used (0-1)."""
+    @property
+    def warning(self) -> str | None: ...
 
 def interpret(
     scenario: Scenario,
     instruction: str,
     *,
+    interpreter: Literal["parser", "llm", "hybrid"] = "hybrid",
     url: str | None = None,
     model: str | None = None,
     max_feedback: int = 5,
-    grammar: bool = False,
+    grammar: bool = True,
     shots: int = 5,
     temperature: float = 0.0,
     seed: int | None = None,
@@ -517,7 +534,11 @@ def interpret(
     retries: int = 3,
     api_key: str | None = None,
 ) -> Interpretation:
-    """Instruction → checked goal through an OpenAI-compatible server, with reflective feedback.
+    """Instruction → checked goal: the offline parser, an OpenAI-compatible server with
+    reflective feedback and candidate-constrained decoding, or hybrid (default: the parser when
+    it accounts for the whole instruction, else the LLM; the parser alone when no server
+    answers). Raises NeedsClarification when the instruction names something the scenario
+    lacks or stays ambiguous.
 
     `url` / `model` default to $OBTEA_LLM_URL / $OBTEA_LLM_MODEL; the key to `api_key`, else
     $OBTEA_API_KEY or $OPENAI_API_KEY. Releases the GIL. Raises LlmError (server unusable),

@@ -44,6 +44,12 @@ pyo3::create_exception!(
 );
 pyo3::create_exception!(
     obtea_rs,
+    NeedsClarification,
+    ObteaError,
+    "The instruction names something the scenario lacks, or stays ambiguous: no goal was made. `.question` is what to ask the user, `.options` the closest choices the scenario offers, `.reason` one of 'unknown_object', 'missing_argument', 'ambiguous', 'no_goal'."
+);
+pyo3::create_exception!(
+    obtea_rs,
     NoValidGoal,
     ObteaError,
     "The model gave no goal the scenario's checker accepts within `max_feedback` feedback rounds. `.rounds`, `.last_answer`, `.last_error`; `.transcript` lists every round."
@@ -437,6 +443,28 @@ pub fn llm_error(py: Python<'_>, e: obtea_llm::LlmError, transcript: Bound<'_, P
     build().unwrap_or_else(|e| e)
 }
 
+/// A clarification question of obtea-intent as a `NeedsClarification` exception.
+pub fn clarification(py: Python<'_>, c: &obtea_intent::Clarification) -> PyErr {
+    let reason = match c.reason {
+        obtea_intent::ClarifyReason::UnknownObject => "unknown_object",
+        obtea_intent::ClarifyReason::MissingArgument => "missing_argument",
+        obtea_intent::ClarifyReason::Ambiguous => "ambiguous",
+        obtea_intent::ClarifyReason::NoGoal => "no_goal",
+    };
+    let build = || -> PyResult<PyErr> {
+        Ok(with_attrs(
+            py,
+            NeedsClarification::new_err(format!("{} (options: {})", c.question, c.options.join(", "))),
+            &[
+                ("question", c.question.clone().into_pyobject(py)?.into_any()),
+                ("options", c.options.clone().into_pyobject(py)?.into_any()),
+                ("reason", reason.into_pyobject(py)?.into_any()),
+            ],
+        ))
+    };
+    build().unwrap_or_else(|e| e)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("ObteaError", py.get_type::<ObteaError>())?;
@@ -445,6 +473,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("TreeImportError", py.get_type::<TreeImportError>())?;
     m.add("LlmError", py.get_type::<LlmError>())?;
     m.add("NoValidGoal", py.get_type::<NoValidGoal>())?;
+    m.add("NeedsClarification", py.get_type::<NeedsClarification>())?;
     m.add("GoalError", py.get_type::<GoalError>())?;
     m.add("GoalSyntaxError", py.get_type::<GoalSyntaxError>())?;
     m.add("GoalSemanticError", py.get_type::<GoalSemanticError>())?;

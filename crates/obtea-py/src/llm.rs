@@ -1,10 +1,11 @@
-//! `interpret`: a natural-language instruction → a checked goal, through an OpenAI-compatible
-//! server with obtea-llm's reflective feedback loop (and optional GBNF-constrained decoding).
+//! `interpret`: a natural-language instruction → a checked goal, through obtea-intent's modes:
+//! the offline parser, an OpenAI-compatible server with the reflective feedback loop and
+//! candidate-constrained GBNF decoding, or both (hybrid); questions raise `NeedsClarification`.
 //! Connection settings come from obtea-llm's `LlmConfig::from_env`, overridden by the arguments.
 
 use std::time::Duration;
 
-use obtea_llm::{Client, Interpreter, LlmConfig};
+use obtea_llm::{Client, LlmConfig};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -37,6 +38,15 @@ pub struct PyInterpretation {
     /// Whether decoding was grammar-constrained.
     #[pyo3(get)]
     grammar: bool,
+    /// Who answered: "parser", "llm" or "parser_fallback" (hybrid without a usable server).
+    #[pyo3(get)]
+    source: String,
+    /// Share of the instruction's content words the parser used (0–1).
+    #[pyo3(get)]
+    confidence: f64,
+    /// A warning (e.g. hybrid degraded to the parser), or None.
+    #[pyo3(get)]
+    warning: Option<String>,
     transcript_json: String,
     messages_json: String,
 }
@@ -67,26 +77,31 @@ impl PyInterpretation {
     }
 }
 
-/// Asks an OpenAI-compatible server (OpenAI, vLLM, Ollama, llama.cpp) for a goal formula for
-/// `instruction`, checks every answer against `scenario` and sends the checker's errors back,
-/// up to `max_feedback` rounds. Returns an Interpretation whose `.goal` passed every check.
+/// Turns `instruction` into a goal for `scenario`. `interpreter`: "parser" (offline, the
+/// scenario's lexicon), "llm" (an OpenAI-compatible server — OpenAI, vLLM, Ollama, llama.cpp —
+/// with the checker's errors sent back up to `max_feedback` rounds) or "hybrid" (default: the
+/// parser when it accounts for the whole instruction, else the LLM; the parser, with `.warning`
+/// set, when no server answers). Returns an Interpretation whose `.goal` passed every check.
+/// Raises NeedsClarification (with `.question` and `.options`) when the instruction names
+/// something the scenario lacks or stays ambiguous.
 ///
 /// `url` (base URL up to `/v1`) and `model` default to `$OBTEA_LLM_URL` / `$OBTEA_LLM_MODEL`
 /// (then the local `scripts/llm-server.sh` server and the first model it lists); the API key
 /// is `api_key`, else `$OBTEA_API_KEY` or `$OPENAI_API_KEY`, and is only ever sent as a bearer
-/// token. `grammar=True` constrains decoding with a GBNF grammar of the scenario's literals
-/// (llama.cpp servers); `max_tokens` is then raised to the grammar's longest answer. `shots`
+/// token. `grammar=True` (default) constrains decoding with a GBNF grammar of the atoms the
+/// instruction's mentions make plausible (llama.cpp servers). `shots`
 /// demonstrations come from the scenario's examples. `timeout` is per HTTP request; transport
 /// faults are retried `retries` times with backoff. Releases the GIL while waiting.
 ///
 /// Raises LlmError when the server cannot be used, NoValidGoal when no answer passed.
 #[pyfunction]
-#[pyo3(signature = (scenario, instruction, *, url = None, model = None, max_feedback = obtea_llm::DEFAULT_MAX_FEEDBACK, grammar = false, shots = 5, temperature = 0.0, seed = None, max_tokens = 128, timeout = 60.0, retries = 3, api_key = None))]
+#[pyo3(signature = (scenario, instruction, *, interpreter = "hybrid", url = None, model = None, max_feedback = obtea_llm::DEFAULT_MAX_FEEDBACK, grammar = true, shots = 5, temperature = 0.0, seed = None, max_tokens = 128, timeout = 60.0, retries = 3, api_key = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn interpret(
     py: Python<'_>,
     scenario: &Bound<'_, PyScenario>,
     instruction: &str,
+    interpreter: &str,
     url: Option<String>,
     model: Option<String>,
     max_feedback: usize,
@@ -119,52 +134,79 @@ pub fn interpret(
     if api_key.is_some() {
         cfg = cfg.with_api_key(api_key);
     }
-    let grammar = grammar
-        .then(|| obtea_llm::gbnf(sc, obtea_llm::Syntax::for_scenario(sc), Default::default()));
+    let mode: obtea_intent::Mode = interpreter.parse().map_err(PyValueError::new_err)?;
     cfg.temperature = temperature;
     cfg.seed = seed;
-    cfg.max_tokens = match &grammar {
-        Some(g) => max_tokens.max(u32::try_from(g.max_chars).unwrap_or(u32::MAX)),
-        None => max_tokens,
-    };
+    cfg.max_tokens = if grammar { max_tokens.max(2048) } else { max_tokens };
     cfg.timeout = timeout;
     cfg.retries = retries;
-    let grammar_on = grammar.is_some();
     let out = py.detach(|| {
-        let client = Client::new(cfg)?;
-        let mut it = Interpreter::new(sc, &client);
+        // The parser first: hybrid only contacts the server when the parse is incomplete.
+        let parsed = obtea_intent::IntentInterpreter::new(sc, obtea_intent::Mode::Parser, None).parse(instruction);
+        let needs_llm = mode == obtea_intent::Mode::Llm || (mode == obtea_intent::Mode::Hybrid && !parsed.complete);
+        let client = if needs_llm {
+            let c = Client::new(cfg)?;
+            match (c.model(), mode) {
+                (Ok(_), _) => Some(c),
+                (Err(_), obtea_intent::Mode::Hybrid) => None,
+                (Err(e), _) => return Err(e),
+            }
+        } else {
+            None
+        };
+        let mut it = obtea_intent::IntentInterpreter::new(sc, mode, client.as_ref().map(|c| c as &dyn obtea_llm::ChatBackend));
         it.shots = shots;
         it.max_feedback = max_feedback;
         it.grammar = grammar;
         Ok::<_, obtea_llm::LlmError>(it.interpret(instruction))
     });
-    let out = match out {
+    let mut out = match out {
         Ok(o) => o,
         Err(e) => return Err(errors::llm_error(py, e, py.None().into_bound(py))),
     };
-    let t = &out.transcript;
-    match out.result {
-        Ok(acc) => {
-            let goal = PyGoal {
-                text: acc.answer.clone(),
-                formula: acc.goal.formula.clone(),
-                checked: Some((scen.inner.clone(), acc.goal)),
+    if let Some(c) = &out.clarification {
+        return Err(errors::clarification(py, c));
+    }
+    let rounds_json = |o: &obtea_intent::Outcome| -> PyResult<(String, String, String)> {
+        let (rounds, messages, backend) = match &o.llm {
+            Some(i) => (serde_json::to_string(&i.transcript.rounds), serde_json::to_string(&i.transcript.messages), i.transcript.backend.clone()),
+            None => (Ok("[]".into()), Ok("[]".into()), "parser".into()),
+        };
+        Ok((rounds.map_err(|e| PyValueError::new_err(e.to_string()))?, messages.map_err(|e| PyValueError::new_err(e.to_string()))?, backend))
+    };
+    let (transcript_json, messages_json, backend) = rounds_json(&out)?;
+    let source = match out.source {
+        obtea_intent::Source::Parser => "parser",
+        obtea_intent::Source::Llm => "llm",
+        obtea_intent::Source::ParserFallback => "parser_fallback",
+    };
+    match out.goal.take() {
+        Some(goal) => {
+            let text = goal.formula.to_string();
+            let py_goal = PyGoal {
+                text: text.clone(),
+                formula: goal.formula.clone(),
+                checked: Some((scen.inner.clone(), goal)),
                 raw_dnf: None,
                 max_dnf_terms: obtea_logic::DEFAULT_MAX_DNF_TERMS,
             };
             Ok(PyInterpretation {
-                goal: Py::new(py, goal)?,
-                rounds: acc.rounds,
-                answer: acc.answer,
-                instruction: t.instruction.clone(),
-                backend: t.backend.clone(),
-                grammar: grammar_on,
-                transcript_json: serde_json::to_string(&t.rounds)
-                    .map_err(|e| PyValueError::new_err(e.to_string()))?,
-                messages_json: serde_json::to_string(&t.messages)
-                    .map_err(|e| PyValueError::new_err(e.to_string()))?,
+                goal: Py::new(py, py_goal)?,
+                rounds: out.rounds(),
+                answer: out.llm.as_ref().and_then(|i| i.result.as_ref().ok()).map_or(text, |a| a.answer.clone()),
+                instruction: instruction.to_string(),
+                backend,
+                grammar: grammar && out.llm.is_some(),
+                source: source.into(),
+                confidence: out.parse.confidence,
+                warning: out.warning.clone(),
+                transcript_json,
+                messages_json,
             })
         }
-        Err(e) => Err(errors::llm_error(py, e, to_py(py, &t.rounds)?)),
+        None => match out.llm_error.take() {
+            Some(e) => Err(errors::llm_error(py, e, to_py(py, &out.llm.as_ref().map(|i| i.transcript.rounds.clone()))?)),
+            None => Err(errors::llm_error(py, obtea_llm::LlmError::Config("no goal for this instruction".into()), py.None().into_bound(py))),
+        },
     }
 }
