@@ -79,7 +79,6 @@ pub(crate) struct Frame {
     pub either: bool,
     pub conns: Conns,
     pub args: Vec<Arg>,
-    pub sentence: usize,
     /// Objects this frame is an alternative to ("if there is no yogurt, coffee is fine").
     pub instead_of: Option<Vec<ObjectId>>,
     /// A later cue took all its mentions: it says nothing of its own.
@@ -108,7 +107,6 @@ struct Builder<'l> {
     pending: Vec<Arg>,
     pending_conns: Conns,
     continues: Option<usize>,
-    sentence: usize,
     condition: Option<Vec<ObjectId>>,
     collecting_condition: bool,
 }
@@ -135,7 +133,6 @@ impl Builder<'_> {
                     neg: std::mem::take(&mut self.neg),
                     conns: self.pending_conns,
                     args,
-                    sentence: self.sentence,
                     instead_of: self.condition.clone(),
                     ..Default::default()
                 });
@@ -189,7 +186,6 @@ impl Builder<'_> {
             senses: senses.to_vec(),
             cue_span: Some(span),
             either: std::mem::take(&mut self.either),
-            sentence: self.sentence,
             instead_of: self.condition.clone(),
             ..Default::default()
         };
@@ -272,7 +268,6 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
         pending: Vec::new(),
         pending_conns: Conns::default(),
         continues: None,
-        sentence: 0,
         condition: None,
         collecting_condition: false,
     };
@@ -287,7 +282,6 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                 };
                 b.neg = false;
                 b.either = false;
-                b.sentence += 1;
                 b.condition = None;
                 b.collecting_condition = false;
             }

@@ -2,8 +2,10 @@
 //! obtea-llm's reflective feedback loop, with the grammar and the prompt restricted to the
 //! candidate atoms (mentioned objects × predicates whose types fit). `hybrid` (default): the
 //! parser answers when it accounts for the whole instruction; otherwise the constrained LLM
-//! decides, an answer naming none of the mentioned objects is sent back as feedback, and with
-//! no server reachable the parser's answer is used with a warning. In every mode, an
+//! decides, an answer naming none of the mentioned objects — or leaving out an atom of the
+//! parser's partial reading, which explicit lexicon matches back — is sent back as feedback;
+//! when the LLM gives no acceptable answer or no server is reachable, the parser's reading is
+//! used with a warning. In every mode, an
 //! instruction naming something the scenario lacks gets a clarification and no goal.
 
 use crate::lexicon::Lexicon;
@@ -160,7 +162,13 @@ impl<'a> IntentInterpreter<'a> {
             }
             return o;
         }
-        let it = self.ask_llm(backend, instruction, &candidates, &p.mentioned);
+        let mut keep = Vec::new();
+        if let Some(g) = &p.goal {
+            keep = g.dnf.terms.iter().flatten().map(|l| l.atom).collect();
+            keep.sort_unstable();
+            keep.dedup();
+        }
+        let it = self.ask_llm(backend, instruction, &candidates, &p.mentioned, keep);
         match (&it.result, self.mode) {
             (Ok(acc), _) => Outcome {
                 goal: Some(acc.goal.clone()),
@@ -199,6 +207,7 @@ impl<'a> IntentInterpreter<'a> {
         instruction: &str,
         candidates: &[AtomId],
         mentioned: &[ObjectId],
+        keep: Vec<AtomId>,
     ) -> Interpretation {
         let sc = self.scenario;
         let syntax = Syntax::for_scenario(sc);
@@ -212,6 +221,7 @@ impl<'a> IntentInterpreter<'a> {
             max_feedback: self.max_feedback,
             grammar,
             must_mention: mentioned.to_vec(),
+            must_keep: keep,
         };
         obtea_llm::interpret(backend, sc, &system, instruction, &opts)
     }

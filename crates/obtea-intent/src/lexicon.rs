@@ -51,8 +51,6 @@ pub(crate) enum Template {
 #[derive(Clone, Debug)]
 pub(crate) struct Phrase {
     pub template: Template,
-    /// Slot names in order of first use in `means` (`x`, `y`).
-    pub slot_names: Vec<String>,
     /// Per slot, the objects that fit it (intersection of the parameter types it fills).
     pub slot_objects: Vec<BTreeSet<ObjectId>>,
     /// Per `say` pattern: its literal word runs after the first (keys), for disambiguation.
@@ -497,7 +495,6 @@ fn phrase(
     Ok((
         Phrase {
             template,
-            slot_names: slots,
             slot_objects,
             trailing,
             particles,

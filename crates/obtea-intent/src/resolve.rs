@@ -83,7 +83,7 @@ pub(crate) fn resolve(sc: &Scenario, lex: &Lexicon, all: &[Frame], fi: usize) ->
             }
             seen_templates.push(&p.template);
         }
-        let Some(at) = attempt(sc, lex, all, fi, p, pat) else {
+        let Some(at) = attempt(sc, all, fi, p, pat) else {
             continue;
         };
         if frame.senses.is_empty() && (!at.score.0 || at.score.1 == 0) {
@@ -117,7 +117,6 @@ pub(crate) fn resolve(sc: &Scenario, lex: &Lexicon, all: &[Frame], fi: usize) ->
 
 fn attempt(
     sc: &Scenario,
-    lex: &Lexicon,
     all: &[Frame],
     fi: usize,
     p: &Phrase,

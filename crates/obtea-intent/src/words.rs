@@ -104,7 +104,7 @@ fn push_word(out: &mut Vec<Token>, raw: &str, start: usize) {
         None => (norm.as_str(), ""),
     };
     let lower_stem = stem.to_lowercase();
-    let mut push = |t: &str, out: &mut Vec<Token>| {
+    let push = |t: &str, out: &mut Vec<Token>| {
         out.push(Token {
             text: t.to_string(),
             span: start..start + raw.len(),
@@ -128,12 +128,8 @@ fn push_word(out: &mut Vec<Token>, raw: &str, start: usize) {
     if ordinal_value(&lower_stem).is_some() {
         push(&lower_stem, out);
     } else {
-        let parts = split_name(stem);
-        let n = parts.len();
-        for (k, p) in parts.iter().enumerate() {
-            let piece_start = start; // spans of the pieces share the word's span
-            let _ = (k, n, piece_start);
-            push(p, out);
+        for p in split_name(stem) {
+            push(&p, out);
         }
     }
     match suffix.as_str() {

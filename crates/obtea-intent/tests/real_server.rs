@@ -15,7 +15,9 @@ use obtea_scenario::Scenario;
 use std::time::Duration;
 
 fn server() -> Option<Client> {
-    let url = std::env::var("OBTEA_LLM_URL").ok().filter(|u| !u.trim().is_empty());
+    let url = std::env::var("OBTEA_LLM_URL")
+        .ok()
+        .filter(|u| !u.trim().is_empty());
     let required = std::env::var("OBTEA_REQUIRE_LLM").is_ok_and(|v| v.trim() == "1");
     let Some(url) = url else {
         if required {
@@ -41,22 +43,38 @@ fn server() -> Option<Client> {
 #[test]
 fn hybrid_meets_the_floors_on_the_shared_pairs() {
     let Some(client) = server() else { return };
-    let sc = Scenario::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/cafe.toml")).expect("cafe");
+    let sc = Scenario::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/cafe.toml"
+    ))
+    .expect("cafe");
     let mut it = IntentInterpreter::new(&sc, Mode::Hybrid, Some(&client as &dyn ChatBackend));
     it.max_feedback = 1;
     for (d, floor) in [("easy", 95.0), ("medium", 90.0), ("hard", 80.0)] {
         let path = obtea_scenario::datasets::default_dir().join(format!("llm-obtea/{d}.txt"));
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let text =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let mut scores = Vec::new();
         for p in parse_instruction_pairs(&text).expect("dataset") {
             let reference = sc.parse_goal(&p.goal).ok();
             let o = it.interpret(&p.instruction);
-            assert!(o.llm_error.as_ref().is_none_or(|e| !e.is_transport()), "{d}:{}: transport error", p.line);
+            assert!(
+                o.llm_error.as_ref().is_none_or(|e| !e.is_transport()),
+                "{d}:{}: transport error",
+                p.line
+            );
             scores.push(score(&sc, reference.as_ref(), &o));
         }
         let t = aggregate(&scores);
-        println!("{d}: IA≡ {:.1} %, E2E {:.1} %, by LLM {}, mean {:.0} ms", t.ia_strict, t.end_to_end, t.by_llm, t.mean_ms);
-        assert!(t.ia_strict >= floor, "{d}: hybrid IA≡ {:.1} % below {floor} %", t.ia_strict);
+        println!(
+            "{d}: IA≡ {:.1} %, E2E {:.1} %, by LLM {}, mean {:.0} ms",
+            t.ia_strict, t.end_to_end, t.by_llm, t.mean_ms
+        );
+        assert!(
+            t.ia_strict >= floor,
+            "{d}: hybrid IA≡ {:.1} % below {floor} %",
+            t.ia_strict
+        );
         assert!(t.end_to_end >= t.ia_strict, "{d}: E2E below IA≡");
     }
 }

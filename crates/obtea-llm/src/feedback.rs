@@ -20,6 +20,9 @@ pub struct LoopOptions {
     pub grammar: Option<String>,
     /// When not empty, an answer naming none of these objects is sent back as feedback.
     pub must_mention: Vec<obtea_scenario::ObjectId>,
+    /// Atoms the answer must keep (e.g. a rule-based reading's); an answer leaving one out is
+    /// sent back as feedback.
+    pub must_keep: Vec<obtea_scenario::AtomId>,
 }
 
 impl Default for LoopOptions {
@@ -28,6 +31,7 @@ impl Default for LoopOptions {
             max_feedback: DEFAULT_MAX_FEEDBACK,
             grammar: None,
             must_mention: Vec::new(),
+            must_keep: Vec::new(),
         }
     }
 }
@@ -135,15 +139,16 @@ pub fn interpret(
             feedback: None,
             blacklists: blacklists.clone(),
         };
-        let off_topic = checked
-            .result
-            .as_ref()
-            .ok()
-            .and_then(|g| names_none(sc, g, &opts.must_mention));
-        if let (Some(msg), true) = (off_topic, round < opts.max_feedback) {
+        let off_topic = checked.result.as_ref().ok().and_then(|g| {
+            names_none(sc, g, &opts.must_mention).or_else(|| leaves_out(sc, g, &opts.must_keep))
+        });
+        if let Some(msg) = off_topic {
             rec.valid = false;
-            rec.feedback = Some(msg.clone());
-            messages.push(ChatMessage::user(msg));
+            last = Some((checked.cleaned.clone(), msg.clone()));
+            if round < opts.max_feedback {
+                rec.feedback = Some(msg.clone());
+                messages.push(ChatMessage::user(msg));
+            }
             rounds.push(rec);
             continue;
         }
@@ -212,6 +217,22 @@ fn names_none(sc: &Scenario, g: &Goal, must: &[obtea_scenario::ObjectId]) -> Opt
         format!(
             "Your answer names none of the objects the instruction mentions ({}). Answer with a goal formula about them, on one line.",
             names.join(", ")
+        )
+    })
+}
+
+/// Feedback for a valid answer that leaves out atoms it must keep.
+fn leaves_out(sc: &Scenario, g: &Goal, keep: &[obtea_scenario::AtomId]) -> Option<String> {
+    let has: Vec<obtea_scenario::AtomId> = g.dnf.terms.iter().flatten().map(|l| l.atom).collect();
+    let missing: Vec<&str> = keep
+        .iter()
+        .filter(|a| !has.contains(a))
+        .map(|&a| sc.atom_name(a))
+        .collect();
+    (!missing.is_empty()).then(|| {
+        format!(
+            "Your answer leaves out {}, which the instruction asks for. Answer with the whole goal formula, on one line.",
+            missing.join(", ")
         )
     })
 }
