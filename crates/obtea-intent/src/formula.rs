@@ -104,10 +104,13 @@ impl F {
     }
 }
 
+/// A unit: how it joins the previous one, whether "either" opens it, its formula.
+pub(crate) type Unit = (Join, bool, F);
+
 /// Units in order, each with how it joins the previous one and whether "either" opens it.
 pub(crate) fn combine(units: Vec<(Join, bool, F)>) -> F {
     // Loosest level: `then` (and) and `otherwise` (or) split into chunks.
-    let mut chunks: Vec<(Join, Vec<(Join, bool, F)>)> = Vec::new();
+    let mut chunks: Vec<(Join, Vec<Unit>)> = Vec::new();
     for (i, (j, e, f)) in units.into_iter().enumerate() {
         if i == 0 || matches!(j, Join::Then | Join::Otherwise) {
             chunks.push((j, vec![(Join::And, e, f)]));

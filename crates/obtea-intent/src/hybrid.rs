@@ -145,7 +145,7 @@ impl<'a> IntentInterpreter<'a> {
                 return from_parser(
                     p,
                     Source::ParserFallback,
-                    Some("no LLM configured: the parser's reading is used".into()),
+                    Some("no LLM server available: the parser's reading is used".into()),
                     None,
                 );
             }

@@ -63,6 +63,15 @@ pub(crate) struct Phrase {
     pub pre_slot: Vec<Option<usize>>,
 }
 
+/// A cue's reading: `(phrase, pattern, whether the pattern starts with a slot)`.
+pub(crate) type CueSense = (usize, usize, bool);
+
+/// Cue words (keys) and whether the pattern starts with a slot.
+type PatternCue = (Vec<String>, bool);
+
+/// Per key sequence: the objects it names exactly, those it names by head word, the numbered head.
+type FormObjects = (BTreeSet<ObjectId>, BTreeSet<ObjectId>, Option<String>);
+
 /// What a matched word sequence means.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub(crate) enum Sense {
@@ -156,11 +165,7 @@ impl Lexicon {
             spoken: vec![Vec::new(); sc.objects.len()],
             ..Default::default()
         };
-        // key sequence → (exact objects, head-word objects, numbered head)
-        let mut objects: HashMap<
-            Vec<String>,
-            (BTreeSet<ObjectId>, BTreeSet<ObjectId>, Option<String>),
-        > = HashMap::new();
+        let mut objects: HashMap<Vec<String>, FormObjects> = HashMap::new();
         let mut add_object_form =
             |lex: &mut Lexicon, words: &[String], o: ObjectId, exact: bool| {
                 if words.is_empty() {
@@ -231,7 +236,7 @@ impl Lexicon {
                     }
                     add_object_form(&mut lex, &words[p - 1..p], *o, false);
                 }
-                Some(p) if p == 1 => add_object_form(&mut lex, &words[..1], *o, false),
+                Some(1) => add_object_form(&mut lex, &words[..1], *o, false),
                 // `VacuumCup` is also "the cup" (ambiguous when other names share the head).
                 None if words.len() >= 2 => {
                     add_object_form(&mut lex, &words[words.len() - 1..], *o, false)
@@ -297,7 +302,7 @@ impl Lexicon {
         }
         // "head to {x}" also matches "head over to the …": a cue's trailing motion preposition
         // may be separated from the verb.
-        let shortened: Vec<(Vec<String>, Vec<(usize, usize, bool)>)> = cues
+        let shortened: Vec<(Vec<String>, Vec<CueSense>)> = cues
             .iter()
             .filter(|(k, _)| {
                 k.len() > 1
@@ -368,7 +373,7 @@ fn phrase(
     sc: &Scenario,
     means: &Spelled,
     say: &[Spelled],
-) -> Result<(Phrase, Vec<(Vec<String>, bool)>), Vec<LexiconIssue>> {
+) -> Result<(Phrase, Vec<PatternCue>), Vec<LexiconIssue>> {
     let err = |at: &Location, m: String| {
         vec![LexiconIssue {
             location: at.clone(),

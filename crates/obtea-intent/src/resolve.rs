@@ -89,7 +89,7 @@ pub(crate) fn resolve(sc: &Scenario, lex: &Lexicon, all: &[Frame], fi: usize) ->
         if frame.senses.is_empty() && (!at.score.0 || at.score.1 == 0) {
             continue;
         }
-        if best.as_ref().map_or(true, |b| at.score > b.score) {
+        if best.as_ref().is_none_or(|b| at.score > b.score) {
             best = Some(at);
         } else if frame.senses.is_empty() && best.as_ref().is_some_and(|b| at.score == b.score) {
             // Two meanings fit the mentions equally well: ask.
@@ -188,9 +188,10 @@ fn attempt(
             let g = segments.last_mut().unwrap().slots[s].as_mut().unwrap();
             g.ids.extend(ids);
             g.or |= a.conns.is_or();
-        } else if segments.last().map_or(true, |seg| {
-            seg.slots[s].is_some() || a.conns.join() == Join::Then
-        }) {
+        } else if segments
+            .last()
+            .is_none_or(|seg| seg.slots[s].is_some() || a.conns.join() == Join::Then)
+        {
             let mut slots = vec![None; n];
             let or = pronoun_groups[k].as_ref().is_some_and(|g| g.or);
             slots[s] = Some(Group { ids, or });

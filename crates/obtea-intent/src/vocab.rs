@@ -343,7 +343,7 @@ pub(crate) fn function_at(words: &[&str]) -> Option<(Function, usize)> {
         let n = phrase.split(' ').count();
         if n <= words.len()
             && phrase.split(' ').zip(words).all(|(a, b)| a == *b)
-            && best.map_or(true, |(_, m)| n > m)
+            && best.is_none_or(|(_, m)| n > m)
         {
             best = Some((f, n));
         }
