@@ -10,6 +10,7 @@ use crate::resolve::resolve;
 use crate::scan::{scan, It};
 use crate::words::tokenize;
 use obtea_scenario::{AtomId, Goal, ObjectId, Scenario};
+use std::collections::BTreeSet;
 use std::ops::Range;
 
 /// Why the parser asks instead of answering.
@@ -68,7 +69,7 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
     let mut clarification: Option<Clarification> = None;
     let mut content = 0usize;
     let mut blocking = false;
-    for x in &items {
+    for (k, x) in items.iter().enumerate() {
         match &x.it {
             It::Mention { ids, .. } => {
                 content += 1;
@@ -92,7 +93,13 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
                             "This scenario has nothing called \"{}\". Which of these did you mean?",
                             x.text
                         ),
-                        options: closest_objects(sc, lex, &x.text, 5),
+                        options: closest_objects(
+                            sc,
+                            lex,
+                            &x.text,
+                            cue_objects(lex, &items[..k]).as_ref(),
+                            5,
+                        ),
                         span: Some(x.span.clone()),
                     });
                 }
@@ -266,9 +273,16 @@ fn span_text<'a>(text: &'a str, f: &crate::frames::Frame) -> &'a str {
 }
 
 /// Objects whose spoken forms are closest to `word` (edit distance), closest first.
-pub(crate) fn closest_objects(sc: &Scenario, lex: &Lexicon, word: &str, k: usize) -> Vec<String> {
+pub(crate) fn closest_objects(
+    sc: &Scenario,
+    lex: &Lexicon,
+    word: &str,
+    among: Option<&BTreeSet<ObjectId>>,
+    k: usize,
+) -> Vec<String> {
     let w = word.to_lowercase();
     let mut scored: Vec<(usize, String)> = (0..sc.objects.len())
+        .filter(|&o| among.is_none_or(|a| a.contains(&(o as ObjectId))))
         .filter_map(|o| {
             let d = lex
                 .spoken(o as ObjectId)
@@ -281,6 +295,26 @@ pub(crate) fn closest_objects(sc: &Scenario, lex: &Lexicon, word: &str, k: usize
     scored.sort();
     scored.dedup_by(|a, b| a.1 == b.1);
     scored.into_iter().take(k).map(|(_, n)| n).collect()
+}
+
+/// The objects the slots of the sentence's latest cue before an unknown word can take (the
+/// options worth offering for "bring me a pizza": items, not places).
+fn cue_objects(lex: &Lexicon, before: &[crate::scan::Item]) -> Option<BTreeSet<ObjectId>> {
+    let senses = before
+        .iter()
+        .rev()
+        .take_while(|x| !matches!(x.it, It::Stop))
+        .find_map(|x| match &x.it {
+            It::Cue(s) => Some(s),
+            _ => None,
+        })?;
+    let first: BTreeSet<ObjectId> = senses
+        .iter()
+        .filter_map(|&(p, _, _)| lex.phrases[p].slot_objects.first())
+        .flatten()
+        .copied()
+        .collect();
+    (!first.is_empty()).then_some(first)
 }
 
 /// The scanned items and frames of `text`, for debugging the parser.
