@@ -163,7 +163,8 @@ impl<'a> IntentInterpreter<'a> {
             return o;
         }
         let mut keep = Vec::new();
-        if let Some(g) = &p.goal {
+        // Only hybrid holds the LLM to the parser's reading; llm mode lets the model decide.
+        if let (Some(g), Mode::Hybrid) = (&p.goal, self.mode) {
             keep = g.dnf.terms.iter().flatten().map(|l| l.atom).collect();
             keep.sort_unstable();
             keep.dedup();
