@@ -19,6 +19,7 @@ pub struct CheckArgs {
 
 pub fn run_check(a: CheckArgs, inputs: &Inputs) -> CliResult {
     let sc = inputs.scenario(&a.scenario)?;
+    crate::intent::check_lexicon(&sc)?;
     let per_schema: Vec<usize> = (0..sc.schemas.len())
         .map(|i| sc.actions.iter().filter(|x| x.schema == i).count())
         .collect();

@@ -42,6 +42,10 @@ pub struct EvalLlmArgs {
     pub examples: Option<PathBuf>,
     #[arg(long)]
     pub grammar: bool,
+    /// Evaluate an interpreter mode (parser, llm, hybrid; see `interpret --interpreter`) instead
+    /// of the plain LLM loop: GA, IA, IA≡, E2E, clarification rate and latency per file.
+    #[arg(long, value_enum)]
+    pub interpreter: Option<crate::intent::Interpreter>,
     /// Write one JSON line per run (scores and full transcript) to FILE.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -63,6 +67,9 @@ struct Row {
 
 pub fn run_eval_llm(a: EvalLlmArgs, inputs: &Inputs) -> CliResult {
     let sc = inputs.scenario(&a.scenario)?;
+    if let Some(mode) = a.interpreter {
+        return crate::intent::run_eval(&sc, inputs, &a, mode);
+    }
     if a.repeats == 0 {
         return Err(CliError::new(Code::Usage, "--repeats must be at least 1"));
     }

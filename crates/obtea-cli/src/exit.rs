@@ -23,6 +23,9 @@ pub enum Code {
     LlmUnavailable = 7,
     /// The LLM gave no valid goal within the feedback rounds.
     NoValidGoal = 8,
+    /// The instruction names something the scenario lacks or stays ambiguous: a question was
+    /// printed instead of a goal.
+    NeedsClarification = 9,
     /// The world of `obtea run --world stdio` broke the protocol, closed it, or stopped answering.
     WorldProtocol = 10,
 }
@@ -37,6 +40,7 @@ impl Code {
             Code::LimitReached => 2,
             Code::InvalidInput => 3,
             Code::NoValidGoal => 4,
+            Code::NeedsClarification => 4,
             Code::LlmUnavailable => 5,
             Code::WorldProtocol => 5,
             Code::Usage => 6,

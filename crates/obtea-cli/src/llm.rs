@@ -5,9 +5,8 @@
 use crate::args::{parse_positive_seconds, parse_seconds};
 use crate::exit::CliResult;
 use crate::input::Inputs;
-use crate::output::{note, pretty_json, write_file};
 use clap::Args;
-use obtea_llm::{Client, Interpretation, Interpreter, LlmConfig};
+use obtea_llm::{Client, LlmConfig};
 use obtea_scenario::{Example, Goal, Scenario};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -69,6 +68,11 @@ pub struct LlmGoalArgs {
     /// Write the conversation (every answer, check and feedback) as JSON to FILE.
     #[arg(long, value_name = "FILE")]
     pub transcript: Option<PathBuf>,
+    /// Who turns the instruction into a goal: the offline parser, the LLM (candidate-constrained),
+    /// or hybrid (the parser when it accounts for the whole instruction, else the LLM; the parser
+    /// with a warning when no server answers).
+    #[arg(long, value_enum, default_value_t = crate::intent::Interpreter::Hybrid)]
+    pub interpreter: crate::intent::Interpreter,
 }
 
 /// A client for `conn`; `grammar_chars` raises the token budget to fit the grammar's longest
@@ -104,46 +108,13 @@ pub fn examples(sc: &Scenario, inputs: &Inputs, file: Option<&Path>) -> CliResul
     })
 }
 
-/// Runs the loop for one instruction; writes the transcript if asked.
-pub fn run_one(
-    sc: &Scenario,
-    inputs: &Inputs,
-    instruction: &str,
-    a: &LlmGoalArgs,
-) -> CliResult<(Interpretation, Client)> {
-    let examples = examples(sc, inputs, a.examples.as_deref())?;
-    let grammar = a
-        .grammar
-        .then(|| obtea_llm::gbnf(sc, obtea_llm::Syntax::for_scenario(sc), Default::default()));
-    let client = client(&a.conn, grammar.as_ref().map(|g| g.max_chars), None)?;
-    let out = {
-        let mut it = Interpreter::new(sc, &client);
-        it.examples = examples;
-        it.shots = a.shots;
-        it.max_feedback = a.max_feedback;
-        it.grammar = grammar;
-        it.deadline = Some(a.conn.llm_deadline);
-        it.interpret(instruction)
-    };
-    if let Some(p) = &a.transcript {
-        let v = serde_json::to_value(&out.transcript).unwrap_or_default();
-        write_file(p, &(pretty_json(&v) + "\n"))?;
-    }
-    Ok((out, client))
-}
-
-/// The goal for `plan --instruction`: interpreted and checked, or exit 7/8.
+/// The goal for `plan --instruction` (and `run --instruction`): interpreted (see
+/// `--interpreter`) and checked, or exit 7/8/9.
 pub fn goal_from_instruction(
     sc: &Scenario,
     inputs: &Inputs,
     instruction: &str,
     a: &LlmGoalArgs,
 ) -> CliResult<Goal> {
-    let (out, _) = run_one(sc, inputs, instruction, a)?;
-    let acc = out.result?;
-    note(format!(
-        "instruction interpreted as `{}` ({} feedback round(s))",
-        acc.goal.formula, acc.rounds
-    ));
-    Ok(acc.goal)
+    crate::intent::goal(sc, inputs, instruction, a)
 }

@@ -16,6 +16,7 @@ mod eval_llm;
 mod exit;
 mod export_pddl;
 mod input;
+mod intent;
 mod interpret;
 mod llm;
 mod output;
@@ -36,7 +37,7 @@ use std::process::ExitCode;
     long_about = "Plans behavior trees that reach a goal at minimal cost and stay reactive, by OBTEA \
 (Chen, Cai et al., IJCAI 2024).\n\nExit codes: 0 ok, 1 internal or environment error (e.g. output cannot be written), \
 2 bad command line, 3 invalid input (scenario, goal, file), 4 goal unreachable, 5 limit reached, \
-6 simulation failed, 7 LLM server unreachable or failing, 8 no valid goal from the LLM within the feedback rounds, \
+6 simulation failed, 7 LLM server unreachable or failing, 8 no valid goal from the LLM within the feedback rounds, 9 the instruction needs clarification, \
 10 the world (run --world stdio) broke the protocol or stopped answering."
 )]
 struct Cli {

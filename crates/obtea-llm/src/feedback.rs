@@ -42,6 +42,11 @@ pub struct LoopOptions {
     /// Answers longer than this many bytes are cut (at a character boundary) right after they
     /// arrive; the feedback then says so. Default [`DEFAULT_MAX_ANSWER_BYTES`].
     pub max_answer_bytes: usize,
+    /// When not empty, an answer naming none of these objects is sent back as feedback.
+    pub must_mention: Vec<obtea_scenario::ObjectId>,
+    /// Atoms the answer must keep (e.g. a rule-based reading's); an answer leaving one out is
+    /// sent back as feedback.
+    pub must_keep: Vec<obtea_scenario::AtomId>,
 }
 
 impl Default for LoopOptions {
@@ -51,6 +56,8 @@ impl Default for LoopOptions {
             grammar: None,
             deadline: Some(DEFAULT_DEADLINE),
             max_answer_bytes: DEFAULT_MAX_ANSWER_BYTES,
+            must_mention: Vec::new(),
+            must_keep: Vec::new(),
         }
     }
 }
@@ -180,6 +187,19 @@ pub fn interpret(
             feedback: None,
             blacklists: blacklists.clone(),
         };
+        let off_topic = checked.result.as_ref().ok().and_then(|g| {
+            names_none(sc, g, &opts.must_mention).or_else(|| leaves_out(sc, g, &opts.must_keep))
+        });
+        if let Some(msg) = off_topic {
+            rec.valid = false;
+            last = Some((checked.cleaned.clone(), msg.clone()));
+            if round < opts.max_feedback {
+                rec.feedback = Some(msg.clone());
+                messages.push(ChatMessage::user(msg));
+            }
+            rounds.push(rec);
+            continue;
+        }
         match checked.result {
             Ok(goal) => {
                 rounds.push(rec);
@@ -254,4 +274,42 @@ pub fn interpret(
         result: Err(err),
         transcript: t,
     }
+}
+
+/// Feedback for a valid answer that names none of the objects the instruction mentions.
+fn names_none(sc: &Scenario, g: &Goal, must: &[obtea_scenario::ObjectId]) -> Option<String> {
+    if must.is_empty() {
+        return None;
+    }
+    let named = g.formula.atoms().iter().any(|a| {
+        a.args
+            .iter()
+            .any(|n| sc.object_id(n).is_some_and(|o| must.contains(&o)))
+    });
+    let names: Vec<&str> = must
+        .iter()
+        .map(|&o| sc.objects[o as usize].name.as_str())
+        .collect();
+    (!named).then(|| {
+        format!(
+            "Your answer names none of the objects the instruction mentions ({}). Answer with a goal formula about them, on one line.",
+            names.join(", ")
+        )
+    })
+}
+
+/// Feedback for a valid answer that leaves out atoms it must keep.
+fn leaves_out(sc: &Scenario, g: &Goal, keep: &[obtea_scenario::AtomId]) -> Option<String> {
+    let has: Vec<obtea_scenario::AtomId> = g.dnf.terms.iter().flatten().map(|l| l.atom).collect();
+    let missing: Vec<&str> = keep
+        .iter()
+        .filter(|a| !has.contains(a))
+        .map(|&a| sc.atom_name(a))
+        .collect();
+    (!missing.is_empty()).then(|| {
+        format!(
+            "Your answer leaves out {}, which the instruction asks for. Answer with the whole goal formula, on one line.",
+            missing.join(", ")
+        )
+    })
 }

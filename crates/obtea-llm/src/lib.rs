@@ -36,10 +36,10 @@ pub use feedback::{
     interpret, Accepted, Interpretation, LoopOptions, Round, Transcript, DEFAULT_DEADLINE,
     DEFAULT_MAX_ANSWER_BYTES, DEFAULT_MAX_FEEDBACK,
 };
-pub use grammar::{gbnf, shape_fits, Grammar, GrammarOptions};
+pub use grammar::{gbnf, gbnf_for_atoms, shape_fits, Grammar, GrammarOptions};
 pub use prompt::{
-    example_goal, normalize_instruction, parse_examples, select_examples, system_prompt,
-    user_prompt, Syntax,
+    candidates_block, example_goal, normalize_instruction, parse_examples, select_examples,
+    system_prompt, user_prompt, Syntax,
 };
 pub use safe_text::{display_url, escape_control, excerpt, is_secret_name, MAX_EXCERPT_CHARS};
 
@@ -95,6 +95,7 @@ impl<'a> Interpreter<'a> {
             grammar: self.grammar.as_ref().map(|g| g.text.clone()),
             deadline: self.deadline,
             max_answer_bytes: self.max_answer_bytes,
+            ..Default::default()
         };
         interpret(
             self.backend,

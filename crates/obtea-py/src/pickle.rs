@@ -352,6 +352,7 @@ impl PyInterpretation {
             self.rounds,
             (&self.answer, &self.instruction, &self.backend, self.grammar),
             (&self.transcript_json, &self.messages_json),
+            (&self.source, self.confidence, &self.warning),
         );
         reduced(py, "Interpretation", state)
     }
@@ -591,11 +592,18 @@ pub fn unpickle(py: Python<'_>, kind: &str, state: &Bound<'_, PyAny>) -> PyResul
         }
         "Interpretation" => {
             #[allow(clippy::type_complexity)]
-            let (goal, rounds, (answer, instruction, backend, grammar), (tj, mj)): (
+            let (
+                goal,
+                rounds,
+                (answer, instruction, backend, grammar),
+                (tj, mj),
+                (source, confidence, warning),
+            ): (
                 Py<PyGoal>,
                 usize,
                 (String, String, String, bool),
                 (String, String),
+                (String, f64, Option<String>),
             ) = state.extract()?;
             let i = PyInterpretation {
                 goal,
@@ -604,6 +612,9 @@ pub fn unpickle(py: Python<'_>, kind: &str, state: &Bound<'_, PyAny>) -> PyResul
                 instruction,
                 backend,
                 grammar,
+                source,
+                confidence,
+                warning,
                 transcript_json: tj,
                 messages_json: mj,
             };

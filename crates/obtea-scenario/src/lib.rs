@@ -12,6 +12,7 @@ pub mod datasets;
 mod error;
 mod goal;
 mod ground;
+mod lexicon;
 mod literals;
 mod load;
 mod model;
@@ -29,6 +30,7 @@ pub use ground::{
     GroundingLimit, GroundingLimits, DEFAULT_MAX_ATOMS, DEFAULT_MAX_GROUNDING_BYTES,
     DEFAULT_MAX_GROUND_ACTIONS,
 };
+pub use lexicon::{LexiconEntries, LexiconObject, LexiconPhrase, Spelled};
 pub use load::LoadLimits;
 pub use model::*;
 pub use obtea_logic::{echo, excerpt, DnfLimits, Excerpt, MAX_ECHO_CHARS};

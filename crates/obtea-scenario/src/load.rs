@@ -53,6 +53,10 @@ impl Scenario {
         text: &str,
         limits: &GroundingLimits,
     ) -> Result<Scenario, ScenarioError> {
-        validate::validate(&SourceFile::new(name, text), limits)
+        let file = SourceFile::new(name, text);
+        let mut sc = validate::validate(&file, limits)?;
+        // The `[lexicon]` table is vocabulary for obtea-intent, kept with its locations.
+        sc.lexicon = crate::lexicon::read(&file);
+        Ok(sc)
     }
 }
