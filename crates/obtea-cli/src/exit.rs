@@ -56,7 +56,9 @@ impl From<obtea_planner::PlanError> for CliError {
         let code = match e {
             obtea_planner::PlanError::Unreachable { .. } => Code::Unreachable,
             obtea_planner::PlanError::LimitReached { .. } => Code::LimitReached,
-            obtea_planner::PlanError::EmptyGoal => Code::InvalidInput,
+            obtea_planner::PlanError::EmptyGoal
+            | obtea_planner::PlanError::CostTooLarge { .. }
+            | obtea_planner::PlanError::CostOverflow { .. } => Code::InvalidInput,
         };
         CliError::new(code, e.to_string())
     }

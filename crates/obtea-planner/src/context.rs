@@ -1,8 +1,11 @@
 //! What the search precomputes once per (scenario, start state): which actions achieve which
 //! literals, which atoms and atom pairs any reachable state can contain (h¹/h² reachability),
 //! and h_max costs for the A* variant. All of it is sound: it only ever rules out conditions no
-//! state reachable from the start satisfies, so optimal costs are kept.
+//! state reachable from the start satisfies, so optimal costs are kept. The per-goal analyses
+//! check the call's deadline as they go (a goal with many sub-goals analyses each of them).
 
+use crate::budget::Budget;
+use crate::Limit;
 use obtea_scenario::{ActionId, Scenario, State};
 
 /// Fixed-width bitset rows over atoms, stored flat.
@@ -86,6 +89,8 @@ pub(crate) struct Projection {
     /// h_max from the start (u64::MAX: unreachable).
     pub hmax: Vec<u64>,
     pub start: Vec<u64>,
+    /// The first executable action (scenario id) costing more than `MAX_ACTION_COST`.
+    pub too_costly: Option<ActionId>,
 }
 
 /// Largest projection for which the dense h² matrix is built (n² bits: 8 MiB at most).
@@ -124,7 +129,8 @@ impl PlanningContext {
         if shared {
             let all: Vec<u32> = (0..n as u32).collect();
             let acts: Vec<ActionId> = (0..sc.actions.len() as ActionId).collect();
-            ctx.shared = Some(Projection::new(sc, &ctx.start, all, acts));
+            let unlimited = Budget::new(None, None);
+            ctx.shared = Projection::new(sc, &ctx.start, all, acts, &unlimited).ok();
         }
         ctx
     }
@@ -135,16 +141,21 @@ impl PlanningContext {
 
     /// The projection a search for `goal` uses: the shared one, or one over the atoms relevant
     /// to `goal`. Conditions the search builds never contain other atoms, so nothing is lost.
+    /// Errs with the limit the call's `budget` hit while the projection was being analysed.
     pub(crate) fn projection_for(
         &self,
         sc: &Scenario,
         goal: &obtea_scenario::Condition,
-    ) -> std::borrow::Cow<'_, Projection> {
+        budget: &Budget,
+    ) -> Result<std::borrow::Cow<'_, Projection>, Limit> {
         if let Some(p) = &self.shared {
-            return std::borrow::Cow::Borrowed(p);
+            return Ok(std::borrow::Cow::Borrowed(p));
         }
         let (atoms, acts) = self.relevant(sc, goal);
-        std::borrow::Cow::Owned(Projection::new(sc, &self.start, atoms, acts))
+        if let Some(limit) = budget.exceeded() {
+            return Err(limit);
+        }
+        Projection::new(sc, &self.start, atoms, acts, budget).map(std::borrow::Cow::Owned)
     }
 
     /// Backward relevance, by polarity: an atom the goal needs true is achieved only by actions
@@ -216,7 +227,8 @@ impl Projection {
         start: &fixedbitset::FixedBitSet,
         atoms: Vec<u32>,
         acts: Vec<ActionId>,
-    ) -> Self {
+        budget: &Budget,
+    ) -> Result<Self, Limit> {
         let m = atoms.len();
         let words = m.div_ceil(64).max(1);
         let mut index = vec![u32::MAX; sc.n_atoms()];
@@ -248,8 +260,8 @@ impl Projection {
             })
             .collect();
         let (reachable, mutex, executable) =
-            reachability(&all, &start_w, m, words, m <= MAX_MUTEX_ATOMS);
-        let hmax = h_max(&all, &start_w, m);
+            reachability(&all, &start_w, m, words, m <= MAX_MUTEX_ATOMS, budget)?;
+        let hmax = h_max(&all, &start_w, m, budget)?;
         // Keep executable actions only: the others' preconditions never hold together.
         let mut action_ids = Vec::new();
         let mut actions = Vec::new();
@@ -259,6 +271,11 @@ impl Projection {
                 actions.push(fast);
             }
         }
+        let too_costly = action_ids
+            .iter()
+            .zip(&actions)
+            .find(|(_, a)| a.cost > obtea_scenario::MAX_ACTION_COST)
+            .map(|(&id, _)| id);
         let mut adders = vec![Vec::new(); m];
         let mut deleters = vec![Vec::new(); m];
         for (i, a) in actions.iter().enumerate() {
@@ -269,7 +286,7 @@ impl Projection {
                 deleters[p].push(i as u32);
             }
         }
-        Projection {
+        Ok(Projection {
             words,
             atoms,
             action_ids,
@@ -280,7 +297,21 @@ impl Projection {
             mutex,
             hmax,
             start: start_w,
-        }
+            too_costly,
+        })
+    }
+
+    /// Approximate bytes held.
+    pub fn bytes(&self) -> usize {
+        let lists = |l: &Vec<Vec<u32>>| l.iter().map(|v| 24 + v.capacity() * 4).sum::<usize>();
+        self.atoms.capacity() * 4
+            + self.action_ids.capacity() * 4
+            + self.actions.len() * (4 * (24 + self.words * 8) + 8)
+            + lists(&self.adders)
+            + lists(&self.deleters)
+            + self.mutex.as_ref().map_or(0, |m| m.data.capacity() * 8)
+            + self.hmax.capacity() * 8
+            + (self.reachable.capacity() + self.start.capacity()) * 8
     }
 
     /// Compact word form (required-true words, then required-false words) of a scenario
@@ -332,10 +363,11 @@ fn reachability(
     n: usize,
     words: usize,
     pairs: bool,
-) -> (Vec<u64>, Option<BitRows>, Vec<bool>) {
+    budget: &Budget,
+) -> Result<(Vec<u64>, Option<BitRows>, Vec<bool>), Limit> {
     if !pairs {
         let (reach, executable) = reach_h1(actions, start);
-        return (reach, None, executable);
+        return Ok((reach, None, executable));
     }
     let mut reach = start.to_vec();
     let mut pair = BitRows::new(n, words);
@@ -347,6 +379,9 @@ fn reachability(
     let mut q = vec![0u64; words];
     let mut fresh = vec![0u64; words];
     loop {
+        if let Some(limit) = budget.exceeded() {
+            return Err(limit);
+        }
         let mut changed = false;
         for (i, a) in actions.iter().enumerate() {
             // Applicable in the relaxation: every precondition atom and pair reachable.
@@ -410,7 +445,7 @@ fn reachability(
         }
         row[p / 64] &= !(1 << (p % 64));
     }
-    (reach, Some(mutex), executable)
+    Ok((reach, Some(mutex), executable))
 }
 
 /// h¹ alone: atoms reachable ignoring deletes and negative preconditions.
@@ -437,12 +472,22 @@ fn reach_h1(actions: &[FastAction], start: &[u64]) -> (Vec<u64>, Vec<bool>) {
 
 /// h_max from the start: cost of an atom = cheapest action adding it plus the costliest of that
 /// action's preconditions. Admissible and consistent for the backward search.
-fn h_max(actions: &[FastAction], start: &[u64], n: usize) -> Vec<u64> {
+/// Sums are clipped below `u64::MAX` (which means "unreachable"); a clipped value is below the
+/// true cost, so the estimate stays admissible.
+fn h_max(
+    actions: &[FastAction],
+    start: &[u64],
+    n: usize,
+    budget: &Budget,
+) -> Result<Vec<u64>, Limit> {
     let mut h = vec![u64::MAX; n];
     for p in ones(start) {
         h[p] = 0;
     }
     loop {
+        if let Some(limit) = budget.exceeded() {
+            return Err(limit);
+        }
         let mut changed = false;
         for a in actions {
             let mut base = 0u64;
@@ -457,7 +502,7 @@ fn h_max(actions: &[FastAction], start: &[u64], n: usize) -> Vec<u64> {
             if !ok {
                 continue;
             }
-            let c = base + a.cost;
+            let c = base.saturating_add(a.cost).min(u64::MAX - 1);
             for p in ones(&a.add) {
                 if c < h[p] {
                     h[p] = c;
@@ -466,7 +511,7 @@ fn h_max(actions: &[FastAction], start: &[u64], n: usize) -> Vec<u64> {
             }
         }
         if !changed {
-            return h;
+            return Ok(h);
         }
     }
 }

@@ -8,6 +8,10 @@
 //! Dropping the others keeps an optimal plan (removing an action from a plan only leaves more
 //! atoms true later, so the rest stays applicable and reaches the goal), and states are then
 //! compared on relevant atoms only. With negative literals every action and atom is kept.
+//!
+//! Path costs add saturating: a goal state popped at `u64::MAX` may really cost more than any
+//! `u64`, so the search then gives up rather than report a clipped optimum. Everything popped
+//! before it has an exact cost, so an optimum below `u64::MAX` is always exact.
 
 use fixedbitset::FixedBitSet;
 use obtea_scenario::{ActionId, Condition, Scenario, State};
@@ -21,7 +25,7 @@ pub enum ForwardOutcome {
     Optimal { cost: u64, plan: Vec<ActionId> },
     /// No state satisfying a goal is reachable.
     Unreachable,
-    /// The expansion bound was hit: nothing is known.
+    /// The expansion bound was hit, or path costs saturated: nothing is known.
     GaveUp,
 }
 
@@ -177,6 +181,10 @@ pub fn optimal_forward(
         if best.get(&node.state).is_some_and(|&b| b < cost) {
             continue;
         }
+        if cost == u64::MAX {
+            let generated = nodes.len();
+            return result(ForwardOutcome::GaveUp, expanded, generated);
+        }
         if dgoals.iter().any(|g| holds(&node.state, &g.pos, &g.neg)) {
             let mut plan = Vec::new();
             let mut cur = id;
@@ -205,7 +213,7 @@ pub fn optimal_forward(
             for &p in &a.add {
                 s2.insert(p as usize);
             }
-            let c2 = cost + a.cost;
+            let c2 = cost.saturating_add(a.cost);
             match best.get(&s2) {
                 Some(&b) if b <= c2 => continue,
                 _ => {}

@@ -10,6 +10,7 @@
 //! optimal path and recovers from disturbances. Compaction then factors shared literals out of
 //! adjacent sequences without changing behavior; sub-trees are ordered by cost.
 
+mod budget;
 mod compact;
 mod context;
 mod forward;
@@ -18,7 +19,10 @@ mod search;
 pub use compact::compact;
 pub use context::PlanningContext;
 pub use forward::{optimal_forward, ForwardOutcome, ForwardResult};
-pub use search::{regress, search_subgoal, SearchOutcome, SubgoalSearch};
+pub use search::regress;
+
+use budget::Budget;
+use search::{search_subgoal, SearchOutcome};
 
 use obtea_bt::Node;
 use obtea_scenario::{ActionId, Condition, Scenario, State};
@@ -69,7 +73,7 @@ impl std::fmt::Display for Algorithm {
 /// Default bound on how many successive merges compaction may nest.
 pub const DEFAULT_COMPACTION_DEPTH: usize = 4;
 
-/// Default per-sub-goal memory bound: 4 GiB.
+/// Default memory bound of one planning call: 4 GiB.
 pub const DEFAULT_MAX_MEMORY: usize = 4 << 30;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -81,7 +85,8 @@ pub struct PlannerConfig {
     pub max_expanded: Option<usize>,
     /// Bound on the whole call's wall-clock time.
     pub timeout: Option<Duration>,
-    /// Bound on the bytes one sub-goal's search may hold (approximate, checked every 64 expansions).
+    /// Bound on the bytes the whole call may hold: the sub-goal list, every search, the
+    /// analyses and the trees kept (approximate, checked every 64 expansions).
     pub max_memory: Option<usize>,
 }
 
@@ -110,7 +115,7 @@ pub enum SubgoalStatus {
 /// What planning one DNF term gave.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct SubgoalReport {
-    /// Index of the term in the goal's DNF.
+    /// Index of the term in the goal's DNF (from 0; messages number sub-goals from 1).
     pub index: usize,
     pub goal: Condition,
     pub status: SubgoalStatus,
@@ -155,10 +160,11 @@ pub enum Limit {
 pub enum PlanError {
     #[error("no sub-goal is reachable from the start state ({} sub-goal(s) tried)", .subgoals.len())]
     Unreachable { subgoals: Vec<SubgoalReport> },
-    #[error("{} limit reached while planning sub-goal {subgoal} ({expanded} conditions expanded, {explored} explored, {:.3} s)",
-        match limit { Limit::Expanded => "expansion", Limit::Time => "time", Limit::Memory => "memory" }, elapsed.as_secs_f64())]
+    #[error("{} limit reached while planning sub-goal {} ({expanded} conditions expanded, {explored} explored, {:.3} s)",
+        match limit { Limit::Expanded => "expansion", Limit::Time => "time", Limit::Memory => "memory" }, .subgoal + 1, elapsed.as_secs_f64())]
     LimitReached {
         limit: Limit,
+        /// Index (from 0) of the first sub-goal, in DNF order, whose search hit the limit.
         subgoal: usize,
         expanded: usize,
         explored: usize,
@@ -166,6 +172,26 @@ pub enum PlanError {
     },
     #[error("the goal has no sub-goals")]
     EmptyGoal,
+    /// An action the search could use costs more than [`obtea_scenario::MAX_ACTION_COST`]:
+    /// sums of such costs could overflow, so the planner refuses instead of guessing.
+    #[error("action `{action}` costs {cost}, more than the largest action cost the planner accepts ({})", obtea_scenario::MAX_ACTION_COST)]
+    CostTooLarge { action: String, cost: u64 },
+    /// A path cost of sub-goal `subgoal` (index from 0) reached `u64::MAX`.
+    #[error("a path cost of sub-goal {} exceeds {}: the costs are too large to compare", .subgoal + 1, u64::MAX)]
+    CostOverflow { subgoal: usize },
+}
+
+/// Approximate bytes of a condition (two bitsets).
+fn condition_bytes(c: &Condition) -> usize {
+    std::mem::size_of::<Condition>() + (c.pos.len() + c.neg.len()).div_ceil(8)
+}
+
+/// Charges a found tree to the call's budget: it is kept until the call returns.
+fn keep_tree(s: search::SubgoalSearch, budget: &Budget) -> search::SubgoalSearch {
+    if let SearchOutcome::Found { tree_bytes, .. } = &s.outcome {
+        budget.charge(*tree_bytes);
+    }
+    s
 }
 
 fn ser_duration<S: serde::Serializer>(d: &Duration, s: S) -> Result<S::Ok, S::Error> {
@@ -201,23 +227,70 @@ pub fn plan_with_context(
         return Err(PlanError::EmptyGoal);
     }
     let t0 = Instant::now();
-    let deadline = cfg.timeout.map(|t| t0 + t);
-    // Sub-goals are independent searches: run them on rayon's pool, keep DNF order.
-    let searches: Vec<SubgoalSearch> = if subgoals.len() > 1 {
+    // `checked_add`: a timeout too large to add to the clock is no deadline at all.
+    let deadline = cfg.timeout.and_then(|t| t0.checked_add(t));
+    let budget = Budget::new(deadline, cfg.max_memory);
+    // The sub-goal list and the reports' copies of it count against the memory bound.
+    let list_bytes: usize = subgoals.iter().map(condition_bytes).sum();
+    budget.charge(2 * list_bytes + subgoals.len() * std::mem::size_of::<SubgoalReport>());
+    let searches: Vec<search::SubgoalSearch> = if budget.over_memory() {
+        Vec::new()
+    } else if subgoals.len() > 1 {
+        // Sub-goals are independent searches: run them on rayon's pool, keep DNF order.
         subgoals
             .par_iter()
-            .map(|g| search_subgoal(sc, ctx, g, cfg, deadline))
+            .map(|g| keep_tree(search_subgoal(sc, ctx, g, cfg, &budget), &budget))
             .collect()
     } else {
         subgoals
             .iter()
-            .map(|g| search_subgoal(sc, ctx, g, cfg, deadline))
+            .map(|g| keep_tree(search_subgoal(sc, ctx, g, cfg, &budget), &budget))
             .collect()
     };
+    let limit_error = |limit, subgoal, expanded, explored| PlanError::LimitReached {
+        limit,
+        subgoal,
+        expanded,
+        explored,
+        elapsed: t0.elapsed(),
+    };
+    if searches.is_empty() {
+        return Err(limit_error(Limit::Memory, 0, 0, 0));
+    }
+    // The first sub-goal (DNF order) that hit a limit decides the error: a tree found for
+    // another one proves nothing about optimality while this one is unfinished.
+    // (A search stops early only after another one hit a limit, so `Stopped` alone never
+    // decides; it is matched for completeness.)
+    let first_limit = searches
+        .iter()
+        .enumerate()
+        .find_map(|(i, s)| match s.outcome {
+            SearchOutcome::LimitReached(l) => Some((i, l)),
+            _ => None,
+        })
+        .or_else(|| {
+            searches
+                .iter()
+                .position(|s| matches!(s.outcome, SearchOutcome::Stopped))
+                .map(|i| (i, Limit::Time))
+        });
+    // Trees kept by the last searches may have pushed the call over its memory bound.
+    let first_limit = first_limit.or_else(|| {
+        budget
+            .over_memory()
+            .then(|| (subgoals.len() - 1, Limit::Memory))
+    });
+    if let Some((i, limit)) = first_limit {
+        let expanded = searches.iter().map(|s| s.expanded).sum();
+        let explored = searches.iter().map(|s| s.explored).sum();
+        return Err(limit_error(limit, i, expanded, explored));
+    }
     let mut reports = Vec::with_capacity(subgoals.len());
     for (i, (g, s)) in subgoals.iter().zip(searches).enumerate() {
         let (status, cost, path, tree) = match s.outcome {
-            SearchOutcome::Found { cost, path, tree } => {
+            SearchOutcome::Found {
+                cost, path, tree, ..
+            } => {
                 let status = if path.is_empty() {
                     SubgoalStatus::AlreadyTrue
                 } else {
@@ -226,15 +299,16 @@ pub fn plan_with_context(
                 (status, Some(cost), path, Some(tree))
             }
             SearchOutcome::Unreachable => (SubgoalStatus::Unreachable, None, vec![], None),
-            SearchOutcome::LimitReached(limit) => {
-                return Err(PlanError::LimitReached {
-                    limit,
-                    subgoal: i,
-                    expanded: s.expanded,
-                    explored: s.explored,
-                    elapsed: t0.elapsed(),
-                })
+            SearchOutcome::CostTooLarge(a) => {
+                let act = &sc.actions[a as usize];
+                return Err(PlanError::CostTooLarge {
+                    action: act.name.clone(),
+                    cost: act.cost,
+                });
             }
+            SearchOutcome::CostOverflow => return Err(PlanError::CostOverflow { subgoal: i }),
+            // Reported above.
+            SearchOutcome::LimitReached(_) | SearchOutcome::Stopped => continue,
         };
         reports.push(SubgoalReport {
             index: i,

@@ -5,7 +5,13 @@
 //! finds an expanded condition that is a subset of a new one without scanning them all: each
 //! expanded condition is filed under its rarest literal, so a query only visits conditions
 //! whose rarest literal it contains. The hot loop allocates nothing per condition.
+//!
+//! Costs: every action the search may use costs at most `obtea_scenario::MAX_ACTION_COST`
+//! (checked before the search starts), and every sum is saturating; a sum that reaches
+//! `u64::MAX` ends the search with `CostOverflow` instead of comparing wrapped or clipped
+//! values, so a costlier tree can never be picked as a cheaper one.
 
+use crate::budget::{Budget, Charge};
 use crate::context::{ones, PlanningContext, Projection};
 use crate::{compact, Algorithm, Limit, PlannerConfig};
 use hashbrown::HashTable;
@@ -15,17 +21,25 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::time::{Duration, Instant};
 
-pub enum SearchOutcome {
+pub(crate) enum SearchOutcome {
     Found {
         cost: u64,
         path: Vec<ActionId>,
         tree: Node,
+        /// Approximate bytes the tree holds.
+        tree_bytes: usize,
     },
     Unreachable,
     LimitReached(Limit),
+    /// Another search of the same call hit a limit first.
+    Stopped,
+    /// This scenario action costs more than `MAX_ACTION_COST`.
+    CostTooLarge(ActionId),
+    /// A path cost reached `u64::MAX`.
+    CostOverflow,
 }
 
-pub struct SubgoalSearch {
+pub(crate) struct SubgoalSearch {
     pub outcome: SearchOutcome,
     /// Conditions expanded (they are the tree's conditions).
     pub expanded: usize,
@@ -182,16 +196,46 @@ impl Dominance {
     }
 }
 
-/// Runs the expansion for one sub-goal and builds its tree.
-pub fn search_subgoal(
+/// Runs the expansion for one sub-goal and builds its tree, within the call's `budget`.
+pub(crate) fn search_subgoal(
     sc: &Scenario,
     ctx: &PlanningContext,
     goal: &Condition,
     cfg: &PlannerConfig,
-    deadline: Option<Instant>,
+    budget: &Budget,
 ) -> SubgoalSearch {
     let t0 = Instant::now();
-    let proj = ctx.projection_for(sc, goal);
+    let quick = |outcome| SubgoalSearch {
+        outcome,
+        expanded: 0,
+        explored: 0,
+        peak_bytes: 0,
+        time: t0.elapsed(),
+    };
+    if budget.stopped() {
+        return quick(SearchOutcome::Stopped);
+    }
+    if let Some(limit) = budget.exceeded() {
+        budget.stop();
+        return quick(SearchOutcome::LimitReached(limit));
+    }
+    let mut charge = Charge::new(budget);
+    let proj = match ctx.projection_for(sc, goal, budget) {
+        Ok(p) => p,
+        Err(limit) => {
+            budget.stop();
+            return quick(SearchOutcome::LimitReached(limit));
+        }
+    };
+    if let Some(a) = proj.too_costly {
+        return quick(SearchOutcome::CostTooLarge(a));
+    }
+    // A shared projection is charged by nobody: it outlives the call.
+    let proj_bytes = match &proj {
+        std::borrow::Cow::Owned(p) => p.bytes(),
+        std::borrow::Cow::Borrowed(_) => 0,
+    };
+    charge.set(proj_bytes);
     let ctx: &Projection = &proj;
     let n = sc.n_atoms();
     let m = ctx.atoms.len();
@@ -218,7 +262,7 @@ pub fn search_subgoal(
     nodes.push(&goal_words, 0, ROOT, 0);
     // A goal no reachable state satisfies needs no search.
     if !ctx.pos_possible(&goal_words[..w]) || !goal.pos.is_disjoint(&goal.neg) {
-        return done(SearchOutcome::Unreachable, 0, &nodes, 0);
+        return done(SearchOutcome::Unreachable, 0, &nodes, proj_bytes);
     }
     let fifo = cfg.algorithm == Algorithm::BtExpansion;
     let astar = cfg.algorithm == Algorithm::ObteaAstar;
@@ -268,27 +312,27 @@ pub fn search_subgoal(
                 SearchOutcome::LimitReached(Limit::Expanded),
                 expanded.len(),
                 &nodes,
-                dom.bytes(),
+                dom.bytes() + proj_bytes,
             );
         }
         if expanded.len() % 64 == 1 {
-            if deadline.is_some_and(|d| Instant::now() >= d) {
-                return done(
-                    SearchOutcome::LimitReached(Limit::Time),
-                    expanded.len(),
-                    &nodes,
-                    dom.bytes(),
-                );
-            }
-            let bytes = nodes.bytes() + dom.bytes() + table.capacity() * 4 + queue.capacity() * 16;
+            let bytes = nodes.bytes()
+                + dom.bytes()
+                + table.capacity() * 4
+                + queue.capacity() * 16
+                + proj_bytes;
             peak = peak.max(bytes);
-            if cfg.max_memory.is_some_and(|m| bytes > m) {
-                return done(
-                    SearchOutcome::LimitReached(Limit::Memory),
-                    expanded.len(),
-                    &nodes,
-                    dom.bytes(),
-                );
+            charge.set(bytes);
+            let outcome = if budget.stopped() {
+                Some(SearchOutcome::Stopped)
+            } else {
+                budget.exceeded().map(|limit| {
+                    budget.stop();
+                    SearchOutcome::LimitReached(limit)
+                })
+            };
+            if let Some(outcome) = outcome {
+                return done(outcome, expanded.len(), &nodes, dom.bytes() + proj_bytes);
             }
         }
         stamp += 1;
@@ -320,7 +364,15 @@ pub fn search_subgoal(
             if bad || !ctx.pos_possible(&scratch[..w]) {
                 continue;
             }
-            let c2_cost = cost + act.cost;
+            let c2_cost = cost.saturating_add(act.cost);
+            if c2_cost == u64::MAX {
+                return done(
+                    SearchOutcome::CostOverflow,
+                    expanded.len(),
+                    &nodes,
+                    dom.bytes() + proj_bytes,
+                );
+            }
             if dom.dominated(&scratch, &nodes, if fifo { u64::MAX } else { c2_cost }) {
                 continue;
             }
@@ -343,14 +395,14 @@ pub fn search_subgoal(
             let prio = if fifo {
                 0
             } else if astar {
-                c2_cost + ctx.h(&scratch[..w])
+                c2_cost.saturating_add(ctx.h(&scratch[..w]))
             } else {
                 c2_cost
             };
             queue.push(Reverse((prio, nid)));
         }
     };
-    let peak_bytes = peak.max(nodes.bytes() + dom.bytes());
+    let peak_bytes = peak.max(nodes.bytes() + dom.bytes() + proj_bytes);
     let Some(found) = found else {
         let mut s = done(
             SearchOutcome::Unreachable,
@@ -368,7 +420,8 @@ pub fn search_subgoal(
         path.push(ctx.action_ids[nodes.action[cur as usize] as usize]);
         cur = nodes.parent[cur as usize];
     }
-    let cost = path.iter().map(|&a| sc.actions[a as usize].cost).sum();
+    // The found condition's cost is that path's cost (no saturation: checked above).
+    let cost = nodes.cost[found as usize];
     // The tree lists conditions by cost-to-goal. Uniform-cost order already is that order;
     // A* expands by cost plus heuristic, so sort (stably: a parent precedes its children).
     let mut order: Vec<u32> = expanded[1..].to_vec();
@@ -376,14 +429,18 @@ pub fn search_subgoal(
         order.sort_by_key(|&e| nodes.cost[e as usize]);
     }
     let goal_node = Node::Condition(goal.literals());
+    let literal_bytes = std::mem::size_of::<obtea_scenario::Literal>();
+    let mut tree_bytes = TREE_NODE_BYTES + goal.len() * literal_bytes;
     let tree = if order.is_empty() {
         goal_node
     } else {
         let items: Vec<(Condition, Node, u64)> = order
             .iter()
             .map(|&e| {
+                let c = nodes.to_condition(e, n, ctx);
+                tree_bytes += 3 * TREE_NODE_BYTES + c.len() * literal_bytes;
                 (
-                    nodes.to_condition(e, n, ctx),
+                    c,
                     Node::Action(ctx.action_ids[nodes.action[e as usize] as usize]),
                     nodes.cost[e as usize],
                 )
@@ -397,13 +454,21 @@ pub fn search_subgoal(
         }
     };
     SubgoalSearch {
-        outcome: SearchOutcome::Found { cost, path, tree },
+        outcome: SearchOutcome::Found {
+            cost,
+            path,
+            tree,
+            tree_bytes,
+        },
         expanded: expanded.len(),
         explored: nodes.len(),
         peak_bytes,
         time: t0.elapsed(),
     }
 }
+
+/// Approximate bytes of one tree node besides its literals (enum, vector header, cost).
+const TREE_NODE_BYTES: usize = 64;
 
 #[inline]
 fn holds(cond: &[u64], state: &[u64], w: usize) -> bool {

@@ -283,6 +283,9 @@ pub fn plan_error(py: Python<'_>, sc: &Scenario, e: RsPlanError) -> PyErr {
                 )
             }
             RsPlanError::EmptyGoal => GoalError::new_err(msg),
+            RsPlanError::CostTooLarge { .. } | RsPlanError::CostOverflow { .. } => {
+                PlanError::new_err(msg)
+            }
         })
     };
     build().unwrap_or_else(|e| e)

@@ -20,6 +20,8 @@ pub use goal::{Goal, GoalError, GoalIssue, GoalIssueKind, Located};
 pub use model::*;
 pub use source::{Diagnostic, Location, SourceFile};
 
+pub const MAX_ACTION_COST: u64 = 1 << 40;
+
 use std::path::Path;
 
 #[derive(Debug, thiserror::Error)]
