@@ -10,11 +10,15 @@
 //! optimal path and recovers from disturbances. Compaction then factors shared literals out of
 //! adjacent sequences without changing behavior; sub-trees are ordered by cost.
 
+mod astar;
 mod budget;
 mod compact;
 mod context;
 mod forward;
+mod lmcut;
 mod search;
+#[cfg(test)]
+mod switch_tests;
 
 pub use compact::compact;
 pub use context::PlanningContext;
@@ -223,6 +227,18 @@ pub fn plan_with_context(
     subgoals: &[Condition],
     cfg: &PlannerConfig,
 ) -> Result<PlanResult, PlanError> {
+    plan_subgoals(sc, ctx, subgoals, cfg, search::FORWARD_SWITCH)
+}
+
+/// `plan_with_context`, with the forward search taking over after `forward_after` backward
+/// expansions (tests force it early to check the combined trees).
+pub(crate) fn plan_subgoals(
+    sc: &Scenario,
+    ctx: &PlanningContext,
+    subgoals: &[Condition],
+    cfg: &PlannerConfig,
+    forward_after: usize,
+) -> Result<PlanResult, PlanError> {
     if subgoals.is_empty() {
         return Err(PlanError::EmptyGoal);
     }
@@ -239,12 +255,22 @@ pub fn plan_with_context(
         // Sub-goals are independent searches: run them on rayon's pool, keep DNF order.
         subgoals
             .par_iter()
-            .map(|g| keep_tree(search_subgoal(sc, ctx, g, cfg, &budget), &budget))
+            .map(|g| {
+                keep_tree(
+                    search_subgoal(sc, ctx, g, cfg, &budget, forward_after),
+                    &budget,
+                )
+            })
             .collect()
     } else {
         subgoals
             .iter()
-            .map(|g| keep_tree(search_subgoal(sc, ctx, g, cfg, &budget), &budget))
+            .map(|g| {
+                keep_tree(
+                    search_subgoal(sc, ctx, g, cfg, &budget, forward_after),
+                    &budget,
+                )
+            })
             .collect()
     };
     let limit_error = |limit, subgoal, expanded, explored| PlanError::LimitReached {

@@ -11,6 +11,7 @@
 //! `u64::MAX` ends the search with `CostOverflow` instead of comparing wrapped or clipped
 //! values, so a costlier tree can never be picked as a cheaper one.
 
+use crate::astar::{forward_astar, ForwardSearch};
 use crate::budget::{Budget, Charge};
 use crate::context::{ones, PlanningContext, Projection};
 use crate::{compact, Algorithm, Limit, PlannerConfig};
@@ -196,13 +197,15 @@ impl Dominance {
     }
 }
 
-/// Runs the expansion for one sub-goal and builds its tree, within the call's `budget`.
+/// Runs the expansion for one sub-goal and builds its tree, within the call's `budget`; after
+/// `forward_after` expansions (not for BT Expansion) the forward search finishes it.
 pub(crate) fn search_subgoal(
     sc: &Scenario,
     ctx: &PlanningContext,
     goal: &Condition,
     cfg: &PlannerConfig,
     budget: &Budget,
+    forward_after: usize,
 ) -> SubgoalSearch {
     let t0 = Instant::now();
     let quick = |outcome| SubgoalSearch {
@@ -282,9 +285,9 @@ pub(crate) fn search_subgoal(
     let mut scratch = vec![0u64; stride];
     let mut current: Vec<u64> = Vec::with_capacity(stride);
     let mut peak = 0usize;
-    let found = 'search: loop {
+    let ended = 'search: loop {
         let Some(Reverse((_, id))) = queue.pop() else {
-            break 'search None;
+            break 'search Ended::Exhausted;
         };
         let cost = nodes.cost[id as usize];
         let h = hash_words(nodes.cond(id));
@@ -305,7 +308,10 @@ pub(crate) fn search_subgoal(
         let cond = current.as_slice();
         dom.insert(id, cond, cost);
         if holds(cond, &ctx.start, w) {
-            break 'search Some(id);
+            break 'search Ended::Start(id);
+        }
+        if !fifo && expanded.len() >= forward_after {
+            break 'search Ended::Forward;
         }
         if cfg.max_expanded.is_some_and(|m| expanded.len() >= m) {
             return done(
@@ -402,30 +408,80 @@ pub(crate) fn search_subgoal(
             queue.push(Reverse((prio, nid)));
         }
     };
-    let peak_bytes = peak.max(nodes.bytes() + dom.bytes() + proj_bytes);
-    let Some(found) = found else {
-        let mut s = done(
-            SearchOutcome::Unreachable,
-            expanded.len(),
-            &nodes,
-            dom.bytes(),
-        );
-        s.peak_bytes = peak_bytes;
-        return s;
-    };
-    // The path from the start: the found condition's action leads to its parent, and so on.
-    let mut path = Vec::new();
-    let mut cur = found;
-    while nodes.parent[cur as usize] != ROOT {
-        path.push(ctx.action_ids[nodes.action[cur as usize] as usize]);
-        cur = nodes.parent[cur as usize];
-    }
-    // The found condition's cost is that path's cost (no saturation: checked above).
-    let cost = nodes.cost[found as usize];
-    // The tree lists conditions by cost-to-goal. Uniform-cost order already is that order;
-    // A* expands by cost plus heuristic, so sort (stably: a parent precedes its children).
+    let mut peak_bytes = peak.max(nodes.bytes() + dom.bytes() + proj_bytes);
     let mut order: Vec<u32> = expanded[1..].to_vec();
-    if astar {
+    let mut total_expanded = expanded.len();
+    let mut forward_generated = 0;
+    let (cost, path) = match ended {
+        Ended::Exhausted => {
+            let mut s = done(
+                SearchOutcome::Unreachable,
+                expanded.len(),
+                &nodes,
+                dom.bytes(),
+            );
+            s.peak_bytes = peak_bytes;
+            return s;
+        }
+        Ended::Start(found) => {
+            // The path from the start: the found condition's action leads to its parent, and so on.
+            let mut path = Vec::new();
+            let mut cur = found;
+            while nodes.parent[cur as usize] != ROOT {
+                path.push(ctx.action_ids[nodes.action[cur as usize] as usize]);
+                cur = nodes.parent[cur as usize];
+            }
+            // The found condition's cost is that path's cost (no saturation: checked above).
+            (nodes.cost[found as usize], path)
+        }
+        Ended::Forward => {
+            // The backward expansion kept is sound as it stands; what it lacks is a condition
+            // that holds in the start state. The forward search gives the optimal plan, whose
+            // regression supplies those conditions (see `chain`).
+            let held = nodes.bytes() + dom.bytes() + proj_bytes;
+            drop(dom);
+            drop(table);
+            drop(queue);
+            let fw = forward_astar(
+                ctx,
+                &goal_words,
+                cfg.max_expanded.map(|m| m.saturating_sub(expanded.len())),
+                budget,
+                &mut charge,
+                held,
+            );
+            total_expanded += fw.expanded;
+            forward_generated = fw.generated;
+            peak_bytes = peak_bytes.max(held + fw.peak_bytes);
+            let outcome = match fw.outcome {
+                ForwardSearch::Found { cost, plan } => {
+                    order.extend(chain(&mut nodes, ctx, &plan));
+                    let path = plan.iter().map(|&a| ctx.action_ids[a as usize]).collect();
+                    Ok((cost, path))
+                }
+                ForwardSearch::Unreachable => Err(SearchOutcome::Unreachable),
+                ForwardSearch::LimitReached(l) => Err(SearchOutcome::LimitReached(l)),
+                ForwardSearch::Stopped => Err(SearchOutcome::Stopped),
+                ForwardSearch::Overflow => Err(SearchOutcome::CostOverflow),
+            };
+            match outcome {
+                Ok(found) => found,
+                Err(outcome) => {
+                    return SubgoalSearch {
+                        outcome,
+                        expanded: total_expanded,
+                        explored: nodes.len() + forward_generated,
+                        peak_bytes,
+                        time: t0.elapsed(),
+                    }
+                }
+            }
+        }
+    };
+    // The tree lists conditions by cost-to-goal. Uniform-cost order already is that order;
+    // A* expands by cost plus heuristic, and a forward plan's chain comes last, so sort
+    // (stably: within each part a condition's parent precedes it).
+    if astar || matches!(ended, Ended::Forward) {
         order.sort_by_key(|&e| nodes.cost[e as usize]);
     }
     let goal_node = Node::Condition(goal.literals());
@@ -460,11 +516,56 @@ pub(crate) fn search_subgoal(
             tree,
             tree_bytes,
         },
-        expanded: expanded.len(),
-        explored: nodes.len(),
+        expanded: total_expanded,
+        explored: nodes.len() + forward_generated,
         peak_bytes,
         time: t0.elapsed(),
     }
+}
+
+/// How a backward expansion ended.
+enum Ended {
+    /// This expanded condition holds in the start state.
+    Start(u32),
+    /// Nothing is left to expand: the goal is unreachable.
+    Exhausted,
+    /// It grew past [`FORWARD_SWITCH`]: the forward search finishes the job.
+    Forward,
+}
+
+/// Backward expansions (OBTEA and its A* variant) after which the forward A* search is run.
+/// Every benchmark goal of the BTPG sets needs fewer (at most ~2 000), so their trees are the
+/// plain backward ones; classical planning tasks, whose backward spaces are huge, switch.
+pub(crate) const FORWARD_SWITCH: usize = 4096;
+
+/// The regression chain of an optimal forward `plan` from the goal (node 0): for the plan's
+/// last action `a_k` the condition `regress(goal, a_k)`, then `regress(that, a_{k-1})` and so
+/// on back to the start, each labelled with the cost of the plan's suffix from it and pushed
+/// with the later condition as its parent. Returns their node ids, goal side first.
+///
+/// Each condition holds in the state the plan reaches just before its action (by induction
+/// from the goal: the action clashes with nothing the later condition needs, since that one
+/// holds right after it), so the first holds in the start state, and executing a condition's
+/// action where it holds makes its parent hold: the chain satisfies the tree's invariants and
+/// its start condition carries the optimal cost.
+fn chain(nodes: &mut Nodes, ctx: &Projection, plan: &[u32]) -> Vec<u32> {
+    let w = nodes.w;
+    let mut ids = Vec::with_capacity(plan.len());
+    let mut cond = nodes.cond(0).to_vec();
+    let mut parent = 0u32;
+    let mut label = 0u64;
+    for &a in plan.iter().rev() {
+        let act = &ctx.actions[a as usize];
+        for k in 0..w {
+            cond[k] = (cond[k] & !act.add[k]) | act.pre_pos[k];
+            cond[w + k] = (cond[w + k] & !act.del[k]) | act.pre_neg[k];
+        }
+        // The forward search checked that no suffix sum saturates.
+        label = label.saturating_add(act.cost);
+        parent = nodes.push(&cond, label, parent, a);
+        ids.push(parent);
+    }
+    ids
 }
 
 /// Approximate bytes of one tree node besides its literals (enum, vector header, cost).

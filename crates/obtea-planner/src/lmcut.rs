@@ -1,0 +1,300 @@
+//! The LM-cut heuristic (Helmert & Domshlak, ICAPS 2009) over a projection's actions: an
+//! admissible estimate of the cost from a state to the goal's positive atoms, for the forward
+//! A* search (`astar.rs`).
+//!
+//! The relaxation drops deletes, negative preconditions and negative goal literals, each of
+//! which only makes the task easier, so the estimate never exceeds the true cost. Each round
+//! computes h_max under the current (reduced) costs, picks for every action its costliest
+//! precondition (the precondition choice function), finds the cut between the atoms reachable
+//! from the state without entering the goal zone and the goal zone itself (atoms that reach the
+//! goal through zero-cost edges of the justification graph), adds the cut's cheapest cost to the
+//! estimate and subtracts it from every action in the cut, until the goal costs nothing. The
+//! justification graph is never built: its edges are `pcf(a) → add(a)`, walked through the
+//! per-atom action lists. After the first round h_max is not recomputed from scratch: lowering
+//! the cut's costs can only lower h_max values, so a Dijkstra seeded at the cut's effects
+//! propagates the decreases (as Fast Downward's implementation does). All buffers live in
+//! [`LmCut`] and are reused from state to state.
+
+use crate::context::{ones, FastAction};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+const NONE: u32 = u32::MAX;
+const INF: u64 = u64::MAX;
+
+/// Lists of ids stored flat (offsets into one vector), for cache-friendly walks.
+struct Lists {
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Lists {
+    fn from(lists: &[Vec<u32>]) -> Self {
+        let mut start = Vec::with_capacity(lists.len() + 1);
+        let mut items = Vec::new();
+        start.push(0);
+        for l in lists {
+            items.extend_from_slice(l);
+            start.push(items.len() as u32);
+        }
+        Lists { start, items }
+    }
+    #[inline]
+    fn get(&self, i: usize) -> &[u32] {
+        &self.items[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+    fn bytes(&self) -> usize {
+        (self.start.len() + self.items.len()) * 4
+    }
+}
+
+/// The relaxed task and the reusable buffers of the computation.
+pub(crate) struct LmCut {
+    /// Atoms of the projection, then `TRUE` (always reached) and `GOAL`.
+    n: usize,
+    pre: Lists,
+    add: Lists,
+    cost: Vec<u64>,
+    /// Atom → actions with it as a precondition / as an effect.
+    pre_of: Lists,
+    add_of: Lists,
+    // Buffers.
+    left: Vec<u64>,
+    hmax: Vec<u64>,
+    unsat: Vec<u32>,
+    pcf: Vec<u32>,
+    zone: Vec<bool>,
+    reached: Vec<bool>,
+    in_cut: Vec<bool>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    stack: Vec<u32>,
+    cut: Vec<u32>,
+}
+
+impl LmCut {
+    /// The relaxation of `actions` towards the positive atoms `goal_pos` (projection words).
+    pub fn new(actions: &[FastAction], n_atoms: usize, goal_pos: &[u64]) -> Self {
+        let t = n_atoms as u32; // TRUE
+        let g = t + 1; // GOAL
+        let n = n_atoms + 2;
+        let mut pre: Vec<Vec<u32>> = Vec::with_capacity(actions.len() + 1);
+        let mut add: Vec<Vec<u32>> = Vec::with_capacity(actions.len() + 1);
+        let mut cost = Vec::with_capacity(actions.len() + 1);
+        for a in actions {
+            let mut p: Vec<u32> = ones(&a.pre_pos).map(|q| q as u32).collect();
+            if p.is_empty() {
+                p.push(t);
+            }
+            pre.push(p);
+            add.push(ones(&a.add).map(|q| q as u32).collect());
+            cost.push(a.cost);
+        }
+        let mut gp: Vec<u32> = ones(goal_pos).map(|q| q as u32).collect();
+        if gp.is_empty() {
+            gp.push(t);
+        }
+        pre.push(gp);
+        add.push(vec![g]);
+        cost.push(0);
+        let mut pre_of = vec![Vec::new(); n];
+        let mut add_of = vec![Vec::new(); n];
+        for (i, (p, e)) in pre.iter().zip(&add).enumerate() {
+            for &q in p {
+                pre_of[q as usize].push(i as u32);
+            }
+            for &q in e {
+                add_of[q as usize].push(i as u32);
+            }
+        }
+        let k = pre.len();
+        LmCut {
+            n,
+            pre: Lists::from(&pre),
+            add: Lists::from(&add),
+            cost,
+            pre_of: Lists::from(&pre_of),
+            add_of: Lists::from(&add_of),
+            left: vec![0; k],
+            hmax: vec![INF; n],
+            unsat: vec![0; k],
+            pcf: vec![NONE; k],
+            zone: vec![false; n],
+            reached: vec![false; n],
+            in_cut: vec![false; k],
+            heap: BinaryHeap::new(),
+            stack: Vec::new(),
+            cut: Vec::new(),
+        }
+    }
+
+    fn goal(&self) -> usize {
+        self.n - 1
+    }
+
+    /// Approximate bytes held.
+    pub fn bytes(&self) -> usize {
+        self.pre.bytes()
+            + self.add.bytes()
+            + self.pre_of.bytes()
+            + self.add_of.bytes()
+            + self.cost.len() * 8 * 2
+            + self.n * 11
+            + self.unsat.len() * 9
+    }
+
+    /// h_max from `state` under the remaining costs `left`, with each action's costliest
+    /// precondition recorded in `pcf` (`NONE`: not reached).
+    fn h_max(&mut self, state: &[u64]) {
+        self.hmax.fill(INF);
+        self.pcf.fill(NONE);
+        for (a, u) in self.unsat.iter_mut().enumerate() {
+            *u = self.pre.start[a + 1] - self.pre.start[a];
+        }
+        self.heap.clear();
+        let t = (self.n - 2) as u32;
+        for q in ones(state).map(|q| q as u32).chain([t]) {
+            self.hmax[q as usize] = 0;
+            self.heap.push(Reverse((0, q)));
+        }
+        while let Some(Reverse((c, q))) = self.heap.pop() {
+            if c > self.hmax[q as usize] {
+                continue;
+            }
+            for &a in self.pre_of.get(q as usize) {
+                let u = &mut self.unsat[a as usize];
+                *u -= 1;
+                if *u != 0 {
+                    continue;
+                }
+                // Atoms pop in ascending h_max: the last precondition is the costliest.
+                self.pcf[a as usize] = q;
+                let c2 = c.saturating_add(self.left[a as usize]);
+                for &r in self.add.get(a as usize) {
+                    if c2 < self.hmax[r as usize] {
+                        self.hmax[r as usize] = c2;
+                        self.heap.push(Reverse((c2, r)));
+                    }
+                }
+            }
+        }
+    }
+
+    /// The LM-cut estimate from `state` (projection words), or `None` when the goal's positive
+    /// atoms are unreachable even ignoring deletes (a dead end).
+    pub fn estimate(&mut self, state: &[u64]) -> Option<u64> {
+        self.left.copy_from_slice(&self.cost);
+        let goal = self.goal();
+        let mut h = 0u64;
+        self.h_max(state);
+        loop {
+            match self.hmax[goal] {
+                INF => return None,
+                0 => return Some(h),
+                _ => {}
+            }
+            // Goal zone: atoms reaching the goal through zero-cost justification edges.
+            self.zone.fill(false);
+            self.zone[goal] = true;
+            self.stack.clear();
+            self.stack.push(goal as u32);
+            while let Some(q) = self.stack.pop() {
+                for &a in self.add_of.get(q as usize) {
+                    let p = self.pcf[a as usize];
+                    if p != NONE && self.left[a as usize] == 0 && !self.zone[p as usize] {
+                        self.zone[p as usize] = true;
+                        self.stack.push(p);
+                    }
+                }
+            }
+            // Atoms reachable from the state without entering the zone; the cut is every
+            // justification edge from them into the zone.
+            self.reached.fill(false);
+            self.cut.clear();
+            let t = (self.n - 2) as u32;
+            self.stack.clear();
+            for q in ones(state).map(|q| q as u32).chain([t]) {
+                if !self.reached[q as usize] {
+                    self.reached[q as usize] = true;
+                    self.stack.push(q);
+                }
+            }
+            while let Some(q) = self.stack.pop() {
+                for &a in self.pre_of.get(q as usize) {
+                    if self.pcf[a as usize] != q {
+                        continue;
+                    }
+                    let mut into_zone = false;
+                    for &r in self.add.get(a as usize) {
+                        if self.zone[r as usize] {
+                            into_zone = true;
+                        } else if !self.reached[r as usize] {
+                            self.reached[r as usize] = true;
+                            self.stack.push(r);
+                        }
+                    }
+                    if into_zone && !self.in_cut[a as usize] {
+                        self.in_cut[a as usize] = true;
+                        self.cut.push(a);
+                    }
+                }
+            }
+            let m = self
+                .cut
+                .iter()
+                .map(|&a| self.left[a as usize])
+                .min()
+                .unwrap_or(0);
+            for &a in &self.cut {
+                self.left[a as usize] -= m;
+                self.in_cut[a as usize] = false;
+            }
+            if m == 0 {
+                // Cannot happen (the zone holds every zero-cost way in); never loop on it.
+                return Some(h);
+            }
+            h = h.saturating_add(m);
+            self.lower_h_max();
+        }
+    }
+
+    /// h_max after the cut's costs were lowered: the cut's effects may get cheaper, and so may
+    /// every action whose costliest precondition got cheaper, and so on.
+    fn lower_h_max(&mut self) {
+        self.heap.clear();
+        for i in 0..self.cut.len() {
+            let a = self.cut[i] as usize;
+            let c = self.hmax[self.pcf[a] as usize].saturating_add(self.left[a]);
+            for &r in self.add.get(a) {
+                if c < self.hmax[r as usize] {
+                    self.hmax[r as usize] = c;
+                    self.heap.push(Reverse((c, r)));
+                }
+            }
+        }
+        while let Some(Reverse((c, q))) = self.heap.pop() {
+            if c > self.hmax[q as usize] {
+                continue;
+            }
+            for &a in self.pre_of.get(q as usize) {
+                if self.pcf[a as usize] != q {
+                    continue; // its costliest precondition is another one, unchanged
+                }
+                // The costliest precondition now (q got cheaper; another may be costlier).
+                let mut supp = q;
+                for &p in self.pre.get(a as usize) {
+                    if self.hmax[p as usize] > self.hmax[supp as usize] {
+                        supp = p;
+                    }
+                }
+                self.pcf[a as usize] = supp;
+                let c2 = self.hmax[supp as usize].saturating_add(self.left[a as usize]);
+                for &r in self.add.get(a as usize) {
+                    if c2 < self.hmax[r as usize] {
+                        self.hmax[r as usize] = c2;
+                        self.heap.push(Reverse((c2, r)));
+                    }
+                }
+            }
+        }
+    }
+}

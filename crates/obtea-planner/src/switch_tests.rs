@@ -1,0 +1,213 @@
+//! Trees built after the switch to the forward search (backward conditions plus the regression
+//! chain of the forward plan): forced after very few backward expansions, they must still be
+//! optimal from the start, list conditions in ascending cost-to-goal, and be reactive from
+//! states where any of their conditions holds. Checked on the café's 210 benchmark goals and
+//! on random small problems against the exact forward search.
+
+use crate::{optimal_forward, plan_subgoals, Algorithm, PlannerConfig, PlanningContext};
+use obtea_bt::{simulate, Node, SimOutcome};
+use obtea_scenario::{datasets, Scenario, ScenarioBuilder, State};
+use rand::{Rng, SeedableRng};
+use std::path::PathBuf;
+
+fn cafe() -> Scenario {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/cafe.toml");
+    Scenario::from_file(p).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The costs the tree's Fallback children carry, in tree order (compaction off: one child per
+/// condition; an empty condition leaves its action alone, with no cost, and is skipped).
+fn child_costs(tree: &Node) -> Vec<u64> {
+    match tree {
+        Node::Fallback { children, .. } => children[1..]
+            .iter()
+            .filter_map(|c| match c {
+                Node::Sequence { cost: Some(k), .. } => Some(*k),
+                Node::Action(_) => None,
+                other => panic!("unexpected child {other:?}"),
+            })
+            .collect(),
+        _ => vec![],
+    }
+}
+
+/// From `samples` random states, each satisfying one of the tree's conditions, the tree
+/// reaches a state where the goal holds.
+fn assert_reactive(
+    sc: &Scenario,
+    tree: &Node,
+    goal_holds: impl Fn(&State) -> bool,
+    rng: &mut impl Rng,
+    samples: usize,
+    name: &str,
+) {
+    let conds: Vec<Vec<obtea_scenario::Literal>> =
+        tree.conditions().iter().map(|c| c.to_vec()).collect();
+    for _ in 0..samples {
+        let c = &conds[rng.gen_range(0..conds.len())];
+        let mut s = sc.initial_state.clone();
+        for a in 0..sc.n_atoms() {
+            s.0.set(a, rng.gen_bool(0.1));
+        }
+        for l in c {
+            s.0.set(l.atom as usize, l.positive);
+        }
+        let sim = simulate(tree, sc, s, 1000);
+        assert_eq!(
+            sim.outcome,
+            SimOutcome::Success,
+            "{name}: from a condition state"
+        );
+        assert!(goal_holds(&sim.final_state), "{name}: goal not reached");
+    }
+}
+
+#[test]
+fn forward_switch_keeps_rw_goals_optimal_ordered_and_reactive() {
+    let sc = cafe();
+    let ctx = PlanningContext::new(&sc, &sc.initial_state);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let mut switched = 0;
+    for set in ["single", "multi", "mix"] {
+        let path = datasets::default_dir().join(format!("btpg/RW_{set}_100_processed_data.txt"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        for g in datasets::parse_btpg_goals(&text).unwrap() {
+            let goal = sc.parse_goal(&g.goal).unwrap();
+            let subgoals = goal.subgoals(sc.n_atoms());
+            let want = optimal_forward(&sc, &subgoals, &sc.initial_state, 1_000_000)
+                .optimal_cost()
+                .unwrap();
+            for algorithm in [Algorithm::Obtea, Algorithm::ObteaAstar] {
+                let cfg = PlannerConfig {
+                    algorithm,
+                    compaction_depth: 0,
+                    ..Default::default()
+                };
+                let name = format!("RW_{set}#{} ({algorithm})", g.id);
+                for forward_after in [1, 3] {
+                    let r = plan_subgoals(&sc, &ctx, &subgoals, &cfg, forward_after)
+                        .unwrap_or_else(|e| panic!("{name}: {e}"));
+                    switched += usize::from(r.expanded > forward_after);
+                    assert_eq!(r.cost, want, "{name}: reported cost");
+                    let sim = simulate(&r.tree, &sc, sc.initial_state.clone(), 1000);
+                    assert_eq!(sim.outcome, SimOutcome::Success, "{name}");
+                    assert_eq!(sim.cost, want, "{name}: executed cost");
+                    for sub in &r.subgoals {
+                        if let Some(t) = &sub.tree {
+                            let costs = child_costs(t);
+                            assert!(
+                                costs.windows(2).all(|w| w[0] <= w[1]),
+                                "{name}: order {costs:?}"
+                            );
+                        }
+                    }
+                    assert_reactive(
+                        &sc,
+                        &r.tree,
+                        |s| goal.dnf.eval(|&a| s.contains(a)),
+                        &mut rng,
+                        3,
+                        &name,
+                    );
+                }
+            }
+        }
+    }
+    assert!(
+        switched > 100,
+        "the forward search ran on {switched} plans only"
+    );
+}
+
+fn refs(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
+#[test]
+fn forward_switch_matches_the_exact_optimum_on_random_problems() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    let atoms = 7;
+    let mut planned = 0;
+    for case in 0..300 {
+        let mut b = ScenarioBuilder::new("random");
+        b.add_type("T", &["x"]);
+        for i in 0..atoms {
+            b.add_predicate(&format!("P{i}"), &["T"]);
+        }
+        let lit = |rng: &mut rand_chacha::ChaCha8Rng, pos: f64| {
+            let p = rng.gen_range(0..atoms);
+            format!("{}P{p}(x)", if rng.gen_bool(pos) { "" } else { "~" })
+        };
+        for k in 0..rng.gen_range(3..14) {
+            let pre: Vec<String> = (0..rng.gen_range(0..3))
+                .map(|_| lit(&mut rng, 0.8))
+                .collect();
+            let add: Vec<String> = (0..rng.gen_range(1..3))
+                .map(|_| format!("P{}(x)", rng.gen_range(0..atoms)))
+                .collect();
+            let del: Vec<String> = (0..rng.gen_range(0..2))
+                .map(|_| format!("P{}(x)", rng.gen_range(0..atoms)))
+                .collect();
+            b.add_action(
+                &format!("A{k}(x)"),
+                &refs(&pre),
+                &refs(&add),
+                &refs(&del),
+                rng.gen_range(0..6),
+            );
+        }
+        let init: Vec<String> = (0..rng.gen_range(0..3))
+            .map(|_| format!("P{}(x)", rng.gen_range(0..atoms)))
+            .collect();
+        b.initial(&init.iter().map(String::as_str).collect::<Vec<_>>());
+        let Ok(sc) = b.finish() else { continue };
+        let text: Vec<String> = (0..rng.gen_range(1..4))
+            .map(|_| lit(&mut rng, 0.9))
+            .collect();
+        let Ok(goal) = sc.parse_goal(&text.join(" & ")) else {
+            continue;
+        };
+        let subgoals = goal.subgoals(sc.n_atoms());
+        if subgoals.is_empty() {
+            continue;
+        }
+        let forward = optimal_forward(&sc, &subgoals, &sc.initial_state, 100_000);
+        let ctx = PlanningContext::per_goal(&sc, &sc.initial_state);
+        for algorithm in [Algorithm::Obtea, Algorithm::ObteaAstar] {
+            let cfg = PlannerConfig {
+                algorithm,
+                compaction_depth: 0,
+                ..Default::default()
+            };
+            let r = plan_subgoals(&sc, &ctx, &subgoals, &cfg, 1);
+            match (forward.optimal_cost(), r) {
+                (Some(want), Ok(r)) => {
+                    planned += 1;
+                    assert_eq!(r.cost, want, "case {case} {algorithm}");
+                    let sim = simulate(&r.tree, &sc, sc.initial_state.clone(), 1000);
+                    assert_eq!(sim.outcome, SimOutcome::Success, "case {case} {algorithm}");
+                    assert_eq!(sim.cost, want, "case {case} {algorithm}");
+                    let costs = child_costs(&r.tree);
+                    assert!(
+                        costs.windows(2).all(|w| w[0] <= w[1]),
+                        "case {case}: {costs:?}"
+                    );
+                    assert_reactive(
+                        &sc,
+                        &r.tree,
+                        |s| goal.dnf.eval(|&a| s.contains(a)),
+                        &mut rng,
+                        3,
+                        &format!("case {case}"),
+                    );
+                }
+                (None, Err(crate::PlanError::Unreachable { .. })) => {}
+                (f, r) => panic!(
+                    "case {case} {algorithm}: forward {f:?}, planner {:?}",
+                    r.map(|r| r.cost)
+                ),
+            }
+        }
+    }
+    assert!(planned > 100, "only {planned} plannable cases");
+}
