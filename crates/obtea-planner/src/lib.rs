@@ -9,6 +9,29 @@
 //! and each executed action reaches a condition earlier in the list, so the tree stays on an
 //! optimal path and recovers from disturbances. Compaction then factors shared literals out of
 //! adjacent sequences without changing behavior; sub-trees are ordered by cost.
+//!
+//! **Large tasks: the switch to a forward search.** Classical planning tasks have backward
+//! spaces far larger than their forward ones. When a sub-goal's backward expansion (OBTEA or its
+//! A* variant) passes 4096 conditions (or 3 million units of work: actions tried plus
+//! dominance candidates visited) without one holding in the start
+//! state, a forward A* search with LM-cut (`astar.rs`, `lmcut.rs`; admissible, with re-opening)
+//! finds the optimal cost C* and a plan `a1…ak`. The tree is then the conditions expanded so far
+//! plus the regression chain of that plan (`ci = regress(ci+1, ai)`, `ck+1` = the goal), each
+//! labelled with its chain's cost, sorted stably by that label. The invariants still hold:
+//! (1) *reactive on each condition*: every condition came from a regression step whose parent
+//! is in the list with a label no higher, placed before it (stable sort; within the backward
+//! part and within the chain the parent precedes the child), so executing its action where it
+//! holds makes an earlier condition hold, and from any state the first holding condition has a
+//! label at least the cost actually paid; (2) *optimal from the start*: `c1` holds in the start
+//! state with label C*, so the tree pays at most C*, and no plan is cheaper;
+//! (3) *ascending cost-to-goal*: the sort. Trees that finish before the switch are exactly the
+//! backward ones (every BTPG benchmark goal does).
+//!
+//! **Costs and limits.** An action the search may use costing more than
+//! [`obtea_scenario::MAX_ACTION_COST`] is refused ([`PlanError::CostTooLarge`]); all sums
+//! saturate and a saturated path cost ends with [`PlanError::CostOverflow`], so a costlier tree
+//! is never picked by a wrapped sum. The timeout and the memory bound cover the whole call
+//! (`budget.rs`): the sub-goal list, per-goal analyses, every search and the trees kept.
 
 mod astar;
 mod budget;
@@ -374,6 +397,43 @@ pub(crate) fn plan_subgoals(
         subgoals: reports,
         time: t0.elapsed(),
     })
+}
+
+/// The LM-cut estimate towards one goal, over the same projection a search for it uses (the
+/// goal's relevant atoms and the actions executable from `start`): admissible for every state
+/// reachable from `start`. For benchmarks and tests of the heuristic; the planner uses it
+/// internally.
+pub struct LmCutHeuristic {
+    proj: context::Projection,
+    lmcut: lmcut::LmCut,
+}
+
+impl LmCutHeuristic {
+    pub fn new(sc: &Scenario, start: &State, goal: &Condition) -> Self {
+        let ctx = PlanningContext::per_goal(sc, start);
+        let unlimited = Budget::new(None, None);
+        let proj = ctx
+            .projection_for(sc, goal, &unlimited)
+            .expect("no limit to hit")
+            .into_owned();
+        let goal_words = proj
+            .project(goal)
+            .expect("the projection holds the goal's atoms");
+        let lmcut = lmcut::LmCut::new(&proj.actions, proj.atoms.len(), &goal_words[..proj.words]);
+        LmCutHeuristic { proj, lmcut }
+    }
+
+    /// The estimate from `state`; `None` when the goal is unreachable from it even ignoring
+    /// deletes.
+    pub fn estimate(&mut self, state: &State) -> Option<u64> {
+        let mut words = vec![0u64; self.proj.words];
+        for (k, &p) in self.proj.atoms.iter().enumerate() {
+            if state.contains(p) {
+                words[k / 64] |= 1 << (k % 64);
+            }
+        }
+        self.lmcut.estimate(&words)
+    }
 }
 
 /// Plans many goals (each a list of sub-goals) from the context's start state, in parallel on

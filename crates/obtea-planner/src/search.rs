@@ -169,13 +169,15 @@ impl Dominance {
         }
     }
 
-    /// Some expanded `e ⊆ cond` whose cost is at most `max_cost`.
-    fn dominated(&self, cond: &[u64], nodes: &Nodes, max_cost: u64) -> bool {
+    /// Some expanded `e ⊆ cond` whose cost is at most `max_cost`. Adds the number of
+    /// candidates visited to `work`.
+    fn dominated(&self, cond: &[u64], nodes: &Nodes, max_cost: u64, work: &mut u64) -> bool {
         if self.empty.is_some_and(|c| c <= max_cost) {
             return true;
         }
         let w = self.w;
-        let check = |list: &Vec<u32>| {
+        let mut check = |list: &Vec<u32>| {
+            *work += list.len() as u64;
             list.iter()
                 .any(|&e| nodes.cost[e as usize] <= max_cost && is_subset(nodes.cond(e), cond))
         };
@@ -285,6 +287,8 @@ pub(crate) fn search_subgoal(
     let mut scratch = vec![0u64; stride];
     let mut current: Vec<u64> = Vec::with_capacity(stride);
     let mut peak = 0usize;
+    // Candidate actions tried plus dominance candidates visited: the backward search's effort.
+    let mut work = 0u64;
     let ended = 'search: loop {
         let Some(Reverse((_, id))) = queue.pop() else {
             break 'search Ended::Exhausted;
@@ -298,7 +302,12 @@ pub(crate) fn search_subgoal(
             continue; // a cheaper copy was queued later
         }
         // Every state it covers is covered earlier in the tree (at no higher cost).
-        if dom.dominated(nodes.cond(id), &nodes, if fifo { u64::MAX } else { cost }) {
+        if dom.dominated(
+            nodes.cond(id),
+            &nodes,
+            if fifo { u64::MAX } else { cost },
+            &mut work,
+        ) {
             continue;
         }
         expanded.push(id);
@@ -310,7 +319,7 @@ pub(crate) fn search_subgoal(
         if holds(cond, &ctx.start, w) {
             break 'search Ended::Start(id);
         }
-        if !fifo && expanded.len() >= forward_after {
+        if !fifo && (expanded.len() >= forward_after || work >= FORWARD_SWITCH_WORK) {
             break 'search Ended::Forward;
         }
         if cfg.max_expanded.is_some_and(|m| expanded.len() >= m) {
@@ -348,6 +357,7 @@ pub(crate) fn search_subgoal(
             .flat_map(|p| ctx.adders[p].iter())
             .chain(ones(neg).flat_map(|p| ctx.deleters[p].iter()));
         for &a in candidates {
+            work += 1;
             if seen[a as usize] == stamp {
                 continue;
             }
@@ -379,7 +389,12 @@ pub(crate) fn search_subgoal(
                     dom.bytes() + proj_bytes,
                 );
             }
-            if dom.dominated(&scratch, &nodes, if fifo { u64::MAX } else { c2_cost }) {
+            if dom.dominated(
+                &scratch,
+                &nodes,
+                if fifo { u64::MAX } else { c2_cost },
+                &mut work,
+            ) {
                 continue;
             }
             let h2 = hash_words(&scratch);
@@ -529,7 +544,8 @@ enum Ended {
     Start(u32),
     /// Nothing is left to expand: the goal is unreachable.
     Exhausted,
-    /// It grew past [`FORWARD_SWITCH`]: the forward search finishes the job.
+    /// It grew past [`FORWARD_SWITCH`] expansions or [`FORWARD_SWITCH_WORK`]: the forward
+    /// search finishes the job.
     Forward,
 }
 
@@ -537,6 +553,12 @@ enum Ended {
 /// Every benchmark goal of the BTPG sets needs fewer (at most ~2 000), so their trees are the
 /// plain backward ones; classical planning tasks, whose backward spaces are huge, switch.
 pub(crate) const FORWARD_SWITCH: usize = 4096;
+
+/// Backward effort (candidate actions tried plus dominance candidates visited) after which the
+/// forward search is run, whatever the number of expansions: on classical tasks each expansion
+/// costs far more than on household ones. The BTPG goals need at most ~1.5 million (measured on
+/// VirtualHome); IPC tasks reach it after a few hundred to a few thousand expansions.
+pub(crate) const FORWARD_SWITCH_WORK: u64 = 3_000_000;
 
 /// The regression chain of an optimal forward `plan` from the goal (node 0): for the plan's
 /// last action `a_k` the condition `regress(goal, a_k)`, then `regress(that, a_{k-1})` and so

@@ -1,11 +1,12 @@
 //! Costs and limits of a whole planning call: costs too large to add are refused (never a
 //! wrapped sum that picks a costlier tree), OBTEA's executed cost equals the exact forward
-//! search's optimum on random small scenarios with costs up to the documented maximum, and
-//! the time and memory limits bound the whole call, however many sub-goals it has.
+//! search's optimum on random small scenarios with costs up to the documented maximum (and
+//! LM-cut never exceeds it), and the time and memory limits bound the whole call, however many sub-goals it has.
 
 use obtea_bt::{simulate, SimOutcome};
 use obtea_planner::{
-    optimal_forward, plan, Algorithm, ForwardOutcome, Limit, PlanError, PlannerConfig,
+    optimal_forward, plan, Algorithm, ForwardOutcome, Limit, LmCutHeuristic, PlanError,
+    PlannerConfig,
 };
 use obtea_scenario::{Condition, Scenario, ScenarioBuilder, MAX_ACTION_COST};
 use proptest::prelude::*;
@@ -243,6 +244,16 @@ proptest! {
         let subgoals = goal.unwrap().subgoals(sc.n_atoms());
         prop_assume!(!subgoals.is_empty());
         let forward = optimal_forward(&sc, &subgoals, &sc.initial_state, 100_000);
+        // LM-cut never overestimates, and `None` (dead end) only when nothing reaches the goal.
+        for g in &subgoals {
+            let alone = optimal_forward(&sc, std::slice::from_ref(g), &sc.initial_state, 100_000);
+            let h = LmCutHeuristic::new(&sc, &sc.initial_state, g).estimate(&sc.initial_state);
+            match (h, alone.optimal_cost()) {
+                (Some(h), Some(opt)) => prop_assert!(h <= opt, "LM-cut {} above the optimum {} for {}", h, opt, text),
+                (None, opt) => prop_assert!(opt.is_none(), "LM-cut says dead end, optimum {:?}", opt),
+                (Some(_), None) => {}
+            }
+        }
         for algorithm in [Algorithm::Obtea, Algorithm::ObteaAstar] {
             let cfg = PlannerConfig { algorithm, ..Default::default() };
             let result = plan(&sc, &subgoals, &sc.initial_state, &cfg);
