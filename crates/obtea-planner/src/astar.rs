@@ -15,6 +15,7 @@
 use crate::budget::{Budget, Charge};
 use crate::context::{ones, Projection};
 use crate::lmcut::LmCut;
+use crate::search::hash_words;
 use crate::Limit;
 use hashbrown::HashTable;
 use std::cmp::Reverse;
@@ -37,15 +38,6 @@ pub(crate) struct ForwardStats {
     pub expanded: usize,
     pub generated: usize,
     pub peak_bytes: usize,
-}
-
-#[inline]
-fn hash_words(words: &[u64]) -> u64 {
-    let mut h: u64 = 0x9e37_79b9_7f4a_7c15;
-    for &w in words {
-        h = (h.rotate_left(7) ^ w).wrapping_mul(0xff51_afd7_ed55_8ccd);
-    }
-    h ^ (h >> 31)
 }
 
 /// A* from `proj.start` to a state satisfying `goal` (projection words: positive, then

@@ -354,6 +354,9 @@ impl Projection {
     }
 }
 
+/// Reachable atoms, mutex rows (`None` without h²) and which actions can ever execute.
+type Reachability = (Vec<u64>, Option<BitRows>, Vec<bool>);
+
 /// h¹ and h² reachability (Haslum & Geffner), ignoring negative preconditions, which only
 /// over-approximates what is reachable and so keeps every conclusion sound. Returns the
 /// reachable atoms, the mutex rows, and which actions can ever execute.
@@ -364,7 +367,7 @@ fn reachability(
     words: usize,
     pairs: bool,
     budget: &Budget,
-) -> Result<(Vec<u64>, Option<BitRows>, Vec<bool>), Limit> {
+) -> Result<Reachability, Limit> {
     if !pairs {
         let (reach, executable) = reach_h1(actions, start);
         return Ok((reach, None, executable));

@@ -62,6 +62,37 @@ fn assert_reactive(
     }
 }
 
+/// The tree costs `want` as reported and as executed from the start, lists each sub-goal's
+/// conditions in ascending cost-to-goal, and is reactive.
+fn assert_good_tree(
+    sc: &Scenario,
+    r: &crate::PlanResult,
+    goal: &obtea_scenario::Goal,
+    want: u64,
+    rng: &mut impl Rng,
+    name: &str,
+) {
+    assert_eq!(r.cost, want, "{name}: reported cost");
+    let sim = simulate(&r.tree, sc, sc.initial_state.clone(), 1000);
+    assert_eq!(sim.outcome, SimOutcome::Success, "{name}");
+    assert_eq!(sim.cost, want, "{name}: executed cost");
+    for t in r.subgoals.iter().filter_map(|s| s.tree.as_ref()) {
+        let costs = child_costs(t);
+        assert!(
+            costs.windows(2).all(|w| w[0] <= w[1]),
+            "{name}: order {costs:?}"
+        );
+    }
+    assert_reactive(
+        sc,
+        &r.tree,
+        |s| goal.dnf.eval(|&a| s.contains(a)),
+        rng,
+        3,
+        name,
+    );
+}
+
 #[test]
 fn forward_switch_keeps_rw_goals_optimal_ordered_and_reactive() {
     let sc = cafe();
@@ -88,27 +119,7 @@ fn forward_switch_keeps_rw_goals_optimal_ordered_and_reactive() {
                     let r = plan_subgoals(&sc, &ctx, &subgoals, &cfg, forward_after)
                         .unwrap_or_else(|e| panic!("{name}: {e}"));
                     switched += usize::from(r.expanded > forward_after);
-                    assert_eq!(r.cost, want, "{name}: reported cost");
-                    let sim = simulate(&r.tree, &sc, sc.initial_state.clone(), 1000);
-                    assert_eq!(sim.outcome, SimOutcome::Success, "{name}");
-                    assert_eq!(sim.cost, want, "{name}: executed cost");
-                    for sub in &r.subgoals {
-                        if let Some(t) = &sub.tree {
-                            let costs = child_costs(t);
-                            assert!(
-                                costs.windows(2).all(|w| w[0] <= w[1]),
-                                "{name}: order {costs:?}"
-                            );
-                        }
-                    }
-                    assert_reactive(
-                        &sc,
-                        &r.tree,
-                        |s| goal.dnf.eval(|&a| s.contains(a)),
-                        &mut rng,
-                        3,
-                        &name,
-                    );
+                    assert_good_tree(&sc, &r, &goal, want, &mut rng, &name);
                 }
             }
         }
@@ -183,22 +194,13 @@ fn forward_switch_matches_the_exact_optimum_on_random_problems() {
             match (forward.optimal_cost(), r) {
                 (Some(want), Ok(r)) => {
                     planned += 1;
-                    assert_eq!(r.cost, want, "case {case} {algorithm}");
-                    let sim = simulate(&r.tree, &sc, sc.initial_state.clone(), 1000);
-                    assert_eq!(sim.outcome, SimOutcome::Success, "case {case} {algorithm}");
-                    assert_eq!(sim.cost, want, "case {case} {algorithm}");
-                    let costs = child_costs(&r.tree);
-                    assert!(
-                        costs.windows(2).all(|w| w[0] <= w[1]),
-                        "case {case}: {costs:?}"
-                    );
-                    assert_reactive(
+                    assert_good_tree(
                         &sc,
-                        &r.tree,
-                        |s| goal.dnf.eval(|&a| s.contains(a)),
+                        &r,
+                        &goal,
+                        want,
                         &mut rng,
-                        3,
-                        &format!("case {case}"),
+                        &format!("case {case} {algorithm}"),
                     );
                 }
                 (None, Err(crate::PlanError::Unreachable { .. })) => {}

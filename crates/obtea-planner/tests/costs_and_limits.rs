@@ -146,11 +146,14 @@ fn the_memory_bound_covers_the_whole_call_not_one_sub_goal() {
     }
 }
 
+/// Preconditions (atom, positive), adds, deletes, cost.
+type RandomAction = (Vec<(usize, bool)>, Vec<usize>, Vec<usize>, u64);
+
 /// A random small problem: atoms `P0(x)…P5(x)`, actions with random literals and costs
 /// (small ones and ones at the documented maximum), a random start and a random goal.
 #[derive(Debug, Clone)]
 struct Problem {
-    actions: Vec<(Vec<(usize, bool)>, Vec<usize>, Vec<usize>, u64)>,
+    actions: Vec<RandomAction>,
     initial: Vec<usize>,
     goal: Vec<Vec<(usize, bool)>>,
 }
