@@ -137,7 +137,7 @@ def test_limits(cafe):
     with pytest.raises(obtea_rs.LimitReached) as e:
         obtea_rs.plan(cafe, goal, max_expanded=10)
     assert e.value.limit == "expanded" and e.value.expanded == 10
-    assert "expansion limit reached while planning sub-goal 0" in str(e.value)
+    assert "expansion limit reached while planning sub-goal 1 " in str(e.value)
     with pytest.raises(obtea_rs.LimitReached) as e:
         obtea_rs.plan(cafe, goal, timeout=0.0)
     assert e.value.limit == "time"
