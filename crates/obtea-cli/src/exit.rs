@@ -148,7 +148,9 @@ pub fn plan_error_code(e: &obtea_planner::PlanError) -> Code {
     match e {
         obtea_planner::PlanError::Unreachable { .. } => Code::Unreachable,
         obtea_planner::PlanError::LimitReached { .. } => Code::LimitReached,
-        obtea_planner::PlanError::EmptyGoal => Code::InvalidInput,
+        obtea_planner::PlanError::EmptyGoal
+        | obtea_planner::PlanError::CostTooLarge { .. }
+        | obtea_planner::PlanError::CostOverflow { .. } => Code::InvalidInput,
     }
 }
 

@@ -517,7 +517,11 @@ impl<S: Deref<Target = Scenario>> Executor<S> {
                     {
                         Finish::TimeLimit
                     }
-                    e @ PlanError::LimitReached { .. } => Finish::PlanLimit {
+                    // Costs are checked when the scenario is loaded, so the cost errors are
+                    // reported like a limit of the planner: the run cannot go on.
+                    e @ (PlanError::LimitReached { .. }
+                    | PlanError::CostTooLarge { .. }
+                    | PlanError::CostOverflow { .. }) => Finish::PlanLimit {
                         message: e.to_string(),
                     },
                 };

@@ -9,16 +9,47 @@
 //! and each executed action reaches a condition earlier in the list, so the tree stays on an
 //! optimal path and recovers from disturbances. Compaction then factors shared literals out of
 //! adjacent sequences without changing behavior; sub-trees are ordered by cost.
+//!
+//! **Large tasks: the switch to a forward search.** Classical planning tasks have backward
+//! spaces far larger than their forward ones. When a sub-goal's backward expansion (OBTEA or its
+//! A* variant) passes 4096 conditions (or 3 million units of work: actions tried plus
+//! dominance candidates visited) without one holding in the start
+//! state, a forward A* search with LM-cut (`astar.rs`, `lmcut.rs`; admissible, with re-opening)
+//! finds the optimal cost C* and a plan `a1…ak`. The tree is then the conditions expanded so far
+//! plus the regression chain of that plan (`ci = regress(ci+1, ai)`, `ck+1` = the goal), each
+//! labelled with its chain's cost, sorted stably by that label. The invariants still hold:
+//! (1) *reactive on each condition*: every condition came from a regression step whose parent
+//! is in the list with a label no higher, placed before it (stable sort; within the backward
+//! part and within the chain the parent precedes the child), so executing its action where it
+//! holds makes an earlier condition hold, and from any state the first holding condition has a
+//! label at least the cost actually paid; (2) *optimal from the start*: `c1` holds in the start
+//! state with label C*, so the tree pays at most C*, and no plan is cheaper;
+//! (3) *ascending cost-to-goal*: the sort. Trees that finish before the switch are exactly the
+//! backward ones (every BTPG benchmark goal does).
+//!
+//! **Costs and limits.** An action the search may use costing more than
+//! [`obtea_scenario::MAX_ACTION_COST`] is refused ([`PlanError::CostTooLarge`]); all sums
+//! saturate and a saturated path cost ends with [`PlanError::CostOverflow`], so a costlier tree
+//! is never picked by a wrapped sum. The timeout and the memory bound cover the whole call
+//! (`budget.rs`): the sub-goal list, per-goal analyses, every search and the trees kept.
 
+mod astar;
+mod budget;
 mod compact;
 mod context;
 mod forward;
+mod lmcut;
 mod search;
+#[cfg(test)]
+mod switch_tests;
 
 pub use compact::compact;
 pub use context::PlanningContext;
 pub use forward::{optimal_forward, ForwardOutcome, ForwardResult};
-pub use search::{regress, search_subgoal, SearchOutcome, SubgoalSearch};
+pub use search::regress;
+
+use budget::Budget;
+use search::{search_subgoal, SearchOutcome};
 
 use obtea_bt::Node;
 use obtea_scenario::{ActionId, Condition, Scenario, State};
@@ -69,7 +100,7 @@ impl std::fmt::Display for Algorithm {
 /// Default bound on how many successive merges compaction may nest.
 pub const DEFAULT_COMPACTION_DEPTH: usize = 4;
 
-/// Default per-sub-goal memory bound: 4 GiB.
+/// Default memory bound of one planning call: 4 GiB.
 pub const DEFAULT_MAX_MEMORY: usize = 4 << 30;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -81,7 +112,8 @@ pub struct PlannerConfig {
     pub max_expanded: Option<usize>,
     /// Bound on the whole call's wall-clock time.
     pub timeout: Option<Duration>,
-    /// Bound on the bytes one sub-goal's search may hold (approximate, checked every 64 expansions).
+    /// Bound on the bytes the whole call may hold: the sub-goal list, every search, the
+    /// analyses and the trees kept (approximate, checked every 64 expansions).
     pub max_memory: Option<usize>,
 }
 
@@ -110,7 +142,7 @@ pub enum SubgoalStatus {
 /// What planning one DNF term gave.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct SubgoalReport {
-    /// Index of the term in the goal's DNF.
+    /// Index of the term in the goal's DNF (from 0; messages number sub-goals from 1).
     pub index: usize,
     pub goal: Condition,
     pub status: SubgoalStatus,
@@ -155,11 +187,11 @@ pub enum Limit {
 pub enum PlanError {
     #[error("no sub-goal is reachable from the start state ({} sub-goal(s) tried)", .subgoals.len())]
     Unreachable { subgoals: Vec<SubgoalReport> },
-    // Sub-goals are counted from 1 in messages, as in listings; `subgoal` is the 0-based index.
     #[error("{} limit reached while planning sub-goal {} ({expanded} conditions expanded, {explored} explored, {:.3} s)",
-        match limit { Limit::Expanded => "expansion", Limit::Time => "time", Limit::Memory => "memory" }, subgoal + 1, elapsed.as_secs_f64())]
+        match limit { Limit::Expanded => "expansion", Limit::Time => "time", Limit::Memory => "memory" }, .subgoal + 1, elapsed.as_secs_f64())]
     LimitReached {
         limit: Limit,
+        /// Index (from 0) of the first sub-goal, in DNF order, whose search hit the limit.
         subgoal: usize,
         expanded: usize,
         explored: usize,
@@ -167,6 +199,26 @@ pub enum PlanError {
     },
     #[error("the goal has no sub-goals")]
     EmptyGoal,
+    /// An action the search could use costs more than [`obtea_scenario::MAX_ACTION_COST`]:
+    /// sums of such costs could overflow, so the planner refuses instead of guessing.
+    #[error("action `{action}` costs {cost}, more than the largest action cost the planner accepts ({})", obtea_scenario::MAX_ACTION_COST)]
+    CostTooLarge { action: String, cost: u64 },
+    /// A path cost of sub-goal `subgoal` (index from 0) reached `u64::MAX`.
+    #[error("a path cost of sub-goal {} exceeds {}: the costs are too large to compare", .subgoal + 1, u64::MAX)]
+    CostOverflow { subgoal: usize },
+}
+
+/// Approximate bytes of a condition (two bitsets).
+fn condition_bytes(c: &Condition) -> usize {
+    std::mem::size_of::<Condition>() + (c.pos.len() + c.neg.len()).div_ceil(8)
+}
+
+/// Charges a found tree to the call's budget: it is kept until the call returns.
+fn keep_tree(s: search::SubgoalSearch, budget: &Budget) -> search::SubgoalSearch {
+    if let SearchOutcome::Found { tree_bytes, .. } = &s.outcome {
+        budget.charge(*tree_bytes);
+    }
+    s
 }
 
 fn ser_duration<S: serde::Serializer>(d: &Duration, s: S) -> Result<S::Ok, S::Error> {
@@ -198,28 +250,96 @@ pub fn plan_with_context(
     subgoals: &[Condition],
     cfg: &PlannerConfig,
 ) -> Result<PlanResult, PlanError> {
+    plan_subgoals(sc, ctx, subgoals, cfg, search::FORWARD_SWITCH)
+}
+
+/// `plan_with_context`, with the forward search taking over after `forward_after` backward
+/// expansions (tests force it early to check the combined trees).
+pub(crate) fn plan_subgoals(
+    sc: &Scenario,
+    ctx: &PlanningContext,
+    subgoals: &[Condition],
+    cfg: &PlannerConfig,
+    forward_after: usize,
+) -> Result<PlanResult, PlanError> {
     if subgoals.is_empty() {
         return Err(PlanError::EmptyGoal);
     }
     let t0 = Instant::now();
-    // A timeout too far away to add to the clock is no deadline at all (never a panic).
+    // `checked_add`: a timeout too large to add to the clock is no deadline at all.
     let deadline = cfg.timeout.and_then(|t| t0.checked_add(t));
-    // Sub-goals are independent searches: run them on rayon's pool, keep DNF order.
-    let searches: Vec<SubgoalSearch> = if subgoals.len() > 1 {
+    let budget = Budget::new(deadline, cfg.max_memory);
+    // The sub-goal list and the reports' copies of it count against the memory bound.
+    let list_bytes: usize = subgoals.iter().map(condition_bytes).sum();
+    budget.charge(2 * list_bytes + subgoals.len() * std::mem::size_of::<SubgoalReport>());
+    let searches: Vec<search::SubgoalSearch> = if budget.over_memory() {
+        Vec::new()
+    } else if subgoals.len() > 1 {
+        // Sub-goals are independent searches: run them on rayon's pool, keep DNF order.
         subgoals
             .par_iter()
-            .map(|g| search_subgoal(sc, ctx, g, cfg, deadline))
+            .map(|g| {
+                keep_tree(
+                    search_subgoal(sc, ctx, g, cfg, &budget, forward_after),
+                    &budget,
+                )
+            })
             .collect()
     } else {
         subgoals
             .iter()
-            .map(|g| search_subgoal(sc, ctx, g, cfg, deadline))
+            .map(|g| {
+                keep_tree(
+                    search_subgoal(sc, ctx, g, cfg, &budget, forward_after),
+                    &budget,
+                )
+            })
             .collect()
     };
+    let limit_error = |limit, subgoal, expanded, explored| PlanError::LimitReached {
+        limit,
+        subgoal,
+        expanded,
+        explored,
+        elapsed: t0.elapsed(),
+    };
+    if searches.is_empty() {
+        return Err(limit_error(Limit::Memory, 0, 0, 0));
+    }
+    // The first sub-goal (DNF order) that hit a limit decides the error: a tree found for
+    // another one proves nothing about optimality while this one is unfinished.
+    // (A search stops early only after another one hit a limit, so `Stopped` alone never
+    // decides; it is matched for completeness.)
+    let first_limit = searches
+        .iter()
+        .enumerate()
+        .find_map(|(i, s)| match s.outcome {
+            SearchOutcome::LimitReached(l) => Some((i, l)),
+            _ => None,
+        })
+        .or_else(|| {
+            searches
+                .iter()
+                .position(|s| matches!(s.outcome, SearchOutcome::Stopped))
+                .map(|i| (i, Limit::Time))
+        });
+    // Trees kept by the last searches may have pushed the call over its memory bound.
+    let first_limit = first_limit.or_else(|| {
+        budget
+            .over_memory()
+            .then(|| (subgoals.len() - 1, Limit::Memory))
+    });
+    if let Some((i, limit)) = first_limit {
+        let expanded = searches.iter().map(|s| s.expanded).sum();
+        let explored = searches.iter().map(|s| s.explored).sum();
+        return Err(limit_error(limit, i, expanded, explored));
+    }
     let mut reports = Vec::with_capacity(subgoals.len());
     for (i, (g, s)) in subgoals.iter().zip(searches).enumerate() {
         let (status, cost, path, tree) = match s.outcome {
-            SearchOutcome::Found { cost, path, tree } => {
+            SearchOutcome::Found {
+                cost, path, tree, ..
+            } => {
                 let status = if path.is_empty() {
                     SubgoalStatus::AlreadyTrue
                 } else {
@@ -228,15 +348,16 @@ pub fn plan_with_context(
                 (status, Some(cost), path, Some(tree))
             }
             SearchOutcome::Unreachable => (SubgoalStatus::Unreachable, None, vec![], None),
-            SearchOutcome::LimitReached(limit) => {
-                return Err(PlanError::LimitReached {
-                    limit,
-                    subgoal: i,
-                    expanded: s.expanded,
-                    explored: s.explored,
-                    elapsed: t0.elapsed(),
-                })
+            SearchOutcome::CostTooLarge(a) => {
+                let act = &sc.actions[a as usize];
+                return Err(PlanError::CostTooLarge {
+                    action: act.name.clone(),
+                    cost: act.cost,
+                });
             }
+            SearchOutcome::CostOverflow => return Err(PlanError::CostOverflow { subgoal: i }),
+            // Reported above.
+            SearchOutcome::LimitReached(_) | SearchOutcome::Stopped => continue,
         };
         reports.push(SubgoalReport {
             index: i,
@@ -276,6 +397,43 @@ pub fn plan_with_context(
         subgoals: reports,
         time: t0.elapsed(),
     })
+}
+
+/// The LM-cut estimate towards one goal, over the same projection a search for it uses (the
+/// goal's relevant atoms and the actions executable from `start`): admissible for every state
+/// reachable from `start`. For benchmarks and tests of the heuristic; the planner uses it
+/// internally.
+pub struct LmCutHeuristic {
+    proj: context::Projection,
+    lmcut: lmcut::LmCut,
+}
+
+impl LmCutHeuristic {
+    pub fn new(sc: &Scenario, start: &State, goal: &Condition) -> Self {
+        let ctx = PlanningContext::per_goal(sc, start);
+        let unlimited = Budget::new(None, None);
+        let proj = ctx
+            .projection_for(sc, goal, &unlimited)
+            .expect("no limit to hit")
+            .into_owned();
+        let goal_words = proj
+            .project(goal)
+            .expect("the projection holds the goal's atoms");
+        let lmcut = lmcut::LmCut::new(&proj.actions, proj.atoms.len(), &goal_words[..proj.words]);
+        LmCutHeuristic { proj, lmcut }
+    }
+
+    /// The estimate from `state`; `None` when the goal is unreachable from it even ignoring
+    /// deletes.
+    pub fn estimate(&mut self, state: &State) -> Option<u64> {
+        let mut words = vec![0u64; self.proj.words];
+        for (k, &p) in self.proj.atoms.iter().enumerate() {
+            if state.contains(p) {
+                words[k / 64] |= 1 << (k % 64);
+            }
+        }
+        self.lmcut.estimate(&words)
+    }
 }
 
 /// Plans many goals (each a list of sub-goals) from the context's start state, in parallel on

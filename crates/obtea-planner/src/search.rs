@@ -5,7 +5,14 @@
 //! finds an expanded condition that is a subset of a new one without scanning them all: each
 //! expanded condition is filed under its rarest literal, so a query only visits conditions
 //! whose rarest literal it contains. The hot loop allocates nothing per condition.
+//!
+//! Costs: every action the search may use costs at most `obtea_scenario::MAX_ACTION_COST`
+//! (checked before the search starts), and every sum is saturating; a sum that reaches
+//! `u64::MAX` ends the search with `CostOverflow` instead of comparing wrapped or clipped
+//! values, so a costlier tree can never be picked as a cheaper one.
 
+use crate::astar::{forward_astar, ForwardSearch};
+use crate::budget::{Budget, Charge};
 use crate::context::{ones, PlanningContext, Projection};
 use crate::{compact, Algorithm, Limit, PlannerConfig};
 use hashbrown::HashTable;
@@ -15,17 +22,25 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::time::{Duration, Instant};
 
-pub enum SearchOutcome {
+pub(crate) enum SearchOutcome {
     Found {
         cost: u64,
         path: Vec<ActionId>,
         tree: Node,
+        /// Approximate bytes the tree holds.
+        tree_bytes: usize,
     },
     Unreachable,
     LimitReached(Limit),
+    /// Another search of the same call hit a limit first.
+    Stopped,
+    /// This scenario action costs more than `MAX_ACTION_COST`.
+    CostTooLarge(ActionId),
+    /// A path cost reached `u64::MAX`.
+    CostOverflow,
 }
 
-pub struct SubgoalSearch {
+pub(crate) struct SubgoalSearch {
     pub outcome: SearchOutcome,
     /// Conditions expanded (they are the tree's conditions).
     pub expanded: usize,
@@ -104,7 +119,7 @@ impl Nodes {
 }
 
 #[inline]
-fn hash_words(words: &[u64]) -> u64 {
+pub(crate) fn hash_words(words: &[u64]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for &w in words {
         h = (h.rotate_left(5) ^ w).wrapping_mul(0x5851_f42d_4c95_7f2d);
@@ -154,13 +169,15 @@ impl Dominance {
         }
     }
 
-    /// Some expanded `e ⊆ cond` whose cost is at most `max_cost`.
-    fn dominated(&self, cond: &[u64], nodes: &Nodes, max_cost: u64) -> bool {
+    /// Some expanded `e ⊆ cond` whose cost is at most `max_cost`. Adds the number of
+    /// candidates visited to `work`.
+    fn dominated(&self, cond: &[u64], nodes: &Nodes, max_cost: u64, work: &mut u64) -> bool {
         if self.empty.is_some_and(|c| c <= max_cost) {
             return true;
         }
         let w = self.w;
-        let check = |list: &Vec<u32>| {
+        let mut check = |list: &Vec<u32>| {
+            *work += list.len() as u64;
             list.iter()
                 .any(|&e| nodes.cost[e as usize] <= max_cost && is_subset(nodes.cond(e), cond))
         };
@@ -182,16 +199,48 @@ impl Dominance {
     }
 }
 
-/// Runs the expansion for one sub-goal and builds its tree.
-pub fn search_subgoal(
+/// Runs the expansion for one sub-goal and builds its tree, within the call's `budget`; after
+/// `forward_after` expansions (not for BT Expansion) the forward search finishes it.
+pub(crate) fn search_subgoal(
     sc: &Scenario,
     ctx: &PlanningContext,
     goal: &Condition,
     cfg: &PlannerConfig,
-    deadline: Option<Instant>,
+    budget: &Budget,
+    forward_after: usize,
 ) -> SubgoalSearch {
     let t0 = Instant::now();
-    let proj = ctx.projection_for(sc, goal);
+    let quick = |outcome| SubgoalSearch {
+        outcome,
+        expanded: 0,
+        explored: 0,
+        peak_bytes: 0,
+        time: t0.elapsed(),
+    };
+    if budget.stopped() {
+        return quick(SearchOutcome::Stopped);
+    }
+    if let Some(limit) = budget.exceeded() {
+        budget.stop();
+        return quick(SearchOutcome::LimitReached(limit));
+    }
+    let mut charge = Charge::new(budget);
+    let proj = match ctx.projection_for(sc, goal, budget) {
+        Ok(p) => p,
+        Err(limit) => {
+            budget.stop();
+            return quick(SearchOutcome::LimitReached(limit));
+        }
+    };
+    if let Some(a) = proj.too_costly {
+        return quick(SearchOutcome::CostTooLarge(a));
+    }
+    // A shared projection is charged by nobody: it outlives the call.
+    let proj_bytes = match &proj {
+        std::borrow::Cow::Owned(p) => p.bytes(),
+        std::borrow::Cow::Borrowed(_) => 0,
+    };
+    charge.set(proj_bytes);
     let ctx: &Projection = &proj;
     let n = sc.n_atoms();
     let m = ctx.atoms.len();
@@ -218,7 +267,7 @@ pub fn search_subgoal(
     nodes.push(&goal_words, 0, ROOT, 0);
     // A goal no reachable state satisfies needs no search.
     if !ctx.pos_possible(&goal_words[..w]) || !goal.pos.is_disjoint(&goal.neg) {
-        return done(SearchOutcome::Unreachable, 0, &nodes, 0);
+        return done(SearchOutcome::Unreachable, 0, &nodes, proj_bytes);
     }
     let fifo = cfg.algorithm == Algorithm::BtExpansion;
     let astar = cfg.algorithm == Algorithm::ObteaAstar;
@@ -238,9 +287,11 @@ pub fn search_subgoal(
     let mut scratch = vec![0u64; stride];
     let mut current: Vec<u64> = Vec::with_capacity(stride);
     let mut peak = 0usize;
-    let found = 'search: loop {
+    // Candidate actions tried plus dominance candidates visited: the backward search's effort.
+    let mut work = 0u64;
+    let ended = 'search: loop {
         let Some(Reverse((_, id))) = queue.pop() else {
-            break 'search None;
+            break 'search Ended::Exhausted;
         };
         let cost = nodes.cost[id as usize];
         let h = hash_words(nodes.cond(id));
@@ -251,7 +302,12 @@ pub fn search_subgoal(
             continue; // a cheaper copy was queued later
         }
         // Every state it covers is covered earlier in the tree (at no higher cost).
-        if dom.dominated(nodes.cond(id), &nodes, if fifo { u64::MAX } else { cost }) {
+        if dom.dominated(
+            nodes.cond(id),
+            &nodes,
+            if fifo { u64::MAX } else { cost },
+            &mut work,
+        ) {
             continue;
         }
         expanded.push(id);
@@ -261,34 +317,37 @@ pub fn search_subgoal(
         let cond = current.as_slice();
         dom.insert(id, cond, cost);
         if holds(cond, &ctx.start, w) {
-            break 'search Some(id);
+            break 'search Ended::Start(id);
+        }
+        if !fifo && (expanded.len() >= forward_after || work >= FORWARD_SWITCH_WORK) {
+            break 'search Ended::Forward;
         }
         if cfg.max_expanded.is_some_and(|m| expanded.len() >= m) {
             return done(
                 SearchOutcome::LimitReached(Limit::Expanded),
                 expanded.len(),
                 &nodes,
-                dom.bytes(),
+                dom.bytes() + proj_bytes,
             );
         }
         if expanded.len() % 64 == 1 {
-            if deadline.is_some_and(|d| Instant::now() >= d) {
-                return done(
-                    SearchOutcome::LimitReached(Limit::Time),
-                    expanded.len(),
-                    &nodes,
-                    dom.bytes(),
-                );
-            }
-            let bytes = nodes.bytes() + dom.bytes() + table.capacity() * 4 + queue.capacity() * 16;
+            let bytes = nodes.bytes()
+                + dom.bytes()
+                + table.capacity() * 4
+                + queue.capacity() * 16
+                + proj_bytes;
             peak = peak.max(bytes);
-            if cfg.max_memory.is_some_and(|m| bytes > m) {
-                return done(
-                    SearchOutcome::LimitReached(Limit::Memory),
-                    expanded.len(),
-                    &nodes,
-                    dom.bytes(),
-                );
+            charge.set(bytes);
+            let outcome = if budget.stopped() {
+                Some(SearchOutcome::Stopped)
+            } else {
+                budget.exceeded().map(|limit| {
+                    budget.stop();
+                    SearchOutcome::LimitReached(limit)
+                })
+            };
+            if let Some(outcome) = outcome {
+                return done(outcome, expanded.len(), &nodes, dom.bytes() + proj_bytes);
             }
         }
         stamp += 1;
@@ -298,6 +357,7 @@ pub fn search_subgoal(
             .flat_map(|p| ctx.adders[p].iter())
             .chain(ones(neg).flat_map(|p| ctx.deleters[p].iter()));
         for &a in candidates {
+            work += 1;
             if seen[a as usize] == stamp {
                 continue;
             }
@@ -320,8 +380,21 @@ pub fn search_subgoal(
             if bad || !ctx.pos_possible(&scratch[..w]) {
                 continue;
             }
-            let c2_cost = cost + act.cost;
-            if dom.dominated(&scratch, &nodes, if fifo { u64::MAX } else { c2_cost }) {
+            let c2_cost = cost.saturating_add(act.cost);
+            if c2_cost == u64::MAX {
+                return done(
+                    SearchOutcome::CostOverflow,
+                    expanded.len(),
+                    &nodes,
+                    dom.bytes() + proj_bytes,
+                );
+            }
+            if dom.dominated(
+                &scratch,
+                &nodes,
+                if fifo { u64::MAX } else { c2_cost },
+                &mut work,
+            ) {
                 continue;
             }
             let h2 = hash_words(&scratch);
@@ -343,47 +416,102 @@ pub fn search_subgoal(
             let prio = if fifo {
                 0
             } else if astar {
-                c2_cost + ctx.h(&scratch[..w])
+                c2_cost.saturating_add(ctx.h(&scratch[..w]))
             } else {
                 c2_cost
             };
             queue.push(Reverse((prio, nid)));
         }
     };
-    let peak_bytes = peak.max(nodes.bytes() + dom.bytes());
-    let Some(found) = found else {
-        let mut s = done(
-            SearchOutcome::Unreachable,
-            expanded.len(),
-            &nodes,
-            dom.bytes(),
-        );
-        s.peak_bytes = peak_bytes;
-        return s;
-    };
-    // The path from the start: the found condition's action leads to its parent, and so on.
-    let mut path = Vec::new();
-    let mut cur = found;
-    while nodes.parent[cur as usize] != ROOT {
-        path.push(ctx.action_ids[nodes.action[cur as usize] as usize]);
-        cur = nodes.parent[cur as usize];
-    }
-    let cost = path.iter().map(|&a| sc.actions[a as usize].cost).sum();
-    // The tree lists conditions by cost-to-goal. Uniform-cost order already is that order;
-    // A* expands by cost plus heuristic, so sort (stably: a parent precedes its children).
+    let mut peak_bytes = peak.max(nodes.bytes() + dom.bytes() + proj_bytes);
     let mut order: Vec<u32> = expanded[1..].to_vec();
-    if astar {
+    let mut total_expanded = expanded.len();
+    let mut forward_generated = 0;
+    let (cost, path) = match ended {
+        Ended::Exhausted => {
+            let mut s = done(
+                SearchOutcome::Unreachable,
+                expanded.len(),
+                &nodes,
+                dom.bytes(),
+            );
+            s.peak_bytes = peak_bytes;
+            return s;
+        }
+        Ended::Start(found) => {
+            // The path from the start: the found condition's action leads to its parent, and so on.
+            let mut path = Vec::new();
+            let mut cur = found;
+            while nodes.parent[cur as usize] != ROOT {
+                path.push(ctx.action_ids[nodes.action[cur as usize] as usize]);
+                cur = nodes.parent[cur as usize];
+            }
+            // The found condition's cost is that path's cost (no saturation: checked above).
+            (nodes.cost[found as usize], path)
+        }
+        Ended::Forward => {
+            // The backward expansion kept is sound as it stands; what it lacks is a condition
+            // that holds in the start state. The forward search gives the optimal plan, whose
+            // regression supplies those conditions (see `chain`).
+            let held = nodes.bytes() + dom.bytes() + proj_bytes;
+            drop(dom);
+            drop(table);
+            drop(queue);
+            let fw = forward_astar(
+                ctx,
+                &goal_words,
+                cfg.max_expanded.map(|m| m.saturating_sub(expanded.len())),
+                budget,
+                &mut charge,
+                held,
+            );
+            total_expanded += fw.expanded;
+            forward_generated = fw.generated;
+            peak_bytes = peak_bytes.max(held + fw.peak_bytes);
+            let outcome = match fw.outcome {
+                ForwardSearch::Found { cost, plan } => {
+                    order.extend(chain(&mut nodes, ctx, &plan));
+                    let path = plan.iter().map(|&a| ctx.action_ids[a as usize]).collect();
+                    Ok((cost, path))
+                }
+                ForwardSearch::Unreachable => Err(SearchOutcome::Unreachable),
+                ForwardSearch::LimitReached(l) => Err(SearchOutcome::LimitReached(l)),
+                ForwardSearch::Stopped => Err(SearchOutcome::Stopped),
+                ForwardSearch::Overflow => Err(SearchOutcome::CostOverflow),
+            };
+            match outcome {
+                Ok(found) => found,
+                Err(outcome) => {
+                    return SubgoalSearch {
+                        outcome,
+                        expanded: total_expanded,
+                        explored: nodes.len() + forward_generated,
+                        peak_bytes,
+                        time: t0.elapsed(),
+                    }
+                }
+            }
+        }
+    };
+    // The tree lists conditions by cost-to-goal. Uniform-cost order already is that order;
+    // A* expands by cost plus heuristic, and a forward plan's chain comes last, so sort
+    // (stably: within each part a condition's parent precedes it).
+    if astar || matches!(ended, Ended::Forward) {
         order.sort_by_key(|&e| nodes.cost[e as usize]);
     }
     let goal_node = Node::Condition(goal.literals());
+    let literal_bytes = std::mem::size_of::<obtea_scenario::Literal>();
+    let mut tree_bytes = TREE_NODE_BYTES + goal.len() * literal_bytes;
     let tree = if order.is_empty() {
         goal_node
     } else {
         let items: Vec<(Condition, Node, u64)> = order
             .iter()
             .map(|&e| {
+                let c = nodes.to_condition(e, n, ctx);
+                tree_bytes += 3 * TREE_NODE_BYTES + c.len() * literal_bytes;
                 (
-                    nodes.to_condition(e, n, ctx),
+                    c,
                     Node::Action(ctx.action_ids[nodes.action[e as usize] as usize]),
                     nodes.cost[e as usize],
                 )
@@ -397,13 +525,73 @@ pub fn search_subgoal(
         }
     };
     SubgoalSearch {
-        outcome: SearchOutcome::Found { cost, path, tree },
-        expanded: expanded.len(),
-        explored: nodes.len(),
+        outcome: SearchOutcome::Found {
+            cost,
+            path,
+            tree,
+            tree_bytes,
+        },
+        expanded: total_expanded,
+        explored: nodes.len() + forward_generated,
         peak_bytes,
         time: t0.elapsed(),
     }
 }
+
+/// How a backward expansion ended.
+enum Ended {
+    /// This expanded condition holds in the start state.
+    Start(u32),
+    /// Nothing is left to expand: the goal is unreachable.
+    Exhausted,
+    /// It grew past [`FORWARD_SWITCH`] expansions or [`FORWARD_SWITCH_WORK`]: the forward
+    /// search finishes the job.
+    Forward,
+}
+
+/// Backward expansions (OBTEA and its A* variant) after which the forward A* search is run.
+/// Every benchmark goal of the BTPG sets needs fewer (at most ~2 000), so their trees are the
+/// plain backward ones; classical planning tasks, whose backward spaces are huge, switch.
+pub(crate) const FORWARD_SWITCH: usize = 4096;
+
+/// Backward effort (candidate actions tried plus dominance candidates visited) after which the
+/// forward search is run, whatever the number of expansions: on classical tasks each expansion
+/// costs far more than on household ones. The BTPG goals need at most ~1.5 million (measured on
+/// VirtualHome); IPC tasks reach it after a few hundred to a few thousand expansions.
+pub(crate) const FORWARD_SWITCH_WORK: u64 = 3_000_000;
+
+/// The regression chain of an optimal forward `plan` from the goal (node 0): for the plan's
+/// last action `a_k` the condition `regress(goal, a_k)`, then `regress(that, a_{k-1})` and so
+/// on back to the start, each labelled with the cost of the plan's suffix from it and pushed
+/// with the later condition as its parent. Returns their node ids, goal side first.
+///
+/// Each condition holds in the state the plan reaches just before its action (by induction
+/// from the goal: the action clashes with nothing the later condition needs, since that one
+/// holds right after it), so the first holds in the start state, and executing a condition's
+/// action where it holds makes its parent hold: the chain satisfies the tree's invariants and
+/// its start condition carries the optimal cost.
+fn chain(nodes: &mut Nodes, ctx: &Projection, plan: &[u32]) -> Vec<u32> {
+    let w = nodes.w;
+    let mut ids = Vec::with_capacity(plan.len());
+    let mut cond = nodes.cond(0).to_vec();
+    let mut parent = 0u32;
+    let mut label = 0u64;
+    for &a in plan.iter().rev() {
+        let act = &ctx.actions[a as usize];
+        for k in 0..w {
+            cond[k] = (cond[k] & !act.add[k]) | act.pre_pos[k];
+            cond[w + k] = (cond[w + k] & !act.del[k]) | act.pre_neg[k];
+        }
+        // The forward search checked that no suffix sum saturates.
+        label = label.saturating_add(act.cost);
+        parent = nodes.push(&cond, label, parent, a);
+        ids.push(parent);
+    }
+    ids
+}
+
+/// Approximate bytes of one tree node besides its literals (enum, vector header, cost).
+const TREE_NODE_BYTES: usize = 64;
 
 #[inline]
 fn holds(cond: &[u64], state: &[u64], w: usize) -> bool {
