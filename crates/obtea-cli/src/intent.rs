@@ -128,8 +128,12 @@ pub fn goal(sc: &Scenario, inputs: &Inputs, instruction: &str, a: &LlmGoalArgs) 
     let o = interpret_one(sc, inputs, instruction, a)?;
     match o.goal.clone() {
         Some(g) if o.clarification.is_none() => {
+            let rounds = match o.llm {
+                Some(_) => format!(", {} feedback round(s)", o.rounds()),
+                None => String::new(),
+            };
             note(format!(
-                "instruction interpreted as `{}` (by the {})",
+                "instruction interpreted as `{}` (by the {}{rounds})",
                 g.formula,
                 source_name(o.source)
             ));
@@ -145,6 +149,27 @@ fn source_name(s: Source) -> &'static str {
         Source::Llm => "LLM",
         Source::ParserFallback => "parser (LLM unavailable)",
     }
+}
+
+/// The DNF on one line, each term parenthesised when there are several of more than one literal.
+fn dnf_line(sc: &Scenario, g: &Goal) -> String {
+    let terms: Vec<Vec<String>> = g
+        .dnf
+        .terms
+        .iter()
+        .map(|t| t.iter().map(|&l| sc.literal_name(l)).collect())
+        .collect();
+    terms
+        .iter()
+        .map(|lits| {
+            if terms.len() > 1 && lits.len() > 1 {
+                format!("({})", lits.join(" & "))
+            } else {
+                lits.join(" & ")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" | ")
 }
 
 /// `obtea interpret`.
@@ -184,20 +209,16 @@ pub fn run_interpret(
         match (&o.goal, &o.clarification) {
             (Some(g), None) => {
                 writeln!(t, "Goal: {}", g.formula)?;
-                writeln!(
-                    t,
-                    "DNF: {}",
-                    g.dnf
-                        .terms
-                        .iter()
-                        .map(|t| t
-                            .iter()
-                            .map(|&l| sc.literal_name(l))
-                            .collect::<Vec<_>>()
-                            .join(" & "))
-                        .collect::<Vec<_>>()
-                        .join(" | ")
-                )?;
+                writeln!(t, "DNF: {}", dnf_line(sc, g))?;
+                if let Some(acc) = o.llm.as_ref().and_then(|i| i.result.as_ref().ok()) {
+                    writeln!(t, "Answer: {}", obtea_logic::echo(&acc.answer))?;
+                    writeln!(
+                        t,
+                        "Rounds: {} feedback round(s), {} answer(s)",
+                        acc.rounds,
+                        acc.rounds + 1
+                    )?;
+                }
             }
             (_, Some(c)) => {
                 writeln!(t, "Clarification: {}", obtea_logic::echo(&c.question))?;

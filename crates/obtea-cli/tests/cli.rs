@@ -453,12 +453,12 @@ fn input_files_are_size_capped() {
             "--max-input-bytes",
         ],
     );
-    // The scenario (about 5 KB) fits under the cap, the goal file (7.7 KB) does not.
-    let goals = tmp_file("capped-goals.txt", &"Active(AC)\n".repeat(700));
+    // The scenario (about 12 KB) fits under the cap, the goal file (33 KB) does not.
+    let goals = tmp_file("capped-goals.txt", &"Active(AC)\n".repeat(3000));
     expect_error(
         &[
             "--max-input-bytes",
-            "6000",
+            "20000",
             "plan",
             "scenarios/cafe.toml",
             "--goals",

@@ -41,6 +41,9 @@ fn interpret_prints_goal_dnf_and_rounds() {
             "scenarios/cafe.toml",
             "--instruction",
             "Coffee or yogurt to table 3, AC off.",
+            // The LLM path itself (the default, hybrid, would let the parser answer).
+            "--interpreter",
+            "llm",
         ],
         &server.url,
     );
@@ -87,6 +90,8 @@ fn interpret_json_and_transcript_file() {
             "2",
             "--transcript",
             tr.to_str().unwrap(),
+            "--interpreter",
+            "llm",
         ],
         &server.url,
     );
@@ -109,9 +114,11 @@ fn exit_code_8_when_no_valid_goal_and_7_when_the_server_is_down() {
             "interpret",
             "scenarios/cafe.toml",
             "-i",
-            "Dance",
+            "Dance with the coffee",
             "--max-feedback",
             "2",
+            "--interpreter",
+            "llm",
         ],
         &server.url,
     );
@@ -130,6 +137,8 @@ fn exit_code_8_when_no_valid_goal_and_7_when_the_server_is_down() {
             "AC on",
             "--llm-retries",
             "1",
+            "--interpreter",
+            "llm",
         ],
         &refused_url(),
     );
@@ -150,6 +159,8 @@ fn exit_code_8_when_no_valid_goal_and_7_when_the_server_is_down() {
             "AC on",
             "--llm-retries",
             "1",
+            "--interpreter",
+            "llm",
         ],
         &server.url,
     );
@@ -169,13 +180,17 @@ fn plan_with_an_instruction_plans_the_checked_goal() {
             "--instruction",
             "A coffee to table 3, please.",
             "--simulate",
+            "--interpreter",
+            "llm",
         ],
         &server.url,
     );
     let (out, err) = text(&o);
     assert_eq!(o.status.code(), Some(0), "{out}\n{err}");
     assert!(
-        err.contains("instruction interpreted as `On(Coffee,Table3)` (1 feedback round(s))"),
+        err.contains(
+            "instruction interpreted as `On(Coffee,Table3)` (by the LLM, 1 feedback round(s))"
+        ),
         "{err}"
     );
     assert!(out.contains("Goal: On(Coffee,Table3)"), "{out}");

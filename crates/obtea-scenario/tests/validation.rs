@@ -536,7 +536,11 @@ fn the_format_docs_example_loads() {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scenario-format.md");
     let doc = std::fs::read_to_string(path).unwrap();
-    let start = doc.find("```toml\n").expect("a ```toml block") + "```toml\n".len();
+    let example = doc
+        .find("## A complete small example")
+        .expect("the example section");
+    let start =
+        example + doc[example..].find("```toml\n").expect("a ```toml block") + "```toml\n".len();
     let block = &doc[start..start + doc[start..].find("```").unwrap()];
     let sc = Scenario::from_toml("scenario-format.md", block).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(sc.n_atoms(), 11);
