@@ -54,4 +54,7 @@ fi
 step "Interoperability: BehaviorTree.CPP, py_trees, Fast Downward (pytest tests/python)"
 "$venv/bin/python" -m pytest tests/python -q
 
+step "Fuzz smoke run (scripts/fuzz-smoke.sh: every cargo-fuzz target, bounded; skipped without nightly + cargo-fuzz)"
+FUZZ_SMOKE_SECONDS=${FUZZ_SMOKE_SECONDS:-15} bash scripts/fuzz-smoke.sh
+
 step "all test stages passed"

@@ -39,6 +39,8 @@ def main() -> int:
     ap.add_argument("--limit", type=int, default=0, help="first N instructions per level (0: all)")
     ap.add_argument("--timeout", type=float, default=120.0, help="seconds per request")
     ap.add_argument("--grammar", action="store_true", help="grammar-constrained decoding (llama.cpp servers)")
+    ap.add_argument("--interpreter", choices=["llm", "hybrid", "parser"], default="llm",
+        help="who answers: the LLM alone (default: the paper's table), hybrid or the parser")
     ap.add_argument("--out-dir", type=Path, default=REPO / "target" / "plots")
     a = ap.parse_args()
 
@@ -67,7 +69,7 @@ def main() -> int:
                     try:
                         it = obtea_rs.interpret(
                             cafe, instruction, url=url, shots=shots, max_feedback=max(ROUNDS),
-                            grammar=a.grammar, timeout=a.timeout,
+                            grammar=a.grammar, timeout=a.timeout, interpreter=a.interpreter,
                         )
                     except obtea_rs.NoValidGoal:
                         bar.update()

@@ -51,6 +51,8 @@ def main() -> int:
     ap.add_argument("--max-feedback", type=int, default=max(ROUNDS), help=f"feedback rounds (default {max(ROUNDS)})")
     ap.add_argument("--timeout", type=float, default=120.0, help="seconds per request")
     ap.add_argument("--grammar", action="store_true", help="grammar-constrained decoding (llama.cpp servers)")
+    ap.add_argument("--interpreter", choices=["llm", "hybrid", "parser"], default="llm",
+                    help="who answers: the LLM alone (default: the paper's table), hybrid or the parser")
     ap.add_argument("--out", type=Path, help="also write the table here (Markdown)")
     a = ap.parse_args()
 
@@ -75,7 +77,8 @@ def main() -> int:
         if not ray.is_initialized():
             ray.init(address=a.address, num_cpus=None if a.address else a.workers, include_dashboard=False, log_to_driver=False)
 
-    options = dict(shots=a.shots, max_feedback=a.max_feedback, grammar=a.grammar, timeout=a.timeout)
+    options = dict(shots=a.shots, max_feedback=a.max_feedback, grammar=a.grammar, timeout=a.timeout,
+                   interpreter=a.interpreter)
     counts: dict[str, dict] = {}
     failures: dict[str, int] = {}
     with parallel.WorkerPool(cafe, backend=a.backend, workers=a.workers) as pool:

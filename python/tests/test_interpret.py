@@ -84,7 +84,9 @@ def test_invalid_then_valid_answer_takes_one_feedback_round(cafe, secret_env):
     # The first answer is wrong (an unknown object) and even echoes the Authorization header.
     answers = ["On(Coffee,Table9) {auth}", "Goal: On(Coffee,Table1) & ~Active(AC)"]
     with FakeServer(answers) as srv:
-        it = obtea_rs.interpret(cafe, "Bring a coffee to table 1 and turn off the AC", url=srv.url, seed=7)
+        it = obtea_rs.interpret(
+            cafe, "Bring a coffee to table 1 and turn off the AC", url=srv.url, seed=7, interpreter="llm", grammar=False
+        )
     assert isinstance(it, obtea_rs.Interpretation)
     assert it.rounds == 1
     assert isinstance(it.goal, obtea_rs.Goal) and it.goal.scenario is not None
@@ -111,7 +113,7 @@ def test_invalid_then_valid_answer_takes_one_feedback_round(cafe, secret_env):
 
 def test_grammar_is_sent(cafe):
     with FakeServer(["On(Coffee,Table1)"]) as srv:
-        it = obtea_rs.interpret(cafe, "coffee to table 1", url=srv.url, model="m", grammar=True)
+        it = obtea_rs.interpret(cafe, "coffee to table 1", interpreter="llm", url=srv.url, model="m", grammar=True)
     assert it.rounds == 0 and it.grammar
     req = srv.requests[0]
     assert "root" in req["grammar"] and req["model"] == "m" and req["max_tokens"] >= 128
@@ -120,7 +122,7 @@ def test_grammar_is_sent(cafe):
 def test_no_valid_goal(cafe, secret_env):
     with FakeServer(["On(Coffee,Table9)", "Fly(Coffee) {auth}"]) as srv:
         with pytest.raises(obtea_rs.NoValidGoal) as e:
-            obtea_rs.interpret(cafe, "coffee", url=srv.url, max_feedback=2)
+            obtea_rs.interpret(cafe, "coffee", interpreter="llm", url=srv.url, max_feedback=2)
     err = e.value
     assert isinstance(err, obtea_rs.ObteaError) and not isinstance(err, obtea_rs.LlmError)
     assert err.rounds == 2 and len(err.transcript) == 3 and len(srv.requests) == 3
@@ -139,20 +141,20 @@ def test_refused_connection_raises_llm_error_quickly(cafe, secret_env):
     url = f"http://127.0.0.1:{free_port()}/v1"
     t0 = time.monotonic()
     with pytest.raises(obtea_rs.LlmError) as e:
-        obtea_rs.interpret(cafe, "coffee", url=url, model="m", retries=0, timeout=5)
+        obtea_rs.interpret(cafe, "coffee", interpreter="llm", url=url, model="m", retries=0, timeout=5)
     assert time.monotonic() - t0 < 5
     err = e.value
     assert err.kind == "transport" and err.url.startswith(url) and err.attempts == 1
     assert err.transcript == [] and SECRET not in str(err)
     # Without a model name the client asks the server (GET /models) first: same error.
     with pytest.raises(obtea_rs.LlmError):
-        obtea_rs.interpret(cafe, "coffee", url=url, retries=0, timeout=5)
+        obtea_rs.interpret(cafe, "coffee", interpreter="llm", url=url, retries=0, timeout=5)
 
 
 def test_rejected_request(cafe, secret_env):
     with FakeServer([""], status=401) as srv:
         with pytest.raises(obtea_rs.LlmError) as e:
-            obtea_rs.interpret(cafe, "coffee", url=srv.url, retries=2)
+            obtea_rs.interpret(cafe, "coffee", interpreter="llm", url=srv.url, retries=2)
     assert e.value.kind == "rejected" and e.value.status == 401
     assert len(srv.requests) == 1  # a 4xx is not retried
     assert SECRET not in str(e.value)
@@ -160,13 +162,13 @@ def test_rejected_request(cafe, secret_env):
 
 def test_bad_arguments(cafe):
     with pytest.raises(ValueError, match="http"):
-        obtea_rs.interpret(cafe, "coffee", url="ftp://example.org/v1")
+        obtea_rs.interpret(cafe, "coffee", interpreter="llm", url="ftp://example.org/v1")
     with pytest.raises(ValueError, match="timeout"):
-        obtea_rs.interpret(cafe, "coffee", url="http://127.0.0.1:1/v1", timeout=0)
+        obtea_rs.interpret(cafe, "coffee", interpreter="llm", url="http://127.0.0.1:1/v1", timeout=0)
     with pytest.raises(ValueError, match="timeout"):
-        obtea_rs.interpret(cafe, "coffee", url="http://127.0.0.1:1/v1", timeout=1e300)
+        obtea_rs.interpret(cafe, "coffee", interpreter="llm", url="http://127.0.0.1:1/v1", timeout=1e300)
     with pytest.raises(ValueError, match="temperature"):
-        obtea_rs.interpret(cafe, "coffee", url="http://127.0.0.1:1/v1", temperature=-1)
+        obtea_rs.interpret(cafe, "coffee", interpreter="llm", url="http://127.0.0.1:1/v1", temperature=-1)
 
 
 def test_real_server_with_grammar(cafe):
@@ -176,7 +178,7 @@ def test_real_server_with_grammar(cafe):
             pytest.fail("OBTEA_REQUIRE_LLM=1 but OBTEA_LLM_URL is unset (start scripts/llm-server.sh)")
         pytest.skip("OBTEA_LLM_URL is unset: no real LLM server")
     it = obtea_rs.interpret(
-        cafe, "Please bring a coffee to table 1.", grammar=True, max_feedback=2, seed=0, timeout=120, retries=1
+        cafe, "Please bring a coffee to table 1.", interpreter="llm", grammar=True, max_feedback=2, seed=0, timeout=120, retries=1
     )
     assert isinstance(it.goal, obtea_rs.Goal) and it.goal.scenario is not None
     assert cafe.parse_goal(it.answer).dnf() == it.goal.dnf()

@@ -61,14 +61,14 @@ def test_to_pddl_needs_a_goal():
 def test_pddl_errors_are_located():
     with pytest.raises(obtea_rs.PddlError) as e:
         obtea_rs.Scenario.from_pddl_text(
-            "(define (domain d) (:requirements :strips :adl))", "(define (problem p) (:domain d))", domain_name="d.pddl"
+            "(define (domain d) (:requirements :strips :fluents))", "(define (problem p) (:domain d))", domain_name="d.pddl"
         )
     err = e.value
     assert isinstance(err, obtea_rs.ScenarioError) and isinstance(err, obtea_rs.ObteaError)
-    assert (err.file, err.line, err.column) == ("d.pddl", 1, 20)
-    assert str(err).startswith("d.pddl:1:20: unsupported requirement")
+    assert (err.file, err.line, err.column) == ("d.pddl", 1, 43)
+    assert str(err).startswith("d.pddl:1:43: unsupported requirement")
     [diag] = err.diagnostics
-    assert diag.location == "d.pddl:1:20" and ":adl" in diag.message
+    assert diag.location == "d.pddl:1:43" and ":fluents" in diag.message
     assert err.path is None
 
     with pytest.raises(obtea_rs.PddlError) as e:

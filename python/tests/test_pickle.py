@@ -222,8 +222,13 @@ def samples():
 # ---------------------------------------------------------------- the tests
 
 
+# Classes that hold live callbacks and run state, not data: they are not sent between processes
+# (build one per worker instead).
+NOT_DATA = {"Executor"}
+
+
 def test_every_stub_class_has_a_sample(samples):
-    missing = [c for c in stub_classes() if not samples.get(c)]
+    missing = [c for c in stub_classes() if not samples.get(c) and c not in NOT_DATA]
     assert missing == [], f"stub classes without a pickling sample in test_pickle.py: {missing}"
 
 

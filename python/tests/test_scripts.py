@@ -65,7 +65,10 @@ class _FakeLLM(BaseHTTPRequestHandler):
     def do_POST(self):  # noqa: N802 - http.server API
         body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
         fed_back = any(m["role"] == "assistant" for m in body["messages"])
-        answer = "On_Coffee_Table1" if fed_back else "On_Cofee_Table1"
+        # An answer about an object the instruction mentions (the interpreter sends one that
+        # names none of them back as feedback), misspelt until the first feedback.
+        about_cup = "vacuum cup" in body["messages"][-1 if not fed_back else 1]["content"].lower()
+        answer = ("On_VacuumCup_WaterStation" if about_cup else "On_Coffee_Table1") if fed_back else "On_Cofee_Table1"
         self.reply({"choices": [{"message": {"role": "assistant", "content": answer}}]})
 
     def reply(self, body):
