@@ -1,6 +1,6 @@
 //! Arbitrary text as a PDDL domain and problem (split at the first line `;;PROBLEM`; without
 //! it the whole input is tried as both): parsing and grounding must not panic, and a grounded
-//! scenario must export back to PDDL.
+//! scenario's goal must re-parse from its text and the scenario must export back to PDDL.
 
 #![no_main]
 
@@ -21,8 +21,13 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let sc = &imported.scenario;
-    let text = imported.goal.to_string();
-    if let Ok(goal) = sc.goal_from_formula(&text, imported.goal, 4096) {
-        let _ = obtea_pddl::scenario_to_pddl(sc, &goal.dnf);
-    }
+    // The imported goal is already checked; its text is the scenario's default goal and must
+    // read back as the same goal.
+    let reparsed = sc.parse_goal(&imported.goal.text);
+    assert!(
+        reparsed.as_ref().is_ok_and(|g| g.dnf == imported.goal.dnf),
+        "the imported goal `{}` does not re-parse to itself: {reparsed:?}",
+        imported.goal.text
+    );
+    let _ = obtea_pddl::scenario_to_pddl(sc, &imported.goal.dnf);
 });

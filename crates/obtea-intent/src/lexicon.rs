@@ -5,7 +5,8 @@
 //! from the scenario's `[lexicon.objects]` synonyms. Phrases come from `[[lexicon.phrase]]`:
 //! a formula template over slots `{x}`, `{y}` (`means`) and the ways to say it (`say`).
 //! Building the lexicon validates the table: every problem is a [`LexiconIssue`] with the
-//! `file:line:col` of the string at fault, and the faulty entry is left out.
+//! `file:line:col` of the string at fault, and the faulty entry is left out. (One job, derive
+//! and validate the vocabulary, at just over 600 lines.)
 
 use crate::words::{cardinal_value, key, number_words, split_name, tokenize};
 use obtea_scenario::{Location, ObjectId, PredicateId, Scenario, Spelled};

@@ -1,4 +1,7 @@
 //! `Scenario`, `Action`, `Predicate`, `Goal`, `parse_goal`, and the state conversions.
+//!
+//! The Python face of one Rust type (`obtea_scenario::Scenario`) and its small companions, each
+//! method a conversion; the loaders (TOML, PDDL, builder) are what makes it over 600 lines.
 
 use std::sync::{Arc, Mutex};
 

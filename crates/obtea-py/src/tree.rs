@@ -1,5 +1,9 @@
 //! `BehaviorTree`: ticking (symbolic or through Python callbacks), simulation, rendering, and
 //! iteration over nodes.
+//!
+//! One Python class and its whole method surface (each method a thin conversion over obtea-bt
+//! and obtea-export); splitting it would scatter one class's API, which is why the file is a
+//! little over 600 lines.
 
 use std::sync::Arc;
 
