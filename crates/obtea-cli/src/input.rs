@@ -66,8 +66,22 @@ impl Inputs {
 
     /// A scenario file (TOML), validated.
     pub fn scenario(&self, path: &Path) -> Result<Scenario, InputError> {
+        self.scenario_within(path, &obtea_scenario::GroundingLimits::default())
+    }
+
+    /// A scenario file (TOML), validated and grounded within `limits` (e.g. the call's
+    /// deadline).
+    pub fn scenario_within(
+        &self,
+        path: &Path,
+        limits: &obtea_scenario::GroundingLimits,
+    ) -> Result<Scenario, InputError> {
         let text = self.read(path)?;
-        Ok(Scenario::from_toml(&path.display().to_string(), &text)?)
+        Ok(Scenario::from_toml_with(
+            &path.display().to_string(),
+            &text,
+            limits,
+        )?)
     }
 
     /// A scenario read from a PDDL domain and problem, with the problem's goal.

@@ -59,7 +59,13 @@ pub fn load_plan_input(inputs: &Inputs, a: &PlanArgs) -> CliResult<(Scenario, Op
             let (sc, g) = inputs.pddl(d, p, &a.planner.search.limits.ground_options())?;
             Ok((sc, Some(g)))
         }
-        (Some(s), _, _) => Ok((inputs.scenario(s)?, None)),
+        (Some(s), _, _) => {
+            let limits = obtea_scenario::GroundingLimits {
+                deadline: a.planner.search.limits.deadline(),
+                ..Default::default()
+            };
+            Ok((inputs.scenario_within(s, &limits)?, None))
+        }
         _ => Err(CliError::new(
             Code::Usage,
             "give a scenario file, or --domain and --problem",

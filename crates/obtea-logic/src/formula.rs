@@ -59,6 +59,10 @@ impl Display for Atom {
                 f.write_str(a)?;
             }
             f.write_char(')')?;
+        } else if self.predicate.contains('_') {
+            // A bare `On_Nin` reads back in the datasets' form as `On(Nin)`: a 0-ary atom whose
+            // name has `_` keeps its parentheses so that it reads back as itself.
+            f.write_str("()")?;
         }
         Ok(())
     }

@@ -121,3 +121,13 @@ proptest! {
         prop_assert_eq!(normalise(parsed), normalise(f), "{}", text);
     }
 }
+
+/// Found by the fuzz smoke run: a 0-ary atom whose name has `_` (`On_Nin()`) displayed as
+/// `On_Nin`, which reads back in the datasets' form as `On(Nin)`.
+#[test]
+fn zero_ary_atom_with_underscore_round_trips() {
+    let f = parse_formula("(OTeO2u| Tu | On_Nin() &g) ").unwrap();
+    let shown = f.to_string();
+    assert_eq!(shown, "OTeO2u | Tu | On_Nin() & g");
+    assert_eq!(parse_formula(&shown).unwrap().to_string(), shown);
+}
