@@ -17,12 +17,9 @@ fn instance(domain: &str, problem: &str) -> (Scenario, Vec<Condition>) {
         &dir.join(format!("{problem}.pddl")),
     )
     .unwrap_or_else(|e| panic!("{domain}/{problem}: {e}"));
+    // The problem's goal comes checked with the scenario.
     let sc = imported.scenario;
-    let text = imported.goal.to_string();
-    let goal = sc
-        .goal_from_formula(&text, imported.goal, 1 << 16)
-        .unwrap_or_else(|e| panic!("{domain}/{problem}: {e}"));
-    let subgoals = goal.subgoals(sc.n_atoms());
+    let subgoals = imported.goal.subgoals(sc.n_atoms());
     (sc, subgoals)
 }
 

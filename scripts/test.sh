@@ -36,6 +36,8 @@ cargo test --workspace --release --exclude obtea-py
 step "obtea binary for the Python-side tests"
 # Same package set as the tests above, so nothing is rebuilt: this only makes sure the binary exists.
 cargo build --release --workspace --exclude obtea-py
+# The criterion benches are not built by `cargo test`: build them so they cannot rot.
+cargo build --release -p obtea-benches --benches
 export OBTEA_BIN=$root/target/release/obtea
 
 step "Python module obtea_rs: build, pytest, evaluation scripts"
