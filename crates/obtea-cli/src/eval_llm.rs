@@ -45,7 +45,7 @@ pub struct EvalLlmArgs {
     /// Evaluate an interpreter mode (parser, llm, hybrid; see `interpret --interpreter`) instead
     /// of the plain LLM loop: GA, IA, IA≡, E2E, clarification rate and latency per file.
     #[arg(long, value_enum)]
-    pub interpreter: Option<crate::intent::Interpreter>,
+    pub interpreter: Option<crate::llm::Interpreter>,
     /// Write one JSON line per run (scores and full transcript) to FILE.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -68,7 +68,7 @@ struct Row {
 pub fn run_eval_llm(a: EvalLlmArgs, inputs: &Inputs) -> CliResult {
     let sc = inputs.scenario(&a.scenario)?;
     if let Some(mode) = a.interpreter {
-        return crate::intent::run_eval(&sc, inputs, &a, mode);
+        return run_intent_eval(&sc, inputs, &a, mode);
     }
     if a.repeats == 0 {
         return Err(CliError::new(Code::Usage, "--repeats must be at least 1"));
@@ -281,4 +281,113 @@ fn render_rows(
         writeln!(o, "{bad} run(s) had a reference goal that does not pass the checker (scored as failures).")?;
     }
     Ok(o)
+}
+
+/// `obtea eval-llm --interpreter MODE`: per file GA, IA, IA≡, E2E, clarification rate, latency.
+fn run_intent_eval(
+    sc: &Scenario,
+    inputs: &Inputs,
+    a: &EvalLlmArgs,
+    interp: crate::llm::Interpreter,
+) -> CliResult {
+    let mode = interp.mode();
+    let client = crate::intent::backend(&a.conn, mode, true, true)?;
+    let pool = examples(sc, inputs, a.examples.as_deref())?;
+    let mut out = match &a.out {
+        Some(p) => Some(std::io::BufWriter::new(std::fs::File::create(p).map_err(
+            |e| {
+                CliError::new(
+                    Code::Internal,
+                    format!("cannot create {}: {e}", p.display()),
+                )
+            },
+        )?)),
+        None => None,
+    };
+    let mut rows = Vec::new();
+    for path in &a.dataset {
+        let mut items = inputs.instruction_pairs(path)?;
+        if let Some(n) = a.limit {
+            items.truncate(n);
+        }
+        let mut it = obtea_intent::IntentInterpreter::new(
+            sc,
+            mode,
+            client.as_ref().map(|c| c as &dyn obtea_llm::ChatBackend),
+        );
+        it.examples = pool.clone();
+        it.shots = a.shots.first().copied().unwrap_or(5);
+        it.max_feedback = a.max_feedback;
+        it.deadline = Some(a.conn.llm_deadline);
+        let mut scores: Vec<obtea_intent::eval::IntentScore> = Vec::new();
+        for item in &items {
+            let reference = sc.parse_goal(&item.goal).ok();
+            let o = it.interpret(&item.instruction);
+            if let Some(e) = o.llm_error.as_ref().filter(|e| e.is_transport()) {
+                return Err(CliError::new(
+                    Code::LlmUnavailable,
+                    format!("{}:{}: {e}", path.display(), item.line),
+                ));
+            }
+            let s = obtea_intent::eval::score(sc, reference.as_ref(), &o);
+            if let Some(w) = out.as_mut() {
+                let line = json!({"dataset": path.display().to_string(), "line": item.line, "instruction": item.instruction,
+                    "reference": item.goal, "score": s, "clarification": o.clarification});
+                writeln!(w, "{line}")
+                    .and_then(|_| w.flush())
+                    .map_err(|e| CliError::new(Code::Internal, format!("cannot write: {e}")))?;
+            }
+            scores.push(s);
+        }
+        let name = path.file_stem().map_or_else(
+            || path.display().to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        );
+        rows.push((name, obtea_intent::eval::aggregate(&scores)));
+    }
+    let backend = client.as_ref().map_or_else(
+        || "none".to_string(),
+        |c| obtea_llm::ChatBackend::describe(c),
+    );
+    if a.format == ReportFormat::Json {
+        let v: Vec<_> = rows
+            .iter()
+            .map(|(n, t)| json!({"file": n, "table": t}))
+            .collect();
+        write_stdout(
+            &(pretty_json(
+                &json!({"scenario": sc.name, "interpreter": mode, "backend": backend, "rows": v}),
+            ) + "\n"),
+        )?;
+        return Ok(());
+    }
+    let mut s = String::new();
+    writeln!(
+        s,
+        "Intent understanding on scenario `{}`: interpreter {:?}; LLM {backend}",
+        sc.name, interp
+    )?;
+    writeln!(
+        s,
+        "| file | runs | GA | IA | IA≡ | E2E | clarified | by LLM | mean ms | max ms |"
+    )?;
+    writeln!(s, "|---|---|---|---|---|---|---|---|---|---|")?;
+    for (n, t) in &rows {
+        writeln!(
+            s,
+            "| {n} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {:.2} | {:.1} |",
+            t.runs,
+            t.ga,
+            t.ia_paper,
+            t.ia_strict,
+            t.end_to_end,
+            t.clarification,
+            t.by_llm,
+            t.mean_ms,
+            t.max_ms
+        )?;
+    }
+    writeln!(s, "GA: a checked goal came out. IA: the paper's test (reference literals ⊆ answer literals). IA≡: logically equivalent to the reference. E2E: the planned tree reaches the reference goal. clarified: a question instead of a goal. All in % of runs; latency per instruction.")?;
+    write_stdout(&s)?;
+    Ok(())
 }

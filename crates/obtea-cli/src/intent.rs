@@ -1,37 +1,17 @@
 //! The interpreter modes on the command line (`--interpreter parser|llm|hybrid` of
-//! `interpret`, `plan --instruction` and `eval-llm`), clarification questions (exit code 9),
-//! and the lexicon check of `obtea check`. The work is done by crate obtea-intent.
+//! `interpret`, `plan --instruction`, `run --instruction` and `eval-llm`), clarification
+//! questions (exit code 9), and the lexicon check of `obtea check`. The work is done by crate
+//! obtea-intent; the evaluation table itself is `eval_llm.rs`.
 
-use crate::eval_llm::EvalLlmArgs;
 use crate::exit::{CliError, CliResult, Code};
 use crate::input::Inputs;
 use crate::llm::{client, examples, ConnArgs, LlmGoalArgs};
-use crate::output::{note, pretty_json, write_file, write_stdout, ReportFormat};
-use clap::ValueEnum;
-use obtea_intent::eval::{aggregate, score, IntentScore};
+use crate::output::{note, pretty_json, write_file, write_stdout};
 use obtea_intent::{Clarification, IntentInterpreter, Mode, Outcome, Source};
 use obtea_llm::{ChatBackend, Client};
 use obtea_scenario::{Goal, Scenario};
 use serde_json::json;
 use std::fmt::Write as _;
-use std::io::Write as _;
-
-#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
-pub enum Interpreter {
-    Parser,
-    Llm,
-    Hybrid,
-}
-
-impl Interpreter {
-    fn mode(self) -> Mode {
-        match self {
-            Interpreter::Parser => Mode::Parser,
-            Interpreter::Llm => Mode::Llm,
-            Interpreter::Hybrid => Mode::Hybrid,
-        }
-    }
-}
 
 /// `obtea check`: the `[lexicon]` table must name known objects and slots (exit 3 otherwise).
 pub fn check_lexicon(sc: &Scenario) -> CliResult {
@@ -51,7 +31,12 @@ pub fn check_lexicon(sc: &Scenario) -> CliResult {
 
 /// A client when the mode may need one; in hybrid mode `None` (with a warning) when the server
 /// does not answer, so the parser decides.
-fn backend(conn: &ConnArgs, mode: Mode, grammar: bool, warn: bool) -> CliResult<Option<Client>> {
+pub fn backend(
+    conn: &ConnArgs,
+    mode: Mode,
+    grammar: bool,
+    warn: bool,
+) -> CliResult<Option<Client>> {
     if mode == Mode::Parser {
         return Ok(None);
     }
@@ -247,104 +232,4 @@ pub fn run_interpret(
     } else {
         Err(outcome_error(o))
     }
-}
-
-/// `obtea eval-llm --interpreter MODE`: per file GA, IA, IA≡, E2E, clarification rate, latency.
-pub fn run_eval(sc: &Scenario, inputs: &Inputs, a: &EvalLlmArgs, interp: Interpreter) -> CliResult {
-    let mode = interp.mode();
-    let client = backend(&a.conn, mode, true, true)?;
-    let pool = examples(sc, inputs, a.examples.as_deref())?;
-    let mut out = match &a.out {
-        Some(p) => Some(std::io::BufWriter::new(std::fs::File::create(p).map_err(
-            |e| {
-                CliError::new(
-                    Code::Internal,
-                    format!("cannot create {}: {e}", p.display()),
-                )
-            },
-        )?)),
-        None => None,
-    };
-    let mut rows = Vec::new();
-    for path in &a.dataset {
-        let mut items = inputs.instruction_pairs(path)?;
-        if let Some(n) = a.limit {
-            items.truncate(n);
-        }
-        let mut it =
-            IntentInterpreter::new(sc, mode, client.as_ref().map(|c| c as &dyn ChatBackend));
-        it.examples = pool.clone();
-        it.shots = a.shots.first().copied().unwrap_or(5);
-        it.max_feedback = a.max_feedback;
-        it.deadline = Some(a.conn.llm_deadline);
-        let mut scores: Vec<IntentScore> = Vec::new();
-        for item in &items {
-            let reference = sc.parse_goal(&item.goal).ok();
-            let o = it.interpret(&item.instruction);
-            if let Some(e) = o.llm_error.as_ref().filter(|e| e.is_transport()) {
-                return Err(CliError::new(
-                    Code::LlmUnavailable,
-                    format!("{}:{}: {e}", path.display(), item.line),
-                ));
-            }
-            let s = score(sc, reference.as_ref(), &o);
-            if let Some(w) = out.as_mut() {
-                let line = json!({"dataset": path.display().to_string(), "line": item.line, "instruction": item.instruction,
-                    "reference": item.goal, "score": s, "clarification": o.clarification});
-                writeln!(w, "{line}")
-                    .and_then(|_| w.flush())
-                    .map_err(|e| CliError::new(Code::Internal, format!("cannot write: {e}")))?;
-            }
-            scores.push(s);
-        }
-        let name = path.file_stem().map_or_else(
-            || path.display().to_string(),
-            |s| s.to_string_lossy().into_owned(),
-        );
-        rows.push((name, aggregate(&scores)));
-    }
-    let backend = client
-        .as_ref()
-        .map_or_else(|| "none".to_string(), |c| c.describe());
-    if a.format == ReportFormat::Json {
-        let v: Vec<_> = rows
-            .iter()
-            .map(|(n, t)| json!({"file": n, "table": t}))
-            .collect();
-        write_stdout(
-            &(pretty_json(
-                &json!({"scenario": sc.name, "interpreter": mode, "backend": backend, "rows": v}),
-            ) + "\n"),
-        )?;
-        return Ok(());
-    }
-    let mut s = String::new();
-    writeln!(
-        s,
-        "Intent understanding on scenario `{}`: interpreter {:?}; LLM {backend}",
-        sc.name, interp
-    )?;
-    writeln!(
-        s,
-        "| file | runs | GA | IA | IA≡ | E2E | clarified | by LLM | mean ms | max ms |"
-    )?;
-    writeln!(s, "|---|---|---|---|---|---|---|---|---|---|")?;
-    for (n, t) in &rows {
-        writeln!(
-            s,
-            "| {n} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {:.2} | {:.1} |",
-            t.runs,
-            t.ga,
-            t.ia_paper,
-            t.ia_strict,
-            t.end_to_end,
-            t.clarification,
-            t.by_llm,
-            t.mean_ms,
-            t.max_ms
-        )?;
-    }
-    writeln!(s, "GA: a checked goal came out. IA: the paper's test (reference literals ⊆ answer literals). IA≡: logically equivalent to the reference. E2E: the planned tree reaches the reference goal. clarified: a question instead of a goal. All in % of runs; latency per instruction.")?;
-    write_stdout(&s)?;
-    Ok(())
 }

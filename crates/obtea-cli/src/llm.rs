@@ -5,9 +5,9 @@
 use crate::args::{parse_positive_seconds, parse_seconds};
 use crate::exit::CliResult;
 use crate::input::Inputs;
-use clap::Args;
+use clap::{Args, ValueEnum};
 use obtea_llm::{Client, LlmConfig};
-use obtea_scenario::{Example, Goal, Scenario};
+use obtea_scenario::{Example, Scenario};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -71,8 +71,8 @@ pub struct LlmGoalArgs {
     /// Who turns the instruction into a goal: the offline parser, the LLM (candidate-constrained),
     /// or hybrid (the parser when it accounts for the whole instruction, else the LLM; the parser
     /// with a warning when no server answers).
-    #[arg(long, value_enum, default_value_t = crate::intent::Interpreter::Hybrid)]
-    pub interpreter: crate::intent::Interpreter,
+    #[arg(long, value_enum, default_value_t = Interpreter::Hybrid)]
+    pub interpreter: Interpreter,
 }
 
 /// A client for `conn`; `grammar_chars` raises the token budget to fit the grammar's longest
@@ -108,13 +108,21 @@ pub fn examples(sc: &Scenario, inputs: &Inputs, file: Option<&Path>) -> CliResul
     })
 }
 
-/// The goal for `plan --instruction` (and `run --instruction`): interpreted (see
-/// `--interpreter`) and checked, or exit 7/8/9.
-pub fn goal_from_instruction(
-    sc: &Scenario,
-    inputs: &Inputs,
-    instruction: &str,
-    a: &LlmGoalArgs,
-) -> CliResult<Goal> {
-    crate::intent::goal(sc, inputs, instruction, a)
+/// Who turns an instruction into a goal (`--interpreter`).
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Interpreter {
+    Parser,
+    Llm,
+    Hybrid,
+}
+
+impl Interpreter {
+    /// The library's mode for this choice.
+    pub fn mode(self) -> obtea_intent::Mode {
+        match self {
+            Interpreter::Parser => obtea_intent::Mode::Parser,
+            Interpreter::Llm => obtea_intent::Mode::Llm,
+            Interpreter::Hybrid => obtea_intent::Mode::Hybrid,
+        }
+    }
 }

@@ -85,7 +85,7 @@ pub fn run_plan(a: PlanArgs, inputs: &Inputs) -> CliResult {
         .map_or_else(|| sc.name.clone(), |s| s.display().to_string());
     let limits = a.planner.search.limits.dnf_limits();
     let goal = match (&a.goal, pddl_goal, &sc.default_goal) {
-        _ if a.instruction.is_some() => crate::llm::goal_from_instruction(
+        _ if a.instruction.is_some() => crate::intent::goal(
             &sc,
             inputs,
             a.instruction.as_deref().unwrap_or_default(),

@@ -181,7 +181,7 @@ pub fn run_run(a: RunArgs, inputs: &Inputs) -> CliResult {
     let goal =
         match (&a.goal, &a.instruction) {
             (Some(g), _) => parse_goal(&sc, g, "--goal", &limits)?,
-            (None, Some(i)) => crate::llm::goal_from_instruction(&sc, inputs, i, &a.llm)?,
+            (None, Some(i)) => crate::intent::goal(&sc, inputs, i, &a.llm)?,
             (None, None) => match &sc.default_goal {
                 Some(g) => parse_goal(&sc, g, &source, &limits)?,
                 None => return Err(CliError::new(

@@ -1,5 +1,6 @@
-//! Disjunctive normal form of goal formulas: literals, the `Dnf` type and its invariants, and the
-//! bounded expansion (`to_dnf`) with contradiction, duplicate and absorption removal.
+//! Disjunctive normal form of goal formulas: literals, the `Dnf` type and its invariants, the
+//! limits and errors of the expansion, and the negation normal form it starts from. The
+//! expansion itself (`to_dnf`, `to_dnf_limited`) is `expand.rs`.
 
 use std::fmt::{self, Display, Formatter};
 
@@ -139,57 +140,6 @@ pub enum DnfError {
     DeadlineReached,
 }
 
-/// Converts `f` to DNF, mapping every atom to a key with `key`, with a term cap only: see
-/// [`to_dnf_limited`].
-pub fn to_dnf<A, E>(
-    f: &Formula,
-    key: impl FnMut(&Atom) -> Result<A, E>,
-    max_terms: usize,
-) -> Result<Result<Dnf<A>, DnfError>, E>
-where
-    A: Ord + Clone,
-{
-    to_dnf_limited(f, key, &DnfLimits::terms(max_terms))
-}
-
-/// Converts `f` to DNF, mapping every atom to a key with `key`, within `limits`.
-///
-/// `key` is called exactly once per atom occurrence, in source order, before any expansion, so
-/// a key error (unknown predicate, unknown object, …) is reported as the outer `Err` even when
-/// the formula would also be too large. The inner result is the expansion itself.
-///
-/// Negations are first pushed to the atoms (De Morgan, double negation). The limits bound
-/// every intermediate step, not only the result: the size of each conjunction's product is
-/// checked before it is built, and each disjunction fails as soon as its simplified term list
-/// exceeds the cap. So `(a|b) & (c|d) & …` with 30 conjuncts fails after a few thousand terms
-/// instead of allocating 2^30 of them; a formula whose raw product exceeds the cap is rejected
-/// even if most of that product would then simplify away.
-pub fn to_dnf_limited<A, E>(
-    f: &Formula,
-    mut key: impl FnMut(&Atom) -> Result<A, E>,
-    limits: &DnfLimits,
-) -> Result<Result<Dnf<A>, DnfError>, E>
-where
-    A: Ord + Clone,
-{
-    let nnf = Nnf::new(f, true, &mut key)?;
-    Ok(crate::expand::expand(&nnf, limits).map(|terms| Dnf { terms }))
-}
-
-impl Formula {
-    /// DNF keyed by [`Atom::key`] strings, for callers without an atom table of their own.
-    pub fn dnf(&self, max_terms: usize) -> Result<Dnf<String>, DnfError> {
-        match to_dnf(
-            self,
-            |a| Ok::<_, std::convert::Infallible>(a.key()),
-            max_terms,
-        ) {
-            Ok(r) => r,
-            Err(never) => match never {},
-        }
-    }
-}
-
 /// Negation normal form with keys already resolved.
 pub(crate) enum Nnf<A> {
     Lit(Literal<A>),
@@ -198,7 +148,7 @@ pub(crate) enum Nnf<A> {
 }
 
 impl<A> Nnf<A> {
-    fn new<E>(
+    pub(crate) fn new<E>(
         f: &Formula,
         positive: bool,
         key: &mut impl FnMut(&Atom) -> Result<A, E>,
@@ -225,7 +175,7 @@ impl<A> Nnf<A> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::parse_formula;
+    use crate::{parse_formula, to_dnf};
 
     fn dnf(s: &str) -> Result<Dnf<String>, DnfError> {
         parse_formula(s).unwrap().dnf(DEFAULT_MAX_DNF_TERMS)

@@ -4,7 +4,8 @@
 //! within a few milliseconds of it, even in the middle of a product, a sort or an absorption
 //! pass.
 
-use crate::dnf::{DnfError, DnfLimits, Literal, Nnf};
+use crate::dnf::{Dnf, DnfError, DnfLimits, Literal, Nnf};
+use crate::formula::{Atom, Formula};
 use std::cell::Cell;
 use std::cmp::Ordering;
 use std::collections::BTreeMap;
@@ -263,6 +264,57 @@ fn conjoin<A: Ord + Clone>(a: &[Literal<A>], b: &[Literal<A>]) -> Option<Term<A>
         }
     }
     Some(out)
+}
+
+/// Converts `f` to DNF, mapping every atom to a key with `key`, with a term cap only: see
+/// [`to_dnf_limited`].
+pub fn to_dnf<A, E>(
+    f: &Formula,
+    key: impl FnMut(&Atom) -> Result<A, E>,
+    max_terms: usize,
+) -> Result<Result<Dnf<A>, DnfError>, E>
+where
+    A: Ord + Clone,
+{
+    to_dnf_limited(f, key, &DnfLimits::terms(max_terms))
+}
+
+/// Converts `f` to DNF, mapping every atom to a key with `key`, within `limits`.
+///
+/// `key` is called exactly once per atom occurrence, in source order, before any expansion, so
+/// a key error (unknown predicate, unknown object, …) is reported as the outer `Err` even when
+/// the formula would also be too large. The inner result is the expansion itself.
+///
+/// Negations are first pushed to the atoms (De Morgan, double negation). The limits bound
+/// every intermediate step, not only the result: the size of each conjunction's product is
+/// checked before it is built, and each disjunction fails as soon as its simplified term list
+/// exceeds the cap. So `(a|b) & (c|d) & …` with 30 conjuncts fails after a few thousand terms
+/// instead of allocating 2^30 of them; a formula whose raw product exceeds the cap is rejected
+/// even if most of that product would then simplify away.
+pub fn to_dnf_limited<A, E>(
+    f: &Formula,
+    mut key: impl FnMut(&Atom) -> Result<A, E>,
+    limits: &DnfLimits,
+) -> Result<Result<Dnf<A>, DnfError>, E>
+where
+    A: Ord + Clone,
+{
+    let nnf = Nnf::new(f, true, &mut key)?;
+    Ok(expand(&nnf, limits).map(|terms| Dnf { terms }))
+}
+
+impl Formula {
+    /// DNF keyed by [`Atom::key`] strings, for callers without an atom table of their own.
+    pub fn dnf(&self, max_terms: usize) -> Result<Dnf<String>, DnfError> {
+        match to_dnf(
+            self,
+            |a| Ok::<_, std::convert::Infallible>(a.key()),
+            max_terms,
+        ) {
+            Ok(r) => r,
+            Err(never) => match never {},
+        }
+    }
 }
 
 #[cfg(test)]

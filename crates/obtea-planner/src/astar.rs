@@ -14,8 +14,8 @@
 
 use crate::budget::{Budget, Charge};
 use crate::context::{ones, Projection};
+use crate::hashing::hash_words;
 use crate::lmcut::LmCut;
-use crate::search::hash_words;
 use crate::Limit;
 use hashbrown::HashTable;
 use std::cmp::Reverse;

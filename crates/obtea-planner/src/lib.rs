@@ -38,6 +38,7 @@ mod budget;
 mod compact;
 mod context;
 mod forward;
+mod hashing;
 mod lmcut;
 mod search;
 #[cfg(test)]

@@ -14,6 +14,7 @@
 use crate::astar::{forward_astar, ForwardSearch};
 use crate::budget::{Budget, Charge};
 use crate::context::{ones, PlanningContext, Projection};
+use crate::hashing::hash_words;
 use crate::{compact, Algorithm, Limit, PlannerConfig};
 use hashbrown::HashTable;
 use obtea_bt::Node;
@@ -116,15 +117,6 @@ impl Nodes {
         }
         c
     }
-}
-
-#[inline]
-pub(crate) fn hash_words(words: &[u64]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &w in words {
-        h = (h.rotate_left(5) ^ w).wrapping_mul(0x5851_f42d_4c95_7f2d);
-    }
-    h ^ (h >> 29)
 }
 
 #[inline]

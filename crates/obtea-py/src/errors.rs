@@ -10,7 +10,7 @@ use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 
-use crate::planning::PySubgoal;
+use crate::subgoal::PySubgoal;
 
 pyo3::create_exception!(
     obtea_rs,

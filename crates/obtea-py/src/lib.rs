@@ -9,6 +9,7 @@ mod planning;
 mod random;
 mod scenario;
 mod scenario_document;
+mod subgoal;
 mod tree;
 
 use pyo3::prelude::*;

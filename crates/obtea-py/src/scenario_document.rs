@@ -17,7 +17,6 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
 use crate::errors;
-use crate::scenario::PyScenario;
 
 /// What a scenario is re-grounded from.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -307,16 +306,18 @@ fn ground(py: Python<'_>, document: Document) -> PyResult<Arc<sc::Scenario>> {
             problem,
             max_dnf_terms,
         } => {
-            PyScenario::pddl(
-                py,
-                domain_name,
-                domain,
-                problem_name,
-                problem,
-                *max_dnf_terms,
-            )?
-            .0
-            .inner
+            let opt = obtea_pddl::GroundOptions {
+                max_dnf_terms: *max_dnf_terms,
+                ..Default::default()
+            };
+            let imported = py
+                .detach(|| {
+                    let d = obtea_pddl::parse_domain(domain_name, domain)?;
+                    let p = obtea_pddl::parse_problem(problem_name, problem)?;
+                    obtea_pddl::to_scenario_with(&d, &p, &opt)
+                })
+                .map_err(|e| errors::pddl_error(py, e))?;
+            Arc::new(imported.scenario)
         }
         Document::Built(json) => {
             let built: BuiltScenario = serde_json::from_str(json)
