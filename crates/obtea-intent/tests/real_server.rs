@@ -7,37 +7,18 @@
 //!
 //! The floors are the issue's: IA≡ ≥ 95 / 90 / 80 % (easy / medium / hard), E2E ≥ IA≡.
 
+#[path = "../../obtea-llm/tests/common/mod.rs"]
+mod common;
+
 use obtea_intent::eval::{aggregate, score};
 use obtea_intent::{IntentInterpreter, Mode};
-use obtea_llm::{ChatBackend, Client, LlmConfig};
+use obtea_llm::{ChatBackend, Client};
 use obtea_scenario::datasets::parse_instruction_pairs;
 use obtea_scenario::Scenario;
-use std::time::Duration;
 
 fn server() -> Option<Client> {
-    let url = std::env::var("OBTEA_LLM_URL")
-        .ok()
-        .filter(|u| !u.trim().is_empty());
-    let required = std::env::var("OBTEA_REQUIRE_LLM").is_ok_and(|v| v.trim() == "1");
-    let Some(url) = url else {
-        if required {
-            panic!("OBTEA_REQUIRE_LLM=1 but OBTEA_LLM_URL is unset: start scripts/llm-server.sh and export OBTEA_LLM_URL");
-        }
-        eprintln!("notice: OBTEA_LLM_URL is unset; skipping the hybrid real-server test (run `scripts/llm-server.sh start` and export OBTEA_LLM_URL=$(scripts/llm-server.sh url))");
-        return None;
-    };
-    let mut cfg = LlmConfig::from_env();
-    cfg.base_url = url.clone();
-    cfg.temperature = 0.0;
-    cfg.seed = Some(0);
-    cfg.max_tokens = 256;
-    cfg.timeout = Duration::from_secs(120);
-    cfg.retries = 1;
-    let client = Client::new(cfg).expect("client");
-    if let Err(e) = client.model() {
-        panic!("the LLM server at {url} does not answer ({e}); start it with `scripts/llm-server.sh start`");
-    }
-    Some(client)
+    let cfg = common::real_server_config("hybrid real-server test", 256)?;
+    Some(Client::new(cfg).expect("client"))
 }
 
 #[test]

@@ -11,35 +11,12 @@ use common::cafe;
 use obtea_llm::{Client, GrammarOptions, Interpreter, LlmConfig, Syntax};
 use obtea_scenario::datasets::parse_instruction_pairs;
 use std::sync::Mutex;
-use std::time::Duration;
 
 /// One test at a time: the server caches the shared prompt prefix between consecutive requests.
 static SERIAL: Mutex<()> = Mutex::new(());
 
 fn server_config() -> Option<LlmConfig> {
-    let url = std::env::var("OBTEA_LLM_URL")
-        .ok()
-        .filter(|u| !u.trim().is_empty());
-    let required = std::env::var("OBTEA_REQUIRE_LLM").is_ok_and(|v| v.trim() == "1");
-    let Some(url) = url else {
-        if required {
-            panic!("OBTEA_REQUIRE_LLM=1 but OBTEA_LLM_URL is unset: start scripts/llm-server.sh and export OBTEA_LLM_URL");
-        }
-        eprintln!("notice: OBTEA_LLM_URL is unset; skipping the real-server test (run `scripts/llm-server.sh start` and export OBTEA_LLM_URL=$(scripts/llm-server.sh url))");
-        return None;
-    };
-    let mut cfg = LlmConfig::from_env();
-    cfg.base_url = url.clone();
-    cfg.temperature = 0.0;
-    cfg.seed = Some(0);
-    cfg.max_tokens = 64;
-    cfg.timeout = Duration::from_secs(120);
-    cfg.retries = 1;
-    let client = Client::new(cfg.clone()).expect("client");
-    if let Err(e) = client.model() {
-        panic!("the LLM server at {url} does not answer ({e}); start it with `scripts/llm-server.sh start`");
-    }
-    Some(cfg)
+    common::real_server_config("real-server test", 64)
 }
 
 fn instructions() -> Vec<String> {

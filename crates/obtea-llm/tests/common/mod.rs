@@ -233,3 +233,33 @@ pub fn config(url: &str) -> obtea_llm::LlmConfig {
     c.timeout = Duration::from_secs(5);
     c
 }
+
+/// The real server of `OBTEA_LLM_URL` for the real-server tests (obtea-llm's and
+/// obtea-intent's), set up for repeatable answers with `max_tokens`: `None` with a notice when
+/// the variable is unset; a panic when `OBTEA_REQUIRE_LLM=1` but it is unset, or when the server
+/// does not answer. `what` names the skipped test in the notice.
+pub fn real_server_config(what: &str, max_tokens: u32) -> Option<obtea_llm::LlmConfig> {
+    let url = std::env::var("OBTEA_LLM_URL")
+        .ok()
+        .filter(|u| !u.trim().is_empty());
+    let required = std::env::var("OBTEA_REQUIRE_LLM").is_ok_and(|v| v.trim() == "1");
+    let Some(url) = url else {
+        if required {
+            panic!("OBTEA_REQUIRE_LLM=1 but OBTEA_LLM_URL is unset: start scripts/llm-server.sh and export OBTEA_LLM_URL");
+        }
+        eprintln!("notice: OBTEA_LLM_URL is unset; skipping the {what} (run `scripts/llm-server.sh start` and export OBTEA_LLM_URL=$(scripts/llm-server.sh url))");
+        return None;
+    };
+    let mut cfg = obtea_llm::LlmConfig::from_env();
+    cfg.base_url = url.clone();
+    cfg.temperature = 0.0;
+    cfg.seed = Some(0);
+    cfg.max_tokens = max_tokens;
+    cfg.timeout = Duration::from_secs(120);
+    cfg.retries = 1;
+    let client = obtea_llm::Client::new(cfg.clone()).expect("client");
+    if let Err(e) = client.model() {
+        panic!("the LLM server at {url} does not answer ({e}); start it with `scripts/llm-server.sh start`");
+    }
+    Some(cfg)
+}
