@@ -38,7 +38,7 @@ step "obtea binary for the Python-side tests"
 cargo build --release --workspace --exclude obtea-py
 # The criterion benches are not built by `cargo test`: build them so they cannot rot.
 cargo build --release -p obtea-benches --benches
-export OBTEA_BIN=$root/target/release/obtea
+export OBTEA_BIN=${CARGO_TARGET_DIR:-$root/target}/release/obtea
 
 step "Python module obtea_rs: build, pytest, evaluation scripts"
 bash python/run_tests.sh
