@@ -107,8 +107,11 @@ struct Builder<'l> {
     pending: Vec<Arg>,
     pending_conns: Conns,
     continues: Option<usize>,
+    /// Objects the frames from here on are alternatives to ("if there is no yogurt, …").
     condition: Option<Vec<ObjectId>>,
-    collecting_condition: bool,
+    /// The objects of the latest mention not after a preposition: what "it" in "if it is sold
+    /// out" stands for.
+    last_thing: Vec<ObjectId>,
 }
 
 impl Builder<'_> {
@@ -179,8 +182,69 @@ impl Builder<'_> {
         }
     }
 
+    /// A condition clause ("if there is no yogurt", "if it is sold out"): the objects it is
+    /// about — its mentions, or for a pronoun or "none left" the latest thing mentioned —
+    /// are what the following frames are alternatives to. A trailing condition right after
+    /// a mention ("…, coffee if there is no yogurt") makes that mention the alternative,
+    /// when the condition's objects were asked for earlier.
+    fn condition_clause(&mut self, window: &[Item], trailing: bool) {
+        let mut about: Vec<ObjectId> = window
+            .iter()
+            .filter_map(|w| match &w.it {
+                It::Mention { ids, .. } => Some(ids.clone()),
+                _ => None,
+            })
+            .flatten()
+            .collect();
+        if about.is_empty() {
+            about = self.last_thing.clone();
+        }
+        if trailing && !self.conns.any() {
+            if let Some(alt) = self.take_trailing_alternative(&about) {
+                self.flush();
+                self.frames.push(Frame {
+                    conns: alt.conns,
+                    args: vec![Arg {
+                        conns: Conns::default(),
+                        ..alt
+                    }],
+                    instead_of: Some(about),
+                    ..Default::default()
+                });
+                self.cur = None;
+                return;
+            }
+        }
+        self.flush();
+        // What follows the condition is a clause of its own, not more of the current frame.
+        self.cur = None;
+        self.condition = Some(about);
+    }
+
+    /// Removes and returns the mention written last (pending, or the current frame's last
+    /// argument) when it is not about `about` and an earlier mention is.
+    fn take_trailing_alternative(&mut self, about: &[ObjectId]) -> Option<Arg> {
+        let mentions = |a: &Arg| a.ids.iter().any(|o| about.contains(o));
+        let earlier = |args: &[Arg]| args.iter().any(mentions);
+        let in_frames = |frames: &[Frame]| frames.iter().any(|f| earlier(&f.args));
+        let ok = |a: &Arg| !a.pronoun && !a.located && !mentions(a);
+        if let Some(last) = self.pending.last() {
+            let before = &self.pending[..self.pending.len() - 1];
+            if ok(last) && (earlier(before) || in_frames(&self.frames)) {
+                return self.pending.pop();
+            }
+            return None;
+        }
+        let c = self.cur?;
+        let args = &self.frames[c].args;
+        let last = args.last()?;
+        if ok(last) && args.len() > 1 && (earlier(&args[..args.len() - 1]) || in_frames(&self.frames[..c])) {
+            return self.frames[c].args.pop();
+        }
+        None
+    }
+
     fn cue(&mut self, senses: &[(usize, usize, bool)], span: Range<usize>) {
-        self.collecting_condition = false;
         let slot_first = senses.iter().any(|s| s.2);
         let mut f = Frame {
             senses: senses.to_vec(),
@@ -256,6 +320,36 @@ impl Builder<'_> {
     }
 }
 
+/// Where a condition clause starting at `from` ends: at the next comma, sentence end, cue,
+/// clause connective or condition.
+fn condition_end(items: &[Item], from: usize) -> usize {
+    items[from..]
+        .iter()
+        .position(|x| {
+            matches!(
+                x.it,
+                It::Stop
+                    | It::Comma
+                    | It::Cue(_)
+                    | It::Func(Function::Then | Function::Otherwise | Function::If | Function::IfNo)
+            )
+        })
+        .map_or(items.len(), |p| from + p)
+}
+
+/// Whether nothing but words without content follow `from` in its sentence.
+fn trailing(items: &[Item], from: usize) -> bool {
+    items[from..]
+        .iter()
+        .find(|x| {
+            !matches!(
+                x.it,
+                It::Func(Function::Det | Function::Filler | Function::Prep) | It::Ignored
+            )
+        })
+        .is_none_or(|x| matches!(x.it, It::Stop))
+}
+
 /// The frames of an instruction.
 pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
     let mut b = Builder {
@@ -269,9 +363,12 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
         pending_conns: Conns::default(),
         continues: None,
         condition: None,
-        collecting_condition: false,
+        last_thing: Vec::new(),
     };
-    for x in items {
+    let mut k = 0;
+    while k < items.len() {
+        let x = &items[k];
+        k += 1;
         match &x.it {
             It::Stop => {
                 b.flush();
@@ -283,12 +380,8 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                 b.neg = false;
                 b.either = false;
                 b.condition = None;
-                b.collecting_condition = false;
             }
-            It::Comma => {
-                b.conns.comma = true;
-                b.collecting_condition = false;
-            }
+            It::Comma => b.conns.comma = true,
             It::Func(f) => match f {
                 Function::And => b.conns.and = true,
                 Function::Or => b.conns.or = true,
@@ -300,15 +393,19 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     b.neg = true;
                 }
                 Function::Not => b.neg = true,
-                Function::IfNo => {
-                    b.flush();
-                    b.collecting_condition = true;
-                    b.condition = Some(Vec::new());
-                }
-                Function::Pronoun => {
-                    if b.collecting_condition {
-                        continue;
+                Function::If | Function::IfNo => {
+                    let end = condition_end(items, k);
+                    let window = &items[k..end];
+                    let unavailable = window
+                        .iter()
+                        .any(|w| matches!(w.it, It::Func(Function::Unavailable)));
+                    if *f == Function::IfNo || unavailable {
+                        b.condition_clause(window, trailing(items, end));
+                        k = end;
                     }
+                }
+                Function::Unavailable => {}
+                Function::Pronoun => {
                     let arg = Arg {
                         ids: vec![],
                         located: false,
@@ -322,11 +419,8 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                 Function::Det | Function::Prep | Function::Filler => {}
             },
             It::Mention { ids, located, .. } => {
-                if b.collecting_condition {
-                    if let Some(c) = b.condition.as_mut() {
-                        c.extend(ids.iter().copied());
-                    }
-                    continue;
+                if !*located {
+                    b.last_thing = ids.clone();
                 }
                 let arg = Arg {
                     ids: ids.clone(),

@@ -121,7 +121,18 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
         if f.merged || context {
             continue;
         }
-        let r = resolve(sc, lex, &fr, fi);
+        let mut r = resolve(sc, lex, &fr, fi);
+        if r.formula.is_none() && f.instead_of.as_ref().is_some_and(|x| !x.is_empty()) {
+            // An alternative whose words read as a cue its objects do not fit ("if you're out
+            // of yogurt, coffee works"): the alternative is its objects alone.
+            let mut bare = fr.clone();
+            bare[fi].senses.clear();
+            bare[fi].cue_span = None;
+            let rb = resolve(sc, lex, &bare, fi);
+            if rb.formula.is_some() {
+                r = rb;
+            }
+        }
         unused_count += r.unused.len();
         unaccounted.extend(r.unused.iter().cloned());
         if r.empty {

@@ -1,0 +1,59 @@
+//! Conditional alternatives in every common wording: "if there is no X, Y", "if X is sold
+//! out / unavailable / gone, Y", "if it's out of stock …", "unless …, in which case Y", and the
+//! condition written after its alternative ("…, coffee if there is no yogurt").
+
+use obtea_intent::{IntentInterpreter, Mode};
+use obtea_scenario::Scenario;
+
+fn cafe() -> Scenario {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/cafe.toml");
+    Scenario::from_file(path).expect("cafe scenario")
+}
+
+fn goal(it: &IntentInterpreter, text: &str) -> String {
+    let p = it.parse(text);
+    assert!(p.clarification.is_none(), "{text}: {:?}", p.clarification);
+    p.goal_text.unwrap_or_default()
+}
+
+#[test]
+fn unavailability_conditions_make_alternatives() {
+    let sc = cafe();
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let yogurt_or_coffee = "On(Yogurt,Table3) | On(Coffee,Table3)";
+    for text in [
+        "Bring yogurt to table 3. If there is no yogurt, coffee is fine.",
+        "Bring yogurt to table 3. If you're out of yogurt, coffee works.",
+        "Bring yogurt to table 3, and if it's sold out bring coffee instead",
+        "Bring yogurt to table 3; if there's none left, coffee",
+        "Bring yogurt to table 3 unless it's out of stock, in which case coffee",
+        "Bring yogurt to table 3, or coffee if yogurt is not available",
+        "Yogurt to table 3 please, coffee if there is no yogurt",
+        "Bring me yogurt at table 3 and if you have no yogurt then bring coffee",
+    ] {
+        assert_eq!(goal(&it, text), yogurt_or_coffee, "{text}");
+    }
+    assert_eq!(
+        goal(
+            &it,
+            "I'm at table three, could you bring me a dessert and some yogurt? If you're out of yogurt, coffee works."
+        ),
+        "On(Dessert,Table3) & (On(Yogurt,Table3) | On(Coffee,Table3))"
+    );
+}
+
+#[test]
+fn an_if_without_unavailability_is_not_a_condition() {
+    let sc = cafe();
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    // "if" alone carries no goal: both requests stay.
+    assert_eq!(
+        goal(&it, "See if you can bring coffee to table 1 and water to the bar"),
+        "On(Coffee,Table1) & On(Water,Bar)"
+    );
+    // A trailing condition about something nobody asked for does not make an alternative.
+    assert_eq!(
+        goal(&it, "Bring coffee to table 1 if there is no yogurt"),
+        "On(Coffee,Table1)"
+    );
+}
