@@ -142,7 +142,19 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
             continue;
         }
         if clarification.is_none() && f.instead_of.is_none() {
-            if let Some(ids) = &r.ambiguous {
+            if r.meanings.len() > 1 {
+                let names: Vec<&str> = r
+                    .used_objects
+                    .iter()
+                    .map(|&o| sc.objects[o as usize].name.as_str())
+                    .collect();
+                clarification = Some(Clarification {
+                    reason: ClarifyReason::Ambiguous,
+                    question: format!("What should be done with {}?", names.join(" and ")),
+                    options: r.meanings.iter().map(|m| m.text(sc)).collect(),
+                    span: f.args.first().map(|a| a.span.clone()),
+                });
+            } else if let Some(ids) = &r.ambiguous {
                 clarification = Some(Clarification {
                     reason: ClarifyReason::Ambiguous,
                     question: "Which one do you mean?".into(),
@@ -167,7 +179,16 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
                 });
             }
         }
-        let Some(formula) = r.formula else { continue };
+        let Some(formula) = r.formula else {
+            // A request whose objects fit none of its meanings ("clean it" where "it" is the
+            // yogurt) is reported as not understood rather than dropped unseen. It does not
+            // make the parse incomplete: such cue words are often incidental ("it looks like
+            // it could use …", "keep it tidy").
+            if let Some(s) = &f.cue_span {
+                unaccounted.push(s.clone());
+            }
+            continue;
+        };
         formula.atoms(&mut cued_atoms);
         match (&f.instead_of, f.senses.is_empty()) {
             (Some(x), _) if !x.is_empty() => alternatives.push((x.clone(), formula)),

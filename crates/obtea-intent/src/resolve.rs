@@ -35,6 +35,9 @@ pub(crate) struct Resolved {
     pub missing: Option<Vec<ObjectId>>,
     /// A mention that stays ambiguous in its slot: the objects it could be.
     pub ambiguous: Option<Vec<ObjectId>>,
+    /// A frame without a cue that several meanings fit equally well ("coffee": make it, hold
+    /// it, …): each of them, to offer as options.
+    pub meanings: Vec<F>,
     /// The frame has a cue but no mention, pronoun or fixed meaning: it asked for nothing.
     pub empty: bool,
     pub used_objects: Vec<ObjectId>,
@@ -97,6 +100,10 @@ pub(crate) fn resolve(sc: &Scenario, lex: &Lexicon, all: &[Frame], fi: usize) ->
                 b.resolved
                     .ambiguous
                     .get_or_insert_with(|| b.resolved.used_objects.clone());
+                if b.resolved.meanings.is_empty() {
+                    b.resolved.meanings.extend(b.resolved.formula.clone());
+                }
+                b.resolved.meanings.extend(at.resolved.formula);
             }
         }
     }

@@ -1,6 +1,7 @@
 //! Conditional alternatives in every common wording: "if there is no X, Y", "if X is sold
 //! out / unavailable / gone, Y", "if it's out of stock …", "unless …, in which case Y", and the
-//! condition written after its alternative ("…, coffee if there is no yogurt").
+//! condition written after its alternative ("…, coffee if there is no yogurt"); and what the
+//! parser says when it cannot read a request: options for a bare object, unread cue words.
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -56,4 +57,27 @@ fn an_if_without_unavailability_is_not_a_condition() {
         goal(&it, "Bring coffee to table 1 if there is no yogurt"),
         "On(Coffee,Table1)"
     );
+}
+
+#[test]
+fn a_bare_object_is_asked_back_with_goal_options() {
+    let sc = cafe();
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let p = it.parse("coffee");
+    let c = p.clarification.expect("a bare object is a question");
+    assert!(c.question.contains("Coffee"), "{}", c.question);
+    assert!(c.options.len() > 1, "{:?}", c.options);
+    assert!(c.options.iter().all(|o| o.contains("Coffee")), "{:?}", c.options);
+    assert!(p.goal.is_none());
+}
+
+#[test]
+fn a_request_its_objects_do_not_fit_is_reported_not_hidden() {
+    let sc = cafe();
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let text = "Put the yogurt on table 3 and clean it";
+    let p = it.parse(text);
+    assert_eq!(p.goal_text.as_deref(), Some("On(Yogurt,Table3)"));
+    let unread: Vec<&str> = p.unaccounted.iter().map(|r| &text[r.clone()]).collect();
+    assert_eq!(unread, ["clean"]);
 }
