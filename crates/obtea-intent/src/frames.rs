@@ -399,8 +399,14 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     let unavailable = window
                         .iter()
                         .any(|w| matches!(w.it, It::Func(Function::Unavailable)));
+                    let mentions = window.iter().any(|w| matches!(w.it, It::Mention { .. }));
                     if *f == Function::IfNo || unavailable {
                         b.condition_clause(window, trailing(items, end));
+                        k = end;
+                    } else if mentions && trailing(items, end) {
+                        // "…, or on the desk if the nightstand is full": a condition on the
+                        // state the goal language cannot say; its objects are not requests.
+                        // Its unknown words stay unaccounted.
                         k = end;
                     }
                 }

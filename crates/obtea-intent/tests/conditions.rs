@@ -81,3 +81,15 @@ fn a_request_its_objects_do_not_fit_is_reported_not_hidden() {
     let unread: Vec<&str> = p.unaccounted.iter().map(|r| &text[r.clone()]).collect();
     assert_eq!(unread, ["clean"]);
 }
+
+#[test]
+fn a_state_condition_the_goal_language_cannot_say_adds_no_request() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/virtualhome.toml");
+    let sc = Scenario::from_file(path).expect("virtualhome scenario");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let text = "Put the book on the desk if the nightstand is full";
+    let p = it.parse(text);
+    assert_eq!(p.goal_text.as_deref(), Some("IsOn(book,desk)"));
+    let unread: Vec<&str> = p.unaccounted.iter().map(|r| &text[r.clone()]).collect();
+    assert_eq!(unread, ["full"]);
+}
