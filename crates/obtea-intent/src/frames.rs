@@ -238,7 +238,10 @@ impl Builder<'_> {
         let c = self.cur?;
         let args = &self.frames[c].args;
         let last = args.last()?;
-        if ok(last) && args.len() > 1 && (earlier(&args[..args.len() - 1]) || in_frames(&self.frames[..c])) {
+        if ok(last)
+            && args.len() > 1
+            && (earlier(&args[..args.len() - 1]) || in_frames(&self.frames[..c]))
+        {
             return self.frames[c].args.pop();
         }
         None
@@ -280,10 +283,19 @@ impl Builder<'_> {
                             .cue_span
                             .as_ref()
                             .is_some_and(|c| a.span.start < c.start);
-                        if a.pronoun || before_cue || !fits(lex, senses, &a.ids) {
+                        // A pronoun right before the cue is its object too ("put it on the
+                        // desk"); its antecedent is found when the frame is resolved.
+                        let pronoun_here = a.pronoun && start == prev.args.len();
+                        if before_cue
+                            || (a.pronoun && !pronoun_here)
+                            || (!a.pronoun && !fits(lex, senses, &a.ids))
+                        {
                             break;
                         }
                         start -= 1;
+                        if a.pronoun {
+                            break;
+                        }
                         if a.conns.any() && !a.conns.is_list() {
                             break;
                         }
@@ -331,7 +343,9 @@ fn condition_end(items: &[Item], from: usize) -> usize {
                 It::Stop
                     | It::Comma
                     | It::Cue(_)
-                    | It::Func(Function::Then | Function::Otherwise | Function::If | Function::IfNo)
+                    | It::Func(
+                        Function::Then | Function::Otherwise | Function::If | Function::IfNo
+                    )
             )
         })
         .map_or(items.len(), |p| from + p)

@@ -202,7 +202,7 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
     let mut goal_formula = if units.is_empty() {
         None
     } else {
-        Some(combine(units))
+        Some(combine(drop_steps(sc, units)))
     };
     for (x, alt) in alternatives {
         // "if there is no X, Y": each literal about X also accepts the same with Y.
@@ -284,6 +284,87 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
         mentioned,
         cued_atoms,
     }
+}
+
+/// Drops requests that are steps towards a later one: a unit of positive literals that every
+/// way of making a later literal true needs and uses up ("grab the water and put it on table
+/// 2": putting it down needs holding it and ends it, so holding is the way, not the goal).
+fn drop_steps(sc: &Scenario, units: Vec<(Join, bool, F)>) -> Vec<(Join, bool, F)> {
+    let positive = |f: &F| -> Option<Vec<AtomId>> {
+        match f {
+            F::Lit(a) => Some(vec![*a]),
+            F::Or(v) => v
+                .iter()
+                .map(|x| match x {
+                    F::Lit(a) => Some(*a),
+                    _ => None,
+                })
+                .collect(),
+            _ => None,
+        }
+    };
+    let literals = |f: &F| -> Vec<AtomId> {
+        match f {
+            F::Lit(a) => vec![*a],
+            F::And(v) => v
+                .iter()
+                .filter_map(|x| match x {
+                    F::Lit(a) => Some(*a),
+                    _ => None,
+                })
+                .collect(),
+            _ => vec![],
+        }
+    };
+    let consumed_by = |earlier: &[AtomId], later: AtomId| {
+        let mut achievers = sc
+            .actions
+            .iter()
+            .filter(|a| a.add.ones().any(|x| x == later as usize))
+            .peekable();
+        achievers.peek().is_some()
+            && achievers.all(|a| {
+                earlier.iter().any(|&e| {
+                    a.pre.pos.ones().any(|x| x == e as usize)
+                        && a.del.ones().any(|x| x == e as usize)
+                })
+            })
+    };
+    let sequential = |j: &Join| matches!(j, Join::And | Join::Then);
+    let step: Vec<bool> = (0..units.len())
+        .map(|i| {
+            let Some(earlier) = positive(&units[i].2) else {
+                return false;
+            };
+            (i + 1..units.len())
+                .take_while(|&j| sequential(&units[j].0))
+                .any(|j| {
+                    literals(&units[j].2)
+                        .into_iter()
+                        .any(|b| consumed_by(&earlier, b))
+                })
+        })
+        .collect();
+    if step.iter().all(|&s| s) {
+        return units;
+    }
+    let mut out: Vec<(Join, bool, F)> = Vec::new();
+    let mut carry: Option<Join> = None;
+    for (u, s) in units.into_iter().zip(step) {
+        if s {
+            // The dropped unit's join passes to the next one, like a frame that says nothing.
+            carry = Some(carry.map_or(u.0, |c| c.min(u.0)));
+            continue;
+        }
+        let join = if out.is_empty() {
+            Join::And
+        } else {
+            carry.take().map_or(u.0, |c| c.min(u.0))
+        };
+        carry = None;
+        out.push((join, u.1, u.2));
+    }
+    out
 }
 
 fn span_text<'a>(text: &'a str, f: &crate::frames::Frame) -> &'a str {

@@ -49,7 +49,10 @@ fn an_if_without_unavailability_is_not_a_condition() {
     let it = IntentInterpreter::new(&sc, Mode::Parser, None);
     // "if" alone carries no goal: both requests stay.
     assert_eq!(
-        goal(&it, "See if you can bring coffee to table 1 and water to the bar"),
+        goal(
+            &it,
+            "See if you can bring coffee to table 1 and water to the bar"
+        ),
         "On(Coffee,Table1) & On(Water,Bar)"
     );
     // A trailing condition about something nobody asked for does not make an alternative.
@@ -67,7 +70,11 @@ fn a_bare_object_is_asked_back_with_goal_options() {
     let c = p.clarification.expect("a bare object is a question");
     assert!(c.question.contains("Coffee"), "{}", c.question);
     assert!(c.options.len() > 1, "{:?}", c.options);
-    assert!(c.options.iter().all(|o| o.contains("Coffee")), "{:?}", c.options);
+    assert!(
+        c.options.iter().all(|o| o.contains("Coffee")),
+        "{:?}",
+        c.options
+    );
     assert!(p.goal.is_none());
 }
 
@@ -84,7 +91,10 @@ fn a_request_its_objects_do_not_fit_is_reported_not_hidden() {
 
 #[test]
 fn a_state_condition_the_goal_language_cannot_say_adds_no_request() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/virtualhome.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/virtualhome.toml"
+    );
     let sc = Scenario::from_file(path).expect("virtualhome scenario");
     let it = IntentInterpreter::new(&sc, Mode::Parser, None);
     let text = "Put the book on the desk if the nightstand is full";
@@ -92,4 +102,27 @@ fn a_state_condition_the_goal_language_cannot_say_adds_no_request() {
     assert_eq!(p.goal_text.as_deref(), Some("IsOn(book,desk)"));
     let unread: Vec<&str> = p.unaccounted.iter().map(|r| &text[r.clone()]).collect();
     assert_eq!(unread, ["full"]);
+}
+
+#[test]
+fn a_request_a_later_one_uses_up_is_a_step_not_a_goal() {
+    let sc = cafe();
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    // Putting the coffee down needs holding it and ends holding it.
+    assert_eq!(
+        goal(&it, "pick up the coffee and bring it to table 2"),
+        "On(Coffee,Table2)"
+    );
+    // Alone, holding is the goal.
+    assert_eq!(goal(&it, "hold the yogurt"), "Holding(Yogurt)");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/virtualhome.toml"
+    );
+    let vh = Scenario::from_file(path).expect("virtualhome scenario");
+    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "grab the book and put it on the desk"),
+        "IsOn(book,desk)"
+    );
 }
