@@ -4,9 +4,12 @@ Ray cluster, or a local process pool, through `obtea_rs.parallel`, and prints a 
 file: goals planned, failures, mean cost, how many costs equal the dataset's reference plan's
 (`Scenario.execute` of its `Optimal Actions`), planner time.
 
-`--compare` also plans every goal in this process (`obtea_rs.plan` in a loop), checks that the
-costs are identical, and times both side by side over `--rounds` passes with the workers kept
-warm (pool start-up is reported separately), printing the throughput ratio and the load.
+The workers return full `PlanResult`s (tree, goal, sub-goals; they pickle compactly and the tree
+is decoded when first asked for), the same objects the in-process loop gives. `--compare` also
+plans every goal in this process (`obtea_rs.plan` in a loop), checks that the costs are
+identical, and times both side by side over `--rounds` passes with the workers kept warm (pool
+start-up is reported separately), printing the throughput ratio and the load; after the timed
+passes it decodes every tree of the last pass and checks it equals the loop's (timed apart).
 
     python python/examples/ray_plan_goals.py --backend ray --workers 2 --compare --rounds 5
     python python/examples/ray_plan_goals.py --backend process --sets RW --limit 20
@@ -75,7 +78,7 @@ def main() -> int:
     ap.add_argument("--address", help="Ray cluster address (default: start a local runtime)")
     ap.add_argument("--sets", default="RW,VH,RHS", help="goal sets (default RW,VH,RHS)")
     ap.add_argument("--limit", type=int, default=0, help="first N goals per file (0: all)")
-    ap.add_argument("--chunk-size", type=int, help="goals per task call (default: ~8 chunks per worker)")
+    ap.add_argument("--chunk-size", type=int, help="goals per task call (default: guided, large first, small last)")
     ap.add_argument("--compare", action="store_true", help="also plan in this process, compare costs and throughput")
     ap.add_argument("--rounds", type=int, default=3, help="timed passes for --compare (default 3)")
     ap.add_argument("--progress", action="store_true", help="tqdm progress bar on stderr")
@@ -95,7 +98,7 @@ def main() -> int:
             ray.init(address=a.address, num_cpus=None if a.address else a.workers, include_dashboard=False, log_to_driver=False)
     started = time.perf_counter()
     with parallel.WorkerPool(scenarios, backend=a.backend, workers=a.workers, **options) as pool:
-        run = lambda progress=False: list(pool.plan_goals(items, chunk_size=a.chunk_size, progress=progress))  # noqa: E731
+        run = lambda progress=False: list(pool.plan_goals(items, chunk_size=a.chunk_size, progress=progress, full=True))  # noqa: E731
         results = run(a.progress)
         first = time.perf_counter() - started
         out = [f"{len(items)} BTPG goals, backend {a.backend} ({pool.workers} workers): first pass {first:.2f} s "
@@ -119,14 +122,15 @@ def compare(pool, run, scenarios, items, results, rounds: int) -> str:
         out = []
         for k, g in items:
             try:
-                out.append(obtea_rs.plan(scenarios[k], g).cost)
+                out.append(obtea_rs.plan(scenarios[k], g))
             except obtea_rs.ObteaError:
                 out.append(None)
         loop_cpu.append(time.thread_time() - cpu)
         return out
 
     loop_cpu: list[float] = []
-    local = loop()
+    mine = loop()
+    local = [r.cost if r is not None else None for r in mine]
     theirs = [r.value.cost if r.ok else None for r in results]
     same = sum(x == y for x, y in zip(local, theirs))
     if same != len(items):
@@ -150,6 +154,11 @@ def compare(pool, run, scenarios, items, results, rounds: int) -> str:
         busy = max(max(per_worker.values()), (sum(per_worker.values()) + driver_cpu) / (os.cpu_count() or 1))
         projected.append(loop_cpu[-1] / busy)
     load_after = os.getloadavg()
+    t = time.perf_counter()
+    trees = [r.value.tree if r.ok else None for r in again]
+    t_trees = time.perf_counter() - t
+    if any((a is None) != (b is None) or (a is not None and a.tree != b) for a, b in zip(mine, trees)):
+        raise SystemExit("a tree from the workers differs from the in-process one")
     n = len(items)
     lp, pp = statistics.median(t_loop), statistics.median(t_pool)
     return "\n".join([
@@ -162,6 +171,7 @@ def compare(pool, run, scenarios, items, results, rounds: int) -> str:
         f"throughput ratio (wall clock): {lp / pp:.2f}x; load average (1 min) {load_before[0]:.2f} before, "
         f"{load_after[0]:.2f} after, on {os.cpu_count()} CPUs",
         f"CPU-time projection for idle cores (loop CPU / the pass's critical CPU path): {statistics.median(projected):.2f}x",
+        f"trees: all {n} equal to the loop's; decoding them all on the driver took {t_trees:.3f} s (once, on first access)",
     ])
 
 

@@ -3,9 +3,11 @@
 
 from __future__ import annotations
 
+import pickle
 from typing import Any
 
 import ray
+from ray import cloudpickle
 
 from ._workers import Lost, WorkerState
 
@@ -21,13 +23,25 @@ _LOST = tuple(
 
 
 class _Worker:
-    """One actor: the scenarios, grounded once, and the tasks' per-worker states."""
+    """One actor: the scenarios, grounded once, and the tasks' per-worker states.
+
+    Calls carry pickled bytes both ways rather than Python objects: Ray serialises an argument
+    or a return value object by object (msgpack with a pickle per non-basic object), which for a
+    chunk of items or results costs several times one `pickle.dumps` of the whole, and bytes pass
+    through it as they are. The task's bytes also key its per-worker state. (Ray's cloudpickle
+    writes them, as Ray would, so tasks and values defined in a script's ``__main__`` travel.)"""
 
     def __init__(self, scenarios, index: int):
         self._state = WorkerState(scenarios, index, f"ray-{index}")
+        self._tasks: dict[bytes, Any] = {}
 
-    def run(self, task, chunk):
-        return self._state.run_chunk(task, chunk)
+    def run(self, task: bytes, chunk: bytes) -> bytes:
+        if task not in self._tasks:
+            if len(self._tasks) >= 8:
+                self._tasks.clear()
+            self._tasks[task] = pickle.loads(task)
+        out = self._state.run_chunk(self._tasks[task], pickle.loads(chunk), key=task)
+        return cloudpickle.dumps(out, protocol=pickle.HIGHEST_PROTOCOL)
 
 
 _RemoteWorker = ray.remote(_Worker)
@@ -52,14 +66,20 @@ class RayPool:
         self._actors = [self._spawn(i) for i in range(self.workers)]
         self._in_flight = [0] * self.workers
         self._where: dict[Any, tuple[int, Any]] = {}
+        self._task: tuple[Any, bytes] | None = None
 
     def _spawn(self, i: int):
         return _RemoteWorker.options(**self._options).remote(self._scenarios, i)
 
+    def _task_bytes(self, task) -> bytes:
+        if self._task is None or self._task[0] is not task:
+            self._task = (task, cloudpickle.dumps(task, protocol=pickle.HIGHEST_PROTOCOL))
+        return self._task[1]
+
     def submit(self, task, chunk):
         i = min(range(self.workers), key=lambda k: self._in_flight[k])
         actor = self._actors[i]
-        ref = actor.run.remote(task, chunk)
+        ref = actor.run.remote(self._task_bytes(task), cloudpickle.dumps(chunk, protocol=pickle.HIGHEST_PROTOCOL))
         self._in_flight[i] += 1
         self._where[ref] = (i, actor)
         return ref
@@ -71,13 +91,19 @@ class RayPool:
             i, actor = self._where.pop(ref)
             self._in_flight[i] -= 1
             try:
-                out.append((ref, ray.get(ref)))
+                blob = ray.get(ref)
             except _LOST as e:
                 out.append((ref, Lost(f"ray actor {i} died: {type(e).__name__}")))
                 if actor is self._actors[i]:
                     self._replace(i)
+                continue
             except ray.exceptions.RayTaskError as e:
                 out.append((ref, e.as_instanceof_cause() if hasattr(e, "as_instanceof_cause") else e))
+                continue
+            try:
+                out.append((ref, pickle.loads(blob)))
+            except Exception as e:  # a result that cannot be unpickled here fails its chunk
+                out.append((ref, e))
         return out
 
     def _replace(self, i: int):

@@ -82,10 +82,10 @@ class WorkerState:
         self.scenarios, self.index, self.name = scenarios, index, name
         self._states: dict[bytes, Any] = {}
 
-    def run_chunk(self, task: Task, chunk: list[tuple[int, Any]]):
+    def run_chunk(self, task: Task, chunk: list[tuple[int, Any]], key: bytes | None = None):
         """`(worker name, pid, [(index, value, error, cpu seconds)])`; item failures are caught
-        and kept."""
-        key = pickle.dumps(task)
+        and kept. `key`: the pickled task, when the caller has it."""
+        key = key if key is not None else pickle.dumps(task)
         if key not in self._states:
             if len(self._states) >= 8:  # a long-lived pool running many different tasks
                 self._states.clear()
@@ -237,7 +237,8 @@ def drive(
     task: Task,
     items: Iterable[Any],
     *,
-    chunk_size: int,
+    chunk_size: int | None,
+    total: int | None = None,
     ordered: bool = True,
     max_attempts: int = 3,
     in_flight: int | None = None,
@@ -245,7 +246,8 @@ def drive(
     close: bool = True,
 ) -> Iterator[ItemResult]:
     """Feeds `items` to `task` on `pool` in chunks, at most `in_flight` chunks at a time (default: two per
-    worker), resubmitting the chunks of dead workers, and yields one ItemResult per item."""
+    worker), resubmitting the chunks of dead workers, and yields one ItemResult per item.
+    `chunk_size` None: guided sizes for `total` items (see :func:`guided_chunk_size`)."""
     if max_attempts < 1:
         raise ValueError("max_attempts must be at least 1")
     source = enumerate(items)
@@ -262,9 +264,10 @@ def drive(
     next_index = 0
     window = in_flight or 2 * pool.workers
     exhausted = False
+    taken = 0
 
     def fill():
-        nonlocal exhausted
+        nonlocal exhausted, taken
         while len(pending) < window:
             if any(c.solo for c in pending.values()):
                 return
@@ -278,10 +281,12 @@ def drive(
             if retry:
                 chunk = retry.popleft()
             elif not exhausted:
-                batch = list(itertools.islice(source, chunk_size))
+                size = chunk_size or guided_chunk_size(None if total is None else total - taken, pool.workers)
+                batch = list(itertools.islice(source, size))
                 if not batch:
                     exhausted = True
                     continue
+                taken += len(batch)
                 by_index.update(batch)
                 chunk = _Chunk(batch)
             else:
@@ -339,11 +344,16 @@ def drive(
             progress.close()
 
 
-def default_chunk_size(n_items: int | None, workers: int) -> int:
-    """About eight chunks per worker, between 1 and 64 items each (16 for unsized inputs)."""
-    if n_items is None:
+def guided_chunk_size(remaining: int | None, workers: int) -> int:
+    """Guided self-scheduling: half of each worker's share of the items not yet sent, between
+    2 and 256 (16 for inputs of unknown length). Early chunks are large, so a run makes few calls
+    (each costs the driver, the worker and, on Ray, the runtime's own processes about a
+    millisecond of CPU, against ~0.5 ms of planning per BTPG goal); the last ones are small, so
+    the workers finish together although item costs differ by 100x and come clumped (all the
+    goals of one scenario in a row)."""
+    if remaining is None:
         return 16
-    return max(1, min(64, -(-n_items // (8 * workers))))
+    return max(2, min(256, -(-remaining // (2 * workers))))
 
 
 def progress_bar(progress, total: int | None, desc: str):

@@ -262,6 +262,39 @@ def test_one_pickle_stores_a_scenario_document_once(samples):
     assert many.count(marker) == 1
 
 
+def test_a_plan_result_travels_compactly_and_decodes_its_tree_on_first_access():
+    vh = obtea_rs.Scenario.from_file(REPO / "scenarios" / "virtualhome.toml")
+    r = obtea_rs.plan(vh, "IsIn(milk,fridge) & IsClose(fridge)")
+    blob = pickle.dumps(r)
+    # The tree as ids, not as the named JSON document (several times larger).
+    assert len(blob) < len(pickle.dumps(vh)) + len(r.tree.to_json_document()) / 3
+    back = pickle.loads(blob)
+    assert back.cost == r.cost and back.costs == r.costs and back.stats == r.stats
+    assert [repr(s) for s in back.subgoals] == [repr(s) for s in r.subgoals]
+    # Re-pickling a result whose tree was never decoded forwards the same bytes.
+    assert pickle.dumps(back) == blob
+    assert back.tree is back.tree and back.tree == r.tree and back.tree.scenario.name == "virtualhome"
+    assert str(back.goal) == str(r.goal) and back.goal.dnf() == r.goal.dnf()
+    assert back.tree.simulate().actions == r.tree.simulate().actions
+    assert pickle.dumps(back) == blob
+
+
+def test_a_plan_result_blob_for_another_scenario_is_refused():
+    from obtea_rs._obtea_rs import _unpickle
+
+    vh = obtea_rs.Scenario.from_file(REPO / "scenarios" / "virtualhome.toml")
+    cafe = obtea_rs.Scenario.from_file(REPO / "scenarios" / "cafe.toml")
+    big = obtea_rs.plan(vh, "IsIn(milk,fridge) & IsClose(fridge)")
+    _, (kind, (_, summary, goal, tree)) = big.__reduce__()
+    cafe_document = cafe.__reduce__()[1][1]
+    wrong = _unpickle(kind, (cafe_document, summary, goal, tree))
+    assert wrong.cost == big.cost  # the summary holds no ids
+    with pytest.raises(ValueError, match="bad pickled plan result"):
+        wrong.tree
+    with pytest.raises(ValueError, match="bad pickled plan result"):
+        _unpickle(kind, (cafe_document, b"\xff", goal, tree))
+
+
 def test_built_and_random_scenarios_keep_their_grounding(samples):
     for sc in (samples["Scenario"][5], samples["Scenario"][6]):
         back = pickle.loads(pickle.dumps(sc))

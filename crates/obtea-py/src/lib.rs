@@ -4,6 +4,7 @@
 mod errors;
 mod executor;
 mod llm;
+mod packed;
 mod pickle;
 mod planning;
 mod random;

@@ -7,14 +7,14 @@
 //! The `__reduce__` methods live here (pyo3's `multiple-pymethods`), next to their inverse in
 //! `unpickle`; keeping each class's two halves in one file is why it is a little over 600 lines.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
-use obtea_bt::{Node, NodeCounts};
+use obtea_bt::Node;
 use obtea_logic::{Atom, Formula, Span};
 use obtea_scenario as sc;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyFrozenSet, PyTuple};
+use pyo3::types::{PyBytes, PyFrozenSet, PyTuple};
 use pyo3::IntoPyObjectExt;
 
 use crate::errors::{self, PyDiagnostic, PyGoalIssue};
@@ -331,16 +331,9 @@ impl PySubgoal {
 #[pymethods]
 impl PyPlanResult {
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
-        let n = &self.nodes;
-        let state = (
-            self.tree.clone_ref(py),
-            self.goal.clone_ref(py),
-            (self.cost, &self.costs, self.subgoals.clone()),
-            (&self.planner, self.compaction_depth),
-            (self.expanded, self.explored, self.time),
-            (n.nodes, n.conditions, n.literals, n.actions, n.depth),
-        );
-        reduced(py, "PlanResult", state)
+        let [summary, goal, tree] = self.wire(py)?;
+        let scen = scenario_state(py, &self.scenario(py)?)?;
+        reduced(py, "PlanResult", (scen, summary, goal, tree))
     }
 }
 
@@ -381,13 +374,39 @@ impl PyRandomProblem {
 
 // ---------------------------------------------------------------- the unpickle side
 
+/// The last scenario document tuples unpickled here, by identity, with their scenarios.
+static SEEN: Mutex<Vec<(Py<PyTuple>, Arc<sc::Scenario>)>> = Mutex::new(Vec::new());
+const SEEN_KEPT: usize = 4;
+
+/// The scenario of a pickled document. One pickle stores each scenario's document once (the
+/// tuple is memoised), so a chunk of results unpickles into one tuple object shared by all of
+/// them: remembering the last few tuples by identity spares each result the copy and hash of
+/// the document text that `scenario_of`'s lookup costs (tuples are immutable, and the kept
+/// reference keeps the address from being reused).
+fn scenario_from(state: &Bound<'_, PyAny>) -> PyResult<Arc<sc::Scenario>> {
+    let Ok(tuple) = state.cast_exact::<PyTuple>() else {
+        return scenario_of(state);
+    };
+    let lock = || SEEN.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, s)) = lock().iter().find(|(t, _)| t.as_ptr() == tuple.as_ptr()) {
+        return Ok(s.clone());
+    }
+    let scen = scenario_of(state)?;
+    let mut seen = lock();
+    if seen.len() >= SEEN_KEPT {
+        seen.remove(0);
+    }
+    seen.push((tuple.clone().unbind(), scen.clone()));
+    Ok(scen)
+}
+
 /// Rebuilds an object from what its `__reduce__` returned (not for direct use).
 #[pyfunction]
 #[pyo3(name = "_unpickle")]
 pub fn unpickle(py: Python<'_>, kind: &str, state: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
     let item = |i: usize| state.get_item(i);
     match kind {
-        "Scenario" => Ok(Py::new(py, PyScenario::new(scenario_of(state)?))?.into_any()),
+        "Scenario" => Ok(Py::new(py, PyScenario::new(scenario_from(state)?))?.into_any()),
         "Predicate" => {
             let (name, params) = state.extract()?;
             Ok(Py::new(py, PyPredicate { name, params })?.into_any())
@@ -410,7 +429,7 @@ pub fn unpickle(py: Python<'_>, kind: &str, state: &Bound<'_, PyAny>) -> PyResul
             let scen = if scen_state.is_none() {
                 None
             } else {
-                Some(scenario_of(&scen_state)?)
+                Some(scenario_from(&scen_state)?)
             };
             Ok(Py::new(py, goal_from_parts(py, scen, &item(1)?)?)?.into_any())
         }
@@ -447,7 +466,7 @@ pub fn unpickle(py: Python<'_>, kind: &str, state: &Bound<'_, PyAny>) -> PyResul
         }
         "Status" => Ok(Py::new(py, status_from(&state.extract::<String>()?)?)?.into_any()),
         "TreeNode" => {
-            let scenario = scenario_of(&item(0)?)?;
+            let scenario = scenario_from(&item(0)?)?;
             let node = tree_from_json(py, &scenario, &item(1)?.extract::<String>()?)?;
             let depth = item(2)?.extract()?;
             let n = PyTreeNode {
@@ -520,7 +539,7 @@ pub fn unpickle(py: Python<'_>, kind: &str, state: &Bound<'_, PyAny>) -> PyResul
             Ok(Py::new(py, r)?.into_any())
         }
         "BehaviorTree" => {
-            let scenario = scenario_of(&item(0)?)?;
+            let scenario = scenario_from(&item(0)?)?;
             let root = tree_from_json(py, &scenario, &item(1)?.extract::<String>()?)?;
             let t = PyBehaviorTree {
                 scenario,
@@ -553,41 +572,9 @@ pub fn unpickle(py: Python<'_>, kind: &str, state: &Bound<'_, PyAny>) -> PyResul
             Ok(Py::new(py, s)?.into_any())
         }
         "PlanResult" => {
-            #[allow(clippy::type_complexity)]
-            let (
-                tree,
-                goal,
-                (cost, costs, subgoals),
-                (planner, compaction_depth),
-                (expanded, explored, time),
-                (nodes, conditions, literals, actions, depth),
-            ): (
-                Py<PyBehaviorTree>,
-                Py<PyGoal>,
-                (u64, Vec<Option<u64>>, Vec<PySubgoal>),
-                (String, usize),
-                (usize, usize, f64),
-                (usize, usize, usize, usize, usize),
-            ) = state.extract()?;
-            let r = PyPlanResult {
-                tree,
-                goal,
-                cost,
-                costs,
-                subgoals,
-                planner,
-                compaction_depth,
-                expanded,
-                explored,
-                time,
-                nodes: NodeCounts {
-                    nodes,
-                    conditions,
-                    literals,
-                    actions,
-                    depth,
-                },
-            };
+            let (scen, summary, goal, tree): (Bound<'_, PyAny>, Bound<'_, PyBytes>, Py<PyBytes>, Py<PyBytes>) =
+                state.extract()?;
+            let r = PyPlanResult::from_wire(scenario_from(&scen)?, summary.as_bytes(), goal, tree)?;
             Ok(Py::new(py, r)?.into_any())
         }
         "Interpretation" => {

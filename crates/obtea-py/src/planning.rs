@@ -7,8 +7,10 @@ use obtea_planner::{self as planner, Algorithm, PlannerConfig};
 use obtea_scenario as sc;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyBytes;
 
 use crate::errors;
+use crate::packed::{self, Lazy, SummaryWire};
 use crate::scenario::{state_from_py, PyGoal, PyScenario};
 pub(crate) use crate::subgoal::PySubgoal;
 use crate::tree::PyBehaviorTree;
@@ -16,10 +18,9 @@ use crate::tree::PyBehaviorTree;
 /// A planned tree and how it was found.
 #[pyclass(frozen, module = "obtea_rs", name = "PlanResult")]
 pub struct PyPlanResult {
-    #[pyo3(get)]
-    pub(crate) tree: Py<PyBehaviorTree>,
-    #[pyo3(get)]
-    pub(crate) goal: Py<PyGoal>,
+    /// Decoded on first access in a result that was unpickled (`packed.rs`).
+    pub(crate) tree: Lazy<PyBehaviorTree>,
+    pub(crate) goal: Lazy<PyGoal>,
     /// Cost of executing the tree from the start state (the cheapest reachable sub-goal).
     #[pyo3(get)]
     pub(crate) cost: u64,
@@ -42,8 +43,90 @@ pub struct PyPlanResult {
     pub(crate) nodes: obtea_bt::NodeCounts,
 }
 
+impl PyPlanResult {
+    pub fn tree_object(&self, py: Python<'_>) -> PyResult<Py<PyBehaviorTree>> {
+        self.tree.get_or_decode(py, packed::decode_tree)
+    }
+
+    pub fn goal_object(&self, py: Python<'_>) -> PyResult<Py<PyGoal>> {
+        self.goal.get_or_decode(py, packed::decode_goal)
+    }
+
+    /// The scenario the result belongs to (its tree's).
+    pub fn scenario(&self, py: Python<'_>) -> PyResult<Arc<sc::Scenario>> {
+        match self.tree.wire_scenario() {
+            Some(s) => Ok(s.clone()),
+            None => Ok(self.tree_object(py)?.get().scenario.clone()),
+        }
+    }
+
+    /// `(summary, goal, tree)`: the blobs of the result's wire form (`packed.rs`).
+    pub fn wire<'py>(&self, py: Python<'py>) -> PyResult<[Bound<'py, PyBytes>; 3]> {
+        let n = &self.nodes;
+        let summary = SummaryWire {
+            cost: self.cost,
+            costs: self.costs.clone(),
+            subgoals: self.subgoals.iter().map(Into::into).collect(),
+            planner: self.planner.clone(),
+            compaction_depth: self.compaction_depth,
+            expanded: self.expanded,
+            explored: self.explored,
+            time: self.time,
+            counts: [n.nodes, n.conditions, n.literals, n.actions, n.depth],
+        };
+        Ok([
+            PyBytes::new(py, &packed::encode("summary", &summary)?),
+            self.goal.bytes(py, packed::encode_goal)?,
+            self.tree.bytes(py, |t| packed::encode("tree", t.root.as_ref()))?,
+        ])
+    }
+
+    /// The result of a wire form, for `scenario` (the tree and goal decoded when first asked for).
+    pub fn from_wire(
+        scenario: Arc<sc::Scenario>,
+        summary: &[u8],
+        goal: Py<PyBytes>,
+        tree: Py<PyBytes>,
+    ) -> PyResult<Self> {
+        let s: SummaryWire = packed::decode("summary", summary)?;
+        let subgoals = s
+            .subgoals
+            .into_iter()
+            .map(PySubgoal::try_from)
+            .collect::<PyResult<Vec<_>>>()?;
+        let [nodes, conditions, literals, actions, depth] = s.counts;
+        Ok(PyPlanResult {
+            tree: Lazy::packed(scenario.clone(), tree),
+            goal: Lazy::packed(scenario, goal),
+            cost: s.cost,
+            costs: s.costs,
+            subgoals,
+            planner: s.planner,
+            compaction_depth: s.compaction_depth,
+            expanded: s.expanded,
+            explored: s.explored,
+            time: s.time,
+            nodes: obtea_bt::NodeCounts {
+                nodes,
+                conditions,
+                literals,
+                actions,
+                depth,
+            },
+        })
+    }
+}
+
 #[pymethods]
 impl PyPlanResult {
+    #[getter]
+    fn tree(&self, py: Python<'_>) -> PyResult<Py<PyBehaviorTree>> {
+        self.tree_object(py)
+    }
+    #[getter]
+    fn goal(&self, py: Python<'_>) -> PyResult<Py<PyGoal>> {
+        self.goal_object(py)
+    }
     /// expanded, explored, time (s) and the tree's size figures, as one dict.
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
@@ -128,14 +211,14 @@ pub fn plan(
     };
     Ok(PyPlanResult {
         nodes: result.tree.counts(),
-        tree: Py::new(
+        tree: Lazy::ready(Py::new(
             py,
             PyBehaviorTree {
                 scenario: scen.inner.clone(),
                 root: Arc::new(result.tree),
             },
-        )?,
-        goal: Py::new(py, goal)?,
+        )?),
+        goal: Lazy::ready(Py::new(py, goal)?),
         cost: result.cost,
         costs: result.subgoals.iter().map(|r| r.cost).collect(),
         subgoals: result
