@@ -78,7 +78,7 @@ def main() -> int:
     ap.add_argument("--address", help="Ray cluster address (default: start a local runtime)")
     ap.add_argument("--sets", default="RW,VH,RHS", help="goal sets (default RW,VH,RHS)")
     ap.add_argument("--limit", type=int, default=0, help="first N goals per file (0: all)")
-    ap.add_argument("--chunk-size", type=int, help="goals per task call (default: guided, large first, small last)")
+    ap.add_argument("--chunk-size", type=int, help="goals per task call (default: ~8 chunks per worker)")
     ap.add_argument("--compare", action="store_true", help="also plan in this process, compare costs and throughput")
     ap.add_argument("--rounds", type=int, default=3, help="timed passes for --compare (default 3)")
     ap.add_argument("--progress", action="store_true", help="tqdm progress bar on stderr")

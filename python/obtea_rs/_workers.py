@@ -237,8 +237,7 @@ def drive(
     task: Task,
     items: Iterable[Any],
     *,
-    chunk_size: int | None,
-    total: int | None = None,
+    chunk_size: int,
     ordered: bool = True,
     max_attempts: int = 3,
     in_flight: int | None = None,
@@ -246,8 +245,7 @@ def drive(
     close: bool = True,
 ) -> Iterator[ItemResult]:
     """Feeds `items` to `task` on `pool` in chunks, at most `in_flight` chunks at a time (default: two per
-    worker), resubmitting the chunks of dead workers, and yields one ItemResult per item.
-    `chunk_size` None: guided sizes for `total` items (see :func:`guided_chunk_size`)."""
+    worker), resubmitting the chunks of dead workers, and yields one ItemResult per item."""
     if max_attempts < 1:
         raise ValueError("max_attempts must be at least 1")
     source = enumerate(items)
@@ -264,10 +262,9 @@ def drive(
     next_index = 0
     window = in_flight or 2 * pool.workers
     exhausted = False
-    taken = 0
 
     def fill():
-        nonlocal exhausted, taken
+        nonlocal exhausted
         while len(pending) < window:
             if any(c.solo for c in pending.values()):
                 return
@@ -281,12 +278,10 @@ def drive(
             if retry:
                 chunk = retry.popleft()
             elif not exhausted:
-                size = chunk_size or guided_chunk_size(None if total is None else total - taken, pool.workers)
-                batch = list(itertools.islice(source, size))
+                batch = list(itertools.islice(source, chunk_size))
                 if not batch:
                     exhausted = True
                     continue
-                taken += len(batch)
                 by_index.update(batch)
                 chunk = _Chunk(batch)
             else:
@@ -344,16 +339,11 @@ def drive(
             progress.close()
 
 
-def guided_chunk_size(remaining: int | None, workers: int) -> int:
-    """Guided self-scheduling: half of each worker's share of the items not yet sent, between
-    2 and 256 (16 for inputs of unknown length). Early chunks are large, so a run makes few calls
-    (each costs the driver, the worker and, on Ray, the runtime's own processes about a
-    millisecond of CPU, against ~0.5 ms of planning per BTPG goal); the last ones are small, so
-    the workers finish together although item costs differ by 100x and come clumped (all the
-    goals of one scenario in a row)."""
-    if remaining is None:
+def default_chunk_size(n_items: int | None, workers: int) -> int:
+    """About eight chunks per worker, between 1 and 64 items each (16 for unsized inputs)."""
+    if n_items is None:
         return 16
-    return max(2, min(256, -(-remaining // (2 * workers))))
+    return max(1, min(64, -(-n_items // (8 * workers))))
 
 
 def progress_bar(progress, total: int | None, desc: str):

@@ -16,8 +16,8 @@ One API, three backends:
 Every worker receives the scenarios once, as their source documents (see pickling in the
 README), grounds them once and keeps them (with the planner's precomputation for the start
 state) for all its items: the batch state lives in the worker. Items travel in chunks
-(``chunk_size``; by default guided sizes, large first and small at the end, so per-call
-overheads are amortised when items are cheap and the workers still finish together) and results come back as :class:`ItemResult` records, in submission
+(``chunk_size``; by default about eight chunks per worker, so per-item overheads are amortised
+when items are cheap) and results come back as :class:`ItemResult` records, in submission
 order (``ordered=True``) or as they finish. A failing item gives an :class:`ItemError` record
 and the run goes on. A worker that dies (killed, out of memory) loses nothing: the chunks it
 held are submitted again, item by item, and each item is reported exactly once. An item whose
@@ -49,8 +49,8 @@ from ._workers import (  # noqa: F401 - part of this module's API
     SerialPool,
     Task,
     WorkerState,
+    default_chunk_size,
     drive,
-    guided_chunk_size,
     progress_bar,
 )
 
@@ -219,8 +219,9 @@ class WorkerPool:
         """Runs `task` over `items`; one ItemResult per item (see the module docs). `progress`:
         True for a tqdm bar on stderr (when tqdm is installed), or a tqdm-like object."""
         n = len(items) if isinstance(items, collections.abc.Sized) else None
+        size = chunk_size or default_chunk_size(n, self.workers)
         bar = progress_bar(progress, n, desc)
-        return drive(self._pool, task, items, chunk_size=chunk_size, total=n, ordered=ordered, max_attempts=max_attempts, progress=bar, close=False)
+        return drive(self._pool, task, items, chunk_size=size, ordered=ordered, max_attempts=max_attempts, progress=bar, close=False)
 
     def _keyed(self, items: Iterable[Any], scenario: str | None) -> Iterable[Any]:
         key = scenario or self._single

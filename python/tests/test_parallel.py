@@ -108,15 +108,3 @@ def test_bad_arguments():
         parallel.WorkerPool({}, backend="dask")
     with pytest.raises(KeyError):
         parallel.WorkerPool({}, backend="serial").plan_goals(["x"], scenario="nope")
-
-
-def test_guided_chunks_cover_the_items_large_first_and_small_last():
-    from obtea_rs._workers import guided_chunk_size
-
-    sizes, left = [], 810
-    while left:
-        sizes.append(min(left, guided_chunk_size(left, 2)))
-        left -= sizes[-1]
-    assert sum(sizes) == 810 and sizes == sorted(sizes, reverse=True)
-    assert sizes[0] > 100 and sizes[-1] <= 2 and len(sizes) < 40
-    assert guided_chunk_size(None, 2) == 16 and guided_chunk_size(10**6, 2) == 256

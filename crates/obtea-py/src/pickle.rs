@@ -2,7 +2,8 @@
 //! scenarios, goals, trees and results cross process boundaries (multiprocessing, Ray).
 //! Scenarios travel as their source documents (`scenario_document.rs`), trees as the versioned
 //! `obtea-tree` JSON document of obtea-export, goals as text and formula (re-checked against
-//! their scenario on arrival).
+//! their scenario on arrival). A `PlanResult`, which batch workers send by the thousand, travels
+//! compactly instead: its scenario's document plus the postcard blobs of `packed.rs`.
 //!
 //! The `__reduce__` methods live here (pyo3's `multiple-pymethods`), next to their inverse in
 //! `unpickle`; keeping each class's two halves in one file is why it is a little over 600 lines.
