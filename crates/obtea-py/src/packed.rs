@@ -86,7 +86,9 @@ impl<T: PyClass> Lazy<T> {
         match (self.value.get(), &self.wire) {
             (None, Some((_, b))) => Ok(b.bind(py).clone()),
             (Some(v), _) => Ok(PyBytes::new(py, &encode(v.get())?)),
-            (None, None) => Err(PyValueError::new_err("plan result without its tree or goal")),
+            (None, None) => Err(PyValueError::new_err(
+                "plan result without its tree or goal",
+            )),
         }
     }
 }
@@ -116,9 +118,12 @@ enum FormulaWire {
 impl From<&Formula> for FormulaWire {
     fn from(f: &Formula) -> Self {
         match f {
-            Formula::Atom(a) => {
-                FormulaWire::Atom(a.predicate.clone(), a.args.clone(), a.span.start, a.span.end)
-            }
+            Formula::Atom(a) => FormulaWire::Atom(
+                a.predicate.clone(),
+                a.args.clone(),
+                a.span.start,
+                a.span.end,
+            ),
             Formula::Not(x) => FormulaWire::Not(Box::new(x.as_ref().into())),
             Formula::And(v) => FormulaWire::And(v.iter().map(Into::into).collect()),
             Formula::Or(v) => FormulaWire::Or(v.iter().map(Into::into).collect()),

@@ -383,7 +383,8 @@ const SEEN_KEPT: usize = 4;
 /// tuple is memoised), so a chunk of results unpickles into one tuple object shared by all of
 /// them: remembering the last few tuples by identity spares each result the copy and hash of
 /// the document text that `scenario_of`'s lookup costs (tuples are immutable, and the kept
-/// reference keeps the address from being reused).
+/// reference keeps the address from being reused). The kept scenarios stay alive, as the
+/// registry's last re-grounded ones do.
 fn scenario_from(state: &Bound<'_, PyAny>) -> PyResult<Arc<sc::Scenario>> {
     let Ok(tuple) = state.cast_exact::<PyTuple>() else {
         return scenario_of(state);
@@ -573,8 +574,12 @@ pub fn unpickle(py: Python<'_>, kind: &str, state: &Bound<'_, PyAny>) -> PyResul
             Ok(Py::new(py, s)?.into_any())
         }
         "PlanResult" => {
-            let (scen, summary, goal, tree): (Bound<'_, PyAny>, Bound<'_, PyBytes>, Py<PyBytes>, Py<PyBytes>) =
-                state.extract()?;
+            let (scen, summary, goal, tree): (
+                Bound<'_, PyAny>,
+                Bound<'_, PyBytes>,
+                Py<PyBytes>,
+                Py<PyBytes>,
+            ) = state.extract()?;
             let r = PyPlanResult::from_wire(scenario_from(&scen)?, summary.as_bytes(), goal, tree)?;
             Ok(Py::new(py, r)?.into_any())
         }

@@ -77,7 +77,8 @@ impl PyPlanResult {
         Ok([
             PyBytes::new(py, &packed::encode("summary", &summary)?),
             self.goal.bytes(py, packed::encode_goal)?,
-            self.tree.bytes(py, |t| packed::encode("tree", t.root.as_ref()))?,
+            self.tree
+                .bytes(py, |t| packed::encode("tree", t.root.as_ref()))?,
         ])
     }
 
