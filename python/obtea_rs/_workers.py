@@ -82,10 +82,10 @@ class WorkerState:
         self.scenarios, self.index, self.name = scenarios, index, name
         self._states: dict[bytes, Any] = {}
 
-    def run_chunk(self, task: Task, chunk: list[tuple[int, Any]]):
+    def run_chunk(self, task: Task, chunk: list[tuple[int, Any]], key: bytes | None = None):
         """`(worker name, pid, [(index, value, error, cpu seconds)])`; item failures are caught
-        and kept."""
-        key = pickle.dumps(task)
+        and kept. `key`: the pickled task, when the caller has it."""
+        key = key if key is not None else pickle.dumps(task)
         if key not in self._states:
             if len(self._states) >= 8:  # a long-lived pool running many different tasks
                 self._states.clear()
