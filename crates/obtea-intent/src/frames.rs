@@ -66,6 +66,9 @@ pub(crate) struct Arg {
     pub conns: Conns,
     pub either: bool,
     pub span: Range<usize>,
+    /// Written with `all`/`both`/`every`/`each`: a name several objects share means all of
+    /// them ("turn off both lights"), not a question which one.
+    pub every: bool,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -351,6 +354,19 @@ fn condition_end(items: &[Item], from: usize) -> usize {
         .map_or(items.len(), |p| from + p)
 }
 
+/// Whether the mention after `before` is quantified over everything its name fits: `all`,
+/// `both`, `every`, `each`, possibly with `the`/`of` between ("all of the lights").
+fn quantified(before: &[Item]) -> bool {
+    before
+        .iter()
+        .rev()
+        .find(|x| !matches!(x.text.as_str(), "the" | "of" | "these" | "those"))
+        .is_some_and(|x| {
+            matches!(x.it, It::Func(Function::Det))
+                && matches!(x.text.as_str(), "all" | "both" | "every" | "each")
+        })
+}
+
 /// Whether nothing but words without content follow `from` in its sentence.
 fn trailing(items: &[Item], from: usize) -> bool {
     items[from..]
@@ -433,6 +449,7 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                         conns: std::mem::take(&mut b.conns),
                         either: std::mem::take(&mut b.either),
                         span: x.span.clone(),
+                        every: false,
                     };
                     b.arg(arg);
                 }
@@ -449,6 +466,7 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     conns: std::mem::take(&mut b.conns),
                     either: std::mem::take(&mut b.either),
                     span: x.span.clone(),
+                    every: quantified(&items[..k - 1]),
                 };
                 b.arg(arg);
             }

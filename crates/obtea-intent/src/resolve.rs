@@ -181,10 +181,10 @@ fn attempt(
                 .filter(|o| p.slot_objects[s].contains(o))
                 .collect(),
         };
-        if ids.len() > 1 && pronoun_groups[k].is_none() {
+        if ids.len() > 1 && pronoun_groups[k].is_none() && !a.every {
             resolved.ambiguous = Some(ids.clone());
         }
-        let ids = if pronoun_groups[k].is_none() {
+        let ids = if pronoun_groups[k].is_none() && !a.every {
             ids.into_iter().take(1).collect()
         } else {
             ids

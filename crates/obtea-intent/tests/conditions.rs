@@ -126,3 +126,22 @@ fn a_request_a_later_one_uses_up_is_a_step_not_a_goal() {
         "IsOn(book,desk)"
     );
 }
+
+#[test]
+fn all_or_both_of_a_shared_name_means_every_object_it_fits() {
+    let sc = cafe();
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    for text in [
+        "turn off both lights",
+        "switch off all of the lights",
+        "turn every light off",
+    ] {
+        assert_eq!(
+            goal(&it, text),
+            "~Active(HallLight) & ~Active(TubeLight)",
+            "{text}"
+        );
+    }
+    // Without a quantifier the name stays a question.
+    assert!(it.parse("turn off the light").clarification.is_some());
+}
