@@ -207,29 +207,19 @@ impl PyScenario {
         pt: &str,
         max_terms: usize,
     ) -> PyResult<(Self, PyGoal)> {
-        let opt = obtea_pddl::GroundOptions {
+        let texts = document::PddlTexts {
+            domain_name: dn.to_string(),
+            domain: dt.to_string(),
+            problem_name: pn.to_string(),
+            problem: pt.to_string(),
             max_dnf_terms: max_terms,
-            ..Default::default()
         };
-        let r = py.detach(|| {
-            let d = obtea_pddl::parse_domain(dn, dt)?;
-            let p = obtea_pddl::parse_problem(pn, pt)?;
-            obtea_pddl::to_scenario_with(&d, &p, &opt)
-        });
+        let r = py.detach(|| texts.import());
         let imported = r.map_err(|e| errors::pddl_error(py, e))?;
         let (scen, goal) = (imported.scenario, imported.goal);
         let text = goal.text.clone();
         let scen = Arc::new(scen);
-        document::remember(
-            &scen,
-            document::Document::Pddl {
-                domain_name: dn.to_string(),
-                domain: dt.to_string(),
-                problem_name: pn.to_string(),
-                problem: pt.to_string(),
-                max_dnf_terms: max_terms,
-            },
-        );
+        document::remember(&scen, document::Document::Pddl(texts));
         Ok((
             PyScenario::new(scen.clone()),
             PyGoal {
@@ -307,13 +297,29 @@ impl PyScenario {
         name: String,
         types: Vec<(String, Vec<String>)>,
         predicates: Vec<(String, Vec<String>)>,
-        actions: Vec<document::ActionSpec>,
+        actions: Vec<sc::ActionSpec>,
         initial: Vec<String>,
         default_goal: Option<String>,
     ) -> PyResult<Self> {
-        // The same document a pickled built scenario is re-grounded from.
-        document::BuiltScenario::new(name, types, predicates, actions, initial, default_goal)
-            .build()
+        fn refs(v: &[String]) -> Vec<&str> {
+            v.iter().map(String::as_str).collect()
+        }
+        let mut b = sc::ScenarioBuilder::new(&name);
+        for (t, objs) in &types {
+            b.add_type(t, &refs(objs));
+        }
+        for (p, params) in &predicates {
+            b.add_predicate(p, &refs(params));
+        }
+        for (n, pre, add, del, cost) in &actions {
+            b.add_action(n, &refs(pre), &refs(add), &refs(del), *cost);
+        }
+        b.initial(&refs(&initial));
+        if let Some(g) = &default_goal {
+            b.default_goal(g);
+        }
+        // Pickled, the scenario travels as `ScenarioBuilder::of` of it, which rebuilds it.
+        b.finish()
             .map(|s| PyScenario::new(Arc::new(s)))
             .map_err(errors::builder_error)
     }

@@ -2,8 +2,8 @@
 //!
 //! A scenario travels as its source document, never as grounded tables: the TOML text (or the
 //! PDDL domain and problem texts) it was read from, recorded by the loaders through
-//! [`remember`], or, for one made by `Scenario.build` or the random generator, a
-//! `ScenarioBuilder` JSON document derived from it. [`ground`] turns a document into a scenario
+//! [`remember`], or, for one made by `Scenario.build` or the random generator, the builder
+//! document that rebuilds it (`ScenarioBuilder::of`, written by `ScenarioBuilder::to_json`). [`ground`] turns a document into a scenario
 //! once per process: an alive scenario grounded from the same document is reused (so results
 //! sent back to the process that loaded the scenario refer to the very same scenario), and the
 //! last few re-grounded ones are kept alive so a stream of results does not re-ground per item.
@@ -22,137 +22,36 @@ use crate::errors;
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Document {
     /// Scenario TOML and the name used in its locations (the file path for `from_file`).
-    Toml { name: String, text: String },
-    Pddl {
-        domain_name: String,
-        domain: String,
-        problem_name: String,
-        problem: String,
-        max_dnf_terms: usize,
+    Toml {
+        name: String,
+        text: String,
     },
-    /// A `BuiltScenario` as JSON.
+    Pddl(PddlTexts),
+    /// A `ScenarioBuilder` document (`ScenarioBuilder::to_json`).
     Built(String),
 }
 
-/// A scenario as `ScenarioBuilder` input: what `Scenario.build` takes, plus description and
-/// aliases. The builder grounds it to the same atoms and actions, in the same order, as the
-/// scenario it was derived from when that one was built by the builder too.
-#[derive(serde::Serialize, serde::Deserialize)]
-pub struct BuiltScenario {
-    schema: String,
-    version: u32,
-    name: String,
-    description: String,
-    types: Vec<(String, Vec<String>)>,
-    predicates: Vec<(String, Vec<String>)>,
-    actions: Vec<ActionSpec>,
-    initial: Vec<String>,
-    default_goal: Option<String>,
-    aliases: Vec<(String, String)>,
+/// A PDDL domain and problem as read, with the names used in their locations and the DNF
+/// bound they were grounded with.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct PddlTexts {
+    pub domain_name: String,
+    pub domain: String,
+    pub problem_name: String,
+    pub problem: String,
+    pub max_dnf_terms: usize,
 }
 
-/// A ground action as `Scenario.build` takes it: name, preconditions, adds, deletes, cost.
-pub type ActionSpec = (String, Vec<String>, Vec<String>, Vec<String>, u64);
-
-const BUILT_SCHEMA: &str = "obtea-built-scenario";
-
-impl BuiltScenario {
-    /// What `Scenario.build` was given.
-    pub fn new(
-        name: String,
-        types: Vec<(String, Vec<String>)>,
-        predicates: Vec<(String, Vec<String>)>,
-        actions: Vec<ActionSpec>,
-        initial: Vec<String>,
-        default_goal: Option<String>,
-    ) -> Self {
-        BuiltScenario {
-            schema: BUILT_SCHEMA.into(),
-            version: 1,
-            name,
-            description: String::new(),
-            types,
-            predicates,
-            actions,
-            initial,
-            default_goal,
-            aliases: vec![],
-        }
-    }
-
-    fn of(s: &sc::Scenario) -> Self {
-        let names = |b: &fixedbitset::FixedBitSet| -> Vec<String> {
-            b.ones()
-                .map(|a| s.atom_name(a as sc::AtomId).to_string())
-                .collect()
+impl PddlTexts {
+    /// Parses and grounds the texts (`Scenario.from_pddl*` and unpickling both call this).
+    pub fn import(&self) -> Result<obtea_pddl::Imported, obtea_pddl::PddlError> {
+        let opt = obtea_pddl::GroundOptions {
+            max_dnf_terms: self.max_dnf_terms,
+            ..Default::default()
         };
-        let object = |o: &sc::ObjectId| s.objects[*o as usize].name.clone();
-        BuiltScenario {
-            schema: BUILT_SCHEMA.into(),
-            version: 1,
-            name: s.name.clone(),
-            description: s.description.clone(),
-            types: s
-                .types
-                .iter()
-                .map(|t| (t.name.clone(), t.objects.iter().map(object).collect()))
-                .collect(),
-            predicates: s
-                .predicates
-                .iter()
-                .map(|p| {
-                    let params = p.params.iter().map(|&t| s.types[t as usize].name.clone());
-                    (p.name.clone(), params.collect())
-                })
-                .collect(),
-            actions: s
-                .actions
-                .iter()
-                .map(|a| {
-                    let pre = a.pre.literals().into_iter().map(|l| s.literal_name(l));
-                    (
-                        a.name.clone(),
-                        pre.collect(),
-                        names(&a.add),
-                        names(&a.del),
-                        a.cost,
-                    )
-                })
-                .collect(),
-            initial: s.state_names(&s.initial_state),
-            default_goal: s.default_goal.clone(),
-            aliases: s
-                .aliases
-                .iter()
-                .map(|(a, o)| (a.clone(), object(o)))
-                .collect(),
-        }
-    }
-
-    /// Grounds the document with `ScenarioBuilder`; every problem is one message.
-    pub fn build(&self) -> Result<sc::Scenario, sc::BuildError> {
-        fn refs(v: &[String]) -> Vec<&str> {
-            v.iter().map(String::as_str).collect()
-        }
-        let mut b = sc::ScenarioBuilder::new(&self.name);
-        b.description(&self.description);
-        for (t, objs) in &self.types {
-            b.add_type(t, &refs(objs));
-        }
-        for (p, params) in &self.predicates {
-            b.add_predicate(p, &refs(params));
-        }
-        for (n, pre, add, del, cost) in &self.actions {
-            b.add_action(n, &refs(pre), &refs(add), &refs(del), *cost);
-        }
-        b.initial(&refs(&self.initial));
-        if let Some(g) = &self.default_goal {
-            b.default_goal(g);
-        }
-        for (alias, object) in &self.aliases {
-            b.alias(alias, object);
-        }
-        b.finish()
+        let d = obtea_pddl::parse_domain(&self.domain_name, &self.domain)?;
+        let p = obtea_pddl::parse_problem(&self.problem_name, &self.problem)?;
+        obtea_pddl::to_scenario_with(&d, &p, &opt)
     }
 }
 
@@ -215,21 +114,10 @@ pub fn remember(scen: &Arc<sc::Scenario>, document: Document) {
 fn document_tuple<'py>(py: Python<'py>, d: &Document) -> PyResult<Bound<'py, PyTuple>> {
     match d {
         Document::Toml { name, text } => ("toml", name, text).into_pyobject(py),
-        Document::Pddl {
-            domain_name,
-            domain,
-            problem_name,
-            problem,
-            max_dnf_terms,
-        } => (
-            "pddl",
-            domain_name,
-            domain,
-            problem_name,
-            problem,
-            *max_dnf_terms,
-        )
-            .into_pyobject(py),
+        Document::Pddl(p) => {
+            let (dn, dt, pn, pt) = (&p.domain_name, &p.domain, &p.problem_name, &p.problem);
+            ("pddl", dn, dt, pn, pt, p.max_dnf_terms).into_pyobject(py)
+        }
         Document::Built(json) => ("built", json).into_pyobject(py),
     }
 }
@@ -245,9 +133,7 @@ pub fn scenario_state(py: Python<'_>, scen: &Arc<sc::Scenario>) -> PyResult<Py<P
     let document = match with_registry(|r| r.entry(scen).map(|e| e.document.clone())) {
         Some(d) => d,
         None => {
-            let json = serde_json::to_string(&BuiltScenario::of(scen))
-                .map_err(|e| PyValueError::new_err(e.to_string()))?;
-            let d = Arc::new(Document::Built(json));
+            let d = Arc::new(Document::Built(sc::ScenarioBuilder::of(scen).to_json()));
             with_registry(|r| r.insert(scen, d.clone()));
             d
         }
@@ -269,15 +155,15 @@ fn document_from(state: &Bound<'_, PyAny>) -> PyResult<Document> {
             Document::Toml { name, text }
         }
         "pddl" => {
-            let (_, domain_name, domain, problem_name, problem, max_dnf_terms) =
+            let (_, dn, dt, pn, pt, terms) =
                 state.extract::<(String, String, String, String, String, usize)>()?;
-            Document::Pddl {
-                domain_name,
-                domain,
-                problem_name,
-                problem,
-                max_dnf_terms,
-            }
+            Document::Pddl(PddlTexts {
+                domain_name: dn,
+                domain: dt,
+                problem_name: pn,
+                problem: pt,
+                max_dnf_terms: terms,
+            })
         }
         "built" => Document::Built(state.get_item(1)?.extract()?),
         other => {
@@ -299,36 +185,19 @@ fn ground(py: Python<'_>, document: Document) -> PyResult<Arc<sc::Scenario>> {
             py.detach(|| sc::Scenario::from_toml(name, text))
                 .map_err(|e| errors::scenario_error(py, e))?,
         ),
-        Document::Pddl {
-            domain_name,
-            domain,
-            problem_name,
-            problem,
-            max_dnf_terms,
-        } => {
-            let opt = obtea_pddl::GroundOptions {
-                max_dnf_terms: *max_dnf_terms,
-                ..Default::default()
-            };
+        Document::Pddl(texts) => {
             let imported = py
-                .detach(|| {
-                    let d = obtea_pddl::parse_domain(domain_name, domain)?;
-                    let p = obtea_pddl::parse_problem(problem_name, problem)?;
-                    obtea_pddl::to_scenario_with(&d, &p, &opt)
-                })
+                .detach(|| texts.import())
                 .map_err(|e| errors::pddl_error(py, e))?;
             Arc::new(imported.scenario)
         }
         Document::Built(json) => {
-            let built: BuiltScenario = serde_json::from_str(json)
-                .map_err(|e| PyValueError::new_err(format!("bad scenario document: {e}")))?;
-            if built.schema != BUILT_SCHEMA || built.version != 1 {
-                return Err(PyValueError::new_err(format!(
-                    "unsupported scenario document {:?} version {}",
-                    built.schema, built.version
-                )));
-            }
-            Arc::new(built.build().map_err(errors::builder_error)?)
+            let builder = sc::ScenarioBuilder::from_json(json)
+                .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            Arc::new(
+                py.detach(|| builder.finish())
+                    .map_err(errors::builder_error)?,
+            )
         }
     };
     with_registry(|r| {

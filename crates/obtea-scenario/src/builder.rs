@@ -1,6 +1,7 @@
 //! Building a scenario in code (random problems, PDDL import, bindings) with the same checks
 //! and the same grounded result as a TOML file; problems come back as a structured
-//! [`BuildError`].
+//! [`BuildError`]. The builder's input is serde-serialisable: `spec.rs` writes and reads it as a
+//! versioned JSON document (what a pickled built scenario is re-grounded from).
 
 use crate::goal::GoalError;
 use crate::ground::{
@@ -50,7 +51,7 @@ pub struct BuildError {
 }
 
 /// A ground action as given: name, preconditions, adds, deletes (atom names), cost.
-type ActionSpec = (String, Vec<String>, Vec<String>, Vec<String>, u64);
+pub type ActionSpec = (String, Vec<String>, Vec<String>, Vec<String>, u64);
 
 /// Collects types, predicates and ground actions; `finish` grounds atoms and resolves names.
 ///
@@ -64,17 +65,25 @@ type ActionSpec = (String, Vec<String>, Vec<String>, Vec<String>, u64);
 /// assert_eq!(sc.actions.len(), 1);
 /// assert!(sc.parse_goal("On(L1)").is_ok());
 /// ```
-#[derive(Default)]
+///
+/// Everything but the limits is the builder's input document (serde; see
+/// [`ScenarioBuilder::to_json`]); the limits belong to the process that grounds it.
+#[derive(Default, serde::Serialize, serde::Deserialize)]
 pub struct ScenarioBuilder {
-    name: String,
-    description: String,
-    types: Vec<(String, Vec<String>)>,
-    predicates: Vec<(String, Vec<String>)>,
-    actions: Vec<ActionSpec>,
-    initial: Vec<String>,
-    default_goal: Option<String>,
-    aliases: Vec<(String, String)>,
-    limits: GroundingLimits,
+    pub(crate) name: String,
+    #[serde(default)]
+    pub(crate) description: String,
+    pub(crate) types: Vec<(String, Vec<String>)>,
+    pub(crate) predicates: Vec<(String, Vec<String>)>,
+    pub(crate) actions: Vec<ActionSpec>,
+    #[serde(default)]
+    pub(crate) initial: Vec<String>,
+    #[serde(default)]
+    pub(crate) default_goal: Option<String>,
+    #[serde(default)]
+    pub(crate) aliases: Vec<(String, String)>,
+    #[serde(skip)]
+    pub(crate) limits: GroundingLimits,
 }
 
 impl ScenarioBuilder {

@@ -20,10 +20,11 @@ mod pattern;
 mod raw;
 mod read;
 mod source;
+mod spec;
 mod suggest;
 mod validate;
 
-pub use builder::{BuildError, BuildIssue, ScenarioBuilder};
+pub use builder::{ActionSpec, BuildError, BuildIssue, ScenarioBuilder};
 pub use error::ScenarioError;
 pub use goal::{Goal, GoalError, GoalIssue, GoalIssueKind, Located};
 pub use ground::{
@@ -36,6 +37,7 @@ pub use model::*;
 pub use obtea_logic::{echo, excerpt, DnfLimits, Excerpt, MAX_ECHO_CHARS};
 pub use read::{read_file_capped, ReadError, DEFAULT_MAX_FILE_BYTES};
 pub use source::{Diagnostic, Location, SourceFile};
+pub use spec::{SpecError, BUILDER_SCHEMA, BUILDER_VERSION};
 pub use suggest::{closest, levenshtein, suggest};
 
 /// The largest action cost accepted anywhere (TOML, `ScenarioBuilder`, PDDL import): 2^40.
