@@ -2,8 +2,8 @@
 # Every speed ratio against the authors' code quoted in README.md and docs/ comes from this
 # script: it runs the authors' Python planners (../shared/peers, MIT) side by side with our
 # binary, interleaved goal by goal / problem by problem in one run, and writes the markdown
-# summary to out/peers/SUMMARY.md (plus one JSONL file per run and machine.txt: CPU, cores,
-# load before and after).
+# summary to OUT/SUMMARY.md (OUT/runK/SUMMARY.md with --runs N), plus one JSONL file per table,
+# machine.txt (CPU, cores, load before and after) and OUT/RATIOS.md (scripts/peer-ratios.py).
 #
 #   bash scripts/bench-peers.sh            # RW (210 goals), RHS (30 sampled), random L=10 and L=50 (200 each): ~5 min idle, ~20 min loaded
 #   bash scripts/bench-peers.sh --with-vh  # also 15 sampled VirtualHome goals (~12 min: the peers hit their 60 s cap)
