@@ -3,7 +3,7 @@
 //! scenario defines (and its declared aliases) are offered.
 
 use obtea_logic::{Atom, Formula};
-use obtea_scenario::{Example, Scenario, TypeId};
+use obtea_scenario::{AtomInfo, Example, Scenario, TypeId};
 use std::collections::BTreeSet;
 
 /// How literals are written in prompts, demonstrations and grammars.
@@ -229,15 +229,7 @@ pub fn system_prompt(sc: &Scenario, examples: &[Example], syntax: Syntax) -> Str
 pub fn candidates_block(sc: &Scenario, atoms: &[obtea_scenario::AtomId], syntax: Syntax) -> String {
     let names: Vec<String> = atoms
         .iter()
-        .map(|&a| {
-            let info = &sc.atoms[a as usize];
-            let args: Vec<&str> = info
-                .args
-                .iter()
-                .map(|&o| sc.objects[o as usize].name.as_str())
-                .collect();
-            syntax.atom(&sc.predicates[info.predicate as usize].name, &args)
-        })
+        .map(|&a| atom_text(sc, &sc.atoms[a as usize], syntax))
         .collect();
     format!(
         "\n[Candidates]\nThe objects this instruction mentions make these literals plausible; build the goal from them \
@@ -257,15 +249,18 @@ fn example_atom(sc: &Scenario, syntax: Syntax) -> String {
         .iter()
         .rev()
         .max_by_key(|a| a.args.len())
-        .map(|a| {
-            let args: Vec<&str> = a
-                .args
-                .iter()
-                .map(|&o| sc.objects[o as usize].name.as_str())
-                .collect();
-            syntax.atom(&sc.predicates[a.predicate as usize].name, &args)
-        })
+        .map(|a| atom_text(sc, a, syntax))
         .unwrap_or_else(|| "Pred_Arg".into())
+}
+
+/// A grounded atom written in `syntax`.
+fn atom_text(sc: &Scenario, atom: &AtomInfo, syntax: Syntax) -> String {
+    let args: Vec<&str> = atom
+        .args
+        .iter()
+        .map(|&o| sc.objects[o as usize].name.as_str())
+        .collect();
+    syntax.atom(&sc.predicates[atom.predicate as usize].name, &args)
 }
 
 /// Reads demonstrations in the dataset format (`Instruction: …` / `Goal: …` blocks).
