@@ -20,9 +20,11 @@ pub struct CheckArgs {
 pub fn run_check(a: CheckArgs, inputs: &Inputs) -> CliResult {
     let sc = inputs.scenario(&a.scenario)?;
     crate::intent::check_lexicon(&sc)?;
-    let per_schema: Vec<usize> = (0..sc.schemas.len())
-        .map(|i| sc.actions.iter().filter(|x| x.schema == i).count())
-        .collect();
+    // One pass over the ground actions (they may be millions).
+    let mut per_schema = vec![0usize; sc.schemas.len()];
+    for a in &sc.actions {
+        per_schema[a.schema] += 1;
+    }
     let text = match a.format {
         ReportFormat::Json => pretty_json(&summary_json(&sc, &per_schema)) + "\n",
         ReportFormat::Text => summary_text(&a.scenario, &sc, &per_schema)?,

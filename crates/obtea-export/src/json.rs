@@ -118,11 +118,6 @@ pub fn tree_node(n: &Node, sc: &Scenario) -> TreeNode {
 pub fn to_document(root: &Node, sc: &Scenario) -> TreeDocument {
     let ids = NodeIds::new(sc);
     let (acts, lits) = used_leaves(root);
-    let names = |b: &fixedbitset::FixedBitSet| -> Vec<String> {
-        b.ones()
-            .map(|x| sc.atom_name(x as u32).to_string())
-            .collect()
-    };
     let actions = acts
         .iter()
         .map(|&a| {
@@ -131,14 +126,9 @@ pub fn to_document(root: &Node, sc: &Scenario) -> TreeDocument {
                 name: g.name.clone(),
                 id: ids.action(a).to_string(),
                 cost: g.cost,
-                pre: g
-                    .pre
-                    .literals()
-                    .iter()
-                    .map(|&l| sc.literal_name(l))
-                    .collect(),
-                add: names(&g.add),
-                del: names(&g.del),
+                pre: sc.literal_names(&g.pre),
+                add: sc.atom_names(&g.add),
+                del: sc.atom_names(&g.del),
             }
         })
         .collect();

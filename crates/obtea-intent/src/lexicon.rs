@@ -161,6 +161,13 @@ fn words_of(text: &str) -> Vec<String> {
 impl Lexicon {
     /// The lexicon of `sc`, and the problems of its `[lexicon]` table.
     pub fn build(sc: &Scenario) -> (Lexicon, Vec<LexiconIssue>) {
+        Lexicon::build_with(sc, true)
+    }
+
+    /// `build`; without `derive_names` the forms derived from object names (several per object,
+    /// the bulk of the work on a scenario of many objects) are left out, which changes no issue:
+    /// issues come from the `[lexicon]` table only.
+    fn build_with(sc: &Scenario, derive_names: bool) -> (Lexicon, Vec<LexiconIssue>) {
         let mut issues = Vec::new();
         let mut lex = Lexicon {
             spoken: vec![Vec::new(); sc.objects.len()],
@@ -205,44 +212,46 @@ impl Lexicon {
                     }
                 }
             };
-        // Only objects a condition can be about are named (not action-only arguments such as a
-        // switch mode `On`, which would shadow the preposition).
-        let in_conditions: BTreeSet<ObjectId> = sc
-            .predicates
-            .iter()
-            .flat_map(|p| p.params.iter())
-            .flat_map(|&t| sc.types[t as usize].objects.iter().copied())
-            .collect();
-        let mut names: Vec<(ObjectId, String)> = sc
-            .objects
-            .iter()
-            .enumerate()
-            .map(|(i, o)| (i as ObjectId, o.name.clone()))
-            .collect();
-        names.extend(sc.aliases.iter().map(|(a, o)| (*o, a.clone())));
-        names.retain(|(o, _)| in_conditions.contains(o));
-        let full: HashSet<Vec<String>> = names.iter().map(|(_, n)| split_name(n)).collect();
-        for (o, name) in &names {
-            let words = split_name(name);
-            add_object_form(&mut lex, &words, *o, true);
-            let num = words
+        if derive_names {
+            // Only objects a condition can be about are named (not action-only arguments such as a
+            // switch mode `On`, which would shadow the preposition).
+            let in_conditions: BTreeSet<ObjectId> = sc
+                .predicates
                 .iter()
-                .position(|w| w.bytes().all(|b| b.is_ascii_digit()));
-            match num {
-                // `BrightTable6` is also "table 6" when no object is called that.
-                Some(p) if p >= 2 => {
-                    let short: Vec<String> = words[p - 1..].to_vec();
-                    if !full.contains(&short) {
-                        add_object_form(&mut lex, &short, *o, false);
+                .flat_map(|p| p.params.iter())
+                .flat_map(|&t| sc.types[t as usize].objects.iter().copied())
+                .collect();
+            let mut names: Vec<(ObjectId, String)> = sc
+                .objects
+                .iter()
+                .enumerate()
+                .map(|(i, o)| (i as ObjectId, o.name.clone()))
+                .collect();
+            names.extend(sc.aliases.iter().map(|(a, o)| (*o, a.clone())));
+            names.retain(|(o, _)| in_conditions.contains(o));
+            let full: HashSet<Vec<String>> = names.iter().map(|(_, n)| split_name(n)).collect();
+            for (o, name) in &names {
+                let words = split_name(name);
+                add_object_form(&mut lex, &words, *o, true);
+                let num = words
+                    .iter()
+                    .position(|w| w.bytes().all(|b| b.is_ascii_digit()));
+                match num {
+                    // `BrightTable6` is also "table 6" when no object is called that.
+                    Some(p) if p >= 2 => {
+                        let short: Vec<String> = words[p - 1..].to_vec();
+                        if !full.contains(&short) {
+                            add_object_form(&mut lex, &short, *o, false);
+                        }
+                        add_object_form(&mut lex, &words[p - 1..p], *o, false);
                     }
-                    add_object_form(&mut lex, &words[p - 1..p], *o, false);
+                    Some(1) => add_object_form(&mut lex, &words[..1], *o, false),
+                    // `VacuumCup` is also "the cup" (ambiguous when other names share the head).
+                    None if words.len() >= 2 => {
+                        add_object_form(&mut lex, &words[words.len() - 1..], *o, false)
+                    }
+                    _ => {}
                 }
-                Some(1) => add_object_form(&mut lex, &words[..1], *o, false),
-                // `VacuumCup` is also "the cup" (ambiguous when other names share the head).
-                None if words.len() >= 2 => {
-                    add_object_form(&mut lex, &words[words.len() - 1..], *o, false)
-                }
-                _ => {}
             }
         }
         for entry in &sc.lexicon.objects {
@@ -577,7 +586,7 @@ fn template(
 
 /// The problems of a scenario's `[lexicon]` table (for `obtea check`).
 pub fn check_lexicon(sc: &Scenario) -> Vec<LexiconIssue> {
-    Lexicon::build(sc).1
+    Lexicon::build_with(sc, false).1
 }
 
 #[cfg(test)]

@@ -136,8 +136,8 @@ pub fn scenario_to_pddl(sc: &Scenario, goal: &Dnf<AtomId>) -> (String, String) {
         let _ = writeln!(d, "  (:action {}\n    :parameters ()", acts[i]);
         let pre: Vec<String> = a.pre.literals().into_iter().map(lit).collect();
         let _ = writeln!(d, "    :precondition (and {})", pre.join(" "));
-        let mut eff: Vec<String> = a.add.ones().map(|x| atom(x as AtomId)).collect();
-        eff.extend(a.del.ones().map(|x| format!("(not {})", atom(x as AtomId))));
+        let mut eff: Vec<String> = a.add.iter().map(&atom).collect();
+        eff.extend(a.del.iter().map(|x| format!("(not {})", atom(x))));
         eff.push(format!("(increase (total-cost) {})", a.cost));
         let _ = writeln!(d, "    :effect (and {}))", eff.join(" "));
     }

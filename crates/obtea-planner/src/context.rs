@@ -235,7 +235,7 @@ impl Projection {
         for (c, &p) in atoms.iter().enumerate() {
             index[p as usize] = c as u32;
         }
-        let project = |bits: &fixedbitset::FixedBitSet| {
+        let project = |bits: &obtea_scenario::AtomSet| {
             let mut v = vec![0u64; words];
             for p in bits.ones() {
                 let c = index[p];
@@ -245,7 +245,7 @@ impl Projection {
             }
             v
         };
-        let start_w = project(start);
+        let start_w = project(&obtea_scenario::AtomSet::from_bitset(start));
         let all: Vec<FastAction> = acts
             .iter()
             .map(|&a| {

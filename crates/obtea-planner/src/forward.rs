@@ -120,7 +120,7 @@ pub fn optimal_forward(
         dense_of[p] = m;
         m += 1;
     }
-    let map = |b: &FixedBitSet| -> Vec<u32> {
+    let map = |b: &obtea_scenario::AtomSet| -> Vec<u32> {
         b.ones()
             .filter(|&p| dense_of[p] != u32::MAX)
             .map(|p| dense_of[p])
@@ -143,8 +143,8 @@ pub fn optimal_forward(
     let dgoals: Vec<DenseGoal> = goals
         .iter()
         .map(|g| DenseGoal {
-            pos: map(&g.pos),
-            neg: map(&g.neg),
+            pos: map(&obtea_scenario::AtomSet::from_bitset(&g.pos)),
+            neg: map(&obtea_scenario::AtomSet::from_bitset(&g.neg)),
         })
         .collect();
     let mut s0 = FixedBitSet::with_capacity(m as usize);

@@ -55,16 +55,15 @@ pub(crate) struct SubgoalSearch {
 /// The regression of `c` through `a`: `pre(a) ∪ (c \ effects(a))`, if `a` achieves part of `c`,
 /// contradicts none of it, and the result is consistent.
 pub fn regress(c: &Condition, a: &GroundAction) -> Option<Condition> {
-    let achieves = !a.add.is_disjoint(&c.pos) || !a.del.is_disjoint(&c.neg);
-    if !achieves || !a.del.is_disjoint(&c.pos) || !a.add.is_disjoint(&c.neg) {
+    if !a.achieves_some(c) || a.clobbers(c) {
         return None;
     }
     let mut pos = c.pos.clone();
-    pos.difference_with(&a.add);
-    pos.union_with(&a.pre.pos);
+    a.add.remove_from(&mut pos);
+    a.pre.pos.insert_into(&mut pos);
     let mut neg = c.neg.clone();
-    neg.difference_with(&a.del);
-    neg.union_with(&a.pre.neg);
+    a.del.remove_from(&mut neg);
+    a.pre.neg.insert_into(&mut neg);
     if !pos.is_disjoint(&neg) {
         return None;
     }

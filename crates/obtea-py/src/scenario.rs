@@ -125,11 +125,6 @@ impl PyAction {
 }
 
 fn action_to_py(s: &sc::Scenario, a: &sc::GroundAction) -> PyAction {
-    let atoms = |b: &FixedBitSet| {
-        b.ones()
-            .map(|x| s.atom_name(x as sc::AtomId).to_string())
-            .collect()
-    };
     PyAction {
         name: a.name.clone(),
         schema: s.schemas[a.schema].predicate.clone(),
@@ -138,14 +133,9 @@ fn action_to_py(s: &sc::Scenario, a: &sc::GroundAction) -> PyAction {
             .iter()
             .map(|&o| s.objects[o as usize].name.clone())
             .collect(),
-        pre: a
-            .pre
-            .literals()
-            .into_iter()
-            .map(|l| s.literal_name(l))
-            .collect(),
-        add: atoms(&a.add),
-        delete: atoms(&a.del),
+        pre: s.literal_names(&a.pre),
+        add: s.atom_names(&a.add),
+        delete: s.atom_names(&a.del),
         cost: a.cost,
     }
 }

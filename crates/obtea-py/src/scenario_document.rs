@@ -81,11 +81,6 @@ impl BuiltScenario {
     }
 
     fn of(s: &sc::Scenario) -> Self {
-        let names = |b: &fixedbitset::FixedBitSet| -> Vec<String> {
-            b.ones()
-                .map(|a| s.atom_name(a as sc::AtomId).to_string())
-                .collect()
-        };
         let object = |o: &sc::ObjectId| s.objects[*o as usize].name.clone();
         BuiltScenario {
             schema: BUILT_SCHEMA.into(),
@@ -109,12 +104,11 @@ impl BuiltScenario {
                 .actions
                 .iter()
                 .map(|a| {
-                    let pre = a.pre.literals().into_iter().map(|l| s.literal_name(l));
                     (
                         a.name.clone(),
-                        pre.collect(),
-                        names(&a.add),
-                        names(&a.del),
+                        s.literal_names(&a.pre),
+                        s.atom_names(&a.add),
+                        s.atom_names(&a.del),
                         a.cost,
                     )
                 })

@@ -80,9 +80,9 @@ fn protocol_shape() {
         for a in &sc.actions {
             assert!((1..=100).contains(&a.cost));
             assert!(a.pre.neg.is_clear());
-            assert!(a.add.is_disjoint(&a.del));
+            assert!(!a.add.intersects(&a.del));
             assert!(
-                a.pre.pos.is_disjoint(&a.add),
+                !a.pre.pos.intersects(&a.add),
                 "adds are drawn from predicates not in the preconditions"
             );
         }

@@ -151,9 +151,11 @@ impl ScenarioBuilder {
                     });
                     (sc.objects.len() - 1) as ObjectId
                 });
-                if !ids.contains(&id) {
+                // The object's few types, not `ids`, tell a repeat (linear in the type's size).
+                let types = &mut sc.objects[id as usize].types;
+                if !types.contains(&tid) {
+                    types.push(tid);
                     ids.push(id);
-                    sc.objects[id as usize].types.push(tid);
                 }
             }
             sc.index.types.insert(t.clone(), tid);
@@ -206,7 +208,7 @@ impl ScenarioBuilder {
                        errs: &mut Vec<BuildIssue>,
                        context: &str,
                        negation_allowed: bool|
-         -> Option<(bool, usize)> {
+         -> Option<(bool, AtomId)> {
             let (positive, atom) = match name.trim().strip_prefix('~') {
                 Some(rest) => (false, rest.trim()),
                 None => (true, name.trim()),
@@ -219,7 +221,7 @@ impl ScenarioBuilder {
                 return None;
             }
             match sc.atom_by_name(atom) {
-                Some(a) => Some((positive, a as usize)),
+                Some(a) => Some((positive, a)),
                 None => {
                     errs.push(BuildIssue::UnknownAtom {
                         context: context.to_string(),
@@ -232,7 +234,7 @@ impl ScenarioBuilder {
         let mut budget = Budget::new(self.limits);
         let mut schema_of: HashMap<String, usize> = HashMap::new();
         for (name, pre, add, del, cost) in &self.actions {
-            count_given_action(&mut budget, n).map_err(stop)?;
+            count_given_action(&mut budget, pre.len() + add.len() + del.len()).map_err(stop)?;
             let what = format!("action `{name}`");
             if *cost > MAX_ACTION_COST {
                 errs.push(BuildIssue::CostTooLarge {
@@ -240,29 +242,24 @@ impl ScenarioBuilder {
                     cost: *cost,
                 });
             }
-            let mut p = Condition::empty(n);
+            let (mut pos, mut neg) = (Vec::new(), Vec::new());
             for l in pre {
-                if let Some((pos, a)) = resolve(&sc, l, &mut errs, &what, true) {
-                    if pos {
-                        p.pos.insert(a)
-                    } else {
-                        p.neg.insert(a)
-                    }
+                if let Some((positive, a)) = resolve(&sc, l, &mut errs, &what, true) {
+                    let v = if positive { &mut pos } else { &mut neg };
+                    v.push(a);
                 }
             }
-            let mut a_set = FixedBitSet::with_capacity(n);
-            for l in add {
-                if let Some((_, a)) = resolve(&sc, l, &mut errs, &what, false) {
-                    a_set.insert(a);
-                }
-            }
-            let mut d_set = FixedBitSet::with_capacity(n);
-            for l in del {
-                if let Some((_, a)) = resolve(&sc, l, &mut errs, &what, false) {
-                    d_set.insert(a);
-                }
-            }
-            d_set.difference_with(&a_set);
+            let p = SparseCondition {
+                pos: AtomSet::from_atoms(pos),
+                neg: AtomSet::from_atoms(neg),
+            };
+            let atoms = |list: &[String], errs: &mut Vec<BuildIssue>| -> AtomSet {
+                list.iter()
+                    .filter_map(|l| resolve(&sc, l, errs, &what, false).map(|(_, a)| a))
+                    .collect()
+            };
+            let a_set = atoms(add, &mut errs);
+            let d_set = atoms(del, &mut errs).difference(&a_set);
             if p.is_contradictory() {
                 errs.push(BuildIssue::ContradictoryPreconditions {
                     action: name.clone(),
@@ -300,7 +297,7 @@ impl ScenarioBuilder {
         let mut init = FixedBitSet::with_capacity(n);
         for a in &self.initial {
             if let Some((_, id)) = resolve(&sc, a, &mut errs, "initial state", false) {
-                init.insert(id);
+                init.insert(id as usize);
             }
         }
         sc.initial_state = State(init);

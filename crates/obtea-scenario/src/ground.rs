@@ -3,7 +3,6 @@
 //! the TOML loader (`validate.rs`) and `ScenarioBuilder`; knows nothing about TOML.
 
 use crate::model::*;
-use fixedbitset::FixedBitSet;
 use std::time::Instant;
 
 /// Bounds on grounding, so a small file cannot make the loader run away (a few types of a
@@ -14,8 +13,8 @@ pub struct GroundingLimits {
     pub max_atoms: usize,
     /// Most ground actions. Default [`DEFAULT_MAX_GROUND_ACTIONS`].
     pub max_ground_actions: usize,
-    /// Most bytes the ground actions' bitsets may take (four bitsets of one bit per atom per
-    /// action). Default [`DEFAULT_MAX_GROUNDING_BYTES`].
+    /// Most bytes the ground actions may take (their atom lists, names and ids). Default
+    /// [`DEFAULT_MAX_GROUNDING_BYTES`].
     pub max_bytes: usize,
     /// Stop with [`GroundingLimit::Deadline`] once this instant has passed.
     pub deadline: Option<Instant>,
@@ -72,16 +71,40 @@ impl Budget {
         self.limits.deadline.is_some_and(|d| Instant::now() >= d)
     }
 
-    /// Accounts for one more ground action over `n_atoms` atoms.
-    fn add_action(&mut self, n_atoms: usize) -> Result<(), GroundingLimit> {
+    /// Bytes one ground action naming `atoms` atoms (in all its lists) takes: four bytes an
+    /// atom plus the name, ids and vector headers.
+    fn action_bytes(atoms: usize) -> usize {
+        atoms
+            .saturating_mul(std::mem::size_of::<AtomId>())
+            .saturating_add(192)
+    }
+
+    /// Refuses at once a schema whose `count` ground actions of `atoms_each` atoms each would
+    /// pass the limits, before any of them is made.
+    fn check_schema(&self, count: usize, atoms_each: usize) -> Result<(), GroundingLimit> {
+        if self.actions.saturating_add(count) > self.limits.max_ground_actions {
+            return Err(GroundingLimit::TooManyActions {
+                limit: self.limits.max_ground_actions,
+            });
+        }
+        let bytes = count.saturating_mul(Self::action_bytes(atoms_each));
+        if self.bytes.saturating_add(bytes) > self.limits.max_bytes {
+            return Err(GroundingLimit::TooMuchMemory {
+                limit: self.limits.max_bytes,
+            });
+        }
+        Ok(())
+    }
+
+    /// Accounts for one more ground action naming `atoms` atoms.
+    fn add_action(&mut self, atoms: usize) -> Result<(), GroundingLimit> {
         self.actions += 1;
         if self.actions > self.limits.max_ground_actions {
             return Err(GroundingLimit::TooManyActions {
                 limit: self.limits.max_ground_actions,
             });
         }
-        // Four bitsets (pre +, pre −, add, del) plus the name, ids and vector headers.
-        self.bytes = self.bytes.saturating_add(4 * n_atoms.div_ceil(8) + 192);
+        self.bytes = self.bytes.saturating_add(Self::action_bytes(atoms));
         if self.bytes > self.limits.max_bytes {
             return Err(GroundingLimit::TooMuchMemory {
                 limit: self.limits.max_bytes,
@@ -229,7 +252,7 @@ fn instantiate(
     sc: &Scenario,
     l: &CompiledLiteral,
     binding: &[ObjectId],
-    f: &mut impl FnMut(usize),
+    f: &mut impl FnMut(AtomId),
 ) {
     let pred = &sc.predicates[l.predicate as usize];
     let domains: Vec<&[ObjectId]> = l
@@ -245,10 +268,23 @@ fn instantiate(
     let _ = for_each_tuple(&domains, |args| {
         // Every type-correct tuple is an atom: the schema was checked against the types.
         if let Some(&id) = sc.index.atoms.get(&(l.predicate, args.to_vec())) {
-            f(id as usize);
+            f(id);
         }
         Ok::<_, ()>(())
     });
+}
+
+/// How many atoms a literal of `schema` stands for in each grounding (`*` expands over its
+/// parameter's type; every type-correct tuple is an atom).
+fn literal_width(sc: &Scenario, l: &CompiledLiteral) -> usize {
+    let pred = &sc.predicates[l.predicate as usize];
+    l.args
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| matches!(s, Slot::Any))
+        .fold(1usize, |n, (i, _)| {
+            n.saturating_mul(sc.types[pred.params[i] as usize].objects.len())
+        })
 }
 
 /// Every ground action of `schema`, in odometer order of its variables. What an action adds
@@ -258,15 +294,24 @@ pub(crate) fn ground_schema(
     schema: &CompiledSchema,
     budget: &mut Budget,
 ) -> Result<Vec<GroundAction>, GroundingLimit> {
-    let n = sc.n_atoms();
     let domains: Vec<&[ObjectId]> = schema
         .vars
         .iter()
         .map(|&t| sc.types[t as usize].objects.as_slice())
         .collect();
-    let mut grounded = Vec::new();
+    // The size of the schema's grounding is known before any of it is made: a schema whose
+    // `*` deletions name every atom of a large predicate is refused here, without allocating.
+    let atoms_each = schema
+        .pre
+        .iter()
+        .chain(&schema.add)
+        .chain(&schema.del)
+        .fold(0usize, |n, l| n.saturating_add(literal_width(sc, l)));
+    let count = product_size(&domains);
+    budget.check_schema(count, atoms_each)?;
+    let mut grounded = Vec::with_capacity(count);
+    let (mut pos, mut neg, mut add, mut del) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for_each_tuple(&domains, |binding| {
-        budget.add_action(n)?;
         let args: Vec<ObjectId> = schema
             .slots
             .iter()
@@ -276,25 +321,26 @@ pub(crate) fn ground_schema(
                 Slot::Any => None,
             })
             .collect();
-        let mut pre = Condition::empty(n);
-        let mut add = FixedBitSet::with_capacity(n);
-        let mut del = FixedBitSet::with_capacity(n);
+        for v in [&mut pos, &mut neg, &mut add, &mut del] {
+            v.clear();
+        }
         for l in &schema.pre {
-            instantiate(sc, l, binding, &mut |a| {
-                if l.positive {
-                    pre.pos.insert(a)
-                } else {
-                    pre.neg.insert(a)
-                }
-            });
+            let v = if l.positive { &mut pos } else { &mut neg };
+            instantiate(sc, l, binding, &mut |a| v.push(a));
         }
         for l in &schema.add {
-            instantiate(sc, l, binding, &mut |a| add.insert(a));
+            instantiate(sc, l, binding, &mut |a| add.push(a));
         }
         for l in &schema.del {
-            instantiate(sc, l, binding, &mut |a| del.insert(a));
+            instantiate(sc, l, binding, &mut |a| del.push(a));
         }
-        del.difference_with(&add);
+        let add = AtomSet::from_atoms(add.iter().copied());
+        let del = AtomSet::from_atoms(del.iter().copied().filter(|&a| !add.contains(a)));
+        let pre = SparseCondition {
+            pos: AtomSet::from_atoms(pos.iter().copied()),
+            neg: AtomSet::from_atoms(neg.iter().copied()),
+        };
+        budget.add_action(pre.len() + add.len() + del.len())?;
         let name = atom_name(
             schema.predicate,
             args.iter().map(|&o| sc.objects[o as usize].name.as_str()),
@@ -313,10 +359,8 @@ pub(crate) fn ground_schema(
     Ok(grounded)
 }
 
-/// Accounts for ground actions made elsewhere (`ScenarioBuilder` receives them ground).
-pub(crate) fn count_given_action(
-    budget: &mut Budget,
-    n_atoms: usize,
-) -> Result<(), GroundingLimit> {
-    budget.add_action(n_atoms)
+/// Accounts for a ground action made elsewhere (`ScenarioBuilder` receives them ground),
+/// naming `atoms` atoms in all.
+pub(crate) fn count_given_action(budget: &mut Budget, atoms: usize) -> Result<(), GroundingLimit> {
+    budget.add_action(atoms)
 }

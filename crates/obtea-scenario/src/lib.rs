@@ -1,6 +1,6 @@
 //! Scenarios for behavior-tree planning: typed objects, condition predicates, action schemas and
 //! an initial state, read from TOML, validated with located diagnostics, and grounded to indexed
-//! atoms with bitset conditions and states.
+//! atoms: ground actions with sorted atom lists, goal conditions and states as bitsets.
 //!
 //! Invariants: loading never panics; every problem in a file is reported at once with its
 //! `file:line:col`; a `Scenario` that exists is valid (every id in it resolves); reading and
@@ -20,6 +20,7 @@ mod pattern;
 mod raw;
 mod read;
 mod source;
+mod sparse;
 mod suggest;
 mod validate;
 

@@ -93,7 +93,6 @@ pub(crate) fn compile_literal(
     let mut ok = true;
     for (i, a) in p.args.iter().enumerate() {
         let want = pred.params[i];
-        let want_objs = &sc.types[want as usize].objects;
         let want_name = &sc.types[want as usize].name;
         match a {
             PatternArg::Any { offset } => {
@@ -112,11 +111,12 @@ pub(crate) fn compile_literal(
             PatternArg::Name { name, offset } => {
                 if let Some(v) = vars.iter().position(|(n, _)| n == name) {
                     let vt = vars[v].1;
-                    // Every value the variable can take must be a valid argument here.
+                    // Every value the variable can take must be a valid argument here (an
+                    // object's own few types say so; searching the type's objects would be n²).
                     let bad = sc.types[vt as usize]
                         .objects
                         .iter()
-                        .find(|o| !want_objs.contains(o));
+                        .find(|&&o| !sc.objects[o as usize].types.contains(&want));
                     if let Some(&bad) = bad {
                         let o = rep.inner_offset(s, *offset);
                         rep.error(o, format!(
@@ -129,7 +129,7 @@ pub(crate) fn compile_literal(
                 } else if scope.broken_vars.contains(name) {
                     ok = false; // its type is already reported
                 } else if let Some(&obj) = sc.index.objects.get(name) {
-                    if !want_objs.contains(&obj) {
+                    if !sc.objects[obj as usize].types.contains(&want) {
                         let o = rep.inner_offset(s, *offset);
                         rep.error(o, format!("{what}: argument {} of `{}` must be of type `{want_name}`; `{name}` is not", i + 1, pred.name));
                         ok = false;

@@ -6,7 +6,7 @@ use std::collections::HashMap;
 pub type ObjectId = u32;
 pub type TypeId = u32;
 pub type PredicateId = u32;
-pub type AtomId = u32;
+pub use crate::sparse::{AtomId, AtomSet, SparseCondition};
 pub type ActionId = u32;
 
 /// A literal over a ground atom.
@@ -108,6 +108,38 @@ impl Condition {
     pub fn is_subset(&self, other: &Condition) -> bool {
         self.pos.is_subset(&other.pos) && self.neg.is_subset(&other.neg)
     }
+
+    /// A sparse condition as bitsets over `n_atoms` atoms.
+    pub fn from_sparse(c: &SparseCondition, n_atoms: usize) -> Self {
+        Condition {
+            pos: c.pos.to_bitset(n_atoms),
+            neg: c.neg.to_bitset(n_atoms),
+        }
+    }
+}
+
+impl SparseCondition {
+    pub fn holds_in(&self, state: &State) -> bool {
+        self.holds_in_bits(&state.0)
+    }
+}
+
+/// A conjunction that can list its literals, for display (`Scenario::condition_text`).
+pub trait Conjunction {
+    /// Literals sorted by atom, positive before negative for the same atom.
+    fn literals(&self) -> Vec<Literal>;
+}
+
+impl Conjunction for Condition {
+    fn literals(&self) -> Vec<Literal> {
+        Condition::literals(self)
+    }
+}
+
+impl Conjunction for SparseCondition {
+    fn literals(&self) -> Vec<Literal> {
+        SparseCondition::literals(self)
+    }
 }
 
 /// A complete state under the closed-world assumption: the set of true atoms.
@@ -126,7 +158,8 @@ impl State {
     }
 }
 
-/// A ground action: `s' = (s \ del) ∪ add` when `pre` holds in `s`.
+/// A ground action: `s' = (s \ del) ∪ add` when `pre` holds in `s`. Preconditions and effects
+/// are sorted atom lists (`sparse.rs`): memory is the size of the ground task, not actions × atoms.
 /// Invariant: `add` and `del` are disjoint (grounding removes added atoms from deletions).
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct GroundAction {
@@ -134,9 +167,9 @@ pub struct GroundAction {
     /// Index into `Scenario::schemas`.
     pub schema: usize,
     pub args: Vec<ObjectId>,
-    pub pre: Condition,
-    pub add: FixedBitSet,
-    pub del: FixedBitSet,
+    pub pre: SparseCondition,
+    pub add: AtomSet,
+    pub del: AtomSet,
     pub cost: u64,
 }
 
@@ -145,8 +178,18 @@ impl GroundAction {
         self.pre.holds_in(state)
     }
     pub fn apply(&self, state: &mut State) {
-        state.0.difference_with(&self.del);
-        state.0.union_with(&self.add);
+        self.del.remove_from(&mut state.0);
+        self.add.insert_into(&mut state.0);
+    }
+
+    /// The action makes some literal of `c` true (adds a required atom or deletes a forbidden one).
+    pub fn achieves_some(&self, c: &Condition) -> bool {
+        self.add.intersects_bits(&c.pos) || self.del.intersects_bits(&c.neg)
+    }
+
+    /// The action makes some literal of `c` false (deletes a required atom or adds a forbidden one).
+    pub fn clobbers(&self, c: &Condition) -> bool {
+        self.del.intersects_bits(&c.pos) || self.add.intersects_bits(&c.neg)
     }
 }
 
@@ -325,8 +368,24 @@ impl Scenario {
         }
     }
 
+    /// The names of `atoms`, in id order.
+    pub fn atom_names(&self, atoms: &AtomSet) -> Vec<String> {
+        atoms
+            .iter()
+            .map(|a| self.atom_name(a).to_string())
+            .collect()
+    }
+
+    /// The literals of `c` by name (`~` for negated ones), in atom order.
+    pub fn literal_names(&self, c: &impl Conjunction) -> Vec<String> {
+        c.literals()
+            .into_iter()
+            .map(|l| self.literal_name(l))
+            .collect()
+    }
+
     /// `A & ~B`, or `True` for the empty condition.
-    pub fn condition_text(&self, c: &Condition) -> String {
+    pub fn condition_text(&self, c: &impl Conjunction) -> String {
         let lits = c.literals();
         if lits.is_empty() {
             return "True".into();

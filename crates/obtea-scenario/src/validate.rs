@@ -150,7 +150,9 @@ impl<'a> Builder<'a> {
                         o
                     }
                 };
-                if objs.contains(&oid) {
+                // The object's own type list (a few entries) tells a repeat in constant time,
+                // where searching `objs` would make a type of n objects cost n².
+                if sc.objects[oid as usize].types.contains(&tid) {
                     self.rep.error(
                         m.span().start,
                         format!(
@@ -183,7 +185,10 @@ impl<'a> Builder<'a> {
                 match sc.index.types.get(m.get_ref()) {
                     Some(&t) => {
                         for &o in &sc.types[t as usize].objects {
-                            if !objs.contains(&o) {
+                            // As above: the object's types, not `objs`, tell a repeat.
+                            let types = &mut sc.objects[o as usize].types;
+                            if !types.contains(&tid) {
+                                types.push(tid);
                                 objs.push(o);
                             }
                         }
@@ -200,9 +205,6 @@ impl<'a> Builder<'a> {
                         );
                     }
                 }
-            }
-            for &o in &objs {
-                sc.objects[o as usize].types.push(tid);
             }
             sc.index.types.insert(tname.get_ref().clone(), tid);
             sc.types.push(ObjectType {

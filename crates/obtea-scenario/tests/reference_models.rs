@@ -44,10 +44,8 @@ fn ours(file: &str) -> (BTreeMap<String, Sig>, BTreeSet<String>, Scenario) {
         Scenario::from_file(root().join("scenarios").join(file)).unwrap_or_else(|e| panic!("{e}"));
     let mut actions = BTreeMap::new();
     for a in &sc.actions {
-        let names = |b: &fixedbitset::FixedBitSet| {
-            b.ones()
-                .map(|i| sc.atoms[i].name.clone())
-                .collect::<BTreeSet<_>>()
+        let names = |b: &obtea_scenario::AtomSet| -> BTreeSet<String> {
+            sc.atom_names(b).into_iter().collect()
         };
         let mut pre = names(&a.pre.pos);
         pre.extend(a.pre.neg.ones().map(|i| format!("~{}", sc.atoms[i].name)));

@@ -72,7 +72,7 @@ fn the_valid_base_loads() {
     assert_eq!(sc.actions.len(), 4);
     let pick = &sc.actions[sc.action_by_name("Pick(cup,table)").unwrap() as usize];
     // `On(x, *)` deletes every placement of the cup.
-    let del: Vec<&str> = pick.del.ones().map(|a| sc.atom_name(a as u32)).collect();
+    let del: Vec<&str> = pick.del.iter().map(|a| sc.atom_name(a)).collect();
     assert_eq!(del, ["On(cup,table)", "On(cup,shelf)", "HandFree"]);
 }
 
@@ -546,7 +546,7 @@ fn the_format_docs_example_loads() {
     assert_eq!(sc.n_atoms(), 11);
     assert_eq!(sc.actions.len(), 10);
     let go = &sc.actions[sc.action_by_name("Go(table)").unwrap() as usize];
-    let del: Vec<&str> = go.del.ones().map(|a| sc.atom_name(a as u32)).collect();
+    let del: Vec<&str> = go.del.iter().map(|a| sc.atom_name(a)).collect();
     assert_eq!(del, ["Near(cup)", "Near(book)", "Near(shelf)"]);
     assert!(sc.action_by_name("Put(cup,shelf)").is_some());
     assert!(sc.parse_goal(&sc.examples[0].goal).is_ok());
