@@ -201,7 +201,18 @@ pub(crate) fn ground_all_atoms(
     limits: &GroundingLimits,
 ) -> Result<(), (usize, GroundingLimit)> {
     let mut total = 0usize;
+    let mut positioned = vec![false; sc.types.len()];
     for pid in 0..sc.predicates.len() {
+        // Where each object sits in each parameter type, and where the predicate's atoms
+        // start: `instantiate` computes atom ids from them.
+        for &t in &sc.predicates[pid].params {
+            if !std::mem::replace(&mut positioned[t as usize], true) {
+                for (k, &o) in sc.types[t as usize].objects.iter().enumerate() {
+                    sc.index.type_pos.insert((t, o), k as u32);
+                }
+            }
+        }
+        sc.index.atom_base.push(sc.atoms.len() as AtomId);
         let domains: Vec<&[ObjectId]> = sc.predicates[pid]
             .params
             .iter()
@@ -247,7 +258,10 @@ pub(crate) fn ground_all_atoms(
 }
 
 /// Calls `f` on every atom a compiled literal stands for under `binding` (`*` expands over the
-/// predicate's parameter type).
+/// predicate's parameter type). A predicate's atoms are numbered from its base in odometer order
+/// over its parameter types (`ground_all_atoms`), so an atom's id is arithmetic on its
+/// arguments' positions in those types: no lookup or allocation per atom, which matters for a
+/// `*` that names every grounding of a large predicate.
 fn instantiate(
     sc: &Scenario,
     l: &CompiledLiteral,
@@ -255,23 +269,42 @@ fn instantiate(
     f: &mut impl FnMut(AtomId),
 ) {
     let pred = &sc.predicates[l.predicate as usize];
-    let domains: Vec<&[ObjectId]> = l
-        .args
-        .iter()
-        .enumerate()
-        .map(|(i, s)| match *s {
-            Slot::Var(v) => std::slice::from_ref(&binding[v]),
-            Slot::Object(ref o) => std::slice::from_ref(o),
-            Slot::Any => sc.types[pred.params[i] as usize].objects.as_slice(),
-        })
-        .collect();
-    let _ = for_each_tuple(&domains, |args| {
-        // Every type-correct tuple is an atom: the schema was checked against the types.
-        if let Some(&id) = sc.index.atoms.get(&(l.predicate, args.to_vec())) {
-            f(id);
+    let mut base = sc.index.atom_base[l.predicate as usize] as usize;
+    let mut stride = 1usize;
+    // (stride, length) of each `*` position.
+    let mut any: Vec<(usize, usize)> = Vec::new();
+    for (i, slot) in l.args.iter().enumerate().rev() {
+        let ty = pred.params[i];
+        let object = match *slot {
+            Slot::Var(v) => Some(binding[v]),
+            Slot::Object(o) => Some(o),
+            Slot::Any => None,
+        };
+        let len = sc.types[ty as usize].objects.len();
+        match object {
+            Some(o) => match sc.index.type_pos.get(&(ty, o)) {
+                Some(&k) => base += k as usize * stride,
+                // Not of the parameter's type: no such atom (the schema was checked, so this
+                // does not happen on a valid scenario).
+                None => return,
+            },
+            None => any.push((stride, len)),
         }
-        Ok::<_, ()>(())
-    });
+        stride = stride.saturating_mul(len);
+    }
+    expand(base, &any, f);
+}
+
+/// `f(base + Σ kᵢ·strideᵢ)` for every `kᵢ < lengthᵢ` of `dims`.
+fn expand(base: usize, dims: &[(usize, usize)], f: &mut impl FnMut(AtomId)) {
+    match dims.split_first() {
+        None => f(base as AtomId),
+        Some((&(stride, len), rest)) => {
+            for k in 0..len {
+                expand(base + k * stride, rest, f);
+            }
+        }
+    }
 }
 
 /// How many atoms a literal of `schema` stands for in each grounding (`*` expands over its

@@ -242,6 +242,11 @@ pub(crate) struct Index {
     pub types: HashMap<String, TypeId>,
     pub predicates: HashMap<String, PredicateId>,
     pub atoms: HashMap<(PredicateId, Vec<ObjectId>), AtomId>,
+    /// Per predicate, the id of its first atom (its atoms follow in odometer order over its
+    /// parameter types); set by `ground.rs::ground_all_atoms`.
+    pub atom_base: Vec<AtomId>,
+    /// An object's position in a type's object list, for the types predicates take.
+    pub type_pos: HashMap<(TypeId, ObjectId), u32>,
     pub actions: HashMap<String, ActionId>,
     /// Per atom, the actions that add it and those that delete it (built once by `finish_index`).
     pub adders: Vec<Vec<ActionId>>,
