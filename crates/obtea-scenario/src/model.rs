@@ -108,14 +108,6 @@ impl Condition {
     pub fn is_subset(&self, other: &Condition) -> bool {
         self.pos.is_subset(&other.pos) && self.neg.is_subset(&other.neg)
     }
-
-    /// A sparse condition as bitsets over `n_atoms` atoms.
-    pub fn from_sparse(c: &SparseCondition, n_atoms: usize) -> Self {
-        Condition {
-            pos: c.pos.to_bitset(n_atoms),
-            neg: c.neg.to_bitset(n_atoms),
-        }
-    }
 }
 
 impl SparseCondition {
