@@ -8,8 +8,7 @@
 //! `builder.rs`, and no mirror of it elsewhere.
 
 use crate::builder::ScenarioBuilder;
-use crate::model::{AtomId, ObjectId, Scenario};
-use fixedbitset::FixedBitSet;
+use crate::model::{ObjectId, Scenario};
 
 /// The `schema` of a builder document (the name earlier versions wrote too).
 pub const BUILDER_SCHEMA: &str = "obtea-built-scenario";
@@ -71,11 +70,6 @@ impl ScenarioBuilder {
     /// read from TOML the result is equivalent (same atoms, actions, costs and initial state),
     /// with the schemas collapsed to one per action-name predicate.
     pub fn of(s: &Scenario) -> Self {
-        let names = |b: &FixedBitSet| -> Vec<String> {
-            b.ones()
-                .map(|a| s.atom_name(a as AtomId).to_string())
-                .collect()
-        };
         let object = |o: &ObjectId| s.objects[*o as usize].name.clone();
         ScenarioBuilder {
             name: s.name.clone(),
@@ -97,12 +91,11 @@ impl ScenarioBuilder {
                 .actions
                 .iter()
                 .map(|a| {
-                    let pre = a.pre.literals().into_iter().map(|l| s.literal_name(l));
                     (
                         a.name.clone(),
-                        pre.collect(),
-                        names(&a.add),
-                        names(&a.del),
+                        s.literal_names(&a.pre),
+                        s.atom_names(&a.add),
+                        s.atom_names(&a.del),
                         a.cost,
                     )
                 })
