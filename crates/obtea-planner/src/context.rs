@@ -57,14 +57,86 @@ pub(crate) fn ones(bits: &[u64]) -> impl Iterator<Item = usize> + '_ {
     })
 }
 
+/// Calls `f` on every one of a word slice, ascending: the loop form of [`ones`], for the
+/// analyses' inner loops (no iterator adapters to step through).
+#[inline]
+pub(crate) fn for_ones(bits: &[u64], mut f: impl FnMut(usize)) {
+    for (w, &word) in bits.iter().enumerate() {
+        let mut x = word;
+        while x != 0 {
+            f(w * 64 + x.trailing_zeros() as usize);
+            x &= x - 1;
+        }
+    }
+}
+
+/// Calls `f` on every atom of a scenario bitset, ascending, walking its blocks directly:
+/// the analyses read every action's four sets, and this is the one place that knows how a
+/// scenario stores them.
+#[inline]
+fn for_atoms(bits: &fixedbitset::FixedBitSet, mut f: impl FnMut(usize)) {
+    const BITS: usize = fixedbitset::Block::BITS as usize;
+    for (w, &block) in bits.as_slice().iter().enumerate() {
+        let mut x = block;
+        while x != 0 {
+            f(w * BITS + x.trailing_zeros() as usize);
+            x &= x - 1;
+        }
+    }
+}
+
+/// The words of one bitset over a projection's atoms. Inline up to 128 atoms: a small
+/// projection's actions then cost no allocation at all (a `plan()` call on a tiny task would
+/// otherwise spend most of its time in the allocator), larger ones spill to the heap.
+pub(crate) type Words = smallvec::SmallVec<[u64; 2]>;
+
 /// A ground action as word slices (pre+, pre−, add, del), for the hot loop.
 #[derive(Clone, Debug)]
 pub(crate) struct FastAction {
-    pub pre_pos: Vec<u64>,
-    pub pre_neg: Vec<u64>,
-    pub add: Vec<u64>,
-    pub del: Vec<u64>,
+    pub pre_pos: Words,
+    pub pre_neg: Words,
+    pub add: Words,
+    pub del: Words,
     pub cost: u64,
+}
+
+/// Lists of ids stored flat (offsets into one vector): two allocations instead of one per
+/// list, and cache-friendly walks.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct IdLists {
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl IdLists {
+    /// `n` lists: list `l` holds, ascending, every `i` whose `sets[i]` contains `l` (no
+    /// intermediate vector per list: one pass counts, one fills).
+    fn inverse<'a>(n: usize, sets: impl Iterator<Item = &'a [u64]> + Clone) -> Self {
+        let mut start = vec![0u32; n + 2];
+        for set in sets.clone() {
+            for_ones(set, |l| start[l + 2] += 1);
+        }
+        for l in 2..n + 2 {
+            start[l] += start[l - 1];
+        }
+        // start[l + 1] is list l's write cursor; once filled it is list l's end.
+        let mut items = vec![0u32; start[n + 1] as usize];
+        for (i, set) in sets.enumerate() {
+            for_ones(set, |l| {
+                items[start[l + 1] as usize] = i as u32;
+                start[l + 1] += 1;
+            });
+        }
+        start.pop();
+        IdLists { start, items }
+    }
+    #[inline]
+    pub fn get(&self, i: usize) -> &[u32] {
+        &self.items[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+    fn bytes(&self) -> usize {
+        (self.start.capacity() + self.items.capacity()) * 4
+    }
 }
 
 /// The search's view of a problem: only the atoms relevant to the goal (renumbered densely)
@@ -79,14 +151,15 @@ pub(crate) struct Projection {
     pub action_ids: Vec<ActionId>,
     pub actions: Vec<FastAction>,
     /// Compact actions that add / delete a compact atom.
-    pub adders: Vec<Vec<u32>>,
-    pub deleters: Vec<Vec<u32>>,
+    pub adders: IdLists,
+    pub deleters: IdLists,
     /// Atoms true in some reachable state (h¹).
     pub reachable: Vec<u64>,
     /// Row p: atoms never true together with p in a reachable state (h²); `None` when the
     /// projection is too large for a dense pair matrix.
     pub mutex: Option<BitRows>,
-    /// h_max from the start (u64::MAX: unreachable).
+    /// h_max from the start (u64::MAX: unreachable); empty when the projection was built
+    /// without it (only the A* variant reads it).
     pub hmax: Vec<u64>,
     pub start: Vec<u64>,
     /// The first executable action (scenario id) costing more than `MAX_ACTION_COST`.
@@ -130,7 +203,7 @@ impl PlanningContext {
             let all: Vec<u32> = (0..n as u32).collect();
             let acts: Vec<ActionId> = (0..sc.actions.len() as ActionId).collect();
             let unlimited = Budget::new(None, None);
-            ctx.shared = Projection::new(sc, &ctx.start, all, acts, &unlimited).ok();
+            ctx.shared = Projection::new(sc, &ctx.start, all, acts, true, &unlimited).ok();
         }
         ctx
     }
@@ -142,10 +215,12 @@ impl PlanningContext {
     /// The projection a search for `goal` uses: the shared one, or one over the atoms relevant
     /// to `goal`. Conditions the search builds never contain other atoms, so nothing is lost.
     /// Errs with the limit the call's `budget` hit while the projection was being analysed.
+    /// A per-goal projection gets h_max only `with_hmax` (the shared one always has it).
     pub(crate) fn projection_for(
         &self,
         sc: &Scenario,
         goal: &obtea_scenario::Condition,
+        with_hmax: bool,
         budget: &Budget,
     ) -> Result<std::borrow::Cow<'_, Projection>, Limit> {
         if let Some(p) = &self.shared {
@@ -155,7 +230,7 @@ impl PlanningContext {
         if let Some(limit) = budget.exceeded() {
             return Err(limit);
         }
-        Projection::new(sc, &self.start, atoms, acts, budget).map(std::borrow::Cow::Owned)
+        Projection::new(sc, &self.start, atoms, acts, with_hmax, budget).map(std::borrow::Cow::Owned)
     }
 
     /// Backward relevance, by polarity: an atom the goal needs true is achieved only by actions
@@ -171,15 +246,15 @@ impl PlanningContext {
         // Literal ids: 2p = "p true", 2p + 1 = "p false".
         let mut seen_lit = vec![false; 2 * self.n_atoms];
         let mut act_seen = vec![false; sc.actions.len()];
-        let mut stack: Vec<usize> = goal
-            .pos
-            .ones()
-            .map(|p| 2 * p)
-            .chain(goal.neg.ones().map(|p| 2 * p + 1))
-            .collect();
-        for &l in &stack {
-            seen_lit[l] = true;
-        }
+        let mut stack: Vec<usize> = Vec::with_capacity(2 * self.n_atoms.min(64));
+        let mut visit = |l: usize, stack: &mut Vec<usize>| {
+            if !std::mem::replace(&mut seen_lit[l], true) {
+                stack.push(l);
+            }
+        };
+        for_atoms(&goal.pos, |p| visit(2 * p, &mut stack));
+        for_atoms(&goal.neg, |p| visit(2 * p + 1, &mut stack));
+        let mut n_acts = 0;
         while let Some(l) = stack.pop() {
             let p = l / 2;
             let achievers = if l % 2 == 0 {
@@ -191,26 +266,19 @@ impl PlanningContext {
                 if std::mem::replace(&mut act_seen[a as usize], true) {
                     continue;
                 }
+                n_acts += 1;
                 let act = &sc.actions[a as usize];
-                for l2 in act
-                    .pre
-                    .pos
-                    .ones()
-                    .map(|q| 2 * q)
-                    .chain(act.pre.neg.ones().map(|q| 2 * q + 1))
-                {
-                    if !std::mem::replace(&mut seen_lit[l2], true) {
-                        stack.push(l2);
-                    }
-                }
+                for_atoms(&act.pre.pos, |q| visit(2 * q, &mut stack));
+                for_atoms(&act.pre.neg, |q| visit(2 * q + 1, &mut stack));
             }
         }
         let atoms = (0..self.n_atoms as u32)
             .filter(|&p| seen_lit[2 * p as usize] || seen_lit[2 * p as usize + 1])
             .collect();
-        let acts = (0..sc.actions.len() as ActionId)
-            .filter(|&a| act_seen[a as usize])
-            .collect();
+        let mut acts = Vec::with_capacity(n_acts);
+        acts.extend(
+            (0..sc.actions.len() as ActionId).filter(|&a| act_seen[a as usize]),
+        );
         (atoms, acts)
     }
 
@@ -222,11 +290,13 @@ impl PlanningContext {
 }
 
 impl Projection {
+    /// The projection onto `atoms` (ascending) and `acts`, with h_max only when `with_hmax`.
     fn new(
         sc: &Scenario,
         start: &fixedbitset::FixedBitSet,
         atoms: Vec<u32>,
         acts: Vec<ActionId>,
+        with_hmax: bool,
         budget: &Budget,
     ) -> Result<Self, Limit> {
         let m = atoms.len();
@@ -236,16 +306,16 @@ impl Projection {
             index[p as usize] = c as u32;
         }
         let project = |bits: &fixedbitset::FixedBitSet| {
-            let mut v = vec![0u64; words];
-            for p in bits.ones() {
+            let mut v = Words::from_elem(0, words);
+            for_atoms(bits, |p| {
                 let c = index[p];
                 if c != u32::MAX {
                     set(&mut v, c as usize);
                 }
-            }
+            });
             v
         };
-        let start_w = project(start);
+        let start_w = project(start).into_vec();
         let all: Vec<FastAction> = acts
             .iter()
             .map(|&a| {
@@ -259,12 +329,18 @@ impl Projection {
                 }
             })
             .collect();
+        drop(index);
         let (reachable, mutex, executable) =
             reachability(&all, &start_w, m, words, m <= MAX_MUTEX_ATOMS, budget)?;
-        let hmax = h_max(&all, &start_w, m, budget)?;
+        let hmax = if with_hmax {
+            h_max(&all, &start_w, m, budget)?
+        } else {
+            Vec::new()
+        };
         // Keep executable actions only: the others' preconditions never hold together.
-        let mut action_ids = Vec::new();
-        let mut actions = Vec::new();
+        let kept = executable.iter().filter(|&&ok| ok).count();
+        let mut action_ids = Vec::with_capacity(kept);
+        let mut actions = Vec::with_capacity(kept);
         for ((a, fast), ok) in acts.iter().zip(all).zip(&executable) {
             if *ok {
                 action_ids.push(*a);
@@ -276,16 +352,8 @@ impl Projection {
             .zip(&actions)
             .find(|(_, a)| a.cost > obtea_scenario::MAX_ACTION_COST)
             .map(|(&id, _)| id);
-        let mut adders = vec![Vec::new(); m];
-        let mut deleters = vec![Vec::new(); m];
-        for (i, a) in actions.iter().enumerate() {
-            for p in ones(&a.add) {
-                adders[p].push(i as u32);
-            }
-            for p in ones(&a.del) {
-                deleters[p].push(i as u32);
-            }
-        }
+        let adders = IdLists::inverse(m, actions.iter().map(|a| &a.add[..]));
+        let deleters = IdLists::inverse(m, actions.iter().map(|a| &a.del[..]));
         Ok(Projection {
             words,
             atoms,
@@ -303,12 +371,11 @@ impl Projection {
 
     /// Approximate bytes held.
     pub fn bytes(&self) -> usize {
-        let lists = |l: &Vec<Vec<u32>>| l.iter().map(|v| 24 + v.capacity() * 4).sum::<usize>();
         self.atoms.capacity() * 4
             + self.action_ids.capacity() * 4
             + self.actions.len() * (4 * (24 + self.words * 8) + 8)
-            + lists(&self.adders)
-            + lists(&self.deleters)
+            + self.adders.bytes()
+            + self.deleters.bytes()
             + self.mutex.as_ref().map_or(0, |m| m.data.capacity() * 8)
             + self.hmax.capacity() * 8
             + (self.reachable.capacity() + self.start.capacity()) * 8
@@ -347,7 +414,8 @@ impl Projection {
         true
     }
 
-    /// h_max of a condition: the costliest of its positive atoms to reach from the start.
+    /// h_max of a condition: the costliest of its positive atoms to reach from the start
+    /// (the projection must have been built with h_max).
     #[inline]
     pub fn h(&self, pos: &[u64]) -> u64 {
         ones(pos).map(|p| self.hmax[p]).max().unwrap_or(0)
@@ -360,6 +428,7 @@ type Reachability = (Vec<u64>, Option<BitRows>, Vec<bool>);
 /// h¹ and h² reachability (Haslum & Geffner), ignoring negative preconditions, which only
 /// over-approximates what is reachable and so keeps every conclusion sound. Returns the
 /// reachable atoms, the mutex rows, and which actions can ever execute.
+#[inline(never)]
 fn reachability(
     actions: &[FastAction],
     start: &[u64],
@@ -378,31 +447,44 @@ fn reachability(
         pair.row_mut(p).copy_from_slice(start);
     }
     let mut executable = vec![false; actions.len()];
-    let pres: Vec<Vec<usize>> = actions.iter().map(|a| ones(&a.pre_pos).collect()).collect();
-    let mut q = vec![0u64; words];
-    let mut fresh = vec![0u64; words];
+    let mut q: Words = Words::from_elem(0, words);
+    let mut fresh: Words = Words::from_elem(0, words);
+    // Versions, so that a pass skips an action none of whose inputs (the reachable atoms and
+    // the pair rows of its preconditions) changed since it was last applied: applying it again
+    // could write nothing new. The fixpoint is the same; the last passes get cheap.
+    let mut version = 0u32;
+    let mut reach_version = 0u32;
+    let mut row_version = vec![0u32; n];
+    let mut applied = vec![0u32; actions.len()];
     loop {
         if let Some(limit) = budget.exceeded() {
             return Err(limit);
         }
         let mut changed = false;
         for (i, a) in actions.iter().enumerate() {
+            if executable[i] && reach_version < applied[i] && {
+                let mut stale = true;
+                for_ones(&a.pre_pos, |p| stale &= row_version[p] < applied[i]);
+                stale
+            } {
+                continue;
+            }
             // Applicable in the relaxation: every precondition atom and pair reachable.
             if a.pre_pos.iter().zip(&reach).any(|(p, r)| p & !r != 0) {
                 continue;
             }
-            let pre = &pres[i];
-            if pre
-                .iter()
-                .any(|&p| a.pre_pos.iter().zip(pair.row(p)).any(|(x, r)| x & !r != 0))
+            if ones(&a.pre_pos)
+                .any(|p| a.pre_pos.iter().zip(pair.row(p)).any(|(x, r)| x & !r != 0))
             {
                 continue;
             }
             executable[i] = true;
+            version += 1;
+            applied[i] = version;
             // Atoms that can still hold after the action: reachable together with all of pre,
             // and neither deleted nor added by it.
             q.copy_from_slice(&reach);
-            for &p in pre {
+            for p in ones(&a.pre_pos) {
                 for (qw, rw) in q.iter_mut().zip(pair.row(p)) {
                     *qw &= rw;
                 }
@@ -413,6 +495,7 @@ fn reachability(
             for p in ones(&a.add) {
                 if !get(&reach, p) {
                     set(&mut reach, p);
+                    reach_version = version;
                     changed = true;
                 }
                 // Only pairs not known yet are written, both ways: total work ~ number of pairs.
@@ -425,8 +508,10 @@ fn reachability(
                 }
                 if any {
                     changed = true;
+                    row_version[p] = version;
                     for r in ones(&fresh) {
                         set(pair.row_mut(r), p);
+                        row_version[r] = version;
                     }
                 }
             }
@@ -435,16 +520,18 @@ fn reachability(
             break;
         }
     }
-    // Mutex: reachable atoms p, q never reachable together (p with itself is fine when p is reachable).
-    let mut mutex = BitRows::new(n, words);
+    // Mutex: reachable atoms p, q never reachable together (p with itself is fine when p is
+    // reachable). Row by row in place: row p of the pair matrix becomes row p of the mutexes.
+    let mut mutex = pair;
     for p in 0..n {
-        if !get(&reach, p) {
+        let reachable = get(&reach, p);
+        let row = mutex.row_mut(p);
+        if !reachable {
+            row.fill(0);
             continue;
         }
-        let pr = pair.row(p).to_vec();
-        let row = mutex.row_mut(p);
-        for w in 0..words {
-            row[w] = reach[w] & !pr[w];
+        for (rw, &r) in row.iter_mut().zip(&reach) {
+            *rw = r & !*rw;
         }
         row[p / 64] &= !(1 << (p % 64));
     }
@@ -452,6 +539,7 @@ fn reachability(
 }
 
 /// h¹ alone: atoms reachable ignoring deletes and negative preconditions.
+#[inline(never)]
 fn reach_h1(actions: &[FastAction], start: &[u64]) -> (Vec<u64>, Vec<bool>) {
     let mut reach = start.to_vec();
     let mut executable = vec![false; actions.len()];
@@ -477,6 +565,7 @@ fn reach_h1(actions: &[FastAction], start: &[u64]) -> (Vec<u64>, Vec<bool>) {
 /// action's preconditions. Admissible and consistent for the backward search.
 /// Sums are clipped below `u64::MAX` (which means "unreachable"); a clipped value is below the
 /// true cost, so the estimate stays admissible.
+#[inline(never)]
 fn h_max(
     actions: &[FastAction],
     start: &[u64],

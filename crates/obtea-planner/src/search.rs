@@ -217,7 +217,8 @@ pub(crate) fn search_subgoal(
         return quick(SearchOutcome::LimitReached(limit));
     }
     let mut charge = Charge::new(budget);
-    let proj = match ctx.projection_for(sc, goal, budget) {
+    let astar = cfg.algorithm == Algorithm::ObteaAstar;
+    let proj = match ctx.projection_for(sc, goal, astar, budget) {
         Ok(p) => p,
         Err(limit) => {
             budget.stop();
@@ -238,13 +239,15 @@ pub(crate) fn search_subgoal(
     let m = ctx.atoms.len();
     let w = ctx.words;
     let stride = 2 * w;
+    // Room for a small search up front: on tiny tasks growing these vectors one doubling at
+    // a time costs more than the search itself.
     let mut nodes = Nodes {
         stride,
         w,
-        conds: Vec::new(),
-        cost: Vec::new(),
-        parent: Vec::new(),
-        action: Vec::new(),
+        conds: Vec::with_capacity(INITIAL_NODES * stride),
+        cost: Vec::with_capacity(INITIAL_NODES),
+        parent: Vec::with_capacity(INITIAL_NODES),
+        action: Vec::with_capacity(INITIAL_NODES),
     };
     let goal_words = ctx
         .project(goal)
@@ -262,17 +265,16 @@ pub(crate) fn search_subgoal(
         return done(SearchOutcome::Unreachable, 0, &nodes, proj_bytes);
     }
     let fifo = cfg.algorithm == Algorithm::BtExpansion;
-    let astar = cfg.algorithm == Algorithm::ObteaAstar;
     // Cheapest known copy of each condition, by node id.
-    let mut table: HashTable<u32> = HashTable::new();
+    let mut table: HashTable<u32> = HashTable::with_capacity(INITIAL_NODES);
     table.insert_unique(hash_words(&goal_words), 0, |&i| hash_words(nodes.cond(i)));
     // (priority, insertion order): ties pop first-in-first-out, so runs are deterministic.
-    let mut queue: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
+    let mut queue: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::with_capacity(INITIAL_NODES);
     queue.push(Reverse((
         if astar { ctx.h(&goal_words[..w]) } else { 0 },
         0,
     )));
-    let mut expanded: Vec<u32> = Vec::new();
+    let mut expanded: Vec<u32> = Vec::with_capacity(INITIAL_NODES);
     let mut dom = Dominance::new(m, w);
     let mut seen = vec![0u32; ctx.actions.len()];
     let mut stamp = 0u32;
@@ -346,8 +348,8 @@ pub(crate) fn search_subgoal(
         let (pos, neg) = cond.split_at(w);
         // Actions that add a required atom or delete a forbidden one.
         let candidates = ones(pos)
-            .flat_map(|p| ctx.adders[p].iter())
-            .chain(ones(neg).flat_map(|p| ctx.deleters[p].iter()));
+            .flat_map(|p| ctx.adders.get(p).iter())
+            .chain(ones(neg).flat_map(|p| ctx.deleters.get(p).iter()));
         for &a in candidates {
             work += 1;
             if seen[a as usize] == stamp {
@@ -581,6 +583,9 @@ fn chain(nodes: &mut Nodes, ctx: &Projection, plan: &[u32]) -> Vec<u32> {
     }
     ids
 }
+
+/// Conditions the search's vectors and tables have room for before they first grow.
+const INITIAL_NODES: usize = 32;
 
 /// Approximate bytes of one tree node besides its literals (enum, vector header, cost).
 const TREE_NODE_BYTES: usize = 64;
