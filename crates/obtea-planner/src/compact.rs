@@ -4,26 +4,111 @@
 //! number of literals evaluated falls while actions, costs and reactivity stay the same. A
 //! merged group keeps merging with the next sequence, up to `max_depth` merges (the bound of
 //! the authors' code; 0 disables compaction).
+//!
+//! The merging is written once over [`Conjunction`], so the search can compact its conditions
+//! in their packed projection form (no scenario-wide bitset per condition and per merge) and
+//! callers with scenario conditions use the same code.
 
+use crate::context::Words;
 use obtea_bt::Node;
-use obtea_scenario::Condition;
+use obtea_scenario::{Condition, Literal};
+
+/// What compaction needs of a condition.
+pub(crate) trait Conjunction: Sized {
+    /// The literals both require.
+    fn meet(&self, other: &Self) -> Self;
+    /// The literals of `self` that `other` lacks.
+    fn minus(&self, other: &Self) -> Self;
+    fn is_empty(&self) -> bool;
+    /// The condition node's literals: sorted by atom, positive before negative.
+    fn literals(&self) -> Vec<Literal>;
+}
+
+impl Conjunction for Condition {
+    fn meet(&self, other: &Self) -> Self {
+        let mut pos = self.pos.clone();
+        pos.intersect_with(&other.pos);
+        let mut neg = self.neg.clone();
+        neg.intersect_with(&other.neg);
+        Condition { pos, neg }
+    }
+    fn minus(&self, other: &Self) -> Self {
+        let mut r = self.clone();
+        r.pos.difference_with(&other.pos);
+        r.neg.difference_with(&other.neg);
+        r
+    }
+    fn is_empty(&self) -> bool {
+        Condition::is_empty(self)
+    }
+    fn literals(&self) -> Vec<Literal> {
+        Condition::literals(self)
+    }
+}
+
+/// A condition in a projection's packed form: `w` required-true words, then `w` required-false
+/// words, over compact atoms that `atoms` maps (ascending) to scenario atoms.
+pub(crate) struct Packed<'a> {
+    pub words: Words,
+    pub atoms: &'a [u32],
+}
+
+impl Packed<'_> {
+    fn with(&self, f: impl Fn(u64, u64) -> u64, other: &Self) -> Self {
+        Packed {
+            words: self.words.iter().zip(&other.words).map(|(&a, &b)| f(a, b)).collect(),
+            atoms: self.atoms,
+        }
+    }
+}
+
+impl Conjunction for Packed<'_> {
+    fn meet(&self, other: &Self) -> Self {
+        self.with(|a, b| a & b, other)
+    }
+    fn minus(&self, other: &Self) -> Self {
+        self.with(|a, b| a & !b, other)
+    }
+    fn is_empty(&self) -> bool {
+        self.words.iter().all(|&x| x == 0)
+    }
+    fn literals(&self) -> Vec<Literal> {
+        let w = self.words.len() / 2;
+        let mut v = Vec::with_capacity(self.words.iter().map(|x| x.count_ones() as usize).sum());
+        for (half, positive) in [(0, true), (w, false)] {
+            crate::context::for_ones(&self.words[half..half + w], |k| {
+                v.push(Literal {
+                    atom: self.atoms[k],
+                    positive,
+                })
+            });
+        }
+        // Compact atoms are ordered as scenario atoms, so this is `Condition::literals`' order.
+        v.sort_by_key(|l| (l.atom, !l.positive));
+        v
+    }
+}
 
 /// Turns `(condition, body, cost-to-goal)` items, in tree order, into Fallback children.
 pub fn compact(items: Vec<(Condition, Node, u64)>, max_depth: usize) -> Vec<Node> {
+    compact_items(items, max_depth)
+}
+
+/// [`compact`] over any [`Conjunction`].
+pub(crate) fn compact_items<C: Conjunction>(
+    items: impl IntoIterator<Item = (C, Node, u64)>,
+    max_depth: usize,
+) -> Vec<Node> {
     // (shared condition, body, cost of the group's first item, merges so far)
-    let mut stack: Vec<(Condition, Node, u64, usize)> = Vec::new();
+    let mut stack: Vec<(C, Node, u64, usize)> = Vec::new();
     for (c2, b2, cost2) in items {
         if let Some((c1, _, _, depth)) = stack.last() {
             if *depth < max_depth {
-                let mut pos = c1.pos.clone();
-                pos.intersect_with(&c2.pos);
-                let mut neg = c1.neg.clone();
-                neg.intersect_with(&c2.neg);
-                let inter = Condition { pos, neg };
+                let inter = c1.meet(&c2);
                 if !inter.is_empty() {
                     let (c1, b1, cost1, depth) = stack.pop().expect("checked");
-                    let s1 = guarded(minus(&c1, &inter), b1, cost1);
-                    let s2 = guarded(minus(&c2, &inter), b2, cost2);
+                    let s1 = guarded(c1.minus(&inter), b1, cost1);
+                    let s2 = guarded(c2.minus(&inter), b2, cost2);
                     // Fallback(Fallback(x, y), z) ticks as Fallback(x, y, z): keep the tree flat.
                     let children = match s1 {
                         Node::Fallback {
@@ -52,15 +137,8 @@ pub fn compact(items: Vec<(Condition, Node, u64)>, max_depth: usize) -> Vec<Node
         .collect()
 }
 
-fn minus(c: &Condition, i: &Condition) -> Condition {
-    let mut r = c.clone();
-    r.pos.difference_with(&i.pos);
-    r.neg.difference_with(&i.neg);
-    r
-}
-
 /// `Sequence(c, body)`, or `body` alone when `c` is empty (it always holds).
-fn guarded(c: Condition, body: Node, cost: u64) -> Node {
+fn guarded<C: Conjunction>(c: C, body: Node, cost: u64) -> Node {
     if c.is_empty() {
         body
     } else {

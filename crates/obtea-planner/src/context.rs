@@ -447,8 +447,8 @@ fn reachability(
         pair.row_mut(p).copy_from_slice(start);
     }
     let mut executable = vec![false; actions.len()];
-    let mut q: Words = Words::from_elem(0, words);
-    let mut fresh: Words = Words::from_elem(0, words);
+    let mut q = vec![0u64; words];
+    let mut fresh = vec![0u64; words];
     // Versions, so that a pass skips an action none of whose inputs (the reachable atoms and
     // the pair rows of its preconditions) changed since it was last applied: applying it again
     // could write nothing new. The fixpoint is the same; the last passes get cheap.
@@ -462,20 +462,25 @@ fn reachability(
         }
         let mut changed = false;
         for (i, a) in actions.iter().enumerate() {
+            // Plain slices: one look at where each set lives, then word loops.
+            let (pre, add, del) = (a.pre_pos.as_slice(), a.add.as_slice(), a.del.as_slice());
             if executable[i] && reach_version < applied[i] && {
                 let mut stale = true;
-                for_ones(&a.pre_pos, |p| stale &= row_version[p] < applied[i]);
+                for_ones(pre, |p| stale &= row_version[p] < applied[i]);
                 stale
             } {
                 continue;
             }
             // Applicable in the relaxation: every precondition atom and pair reachable.
-            if a.pre_pos.iter().zip(&reach).any(|(p, r)| p & !r != 0) {
+            if (0..words).any(|k| pre[k] & !reach[k] != 0) {
                 continue;
             }
-            if ones(&a.pre_pos)
-                .any(|p| a.pre_pos.iter().zip(pair.row(p)).any(|(x, r)| x & !r != 0))
-            {
+            let mut pairs_ok = true;
+            for_ones(pre, |p| {
+                let row = pair.row(p);
+                pairs_ok &= (0..words).all(|k| pre[k] & !row[k] == 0);
+            });
+            if !pairs_ok {
                 continue;
             }
             executable[i] = true;
@@ -484,15 +489,16 @@ fn reachability(
             // Atoms that can still hold after the action: reachable together with all of pre,
             // and neither deleted nor added by it.
             q.copy_from_slice(&reach);
-            for p in ones(&a.pre_pos) {
-                for (qw, rw) in q.iter_mut().zip(pair.row(p)) {
-                    *qw &= rw;
+            for_ones(pre, |p| {
+                let row = pair.row(p);
+                for k in 0..words {
+                    q[k] &= row[k];
                 }
+            });
+            for k in 0..words {
+                q[k] = (q[k] & !del[k] & !add[k]) | add[k];
             }
-            for ((qw, d), ad) in q.iter_mut().zip(&a.del).zip(&a.add) {
-                *qw = (*qw & !d & !ad) | ad;
-            }
-            for p in ones(&a.add) {
+            for p in ones(add) {
                 if !get(&reach, p) {
                     set(&mut reach, p);
                     reach_version = version;
@@ -501,10 +507,10 @@ fn reachability(
                 // Only pairs not known yet are written, both ways: total work ~ number of pairs.
                 let row = pair.row_mut(p);
                 let mut any = false;
-                for w in 0..words {
-                    fresh[w] = q[w] & !row[w];
-                    row[w] |= q[w];
-                    any |= fresh[w] != 0;
+                for k in 0..words {
+                    fresh[k] = q[k] & !row[k];
+                    row[k] |= q[k];
+                    any |= fresh[k] != 0;
                 }
                 if any {
                     changed = true;

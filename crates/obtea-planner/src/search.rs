@@ -15,7 +15,8 @@ use crate::astar::{forward_astar, ForwardSearch};
 use crate::budget::{Budget, Charge};
 use crate::context::{ones, PlanningContext, Projection};
 use crate::hashing::hash_words;
-use crate::{compact, Algorithm, Limit, PlannerConfig};
+use crate::compact::{compact_items, Packed};
+use crate::{Algorithm, Limit, PlannerConfig};
 use hashbrown::HashTable;
 use obtea_bt::Node;
 use obtea_scenario::{ActionId, Condition, GroundAction, Scenario};
@@ -104,18 +105,6 @@ impl Nodes {
             + self.cost.capacity() * 8
             + self.parent.capacity() * 4
             + self.action.capacity() * 4
-    }
-    /// Back to scenario atom ids.
-    fn to_condition(&self, i: u32, n: usize, proj: &Projection) -> Condition {
-        let mut c = Condition::empty(n);
-        let words = self.cond(i);
-        for p in ones(&words[..self.w]) {
-            c.pos.insert(proj.atoms[p] as usize);
-        }
-        for p in ones(&words[self.w..]) {
-            c.neg.insert(proj.atoms[p] as usize);
-        }
-        c
     }
 }
 
@@ -235,7 +224,6 @@ pub(crate) fn search_subgoal(
     };
     charge.set(proj_bytes);
     let ctx: &Projection = &proj;
-    let n = sc.n_atoms();
     let m = ctx.atoms.len();
     let w = ctx.words;
     let stride = 2 * w;
@@ -499,20 +487,23 @@ pub(crate) fn search_subgoal(
     let tree = if order.is_empty() {
         goal_node
     } else {
-        let items: Vec<(Condition, Node, u64)> = order
-            .iter()
-            .map(|&e| {
-                let c = nodes.to_condition(e, n, ctx);
-                tree_bytes += 3 * TREE_NODE_BYTES + c.len() * literal_bytes;
-                (
-                    c,
-                    Node::Action(ctx.action_ids[nodes.action[e as usize] as usize]),
-                    nodes.cost[e as usize],
-                )
-            })
-            .collect();
-        let mut children = vec![goal_node];
-        children.extend(compact(items, cfg.compaction_depth));
+        // Compacted in packed form: literals are made once per tree node, not per merge.
+        let items = order.iter().map(|&e| {
+            let c = Packed {
+                words: nodes.cond(e).into(),
+                atoms: &ctx.atoms,
+            };
+            let len: u32 = c.words.iter().map(|x| x.count_ones()).sum();
+            tree_bytes += 3 * TREE_NODE_BYTES + len as usize * literal_bytes;
+            (
+                c,
+                Node::Action(ctx.action_ids[nodes.action[e as usize] as usize]),
+                nodes.cost[e as usize],
+            )
+        });
+        let mut children = Vec::with_capacity(order.len() + 1);
+        children.push(goal_node);
+        children.extend(compact_items(items, cfg.compaction_depth));
         Node::Fallback {
             children,
             cost: Some(cost),
