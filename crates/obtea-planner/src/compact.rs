@@ -99,8 +99,9 @@ pub(crate) fn compact_items<C: Conjunction>(
     items: impl IntoIterator<Item = (C, Node, u64)>,
     max_depth: usize,
 ) -> Vec<Node> {
+    let items = items.into_iter();
     // (shared condition, body, cost of the group's first item, merges so far)
-    let mut stack: Vec<(C, Node, u64, usize)> = Vec::new();
+    let mut stack: Vec<(C, Node, u64, usize)> = Vec::with_capacity(items.size_hint().0);
     for (c2, b2, cost2) in items {
         if let Some((c1, _, _, depth)) = stack.last() {
             if *depth < max_depth {

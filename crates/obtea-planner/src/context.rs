@@ -247,9 +247,11 @@ impl PlanningContext {
         let mut seen_lit = vec![false; 2 * self.n_atoms];
         let mut act_seen = vec![false; sc.actions.len()];
         let mut stack: Vec<usize> = Vec::with_capacity(2 * self.n_atoms.min(64));
+        let mut n_lits = 0;
         let mut visit = |l: usize, stack: &mut Vec<usize>| {
             if !std::mem::replace(&mut seen_lit[l], true) {
                 stack.push(l);
+                n_lits += 1;
             }
         };
         for_atoms(&goal.pos, |p| visit(2 * p, &mut stack));
@@ -272,9 +274,11 @@ impl PlanningContext {
                 for_atoms(&act.pre.neg, |q| visit(2 * q + 1, &mut stack));
             }
         }
-        let atoms = (0..self.n_atoms as u32)
-            .filter(|&p| seen_lit[2 * p as usize] || seen_lit[2 * p as usize + 1])
-            .collect();
+        let mut atoms = Vec::with_capacity(self.n_atoms.min(n_lits));
+        atoms.extend(
+            (0..self.n_atoms as u32)
+                .filter(|&p| seen_lit[2 * p as usize] || seen_lit[2 * p as usize + 1]),
+        );
         let mut acts = Vec::with_capacity(n_acts);
         acts.extend(
             (0..sc.actions.len() as ActionId).filter(|&a| act_seen[a as usize]),

@@ -422,7 +422,7 @@ pub(crate) fn search_subgoal(
         }
         Ended::Start(found) => {
             // The path from the start: the found condition's action leads to its parent, and so on.
-            let mut path = Vec::new();
+            let mut path = Vec::with_capacity(8);
             let mut cur = found;
             while nodes.parent[cur as usize] != ROOT {
                 path.push(ctx.action_ids[nodes.action[cur as usize] as usize]);
