@@ -9,7 +9,7 @@
 //! in their packed projection form (no scenario-wide bitset per condition and per merge) and
 //! callers with scenario conditions use the same code.
 
-use crate::context::Words;
+use crate::bits::{for_ones, Words};
 use obtea_bt::Node;
 use obtea_scenario::{Condition, Literal};
 
@@ -76,7 +76,7 @@ impl Conjunction for Packed<'_> {
         let w = self.words.len() / 2;
         let mut v = Vec::with_capacity(self.words.iter().map(|x| x.count_ones() as usize).sum());
         for (half, positive) in [(0, true), (w, false)] {
-            crate::context::for_ones(&self.words[half..half + w], |k| {
+            for_ones(&self.words[half..half + w], |k| {
                 v.push(Literal {
                     atom: self.atoms[k],
                     positive,

@@ -34,6 +34,7 @@
 //! (`budget.rs`): the sub-goal list, per-goal analyses, every search and the trees kept.
 
 mod astar;
+mod bits;
 mod budget;
 mod compact;
 mod context;

@@ -1,0 +1,124 @@
+//! Packed bitsets over a projection's atoms as `u64` words, and the loops over them the
+//! analyses and searches share: rows of a pair matrix, bit tests, iteration over ones, and
+//! per-item id lists stored flat.
+
+/// Fixed-width bitset rows over atoms, stored flat.
+#[derive(Clone, Debug)]
+pub(crate) struct BitRows {
+    pub words: usize,
+    pub data: Vec<u64>,
+}
+
+impl BitRows {
+    pub fn new(rows: usize, words: usize) -> Self {
+        BitRows {
+            words,
+            data: vec![0; rows * words],
+        }
+    }
+    #[inline]
+    pub fn row(&self, r: usize) -> &[u64] {
+        &self.data[r * self.words..(r + 1) * self.words]
+    }
+    #[inline]
+    pub fn row_mut(&mut self, r: usize) -> &mut [u64] {
+        &mut self.data[r * self.words..(r + 1) * self.words]
+    }
+}
+
+#[inline]
+pub(crate) fn get(bits: &[u64], i: usize) -> bool {
+    bits[i / 64] >> (i % 64) & 1 == 1
+}
+#[inline]
+pub(crate) fn set(bits: &mut [u64], i: usize) {
+    bits[i / 64] |= 1 << (i % 64);
+}
+
+/// Ones of a word slice, ascending.
+#[inline]
+pub(crate) fn ones(bits: &[u64]) -> impl Iterator<Item = usize> + '_ {
+    bits.iter().enumerate().flat_map(|(w, &word)| {
+        let mut x = word;
+        std::iter::from_fn(move || {
+            if x == 0 {
+                return None;
+            }
+            let t = x.trailing_zeros() as usize;
+            x &= x - 1;
+            Some(w * 64 + t)
+        })
+    })
+}
+
+/// Calls `f` on every one of a word slice, ascending: the loop form of [`ones`], for the
+/// analyses' inner loops (no iterator adapters to step through).
+#[inline]
+pub(crate) fn for_ones(bits: &[u64], mut f: impl FnMut(usize)) {
+    for (w, &word) in bits.iter().enumerate() {
+        let mut x = word;
+        while x != 0 {
+            f(w * 64 + x.trailing_zeros() as usize);
+            x &= x - 1;
+        }
+    }
+}
+
+/// Calls `f` on every atom of a scenario bitset, ascending, walking its blocks directly:
+/// the analyses read every action's four sets, and this is the one place that knows how a
+/// scenario stores them.
+#[inline]
+pub(crate) fn for_atoms(bits: &fixedbitset::FixedBitSet, mut f: impl FnMut(usize)) {
+    const BITS: usize = fixedbitset::Block::BITS as usize;
+    for (w, &block) in bits.as_slice().iter().enumerate() {
+        let mut x = block;
+        while x != 0 {
+            f(w * BITS + x.trailing_zeros() as usize);
+            x &= x - 1;
+        }
+    }
+}
+
+/// The words of one bitset over a projection's atoms. Inline up to 128 atoms: a small
+/// projection's actions then cost no allocation at all (a `plan()` call on a tiny task would
+/// otherwise spend most of its time in the allocator), larger ones spill to the heap.
+pub(crate) type Words = smallvec::SmallVec<[u64; 2]>;
+
+/// Lists of ids stored flat (offsets into one vector): two allocations instead of one per
+/// list, and cache-friendly walks.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct IdLists {
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl IdLists {
+    /// `n` lists: list `l` holds, ascending, every `i` whose `sets[i]` contains `l` (no
+    /// intermediate vector per list: one pass counts, one fills).
+    pub fn inverse<'a>(n: usize, sets: impl Iterator<Item = &'a [u64]> + Clone) -> Self {
+        let mut start = vec![0u32; n + 2];
+        for set in sets.clone() {
+            for_ones(set, |l| start[l + 2] += 1);
+        }
+        for l in 2..n + 2 {
+            start[l] += start[l - 1];
+        }
+        // start[l + 1] is list l's write cursor; once filled it is list l's end.
+        let mut items = vec![0u32; start[n + 1] as usize];
+        for (i, set) in sets.enumerate() {
+            for_ones(set, |l| {
+                items[start[l + 1] as usize] = i as u32;
+                start[l + 1] += 1;
+            });
+        }
+        start.pop();
+        IdLists { start, items }
+    }
+    #[inline]
+    pub fn get(&self, i: usize) -> &[u32] {
+        &self.items[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+    pub fn bytes(&self) -> usize {
+        (self.start.capacity() + self.items.capacity()) * 4
+    }
+}
