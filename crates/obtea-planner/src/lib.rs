@@ -34,6 +34,7 @@
 //! (`budget.rs`): the sub-goal list, per-goal analyses, every search and the trees kept.
 
 mod astar;
+mod bits;
 mod budget;
 mod compact;
 mod context;
@@ -414,7 +415,7 @@ impl LmCutHeuristic {
         let ctx = PlanningContext::per_goal(sc, start);
         let unlimited = Budget::new(None, None);
         let proj = ctx
-            .projection_for(sc, goal, &unlimited)
+            .projection_for(sc, goal, false, &unlimited)
             .expect("no limit to hit")
             .into_owned();
         let goal_words = proj

@@ -15,7 +15,8 @@ use crate::astar::{forward_astar, ForwardSearch};
 use crate::budget::{Budget, Charge};
 use crate::context::{ones, PlanningContext, Projection};
 use crate::hashing::hash_words;
-use crate::{compact, Algorithm, Limit, PlannerConfig};
+use crate::compact::{compact_items, Packed};
+use crate::{Algorithm, Limit, PlannerConfig};
 use hashbrown::HashTable;
 use obtea_bt::Node;
 use obtea_scenario::{ActionId, Condition, GroundAction, Scenario};
@@ -103,18 +104,6 @@ impl Nodes {
             + self.cost.capacity() * 8
             + self.parent.capacity() * 4
             + self.action.capacity() * 4
-    }
-    /// Back to scenario atom ids.
-    fn to_condition(&self, i: u32, n: usize, proj: &Projection) -> Condition {
-        let mut c = Condition::empty(n);
-        let words = self.cond(i);
-        for p in ones(&words[..self.w]) {
-            c.pos.insert(proj.atoms[p] as usize);
-        }
-        for p in ones(&words[self.w..]) {
-            c.neg.insert(proj.atoms[p] as usize);
-        }
-        c
     }
 }
 
@@ -216,7 +205,8 @@ pub(crate) fn search_subgoal(
         return quick(SearchOutcome::LimitReached(limit));
     }
     let mut charge = Charge::new(budget);
-    let proj = match ctx.projection_for(sc, goal, budget) {
+    let astar = cfg.algorithm == Algorithm::ObteaAstar;
+    let proj = match ctx.projection_for(sc, goal, astar, budget) {
         Ok(p) => p,
         Err(limit) => {
             budget.stop();
@@ -233,17 +223,18 @@ pub(crate) fn search_subgoal(
     };
     charge.set(proj_bytes);
     let ctx: &Projection = &proj;
-    let n = sc.n_atoms();
     let m = ctx.atoms.len();
     let w = ctx.words;
     let stride = 2 * w;
+    // Room for a small search up front: on tiny tasks growing these vectors one doubling at
+    // a time costs more than the search itself.
     let mut nodes = Nodes {
         stride,
         w,
-        conds: Vec::new(),
-        cost: Vec::new(),
-        parent: Vec::new(),
-        action: Vec::new(),
+        conds: Vec::with_capacity(INITIAL_NODES * stride),
+        cost: Vec::with_capacity(INITIAL_NODES),
+        parent: Vec::with_capacity(INITIAL_NODES),
+        action: Vec::with_capacity(INITIAL_NODES),
     };
     let goal_words = ctx
         .project(goal)
@@ -261,17 +252,16 @@ pub(crate) fn search_subgoal(
         return done(SearchOutcome::Unreachable, 0, &nodes, proj_bytes);
     }
     let fifo = cfg.algorithm == Algorithm::BtExpansion;
-    let astar = cfg.algorithm == Algorithm::ObteaAstar;
     // Cheapest known copy of each condition, by node id.
-    let mut table: HashTable<u32> = HashTable::new();
+    let mut table: HashTable<u32> = HashTable::with_capacity(INITIAL_NODES);
     table.insert_unique(hash_words(&goal_words), 0, |&i| hash_words(nodes.cond(i)));
     // (priority, insertion order): ties pop first-in-first-out, so runs are deterministic.
-    let mut queue: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
+    let mut queue: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::with_capacity(INITIAL_NODES);
     queue.push(Reverse((
         if astar { ctx.h(&goal_words[..w]) } else { 0 },
         0,
     )));
-    let mut expanded: Vec<u32> = Vec::new();
+    let mut expanded: Vec<u32> = Vec::with_capacity(INITIAL_NODES);
     let mut dom = Dominance::new(m, w);
     let mut seen = vec![0u32; ctx.actions.len()];
     let mut stamp = 0u32;
@@ -345,8 +335,8 @@ pub(crate) fn search_subgoal(
         let (pos, neg) = cond.split_at(w);
         // Actions that add a required atom or delete a forbidden one.
         let candidates = ones(pos)
-            .flat_map(|p| ctx.adders[p].iter())
-            .chain(ones(neg).flat_map(|p| ctx.deleters[p].iter()));
+            .flat_map(|p| ctx.adders.get(p).iter())
+            .chain(ones(neg).flat_map(|p| ctx.deleters.get(p).iter()));
         for &a in candidates {
             work += 1;
             if seen[a as usize] == stamp {
@@ -431,7 +421,7 @@ pub(crate) fn search_subgoal(
         }
         Ended::Start(found) => {
             // The path from the start: the found condition's action leads to its parent, and so on.
-            let mut path = Vec::new();
+            let mut path = Vec::with_capacity(8);
             let mut cur = found;
             while nodes.parent[cur as usize] != ROOT {
                 path.push(ctx.action_ids[nodes.action[cur as usize] as usize]);
@@ -496,20 +486,23 @@ pub(crate) fn search_subgoal(
     let tree = if order.is_empty() {
         goal_node
     } else {
-        let items: Vec<(Condition, Node, u64)> = order
-            .iter()
-            .map(|&e| {
-                let c = nodes.to_condition(e, n, ctx);
-                tree_bytes += 3 * TREE_NODE_BYTES + c.len() * literal_bytes;
-                (
-                    c,
-                    Node::Action(ctx.action_ids[nodes.action[e as usize] as usize]),
-                    nodes.cost[e as usize],
-                )
-            })
-            .collect();
-        let mut children = vec![goal_node];
-        children.extend(compact(items, cfg.compaction_depth));
+        // Compacted in packed form: literals are made once per tree node, not per merge.
+        let items = order.iter().map(|&e| {
+            let c = Packed {
+                words: nodes.cond(e).into(),
+                atoms: &ctx.atoms,
+            };
+            let len: u32 = c.words.iter().map(|x| x.count_ones()).sum();
+            tree_bytes += 3 * TREE_NODE_BYTES + len as usize * literal_bytes;
+            (
+                c,
+                Node::Action(ctx.action_ids[nodes.action[e as usize] as usize]),
+                nodes.cost[e as usize],
+            )
+        });
+        let mut children = Vec::with_capacity(order.len() + 1);
+        children.push(goal_node);
+        children.extend(compact_items(items, cfg.compaction_depth));
         Node::Fallback {
             children,
             cost: Some(cost),
@@ -580,6 +573,9 @@ fn chain(nodes: &mut Nodes, ctx: &Projection, plan: &[u32]) -> Vec<u32> {
     }
     ids
 }
+
+/// Conditions the search's vectors and tables have room for before they first grow.
+const INITIAL_NODES: usize = 32;
 
 /// Approximate bytes of one tree node besides its literals (enum, vector header, cost).
 const TREE_NODE_BYTES: usize = 64;
