@@ -40,6 +40,7 @@ mod context;
 mod forward;
 mod hashing;
 mod lmcut;
+mod radix;
 mod search;
 #[cfg(test)]
 mod switch_tests;

@@ -12,12 +12,17 @@
 //! justification graph is never built: its edges are `pcf(a) → add(a)`, walked through the
 //! per-atom action lists. After the first round h_max is not recomputed from scratch: lowering
 //! the cut's costs can only lower h_max values, so a Dijkstra seeded at the cut's effects
-//! propagates the decreases (as Fast Downward's implementation does). All buffers live in
-//! [`LmCut`] and are reused from state to state.
+//! propagates the decreases (as Fast Downward's implementation does); a cut action's support is
+//! re-maximised first, since another cut action may already have lowered its costliest
+//! precondition (reading that lowered value alone gave too-low h_max values, which end the loop
+//! early: a weaker estimate). The cut exploration, like Fast Downward's, does not walk on through
+//! the other effects of an action that enters the goal zone, which keeps cuts small. Atoms pop
+//! from a radix heap, last pushed first among equal costs, the tie-breaking of Fast Downward's
+//! bucket queue (LM-cut's values depend on which tied precondition becomes the support). All
+//! buffers live in [`LmCut`] and are reused from state to state.
 
 use crate::context::{ones, FastAction};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
+use crate::radix::RadixHeap;
 
 const NONE: u32 = u32::MAX;
 const INF: u64 = u64::MAX;
@@ -66,7 +71,7 @@ pub(crate) struct LmCut {
     zone: Vec<bool>,
     reached: Vec<bool>,
     in_cut: Vec<bool>,
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    heap: RadixHeap<u32>,
     stack: Vec<u32>,
     cut: Vec<u32>,
 }
@@ -121,7 +126,7 @@ impl LmCut {
             zone: vec![false; n],
             reached: vec![false; n],
             in_cut: vec![false; k],
-            heap: BinaryHeap::new(),
+            heap: RadixHeap::new(),
             stack: Vec::new(),
             cut: Vec::new(),
         }
@@ -154,9 +159,9 @@ impl LmCut {
         let t = (self.n - 2) as u32;
         for q in ones(state).map(|q| q as u32).chain([t]) {
             self.hmax[q as usize] = 0;
-            self.heap.push(Reverse((0, q)));
+            self.heap.push(0, q);
         }
-        while let Some(Reverse((c, q))) = self.heap.pop() {
+        while let Some((c, q)) = self.heap.pop() {
             if c > self.hmax[q as usize] {
                 continue;
             }
@@ -172,7 +177,7 @@ impl LmCut {
                 for &r in self.add.get(a as usize) {
                     if c2 < self.hmax[r as usize] {
                         self.hmax[r as usize] = c2;
-                        self.heap.push(Reverse((c2, r)));
+                        self.heap.push(c2, r);
                     }
                 }
             }
@@ -223,18 +228,19 @@ impl LmCut {
                     if self.pcf[a as usize] != q {
                         continue;
                     }
-                    let mut into_zone = false;
-                    for &r in self.add.get(a as usize) {
-                        if self.zone[r as usize] {
-                            into_zone = true;
-                        } else if !self.reached[r as usize] {
+                    let effects = self.add.get(a as usize);
+                    if effects.iter().any(|&r| self.zone[r as usize]) {
+                        if !self.in_cut[a as usize] {
+                            self.in_cut[a as usize] = true;
+                            self.cut.push(a);
+                        }
+                        continue;
+                    }
+                    for &r in effects {
+                        if !self.reached[r as usize] {
                             self.reached[r as usize] = true;
                             self.stack.push(r);
                         }
-                    }
-                    if into_zone && !self.in_cut[a as usize] {
-                        self.in_cut[a as usize] = true;
-                        self.cut.push(a);
                     }
                 }
             }
@@ -254,6 +260,8 @@ impl LmCut {
             }
             h = h.saturating_add(m);
             self.lower_h_max();
+            #[cfg(test)]
+            self.assert_h_max_fresh(state);
         }
     }
 
@@ -263,15 +271,19 @@ impl LmCut {
         self.heap.clear();
         for i in 0..self.cut.len() {
             let a = self.cut[i] as usize;
-            let c = self.hmax[self.pcf[a] as usize].saturating_add(self.left[a]);
+            // An earlier cut action may already have lowered this one's costliest precondition:
+            // take the costliest one now, or the sum would rest on a too-cheap support.
+            let supp = self.costliest_pre(a, self.pcf[a]);
+            self.pcf[a] = supp;
+            let c = self.hmax[supp as usize].saturating_add(self.left[a]);
             for &r in self.add.get(a) {
                 if c < self.hmax[r as usize] {
                     self.hmax[r as usize] = c;
-                    self.heap.push(Reverse((c, r)));
+                    self.heap.push(c, r);
                 }
             }
         }
-        while let Some(Reverse((c, q))) = self.heap.pop() {
+        while let Some((c, q)) = self.heap.pop() {
             if c > self.hmax[q as usize] {
                 continue;
             }
@@ -280,21 +292,38 @@ impl LmCut {
                     continue; // its costliest precondition is another one, unchanged
                 }
                 // The costliest precondition now (q got cheaper; another may be costlier).
-                let mut supp = q;
-                for &p in self.pre.get(a as usize) {
-                    if self.hmax[p as usize] > self.hmax[supp as usize] {
-                        supp = p;
-                    }
-                }
+                let supp = self.costliest_pre(a as usize, q);
                 self.pcf[a as usize] = supp;
                 let c2 = self.hmax[supp as usize].saturating_add(self.left[a as usize]);
                 for &r in self.add.get(a as usize) {
                     if c2 < self.hmax[r as usize] {
                         self.hmax[r as usize] = c2;
-                        self.heap.push(Reverse((c2, r)));
+                        self.heap.push(c2, r);
                     }
                 }
             }
         }
+    }
+
+    /// The precondition of action `a` with the highest h_max now, `from` on ties.
+    #[inline]
+    fn costliest_pre(&self, a: usize, from: u32) -> u32 {
+        let mut supp = from;
+        for &p in self.pre.get(a) {
+            if self.hmax[p as usize] > self.hmax[supp as usize] {
+                supp = p;
+            }
+        }
+        supp
+    }
+
+    /// Tests: the incrementally lowered h_max equals h_max recomputed from scratch under the
+    /// same remaining costs (a too-low value would end the cut loop early: a weaker estimate).
+    #[cfg(test)]
+    fn assert_h_max_fresh(&mut self, state: &[u64]) {
+        let (hmax, pcf, unsat) = (self.hmax.clone(), self.pcf.clone(), self.unsat.clone());
+        self.h_max(state);
+        assert_eq!(hmax, self.hmax, "incremental h_max differs from a fresh one");
+        (self.hmax, self.pcf, self.unsat) = (hmax, pcf, unsat);
     }
 }
