@@ -145,6 +145,7 @@ impl LmCut {
             + self.cost.len() * 8 * 2
             + self.n * 11
             + self.unsat.len() * 9
+            + self.heap.bytes()
     }
 
     /// h_max from `state` under the remaining costs `left`, with each action's costliest
