@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A short fuzz run of every cargo-fuzz target in fuzz/ (30 s each by default), starting from
-# the seed corpora kept in fuzz/seeds/<target>/. Needs a nightly toolchain and cargo-fuzz:
-# without them it prints why it skips and exits 0 (missing tools never fail CI). It fails when
+# the seed corpora kept in fuzz/seeds/<target>/. Needs a nightly toolchain and cargo-fuzz
+# (installed here when missing): without them it prints why it skips and exits 0. It fails when
 # a target does not build or when any run finds a crash, a timeout (10 s per input) or an
 # out-of-memory (2 GB); the input is left in fuzz/artifacts/<target>/ (see fuzz/README.md).
 #
@@ -16,8 +16,13 @@ skip() { echo "fuzz-smoke: skipped: $*"; exit 0; }
 command -v cargo >/dev/null 2>&1 || skip "cargo is not installed"
 cargo +nightly --version >/dev/null 2>&1 \
     || skip "no nightly toolchain (install one with \`rustup toolchain install nightly\`)"
-cargo +nightly fuzz --version >/dev/null 2>&1 \
-    || skip "cargo-fuzz is not installed (\`cargo install cargo-fuzz\`)"
+if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
+    # A fresh machine (CI) has the nightly toolchain but not cargo-fuzz: install the release
+    # pinned here (--locked: its own lock file, so it builds with this toolchain; ~30 s).
+    echo "fuzz-smoke: installing cargo-fuzz 0.12.0"
+    timeout 900 cargo install cargo-fuzz --version 0.12.0 --locked --quiet \
+        || skip "cargo-fuzz is not installed and could not be installed (\`cargo install cargo-fuzz\`)"
+fi
 
 targets=${FUZZ_SMOKE_TARGETS:-$(cargo +nightly fuzz list)}
 echo "fuzz-smoke: building $(echo $targets | wc -w) target(s)"

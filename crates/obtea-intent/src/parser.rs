@@ -290,30 +290,22 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
 /// way of making a later literal true needs and uses up ("grab the water and put it on table
 /// 2": putting it down needs holding it and ends it, so holding is the way, not the goal).
 fn drop_steps(sc: &Scenario, units: Vec<(Join, bool, F)>) -> Vec<(Join, bool, F)> {
+    let as_lit = |f: &F| match f {
+        F::Lit(a) => Some(*a),
+        _ => None,
+    };
+    // A unit of positive literals: one, or a disjunction of them ("in the left or right hand").
     let positive = |f: &F| -> Option<Vec<AtomId>> {
         match f {
-            F::Lit(a) => Some(vec![*a]),
-            F::Or(v) => v
-                .iter()
-                .map(|x| match x {
-                    F::Lit(a) => Some(*a),
-                    _ => None,
-                })
-                .collect(),
-            _ => None,
+            F::Or(v) => v.iter().map(as_lit).collect(),
+            f => as_lit(f).map(|a| vec![a]),
         }
     };
+    // The positive literals a unit asks for together.
     let literals = |f: &F| -> Vec<AtomId> {
         match f {
-            F::Lit(a) => vec![*a],
-            F::And(v) => v
-                .iter()
-                .filter_map(|x| match x {
-                    F::Lit(a) => Some(*a),
-                    _ => None,
-                })
-                .collect(),
-            _ => vec![],
+            F::And(v) => v.iter().filter_map(as_lit).collect(),
+            f => as_lit(f).into_iter().collect(),
         }
     };
     let consumed_by = |earlier: &[AtomId], later: AtomId| {
