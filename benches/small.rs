@@ -12,7 +12,10 @@ use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("small");
-    for s in [RandomSetting::new(1, 10, 20, 0), RandomSetting::new(1, 50, 210, 0)] {
+    for s in [
+        RandomSetting::new(1, 10, 20, 0),
+        RandomSetting::new(1, 50, 210, 0),
+    ] {
         let problems = generate_many(&s, 200, 1);
         for algorithm in [Algorithm::Obtea, Algorithm::ObteaAstar] {
             let cfg = PlannerConfig {

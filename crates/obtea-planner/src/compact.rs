@@ -56,7 +56,12 @@ pub(crate) struct Packed<'a> {
 impl Packed<'_> {
     fn with(&self, f: impl Fn(u64, u64) -> u64, other: &Self) -> Self {
         Packed {
-            words: self.words.iter().zip(&other.words).map(|(&a, &b)| f(a, b)).collect(),
+            words: self
+                .words
+                .iter()
+                .zip(&other.words)
+                .map(|(&a, &b)| f(a, b))
+                .collect(),
             atoms: self.atoms,
         }
     }

@@ -4,8 +4,8 @@
 //! state reachable from the start satisfies, so optimal costs are kept. The per-goal analyses
 //! check the call's deadline as they go (a goal with many sub-goals analyses each of them).
 
-use crate::budget::Budget;
 use crate::bits::{for_atoms, for_ones, get, set, Atoms, BitRows, IdLists, Words};
+use crate::budget::Budget;
 // The searches and LM-cut import `ones` from here.
 pub(crate) use crate::bits::ones;
 use crate::Limit;
@@ -112,7 +112,8 @@ impl PlanningContext {
         if let Some(limit) = budget.exceeded() {
             return Err(limit);
         }
-        Projection::new(sc, &self.start, atoms, acts, with_hmax, budget).map(std::borrow::Cow::Owned)
+        Projection::new(sc, &self.start, atoms, acts, with_hmax, budget)
+            .map(std::borrow::Cow::Owned)
     }
 
     /// Backward relevance, by polarity: an atom the goal needs true is achieved only by actions
@@ -162,9 +163,7 @@ impl PlanningContext {
                 .filter(|&p| seen_lit[2 * p as usize] || seen_lit[2 * p as usize + 1]),
         );
         let mut acts = Vec::with_capacity(n_acts);
-        acts.extend(
-            (0..sc.actions.len() as ActionId).filter(|&a| act_seen[a as usize]),
-        );
+        acts.extend((0..sc.actions.len() as ActionId).filter(|&a| act_seen[a as usize]));
         (atoms, acts)
     }
 

@@ -324,7 +324,10 @@ impl LmCut {
     fn assert_h_max_fresh(&mut self, state: &[u64]) {
         let (hmax, pcf, unsat) = (self.hmax.clone(), self.pcf.clone(), self.unsat.clone());
         self.h_max(state);
-        assert_eq!(hmax, self.hmax, "incremental h_max differs from a fresh one");
+        assert_eq!(
+            hmax, self.hmax,
+            "incremental h_max differs from a fresh one"
+        );
         (self.hmax, self.pcf, self.unsat) = (hmax, pcf, unsat);
     }
 }

@@ -53,7 +53,11 @@ impl<T: Copy> RadixHeap<T> {
             let i = (1..65)
                 .find(|&i| !self.buckets[i].is_empty())
                 .expect("len > 0");
-            let new_last = self.buckets[i].iter().map(|e| e.0).min().expect("non-empty");
+            let new_last = self.buckets[i]
+                .iter()
+                .map(|e| e.0)
+                .min()
+                .expect("non-empty");
             self.last = new_last;
             // Redistribute: every key in bucket i now falls in a lower bucket.
             let mut moved = std::mem::take(&mut self.buckets[i]);

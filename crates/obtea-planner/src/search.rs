@@ -13,9 +13,9 @@
 
 use crate::astar::{forward_astar, ForwardSearch};
 use crate::budget::{Budget, Charge};
+use crate::compact::{compact_items, Packed};
 use crate::context::{ones, PlanningContext, Projection};
 use crate::hashing::hash_words;
-use crate::compact::{compact_items, Packed};
 use crate::{Algorithm, Limit, PlannerConfig};
 use hashbrown::HashTable;
 use obtea_bt::Node;

@@ -20,8 +20,8 @@ mod pattern;
 mod raw;
 mod read;
 mod source;
-mod spec;
 mod sparse;
+mod spec;
 mod suggest;
 mod validate;
 
