@@ -134,6 +134,17 @@ impl IdLists {
         start.pop();
         IdLists { start, items }
     }
+    /// The lists as given, in order (exact capacity, so `bytes` counts what they hold).
+    pub fn from_lists(lists: &[Vec<u32>]) -> Self {
+        let mut start = Vec::with_capacity(lists.len() + 1);
+        let mut items = Vec::with_capacity(lists.iter().map(Vec::len).sum());
+        start.push(0);
+        for l in lists {
+            items.extend_from_slice(l);
+            start.push(items.len() as u32);
+        }
+        IdLists { start, items }
+    }
     #[inline]
     pub fn get(&self, i: usize) -> &[u32] {
         &self.items[self.start[i] as usize..self.start[i + 1] as usize]

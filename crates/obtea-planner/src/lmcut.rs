@@ -21,48 +21,23 @@
 //! bucket queue (LM-cut's values depend on which tied precondition becomes the support). All
 //! buffers live in [`LmCut`] and are reused from state to state.
 
+use crate::bits::IdLists;
 use crate::context::{ones, FastAction};
 use crate::radix::RadixHeap;
 
 const NONE: u32 = u32::MAX;
 const INF: u64 = u64::MAX;
 
-/// Lists of ids stored flat (offsets into one vector), for cache-friendly walks.
-struct Lists {
-    start: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl Lists {
-    fn from(lists: &[Vec<u32>]) -> Self {
-        let mut start = Vec::with_capacity(lists.len() + 1);
-        let mut items = Vec::new();
-        start.push(0);
-        for l in lists {
-            items.extend_from_slice(l);
-            start.push(items.len() as u32);
-        }
-        Lists { start, items }
-    }
-    #[inline]
-    fn get(&self, i: usize) -> &[u32] {
-        &self.items[self.start[i] as usize..self.start[i + 1] as usize]
-    }
-    fn bytes(&self) -> usize {
-        (self.start.len() + self.items.len()) * 4
-    }
-}
-
 /// The relaxed task and the reusable buffers of the computation.
 pub(crate) struct LmCut {
     /// Atoms of the projection, then `TRUE` (always reached) and `GOAL`.
     n: usize,
-    pre: Lists,
-    add: Lists,
+    pre: IdLists,
+    add: IdLists,
     cost: Vec<u64>,
     /// Atom → actions with it as a precondition / as an effect.
-    pre_of: Lists,
-    add_of: Lists,
+    pre_of: IdLists,
+    add_of: IdLists,
     // Buffers.
     left: Vec<u64>,
     hmax: Vec<u64>,
@@ -114,11 +89,11 @@ impl LmCut {
         let k = pre.len();
         LmCut {
             n,
-            pre: Lists::from(&pre),
-            add: Lists::from(&add),
+            pre: IdLists::from_lists(&pre),
+            add: IdLists::from_lists(&add),
             cost,
-            pre_of: Lists::from(&pre_of),
-            add_of: Lists::from(&add_of),
+            pre_of: IdLists::from_lists(&pre_of),
+            add_of: IdLists::from_lists(&add_of),
             left: vec![0; k],
             hmax: vec![INF; n],
             unsat: vec![0; k],
@@ -154,7 +129,7 @@ impl LmCut {
         self.hmax.fill(INF);
         self.pcf.fill(NONE);
         for (a, u) in self.unsat.iter_mut().enumerate() {
-            *u = self.pre.start[a + 1] - self.pre.start[a];
+            *u = self.pre.get(a).len() as u32;
         }
         self.heap.clear();
         let t = (self.n - 2) as u32;
