@@ -312,14 +312,13 @@ fn drop_steps(sc: &Scenario, units: Vec<(Join, bool, F)>) -> Vec<(Join, bool, F)
         let mut achievers = sc
             .actions
             .iter()
-            .filter(|a| a.add.ones().any(|x| x == later as usize))
+            .filter(|a| a.add.contains(later))
             .peekable();
         achievers.peek().is_some()
             && achievers.all(|a| {
-                earlier.iter().any(|&e| {
-                    a.pre.pos.ones().any(|x| x == e as usize)
-                        && a.del.ones().any(|x| x == e as usize)
-                })
+                earlier
+                    .iter()
+                    .any(|&e| a.pre.pos.contains(e) && a.del.contains(e))
             })
     };
     let sequential = |j: &Join| matches!(j, Join::And | Join::Then);
