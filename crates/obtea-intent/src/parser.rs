@@ -347,13 +347,8 @@ fn drop_steps(sc: &Scenario, units: Vec<(Join, bool, F)>) -> Vec<(Join, bool, F)
             carry = Some(carry.map_or(u.0, |c| c.min(u.0)));
             continue;
         }
-        let join = if out.is_empty() {
-            Join::And
-        } else {
-            carry.take().map_or(u.0, |c| c.min(u.0))
-        };
-        carry = None;
-        out.push((join, u.1, u.2));
+        let join = carry.take().map_or(u.0, |c| c.min(u.0));
+        out.push((if out.is_empty() { Join::And } else { join }, u.1, u.2));
     }
     out
 }
