@@ -123,8 +123,9 @@ const PHRASES: &[(&str, Function)] = &[
     ("not any left", Unavailable),
     ("no more", Unavailable),
     ("none", Unavailable),
-    ("is out", Unavailable),
-    ("are out", Unavailable),
+    // Bare "out", not "is out": a scenario phrase with "out" ("put {x} out") must still win,
+    // and the lexicon wins ties of length only when both start at the same word.
+    ("out", Unavailable),
     ("run out", Unavailable),
     ("runs out", Unavailable),
     ("ran out", Unavailable),

@@ -145,3 +145,26 @@ fn all_or_both_of_a_shared_name_means_every_object_it_fits() {
     // Without a quantifier the name stays a question.
     assert!(it.parse("turn off the light").clarification.is_some());
 }
+
+#[test]
+fn a_scenario_phrase_with_out_beats_the_unavailability_word() {
+    let sc = Scenario::from_toml(
+        "s.toml",
+        r#"
+[types]
+Lamp = ["Light"]
+[predicates]
+Active = ["Lamp"]
+[[action]]
+signature = "TurnOff(x: Lamp)"
+cost = 1
+del = ["Active(x)"]
+[[lexicon.phrase]]
+means = "~Active({x})"
+say = ["{x} out"]
+"#,
+    )
+    .expect("valid scenario");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(goal(&it, "make sure the light is out"), "~Active(Light)");
+}
