@@ -102,6 +102,9 @@ pub struct Lexicon {
     pub(crate) spoken: Vec<Vec<String>>,
     /// `(head key, number)` → object, for "tables 1 and 3".
     pub(crate) numbered: HashMap<(String, u32), ObjectId>,
+    /// Cue senses reachable only by a shortened cue ("head" of "head to {x}"), per shortened
+    /// key: the prepositions that were dropped, one of which must follow in the clause.
+    pub(crate) shortened: HashMap<Vec<String>, Vec<(CueSense, Vec<String>)>>,
 }
 
 /// Word-list variants of a form with a number in it: `table 3`, `table three`, `table number 3`,
@@ -312,7 +315,7 @@ impl Lexicon {
         }
         // "head to {x}" also matches "head over to the …": a cue's trailing motion preposition
         // may be separated from the verb.
-        let shortened: Vec<(Vec<String>, Vec<CueSense>)> = cues
+        let shortened: Vec<(Vec<String>, Vec<CueSense>, Vec<String>)> = cues
             .iter()
             .filter(|(k, _)| {
                 k.len() > 1
@@ -320,13 +323,17 @@ impl Lexicon {
                         .iter()
                         .all(|w| MOTION_PREPOSITIONS.contains(&w.as_str()))
             })
-            .map(|(k, v)| (k[..1].to_vec(), v.clone()))
+            .map(|(k, v)| (k[..1].to_vec(), v.clone(), k[1..].to_vec()))
             .collect();
-        for (k, v) in shortened {
-            let e = cues.entry(k).or_default();
+        for (k, v, dropped) in shortened {
+            let e = cues.entry(k.clone()).or_default();
             for x in v {
                 if !e.contains(&x) {
                     e.push(x);
+                    lex.shortened
+                        .entry(k.clone())
+                        .or_default()
+                        .push((x, dropped.clone()));
                 }
             }
         }

@@ -6,7 +6,7 @@
 use crate::formula::{combine, F};
 use crate::frames::{frames, Join};
 use crate::lexicon::Lexicon;
-use crate::resolve::resolve;
+use crate::resolve::{is_context, resolve};
 use crate::scan::{scan, It};
 use crate::words::tokenize;
 use obtea_scenario::{AtomId, Goal, ObjectId, Scenario};
@@ -117,7 +117,7 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
     for (fi, f) in fr.iter().enumerate() {
         carry = carry.min(f.conns.join());
         // "I'm at table 6": a place with no request is context (kept for ellipsis).
-        let context = f.senses.is_empty() && !f.neg && f.args.iter().all(|a| a.located);
+        let context = is_context(f) || (f.senses.is_empty() && f.args.is_empty() && !f.neg);
         if f.merged || context {
             continue;
         }

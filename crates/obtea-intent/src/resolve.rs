@@ -44,7 +44,7 @@ pub(crate) struct Resolved {
 }
 
 struct Attempt {
-    score: (bool, usize, usize, usize, i64),
+    score: (bool, usize, usize, usize, i64, i64),
     resolved: Resolved,
 }
 
@@ -80,8 +80,12 @@ pub(crate) fn resolve(sc: &Scenario, lex: &Lexicon, all: &[Frame], fi: usize) ->
     for (pi, pat) in candidates {
         let p = &lex.phrases[pi];
         if frame.senses.is_empty() {
-            // Without a cue, only plain positive meanings are guessed, each once.
-            if !matches!(p.template, Template::Atom(..)) || seen_templates.contains(&&p.template) {
+            // Without a cue, only plain positive meanings are guessed, each once, and only
+            // those with a slot for the mentions ("candle" is not a request to stand up).
+            if !matches!(p.template, Template::Atom(..))
+                || p.slot_objects.is_empty()
+                || seen_templates.contains(&&p.template)
+            {
                 continue;
             }
             seen_templates.push(&p.template);
@@ -164,6 +168,7 @@ fn attempt(
     let mut used = 0;
     let mut last_role: Option<usize> = None;
     let mut ellipsis = 0i64;
+    let mut splits = 0i64;
     for (k, a) in frame.args.iter().enumerate() {
         let Some(s) = roles[k] else {
             if !a.pronoun {
@@ -199,6 +204,11 @@ fn attempt(
             .last()
             .is_none_or(|seg| seg.slots[s].is_some() || a.conns.join() == Join::Then)
         {
+            // A new request with nothing between the mentions to mark it ("a coffee for
+            // table 3" read as "coffee" and "table 3"): the reading that relates them wins.
+            if !segments.is_empty() && !a.conns.any() {
+                splits += 1;
+            }
             let mut slots = vec![None; n];
             let or = pronoun_groups[k].as_ref().is_some_and(|g| g.or);
             slots[s] = Some(Group { ids, or });
@@ -274,9 +284,17 @@ fn attempt(
             .count()
     });
     let has_slots = n > 0;
+    // An ellipsis is a guess, so a reading without one is preferred; but objects named with no
+    // request of their own before a request without a cue ("I'm at table 1. A coffee, please")
+    // were said for it: there the reading that uses them is preferred.
+    let ellipsis_score = if frame.senses.is_empty() && all[..fi].iter().any(is_context) {
+        ellipsis
+    } else {
+        -ellipsis
+    };
     if !complete {
         resolved.empty = used == 0 && frame.args.iter().all(|a| !a.pronoun);
-        let score = (false, used, trailing_hits, 0, -ellipsis);
+        let score = (false, used, trailing_hits, 0, -ellipsis, -splits);
         return Some(Attempt { score, resolved });
     }
     // Instantiate.
@@ -308,9 +326,21 @@ fn attempt(
     resolved.formula = Some(formula);
     let fixed = if has_slots { 0 } else { 1 };
     Some(Attempt {
-        score: (true, used + fixed, trailing_hits, located_last, -ellipsis),
+        score: (
+            true,
+            used + fixed,
+            trailing_hits,
+            located_last,
+            ellipsis_score,
+            -splits,
+        ),
         resolved,
     })
+}
+
+/// A frame of places only, without a cue or negation ("I'm at table 6"): context, not a request.
+pub(crate) fn is_context(f: &Frame) -> bool {
+    f.senses.is_empty() && !f.neg && !f.args.is_empty() && f.args.iter().all(|a| a.located)
 }
 
 /// The latest mention group before argument `k` of frame `fi` (this frame's earlier arguments

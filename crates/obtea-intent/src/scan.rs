@@ -4,7 +4,7 @@
 //! mention ("tables 1 and 3") are resolved against the same head word. Words that match
 //! nothing are kept as unknown, with whether they sit where an object name would ("a pizza").
 
-use crate::lexicon::{Lexicon, Sense};
+use crate::lexicon::{CueSense, Lexicon, Sense};
 use crate::vocab::{function_at, Function};
 use crate::words::{cardinal_value, key, Token};
 use obtea_scenario::ObjectId;
@@ -78,8 +78,20 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
             });
             // A word that is both (e.g. "clean" the verb and an object "clean"): the cue wins
             // unless an object-only reading is longer, which `longest` already decided.
+            // A shortened cue ("head" of "head to {x}") is one only when one of its dropped
+            // prepositions follows in the clause: "would be great" is not "be at {x}".
+            let cue = cue
+                .map(|c| {
+                    detached_senses_dropped(lex, &keys[i..i + lex_len], &keys[i + lex_len..], c)
+                })
+                .filter(|c| !c.is_empty());
             match cue {
                 Some(c) => (It::Cue(c), lex_len),
+                None if objects.is_empty()
+                    && forms.iter().any(|f| matches!(f.sense, Sense::Cue(_))) =>
+                {
+                    (It::Ignored, lex_len)
+                }
                 None => (
                     It::Mention {
                         ids: objects,
@@ -133,10 +145,34 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
         i += n;
     }
     demote_bare_prepositions(&mut items);
+    narrow_by_modifier(lex, &mut items);
     mark_located(&mut items);
     mark_measures(&mut items);
     classify_unknowns(&mut items);
     items
+}
+
+/// `senses` without the shortened ones of cue `cue` whose dropped prepositions do not occur
+/// in `rest` before the clause ends (sentence end or comma).
+fn detached_senses_dropped(
+    lex: &Lexicon,
+    cue: &[String],
+    rest: &[String],
+    senses: Vec<CueSense>,
+) -> Vec<CueSense> {
+    let Some(short) = lex.shortened.get(cue) else {
+        return senses;
+    };
+    let clause: Vec<&String> = rest.iter().take_while(|k| *k != "." && *k != ",").collect();
+    senses
+        .into_iter()
+        .filter(|s| {
+            short
+                .iter()
+                .filter(|(x, _)| x == s)
+                .all(|(_, dropped)| dropped.iter().any(|d| clause.contains(&d)))
+        })
+        .collect()
 }
 
 /// A cue that is only a preposition ("{x} on {y}") needs a mention after it; otherwise the
@@ -157,13 +193,64 @@ fn demote_bare_prepositions(items: &mut [Item]) {
     }
 }
 
+/// "the lights in the hall": a mention several objects share, followed by a preposition and
+/// words the lexicon does not know, is the one object whose spoken name has those words
+/// ("hall light"); the modifier's words are then accounted for.
+fn narrow_by_modifier(lex: &Lexicon, items: &mut [Item]) {
+    for k in 0..items.len() {
+        let It::Mention { ids, .. } = &items[k].it else {
+            continue;
+        };
+        if ids.len() < 2
+            || !matches!(
+                items.get(k + 1).map(|x| &x.it),
+                Some(It::Func(Function::Prep))
+            )
+        {
+            continue;
+        }
+        let mut end = k + 2;
+        while matches!(items.get(end).map(|x| &x.it), Some(It::Func(Function::Det))) {
+            end += 1;
+        }
+        let start = end;
+        while matches!(items.get(end).map(|x| &x.it), Some(It::Unknown { .. })) {
+            end += 1;
+        }
+        if start == end {
+            continue;
+        }
+        let words: Vec<String> = items[start..end].iter().map(|x| key(&x.text)).collect();
+        let named = |o: &ObjectId| {
+            lex.spoken[*o as usize].iter().any(|form| {
+                let form: Vec<String> = form.split_whitespace().map(key).collect();
+                words.iter().all(|w| form.contains(w))
+            })
+        };
+        let fitting: Vec<ObjectId> = ids.iter().copied().filter(named).collect();
+        if fitting.len() != 1 {
+            continue;
+        }
+        if let It::Mention { ids, .. } = &mut items[k].it {
+            *ids = fitting;
+        }
+        for x in &mut items[k + 1..end] {
+            x.it = It::Ignored;
+        }
+    }
+}
+
 /// A mention right after a preposition (determiners and unknown modifiers between) names a
 /// place or container.
 fn mark_located(items: &mut [Item]) {
     let mut after_prep = false;
     for x in items.iter_mut() {
+        // A cue that is a bare preposition ("{x} on {y}") locates what follows like one.
+        let prep_cue = matches!(x.it, It::Cue(_))
+            && function_at(&[x.text.as_str()]) == Some((Function::Prep, 1));
         match &mut x.it {
             It::Func(Function::Prep) => after_prep = true,
+            It::Cue(_) if prep_cue => after_prep = true,
             It::Func(Function::Det) | It::Unknown { .. } | It::Ignored => {}
             It::Mention { located, .. } => {
                 *located = after_prep;

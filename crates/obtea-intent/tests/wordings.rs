@@ -1,0 +1,103 @@
+//! Wordings the parser reads by general rules rather than by lexicon entries: a request with
+//! no verb whose objects one relation links ("a coffee for table 3"), a shortened cue only with
+//! its preposition ("head over to …", but not "would be great"), a modifier naming which of
+//! several objects ("the lights in the hall"), a place said in its own sentence before the
+//! request ("I'm at table 1. A coffee, please."), and a bare preposition cue that locates the
+//! object after it ("… on the plate", the plate also being something to carry).
+
+use obtea_intent::{IntentInterpreter, Mode};
+use obtea_scenario::Scenario;
+
+fn scenario(name: &str) -> Scenario {
+    let path = format!("{}/../../scenarios/{name}", env!("CARGO_MANIFEST_DIR"));
+    Scenario::from_file(&path).expect("scenario")
+}
+
+fn goal(it: &IntentInterpreter, text: &str) -> String {
+    let p = it.parse(text);
+    assert!(p.clarification.is_none(), "{text}: {:?}", p.clarification);
+    p.goal_text.unwrap_or_default()
+}
+
+#[test]
+fn a_relation_links_the_objects_of_a_request_without_a_verb() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "A coffee for table 3, please."),
+        "On(Coffee,Table3)"
+    );
+    assert_eq!(goal(&it, "Two coffees for table 2."), "On(Coffee,Table2)");
+    // With a comma between them the two objects may be two requests: ask.
+    assert!(it.parse("Coffee, table 2.").clarification.is_some());
+}
+
+#[test]
+fn a_shortened_cue_needs_its_preposition_after_it() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    // "be at {x}" must not read "would be great" as "be at table one".
+    assert_eq!(
+        goal(&it, "Either coffee or water at table one would be great."),
+        "On(Coffee,Table1) | On(Water,Table1)"
+    );
+    assert_eq!(
+        goal(&it, "Can you head over to the coffee station?"),
+        "RobotNear(CoffeeStation)"
+    );
+}
+
+#[test]
+fn a_modifier_picks_one_of_several_objects() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "Turn on the lights in the hall."),
+        "Active(HallLight)"
+    );
+    // A modifier no candidate's name has stays a question.
+    assert!(it
+        .parse("Turn on the light in the kitchen.")
+        .clarification
+        .is_some());
+}
+
+#[test]
+fn a_place_said_before_the_request_is_where_it_goes() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    for text in [
+        "I'm at table 1. Can I have a coffee?",
+        "I'm at table 1. Coffee please.",
+        "I'm at table 1, a coffee please.",
+    ] {
+        assert_eq!(goal(&it, text), "On(Coffee,Table1)", "{text}");
+    }
+    // Without the place, a bare object is still a question.
+    assert!(it.parse("Coffee.").clarification.is_some());
+}
+
+#[test]
+fn a_preposition_cue_locates_the_object_after_it() {
+    let sc = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "Put the cupcake and the poundcake on the plate."),
+        "IsOn(cupcake,plate) & IsOn(poundcake,plate)"
+    );
+    assert_eq!(goal(&it, "Put the plate on the desk."), "IsOn(plate,desk)");
+}
+
+#[test]
+fn a_bare_object_is_asked_about_only_with_meanings_that_involve_it() {
+    let sc = scenario("robothow_small.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let c = it.parse("the candle").clarification.expect("a question");
+    assert!(!c.options.is_empty());
+    assert!(
+        c.options.iter().all(|o| o.contains("candle")),
+        "{:?}",
+        c.options
+    );
+    assert_eq!(goal(&it, "Light the candle."), "IsSwitchedOn(candle)");
+}
