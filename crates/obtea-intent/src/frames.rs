@@ -453,6 +453,8 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     };
                     b.arg(arg);
                 }
+                // Consumed by the scan (`scan::drop_unwanted`); left over, they say nothing.
+                Function::Instead | Function::Correction => {}
                 Function::Det | Function::Prep | Function::Filler => {}
             },
             It::Mention { ids, located, .. } => {

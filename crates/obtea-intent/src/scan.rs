@@ -146,6 +146,7 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     }
     demote_bare_prepositions(&mut items);
     narrow_by_modifier(lex, &mut items);
+    drop_unwanted(&mut items);
     mark_located(&mut items);
     mark_measures(&mut items);
     classify_unknowns(&mut items);
@@ -237,6 +238,88 @@ fn narrow_by_modifier(lex: &Lexicon, items: &mut [Item]) {
         for x in &mut items[k + 1..end] {
             x.it = It::Ignored;
         }
+    }
+}
+
+/// The end of the mention group starting at `from` (determiners, and mentions joined by
+/// `and`/`or`), or `from` if no mention starts there.
+fn mention_group_end(items: &[Item], from: usize) -> usize {
+    let mut end = from;
+    let mut j = from;
+    while j < items.len() {
+        match items[j].it {
+            It::Func(Function::Det) => {}
+            It::Mention { .. } | It::Unknown { .. } => end = j + 1,
+            It::Func(Function::And | Function::Or) if end > from => {}
+            _ => break,
+        }
+        j += 1;
+    }
+    end
+}
+
+/// What the speaker takes back is not a request: "water instead of coffee" / "rather than
+/// coffee" (the mentions after it), "tea, I mean coffee" (the mention before it), and a
+/// sentence that starts by rejecting things before its request ("Not the chips, bring the
+/// yogurt"). Those items become [`It::Ignored`], so they are accounted for but ask nothing.
+fn drop_unwanted(items: &mut [Item]) {
+    let mut k = 0;
+    while k < items.len() {
+        match items[k].it {
+            It::Func(Function::Instead) => {
+                let end = mention_group_end(items, k + 1);
+                for x in &mut items[k..end] {
+                    x.it = It::Ignored;
+                }
+                k = end.max(k + 1);
+                continue;
+            }
+            It::Func(Function::Correction) => {
+                // The noun group right before (a comma may sit between).
+                let mut j = k;
+                while j > 0 && matches!(items[j - 1].it, It::Comma) {
+                    j -= 1;
+                }
+                let mut start = j;
+                while start > 0
+                    && matches!(
+                        items[start - 1].it,
+                        It::Mention { .. } | It::Unknown { .. } | It::Func(Function::Det)
+                    )
+                {
+                    start -= 1;
+                }
+                let corrects = items[start..j]
+                    .iter()
+                    .any(|x| matches!(x.it, It::Mention { .. } | It::Unknown { .. }));
+                let from = if corrects { start } else { k };
+                for x in &mut items[from..=k] {
+                    x.it = It::Ignored;
+                }
+            }
+            It::Func(Function::Not)
+                if items[k].text == "not" && (k == 0 || matches!(items[k - 1].it, It::Stop)) =>
+            {
+                // "Not the chips, …", "Not on the bar, …".
+                let mut from = k + 1;
+                while matches!(
+                    items.get(from).map(|x| &x.it),
+                    Some(It::Func(Function::Prep))
+                ) {
+                    from += 1;
+                }
+                let end = mention_group_end(items, from);
+                if end > from && matches!(items.get(end).map(|x| &x.it), Some(It::Comma)) {
+                    for x in &mut items[k..end] {
+                        x.it = It::Ignored;
+                    }
+                    k = end;
+                    continue;
+                }
+            }
+            _ => {}
+        }
+        k += 1;
     }
 }
 

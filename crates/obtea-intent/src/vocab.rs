@@ -30,6 +30,12 @@ pub(crate) enum Function {
     Pronoun,
     /// Marks the next mention as a place or container (`to`, `at`, `on`, `in`).
     Prep,
+    /// `instead of`, `rather than`: the mentions right after it are not wanted ("water instead
+    /// of coffee"); they are dropped, not negated.
+    Instead,
+    /// `I mean`, `or rather`: the mention right before it is replaced by the one after it
+    /// ("tea, I mean coffee").
+    Correction,
     /// Carries no goal.
     Filler,
 }
@@ -146,6 +152,13 @@ const PHRASES: &[(&str, Function)] = &[
     ("has no", Unavailable),
     ("instead", Filler),
     ("instead of that", Filler),
+    ("instead of", Instead),
+    ("rather than", Instead),
+    ("in place of", Instead),
+    ("i mean", Correction),
+    ("i meant", Correction),
+    ("or rather", Correction),
+    ("sorry", Correction),
     ("in that case", Filler),
     ("in which case", Filler),
     ("a", Det),

@@ -3,7 +3,8 @@
 //! its preposition ("head over to …", but not "would be great"), a modifier naming which of
 //! several objects ("the lights in the hall"), a place said in its own sentence before the
 //! request ("I'm at table 1. A coffee, please."), and a bare preposition cue that locates the
-//! object after it ("… on the plate", the plate also being something to carry).
+//! object after it ("… on the plate", the plate also being something to carry); what the
+//! speaker takes back ("tea, I mean coffee", "instead of water", "Not the chips, …") is dropped.
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -100,4 +101,38 @@ fn a_bare_object_is_asked_about_only_with_meanings_that_involve_it() {
         c.options
     );
     assert_eq!(goal(&it, "Light the candle."), "IsSwitchedOn(candle)");
+}
+
+#[test]
+fn what_the_speaker_takes_back_is_not_requested() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    for text in [
+        "Bring tea, I mean coffee, to table 2.",
+        "Bring tea, sorry, coffee to table 2.",
+        "Instead of water, bring coffee to table 2.",
+        "Bring coffee instead of water to table 2.",
+        "Bring coffee to table 2 rather than water.",
+        "Not the water, bring the coffee to table 2.",
+        "Not on the bar, put the coffee on table 2.",
+    ] {
+        assert_eq!(goal(&it, text), "On(Coffee,Table2)", "{text}");
+    }
+    // A negation inside the request still negates.
+    assert_eq!(
+        goal(&it, "Bring coffee to table 1, not to table 2."),
+        "On(Coffee,Table1) & ~On(Coffee,Table2)"
+    );
+    assert_eq!(
+        goal(&it, "Do not bring coffee to table 1."),
+        "~On(Coffee,Table1)"
+    );
+    // "sorry" that corrects nothing is politeness.
+    assert_eq!(
+        goal(
+            &it,
+            "Sorry to bother you, could you bring a coffee to table 2?"
+        ),
+        "On(Coffee,Table2)"
+    );
 }
