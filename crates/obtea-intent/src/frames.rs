@@ -69,6 +69,9 @@ pub(crate) struct Arg {
     /// Written with `all`/`both`/`every`/`each`: a name several objects share means all of
     /// them ("turn off both lights"), not a question which one.
     pub every: bool,
+    /// After `from` or `out of`: where something comes from ("the milk from the fridge"), which
+    /// fills a slot only of a pattern written with that preposition ("remove {x} from {y}").
+    pub source: bool,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -354,6 +357,19 @@ fn condition_end(items: &[Item], from: usize) -> usize {
         .map_or(items.len(), |p| from + p)
 }
 
+/// Whether the mention after `before` follows a preposition of source (`from`, `out of`),
+/// determiners and unknown modifiers between.
+fn after_source(before: &[Item]) -> bool {
+    before
+        .iter()
+        .rev()
+        .find(|x| !matches!(x.it, It::Func(Function::Det) | It::Unknown { .. }))
+        .is_some_and(|x| {
+            matches!(x.it, It::Func(Function::OutOf))
+                || (matches!(x.it, It::Func(Function::Prep)) && x.text == "from")
+        })
+}
+
 /// Whether the mention after `before` is quantified over everything its name fits: `all`,
 /// `both`, `every`, `each`, possibly with `the`/`of` between ("all of the lights").
 fn quantified(before: &[Item]) -> bool {
@@ -428,7 +444,7 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     let window = &items[k..end];
                     let unavailable = window
                         .iter()
-                        .any(|w| matches!(w.it, It::Func(Function::Unavailable)));
+                        .any(|w| matches!(w.it, It::Func(Function::Unavailable | Function::OutOf)));
                     let mentions = window.iter().any(|w| matches!(w.it, It::Mention { .. }));
                     if *f == Function::IfNo || unavailable {
                         b.condition_clause(window, trailing(items, end));
@@ -450,12 +466,13 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                         either: std::mem::take(&mut b.either),
                         span: x.span.clone(),
                         every: false,
+                        source: false,
                     };
                     b.arg(arg);
                 }
                 // Consumed by the scan (`scan::drop_unwanted`); left over, they say nothing.
                 Function::Instead | Function::Correction => {}
-                Function::Det | Function::Prep | Function::Filler => {}
+                Function::Det | Function::Prep | Function::OutOf | Function::Filler => {}
             },
             It::Mention { ids, located, .. } => {
                 if !*located {
@@ -469,6 +486,7 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     either: std::mem::take(&mut b.either),
                     span: x.span.clone(),
                     every: quantified(&items[..k - 1]),
+                    source: after_source(&items[..k - 1]),
                 };
                 b.arg(arg);
             }

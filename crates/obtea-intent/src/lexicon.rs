@@ -25,7 +25,7 @@ impl std::fmt::Display for LexiconIssue {
     }
 }
 
-const MOTION_PREPOSITIONS: &[&str] = &[
+pub(crate) const MOTION_PREPOSITIONS: &[&str] = &[
     "to", "over", "toward", "towards", "into", "onto", "at", "by", "near", "next",
 ];
 
@@ -103,8 +103,8 @@ pub struct Lexicon {
     /// `(head key, number)` → object, for "tables 1 and 3".
     pub(crate) numbered: HashMap<(String, u32), ObjectId>,
     /// Cue senses reachable only by a shortened cue ("head" of "head to {x}"), per shortened
-    /// key: the prepositions that were dropped, one of which must follow in the clause.
-    pub(crate) shortened: HashMap<Vec<String>, Vec<(CueSense, Vec<String>)>>,
+    /// key: a motion preposition must follow in the clause for them.
+    pub(crate) shortened: HashMap<Vec<String>, Vec<CueSense>>,
 }
 
 /// Word-list variants of a form with a number in it: `table 3`, `table three`, `table number 3`,
@@ -315,7 +315,7 @@ impl Lexicon {
         }
         // "head to {x}" also matches "head over to the …": a cue's trailing motion preposition
         // may be separated from the verb.
-        let shortened: Vec<(Vec<String>, Vec<CueSense>, Vec<String>)> = cues
+        let shortened: Vec<(Vec<String>, Vec<CueSense>)> = cues
             .iter()
             .filter(|(k, _)| {
                 k.len() > 1
@@ -323,17 +323,14 @@ impl Lexicon {
                         .iter()
                         .all(|w| MOTION_PREPOSITIONS.contains(&w.as_str()))
             })
-            .map(|(k, v)| (k[..1].to_vec(), v.clone(), k[1..].to_vec()))
+            .map(|(k, v)| (k[..1].to_vec(), v.clone()))
             .collect();
-        for (k, v, dropped) in shortened {
+        for (k, v) in shortened {
             let e = cues.entry(k.clone()).or_default();
             for x in v {
                 if !e.contains(&x) {
                     e.push(x);
-                    lex.shortened
-                        .entry(k.clone())
-                        .or_default()
-                        .push((x, dropped.clone()));
+                    lex.shortened.entry(k.clone()).or_default().push(x);
                 }
             }
         }

@@ -11,6 +11,9 @@ use crate::lexicon::{Arg as TArg, Lexicon, Phrase, Template};
 use obtea_scenario::{ObjectId, Scenario};
 use std::collections::BTreeSet;
 
+/// Pattern words that say where something comes from (keys).
+const SOURCE_WORDS: &[&str] = &["from", "out"];
+
 /// One slot filling: objects joined by `or` (true) or `and`.
 #[derive(Clone, Debug)]
 struct Group {
@@ -142,10 +145,23 @@ fn attempt(
     let n = p.slot_objects.len();
     let mut resolved = Resolved::default();
     // Roles of explicit mentions.
+    // A source ("from the fridge") fills a slot only of a pattern that says where from.
+    let says_source = pat.is_some_and(|pi| {
+        p.trailing[pi]
+            .iter()
+            .chain(&p.particles[pi])
+            .any(|w| SOURCE_WORDS.contains(&w.as_str()))
+    });
     let mut roles: Vec<Option<usize>> = frame
         .args
         .iter()
-        .map(|a| if a.pronoun { None } else { slot_of(p, a) })
+        .map(|a| {
+            if a.pronoun || (a.source && !says_source) {
+                None
+            } else {
+                slot_of(p, a)
+            }
+        })
         .collect();
     let explicit: BTreeSet<usize> = roles.iter().flatten().copied().collect();
     // A pronoun takes the first slot no mention filled; its antecedent is the latest earlier
@@ -171,7 +187,8 @@ fn attempt(
     let mut splits = 0i64;
     for (k, a) in frame.args.iter().enumerate() {
         let Some(s) = roles[k] else {
-            if !a.pronoun {
+            // A source no slot takes is where things come from: understood, asks nothing.
+            if !a.pronoun && !(a.source && !says_source) {
                 resolved.unused.push(a.span.clone());
             }
             continue;

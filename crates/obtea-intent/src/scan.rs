@@ -4,7 +4,7 @@
 //! mention ("tables 1 and 3") are resolved against the same head word. Words that match
 //! nothing are kept as unknown, with whether they sit where an object name would ("a pizza").
 
-use crate::lexicon::{CueSense, Lexicon, Sense};
+use crate::lexicon::{CueSense, Lexicon, Sense, MOTION_PREPOSITIONS};
 use crate::vocab::{function_at, Function};
 use crate::words::{cardinal_value, key, Token};
 use obtea_scenario::ObjectId;
@@ -78,8 +78,8 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
             });
             // A word that is both (e.g. "clean" the verb and an object "clean"): the cue wins
             // unless an object-only reading is longer, which `longest` already decided.
-            // A shortened cue ("head" of "head to {x}") is one only when one of its dropped
-            // prepositions follows in the clause: "would be great" is not "be at {x}".
+            // A shortened cue ("head" of "head to {x}") is one only when a motion preposition
+            // follows in the clause: "would be great" is not "be at {x}".
             let cue = cue
                 .map(|c| {
                     detached_senses_dropped(lex, &keys[i..i + lex_len], &keys[i + lex_len..], c)
@@ -144,7 +144,7 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
         items.push(Item { it, span, text });
         i += n;
     }
-    demote_bare_prepositions(&mut items);
+    demote_bare_prepositions(lex, &mut items);
     narrow_by_modifier(lex, &mut items);
     drop_unwanted(&mut items);
     mark_located(&mut items);
@@ -153,8 +153,9 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     items
 }
 
-/// `senses` without the shortened ones of cue `cue` whose dropped prepositions do not occur
-/// in `rest` before the clause ends (sentence end or comma).
+/// `senses` without the shortened ones of cue `cue` ("head" of "head to {x}") when no motion
+/// preposition follows in `rest` before the clause ends (sentence end or comma): "would be
+/// great" is not "be at {x}", but "head over to the bar" and "wait by the door" are.
 fn detached_senses_dropped(
     lex: &Lexicon,
     cue: &[String],
@@ -164,21 +165,21 @@ fn detached_senses_dropped(
     let Some(short) = lex.shortened.get(cue) else {
         return senses;
     };
-    let clause: Vec<&String> = rest.iter().take_while(|k| *k != "." && *k != ",").collect();
-    senses
-        .into_iter()
-        .filter(|s| {
-            short
-                .iter()
-                .filter(|(x, _)| x == s)
-                .all(|(_, dropped)| dropped.iter().any(|d| clause.contains(&d)))
-        })
-        .collect()
+    let moves = rest
+        .iter()
+        .take_while(|k| *k != "." && *k != ",")
+        .any(|k| MOTION_PREPOSITIONS.contains(&k.as_str()));
+    if moves {
+        return senses;
+    }
+    senses.into_iter().filter(|s| !short.contains(s)).collect()
 }
 
 /// A cue that is only a preposition ("{x} on {y}") needs a mention after it; otherwise the
-/// word is the particle of another phrase ("keep the toaster on").
-fn demote_bare_prepositions(items: &mut [Item]) {
+/// word is the particle of another phrase ("keep the toaster on"). It is also only a
+/// preposition when the verb cue before it in the clause has a pattern written with it and no
+/// other preposition came between ("heat {x} in {y}": "heat the chicken in the microwave").
+fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
     for k in 0..items.len() {
         if !matches!(items[k].it, It::Cue(_))
             || function_at(&[items[k].text.as_str()]) != Some((Function::Prep, 1))
@@ -188,10 +189,32 @@ fn demote_bare_prepositions(items: &mut [Item]) {
         let next = items[k + 1..]
             .iter()
             .find(|x| !matches!(x.it, It::Func(Function::Det)));
-        if !next.is_some_and(|x| matches!(x.it, It::Mention { .. })) {
+        if !next.is_some_and(|x| matches!(x.it, It::Mention { .. }))
+            || verb_takes_preposition(lex, &items[..k], &key(&items[k].text))
+        {
             items[k].it = It::Func(Function::Prep);
         }
     }
+}
+
+/// Whether the latest cue in `before` (in the same clause, with only mentions, determiners
+/// and unknown words after it) has a pattern with the word `prep` after its first slot.
+fn verb_takes_preposition(lex: &Lexicon, before: &[Item], prep: &str) -> bool {
+    for x in before.iter().rev() {
+        match &x.it {
+            It::Cue(senses) => {
+                if function_at(&[x.text.as_str()]) == Some((Function::Prep, 1)) {
+                    return false;
+                }
+                return senses
+                    .iter()
+                    .any(|&(p, pat, _)| lex.phrases[p].trailing[pat].iter().any(|w| w == prep));
+            }
+            It::Mention { .. } | It::Unknown { .. } | It::Func(Function::Det) | It::Ignored => {}
+            _ => return false,
+        }
+    }
+    false
 }
 
 /// "the lights in the hall": a mention several objects share, followed by a preposition and
@@ -332,7 +355,7 @@ fn mark_located(items: &mut [Item]) {
         let prep_cue = matches!(x.it, It::Cue(_))
             && function_at(&[x.text.as_str()]) == Some((Function::Prep, 1));
         match &mut x.it {
-            It::Func(Function::Prep) => after_prep = true,
+            It::Func(Function::Prep | Function::OutOf) => after_prep = true,
             It::Cue(_) if prep_cue => after_prep = true,
             It::Func(Function::Det) | It::Unknown { .. } | It::Ignored => {}
             It::Mention { located, .. } => {

@@ -36,6 +36,9 @@ pub(crate) enum Function {
     /// `I mean`, `or rather`: the mention right before it is replaced by the one after it
     /// ("tea, I mean coffee").
     Correction,
+    /// `out of`: a preposition of source ("take the milk out of the fridge"), and in an `if`
+    /// clause an unavailability ("if they are out of yogurt").
+    OutOf,
     /// Carries no goal.
     Filler,
 }
@@ -132,6 +135,7 @@ const PHRASES: &[(&str, Function)] = &[
     // Bare "out", not "is out": a scenario phrase with "out" ("put {x} out") must still win,
     // and the lexicon wins ties of length only when both start at the same word.
     ("out", Unavailable),
+    ("out of", OutOf),
     ("run out", Unavailable),
     ("runs out", Unavailable),
     ("ran out", Unavailable),

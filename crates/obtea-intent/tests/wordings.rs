@@ -4,7 +4,9 @@
 //! several objects ("the lights in the hall"), a place said in its own sentence before the
 //! request ("I'm at table 1. A coffee, please."), and a bare preposition cue that locates the
 //! object after it ("… on the plate", the plate also being something to carry); what the
-//! speaker takes back ("tea, I mean coffee", "instead of water", "Not the chips, …") is dropped.
+//! speaker takes back ("tea, I mean coffee", "instead of water", "Not the chips, …") is dropped;
+//! a source ("out of the fridge") is not a destination; a verb pattern written with a
+//! preposition ("heat {x} in {y}") keeps the object after it.
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -134,5 +136,55 @@ fn what_the_speaker_takes_back_is_not_requested() {
             "Sorry to bother you, could you bring a coffee to table 2?"
         ),
         "On(Coffee,Table2)"
+    );
+}
+
+#[test]
+fn where_something_comes_from_is_not_where_it_goes() {
+    let sc = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(
+            &it,
+            "Take the milk out of the fridge and put it on the kitchen table."
+        ),
+        "IsOn(milk,kitchentable)"
+    );
+    assert_eq!(
+        goal(&it, "Bring the milk from the fridge to the desk."),
+        "IsOn(milk,desk)"
+    );
+    // A pattern written with the source keeps it ("remove {x} from {y}").
+    let cafe = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&cafe, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "Remove the coffee from table 1."),
+        "~On(Coffee,Table1)"
+    );
+    // In a condition, "out of" is still unavailability.
+    assert_eq!(
+        goal(&it, "Bring yogurt to table 2; if we're out of it, coffee."),
+        "On(Yogurt,Table2) | On(Coffee,Table2)"
+    );
+}
+
+#[test]
+fn a_verb_written_with_a_preposition_keeps_its_object_after_it() {
+    let sc = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "Heat the chicken in the microwave."),
+        "IsIn(chicken,microwave) & IsSwitchedOn(microwave)"
+    );
+    assert_eq!(
+        goal(&it, "Put the milk in the fridge and the book on the desk"),
+        "IsIn(milk,fridge) & IsOn(book,desk)"
+    );
+    // "wait by": a shortened cue with another motion preposition after it.
+    let cafe = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&cafe, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "Go wait by the water station."),
+        "RobotNear(WaterStation)"
     );
 }
