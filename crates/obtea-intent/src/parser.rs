@@ -143,11 +143,13 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
         }
         if clarification.is_none() && f.instead_of.is_none() {
             if r.meanings.len() > 1 {
-                let names: Vec<&str> = r
-                    .used_objects
-                    .iter()
-                    .map(|&o| sc.objects[o as usize].name.as_str())
-                    .collect();
+                let mut names: Vec<&str> = Vec::new();
+                for &o in &r.used_objects {
+                    let name = sc.objects[o as usize].name.as_str();
+                    if !names.contains(&name) {
+                        names.push(name);
+                    }
+                }
                 clarification = Some(Clarification {
                     reason: ClarifyReason::Ambiguous,
                     question: format!("What should be done with {}?", names.join(" and ")),
