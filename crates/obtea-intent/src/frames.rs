@@ -490,7 +490,15 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                 };
                 b.arg(arg);
             }
-            It::Cue(senses) => b.cue(senses, x.span.clone()),
+            // "…, to keep it tidy": a cue after the infinitive `to` starts a clause of its own;
+            // the mentions before it are not its objects.
+            It::Cue(senses) => {
+                let infinitive = k >= 2 && items[k - 2].text.eq_ignore_ascii_case("to");
+                if infinitive && !b.pending.is_empty() {
+                    b.flush();
+                }
+                b.cue(senses, x.span.clone())
+            }
             It::Unknown { .. } | It::Ignored => {}
         }
         if let (

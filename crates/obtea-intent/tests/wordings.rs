@@ -188,3 +188,15 @@ fn a_verb_written_with_a_preposition_keeps_its_object_after_it() {
         "RobotNear(WaterStation)"
     );
 }
+
+#[test]
+fn a_purpose_clause_does_not_take_the_objects_before_it() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let p = it.parse("Please ensure there's no juice remaining on Table 2 to keep it tidy.");
+    assert_eq!(p.goal_text.as_deref(), Some("~On(NFCJuice,Table2)"));
+    assert_eq!(
+        goal(&it, "There should be no juice on table 2."),
+        "~On(NFCJuice,Table2)"
+    );
+}
