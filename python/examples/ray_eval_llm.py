@@ -74,8 +74,13 @@ def main() -> int:
     if a.backend == "ray":
         import ray
 
+        from obtea_rs import ray as obtea_ray
+
         if not ray.is_initialized():
-            ray.init(address=a.address, num_cpus=None if a.address else a.workers, include_dashboard=False, log_to_driver=False)
+            if a.address:
+                ray.init(address=a.address, log_to_driver=False)
+            else:
+                obtea_ray.start_local(num_cpus=a.workers, log_to_driver=False)
 
     options = dict(shots=a.shots, max_feedback=a.max_feedback, grammar=a.grammar, timeout=a.timeout,
                    interpreter=a.interpreter)

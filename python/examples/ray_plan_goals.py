@@ -94,8 +94,13 @@ def main() -> int:
     if a.backend == "ray":
         import ray
 
+        from obtea_rs import ray as obtea_ray
+
         if not ray.is_initialized():
-            ray.init(address=a.address, num_cpus=None if a.address else a.workers, include_dashboard=False, log_to_driver=False)
+            if a.address:
+                ray.init(address=a.address, log_to_driver=False)
+            else:
+                obtea_ray.start_local(num_cpus=a.workers, log_to_driver=False)
     started = time.perf_counter()
     with parallel.WorkerPool(scenarios, backend=a.backend, workers=a.workers, **options) as pool:
         run = lambda progress=False: list(pool.plan_goals(items, chunk_size=a.chunk_size, progress=progress, full=True))  # noqa: E731
@@ -114,8 +119,74 @@ def main() -> int:
     return 0
 
 
+def _role(proc) -> str:
+    """What a descendant process of the driver is, for the CPU table."""
+    try:
+        cmd = " ".join(proc.cmdline())
+        name = proc.name()
+    except Exception:  # gone meanwhile
+        return "other"
+    if cmd.startswith("ray::_Worker") or "multiprocessing" in cmd and "resource_tracker" not in cmd:
+        return "workers"
+    if name in ("raylet", "gcs_server"):
+        return name
+    return "other"
+
+
+def _cpu_seconds(pid: int) -> float:
+    """CPU time of every thread of `pid`, in nanoseconds from schedstat (Linux), so per-pass
+    differences are exact; psutil's clock-tick figures otherwise."""
+    try:
+        total = 0
+        for tid in os.listdir(f"/proc/{pid}/task"):
+            with open(f"/proc/{pid}/task/{tid}/schedstat") as f:
+                total += int(f.read().split()[0])
+        return total / 1e9
+    except (OSError, ValueError, IndexError):
+        import psutil
+
+        t = psutil.Process(pid).cpu_times()
+        return t.user + t.system
+
+
+class ProcessCpu:
+    """CPU seconds of this process and its descendants by role: the driver, the workers
+    (actors or pool processes), the raylet, the GCS, other processes (Ray's log monitor,
+    agents, idle workers). Needs psutil (to find the descendants); None without it. Sees the
+    processes of this machine only (on a cluster: the driver's node)."""
+
+    def __init__(self):
+        import psutil
+
+        self._me = psutil.Process()
+
+    def snapshot(self) -> dict[tuple[str, int], float]:
+        out = {("driver", self._me.pid): _cpu_seconds(self._me.pid)}
+        for c in self._me.children(recursive=True):
+            try:
+                out[(_role(c), c.pid)] = _cpu_seconds(c.pid)
+            except Exception:  # gone meanwhile
+                pass
+        return out
+
+    @staticmethod
+    def by_role(before, after) -> dict[str, float]:
+        roles: dict[str, float] = {}
+        for key, v in after.items():
+            roles[key[0]] = roles.get(key[0], 0.0) + v - before.get(key, 0.0)
+        return roles
+
+
+def process_cpu() -> ProcessCpu | None:
+    try:
+        return ProcessCpu()
+    except ImportError:
+        return None
+
+
 def compare(pool, run, scenarios, items, results, rounds: int) -> str:
-    """Costs of the in-process loop against the pool's; both timed in alternation."""
+    """Costs of the in-process loop against the pool's; both timed in alternation, with the
+    CPU time of every local process per pool pass when psutil is installed."""
 
     def loop():
         cpu = time.thread_time()
@@ -135,23 +206,33 @@ def compare(pool, run, scenarios, items, results, rounds: int) -> str:
     same = sum(x == y for x, y in zip(local, theirs))
     if same != len(items):
         raise SystemExit(f"costs differ on {len(items) - same} of {len(items)} goals")
+    accounting = process_cpu()
+    cpus = os.cpu_count() or 1
     load_before = os.getloadavg()
-    t_loop, t_pool, projected = [], [], []
+    t_loop, t_pool, projected, roles, planning = [], [], [], [], []
     for _ in range(rounds):
         t = time.perf_counter()
         loop()
         t_loop.append(time.perf_counter() - t)
+        before = accounting.snapshot() if accounting else None
         t, cpu = time.perf_counter(), time.thread_time()
         again = run()
         t_pool.append(time.perf_counter() - t)
         driver_cpu = time.thread_time() - cpu
+        after = accounting.snapshot() if accounting else None
         assert [r.value.cost if r.ok else None for r in again] == local
         per_worker: dict[str, float] = {}
         for r in again:
             per_worker[r.worker] = per_worker.get(r.worker, 0.0) + r.cpu
-        # On idle cores a pass takes at least its busiest worker's CPU time, and at least all
-        # CPU time (workers' and driver's) spread over the cores.
-        busy = max(max(per_worker.values()), (sum(per_worker.values()) + driver_cpu) / (os.cpu_count() or 1))
+        planning.append(sum(per_worker.values()))
+        if accounting:
+            by_pid = {pid: after[k] - before.get(k, 0.0) for k, pid in ((k, k[1]) for k in after) if k[0] == "workers"}
+            roles.append(ProcessCpu.by_role(before, after))
+            # On idle cores a pass takes at least its busiest worker process's CPU time, and at
+            # least the CPU time of every local process spread over the cores.
+            busy = max(max(by_pid.values(), default=0.0), sum(roles[-1].values()) / cpus)
+        else:
+            busy = max(max(per_worker.values()), (sum(per_worker.values()) + driver_cpu) / cpus)
         projected.append(loop_cpu[-1] / busy)
     load_after = os.getloadavg()
     t = time.perf_counter()
@@ -161,7 +242,7 @@ def compare(pool, run, scenarios, items, results, rounds: int) -> str:
         raise SystemExit("a tree from the workers differs from the in-process one")
     n = len(items)
     lp, pp = statistics.median(t_loop), statistics.median(t_pool)
-    return "\n".join([
+    lines = [
         f"costs: identical on all {n} goals (in-process loop vs {pool.backend} workers)",
         f"| run ({rounds} passes, median) | s per pass | goals/s |",
         "|---|---:|---:|",
@@ -169,10 +250,27 @@ def compare(pool, run, scenarios, items, results, rounds: int) -> str:
         f"| {pool.backend}, {pool.workers} workers (warm) | {pp:.3f} | {n / pp:.0f} |",
         "",
         f"throughput ratio (wall clock): {lp / pp:.2f}x; load average (1 min) {load_before[0]:.2f} before, "
-        f"{load_after[0]:.2f} after, on {os.cpu_count()} CPUs",
+        f"{load_after[0]:.2f} after, on {cpus} CPUs",
+    ]
+    if roles:
+        ms = {k: 1e3 * statistics.median(r.get(k, 0.0) for r in roles) for k in ("workers", "driver", "raylet", "gcs_server", "other")}
+        total = 1e3 * statistics.median(sum(r.values()) for r in roles)
+        lines += [
+            "",
+            "| CPU ms per pass (median) | loop | pool pass |",
+            "|---|---:|---:|",
+            f"| planning (inside `obtea_rs.plan`) | {1e3 * statistics.median(loop_cpu):.1f} | {1e3 * statistics.median(planning):.1f} |",
+            *(f"| {k} processes | | {v:.1f} |" for k, v in ms.items() if v > 0 or k in ("workers", "driver")),
+            f"| all local processes | | {total:.1f} |",
+            "",
+            f"a pass needs at least {total / cpus / 1e3:.3f} s of {cpus} idle CPUs (all local processes' CPU / {cpus}); "
+            f"CPU beyond planning: {total - 1e3 * statistics.median(planning):.1f} ms",
+        ]
+    lines += [
         f"CPU-time projection for idle cores (loop CPU / the pass's critical CPU path): {statistics.median(projected):.2f}x",
         f"trees: all {n} equal to the loop's; decoding them all on the driver took {t_trees:.3f} s (once, on first access)",
-    ])
+    ]
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":

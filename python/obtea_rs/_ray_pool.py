@@ -11,8 +11,30 @@ from ray import cloudpickle
 
 from ._workers import Lost, WorkerState
 
-ACTOR_OPTIONS = {"num_cpus": 1, "max_restarts": 0, "max_task_retries": 0}
-"""Defaults of each worker actor (``actor_options`` overrides them)."""
+ACTOR_OPTIONS = {"num_cpus": 1, "max_restarts": 0, "max_task_retries": 0, "enable_task_events": False}
+"""Defaults of each worker actor (``actor_options`` overrides them). Task events (what the
+dashboard and ``ray list tasks`` show per call) are off: a batch of thousands of chunk calls
+does not need them, and each reported event costs the actor, the driver and the GCS CPU time;
+``actor_options={"enable_task_events": True}`` brings them back."""
+
+LOCAL_RUNTIME = {
+    "include_dashboard": False,
+    "_system_config": {"max_direct_call_object_size": 8 << 20},
+}
+"""What :func:`start_local` passes to ``ray.init``. No dashboard (nothing watches a batch job).
+A chunk's results are one blob of a few hundred KB; above ``max_direct_call_object_size``
+(100 KB by default) Ray puts an actor's return value in the shared-memory object store, which
+costs the raylet, the actor and the driver about a millisecond of CPU per chunk (the raylet's
+CPU time per pass tripled on the BTPG goals); below it the value comes back inline in the
+call's reply. 8 MiB keeps every chunk's results inline."""
+
+
+def start_local(**options) -> None:
+    """``ray.init`` of a local runtime with :data:`LOCAL_RUNTIME` (`options` override it; a
+    ``_system_config`` given is merged into it)."""
+    config = {**LOCAL_RUNTIME["_system_config"], **options.pop("_system_config", {})}
+    ray.init(**{**LOCAL_RUNTIME, **options, "_system_config": config})
+
 
 # Errors meaning "the worker (or the object holding its result) is gone", not "the item failed".
 _LOST = tuple(
@@ -22,14 +44,26 @@ _LOST = tuple(
 )
 
 
+def _dumps(value) -> bytes:
+    """A worker's results: `pickle.dumps`, or Ray's cloudpickle for what plain pickle refuses
+    (a class the driver's script defined, which reached the actor by value, or a lambda).
+    Plain pickle first: cloudpickle's per-object hook makes it about 2.5 times slower on a
+    chunk of plan results."""
+    try:
+        return pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
+    except (pickle.PicklingError, AttributeError, TypeError):
+        return cloudpickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
+
+
 class _Worker:
     """One actor: the scenarios, grounded once, and the tasks' per-worker states.
 
     Calls carry pickled bytes both ways rather than Python objects: Ray serialises an argument
     or a return value object by object (msgpack with a pickle per non-basic object), which for a
     chunk of items or results costs several times one `pickle.dumps` of the whole, and bytes pass
-    through it as they are. The task's bytes also key its per-worker state. (Ray's cloudpickle
-    writes them, as Ray would, so tasks and values defined in a script's ``__main__`` travel.)"""
+    through it as they are. The task's bytes also key its per-worker state. (`_dumps` falls back
+    to Ray's cloudpickle, as Ray would, so tasks and values defined in a script's ``__main__``
+    travel.)"""
 
     def __init__(self, scenarios, index: int):
         self._state = WorkerState(scenarios, index, f"ray-{index}")
@@ -41,7 +75,7 @@ class _Worker:
                 self._tasks.clear()
             self._tasks[task] = pickle.loads(task)
         out = self._state.run_chunk(self._tasks[task], pickle.loads(chunk), key=task)
-        return cloudpickle.dumps(out, protocol=pickle.HIGHEST_PROTOCOL)
+        return _dumps(out)
 
 
 _RemoteWorker = ray.remote(_Worker)
@@ -57,7 +91,10 @@ class RayPool:
 
     def __init__(self, scenarios, workers: int | None = None, *, address: str | None = None, actor_options: dict | None = None):
         if not ray.is_initialized():
-            ray.init(address=address, include_dashboard=False)
+            if address is None:
+                start_local()
+            else:
+                ray.init(address=address)
         self.workers = workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
         self._options = {**ACTOR_OPTIONS, **(actor_options or {})}
         # Passed by value (small documents, inlined in the actor's creation task) rather than
@@ -79,6 +116,8 @@ class RayPool:
     def submit(self, task, chunk):
         i = min(range(self.workers), key=lambda k: self._in_flight[k])
         actor = self._actors[i]
+        # Items by cloudpickle (small): plain pickle would write a class of the script's
+        # ``__main__`` by reference, which the actor cannot resolve.
         ref = actor.run.remote(self._task_bytes(task), cloudpickle.dumps(chunk, protocol=pickle.HIGHEST_PROTOCOL))
         self._in_flight[i] += 1
         self._where[ref] = (i, actor)

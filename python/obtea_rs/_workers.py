@@ -243,9 +243,13 @@ def drive(
     in_flight: int | None = None,
     progress=None,
     close: bool = True,
+    total: int | None = None,
 ) -> Iterator[ItemResult]:
     """Feeds `items` to `task` on `pool` in chunks, at most `in_flight` chunks at a time (default: two per
-    worker), resubmitting the chunks of dead workers, and yields one ItemResult per item."""
+    worker), resubmitting the chunks of dead workers, and yields one ItemResult per item.
+
+    Chunks have `chunk_size` items; given `total` (how many items there are), they shrink
+    towards the end instead (`tail_chunk_size`), so the workers finish together."""
     if max_attempts < 1:
         raise ValueError("max_attempts must be at least 1")
     source = enumerate(items)
@@ -262,9 +266,10 @@ def drive(
     next_index = 0
     window = in_flight or 2 * pool.workers
     exhausted = False
+    submitted = 0
 
     def fill():
-        nonlocal exhausted
+        nonlocal exhausted, submitted
         while len(pending) < window:
             if any(c.solo for c in pending.values()):
                 return
@@ -278,7 +283,9 @@ def drive(
             if retry:
                 chunk = retry.popleft()
             elif not exhausted:
-                batch = list(itertools.islice(source, chunk_size))
+                size = chunk_size if total is None else tail_chunk_size(total - submitted, pool.workers, chunk_size)
+                batch = list(itertools.islice(source, size))
+                submitted += len(batch)
                 if not batch:
                     exhausted = True
                     continue
@@ -340,10 +347,21 @@ def drive(
 
 
 def default_chunk_size(n_items: int | None, workers: int) -> int:
-    """About eight chunks per worker, between 1 and 64 items each (16 for unsized inputs)."""
+    """The largest chunk: a quarter of each worker's share, between 1 and 128 items (16 for
+    unsized inputs). Later chunks shrink (`tail_chunk_size`)."""
     if n_items is None:
         return 16
-    return max(1, min(64, -(-n_items // (8 * workers))))
+    return max(1, min(128, -(-n_items // (4 * workers))))
+
+
+def tail_chunk_size(remaining: int, workers: int, largest: int) -> int:
+    """Guided self-scheduling: the next chunk takes a `2 * workers`-th of the items not yet
+    submitted (two chunks are in flight per worker), at most `largest` and at least an eighth of
+    it. Early chunks are large (few calls, each worker's per-call overhead paid rarely); the last
+    ones are small, so when one worker runs out of work the others have little left: without
+    it a pass ends with one worker idle for up to a whole large chunk."""
+    smallest = max(1, largest // 8)
+    return max(smallest, min(largest, -(-remaining // (2 * workers))))
 
 
 def progress_bar(progress, total: int | None, desc: str):

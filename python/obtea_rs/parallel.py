@@ -221,7 +221,11 @@ class WorkerPool:
         n = len(items) if isinstance(items, collections.abc.Sized) else None
         size = chunk_size or default_chunk_size(n, self.workers)
         bar = progress_bar(progress, n, desc)
-        return drive(self._pool, task, items, chunk_size=size, ordered=ordered, max_attempts=max_attempts, progress=bar, close=False)
+        # A chunk size the caller chose is kept; the default one shrinks at the end of a sized input.
+        total = n if chunk_size is None else None
+        return drive(
+            self._pool, task, items, chunk_size=size, ordered=ordered, max_attempts=max_attempts, progress=bar, close=False, total=total
+        )
 
     def _keyed(self, items: Iterable[Any], scenario: str | None) -> Iterable[Any]:
         key = scenario or self._single

@@ -28,7 +28,7 @@ except ImportError as e:  # pragma: no cover - depends on the environment
     raise ImportError("obtea_rs.ray needs Ray: pip install 'obtea-rs[ray]' (or pip install ray)") from e
 
 from . import parallel
-from ._ray_pool import ACTOR_OPTIONS, RayPool  # noqa: F401 - part of this module's API
+from ._ray_pool import ACTOR_OPTIONS, LOCAL_RUNTIME, RayPool, start_local  # noqa: F401 - part of this module's API
 from .parallel import (  # noqa: F401 - the records and tasks, re-exported
     InterpretRecord,
     InterpretTask,
@@ -40,8 +40,8 @@ from .parallel import (  # noqa: F401 - the records and tasks, re-exported
 )
 
 __all__ = [
-    "ACTOR_OPTIONS", "InterpretRecord", "InterpretTask", "ItemError", "ItemResult", "PlanRecord", "PlanTask",
-    "RayPool", "WorkerPool", "interpret_instructions", "map_items", "plan_goals", "worker_pool",
+    "ACTOR_OPTIONS", "LOCAL_RUNTIME", "InterpretRecord", "InterpretTask", "ItemError", "ItemResult", "PlanRecord", "PlanTask",
+    "RayPool", "WorkerPool", "interpret_instructions", "map_items", "plan_goals", "start_local", "worker_pool",
 ]
 
 
