@@ -324,18 +324,21 @@ def drive(
                     worker, pid, values = outcome
                     for index, value, error, cpu in values:
                         if is_new(index):
-                            finish(ItemResult(index, by_index[index], value, error, worker, pid, chunk.attempts, cpu))
+                            finished[index] = ItemResult(index, by_index[index], value, error, worker, pid, chunk.attempts, cpu)
             fill()
             while finished:
-                key = next_index if ordered else next(iter(finished))
-                if key not in finished:
-                    break
-                r = finished.pop(key)
-                reported.add(key)
-                by_index.pop(key, None)
-                while next_index in reported:
-                    reported.discard(next_index)
+                if ordered:  # every index below next_index is reported
+                    r = finished.pop(next_index, None)
+                    if r is None:
+                        break
                     next_index += 1
+                else:
+                    r = finished.pop(next(iter(finished)))
+                    reported.add(r.index)
+                    while next_index in reported:
+                        reported.discard(next_index)
+                        next_index += 1
+                by_index.pop(r.index, None)
                 if progress is not None:
                     progress.update(1)
                 yield r
@@ -347,20 +350,23 @@ def drive(
 
 
 def default_chunk_size(n_items: int | None, workers: int) -> int:
-    """The largest chunk: a quarter of each worker's share, between 1 and 128 items (16 for
+    """The largest chunk: half of each worker's share, between 1 and 256 items (16 for
     unsized inputs). Later chunks shrink (`tail_chunk_size`)."""
     if n_items is None:
         return 16
-    return max(1, min(128, -(-n_items // (4 * workers))))
+    return max(1, min(256, -(-n_items // (2 * workers))))
 
 
 def tail_chunk_size(remaining: int, workers: int, largest: int) -> int:
     """Guided self-scheduling: the next chunk takes a `2 * workers`-th of the items not yet
-    submitted (two chunks are in flight per worker), at most `largest` and at least an eighth of
-    it. Early chunks are large (few calls, each worker's per-call overhead paid rarely); the last
-    ones are small, so when one worker runs out of work the others have little left: without
-    it a pass ends with one worker idle for up to a whole large chunk."""
-    smallest = max(1, largest // 8)
+    submitted (two chunks are in flight per worker), at most `largest` and at least a twelfth
+    of it. Early chunks are large (few calls: on Ray each costs the actor and the driver about
+    a millisecond of CPU each); the last ones are small, so when one worker runs out of work
+    the others have little left: with fixed chunks a pass ends with one worker idle for up to
+    a whole chunk. (On the 810 BTPG goals and 2 workers: 13 calls, against 16 for fixed chunks
+    of 51 and a shorter tail; the bounds came from simulating the drive loop with the goals'
+    measured planning times.)"""
+    smallest = max(1, largest // 12)
     return max(smallest, min(largest, -(-remaining // (2 * workers))))
 
 
