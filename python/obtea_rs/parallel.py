@@ -16,8 +16,9 @@ One API, three backends:
 Every worker receives the scenarios once, as their source documents (see pickling in the
 README), grounds them once and keeps them (with the planner's precomputation for the start
 state) for all its items: the batch state lives in the worker. Items travel in chunks
-(``chunk_size``; by default about eight chunks per worker, so per-item overheads are amortised
-when items are cheap) and results come back as :class:`ItemResult` records, in submission
+(``chunk_size`` items each; by default, for a sized input, the first chunks hold half of a
+worker's share and later ones shrink, down to a twelfth of that, so per-call overheads are paid
+rarely and the workers still finish together) and results come back as :class:`ItemResult` records, in submission
 order (``ordered=True``) or as they finish. A failing item gives an :class:`ItemError` record
 and the run goes on. A worker that dies (killed, out of memory) loses nothing: the chunks it
 held are submitted again, item by item, and each item is reported exactly once. An item whose

@@ -3,12 +3,14 @@
 
 Needs Ray (``pip install 'obtea-rs[ray]'``); importing this module without it raises
 ImportError. Connect first with ``ray.init(address=...)`` (or ``ray_address="auto"``); when
-Ray is not initialised, a local runtime is started (``ray.init(include_dashboard=False)``) and
-left running for later calls.
+Ray is not initialised, a local runtime is started (:func:`start_local`: no dashboard, and
+chunk results small enough to come back inline, see :data:`LOCAL_RUNTIME`) and left running
+for later calls. On a cluster of your own, ``_system_config={"max_direct_call_object_size":
+...}`` at ``ray start``/``ray.init`` does the same for chunks whose results exceed 100 KB.
 
-    >>> import ray, obtea_rs
+    >>> import obtea_rs
     >>> from obtea_rs import ray as obtea_ray
-    >>> ray.init(num_cpus=2, include_dashboard=False)
+    >>> obtea_ray.start_local(num_cpus=2)
     >>> cafe = obtea_rs.Scenario.from_file("scenarios/cafe.toml")
     >>> costs = [r.value.cost for r in obtea_ray.plan_goals(cafe, goals, progress=True)]
 
@@ -18,6 +20,8 @@ analysis and the planner's precomputation stay in the actor for all its chunks a
 An actor that dies is replaced by a new one (built from the same scenarios), and the chunks it
 held are submitted again by the driver, keyed by item index (Ray's own restarts and retries
 are off: ``max_restarts=0``, ``max_task_retries=0``), so every item is reported exactly once.
+Results come back as one pickled blob per chunk (plain pickle, cloudpickle only for what it
+refuses), and the actors report no task events (``enable_task_events=False``).
 """
 
 from __future__ import annotations

@@ -59,3 +59,14 @@ def kill_first_worker(results) -> tuple[list, int]:
             killed = r.value[1]
             os.kill(killed, signal.SIGKILL)
     return seen, killed
+
+
+@dataclass
+class Closure:
+    """Returns a lambda (which plain pickle refuses to write) adding the item."""
+
+    def setup(self, scenarios, worker):
+        return None
+
+    def run(self, state, item):
+        return lambda x: x + item

@@ -108,3 +108,27 @@ def test_bad_arguments():
         parallel.WorkerPool({}, backend="dask")
     with pytest.raises(KeyError):
         parallel.WorkerPool({}, backend="serial").plan_goals(["x"], scenario="nope")
+
+
+def test_default_chunks_shrink_at_the_end_and_cover_every_item():
+    from obtea_rs._workers import default_chunk_size, tail_chunk_size
+
+    for n, workers in [(810, 2), (30, 2), (7, 3), (1, 1), (5000, 8)]:
+        largest = default_chunk_size(n, workers)
+        sizes, left = [], n
+        while left > 0:
+            sizes.append(min(left, tail_chunk_size(left, workers, largest)))
+            left -= sizes[-1]
+        assert sum(sizes) == n and max(sizes) <= largest
+        assert sizes == sorted(sizes, reverse=True)
+        assert sizes[-1] <= max(1, largest // 12) or len(sizes) == 1
+    # Unsized inputs get fixed chunks.
+    assert default_chunk_size(None, 2) == 16
+
+
+def test_default_chunks_give_every_item_once_on_a_pool(cafe, rw):
+    texts = goals(rw, 40)
+    with parallel.WorkerPool(cafe, backend="process", workers=2) as pool:
+        got = list(pool.plan_goals(texts))
+    assert [r.index for r in got] == list(range(40)) and all(r.ok for r in got)
+    assert [r.value.cost for r in got] == [obtea_rs.plan(cafe, t).cost for t in texts]

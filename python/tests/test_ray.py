@@ -19,7 +19,7 @@ ray = pytest.importorskip("ray")
 
 import obtea_rs  # noqa: E402
 from obtea_rs import ray as obtea_ray  # noqa: E402
-from parallel_tasks import DieOn, Echo, kill_first_worker  # noqa: E402
+from parallel_tasks import Closure, DieOn, Echo, kill_first_worker  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 EXAMPLES = HERE.parent / "examples"
@@ -67,6 +67,11 @@ def test_an_item_that_kills_its_actor_is_retried_then_given_up(local_ray, tmp_pa
     always = list(obtea_ray.map_items(DieOn(1), {}, list(range(5)), workers=2, chunk_size=5, max_attempts=2))
     assert [r.index for r in always] == list(range(5))
     assert [r.ok for r in always] == [True, False, True, True, True] and always[1].error.type == "WorkerLost"
+
+
+def test_a_value_plain_pickle_refuses_comes_back_through_cloudpickle(local_ray):
+    got = list(obtea_ray.map_items(Closure(), {}, [1, 2, 3], workers=2, chunk_size=1))
+    assert [r.value(10) for r in got] == [11, 12, 13]
 
 
 def test_ray_plan_goals_example_small(tmp_path):
