@@ -10,6 +10,9 @@ plans every goal in this process (`obtea_rs.plan` in a loop), checks that the co
 identical, and times both side by side over `--rounds` passes with the workers kept warm (pool
 start-up is reported separately), printing the throughput ratio and the load; after the timed
 passes it decodes every tree of the last pass and checks it equals the loop's (timed apart).
+With psutil installed it also accounts the CPU time of every local process per pool pass (the
+driver, the workers, Ray's raylet, GCS and other processes), which says where a pass's time
+goes independently of other load on the machine.
 
     python python/examples/ray_plan_goals.py --backend ray --workers 2 --compare --rounds 5
     python python/examples/ray_plan_goals.py --backend process --sets RW --limit 20
@@ -160,13 +163,17 @@ class ProcessCpu:
 
         self._me = psutil.Process()
 
-    def snapshot(self) -> dict[tuple[str, int], float]:
-        out = {("driver", self._me.pid): _cpu_seconds(self._me.pid)}
+    def snapshot(self, driver_first: bool) -> dict[tuple[str, int], float]:
+        """CPU seconds by (role, pid). Reading the others' figures costs the driver some CPU:
+        read its own last before a pass and first after it, so that is not counted."""
+        out = {("driver", self._me.pid): _cpu_seconds(self._me.pid)} if driver_first else {}
         for c in self._me.children(recursive=True):
             try:
                 out[(_role(c), c.pid)] = _cpu_seconds(c.pid)
             except Exception:  # gone meanwhile
                 pass
+        if not driver_first:
+            out[("driver", self._me.pid)] = _cpu_seconds(self._me.pid)
         return out
 
     @staticmethod
@@ -209,25 +216,26 @@ def compare(pool, run, scenarios, items, results, rounds: int) -> str:
     accounting = process_cpu()
     cpus = os.cpu_count() or 1
     load_before = os.getloadavg()
-    t_loop, t_pool, projected, roles, planning = [], [], [], [], []
+    t_loop, t_pool, projected, roles, planning, unused = [], [], [], [], [], []
     for _ in range(rounds):
         t = time.perf_counter()
         loop()
         t_loop.append(time.perf_counter() - t)
-        before = accounting.snapshot() if accounting else None
+        before = accounting.snapshot(driver_first=False) if accounting else None
         t, cpu = time.perf_counter(), time.thread_time()
         again = run()
         t_pool.append(time.perf_counter() - t)
         driver_cpu = time.thread_time() - cpu
-        after = accounting.snapshot() if accounting else None
+        after = accounting.snapshot(driver_first=True) if accounting else None
         assert [r.value.cost if r.ok else None for r in again] == local
         per_worker: dict[str, float] = {}
         for r in again:
             per_worker[r.worker] = per_worker.get(r.worker, 0.0) + r.cpu
         planning.append(sum(per_worker.values()))
         if accounting:
-            by_pid = {pid: after[k] - before.get(k, 0.0) for k, pid in ((k, k[1]) for k in after) if k[0] == "workers"}
+            by_pid = {k[1]: v - before.get(k, 0.0) for k, v in after.items() if k[0] == "workers"}
             roles.append(ProcessCpu.by_role(before, after))
+            unused.append(cpus * t_pool[-1] - sum(roles[-1].values()))
             # On idle cores a pass takes at least its busiest worker process's CPU time, and at
             # least the CPU time of every local process spread over the cores.
             busy = max(max(by_pid.values(), default=0.0), sum(roles[-1].values()) / cpus)
@@ -265,6 +273,8 @@ def compare(pool, run, scenarios, items, results, rounds: int) -> str:
             "",
             f"a pass needs at least {total / cpus / 1e3:.3f} s of {cpus} idle CPUs (all local processes' CPU / {cpus}); "
             f"CPU beyond planning: {total - 1e3 * statistics.median(planning):.1f} ms",
+            f"CPU time left unused during a pass ({cpus} x wall clock - all local processes' CPU; on an idle machine, "
+            f"workers waiting at the pass's end or for the driver): {1e3 * statistics.median(unused):.1f} ms",
         ]
     lines += [
         f"CPU-time projection for idle cores (loop CPU / the pass's critical CPU path): {statistics.median(projected):.2f}x",
