@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import os
 import pickle
 from typing import Any
 
@@ -24,14 +25,16 @@ LOCAL_RUNTIME = {
 """What :func:`start_local` passes to ``ray.init``. No dashboard (nothing watches a batch job).
 A chunk's results are one blob of a few hundred KB; above ``max_direct_call_object_size``
 (100 KB by default) Ray puts an actor's return value in the shared-memory object store, which
-costs the raylet, the actor and the driver about a millisecond of CPU per chunk (the raylet's
-CPU time per pass tripled on the BTPG goals); below it the value comes back inline in the
-call's reply. 8 MiB keeps every chunk's results inline."""
+cost the raylet about half a millisecond of CPU per chunk here, besides the actor's and the
+driver's share (on the 810 BTPG goals the raylet's CPU per pass went from 16–21 ms to 4–6 ms
+with this setting); below it the value comes back inline in the call's reply. 8 MiB keeps
+every chunk's results inline."""
 
 
 def start_local(**options) -> None:
-    """``ray.init`` of a local runtime with :data:`LOCAL_RUNTIME` (`options` override it; a
-    ``_system_config`` given is merged into it)."""
+    """``ray.init`` of a new local runtime with :data:`LOCAL_RUNTIME` (`options` override it;
+    a ``_system_config`` given is merged into it). Not for connecting to a cluster: Ray takes
+    ``_system_config`` only from the process that starts the runtime."""
     config = {**LOCAL_RUNTIME["_system_config"], **options.pop("_system_config", {})}
     ray.init(**{**LOCAL_RUNTIME, **options, "_system_config": config})
 
@@ -47,8 +50,8 @@ _LOST = tuple(
 def _dumps(value) -> bytes:
     """A worker's results: `pickle.dumps`, or Ray's cloudpickle for what plain pickle refuses
     (a class the driver's script defined, which reached the actor by value, or a lambda).
-    Plain pickle first: cloudpickle's per-object hook makes it about 2.5 times slower on a
-    chunk of plan results."""
+    Plain pickle first: cloudpickle's per-object hook made it up to 2.5 times slower on a chunk
+    of plan results."""
     try:
         return pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
     except (pickle.PicklingError, AttributeError, TypeError):
@@ -91,9 +94,9 @@ class RayPool:
 
     def __init__(self, scenarios, workers: int | None = None, *, address: str | None = None, actor_options: dict | None = None):
         if not ray.is_initialized():
-            if address is None:
+            if address is None and not os.environ.get("RAY_ADDRESS"):
                 start_local()
-            else:
+            else:  # a cluster's settings are its own (ray.init refuses _system_config there)
                 ray.init(address=address)
         self.workers = workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
         self._options = {**ACTOR_OPTIONS, **(actor_options or {})}
