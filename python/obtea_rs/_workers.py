@@ -350,23 +350,24 @@ def drive(
 
 
 def default_chunk_size(n_items: int | None, workers: int) -> int:
-    """The largest chunk: half of each worker's share, between 1 and 256 items (16 for
-    unsized inputs). Later chunks shrink (`tail_chunk_size`)."""
+    """The largest chunk: half of each worker's share, between 1 and 128 items (16 for
+    unsized inputs). Later chunks shrink (`tail_chunk_size`). The cap bounds what a worker's
+    death sends back item by item (its two chunks in flight)."""
     if n_items is None:
         return 16
-    return max(1, min(256, -(-n_items // (2 * workers))))
+    return max(1, min(128, -(-n_items // (2 * workers))))
 
 
 def tail_chunk_size(remaining: int, workers: int, largest: int) -> int:
     """Guided self-scheduling: the next chunk takes a `2 * workers`-th of the items not yet
-    submitted (two chunks are in flight per worker), at most `largest` and at least a twelfth
+    submitted (two chunks are in flight per worker), at most `largest` and at least an eighth
     of it. Early chunks are large (few calls: on Ray each costs the actor and the driver about
     a millisecond of CPU each); the last ones are small, so when one worker runs out of work
     the others have little left: with fixed chunks a pass ends with one worker idle for up to
-    a whole chunk. (On the 810 BTPG goals and 2 workers: 13 calls, against 16 for fixed chunks
-    of 51 and a shorter tail; the bounds came from simulating the drive loop with the goals'
-    measured planning times.)"""
-    smallest = max(1, largest // 12)
+    a whole chunk. (On the 810 BTPG goals and 2 workers: 14 calls, against 16 for fixed chunks
+    of 51, and a shorter tail; the bounds came from simulating the drive loop with the goals'
+    measured planning times and Ray's measured per-call costs.)"""
+    smallest = max(1, largest // 8)
     return max(smallest, min(largest, -(-remaining // (2 * workers))))
 
 

@@ -17,7 +17,7 @@ Every worker receives the scenarios once, as their source documents (see picklin
 README), grounds them once and keeps them (with the planner's precomputation for the start
 state) for all its items: the batch state lives in the worker. Items travel in chunks
 (``chunk_size`` items each; by default, for a sized input, the first chunks hold half of a
-worker's share and later ones shrink, down to a twelfth of that, so per-call overheads are paid
+worker's share and later ones shrink, down to an eighth of that, so per-call overheads are paid
 rarely and the workers still finish together) and results come back as :class:`ItemResult` records, in submission
 order (``ordered=True``) or as they finish. A failing item gives an :class:`ItemError` record
 and the run goes on. A worker that dies (killed, out of memory) loses nothing: the chunks it

@@ -121,7 +121,7 @@ def test_default_chunks_shrink_at_the_end_and_cover_every_item():
             left -= sizes[-1]
         assert sum(sizes) == n and max(sizes) <= largest
         assert sizes == sorted(sizes, reverse=True)
-        assert sizes[-1] <= max(1, largest // 12) or len(sizes) == 1
+        assert sizes[-1] <= max(1, largest // 8) or len(sizes) == 1
     # Unsized inputs get fixed chunks.
     assert default_chunk_size(None, 2) == 16
 
