@@ -243,9 +243,13 @@ def drive(
     in_flight: int | None = None,
     progress=None,
     close: bool = True,
+    total: int | None = None,
 ) -> Iterator[ItemResult]:
     """Feeds `items` to `task` on `pool` in chunks, at most `in_flight` chunks at a time (default: two per
-    worker), resubmitting the chunks of dead workers, and yields one ItemResult per item."""
+    worker), resubmitting the chunks of dead workers, and yields one ItemResult per item.
+
+    Chunks have `chunk_size` items; given `total` (how many items there are), they shrink
+    towards the end instead (`tail_chunk_size`), so the workers finish together."""
     if max_attempts < 1:
         raise ValueError("max_attempts must be at least 1")
     source = enumerate(items)
@@ -262,9 +266,10 @@ def drive(
     next_index = 0
     window = in_flight or 2 * pool.workers
     exhausted = False
+    submitted = 0
 
     def fill():
-        nonlocal exhausted
+        nonlocal exhausted, submitted
         while len(pending) < window:
             if any(c.solo for c in pending.values()):
                 return
@@ -278,7 +283,9 @@ def drive(
             if retry:
                 chunk = retry.popleft()
             elif not exhausted:
-                batch = list(itertools.islice(source, chunk_size))
+                size = chunk_size if total is None else tail_chunk_size(total - submitted, pool.workers, chunk_size)
+                batch = list(itertools.islice(source, size))
+                submitted += len(batch)
                 if not batch:
                     exhausted = True
                     continue
@@ -317,18 +324,21 @@ def drive(
                     worker, pid, values = outcome
                     for index, value, error, cpu in values:
                         if is_new(index):
-                            finish(ItemResult(index, by_index[index], value, error, worker, pid, chunk.attempts, cpu))
+                            finished[index] = ItemResult(index, by_index[index], value, error, worker, pid, chunk.attempts, cpu)
             fill()
             while finished:
-                key = next_index if ordered else next(iter(finished))
-                if key not in finished:
-                    break
-                r = finished.pop(key)
-                reported.add(key)
-                by_index.pop(key, None)
-                while next_index in reported:
-                    reported.discard(next_index)
+                if ordered:  # every index below next_index is reported
+                    r = finished.pop(next_index, None)
+                    if r is None:
+                        break
                     next_index += 1
+                else:
+                    r = finished.pop(next(iter(finished)))
+                    reported.add(r.index)
+                    while next_index in reported:
+                        reported.discard(next_index)
+                        next_index += 1
+                by_index.pop(r.index, None)
                 if progress is not None:
                     progress.update(1)
                 yield r
@@ -340,10 +350,25 @@ def drive(
 
 
 def default_chunk_size(n_items: int | None, workers: int) -> int:
-    """About eight chunks per worker, between 1 and 64 items each (16 for unsized inputs)."""
+    """The largest chunk: half of each worker's share, between 1 and 128 items (16 for
+    unsized inputs). Later chunks shrink (`tail_chunk_size`). The cap bounds what a worker's
+    death sends back item by item (its two chunks in flight)."""
     if n_items is None:
         return 16
-    return max(1, min(64, -(-n_items // (8 * workers))))
+    return max(1, min(128, -(-n_items // (2 * workers))))
+
+
+def tail_chunk_size(remaining: int, workers: int, largest: int) -> int:
+    """Guided self-scheduling: the next chunk takes a `2 * workers`-th of the items not yet
+    submitted (two chunks are in flight per worker), at most `largest` and at least an eighth
+    of it. Early chunks are large (few calls: on Ray each costs the actor and the driver about
+    a millisecond of CPU each); the last ones are small, so when one worker runs out of work
+    the others have little left: with fixed chunks a pass ends with one worker idle for up to
+    a whole chunk. (On the 810 BTPG goals and 2 workers: 14 calls, against 16 for fixed chunks
+    of 51, and a shorter tail; the bounds came from simulating the drive loop with the goals'
+    measured planning times and Ray's measured per-call costs.)"""
+    smallest = max(1, largest // 8)
+    return max(smallest, min(largest, -(-remaining // (2 * workers))))
 
 
 def progress_bar(progress, total: int | None, desc: str):

@@ -16,8 +16,9 @@ One API, three backends:
 Every worker receives the scenarios once, as their source documents (see pickling in the
 README), grounds them once and keeps them (with the planner's precomputation for the start
 state) for all its items: the batch state lives in the worker. Items travel in chunks
-(``chunk_size``; by default about eight chunks per worker, so per-item overheads are amortised
-when items are cheap) and results come back as :class:`ItemResult` records, in submission
+(``chunk_size`` items each; by default, for a sized input, the first chunks hold half of a
+worker's share and later ones shrink, down to an eighth of that, so per-call overheads are paid
+rarely and the workers still finish together) and results come back as :class:`ItemResult` records, in submission
 order (``ordered=True``) or as they finish. A failing item gives an :class:`ItemError` record
 and the run goes on. A worker that dies (killed, out of memory) loses nothing: the chunks it
 held are submitted again, item by item, and each item is reported exactly once. An item whose
@@ -221,7 +222,11 @@ class WorkerPool:
         n = len(items) if isinstance(items, collections.abc.Sized) else None
         size = chunk_size or default_chunk_size(n, self.workers)
         bar = progress_bar(progress, n, desc)
-        return drive(self._pool, task, items, chunk_size=size, ordered=ordered, max_attempts=max_attempts, progress=bar, close=False)
+        # A chunk size the caller chose is kept; the default one shrinks at the end of a sized input.
+        total = n if chunk_size is None else None
+        return drive(
+            self._pool, task, items, chunk_size=size, ordered=ordered, max_attempts=max_attempts, progress=bar, close=False, total=total
+        )
 
     def _keyed(self, items: Iterable[Any], scenario: str | None) -> Iterable[Any]:
         key = scenario or self._single
