@@ -193,60 +193,6 @@ pub fn decode_goal(scen: &Arc<sc::Scenario>, bytes: &[u8]) -> PyResult<PyGoal> {
 
 // ---------------------------------------------------------------- trees
 
-/// The tree's wire bytes: exactly what `postcard::to_allocvec(root)` writes for obtea-bt's
-/// serde-derived `Node` (variant index and lengths as varints, fields in declaration order,
-/// `Option` as a 0/1 tag), which `decode_tree` reads back through serde. Written by hand
-/// because this is most of what a worker spends pickling its results: through serde, postcard
-/// extends its buffer by a slice per varint, and a 1,250-node VirtualHome tree took ~35 µs.
-pub fn encode_tree(root: &Node) -> Vec<u8> {
-    fn varint(out: &mut Vec<u8>, mut v: u64) {
-        while v >= 0x80 {
-            out.push(v as u8 | 0x80);
-            v >>= 7;
-        }
-        out.push(v as u8);
-    }
-    fn children(out: &mut Vec<u8>, variant: u64, nodes: &[Node], cost: Option<u64>) {
-        varint(out, variant);
-        varint(out, nodes.len() as u64);
-        for c in nodes {
-            node(out, c);
-        }
-        match cost {
-            None => out.push(0),
-            Some(c) => {
-                out.push(1);
-                varint(out, c);
-            }
-        }
-    }
-    fn node(out: &mut Vec<u8>, n: &Node) {
-        match n {
-            Node::Condition(literals) => {
-                varint(out, 0);
-                varint(out, literals.len() as u64);
-                for l in literals {
-                    varint(out, u64::from(l.atom));
-                    out.push(u8::from(l.positive));
-                }
-            }
-            Node::Action(a) => {
-                varint(out, 1);
-                varint(out, u64::from(*a));
-            }
-            Node::Sequence { children: c, cost } => children(out, 2, c, *cost),
-            Node::Fallback { children: c, cost } => children(out, 3, c, *cost),
-            Node::Inverter(child) => {
-                varint(out, 4);
-                node(out, child);
-            }
-        }
-    }
-    let mut out = Vec::with_capacity(1024);
-    node(&mut out, root);
-    out
-}
-
 pub fn decode_tree(scen: &Arc<sc::Scenario>, bytes: &[u8]) -> PyResult<PyBehaviorTree> {
     let root: Node = decode("tree", bytes)?;
     let (atoms, actions) = (scen.n_atoms(), scen.actions.len());

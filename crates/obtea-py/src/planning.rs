@@ -78,7 +78,7 @@ impl PyPlanResult {
             PyBytes::new(py, &packed::encode("summary", &summary)?),
             self.goal.bytes(py, packed::encode_goal)?,
             self.tree
-                .bytes(py, |t| Ok(packed::encode_tree(t.root.as_ref())))?,
+                .bytes(py, |t| packed::encode("tree", t.root.as_ref()))?,
         ])
     }
 
