@@ -8,6 +8,7 @@ use crate::frames::{frames, Join};
 use crate::lexicon::Lexicon;
 use crate::resolve::{is_context, resolve};
 use crate::scan::{scan, It};
+use crate::vocab::Function;
 use crate::words::tokenize;
 use obtea_scenario::{AtomId, Goal, ObjectId, Scenario};
 use std::collections::BTreeSet;
@@ -86,7 +87,10 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
                 if *action {
                     blocking = true;
                 }
-                if *object && clarification.is_none() {
+                // Only in a clause that asks for something (a cue or an object in it): "it's a
+                // mess, clean the floor" describes, "bring me a pizza" asks. The word stays
+                // unaccounted either way.
+                if *object && clarification.is_none() && requests_in_clause(&items, k) {
                     clarification = Some(Clarification {
                         reason: ClarifyReason::UnknownObject,
                         question: format!(
@@ -353,6 +357,27 @@ fn drop_steps(sc: &Scenario, units: Vec<(Join, bool, F)>) -> Vec<(Join, bool, F)
         out.push((if out.is_empty() { Join::And } else { join }, u.1, u.2));
     }
     out
+}
+
+/// Whether the clause of item `k` (between sentence ends and commas) has a cue, a mention, a
+/// verb the lexicon lacks ("water the plants"), or a connective joining it to a request
+/// ("…. Also a pizza.").
+fn requests_in_clause(items: &[crate::scan::Item], k: usize) -> bool {
+    let boundary = |x: &crate::scan::Item| matches!(x.it, It::Stop | It::Comma);
+    let start = items[..k].iter().rposition(boundary).map_or(0, |p| p + 1);
+    let end = items[k..]
+        .iter()
+        .position(boundary)
+        .map_or(items.len(), |p| k + p);
+    items[start..end].iter().any(|x| {
+        matches!(
+            x.it,
+            It::Cue(_)
+                | It::Mention { .. }
+                | It::Unknown { action: true, .. }
+                | It::Func(Function::And | Function::Or | Function::Then | Function::Otherwise)
+        )
+    })
 }
 
 fn span_text<'a>(text: &'a str, f: &crate::frames::Frame) -> &'a str {

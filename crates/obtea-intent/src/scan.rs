@@ -150,7 +150,45 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     mark_located(&mut items);
     mark_measures(&mut items);
     classify_unknowns(&mut items);
+    name_part_mentions(lex, &mut items);
     items
+}
+
+/// "light up the hall", "turn on the tube": an unknown word in a noun position right after a
+/// cue names the one object that fits the cue's slots and has the word in its spoken name.
+fn name_part_mentions(lex: &Lexicon, items: &mut [Item]) {
+    for k in 0..items.len() {
+        if !matches!(items[k].it, It::Unknown { object: true, .. }) {
+            continue;
+        }
+        let Some(It::Cue(senses)) = items[..k]
+            .iter()
+            .rev()
+            .find(|x| !matches!(x.it, It::Func(Function::Det)))
+            .map(|x| &x.it)
+        else {
+            continue;
+        };
+        let word = key(&items[k].text);
+        let mut fitting: Vec<ObjectId> = senses
+            .iter()
+            .flat_map(|&(p, _, _)| lex.phrases[p].slot_objects.iter().flatten().copied())
+            .filter(|&o| {
+                lex.spoken[o as usize]
+                    .iter()
+                    .any(|form| form.split_whitespace().map(key).any(|w| w == word))
+            })
+            .collect();
+        fitting.sort_unstable();
+        fitting.dedup();
+        if let [o] = fitting[..] {
+            items[k].it = It::Mention {
+                ids: vec![o],
+                numbered: None,
+                located: false,
+            };
+        }
+    }
 }
 
 /// `senses` without the shortened ones of cue `cue` ("head" of "head to {x}") when no motion

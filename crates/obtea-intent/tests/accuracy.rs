@@ -1,5 +1,5 @@
 //! Accuracy floors of the parser (an accuracy regression test, not a timed one): parser mode on
-//! the 100 shared LLM-OBTEA café pairs and on the repository's own held-out sets must reach
+//! the 100 shared LLM-OBTEA café pairs and on the repository's own held-out and wording sets must reach
 //! IA≡ ≥ 95 / 90 / 80 % (easy / medium / hard) with E2E ≥ IA≡, and instructions naming things
 //! the scenario lacks must all get a clarification and no goal.
 
@@ -157,4 +157,21 @@ fn things_the_scenario_lacks_get_a_question_not_a_goal() {
         n += 1;
     }
     assert!(n >= 10);
+}
+
+/// The regression sets of everyday wordings (datasets/*-wordings.txt): written while the
+/// parser's word-order rules were made, so a floor against regressions, not a held-out score.
+#[test]
+fn own_wording_sets() {
+    check_floor(&scenario("cafe.toml"), own("cafe-wordings.txt"), 90.0);
+    check_floor(
+        &scenario("virtualhome.toml"),
+        own("virtualhome-wordings.txt"),
+        90.0,
+    );
+    check_floor(
+        &scenario("robothow_small.toml"),
+        own("robothow-small-wordings.txt"),
+        90.0,
+    );
 }
