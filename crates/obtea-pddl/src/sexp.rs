@@ -1,4 +1,5 @@
-//! S-expressions with locations: the PDDL surface syntax.
+//! S-expressions with locations: the PDDL surface syntax. Symbols end at whitespace, `(`, `)`,
+//! `;` (a comment to the end of the line) and before a `?` (a variable glued to a name).
 
 pub use crate::error::Loc;
 use crate::error::{PddlError, PddlErrorKind};
@@ -107,7 +108,15 @@ pub fn parse(file: &str, text: &str) -> Result<Sexp, PddlError> {
             _ => {
                 let mut s = String::new();
                 while let Some(&c) = chars.peek() {
-                    if c.is_whitespace() || c == '(' || c == ')' || c == ';' {
+                    // `?` starts a variable even without a space before it: IPC files write
+                    // `(aircraft?a)`, read as `(aircraft ?a)` by Fast Downward's parser too
+                    // (names never contain `?`).
+                    if c.is_whitespace()
+                        || c == '('
+                        || c == ')'
+                        || c == ';'
+                        || (c == '?' && !s.is_empty())
+                    {
                         break;
                     }
                     s.push(c.to_ascii_lowercase());
