@@ -415,6 +415,7 @@ fn status(code: Option<i32>) -> String {
         Some(0) => "solved".into(),
         Some(4) => "unreachable".into(),
         Some(5) => "limit".into(),
+        Some(11) => "unsupported".into(),
         Some(c) => format!("exit {c}"),
     }
 }
@@ -447,10 +448,13 @@ fn row(
     });
     if let Some((fr, cost, search)) = fd {
         let solved = cost.is_some();
-        // Fast Downward's exit codes 22–24: out of memory and/or time.
+        // Fast Downward's exit codes: 10/11 proved unsolvable, 20–24 out of memory and/or
+        // time, 34 a feature its search does not support (e.g. conditional effects in LM-cut).
         r["fd_status"] = json!(match fr.code {
             _ if solved => "solved".to_string(),
-            Some(22..=24) => "limit".to_string(),
+            Some(10 | 11) => "unreachable".to_string(),
+            Some(20..=24) => "limit".to_string(),
+            Some(34) => "unsupported".to_string(),
             code => status(code.filter(|&c| c != 0)),
         });
         r["fd_cost"] = json!(cost);

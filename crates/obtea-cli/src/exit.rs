@@ -28,6 +28,10 @@ pub enum Code {
     NeedsClarification = 9,
     /// The world of `obtea run --world stdio` broke the protocol, closed it, or stopped answering.
     WorldProtocol = 10,
+    /// Valid PDDL beyond the supported STRIPS fragment (conditional or universal effects,
+    /// quantifiers, disjunctive preconditions, derived predicates, durative actions, numeric
+    /// fluents): the construct is named at `file:line:col`.
+    UnsupportedPddl = 11,
 }
 
 impl Code {
@@ -39,6 +43,7 @@ impl Code {
             Code::Unreachable => 1,
             Code::LimitReached => 2,
             Code::InvalidInput => 3,
+            Code::UnsupportedPddl => 3,
             Code::NoValidGoal => 4,
             Code::NeedsClarification => 4,
             Code::LlmUnavailable => 5,
@@ -77,8 +82,12 @@ impl fmt::Display for CliError {
 
 impl From<InputError> for CliError {
     /// Unreadable, refused or malformed input is invalid input (3); an input stopped by a
-    /// limit (file size cap, DNF deadline or memory, grounding bound) is a limit (5).
+    /// limit (file size cap, DNF deadline or memory, grounding bound) is a limit (5); PDDL
+    /// errors keep their own codes (`From<PddlError>`: 11 for what is beyond the fragment).
     fn from(e: InputError) -> Self {
+        if let InputError::Pddl(p) = e {
+            return p.into();
+        }
         let limit = match &e {
             InputError::Read { source } => source.is_limit(),
             InputError::Scenario(s) => s.is_limit(),
@@ -126,11 +135,13 @@ impl From<obtea_scenario::ScenarioError> for CliError {
 }
 
 impl From<obtea_pddl::PddlError> for CliError {
-    /// A grounding limit is a limit; every other PDDL problem (unreadable, malformed,
-    /// unsupported, invalid) is invalid input.
+    /// A grounding limit is a limit; a construct beyond the supported fragment has its own
+    /// code (11), so a caller can tell "not supported" from "wrong"; every other PDDL problem
+    /// (unreadable, malformed, invalid) is invalid input.
     fn from(e: obtea_pddl::PddlError) -> Self {
         let code = match e.kind {
             obtea_pddl::PddlErrorKind::Limit => Code::LimitReached,
+            obtea_pddl::PddlErrorKind::Unsupported => Code::UnsupportedPddl,
             _ => Code::InvalidInput,
         };
         CliError::new(code, e.to_string())

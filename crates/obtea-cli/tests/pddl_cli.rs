@@ -1,0 +1,61 @@
+//! Exit codes of PDDL input: a construct beyond the supported fragment has its own code (11),
+//! distinct from malformed or wrong input (3), and a limit hit while importing the task is a
+//! limit (5), as for every other input.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn write(dir: &std::path::Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn plan(domain: &str, problem: &str, extra: &[&str]) -> (Option<i32>, String) {
+    let dir = std::env::temp_dir().join(format!(
+        "obtea-pddl-cli-{}-{}",
+        std::process::id(),
+        extra.len()
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    let d = write(&dir, "domain.pddl", domain);
+    let p = write(&dir, &format!("p{}.pddl", problem.len()), problem);
+    let out = Command::new(env!("CARGO_BIN_EXE_obtea"))
+        .args(["plan", "--domain"])
+        .arg(&d)
+        .arg("--problem")
+        .arg(&p)
+        .args(extra)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!err.contains("panicked"), "{err}");
+    (out.status.code(), err)
+}
+
+const PROBLEM: &str =
+    "(define (problem p) (:domain d) (:objects a b) (:init (p a)) (:goal (or (q a) (q b))))";
+
+#[test]
+fn beyond_the_fragment_exits_11_wrong_input_3_and_limits_5() {
+    let when = "(define (domain d) (:requirements :adl) (:predicates (p ?x) (q ?x))
+      (:action a :parameters (?x) :precondition (p ?x) :effect (when (p ?x) (q ?x))))";
+    let (code, err) = plan(when, PROBLEM, &[]);
+    assert_eq!(code, Some(11), "{err}");
+    assert!(
+        err.contains("domain.pddl:2:64: `when` effects are not supported"),
+        "{err}"
+    );
+
+    let undeclared = "(define (domain d) (:predicates (p ?x) (q ?x))
+      (:action a :parameters (?x) :precondition (r ?x) :effect (q ?x)))";
+    let (code, err) = plan(undeclared, PROBLEM, &[]);
+    assert_eq!(code, Some(3), "{err}");
+    assert!(err.contains("unknown predicate `r`"), "{err}");
+
+    // Two DNF terms against a cap of one: the goal's limit, reached while importing.
+    let fine = "(define (domain d) (:predicates (p ?x) (q ?x))
+      (:action a :parameters (?x) :precondition (p ?x) :effect (q ?x)))";
+    let (code, err) = plan(fine, PROBLEM, &["--max-dnf-terms", "1"]);
+    assert_eq!(code, Some(5), "{err}");
+}
