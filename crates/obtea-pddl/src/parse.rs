@@ -302,7 +302,8 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
                 d.actions.push(a);
             }
             Some(
-                k @ (":durative-action" | ":derived" | ":constraints" | ":process" | ":event"),
+                k @ (":durative-action" | ":derived" | ":axiom" | ":constraints" | ":process"
+                | ":event"),
             ) => return p.unsupported(s, format!("`{k}` is not supported (STRIPS actions only)")),
             Some(k) => return p.syntax(s, format!("unknown domain section `{k}`")),
             None => return p.syntax(s, "expected a section such as `(:action …)`"),
@@ -346,6 +347,10 @@ fn parse_action(p: &P, s: &Sexp, v: &[Sexp]) -> Result<ActionDef, PddlError> {
                 flatten_pre(p, &c, true, val, &mut a.pre)?;
             }
             ":effect" => effect(p, val, &mut a)?,
+            // PDDL 1.2's extra (existentially read) variables and action expansions.
+            k @ (":vars" | ":expansion" | ":only-in-expansions") => {
+                return p.unsupported(&v[i], format!("`{k}` is not supported (PDDL 1.2 ADL)"))
+            }
             k => return p.syntax(&v[i], format!("unknown action key `{k}`")),
         }
         i += 2;

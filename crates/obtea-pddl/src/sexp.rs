@@ -51,7 +51,12 @@ pub fn parse(file: &str, text: &str) -> Result<Sexp, PddlError> {
     let mut stack: Vec<(Vec<Sexp>, Loc)> = Vec::new();
     let mut top: Option<Sexp> = None;
     let (mut line, mut col) = (1usize, 1usize);
-    let mut chars = text.chars().peekable();
+    // A UTF-8 byte-order mark (files saved by some Windows editors) is not part of the text.
+    let mut chars = text
+        .strip_prefix('\u{feff}')
+        .unwrap_or(text)
+        .chars()
+        .peekable();
     let err =
         |line, col, m: String| PddlError::at(PddlErrorKind::Syntax, file, &Loc { line, col }, m);
     while let Some(&c) = chars.peek() {

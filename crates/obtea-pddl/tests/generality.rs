@@ -37,3 +37,33 @@ fn a_variable_glued_to_a_name_is_its_own_symbol() {
     let atom = |n: &str| imp.scenario.atom_by_name(n).unwrap();
     assert!(a.add.contains(atom("done(b)")) && a.del.contains(atom("ready(a)")));
 }
+
+/// A file that starts with a UTF-8 byte-order mark reads as without it (it was `expected (`).
+#[test]
+fn a_byte_order_mark_is_skipped() {
+    let d = "\u{feff}(define (domain bom) (:predicates (p)) (:action a :effect (p)))";
+    let p = "\u{feff}(define (problem b) (:domain bom) (:goal (p)))";
+    let imp = import(d, p).unwrap();
+    assert_eq!(action_names(&imp), ["a"]);
+}
+
+/// PDDL 1.2 axioms and `:vars` are constructs beyond the fragment (they were reported as
+/// unknown syntax): refused as unsupported, where they are written.
+#[test]
+fn pddl_1_2_axioms_and_vars_are_unsupported_not_malformed() {
+    let cases = [
+        (
+            "(define (domain d) (:predicates (p ?x) (q ?x))\n (:axiom :vars (?x) :context (p ?x) :implies (q ?x)))",
+            "d.pddl:2:2: `:axiom` is not supported",
+        ),
+        (
+            "(define (domain d) (:predicates (p ?x) (q ?x))\n (:action a :parameters (?x) :vars (?y) :precondition (p ?y) :effect (q ?x)))",
+            "d.pddl:2:30: `:vars` is not supported",
+        ),
+    ];
+    for (text, want) in cases {
+        let e = parse_domain("d.pddl", text).expect_err(want);
+        assert!(e.to_string().starts_with(want), "{e} / {want}");
+        assert_eq!(e.kind, PddlErrorKind::Unsupported, "{e:?}");
+    }
+}
