@@ -440,9 +440,14 @@ fn effect(p: &P, e: &Sexp, a: &mut ActionDef) -> Result<(), PddlError> {
     }
 }
 
-/// A cost as written: a non-negative integer (`5` or `5.0`) at most `MAX_ACTION_COST`.
+/// A cost as written: a non-negative integer (`5`, or with a zero fraction: `5.0`, `5.000`)
+/// at most `MAX_ACTION_COST`.
 pub(crate) fn parse_cost(text: &str) -> Option<u64> {
-    let int = text.strip_suffix(".0").unwrap_or(text);
+    let int = match text.split_once('.') {
+        Some((int, frac)) if !frac.is_empty() && frac.bytes().all(|b| b == b'0') => int,
+        Some(_) => return None,
+        None => text,
+    };
     int.parse::<u64>()
         .ok()
         .filter(|&c| c <= obtea_scenario::MAX_ACTION_COST)

@@ -67,3 +67,37 @@ fn pddl_1_2_axioms_and_vars_are_unsupported_not_malformed() {
         assert_eq!(e.kind, PddlErrorKind::Unsupported, "{e:?}");
     }
 }
+
+/// Cost values written with a zero fraction of any length (`5.000`) are integers; before, only
+/// `.0` was read and `5.000` was refused. A non-zero fraction stays an error at the value.
+#[test]
+fn costs_with_a_zero_fraction_are_integers() {
+    let d = "(define (domain c) (:requirements :typing :action-costs)
+      (:types part) (:constants natural - part)
+      (:predicates (done ?p - part)) (:functions (total-cost) - number (cost ?p - part) - number)
+      (:action work :parameters (?p - part) :precondition (not (done natural))
+        :effect (and (done ?p) (increase (total-cost) (cost ?p)))))";
+    let p = |v: &str| {
+        format!(
+            "(define (problem q) (:domain c) (:objects a - part natural - part)
+             (:init (= (cost a) {v}) (= (cost natural) 1))
+             (:goal (done a)) (:metric minimize (total-cost)))"
+        )
+    };
+    let imp = import(d, &p("5.000")).unwrap();
+    let a = imp
+        .scenario
+        .actions
+        .iter()
+        .find(|a| a.name == "work(a)")
+        .unwrap();
+    assert_eq!(a.cost, 5);
+    let Err(e) = import(d, &p("5.5")) else {
+        panic!("a fractional cost was accepted")
+    };
+    assert!(
+        e.to_string()
+            .starts_with("p.pddl:2:33: `5.5` is not a cost"),
+        "{e}"
+    );
+}
