@@ -302,7 +302,8 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
                 d.actions.push(a);
             }
             Some(
-                k @ (":durative-action" | ":derived" | ":constraints" | ":process" | ":event"),
+                k @ (":durative-action" | ":derived" | ":axiom" | ":constraints" | ":process"
+                | ":event"),
             ) => return p.unsupported(s, format!("`{k}` is not supported (STRIPS actions only)")),
             Some(k) => return p.syntax(s, format!("unknown domain section `{k}`")),
             None => return p.syntax(s, "expected a section such as `(:action …)`"),
@@ -346,6 +347,10 @@ fn parse_action(p: &P, s: &Sexp, v: &[Sexp]) -> Result<ActionDef, PddlError> {
                 flatten_pre(p, &c, true, val, &mut a.pre)?;
             }
             ":effect" => effect(p, val, &mut a)?,
+            // PDDL 1.2's extra (existentially read) variables and action expansions.
+            k @ (":vars" | ":expansion" | ":only-in-expansions") => {
+                return p.unsupported(&v[i], format!("`{k}` is not supported (PDDL 1.2 ADL)"))
+            }
             k => return p.syntax(&v[i], format!("unknown action key `{k}`")),
         }
         i += 2;
@@ -435,9 +440,14 @@ fn effect(p: &P, e: &Sexp, a: &mut ActionDef) -> Result<(), PddlError> {
     }
 }
 
-/// A cost as written: a non-negative integer (`5` or `5.0`) at most `MAX_ACTION_COST`.
+/// A cost as written: a non-negative integer (`5`, or with a zero fraction: `5.0`, `5.000`)
+/// at most `MAX_ACTION_COST`.
 pub(crate) fn parse_cost(text: &str) -> Option<u64> {
-    let int = text.strip_suffix(".0").unwrap_or(text);
+    let int = match text.split_once('.') {
+        Some((int, frac)) if !frac.is_empty() && frac.bytes().all(|b| b == b'0') => int,
+        Some(_) => return None,
+        None => text,
+    };
     int.parse::<u64>()
         .ok()
         .filter(|&c| c <= obtea_scenario::MAX_ACTION_COST)

@@ -1,4 +1,5 @@
-//! S-expressions with locations: the PDDL surface syntax.
+//! S-expressions with locations: the PDDL surface syntax. Symbols end at whitespace, `(`, `)`,
+//! `;` (a comment to the end of the line) and before a `?` (a variable glued to a name).
 
 pub use crate::error::Loc;
 use crate::error::{PddlError, PddlErrorKind};
@@ -50,7 +51,12 @@ pub fn parse(file: &str, text: &str) -> Result<Sexp, PddlError> {
     let mut stack: Vec<(Vec<Sexp>, Loc)> = Vec::new();
     let mut top: Option<Sexp> = None;
     let (mut line, mut col) = (1usize, 1usize);
-    let mut chars = text.chars().peekable();
+    // A UTF-8 byte-order mark (files saved by some Windows editors) is not part of the text.
+    let mut chars = text
+        .strip_prefix('\u{feff}')
+        .unwrap_or(text)
+        .chars()
+        .peekable();
     let err =
         |line, col, m: String| PddlError::at(PddlErrorKind::Syntax, file, &Loc { line, col }, m);
     while let Some(&c) = chars.peek() {
@@ -107,7 +113,15 @@ pub fn parse(file: &str, text: &str) -> Result<Sexp, PddlError> {
             _ => {
                 let mut s = String::new();
                 while let Some(&c) = chars.peek() {
-                    if c.is_whitespace() || c == '(' || c == ')' || c == ';' {
+                    // `?` starts a variable even without a space before it: IPC files write
+                    // `(aircraft?a)`, read as `(aircraft ?a)` by Fast Downward's parser too
+                    // (names never contain `?`).
+                    if c.is_whitespace()
+                        || c == '('
+                        || c == ')'
+                        || c == ';'
+                        || (c == '?' && !s.is_empty())
+                    {
                         break;
                     }
                     s.push(c.to_ascii_lowercase());

@@ -1,0 +1,103 @@
+//! Regressions from IPC domains outside the repository (each PDDL text here is written for the
+//! test, never copied from the competition files): syntax those files use that the fragment
+//! must read, and constructs beyond it that must be refused at their location.
+
+use obtea_pddl::*;
+
+fn import(d: &str, p: &str) -> Result<Imported, PddlError> {
+    to_scenario(&parse_domain("d.pddl", d)?, &parse_problem("p.pddl", p)?)
+}
+
+fn action_names(imp: &Imported) -> Vec<&str> {
+    let mut v: Vec<&str> = imp
+        .scenario
+        .actions
+        .iter()
+        .map(|a| a.name.as_str())
+        .collect();
+    v.sort_unstable();
+    v
+}
+
+/// A variable glued to the predicate name, `(ready?x)`, is `(ready ?x)` (Fast Downward reads it
+/// so, and an IPC 2002 domain writes it); before, `ready?x` was one symbol and the domain was
+/// refused as an invalid predicate name.
+#[test]
+fn a_variable_glued_to_a_name_is_its_own_symbol() {
+    let d = "(define (domain glue)
+      (:predicates (ready ?x) (done ?x) (link ?x ?y))
+      (:action go :parameters (?x?y)
+        :precondition (and (ready?x) (link ?x?y))
+        :effect (and (done?y) (not (ready ?x)))))";
+    let p = "(define (problem g) (:domain glue) (:objects a b c)
+      (:init (ready a) (link a b) (link b c)) (:goal (done b)))";
+    let imp = import(d, p).unwrap();
+    assert_eq!(action_names(&imp), ["go(a,b)"]);
+    let a = &imp.scenario.actions[0];
+    let atom = |n: &str| imp.scenario.atom_by_name(n).unwrap();
+    assert!(a.add.contains(atom("done(b)")) && a.del.contains(atom("ready(a)")));
+}
+
+/// A file that starts with a UTF-8 byte-order mark reads as without it (it was `expected (`).
+#[test]
+fn a_byte_order_mark_is_skipped() {
+    let d = "\u{feff}(define (domain bom) (:predicates (p)) (:action a :effect (p)))";
+    let p = "\u{feff}(define (problem b) (:domain bom) (:goal (p)))";
+    let imp = import(d, p).unwrap();
+    assert_eq!(action_names(&imp), ["a"]);
+}
+
+/// PDDL 1.2 axioms and `:vars` are constructs beyond the fragment (they were reported as
+/// unknown syntax): refused as unsupported, where they are written.
+#[test]
+fn pddl_1_2_axioms_and_vars_are_unsupported_not_malformed() {
+    let cases = [
+        (
+            "(define (domain d) (:predicates (p ?x) (q ?x))\n (:axiom :vars (?x) :context (p ?x) :implies (q ?x)))",
+            "d.pddl:2:2: `:axiom` is not supported",
+        ),
+        (
+            "(define (domain d) (:predicates (p ?x) (q ?x))\n (:action a :parameters (?x) :vars (?y) :precondition (p ?y) :effect (q ?x)))",
+            "d.pddl:2:30: `:vars` is not supported",
+        ),
+    ];
+    for (text, want) in cases {
+        let e = parse_domain("d.pddl", text).expect_err(want);
+        assert!(e.to_string().starts_with(want), "{e} / {want}");
+        assert_eq!(e.kind, PddlErrorKind::Unsupported, "{e:?}");
+    }
+}
+
+/// Cost values written with a zero fraction of any length (`5.000`) are integers; before, only
+/// `.0` was read and `5.000` was refused. A non-zero fraction stays an error at the value.
+#[test]
+fn costs_with_a_zero_fraction_are_integers() {
+    let d = "(define (domain c) (:requirements :typing :action-costs)
+      (:types part) (:constants natural - part)
+      (:predicates (done ?p - part)) (:functions (total-cost) - number (cost ?p - part) - number)
+      (:action work :parameters (?p - part) :precondition (not (done natural))
+        :effect (and (done ?p) (increase (total-cost) (cost ?p)))))";
+    let p = |v: &str| {
+        format!(
+            "(define (problem q) (:domain c) (:objects a - part natural - part)
+             (:init (= (cost a) {v}) (= (cost natural) 1))
+             (:goal (done a)) (:metric minimize (total-cost)))"
+        )
+    };
+    let imp = import(d, &p("5.000")).unwrap();
+    let a = imp
+        .scenario
+        .actions
+        .iter()
+        .find(|a| a.name == "work(a)")
+        .unwrap();
+    assert_eq!(a.cost, 5);
+    let Err(e) = import(d, &p("5.5")) else {
+        panic!("a fractional cost was accepted")
+    };
+    assert!(
+        e.to_string()
+            .starts_with("p.pddl:2:33: `5.5` is not a cost"),
+        "{e}"
+    );
+}
