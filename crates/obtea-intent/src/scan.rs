@@ -105,7 +105,15 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
             (It::Func(f), n)
         } else if lex.ignore.contains(&keys[i]) {
             (It::Ignored, 1)
-        } else if let Some(n) = cardinal_value(&t.text) {
+        } else if let Some(n) = cardinal_value(&t.text).filter(|_| {
+            // Only in a list ("tables 1 and 3", "table 1, 2 or 3", "… and to 3"), not "in
+            // five minutes".
+            items
+                .iter()
+                .rev()
+                .find(|x| !matches!(x.it, It::Func(Function::Prep | Function::Det)))
+                .is_some_and(|x| matches!(x.it, It::Comma | It::Func(Function::And | Function::Or)))
+        }) {
             // "tables 1 and 3": a bare number takes the head word of the last numbered mention.
             let head = items.iter().rev().find_map(|x| match &x.it {
                 It::Mention {
@@ -150,8 +158,35 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     mark_located(&mut items);
     mark_measures(&mut items);
     classify_unknowns(&mut items);
+    ignore_beneficiaries(&mut items);
     name_part_mentions(lex, &mut items);
     items
+}
+
+/// "… for my friend", "for the lady": an unknown noun after `for` is who the request is for,
+/// not something to fetch; it asks nothing.
+fn ignore_beneficiaries(items: &mut [Item]) {
+    for k in 0..items.len() {
+        if !matches!(items[k].it, It::Unknown { object: true, .. }) {
+            continue;
+        }
+        let mut j = k;
+        while j > 0
+            && matches!(
+                items[j - 1].it,
+                It::Func(Function::Det) | It::Unknown { .. }
+            )
+        {
+            j -= 1;
+        }
+        if j > 0 && items[j - 1].text.eq_ignore_ascii_case("for") {
+            for x in &mut items[j..=k] {
+                if matches!(x.it, It::Unknown { .. }) {
+                    x.it = It::Ignored;
+                }
+            }
+        }
+    }
 }
 
 /// "light up the hall", "turn on the tube": an unknown word in a noun position right after a

@@ -200,3 +200,31 @@ fn a_purpose_clause_does_not_take_the_objects_before_it() {
         "~On(NFCJuice,Table2)"
     );
 }
+
+#[test]
+fn numbers_and_people_that_are_not_objects() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    // "five" is a duration, not table 5; a bare number continues a list only.
+    assert_eq!(
+        goal(&it, "Bring a coffee to table 2 in five minutes."),
+        "On(Coffee,Table2)"
+    );
+    assert_eq!(
+        goal(&it, "Bring coffee to table 1 and to 3"),
+        "On(Coffee,Table1) & On(Coffee,Table3)"
+    );
+    // Who it is for is not something to fetch; a thing the café lacks still asks.
+    assert_eq!(
+        goal(&it, "Bring a coffee to table 2 for the lady"),
+        "On(Coffee,Table2)"
+    );
+    assert!(it
+        .parse("I need a pizza for my friend")
+        .clarification
+        .is_some());
+    assert_eq!(
+        goal(&it, "Bring a coffee to table 2 when you get a chance"),
+        "On(Coffee,Table2)"
+    );
+}
