@@ -3,18 +3,18 @@
 //! per-item id lists stored flat.
 
 /// Fixed-width bitset rows over atoms, stored flat.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct BitRows {
     pub words: usize,
     pub data: Vec<u64>,
 }
 
 impl BitRows {
-    pub fn new(rows: usize, words: usize) -> Self {
-        BitRows {
-            words,
-            data: vec![0; rows * words],
-        }
+    /// `rows` zeroed rows of `words` words, in the buffer it has.
+    pub fn reset(&mut self, rows: usize, words: usize) {
+        self.words = words;
+        self.data.clear();
+        self.data.resize(rows * words, 0);
     }
     #[inline]
     pub fn row(&self, r: usize) -> &[u64] {
@@ -114,9 +114,11 @@ pub(crate) struct IdLists {
 
 impl IdLists {
     /// `n` lists: list `l` holds, ascending, every `i` whose `sets[i]` contains `l` (no
-    /// intermediate vector per list: one pass counts, one fills).
-    pub fn inverse<'a>(n: usize, sets: impl Iterator<Item = &'a [u64]> + Clone) -> Self {
-        let mut start = vec![0u32; n + 2];
+    /// intermediate vector per list: one pass counts, one fills), in the buffers `self` has.
+    pub fn fill_inverse<'a>(&mut self, n: usize, sets: impl Iterator<Item = &'a [u64]> + Clone) {
+        let (start, items) = (&mut self.start, &mut self.items);
+        start.clear();
+        start.resize(n + 2, 0);
         for set in sets.clone() {
             for_ones(set, |l| start[l + 2] += 1);
         }
@@ -124,7 +126,8 @@ impl IdLists {
             start[l] += start[l - 1];
         }
         // start[l + 1] is list l's write cursor; once filled it is list l's end.
-        let mut items = vec![0u32; start[n + 1] as usize];
+        items.clear();
+        items.resize(start[n + 1] as usize, 0);
         for (i, set) in sets.enumerate() {
             for_ones(set, |l| {
                 items[start[l + 1] as usize] = i as u32;
@@ -132,7 +135,6 @@ impl IdLists {
             });
         }
         start.pop();
-        IdLists { start, items }
     }
     /// The lists as given, in order (exact capacity, so `bytes` counts what they hold).
     pub fn from_lists(lists: &[Vec<u32>]) -> Self {

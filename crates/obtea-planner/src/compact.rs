@@ -79,17 +79,20 @@ impl Conjunction for Packed<'_> {
     }
     fn literals(&self) -> Vec<Literal> {
         let w = self.words.len() / 2;
+        let (pos, neg) = self.words.split_at(w);
         let mut v = Vec::with_capacity(self.words.iter().map(|x| x.count_ones() as usize).sum());
-        for (half, positive) in [(0, true), (w, false)] {
-            for_ones(&self.words[half..half + w], |k| {
-                v.push(Literal {
-                    atom: self.atoms[k],
-                    positive,
-                })
+        // Compact atoms are ordered as scenario atoms, so walking both halves word by word gives
+        // `Condition::literals`' order (by atom, positive first) without a sort.
+        for (k, (&p, &n)) in pos.iter().zip(neg).enumerate() {
+            for_ones(&[p | n], |b| {
+                let atom = self.atoms[k * 64 + b];
+                for (half, positive) in [(p, true), (n, false)] {
+                    if half >> b & 1 == 1 {
+                        v.push(Literal { atom, positive });
+                    }
+                }
             });
         }
-        // Compact atoms are ordered as scenario atoms, so this is `Condition::literals`' order.
-        v.sort_by_key(|l| (l.atom, !l.positive));
         v
     }
 }

@@ -4,27 +4,19 @@
 //! state reachable from the start satisfies, so optimal costs are kept. The per-goal analyses
 //! check the call's deadline as they go (a goal with many sub-goals analyses each of them).
 
-use crate::bits::{for_atoms, for_ones, get, set, Atoms, BitRows, IdLists, Words};
+use crate::bits::{for_atoms, set, Atoms, BitRows, IdLists, Words};
 use crate::budget::Budget;
-// The searches and LM-cut import `ones` from here.
+// The searches and LM-cut import `ones` and `FastAction` from here.
 pub(crate) use crate::bits::ones;
+use crate::reach::{h_max, reachability, ReachOut};
+pub(crate) use crate::reach::FastAction;
 use crate::Limit;
 use obtea_scenario::{ActionId, Scenario, State};
-
-/// A ground action as word slices (pre+, pre−, add, del), for the hot loop.
-#[derive(Clone, Debug)]
-pub(crate) struct FastAction {
-    pub pre_pos: Words,
-    pub pre_neg: Words,
-    pub add: Words,
-    pub del: Words,
-    pub cost: u64,
-}
 
 /// The search's view of a problem: only the atoms relevant to the goal (renumbered densely)
 /// and the executable actions that achieve them, as word slices, with h¹/h² reachability and
 /// h_max from the start over those atoms.
-#[derive(Clone)]
+#[derive(Clone, Default)]
 pub(crate) struct Projection {
     pub words: usize,
     /// Compact atom → scenario atom (ascending).
@@ -46,6 +38,65 @@ pub(crate) struct Projection {
     pub start: Vec<u64>,
     /// The first executable action (scenario id) costing more than `MAX_ACTION_COST`.
     pub too_costly: Option<ActionId>,
+    /// The reachability pass's per-action versions: kept only as a buffer to reuse.
+    applied: Vec<u32>,
+}
+
+/// A projection for one search: the context's shared one, or one built for the goal, whose
+/// buffers go back to a per-thread spare when the search drops it, for the next goal of the
+/// thread to fill (unless they grew past [`RETAIN_BYTES`]).
+pub(crate) struct ProjectionRef<'a>(Held<'a>);
+
+enum Held<'a> {
+    Shared(&'a Projection),
+    Owned(Projection),
+    Gone,
+}
+
+/// Largest projection (bytes) whose buffers a thread keeps for its next analysis.
+const RETAIN_BYTES: usize = 256 << 10;
+
+thread_local! {
+    static SPARE: std::cell::Cell<Projection> = std::cell::Cell::new(Projection::default());
+}
+
+impl ProjectionRef<'_> {
+    /// Bytes held for this search alone (a shared projection outlives the call: 0).
+    pub fn owned_bytes(&self) -> usize {
+        match &self.0 {
+            Held::Owned(p) => p.bytes(),
+            _ => 0,
+        }
+    }
+
+    pub fn into_owned(mut self) -> Projection {
+        match std::mem::replace(&mut self.0, Held::Gone) {
+            Held::Shared(p) => p.clone(),
+            Held::Owned(p) => p,
+            Held::Gone => unreachable!("only taken here and on drop"),
+        }
+    }
+}
+
+impl std::ops::Deref for ProjectionRef<'_> {
+    type Target = Projection;
+    fn deref(&self) -> &Projection {
+        match &self.0 {
+            Held::Shared(p) => p,
+            Held::Owned(p) => p,
+            Held::Gone => unreachable!("only taken on drop"),
+        }
+    }
+}
+
+impl Drop for ProjectionRef<'_> {
+    fn drop(&mut self) {
+        if let Held::Owned(p) = std::mem::replace(&mut self.0, Held::Gone) {
+            if p.bytes() <= RETAIN_BYTES {
+                SPARE.set(p);
+            }
+        }
+    }
 }
 
 /// Largest projection for which the dense h² matrix is built (n² bits: 8 MiB at most).
@@ -104,16 +155,17 @@ impl PlanningContext {
         goal: &obtea_scenario::Condition,
         with_hmax: bool,
         budget: &Budget,
-    ) -> Result<std::borrow::Cow<'_, Projection>, Limit> {
+    ) -> Result<ProjectionRef<'_>, Limit> {
         if let Some(p) = &self.shared {
-            return Ok(std::borrow::Cow::Borrowed(p));
+            return Ok(ProjectionRef(Held::Shared(p)));
         }
-        let (atoms, acts) = self.relevant(sc, goal);
+        let mut p = SPARE.take();
+        self.relevant_into(sc, goal, &mut p.atoms, &mut p.action_ids);
         if let Some(limit) = budget.exceeded() {
             return Err(limit);
         }
-        Projection::new(sc, &self.start, atoms, acts, with_hmax, budget)
-            .map(std::borrow::Cow::Owned)
+        p.analyse(sc, &self.start, with_hmax, budget)?;
+        Ok(ProjectionRef(Held::Owned(p)))
     }
 
     /// Backward relevance, by polarity: an atom the goal needs true is achieved only by actions
@@ -126,20 +178,39 @@ impl PlanningContext {
         sc: &Scenario,
         goal: &obtea_scenario::Condition,
     ) -> (Vec<u32>, Vec<ActionId>) {
-        // Literal ids: 2p = "p true", 2p + 1 = "p false".
-        let mut seen_lit = vec![false; 2 * self.n_atoms];
-        let mut act_seen = vec![false; sc.actions.len()];
-        let mut stack: Vec<usize> = Vec::with_capacity(2 * self.n_atoms.min(64));
-        let mut n_lits = 0;
+        let (mut atoms, mut acts) = (Vec::new(), Vec::new());
+        self.relevant_into(sc, goal, &mut atoms, &mut acts);
+        (atoms, acts)
+    }
+
+    /// [`PlanningContext::relevant`] into the given (reused) vectors.
+    fn relevant_into(
+        &self,
+        sc: &Scenario,
+        goal: &obtea_scenario::Condition,
+        atoms: &mut Vec<u32>,
+        acts: &mut Vec<ActionId>,
+    ) {
+        atoms.clear();
+        acts.clear();
+        let mut marks = MARKS.take();
+        let stamp = marks.next_stamp(2 * self.n_atoms, sc.actions.len());
+        let Marks {
+            lit, act, stack, ..
+        } = &mut marks;
+        // Literal ids: 2p = "p true", 2p + 1 = "p false". Atoms and actions are listed as first
+        // met and sorted at the end: no pass over the whole scenario per goal.
         let mut visit = |l: usize, stack: &mut Vec<usize>| {
-            if !std::mem::replace(&mut seen_lit[l], true) {
+            if lit[l] != stamp {
+                lit[l] = stamp;
                 stack.push(l);
-                n_lits += 1;
+                if lit[l ^ 1] != stamp {
+                    atoms.push((l / 2) as u32);
+                }
             }
         };
-        for_atoms(&goal.pos, |p| visit(2 * p, &mut stack));
-        for_atoms(&goal.neg, |p| visit(2 * p + 1, &mut stack));
-        let mut n_acts = 0;
+        for_atoms(&goal.pos, |p| visit(2 * p, stack));
+        for_atoms(&goal.neg, |p| visit(2 * p + 1, stack));
         while let Some(l) = stack.pop() {
             let p = l / 2;
             let achievers = if l % 2 == 0 {
@@ -148,29 +219,103 @@ impl PlanningContext {
                 sc.deleters(p as u32)
             };
             for &a in achievers {
-                if std::mem::replace(&mut act_seen[a as usize], true) {
+                if std::mem::replace(&mut act[a as usize], stamp) == stamp {
                     continue;
                 }
-                n_acts += 1;
-                let act = &sc.actions[a as usize];
-                for_atoms(&act.pre.pos, |q| visit(2 * q, &mut stack));
-                for_atoms(&act.pre.neg, |q| visit(2 * q + 1, &mut stack));
+                acts.push(a);
+                let pre = &sc.actions[a as usize].pre;
+                for_atoms(&pre.pos, |q| visit(2 * q, stack));
+                for_atoms(&pre.neg, |q| visit(2 * q + 1, stack));
             }
         }
-        let mut atoms = Vec::with_capacity(self.n_atoms.min(n_lits));
-        atoms.extend(
-            (0..self.n_atoms as u32)
-                .filter(|&p| seen_lit[2 * p as usize] || seen_lit[2 * p as usize + 1]),
-        );
-        let mut acts = Vec::with_capacity(n_acts);
-        acts.extend((0..sc.actions.len() as ActionId).filter(|&a| act_seen[a as usize]));
-        (atoms, acts)
+        MARKS.set(marks);
+        atoms.sort_unstable();
+        acts.sort_unstable();
     }
 
     /// Ground actions that can ever run from the start, when the scenario is small enough for
     /// a shared projection (else `None`: large scenarios are only analysed per goal).
     pub fn executable_actions(&self) -> Option<usize> {
         self.shared.as_ref().map(|p| p.actions.len())
+    }
+}
+
+/// The scenario's atoms `bits` (a state's bitset or an action's list) over a projection whose
+/// `index` maps scenario atoms to compact ones (`u32::MAX`: not in it). Built in a local
+/// buffer for one or two words: no heap and no per-bit bounds checks through the vector.
+fn project_on(bits: &impl Atoms, index: &[u32], words: usize) -> Words {
+    if words <= 2 {
+        let mut buf = [0u64; 2];
+        for_atoms(bits, |p| {
+            let c = index[p];
+            if c != u32::MAX {
+                buf[c as usize / 64] |= 1 << (c % 64);
+            }
+        });
+        return Words::from_buf_and_len(buf, words);
+    }
+    let mut v = Words::from_elem(0, words);
+    for_atoms(bits, |p| {
+        let c = index[p];
+        if c != u32::MAX {
+            set(&mut v, c as usize);
+        }
+    });
+    v
+}
+
+/// Per-thread marks reused by every analysis of the thread: the relevance stamps (so no
+/// per-goal vector over all literals and actions is zeroed) and the scenario → projection atom
+/// index (kept all `u32::MAX` between uses). Taken out for the analysis and put back, so a
+/// nested use only finds an empty one.
+#[derive(Default)]
+struct Marks {
+    lit: Vec<u32>,
+    act: Vec<u32>,
+    stamp: u32,
+    stack: Vec<usize>,
+    index: Vec<u32>,
+}
+
+thread_local! {
+    static MARKS: std::cell::Cell<Marks> = std::cell::Cell::new(Marks::default());
+}
+
+impl Marks {
+    /// A fresh stamp, with room for `lits` literals and `acts` actions.
+    fn next_stamp(&mut self, lits: usize, acts: usize) -> u32 {
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            // Wrapped: old marks could equal new stamps.
+            self.lit.fill(0);
+            self.act.fill(0);
+            self.stamp = 1;
+        }
+        if self.lit.len() < lits {
+            self.lit.resize(lits, 0);
+        }
+        if self.act.len() < acts {
+            self.act.resize(acts, 0);
+        }
+        self.stack.clear();
+        self.stamp
+    }
+
+    /// The index with `atoms[c] ↦ c`, over `n` scenario atoms.
+    fn index_of(&mut self, n: usize, atoms: &[u32]) -> &[u32] {
+        if self.index.len() < n {
+            self.index.resize(n, u32::MAX);
+        }
+        for (c, &p) in atoms.iter().enumerate() {
+            self.index[p as usize] = c as u32;
+        }
+        &self.index[..n]
+    }
+
+    fn clear_index(&mut self, atoms: &[u32]) {
+        for &p in atoms {
+            self.index[p as usize] = u32::MAX;
+        }
     }
 }
 
@@ -184,76 +329,72 @@ impl Projection {
         with_hmax: bool,
         budget: &Budget,
     ) -> Result<Self, Limit> {
-        let m = atoms.len();
-        let words = m.div_ceil(64).max(1);
-        let mut index = vec![u32::MAX; sc.n_atoms()];
-        for (c, &p) in atoms.iter().enumerate() {
-            index[p as usize] = c as u32;
-        }
-        // The scenario's atoms `bits` (a state's bitset or an action's list) over the projection.
-        fn project_on(bits: &impl Atoms, index: &[u32], words: usize) -> Words {
-            let mut v = Words::from_elem(0, words);
-            for_atoms(bits, |p| {
-                let c = index[p];
-                if c != u32::MAX {
-                    set(&mut v, c as usize);
-                }
-            });
-            v
-        }
-        let project = |atoms: &obtea_scenario::AtomSet| project_on(atoms, &index, words);
-        let start_w = project_on(start, &index, words).into_vec();
-        let all: Vec<FastAction> = acts
-            .iter()
-            .map(|&a| {
-                let a = &sc.actions[a as usize];
-                FastAction {
-                    pre_pos: project(&a.pre.pos),
-                    pre_neg: project(&a.pre.neg),
-                    add: project(&a.add),
-                    del: project(&a.del),
-                    cost: a.cost,
-                }
-            })
-            .collect();
-        drop(index);
-        let (reachable, mutex, executable) =
-            reachability(&all, &start_w, m, words, m <= MAX_MUTEX_ATOMS, budget)?;
-        let hmax = if with_hmax {
-            h_max(&all, &start_w, m, budget)?
-        } else {
-            Vec::new()
+        let mut p = Projection {
+            atoms,
+            action_ids: acts,
+            ..Default::default()
         };
-        // Keep executable actions only: the others' preconditions never hold together.
-        let kept = executable.iter().filter(|&&ok| ok).count();
-        let mut action_ids = Vec::with_capacity(kept);
-        let mut actions = Vec::with_capacity(kept);
-        for ((a, fast), ok) in acts.iter().zip(all).zip(&executable) {
-            if *ok {
-                action_ids.push(*a);
-                actions.push(fast);
+        p.analyse(sc, start, with_hmax, budget)?;
+        Ok(p)
+    }
+
+    /// Fills the projection onto `self.atoms` (ascending) and `self.action_ids` in the buffers
+    /// it has, with h_max only when `with_hmax`; drops the actions that can never execute.
+    fn analyse(
+        &mut self,
+        sc: &Scenario,
+        start: &fixedbitset::FixedBitSet,
+        with_hmax: bool,
+        budget: &Budget,
+    ) -> Result<(), Limit> {
+        let m = self.atoms.len();
+        let words = m.div_ceil(64).max(1);
+        self.words = words;
+        let mut marks = MARKS.take();
+        let index = marks.index_of(sc.n_atoms(), &self.atoms);
+        let project = |atoms: &obtea_scenario::AtomSet| project_on(atoms, index, words);
+        self.start.clear();
+        self.start.extend_from_slice(&project_on(start, index, words));
+        self.actions.clear();
+        self.actions.extend(self.action_ids.iter().map(|&a| {
+            let a = &sc.actions[a as usize];
+            FastAction {
+                pre_pos: project(&a.pre.pos),
+                pre_neg: project(&a.pre.neg),
+                add: project(&a.add),
+                del: project(&a.del),
+                cost: a.cost,
             }
+        }));
+        marks.clear_index(&self.atoms);
+        MARKS.set(marks);
+        let out = ReachOut {
+            reach: &mut self.reachable,
+            mutex: &mut self.mutex,
+            applied: &mut self.applied,
+        };
+        let pairs = m <= MAX_MUTEX_ATOMS;
+        reachability(&self.actions, &self.start, m, words, pairs, budget, out)?;
+        if with_hmax {
+            h_max(&self.actions, &self.start, m, budget, &mut self.hmax)?;
+        } else {
+            self.hmax.clear();
         }
-        let too_costly = action_ids
+        // Keep executable actions only: the others' preconditions never hold together.
+        let mut ok = self.applied.iter().map(|&e| e != 0);
+        self.action_ids.retain(|_| ok.next() == Some(true));
+        let mut ok = self.applied.iter().map(|&e| e != 0);
+        self.actions.retain(|_| ok.next() == Some(true));
+        self.too_costly = self
+            .action_ids
             .iter()
-            .zip(&actions)
+            .zip(&self.actions)
             .find(|(_, a)| a.cost > obtea_scenario::MAX_ACTION_COST)
             .map(|(&id, _)| id);
-        let adders = IdLists::inverse(m, actions.iter().map(|a| &a.add[..]));
-        let deleters = IdLists::inverse(m, actions.iter().map(|a| &a.del[..]));
-        Ok(Projection {
-            words,
-            atoms,
-            action_ids,
-            actions,
-            adders,
-            deleters,
-            reachable,
-            mutex,
-            hmax,
-            start: start_w,
-            too_costly,
-        })
+        let actions = &self.actions;
+        self.adders.fill_inverse(m, actions.iter().map(|a| &a.add[..]));
+        self.deleters.fill_inverse(m, actions.iter().map(|a| &a.del[..]));
+        Ok(())
     }
 
     /// Approximate bytes held.
@@ -306,197 +447,5 @@ impl Projection {
     #[inline]
     pub fn h(&self, pos: &[u64]) -> u64 {
         ones(pos).map(|p| self.hmax[p]).max().unwrap_or(0)
-    }
-}
-
-/// Reachable atoms, mutex rows (`None` without h²) and which actions can ever execute.
-type Reachability = (Vec<u64>, Option<BitRows>, Vec<bool>);
-
-/// h¹ and h² reachability (Haslum & Geffner), ignoring negative preconditions, which only
-/// over-approximates what is reachable and so keeps every conclusion sound. Returns the
-/// reachable atoms, the mutex rows, and which actions can ever execute.
-#[inline(never)]
-fn reachability(
-    actions: &[FastAction],
-    start: &[u64],
-    n: usize,
-    words: usize,
-    pairs: bool,
-    budget: &Budget,
-) -> Result<Reachability, Limit> {
-    if !pairs {
-        let (reach, executable) = reach_h1(actions, start);
-        return Ok((reach, None, executable));
-    }
-    let mut reach = start.to_vec();
-    let mut pair = BitRows::new(n, words);
-    for p in ones(start) {
-        pair.row_mut(p).copy_from_slice(start);
-    }
-    let mut executable = vec![false; actions.len()];
-    let mut q = vec![0u64; words];
-    let mut fresh = vec![0u64; words];
-    // Versions, so that a pass skips an action none of whose inputs (the reachable atoms and
-    // the pair rows of its preconditions) changed since it was last applied: applying it again
-    // could write nothing new. The fixpoint is the same; the last passes get cheap.
-    let mut version = 0u32;
-    let mut reach_version = 0u32;
-    let mut row_version = vec![0u32; n];
-    let mut applied = vec![0u32; actions.len()];
-    loop {
-        if let Some(limit) = budget.exceeded() {
-            return Err(limit);
-        }
-        let mut changed = false;
-        for (i, a) in actions.iter().enumerate() {
-            // Plain slices: one look at where each set lives, then word loops.
-            let (pre, add, del) = (a.pre_pos.as_slice(), a.add.as_slice(), a.del.as_slice());
-            if executable[i] && reach_version < applied[i] && {
-                let mut stale = true;
-                for_ones(pre, |p| stale &= row_version[p] < applied[i]);
-                stale
-            } {
-                continue;
-            }
-            // Applicable in the relaxation: every precondition atom and pair reachable.
-            if (0..words).any(|k| pre[k] & !reach[k] != 0) {
-                continue;
-            }
-            let mut pairs_ok = true;
-            for_ones(pre, |p| {
-                let row = pair.row(p);
-                pairs_ok &= (0..words).all(|k| pre[k] & !row[k] == 0);
-            });
-            if !pairs_ok {
-                continue;
-            }
-            executable[i] = true;
-            version += 1;
-            applied[i] = version;
-            // Atoms that can still hold after the action: reachable together with all of pre,
-            // and neither deleted nor added by it.
-            q.copy_from_slice(&reach);
-            for_ones(pre, |p| {
-                let row = pair.row(p);
-                for k in 0..words {
-                    q[k] &= row[k];
-                }
-            });
-            for k in 0..words {
-                q[k] = (q[k] & !del[k] & !add[k]) | add[k];
-            }
-            for p in ones(add) {
-                if !get(&reach, p) {
-                    set(&mut reach, p);
-                    reach_version = version;
-                    changed = true;
-                }
-                // Only pairs not known yet are written, both ways: total work ~ number of pairs.
-                let row = pair.row_mut(p);
-                let mut any = false;
-                for k in 0..words {
-                    fresh[k] = q[k] & !row[k];
-                    row[k] |= q[k];
-                    any |= fresh[k] != 0;
-                }
-                if any {
-                    changed = true;
-                    row_version[p] = version;
-                    for r in ones(&fresh) {
-                        set(pair.row_mut(r), p);
-                        row_version[r] = version;
-                    }
-                }
-            }
-        }
-        if !changed {
-            break;
-        }
-    }
-    // Mutex: reachable atoms p, q never reachable together (p with itself is fine when p is
-    // reachable). Row by row in place: row p of the pair matrix becomes row p of the mutexes.
-    let mut mutex = pair;
-    for p in 0..n {
-        let reachable = get(&reach, p);
-        let row = mutex.row_mut(p);
-        if !reachable {
-            row.fill(0);
-            continue;
-        }
-        for (rw, &r) in row.iter_mut().zip(&reach) {
-            *rw = r & !*rw;
-        }
-        row[p / 64] &= !(1 << (p % 64));
-    }
-    Ok((reach, Some(mutex), executable))
-}
-
-/// h¹ alone: atoms reachable ignoring deletes and negative preconditions.
-#[inline(never)]
-fn reach_h1(actions: &[FastAction], start: &[u64]) -> (Vec<u64>, Vec<bool>) {
-    let mut reach = start.to_vec();
-    let mut executable = vec![false; actions.len()];
-    loop {
-        let mut changed = false;
-        for (i, a) in actions.iter().enumerate() {
-            if executable[i] || a.pre_pos.iter().zip(&reach).any(|(p, r)| p & !r != 0) {
-                continue;
-            }
-            executable[i] = true;
-            for (r, x) in reach.iter_mut().zip(&a.add) {
-                changed |= x & !*r != 0;
-                *r |= x;
-            }
-        }
-        if !changed {
-            return (reach, executable);
-        }
-    }
-}
-
-/// h_max from the start: cost of an atom = cheapest action adding it plus the costliest of that
-/// action's preconditions. Admissible and consistent for the backward search.
-/// Sums are clipped below `u64::MAX` (which means "unreachable"); a clipped value is below the
-/// true cost, so the estimate stays admissible.
-#[inline(never)]
-fn h_max(
-    actions: &[FastAction],
-    start: &[u64],
-    n: usize,
-    budget: &Budget,
-) -> Result<Vec<u64>, Limit> {
-    let mut h = vec![u64::MAX; n];
-    for p in ones(start) {
-        h[p] = 0;
-    }
-    loop {
-        if let Some(limit) = budget.exceeded() {
-            return Err(limit);
-        }
-        let mut changed = false;
-        for a in actions {
-            let mut base = 0u64;
-            let mut ok = true;
-            for p in ones(&a.pre_pos) {
-                if h[p] == u64::MAX {
-                    ok = false;
-                    break;
-                }
-                base = base.max(h[p]);
-            }
-            if !ok {
-                continue;
-            }
-            let c = base.saturating_add(a.cost).min(u64::MAX - 1);
-            for p in ones(&a.add) {
-                if c < h[p] {
-                    h[p] = c;
-                    changed = true;
-                }
-            }
-        }
-        if !changed {
-            return Ok(h);
-        }
     }
 }

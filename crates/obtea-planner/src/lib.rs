@@ -41,7 +41,9 @@ mod context;
 mod forward;
 mod hashing;
 mod lmcut;
+mod pool;
 mod radix;
+mod reach;
 mod search;
 #[cfg(test)]
 mod switch_tests;
@@ -159,13 +161,14 @@ pub struct SubgoalReport {
     pub peak_bytes: usize,
     #[serde(serialize_with = "ser_duration")]
     pub time: Duration,
-    #[serde(skip)]
-    pub tree: Option<Node>,
 }
 
 /// A planned behavior tree and how it was found.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct PlanResult {
+    /// The planned sub-goals' trees: the one tree when one sub-goal was planned, else a
+    /// Fallback over them by cost ([`PlanResult::subgoal_tree`] finds each). Moved here from
+    /// the searches, never copied.
     #[serde(skip)]
     pub tree: Node,
     /// The cheapest reachable sub-goal's cost: what executing the tree from the start costs.
@@ -176,6 +179,26 @@ pub struct PlanResult {
     pub explored: usize,
     #[serde(serialize_with = "ser_duration")]
     pub time: Duration,
+}
+
+impl PlanResult {
+    /// The tree of the sub-goal whose report is `subgoals[i]`, if it was planned: part of
+    /// [`PlanResult::tree`] (the whole of it when only one sub-goal was planned).
+    pub fn subgoal_tree(&self, i: usize) -> Option<&Node> {
+        let cost = self.subgoals.get(i)?.cost?;
+        if self.subgoals.iter().filter(|r| r.cost.is_some()).count() == 1 {
+            return Some(&self.tree);
+        }
+        // The Fallback's children are sorted stably by cost: earlier reports of no higher
+        // cost and later ones of lower cost come first.
+        let before = |r: &SubgoalReport, tie: bool| r.cost.is_some_and(|c| c < cost || tie && c == cost);
+        let rank = self.subgoals[..i].iter().filter(|r| before(r, true)).count()
+            + self.subgoals[i + 1..].iter().filter(|r| before(r, false)).count();
+        match &self.tree {
+            Node::Fallback { children, .. } => children.get(rank),
+            _ => None,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -338,8 +361,10 @@ pub(crate) fn plan_subgoals(
         return Err(limit_error(limit, i, expanded, explored));
     }
     let mut reports = Vec::with_capacity(subgoals.len());
+    // (cost, tree) of each planned sub-goal, moved out of its search: one inline.
+    let mut trees: smallvec::SmallVec<[(u64, Node); 1]> = smallvec::SmallVec::new();
     for (i, (g, s)) in subgoals.iter().zip(searches).enumerate() {
-        let (status, cost, path, tree) = match s.outcome {
+        let (status, cost, path) = match s.outcome {
             SearchOutcome::Found {
                 cost, path, tree, ..
             } => {
@@ -348,9 +373,10 @@ pub(crate) fn plan_subgoals(
                 } else {
                     SubgoalStatus::Planned
                 };
-                (status, Some(cost), path, Some(tree))
+                trees.push((cost, tree));
+                (status, Some(cost), path)
             }
-            SearchOutcome::Unreachable => (SubgoalStatus::Unreachable, None, vec![], None),
+            SearchOutcome::Unreachable => (SubgoalStatus::Unreachable, None, vec![]),
             SearchOutcome::CostTooLarge(a) => {
                 let act = &sc.actions[a as usize];
                 return Err(PlanError::CostTooLarge {
@@ -372,23 +398,18 @@ pub(crate) fn plan_subgoals(
             explored: s.explored,
             peak_bytes: s.peak_bytes,
             time: s.time,
-            tree,
         });
     }
-    let mut planned: Vec<&SubgoalReport> = reports.iter().filter(|r| r.tree.is_some()).collect();
-    if planned.is_empty() {
+    if trees.is_empty() {
         return Err(PlanError::Unreachable { subgoals: reports });
     }
-    planned.sort_by_key(|r| r.cost); // stable: ties keep DNF order
-    let cost = planned[0].cost.unwrap_or(0);
-    let tree = if planned.len() == 1 {
-        planned[0].tree.clone().expect("planned")
+    trees.sort_by_key(|t| t.0); // stable: ties keep DNF order
+    let cost = trees[0].0;
+    let tree = if trees.len() == 1 {
+        trees.pop().expect("one tree").1
     } else {
         Node::Fallback {
-            children: planned
-                .iter()
-                .map(|r| r.tree.clone().expect("planned"))
-                .collect(),
+            children: trees.into_iter().map(|t| t.1).collect(),
             cost: Some(cost),
         }
     };

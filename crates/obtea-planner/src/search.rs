@@ -16,12 +16,12 @@ use crate::budget::{Budget, Charge};
 use crate::compact::{compact_items, Packed};
 use crate::context::{ones, PlanningContext, Projection};
 use crate::hashing::hash_words;
+use crate::pool::{Poolable, Queue, Reused};
 use crate::{Algorithm, Limit, PlannerConfig};
 use hashbrown::HashTable;
 use obtea_bt::Node;
 use obtea_scenario::{ActionId, Condition, GroundAction, Scenario};
 use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 use std::time::{Duration, Instant};
 
 pub(crate) enum SearchOutcome {
@@ -77,10 +77,10 @@ struct Nodes {
     /// Words per condition: `w` required-true words, then `w` required-false words.
     stride: usize,
     w: usize,
-    conds: Vec<u64>,
-    cost: Vec<u64>,
-    parent: Vec<u32>,
-    action: Vec<ActionId>,
+    conds: Reused<Vec<u64>>,
+    cost: Reused<Vec<u64>>,
+    parent: Reused<Vec<u32>>,
+    action: Reused<Vec<ActionId>>,
 }
 
 impl Nodes {
@@ -120,8 +120,8 @@ fn literal_ids(n: usize, w: usize, cond: &[u64]) -> impl Iterator<Item = usize> 
 /// Expanded conditions filed under their rarest literal (literal ids: atom p true = p,
 /// false = n + p).
 struct Dominance {
-    lists: Vec<Vec<u32>>,
-    freq: Vec<u32>,
+    lists: Reused<Vec<Vec<u32>>>,
+    freq: Reused<Vec<u32>>,
     /// An expanded empty condition (it holds everywhere), with its cost.
     empty: Option<u64>,
     n: usize,
@@ -130,9 +130,15 @@ struct Dominance {
 
 impl Dominance {
     fn new(n: usize, w: usize) -> Self {
+        let mut lists = Reused::<Vec<Vec<u32>>>::take();
+        if lists.len() < 2 * n {
+            lists.resize_with(2 * n, Vec::new);
+        }
+        let mut freq = Reused::<Vec<u32>>::take();
+        freq.resize(2 * n, 0);
         Dominance {
-            lists: vec![Vec::new(); 2 * n],
-            freq: vec![0; 2 * n],
+            lists,
+            freq,
             empty: None,
             n,
             w,
@@ -217,10 +223,7 @@ pub(crate) fn search_subgoal(
         return quick(SearchOutcome::CostTooLarge(a));
     }
     // A shared projection is charged by nobody: it outlives the call.
-    let proj_bytes = match &proj {
-        std::borrow::Cow::Owned(p) => p.bytes(),
-        std::borrow::Cow::Borrowed(_) => 0,
-    };
+    let proj_bytes = proj.owned_bytes();
     charge.set(proj_bytes);
     let ctx: &Projection = &proj;
     let m = ctx.atoms.len();
@@ -231,10 +234,10 @@ pub(crate) fn search_subgoal(
     let mut nodes = Nodes {
         stride,
         w,
-        conds: Vec::with_capacity(INITIAL_NODES * stride),
-        cost: Vec::with_capacity(INITIAL_NODES),
-        parent: Vec::with_capacity(INITIAL_NODES),
-        action: Vec::with_capacity(INITIAL_NODES),
+        conds: reused_vec(INITIAL_NODES * stride),
+        cost: reused_vec(INITIAL_NODES),
+        parent: reused_vec(INITIAL_NODES),
+        action: reused_vec(INITIAL_NODES),
     };
     let goal_words = ctx
         .project(goal)
@@ -253,20 +256,24 @@ pub(crate) fn search_subgoal(
     }
     let fifo = cfg.algorithm == Algorithm::BtExpansion;
     // Cheapest known copy of each condition, by node id.
-    let mut table: HashTable<u32> = HashTable::with_capacity(INITIAL_NODES);
+    let mut table = Reused::<HashTable<u32>>::take();
+    table.reserve(INITIAL_NODES, |&i| hash_words(nodes.cond(i)));
     table.insert_unique(hash_words(&goal_words), 0, |&i| hash_words(nodes.cond(i)));
     // (priority, insertion order): ties pop first-in-first-out, so runs are deterministic.
-    let mut queue: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::with_capacity(INITIAL_NODES);
+    let mut queue = Reused::<Queue>::take();
+    queue.reserve(INITIAL_NODES);
     queue.push(Reverse((
         if astar { ctx.h(&goal_words[..w]) } else { 0 },
         0,
     )));
-    let mut expanded: Vec<u32> = Vec::with_capacity(INITIAL_NODES);
+    let mut expanded = reused_vec::<u32>(INITIAL_NODES);
     let mut dom = Dominance::new(m, w);
-    let mut seen = vec![0u32; ctx.actions.len()];
+    let mut seen = Reused::<Vec<u32>>::take();
+    seen.resize(ctx.actions.len(), 0);
     let mut stamp = 0u32;
-    let mut scratch = vec![0u64; stride];
-    let mut current: Vec<u64> = Vec::with_capacity(stride);
+    let mut scratch = Reused::<Vec<u64>>::take();
+    scratch.resize(stride, 0);
+    let mut current = reused_vec::<u64>(stride);
     let mut peak = 0usize;
     // Candidate actions tried plus dominance candidates visited: the backward search's effort.
     let mut work = 0u64;
@@ -576,6 +583,16 @@ fn chain(nodes: &mut Nodes, ctx: &Projection, plan: &[u32]) -> Vec<u32> {
 
 /// Conditions the search's vectors and tables have room for before they first grow.
 const INITIAL_NODES: usize = 32;
+
+/// An empty vector from the thread's pool with room for `n` items.
+fn reused_vec<T>(n: usize) -> Reused<Vec<T>>
+where
+    Vec<T>: Poolable,
+{
+    let mut v = Reused::<Vec<T>>::take();
+    v.reserve(n);
+    v
+}
 
 /// Approximate bytes of one tree node besides its literals (enum, vector header, cost).
 const TREE_NODE_BYTES: usize = 64;

@@ -76,7 +76,7 @@ fn assert_good_tree(
     let sim = simulate(&r.tree, sc, sc.initial_state.clone(), 1000);
     assert_eq!(sim.outcome, SimOutcome::Success, "{name}");
     assert_eq!(sim.cost, want, "{name}: executed cost");
-    for t in r.subgoals.iter().filter_map(|s| s.tree.as_ref()) {
+    for t in (0..r.subgoals.len()).filter_map(|i| r.subgoal_tree(i)) {
         let costs = child_costs(t);
         assert!(
             costs.windows(2).all(|w| w[0] <= w[1]),

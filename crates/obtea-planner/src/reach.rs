@@ -1,0 +1,311 @@
+//! The reachability analyses from the start state over a projection's actions: h¹ (atoms
+//! reachable ignoring deletes), h² (atom pairs reachable together, Haslum & Geffner; its
+//! complement is the mutex rows) and h_max costs for the A* variant. Sound over-approximations
+//! of what the start can reach, so pruning by them never loses a reachable condition. A
+//! projection of at most 64 atoms takes a one-word h² path that computes the same fixpoint.
+
+use crate::bits::{for_ones, get, ones, set, BitRows, Words};
+use crate::budget::Budget;
+use crate::Limit;
+
+/// A ground action as word slices (pre+, pre−, add, del), for the hot loop.
+#[derive(Clone, Debug)]
+pub(crate) struct FastAction {
+    pub pre_pos: Words,
+    pub pre_neg: Words,
+    pub add: Words,
+    pub del: Words,
+    pub cost: u64,
+}
+
+/// Where the analyses write: buffers a projection keeps and the next analysis of the thread
+/// reuses (so a tiny task's analysis allocates almost nothing).
+pub(crate) struct ReachOut<'a> {
+    /// Atoms true in some reachable state (h¹).
+    pub reach: &'a mut Vec<u64>,
+    /// Row p: atoms never true together with p (h²); `None` without pairs.
+    pub mutex: &'a mut Option<BitRows>,
+    /// Per action, when the fixpoint last applied it (0: never, so it cannot execute).
+    pub applied: &'a mut Vec<u32>,
+}
+
+/// h¹ and h² reachability (Haslum & Geffner), ignoring negative preconditions, which only
+/// over-approximates what is reachable and so keeps every conclusion sound. Returns the
+/// reachable atoms, the mutex rows, and which actions can ever execute.
+#[inline(never)]
+pub(crate) fn reachability(
+    actions: &[FastAction],
+    start: &[u64],
+    n: usize,
+    words: usize,
+    pairs: bool,
+    budget: &Budget,
+    out: ReachOut<'_>,
+) -> Result<(), Limit> {
+    out.reach.clear();
+    out.reach.extend_from_slice(start);
+    out.applied.clear();
+    out.applied.resize(actions.len(), 0);
+    if !pairs {
+        *out.mutex = None;
+        reach_h1(actions, out.reach, out.applied);
+        return Ok(());
+    }
+    let mut pair = out.mutex.take().unwrap_or_default();
+    pair.reset(n, words);
+    if words == 1 {
+        let r = reachability_one_word(actions, start[0], budget, &mut pair.data, out.applied);
+        out.reach[0] = r?;
+        *out.mutex = Some(pair);
+        return Ok(());
+    }
+    let (reach, applied) = (out.reach, out.applied);
+    for p in ones(start) {
+        pair.row_mut(p).copy_from_slice(start);
+    }
+    let mut q = vec![0u64; words];
+    let mut fresh = vec![0u64; words];
+    // Versions, so that a pass skips an action none of whose inputs (the reachable atoms and
+    // the pair rows of its preconditions) changed since it was last applied: applying it again
+    // could write nothing new. The fixpoint is the same; the last passes get cheap.
+    let mut version = 0u32;
+    let mut reach_version = 0u32;
+    let mut row_version = vec![0u32; n];
+    loop {
+        if let Some(limit) = budget.exceeded() {
+            return Err(limit);
+        }
+        let mut changed = false;
+        for (i, a) in actions.iter().enumerate() {
+            // Plain slices: one look at where each set lives, then word loops.
+            let (pre, add, del) = (a.pre_pos.as_slice(), a.add.as_slice(), a.del.as_slice());
+            if applied[i] != 0 && reach_version < applied[i] && {
+                let mut stale = true;
+                for_ones(pre, |p| stale &= row_version[p] < applied[i]);
+                stale
+            } {
+                continue;
+            }
+            // Applicable in the relaxation: every precondition atom and pair reachable.
+            if (0..words).any(|k| pre[k] & !reach[k] != 0) {
+                continue;
+            }
+            let mut pairs_ok = true;
+            for_ones(pre, |p| {
+                let row = pair.row(p);
+                pairs_ok &= (0..words).all(|k| pre[k] & !row[k] == 0);
+            });
+            if !pairs_ok {
+                continue;
+            }
+            version += 1;
+            applied[i] = version;
+            // Atoms that can still hold after the action: reachable together with all of pre,
+            // and neither deleted nor added by it.
+            q.copy_from_slice(reach);
+            for_ones(pre, |p| {
+                let row = pair.row(p);
+                for k in 0..words {
+                    q[k] &= row[k];
+                }
+            });
+            for k in 0..words {
+                q[k] = (q[k] & !del[k] & !add[k]) | add[k];
+            }
+            for p in ones(add) {
+                if !get(reach, p) {
+                    set(reach, p);
+                    reach_version = version;
+                    changed = true;
+                }
+                // Only pairs not known yet are written, both ways: total work ~ number of pairs.
+                let row = pair.row_mut(p);
+                let mut any = false;
+                for k in 0..words {
+                    fresh[k] = q[k] & !row[k];
+                    row[k] |= q[k];
+                    any |= fresh[k] != 0;
+                }
+                if any {
+                    changed = true;
+                    row_version[p] = version;
+                    for r in ones(&fresh) {
+                        set(pair.row_mut(r), p);
+                        row_version[r] = version;
+                    }
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    // Mutex: reachable atoms p, q never reachable together (p with itself is fine when p is
+    // reachable). Row by row in place: row p of the pair matrix becomes row p of the mutexes.
+    let mut mutex = pair;
+    for p in 0..n {
+        let reachable = get(reach, p);
+        let row = mutex.row_mut(p);
+        if !reachable {
+            row.fill(0);
+            continue;
+        }
+        for (rw, &r) in row.iter_mut().zip(reach.iter()) {
+            *rw = r & !*rw;
+        }
+        row[p / 64] &= !(1 << (p % 64));
+    }
+    *out.mutex = Some(mutex);
+    Ok(())
+}
+
+/// [`reachability`] with pairs over at most 64 atoms (one word): the same passes in the same
+/// order, so the same fixpoint, with every set a scalar and the pair rows and their versions
+/// on the stack. On tiny tasks this analysis is most of a `plan()` call.
+/// Writes the mutex rows into `mutex` (one word per atom, zeroed) and returns the reachable
+/// atoms.
+fn reachability_one_word(
+    actions: &[FastAction],
+    start: u64,
+    budget: &Budget,
+    mutex: &mut [u64],
+    applied: &mut [u32],
+) -> Result<u64, Limit> {
+    debug_assert!(mutex.len() <= 64);
+    let mut reach = start;
+    let mut pair = [0u64; 64];
+    for_ones(&[start], |p| pair[p] = start);
+    let mut version = 0u32;
+    let mut reach_version = 0u32;
+    let mut row_version = [0u32; 64];
+    loop {
+        if let Some(limit) = budget.exceeded() {
+            return Err(limit);
+        }
+        let mut changed = false;
+        for (i, a) in actions.iter().enumerate() {
+            let (pre, add, del) = (a.pre_pos[0], a.add[0], a.del[0]);
+            let last = applied[i];
+            if last != 0 && reach_version < last && {
+                let mut stale = true;
+                for_ones(&[pre], |p| stale &= row_version[p] < last);
+                stale
+            } {
+                continue;
+            }
+            if pre & !reach != 0 {
+                continue;
+            }
+            // Applicable if every precondition pair is reachable; q: what can still hold after.
+            let mut q = reach;
+            let mut pairs_ok = true;
+            for_ones(&[pre], |p| {
+                pairs_ok &= pre & !pair[p] == 0;
+                q &= pair[p];
+            });
+            if !pairs_ok {
+                continue;
+            }
+            version += 1;
+            applied[i] = version;
+            q = (q & !del & !add) | add;
+            for_ones(&[add], |p| {
+                if reach >> p & 1 == 0 {
+                    reach |= 1 << p;
+                    reach_version = version;
+                    changed = true;
+                }
+                let fresh = q & !pair[p];
+                pair[p] |= q;
+                if fresh != 0 {
+                    changed = true;
+                    row_version[p] = version;
+                    for_ones(&[fresh], |r| {
+                        pair[r] |= 1 << p;
+                        row_version[r] = version;
+                    });
+                }
+            });
+        }
+        if !changed {
+            break;
+        }
+    }
+    for (p, row) in mutex.iter_mut().enumerate() {
+        if reach >> p & 1 == 1 {
+            *row = reach & !pair[p] & !(1 << p);
+        }
+    }
+    Ok(reach)
+}
+
+/// h¹ alone: atoms reachable ignoring deletes and negative preconditions.
+#[inline(never)]
+/// `reach` starts as the start state; `executable` all zero.
+fn reach_h1(actions: &[FastAction], reach: &mut [u64], executable: &mut [u32]) {
+    loop {
+        let mut changed = false;
+        for (i, a) in actions.iter().enumerate() {
+            if executable[i] != 0 || a.pre_pos.iter().zip(reach.iter()).any(|(p, r)| p & !r != 0) {
+                continue;
+            }
+            executable[i] = 1;
+            for (r, x) in reach.iter_mut().zip(&a.add) {
+                changed |= x & !*r != 0;
+                *r |= x;
+            }
+        }
+        if !changed {
+            return;
+        }
+    }
+}
+
+/// h_max from the start: cost of an atom = cheapest action adding it plus the costliest of that
+/// action's preconditions. Admissible and consistent for the backward search.
+/// Sums are clipped below `u64::MAX` (which means "unreachable"); a clipped value is below the
+/// true cost, so the estimate stays admissible.
+#[inline(never)]
+pub(crate) fn h_max(
+    actions: &[FastAction],
+    start: &[u64],
+    n: usize,
+    budget: &Budget,
+    h: &mut Vec<u64>,
+) -> Result<(), Limit> {
+    h.clear();
+    h.resize(n, u64::MAX);
+    for p in ones(start) {
+        h[p] = 0;
+    }
+    loop {
+        if let Some(limit) = budget.exceeded() {
+            return Err(limit);
+        }
+        let mut changed = false;
+        for a in actions {
+            let mut base = 0u64;
+            let mut ok = true;
+            for p in ones(&a.pre_pos) {
+                if h[p] == u64::MAX {
+                    ok = false;
+                    break;
+                }
+                base = base.max(h[p]);
+            }
+            if !ok {
+                continue;
+            }
+            let c = base.saturating_add(a.cost).min(u64::MAX - 1);
+            for p in ones(&a.add) {
+                if c < h[p] {
+                    h[p] = c;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            return Ok(());
+        }
+    }
+}
