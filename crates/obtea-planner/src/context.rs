@@ -4,7 +4,7 @@
 //! state reachable from the start satisfies, so optimal costs are kept. The per-goal analyses
 //! check the call's deadline as they go (a goal with many sub-goals analyses each of them).
 
-use crate::bits::{for_atoms, set, Atoms, BitRows, IdLists, Words};
+use crate::bits::{for_atoms, for_ones, set, Atoms, BitRows, IdLists, Words};
 use crate::budget::Budget;
 // The searches and LM-cut import `ones` and `FastAction` from here.
 pub(crate) use crate::bits::ones;
@@ -243,11 +243,11 @@ impl PlanningContext {
 /// The scenario's atoms `bits` (a state's bitset or an action's list) over a projection whose
 /// `index` maps scenario atoms to compact ones (`u32::MAX`: not in it). Built in a local
 /// buffer for one or two words: no heap and no per-bit bounds checks through the vector.
-fn project_on(bits: &impl Atoms, index: &[u32], words: usize) -> Words {
+fn project_on(bits: &impl Atoms, index: impl Fn(usize) -> u32, words: usize) -> Words {
     if words <= 2 {
         let mut buf = [0u64; 2];
         for_atoms(bits, |p| {
-            let c = index[p];
+            let c = index(p);
             if c != u32::MAX {
                 buf[c as usize / 64] |= 1 << (c % 64);
             }
@@ -256,7 +256,7 @@ fn project_on(bits: &impl Atoms, index: &[u32], words: usize) -> Words {
     }
     let mut v = Words::from_elem(0, words);
     for_atoms(bits, |p| {
-        let c = index[p];
+        let c = index(p);
         if c != u32::MAX {
             set(&mut v, c as usize);
         }
@@ -350,24 +350,18 @@ impl Projection {
         let m = self.atoms.len();
         let words = m.div_ceil(64).max(1);
         self.words = words;
-        let mut marks = MARKS.take();
-        let index = marks.index_of(sc.n_atoms(), &self.atoms);
-        let project = |atoms: &obtea_scenario::AtomSet| project_on(atoms, index, words);
         self.start.clear();
-        self.start.extend_from_slice(&project_on(start, index, words));
         self.actions.clear();
-        self.actions.extend(self.action_ids.iter().map(|&a| {
-            let a = &sc.actions[a as usize];
-            FastAction {
-                pre_pos: project(&a.pre.pos),
-                pre_neg: project(&a.pre.neg),
-                add: project(&a.add),
-                del: project(&a.del),
-                cost: a.cost,
-            }
-        }));
-        marks.clear_index(&self.atoms);
-        MARKS.set(marks);
+        if m == sc.n_atoms() {
+            // Every atom is relevant: compact atoms are scenario atoms.
+            self.fill_actions(sc, start, |p| p as u32);
+        } else {
+            let mut marks = MARKS.take();
+            let index = marks.index_of(sc.n_atoms(), &self.atoms);
+            self.fill_actions(sc, start, |p| index[p]);
+            marks.clear_index(&self.atoms);
+            MARKS.set(marks);
+        }
         let out = ReachOut {
             reach: &mut self.reachable,
             mutex: &mut self.mutex,
@@ -395,6 +389,30 @@ impl Projection {
         self.adders.fill_inverse(m, actions.iter().map(|a| &a.add[..]));
         self.deleters.fill_inverse(m, actions.iter().map(|a| &a.del[..]));
         Ok(())
+    }
+
+    /// The start state and the actions over the projection, `index` mapping scenario atoms to
+    /// compact ones (`u32::MAX`: not in it).
+    fn fill_actions(
+        &mut self,
+        sc: &Scenario,
+        start: &fixedbitset::FixedBitSet,
+        index: impl Fn(usize) -> u32 + Copy,
+    ) {
+        let words = self.words;
+        let project = |atoms: &obtea_scenario::AtomSet| project_on(atoms, index, words);
+        self.start
+            .extend_from_slice(&project_on(start, index, words));
+        self.actions.extend(self.action_ids.iter().map(|&a| {
+            let a = &sc.actions[a as usize];
+            FastAction {
+                pre_pos: project(&a.pre.pos),
+                pre_neg: project(&a.pre.neg),
+                add: project(&a.add),
+                del: project(&a.del),
+                cost: a.cost,
+            }
+        }));
     }
 
     /// Approximate bytes held.
@@ -426,6 +444,13 @@ impl Projection {
     /// Whether some reachable state could satisfy the positive part `pos` (h¹, h² tests).
     #[inline]
     pub fn pos_possible(&self, pos: &[u64]) -> bool {
+        if let ([x], [r], Some(mutex)) = (pos, &self.reachable[..], &self.mutex) {
+            // One word: scalar tests, each mutex row one word.
+            let x = *x;
+            let mut ok = x & !r == 0;
+            for_ones(&[x], |p| ok &= mutex.data[p] & x == 0);
+            return ok;
+        }
         for (w, &x) in pos.iter().enumerate() {
             if x & !self.reachable[w] != 0 {
                 return false;
