@@ -49,7 +49,8 @@ pub(crate) struct ProjectionRef<'a>(Held<'a>);
 
 enum Held<'a> {
     Shared(&'a Projection),
-    Owned(Projection),
+    /// Boxed, and the box is the spare reused: no move of the whole projection either.
+    Owned(Box<Projection>),
     Gone,
 }
 
@@ -57,7 +58,7 @@ enum Held<'a> {
 const RETAIN_BYTES: usize = 256 << 10;
 
 thread_local! {
-    static SPARE: std::cell::Cell<Projection> = std::cell::Cell::new(Projection::default());
+    static SPARE: std::cell::Cell<Option<Box<Projection>>> = const { std::cell::Cell::new(None) };
 }
 
 impl ProjectionRef<'_> {
@@ -72,7 +73,7 @@ impl ProjectionRef<'_> {
     pub fn into_owned(mut self) -> Projection {
         match std::mem::replace(&mut self.0, Held::Gone) {
             Held::Shared(p) => p.clone(),
-            Held::Owned(p) => p,
+            Held::Owned(p) => *p,
             Held::Gone => unreachable!("only taken here and on drop"),
         }
     }
@@ -93,7 +94,7 @@ impl Drop for ProjectionRef<'_> {
     fn drop(&mut self) {
         if let Held::Owned(p) = std::mem::replace(&mut self.0, Held::Gone) {
             if p.bytes() <= RETAIN_BYTES {
-                SPARE.set(p);
+                SPARE.set(Some(p));
             }
         }
     }
@@ -159,7 +160,7 @@ impl PlanningContext {
         if let Some(p) = &self.shared {
             return Ok(ProjectionRef(Held::Shared(p)));
         }
-        let mut p = SPARE.take();
+        let mut p = SPARE.take().unwrap_or_default();
         self.relevant_into(sc, goal, &mut p.atoms, &mut p.action_ids);
         if let Some(limit) = budget.exceeded() {
             return Err(limit);
