@@ -69,7 +69,7 @@ pub(crate) struct Arg {
     /// Written with `all`/`both`/`every`/`each`: a name several objects share means all of
     /// them ("turn off both lights"), not a question which one.
     pub every: bool,
-    /// After `from` or `out of`: where something comes from ("the milk from the fridge"), which
+    /// After `from`, `off` or `out of`: where something comes from ("the milk from the fridge"), which
     /// fills a slot only of a pattern written with that preposition ("remove {x} from {y}").
     pub source: bool,
 }
@@ -357,7 +357,7 @@ fn condition_end(items: &[Item], from: usize) -> usize {
         .map_or(items.len(), |p| from + p)
 }
 
-/// Whether the mention after `before` follows a preposition of source (`from`, `out of`),
+/// Whether the mention after `before` follows a preposition of source (`from`, `off`, `out of`),
 /// determiners and unknown modifiers between.
 fn after_source(before: &[Item]) -> bool {
     before
@@ -366,7 +366,8 @@ fn after_source(before: &[Item]) -> bool {
         .find(|x| !matches!(x.it, It::Func(Function::Det) | It::Unknown { .. }))
         .is_some_and(|x| {
             matches!(x.it, It::Func(Function::OutOf))
-                || (matches!(x.it, It::Func(Function::Prep)) && x.text == "from")
+                || (matches!(x.it, It::Func(Function::Prep))
+                    && matches!(x.text.to_ascii_lowercase().as_str(), "from" | "off"))
         })
 }
 

@@ -12,7 +12,7 @@ use obtea_scenario::{ObjectId, Scenario};
 use std::collections::BTreeSet;
 
 /// Pattern words that say where something comes from (keys).
-const SOURCE_WORDS: &[&str] = &["from", "out"];
+const SOURCE_WORDS: &[&str] = &["from", "out", "off"];
 
 /// One slot filling: objects joined by `or` (true) or `and`.
 #[derive(Clone, Debug)]
@@ -186,6 +186,15 @@ fn attempt(
     let mut ellipsis = 0i64;
     let mut splits = 0i64;
     for (k, a) in frame.args.iter().enumerate() {
+        // A place after a preposition whose slot is already filled, with no `and`/`or` before
+        // it, is not a second request ("leave the magazine on the sofa" is not "leave the
+        // magazine" and "leave the sofa"): it stays unused.
+        if let Some(s) = roles[k] {
+            let taken = segments.last().is_some_and(|seg| seg.slots[s].is_some());
+            if a.located && taken && !a.conns.any() && pronoun_groups[k].is_none() {
+                roles[k] = None;
+            }
+        }
         let Some(s) = roles[k] else {
             // A source no slot takes is where things come from: understood, asks nothing.
             if !a.pronoun && !(a.source && !says_source) {

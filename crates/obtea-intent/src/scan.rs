@@ -268,6 +268,23 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
             items[k].it = It::Func(Function::Prep);
         }
     }
+    // A one-word cue written after its slot ("{x} off") with a mention right after it is a
+    // preposition: "get the pan off the stove" does not switch the stove off.
+    for k in 0..items.len() {
+        let It::Cue(senses) = &items[k].it else {
+            continue;
+        };
+        let after_slot_only = items[k].text.split_whitespace().count() == 1
+            && senses
+                .iter()
+                .all(|&(p, pat, first)| first && !lex.phrases[p].open_after[pat]);
+        let next = items[k + 1..]
+            .iter()
+            .find(|x| !matches!(x.it, It::Func(Function::Det)));
+        if after_slot_only && next.is_some_and(|x| matches!(x.it, It::Mention { .. })) {
+            items[k].it = It::Func(Function::Prep);
+        }
+    }
 }
 
 /// Whether the latest cue in `before` (in the same clause, with only mentions, determiners

@@ -228,3 +228,21 @@ fn numbers_and_people_that_are_not_objects() {
         "On(Coffee,Table2)"
     );
 }
+
+#[test]
+fn a_place_that_fits_no_slot_is_not_a_second_request() {
+    let sc = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    // The sofa is a seat, not a surface: "on the sofa" is not understood, not "leave the sofa".
+    let p = it.parse("Leave the magazine on the sofa.");
+    assert!(!p.complete);
+    assert!(!p.goal_text.unwrap_or_default().contains("sofa"));
+    // "off the stove" says where from; it does not switch the stove off.
+    assert_eq!(
+        goal(
+            &it,
+            "Could you get the frying pan off the stove and put it in the sink?"
+        ),
+        "IsIn(fryingpan,sink)"
+    );
+}
