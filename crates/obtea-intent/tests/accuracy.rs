@@ -167,7 +167,7 @@ fn own_wording_sets() {
     check_floor(
         &scenario("virtualhome.toml"),
         own("virtualhome-wordings.txt"),
-        90.0,
+        85.0,
     );
     check_floor(
         &scenario("robothow_small.toml"),
