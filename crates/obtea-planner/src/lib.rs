@@ -74,6 +74,11 @@ pub enum Algorithm {
     /// cost and a valid reactive tree (conditions re-sorted by cost-to-goal), usually with
     /// fewer expansions.
     ObteaAstar,
+    /// Forward A* with LM-cut from the start state straight away (no backward phase and none
+    /// of the analyses only it needs); the tree is the optimal plan's regression chain: optimal
+    /// from the start and reactive on each of its conditions, with fewer conditions than the
+    /// backward planners' trees. The default for PDDL input, whose backward spaces are huge.
+    ObteaForward,
 }
 
 impl std::str::FromStr for Algorithm {
@@ -83,8 +88,9 @@ impl std::str::FromStr for Algorithm {
             "obtea" => Ok(Algorithm::Obtea),
             "bt-expansion" => Ok(Algorithm::BtExpansion),
             "obtea-astar" => Ok(Algorithm::ObteaAstar),
+            "obtea-forward" => Ok(Algorithm::ObteaForward),
             _ => Err(format!(
-                "unknown planner `{s}` (choose obtea, obtea-astar or bt-expansion)"
+                "unknown planner `{s}` (choose obtea, obtea-astar, obtea-forward or bt-expansion)"
             )),
         }
     }
@@ -96,6 +102,7 @@ impl std::fmt::Display for Algorithm {
             Algorithm::Obtea => "obtea",
             Algorithm::BtExpansion => "bt-expansion",
             Algorithm::ObteaAstar => "obtea-astar",
+            Algorithm::ObteaForward => "obtea-forward",
         })
     }
 }
@@ -416,7 +423,7 @@ impl LmCutHeuristic {
         let ctx = PlanningContext::per_goal(sc, start);
         let unlimited = Budget::new(None, None);
         let proj = ctx
-            .projection_for(sc, goal, false, &unlimited)
+            .projection_for(sc, goal, false, true, &unlimited)
             .expect("no limit to hit")
             .into_owned();
         let goal_words = proj

@@ -206,7 +206,11 @@ pub(crate) fn search_subgoal(
     }
     let mut charge = Charge::new(budget);
     let astar = cfg.algorithm == Algorithm::ObteaAstar;
-    let proj = match ctx.projection_for(sc, goal, astar, budget) {
+    // Forward from the start: the goal alone is expanded backward, so nothing tests a
+    // regressed condition against the h² mutexes.
+    let forward_first = cfg.algorithm == Algorithm::ObteaForward;
+    let forward_after = if forward_first { 1 } else { forward_after };
+    let proj = match ctx.projection_for(sc, goal, astar, !forward_first, budget) {
         Ok(p) => p,
         Err(limit) => {
             budget.stop();
