@@ -125,17 +125,33 @@ impl LimitArgs {
 /// The planner options of `obtea plan` (and of subcommands that plan one goal at a time).
 #[derive(Args, Clone, Debug)]
 pub struct PlannerArgs {
-    /// Planner: obtea (optimal), obtea-astar (optimal, h_max-guided: fewer expansions) or
-    /// bt-expansion (the AAAI 2021 baseline: sound, not optimal).
-    #[arg(long, default_value_t = Algorithm::Obtea, value_parser = parse_algorithm)]
-    pub planner: Algorithm,
+    /// Planner: obtea (optimal), obtea-astar (optimal, h_max-guided: fewer expansions),
+    /// obtea-forward (optimal: forward A* with LM-cut, the tree the plan's regression chain)
+    /// or bt-expansion (the AAAI 2021 baseline: sound, not optimal) [default: obtea;
+    /// obtea-forward on PDDL input]
+    #[arg(long, value_parser = parse_algorithm)]
+    pub planner: Option<Algorithm>,
     #[command(flatten)]
     pub search: SearchArgs,
 }
 
 impl PlannerArgs {
+    /// The planner chosen, or the default for the input (`pddl`: a PDDL domain and problem).
+    pub fn algorithm(&self, pddl: bool) -> Algorithm {
+        self.planner.unwrap_or(if pddl {
+            Algorithm::PDDL_DEFAULT
+        } else {
+            Algorithm::Obtea
+        })
+    }
+
+    /// Fixes the default for the input, so every later reading sees the one choice.
+    pub fn resolve(&mut self, pddl: bool) {
+        self.planner = Some(self.algorithm(pddl));
+    }
+
     pub fn config(&self) -> PlannerConfig {
-        self.search.config(self.planner)
+        self.search.config(self.algorithm(false))
     }
 }
 

@@ -33,7 +33,7 @@ pub struct BenchPddlArgs {
     /// Seconds per instance and planner; the child is killed 5 s after it.
     #[arg(long, default_value_t = 60.0)]
     pub timeout: f64,
-    /// obtea's planner (passed to `obtea plan --planner`).
+    /// obtea's planner (passed to `obtea plan --planner`) [default: obtea-forward, the default on PDDL input].
     #[arg(long)]
     pub planner: Option<String>,
     /// Python interpreter with `up-fast-downward` installed [default: $OBTEA_VENV/bin/python, else python3].
@@ -303,7 +303,7 @@ fn run_one(domain: &Path, problem: &Path, a: &BenchPddlArgs, inputs: &Inputs) ->
         Some(p) => p
             .parse()
             .map_err(|e: String| CliError::new(Code::Usage, e))?,
-        None => obtea_planner::PlannerConfig::default().algorithm,
+        None => obtea_planner::Algorithm::PDDL_DEFAULT,
     };
     let cfg = obtea_planner::PlannerConfig {
         algorithm,

@@ -73,8 +73,9 @@ pub fn load_plan_input(inputs: &Inputs, a: &PlanArgs) -> CliResult<(Scenario, Op
     }
 }
 
-pub fn run_plan(a: PlanArgs, inputs: &Inputs) -> CliResult {
+pub fn run_plan(mut a: PlanArgs, inputs: &Inputs) -> CliResult {
     let (sc, pddl_goal) = load_plan_input(inputs, &a)?;
+    a.planner.resolve(pddl_goal.is_some());
     let cfg = a.planner.config();
     if let Some(file) = &a.goals_file {
         return crate::plan_goals::run(&sc, inputs, file, &a.planner, a.format);
@@ -169,7 +170,7 @@ fn plan_json(
         .collect();
     let mut out = json!({
         "scenario": sc.name, "goal": goal.formula.to_string(), "dnf": dnf,
-        "planner": a.planner.planner.to_string(), "compaction_depth": a.planner.search.compaction_depth,
+        "planner": a.planner.algorithm(false).to_string(), "compaction_depth": a.planner.search.compaction_depth,
         "cost": result.cost, "subgoals": subgoals, "expanded": result.expanded, "explored": result.explored,
         "time_s": result.time.as_secs_f64(), "tree_size": result.tree.counts(), "tree": obtea_export::tree_node(&result.tree, sc),
     });
@@ -202,7 +203,8 @@ fn plan_text(
     writeln!(
         o,
         "Planner: {} (compaction depth {})",
-        a.planner.planner, a.planner.search.compaction_depth
+        a.planner.algorithm(false),
+        a.planner.search.compaction_depth
     )?;
     for s in &result.subgoals {
         let what = match s.status {

@@ -81,6 +81,13 @@ pub enum Algorithm {
     ObteaForward,
 }
 
+impl Algorithm {
+    /// The default on PDDL input (classical planning tasks): forward-first, the fastest of the
+    /// optimal planners on the IPC benchmark (docs/performance.md), whose backward spaces
+    /// explode. Other input (scenarios, household goals) defaults to [`Algorithm::Obtea`].
+    pub const PDDL_DEFAULT: Algorithm = Algorithm::ObteaForward;
+}
+
 impl std::str::FromStr for Algorithm {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
