@@ -36,7 +36,11 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     for (d, p) in INSTANCES {
         let (sc, subgoals) = instance(d, p);
-        for algorithm in [Algorithm::Obtea, Algorithm::ObteaAstar] {
+        for algorithm in [
+            Algorithm::Obtea,
+            Algorithm::ObteaAstar,
+            Algorithm::ObteaForward,
+        ] {
             let cfg = PlannerConfig {
                 algorithm,
                 ..Default::default()

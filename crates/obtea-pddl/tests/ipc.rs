@@ -5,7 +5,7 @@
 
 use obtea_bt::simulate;
 use obtea_pddl::*;
-use obtea_planner::{plan, PlannerConfig};
+use obtea_planner::{plan, Algorithm, PlannerConfig};
 use std::path::{Path, PathBuf};
 
 fn ipc() -> PathBuf {
@@ -31,13 +31,20 @@ fn parsed(dir: &Path, instance: &str) -> (Domain, Problem) {
     )
 }
 
-/// Grounds, plans and executes the tree from the start state: (the executed ground action names,
-/// the tree's cost, the executed cost).
-fn plan_and_execute(d: &Domain, pr: &Problem) -> (Vec<String>, u64, u64) {
+/// The planners the replay tests run: the library default and the default on PDDL input.
+const PLANNERS: [Algorithm; 2] = [Algorithm::Obtea, Algorithm::PDDL_DEFAULT];
+
+/// Grounds, plans with `algorithm` and executes the tree from the start state: (the executed
+/// ground action names, the tree's cost, the executed cost).
+fn plan_and_execute(d: &Domain, pr: &Problem, algorithm: Algorithm) -> (Vec<String>, u64, u64) {
     let imp = to_scenario(d, pr).unwrap();
     let sc = &imp.scenario;
     let subgoals = imp.goal.subgoals(sc.n_atoms());
-    let r = plan(sc, &subgoals, &sc.initial_state, &PlannerConfig::default()).unwrap();
+    let cfg = PlannerConfig {
+        algorithm,
+        ..Default::default()
+    };
+    let r = plan(sc, &subgoals, &sc.initial_state, &cfg).unwrap();
     let sim = simulate(&r.tree, sc, sc.initial_state.clone(), 10_000);
     let actions = sim
         .actions
@@ -141,13 +148,16 @@ fn planned_trees_replay_on_the_pddl_task_at_the_optimal_cost() {
         let (inst, optimum) = line.split_once(' ').unwrap();
         let (dir, name) = inst.split_once('/').unwrap();
         let (d, pr) = parsed(&ipc().join(dir), name);
-        let (actions, tree_cost, sim_cost) = plan_and_execute(&d, &pr);
-        let cost = validate_plan(&d, &pr, &actions).unwrap_or_else(|e| panic!("{inst}: {e}"));
-        assert_eq!(
-            (cost, sim_cost, tree_cost),
-            (optimum.parse().unwrap(), cost, cost),
-            "{inst}"
-        );
+        for algorithm in PLANNERS {
+            let (actions, tree_cost, sim_cost) = plan_and_execute(&d, &pr, algorithm);
+            let cost = validate_plan(&d, &pr, &actions)
+                .unwrap_or_else(|e| panic!("{inst} ({algorithm}): {e}"));
+            assert_eq!(
+                (cost, sim_cost, tree_cost),
+                (optimum.parse().unwrap(), cost, cost),
+                "{inst} ({algorithm})"
+            );
+        }
         n += 1;
     }
     assert!(n >= 10);
@@ -163,12 +173,15 @@ fn the_test_domains_replay_too() {
             parse_domain(&dn, &dt).unwrap(),
             parse_problem(&pn, &pt).unwrap(),
         );
-        let (actions, tree_cost, sim_cost) = plan_and_execute(&d, &pr);
-        assert_eq!(validate_plan(&d, &pr, &actions), Ok(tree_cost), "{name}");
-        assert_eq!(sim_cost, tree_cost, "{name}");
-        // A plan missing its last step does not reach the goal.
-        if let Some((_, short)) = actions.split_last() {
-            assert!(validate_plan(&d, &pr, short).is_err(), "{name}");
+        for algorithm in PLANNERS {
+            let (actions, tree_cost, sim_cost) = plan_and_execute(&d, &pr, algorithm);
+            let what = format!("{name} ({algorithm})");
+            assert_eq!(validate_plan(&d, &pr, &actions), Ok(tree_cost), "{what}");
+            assert_eq!(sim_cost, tree_cost, "{what}");
+            // A plan missing its last step does not reach the goal.
+            if let Some((_, short)) = actions.split_last() {
+                assert!(validate_plan(&d, &pr, short).is_err(), "{what}");
+            }
         }
     }
 }

@@ -108,7 +108,11 @@ fn forward_switch_keeps_rw_goals_optimal_ordered_and_reactive() {
             let want = optimal_forward(&sc, &subgoals, &sc.initial_state, 1_000_000)
                 .optimal_cost()
                 .unwrap();
-            for algorithm in [Algorithm::Obtea, Algorithm::ObteaAstar] {
+            for algorithm in [
+                Algorithm::Obtea,
+                Algorithm::ObteaAstar,
+                Algorithm::ObteaForward,
+            ] {
                 let cfg = PlannerConfig {
                     algorithm,
                     compaction_depth: 0,
@@ -184,7 +188,11 @@ fn forward_switch_matches_the_exact_optimum_on_random_problems() {
         }
         let forward = optimal_forward(&sc, &subgoals, &sc.initial_state, 100_000);
         let ctx = PlanningContext::per_goal(&sc, &sc.initial_state);
-        for algorithm in [Algorithm::Obtea, Algorithm::ObteaAstar] {
+        for algorithm in [
+            Algorithm::Obtea,
+            Algorithm::ObteaAstar,
+            Algorithm::ObteaForward,
+        ] {
             let cfg = PlannerConfig {
                 algorithm,
                 compaction_depth: 0,
