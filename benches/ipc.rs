@@ -1,5 +1,6 @@
-//! IPC instances (`../shared/datasets/ipc`): one whole `plan()` call per instance with OBTEA and
-//! its A* variant (both switch to the forward LM-cut search on large tasks), and the LM-cut
+//! IPC instances (`../shared/datasets/ipc`): one whole `plan()` call per instance with OBTEA, its
+//! A* variant (both switch to the forward LM-cut search on large tasks) and obtea-forward (that
+//! search from the start, the default on PDDL input), and the LM-cut
 //! heuristic alone from the start state. Instances are small ones that every variant solves in
 //! well under a second; compare rows within one run.
 //! `cargo bench -p obtea-benches --bench ipc`

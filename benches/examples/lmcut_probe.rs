@@ -1,8 +1,121 @@
 //! Prints the LM-cut estimate from a PDDL task's start state (to compare with Fast Downward's
-//! "Initial heuristic value for lmcut"): `cargo run --release -p obtea-benches --example
-//! lmcut_probe -- DOMAIN PROBLEM`.
+//! "Initial heuristic value for lmcut"), next to a from-scratch reference computation (h_max
+//! recomputed every round, tied supports broken first-in-list or last-in-list), which shows
+//! how far the planner's value depends on tie-breaking:
+//! `cargo run --release -p obtea-benches --example lmcut_probe -- DOMAIN PROBLEM`.
 
 use obtea_planner::LmCutHeuristic;
+use obtea_scenario::Scenario;
+
+const INF: u64 = u64::MAX;
+
+/// Textbook LM-cut over the whole scenario (positive preconditions and add effects only).
+fn reference(sc: &Scenario, goal: &[usize], last_tie: bool) -> Option<u64> {
+    let n = sc.n_atoms();
+    let (t, g) = (n, n + 1);
+    let mut pre: Vec<Vec<usize>> = Vec::new();
+    let mut add: Vec<Vec<usize>> = Vec::new();
+    let mut cost: Vec<u64> = Vec::new();
+    for a in &sc.actions {
+        let mut p: Vec<usize> = a.pre.pos.ones().collect();
+        if p.is_empty() {
+            p.push(t);
+        }
+        pre.push(p);
+        add.push(a.add.ones().collect());
+        cost.push(a.cost);
+    }
+    pre.push(if goal.is_empty() { vec![t] } else { goal.to_vec() });
+    add.push(vec![g]);
+    cost.push(0);
+    let start: Vec<usize> = sc.initial_state.0.ones().chain([t]).collect();
+    let mut h = 0u64;
+    loop {
+        let mut hm = vec![INF; n + 2];
+        for &s in &start {
+            hm[s] = 0;
+        }
+        loop {
+            let mut changed = false;
+            for o in 0..pre.len() {
+                let b = pre[o].iter().map(|&p| hm[p]).max().unwrap_or(0);
+                if b == INF {
+                    continue;
+                }
+                for &r in &add[o] {
+                    if b + cost[o] < hm[r] {
+                        hm[r] = b + cost[o];
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        match hm[g] {
+            INF => return None,
+            0 => return Some(h),
+            _ => {}
+        }
+        let pcf: Vec<Option<usize>> = pre
+            .iter()
+            .map(|p| {
+                let m = p.iter().map(|&q| hm[q]).max().unwrap_or(0);
+                if m == INF {
+                    return None;
+                }
+                let mut it = p.iter().filter(|&&q| hm[q] == m);
+                if last_tie { it.last() } else { it.next() }.copied()
+            })
+            .collect();
+        let mut zone = vec![false; n + 2];
+        zone[g] = true;
+        let mut stack = vec![g];
+        while let Some(q) = stack.pop() {
+            for o in 0..pre.len() {
+                if cost[o] == 0 && add[o].contains(&q) {
+                    if let Some(p) = pcf[o] {
+                        if !zone[p] {
+                            zone[p] = true;
+                            stack.push(p);
+                        }
+                    }
+                }
+            }
+        }
+        let mut reached = vec![false; n + 2];
+        let mut stack = start.clone();
+        for &s in &start {
+            reached[s] = true;
+        }
+        let mut cut = vec![false; pre.len()];
+        while let Some(q) = stack.pop() {
+            for o in 0..pre.len() {
+                if pcf[o] != Some(q) {
+                    continue;
+                }
+                if add[o].iter().any(|&r| zone[r]) {
+                    cut[o] = true;
+                    continue;
+                }
+                for &r in &add[o] {
+                    if !reached[r] {
+                        reached[r] = true;
+                        stack.push(r);
+                    }
+                }
+            }
+        }
+        let m = (0..pre.len()).filter(|&o| cut[o]).map(|o| cost[o]).min()?;
+        for o in 0..pre.len() {
+            if cut[o] {
+                cost[o] -= m;
+            }
+        }
+        h += m;
+    }
+}
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -10,10 +123,16 @@ fn main() {
         eprintln!("usage: lmcut_probe DOMAIN PROBLEM");
         std::process::exit(2);
     };
-    let imported =
-        obtea_pddl::from_files(domain.as_ref(), problem.as_ref()).unwrap_or_else(|e| panic!("{e}"));
+    let imported = obtea_pddl::from_files(domain.as_ref(), problem.as_ref())
+        .unwrap_or_else(|e| panic!("{e}"));
     let sc = imported.scenario;
     let subgoals = imported.goal.subgoals(sc.n_atoms());
     let mut h = LmCutHeuristic::new(&sc, &sc.initial_state, &subgoals[0]);
-    println!("{:?}", h.estimate(&sc.initial_state));
+    let goal: Vec<usize> = subgoals[0].pos.ones().collect();
+    println!(
+        "planner {:?}, reference first-tie {:?}, last-tie {:?}",
+        h.estimate(&sc.initial_state),
+        reference(&sc, &goal, false),
+        reference(&sc, &goal, true)
+    );
 }
