@@ -467,7 +467,7 @@ def plan(
     scenario: Scenario,
     goal: Goal | str | None = None,
     *,
-    planner: Literal["obtea", "obtea-astar", "bt-expansion"] = "obtea",
+    planner: Literal["obtea", "obtea-astar", "obtea-forward", "bt-expansion"] = "obtea",
     compaction_depth: int = 4,
     max_expanded: int | None = 1000000,
     timeout: float | None = None,
@@ -617,7 +617,7 @@ class Executor:
         max_ticks: int = 10000,
         max_replans: int = 100,
         timeout: float | None = None,
-        planner: Literal["obtea", "obtea-astar", "bt-expansion"] = "obtea",
+        planner: Literal["obtea", "obtea-astar", "obtea-forward", "bt-expansion"] = "obtea",
         max_expanded: int | None = 1000000,
     ) -> None: ...
     def run(self) -> dict[str, Any]:

@@ -157,7 +157,7 @@ impl PyPlanResult {
 /// Plans an optimal reactive behavior tree for `goal` (a Goal, a formula string, or None for the
 /// scenario's default goal) from `start` (atom names; default: the initial state).
 ///
-/// `planner` is 'obtea' (optimal), 'obtea-astar' (optimal, h_max-guided) or 'bt-expansion' (the AAAI 2021 baseline); compaction_depth
+/// `planner` is 'obtea' (optimal), 'obtea-astar' (optimal, h_max-guided), 'obtea-forward' (optimal, forward A* with LM-cut: for classical planning tasks) or 'bt-expansion' (the AAAI 2021 baseline); compaction_depth
 /// 0 disables compaction; `max_expanded` bounds expanded conditions per sub-goal (None: no
 /// bound); `timeout` is in seconds; `max_memory` bounds the bytes one sub-goal's search may hold
 /// (None: no bound). The GIL is released while planning.
