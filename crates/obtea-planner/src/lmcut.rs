@@ -17,18 +17,9 @@
 //! precondition (reading that lowered value alone gave too-low h_max values, which end the loop
 //! early: a weaker estimate). The cut exploration, like Fast Downward's, does not walk on through
 //! the other effects of an action that enters the goal zone, which keeps cuts small. Atoms pop
-//! from a radix heap (monotone keys, no comparisons). All buffers live in [`LmCut`] and are
-//! reused from state to state.
-//!
-//! **Tied supports.** LM-cut's value depends on which of an action's tied costliest
-//! preconditions becomes its support: from the start states of the IPC instances, picking the
-//! first tied one in the action's list or the last one moved the estimate by up to 6 (elevators
-//! p3: 26 against 31), and neither rule was higher on every domain. Any choice gives an admissible
-//! estimate, so their maximum is admissible too. [`LmCut::estimate`] therefore computes both for
-//! the first [`SAMPLE`] states and then keeps what paid on them: both (their maximum) when each
-//! was strictly higher on some state, the one that was when only one ever was, the first alone
-//! when they never differed (then the second would only double the cost). The rule depends on
-//! the task's own estimates, never on a domain name.
+//! from a radix heap, last pushed first among equal costs, the tie-breaking of Fast Downward's
+//! bucket queue (LM-cut's values depend on which tied precondition becomes the support). All
+//! buffers live in [`LmCut`] and are reused from state to state.
 
 use crate::bits::IdLists;
 use crate::context::{ones, FastAction};
@@ -36,23 +27,6 @@ use crate::radix::RadixHeap;
 
 const NONE: u32 = u32::MAX;
 const INF: u64 = u64::MAX;
-
-/// States on which both tie rules are computed before the choice of rules is fixed.
-const SAMPLE: u32 = 256;
-
-/// Which tie rules [`LmCut::estimate`] runs: first-tied, last-tied.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Rules {
-    /// Both, counting on how many states each was strictly higher (the sample phase).
-    Sampling {
-        seen: u32,
-        first_higher: u32,
-        last_higher: u32,
-    },
-    Both,
-    First,
-    Last,
-}
 
 /// The relaxed task and the reusable buffers of the computation.
 pub(crate) struct LmCut {
@@ -75,9 +49,6 @@ pub(crate) struct LmCut {
     heap: RadixHeap<u32>,
     stack: Vec<u32>,
     cut: Vec<u32>,
-    /// The tie rule of the computation under way: the last tied precondition (else the first).
-    last_tie: bool,
-    rules: Rules,
 }
 
 impl LmCut {
@@ -133,12 +104,6 @@ impl LmCut {
             heap: RadixHeap::new(),
             stack: Vec::new(),
             cut: Vec::new(),
-            last_tie: false,
-            rules: Rules::Sampling {
-                seen: 0,
-                first_higher: 0,
-                last_higher: 0,
-            },
         }
     }
 
@@ -182,9 +147,8 @@ impl LmCut {
                 if *u != 0 {
                     continue;
                 }
-                // Atoms pop in ascending h_max: q is a costliest precondition; the tie rule
-                // picks among those of its cost.
-                self.pcf[a as usize] = self.costliest_pre(a as usize);
+                // Atoms pop in ascending h_max: the last precondition is the costliest.
+                self.pcf[a as usize] = q;
                 let c2 = c.saturating_add(self.left[a as usize]);
                 for &r in self.add.get(a as usize) {
                     if c2 < self.hmax[r as usize] {
@@ -197,49 +161,8 @@ impl LmCut {
     }
 
     /// The LM-cut estimate from `state` (projection words), or `None` when the goal's positive
-    /// atoms are unreachable even ignoring deletes (a dead end): the larger of the two tie
-    /// rules' values, or one rule's alone once the sample showed the other never higher.
+    /// atoms are unreachable even ignoring deletes (a dead end).
     pub fn estimate(&mut self, state: &[u64]) -> Option<u64> {
-        match self.rules {
-            Rules::First => self.estimate_with(state, false),
-            Rules::Last => self.estimate_with(state, true),
-            Rules::Both => {
-                let a = self.estimate_with(state, false)?;
-                Some(a.max(self.estimate_with(state, true)?))
-            }
-            Rules::Sampling {
-                seen,
-                first_higher,
-                last_higher,
-            } => {
-                // A dead end is one for both rules (h_max reachability ignores ties).
-                let a = self.estimate_with(state, false)?;
-                let b = self.estimate_with(state, true)?;
-                let (first_higher, last_higher) = (
-                    first_higher + u32::from(a > b),
-                    last_higher + u32::from(b > a),
-                );
-                self.rules = if seen + 1 < SAMPLE {
-                    Rules::Sampling {
-                        seen: seen + 1,
-                        first_higher,
-                        last_higher,
-                    }
-                } else {
-                    match (first_higher > 0, last_higher > 0) {
-                        (true, true) => Rules::Both,
-                        (false, true) => Rules::Last,
-                        _ => Rules::First,
-                    }
-                };
-                Some(a.max(b))
-            }
-        }
-    }
-
-    /// One LM-cut computation with the tie rule `last_tie`.
-    fn estimate_with(&mut self, state: &[u64], last_tie: bool) -> Option<u64> {
-        self.last_tie = last_tie;
         self.left.copy_from_slice(&self.cost);
         let goal = self.goal();
         let mut h = 0u64;
@@ -326,7 +249,7 @@ impl LmCut {
             let a = self.cut[i] as usize;
             // An earlier cut action may already have lowered this one's costliest precondition:
             // take the costliest one now, or the sum would rest on a too-cheap support.
-            let supp = self.costliest_pre(a);
+            let supp = self.costliest_pre(a, self.pcf[a]);
             self.pcf[a] = supp;
             let c = self.hmax[supp as usize].saturating_add(self.left[a]);
             for &r in self.add.get(a) {
@@ -345,7 +268,7 @@ impl LmCut {
                     continue; // its costliest precondition is another one, unchanged
                 }
                 // The costliest precondition now (q got cheaper; another may be costlier).
-                let supp = self.costliest_pre(a as usize);
+                let supp = self.costliest_pre(a as usize, q);
                 self.pcf[a as usize] = supp;
                 let c2 = self.hmax[supp as usize].saturating_add(self.left[a as usize]);
                 for &r in self.add.get(a as usize) {
@@ -358,15 +281,12 @@ impl LmCut {
         }
     }
 
-    /// The precondition of action `a` with the highest h_max now: the first or the last of the
-    /// tied ones in its list, by the tie rule under way.
+    /// The precondition of action `a` with the highest h_max now, `from` on ties.
     #[inline]
-    fn costliest_pre(&self, a: usize) -> u32 {
-        let pre = self.pre.get(a);
-        let mut supp = pre[0];
-        for &p in &pre[1..] {
-            let (hp, hs) = (self.hmax[p as usize], self.hmax[supp as usize]);
-            if hp > hs || (self.last_tie && hp == hs) {
+    fn costliest_pre(&self, a: usize, from: u32) -> u32 {
+        let mut supp = from;
+        for &p in self.pre.get(a) {
+            if self.hmax[p as usize] > self.hmax[supp as usize] {
                 supp = p;
             }
         }
