@@ -29,10 +29,10 @@
 //!
 //! **Forward first: `Algorithm::ObteaForward`.** The same forward search run at once, with the
 //! goal as the only backward condition: the tree is the goal plus the optimal plan's regression
-//! chain, so (1)–(3) hold as above, with fewer conditions to be reactive on. Its projection skips
-//! the h² mutexes (h¹ reachability still drops never-executable actions), which only the backward
-//! search's condition tests read; on IPC tasks that analysis and the backward phase before the
-//! switch cost more than the forward search itself. It is the default on PDDL input
+//! chain, so (1)–(3) hold as above, with fewer conditions to be reactive on. It skips the backward
+//! phase before the switch (up to 4096 conditions), which on ms-scale IPC tasks cost more than
+//! the forward search itself; its projection keeps the h² analysis, whose never-executable
+//! actions it drops (that makes LM-cut stronger on large tasks). It is the default on PDDL input
 //! ([`Algorithm::PDDL_DEFAULT`]); the choice is made from the input kind, not fitted to a domain.
 //!
 //! **Costs and limits.** An action the search may use costing more than

@@ -206,11 +206,14 @@ pub(crate) fn search_subgoal(
     }
     let mut charge = Charge::new(budget);
     let astar = cfg.algorithm == Algorithm::ObteaAstar;
-    // Forward from the start: the goal alone is expanded backward, so nothing tests a
-    // regressed condition against the h² mutexes.
+    // Forward from the start: the goal alone is expanded backward.
     let forward_first = cfg.algorithm == Algorithm::ObteaForward;
     let forward_after = if forward_first { 1 } else { forward_after };
-    let proj = match ctx.projection_for(sc, goal, astar, !forward_first, budget) {
+    // The h² mutexes stay on for it too: the actions they prove never executable are dropped,
+    // which makes LM-cut stronger and cheaper on large tasks (depots p7: 18 177 expansions and
+    // 10.4 s against 19 077 and 14.2 s with h¹ alone, one interleaved run); h_max is only for
+    // the backward A* variant.
+    let proj = match ctx.projection_for(sc, goal, astar, true, budget) {
         Ok(p) => p,
         Err(limit) => {
             budget.stop();
