@@ -85,7 +85,7 @@ impl PlanningContext {
             let all: Vec<u32> = (0..n as u32).collect();
             let acts: Vec<ActionId> = (0..sc.actions.len() as ActionId).collect();
             let unlimited = Budget::new(None, None);
-            ctx.shared = Projection::new(sc, &ctx.start, all, acts, true, true, &unlimited).ok();
+            ctx.shared = Projection::new(sc, &ctx.start, all, acts, true, &unlimited).ok();
         }
         ctx
     }
@@ -97,15 +97,12 @@ impl PlanningContext {
     /// The projection a search for `goal` uses: the shared one, or one over the atoms relevant
     /// to `goal`. Conditions the search builds never contain other atoms, so nothing is lost.
     /// Errs with the limit the call's `budget` hit while the projection was being analysed.
-    /// A per-goal projection gets h_max only `with_hmax` and the h² mutexes only `with_mutexes`
-    /// (the shared one always has both; a search from the start, which never tests a
-    /// condition, needs neither).
+    /// A per-goal projection gets h_max only `with_hmax` (the shared one always has it).
     pub(crate) fn projection_for(
         &self,
         sc: &Scenario,
         goal: &obtea_scenario::Condition,
         with_hmax: bool,
-        with_mutexes: bool,
         budget: &Budget,
     ) -> Result<std::borrow::Cow<'_, Projection>, Limit> {
         if let Some(p) = &self.shared {
@@ -115,16 +112,8 @@ impl PlanningContext {
         if let Some(limit) = budget.exceeded() {
             return Err(limit);
         }
-        Projection::new(
-            sc,
-            &self.start,
-            atoms,
-            acts,
-            with_hmax,
-            with_mutexes,
-            budget,
-        )
-        .map(std::borrow::Cow::Owned)
+        Projection::new(sc, &self.start, atoms, acts, with_hmax, budget)
+            .map(std::borrow::Cow::Owned)
     }
 
     /// Backward relevance, by polarity: an atom the goal needs true is achieved only by actions
@@ -186,15 +175,13 @@ impl PlanningContext {
 }
 
 impl Projection {
-    /// The projection onto `atoms` (ascending) and `acts`, with h_max only when `with_hmax`
-    /// and h² mutexes only when `with_mutexes` (and the projection is small enough).
+    /// The projection onto `atoms` (ascending) and `acts`, with h_max only when `with_hmax`.
     fn new(
         sc: &Scenario,
         start: &fixedbitset::FixedBitSet,
         atoms: Vec<u32>,
         acts: Vec<ActionId>,
         with_hmax: bool,
-        with_mutexes: bool,
         budget: &Budget,
     ) -> Result<Self, Limit> {
         let m = atoms.len();
@@ -230,14 +217,8 @@ impl Projection {
             })
             .collect();
         drop(index);
-        let (reachable, mutex, executable) = reachability(
-            &all,
-            &start_w,
-            m,
-            words,
-            with_mutexes && m <= MAX_MUTEX_ATOMS,
-            budget,
-        )?;
+        let (reachable, mutex, executable) =
+            reachability(&all, &start_w, m, words, m <= MAX_MUTEX_ATOMS, budget)?;
         let hmax = if with_hmax {
             h_max(&all, &start_w, m, budget)?
         } else {

@@ -438,7 +438,7 @@ impl LmCutHeuristic {
         let ctx = PlanningContext::per_goal(sc, start);
         let unlimited = Budget::new(None, None);
         let proj = ctx
-            .projection_for(sc, goal, false, true, &unlimited)
+            .projection_for(sc, goal, false, &unlimited)
             .expect("no limit to hit")
             .into_owned();
         let goal_words = proj

@@ -209,11 +209,11 @@ pub(crate) fn search_subgoal(
     // Forward from the start: the goal alone is expanded backward.
     let forward_first = cfg.algorithm == Algorithm::ObteaForward;
     let forward_after = if forward_first { 1 } else { forward_after };
-    // The h² mutexes stay on for it too: the actions they prove never executable are dropped,
+    // The projection keeps the h² analysis for it too: the actions it proves never executable are dropped,
     // which makes LM-cut stronger and cheaper on large tasks (depots p7: 18 177 expansions and
     // 10.4 s against 19 077 and 14.2 s with h¹ alone, one interleaved run); h_max is only for
     // the backward A* variant.
-    let proj = match ctx.projection_for(sc, goal, astar, true, budget) {
+    let proj = match ctx.projection_for(sc, goal, astar, budget) {
         Ok(p) => p,
         Err(limit) => {
             budget.stop();
