@@ -27,6 +27,14 @@
 //! (3) *ascending cost-to-goal*: the sort. Trees that finish before the switch are exactly the
 //! backward ones (every BTPG benchmark goal does).
 //!
+//! **Forward first: `Algorithm::ObteaForward`.** The same forward search run at once, with the
+//! goal as the only backward condition: the tree is the goal plus the optimal plan's regression
+//! chain, so (1)–(3) hold as above, with fewer conditions to be reactive on. It skips the backward
+//! phase before the switch (up to 4096 conditions), which on ms-scale IPC tasks cost more than
+//! the forward search itself; its projection keeps the h² analysis, whose never-executable
+//! actions it drops (that makes LM-cut stronger on large tasks). It is the default on PDDL input
+//! ([`Algorithm::PDDL_DEFAULT`]); the choice is made from the input kind, not fitted to a domain.
+//!
 //! **Costs and limits.** An action the search may use costing more than
 //! [`obtea_scenario::MAX_ACTION_COST`] is refused ([`PlanError::CostTooLarge`]); all sums
 //! saturate and a saturated path cost ends with [`PlanError::CostOverflow`], so a costlier tree
@@ -76,6 +84,18 @@ pub enum Algorithm {
     /// cost and a valid reactive tree (conditions re-sorted by cost-to-goal), usually with
     /// fewer expansions.
     ObteaAstar,
+    /// Forward A* with LM-cut from the start state straight away (no backward phase and none
+    /// of the analyses only it needs); the tree is the optimal plan's regression chain: optimal
+    /// from the start and reactive on each of its conditions, with fewer conditions than the
+    /// backward planners' trees. The default for PDDL input, whose backward spaces are huge.
+    ObteaForward,
+}
+
+impl Algorithm {
+    /// The default on PDDL input (classical planning tasks): forward-first, the fastest of the
+    /// optimal planners on the IPC benchmark (docs/performance.md), whose backward spaces
+    /// explode. Other input (scenarios, household goals) defaults to [`Algorithm::Obtea`].
+    pub const PDDL_DEFAULT: Algorithm = Algorithm::ObteaForward;
 }
 
 impl std::str::FromStr for Algorithm {
@@ -85,8 +105,9 @@ impl std::str::FromStr for Algorithm {
             "obtea" => Ok(Algorithm::Obtea),
             "bt-expansion" => Ok(Algorithm::BtExpansion),
             "obtea-astar" => Ok(Algorithm::ObteaAstar),
+            "obtea-forward" => Ok(Algorithm::ObteaForward),
             _ => Err(format!(
-                "unknown planner `{s}` (choose obtea, obtea-astar or bt-expansion)"
+                "unknown planner `{s}` (choose obtea, obtea-astar, obtea-forward or bt-expansion)"
             )),
         }
     }
@@ -98,6 +119,7 @@ impl std::fmt::Display for Algorithm {
             Algorithm::Obtea => "obtea",
             Algorithm::BtExpansion => "bt-expansion",
             Algorithm::ObteaAstar => "obtea-astar",
+            Algorithm::ObteaForward => "obtea-forward",
         })
     }
 }
