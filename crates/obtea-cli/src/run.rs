@@ -20,6 +20,13 @@ use std::path::PathBuf;
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
 use std::time::Duration;
 
+/// Default of `--max-message-bytes` (8 MiB: the full state of a scenario with ~300 000 atoms).
+pub const DEFAULT_MAX_MESSAGE_BYTES: u64 = 8 << 20;
+
+/// World messages read ahead of the executor at most: the reader thread waits when this many
+/// are queued, so a world that floods stdin cannot grow the queue without bound.
+const READ_AHEAD: usize = 4;
+
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum WorldKind {
     /// JSON lines on stdin/stdout (docs/protocol.md).
@@ -44,6 +51,10 @@ pub struct RunArgs {
     /// Seconds to wait for each world message before giving up (exit 10).
     #[arg(long, default_value = "30", value_name = "SECONDS", value_parser = parse_positive_seconds)]
     pub world_timeout: Duration,
+    /// Bytes one world message (one line) may hold at most; a longer one ends the run (exit 10)
+    /// instead of growing memory without bound.
+    #[arg(long, default_value_t = DEFAULT_MAX_MESSAGE_BYTES, value_name = "BYTES")]
+    pub max_message_bytes: u64,
     #[command(flatten)]
     pub exec: ExecArgs,
     /// Wall-clock bound of the whole run in seconds (exit 5 when reached).
@@ -89,6 +100,31 @@ impl ExecArgs {
     }
 }
 
+/// One line of `r` (without `\n` or `\r\n`), `None` at the end of input. Reads at most
+/// `max + 1` bytes, so a line longer than `max` bytes is an error before it fills memory.
+fn read_message(r: &mut impl BufRead, max: u64) -> std::io::Result<Option<String>> {
+    use std::io::{Error, ErrorKind, Read};
+    let mut buf = Vec::new();
+    if r.by_ref().take(max.saturating_add(1)).read_until(b'\n', &mut buf)? == 0 {
+        return Ok(None);
+    }
+    if buf.last() == Some(&b'\n') {
+        buf.pop();
+        if buf.last() == Some(&b'\r') {
+            buf.pop();
+        }
+    }
+    if buf.len() as u64 > max {
+        return Err(Error::new(
+            ErrorKind::InvalidData,
+            format!("a world message is longer than {max} bytes (raise it with --max-message-bytes)"),
+        ));
+    }
+    String::from_utf8(buf)
+        .map(Some)
+        .map_err(|e| Error::new(ErrorKind::InvalidData, format!("a world message is not UTF-8 ({e})")))
+}
+
 /// The world at the other end of stdin/stdout. Lines are read on a thread so that a silent
 /// world times out instead of blocking the run.
 struct StdioWorld<'s> {
@@ -100,11 +136,19 @@ struct StdioWorld<'s> {
 }
 
 impl<'s> StdioWorld<'s> {
-    fn new(sc: &'s Scenario, timeout: Duration) -> Self {
-        let (tx, rx) = mpsc::channel();
+    fn new(sc: &'s Scenario, timeout: Duration, max_message_bytes: u64) -> Self {
+        let (tx, rx) = mpsc::sync_channel(READ_AHEAD);
         std::thread::spawn(move || {
-            for line in std::io::stdin().lock().lines() {
-                if tx.send(line).is_err() {
+            let mut stdin = std::io::stdin().lock();
+            loop {
+                let line = match read_message(&mut stdin, max_message_bytes) {
+                    Ok(None) => return,
+                    Ok(Some(l)) => Ok(l),
+                    Err(e) => Err(e),
+                };
+                // After a bad message the run ends: read no further.
+                let stop = line.is_err();
+                if tx.send(line).is_err() || stop {
                     return;
                 }
             }
@@ -191,7 +235,7 @@ pub fn run_run(a: RunArgs, inputs: &Inputs) -> CliResult {
             },
         };
     let cfg = a.exec.config(time_limit);
-    let mut world = StdioWorld::new(&sc, world_timeout);
+    let mut world = StdioWorld::new(&sc, world_timeout, a.max_message_bytes);
     if let Err(e) = world.start(&goal.formula.to_string()) {
         return Err(protocol_error(&mut world, e));
     }
@@ -260,5 +304,42 @@ pub fn run_run(a: RunArgs, inputs: &Inputs) -> CliResult {
             Code::LimitReached,
             format!("the run reached its bound ({outcome})"),
         )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::read_message;
+    use std::io::BufReader;
+
+    #[test]
+    fn messages_are_lines_without_their_ending() {
+        let mut r = BufReader::new(&b"{\"a\":1}\r\n{}\nlast"[..]);
+        assert_eq!(read_message(&mut r, 64).unwrap().as_deref(), Some("{\"a\":1}"));
+        assert_eq!(read_message(&mut r, 64).unwrap().as_deref(), Some("{}"));
+        assert_eq!(read_message(&mut r, 64).unwrap().as_deref(), Some("last"));
+        assert_eq!(read_message(&mut r, 64).unwrap(), None);
+    }
+
+    #[test]
+    fn a_message_over_the_cap_is_refused_after_reading_only_the_cap() {
+        // Exactly the cap is fine, with or without its newline.
+        let mut r = BufReader::new(&b"12345678\n12345678"[..]);
+        assert_eq!(read_message(&mut r, 8).unwrap().as_deref(), Some("12345678"));
+        assert_eq!(read_message(&mut r, 8).unwrap().as_deref(), Some("12345678"));
+        // One byte more is an error, and the reader has not consumed past cap + 1 bytes.
+        let long = vec![b'x'; 1000];
+        let mut r = BufReader::new(&long[..]);
+        let e = read_message(&mut r, 8).unwrap_err();
+        assert!(e.to_string().contains("longer than 8 bytes"), "{e}");
+        let mut rest = Vec::new();
+        std::io::Read::read_to_end(&mut r, &mut rest).unwrap();
+        assert_eq!(rest.len(), 1000 - 9);
+    }
+
+    #[test]
+    fn a_message_that_is_not_utf8_is_an_error() {
+        let mut r = BufReader::new(&b"\xff\xfe\n"[..]);
+        assert!(read_message(&mut r, 64).unwrap_err().to_string().contains("not UTF-8"));
     }
 }

@@ -121,7 +121,8 @@ pub enum ProtocolError {
     },
     #[error("world message {line}: the world speaks protocol version {got}; this obtea speaks {VERSION}")]
     Version { line: usize, got: u32 },
-    #[error("world message {line}: unknown atom `{name}`{}", suggestion.as_ref().map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default())]
+    // The name is the world's text: shown escaped and cut like every echo of input.
+    #[error("world message {line}: unknown atom `{}`{}", obtea_logic::echo(name), suggestion.as_ref().map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default())]
     UnknownAtom {
         line: usize,
         name: String,
@@ -302,12 +303,14 @@ impl<'s> Session<'s> {
             Some("ready" | "result") => {}
             Some(t) => {
                 return Err(self.invalid(&format!(
-                    "unknown message type `{t}` (a world sends `ready` or `result`)"
+                    "unknown message type `{}` (a world sends `ready` or `result`)",
+                    obtea_logic::echo(t)
                 )))
             }
             None => return Err(self.invalid("missing string field `type`")),
         }
-        serde_json::from_value(value).map_err(|e| self.invalid(&e.to_string()))
+        // serde quotes unknown variants and fields as the world wrote them: escape and cut.
+        serde_json::from_value(value).map_err(|e| self.invalid(&obtea_logic::echo(&e.to_string())))
     }
 
     fn state_from(&self, names: &[String]) -> Result<State, ProtocolError> {

@@ -149,3 +149,33 @@ fn ready_is_checked_too() {
         Err(ProtocolError::OutOfOrder { .. })
     ));
 }
+
+#[test]
+fn errors_quote_the_worlds_text_escaped() {
+    // A world's names, message types and enum values reach the terminal through these errors:
+    // control characters must arrive as visible escapes (found by the world_protocol target).
+    let sc = cafe();
+    let mut s = Session::new(&sc);
+    s.hello("On(Coffee,Table1)");
+    let e = s
+        .on_ready("{\"type\":\"ready\",\"version\":1,\"state\":[\"Bar\\u001b[2J\"]}")
+        .unwrap_err();
+    assert!(matches!(e, ProtocolError::UnknownAtom { .. }), "{e:?}");
+    for shown in [
+        e.to_string(),
+        started(&sc)
+            .on_ready("{\"type\":\"x\\u0007\"}")
+            .unwrap_err()
+            .to_string(),
+        {
+            let mut s = started(&sc);
+            s.act(0);
+            s.on_result("{\"type\":\"result\",\"seq\":1,\"status\":\"\\u001b]0;owned\\u0007\"}")
+                .unwrap_err()
+                .to_string()
+        },
+    ] {
+        assert!(!shown.chars().any(char::is_control), "{shown:?}");
+        assert!(shown.contains("\\u{1b}") || shown.contains("\\u{7}"), "{shown}");
+    }
+}
