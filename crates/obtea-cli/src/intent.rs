@@ -94,7 +94,8 @@ fn clarification_error(c: &Clarification) -> CliError {
         Code::NeedsClarification,
         format!(
             "the instruction needs clarification: {} (options: {})",
-            c.question,
+            // The question quotes the instruction: escaped like every echo of user text.
+            obtea_logic::echo(&c.question),
             c.options.join(", ")
         ),
     )
@@ -231,5 +232,27 @@ pub fn run_interpret(
         Ok(())
     } else {
         Err(outcome_error(o))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::clarification_error;
+    use obtea_intent::{Clarification, ClarifyReason};
+
+    #[test]
+    fn a_question_quoting_control_characters_is_shown_escaped() {
+        // The parser's question quotes the instruction as typed (found by the intent_parse
+        // fuzz target: "Bring`\x8c\x97\0\x14t\x9akie bar."); the terminal must not receive it raw.
+        let c = Clarification {
+            reason: ClarifyReason::MissingArgument,
+            question: "Part of the request (\"Bring\0\u{1b}[2J bar\") lacks an object. Which one?"
+                .into(),
+            options: vec!["Bar".into()],
+            span: None,
+        };
+        let e = clarification_error(&c);
+        assert!(!e.message.chars().any(char::is_control), "{:?}", e.message);
+        assert!(e.message.contains("\\u{1b}"), "{}", e.message);
     }
 }
