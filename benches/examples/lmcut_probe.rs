@@ -25,7 +25,11 @@ fn reference(sc: &Scenario, goal: &[usize], last_tie: bool) -> Option<u64> {
         add.push(a.add.ones().collect());
         cost.push(a.cost);
     }
-    pre.push(if goal.is_empty() { vec![t] } else { goal.to_vec() });
+    pre.push(if goal.is_empty() {
+        vec![t]
+    } else {
+        goal.to_vec()
+    });
     add.push(vec![g]);
     cost.push(0);
     let start: Vec<usize> = sc.initial_state.0.ones().chain([t]).collect();
@@ -123,8 +127,8 @@ fn main() {
         eprintln!("usage: lmcut_probe DOMAIN PROBLEM");
         std::process::exit(2);
     };
-    let imported = obtea_pddl::from_files(domain.as_ref(), problem.as_ref())
-        .unwrap_or_else(|e| panic!("{e}"));
+    let imported =
+        obtea_pddl::from_files(domain.as_ref(), problem.as_ref()).unwrap_or_else(|e| panic!("{e}"));
     let sc = imported.scenario;
     let subgoals = imported.goal.subgoals(sc.n_atoms());
     let mut h = LmCutHeuristic::new(&sc, &sc.initial_state, &subgoals[0]);

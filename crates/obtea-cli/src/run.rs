@@ -105,7 +105,11 @@ impl ExecArgs {
 fn read_message(r: &mut impl BufRead, max: u64) -> std::io::Result<Option<String>> {
     use std::io::{Error, ErrorKind, Read};
     let mut buf = Vec::new();
-    if r.by_ref().take(max.saturating_add(1)).read_until(b'\n', &mut buf)? == 0 {
+    if r.by_ref()
+        .take(max.saturating_add(1))
+        .read_until(b'\n', &mut buf)?
+        == 0
+    {
         return Ok(None);
     }
     if buf.last() == Some(&b'\n') {
@@ -117,12 +121,17 @@ fn read_message(r: &mut impl BufRead, max: u64) -> std::io::Result<Option<String
     if buf.len() as u64 > max {
         return Err(Error::new(
             ErrorKind::InvalidData,
-            format!("a world message is longer than {max} bytes (raise it with --max-message-bytes)"),
+            format!(
+                "a world message is longer than {max} bytes (raise it with --max-message-bytes)"
+            ),
         ));
     }
-    String::from_utf8(buf)
-        .map(Some)
-        .map_err(|e| Error::new(ErrorKind::InvalidData, format!("a world message is not UTF-8 ({e})")))
+    String::from_utf8(buf).map(Some).map_err(|e| {
+        Error::new(
+            ErrorKind::InvalidData,
+            format!("a world message is not UTF-8 ({e})"),
+        )
+    })
 }
 
 /// The world at the other end of stdin/stdout. Lines are read on a thread so that a silent
@@ -315,7 +324,10 @@ mod tests {
     #[test]
     fn messages_are_lines_without_their_ending() {
         let mut r = BufReader::new(&b"{\"a\":1}\r\n{}\nlast"[..]);
-        assert_eq!(read_message(&mut r, 64).unwrap().as_deref(), Some("{\"a\":1}"));
+        assert_eq!(
+            read_message(&mut r, 64).unwrap().as_deref(),
+            Some("{\"a\":1}")
+        );
         assert_eq!(read_message(&mut r, 64).unwrap().as_deref(), Some("{}"));
         assert_eq!(read_message(&mut r, 64).unwrap().as_deref(), Some("last"));
         assert_eq!(read_message(&mut r, 64).unwrap(), None);
@@ -325,8 +337,14 @@ mod tests {
     fn a_message_over_the_cap_is_refused_after_reading_only_the_cap() {
         // Exactly the cap is fine, with or without its newline.
         let mut r = BufReader::new(&b"12345678\n12345678"[..]);
-        assert_eq!(read_message(&mut r, 8).unwrap().as_deref(), Some("12345678"));
-        assert_eq!(read_message(&mut r, 8).unwrap().as_deref(), Some("12345678"));
+        assert_eq!(
+            read_message(&mut r, 8).unwrap().as_deref(),
+            Some("12345678")
+        );
+        assert_eq!(
+            read_message(&mut r, 8).unwrap().as_deref(),
+            Some("12345678")
+        );
         // One byte more is an error, and the reader has not consumed past cap + 1 bytes.
         let long = vec![b'x'; 1000];
         let mut r = BufReader::new(&long[..]);
@@ -340,6 +358,9 @@ mod tests {
     #[test]
     fn a_message_that_is_not_utf8_is_an_error() {
         let mut r = BufReader::new(&b"\xff\xfe\n"[..]);
-        assert!(read_message(&mut r, 64).unwrap_err().to_string().contains("not UTF-8"));
+        assert!(read_message(&mut r, 64)
+            .unwrap_err()
+            .to_string()
+            .contains("not UTF-8"));
     }
 }

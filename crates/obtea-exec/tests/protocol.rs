@@ -176,6 +176,9 @@ fn errors_quote_the_worlds_text_escaped() {
         },
     ] {
         assert!(!shown.chars().any(char::is_control), "{shown:?}");
-        assert!(shown.contains("\\u{1b}") || shown.contains("\\u{7}"), "{shown}");
+        assert!(
+            shown.contains("\\u{1b}") || shown.contains("\\u{7}"),
+            "{shown}"
+        );
     }
 }

@@ -95,7 +95,7 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
                         reason: ClarifyReason::UnknownObject,
                         question: format!(
                             "This scenario has nothing called \"{}\". Which of these did you mean?",
-                            x.text
+                            obtea_logic::echo(&x.text)
                         ),
                         options: closest_objects(
                             sc,
@@ -175,7 +175,7 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
                     reason: ClarifyReason::MissingArgument,
                     question: format!(
                         "Part of the request (\"{}\") lacks an object. Which one?",
-                        span_text(text, f)
+                        obtea_logic::echo(span_text(text, f))
                     ),
                     options: ids
                         .iter()

@@ -246,3 +246,19 @@ fn a_place_that_fits_no_slot_is_not_a_second_request() {
         "IsIn(fryingpan,sink)"
     );
 }
+
+/// Found by the `intent_parse` fuzz target: a question quoting the instruction must not carry
+/// its control characters raw.
+#[test]
+fn questions_quote_the_instruction_escaped() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let text = "Bring`\u{8c}\u{97}\u{0}\u{14}t\u{9a}kie bar.";
+    let p = it.parse(text);
+    let c = p.clarification.expect("a question");
+    assert!(
+        !c.question.chars().any(char::is_control),
+        "{:?}",
+        c.question
+    );
+}

@@ -8,8 +8,8 @@ use crate::bits::{for_atoms, for_ones, set, Atoms, BitRows, IdLists, Words};
 use crate::budget::Budget;
 // The searches and LM-cut import `ones` and `FastAction` from here.
 pub(crate) use crate::bits::ones;
-use crate::reach::{h_max, reachability, ReachOut};
 pub(crate) use crate::reach::FastAction;
+use crate::reach::{h_max, reachability, ReachOut};
 use crate::Limit;
 use obtea_scenario::{ActionId, Scenario, State};
 
@@ -387,8 +387,10 @@ impl Projection {
             .find(|(_, a)| a.cost > obtea_scenario::MAX_ACTION_COST)
             .map(|(&id, _)| id);
         let actions = &self.actions;
-        self.adders.fill_inverse(m, actions.iter().map(|a| &a.add[..]));
-        self.deleters.fill_inverse(m, actions.iter().map(|a| &a.del[..]));
+        self.adders
+            .fill_inverse(m, actions.iter().map(|a| &a.add[..]));
+        self.deleters
+            .fill_inverse(m, actions.iter().map(|a| &a.del[..]));
         Ok(())
     }
 

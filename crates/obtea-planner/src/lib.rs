@@ -213,9 +213,16 @@ impl PlanResult {
         }
         // The Fallback's children are sorted stably by cost: earlier reports of no higher
         // cost and later ones of lower cost come first.
-        let before = |r: &SubgoalReport, tie: bool| r.cost.is_some_and(|c| c < cost || tie && c == cost);
-        let rank = self.subgoals[..i].iter().filter(|r| before(r, true)).count()
-            + self.subgoals[i + 1..].iter().filter(|r| before(r, false)).count();
+        let before =
+            |r: &SubgoalReport, tie: bool| r.cost.is_some_and(|c| c < cost || tie && c == cost);
+        let rank = self.subgoals[..i]
+            .iter()
+            .filter(|r| before(r, true))
+            .count()
+            + self.subgoals[i + 1..]
+                .iter()
+                .filter(|r| before(r, false))
+                .count();
         match &self.tree {
             Node::Fallback { children, .. } => children.get(rank),
             _ => None,

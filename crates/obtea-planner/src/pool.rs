@@ -108,7 +108,11 @@ impl<T: Poolable> Reused<T> {
     pub fn take() -> Self {
         // A thread being torn down, or a pool already borrowed, just gives a new buffer.
         let pooled = POOLS
-            .try_with(|p| p.try_borrow_mut().ok().and_then(|mut p| T::slot(&mut p).pop()))
+            .try_with(|p| {
+                p.try_borrow_mut()
+                    .ok()
+                    .and_then(|mut p| T::slot(&mut p).pop())
+            })
             .ok()
             .flatten();
         Reused(pooled.unwrap_or_default())
