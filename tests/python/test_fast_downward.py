@@ -96,24 +96,26 @@ def test_requirements_cover_the_issue():
     assert "(or " in (PDDL / "lights-p1.pddl").read_text()
 
 
+# (text, pattern of the error, exit code): 3 for invalid input, 11 for valid PDDL beyond the
+# supported fragment.
 MALFORMED = [
-    ("(define (domain d) (:requirements :strips :conditional-effects :fluents))", r"d\.pddl:1:\d+: unsupported requirement :fluents"),
-    ("(define (domain d)\n  (:predicates (p ?x))\n  (:action a :parameters (?x) :precondition (p ?y) :effect (p ?x))", r"d\.pddl:\d+:\d+: "),
-    ("(define (domain lights) (:types lamp) (:constants main - lamp)\n  (:action a :parameters () :effect (and (p))))", r"\.pddl:\d+:\d+: unknown predicate `"),
-    ("(define (domain d) (:action a :parameters (?x) :precondition (q ?y) :effect (p ?x)))", r"d\.pddl:1:\d+: "),
-    ("(define (domain d) (:action a :effect (forall (?x) (p ?x))))", r"d\.pddl:1:\d+: `forall` effects are not supported"),
-    ("", r"d\.pddl:1:1: empty input"),
-    ("(define (domain d)) )", r"d\.pddl:1:\d+: unbalanced"),
-    ("(" * 5000, r"d\.pddl:1:\d+: "),
+    ("(define (domain d) (:requirements :strips :conditional-effects :fluents))", r"d\.pddl:1:\d+: unsupported requirement :fluents", 11),
+    ("(define (domain d)\n  (:predicates (p ?x))\n  (:action a :parameters (?x) :precondition (p ?y) :effect (p ?x))", r"d\.pddl:\d+:\d+: ", 3),
+    ("(define (domain lights) (:types lamp) (:constants main - lamp)\n  (:action a :parameters () :effect (and (p))))", r"\.pddl:\d+:\d+: unknown predicate `", 3),
+    ("(define (domain d) (:action a :parameters (?x) :precondition (q ?y) :effect (p ?x)))", r"d\.pddl:1:\d+: ", 3),
+    ("(define (domain d) (:action a :effect (forall (?x) (p ?x))))", r"d\.pddl:1:\d+: `forall` effects are not supported", 11),
+    ("", r"d\.pddl:1:1: empty input", 3),
+    ("(define (domain d)) )", r"d\.pddl:1:\d+: unbalanced", 3),
+    ("(" * 5000, r"d\.pddl:1:\d+: ", 3),
 ]
 
 
-@pytest.mark.parametrize("text,pattern", MALFORMED)
-def test_malformed_pddl_gives_located_errors(text, pattern, tmp_path):
+@pytest.mark.parametrize("text,pattern,code", MALFORMED)
+def test_malformed_pddl_gives_located_errors(text, pattern, code, tmp_path):
     d = tmp_path / "d.pddl"
     d.write_text(text)
     p = run_obtea("plan", "--domain", d, "--problem", PDDL / "lights-p1.pddl", check=False)
-    assert p.returncode == 3, p.stderr
+    assert p.returncode == code, p.stderr
     assert re.search(pattern, p.stderr), p.stderr
     assert "panicked" not in p.stderr
 
