@@ -309,3 +309,69 @@ pub(crate) fn h_max(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The action with its sets written in `words` words (atoms < 64, so only word 0 is used).
+    fn action(pre: u64, add: u64, del: u64, words: usize) -> FastAction {
+        let w = |x: u64| {
+            let mut v: Words = smallvec::smallvec![0; words];
+            v[0] = x;
+            v
+        };
+        FastAction {
+            pre_pos: w(pre),
+            pre_neg: w(0),
+            add: w(add),
+            del: w(del),
+            cost: 1,
+        }
+    }
+
+    /// The one-word path computes the general word loop's fixpoint: the same reachable atoms,
+    /// mutex rows and applied-or-not actions, on random tasks of up to 64 atoms.
+    #[test]
+    fn the_one_word_path_agrees_with_the_word_loop() {
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let budget = Budget::new(None, None);
+        for _ in 0..300 {
+            let n = rng.gen_range(1..=64usize);
+            let mask = if n == 64 { u64::MAX } else { (1u64 << n) - 1 };
+            let sparse = |rng: &mut ChaCha8Rng| {
+                rng.gen::<u64>() & rng.gen::<u64>() & rng.gen::<u64>() & mask
+            };
+            let start = sparse(&mut rng);
+            let specs: Vec<(u64, u64, u64)> = (0..rng.gen_range(0..40))
+                .map(|_| (sparse(&mut rng), sparse(&mut rng), sparse(&mut rng)))
+                .collect();
+            let run = |words: usize| {
+                let actions: Vec<FastAction> = specs
+                    .iter()
+                    .map(|&(p, a, d)| action(p, a, d, words))
+                    .collect();
+                let mut start_words = vec![0u64; words];
+                start_words[0] = start;
+                let (mut reach, mut mutex, mut applied) = (Vec::new(), None, Vec::new());
+                let out = ReachOut {
+                    reach: &mut reach,
+                    mutex: &mut mutex,
+                    applied: &mut applied,
+                };
+                reachability(&actions, &start_words, n, words, true, &budget, out).unwrap();
+                let mutex = mutex.expect("pairs were asked for");
+                let rows: Vec<u64> = (0..n).map(|p| mutex.row(p)[0]).collect();
+                let ran: Vec<bool> = applied.iter().map(|&v| v != 0).collect();
+                (reach[0], rows, ran)
+            };
+            assert_eq!(
+                run(1),
+                run(2),
+                "n = {n}, start = {start:#x}, actions = {specs:?}"
+            );
+        }
+    }
+}
