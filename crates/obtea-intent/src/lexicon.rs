@@ -380,6 +380,15 @@ impl Lexicon {
     pub fn spoken(&self, o: ObjectId) -> &[String] {
         &self.spoken[o as usize]
     }
+
+    /// Whether one spoken form of `o` has every word of `keys` (matching keys): "hall" is in
+    /// "hall light".
+    pub(crate) fn spoken_has(&self, o: ObjectId, keys: &[String]) -> bool {
+        self.spoken[o as usize].iter().any(|form| {
+            let form: Vec<String> = form.split_whitespace().map(key).collect();
+            keys.iter().all(|k| form.contains(k))
+        })
+    }
 }
 
 /// One `means` template and its `say` patterns → a phrase and the cue keys of each pattern.

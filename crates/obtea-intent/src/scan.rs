@@ -80,6 +80,7 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
             // unless an object-only reading is longer, which `longest` already decided.
             // A shortened cue ("head" of "head to {x}") is one only when a motion preposition
             // follows in the clause: "would be great" is not "be at {x}".
+            let was_cue = cue.is_some();
             let cue = cue
                 .map(|c| {
                     detached_senses_dropped(lex, &keys[i..i + lex_len], &keys[i + lex_len..], c)
@@ -87,11 +88,8 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
                 .filter(|c| !c.is_empty());
             match cue {
                 Some(c) => (It::Cue(c), lex_len),
-                None if objects.is_empty()
-                    && forms.iter().any(|f| matches!(f.sense, Sense::Cue(_))) =>
-                {
-                    (It::Ignored, lex_len)
-                }
+                // A shortened cue that is none here, and names nothing: a word without content.
+                None if was_cue && objects.is_empty() => (It::Ignored, lex_len),
                 None => (
                     It::Mention {
                         ids: objects,
@@ -204,15 +202,11 @@ fn name_part_mentions(lex: &Lexicon, items: &mut [Item]) {
         else {
             continue;
         };
-        let word = key(&items[k].text);
+        let word = [key(&items[k].text)];
         let mut fitting: Vec<ObjectId> = senses
             .iter()
             .flat_map(|&(p, _, _)| lex.phrases[p].slot_objects.iter().flatten().copied())
-            .filter(|&o| {
-                lex.spoken[o as usize]
-                    .iter()
-                    .any(|form| form.split_whitespace().map(key).any(|w| w == word))
-            })
+            .filter(|&o| lex.spoken_has(o, &word))
             .collect();
         fitting.sort_unstable();
         fitting.dedup();
@@ -259,10 +253,7 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
         {
             continue;
         }
-        let next = items[k + 1..]
-            .iter()
-            .find(|x| !matches!(x.it, It::Func(Function::Det)));
-        if !next.is_some_and(|x| matches!(x.it, It::Mention { .. }))
+        if !mention_follows(items, k)
             || verb_takes_preposition(lex, &items[..k], &key(&items[k].text))
         {
             items[k].it = It::Func(Function::Prep);
@@ -278,13 +269,18 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
             && senses
                 .iter()
                 .all(|&(p, pat, first)| first && !lex.phrases[p].open_after[pat]);
-        let next = items[k + 1..]
-            .iter()
-            .find(|x| !matches!(x.it, It::Func(Function::Det)));
-        if after_slot_only && next.is_some_and(|x| matches!(x.it, It::Mention { .. })) {
+        if after_slot_only && mention_follows(items, k) {
             items[k].it = It::Func(Function::Prep);
         }
     }
+}
+
+/// Whether the first item after `k` that is not a determiner is a mention.
+fn mention_follows(items: &[Item], k: usize) -> bool {
+    items[k + 1..]
+        .iter()
+        .find(|x| !matches!(x.it, It::Func(Function::Det)))
+        .is_some_and(|x| matches!(x.it, It::Mention { .. }))
 }
 
 /// Whether the latest cue in `before` (in the same clause, with only mentions, determiners
@@ -335,13 +331,11 @@ fn narrow_by_modifier(lex: &Lexicon, items: &mut [Item]) {
             continue;
         }
         let words: Vec<String> = items[start..end].iter().map(|x| key(&x.text)).collect();
-        let named = |o: &ObjectId| {
-            lex.spoken[*o as usize].iter().any(|form| {
-                let form: Vec<String> = form.split_whitespace().map(key).collect();
-                words.iter().all(|w| form.contains(w))
-            })
-        };
-        let fitting: Vec<ObjectId> = ids.iter().copied().filter(named).collect();
+        let fitting: Vec<ObjectId> = ids
+            .iter()
+            .copied()
+            .filter(|&o| lex.spoken_has(o, &words))
+            .collect();
         if fitting.len() != 1 {
             continue;
         }
@@ -462,10 +456,7 @@ fn mark_located(items: &mut [Item]) {
 fn mark_measures(items: &mut [Item]) {
     for k in 0..items.len().saturating_sub(2) {
         let of = items[k + 1].text == "of";
-        let next_is_mention = items[k + 2..]
-            .iter()
-            .find(|x| !matches!(x.it, It::Func(Function::Det)))
-            .is_some_and(|x| matches!(x.it, It::Mention { .. }));
+        let next_is_mention = mention_follows(items, k + 1);
         if of && next_is_mention && matches!(items[k].it, It::Mention { .. } | It::Unknown { .. }) {
             items[k].it = It::Ignored;
         }
