@@ -144,7 +144,6 @@ fn attempt(
     }
     let n = p.slot_objects.len();
     let mut resolved = Resolved::default();
-    // Roles of explicit mentions.
     // A source ("from the fridge") fills a slot only of a pattern that says where from.
     let says_source = pat.is_some_and(|pi| {
         p.trailing[pi]
@@ -152,11 +151,14 @@ fn attempt(
             .chain(&p.particles[pi])
             .any(|w| SOURCE_WORDS.contains(&w.as_str()))
     });
+    // A source this pattern does not take: it fills no slot and is not reported unused.
+    let stray_source = |a: &Arg| a.source && !says_source;
+    // Roles of explicit mentions.
     let mut roles: Vec<Option<usize>> = frame
         .args
         .iter()
         .map(|a| {
-            if a.pronoun || (a.source && !says_source) {
+            if a.pronoun || stray_source(a) {
                 None
             } else {
                 slot_of(p, a)
@@ -197,7 +199,7 @@ fn attempt(
         }
         let Some(s) = roles[k] else {
             // A source no slot takes is where things come from: understood, asks nothing.
-            if !a.pronoun && !(a.source && !says_source) {
+            if !a.pronoun && !stray_source(a) {
                 resolved.unused.push(a.span.clone());
             }
             continue;
