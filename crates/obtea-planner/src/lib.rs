@@ -207,23 +207,16 @@ impl PlanResult {
     /// The tree of the sub-goal whose report is `subgoals[i]`, if it was planned: part of
     /// [`PlanResult::tree`] (the whole of it when only one sub-goal was planned).
     pub fn subgoal_tree(&self, i: usize) -> Option<&Node> {
-        let cost = self.subgoals.get(i)?.cost?;
-        if self.subgoals.iter().filter(|r| r.cost.is_some()).count() == 1 {
-            return Some(&self.tree);
-        }
-        // The Fallback's children are sorted stably by cost: earlier reports of no higher
-        // cost and later ones of lower cost come first.
-        let before =
-            |r: &SubgoalReport, tie: bool| r.cost.is_some_and(|c| c < cost || tie && c == cost);
-        let rank = self.subgoals[..i]
-            .iter()
-            .filter(|r| before(r, true))
-            .count()
-            + self.subgoals[i + 1..]
-                .iter()
-                .filter(|r| before(r, false))
-                .count();
+        self.subgoals.get(i)?.cost?;
+        // The planned sub-goals in the order `plan_subgoals` gives their trees: a stable sort
+        // by cost.
+        let mut order: Vec<usize> = (0..self.subgoals.len())
+            .filter(|&j| self.subgoals[j].cost.is_some())
+            .collect();
+        order.sort_by_key(|&j| self.subgoals[j].cost);
+        let rank = order.iter().position(|&j| j == i)?;
         match &self.tree {
+            _ if order.len() == 1 => Some(&self.tree),
             Node::Fallback { children, .. } => children.get(rank),
             _ => None,
         }
@@ -501,4 +494,69 @@ pub fn plan_batch(
         .par_iter()
         .map(|g| plan_with_context(sc, ctx, g, cfg))
         .collect()
+}
+
+#[cfg(test)]
+mod subgoal_tree_tests {
+    use super::*;
+
+    fn report(index: usize, cost: Option<u64>) -> SubgoalReport {
+        SubgoalReport {
+            index,
+            goal: Condition::empty(1),
+            status: if cost.is_some() {
+                SubgoalStatus::Planned
+            } else {
+                SubgoalStatus::Unreachable
+            },
+            cost,
+            path: vec![],
+            expanded: 0,
+            explored: 0,
+            peak_bytes: 0,
+            time: Duration::ZERO,
+        }
+    }
+
+    /// Each sub-goal finds its own child of the Fallback, whose children are sorted stably by
+    /// cost (ties in DNF order), and an unplanned one finds none.
+    #[test]
+    fn each_subgoal_finds_its_own_tree() {
+        let costs = [Some(5), None, Some(3), Some(5)];
+        // Sorted by cost: sub-goal 2 (3), then 0 and 3 (5, in DNF order); action ids name them.
+        let tree = Node::Fallback {
+            children: [2, 0, 3].map(Node::Action).to_vec(),
+            cost: Some(3),
+        };
+        let r = PlanResult {
+            tree,
+            cost: 3,
+            subgoals: costs
+                .iter()
+                .enumerate()
+                .map(|(i, &c)| report(i, c))
+                .collect(),
+            expanded: 0,
+            explored: 0,
+            time: Duration::ZERO,
+        };
+        for (i, want) in [(0, Some(0)), (1, None), (2, Some(2)), (3, Some(3))] {
+            assert_eq!(
+                r.subgoal_tree(i),
+                want.map(Node::Action).as_ref(),
+                "sub-goal {i}"
+            );
+        }
+        // One planned sub-goal: the whole tree is its tree.
+        let one = PlanResult {
+            tree: Node::Action(7),
+            cost: 1,
+            subgoals: vec![report(0, None), report(1, Some(1))],
+            expanded: 0,
+            explored: 0,
+            time: Duration::ZERO,
+        };
+        assert_eq!(one.subgoal_tree(1), Some(&Node::Action(7)));
+        assert_eq!(one.subgoal_tree(0), None);
+    }
 }
