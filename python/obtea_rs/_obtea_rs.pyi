@@ -32,6 +32,11 @@ class PddlError(ScenarioError):
     """A PDDL domain or problem cannot be read, is malformed or uses an unsupported construct;
     the message starts with `file:line:col` when the problem has a location."""
 
+    kind: Literal["io", "syntax", "unsupported", "invalid", "limit"]
+    """What went wrong (obtea-pddl's `PddlErrorKind`): a file could not be read, malformed
+    S-expressions or sections, valid PDDL outside the supported fragment, well-formed but wrong
+    (undeclared names, type errors, bad costs), or grounding stopped at a limit (atoms, ground
+    actions, the goal's DNF terms)."""
     file: str | None
     """The domain or problem source name the problem is in, when known."""
     line: int | None
@@ -467,7 +472,7 @@ def plan(
     scenario: Scenario,
     goal: Goal | str | None = None,
     *,
-    planner: Literal["obtea", "obtea-astar", "obtea-forward", "bt-expansion"] = "obtea",
+    planner: Literal["obtea", "obtea-astar", "obtea-forward", "bt-expansion"] | None = None,
     compaction_depth: int = 4,
     max_expanded: int | None = 1000000,
     timeout: float | None = None,
@@ -476,6 +481,10 @@ def plan(
     max_dnf_terms: int = 4096,
 ) -> PlanResult:
     """Plans an optimal reactive tree; releases the GIL while planning.
+
+    `planner` None (the default) picks by the scenario's source, as `obtea plan` does by its
+    input: 'obtea-forward' (the PDDL default) for a scenario read from PDDL (`from_pddl`,
+    `from_pddl_text`, or one of those unpickled), 'obtea' for any other.
 
     Raises GoalSyntaxError / GoalSemanticError / GoalError, UnreachableGoal, LimitReached,
     ValueError (bad planner name, negative timeout, unknown atom in `start`)."""

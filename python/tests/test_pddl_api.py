@@ -70,10 +70,12 @@ def test_pddl_errors_are_located():
     [diag] = err.diagnostics
     assert diag.location == "d.pddl:1:43" and ":fluents" in diag.message
     assert err.path is None
+    assert err.kind == "unsupported"
 
     with pytest.raises(obtea_rs.PddlError) as e:
         obtea_rs.Scenario.from_pddl_text("(define (domain d)", "", domain_name="d.pddl")
     assert (e.value.line, e.value.column) == (1, 1) and "never closed" in str(e.value)
+    assert e.value.kind == "syntax"
 
 
 def test_pddl_grounding_error_names_the_problem_file(repo):
@@ -83,6 +85,44 @@ def test_pddl_grounding_error_names_the_problem_file(repo):
             dt, "(define (problem x) (:domain travel) (:objects a - city) (:goal (at b)))", problem_name="p.pddl"
         )
     assert e.value.file == "p.pddl" and e.value.line == 1
+    assert e.value.kind == "invalid"
+
+
+def test_pddl_limit_has_its_own_kind(repo):
+    """A goal whose DNF exceeds the cap is a limit (the input is valid), not invalid PDDL."""
+    d = repo / "tests" / "pddl"
+    dt, pt = (d / "lights-domain.pddl").read_text(), (d / "lights-p1.pddl").read_text()
+    with pytest.raises(obtea_rs.PddlError) as e:
+        obtea_rs.Scenario.from_pddl_text(dt, pt, max_dnf_terms=1)
+    assert e.value.kind == "limit" and e.value.file == "problem.pddl"
+    obtea_rs.Scenario.from_pddl_text(dt, pt, max_dnf_terms=2)  # its goal has two terms
+
+
+def test_pddl_error_kind_survives_pickling():
+    import pickle
+
+    with pytest.raises(obtea_rs.PddlError) as e:
+        obtea_rs.Scenario.from_pddl_text("(define (domain d)", "")
+    again = pickle.loads(pickle.dumps(e.value))
+    assert type(again) is obtea_rs.PddlError and again.kind == "syntax" and again.line == 1
+
+
+def test_plan_defaults_to_the_pddl_planner_on_pddl_input(repo, cafe):
+    """As `obtea plan --domain/--problem`: obtea-forward for a PDDL scenario (also after a
+    pickle round trip), obtea for a TOML one; an explicit planner always wins."""
+    import pickle
+
+    d = repo / "tests" / "pddl"
+    sc, goal = obtea_rs.Scenario.from_pddl(d / "travel-domain.pddl", d / "travel-p1.pddl")
+    assert obtea_rs.plan(sc, goal).planner == "obtea-forward"
+    assert obtea_rs.plan(sc).planner == "obtea-forward"
+    assert obtea_rs.plan(pickle.loads(pickle.dumps(sc))).planner == "obtea-forward"
+    assert obtea_rs.plan(sc, goal.text, planner="obtea").planner == "obtea"
+    assert obtea_rs.plan(sc, planner=None).cost == obtea_rs.plan(sc, planner="obtea").cost == COSTS["travel"]
+    assert obtea_rs.plan(cafe, "On(Coffee,Table1)").planner == "obtea"
+    assert obtea_rs.plan(pickle.loads(pickle.dumps(cafe)), "On(Coffee,Table1)").planner == "obtea"
+    built = obtea_rs.Scenario.build("t", [("x", ["a"])], [("P", ["x"])], [("Do", [], ["P(a)"], [], 1)])
+    assert obtea_rs.plan(built, "P(a)").planner == "obtea"
 
 
 def test_missing_pddl_file(tmp_path, repo):
@@ -90,3 +130,4 @@ def test_missing_pddl_file(tmp_path, repo):
     with pytest.raises(obtea_rs.PddlError, match="cannot read") as e:
         obtea_rs.Scenario.from_pddl(repo / "tests" / "pddl" / "travel-domain.pddl", missing)
     assert str(e.value.path) == str(missing) and e.value.diagnostics == [] and e.value.line is None
+    assert e.value.kind == "io"

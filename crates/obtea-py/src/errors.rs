@@ -28,7 +28,7 @@ pyo3::create_exception!(
     obtea_rs,
     PddlError,
     ScenarioError,
-    "A PDDL domain or problem cannot be read, is malformed or uses an unsupported construct. `.file`, `.line`, `.column` locate the problem when known (also as the single entry of `.diagnostics`); `.path` is set when a file cannot be read."
+    "A PDDL domain or problem cannot be read, is malformed or uses an unsupported construct. `.kind` is 'io', 'syntax', 'unsupported', 'invalid' or 'limit'; `.file`, `.line`, `.column` locate the problem when known (also as the single entry of `.diagnostics`); `.path` is set when a file cannot be read."
 );
 pyo3::create_exception!(
     obtea_rs,
@@ -299,8 +299,21 @@ pub fn plan_error(py: Python<'_>, sc: &Scenario, e: RsPlanError) -> PyErr {
     build().unwrap_or_else(|e| e)
 }
 
-/// A PDDL import error, built from its fields: `diagnostics` (one, when it has a position),
-/// `file`, `line`, `column`, and `path` for a file that could not be read.
+/// The `kind` attribute of a PddlError: obtea-pddl's kind, named as in Rust (snake case).
+/// Exhaustive, so a new kind cannot reach Python without a name.
+fn pddl_kind(kind: obtea_pddl::PddlErrorKind) -> &'static str {
+    use obtea_pddl::PddlErrorKind as K;
+    match kind {
+        K::Io => "io",
+        K::Syntax => "syntax",
+        K::Unsupported => "unsupported",
+        K::Invalid => "invalid",
+        K::Limit => "limit",
+    }
+}
+
+/// A PDDL import error, built from its fields: `kind`, `diagnostics` (one, when it has a
+/// position), `file`, `line`, `column`, and `path` for a file that could not be read.
 pub fn pddl_error(py: Python<'_>, e: obtea_pddl::PddlError) -> PyErr {
     let diags: Vec<PyDiagnostic> = match (e.line, e.column) {
         (Some(line), Some(column)) => vec![PyDiagnostic {
@@ -315,6 +328,7 @@ pub fn pddl_error(py: Python<'_>, e: obtea_pddl::PddlError) -> PyErr {
     let err = PddlError::new_err(e.to_string());
     let build = || -> PyResult<Vec<(&'static str, Bound<'_, PyAny>)>> {
         Ok(vec![
+            ("kind", pddl_kind(e.kind).into_pyobject(py)?.into_any()),
             ("diagnostics", PyList::new(py, diags)?.into_any()),
             ("path", path.clone().into_pyobject(py)?.into_any()),
             ("file", Some(e.file.clone()).into_pyobject(py)?.into_any()),

@@ -157,13 +157,15 @@ impl PyPlanResult {
 /// Plans an optimal reactive behavior tree for `goal` (a Goal, a formula string, or None for the
 /// scenario's default goal) from `start` (atom names; default: the initial state).
 ///
-/// `planner` is 'obtea' (optimal), 'obtea-astar' (optimal, h_max-guided), 'obtea-forward' (optimal, forward A* with LM-cut: for classical planning tasks) or 'bt-expansion' (the AAAI 2021 baseline); compaction_depth
+/// `planner` is 'obtea' (optimal), 'obtea-astar' (optimal, h_max-guided), 'obtea-forward' (optimal, forward A* with LM-cut: for classical planning tasks) or 'bt-expansion' (the AAAI 2021 baseline);
+/// None (the default) picks by the scenario's source as `obtea plan` does: obtea-forward
+/// (`Algorithm::PDDL_DEFAULT`) for one read from PDDL, obtea otherwise. compaction_depth
 /// 0 disables compaction; `max_expanded` bounds expanded conditions per sub-goal (None: no
 /// bound); `timeout` is in seconds; `max_memory` bounds the bytes one sub-goal's search may hold
 /// (None: no bound). The GIL is released while planning.
 #[pyfunction]
 #[pyo3(signature = (
-    scenario, goal = None, *, planner = "obtea", compaction_depth = obtea_planner::DEFAULT_COMPACTION_DEPTH,
+    scenario, goal = None, *, planner = None, compaction_depth = obtea_planner::DEFAULT_COMPACTION_DEPTH,
     max_expanded = Some(1_000_000), timeout = None, max_memory = Some(obtea_planner::DEFAULT_MAX_MEMORY), start = None,
     max_dnf_terms = obtea_logic::DEFAULT_MAX_DNF_TERMS
 ))]
@@ -172,7 +174,7 @@ pub fn plan(
     py: Python<'_>,
     scenario: &Bound<'_, PyScenario>,
     goal: Option<&Bound<'_, PyAny>>,
-    planner: &str,
+    planner: Option<&str>,
     compaction_depth: usize,
     max_expanded: Option<usize>,
     timeout: Option<f64>,
@@ -181,7 +183,11 @@ pub fn plan(
     max_dnf_terms: usize,
 ) -> PyResult<PyPlanResult> {
     let scen = scenario.get();
-    let algorithm: Algorithm = planner.parse().map_err(PyValueError::new_err)?;
+    let algorithm: Algorithm = match planner {
+        Some(name) => name.parse().map_err(PyValueError::new_err)?,
+        None if crate::scenario_document::is_pddl(&scen.inner) => Algorithm::PDDL_DEFAULT,
+        None => Algorithm::Obtea,
+    };
     let timeout = match timeout {
         Some(t) if !(t.is_finite() && t >= 0.0) => {
             return Err(PyValueError::new_err(format!(

@@ -111,6 +111,15 @@ pub fn remember(scen: &Arc<sc::Scenario>, document: Document) {
     with_registry(|r| r.insert(scen, Arc::new(document)));
 }
 
+/// Whether `scen` was grounded from a PDDL domain and problem (read, or re-grounded after
+/// unpickling): `plan` picks its default planner by this, as the CLI does by its input.
+pub fn is_pddl(scen: &Arc<sc::Scenario>) -> bool {
+    with_registry(|r| {
+        r.entry(scen)
+            .is_some_and(|e| matches!(*e.document, Document::Pddl(_)))
+    })
+}
+
 fn document_tuple<'py>(py: Python<'py>, d: &Document) -> PyResult<Bound<'py, PyTuple>> {
     match d {
         Document::Toml { name, text } => ("toml", name, text).into_pyobject(py),
