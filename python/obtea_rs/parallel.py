@@ -41,6 +41,7 @@ from typing import Any
 
 import obtea_rs
 
+from ._obtea_rs import _plan_for_transfer
 from ._workers import (  # noqa: F401 - part of this module's API
     ItemError,
     ItemResult,
@@ -104,7 +105,9 @@ class InterpretRecord:
 @dataclass
 class PlanTask:
     """Items are ``(scenario_key, goal)``; values are PlanRecords (or the PlanResult itself
-    with ``full=True``: it pickles with its scenario document)."""
+    with ``full=True``: it pickles with its scenario document). A full result is made in its
+    wire form (its tree and goal encoded right after planning and decoded when first asked
+    for, as after unpickling), so sending it to the driver copies bytes."""
 
     options: dict[str, Any] = field(default_factory=dict)
     """Keyword arguments of :func:`obtea_rs.plan`."""
@@ -117,9 +120,9 @@ class PlanTask:
     def run(self, scenarios, item):
         key, goal = item
         sc = scenarios[key]
-        r = obtea_rs.plan(sc, goal, **self.options)
         if self.full:
-            return r
+            return _plan_for_transfer(sc, goal, **self.options)
+        r = obtea_rs.plan(sc, goal, **self.options)
         return PlanRecord(
             scenario=key,
             goal=r.goal.text,

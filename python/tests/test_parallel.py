@@ -12,6 +12,7 @@ import pytest
 
 import obtea_rs
 from obtea_rs import parallel
+from conftest import datasets_dir
 from parallel_tasks import DieOn, Echo, kill_first_worker
 
 HERE = Path(__file__).resolve().parent
@@ -63,6 +64,45 @@ def test_several_scenarios_full_results_and_trees(repo, cafe, rw):
                 obtea_rs.plan(sc, g)
     tree = obtea_rs.BehaviorTree.from_json_document(cafe, trees[0].value.tree)
     assert tree.simulate().cost == trees[0].value.cost
+
+
+def _same_result(a: obtea_rs.PlanResult, b: obtea_rs.PlanResult):
+    assert (a.cost, a.costs, a.planner, a.compaction_depth, a.expanded, a.explored) == (
+        b.cost, b.costs, b.planner, b.compaction_depth, b.expanded, b.explored
+    )
+    assert {k: v for k, v in a.stats.items() if k != "time"} == {k: v for k, v in b.stats.items() if k != "time"}
+    assert [(s.index, s.literals, s.status, s.cost, s.path) for s in a.subgoals] == [
+        (s.index, s.literals, s.status, s.cost, s.path) for s in b.subgoals
+    ]
+    assert a.tree == b.tree and a.tree.to_text() == b.tree.to_text()
+    assert (a.goal.text, a.goal.dnf(), str(a.goal)) == (b.goal.text, b.goal.dnf(), str(b.goal))
+
+
+def test_full_results_are_made_in_their_wire_form_and_equal_plans(repo, cafe, rw):
+    """PlanTask(full=True) plans through `_plan_for_transfer`: the tree and goal are encoded at
+    once and decoded on first access; everything seen from Python equals `plan`'s result, also
+    after a pickle round trip, for a large VirtualHome tree and on PDDL input (default planner)."""
+    from obtea_rs._obtea_rs import _plan_for_transfer
+
+    vh = obtea_rs.Scenario.from_file(repo / "scenarios" / "virtualhome.toml")
+    vh_goals = [g.goal for g in obtea_rs.parse_btpg_goals((datasets_dir() / "btpg" / "VH_multi_100_processed_data.txt").read_text())[:5]]
+    d = repo / "tests" / "pddl"
+    travel, travel_goal = obtea_rs.Scenario.from_pddl(d / "travel-domain.pddl", d / "travel-p1.pddl")
+    cases = [(cafe, g) for g in goals(rw, 10)] + [(vh, g) for g in vh_goals] + [(travel, travel_goal), (travel, None)]
+    for sc, g in cases:
+        want = obtea_rs.plan(sc, g)
+        got = _plan_for_transfer(sc, g)
+        assert got.tree is got.tree and got.goal is got.goal
+        _same_result(got, want)
+        _same_result(pickle.loads(pickle.dumps(_plan_for_transfer(sc, g))), want)
+    assert _plan_for_transfer(travel).planner == "obtea-forward"
+    with pytest.raises(obtea_rs.GoalSyntaxError):
+        _plan_for_transfer(cafe, "On(Coffee,")
+    with pytest.raises(obtea_rs.LimitReached):
+        _plan_for_transfer(cafe, goals(rw, 1)[0], max_expanded=0)
+    serial = [r.value for r in parallel.plan_goals(cafe, goals(rw, 10), backend="serial", full=True)]
+    for r, g in zip(serial, goals(rw, 10)):
+        _same_result(r, obtea_rs.plan(cafe, g))
 
 
 def test_unordered_results_cover_every_item_once():

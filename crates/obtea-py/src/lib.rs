@@ -36,6 +36,7 @@ fn _obtea_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<planning::PySubgoal>()?;
     m.add_class::<planning::PyPlanResult>()?;
     m.add_function(wrap_pyfunction!(planning::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(planning::plan_for_transfer, m)?)?;
     m.add_class::<llm::PyInterpretation>()?;
     m.add_function(wrap_pyfunction!(llm::interpret, m)?)?;
     m.add_class::<random::PyRandomProblem>()?;

@@ -182,13 +182,84 @@ pub fn plan(
     start: Option<&Bound<'_, PyAny>>,
     max_dnf_terms: usize,
 ) -> PyResult<PyPlanResult> {
-    let scen = scenario.get();
-    let algorithm: Algorithm = match planner {
+    let options = Options {
+        planner,
+        compaction_depth,
+        max_expanded,
+        timeout,
+        max_memory,
+        start,
+        max_dnf_terms,
+    };
+    plan_as(py, scenario.get(), goal, &options, Form::Objects)
+}
+
+/// `plan` for a batch worker that sends its results to another process: the same result, born
+/// in its wire form (`packed.rs`: the tree and goal encoded as soon as planned, while the tree
+/// is still in the CPU's caches, and never made into Python objects here), so pickling it
+/// copies bytes. Its tree and goal are decoded when first asked for, wherever that is.
+#[pyfunction]
+#[pyo3(name = "_plan_for_transfer", signature = (
+    scenario, goal = None, *, planner = None, compaction_depth = obtea_planner::DEFAULT_COMPACTION_DEPTH,
+    max_expanded = Some(1_000_000), timeout = None, max_memory = Some(obtea_planner::DEFAULT_MAX_MEMORY), start = None,
+    max_dnf_terms = obtea_logic::DEFAULT_MAX_DNF_TERMS
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn plan_for_transfer(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyScenario>,
+    goal: Option<&Bound<'_, PyAny>>,
+    planner: Option<&str>,
+    compaction_depth: usize,
+    max_expanded: Option<usize>,
+    timeout: Option<f64>,
+    max_memory: Option<usize>,
+    start: Option<&Bound<'_, PyAny>>,
+    max_dnf_terms: usize,
+) -> PyResult<PyPlanResult> {
+    let options = Options {
+        planner,
+        compaction_depth,
+        max_expanded,
+        timeout,
+        max_memory,
+        start,
+        max_dnf_terms,
+    };
+    plan_as(py, scenario.get(), goal, &options, Form::Wire)
+}
+
+/// The keyword arguments of `plan`.
+struct Options<'a, 'py> {
+    planner: Option<&'a str>,
+    compaction_depth: usize,
+    max_expanded: Option<usize>,
+    timeout: Option<f64>,
+    max_memory: Option<usize>,
+    start: Option<&'a Bound<'py, PyAny>>,
+    max_dnf_terms: usize,
+}
+
+/// How a result holds its tree and goal: as Python objects, or as their wire bytes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Form {
+    Objects,
+    Wire,
+}
+
+fn plan_as(
+    py: Python<'_>,
+    scen: &PyScenario,
+    goal: Option<&Bound<'_, PyAny>>,
+    o: &Options<'_, '_>,
+    form: Form,
+) -> PyResult<PyPlanResult> {
+    let algorithm: Algorithm = match o.planner {
         Some(name) => name.parse().map_err(PyValueError::new_err)?,
         None if crate::scenario_document::is_pddl(&scen.inner) => Algorithm::PDDL_DEFAULT,
         None => Algorithm::Obtea,
     };
-    let timeout = match timeout {
+    let timeout = match o.timeout {
         Some(t) if !(t.is_finite() && t >= 0.0) => {
             return Err(PyValueError::new_err(format!(
                 "timeout must be a non-negative number of seconds, not {t}"
@@ -196,45 +267,64 @@ pub fn plan(
         }
         t => t.map(Duration::from_secs_f64),
     };
-    let goal: PyGoal = crate::scenario::goal_arg(py, scen, goal, max_dnf_terms)?;
+    let goal: PyGoal = crate::scenario::goal_arg(py, scen, goal, o.max_dnf_terms)?;
     let checked = goal.for_scenario(py, scen)?;
-    let start = state_from_py(&scen.inner, start)?;
+    let start = state_from_py(&scen.inner, o.start)?;
     let cfg = PlannerConfig {
         algorithm,
-        compaction_depth,
-        max_expanded,
+        compaction_depth: o.compaction_depth,
+        max_expanded: o.max_expanded,
         timeout,
-        max_memory,
+        max_memory: o.max_memory,
     };
     let s: &sc::Scenario = &scen.inner;
     let subgoals = checked.subgoals(s.n_atoms());
-    let result = py
-        .detach(|| planner::plan_with_context(s, &scen.context(&start), &subgoals, &cfg))
-        .map_err(|e| errors::plan_error(py, s, e))?;
     let goal = PyGoal {
         checked: Some((scen.inner.clone(), checked)),
         raw_dnf: None,
         ..goal
     };
+    let (result, blobs) = py
+        .detach(|| {
+            let r = planner::plan_with_context(s, &scen.context(&start), &subgoals, &cfg)?;
+            // Encoded here, without the GIL and right after planning, in the wire form.
+            let blobs = (form == Form::Wire).then(|| {
+                (
+                    packed::encode_goal(&goal),
+                    packed::encode("tree", &r.tree),
+                )
+            });
+            Ok((r, blobs))
+        })
+        .map_err(|e| errors::plan_error(py, s, e))?;
+    let nodes = result.tree.counts();
+    let costs = result.subgoals.iter().map(|r| r.cost).collect();
+    let reports = result.subgoals.iter().map(|r| PySubgoal::new(s, r)).collect();
+    let (tree, goal) = match blobs {
+        None => (
+            Lazy::ready(Py::new(
+                py,
+                PyBehaviorTree {
+                    scenario: scen.inner.clone(),
+                    root: Arc::new(result.tree),
+                },
+            )?),
+            Lazy::ready(Py::new(py, goal)?),
+        ),
+        Some((g, t)) => (
+            Lazy::packed(scen.inner.clone(), PyBytes::new(py, &t?).unbind()),
+            Lazy::packed(scen.inner.clone(), PyBytes::new(py, &g?).unbind()),
+        ),
+    };
     Ok(PyPlanResult {
-        nodes: result.tree.counts(),
-        tree: Lazy::ready(Py::new(
-            py,
-            PyBehaviorTree {
-                scenario: scen.inner.clone(),
-                root: Arc::new(result.tree),
-            },
-        )?),
-        goal: Lazy::ready(Py::new(py, goal)?),
+        nodes,
+        tree,
+        goal,
         cost: result.cost,
-        costs: result.subgoals.iter().map(|r| r.cost).collect(),
-        subgoals: result
-            .subgoals
-            .iter()
-            .map(|r| PySubgoal::new(s, r))
-            .collect(),
+        costs,
+        subgoals: reports,
         planner: algorithm.to_string(),
-        compaction_depth,
+        compaction_depth: o.compaction_depth,
         expanded: result.expanded,
         explored: result.explored,
         time: result.time.as_secs_f64(),
