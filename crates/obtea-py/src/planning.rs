@@ -154,80 +154,71 @@ impl PyPlanResult {
     }
 }
 
-/// Plans an optimal reactive behavior tree for `goal` (a Goal, a formula string, or None for the
-/// scenario's default goal) from `start` (atom names; default: the initial state).
-///
-/// `planner` is 'obtea' (optimal), 'obtea-astar' (optimal, h_max-guided), 'obtea-forward' (optimal, forward A* with LM-cut: for classical planning tasks) or 'bt-expansion' (the AAAI 2021 baseline);
-/// None (the default) picks by the scenario's source as `obtea plan` does: obtea-forward
-/// (`Algorithm::PDDL_DEFAULT`) for one read from PDDL, obtea otherwise. compaction_depth
-/// 0 disables compaction; `max_expanded` bounds expanded conditions per sub-goal (None: no
-/// bound); `timeout` is in seconds; `max_memory` bounds the bytes one sub-goal's search may hold
-/// (None: no bound). The GIL is released while planning.
-#[pyfunction]
-#[pyo3(signature = (
-    scenario, goal = None, *, planner = None, compaction_depth = obtea_planner::DEFAULT_COMPACTION_DEPTH,
-    max_expanded = Some(1_000_000), timeout = None, max_memory = Some(obtea_planner::DEFAULT_MAX_MEMORY), start = None,
-    max_dnf_terms = obtea_logic::DEFAULT_MAX_DNF_TERMS
-))]
-#[allow(clippy::too_many_arguments)]
-pub fn plan(
-    py: Python<'_>,
-    scenario: &Bound<'_, PyScenario>,
-    goal: Option<&Bound<'_, PyAny>>,
-    planner: Option<&str>,
-    compaction_depth: usize,
-    max_expanded: Option<usize>,
-    timeout: Option<f64>,
-    max_memory: Option<usize>,
-    start: Option<&Bound<'_, PyAny>>,
-    max_dnf_terms: usize,
-) -> PyResult<PyPlanResult> {
-    let options = Options {
-        planner,
-        compaction_depth,
-        max_expanded,
-        timeout,
-        max_memory,
-        start,
-        max_dnf_terms,
+/// `plan` and `_plan_for_transfer`, from one signature: they differ only in the form of the
+/// result (`Form`).
+macro_rules! plan_function {
+    ($(#[doc = $doc:literal])* $name:ident, $python_name:literal, $form:expr) => {
+        $(#[doc = $doc])*
+        #[pyfunction]
+        #[pyo3(name = $python_name, signature = (
+            scenario, goal = None, *, planner = None, compaction_depth = obtea_planner::DEFAULT_COMPACTION_DEPTH,
+            max_expanded = Some(1_000_000), timeout = None, max_memory = Some(obtea_planner::DEFAULT_MAX_MEMORY), start = None,
+            max_dnf_terms = obtea_logic::DEFAULT_MAX_DNF_TERMS
+        ))]
+        #[allow(clippy::too_many_arguments)]
+        pub fn $name(
+            py: Python<'_>,
+            scenario: &Bound<'_, PyScenario>,
+            goal: Option<&Bound<'_, PyAny>>,
+            planner: Option<&str>,
+            compaction_depth: usize,
+            max_expanded: Option<usize>,
+            timeout: Option<f64>,
+            max_memory: Option<usize>,
+            start: Option<&Bound<'_, PyAny>>,
+            max_dnf_terms: usize,
+        ) -> PyResult<PyPlanResult> {
+            let options = Options {
+                planner,
+                compaction_depth,
+                max_expanded,
+                timeout,
+                max_memory,
+                start,
+                max_dnf_terms,
+            };
+            plan_as(py, scenario.get(), goal, &options, $form)
+        }
     };
-    plan_as(py, scenario.get(), goal, &options, Form::Objects)
 }
 
-/// `plan` for a batch worker that sends its results to another process: the same result, born
-/// in its wire form (`packed.rs`: the tree and goal encoded as soon as planned, while the tree
-/// is still in the CPU's caches, and never made into Python objects here), so pickling it
-/// copies bytes. Its tree and goal are decoded when first asked for, wherever that is.
-#[pyfunction]
-#[pyo3(name = "_plan_for_transfer", signature = (
-    scenario, goal = None, *, planner = None, compaction_depth = obtea_planner::DEFAULT_COMPACTION_DEPTH,
-    max_expanded = Some(1_000_000), timeout = None, max_memory = Some(obtea_planner::DEFAULT_MAX_MEMORY), start = None,
-    max_dnf_terms = obtea_logic::DEFAULT_MAX_DNF_TERMS
-))]
-#[allow(clippy::too_many_arguments)]
-pub fn plan_for_transfer(
-    py: Python<'_>,
-    scenario: &Bound<'_, PyScenario>,
-    goal: Option<&Bound<'_, PyAny>>,
-    planner: Option<&str>,
-    compaction_depth: usize,
-    max_expanded: Option<usize>,
-    timeout: Option<f64>,
-    max_memory: Option<usize>,
-    start: Option<&Bound<'_, PyAny>>,
-    max_dnf_terms: usize,
-) -> PyResult<PyPlanResult> {
-    let options = Options {
-        planner,
-        compaction_depth,
-        max_expanded,
-        timeout,
-        max_memory,
-        start,
-        max_dnf_terms,
-    };
-    plan_as(py, scenario.get(), goal, &options, Form::Wire)
-}
+plan_function!(
+    /// Plans an optimal reactive behavior tree for `goal` (a Goal, a formula string, or None for the
+    /// scenario's default goal) from `start` (atom names; default: the initial state).
+    ///
+    /// `planner` is 'obtea' (optimal), 'obtea-astar' (optimal, h_max-guided), 'obtea-forward' (optimal, forward A* with LM-cut: for classical planning tasks) or 'bt-expansion' (the AAAI 2021 baseline);
+    /// None (the default) picks by the scenario's source as `obtea plan` does: obtea-forward
+    /// (`Algorithm::PDDL_DEFAULT`) for one read from PDDL, obtea otherwise. compaction_depth
+    /// 0 disables compaction; `max_expanded` bounds expanded conditions per sub-goal (None: no
+    /// bound); `timeout` is in seconds; `max_memory` bounds the bytes one sub-goal's search may hold
+    /// (None: no bound). The GIL is released while planning.
+    plan,
+    "plan",
+    Form::Objects
+);
+
+plan_function!(
+    /// `plan` for a batch worker that sends its results to another process: the same result, born
+    /// in its wire form (`packed.rs`: the tree and goal encoded as soon as planned, without the
+    /// GIL and while the tree is still in the CPU's caches, and never made into Python objects
+    /// here), so pickling it copies bytes. Its tree and goal are decoded when first asked for,
+    /// wherever that is. (Two runs of the 810 BTPG goals on Ray with each form: the CPU of all
+    /// processes per pass was 1.25–1.26 times the loop's planning CPU with this one, 1.28 with
+    /// `plan(...)` re-encoded right after planning.)
+    plan_for_transfer,
+    "_plan_for_transfer",
+    Form::Wire
+);
 
 /// The keyword arguments of `plan`.
 struct Options<'a, 'py> {
@@ -288,18 +279,18 @@ fn plan_as(
         .detach(|| {
             let r = planner::plan_with_context(s, &scen.context(&start), &subgoals, &cfg)?;
             // Encoded here, without the GIL and right after planning, in the wire form.
-            let blobs = (form == Form::Wire).then(|| {
-                (
-                    packed::encode_goal(&goal),
-                    packed::encode("tree", &r.tree),
-                )
-            });
+            let blobs = (form == Form::Wire)
+                .then(|| (packed::encode_goal(&goal), packed::encode("tree", &r.tree)));
             Ok((r, blobs))
         })
         .map_err(|e| errors::plan_error(py, s, e))?;
     let nodes = result.tree.counts();
     let costs = result.subgoals.iter().map(|r| r.cost).collect();
-    let reports = result.subgoals.iter().map(|r| PySubgoal::new(s, r)).collect();
+    let reports = result
+        .subgoals
+        .iter()
+        .map(|r| PySubgoal::new(s, r))
+        .collect();
     let (tree, goal) = match blobs {
         None => (
             Lazy::ready(Py::new(
