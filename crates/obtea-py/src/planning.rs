@@ -212,9 +212,10 @@ plan_function!(
     /// in its wire form (`packed.rs`: the tree and goal encoded as soon as planned, without the
     /// GIL and while the tree is still in the CPU's caches, and never made into Python objects
     /// here), so pickling it copies bytes. Its tree and goal are decoded when first asked for,
-    /// wherever that is. (Two runs of the 810 BTPG goals on Ray with each form: the CPU of all
-    /// processes per pass was 1.25–1.26 times the loop's planning CPU with this one, 1.28 with
-    /// `plan(...)` re-encoded right after planning.)
+    /// wherever that is. (On the 810 BTPG goals on Ray, loaded machine: the CPU of all processes
+    /// per pass was 1.25–1.28 times the loop's planning CPU over three runs with this, 1.28 over
+    /// two with `plan(...)` re-encoded right after planning, 1.30 when results were pickled as
+    /// `plan` made them.)
     plan_for_transfer,
     "_plan_for_transfer",
     Form::Wire
