@@ -245,15 +245,26 @@ impl PlanningContext {
 /// `index` maps scenario atoms to compact ones (`u32::MAX`: not in it). Built in a local
 /// buffer for one or two words: no heap and no per-bit bounds checks through the vector.
 fn project_on(bits: &impl Atoms, index: impl Fn(usize) -> u32, words: usize) -> Words {
-    if words <= 2 {
+    if words == 1 {
+        // `c < 64` also rules out `u32::MAX`: a one-word projection has fewer atoms.
+        let mut x = 0u64;
+        for_atoms(bits, |p| {
+            let c = index(p);
+            if c < 64 {
+                x |= 1 << c;
+            }
+        });
+        return Words::from_buf_and_len([x, 0], 1);
+    }
+    if words == 2 {
         let mut buf = [0u64; 2];
         for_atoms(bits, |p| {
             let c = index(p);
-            if c != u32::MAX {
-                buf[c as usize / 64] |= 1 << (c % 64);
+            if c < 128 {
+                buf[(c / 64) as usize & 1] |= 1 << (c % 64);
             }
         });
-        return Words::from_buf_and_len(buf, words);
+        return Words::from_buf_and_len(buf, 2);
     }
     let mut v = Words::from_elem(0, words);
     for_atoms(bits, |p| {

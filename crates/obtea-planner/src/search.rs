@@ -14,6 +14,7 @@
 use crate::astar::{forward_astar, ForwardSearch};
 use crate::budget::{Budget, Charge};
 use crate::compact::{compact_items, Packed};
+use crate::bits::{for_ones, IdLists};
 use crate::context::{ones, PlanningContext, Projection};
 use crate::hashing::hash_words;
 use crate::pool::{Poolable, Queue, Reused};
@@ -118,10 +119,13 @@ fn literal_ids(n: usize, w: usize, cond: &[u64]) -> impl Iterator<Item = usize> 
 }
 
 /// Expanded conditions filed under their rarest literal (literal ids: atom p true = p,
-/// false = n + p).
+/// false = n + p), with a mask of the literals whose list is not empty, laid out as a condition
+/// (`w` words of atoms true, then `w` of atoms false): a query visits only the non-empty lists
+/// of its literals, in the same order and with the same visit count as walking all of them.
 struct Dominance {
     lists: Reused<Vec<Vec<u32>>>,
     freq: Reused<Vec<u32>>,
+    filed: Reused<Vec<u64>>,
     /// An expanded empty condition (it holds everywhere), with its cost.
     empty: Option<u64>,
     n: usize,
@@ -136,18 +140,39 @@ impl Dominance {
         }
         let mut freq = Reused::<Vec<u32>>::take();
         freq.resize(2 * n, 0);
+        let mut filed = Reused::<Vec<u64>>::take();
+        filed.resize(2 * w, 0);
         Dominance {
             lists,
             freq,
+            filed,
             empty: None,
             n,
             w,
         }
     }
 
+    /// The literal id of bit `b` of word `k` of a condition.
+    #[inline]
+    fn literal(&self, k: usize, b: usize) -> usize {
+        if k < self.w {
+            k * 64 + b
+        } else {
+            self.n + (k - self.w) * 64 + b
+        }
+    }
+
     fn insert(&mut self, id: u32, cond: &[u64], cost: u64) {
         match literal_ids(self.n, self.w, cond).min_by_key(|&l| self.freq[l]) {
-            Some(key) => self.lists[key].push(id),
+            Some(key) => {
+                self.lists[key].push(id);
+                let (k, b) = if key < self.n {
+                    (key / 64, key % 64)
+                } else {
+                    (self.w + (key - self.n) / 64, (key - self.n) % 64)
+                };
+                self.filed[k] |= 1 << b;
+            }
             None => self.empty = Some(self.empty.map_or(cost, |c| c.min(cost))),
         }
         for l in literal_ids(self.n, self.w, cond) {
@@ -161,20 +186,18 @@ impl Dominance {
         if self.empty.is_some_and(|c| c <= max_cost) {
             return true;
         }
-        let w = self.w;
-        let mut check = |list: &Vec<u32>| {
-            *work += list.len() as u64;
-            list.iter()
-                .any(|&e| nodes.cost[e as usize] <= max_cost && is_subset(nodes.cond(e), cond))
-        };
-        for p in ones(&cond[..w]) {
-            if check(&self.lists[p]) {
-                return true;
-            }
-        }
-        for p in ones(&cond[w..]) {
-            if check(&self.lists[self.n + p]) {
-                return true;
+        for (k, (&x, &f)) in cond.iter().zip(self.filed.iter()).enumerate() {
+            let mut x = x & f;
+            while x != 0 {
+                let list = &self.lists[self.literal(k, x.trailing_zeros() as usize)];
+                x &= x - 1;
+                *work += list.len() as u64;
+                if list
+                    .iter()
+                    .any(|&e| nodes.cost[e as usize] <= max_cost && is_subset(nodes.cond(e), cond))
+                {
+                    return true;
+                }
             }
         }
         false
@@ -277,6 +300,7 @@ pub(crate) fn search_subgoal(
     let mut dom = Dominance::new(m, w);
     let mut seen = Reused::<Vec<u32>>::take();
     seen.resize(ctx.actions.len(), 0);
+    let mut candidates = Reused::<Vec<u32>>::take();
     let mut stamp = 0u32;
     let mut scratch = Reused::<Vec<u64>>::take();
     scratch.resize(stride, 0);
@@ -347,16 +371,24 @@ pub(crate) fn search_subgoal(
         }
         stamp += 1;
         let (pos, neg) = cond.split_at(w);
-        // Actions that add a required atom or delete a forbidden one.
-        let candidates = ones(pos)
-            .flat_map(|p| ctx.adders.get(p).iter())
-            .chain(ones(neg).flat_map(|p| ctx.deleters.get(p).iter()));
-        for &a in candidates {
-            work += 1;
-            if seen[a as usize] == stamp {
-                continue;
-            }
-            seen[a as usize] = stamp;
+        // Actions that add a required atom or delete a forbidden one, each once, in the order
+        // first met (atoms true ascending, then atoms false); every one met counts as work.
+        candidates.clear();
+        let mut gather = |bits: &[u64], lists: &IdLists| {
+            for_ones(bits, |p| {
+                let list = lists.get(p);
+                work += list.len() as u64;
+                for &a in list {
+                    if seen[a as usize] != stamp {
+                        seen[a as usize] = stamp;
+                        candidates.push(a);
+                    }
+                }
+            })
+        };
+        gather(pos, &ctx.adders);
+        gather(neg, &ctx.deleters);
+        for &a in candidates.iter() {
             let act = &ctx.actions[a as usize];
             // Contradicts none of c: deletes no required atom, adds no forbidden one.
             let clash = (0..w).any(|k| act.del[k] & pos[k] != 0 || act.add[k] & neg[k] != 0);
