@@ -136,6 +136,30 @@ impl IdLists {
         }
         start.pop();
     }
+    /// [`IdLists::fill_inverse`] for sets of one word (`n` ≤ 64 lists): counts and cursors in
+    /// a local array, each set a scalar.
+    pub fn fill_inverse_word(&mut self, n: usize, sets: impl Iterator<Item = u64> + Clone) {
+        assert!(n <= 64, "one word holds at most 64 lists");
+        // cur[l + 1] counts list l; after the prefix sum cur[l] is where list l begins.
+        let mut cur = [0u32; 65];
+        for x in sets.clone() {
+            for_ones(&[x], |l| cur[l + 1] += 1);
+        }
+        for l in 1..65 {
+            cur[l] += cur[l - 1];
+        }
+        self.start.clear();
+        self.start.extend_from_slice(&cur[..=n]);
+        let items = &mut self.items;
+        items.clear();
+        items.resize(cur[64] as usize, 0);
+        for (i, x) in sets.enumerate() {
+            for_ones(&[x], |l| {
+                items[cur[l] as usize] = i as u32;
+                cur[l] += 1;
+            });
+        }
+    }
     /// The lists as given, in order (exact capacity, so `bytes` counts what they hold).
     pub fn from_lists(lists: &[Vec<u32>]) -> Self {
         let mut start = Vec::with_capacity(lists.len() + 1);

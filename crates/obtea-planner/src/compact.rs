@@ -55,13 +55,13 @@ pub(crate) struct Packed<'a> {
 
 impl Packed<'_> {
     fn with(&self, f: impl Fn(u64, u64) -> u64, other: &Self) -> Self {
+        // Copied, then combined in place: cheaper than collecting an iterator into a SmallVec.
+        let mut words = Words::from_slice(&self.words);
+        for (a, &b) in words.iter_mut().zip(&other.words) {
+            *a = f(*a, b);
+        }
         Packed {
-            words: self
-                .words
-                .iter()
-                .zip(&other.words)
-                .map(|(&a, &b)| f(a, b))
-                .collect(),
+            words,
             atoms: self.atoms,
         }
     }

@@ -25,8 +25,8 @@ pub(crate) struct Projection {
     pub action_ids: Vec<ActionId>,
     pub actions: Vec<FastAction>,
     /// Compact actions that add / delete a compact atom.
-    pub adders: IdLists,
-    pub deleters: IdLists,
+    pub adders: Achievers,
+    pub deleters: Achievers,
     /// Atoms true in some reachable state (h¹).
     pub reachable: Vec<u64>,
     /// Row p: atoms never true together with p in a reachable state (h²); `None` when the
@@ -40,6 +40,58 @@ pub(crate) struct Projection {
     pub too_costly: Option<ActionId>,
     /// The reachability pass's per-action versions: kept only as a buffer to reuse.
     applied: Vec<u32>,
+}
+
+/// The compact actions that add (or delete) each compact atom, ascending. A projection of at
+/// most 64 actions keeps one word per atom (bit i: action i), cheaper to build and to walk than
+/// lists; larger ones keep flat lists.
+#[derive(Clone, Default)]
+pub(crate) struct Achievers {
+    lists: IdLists,
+    /// One word per atom, when `small`.
+    masks: Vec<u64>,
+    small: bool,
+}
+
+impl Achievers {
+    /// Over `n` atoms, from the `count` actions' sets (add or delete) of `words` words each.
+    fn fill<'a>(
+        &mut self,
+        n: usize,
+        words: usize,
+        count: usize,
+        sets: impl Iterator<Item = &'a [u64]> + Clone,
+    ) {
+        self.small = count <= 64;
+        if self.small {
+            let masks = &mut self.masks;
+            masks.clear();
+            masks.resize(n, 0);
+            for (i, set) in sets.enumerate() {
+                for_ones(set, |p| masks[p] |= 1 << i);
+            }
+        } else if words == 1 {
+            self.lists.fill_inverse_word(n, sets.map(|s| s[0]));
+        } else {
+            self.lists.fill_inverse(n, sets);
+        }
+    }
+
+    /// The achievers as one word per atom, when there are at most 64 actions.
+    #[inline]
+    pub fn masks(&self) -> Option<&[u64]> {
+        self.small.then_some(&self.masks[..])
+    }
+
+    /// The achievers of `p`, ascending, when [`Achievers::masks`] is `None`.
+    #[inline]
+    pub fn list(&self, p: usize) -> &[u32] {
+        self.lists.get(p)
+    }
+
+    fn bytes(&self) -> usize {
+        self.lists.bytes() + self.masks.capacity() * 8
+    }
 }
 
 /// A projection for one search: the context's shared one, or one built for the goal, whose
@@ -229,9 +281,25 @@ impl PlanningContext {
                 for_atoms(&pre.neg, |q| visit(2 * q + 1, stack));
             }
         }
+        // Sorted: by a scan of the marks when that is cheaper than sorting what was met
+        // (small or densely relevant scenarios), else by a sort. Either gives the same list.
+        if scan_beats_sort(self.n_atoms, atoms.len()) {
+            atoms.clear();
+            atoms.extend(
+                (0..self.n_atoms as u32)
+                    .filter(|&p| lit[2 * p as usize] == stamp || lit[2 * p as usize + 1] == stamp),
+            );
+        } else {
+            atoms.sort_unstable();
+        }
+        let n_actions = sc.actions.len();
+        if scan_beats_sort(n_actions, acts.len()) {
+            acts.clear();
+            acts.extend((0..n_actions as ActionId).filter(|&a| act[a as usize] == stamp));
+        } else {
+            acts.sort_unstable();
+        }
         MARKS.set(marks);
-        atoms.sort_unstable();
-        acts.sort_unstable();
     }
 
     /// Ground actions that can ever run from the start, when the scenario is small enough for
@@ -239,6 +307,12 @@ impl PlanningContext {
     pub fn executable_actions(&self) -> Option<usize> {
         self.shared.as_ref().map(|p| p.actions.len())
     }
+}
+
+/// Whether listing `k` marked items of `n` by a scan over all `n` marks is cheaper than
+/// sorting the `k` (about `k log₂ k` comparisons, each a few times a mark test).
+fn scan_beats_sort(n: usize, k: usize) -> bool {
+    n <= 4 * k * (usize::BITS - k.leading_zeros()) as usize
 }
 
 /// The scenario's atoms `bits` (a state's bitset or an action's list) over a projection whose
@@ -399,9 +473,9 @@ impl Projection {
             .map(|(&id, _)| id);
         let actions = &self.actions;
         self.adders
-            .fill_inverse(m, actions.iter().map(|a| &a.add[..]));
+            .fill(m, words, actions.len(), actions.iter().map(|a| &a.add[..]));
         self.deleters
-            .fill_inverse(m, actions.iter().map(|a| &a.del[..]));
+            .fill(m, words, actions.len(), actions.iter().map(|a| &a.del[..]));
         Ok(())
     }
 

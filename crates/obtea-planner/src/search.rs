@@ -13,9 +13,9 @@
 
 use crate::astar::{forward_astar, ForwardSearch};
 use crate::budget::{Budget, Charge};
-use crate::compact::{compact_items, Packed};
-use crate::bits::{for_ones, IdLists};
-use crate::context::{ones, PlanningContext, Projection};
+use crate::compact::{compact_items, Conjunction, Packed};
+use crate::bits::for_ones;
+use crate::context::{ones, Achievers, PlanningContext, Projection};
 use crate::hashing::hash_words;
 use crate::pool::{Poolable, Queue, Reused};
 use crate::{Algorithm, Limit, PlannerConfig};
@@ -374,9 +374,17 @@ pub(crate) fn search_subgoal(
         // Actions that add a required atom or delete a forbidden one, each once, in the order
         // first met (atoms true ascending, then atoms false); every one met counts as work.
         candidates.clear();
-        let mut gather = |bits: &[u64], lists: &IdLists| {
-            for_ones(bits, |p| {
-                let list = lists.get(p);
+        let mut met = 0u64; // with masks: the actions already met
+        let mut gather = |bits: &[u64], by: &Achievers| match by.masks() {
+            Some(masks) => for_ones(bits, |p| {
+                let m = masks[p];
+                work += u64::from(m.count_ones());
+                let new = m & !met;
+                met |= new;
+                for_ones(&[new], |a| candidates.push(a as u32));
+            }),
+            None => for_ones(bits, |p| {
+                let list = by.list(p);
                 work += list.len() as u64;
                 for &a in list {
                     if seen[a as usize] != stamp {
@@ -384,7 +392,7 @@ pub(crate) fn search_subgoal(
                         candidates.push(a);
                     }
                 }
-            })
+            }),
         };
         gather(pos, &ctx.adders);
         gather(neg, &ctx.deleters);
@@ -526,7 +534,12 @@ pub(crate) fn search_subgoal(
     if astar || matches!(ended, Ended::Forward) {
         order.sort_by_key(|&e| nodes.cost[e as usize]);
     }
-    let goal_node = Node::Condition(goal.literals());
+    // The goal's literals from its packed form: `Condition::literals`' order without a sort.
+    let goal_packed = Packed {
+        words: goal_words.as_slice().into(),
+        atoms: &ctx.atoms,
+    };
+    let goal_node = Node::Condition(goal_packed.literals());
     let literal_bytes = std::mem::size_of::<obtea_scenario::Literal>();
     let mut tree_bytes = TREE_NODE_BYTES + goal.len() * literal_bytes;
     let tree = if order.is_empty() {
