@@ -491,6 +491,30 @@ impl Projection {
         let project = |atoms: &obtea_scenario::AtomSet| project_on(atoms, index, words);
         self.start
             .extend_from_slice(&project_on(start, index, words));
+        if words == 1 {
+            // One word: each set a scalar built in place (no call and no SmallVec per set).
+            let word = |atoms: &obtea_scenario::AtomSet| {
+                let mut x = 0u64;
+                for p in atoms.iter() {
+                    let c = index(p as usize);
+                    if c < 64 {
+                        x |= 1 << c;
+                    }
+                }
+                Words::from_buf_and_len([x, 0], 1)
+            };
+            self.actions.extend(self.action_ids.iter().map(|&a| {
+                let a = &sc.actions[a as usize];
+                FastAction {
+                    pre_pos: word(&a.pre.pos),
+                    pre_neg: word(&a.pre.neg),
+                    add: word(&a.add),
+                    del: word(&a.del),
+                    cost: a.cost,
+                }
+            }));
+            return;
+        }
         self.actions.extend(self.action_ids.iter().map(|&a| {
             let a = &sc.actions[a as usize];
             FastAction {
