@@ -544,9 +544,16 @@ impl Projection {
     pub fn project(&self, c: &obtea_scenario::Condition) -> Option<Vec<u64>> {
         let w = self.words;
         let mut out = vec![0u64; 2 * w];
+        // Atoms 0..m ascending and distinct, the last m - 1: compact atoms are scenario atoms.
+        let m = self.atoms.len();
+        let all = m > 0 && self.atoms[m - 1] as usize == m - 1;
         for (half, bits) in [(0, &c.pos), (w, &c.neg)] {
             for p in bits.ones() {
-                let k = self.atoms.binary_search(&(p as u32)).ok()?;
+                let k = if all {
+                    (p < m).then_some(p)?
+                } else {
+                    self.atoms.binary_search(&(p as u32)).ok()?
+                };
                 out[half + k / 64] |= 1 << (k % 64);
             }
         }

@@ -186,6 +186,11 @@ impl Dominance {
         if self.empty.is_some_and(|c| c <= max_cost) {
             return true;
         }
+        // One word per half (the common small case): the subset test on two scalars.
+        let subset = |c: &[u64]| match (c, cond) {
+            ([c0, c1], [p, n]) => c0 & !p == 0 && c1 & !n == 0,
+            _ => is_subset(c, cond),
+        };
         for (k, (&x, &f)) in cond.iter().zip(self.filed.iter()).enumerate() {
             let mut x = x & f;
             while x != 0 {
@@ -194,7 +199,7 @@ impl Dominance {
                 *work += list.len() as u64;
                 if list
                     .iter()
-                    .any(|&e| nodes.cost[e as usize] <= max_cost && is_subset(nodes.cond(e), cond))
+                    .any(|&e| nodes.cost[e as usize] <= max_cost && subset(nodes.cond(e)))
                 {
                     return true;
                 }
@@ -204,7 +209,9 @@ impl Dominance {
     }
 
     fn bytes(&self) -> usize {
-        self.lists.iter().map(|l| l.capacity() * 4).sum::<usize>() + self.freq.capacity() * 4
+        self.lists.iter().map(|l| l.capacity() * 4).sum::<usize>()
+            + self.freq.capacity() * 4
+            + self.filed.capacity() * 8
     }
 }
 
