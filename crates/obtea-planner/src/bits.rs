@@ -179,3 +179,55 @@ impl IdLists {
         (self.start.capacity() + self.items.capacity()) * 4
     }
 }
+
+/// The compact actions that add (or delete) each compact atom, ascending. A projection of at
+/// most 64 actions keeps one word per atom (bit i: action i), cheaper to build and to walk than
+/// lists; larger ones keep flat lists.
+#[derive(Clone, Default)]
+pub(crate) struct Achievers {
+    lists: IdLists,
+    /// One word per atom, when `small`.
+    masks: Vec<u64>,
+    small: bool,
+}
+
+impl Achievers {
+    /// Over `n` atoms, from the `count` actions' sets (add or delete) of `words` words each.
+    pub fn fill<'a>(
+        &mut self,
+        n: usize,
+        words: usize,
+        count: usize,
+        sets: impl Iterator<Item = &'a [u64]> + Clone,
+    ) {
+        self.small = count <= 64;
+        if self.small {
+            let masks = &mut self.masks;
+            masks.clear();
+            masks.resize(n, 0);
+            for (i, set) in sets.enumerate() {
+                for_ones(set, |p| masks[p] |= 1 << i);
+            }
+        } else if words == 1 {
+            self.lists.fill_inverse_word(n, sets.map(|s| s[0]));
+        } else {
+            self.lists.fill_inverse(n, sets);
+        }
+    }
+
+    /// The achievers as one word per atom, when there are at most 64 actions.
+    #[inline]
+    pub fn masks(&self) -> Option<&[u64]> {
+        self.small.then_some(&self.masks[..])
+    }
+
+    /// The achievers of `p`, ascending, when [`Achievers::masks`] is `None`.
+    #[inline]
+    pub fn list(&self, p: usize) -> &[u32] {
+        self.lists.get(p)
+    }
+
+    pub fn bytes(&self) -> usize {
+        self.lists.bytes() + self.masks.capacity() * 8
+    }
+}

@@ -4,7 +4,7 @@
 //! state reachable from the start satisfies, so optimal costs are kept. The per-goal analyses
 //! check the call's deadline as they go (a goal with many sub-goals analyses each of them).
 
-use crate::bits::{for_atoms, for_ones, set, Atoms, BitRows, IdLists, Words};
+use crate::bits::{for_atoms, for_ones, set, Achievers, Atoms, BitRows, Words};
 use crate::budget::Budget;
 // The searches and LM-cut import `ones` and `FastAction` from here.
 pub(crate) use crate::bits::ones;
@@ -38,60 +38,12 @@ pub(crate) struct Projection {
     pub start: Vec<u64>,
     /// The first executable action (scenario id) costing more than `MAX_ACTION_COST`.
     pub too_costly: Option<ActionId>,
+    /// Built over a whole tiny scenario for a backward search, not over the goal's relevant
+    /// atoms and actions: a forward search, which applies every action, must not run on it
+    /// (the search re-plans on the relevant projection if it would switch).
+    pub whole: bool,
     /// The reachability pass's per-action versions: kept only as a buffer to reuse.
     applied: Vec<u32>,
-}
-
-/// The compact actions that add (or delete) each compact atom, ascending. A projection of at
-/// most 64 actions keeps one word per atom (bit i: action i), cheaper to build and to walk than
-/// lists; larger ones keep flat lists.
-#[derive(Clone, Default)]
-pub(crate) struct Achievers {
-    lists: IdLists,
-    /// One word per atom, when `small`.
-    masks: Vec<u64>,
-    small: bool,
-}
-
-impl Achievers {
-    /// Over `n` atoms, from the `count` actions' sets (add or delete) of `words` words each.
-    fn fill<'a>(
-        &mut self,
-        n: usize,
-        words: usize,
-        count: usize,
-        sets: impl Iterator<Item = &'a [u64]> + Clone,
-    ) {
-        self.small = count <= 64;
-        if self.small {
-            let masks = &mut self.masks;
-            masks.clear();
-            masks.resize(n, 0);
-            for (i, set) in sets.enumerate() {
-                for_ones(set, |p| masks[p] |= 1 << i);
-            }
-        } else if words == 1 {
-            self.lists.fill_inverse_word(n, sets.map(|s| s[0]));
-        } else {
-            self.lists.fill_inverse(n, sets);
-        }
-    }
-
-    /// The achievers as one word per atom, when there are at most 64 actions.
-    #[inline]
-    pub fn masks(&self) -> Option<&[u64]> {
-        self.small.then_some(&self.masks[..])
-    }
-
-    /// The achievers of `p`, ascending, when [`Achievers::masks`] is `None`.
-    #[inline]
-    pub fn list(&self, p: usize) -> &[u32] {
-        self.lists.get(p)
-    }
-
-    fn bytes(&self) -> usize {
-        self.lists.bytes() + self.masks.capacity() * 8
-    }
 }
 
 /// A projection for one search: the context's shared one, or one built for the goal, whose
@@ -154,6 +106,12 @@ impl Drop for ProjectionRef<'_> {
 
 /// Largest projection for which the dense h² matrix is built (n² bits: 8 MiB at most).
 const MAX_MUTEX_ATOMS: usize = 8192;
+/// Scenarios of at most this many atoms and actions are analysed whole for each goal instead of
+/// by relevance: one word per set, and (measured on the random (1,10,20,0) setting: 10 atoms,
+/// 20 actions, ~17 of them relevant) relevance cost more than projecting the few actions it
+/// leaves out.
+const WHOLE_MAX_ATOMS: usize = 64;
+const WHOLE_MAX_ACTIONS: usize = 64;
 /// Scenarios up to this many atoms get one shared projection over all atoms.
 const MAX_SHARED_ATOMS: usize = 4096;
 
@@ -202,17 +160,38 @@ impl PlanningContext {
     /// to `goal`. Conditions the search builds never contain other atoms, so nothing is lost.
     /// Errs with the limit the call's `budget` hit while the projection was being analysed.
     /// A per-goal projection gets h_max only `with_hmax` (the shared one always has it).
+    /// `whole_ok`: a tiny scenario may be analysed whole instead (see [`Projection::whole`];
+    /// only for a backward search, which reads nothing of the actions the goal cannot use).
     pub(crate) fn projection_for(
         &self,
         sc: &Scenario,
         goal: &obtea_scenario::Condition,
         with_hmax: bool,
+        whole_ok: bool,
         budget: &Budget,
     ) -> Result<ProjectionRef<'_>, Limit> {
         if let Some(p) = &self.shared {
             return Ok(ProjectionRef(Held::Shared(p)));
         }
         let mut p = SPARE.take().unwrap_or_default();
+        p.whole = whole_ok && sc.n_atoms() <= WHOLE_MAX_ATOMS && sc.actions.len() <= WHOLE_MAX_ACTIONS;
+        if p.whole {
+            // A tiny scenario: analysing all of it costs less than finding what the goal needs.
+            // The backward search reads the same: every achiever of an atom a condition
+            // requires true (or false) is relevant, as are its preconditions, so the
+            // candidates, the h¹/h² and h_max values on those atoms and hence the trees are
+            // the same; the other atoms and actions are never read. Only the refusal of a too
+            // costly action depends on relevance, so a scenario with one takes that path.
+            p.atoms.clear();
+            p.atoms.extend(0..sc.n_atoms() as u32);
+            p.action_ids.clear();
+            p.action_ids.extend(0..sc.actions.len() as ActionId);
+            p.analyse(sc, &self.start, with_hmax, budget)?;
+            if p.too_costly.is_none() {
+                return Ok(ProjectionRef(Held::Owned(p)));
+            }
+            p.whole = false;
+        }
         self.relevant_into(sc, goal, &mut p.atoms, &mut p.action_ids);
         if let Some(limit) = budget.exceeded() {
             return Err(limit);

@@ -46,6 +46,7 @@ mod bits;
 mod budget;
 mod compact;
 mod context;
+mod dominance;
 mod forward;
 mod hashing;
 mod lmcut;
@@ -55,6 +56,8 @@ mod reach;
 mod search;
 #[cfg(test)]
 mod switch_tests;
+#[cfg(test)]
+mod whole_tests;
 
 pub use compact::compact;
 pub use context::PlanningContext;
@@ -459,7 +462,7 @@ impl LmCutHeuristic {
         let ctx = PlanningContext::per_goal(sc, start);
         let unlimited = Budget::new(None, None);
         let proj = ctx
-            .projection_for(sc, goal, false, &unlimited)
+            .projection_for(sc, goal, false, false, &unlimited)
             .expect("no limit to hit")
             .into_owned();
         let goal_words = proj

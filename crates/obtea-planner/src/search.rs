@@ -14,8 +14,9 @@
 use crate::astar::{forward_astar, ForwardSearch};
 use crate::budget::{Budget, Charge};
 use crate::compact::{compact_items, Conjunction, Packed};
-use crate::bits::for_ones;
-use crate::context::{ones, Achievers, PlanningContext, Projection};
+use crate::bits::{for_ones, Achievers};
+use crate::context::{PlanningContext, Projection};
+use crate::dominance::Dominance;
 use crate::hashing::hash_words;
 use crate::pool::{Poolable, Queue, Reused};
 use crate::{Algorithm, Limit, PlannerConfig};
@@ -108,112 +109,6 @@ impl Nodes {
     }
 }
 
-#[inline]
-fn is_subset(a: &[u64], b: &[u64]) -> bool {
-    a.iter().zip(b).all(|(x, y)| x & !y == 0)
-}
-
-/// Literal ids of a condition over `n` atoms of `w` words: atom p true = p, false = n + p.
-fn literal_ids(n: usize, w: usize, cond: &[u64]) -> impl Iterator<Item = usize> + '_ {
-    ones(&cond[..w]).chain(ones(&cond[w..]).map(move |p| n + p))
-}
-
-/// Expanded conditions filed under their rarest literal (literal ids: atom p true = p,
-/// false = n + p), with a mask of the literals whose list is not empty, laid out as a condition
-/// (`w` words of atoms true, then `w` of atoms false): a query visits only the non-empty lists
-/// of its literals, in the same order and with the same visit count as walking all of them.
-struct Dominance {
-    lists: Reused<Vec<Vec<u32>>>,
-    freq: Reused<Vec<u32>>,
-    filed: Reused<Vec<u64>>,
-    /// An expanded empty condition (it holds everywhere), with its cost.
-    empty: Option<u64>,
-    n: usize,
-    w: usize,
-}
-
-impl Dominance {
-    fn new(n: usize, w: usize) -> Self {
-        let mut lists = Reused::<Vec<Vec<u32>>>::take();
-        if lists.len() < 2 * n {
-            lists.resize_with(2 * n, Vec::new);
-        }
-        let mut freq = Reused::<Vec<u32>>::take();
-        freq.resize(2 * n, 0);
-        let mut filed = Reused::<Vec<u64>>::take();
-        filed.resize(2 * w, 0);
-        Dominance {
-            lists,
-            freq,
-            filed,
-            empty: None,
-            n,
-            w,
-        }
-    }
-
-    /// The literal id of bit `b` of word `k` of a condition.
-    #[inline]
-    fn literal(&self, k: usize, b: usize) -> usize {
-        if k < self.w {
-            k * 64 + b
-        } else {
-            self.n + (k - self.w) * 64 + b
-        }
-    }
-
-    fn insert(&mut self, id: u32, cond: &[u64], cost: u64) {
-        match literal_ids(self.n, self.w, cond).min_by_key(|&l| self.freq[l]) {
-            Some(key) => {
-                self.lists[key].push(id);
-                let (k, b) = if key < self.n {
-                    (key / 64, key % 64)
-                } else {
-                    (self.w + (key - self.n) / 64, (key - self.n) % 64)
-                };
-                self.filed[k] |= 1 << b;
-            }
-            None => self.empty = Some(self.empty.map_or(cost, |c| c.min(cost))),
-        }
-        for l in literal_ids(self.n, self.w, cond) {
-            self.freq[l] += 1;
-        }
-    }
-
-    /// Some expanded `e ⊆ cond` whose cost is at most `max_cost`. Adds the number of
-    /// candidates visited to `work`.
-    fn dominated(&self, cond: &[u64], nodes: &Nodes, max_cost: u64, work: &mut u64) -> bool {
-        if self.empty.is_some_and(|c| c <= max_cost) {
-            return true;
-        }
-        // One word per half (the common small case): the subset test on two scalars.
-        let subset = |c: &[u64]| match (c, cond) {
-            ([c0, c1], [p, n]) => c0 & !p == 0 && c1 & !n == 0,
-            _ => is_subset(c, cond),
-        };
-        for (k, (&x, &f)) in cond.iter().zip(self.filed.iter()).enumerate() {
-            let mut x = x & f;
-            while x != 0 {
-                let list = &self.lists[self.literal(k, x.trailing_zeros() as usize)];
-                x &= x - 1;
-                *work += list.len() as u64;
-                if list
-                    .iter()
-                    .any(|&e| nodes.cost[e as usize] <= max_cost && subset(nodes.cond(e)))
-                {
-                    return true;
-                }
-            }
-        }
-        false
-    }
-
-    fn bytes(&self) -> usize {
-        self.lists.iter().map(|l| l.capacity() * 4).sum::<usize>()
-            + self.freq.capacity() * 4
-            + self.filed.capacity() * 8
-    }
-}
 
 /// Runs the expansion for one sub-goal and builds its tree, within the call's `budget`; after
 /// `forward_after` expansions (not for BT Expansion) the forward search finishes it.
@@ -224,6 +119,20 @@ pub(crate) fn search_subgoal(
     cfg: &PlannerConfig,
     budget: &Budget,
     forward_after: usize,
+) -> SubgoalSearch {
+    search_with(sc, ctx, goal, cfg, budget, forward_after, true)
+}
+
+/// [`search_subgoal`]; `whole_ok`: the projection may be a whole tiny scenario's (see
+/// `Projection::whole`), for a backward search that ends without the forward one.
+pub(crate) fn search_with(
+    sc: &Scenario,
+    ctx: &PlanningContext,
+    goal: &Condition,
+    cfg: &PlannerConfig,
+    budget: &Budget,
+    forward_after: usize,
+    whole_ok: bool,
 ) -> SubgoalSearch {
     let t0 = Instant::now();
     let quick = |outcome| SubgoalSearch {
@@ -249,7 +158,7 @@ pub(crate) fn search_subgoal(
     // which makes LM-cut stronger and cheaper on large tasks (depots p7: 18 177 expansions and
     // 10.4 s against 19 077 and 14.2 s with h¹ alone, one interleaved run); h_max is only for
     // the backward A* variant.
-    let proj = match ctx.projection_for(sc, goal, astar, budget) {
+    let proj = match ctx.projection_for(sc, goal, astar, whole_ok && !forward_first, budget) {
         Ok(p) => p,
         Err(limit) => {
             budget.stop();
@@ -262,6 +171,7 @@ pub(crate) fn search_subgoal(
     // A shared projection is charged by nobody: it outlives the call.
     let proj_bytes = proj.owned_bytes();
     charge.set(proj_bytes);
+    let pc = ctx;
     let ctx: &Projection = &proj;
     let m = ctx.atoms.len();
     let w = ctx.words;
@@ -330,7 +240,8 @@ pub(crate) fn search_subgoal(
         // Every state it covers is covered earlier in the tree (at no higher cost).
         if dom.dominated(
             nodes.cond(id),
-            &nodes,
+            &nodes.conds,
+            &nodes.cost,
             if fifo { u64::MAX } else { cost },
             &mut work,
         ) {
@@ -433,7 +344,8 @@ pub(crate) fn search_subgoal(
             }
             if dom.dominated(
                 &scratch,
-                &nodes,
+                &nodes.conds,
+                &nodes.cost,
                 if fifo { u64::MAX } else { c2_cost },
                 &mut work,
             ) {
@@ -490,6 +402,16 @@ pub(crate) fn search_subgoal(
             }
             // The found condition's cost is that path's cost (no saturation: checked above).
             (nodes.cost[found as usize], path)
+        }
+        Ended::Forward if ctx.whole => {
+            // The forward search applies every action, so it runs on the goal's relevant
+            // projection, as it always has: plan again on that one (its backward part is the
+            // same up to here), charging the time spent so far.
+            drop((dom, table, queue, nodes, expanded, seen, candidates, scratch, current));
+            drop((charge, proj));
+            let mut s = search_with(sc, pc, goal, cfg, budget, forward_after, false);
+            s.time = t0.elapsed();
+            return s;
         }
         Ended::Forward => {
             // The backward expansion kept is sound as it stands; what it lacks is a condition

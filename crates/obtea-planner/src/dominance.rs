@@ -1,0 +1,125 @@
+//! The backward search's dominance test: is some expanded condition a subset of a new one at
+//! no higher cost (then every state the new one covers is covered earlier in the tree)? Each
+//! expanded condition is filed under its rarest literal, so a query visits only the conditions
+//! filed under its own literals instead of scanning them all.
+
+use crate::context::ones;
+use crate::pool::Reused;
+
+#[inline]
+fn is_subset(a: &[u64], b: &[u64]) -> bool {
+    a.iter().zip(b).all(|(x, y)| x & !y == 0)
+}
+
+/// Literal ids of a condition over `n` atoms of `w` words: atom p true = p, false = n + p.
+fn literal_ids(n: usize, w: usize, cond: &[u64]) -> impl Iterator<Item = usize> + '_ {
+    ones(&cond[..w]).chain(ones(&cond[w..]).map(move |p| n + p))
+}
+
+/// Expanded conditions filed under their rarest literal (literal ids: atom p true = p,
+/// false = n + p), with a mask of the literals whose list is not empty, laid out as a condition
+/// (`w` words of atoms true, then `w` of atoms false): a query visits only the non-empty lists
+/// of its literals, in the same order and with the same visit count as walking all of them.
+pub(crate) struct Dominance {
+    lists: Reused<Vec<Vec<u32>>>,
+    freq: Reused<Vec<u32>>,
+    filed: Reused<Vec<u64>>,
+    /// An expanded empty condition (it holds everywhere), with its cost.
+    empty: Option<u64>,
+    n: usize,
+    w: usize,
+}
+
+impl Dominance {
+    pub fn new(n: usize, w: usize) -> Self {
+        let mut lists = Reused::<Vec<Vec<u32>>>::take();
+        if lists.len() < 2 * n {
+            lists.resize_with(2 * n, Vec::new);
+        }
+        let mut freq = Reused::<Vec<u32>>::take();
+        freq.resize(2 * n, 0);
+        let mut filed = Reused::<Vec<u64>>::take();
+        filed.resize(2 * w, 0);
+        Dominance {
+            lists,
+            freq,
+            filed,
+            empty: None,
+            n,
+            w,
+        }
+    }
+
+    /// The literal id of bit `b` of word `k` of a condition.
+    #[inline]
+    fn literal(&self, k: usize, b: usize) -> usize {
+        if k < self.w {
+            k * 64 + b
+        } else {
+            self.n + (k - self.w) * 64 + b
+        }
+    }
+
+    pub fn insert(&mut self, id: u32, cond: &[u64], cost: u64) {
+        match literal_ids(self.n, self.w, cond).min_by_key(|&l| self.freq[l]) {
+            Some(key) => {
+                self.lists[key].push(id);
+                let (k, b) = if key < self.n {
+                    (key / 64, key % 64)
+                } else {
+                    (self.w + (key - self.n) / 64, (key - self.n) % 64)
+                };
+                self.filed[k] |= 1 << b;
+            }
+            None => self.empty = Some(self.empty.map_or(cost, |c| c.min(cost))),
+        }
+        for l in literal_ids(self.n, self.w, cond) {
+            self.freq[l] += 1;
+        }
+    }
+
+    /// Some expanded `e ⊆ cond` whose cost is at most `max_cost`, condition `e` being
+    /// `conds[e * s..(e + 1) * s]` (`s = cond.len()`) and its cost `costs[e]`. Adds the number
+    /// of candidates visited to `work`.
+    pub fn dominated(
+        &self,
+        cond: &[u64],
+        conds: &[u64],
+        costs: &[u64],
+        max_cost: u64,
+        work: &mut u64,
+    ) -> bool {
+        if self.empty.is_some_and(|c| c <= max_cost) {
+            return true;
+        }
+        let s = cond.len();
+        let cond_of = |e: u32| &conds[e as usize * s..(e as usize + 1) * s];
+        // One word per half (the common small case): the subset test on two scalars.
+        let subset = |c: &[u64]| match (c, cond) {
+            ([c0, c1], [p, n]) => c0 & !p == 0 && c1 & !n == 0,
+            _ => is_subset(c, cond),
+        };
+        for (k, (&x, &f)) in cond.iter().zip(self.filed.iter()).enumerate() {
+            let mut x = x & f;
+            while x != 0 {
+                let list = &self.lists[self.literal(k, x.trailing_zeros() as usize)];
+                x &= x - 1;
+                *work += list.len() as u64;
+                if list
+                    .iter()
+                    .any(|&e| costs[e as usize] <= max_cost && subset(cond_of(e)))
+                {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    pub fn bytes(&self) -> usize {
+        self.lists.iter().map(|l| l.capacity() * 4).sum::<usize>()
+            + self.freq.capacity() * 4
+            + self.filed.capacity() * 8
+    }
+}
+
