@@ -2,9 +2,8 @@
 //!
 //! Conditions live in one flat arena of words (required-true bits, then required-false bits);
 //! a hash table over arena slices finds a condition's cheapest copy, and a dominance index
-//! finds an expanded condition that is a subset of a new one without scanning them all: each
-//! expanded condition is filed under its rarest literal, so a query only visits conditions
-//! whose rarest literal it contains. The hot loop allocates nothing per condition.
+//! (`dominance.rs`) finds an expanded condition that is a subset of a new one without scanning
+//! them all. The hot loop allocates nothing per condition.
 //!
 //! Costs: every action the search may use costs at most `obtea_scenario::MAX_ACTION_COST`
 //! (checked before the search starts), and every sum is saturating; a sum that reaches
