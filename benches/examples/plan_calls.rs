@@ -8,8 +8,8 @@
 //! with `OBTEA_PLANNER=obtea-astar` (or another planner name) plans with that planner.
 
 use obtea_planner::{plan, PlannerConfig};
-use std::hash::{Hash, Hasher};
 use obtea_random::{generate_many, RandomSetting};
+use std::hash::{Hash, Hasher};
 
 fn main() {
     let args: Vec<usize> = std::env::args()

@@ -174,7 +174,8 @@ impl PlanningContext {
             return Ok(ProjectionRef(Held::Shared(p)));
         }
         let mut p = SPARE.take().unwrap_or_default();
-        p.whole = whole_ok && sc.n_atoms() <= WHOLE_MAX_ATOMS && sc.actions.len() <= WHOLE_MAX_ACTIONS;
+        p.whole =
+            whole_ok && sc.n_atoms() <= WHOLE_MAX_ATOMS && sc.actions.len() <= WHOLE_MAX_ACTIONS;
         if p.whole {
             // A tiny scenario: analysing all of it costs less than finding what the goal needs.
             // The backward search reads the same: every achiever of an atom a condition
@@ -467,12 +468,11 @@ impl Projection {
         index: impl Fn(usize) -> u32 + Copy,
     ) {
         let words = self.words;
-        let project = |atoms: &obtea_scenario::AtomSet| project_on(atoms, index, words);
         self.start
             .extend_from_slice(&project_on(start, index, words));
         if words == 1 {
             // One word: each set a scalar built in place (no call and no SmallVec per set).
-            let word = |atoms: &obtea_scenario::AtomSet| {
+            self.push_actions(sc, |atoms| {
                 let mut x = 0u64;
                 for p in atoms.iter() {
                     let c = index(p as usize);
@@ -481,19 +481,15 @@ impl Projection {
                     }
                 }
                 Words::from_buf_and_len([x, 0], 1)
-            };
-            self.actions.extend(self.action_ids.iter().map(|&a| {
-                let a = &sc.actions[a as usize];
-                FastAction {
-                    pre_pos: word(&a.pre.pos),
-                    pre_neg: word(&a.pre.neg),
-                    add: word(&a.add),
-                    del: word(&a.del),
-                    cost: a.cost,
-                }
-            }));
-            return;
+            });
+        } else {
+            self.push_actions(sc, |atoms| project_on(atoms, index, words));
         }
+    }
+
+    /// The projection's actions, each set projected by `project`.
+    #[inline(always)]
+    fn push_actions(&mut self, sc: &Scenario, project: impl Fn(&obtea_scenario::AtomSet) -> Words) {
         self.actions.extend(self.action_ids.iter().map(|&a| {
             let a = &sc.actions[a as usize];
             FastAction {

@@ -122,4 +122,3 @@ impl Dominance {
             + self.filed.capacity() * 8
     }
 }
-

@@ -11,9 +11,9 @@
 //! values, so a costlier tree can never be picked as a cheaper one.
 
 use crate::astar::{forward_astar, ForwardSearch};
+use crate::bits::{for_ones, Achievers};
 use crate::budget::{Budget, Charge};
 use crate::compact::{compact_items, Conjunction, Packed};
-use crate::bits::{for_ones, Achievers};
 use crate::context::{PlanningContext, Projection};
 use crate::dominance::Dominance;
 use crate::hashing::hash_words;
@@ -107,7 +107,6 @@ impl Nodes {
             + self.action.capacity() * 4
     }
 }
-
 
 /// Runs the expansion for one sub-goal and builds its tree, within the call's `budget`; after
 /// `forward_after` expansions (not for BT Expansion) the forward search finishes it.
@@ -406,7 +405,9 @@ pub(crate) fn search_with(
             // The forward search applies every action, so it runs on the goal's relevant
             // projection, as it always has: plan again on that one (its backward part is the
             // same up to here), charging the time spent so far.
-            drop((dom, table, queue, nodes, expanded, seen, candidates, scratch, current));
+            drop((
+                dom, table, queue, nodes, expanded, seen, candidates, scratch, current,
+            ));
             drop((charge, proj));
             let mut s = search_with(sc, pc, goal, cfg, budget, forward_after, false);
             s.time = t0.elapsed();

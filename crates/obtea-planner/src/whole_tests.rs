@@ -42,7 +42,9 @@ fn a_whole_tiny_scenario_plans_as_its_relevant_projection() {
         };
         let atom = |rng: &mut rand_chacha::ChaCha8Rng| format!("P{}(x)", rng.gen_range(0..atoms));
         for k in 0..rng.gen_range(2..24) {
-            let pre: Vec<String> = (0..rng.gen_range(0..4)).map(|_| lit(&mut rng, 0.7)).collect();
+            let pre: Vec<String> = (0..rng.gen_range(0..4))
+                .map(|_| lit(&mut rng, 0.7))
+                .collect();
             let add: Vec<String> = (0..rng.gen_range(1..3)).map(|_| atom(&mut rng)).collect();
             let del: Vec<String> = (0..rng.gen_range(0..3)).map(|_| atom(&mut rng)).collect();
             b.add_action(
@@ -56,7 +58,9 @@ fn a_whole_tiny_scenario_plans_as_its_relevant_projection() {
         let init: Vec<String> = (0..rng.gen_range(0..4)).map(|_| atom(&mut rng)).collect();
         b.initial(&init.iter().map(String::as_str).collect::<Vec<_>>());
         let Ok(sc) = b.finish() else { continue };
-        let text: Vec<String> = (0..rng.gen_range(1..5)).map(|_| lit(&mut rng, 0.8)).collect();
+        let text: Vec<String> = (0..rng.gen_range(1..5))
+            .map(|_| lit(&mut rng, 0.8))
+            .collect();
         let Ok(goal) = sc.parse_goal(&text.join(" & ")) else {
             continue;
         };
