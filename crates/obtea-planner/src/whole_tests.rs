@@ -10,8 +10,11 @@ use obtea_bt::Node;
 use obtea_scenario::ScenarioBuilder;
 use rand::{Rng, SeedableRng};
 
+/// Cost, path and tree of a found plan.
+type Found = (u64, Vec<u32>, Node);
+
 /// What must agree: cost, path and tree when found, and the counts.
-fn summary(s: SubgoalSearch) -> (Option<(u64, Vec<u32>, Node)>, usize, usize) {
+fn summary(s: SubgoalSearch) -> (Option<Found>, usize, usize) {
     let found = match s.outcome {
         SearchOutcome::Found {
             cost, path, tree, ..
