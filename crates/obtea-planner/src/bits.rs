@@ -136,6 +136,30 @@ impl IdLists {
         }
         start.pop();
     }
+    /// [`IdLists::fill_inverse`] for sets of one word (`n` ≤ 64 lists): counts and cursors in
+    /// a local array, each set a scalar.
+    pub fn fill_inverse_word(&mut self, n: usize, sets: impl Iterator<Item = u64> + Clone) {
+        assert!(n <= 64, "one word holds at most 64 lists");
+        // cur[l + 1] counts list l; after the prefix sum cur[l] is where list l begins.
+        let mut cur = [0u32; 65];
+        for x in sets.clone() {
+            for_ones(&[x], |l| cur[l + 1] += 1);
+        }
+        for l in 1..65 {
+            cur[l] += cur[l - 1];
+        }
+        self.start.clear();
+        self.start.extend_from_slice(&cur[..=n]);
+        let items = &mut self.items;
+        items.clear();
+        items.resize(cur[64] as usize, 0);
+        for (i, x) in sets.enumerate() {
+            for_ones(&[x], |l| {
+                items[cur[l] as usize] = i as u32;
+                cur[l] += 1;
+            });
+        }
+    }
     /// The lists as given, in order (exact capacity, so `bytes` counts what they hold).
     pub fn from_lists(lists: &[Vec<u32>]) -> Self {
         let mut start = Vec::with_capacity(lists.len() + 1);
@@ -153,5 +177,57 @@ impl IdLists {
     }
     pub fn bytes(&self) -> usize {
         (self.start.capacity() + self.items.capacity()) * 4
+    }
+}
+
+/// The compact actions that add (or delete) each compact atom, ascending. A projection of at
+/// most 64 actions keeps one word per atom (bit i: action i), cheaper to build and to walk than
+/// lists; larger ones keep flat lists.
+#[derive(Clone, Default)]
+pub(crate) struct Achievers {
+    lists: IdLists,
+    /// One word per atom, when `small`.
+    masks: Vec<u64>,
+    small: bool,
+}
+
+impl Achievers {
+    /// Over `n` atoms, from the `count` actions' sets (add or delete) of `words` words each.
+    pub fn fill<'a>(
+        &mut self,
+        n: usize,
+        words: usize,
+        count: usize,
+        sets: impl Iterator<Item = &'a [u64]> + Clone,
+    ) {
+        self.small = count <= 64;
+        if self.small {
+            let masks = &mut self.masks;
+            masks.clear();
+            masks.resize(n, 0);
+            for (i, set) in sets.enumerate() {
+                for_ones(set, |p| masks[p] |= 1 << i);
+            }
+        } else if words == 1 {
+            self.lists.fill_inverse_word(n, sets.map(|s| s[0]));
+        } else {
+            self.lists.fill_inverse(n, sets);
+        }
+    }
+
+    /// The achievers as one word per atom, when there are at most 64 actions.
+    #[inline]
+    pub fn masks(&self) -> Option<&[u64]> {
+        self.small.then_some(&self.masks[..])
+    }
+
+    /// The achievers of `p`, ascending, when [`Achievers::masks`] is `None`.
+    #[inline]
+    pub fn list(&self, p: usize) -> &[u32] {
+        self.lists.get(p)
+    }
+
+    pub fn bytes(&self) -> usize {
+        self.lists.bytes() + self.masks.capacity() * 8
     }
 }

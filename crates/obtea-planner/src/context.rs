@@ -4,7 +4,7 @@
 //! state reachable from the start satisfies, so optimal costs are kept. The per-goal analyses
 //! check the call's deadline as they go (a goal with many sub-goals analyses each of them).
 
-use crate::bits::{for_atoms, for_ones, set, Atoms, BitRows, IdLists, Words};
+use crate::bits::{for_atoms, for_ones, set, Achievers, Atoms, BitRows, Words};
 use crate::budget::Budget;
 // The searches and LM-cut import `ones` and `FastAction` from here.
 pub(crate) use crate::bits::ones;
@@ -25,8 +25,8 @@ pub(crate) struct Projection {
     pub action_ids: Vec<ActionId>,
     pub actions: Vec<FastAction>,
     /// Compact actions that add / delete a compact atom.
-    pub adders: IdLists,
-    pub deleters: IdLists,
+    pub adders: Achievers,
+    pub deleters: Achievers,
     /// Atoms true in some reachable state (h¹).
     pub reachable: Vec<u64>,
     /// Row p: atoms never true together with p in a reachable state (h²); `None` when the
@@ -38,6 +38,10 @@ pub(crate) struct Projection {
     pub start: Vec<u64>,
     /// The first executable action (scenario id) costing more than `MAX_ACTION_COST`.
     pub too_costly: Option<ActionId>,
+    /// Built over a whole tiny scenario for a backward search, not over the goal's relevant
+    /// atoms and actions: a forward search, which applies every action, must not run on it
+    /// (the search re-plans on the relevant projection if it would switch).
+    pub whole: bool,
     /// The reachability pass's per-action versions: kept only as a buffer to reuse.
     applied: Vec<u32>,
 }
@@ -102,6 +106,12 @@ impl Drop for ProjectionRef<'_> {
 
 /// Largest projection for which the dense h² matrix is built (n² bits: 8 MiB at most).
 const MAX_MUTEX_ATOMS: usize = 8192;
+/// Scenarios of at most this many atoms and actions are analysed whole for each goal instead of
+/// by relevance: one word per set, and (measured on the random (1,10,20,0) setting: 10 atoms,
+/// 20 actions, ~17 of them relevant) relevance cost more than projecting the few actions it
+/// leaves out.
+const WHOLE_MAX_ATOMS: usize = 64;
+const WHOLE_MAX_ACTIONS: usize = 64;
 /// Scenarios up to this many atoms get one shared projection over all atoms.
 const MAX_SHARED_ATOMS: usize = 4096;
 
@@ -150,17 +160,39 @@ impl PlanningContext {
     /// to `goal`. Conditions the search builds never contain other atoms, so nothing is lost.
     /// Errs with the limit the call's `budget` hit while the projection was being analysed.
     /// A per-goal projection gets h_max only `with_hmax` (the shared one always has it).
+    /// `whole_ok`: a tiny scenario may be analysed whole instead (see [`Projection::whole`];
+    /// only for a backward search, which reads nothing of the actions the goal cannot use).
     pub(crate) fn projection_for(
         &self,
         sc: &Scenario,
         goal: &obtea_scenario::Condition,
         with_hmax: bool,
+        whole_ok: bool,
         budget: &Budget,
     ) -> Result<ProjectionRef<'_>, Limit> {
         if let Some(p) = &self.shared {
             return Ok(ProjectionRef(Held::Shared(p)));
         }
         let mut p = SPARE.take().unwrap_or_default();
+        p.whole =
+            whole_ok && sc.n_atoms() <= WHOLE_MAX_ATOMS && sc.actions.len() <= WHOLE_MAX_ACTIONS;
+        if p.whole {
+            // A tiny scenario: analysing all of it costs less than finding what the goal needs.
+            // The backward search reads the same: every achiever of an atom a condition
+            // requires true (or false) is relevant, as are its preconditions, so the
+            // candidates, the h¹/h² and h_max values on those atoms and hence the trees are
+            // the same; the other atoms and actions are never read. Only the refusal of a too
+            // costly action depends on relevance, so a scenario with one takes that path.
+            p.atoms.clear();
+            p.atoms.extend(0..sc.n_atoms() as u32);
+            p.action_ids.clear();
+            p.action_ids.extend(0..sc.actions.len() as ActionId);
+            p.analyse(sc, &self.start, with_hmax, budget)?;
+            if p.too_costly.is_none() {
+                return Ok(ProjectionRef(Held::Owned(p)));
+            }
+            p.whole = false;
+        }
         self.relevant_into(sc, goal, &mut p.atoms, &mut p.action_ids);
         if let Some(limit) = budget.exceeded() {
             return Err(limit);
@@ -229,9 +261,25 @@ impl PlanningContext {
                 for_atoms(&pre.neg, |q| visit(2 * q + 1, stack));
             }
         }
+        // Sorted: by a scan of the marks when that is cheaper than sorting what was met
+        // (small or densely relevant scenarios), else by a sort. Either gives the same list.
+        if scan_beats_sort(self.n_atoms, atoms.len()) {
+            atoms.clear();
+            atoms.extend(
+                (0..self.n_atoms as u32)
+                    .filter(|&p| lit[2 * p as usize] == stamp || lit[2 * p as usize + 1] == stamp),
+            );
+        } else {
+            atoms.sort_unstable();
+        }
+        let n_actions = sc.actions.len();
+        if scan_beats_sort(n_actions, acts.len()) {
+            acts.clear();
+            acts.extend((0..n_actions as ActionId).filter(|&a| act[a as usize] == stamp));
+        } else {
+            acts.sort_unstable();
+        }
         MARKS.set(marks);
-        atoms.sort_unstable();
-        acts.sort_unstable();
     }
 
     /// Ground actions that can ever run from the start, when the scenario is small enough for
@@ -241,19 +289,36 @@ impl PlanningContext {
     }
 }
 
+/// Whether listing `k` marked items of `n` by a scan over all `n` marks is cheaper than
+/// sorting the `k` (about `k log₂ k` comparisons, each a few times a mark test).
+fn scan_beats_sort(n: usize, k: usize) -> bool {
+    n <= 4 * k * (usize::BITS - k.leading_zeros()) as usize
+}
+
 /// The scenario's atoms `bits` (a state's bitset or an action's list) over a projection whose
 /// `index` maps scenario atoms to compact ones (`u32::MAX`: not in it). Built in a local
 /// buffer for one or two words: no heap and no per-bit bounds checks through the vector.
 fn project_on(bits: &impl Atoms, index: impl Fn(usize) -> u32, words: usize) -> Words {
-    if words <= 2 {
+    if words == 1 {
+        // `c < 64` also rules out `u32::MAX`: a one-word projection has fewer atoms.
+        let mut x = 0u64;
+        for_atoms(bits, |p| {
+            let c = index(p);
+            if c < 64 {
+                x |= 1 << c;
+            }
+        });
+        return Words::from_buf_and_len([x, 0], 1);
+    }
+    if words == 2 {
         let mut buf = [0u64; 2];
         for_atoms(bits, |p| {
             let c = index(p);
-            if c != u32::MAX {
-                buf[c as usize / 64] |= 1 << (c % 64);
+            if c < 128 {
+                buf[(c / 64) as usize & 1] |= 1 << (c % 64);
             }
         });
-        return Words::from_buf_and_len(buf, words);
+        return Words::from_buf_and_len(buf, 2);
     }
     let mut v = Words::from_elem(0, words);
     for_atoms(bits, |p| {
@@ -388,9 +453,9 @@ impl Projection {
             .map(|(&id, _)| id);
         let actions = &self.actions;
         self.adders
-            .fill_inverse(m, actions.iter().map(|a| &a.add[..]));
+            .fill(m, words, actions.len(), actions.iter().map(|a| &a.add[..]));
         self.deleters
-            .fill_inverse(m, actions.iter().map(|a| &a.del[..]));
+            .fill(m, words, actions.len(), actions.iter().map(|a| &a.del[..]));
         Ok(())
     }
 
@@ -403,9 +468,28 @@ impl Projection {
         index: impl Fn(usize) -> u32 + Copy,
     ) {
         let words = self.words;
-        let project = |atoms: &obtea_scenario::AtomSet| project_on(atoms, index, words);
         self.start
             .extend_from_slice(&project_on(start, index, words));
+        if words == 1 {
+            // One word: each set a scalar built in place (no call and no SmallVec per set).
+            self.push_actions(sc, |atoms| {
+                let mut x = 0u64;
+                for p in atoms.iter() {
+                    let c = index(p as usize);
+                    if c < 64 {
+                        x |= 1 << c;
+                    }
+                }
+                Words::from_buf_and_len([x, 0], 1)
+            });
+        } else {
+            self.push_actions(sc, |atoms| project_on(atoms, index, words));
+        }
+    }
+
+    /// The projection's actions, each set projected by `project`.
+    #[inline(always)]
+    fn push_actions(&mut self, sc: &Scenario, project: impl Fn(&obtea_scenario::AtomSet) -> Words) {
         self.actions.extend(self.action_ids.iter().map(|&a| {
             let a = &sc.actions[a as usize];
             FastAction {
@@ -435,9 +519,16 @@ impl Projection {
     pub fn project(&self, c: &obtea_scenario::Condition) -> Option<Vec<u64>> {
         let w = self.words;
         let mut out = vec![0u64; 2 * w];
+        // Atoms 0..m ascending and distinct, the last m - 1: compact atoms are scenario atoms.
+        let m = self.atoms.len();
+        let all = m > 0 && self.atoms[m - 1] as usize == m - 1;
         for (half, bits) in [(0, &c.pos), (w, &c.neg)] {
             for p in bits.ones() {
-                let k = self.atoms.binary_search(&(p as u32)).ok()?;
+                let k = if all {
+                    (p < m).then_some(p)?
+                } else {
+                    self.atoms.binary_search(&(p as u32)).ok()?
+                };
                 out[half + k / 64] |= 1 << (k % 64);
             }
         }

@@ -2,9 +2,8 @@
 //!
 //! Conditions live in one flat arena of words (required-true bits, then required-false bits);
 //! a hash table over arena slices finds a condition's cheapest copy, and a dominance index
-//! finds an expanded condition that is a subset of a new one without scanning them all: each
-//! expanded condition is filed under its rarest literal, so a query only visits conditions
-//! whose rarest literal it contains. The hot loop allocates nothing per condition.
+//! (`dominance.rs`) finds an expanded condition that is a subset of a new one without scanning
+//! them all. The hot loop allocates nothing per condition.
 //!
 //! Costs: every action the search may use costs at most `obtea_scenario::MAX_ACTION_COST`
 //! (checked before the search starts), and every sum is saturating; a sum that reaches
@@ -12,9 +11,11 @@
 //! values, so a costlier tree can never be picked as a cheaper one.
 
 use crate::astar::{forward_astar, ForwardSearch};
+use crate::bits::{for_ones, Achievers};
 use crate::budget::{Budget, Charge};
-use crate::compact::{compact_items, Packed};
-use crate::context::{ones, PlanningContext, Projection};
+use crate::compact::{compact_items, Conjunction, Packed};
+use crate::context::{PlanningContext, Projection};
+use crate::dominance::Dominance;
 use crate::hashing::hash_words;
 use crate::pool::{Poolable, Queue, Reused};
 use crate::{Algorithm, Limit, PlannerConfig};
@@ -107,84 +108,6 @@ impl Nodes {
     }
 }
 
-#[inline]
-fn is_subset(a: &[u64], b: &[u64]) -> bool {
-    a.iter().zip(b).all(|(x, y)| x & !y == 0)
-}
-
-/// Literal ids of a condition over `n` atoms of `w` words: atom p true = p, false = n + p.
-fn literal_ids(n: usize, w: usize, cond: &[u64]) -> impl Iterator<Item = usize> + '_ {
-    ones(&cond[..w]).chain(ones(&cond[w..]).map(move |p| n + p))
-}
-
-/// Expanded conditions filed under their rarest literal (literal ids: atom p true = p,
-/// false = n + p).
-struct Dominance {
-    lists: Reused<Vec<Vec<u32>>>,
-    freq: Reused<Vec<u32>>,
-    /// An expanded empty condition (it holds everywhere), with its cost.
-    empty: Option<u64>,
-    n: usize,
-    w: usize,
-}
-
-impl Dominance {
-    fn new(n: usize, w: usize) -> Self {
-        let mut lists = Reused::<Vec<Vec<u32>>>::take();
-        if lists.len() < 2 * n {
-            lists.resize_with(2 * n, Vec::new);
-        }
-        let mut freq = Reused::<Vec<u32>>::take();
-        freq.resize(2 * n, 0);
-        Dominance {
-            lists,
-            freq,
-            empty: None,
-            n,
-            w,
-        }
-    }
-
-    fn insert(&mut self, id: u32, cond: &[u64], cost: u64) {
-        match literal_ids(self.n, self.w, cond).min_by_key(|&l| self.freq[l]) {
-            Some(key) => self.lists[key].push(id),
-            None => self.empty = Some(self.empty.map_or(cost, |c| c.min(cost))),
-        }
-        for l in literal_ids(self.n, self.w, cond) {
-            self.freq[l] += 1;
-        }
-    }
-
-    /// Some expanded `e ⊆ cond` whose cost is at most `max_cost`. Adds the number of
-    /// candidates visited to `work`.
-    fn dominated(&self, cond: &[u64], nodes: &Nodes, max_cost: u64, work: &mut u64) -> bool {
-        if self.empty.is_some_and(|c| c <= max_cost) {
-            return true;
-        }
-        let w = self.w;
-        let mut check = |list: &Vec<u32>| {
-            *work += list.len() as u64;
-            list.iter()
-                .any(|&e| nodes.cost[e as usize] <= max_cost && is_subset(nodes.cond(e), cond))
-        };
-        for p in ones(&cond[..w]) {
-            if check(&self.lists[p]) {
-                return true;
-            }
-        }
-        for p in ones(&cond[w..]) {
-            if check(&self.lists[self.n + p]) {
-                return true;
-            }
-        }
-        false
-    }
-
-    fn bytes(&self) -> usize {
-        self.lists.iter().map(|l| l.capacity() * 4).sum::<usize>() + self.freq.capacity() * 4
-    }
-}
-
 /// Runs the expansion for one sub-goal and builds its tree, within the call's `budget`; after
 /// `forward_after` expansions (not for BT Expansion) the forward search finishes it.
 pub(crate) fn search_subgoal(
@@ -194,6 +117,20 @@ pub(crate) fn search_subgoal(
     cfg: &PlannerConfig,
     budget: &Budget,
     forward_after: usize,
+) -> SubgoalSearch {
+    search_with(sc, ctx, goal, cfg, budget, forward_after, true)
+}
+
+/// [`search_subgoal`]; `whole_ok`: the projection may be a whole tiny scenario's (see
+/// `Projection::whole`), for a backward search that ends without the forward one.
+pub(crate) fn search_with(
+    sc: &Scenario,
+    ctx: &PlanningContext,
+    goal: &Condition,
+    cfg: &PlannerConfig,
+    budget: &Budget,
+    forward_after: usize,
+    whole_ok: bool,
 ) -> SubgoalSearch {
     let t0 = Instant::now();
     let quick = |outcome| SubgoalSearch {
@@ -219,7 +156,7 @@ pub(crate) fn search_subgoal(
     // which makes LM-cut stronger and cheaper on large tasks (depots p7: 18 177 expansions and
     // 10.4 s against 19 077 and 14.2 s with h¹ alone, one interleaved run); h_max is only for
     // the backward A* variant.
-    let proj = match ctx.projection_for(sc, goal, astar, budget) {
+    let proj = match ctx.projection_for(sc, goal, astar, whole_ok && !forward_first, budget) {
         Ok(p) => p,
         Err(limit) => {
             budget.stop();
@@ -232,6 +169,7 @@ pub(crate) fn search_subgoal(
     // A shared projection is charged by nobody: it outlives the call.
     let proj_bytes = proj.owned_bytes();
     charge.set(proj_bytes);
+    let pc = ctx;
     let ctx: &Projection = &proj;
     let m = ctx.atoms.len();
     let w = ctx.words;
@@ -277,6 +215,7 @@ pub(crate) fn search_subgoal(
     let mut dom = Dominance::new(m, w);
     let mut seen = Reused::<Vec<u32>>::take();
     seen.resize(ctx.actions.len(), 0);
+    let mut candidates = Reused::<Vec<u32>>::take();
     let mut stamp = 0u32;
     let mut scratch = Reused::<Vec<u64>>::take();
     scratch.resize(stride, 0);
@@ -299,7 +238,8 @@ pub(crate) fn search_subgoal(
         // Every state it covers is covered earlier in the tree (at no higher cost).
         if dom.dominated(
             nodes.cond(id),
-            &nodes,
+            &nodes.conds,
+            &nodes.cost,
             if fifo { u64::MAX } else { cost },
             &mut work,
         ) {
@@ -347,16 +287,32 @@ pub(crate) fn search_subgoal(
         }
         stamp += 1;
         let (pos, neg) = cond.split_at(w);
-        // Actions that add a required atom or delete a forbidden one.
-        let candidates = ones(pos)
-            .flat_map(|p| ctx.adders.get(p).iter())
-            .chain(ones(neg).flat_map(|p| ctx.deleters.get(p).iter()));
-        for &a in candidates {
-            work += 1;
-            if seen[a as usize] == stamp {
-                continue;
-            }
-            seen[a as usize] = stamp;
+        // Actions that add a required atom or delete a forbidden one, each once, in the order
+        // first met (atoms true ascending, then atoms false); every one met counts as work.
+        candidates.clear();
+        let mut met = 0u64; // with masks: the actions already met
+        let mut gather = |bits: &[u64], by: &Achievers| match by.masks() {
+            Some(masks) => for_ones(bits, |p| {
+                let m = masks[p];
+                work += u64::from(m.count_ones());
+                let new = m & !met;
+                met |= new;
+                for_ones(&[new], |a| candidates.push(a as u32));
+            }),
+            None => for_ones(bits, |p| {
+                let list = by.list(p);
+                work += list.len() as u64;
+                for &a in list {
+                    if seen[a as usize] != stamp {
+                        seen[a as usize] = stamp;
+                        candidates.push(a);
+                    }
+                }
+            }),
+        };
+        gather(pos, &ctx.adders);
+        gather(neg, &ctx.deleters);
+        for &a in candidates.iter() {
             let act = &ctx.actions[a as usize];
             // Contradicts none of c: deletes no required atom, adds no forbidden one.
             let clash = (0..w).any(|k| act.del[k] & pos[k] != 0 || act.add[k] & neg[k] != 0);
@@ -386,7 +342,8 @@ pub(crate) fn search_subgoal(
             }
             if dom.dominated(
                 &scratch,
-                &nodes,
+                &nodes.conds,
+                &nodes.cost,
                 if fifo { u64::MAX } else { c2_cost },
                 &mut work,
             ) {
@@ -444,6 +401,18 @@ pub(crate) fn search_subgoal(
             // The found condition's cost is that path's cost (no saturation: checked above).
             (nodes.cost[found as usize], path)
         }
+        Ended::Forward if ctx.whole => {
+            // The forward search applies every action, so it runs on the goal's relevant
+            // projection, as it always has: plan again on that one (its backward part is the
+            // same up to here), charging the time spent so far.
+            drop((
+                dom, table, queue, nodes, expanded, seen, candidates, scratch, current,
+            ));
+            drop((charge, proj));
+            let mut s = search_with(sc, pc, goal, cfg, budget, forward_after, false);
+            s.time = t0.elapsed();
+            return s;
+        }
         Ended::Forward => {
             // The backward expansion kept is sound as it stands; what it lacks is a condition
             // that holds in the start state. The forward search gives the optimal plan, whose
@@ -494,7 +463,12 @@ pub(crate) fn search_subgoal(
     if astar || matches!(ended, Ended::Forward) {
         order.sort_by_key(|&e| nodes.cost[e as usize]);
     }
-    let goal_node = Node::Condition(goal.literals());
+    // The goal's literals from its packed form: `Condition::literals`' order without a sort.
+    let goal_packed = Packed {
+        words: goal_words.as_slice().into(),
+        atoms: &ctx.atoms,
+    };
+    let goal_node = Node::Condition(goal_packed.literals());
     let literal_bytes = std::mem::size_of::<obtea_scenario::Literal>();
     let mut tree_bytes = TREE_NODE_BYTES + goal.len() * literal_bytes;
     let tree = if order.is_empty() {
