@@ -472,7 +472,7 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     b.arg(arg);
                 }
                 // Consumed by the scan (`scan::drop_unwanted`); left over, they say nothing.
-                Function::Instead | Function::Correction => {}
+                Function::Instead | Function::Correction | Function::Unneeded => {}
                 Function::Det | Function::Prep | Function::OutOf | Function::Filler => {}
             },
             It::Mention { ids, located, .. } => {

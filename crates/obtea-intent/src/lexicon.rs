@@ -62,7 +62,13 @@ pub(crate) struct Phrase {
     pub open_after: Vec<bool>,
     /// Per `say` pattern: the slot written before the cue words ("{x} is on {y}": x), if any.
     pub pre_slot: Vec<Option<usize>>,
+    /// Per `say` pattern: whether its words deny ("will not need {x}"), so that alternatives
+    /// in its slot are all denied ("won't need the cup or the juice": neither).
+    pub denies: Vec<bool>,
 }
+
+/// Words that make a pattern a denial.
+const DENYING_WORDS: &[&str] = &["not", "no", "never", "nor", "without"];
 
 /// A cue's reading: `(phrase, pattern, whether the pattern starts with a slot)`.
 pub(crate) type CueSense = (usize, usize, bool);
@@ -447,6 +453,7 @@ fn phrase(
     let mut particles = Vec::new();
     let mut open_after = Vec::new();
     let mut pre_slot = Vec::new();
+    let mut denies = Vec::new();
     let mut issues = Vec::new();
     for s in say {
         let mut runs: Vec<Vec<String>> = vec![Vec::new()];
@@ -505,6 +512,11 @@ fn phrase(
             ));
             continue;
         }
+        denies.push(
+            runs.iter()
+                .flatten()
+                .any(|w| DENYING_WORDS.contains(&w.as_str())),
+        );
         let first = runs.remove(0);
         let first_at = s.text.find(|c: char| c.is_alphanumeric()).unwrap_or(0);
         open_after.push(s.text[first_at..].contains('{'));
@@ -528,6 +540,7 @@ fn phrase(
             particles,
             open_after,
             pre_slot,
+            denies,
         },
         cues,
     ))

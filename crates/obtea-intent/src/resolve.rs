@@ -326,6 +326,7 @@ fn attempt(
         return Some(Attempt { score, resolved });
     }
     // Instantiate.
+    let denial = pat.is_some_and(|pi| p.denies[pi]);
     let mut units: Vec<(Join, bool, F)> = Vec::new();
     let mut negated: Vec<F> = Vec::new();
     for seg in &segments {
@@ -333,17 +334,18 @@ fn attempt(
         for g in &groups {
             resolved.used_objects.extend(g.ids.iter().copied());
         }
-        if frame.neg {
+        if frame.neg || denial {
+            // "Don't bring A or B", "I won't need A or B": neither.
             for combo in combinations(&groups) {
                 if let Some(f) = instantiate(sc, &p.template, &combo) {
-                    negated.push(F::not(f));
+                    negated.push(if frame.neg { F::not(f) } else { f });
                 }
             }
         } else if let Some(f) = expand(sc, &p.template, &groups, 0, &mut Vec::new()) {
             units.push((seg.join, seg.either, f));
         }
     }
-    let formula = if frame.neg {
+    let formula = if frame.neg || denial {
         F::and(negated)
     } else {
         crate::formula::combine(units)

@@ -153,6 +153,7 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     demote_bare_prepositions(lex, &mut items);
     narrow_by_modifier(lex, &mut items);
     drop_unwanted(&mut items);
+    light_verbs(lex, &mut items);
     mark_located(&mut items);
     mark_measures(&mut items);
     classify_unknowns(&mut items);
@@ -381,6 +382,22 @@ fn drop_unwanted(items: &mut [Item]) {
                 k = end.max(k + 1);
                 continue;
             }
+            It::Func(Function::Unneeded) => {
+                // Up to the clause's end, or to an `and`/`then` that starts another request.
+                let mut end = k + 1;
+                while end < items.len() {
+                    match (&items[end].it, items.get(end + 1).map(|x| &x.it)) {
+                        (It::Stop | It::Comma | It::Func(Function::Then), _) => break,
+                        (It::Func(Function::And), Some(It::Cue(_))) => break,
+                        _ => end += 1,
+                    }
+                }
+                for x in &mut items[k..end] {
+                    x.it = It::Ignored;
+                }
+                k = end;
+                continue;
+            }
             It::Func(Function::Correction) => {
                 // The noun group right before (a comma may sit between).
                 let mut j = k;
@@ -427,6 +444,119 @@ fn drop_unwanted(items: &mut [Item]) {
             _ => {}
         }
         k += 1;
+    }
+}
+
+/// Verbs that lend their object to an action noun after them: "give the floor a mop", "the
+/// chairs need a good wipe".
+const LIGHT_VERBS_BEFORE: &[&str] = &["give", "gives", "giving", "get", "gets", "getting"];
+const LIGHT_VERBS_AFTER: &[&str] = &[
+    "get", "gets", "need", "needs", "needed", "use", "deserve", "deserves", "want", "wants",
+];
+
+/// The senses of a cue that read as "VERB {x}": its words, then one slot, nothing after.
+fn verb_object_senses(lex: &Lexicon, senses: &[CueSense]) -> Vec<CueSense> {
+    senses
+        .iter()
+        .copied()
+        .filter(|&(p, q, slot_first)| {
+            let ph = &lex.phrases[p];
+            !slot_first
+                && ph.slot_objects.len() == 1
+                && ph.open_after[q]
+                && ph.particles[q].is_empty()
+                && ph.trailing[q].is_empty()
+        })
+        .collect()
+}
+
+/// A light-verb construction says an action as a noun after `a`/`an` (adjectives between) and
+/// its object elsewhere: "give the floor a (good) mop", "the chairs need a wipe". The action
+/// noun is moved to where a verb would stand, before the object, keeping only its verb-object
+/// senses; the light verb, the article and the adjectives carry nothing. A noun after `a` that
+/// is an object ("get table 3 a coffee") is no cue, so datives are untouched.
+fn light_verbs(lex: &Lexicon, items: &mut Vec<Item>) {
+    let is_article = |x: &Item| {
+        matches!(x.it, It::Func(Function::Det))
+            && matches!(x.text.to_lowercase().as_str(), "a" | "an")
+    };
+    let mut k = 0;
+    while k < items.len() {
+        // The object group, and where a light verb stands: before it (`give`) or after it.
+        let word = items[k].text.to_lowercase();
+        let (group, verb) = if LIGHT_VERBS_BEFORE.contains(&word.as_str()) {
+            (k + 1, k)
+        } else if matches!(
+            items[k].it,
+            It::Mention { .. } | It::Func(Function::Det | Function::Pronoun)
+        ) && (k == 0
+            || !matches!(
+                items[k - 1].it,
+                It::Mention { .. } | It::Func(Function::Det)
+            ))
+        {
+            (k, usize::MAX)
+        } else {
+            k += 1;
+            continue;
+        };
+        // "give it a wipe": a pronoun stands for the object group.
+        let mut end = match items.get(group).map(|x| &x.it) {
+            Some(It::Func(Function::Pronoun)) => group + 1,
+            _ => mention_group_end(items, group),
+        };
+        if end == group {
+            k += 1;
+            continue;
+        }
+        if verb == usize::MAX {
+            // Auxiliaries between ("could use", "really needs").
+            while items
+                .get(end)
+                .is_some_and(|x| matches!(x.it, It::Func(Function::Filler) | It::Ignored))
+            {
+                end += 1;
+            }
+            let w = items.get(end).map(|x| x.text.to_lowercase());
+            if !w.is_some_and(|w| LIGHT_VERBS_AFTER.contains(&w.as_str())) {
+                k += 1;
+                continue;
+            }
+            end += 1;
+        }
+        let Some(article) = items.get(end).filter(|x| is_article(x)).map(|_| end) else {
+            k += 1;
+            continue;
+        };
+        let mut c = article + 1;
+        while items.get(c).is_some_and(|x| {
+            matches!(
+                x.it,
+                It::Unknown { .. } | It::Ignored | It::Func(Function::Filler)
+            )
+        }) {
+            c += 1;
+        }
+        let senses = match items.get(c).map(|x| &x.it) {
+            Some(It::Cue(s)) => verb_object_senses(lex, s),
+            _ => Vec::new(),
+        };
+        if senses.is_empty() {
+            k += 1;
+            continue;
+        }
+        let mut cue = items.remove(c);
+        cue.it = It::Cue(senses);
+        for x in &mut items[article..c] {
+            x.it = It::Ignored;
+        }
+        if verb != usize::MAX {
+            items[verb].it = It::Ignored;
+        } else {
+            items[end - 1].it = It::Ignored;
+        }
+        items.insert(group, cue);
+        k = c + 1;
     }
 }
 

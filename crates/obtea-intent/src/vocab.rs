@@ -1,5 +1,5 @@
 //! The scenario-independent words of English instructions: connectives (and, or, either,
-//! neither, then, also, but), negation (not, no, avoid, without, no need to), conditionals (if
+//! neither, then, also, but), negation (not, no, avoid, without), withdrawals (no need to), conditionals (if
 //! there is no …, if not, otherwise), determiners, pronouns, prepositions, and words that carry
 //! no goal (politeness, hedges, auxiliaries). The scenario's words are in the lexicon.
 
@@ -39,6 +39,9 @@ pub(crate) enum Function {
     /// `out of`: a preposition of source ("take the milk out of the fridge"), and in an `if`
     /// clause an unavailability ("if they are out of yogurt").
     OutOf,
+    /// `no need to`, `do not need to`: the request that follows is withdrawn ("no need to close
+    /// the curtain"); it is dropped, not negated, up to the end of its clause.
+    Unneeded,
     /// Carries no goal.
     Filler,
 }
@@ -95,8 +98,11 @@ const PHRASES: &[(&str, Function)] = &[
     ("never", Not),
     ("avoid", Not),
     ("without", Not),
-    ("no need to", Not),
-    ("do not need to", Not),
+    ("no need to", Unneeded),
+    ("there is no need to", Unneeded),
+    ("do not need to", Unneeded),
+    ("does not need to", Unneeded),
+    ("need not", Unneeded),
     ("refrain from", Not),
     ("no longer", Not),
     ("none of", Not),
