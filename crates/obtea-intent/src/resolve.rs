@@ -266,6 +266,7 @@ fn attempt(
     }
     // Fill empty slots: neighbouring segment, the only object that fits, an earlier mention.
     let mut complete = true;
+    let mut spoken_place = 0;
     for si in 0..segments.len() {
         for s in 0..n {
             if segments[si].slots[s].is_some() {
@@ -281,10 +282,17 @@ fn attempt(
             });
             let fill = match fill {
                 Some(g) => Some(g),
-                None if used > 0 => {
-                    ellipsis += 1;
-                    antecedent(all, fi, 0, &p.slot_objects[s])
-                }
+                None if used > 0 => match antecedent(all, fi, 0, &p.slot_objects[s]) {
+                    Some(g) => {
+                        ellipsis += 1;
+                        Some(g)
+                    }
+                    None => {
+                        let g = speaker_place(all, fi, &p.slot_objects[s]);
+                        spoken_place += usize::from(g.is_some());
+                        g
+                    }
+                },
                 None => None,
             };
             match fill {
@@ -319,7 +327,7 @@ fn attempt(
         ellipsis
     } else {
         -ellipsis
-    };
+    } + spoken_place as i64;
     if !complete {
         resolved.empty = used == 0 && frame.args.iter().all(|a| !a.pronoun);
         let score = (false, used, trailing_hits, 0, -ellipsis, -splits);
@@ -396,6 +404,19 @@ fn antecedent(all: &[Frame], fi: usize, k: usize, fits: &BTreeSet<ObjectId>) -> 
         }
     }
     (!group.is_empty()).then_some(Group { ids: group, or })
+}
+
+/// Where the speaker said they are, for a request made to them ("fetch me a coffee") with no
+/// place of its own or before it: the one place of the first later sentence of places only
+/// ("… I'm at table 3").
+fn speaker_place(all: &[Frame], fi: usize, fits: &BTreeSet<ObjectId>) -> Option<Group> {
+    if !all[fi].words.iter().any(|w| w == "me" || w == "us") {
+        return None;
+    }
+    let f = all[fi + 1..].iter().find(|f| is_context(f))?;
+    let [a] = f.args.as_slice() else { return None };
+    let ids: Vec<ObjectId> = a.ids.iter().copied().filter(|o| fits.contains(o)).collect();
+    (ids.len() == 1).then_some(Group { ids, or: false })
 }
 
 fn combinations(groups: &[Group]) -> Vec<Vec<ObjectId>> {

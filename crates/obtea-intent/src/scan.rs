@@ -156,6 +156,7 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     light_verbs(lex, &mut items);
     mark_located(&mut items);
     mark_measures(&mut items);
+    verbs_spelled_like_names(&mut items);
     classify_unknowns(&mut items);
     ignore_beneficiaries(&mut items);
     name_part_mentions(lex, &mut items);
@@ -589,6 +590,34 @@ fn mark_measures(items: &mut [Item]) {
         let next_is_mention = mention_follows(items, k + 1);
         if of && next_is_mention && matches!(items[k].it, It::Mention { .. } | It::Unknown { .. }) {
             items[k].it = It::Ignored;
+        }
+    }
+}
+
+/// A one-word name that opens a clause and is followed by a determiner stands where a verb
+/// does ("Pop a dessert over to table 6", "Water the plants"): it is an unknown word there (so
+/// an action, if anything), not the object it spells. Numbered names ("Table 2 a coffee") and
+/// names of several words are left as they are.
+fn verbs_spelled_like_names(items: &mut [Item]) {
+    for k in 0..items.len() {
+        let one_word = matches!(&items[k].it, It::Mention { numbered: None, located: false, .. })
+            && !items[k].text.contains(' ');
+        if !one_word || !matches!(items.get(k + 1).map(|x| &x.it), Some(It::Func(Function::Det))) {
+            continue;
+        }
+        let before = items[..k]
+            .iter()
+            .rev()
+            .find(|x| !matches!(x.it, It::Func(Function::Filler) | It::Ignored));
+        let opens = match before.map(|x| &x.it) {
+            None | Some(It::Stop | It::Comma | It::Func(Function::Then | Function::And)) => true,
+            _ => false,
+        };
+        if opens {
+            items[k].it = It::Unknown {
+                object: false,
+                action: true,
+            };
         }
     }
 }
