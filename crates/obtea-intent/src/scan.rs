@@ -5,7 +5,7 @@
 //! nothing are kept as unknown, with whether they sit where an object name would ("a pizza").
 
 use crate::lexicon::{CueSense, Lexicon, Sense, MOTION_PREPOSITIONS};
-use crate::vocab::{function_at, Function};
+use crate::vocab::{function_at, Function, VERB_SYNONYMS};
 use crate::words::{cardinal_value, key, Token};
 use obtea_scenario::ObjectId;
 use std::ops::Range;
@@ -40,6 +40,7 @@ pub(crate) struct Item {
 
 /// The items of `tokens`.
 pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
+    let tokens = &plain_verbs(lex, tokens);
     let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
     let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
     let mut items: Vec<Item> = Vec::new();
@@ -469,6 +470,39 @@ fn verb_object_senses(lex: &Lexicon, senses: &[CueSense]) -> Vec<CueSense> {
                 && ph.trailing[q].is_empty()
         })
         .collect()
+}
+
+/// `tokens` with each everyday phrasal verb the lexicon does not know replaced by its plain
+/// form ([`VERB_SYNONYMS`]); the plain words keep the span of what was said.
+fn plain_verbs(lex: &Lexicon, tokens: &[Token]) -> Vec<Token> {
+    let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
+    let mut out = Vec::with_capacity(tokens.len());
+    let mut i = 0;
+    while i < tokens.len() {
+        let known = lex.longest(&keys[i..]).first().map_or(0, |f| f.keys.len());
+        let said = VERB_SYNONYMS.iter().find(|(from, _)| {
+            let n = from.split(' ').count();
+            n > known
+                && i + n <= tokens.len()
+                && from.split(' ').zip(&tokens[i..]).all(|(w, t)| w == t.text)
+        });
+        match said {
+            Some((from, plain)) => {
+                let n = from.split(' ').count();
+                let span = tokens[i].span.start..tokens[i + n - 1].span.end;
+                out.extend(plain.split(' ').map(|w| Token {
+                    text: w.to_string(),
+                    span: span.clone(),
+                }));
+                i += n;
+            }
+            None => {
+                out.push(tokens[i].clone());
+                i += 1;
+            }
+        }
+    }
+    out
 }
 
 /// A light-verb construction says an action as a noun after `a`/`an` (adjectives between) and

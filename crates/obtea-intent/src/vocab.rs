@@ -217,6 +217,50 @@ const PHRASES: &[(&str, Function)] = &[
     ("on top of", Prep),
 ];
 
+/// Everyday ways of saying a common action, and the plain phrase scenario lexicons are written
+/// with. A phrase is read as its plain form only where the scenario's lexicon does not know it
+/// (so a lexicon that gives "swing by" a meaning of its own keeps it).
+pub(crate) const VERB_SYNONYMS: &[(&str, &str)] = &[
+    // Going somewhere.
+    ("swing by", "go to"),
+    ("stop by", "go to"),
+    ("drop by", "go to"),
+    ("pop by", "go to"),
+    ("pop over to", "go to"),
+    ("nip over to", "go to"),
+    ("nip to", "go to"),
+    ("hop over to", "go to"),
+    ("run over to", "go to"),
+    ("get over to", "go to"),
+    ("get yourself to", "go to"),
+    ("get yourself over to", "go to"),
+    ("make your way to", "go to"),
+    ("make your way over to", "go to"),
+    ("navigate to", "go to"),
+    ("travel to", "go to"),
+    ("drive to", "go to"),
+    ("roll over to", "go to"),
+    ("wander over to", "go to"),
+    // Switching.
+    ("flick on", "switch on"),
+    ("flip on", "switch on"),
+    ("flick off", "switch off"),
+    ("flip off", "switch off"),
+    ("knock off", "switch off"),
+    ("fire up", "turn on"),
+    ("power up", "turn on"),
+    ("boot up", "turn on"),
+    ("crank up", "turn up"),
+    ("crank down", "turn down"),
+    ("dial up", "turn up"),
+    ("dial down", "turn down"),
+    ("bump up", "turn up"),
+    ("flick", "switch"),
+    ("flip", "switch"),
+    ("crank", "turn"),
+    ("dial", "turn"),
+];
+
 /// `but` joins like `and`.
 #[allow(non_upper_case_globals)]
 const But_: Function = And;
