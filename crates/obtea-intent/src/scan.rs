@@ -634,9 +634,20 @@ fn mark_measures(items: &mut [Item]) {
 /// names of several words are left as they are.
 fn verbs_spelled_like_names(items: &mut [Item]) {
     for k in 0..items.len() {
-        let one_word = matches!(&items[k].it, It::Mention { numbered: None, located: false, .. })
-            && !items[k].text.contains(' ');
-        if !one_word || !matches!(items.get(k + 1).map(|x| &x.it), Some(It::Func(Function::Det))) {
+        let one_word = matches!(
+            &items[k].it,
+            It::Mention {
+                numbered: None,
+                located: false,
+                ..
+            }
+        ) && !items[k].text.contains(' ');
+        if !one_word
+            || !matches!(
+                items.get(k + 1).map(|x| &x.it),
+                Some(It::Func(Function::Det))
+            )
+        {
             continue;
         }
         let before = items[..k]

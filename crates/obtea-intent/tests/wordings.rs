@@ -6,7 +6,11 @@
 //! object after it ("… on the plate", the plate also being something to carry); what the
 //! speaker takes back ("tea, I mean coffee", "instead of water", "Not the chips, …") is dropped;
 //! a source ("out of the fridge") is not a destination; a verb pattern written with a
-//! preposition ("heat {x} in {y}") keeps the object after it.
+//! preposition ("heat {x} in {y}") keeps the object after it; a withdrawn request ("no need to
+//! …") is dropped; a light verb lends its object to the action noun ("give the floor a mop");
+//! alternatives under a denial are all denied; a request to the speaker goes where they say
+//! they are; a name opening a clause before a determiner is a verb; everyday phrasal verbs
+//! read as their plain form.
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -261,4 +265,103 @@ fn questions_quote_the_instruction_escaped() {
         "{:?}",
         c.question
     );
+}
+
+#[test]
+fn a_withdrawn_request_is_dropped_not_negated() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(
+            &it,
+            "No need to close the curtain, just turn on the hall light."
+        ),
+        "Active(HallLight)"
+    );
+    assert_eq!(
+        goal(
+            &it,
+            "You don't need to turn off the AC and bring chips to table 2."
+        ),
+        "On(Chips,Table2)"
+    );
+    // A plain negation still negates.
+    assert_eq!(goal(&it, "Don't close the curtain."), "~Closed(Curtain)");
+}
+
+#[test]
+fn a_light_verb_lends_its_object_to_the_action_noun() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(goal(&it, "Give the floor a good mop."), "IsClean(Floor)");
+    assert_eq!(goal(&it, "The chairs could use a wipe."), "IsClean(Chairs)");
+    assert_eq!(
+        goal(&it, "The floor is filthy, give it a thorough sweep."),
+        "IsClean(Floor)"
+    );
+    // An object after the article is a dative, not an action noun.
+    assert_eq!(goal(&it, "Give table 2 a yogurt."), "On(Yogurt,Table2)");
+}
+
+#[test]
+fn alternatives_under_a_denial_are_all_denied() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "I won't be needing the thermos or the juice."),
+        "~Holding(VacuumCup) & ~Holding(NFCJuice)"
+    );
+    // A negative meaning said without a denial keeps its alternatives.
+    assert_eq!(
+        goal(&it, "Turn off the AC or the hall light."),
+        "~Active(AC) | ~Active(HallLight)"
+    );
+}
+
+#[test]
+fn a_request_to_the_speaker_goes_where_they_later_say_they_are() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "Could you fetch me a coffee? I'm at table 3."),
+        "On(Coffee,Table3)"
+    );
+    assert_eq!(
+        goal(&it, "Hand me the milk. I'm at the bar."),
+        "On(Milk,Bar)"
+    );
+    // Without a place said anywhere, the robot asks where.
+    assert!(it.parse("Bring me a coffee.").clarification.is_some());
+}
+
+#[test]
+fn a_name_opening_a_clause_before_a_determiner_is_a_verb() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    // "pop" also names the soft drink.
+    assert_eq!(
+        goal(&it, "Pop a dessert over to table 2."),
+        "On(Dessert,Table2)"
+    );
+    assert_eq!(
+        goal(&it, "Soda and a dessert to table 2."),
+        "On(Softdrink,Table2) & On(Dessert,Table2)"
+    );
+}
+
+#[test]
+fn everyday_phrasal_verbs_read_as_their_plain_form() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(goal(&it, "Swing by the bar."), "RobotNear(Bar)");
+    assert_eq!(goal(&it, "Make your way to table 3."), "RobotNear(Table3)");
+    assert_eq!(goal(&it, "Flick on the hall light."), "Active(HallLight)");
+    // A phrase the lexicon gives a meaning of its own keeps it.
+    assert_eq!(
+        goal(&it, "Swing by with a coffee to table 2."),
+        "On(Coffee,Table2)"
+    );
+    let vh = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    assert_eq!(goal(&it, "Flick on the TV."), "IsSwitchedOn(tv)");
 }
