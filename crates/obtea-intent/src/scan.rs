@@ -151,6 +151,7 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
         items.push(Item { it, span, text });
         i += n;
     }
+    name_part_places(lex, &mut items);
     demote_bare_prepositions(lex, &mut items);
     narrow_by_modifier(lex, &mut items);
     drop_unwanted(&mut items);
@@ -205,21 +206,55 @@ fn name_part_mentions(lex: &Lexicon, items: &mut [Item]) {
         else {
             continue;
         };
-        let word = [key(&items[k].text)];
-        let mut fitting: Vec<ObjectId> = senses
+        let fitting: Vec<ObjectId> = senses
             .iter()
             .flat_map(|&(p, _, _)| lex.phrases[p].slot_objects.iter().flatten().copied())
-            .filter(|&o| lex.spoken_has(o, &word))
             .collect();
-        fitting.sort_unstable();
-        fitting.dedup();
-        if let [o] = fitting[..] {
-            items[k].it = It::Mention {
-                ids: vec![o],
-                numbered: None,
-                located: false,
-            };
+        name_by_part(lex, &mut items[k], fitting.into_iter());
+    }
+}
+
+/// "not on the counter": an unknown last word of a noun group right after a preposition names
+/// the one object of the scenario with that word in its spoken name. Done before prepositions
+/// are told from cues, which needs to know whether a mention follows.
+fn name_part_places(lex: &Lexicon, items: &mut [Item]) {
+    for k in 1..items.len() {
+        let head = !matches!(
+            items.get(k + 1).map(|x| &x.it),
+            Some(It::Unknown { .. } | It::Mention { .. } | It::Cue(_))
+        );
+        if !matches!(items[k].it, It::Unknown { .. }) || !head {
+            continue;
         }
+        let Some(p) = (0..k)
+            .rev()
+            .find(|&j| !matches!(items[j].it, It::Func(Function::Det)))
+        else {
+            continue;
+        };
+        let after_prep = matches!(items[p].it, It::Func(Function::Prep) | It::Cue(_))
+            && function_at(&[items[p].text.as_str()]) == Some((Function::Prep, 1));
+        // "the lights in the hall": there the word tells which of the lights (a modifier).
+        let modifies =
+            p > 0 && matches!(&items[p - 1].it, It::Mention { ids, .. } if ids.len() > 1);
+        if after_prep && !modifies {
+            name_by_part(lex, &mut items[k], 0..lex.spoken.len() as ObjectId);
+        }
+    }
+}
+
+/// Makes `item` a mention of the one object among `candidates` whose spoken name has its word.
+fn name_by_part(lex: &Lexicon, item: &mut Item, candidates: impl Iterator<Item = ObjectId>) {
+    let word = [key(&item.text)];
+    let mut fitting: Vec<ObjectId> = candidates.filter(|&o| lex.spoken_has(o, &word)).collect();
+    fitting.sort_unstable();
+    fitting.dedup();
+    if let [o] = fitting[..] {
+        item.it = It::Mention {
+            ids: vec![o],
+            numbered: None,
+            located: false,
+        };
     }
 }
 

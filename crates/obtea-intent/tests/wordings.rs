@@ -10,7 +10,7 @@
 //! …") is dropped; a light verb lends its object to the action noun ("give the floor a mop");
 //! alternatives under a denial are all denied; a request to the speaker goes where they say
 //! they are; a name opening a clause before a determiner is a verb; everyday phrasal verbs
-//! read as their plain form.
+//! read as their plain form; a word after a preposition names the one object with it in its name.
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -364,4 +364,26 @@ fn everyday_phrasal_verbs_read_as_their_plain_form() {
     let vh = scenario("virtualhome.toml");
     let it = IntentInterpreter::new(&vh, Mode::Parser, None);
     assert_eq!(goal(&it, "Flick on the TV."), "IsSwitchedOn(tv)");
+}
+
+#[test]
+fn a_word_after_a_preposition_names_the_one_object_with_it_in_its_name() {
+    let vh = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    // "counter": only the bathroom counter has the word.
+    assert_eq!(
+        goal(&it, "Put the chicken in the fridge, not on the counter."),
+        "IsIn(chicken,fridge) & ~IsOn(chicken,bathroomcounter)"
+    );
+    assert_eq!(
+        goal(&it, "Put the knife in the sink or on the counter."),
+        "IsIn(cutleryknife,sink) | IsOn(cutleryknife,bathroomcounter)"
+    );
+    // After several objects it says which of them.
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "Turn on the lights in the hall."),
+        "Active(HallLight)"
+    );
 }
