@@ -56,6 +56,10 @@ impl Conns {
     pub fn is_or(&self) -> bool {
         self.or || self.otherwise
     }
+    /// Only `and` between (no comma, stop or other connective): one clause's coordination.
+    pub fn is_plain_and(&self) -> bool {
+        self.and && !(self.or || self.comma || self.then || self.stop || self.otherwise)
+    }
 }
 
 #[derive(Clone, Debug)]

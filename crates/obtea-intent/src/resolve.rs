@@ -267,6 +267,11 @@ fn attempt(
     // Fill empty slots: neighbouring segment, the only object that fits, an earlier mention.
     let mut complete = true;
     let mut spoken_place = 0;
+    let elided_subject = |s: usize| {
+        frame.args.is_empty()
+            && frame.conns.is_plain_and()
+            && pat.is_some_and(|pi| p.pre_slot[pi] == Some(s))
+    };
     for si in 0..segments.len() {
         for s in 0..n {
             if segments[si].slots[s].is_some() {
@@ -282,17 +287,21 @@ fn attempt(
             });
             let fill = match fill {
                 Some(g) => Some(g),
-                None if used > 0 => match antecedent(all, fi, 0, &p.slot_objects[s]) {
-                    Some(g) => {
-                        ellipsis += 1;
-                        Some(g)
+                // "get the TV plugged in and switched on": the subject of the second
+                // participle is the object of the first.
+                None if used > 0 || elided_subject(s) => {
+                    match antecedent(all, fi, 0, &p.slot_objects[s]) {
+                        Some(g) => {
+                            ellipsis += 1;
+                            Some(g)
+                        }
+                        None => {
+                            let g = speaker_place(all, fi, &p.slot_objects[s]);
+                            spoken_place += usize::from(g.is_some());
+                            g
+                        }
                     }
-                    None => {
-                        let g = speaker_place(all, fi, &p.slot_objects[s]);
-                        spoken_place += usize::from(g.is_some());
-                        g
-                    }
-                },
+                }
                 None => None,
             };
             match fill {
