@@ -337,6 +337,23 @@ fn attempt(
     } else {
         -ellipsis
     } + spoken_place as i64;
+    // A reading that takes none of the objects the request names, and fills its slots only
+    // with the one object that fits them, is not what was asked ("move close the water table"
+    // is not "close the curtain") unless that object is named after one of them, as a part or
+    // setting of it ("turn the air conditioning down": the AC's temperature).
+    if used == 0 && n > 0 && frame.args.iter().any(|a| !a.pronoun && !a.source) {
+        let name = |o: ObjectId| sc.objects[o as usize].name.to_lowercase();
+        let named_after = p.slot_objects.iter().flatten().any(|&d| {
+            frame
+                .args
+                .iter()
+                .flat_map(|a| &a.ids)
+                .any(|&o| o != d && name(d).contains(&name(o)))
+        });
+        if !named_after {
+            complete = false;
+        }
+    }
     if !complete {
         resolved.empty = used == 0 && frame.args.iter().all(|a| !a.pronoun);
         let score = (false, used, trailing_hits, 0, -ellipsis, -splits);

@@ -387,3 +387,17 @@ fn a_word_after_a_preposition_names_the_one_object_with_it_in_its_name() {
         "Active(HallLight)"
     );
 }
+
+#[test]
+fn a_reading_that_ignores_every_named_object_is_not_taken() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    // "close {x}" fits only the curtain; the tables named are not it.
+    let p = it.parse("Could you move close the water table or coffee table?");
+    assert!(p.goal_text.is_none(), "{:?}", p.goal_text);
+    // Unless the one fitting object is named after the one said (the AC's temperature).
+    assert_eq!(
+        goal(&it, "Crank the air conditioning down a bit."),
+        "Low(ACTemperature)"
+    );
+}
