@@ -56,6 +56,10 @@ impl Conns {
     pub fn is_or(&self) -> bool {
         self.or || self.otherwise
     }
+    /// Only `and` between (no comma, stop or other connective): one clause's coordination.
+    pub fn is_plain_and(&self) -> bool {
+        self.and && !(self.or || self.comma || self.then || self.stop || self.otherwise)
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -472,7 +476,7 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     b.arg(arg);
                 }
                 // Consumed by the scan (`scan::drop_unwanted`); left over, they say nothing.
-                Function::Instead | Function::Correction => {}
+                Function::Instead | Function::Correction | Function::Unneeded => {}
                 Function::Det | Function::Prep | Function::OutOf | Function::Filler => {}
             },
             It::Mention { ids, located, .. } => {

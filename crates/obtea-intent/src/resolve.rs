@@ -266,6 +266,12 @@ fn attempt(
     }
     // Fill empty slots: neighbouring segment, the only object that fits, an earlier mention.
     let mut complete = true;
+    let mut spoken_place = 0;
+    let elided_subject = |s: usize| {
+        frame.args.is_empty()
+            && frame.conns.is_plain_and()
+            && pat.is_some_and(|pi| p.pre_slot[pi] == Some(s))
+    };
     for si in 0..segments.len() {
         for s in 0..n {
             if segments[si].slots[s].is_some() {
@@ -281,9 +287,20 @@ fn attempt(
             });
             let fill = match fill {
                 Some(g) => Some(g),
-                None if used > 0 => {
-                    ellipsis += 1;
-                    antecedent(all, fi, 0, &p.slot_objects[s])
+                // "get the TV plugged in and switched on": the subject of the second
+                // participle is the object of the first.
+                None if used > 0 || elided_subject(s) => {
+                    match antecedent(all, fi, 0, &p.slot_objects[s]) {
+                        Some(g) => {
+                            ellipsis += 1;
+                            Some(g)
+                        }
+                        None => {
+                            let g = speaker_place(all, fi, &p.slot_objects[s]);
+                            spoken_place += usize::from(g.is_some());
+                            g
+                        }
+                    }
                 }
                 None => None,
             };
@@ -319,13 +336,31 @@ fn attempt(
         ellipsis
     } else {
         -ellipsis
-    };
+    } + spoken_place as i64;
+    // A reading that takes none of the objects the request names, and fills its slots only
+    // with the one object that fits them, is not what was asked ("move close the water table"
+    // is not "close the curtain") unless that object is named after one of them, as a part or
+    // setting of it ("turn the air conditioning down": the AC's temperature).
+    if used == 0 && n > 0 && frame.args.iter().any(|a| !a.pronoun && !a.source) {
+        let name = |o: ObjectId| sc.objects[o as usize].name.to_lowercase();
+        let named_after = p.slot_objects.iter().flatten().any(|&d| {
+            frame
+                .args
+                .iter()
+                .flat_map(|a| &a.ids)
+                .any(|&o| o != d && name(d).contains(&name(o)))
+        });
+        if !named_after {
+            complete = false;
+        }
+    }
     if !complete {
         resolved.empty = used == 0 && frame.args.iter().all(|a| !a.pronoun);
         let score = (false, used, trailing_hits, 0, -ellipsis, -splits);
         return Some(Attempt { score, resolved });
     }
     // Instantiate.
+    let denial = pat.is_some_and(|pi| p.denies[pi]);
     let mut units: Vec<(Join, bool, F)> = Vec::new();
     let mut negated: Vec<F> = Vec::new();
     for seg in &segments {
@@ -333,17 +368,18 @@ fn attempt(
         for g in &groups {
             resolved.used_objects.extend(g.ids.iter().copied());
         }
-        if frame.neg {
+        if frame.neg || denial {
+            // "Don't bring A or B", "I won't need A or B": neither.
             for combo in combinations(&groups) {
                 if let Some(f) = instantiate(sc, &p.template, &combo) {
-                    negated.push(F::not(f));
+                    negated.push(if frame.neg { F::not(f) } else { f });
                 }
             }
         } else if let Some(f) = expand(sc, &p.template, &groups, 0, &mut Vec::new()) {
             units.push((seg.join, seg.either, f));
         }
     }
-    let formula = if frame.neg {
+    let formula = if frame.neg || denial {
         F::and(negated)
     } else {
         crate::formula::combine(units)
@@ -394,6 +430,19 @@ fn antecedent(all: &[Frame], fi: usize, k: usize, fits: &BTreeSet<ObjectId>) -> 
         }
     }
     (!group.is_empty()).then_some(Group { ids: group, or })
+}
+
+/// Where the speaker said they are, for a request made to them ("fetch me a coffee") with no
+/// place of its own or before it: the one place of the first later sentence of places only
+/// ("… I'm at table 3").
+fn speaker_place(all: &[Frame], fi: usize, fits: &BTreeSet<ObjectId>) -> Option<Group> {
+    if !all[fi].words.iter().any(|w| w == "me" || w == "us") {
+        return None;
+    }
+    let f = all[fi + 1..].iter().find(|f| is_context(f))?;
+    let [a] = f.args.as_slice() else { return None };
+    let ids: Vec<ObjectId> = a.ids.iter().copied().filter(|o| fits.contains(o)).collect();
+    (ids.len() == 1).then_some(Group { ids, or: false })
 }
 
 fn combinations(groups: &[Group]) -> Vec<Vec<ObjectId>> {

@@ -5,7 +5,7 @@
 //! nothing are kept as unknown, with whether they sit where an object name would ("a pizza").
 
 use crate::lexicon::{CueSense, Lexicon, Sense, MOTION_PREPOSITIONS};
-use crate::vocab::{function_at, Function};
+use crate::vocab::{function_at, Function, VERB_SYNONYMS};
 use crate::words::{cardinal_value, key, Token};
 use obtea_scenario::ObjectId;
 use std::ops::Range;
@@ -40,6 +40,7 @@ pub(crate) struct Item {
 
 /// The items of `tokens`.
 pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
+    let tokens = &plain_verbs(lex, tokens);
     let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
     let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
     let mut items: Vec<Item> = Vec::new();
@@ -150,11 +151,14 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
         items.push(Item { it, span, text });
         i += n;
     }
+    name_part_places(lex, &mut items);
     demote_bare_prepositions(lex, &mut items);
     narrow_by_modifier(lex, &mut items);
     drop_unwanted(&mut items);
+    light_verbs(lex, &mut items);
     mark_located(&mut items);
     mark_measures(&mut items);
+    verbs_spelled_like_names(&mut items);
     classify_unknowns(&mut items);
     ignore_beneficiaries(&mut items);
     name_part_mentions(lex, &mut items);
@@ -202,21 +206,55 @@ fn name_part_mentions(lex: &Lexicon, items: &mut [Item]) {
         else {
             continue;
         };
-        let word = [key(&items[k].text)];
-        let mut fitting: Vec<ObjectId> = senses
+        let fitting: Vec<ObjectId> = senses
             .iter()
             .flat_map(|&(p, _, _)| lex.phrases[p].slot_objects.iter().flatten().copied())
-            .filter(|&o| lex.spoken_has(o, &word))
             .collect();
-        fitting.sort_unstable();
-        fitting.dedup();
-        if let [o] = fitting[..] {
-            items[k].it = It::Mention {
-                ids: vec![o],
-                numbered: None,
-                located: false,
-            };
+        name_by_part(lex, &mut items[k], fitting.into_iter());
+    }
+}
+
+/// "not on the counter": an unknown last word of a noun group right after a preposition names
+/// the one object of the scenario with that word in its spoken name. Done before prepositions
+/// are told from cues, which needs to know whether a mention follows.
+fn name_part_places(lex: &Lexicon, items: &mut [Item]) {
+    for k in 1..items.len() {
+        let head = !matches!(
+            items.get(k + 1).map(|x| &x.it),
+            Some(It::Unknown { .. } | It::Mention { .. } | It::Cue(_))
+        );
+        if !matches!(items[k].it, It::Unknown { .. }) || !head {
+            continue;
         }
+        let Some(p) = (0..k)
+            .rev()
+            .find(|&j| !matches!(items[j].it, It::Func(Function::Det)))
+        else {
+            continue;
+        };
+        let after_prep = matches!(items[p].it, It::Func(Function::Prep) | It::Cue(_))
+            && function_at(&[items[p].text.as_str()]) == Some((Function::Prep, 1));
+        // "the lights in the hall": there the word tells which of the lights (a modifier).
+        let modifies =
+            p > 0 && matches!(&items[p - 1].it, It::Mention { ids, .. } if ids.len() > 1);
+        if after_prep && !modifies {
+            name_by_part(lex, &mut items[k], 0..lex.spoken.len() as ObjectId);
+        }
+    }
+}
+
+/// Makes `item` a mention of the one object among `candidates` whose spoken name has its word.
+fn name_by_part(lex: &Lexicon, item: &mut Item, candidates: impl Iterator<Item = ObjectId>) {
+    let word = [key(&item.text)];
+    let mut fitting: Vec<ObjectId> = candidates.filter(|&o| lex.spoken_has(o, &word)).collect();
+    fitting.sort_unstable();
+    fitting.dedup();
+    if let [o] = fitting[..] {
+        item.it = It::Mention {
+            ids: vec![o],
+            numbered: None,
+            located: false,
+        };
     }
 }
 
@@ -381,6 +419,22 @@ fn drop_unwanted(items: &mut [Item]) {
                 k = end.max(k + 1);
                 continue;
             }
+            It::Func(Function::Unneeded) => {
+                // Up to the clause's end, or to an `and`/`then` that starts another request.
+                let mut end = k + 1;
+                while end < items.len() {
+                    match (&items[end].it, items.get(end + 1).map(|x| &x.it)) {
+                        (It::Stop | It::Comma | It::Func(Function::Then), _) => break,
+                        (It::Func(Function::And), Some(It::Cue(_))) => break,
+                        _ => end += 1,
+                    }
+                }
+                for x in &mut items[k..end] {
+                    x.it = It::Ignored;
+                }
+                k = end;
+                continue;
+            }
             It::Func(Function::Correction) => {
                 // The noun group right before (a comma may sit between).
                 let mut j = k;
@@ -430,6 +484,152 @@ fn drop_unwanted(items: &mut [Item]) {
     }
 }
 
+/// Verbs that lend their object to an action noun after them: "give the floor a mop", "the
+/// chairs need a good wipe".
+const LIGHT_VERBS_BEFORE: &[&str] = &["give", "gives", "giving", "get", "gets", "getting"];
+const LIGHT_VERBS_AFTER: &[&str] = &[
+    "get", "gets", "need", "needs", "needed", "use", "deserve", "deserves", "want", "wants",
+];
+
+/// The senses of a cue that read as "VERB {x}": its words, then one slot, nothing after.
+fn verb_object_senses(lex: &Lexicon, senses: &[CueSense]) -> Vec<CueSense> {
+    senses
+        .iter()
+        .copied()
+        .filter(|&(p, q, slot_first)| {
+            let ph = &lex.phrases[p];
+            !slot_first
+                && ph.slot_objects.len() == 1
+                && ph.open_after[q]
+                && ph.particles[q].is_empty()
+                && ph.trailing[q].is_empty()
+        })
+        .collect()
+}
+
+/// `tokens` with each everyday phrasal verb the lexicon does not know replaced by its plain
+/// form ([`VERB_SYNONYMS`]); the plain words keep the span of what was said.
+fn plain_verbs(lex: &Lexicon, tokens: &[Token]) -> Vec<Token> {
+    let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
+    let mut out = Vec::with_capacity(tokens.len());
+    let mut i = 0;
+    while i < tokens.len() {
+        let known = lex.longest(&keys[i..]).first().map_or(0, |f| f.keys.len());
+        let said = VERB_SYNONYMS.iter().find(|(from, _)| {
+            let n = from.split(' ').count();
+            n > known
+                && i + n <= tokens.len()
+                && from.split(' ').zip(&tokens[i..]).all(|(w, t)| w == t.text)
+        });
+        match said {
+            Some((from, plain)) => {
+                let n = from.split(' ').count();
+                let span = tokens[i].span.start..tokens[i + n - 1].span.end;
+                out.extend(plain.split(' ').map(|w| Token {
+                    text: w.to_string(),
+                    span: span.clone(),
+                }));
+                i += n;
+            }
+            None => {
+                out.push(tokens[i].clone());
+                i += 1;
+            }
+        }
+    }
+    out
+}
+
+/// A light-verb construction says an action as a noun after `a`/`an` (adjectives between) and
+/// its object elsewhere: "give the floor a (good) mop", "the chairs need a wipe". The action
+/// noun is moved to where a verb would stand, before the object, keeping only its verb-object
+/// senses; the light verb, the article and the adjectives carry nothing. A noun after `a` that
+/// is an object ("get table 3 a coffee") is no cue, so datives are untouched.
+fn light_verbs(lex: &Lexicon, items: &mut Vec<Item>) {
+    let is_article = |x: &Item| {
+        matches!(x.it, It::Func(Function::Det))
+            && matches!(x.text.to_lowercase().as_str(), "a" | "an")
+    };
+    let mut k = 0;
+    while k < items.len() {
+        // The object group, and where a light verb stands: before it (`give`) or after it.
+        let word = items[k].text.to_lowercase();
+        let (group, verb) = if LIGHT_VERBS_BEFORE.contains(&word.as_str()) {
+            (k + 1, k)
+        } else if matches!(
+            items[k].it,
+            It::Mention { .. } | It::Func(Function::Det | Function::Pronoun)
+        ) && (k == 0
+            || !matches!(
+                items[k - 1].it,
+                It::Mention { .. } | It::Func(Function::Det)
+            ))
+        {
+            (k, usize::MAX)
+        } else {
+            k += 1;
+            continue;
+        };
+        // "give it a wipe": a pronoun stands for the object group.
+        let mut end = match items.get(group).map(|x| &x.it) {
+            Some(It::Func(Function::Pronoun)) => group + 1,
+            _ => mention_group_end(items, group),
+        };
+        if end == group {
+            k += 1;
+            continue;
+        }
+        if verb == usize::MAX {
+            // Auxiliaries between ("could use", "really needs").
+            while items
+                .get(end)
+                .is_some_and(|x| matches!(x.it, It::Func(Function::Filler) | It::Ignored))
+            {
+                end += 1;
+            }
+            let w = items.get(end).map(|x| x.text.to_lowercase());
+            if !w.is_some_and(|w| LIGHT_VERBS_AFTER.contains(&w.as_str())) {
+                k += 1;
+                continue;
+            }
+            end += 1;
+        }
+        let Some(article) = items.get(end).filter(|x| is_article(x)).map(|_| end) else {
+            k += 1;
+            continue;
+        };
+        let mut c = article + 1;
+        while items.get(c).is_some_and(|x| {
+            matches!(
+                x.it,
+                It::Unknown { .. } | It::Ignored | It::Func(Function::Filler)
+            )
+        }) {
+            c += 1;
+        }
+        let senses = match items.get(c).map(|x| &x.it) {
+            Some(It::Cue(s)) => verb_object_senses(lex, s),
+            _ => Vec::new(),
+        };
+        if senses.is_empty() {
+            k += 1;
+            continue;
+        }
+        let mut cue = items.remove(c);
+        cue.it = It::Cue(senses);
+        for x in &mut items[article..c] {
+            x.it = It::Ignored;
+        }
+        if verb != usize::MAX {
+            items[verb].it = It::Ignored;
+        } else {
+            items[end - 1].it = It::Ignored;
+        }
+        items.insert(group, cue);
+        k = c + 1;
+    }
+}
+
 /// A mention right after a preposition (determiners and unknown modifiers between) names a
 /// place or container.
 fn mark_located(items: &mut [Item]) {
@@ -459,6 +659,45 @@ fn mark_measures(items: &mut [Item]) {
         let next_is_mention = mention_follows(items, k + 1);
         if of && next_is_mention && matches!(items[k].it, It::Mention { .. } | It::Unknown { .. }) {
             items[k].it = It::Ignored;
+        }
+    }
+}
+
+/// A one-word name that opens a clause and is followed by a determiner stands where a verb
+/// does ("Pop a dessert over to table 6", "Water the plants"): it is an unknown word there (so
+/// an action, if anything), not the object it spells. Numbered names ("Table 2 a coffee") and
+/// names of several words are left as they are.
+fn verbs_spelled_like_names(items: &mut [Item]) {
+    for k in 0..items.len() {
+        let one_word = matches!(
+            &items[k].it,
+            It::Mention {
+                numbered: None,
+                located: false,
+                ..
+            }
+        ) && !items[k].text.contains(' ');
+        if !one_word
+            || !matches!(
+                items.get(k + 1).map(|x| &x.it),
+                Some(It::Func(Function::Det))
+            )
+        {
+            continue;
+        }
+        let before = items[..k]
+            .iter()
+            .rev()
+            .find(|x| !matches!(x.it, It::Func(Function::Filler) | It::Ignored));
+        let opens = match before.map(|x| &x.it) {
+            None | Some(It::Stop | It::Comma | It::Func(Function::Then | Function::And)) => true,
+            _ => false,
+        };
+        if opens {
+            items[k].it = It::Unknown {
+                object: false,
+                action: true,
+            };
         }
     }
 }

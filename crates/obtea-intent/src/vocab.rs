@@ -1,5 +1,5 @@
 //! The scenario-independent words of English instructions: connectives (and, or, either,
-//! neither, then, also, but), negation (not, no, avoid, without, no need to), conditionals (if
+//! neither, then, also, but), negation (not, no, avoid, without), withdrawals (no need to), conditionals (if
 //! there is no …, if not, otherwise), determiners, pronouns, prepositions, and words that carry
 //! no goal (politeness, hedges, auxiliaries). The scenario's words are in the lexicon.
 
@@ -39,6 +39,9 @@ pub(crate) enum Function {
     /// `out of`: a preposition of source ("take the milk out of the fridge"), and in an `if`
     /// clause an unavailability ("if they are out of yogurt").
     OutOf,
+    /// `no need to`, `do not need to`: the request that follows is withdrawn ("no need to close
+    /// the curtain"); it is dropped, not negated, up to the end of its clause.
+    Unneeded,
     /// Carries no goal.
     Filler,
 }
@@ -95,8 +98,11 @@ const PHRASES: &[(&str, Function)] = &[
     ("never", Not),
     ("avoid", Not),
     ("without", Not),
-    ("no need to", Not),
-    ("do not need to", Not),
+    ("no need to", Unneeded),
+    ("there is no need to", Unneeded),
+    ("do not need to", Unneeded),
+    ("does not need to", Unneeded),
+    ("need not", Unneeded),
     ("refrain from", Not),
     ("no longer", Not),
     ("none of", Not),
@@ -209,6 +215,50 @@ const PHRASES: &[(&str, Function)] = &[
     ("next to", Prep),
     ("up to", Prep),
     ("on top of", Prep),
+];
+
+/// Everyday ways of saying a common action, and the plain phrase scenario lexicons are written
+/// with. A phrase is read as its plain form only where the scenario's lexicon does not know it
+/// (so a lexicon that gives "swing by" a meaning of its own keeps it).
+pub(crate) const VERB_SYNONYMS: &[(&str, &str)] = &[
+    // Going somewhere.
+    ("swing by", "go to"),
+    ("stop by", "go to"),
+    ("drop by", "go to"),
+    ("pop by", "go to"),
+    ("pop over to", "go to"),
+    ("nip over to", "go to"),
+    ("nip to", "go to"),
+    ("hop over to", "go to"),
+    ("run over to", "go to"),
+    ("get over to", "go to"),
+    ("get yourself to", "go to"),
+    ("get yourself over to", "go to"),
+    ("make your way to", "go to"),
+    ("make your way over to", "go to"),
+    ("navigate to", "go to"),
+    ("travel to", "go to"),
+    ("drive to", "go to"),
+    ("roll over to", "go to"),
+    ("wander over to", "go to"),
+    // Switching.
+    ("flick on", "switch on"),
+    ("flip on", "switch on"),
+    ("flick off", "switch off"),
+    ("flip off", "switch off"),
+    ("knock off", "switch off"),
+    ("fire up", "turn on"),
+    ("power up", "turn on"),
+    ("boot up", "turn on"),
+    ("crank up", "turn up"),
+    ("crank down", "turn down"),
+    ("dial up", "turn up"),
+    ("dial down", "turn down"),
+    ("bump up", "turn up"),
+    ("flick", "switch"),
+    ("flip", "switch"),
+    ("crank", "turn"),
+    ("dial", "turn"),
 ];
 
 /// `but` joins like `and`.
