@@ -81,6 +81,7 @@ fn raw_answer_errors(sc: &Scenario, cleaned: &str, e: &GoalError) -> Vec<AnswerE
             message: "the formula is contradictory: every alternative requires some literal and its negation".into(),
             suggestion: None,
         }],
+        GoalError::NeverTrue(_) => vec![AnswerError { kind: "never_true".into(), message: e.to_string(), suggestion: None }],
         GoalError::TooManyTerms(m) => vec![AnswerError { kind: "too_large".into(), message: m.clone(), suggestion: None }],
         GoalError::LimitReached(l) => vec![AnswerError { kind: "too_large".into(), message: l.to_string(), suggestion: None }],
     }
@@ -211,6 +212,7 @@ impl Blacklists {
         match e {
             GoalError::Syntax(_)
             | GoalError::Contradiction
+            | GoalError::NeverTrue(_)
             | GoalError::TooManyTerms(_)
             | GoalError::LimitReached(_) => {
                 let shown = if cleaned.trim().is_empty() {

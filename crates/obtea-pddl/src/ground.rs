@@ -20,8 +20,9 @@
 //! has no value in `:init` never exists. With `(:metric minimize (total-cost))` the increase is
 //! the cost (0 without one), checked against [`obtea_scenario::MAX_ACTION_COST`]; without a
 //! metric every action costs 1 (Fast Downward's convention). [`GroundOptions`] bound the number
-//! of ground actions and the time spent (and, checked before grounding in `import`, the
-//! scenario's atoms); exceeding them is a [`PddlErrorKind::Limit`] error.
+//! of ground actions, the atoms reached (so the memory of the exploration and of the scenario,
+//! which holds only these and the goal's) and the time spent; exceeding them is a
+//! [`PddlErrorKind::Limit`] error.
 
 use crate::ast::*;
 use crate::error::{PddlError, PddlErrorKind as K};
@@ -84,6 +85,17 @@ pub(crate) fn ground(
     for a in &pr.init {
         let args = ground_checked(objs, a, &pr.file)?;
         facts.insert(pred_ids[a.predicate.as_str()], &args);
+        if facts.atoms.len() > opt.max_atoms {
+            return Err(PddlError::at(
+                K::Limit,
+                &pr.file,
+                &a.loc,
+                format!(
+                    "the initial state has more than {} atoms (the atom limit)",
+                    opt.max_atoms
+                ),
+            ));
+        }
     }
     let mut explore = Explorer {
         objs,

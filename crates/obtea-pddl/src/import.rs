@@ -1,6 +1,8 @@
 //! A domain + problem as an obtea [`Scenario`] and its goal: the vocabulary ([`Objects`]), the
 //! reachable ground actions ([`crate::ground`]) and the PDDL goal, checked against the scenario
-//! with errors located in the problem file.
+//! with errors located in the problem file. The scenario holds only the atoms that matter
+//! (initial, of a reachable ground action, or the goal's; `ScenarioBuilder::hold_named_atoms`),
+//! never every type-correct grounding of every predicate.
 //!
 //! This is the one place the goal of an imported problem is set: the scenario's `default_goal`
 //! is the goal's text, and [`Imported::goal`] is that goal checked; the CLI and the Python
@@ -13,7 +15,7 @@ use crate::objects::Objects;
 use crate::parse::{parse_domain, parse_problem};
 use crate::reach::GroundOptions;
 use obtea_logic::{Atom, Formula, Span};
-use obtea_scenario::{Goal, GoalError, Scenario, ScenarioBuilder};
+use obtea_scenario::{BuildIssue, Goal, GoalError, GroundingLimits, Scenario, ScenarioBuilder};
 use std::path::Path;
 
 /// A scenario imported from PDDL with the problem's goal, checked against it.
@@ -46,31 +48,21 @@ pub fn to_scenario_with(
         ));
     }
     let objs = Objects::new(d, pr)?;
-    // The scenario holds every type-correct atom of every predicate: refuse before building
-    // more of them than the atom limit allows.
-    let mut scenario_atoms = 0f64;
-    for p in &d.predicates {
-        let n: f64 = p
-            .params
-            .iter()
-            .map(|x| objs.domain(&x.ty).len() as f64)
-            .product();
-        scenario_atoms += n;
-        if scenario_atoms > opt.max_atoms as f64 {
-            return Err(PddlError::at(
-                K::Limit,
-                &d.file,
-                &p.loc,
-                format!(
-                    "the scenario would hold more than {} ground atoms (`{}` alone has {n:.0})",
-                    opt.max_atoms, p.name
-                ),
-            ));
-        }
-    }
     let (actions, stats) = ground(d, pr, &objs, opt)?;
     let formula = goal_formula(&pr.goal, &objs, &pr.file)?;
     let mut b = ScenarioBuilder::new(&pr.name);
+    // Only the atoms that matter are held: the initial ones, those of the reachable ground
+    // actions, and the goal's. Any other type-correct atom is never true, which the goal
+    // checker answers without an id for it; so the atom limit bounds these, not every
+    // grounding of every predicate.
+    let goal_atoms: Vec<String> = formula.atoms().iter().map(|a| a.key()).collect();
+    b.hold_named_atoms(&refs(&goal_atoms));
+    b.limits(GroundingLimits {
+        max_atoms: opt.max_atoms,
+        max_ground_actions: opt.max_ground_actions,
+        deadline: opt.deadline,
+        ..Default::default()
+    });
     b.description(&format!("PDDL domain `{}`, problem `{}`", d.name, pr.name));
     for (t, members) in &objs.members {
         let names: Vec<&str> = members
@@ -111,15 +103,17 @@ pub fn to_scenario_with(
         })
         .collect();
     b.initial(&refs(&init));
-    let mut scenario = b
-        .finish()
-        .map_err(|e| PddlError::in_file(K::Invalid, &pr.file, e.to_string()))?;
+    let mut scenario = b.finish().map_err(|e| {
+        let limit = e.issues.iter().any(|i| matches!(i, BuildIssue::Limit(_)));
+        let kind = if limit { K::Limit } else { K::Invalid };
+        PddlError::in_file(kind, &pr.file, e.to_string())
+    })?;
     let text = formula.to_string();
     let goal = scenario
         .goal_from_formula(&text, formula, opt.max_dnf_terms)
         .map_err(|e| {
             let kind = match e {
-                GoalError::TooManyTerms(_) => K::Limit,
+                GoalError::TooManyTerms(_) | GoalError::LimitReached(_) => K::Limit,
                 _ => K::Invalid,
             };
             PddlError::at(kind, &pr.file, &pr.goal_loc, format!("the goal: {e}"))

@@ -13,8 +13,8 @@ use std::time::Instant;
 pub struct GroundOptions {
     /// Most ground actions (reachable ones) before stopping with a limit error.
     pub max_ground_actions: usize,
-    /// Most ground atoms of the scenario (every type-correct atom of every predicate), checked
-    /// before grounding.
+    /// Most atoms the relaxed exploration may reach, and most atoms the scenario may hold (the
+    /// reached ones and the goal's; type-correct atoms that are never true are not held).
     pub max_atoms: usize,
     /// Stop with a limit error after this instant.
     pub deadline: Option<Instant>,
@@ -112,6 +112,7 @@ impl Explorer<'_> {
                 }
                 self.facts.insert(x.pred, &g);
             }
+            self.check_atoms(s)?;
             self.seen.insert(key.clone());
             self.found.push(key);
             if self.found.len() > self.opt.max_ground_actions {
@@ -127,6 +128,22 @@ impl Explorer<'_> {
             }
         }
         Ok(())
+    }
+
+    /// Refuses more reached atoms than [`GroundOptions::max_atoms`], at the schema that made them.
+    pub fn check_atoms(&self, s: &Schema) -> Result<(), PddlError> {
+        if self.facts.atoms.len() <= self.opt.max_atoms {
+            return Ok(());
+        }
+        Err(PddlError::at(
+            K::Limit,
+            self.file,
+            &s.def.loc,
+            format!(
+                "grounding reached more than {} atoms (the atom limit)",
+                self.opt.max_atoms
+            ),
+        ))
     }
 
     fn check_deadline(&self, s: &Schema) -> Result<(), PddlError> {

@@ -53,8 +53,14 @@ fn either_types_constants_equality_and_negative_preconditions() {
     );
     // `(not (= ?x ?y))`.
     assert!(acts.contains(&"swap(apple,hammer)") && !acts.contains(&"swap(apple,apple)"));
-    // A crate is a box and a thing (an `either` parent); its type takes it as an argument of `open`.
-    assert!(imp.scenario.atom_by_name("open(c1)").is_some());
+    // A crate is a box and a thing (an `either` parent); its type takes it as an argument of
+    // `open` (nothing opens it, so the atom is type-correct but not held: never true).
+    let type_correct = |name: &str| {
+        let (p, args) = imp.scenario.parse_atom_name(name).unwrap();
+        imp.scenario.is_type_correct(p, &args)
+    };
+    assert!(type_correct("open(c1)") && !type_correct("open(apple)"));
+    assert!(imp.scenario.atom_by_name("open(c1)").is_none());
     let swap = imp.scenario.action_by_name("swap(apple,hammer)").unwrap();
     assert_eq!(
         imp.scenario
@@ -249,7 +255,9 @@ fn grounding_stops_at_its_limits() {
             "{e}"
         );
     }
-    // 60³ atoms of a ternary predicate exceed 100 000 before anything is grounded.
+    // 60³ = 216 000 type-correct atoms of a ternary predicate, more than an atom limit of
+    // 100 000: the scenario holds only the goal's one atom (nothing else is named), so it
+    // imports, and the goal is the planner's to answer (nothing adds it).
     let d = "(define (domain big)\n (:predicates (t ?x ?y ?z)))";
     let p = format!(
         "(define (problem p) (:domain big) (:objects {}) (:goal (t o1 o2 o3)))",
@@ -263,12 +271,10 @@ fn grounding_stops_at_its_limits() {
         max_atoms: 100_000,
         ..Default::default()
     };
-    let e = to_scenario_with(&d, &p, &opt).err().unwrap();
-    assert_eq!(
-        (e.kind, e.line, e.column),
-        (PddlErrorKind::Limit, Some(2), Some(15)),
-        "{e}"
-    );
+    let imp = to_scenario_with(&d, &p, &opt).unwrap();
+    assert_eq!(imp.scenario.n_atoms(), 1);
+    assert!(!imp.scenario.holds_every_atom());
+    assert_eq!(imp.goal.dnf.terms.len(), 1);
 }
 
 #[test]

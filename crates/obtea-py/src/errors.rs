@@ -233,6 +233,7 @@ pub fn goal_error(py: Python<'_>, text: &str, e: &RsGoalError) -> PyErr {
         RsGoalError::Syntax(_) => GoalSyntaxError::new_err(msg),
         RsGoalError::Semantic(_) => GoalSemanticError::new_err(msg),
         RsGoalError::Contradiction
+        | RsGoalError::NeverTrue(_)
         | RsGoalError::TooManyTerms(_)
         | RsGoalError::LimitReached(_) => GoalError::new_err(msg),
     };

@@ -7,6 +7,7 @@ use crate::goal::GoalError;
 use crate::ground::{
     count_given_action, ground_all_atoms, Budget, GroundingLimit, GroundingLimits,
 };
+use crate::held::register_held_atoms;
 use crate::model::*;
 use crate::MAX_ACTION_COST;
 use fixedbitset::FixedBitSet;
@@ -82,6 +83,10 @@ pub struct ScenarioBuilder {
     pub(crate) default_goal: Option<String>,
     #[serde(default)]
     pub(crate) aliases: Vec<(String, String)>,
+    /// `None`: the scenario holds every type-correct atom. `Some(extra)`: only the atoms the
+    /// actions and the initial state name, and `extra` ([`ScenarioBuilder::hold_named_atoms`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) held_atoms: Option<Vec<String>>,
     #[serde(skip)]
     pub(crate) limits: GroundingLimits,
 }
@@ -132,6 +137,18 @@ impl ScenarioBuilder {
     }
     pub fn alias(&mut self, alias: &str, object: &str) -> &mut Self {
         self.aliases.push((alias.into(), object.into()));
+        self
+    }
+    /// Holds only the atoms that matter: those the actions (preconditions, adds, deletes) and the
+    /// initial state name, and `extra` (e.g. a goal's atoms, so a goal on an atom nothing adds
+    /// still gets the planner's "unreachable"), instead of every type-correct atom of every
+    /// predicate. A type-correct atom not held is never true: a goal's positive literal on it
+    /// is false, a negative one true. The atom limit then bounds the held atoms. May be called
+    /// again to hold more atoms.
+    pub fn hold_named_atoms(&mut self, extra: &[&str]) -> &mut Self {
+        self.held_atoms
+            .get_or_insert_with(Vec::new)
+            .extend(extra.iter().map(|s| s.to_string()));
         self
     }
     /// Bounds on the atoms and ground actions `finish` makes (default: `GroundingLimits::default()`).
@@ -200,7 +217,7 @@ impl ScenarioBuilder {
         let stop = |limit| BuildError {
             issues: vec![BuildIssue::Limit(limit)],
         };
-        ground_all_atoms(&mut sc, &self.limits).map_err(|(_, limit)| stop(limit))?;
+        // Aliases first: atom names may use them, and the held atoms are found by name.
         for (alias, obj) in &self.aliases {
             match sc.index.objects.get(obj) {
                 Some(&o) => sc.aliases.push((alias.clone(), o)),
@@ -208,6 +225,20 @@ impl ScenarioBuilder {
                     alias: alias.clone(),
                     object: obj.clone(),
                 }),
+            }
+        }
+        match &self.held_atoms {
+            None => ground_all_atoms(&mut sc, &self.limits).map_err(|(_, limit)| stop(limit))?,
+            Some(extra) => {
+                let named = self.actions.iter().flat_map(|(_, pre, add, del, _)| {
+                    pre.iter().chain(add).chain(del).map(String::as_str)
+                });
+                let names = extra
+                    .iter()
+                    .map(String::as_str)
+                    .chain(named)
+                    .chain(self.initial.iter().map(String::as_str));
+                register_held_atoms(&mut sc, names, &self.limits).map_err(stop)?
             }
         }
         let n = sc.n_atoms();

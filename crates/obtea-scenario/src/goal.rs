@@ -50,6 +50,11 @@ pub enum GoalError {
     Semantic(Vec<GoalIssue>),
     #[error("the goal is contradictory: every disjunct requires some p and ~p")]
     Contradiction,
+    /// Every disjunct needs an atom the scenario does not hold, which no state it can reach
+    /// has: the atom is type-correct, but not in the initial state and no action adds it
+    /// ([`Scenario::is_never_true`]). Carries those atoms' names.
+    #[error("the goal can never be true: every disjunct needs an atom that is never true (it is not in the initial state and no action adds it): {}", .0.iter().map(|a| format!("`{}`", echo(a))).collect::<Vec<_>>().join(", "))]
+    NeverTrue(Vec<String>),
     /// The DNF has more terms than the term cap (the goal is too large to plan for).
     #[error("{0}")]
     TooManyTerms(String),
@@ -189,9 +194,6 @@ impl Scenario {
         }
         let formula = formula.map_atoms(&mut |a| self.resolve_aliases(a));
         let dnf = to_atom_dnf(self, &formula, limits)?;
-        if dnf.is_contradiction() {
-            return Err(GoalError::Contradiction);
-        }
         Ok(Goal {
             text: text.to_string(),
             formula,
@@ -352,18 +354,103 @@ fn argument_offsets(text: &str, atom: &Atom) -> Vec<usize> {
     out
 }
 
-/// DNF over atom ids. The formula is already checked, so every atom resolves; an atom that does
-/// not is reported as a semantic issue rather than trusted.
+/// A goal atom as the DNF sees it: a held atom, or one the scenario does not hold. Every
+/// unheld (never-true) atom is the same key: replacing several always-false atoms by one
+/// variable and then setting it false gives the same truth function as setting each false.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Key {
+    Held(AtomId),
+    NeverTrue,
+}
+
+/// DNF over atom ids. The formula is already checked, so every atom resolves to a held atom or
+/// a never-true one (only in a scenario that does not hold every atom); an atom that does
+/// neither is reported as a semantic issue rather than trusted. Never-true atoms are then set
+/// false: a term needing one is dropped, a negated one is dropped from its term.
 fn to_atom_dnf(sc: &Scenario, f: &Formula, limits: &DnfLimits) -> Result<Dnf<AtomId>, GoalError> {
-    let lookup = |a: &Atom| -> Result<AtomId, GoalError> {
-        let atom = sc.predicate_id(&a.predicate).and_then(|p| {
+    let mut never: Vec<String> = Vec::new();
+    let lookup = |a: &Atom| -> Result<Key, GoalError> {
+        let resolved = sc.predicate_id(&a.predicate).and_then(|p| {
             let args: Option<Vec<ObjectId>> = a.args.iter().map(|x| sc.object_id(x)).collect();
-            sc.atom_id(p, &args?)
+            args.map(|args| (p, args))
         });
-        atom.ok_or_else(|| GoalError::Semantic(sc.check_formula("", &Formula::Atom(a.clone()))))
+        match resolved {
+            Some((p, args)) => match sc.atom_id(p, &args) {
+                Some(id) => return Ok(Key::Held(id)),
+                None if sc.is_never_true(p, &args) => {
+                    let key = a.key();
+                    if !never.contains(&key) {
+                        never.push(key);
+                    }
+                    return Ok(Key::NeverTrue);
+                }
+                None => {}
+            },
+            None => {}
+        }
+        Err(GoalError::Semantic(
+            sc.check_formula("", &Formula::Atom(a.clone())),
+        ))
     };
-    obtea_logic::to_dnf_limited(f, lookup, limits)?.map_err(|e| match e {
+    let dnf = obtea_logic::to_dnf_limited(f, lookup, limits)?.map_err(|e| match e {
         DnfError::TooManyTerms { .. } => GoalError::TooManyTerms(e.to_string()),
         other => GoalError::LimitReached(other),
-    })
+    })?;
+    if dnf.is_contradiction() {
+        return Err(GoalError::Contradiction);
+    }
+    let dnf = drop_never_true(dnf);
+    if dnf.is_contradiction() {
+        return Err(GoalError::NeverTrue(never));
+    }
+    Ok(dnf)
+}
+
+/// Sets the never-true key false in a simplified DNF and keeps it simplified. Only a term that
+/// lost a `~NeverTrue` can now equal or be contained in another term (an unchanged term inside
+/// a shortened one was inside it before), so only those are tested for absorption; order is kept.
+fn drop_never_true(dnf: Dnf<Key>) -> Dnf<AtomId> {
+    let mut shortened: Vec<bool> = Vec::new();
+    let mut terms: Vec<Vec<Literal>> = Vec::new();
+    for term in dnf.terms {
+        if term.iter().any(|l| l.atom == Key::NeverTrue && l.positive) {
+            continue;
+        }
+        let before = term.len();
+        let kept: Vec<Literal> = term
+            .into_iter()
+            .filter_map(|l| match l.atom {
+                Key::Held(atom) => Some(Literal {
+                    atom,
+                    positive: l.positive,
+                }),
+                Key::NeverTrue => None,
+            })
+            .collect();
+        shortened.push(kept.len() < before);
+        terms.push(kept);
+    }
+    let contains = |big: &[Literal], small: &[Literal]| small.iter().all(|l| big.contains(l));
+    let mut alive = vec![true; terms.len()];
+    for i in (0..terms.len()).filter(|&i| shortened[i]) {
+        if !alive[i] {
+            continue;
+        }
+        for j in 0..terms.len() {
+            if j != i && alive[j] && contains(&terms[j], &terms[i]) {
+                // Equal terms: the first one stays.
+                if terms[j].len() == terms[i].len() && j < i {
+                    alive[i] = false;
+                    break;
+                }
+                alive[j] = false;
+            }
+        }
+    }
+    let terms = terms
+        .into_iter()
+        .zip(alive)
+        .filter_map(|(t, keep)| keep.then_some(t))
+        .collect();
+    Dnf { terms }
 }

@@ -1,6 +1,8 @@
 //! Grounding: every type-correct instance of the predicates (atoms) and of an action schema
-//! (ground actions with bitset conditions and effects), within [`GroundingLimits`]. Shared by
-//! the TOML loader (`validate.rs`) and `ScenarioBuilder`; knows nothing about TOML.
+//! (ground actions with sorted atom lists), within [`GroundingLimits`]. Shared by the TOML
+//! loader (`validate.rs`) and `ScenarioBuilder`; knows nothing about TOML. A builder that holds
+//! only the atoms it names (PDDL import) registers them with `held.rs` instead of
+//! [`ground_all_atoms`].
 
 use crate::model::*;
 use std::time::Instant;
@@ -200,6 +202,7 @@ pub(crate) fn ground_all_atoms(
     sc: &mut Scenario,
     limits: &GroundingLimits,
 ) -> Result<(), (usize, GroundingLimit)> {
+    sc.index.every_atom = true;
     let mut total = 0usize;
     let mut positioned = vec![false; sc.types.len()];
     for pid in 0..sc.predicates.len() {

@@ -12,6 +12,7 @@ pub mod datasets;
 mod error;
 mod goal;
 mod ground;
+mod held;
 mod lexicon;
 mod literals;
 mod load;

@@ -213,6 +213,10 @@ pub struct Scenario {
     pub objects: Vec<Object>,
     pub predicates: Vec<Predicate>,
     pub schemas: Vec<ActionSchema>,
+    /// The atoms the scenario holds, indexed by atom id. A TOML scenario or a default builder
+    /// holds every type-correct atom; a builder with [`crate::ScenarioBuilder::hold_named_atoms`]
+    /// (PDDL import) holds only the atoms named by its actions, initial state and goal, and a
+    /// type-correct atom it does not hold is never true ([`Scenario::holds_every_atom`]).
     pub atoms: Vec<AtomInfo>,
     /// Ground actions. Built by the loaders, which index them (`adders`, `deleters`): a scenario
     /// with other actions is made through `ScenarioBuilder`, not by editing this list.
@@ -234,6 +238,9 @@ pub(crate) struct Index {
     pub types: HashMap<String, TypeId>,
     pub predicates: HashMap<String, PredicateId>,
     pub atoms: HashMap<(PredicateId, Vec<ObjectId>), AtomId>,
+    /// Every type-correct atom has an id (set by `ground.rs::ground_all_atoms`); otherwise only
+    /// the held ones do (`held.rs`).
+    pub every_atom: bool,
     /// Per predicate, the id of its first atom (its atoms follow in odometer order over its
     /// parameter types); set by `ground.rs::ground_all_atoms`.
     pub atom_base: Vec<AtomId>,
@@ -315,12 +322,43 @@ impl Scenario {
         self.index.predicates.get(name).copied()
     }
 
+    /// The id of a held atom; `None` for an atom the scenario does not hold (see
+    /// [`Scenario::is_never_true`] for the type-correct ones).
     pub fn atom_id(&self, predicate: PredicateId, args: &[ObjectId]) -> Option<AtomId> {
         self.index.atoms.get(&(predicate, args.to_vec())).copied()
     }
 
-    /// Looks an atom up by its canonical name, `On(Coffee,Table3)`.
-    pub fn atom_by_name(&self, name: &str) -> Option<AtomId> {
+    /// True when every type-correct atom is held (TOML scenarios, builders without
+    /// [`crate::ScenarioBuilder::hold_named_atoms`]); false when only the atoms that matter are.
+    pub fn holds_every_atom(&self) -> bool {
+        self.index.every_atom
+    }
+
+    /// Whether `predicate(args)` names an atom of the right arity and argument types, held or not.
+    pub fn is_type_correct(&self, predicate: PredicateId, args: &[ObjectId]) -> bool {
+        self.predicates
+            .get(predicate as usize)
+            .is_some_and(|p| {
+                p.params.len() == args.len()
+                    && p.params.iter().zip(args).all(|(&t, &o)| {
+                        self.objects
+                            .get(o as usize)
+                            .is_some_and(|obj| obj.types.contains(&t))
+                    })
+            })
+    }
+
+    /// A type-correct atom the scenario does not hold: it is in no initial state and no action
+    /// adds it, so it is false in every state the scenario can reach.
+    pub fn is_never_true(&self, predicate: PredicateId, args: &[ObjectId]) -> bool {
+        !self.holds_every_atom()
+            && self.atom_id(predicate, args).is_none()
+            && self.is_type_correct(predicate, args)
+    }
+
+    /// The predicate and objects of a canonical atom name, `On(Coffee,Table3)` (aliases
+    /// resolved), whether or not the atom is held or type-correct.
+    pub fn parse_atom_name(&self, name: &str) -> Option<(PredicateId, Vec<ObjectId>)> {
         let (pred, rest) = name.split_once('(').unwrap_or((name, ")"));
         let args = rest.strip_suffix(')')?;
         let p = self.predicate_id(pred.trim())?;
@@ -329,7 +367,13 @@ impl Scenario {
         } else {
             args.split(',').map(|a| self.object_id(a.trim())).collect()
         };
-        self.atom_id(p, &ids?)
+        Some((p, ids?))
+    }
+
+    /// Looks a held atom up by its canonical name, `On(Coffee,Table3)`.
+    pub fn atom_by_name(&self, name: &str) -> Option<AtomId> {
+        let (p, ids) = self.parse_atom_name(name)?;
+        self.atom_id(p, &ids)
     }
 
     pub fn action_by_name(&self, name: &str) -> Option<ActionId> {
@@ -399,9 +443,14 @@ impl Scenario {
     ) -> Result<State, String> {
         let mut s = FixedBitSet::with_capacity(self.n_atoms());
         for n in names {
-            let a = self
-                .atom_by_name(n)
-                .ok_or_else(|| format!("unknown atom `{n}`"))?;
+            let a = self.atom_by_name(n).ok_or_else(|| {
+                match self.parse_atom_name(n) {
+                    Some((p, args)) if self.is_never_true(p, &args) => format!(
+                        "atom `{n}` can never be true here (it is not in the initial state and no action adds it)"
+                    ),
+                    _ => format!("unknown atom `{n}`"),
+                }
+            })?;
             s.insert(a as usize);
         }
         Ok(State(s))

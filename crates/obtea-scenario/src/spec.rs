@@ -107,6 +107,9 @@ impl ScenarioBuilder {
                 .iter()
                 .map(|(a, o)| (a.clone(), object(o)))
                 .collect(),
+            // A scenario that holds only some atoms is rebuilt holding the same ones.
+            held_atoms: (!s.holds_every_atom())
+                .then(|| s.atoms.iter().map(|a| a.name.clone()).collect()),
             ..Default::default()
         }
     }
