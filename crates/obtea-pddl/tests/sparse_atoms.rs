@@ -22,7 +22,7 @@ const JUMPS: &str = "(define (domain jumps)
 
 /// A jump starts at every third object.
 fn jump_from(i: usize) -> bool {
-    i % 3 == 0
+    i.is_multiple_of(3)
 }
 
 /// `n` objects in a chain; the goal: at the last one, having made the jump from `via`.

@@ -52,7 +52,7 @@ pub enum GoalError {
     Contradiction,
     /// Every disjunct needs an atom the scenario does not hold, which no state it can reach
     /// has: the atom is type-correct, but not in the initial state and no action adds it
-    /// ([`Scenario::is_never_true`]). Carries those atoms' names.
+    /// ([`Scenario::is_never_true`]). Carries the first few of those atoms' names.
     #[error("the goal can never be true: every disjunct needs an atom that is never true (it is not in the initial state and no action adds it): {}", .0.iter().map(|a| format!("`{}`", echo(a))).collect::<Vec<_>>().join(", "))]
     NeverTrue(Vec<String>),
     /// The DNF has more terms than the term cap (the goal is too large to plan for).
@@ -363,6 +363,9 @@ enum Key {
     NeverTrue,
 }
 
+/// Most never-true atoms a [`GoalError::NeverTrue`] names.
+const MAX_NEVER_NAMED: usize = 8;
+
 /// DNF over atom ids. The formula is already checked, so every atom resolves to a held atom or
 /// a never-true one (only in a scenario that does not hold every atom); an atom that does
 /// neither is reported as a semantic issue rather than trusted. Never-true atoms are then set
@@ -374,19 +377,18 @@ fn to_atom_dnf(sc: &Scenario, f: &Formula, limits: &DnfLimits) -> Result<Dnf<Ato
             let args: Option<Vec<ObjectId>> = a.args.iter().map(|x| sc.object_id(x)).collect();
             args.map(|args| (p, args))
         });
-        match resolved {
-            Some((p, args)) => match sc.atom_id(p, &args) {
-                Some(id) => return Ok(Key::Held(id)),
-                None if sc.is_never_true(p, &args) => {
-                    let key = a.key();
-                    if !never.contains(&key) {
-                        never.push(key);
-                    }
-                    return Ok(Key::NeverTrue);
+        if let Some((p, args)) = resolved {
+            if let Some(id) = sc.atom_id(p, &args) {
+                return Ok(Key::Held(id));
+            }
+            if sc.is_never_true(p, &args) {
+                let key = a.key();
+                // A few names say why; a huge goal must not make a huge message.
+                if never.len() < MAX_NEVER_NAMED && !never.contains(&key) {
+                    never.push(key);
                 }
-                None => {}
-            },
-            None => {}
+                return Ok(Key::NeverTrue);
+            }
         }
         Err(GoalError::Semantic(
             sc.check_formula("", &Formula::Atom(a.clone())),
