@@ -113,39 +113,10 @@ fn a_ternary_untyped_domain_the_dense_model_refused_imports_and_plans_optimally(
     }
 }
 
-fn refs(v: &[String]) -> Vec<&str> {
-    v.iter().map(String::as_str).collect()
-}
-
 /// The same scenario holding every type-correct atom (what the importer built before).
 fn dense_copy(sc: &Scenario) -> Scenario {
-    let mut b = ScenarioBuilder::new(&sc.name);
-    for t in &sc.types {
-        let objs: Vec<&str> = t
-            .objects
-            .iter()
-            .map(|&o| sc.objects[o as usize].name.as_str())
-            .collect();
-        b.add_type(&t.name, &objs);
-    }
-    for p in &sc.predicates {
-        let params: Vec<&str> = p
-            .params
-            .iter()
-            .map(|&t| sc.types[t as usize].name.as_str())
-            .collect();
-        b.add_predicate(&p.name, &params);
-    }
-    for a in &sc.actions {
-        let (pre, add, del) = (
-            sc.literal_names(&a.pre),
-            sc.atom_names(&a.add),
-            sc.atom_names(&a.del),
-        );
-        b.add_action(&a.name, &refs(&pre), &refs(&add), &refs(&del), a.cost);
-    }
-    let init = sc.state_names(&sc.initial_state);
-    b.initial(&refs(&init));
+    let mut b = ScenarioBuilder::of(sc);
+    b.hold_every_atom();
     b.finish().unwrap()
 }
 

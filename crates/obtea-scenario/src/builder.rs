@@ -151,6 +151,12 @@ impl ScenarioBuilder {
             .extend(extra.iter().map(|s| s.to_string()));
         self
     }
+    /// Holds every type-correct atom of every predicate again (the default), e.g. for a builder
+    /// made by [`ScenarioBuilder::of`] a scenario that holds only some.
+    pub fn hold_every_atom(&mut self) -> &mut Self {
+        self.held_atoms = None;
+        self
+    }
     /// Bounds on the atoms and ground actions `finish` makes (default: `GroundingLimits::default()`).
     pub fn limits(&mut self, limits: GroundingLimits) -> &mut Self {
         self.limits = limits;

@@ -5,6 +5,7 @@
 //! [`ground_all_atoms`].
 
 use crate::model::*;
+use std::collections::HashMap;
 use std::time::Instant;
 
 /// Bounds on grounding, so a small file cannot make the loader run away (a few types of a
@@ -196,6 +197,23 @@ fn product_size(domains: &[&[ObjectId]]) -> usize {
         .fold(1usize, |n, d| n.saturating_mul(d.len()))
 }
 
+/// Each object's position in each type some predicate takes: the digits of the odometer order
+/// atoms are numbered in.
+pub(crate) fn type_positions(sc: &Scenario) -> HashMap<(TypeId, ObjectId), u32> {
+    let mut position = HashMap::new();
+    let mut positioned = vec![false; sc.types.len()];
+    for p in &sc.predicates {
+        for &t in &p.params {
+            if !std::mem::replace(&mut positioned[t as usize], true) {
+                for (k, &o) in sc.types[t as usize].objects.iter().enumerate() {
+                    position.insert((t, o), k as u32);
+                }
+            }
+        }
+    }
+    position
+}
+
 /// Every type-correct grounding of every predicate, in predicate order then odometer order.
 /// On a limit, returns the index of the predicate whose grounding reached it.
 pub(crate) fn ground_all_atoms(
@@ -203,18 +221,11 @@ pub(crate) fn ground_all_atoms(
     limits: &GroundingLimits,
 ) -> Result<(), (usize, GroundingLimit)> {
     sc.index.every_atom = true;
+    // Where each object sits in each parameter type, and (below) where each predicate's atoms
+    // start: `instantiate` computes atom ids from them.
+    sc.index.type_pos = type_positions(sc);
     let mut total = 0usize;
-    let mut positioned = vec![false; sc.types.len()];
     for pid in 0..sc.predicates.len() {
-        // Where each object sits in each parameter type, and where the predicate's atoms
-        // start: `instantiate` computes atom ids from them.
-        for &t in &sc.predicates[pid].params {
-            if !std::mem::replace(&mut positioned[t as usize], true) {
-                for (k, &o) in sc.types[t as usize].objects.iter().enumerate() {
-                    sc.index.type_pos.insert((t, o), k as u32);
-                }
-            }
-        }
         sc.index.atom_base.push(sc.atoms.len() as AtomId);
         let domains: Vec<&[ObjectId]> = sc.predicates[pid]
             .params

@@ -10,9 +10,9 @@
 //! odometer order over the parameter types), so a task's atoms keep their relative order
 //! whichever table holds them.
 
-use crate::ground::{atom_name, GroundingLimit, GroundingLimits};
+use crate::ground::{atom_name, type_positions, GroundingLimit, GroundingLimits};
 use crate::model::*;
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 use std::time::Instant;
 
 /// Registers every type-correct atom among `names` (literal names: a leading `~` is ignored),
@@ -41,18 +41,7 @@ pub(crate) fn register_held_atoms<'a>(
             });
         }
     }
-    // Each object's position in each parameter type, for the grounding order.
-    let mut position: HashMap<(TypeId, ObjectId), u32> = HashMap::new();
-    let mut positioned = vec![false; sc.types.len()];
-    for p in &sc.predicates {
-        for &t in &p.params {
-            if !std::mem::replace(&mut positioned[t as usize], true) {
-                for (k, &o) in sc.types[t as usize].objects.iter().enumerate() {
-                    position.insert((t, o), k as u32);
-                }
-            }
-        }
-    }
+    let position = type_positions(sc);
     let mut atoms: Vec<(PredicateId, Vec<ObjectId>)> = held.into_iter().collect();
     atoms.sort_by_cached_key(|(p, args)| {
         let params = &sc.predicates[*p as usize].params;
