@@ -68,3 +68,50 @@ pub(crate) fn register_held_atoms<'a>(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::{GoalError, ScenarioBuilder};
+
+    fn lamps(held: bool) -> crate::Scenario {
+        let mut b = ScenarioBuilder::new("lamps");
+        b.add_type("Lamp", &["L1", "L2", "L3"]);
+        b.add_type("Room", &["R1", "R2"]);
+        b.add_predicate("On", &["Lamp"]);
+        b.add_predicate("In", &["Lamp", "Room"]);
+        b.add_action("TurnOn(L3)", &["~On(L3)", "In(L3,R2)"], &["On(L3)"], &[], 1);
+        b.add_action("TurnOn(L1)", &["~On(L1)"], &["On(L1)"], &[], 1);
+        b.initial(&["In(L3,R2)", "In(L1,R1)"]);
+        if held {
+            b.hold_named_atoms(&["On(L2)"]);
+        }
+        b.finish().unwrap()
+    }
+
+    #[test]
+    fn held_atoms_keep_the_dense_order_and_the_rest_is_never_true() {
+        let (dense, held) = (lamps(false), lamps(true));
+        assert_eq!(dense.n_atoms(), 3 + 6);
+        let names: Vec<&str> = held.atoms.iter().map(|a| a.name.as_str()).collect();
+        assert_eq!(names, ["On(L1)", "On(L2)", "On(L3)", "In(L1,R1)", "In(L3,R2)"]);
+        let rank = |sc: &crate::Scenario, n: &str| sc.atom_by_name(n).unwrap();
+        for w in names.windows(2) {
+            assert!(rank(&dense, w[0]) < rank(&dense, w[1]), "{w:?}");
+        }
+        let (p, args) = held.parse_atom_name("In(L2,R1)").unwrap();
+        assert!(held.is_never_true(p, &args) && !dense.is_never_true(p, &args));
+        // Held but added by nothing: the planner's to answer, so the goal checks.
+        assert!(held.parse_goal("On(L2)").is_ok());
+        assert!(matches!(
+            held.parse_goal("In(L2,R1) | In(L1,R2)"),
+            Err(GoalError::NeverTrue(v)) if v == ["In(L2,R1)", "In(L1,R2)"]
+        ));
+        let g = held.parse_goal("On(L3) & ~In(L2,R1)").unwrap();
+        assert_eq!(held.condition_text(&g.subgoals(held.n_atoms())[0]), "On(L3)");
+        // Absorption after the never-true literal is gone: `On(L1)` is contained in `On(L1) & On(L3)`.
+        let g = held.parse_goal("(On(L1) & ~In(L2,R1)) | (On(L1) & On(L3))").unwrap();
+        assert_eq!(g.dnf.terms.len(), 1);
+        let g = dense.parse_goal("(On(L1) & ~In(L2,R1)) | (On(L1) & On(L3))").unwrap();
+        assert_eq!(g.dnf.terms.len(), 2);
+    }
+}
