@@ -502,7 +502,17 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                 if infinitive && !b.pending.is_empty() {
                     b.flush();
                 }
-                b.cue(senses, x.span.clone())
+                b.cue(senses, x.span.clone());
+                // "Could I get a coffee": the speaker asks for themself; kept as the word "i"
+                // for the resolver (a place they said they are at is where it goes).
+                let speaker = items[..k - 1]
+                    .iter()
+                    .rev()
+                    .take_while(|y| !matches!(y.it, It::Stop | It::Cue(_)))
+                    .any(|y| matches!(y.text.to_lowercase().as_str(), "i" | "we"));
+                if let (true, Some(c)) = (speaker, b.cur) {
+                    b.frames[c].words.push("i".into());
+                }
             }
             It::Unknown { .. } | It::Ignored => {}
         }

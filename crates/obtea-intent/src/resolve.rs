@@ -332,11 +332,16 @@ fn attempt(
     // An ellipsis is a guess, so a reading without one is preferred; but objects named with no
     // request of their own before a request without a cue ("I'm at table 1. A coffee, please")
     // were said for it: there the reading that uses them is preferred.
-    let ellipsis_score = if frame.senses.is_empty() && all[..fi].iter().any(is_context) {
-        ellipsis
-    } else {
-        -ellipsis
-    } + spoken_place as i64;
+    let for_speaker = frame
+        .words
+        .iter()
+        .any(|w| matches!(w.as_str(), "i" | "me" | "us"));
+    let ellipsis_score =
+        if (frame.senses.is_empty() || for_speaker) && all[..fi].iter().any(is_context) {
+            ellipsis
+        } else {
+            -ellipsis
+        } + spoken_place as i64;
     // A reading that takes none of the objects the request names, and fills its slots only
     // with the one object that fits them, is not what was asked ("move close the water table"
     // is not "close the curtain") unless that object is named after one of them, as a part or
@@ -436,7 +441,11 @@ fn antecedent(all: &[Frame], fi: usize, k: usize, fits: &BTreeSet<ObjectId>) -> 
 /// place of its own or before it: the one place of the first later sentence of places only
 /// ("… I'm at table 3").
 fn speaker_place(all: &[Frame], fi: usize, fits: &BTreeSet<ObjectId>) -> Option<Group> {
-    if !all[fi].words.iter().any(|w| w == "me" || w == "us") {
+    if !all[fi]
+        .words
+        .iter()
+        .any(|w| w == "me" || w == "us" || w == "i")
+    {
         return None;
     }
     let f = all[fi + 1..].iter().find(|f| is_context(f))?;

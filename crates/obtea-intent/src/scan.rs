@@ -106,12 +106,19 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
             (It::Ignored, 1)
         } else if let Some(n) = cardinal_value(&t.text).filter(|_| {
             // Only in a list ("tables 1 and 3", "table 1, 2 or 3", "… and to 3"), not "in
-            // five minutes".
-            items
+            // five minutes", and not a count of the object named next ("table 3: two coffees").
+            let counts_next = lex
+                .longest(&keys[i + 1..])
                 .iter()
-                .rev()
-                .find(|x| !matches!(x.it, It::Func(Function::Prep | Function::Det)))
-                .is_some_and(|x| matches!(x.it, It::Comma | It::Func(Function::And | Function::Or)))
+                .any(|f| matches!(f.sense, Sense::Objects { .. }));
+            !counts_next
+                && items
+                    .iter()
+                    .rev()
+                    .find(|x| !matches!(x.it, It::Func(Function::Prep | Function::Det)))
+                    .is_some_and(|x| {
+                        matches!(x.it, It::Comma | It::Func(Function::And | Function::Or))
+                    })
         }) {
             // "tables 1 and 3": a bare number takes the head word of the last numbered mention.
             let head = items.iter().rev().find_map(|x| match &x.it {
@@ -156,6 +163,7 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     narrow_by_modifier(lex, &mut items);
     drop_unwanted(&mut items);
     light_verbs(lex, &mut items);
+    stopping_is_negation(&mut items);
     mark_located(&mut items);
     mark_measures(&mut items);
     verbs_spelled_like_names(&mut items);
@@ -481,6 +489,20 @@ fn drop_unwanted(items: &mut [Item]) {
             _ => {}
         }
         k += 1;
+    }
+}
+
+/// "stop holding the chips", "quit running the AC": a verb of stopping right before another cue
+/// negates it (it is not a request of its own).
+fn stopping_is_negation(items: &mut [Item]) {
+    for k in 0..items.len().saturating_sub(1) {
+        let stops = matches!(
+            items[k].text.to_lowercase().as_str(),
+            "stop" | "quit" | "cease" | "stop being"
+        );
+        if stops && matches!(items[k + 1].it, It::Cue(_)) {
+            items[k].it = It::Func(Function::Not);
+        }
     }
 }
 

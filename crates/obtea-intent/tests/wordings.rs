@@ -10,7 +10,9 @@
 //! …") is dropped; a light verb lends its object to the action noun ("give the floor a mop");
 //! alternatives under a denial are all denied; a request to the speaker goes where they say
 //! they are; a name opening a clause before a determiner is a verb; everyday phrasal verbs
-//! read as their plain form; a word after a preposition names the one object with it in its name.
+//! read as their plain form; a word after a preposition names the one object with it in its name;
+//! a number before a name is a count; stopping an action negates it; what the speaker asks for
+//! goes where they say they are.
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -399,5 +401,48 @@ fn a_reading_that_ignores_every_named_object_is_not_taken() {
     assert_eq!(
         goal(&it, "Crank the air conditioning down a bit."),
         "Low(ACTemperature)"
+    );
+}
+
+#[test]
+fn a_number_before_a_name_is_a_count() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "We're at table 3: two coffees and a dessert, please."),
+        "On(Coffee,Table3) & On(Dessert,Table3)"
+    );
+    // In a list of places it is still a place.
+    assert_eq!(
+        goal(&it, "Bring coffee to table 1, 2 or 3."),
+        "On(Coffee,Table1) | On(Coffee,Table2) | On(Coffee,Table3)"
+    );
+}
+
+#[test]
+fn stopping_an_action_negates_it() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(goal(&it, "Stop holding the chips."), "~Holding(Chips)");
+    // "stop {x}" of the lexicon is untouched.
+    assert_eq!(goal(&it, "Stop the AC."), "~Active(AC)");
+}
+
+#[test]
+fn what_the_speaker_asks_for_goes_where_they_are() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "I'm at table two. Could I get a milk drink?"),
+        "On(MilkDrink,Table2)"
+    );
+    assert_eq!(
+        goal(&it, "Could I get a coffee? I'm at table 3."),
+        "On(Coffee,Table3)"
+    );
+    // Asked for the robot, it is the robot's.
+    assert_eq!(
+        goal(&it, "I'm at table 2. Could you get the chips?"),
+        "Holding(Chips)"
     );
 }
