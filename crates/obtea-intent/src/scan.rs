@@ -299,8 +299,19 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
         {
             continue;
         }
+        // "the lamp on the desk": after an object that cannot be its subject, the preposition
+        // says where that object is.
+        let It::Cue(senses) = &items[k].it else {
+            continue;
+        };
+        let locates_before = k > 0
+            && matches!(&items[k - 1].it, It::Mention { ids, .. }
+            if !ids.iter().any(|&o| senses.iter().any(|&(p, q, first)| {
+                first && lex.phrases[p].pre_slot[q].is_some_and(|s| lex.phrases[p].slot_objects[s].contains(&o))
+            })));
         if !mention_follows(items, k)
             || verb_takes_preposition(lex, &items[..k], &key(&items[k].text))
+            || locates_before
         {
             items[k].it = It::Func(Function::Prep);
         }

@@ -446,3 +446,19 @@ fn what_the_speaker_asks_for_goes_where_they_are() {
         "Holding(Chips)"
     );
 }
+
+#[test]
+fn a_preposition_after_an_object_it_cannot_take_says_where_that_object_is() {
+    let vh = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    // The lamp cannot be put on anything: "on the desk" says which lamp, not a request.
+    assert_eq!(
+        goal(&it, "Switch on the lamp on the desk."),
+        "IsSwitchedOn(tablelamp)"
+    );
+    // A book can: there it is a request.
+    assert_eq!(
+        goal(&it, "Turn on the TV and the book on the desk."),
+        "IsSwitchedOn(tv) & IsOn(book,desk)"
+    );
+}
