@@ -2,7 +2,8 @@
 //! "Initial heuristic value for lmcut"), next to a from-scratch reference computation (h_max
 //! recomputed every round, tied supports broken first-in-list or last-in-list), which shows
 //! how far the planner's value depends on tie-breaking:
-//! `cargo run --release -p obtea-benches --example lmcut_probe -- DOMAIN PROBLEM`.
+//! `cargo run --release -p obtea-benches --example lmcut_probe -- DOMAIN PROBLEM [SECONDS]`
+//! (with SECONDS, also the default PDDL planner's search within that time: cost, expansions).
 
 use obtea_planner::LmCutHeuristic;
 use obtea_scenario::Scenario;
@@ -16,7 +17,13 @@ fn reference(sc: &Scenario, goal: &[usize], last_tie: bool) -> Option<u64> {
     let mut pre: Vec<Vec<usize>> = Vec::new();
     let mut add: Vec<Vec<usize>> = Vec::new();
     let mut cost: Vec<u64> = Vec::new();
+    let keep: Option<std::collections::HashSet<String>> = std::env::var("OBTEA_PROBE_OPS")
+        .ok()
+        .map(|f| std::fs::read_to_string(f).unwrap().lines().map(str::to_string).collect());
     for a in &sc.actions {
+        if keep.as_ref().is_some_and(|k| !k.contains(&a.name)) {
+            continue;
+        }
         let mut p: Vec<usize> = a.pre.pos.ones().collect();
         if p.is_empty() {
             p.push(t);
@@ -123,9 +130,13 @@ fn reference(sc: &Scenario, goal: &[usize], last_tie: bool) -> Option<u64> {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let [_, domain, problem] = &args[..] else {
-        eprintln!("usage: lmcut_probe DOMAIN PROBLEM");
-        std::process::exit(2);
+    let (domain, problem, search) = match &args[..] {
+        [_, d, p] => (d, p, None),
+        [_, d, p, s] => (d, p, Some(s.parse::<f64>().expect("SECONDS"))),
+        _ => {
+            eprintln!("usage: lmcut_probe DOMAIN PROBLEM [SECONDS]");
+            std::process::exit(2);
+        }
     };
     let imported =
         obtea_pddl::from_files(domain.as_ref(), problem.as_ref()).unwrap_or_else(|e| panic!("{e}"));
@@ -133,10 +144,36 @@ fn main() {
     let subgoals = imported.goal.subgoals(sc.n_atoms());
     let mut h = LmCutHeuristic::new(&sc, &sc.initial_state, &subgoals[0]);
     let goal: Vec<usize> = subgoals[0].pos.ones().collect();
+    eprintln!("{} atoms, {} ground actions", sc.n_atoms(), sc.actions.len());
+    if std::env::var_os("OBTEA_PROBE_DUMP").is_some() {
+        for a in &sc.actions {
+            let names = |b: &obtea_scenario::AtomSet| sc.atom_names(b).join(" ");
+            eprintln!("{} c={} pre[{}] add[{}] del[{}]", a.name, a.cost, names(&a.pre.pos), names(&a.add), names(&a.del));
+        }
+    }
     println!(
         "planner {:?}, reference first-tie {:?}, last-tie {:?}",
         h.estimate(&sc.initial_state),
         reference(&sc, &goal, false),
         reference(&sc, &goal, true)
     );
+    // With SECONDS: also the default PDDL planner's search, bounded by that time.
+    if let Some(secs) = search {
+        let cfg = obtea_planner::PlannerConfig {
+            algorithm: obtea_planner::Algorithm::PDDL_DEFAULT,
+            max_expanded: None,
+            timeout: Some(std::time::Duration::from_secs_f64(secs)),
+            ..Default::default()
+        };
+        let t0 = std::time::Instant::now();
+        match obtea_planner::plan(&sc, &subgoals, &sc.initial_state, &cfg) {
+            Ok(r) => println!(
+                "search: cost {} expanded {} in {:.3}s",
+                r.cost,
+                r.expanded,
+                t0.elapsed().as_secs_f64()
+            ),
+            Err(e) => println!("search: {e} after {:.3}s", t0.elapsed().as_secs_f64()),
+        }
+    }
 }

@@ -49,6 +49,10 @@ pub(crate) struct LmCut {
     heap: RadixHeap<u32>,
     stack: Vec<u32>,
     cut: Vec<u32>,
+    /// The justification graph's edges by source: the actions whose costliest precondition is
+    /// atom p are `sup_items[sup_start[p + 1]..sup_start[p + 2]]`, ascending (rebuilt each round).
+    sup_start: Vec<u32>,
+    sup_items: Vec<u32>,
 }
 
 impl LmCut {
@@ -104,6 +108,8 @@ impl LmCut {
             heap: RadixHeap::new(),
             stack: Vec::new(),
             cut: Vec::new(),
+            sup_start: vec![0; n + 2],
+            sup_items: vec![0; k],
         }
     }
 
@@ -119,7 +125,8 @@ impl LmCut {
             + self.add_of.bytes()
             + self.cost.len() * 8 * 2
             + self.n * 11
-            + self.unsat.len() * 9
+            + self.unsat.len() * 13
+            + self.n * 4
             + self.heap.bytes()
     }
 
@@ -199,11 +206,12 @@ impl LmCut {
                     self.stack.push(q);
                 }
             }
+            self.index_supports();
             while let Some(q) = self.stack.pop() {
-                for &a in self.pre_of.get(q as usize) {
-                    if self.pcf[a as usize] != q {
-                        continue;
-                    }
+                let q = q as usize;
+                let (from, to) = (self.sup_start[q + 1], self.sup_start[q + 2]);
+                for i in from..to {
+                    let a = self.sup_items[i as usize];
                     let effects = self.add.get(a as usize);
                     if effects.iter().any(|&r| self.zone[r as usize]) {
                         if !self.in_cut[a as usize] {
@@ -238,6 +246,32 @@ impl LmCut {
             self.lower_h_max();
             #[cfg(test)]
             self.assert_h_max_fresh(state);
+        }
+    }
+
+    /// Files every reached action under its costliest precondition (a counting sort over
+    /// `pcf`), so the cut's walk visits each action once, from its support, instead of testing
+    /// every action of every reached atom: that test was most of an estimate's time.
+    fn index_supports(&mut self) {
+        let start = &mut self.sup_start;
+        start.fill(0);
+        for &p in &self.pcf {
+            if p != NONE {
+                start[p as usize + 1] += 1;
+            }
+        }
+        for i in 1..start.len() {
+            start[i] += start[i - 1];
+        }
+        // start[p + 1] is now the end of p's range; filling backwards moves it to p's beginning
+        // (start[p + 2] stays p's end), and each list stays ascending, the order in which the
+        // atom's precondition list would meet the actions.
+        for (a, &p) in self.pcf.iter().enumerate().rev() {
+            if p != NONE {
+                let slot = &mut start[p as usize + 1];
+                *slot -= 1;
+                self.sup_items[*slot as usize] = a as u32;
+            }
         }
     }
 
