@@ -143,6 +143,8 @@ pub(crate) fn forward_astar(
                 return stats(ForwardSearch::LimitReached(limit), expanded, &states, peak);
             }
         }
+        // The parent's landmarks, for the successors' incremental estimates.
+        lmcut.estimate_parent(&cur);
         stamp += 1;
         let candidates = ones(&cur)
             .flat_map(|p| by_pre[p].iter())
@@ -172,7 +174,7 @@ pub(crate) fn forward_astar(
             let h = match existing {
                 Some(j) if g[j as usize] <= c2 => continue,
                 Some(j) => hval[j as usize],
-                None => match lmcut.estimate(&next) {
+                None => match lmcut.estimate_child(&next, a) {
                     Some(h) => h,
                     None => {
                         // A dead end: remembered at cost 0 so it is never estimated again.

@@ -53,6 +53,11 @@ pub(crate) struct LmCut {
     /// atom p are `sup_items[sup_start[p + 1]..sup_start[p + 2]]`, ascending (rebuilt each round).
     sup_start: Vec<u32>,
     sup_items: Vec<u32>,
+    /// The last [`LmCut::estimate_parent`]'s landmarks: the cuts' actions, flat, and per cut
+    /// (end in `lm_ops`, cost).
+    record: bool,
+    lm_ops: Vec<u32>,
+    lm_ends: Vec<(u32, u64)>,
 }
 
 impl LmCut {
@@ -110,6 +115,9 @@ impl LmCut {
             cut: Vec::new(),
             sup_start: vec![0; n + 2],
             sup_items: vec![0; k],
+            record: false,
+            lm_ops: Vec::new(),
+            lm_ends: Vec::new(),
         }
     }
 
@@ -127,6 +135,8 @@ impl LmCut {
             + self.n * 11
             + self.unsat.len() * 13
             + self.n * 4
+            + self.lm_ops.capacity() * 4
+            + self.lm_ends.capacity() * 16
             + self.heap.bytes()
     }
 
@@ -171,8 +181,52 @@ impl LmCut {
     /// atoms are unreachable even ignoring deletes (a dead end).
     pub fn estimate(&mut self, state: &[u64]) -> Option<u64> {
         self.left.copy_from_slice(&self.cost);
-        let goal = self.goal();
+        self.record = false;
+        self.cuts(state, 0)
+    }
+
+    /// [`LmCut::estimate`], keeping the cuts found (disjunctive action landmarks of `state`,
+    /// with their costs) for [`LmCut::estimate_child`] on the successors.
+    pub fn estimate_parent(&mut self, state: &[u64]) -> Option<u64> {
+        self.left.copy_from_slice(&self.cost);
+        self.lm_ops.clear();
+        self.lm_ends.clear();
+        self.record = true;
+        let h = self.cuts(state, 0);
+        self.record = false;
+        h
+    }
+
+    /// An admissible estimate for `state`, reached by action `via` from the state of the last
+    /// [`LmCut::estimate_parent`] (incremental LM-cut, Pommerening & Helmert, ICAPS 2013): every
+    /// plan from `state` prefixed by `via` is a plan from the parent, so each parent landmark
+    /// without `via` is still a landmark here. Their costs are kept (a cost partitioning: LM-cut
+    /// took each from every action of its cut, never more than the action had), and LM-cut on
+    /// the costs left adds what the move changed. Fewer rounds than a fresh [`LmCut::estimate`];
+    /// the value may differ from it either way.
+    pub fn estimate_child(&mut self, state: &[u64], via: u32) -> Option<u64> {
+        self.left.copy_from_slice(&self.cost);
+        self.record = false;
         let mut h = 0u64;
+        let mut begin = 0usize;
+        for i in 0..self.lm_ends.len() {
+            let (end, c) = self.lm_ends[i];
+            let cut = begin..end as usize;
+            begin = end as usize;
+            if self.lm_ops[cut.clone()].contains(&via) {
+                continue;
+            }
+            for j in cut {
+                self.left[self.lm_ops[j] as usize] -= c;
+            }
+            h += c;
+        }
+        self.cuts(state, h)
+    }
+
+    /// LM-cut's rounds from `state` under the costs in `left`, adding each cut's cost to `h`.
+    fn cuts(&mut self, state: &[u64], mut h: u64) -> Option<u64> {
+        let goal = self.goal();
         self.h_max(state);
         loop {
             match self.hmax[goal] {
@@ -237,6 +291,10 @@ impl LmCut {
             for &a in &self.cut {
                 self.left[a as usize] -= m;
                 self.in_cut[a as usize] = false;
+            }
+            if self.record && m > 0 {
+                self.lm_ops.extend_from_slice(&self.cut);
+                self.lm_ends.push((self.lm_ops.len() as u32, m));
             }
             if m == 0 {
                 // Cannot happen (the zone holds every zero-cost way in); never loop on it.
