@@ -100,6 +100,7 @@ pub(crate) fn forward_astar(
     let mut next = vec![0u64; w];
     let mut seen = vec![0u32; proj.actions.len()];
     let mut stamp = 0u32;
+    let mut mode = EstimateMode::default();
     while let Some(Reverse((_, _, id))) = queue.pop() {
         cur.copy_from_slice(&states[state(&states, id)]);
         let best = *table
@@ -146,8 +147,13 @@ pub(crate) fn forward_astar(
                 return stats(ForwardSearch::LimitReached(limit), expanded, &states, peak);
             }
         }
-        // The parent's landmarks, for the successors' incremental estimates.
-        lmcut.estimate_parent(&cur);
+        let incremental = mode.at(expanded);
+        let work_before = lmcut.work;
+        let mut estimated = 0u64;
+        if incremental {
+            // The parent's landmarks, for the successors' incremental estimates.
+            lmcut.estimate_parent(&cur);
+        }
         stamp += 1;
         let candidates = ones(&cur)
             .flat_map(|p| by_pre[p].iter())
@@ -177,7 +183,14 @@ pub(crate) fn forward_astar(
             let h = match existing {
                 Some(j) if g[j as usize] <= c2 => continue,
                 Some(j) => hval[j as usize],
-                None => match lmcut.estimate_child(&next, a) {
+                None => match {
+                    estimated += 1;
+                    if incremental {
+                        lmcut.estimate_child(&next, a)
+                    } else {
+                        lmcut.estimate(&next)
+                    }
+                } {
                     Some(h) => h,
                     None => {
                         // A dead end: remembered at cost 0 so it is never estimated again.
@@ -206,6 +219,63 @@ pub(crate) fn forward_astar(
             }
             queue.push(Reverse((c2.saturating_add(h), h, nid)));
         }
+        mode.record(incremental, lmcut.work - work_before, estimated);
     }
     stats(ForwardSearch::Unreachable, expanded, &states, peak)
+}
+
+/// Expansions of each sampling window, and how often a window starts.
+const SAMPLE: usize = 128;
+const PERIOD: usize = 8192;
+
+/// Fresh or incremental successor estimates, chosen by what they cost here: the incremental
+/// one pays a full LM-cut of the expanded state and saves rounds on each successor, which wins
+/// where states have many successors that keep many landmarks (depots, satellite) and loses
+/// where LM-cut is cheap and successors few (gripper). The first `SAMPLE` expansions of every
+/// `PERIOD` alternate the two and count LM-cut's work (list entries walked) per successor
+/// estimated; the cheaper one, the incremental one on a tie (its values are often higher),
+/// holds until the next window. Both are admissible, so the choice never changes the optimum.
+struct EstimateMode {
+    incremental: bool,
+    /// Work and successors estimated in the current window: fresh, incremental.
+    work: [u64; 2],
+    estimated: [u64; 2],
+}
+
+impl Default for EstimateMode {
+    fn default() -> Self {
+        EstimateMode {
+            incremental: true,
+            work: [0; 2],
+            estimated: [0; 2],
+        }
+    }
+}
+
+impl EstimateMode {
+    /// Whether expansion number `expanded` (from 1) estimates incrementally.
+    fn at(&mut self, expanded: usize) -> bool {
+        let k = (expanded - 1) % PERIOD;
+        if k == 0 {
+            (self.work, self.estimated) = ([0; 2], [0; 2]);
+        }
+        if k < SAMPLE {
+            return k % 2 == 1;
+        }
+        if k == SAMPLE {
+            let [wf, wi] = self.work;
+            let [ef, ei] = self.estimated;
+            if ef > 0 && ei > 0 {
+                // wi / ei <= wf / ef, in integers.
+                self.incremental = u128::from(wi) * u128::from(ef) <= u128::from(wf) * u128::from(ei);
+            }
+        }
+        self.incremental
+    }
+
+    fn record(&mut self, incremental: bool, work: u64, estimated: u64) {
+        let i = usize::from(incremental);
+        self.work[i] += work;
+        self.estimated[i] += estimated;
+    }
 }

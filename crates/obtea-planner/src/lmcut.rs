@@ -64,6 +64,9 @@ pub(crate) struct LmCut {
     record: bool,
     lm_ops: Vec<u32>,
     lm_ends: Vec<(u32, u64)>,
+    /// Items visited (list entries walked), a machine-independent measure of the work done,
+    /// which the search reads to choose between fresh and incremental estimates.
+    pub work: u64,
 }
 
 impl LmCut {
@@ -124,6 +127,7 @@ impl LmCut {
             record: false,
             lm_ops: Vec::new(),
             lm_ends: Vec::new(),
+            work: 0,
         }
     }
 
@@ -164,6 +168,7 @@ impl LmCut {
             if c > self.hmax[q as usize] {
                 continue;
             }
+            self.work += self.pre_of.get(q as usize).len() as u64;
             for &a in self.pre_of.get(q as usize) {
                 let u = &mut self.unsat[a as usize];
                 *u -= 1;
@@ -270,6 +275,7 @@ impl LmCut {
             while let Some(q) = self.stack.pop() {
                 let q = q as usize;
                 let (from, to) = (self.sup_start[q + 1], self.sup_start[q + 2]);
+                self.work += u64::from(to - from);
                 for i in from..to {
                     let a = self.sup_items[i as usize];
                     let effects = self.add.get(a as usize);
@@ -317,6 +323,7 @@ impl LmCut {
     /// `pcf`), so the cut's walk visits each action once, from its support, instead of testing
     /// every action of every reached atom: that test was most of an estimate's time.
     fn index_supports(&mut self) {
+        self.work += self.pcf.len() as u64;
         let start = &mut self.sup_start;
         start.fill(0);
         for &p in &self.pcf {
@@ -361,6 +368,7 @@ impl LmCut {
             if c > self.hmax[q as usize] {
                 continue;
             }
+            self.work += self.pre_of.get(q as usize).len() as u64;
             for &a in self.pre_of.get(q as usize) {
                 if self.pcf[a as usize] != q {
                     continue; // its costliest precondition is another one, unchanged
