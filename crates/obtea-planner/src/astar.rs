@@ -9,10 +9,11 @@
 //! admissible estimate that makes the first goal state popped an optimal one. Actions are
 //! found by a successor index: each action is filed under one of its positive preconditions
 //! (or in a list of always-candidates), so a state only tests actions one of whose
-//! preconditions it holds. A state's estimate is the incremental LM-cut from its parent: the
-//! expanded state's landmarks are computed once at expansion, and each new successor keeps
-//! those its action is not in (`lmcut.rs`); about half the work of a fresh LM-cut per
-//! successor, and often a higher value. Path costs add saturating and a sum at `u64::MAX` ends the search
+//! preconditions it holds. A new state's estimate is either a fresh LM-cut or the incremental
+//! one from its parent (the expanded state's landmarks computed once at expansion, each
+//! successor keeping those its action is not in: `lmcut.rs`); [`EstimateMode`] picks the one
+//! that costs less LM-cut work per successor on this task, from short alternating samples.
+//! Path costs add saturating and a sum at `u64::MAX` ends the search
 //! with `Overflow`.
 
 use crate::budget::{Budget, Charge};
