@@ -4,6 +4,8 @@
 //! how far the planner's value depends on tie-breaking:
 //! `cargo run --release -p obtea-benches --example lmcut_probe -- DOMAIN PROBLEM [SECONDS]`
 //! (with SECONDS, also the default PDDL planner's search within that time: cost, expansions).
+//! `OBTEA_PROBE_DUMP=1` lists the ground actions on stderr; `OBTEA_PROBE_OPS=FILE` restricts the
+//! reference to the actions named in FILE, one a line (e.g. Fast Downward's `output.sas` operators).
 
 use obtea_planner::LmCutHeuristic;
 use obtea_scenario::Scenario;
@@ -17,9 +19,14 @@ fn reference(sc: &Scenario, goal: &[usize], last_tie: bool) -> Option<u64> {
     let mut pre: Vec<Vec<usize>> = Vec::new();
     let mut add: Vec<Vec<usize>> = Vec::new();
     let mut cost: Vec<u64> = Vec::new();
-    let keep: Option<std::collections::HashSet<String>> = std::env::var("OBTEA_PROBE_OPS")
-        .ok()
-        .map(|f| std::fs::read_to_string(f).unwrap().lines().map(str::to_string).collect());
+    let keep: Option<std::collections::HashSet<String>> =
+        std::env::var("OBTEA_PROBE_OPS").ok().map(|f| {
+            std::fs::read_to_string(f)
+                .unwrap()
+                .lines()
+                .map(str::to_string)
+                .collect()
+        });
     for a in &sc.actions {
         if keep.as_ref().is_some_and(|k| !k.contains(&a.name)) {
             continue;
@@ -144,11 +151,22 @@ fn main() {
     let subgoals = imported.goal.subgoals(sc.n_atoms());
     let mut h = LmCutHeuristic::new(&sc, &sc.initial_state, &subgoals[0]);
     let goal: Vec<usize> = subgoals[0].pos.ones().collect();
-    eprintln!("{} atoms, {} ground actions", sc.n_atoms(), sc.actions.len());
+    eprintln!(
+        "{} atoms, {} ground actions",
+        sc.n_atoms(),
+        sc.actions.len()
+    );
     if std::env::var_os("OBTEA_PROBE_DUMP").is_some() {
         for a in &sc.actions {
             let names = |b: &obtea_scenario::AtomSet| sc.atom_names(b).join(" ");
-            eprintln!("{} c={} pre[{}] add[{}] del[{}]", a.name, a.cost, names(&a.pre.pos), names(&a.add), names(&a.del));
+            eprintln!(
+                "{} c={} pre[{}] add[{}] del[{}]",
+                a.name,
+                a.cost,
+                names(&a.pre.pos),
+                names(&a.add),
+                names(&a.del)
+            );
         }
     }
     println!(

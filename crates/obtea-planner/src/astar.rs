@@ -184,27 +184,30 @@ pub(crate) fn forward_astar(
             let h = match existing {
                 Some(j) if g[j as usize] <= c2 => continue,
                 Some(j) => hval[j as usize],
-                None => match {
+                None => {
                     estimated += 1;
-                    if incremental {
+                    let estimate = if incremental {
                         lmcut.estimate_child(&next, a)
                     } else {
                         lmcut.estimate(&next)
+                    };
+                    match estimate {
+                        Some(h) => h,
+                        None => {
+                            // A dead end: remembered at cost 0 so it is never estimated again.
+                            let nid = (states.len() / w) as u32;
+                            states.extend_from_slice(&next);
+                            g.push(0);
+                            hval.push(u64::MAX);
+                            parent.push(u32::MAX);
+                            action.push(u32::MAX);
+                            table.insert_unique(hk, nid, |&i| {
+                                hash_words(&states[state(&states, i)])
+                            });
+                            continue;
+                        }
                     }
-                } {
-                    Some(h) => h,
-                    None => {
-                        // A dead end: remembered at cost 0 so it is never estimated again.
-                        let nid = (states.len() / w) as u32;
-                        states.extend_from_slice(&next);
-                        g.push(0);
-                        hval.push(u64::MAX);
-                        parent.push(u32::MAX);
-                        action.push(u32::MAX);
-                        table.insert_unique(hk, nid, |&i| hash_words(&states[state(&states, i)]));
-                        continue;
-                    }
-                },
+                }
             };
             let nid = (states.len() / w) as u32;
             states.extend_from_slice(&next);
@@ -268,7 +271,8 @@ impl EstimateMode {
             let [ef, ei] = self.estimated;
             if ef > 0 && ei > 0 {
                 // wi / ei <= wf / ef, in integers.
-                self.incremental = u128::from(wi) * u128::from(ef) <= u128::from(wf) * u128::from(ei);
+                self.incremental =
+                    u128::from(wi) * u128::from(ef) <= u128::from(wf) * u128::from(ei);
             }
         }
         self.incremental

@@ -500,7 +500,11 @@ mod tests {
             };
             let acts: Vec<FastAction> = (0..k)
                 .map(|_| {
-                    let (pre, add, del) = (pick(&mut rng, 0.25), pick(&mut rng, 0.3), pick(&mut rng, 0.3));
+                    let (pre, add, del) = (
+                        pick(&mut rng, 0.25),
+                        pick(&mut rng, 0.3),
+                        pick(&mut rng, 0.3),
+                    );
                     action(&pre, &add, &del, rng.gen_range(0..6))
                 })
                 .collect();
