@@ -18,8 +18,14 @@
 //! early: a weaker estimate). The cut exploration, like Fast Downward's, does not walk on through
 //! the other effects of an action that enters the goal zone, which keeps cuts small. Atoms pop
 //! from a radix heap, last pushed first among equal costs, the tie-breaking of Fast Downward's
-//! bucket queue (LM-cut's values depend on which tied precondition becomes the support). All
-//! buffers live in [`LmCut`] and are reused from state to state.
+//! bucket queue (LM-cut's values depend on which tied precondition becomes the support). The
+//! cut's walk reads the justification graph by source: each round files the actions under
+//! their costliest precondition (a counting sort), so each action is met once, not once per
+//! precondition. For the search's successors there is an incremental form
+//! ([`LmCut::estimate_child`], Pommerening & Helmert, ICAPS 2013): the expanded state's cuts
+//! are kept, a successor keeps those without the action that reached it, and the rounds only
+//! cover the costs they left. All buffers live in [`LmCut`] and are reused from state to
+//! state.
 
 use crate::bits::IdLists;
 use crate::context::{ones, FastAction};
@@ -49,6 +55,18 @@ pub(crate) struct LmCut {
     heap: RadixHeap<u32>,
     stack: Vec<u32>,
     cut: Vec<u32>,
+    /// The justification graph's edges by source: the actions whose costliest precondition is
+    /// atom p are `sup_items[sup_start[p + 1]..sup_start[p + 2]]`, ascending (rebuilt each round).
+    sup_start: Vec<u32>,
+    sup_items: Vec<u32>,
+    /// The last [`LmCut::estimate_parent`]'s landmarks: the cuts' actions, flat, and per cut
+    /// (end in `lm_ops`, cost).
+    record: bool,
+    lm_ops: Vec<u32>,
+    lm_ends: Vec<(u32, u64)>,
+    /// Items visited (list entries walked), a machine-independent measure of the work done,
+    /// which the search reads to choose between fresh and incremental estimates.
+    pub work: u64,
 }
 
 impl LmCut {
@@ -104,6 +122,12 @@ impl LmCut {
             heap: RadixHeap::new(),
             stack: Vec::new(),
             cut: Vec::new(),
+            sup_start: vec![0; n + 2],
+            sup_items: vec![0; k],
+            record: false,
+            lm_ops: Vec::new(),
+            lm_ends: Vec::new(),
+            work: 0,
         }
     }
 
@@ -119,7 +143,10 @@ impl LmCut {
             + self.add_of.bytes()
             + self.cost.len() * 8 * 2
             + self.n * 11
-            + self.unsat.len() * 9
+            + self.unsat.len() * 13
+            + self.n * 4
+            + self.lm_ops.capacity() * 4
+            + self.lm_ends.capacity() * 16
             + self.heap.bytes()
     }
 
@@ -141,6 +168,7 @@ impl LmCut {
             if c > self.hmax[q as usize] {
                 continue;
             }
+            self.work += self.pre_of.get(q as usize).len() as u64;
             for &a in self.pre_of.get(q as usize) {
                 let u = &mut self.unsat[a as usize];
                 *u -= 1;
@@ -164,8 +192,52 @@ impl LmCut {
     /// atoms are unreachable even ignoring deletes (a dead end).
     pub fn estimate(&mut self, state: &[u64]) -> Option<u64> {
         self.left.copy_from_slice(&self.cost);
-        let goal = self.goal();
+        self.record = false;
+        self.cuts(state, 0)
+    }
+
+    /// [`LmCut::estimate`], keeping the cuts found (disjunctive action landmarks of `state`,
+    /// with their costs) for [`LmCut::estimate_child`] on the successors.
+    pub fn estimate_parent(&mut self, state: &[u64]) -> Option<u64> {
+        self.left.copy_from_slice(&self.cost);
+        self.lm_ops.clear();
+        self.lm_ends.clear();
+        self.record = true;
+        let h = self.cuts(state, 0);
+        self.record = false;
+        h
+    }
+
+    /// An admissible estimate for `state`, reached by action `via` from the state of the last
+    /// [`LmCut::estimate_parent`] (incremental LM-cut, Pommerening & Helmert, ICAPS 2013): every
+    /// plan from `state` prefixed by `via` is a plan from the parent, so each parent landmark
+    /// without `via` is still a landmark here. Their costs are kept (a cost partitioning: LM-cut
+    /// took each from every action of its cut, never more than the action had), and LM-cut on
+    /// the costs left adds what the move changed. Fewer rounds than a fresh [`LmCut::estimate`];
+    /// the value may differ from it either way.
+    pub fn estimate_child(&mut self, state: &[u64], via: u32) -> Option<u64> {
+        self.left.copy_from_slice(&self.cost);
+        self.record = false;
         let mut h = 0u64;
+        let mut begin = 0usize;
+        for i in 0..self.lm_ends.len() {
+            let (end, c) = self.lm_ends[i];
+            let cut = begin..end as usize;
+            begin = end as usize;
+            if self.lm_ops[cut.clone()].contains(&via) {
+                continue;
+            }
+            for j in cut {
+                self.left[self.lm_ops[j] as usize] -= c;
+            }
+            h += c;
+        }
+        self.cuts(state, h)
+    }
+
+    /// LM-cut's rounds from `state` under the costs in `left`, adding each cut's cost to `h`.
+    fn cuts(&mut self, state: &[u64], mut h: u64) -> Option<u64> {
+        let goal = self.goal();
         self.h_max(state);
         loop {
             match self.hmax[goal] {
@@ -199,11 +271,13 @@ impl LmCut {
                     self.stack.push(q);
                 }
             }
+            self.index_supports();
             while let Some(q) = self.stack.pop() {
-                for &a in self.pre_of.get(q as usize) {
-                    if self.pcf[a as usize] != q {
-                        continue;
-                    }
+                let q = q as usize;
+                let (from, to) = (self.sup_start[q + 1], self.sup_start[q + 2]);
+                self.work += u64::from(to - from);
+                for i in from..to {
+                    let a = self.sup_items[i as usize];
                     let effects = self.add.get(a as usize);
                     if effects.iter().any(|&r| self.zone[r as usize]) {
                         if !self.in_cut[a as usize] {
@@ -230,6 +304,10 @@ impl LmCut {
                 self.left[a as usize] -= m;
                 self.in_cut[a as usize] = false;
             }
+            if self.record && m > 0 {
+                self.lm_ops.extend_from_slice(&self.cut);
+                self.lm_ends.push((self.lm_ops.len() as u32, m));
+            }
             if m == 0 {
                 // Cannot happen (the zone holds every zero-cost way in); never loop on it.
                 return Some(h);
@@ -238,6 +316,33 @@ impl LmCut {
             self.lower_h_max();
             #[cfg(test)]
             self.assert_h_max_fresh(state);
+        }
+    }
+
+    /// Files every reached action under its costliest precondition (a counting sort over
+    /// `pcf`), so the cut's walk visits each action once, from its support, instead of testing
+    /// every action of every reached atom: that test was most of an estimate's time.
+    fn index_supports(&mut self) {
+        self.work += self.pcf.len() as u64;
+        let start = &mut self.sup_start;
+        start.fill(0);
+        for &p in &self.pcf {
+            if p != NONE {
+                start[p as usize + 1] += 1;
+            }
+        }
+        for i in 1..start.len() {
+            start[i] += start[i - 1];
+        }
+        // start[p + 1] is now the end of p's range; filling backwards moves it to p's beginning
+        // (start[p + 2] stays p's end), and each list stays ascending, the order in which the
+        // atom's precondition list would meet the actions.
+        for (a, &p) in self.pcf.iter().enumerate().rev() {
+            if p != NONE {
+                let slot = &mut start[p as usize + 1];
+                *slot -= 1;
+                self.sup_items[*slot as usize] = a as u32;
+            }
         }
     }
 
@@ -263,6 +368,7 @@ impl LmCut {
             if c > self.hmax[q as usize] {
                 continue;
             }
+            self.work += self.pre_of.get(q as usize).len() as u64;
             for &a in self.pre_of.get(q as usize) {
                 if self.pcf[a as usize] != q {
                     continue; // its costliest precondition is another one, unchanged
@@ -304,5 +410,133 @@ impl LmCut {
             "incremental h_max differs from a fresh one"
         );
         (self.hmax, self.pcf, self.unsat) = (hmax, pcf, unsat);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bits::Words;
+    use rand::{Rng, SeedableRng};
+    use std::collections::{BinaryHeap, HashMap};
+
+    fn words(atoms: &[usize]) -> Words {
+        let mut w = Words::from_elem(0, 1);
+        for &p in atoms {
+            w[0] |= 1 << p;
+        }
+        w
+    }
+
+    fn action(pre: &[usize], add: &[usize], del: &[usize], cost: u64) -> FastAction {
+        FastAction {
+            pre_pos: words(pre),
+            pre_neg: words(&[]),
+            add: words(add),
+            del: words(del),
+            cost,
+        }
+    }
+
+    #[test]
+    fn known_values_on_tiny_tasks() {
+        // 0 -a(2)-> 1 -b(3)-> 2, or 0 -c(10)-> 2: two cuts, {b, c} at 3 then {a, c} at 2.
+        let acts = [
+            action(&[0], &[1], &[], 2),
+            action(&[1], &[2], &[], 3),
+            action(&[0], &[2], &[], 10),
+        ];
+        let mut h = LmCut::new(&acts, 3, &words(&[2]));
+        assert_eq!(h.estimate(&words(&[0])), Some(5));
+        assert_eq!(h.estimate(&words(&[1])), Some(3));
+        assert_eq!(h.estimate(&words(&[2])), Some(0));
+        // Two independent goal atoms: the costs add (h_max would say 3).
+        let acts = [action(&[], &[0], &[], 2), action(&[], &[1], &[], 3)];
+        let mut h = LmCut::new(&acts, 2, &words(&[0, 1]));
+        assert_eq!(h.estimate(&words(&[])), Some(5));
+        // Incremental: after the 2-cost action, its landmark is dropped and the other kept.
+        assert_eq!(h.estimate_parent(&words(&[])), Some(5));
+        assert_eq!(h.estimate_child(&words(&[0]), 0), Some(3));
+        // Unreachable goal.
+        let mut h = LmCut::new(&acts, 3, &words(&[2]));
+        assert_eq!(h.estimate(&words(&[])), None);
+    }
+
+    /// Optimal cost from `s` to a state holding `goal` (bitmask states), by Dijkstra.
+    fn h_star(acts: &[FastAction], s: u64, goal: u64) -> Option<u64> {
+        let mut best: HashMap<u64, u64> = HashMap::new();
+        let mut queue = BinaryHeap::new();
+        best.insert(s, 0);
+        queue.push(std::cmp::Reverse((0u64, s)));
+        while let Some(std::cmp::Reverse((c, x))) = queue.pop() {
+            if best[&x] < c {
+                continue;
+            }
+            if x & goal == goal {
+                return Some(c);
+            }
+            for a in acts {
+                if a.pre_pos[0] & !x == 0 {
+                    let y = (x & !a.del[0]) | a.add[0];
+                    let c2 = c + a.cost;
+                    if best.get(&y).is_none_or(|&b| c2 < b) {
+                        best.insert(y, c2);
+                        queue.push(std::cmp::Reverse((c2, y)));
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn admissible_fresh_and_incremental_on_random_tasks() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        for _ in 0..300 {
+            let n = rng.gen_range(3..9usize);
+            let k = rng.gen_range(2..12usize);
+            let pick = |rng: &mut rand_chacha::ChaCha8Rng, p: f64| -> Vec<usize> {
+                (0..n).filter(|_| rng.gen_bool(p)).collect()
+            };
+            let acts: Vec<FastAction> = (0..k)
+                .map(|_| {
+                    let (pre, add, del) = (
+                        pick(&mut rng, 0.25),
+                        pick(&mut rng, 0.3),
+                        pick(&mut rng, 0.3),
+                    );
+                    action(&pre, &add, &del, rng.gen_range(0..6))
+                })
+                .collect();
+            let goal = pick(&mut rng, 0.3);
+            let gw = words(&goal);
+            let mut h = LmCut::new(&acts, n, &gw);
+            for s in 0..(1u64 << n) {
+                let sw = Words::from_elem(s, 1);
+                let opt = h_star(&acts, s, gw[0]);
+                let est = h.estimate(&sw);
+                match (est, opt) {
+                    (Some(e), Some(o)) => assert!(e <= o, "LM-cut {e} above h* {o}"),
+                    (None, Some(o)) => panic!("dead end claimed, h* {o}"),
+                    _ => {}
+                }
+                if est.is_none() {
+                    continue;
+                }
+                assert_eq!(h.estimate_parent(&sw), est, "recording changes nothing");
+                for (i, a) in acts.iter().enumerate() {
+                    if a.pre_pos[0] & !s != 0 {
+                        continue;
+                    }
+                    let t = (s & !a.del[0]) | a.add[0];
+                    let child = h.estimate_child(&Words::from_elem(t, 1), i as u32);
+                    match (child, h_star(&acts, t, gw[0])) {
+                        (Some(e), Some(o)) => assert!(e <= o, "incremental {e} above h* {o}"),
+                        (None, Some(o)) => panic!("incremental dead end, h* {o}"),
+                        _ => {}
+                    }
+                }
+            }
+        }
     }
 }
