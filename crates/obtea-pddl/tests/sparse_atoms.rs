@@ -70,7 +70,11 @@ fn import(n: usize, via: usize) -> (Domain, Problem, Imported) {
 }
 
 /// The cost of `goal` planned from the start state, or the planner's error.
-fn cost(sc: &Scenario, goal: &obtea_scenario::Goal, algorithm: Algorithm) -> Result<u64, PlanError> {
+fn cost(
+    sc: &Scenario,
+    goal: &obtea_scenario::Goal,
+    algorithm: Algorithm,
+) -> Result<u64, PlanError> {
     let cfg = PlannerConfig {
         algorithm,
         ..Default::default()
@@ -149,7 +153,10 @@ fn goals_on_never_true_atoms_get_the_dense_models_answers() {
         ("~mark(o2,o3,o4)", Some(0)),
         ("~jump-ok(o1,o2,o3) & ~mark(o2,o3,o4)", Some(0)),
         ("at(o7) | mark(o2,o3,o4)", Some(at7)),
-        ("(mark(o2,o3,o4) & at(o1)) | (at(o7) & ~jump-ok(o1,o2,o3))", Some(at7)),
+        (
+            "(mark(o2,o3,o4) & at(o1)) | (at(o7) & ~jump-ok(o1,o2,o3))",
+            Some(at7),
+        ),
         ("mark(o2,o3,o4)", None),
         ("at(o7) & (jump-ok(o1,o2,o3) | mark(o2,o3,o4))", None),
     ];
@@ -158,7 +165,9 @@ fn goals_on_never_true_atoms_get_the_dense_models_answers() {
         let got_dense = cost(&dense, &d, Algorithm::Obtea);
         match want {
             Some(c) => {
-                let s = sparse.parse_goal(goal).unwrap_or_else(|e| panic!("{goal}: {e}"));
+                let s = sparse
+                    .parse_goal(goal)
+                    .unwrap_or_else(|e| panic!("{goal}: {e}"));
                 assert_eq!(cost(sparse, &s, Algorithm::Obtea).unwrap(), c, "{goal}");
                 assert_eq!(got_dense.unwrap(), c, "{goal}");
                 assert!(s.dnf.terms.len() <= d.dnf.terms.len(), "{goal}");
@@ -209,7 +218,10 @@ fn a_held_scenario_round_trips_through_its_builder_document() {
         again.state_names(&again.initial_state)
     );
     for (x, y) in sc.actions.iter().zip(&again.actions) {
-        assert_eq!((&x.name, &x.pre, &x.add, &x.del), (&y.name, &y.pre, &y.add, &y.del));
+        assert_eq!(
+            (&x.name, &x.pre, &x.add, &x.del),
+            (&y.name, &y.pre, &y.add, &y.del)
+        );
     }
 }
 

@@ -34,8 +34,7 @@ pub(crate) fn register_held_atoms<'a>(
         let Some((p, args)) = sc.parse_atom_name(name) else {
             continue;
         };
-        if sc.is_type_correct(p, &args) && held.insert((p, args)) && held.len() > limits.max_atoms
-        {
+        if sc.is_type_correct(p, &args) && held.insert((p, args)) && held.len() > limits.max_atoms {
             return Err(GroundingLimit::TooManyAtoms {
                 limit: limits.max_atoms,
             });
@@ -93,7 +92,10 @@ mod tests {
         let (dense, held) = (lamps(false), lamps(true));
         assert_eq!(dense.n_atoms(), 3 + 6);
         let names: Vec<&str> = held.atoms.iter().map(|a| a.name.as_str()).collect();
-        assert_eq!(names, ["On(L1)", "On(L2)", "On(L3)", "In(L1,R1)", "In(L3,R2)"]);
+        assert_eq!(
+            names,
+            ["On(L1)", "On(L2)", "On(L3)", "In(L1,R1)", "In(L3,R2)"]
+        );
         let rank = |sc: &crate::Scenario, n: &str| sc.atom_by_name(n).unwrap();
         for w in names.windows(2) {
             assert!(rank(&dense, w[0]) < rank(&dense, w[1]), "{w:?}");
@@ -107,11 +109,18 @@ mod tests {
             Err(GoalError::NeverTrue(v)) if v == ["In(L2,R1)", "In(L1,R2)"]
         ));
         let g = held.parse_goal("On(L3) & ~In(L2,R1)").unwrap();
-        assert_eq!(held.condition_text(&g.subgoals(held.n_atoms())[0]), "On(L3)");
+        assert_eq!(
+            held.condition_text(&g.subgoals(held.n_atoms())[0]),
+            "On(L3)"
+        );
         // Absorption after the never-true literal is gone: `On(L1)` is contained in `On(L1) & On(L3)`.
-        let g = held.parse_goal("(On(L1) & ~In(L2,R1)) | (On(L1) & On(L3))").unwrap();
+        let g = held
+            .parse_goal("(On(L1) & ~In(L2,R1)) | (On(L1) & On(L3))")
+            .unwrap();
         assert_eq!(g.dnf.terms.len(), 1);
-        let g = dense.parse_goal("(On(L1) & ~In(L2,R1)) | (On(L1) & On(L3))").unwrap();
+        let g = dense
+            .parse_goal("(On(L1) & ~In(L2,R1)) | (On(L1) & On(L3))")
+            .unwrap();
         assert_eq!(g.dnf.terms.len(), 2);
     }
 }

@@ -336,16 +336,14 @@ impl Scenario {
 
     /// Whether `predicate(args)` names an atom of the right arity and argument types, held or not.
     pub fn is_type_correct(&self, predicate: PredicateId, args: &[ObjectId]) -> bool {
-        self.predicates
-            .get(predicate as usize)
-            .is_some_and(|p| {
-                p.params.len() == args.len()
-                    && p.params.iter().zip(args).all(|(&t, &o)| {
-                        self.objects
-                            .get(o as usize)
-                            .is_some_and(|obj| obj.types.contains(&t))
-                    })
-            })
+        self.predicates.get(predicate as usize).is_some_and(|p| {
+            p.params.len() == args.len()
+                && p.params.iter().zip(args).all(|(&t, &o)| {
+                    self.objects
+                        .get(o as usize)
+                        .is_some_and(|obj| obj.types.contains(&t))
+                })
+        })
     }
 
     /// A type-correct atom the scenario does not hold: it is in no initial state and no action
