@@ -388,6 +388,17 @@ fn quantified(before: &[Item]) -> bool {
         })
 }
 
+/// Whether a mention written `text` right after `before` is a definite plural ("the lights"):
+/// said of a name several objects share, it means all of them, as "all the lights" does.
+fn definite_plural(before: &[Item], text: &str) -> bool {
+    let last = text.rsplit(' ').next().unwrap_or(text).to_lowercase();
+    let plural = last.len() > 3 && last.ends_with('s') && crate::words::key(&last) != last;
+    plural
+        && before
+            .last()
+            .is_some_and(|x| matches!(x.text.to_lowercase().as_str(), "the" | "these" | "those"))
+}
+
 /// Whether nothing but words without content follow `from` in its sentence.
 fn trailing(items: &[Item], from: usize) -> bool {
     items[from..]
@@ -490,7 +501,8 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     conns: std::mem::take(&mut b.conns),
                     either: std::mem::take(&mut b.either),
                     span: x.span.clone(),
-                    every: quantified(&items[..k - 1]),
+                    every: quantified(&items[..k - 1])
+                        || (ids.len() > 1 && definite_plural(&items[..k - 1], &x.text)),
                     source: after_source(&items[..k - 1]),
                 };
                 b.arg(arg);

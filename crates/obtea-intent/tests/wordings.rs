@@ -12,7 +12,7 @@
 //! they are; a name opening a clause before a determiner is a verb; everyday phrasal verbs
 //! read as their plain form; a word after a preposition names the one object with it in its name;
 //! a number before a name is a count; stopping an action negates it; what the speaker asks for
-//! goes where they say they are.
+//! goes where they say they are; a definite plural of a shared name ("the lights") means all of them.
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -460,5 +460,22 @@ fn a_preposition_after_an_object_it_cannot_take_says_where_that_object_is() {
     assert_eq!(
         goal(&it, "Turn on the TV and the book on the desk."),
         "IsSwitchedOn(tv) & IsOn(book,desk)"
+    );
+}
+
+#[test]
+fn a_definite_plural_of_a_shared_name_means_all_of_them() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "Turn off the lights."),
+        "~Active(HallLight) & ~Active(TubeLight)"
+    );
+    // The singular still asks which one.
+    assert!(it.parse("Turn on the light.").clarification.is_some());
+    // A modifier still picks one.
+    assert_eq!(
+        goal(&it, "Turn on the lights in the hall."),
+        "Active(HallLight)"
     );
 }
