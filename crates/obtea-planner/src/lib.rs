@@ -52,6 +52,8 @@ mod hashing;
 mod lmcut;
 mod pool;
 mod radix;
+#[cfg(test)]
+mod random_tasks;
 mod reach;
 mod search;
 #[cfg(test)]

@@ -4,11 +4,26 @@
 //! states where any of their conditions holds. Checked on the café's 210 benchmark goals and
 //! on random small problems against the exact forward search.
 
+use crate::random_tasks::{random_task, Shape};
 use crate::{optimal_forward, plan_subgoals, Algorithm, PlannerConfig, PlanningContext};
 use obtea_bt::{simulate, Node, SimOutcome};
-use obtea_scenario::{datasets, Scenario, ScenarioBuilder, State};
+use obtea_scenario::{datasets, Scenario, State};
 use rand::{Rng, SeedableRng};
 use std::path::PathBuf;
+
+/// The random problems' predicates.
+const ATOMS: i32 = 7;
+/// 3 to 13 actions over them, goals of mostly positive literals.
+const SHAPE: Shape = Shape {
+    actions: 3..14,
+    pre: 0..3,
+    pre_positive: 0.8,
+    add: 1..3,
+    del: 0..2,
+    init: 0..3,
+    goal: 1..4,
+    goal_positive: 0.9,
+};
 
 fn cafe() -> Scenario {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/cafe.toml");
@@ -134,52 +149,12 @@ fn forward_switch_keeps_rw_goals_optimal_ordered_and_reactive() {
     );
 }
 
-fn refs(v: &[String]) -> Vec<&str> {
-    v.iter().map(String::as_str).collect()
-}
-
 #[test]
 fn forward_switch_matches_the_exact_optimum_on_random_problems() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
-    let atoms = 7;
     let mut planned = 0;
     for case in 0..300 {
-        let mut b = ScenarioBuilder::new("random");
-        b.add_type("T", &["x"]);
-        for i in 0..atoms {
-            b.add_predicate(&format!("P{i}"), &["T"]);
-        }
-        let lit = |rng: &mut rand_chacha::ChaCha8Rng, pos: f64| {
-            let p = rng.gen_range(0..atoms);
-            format!("{}P{p}(x)", if rng.gen_bool(pos) { "" } else { "~" })
-        };
-        for k in 0..rng.gen_range(3..14) {
-            let pre: Vec<String> = (0..rng.gen_range(0..3))
-                .map(|_| lit(&mut rng, 0.8))
-                .collect();
-            let add: Vec<String> = (0..rng.gen_range(1..3))
-                .map(|_| format!("P{}(x)", rng.gen_range(0..atoms)))
-                .collect();
-            let del: Vec<String> = (0..rng.gen_range(0..2))
-                .map(|_| format!("P{}(x)", rng.gen_range(0..atoms)))
-                .collect();
-            b.add_action(
-                &format!("A{k}(x)"),
-                &refs(&pre),
-                &refs(&add),
-                &refs(&del),
-                rng.gen_range(0..6),
-            );
-        }
-        let init: Vec<String> = (0..rng.gen_range(0..3))
-            .map(|_| format!("P{}(x)", rng.gen_range(0..atoms)))
-            .collect();
-        b.initial(&init.iter().map(String::as_str).collect::<Vec<_>>());
-        let Ok(sc) = b.finish() else { continue };
-        let text: Vec<String> = (0..rng.gen_range(1..4))
-            .map(|_| lit(&mut rng, 0.9))
-            .collect();
-        let Ok(goal) = sc.parse_goal(&text.join(" & ")) else {
+        let Some((sc, goal)) = random_task(&mut rng, ATOMS, &SHAPE) else {
             continue;
         };
         let subgoals = goal.subgoals(sc.n_atoms());
