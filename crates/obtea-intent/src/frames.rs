@@ -391,12 +391,12 @@ fn quantified(before: &[Item]) -> bool {
 /// Whether a mention written `text` right after `before` is a definite plural ("the lights"):
 /// said of a name several objects share, it means all of them, as "all the lights" does.
 fn definite_plural(before: &[Item], text: &str) -> bool {
-    let last = text.rsplit(' ').next().unwrap_or(text).to_lowercase();
-    let plural = last.len() > 3 && last.ends_with('s') && crate::words::key(&last) != last;
+    let last = text.rsplit(' ').next().unwrap_or(text);
+    let plural = last.len() > 3 && last.ends_with('s') && crate::words::key(last) != last;
     plural
         && before
             .last()
-            .is_some_and(|x| matches!(x.text.to_lowercase().as_str(), "the" | "these" | "those"))
+            .is_some_and(|x| matches!(x.text.as_str(), "the" | "these" | "those"))
 }
 
 /// Whether nothing but words without content follow `from` in its sentence.
@@ -521,7 +521,7 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     .iter()
                     .rev()
                     .take_while(|y| !matches!(y.it, It::Stop | It::Cue(_)))
-                    .any(|y| matches!(y.text.to_lowercase().as_str(), "i" | "we"));
+                    .any(|y| matches!(y.text.as_str(), "i" | "we"));
                 if let (true, Some(c)) = (speaker, b.cur) {
                     b.frames[c].words.push("i".into());
                 }

@@ -332,12 +332,8 @@ fn attempt(
     // An ellipsis is a guess, so a reading without one is preferred; but objects named with no
     // request of their own before a request without a cue ("I'm at table 1. A coffee, please")
     // were said for it: there the reading that uses them is preferred.
-    let for_speaker = frame
-        .words
-        .iter()
-        .any(|w| matches!(w.as_str(), "i" | "me" | "us"));
     let ellipsis_score =
-        if (frame.senses.is_empty() || for_speaker) && all[..fi].iter().any(is_context) {
+        if (frame.senses.is_empty() || for_speaker(frame)) && all[..fi].iter().any(is_context) {
             ellipsis
         } else {
             -ellipsis
@@ -437,15 +433,19 @@ fn antecedent(all: &[Frame], fi: usize, k: usize, fits: &BTreeSet<ObjectId>) -> 
     (!group.is_empty()).then_some(Group { ids: group, or })
 }
 
+/// Whether the request is made for the speaker: "bring me …", "fetch us …", "could I get …"
+/// (`frames` keeps a speaker subject as the word "i").
+fn for_speaker(f: &Frame) -> bool {
+    f.words
+        .iter()
+        .any(|w| matches!(w.as_str(), "i" | "me" | "us"))
+}
+
 /// Where the speaker said they are, for a request made to them ("fetch me a coffee") with no
 /// place of its own or before it: the one place of the first later sentence of places only
 /// ("… I'm at table 3").
 fn speaker_place(all: &[Frame], fi: usize, fits: &BTreeSet<ObjectId>) -> Option<Group> {
-    if !all[fi]
-        .words
-        .iter()
-        .any(|w| w == "me" || w == "us" || w == "i")
-    {
+    if !for_speaker(&all[fi]) {
         return None;
     }
     let f = all[fi + 1..].iter().find(|f| is_context(f))?;

@@ -306,9 +306,7 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
         };
         let locates_before = k > 0
             && matches!(&items[k - 1].it, It::Mention { ids, .. }
-            if !ids.iter().any(|&o| senses.iter().any(|&(p, q, first)| {
-                first && lex.phrases[p].pre_slot[q].is_some_and(|s| lex.phrases[p].slot_objects[s].contains(&o))
-            })));
+                if !ids.iter().any(|&o| takes_before(lex, senses, o)));
         if !mention_follows(items, k)
             || verb_takes_preposition(lex, &items[..k], &key(&items[k].text))
             || locates_before
@@ -330,6 +328,14 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
             items[k].it = It::Func(Function::Prep);
         }
     }
+}
+
+/// Whether one of a cue's slot-first patterns can take `o` in the slot written before it.
+fn takes_before(lex: &Lexicon, senses: &[CueSense], o: ObjectId) -> bool {
+    senses.iter().any(|&(p, q, first)| {
+        let ph = &lex.phrases[p];
+        first && ph.pre_slot[q].is_some_and(|s| ph.slot_objects[s].contains(&o))
+    })
 }
 
 /// Whether the first item after `k` that is not a determiner is a mention.
@@ -507,10 +513,7 @@ fn drop_unwanted(items: &mut [Item]) {
 /// negates it (it is not a request of its own).
 fn stopping_is_negation(items: &mut [Item]) {
     for k in 0..items.len().saturating_sub(1) {
-        let stops = matches!(
-            items[k].text.to_lowercase().as_str(),
-            "stop" | "quit" | "cease" | "stop being"
-        );
+        let stops = matches!(items[k].text.as_str(), "stop" | "quit" | "cease");
         if stops && matches!(items[k + 1].it, It::Cue(_)) {
             items[k].it = It::Func(Function::Not);
         }
@@ -547,16 +550,17 @@ fn plain_verbs(lex: &Lexicon, tokens: &[Token]) -> Vec<Token> {
     let mut out = Vec::with_capacity(tokens.len());
     let mut i = 0;
     while i < tokens.len() {
-        let known = lex.longest(&keys[i..]).first().map_or(0, |f| f.keys.len());
-        let said = VERB_SYNONYMS.iter().find(|(from, _)| {
-            let n = from.split(' ').count();
-            n > known
-                && i + n <= tokens.len()
-                && from.split(' ').zip(&tokens[i..]).all(|(w, t)| w == t.text)
-        });
+        // The longest synonym said here, if the lexicon knows no phrase as long.
+        let said = VERB_SYNONYMS
+            .iter()
+            .map(|&(from, plain)| (from.split(' ').count(), from, plain))
+            .filter(|&(n, from, _)| {
+                i + n <= tokens.len() && from.split(' ').zip(&tokens[i..]).all(|(w, t)| w == t.text)
+            })
+            .max_by_key(|&(n, _, _)| n)
+            .filter(|&(n, _, _)| lex.longest(&keys[i..]).first().map_or(0, |f| f.keys.len()) < n);
         match said {
-            Some((from, plain)) => {
-                let n = from.split(' ').count();
+            Some((n, _, plain)) => {
                 let span = tokens[i].span.start..tokens[i + n - 1].span.end;
                 out.extend(plain.split(' ').map(|w| Token {
                     text: w.to_string(),
@@ -579,16 +583,13 @@ fn plain_verbs(lex: &Lexicon, tokens: &[Token]) -> Vec<Token> {
 /// senses; the light verb, the article and the adjectives carry nothing. A noun after `a` that
 /// is an object ("get table 3 a coffee") is no cue, so datives are untouched.
 fn light_verbs(lex: &Lexicon, items: &mut Vec<Item>) {
-    let is_article = |x: &Item| {
-        matches!(x.it, It::Func(Function::Det))
-            && matches!(x.text.to_lowercase().as_str(), "a" | "an")
-    };
+    let is_article =
+        |x: &Item| matches!(x.it, It::Func(Function::Det)) && matches!(x.text.as_str(), "a" | "an");
     let mut k = 0;
     while k < items.len() {
         // The object group, and where a light verb stands: before it (`give`) or after it.
-        let word = items[k].text.to_lowercase();
-        let (group, verb) = if LIGHT_VERBS_BEFORE.contains(&word.as_str()) {
-            (k + 1, k)
+        let (group, verb) = if LIGHT_VERBS_BEFORE.contains(&items[k].text.as_str()) {
+            (k + 1, Some(k))
         } else if matches!(
             items[k].it,
             It::Mention { .. } | It::Func(Function::Det | Function::Pronoun)
@@ -598,7 +599,7 @@ fn light_verbs(lex: &Lexicon, items: &mut Vec<Item>) {
                 It::Mention { .. } | It::Func(Function::Det)
             ))
         {
-            (k, usize::MAX)
+            (k, None)
         } else {
             k += 1;
             continue;
@@ -612,7 +613,7 @@ fn light_verbs(lex: &Lexicon, items: &mut Vec<Item>) {
             k += 1;
             continue;
         }
-        if verb == usize::MAX {
+        if verb.is_none() {
             // Auxiliaries between ("could use", "really needs").
             while items
                 .get(end)
@@ -620,8 +621,10 @@ fn light_verbs(lex: &Lexicon, items: &mut Vec<Item>) {
             {
                 end += 1;
             }
-            let w = items.get(end).map(|x| x.text.to_lowercase());
-            if !w.is_some_and(|w| LIGHT_VERBS_AFTER.contains(&w.as_str())) {
+            if !items
+                .get(end)
+                .is_some_and(|x| LIGHT_VERBS_AFTER.contains(&x.text.as_str()))
+            {
                 k += 1;
                 continue;
             }
@@ -653,11 +656,8 @@ fn light_verbs(lex: &Lexicon, items: &mut Vec<Item>) {
         for x in &mut items[article..c] {
             x.it = It::Ignored;
         }
-        if verb != usize::MAX {
-            items[verb].it = It::Ignored;
-        } else {
-            items[end - 1].it = It::Ignored;
-        }
+        // The light verb: before the group, or the word after it.
+        items[verb.unwrap_or(end - 1)].it = It::Ignored;
         items.insert(group, cue);
         k = c + 1;
     }
@@ -722,10 +722,10 @@ fn verbs_spelled_like_names(items: &mut [Item]) {
             .iter()
             .rev()
             .find(|x| !matches!(x.it, It::Func(Function::Filler) | It::Ignored));
-        let opens = match before.map(|x| &x.it) {
-            None | Some(It::Stop | It::Comma | It::Func(Function::Then | Function::And)) => true,
-            _ => false,
-        };
+        let opens = matches!(
+            before.map(|x| &x.it),
+            None | Some(It::Stop | It::Comma | It::Func(Function::Then | Function::And))
+        );
         if opens {
             items[k].it = It::Unknown {
                 object: false,
