@@ -298,6 +298,7 @@ fn scan_beats_sort(n: usize, k: usize) -> bool {
 /// The scenario's atoms `bits` (a state's bitset or an action's list) over a projection whose
 /// `index` maps scenario atoms to compact ones (`u32::MAX`: not in it). Built in a local
 /// buffer for one or two words: no heap and no per-bit bounds checks through the vector.
+#[inline(always)]
 fn project_on(bits: &impl Atoms, index: impl Fn(usize) -> u32, words: usize) -> Words {
     if words == 1 {
         // `c < 64` also rules out `u32::MAX`: a one-word projection has fewer atoms.
@@ -471,17 +472,8 @@ impl Projection {
         self.start
             .extend_from_slice(&project_on(start, index, words));
         if words == 1 {
-            // One word: each set a scalar built in place (no call and no SmallVec per set).
-            self.push_actions(sc, |atoms| {
-                let mut x = 0u64;
-                for p in atoms.iter() {
-                    let c = index(p as usize);
-                    if c < 64 {
-                        x |= 1 << c;
-                    }
-                }
-                Words::from_buf_and_len([x, 0], 1)
-            });
+            // One word: `project_on` inlined with the word count known, each set a scalar.
+            self.push_actions(sc, |atoms| project_on(atoms, index, 1));
         } else {
             self.push_actions(sc, |atoms| project_on(atoms, index, words));
         }
