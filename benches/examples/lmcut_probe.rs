@@ -84,7 +84,7 @@ fn reference(sc: &Scenario, goal: &[usize], last_tie: bool) -> Option<u64> {
                     return None;
                 }
                 let mut it = p.iter().filter(|&&q| hm[q] == m);
-                if last_tie { it.last() } else { it.next() }.copied()
+                if last_tie { it.next_back() } else { it.next() }.copied()
             })
             .collect();
         let mut zone = vec![false; n + 2];

@@ -345,10 +345,9 @@ fn run_intent_eval(
         );
         rows.push((name, obtea_intent::eval::aggregate(&scores)));
     }
-    let backend = client.as_ref().map_or_else(
-        || "none".to_string(),
-        |c| obtea_llm::ChatBackend::describe(c),
-    );
+    let backend = client
+        .as_ref()
+        .map_or_else(|| "none".to_string(), obtea_llm::ChatBackend::describe);
     if a.format == ReportFormat::Json {
         let v: Vec<_> = rows
             .iter()

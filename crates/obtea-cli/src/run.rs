@@ -295,7 +295,7 @@ pub fn run_run(a: RunArgs, inputs: &Inputs) -> CliResult {
     if let Err(e) = world.send(&done) {
         return Err(protocol_error(&mut world, e));
     }
-    crate::output::note(&format!(
+    crate::output::note(format!(
         "{outcome}: {} tick(s), {} action(s) done, {} failure(s), {} replan(s), {} goal change(s)",
         r.ticks, r.actions_done, r.action_failures, r.replans, r.goal_changes
     ));

@@ -140,6 +140,9 @@ fn action_to_py(s: &sc::Scenario, a: &sc::GroundAction) -> PyAction {
     }
 }
 
+/// The planning context last built, with the start state it was built for.
+type CachedContext = Option<(sc::State, Arc<PlanningContext>)>;
+
 /// A validated, grounded scenario (objects, predicates, ground actions, initial state).
 ///
 /// Immutable and shareable between threads.
@@ -149,7 +152,7 @@ pub struct PyScenario {
     pub inner: Arc<sc::Scenario>,
     /// The planner's precomputation for the last start state planned from (shared by clones),
     /// so planning many goals from one state does not redo it on every call.
-    context: Arc<Mutex<Option<(sc::State, Arc<PlanningContext>)>>>,
+    context: Arc<Mutex<CachedContext>>,
 }
 
 impl PyScenario {
