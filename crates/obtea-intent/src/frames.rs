@@ -7,7 +7,7 @@
 
 use crate::lexicon::Lexicon;
 use crate::scan::{It, Item};
-use crate::vocab::Function;
+use crate::vocab::{is_past, Function, NARRATING_SUBJECTS};
 use obtea_scenario::ObjectId;
 use std::ops::Range;
 
@@ -93,6 +93,9 @@ pub(crate) struct Frame {
     pub instead_of: Option<Vec<ObjectId>>,
     /// A later cue took all its mentions: it says nothing of its own.
     pub merged: bool,
+    /// A verb in the past after a subject ("I dropped my cup"): it tells what happened and
+    /// asks for nothing; its mentions stay antecedents of later pronouns ("… pick it up").
+    pub narrated: bool,
     /// Whether mentions after the cue are its own ("turn on {x}"), or start a new clause
     /// ("the light is off, or the AC …").
     pub takes_after: bool,
@@ -515,6 +518,13 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     b.flush();
                 }
                 b.cue(senses, x.span.clone());
+                let verb = x.text.split(' ').next().unwrap_or_default();
+                let narrated = k >= 2
+                    && is_past(verb)
+                    && NARRATING_SUBJECTS.contains(&items[k - 2].text.as_str());
+                if let (true, Some(c)) = (narrated, b.cur) {
+                    b.frames[c].narrated = true;
+                }
                 // "Could I get a coffee": the speaker asks for themself; kept as the word "i"
                 // for the resolver (a place they said they are at is where it goes).
                 let speaker = items[..k - 1]

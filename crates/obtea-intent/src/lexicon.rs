@@ -65,6 +65,10 @@ pub(crate) struct Phrase {
     /// Per `say` pattern: whether its words deny ("will not need {x}"), so that alternatives
     /// in its slot are all denied ("won't need the cup or the juice": neither).
     pub denies: Vec<bool>,
+    /// Per `say` pattern: whether it is the passive derived from a verb-first one ("{x} wipe
+    /// down" from "wipe down {x}"), which only a past participle says ("the chairs wiped
+    /// down").
+    pub passive: Vec<bool>,
 }
 
 /// Words that make a pattern a denial.
@@ -454,8 +458,13 @@ fn phrase(
     let mut open_after = Vec::new();
     let mut pre_slot = Vec::new();
     let mut denies = Vec::new();
+    let mut passive = Vec::new();
     let mut issues = Vec::new();
+    // Verb-first patterns with one slot and at most a particle after it, for their passives.
+    let mut actives: Vec<(Vec<String>, usize)> = Vec::new();
     for s in say {
+        let mut slot_count = 0usize;
+        let mut written_slot: Option<usize> = None;
         let mut runs: Vec<Vec<String>> = vec![Vec::new()];
         let mut slot_first = None;
         let mut first_slot: Option<usize> = None;
@@ -491,6 +500,8 @@ fn phrase(
             if slot_first.is_none() {
                 first_slot = slots.iter().position(|x| x == name);
             }
+            slot_count += 1;
+            written_slot = slots.iter().position(|x| x == name);
             slot_first.get_or_insert(true);
             runs.push(Vec::new());
             rest = &rest[p + q + 1..];
@@ -526,11 +537,33 @@ fn phrase(
         } else {
             None
         });
+        let after: Vec<String> = runs.into_iter().flatten().collect();
+        let denial = *denies.last().unwrap_or(&false);
+        if let (Some(false), 1, false, Some(slot)) = (slot_first, slot_count, denial, written_slot)
+        {
+            if after.is_empty() || (ends_with_words && after.len() == 1) {
+                actives.push(([first.clone(), after.clone()].concat(), slot));
+            }
+        }
         cues.push((first, slot_first == Some(true)));
-        trailing.push(runs.into_iter().flatten().collect());
+        trailing.push(after);
+        passive.push(false);
     }
     if !issues.is_empty() {
         return Err(issues);
+    }
+    for (keys, slot) in actives {
+        let cue = (keys, true);
+        if cues.contains(&cue) {
+            continue;
+        }
+        cues.push(cue);
+        trailing.push(Vec::new());
+        particles.push(Vec::new());
+        open_after.push(false);
+        pre_slot.push(Some(slot));
+        denies.push(false);
+        passive.push(true);
     }
     Ok((
         Phrase {
@@ -541,6 +574,7 @@ fn phrase(
             open_after,
             pre_slot,
             denies,
+            passive,
         },
         cues,
     ))

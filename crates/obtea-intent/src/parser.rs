@@ -122,7 +122,7 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
         carry = carry.min(f.conns.join());
         // "I'm at table 6": a place with no request is context (kept for ellipsis).
         let context = is_context(f) || (f.senses.is_empty() && f.args.is_empty() && !f.neg);
-        if f.merged || context {
+        if f.merged || f.narrated || context {
             continue;
         }
         let mut r = resolve(sc, lex, &fr, fi);

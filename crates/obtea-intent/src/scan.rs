@@ -5,7 +5,7 @@
 //! nothing are kept as unknown, with whether they sit where an object name would ("a pizza").
 
 use crate::lexicon::{CueSense, Lexicon, Sense, MOTION_PREPOSITIONS};
-use crate::vocab::{function_at, Function, VERB_SYNONYMS};
+use crate::vocab::{function_at, is_participle, Function, VERB_SYNONYMS};
 use crate::words::{cardinal_value, key, Token};
 use obtea_scenario::ObjectId;
 use std::ops::Range;
@@ -86,8 +86,24 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
                 .map(|c| {
                     detached_senses_dropped(lex, &keys[i..i + lex_len], &keys[i + lex_len..], c)
                 })
+                .map(|mut c| {
+                    if !is_participle(raws[i]) {
+                        c.retain(|&(p, pat, _)| !lex.phrases[p].passive[pat]);
+                    }
+                    c
+                })
                 .filter(|c| !c.is_empty());
+            // After a determiner a word that is both is the name: "put the paper in the bin".
+            let after_det = matches!(items.last().map(|x| &x.it), Some(It::Func(Function::Det)));
             match cue {
+                Some(_) if after_det && !objects.is_empty() => (
+                    It::Mention {
+                        ids: objects,
+                        numbered,
+                        located: false,
+                    },
+                    lex_len,
+                ),
                 Some(c) => (It::Cue(c), lex_len),
                 // A shortened cue that is none here, and names nothing: a word without content.
                 None if was_cue && objects.is_empty() => (It::Ignored, lex_len),
@@ -164,6 +180,7 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     drop_unwanted(&mut items);
     light_verbs(lex, &mut items);
     stopping_is_negation(&mut items);
+    time_gerunds_ignored(&mut items);
     mark_located(&mut items);
     mark_measures(&mut items);
     verbs_spelled_like_names(&mut items);
@@ -315,7 +332,8 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
         }
     }
     // A one-word cue written after its slot ("{x} off") with a mention right after it is a
-    // preposition: "get the pan off the stove" does not switch the stove off.
+    // preposition: "get the pan off the stove" does not switch the stove off. So is one the
+    // clause's verb has a pattern with: "drop the coffee off at table 2".
     for k in 0..items.len() {
         let It::Cue(senses) = &items[k].it else {
             continue;
@@ -324,7 +342,10 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
             && senses
                 .iter()
                 .all(|&(p, pat, first)| first && !lex.phrases[p].open_after[pat]);
-        if after_slot_only && mention_follows(items, k) {
+        if after_slot_only
+            && (mention_follows(items, k)
+                || verb_takes_preposition(lex, &items[..k], &key(&items[k].text)))
+        {
             items[k].it = It::Func(Function::Prep);
         }
     }
@@ -731,6 +752,31 @@ fn verbs_spelled_like_names(items: &mut [Item]) {
                 object: false,
                 action: true,
             };
+        }
+    }
+}
+
+/// "wipe the chairs before opening", "after closing": a gerund with no object after a word
+/// of time says when, not what (opening time, not the curtain). With an object ("before
+/// opening the curtain") it is a request like any other.
+fn time_gerunds_ignored(items: &mut [Item]) {
+    for k in 1..items.len() {
+        let when = matches!(
+            items[k - 1].text.as_str(),
+            "before" | "after" | "until" | "till"
+        );
+        let gerund = matches!(items[k].it, It::Cue(_))
+            && !items[k].text.contains(' ')
+            && items[k].text.ends_with("ing");
+        let bare = matches!(
+            items.get(k + 1).map(|x| &x.it),
+            None | Some(
+                It::Stop | It::Comma | It::Func(Function::And | Function::Or | Function::Then)
+            )
+        );
+        if when && gerund && bare {
+            items[k].it = It::Ignored;
+            items[k - 1].it = It::Ignored;
         }
     }
 }

@@ -480,3 +480,38 @@ pub(crate) fn function_at(words: &[&str]) -> Option<(Function, usize)> {
     }
     best
 }
+
+/// Past participles that do not end in -ed (those spelled like their verb, "shut", "put",
+/// are left out: "shut the fridge" is no passive).
+const IRREGULAR_PARTICIPLES: &[&str] = &[
+    "brought", "made", "kept", "left", "swept", "held", "lit", "drawn", "thrown", "taken", "given",
+    "gotten", "got", "done", "hung", "frozen", "hidden", "sent", "bought", "caught", "dealt",
+    "fed", "built", "laid", "shaken", "broken", "chosen", "spun", "wound", "stuck",
+];
+
+/// Simple past forms that do not end in -ed (those spelled like their verb, "put", "shut",
+/// are left out: "can we put …" asks).
+const IRREGULAR_PAST: &[&str] = &[
+    "brought", "made", "kept", "left", "swept", "held", "lit", "drew", "threw", "took", "gave",
+    "got", "did", "hung", "froze", "hid", "sent", "bought", "caught", "fed", "built", "laid",
+    "shook", "broke", "chose", "spun", "stuck", "ran", "spilt",
+];
+
+/// Whether `word` ends in the regular past ending: "wiped", not "need", "feed" or "shed".
+fn regular_past(word: &str) -> bool {
+    word.ends_with("ed") && !word.ends_with("eed") && !matches!(word, "shed" | "bed" | "red")
+}
+
+/// Whether `word` may be a past participle ("wiped", "brought"), which a passive needs.
+pub(crate) fn is_participle(word: &str) -> bool {
+    regular_past(word) || IRREGULAR_PARTICIPLES.contains(&word)
+}
+
+/// Whether `word` may be a verb in the simple past ("dropped", "took").
+pub(crate) fn is_past(word: &str) -> bool {
+    regular_past(word) || IRREGULAR_PAST.contains(&word)
+}
+
+/// Subjects before which a verb in the past narrates ("I dropped my cup").
+pub(crate) const NARRATING_SUBJECTS: &[&str] =
+    &["i", "we", "he", "she", "they", "someone", "somebody"];

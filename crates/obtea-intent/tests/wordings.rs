@@ -12,7 +12,12 @@
 //! they are; a name opening a clause before a determiner is a verb; everyday phrasal verbs
 //! read as their plain form; a word after a preposition names the one object with it in its name;
 //! a number before a name is a count; stopping an action negates it; what the speaker asks for
-//! goes where they say they are; a definite plural of a shared name ("the lights") means all of them.
+//! goes where they say they are; a definite plural of a shared name ("the lights") means all of them;
+//! after a determiner a word that is also a verb is the name ("the bin"); a particle of the
+//! clause's verb is no cue of its own ("drop the coffee off at …"); a bare gerund after a word of
+//! time says when ("before opening"); a past participle after its object is the passive of a
+//! verb pattern ("the chairs wiped down"); a verb in the past after a subject narrates ("I
+//! dropped my cup").
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -477,5 +482,123 @@ fn a_definite_plural_of_a_shared_name_means_all_of_them() {
     assert_eq!(
         goal(&it, "Turn on the lights in the hall."),
         "Active(HallLight)"
+    );
+}
+
+#[test]
+fn a_word_that_is_both_verb_and_name_is_the_name_after_a_determiner() {
+    let vh = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    // "bin" is a verb ("bin the paper") and a name of the garbage can.
+    assert_eq!(goal(&it, "Bin the paper."), "IsIn(paper,garbagecan)");
+    assert_eq!(
+        goal(&it, "Put the paper in the bin."),
+        "IsIn(paper,garbagecan)"
+    );
+    assert_eq!(
+        goal(&it, "Trash the notes and close the bin."),
+        "IsIn(notes,garbagecan) & IsClose(garbagecan)"
+    );
+}
+
+#[test]
+fn a_particle_of_the_clause_verb_is_not_a_cue_of_its_own() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    // "off" is also "{x} off" (switched off); here it belongs to "drop {x} off at {y}".
+    assert_eq!(
+        goal(&it, "Drop the coffee off at table 2."),
+        "On(Coffee,Table2)"
+    );
+    assert_eq!(goal(&it, "Drop the coffee."), "~Holding(Coffee)");
+    assert_eq!(goal(&it, "Turn the AC off."), "~Active(AC)");
+}
+
+#[test]
+fn a_gerund_with_no_object_after_a_word_of_time_says_when() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    // Opening time, not the curtain.
+    assert_eq!(
+        goal(&it, "Wipe the chairs before opening."),
+        "IsClean(Chairs)"
+    );
+    assert_eq!(
+        goal(&it, "Clean the floor before closing, and turn off the AC."),
+        "IsClean(Floor) & ~Active(AC)"
+    );
+    // With an object it is a request.
+    assert_eq!(
+        goal(
+            &it,
+            "Before opening the curtain, turn off the light in the hall."
+        ),
+        "~Closed(Curtain) & ~Active(HallLight)"
+    );
+}
+
+#[test]
+fn a_past_participle_after_its_object_is_the_passive_of_a_verb_pattern() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    // The lexicon says "wipe down {x}" and "turn off {x}"; the passives are derived.
+    assert_eq!(
+        goal(&it, "We need the chairs wiped down."),
+        "IsClean(Chairs)"
+    );
+    assert_eq!(
+        goal(
+            &it,
+            "I need the tube light switched on and the chairs wiped down."
+        ),
+        "Active(TubeLight) & IsClean(Chairs)"
+    );
+    let vh = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "I'd like the milk put in the fridge."),
+        "IsIn(milk,fridge)"
+    );
+    // Only a participle makes a passive: the base form is the verb of the next request.
+    assert_eq!(
+        goal(&it, "Grab the milk and turn on the TV."),
+        "(IsLeftHolding(self,milk) | IsRightHolding(self,milk)) & IsSwitchedOn(tv)"
+    );
+}
+
+#[test]
+fn emptying_the_hands_holds_nothing() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    for text in [
+        "Empty your hands.",
+        "Drop whatever you are holding.",
+        "Put everything down, please.",
+    ] {
+        assert_eq!(goal(&it, text), "Holding(Nothing)", "{text}");
+    }
+}
+
+#[test]
+fn a_verb_in_the_past_after_a_subject_tells_what_happened() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(
+            &it,
+            "I turned off the AC, now please turn on the hall light."
+        ),
+        "Active(HallLight)"
+    );
+    // Its object is still what a pronoun after it means.
+    assert_eq!(
+        goal(&it, "I dropped my vacuum cup, could you pick it up?"),
+        "Holding(VacuumCup)"
+    );
+    // Said to the robot, the same verb asks; "need" is no past.
+    assert_eq!(goal(&it, "Drop the coffee."), "~Holding(Coffee)");
+    assert_eq!(
+        goal(&it, "I need ADMilk at the coffee station."),
+        "On(ADMilk,CoffeeStation)"
     );
 }
