@@ -181,6 +181,7 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     light_verbs(lex, &mut items);
     stopping_is_negation(&mut items);
     time_gerunds_ignored(&mut items);
+    copula_get_ignored(&mut items);
     mark_located(&mut items);
     mark_measures(&mut items);
     verbs_spelled_like_names(&mut items);
@@ -395,20 +396,31 @@ fn narrow_by_modifier(lex: &Lexicon, items: &mut [Item]) {
         let It::Mention { ids, .. } = &items[k].it else {
             continue;
         };
+        // A one-word cue may stand between: "lights off in the hall".
+        let gap = usize::from(
+            matches!(items.get(k + 1).map(|x| &x.it), Some(It::Cue(_)))
+                && !items[k + 1].text.contains(' '),
+        );
         if ids.len() < 2
             || !matches!(
-                items.get(k + 1).map(|x| &x.it),
+                items.get(k + 1 + gap).map(|x| &x.it),
                 Some(It::Func(Function::Prep))
             )
         {
             continue;
         }
-        let mut end = k + 2;
+        let mut end = k + 2 + gap;
         while matches!(items.get(end).map(|x| &x.it), Some(It::Func(Function::Det))) {
             end += 1;
         }
         let start = end;
-        while matches!(items.get(end).map(|x| &x.it), Some(It::Unknown { .. })) {
+        // Unknown words, or a name part of the same objects ("hall" of the hall light).
+        let head = ids.clone();
+        while match items.get(end).map(|x| &x.it) {
+            Some(It::Unknown { .. }) => true,
+            Some(It::Mention { ids: part, .. }) => part.iter().all(|o| head.contains(o)),
+            _ => false,
+        } {
             end += 1;
         }
         if start == end {
@@ -426,7 +438,7 @@ fn narrow_by_modifier(lex: &Lexicon, items: &mut [Item]) {
         if let It::Mention { ids, .. } = &mut items[k].it {
             *ids = fitting;
         }
-        for x in &mut items[k + 1..end] {
+        for x in &mut items[k + 1 + gap..end] {
             x.it = It::Ignored;
         }
     }
@@ -777,6 +789,25 @@ fn time_gerunds_ignored(items: &mut [Item]) {
         if when && gerund && bare {
             items[k].it = It::Ignored;
             items[k - 1].it = It::Ignored;
+        }
+    }
+}
+
+/// "it's getting warm", "the coffee is getting cold": "get" after a form of "be" links a
+/// description; it is not the request "get {x}". The word after it describes, asks nothing.
+fn copula_get_ignored(items: &mut [Item]) {
+    for k in 1..items.len() {
+        let prev = items[k - 1].text.as_str();
+        let be = matches!(prev, "is" | "are" | "am" | "was" | "were" | "be")
+            || prev.ends_with(" is")
+            || prev.ends_with(" are");
+        if be && matches!(items[k].it, It::Cue(_)) && items[k].text == "getting" {
+            items[k].it = It::Ignored;
+            if let Some(x) = items.get_mut(k + 1) {
+                if matches!(x.it, It::Unknown { .. }) {
+                    x.it = It::Ignored;
+                }
+            }
         }
     }
 }

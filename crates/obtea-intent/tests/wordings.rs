@@ -17,7 +17,8 @@
 //! clause's verb is no cue of its own ("drop the coffee off at …"); a bare gerund after a word of
 //! time says when ("before opening"); a past participle after its object is the passive of a
 //! verb pattern ("the chairs wiped down"); a verb in the past after a subject narrates ("I
-//! dropped my cup").
+//! dropped my cup"); "get" after "be" describes ("it's getting warm"); measures ("a sec", "a notch")
+//! name nothing; a modifier picks one object across a particle ("lights off in the hall").
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -600,5 +601,51 @@ fn a_verb_in_the_past_after_a_subject_tells_what_happened() {
     assert_eq!(
         goal(&it, "I need ADMilk at the coffee station."),
         "On(ADMilk,CoffeeStation)"
+    );
+}
+
+#[test]
+fn get_after_a_form_of_be_describes() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    // "warm" is no object to get.
+    assert_eq!(
+        goal(&it, "It's getting warm; switch on the AC."),
+        "Active(AC)"
+    );
+    assert_eq!(
+        goal(&it, "The coffee is getting cold, bring it to table 2 now."),
+        "On(Coffee,Table2)"
+    );
+    assert_eq!(
+        goal(&it, "Could you get the coffee to table 2?"),
+        "On(Coffee,Table2)"
+    );
+}
+
+#[test]
+fn measures_of_time_and_degree_name_nothing() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(
+            &it,
+            "Could you bring a coffee over to table two when you have a sec?"
+        ),
+        "On(Coffee,Table2)"
+    );
+    assert_eq!(
+        goal(&it, "Would you mind turning the air con down a notch?"),
+        "Low(ACTemperature)"
+    );
+}
+
+#[test]
+fn a_modifier_picks_one_object_across_a_particle() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "Lights off in the hall, please."),
+        "~Active(HallLight)"
     );
 }
