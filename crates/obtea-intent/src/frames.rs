@@ -85,6 +85,8 @@ pub(crate) struct Frame {
     pub cue_span: Option<Range<usize>>,
     /// Words after the cue, up to the next frame (keys), to pick among patterns.
     pub words: Vec<String>,
+    /// Per word of `words`, how many arguments the frame had when it was written.
+    pub words_at: Vec<usize>,
     pub neg: bool,
     pub either: bool,
     pub conns: Conns,
@@ -533,7 +535,9 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     .take_while(|y| !matches!(y.it, It::Stop | It::Cue(_)))
                     .any(|y| matches!(y.text.as_str(), "i" | "we"));
                 if let (true, Some(c)) = (speaker, b.cur) {
-                    b.frames[c].words.push("i".into());
+                    let f = &mut b.frames[c];
+                    f.words.push("i".into());
+                    f.words_at.push(f.args.len());
                 }
             }
             It::Unknown { .. } | It::Ignored => {}
@@ -543,9 +547,58 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
             It::Func(Function::Prep | Function::Filler) | It::Unknown { .. } | It::Ignored,
         ) = (b.cur, &x.it)
         {
-            b.frames[c].words.push(crate::words::key(&x.text));
+            let f = &mut b.frames[c];
+            f.words.push(crate::words::key(&x.text));
+            f.words_at.push(f.args.len());
         }
     }
     b.flush();
-    b.frames
+    particles_distributed(lex, b.frames)
+}
+
+/// "turn the faucet off and the TV on": a verb whose coordinated objects each have their own
+/// particle is one request per object, each with its particle.
+fn particles_distributed(lex: &Lexicon, frames: Vec<Frame>) -> Vec<Frame> {
+    let mut out = Vec::with_capacity(frames.len());
+    for f in frames {
+        let particles: Vec<&String> = f
+            .senses
+            .iter()
+            .flat_map(|&(p, pat, _)| lex.phrases[p].particles[pat].iter())
+            .collect();
+        // (word index, arguments before it) of each particle written after an argument.
+        let marks: Vec<(usize, usize)> = (0..f.words.len())
+            .filter(|&w| f.words_at[w] > 0 && particles.contains(&&f.words[w]))
+            .map(|w| (w, f.words_at[w]))
+            .collect();
+        let distinct = marks
+            .windows(2)
+            .any(|m| m[0].1 < m[1].1 && f.words[m[0].0] != f.words[m[1].0]);
+        let coordinated = f.args.iter().skip(1).all(|a| a.conns.and && !a.conns.or);
+        if !distinct || !coordinated || marks.last().is_some_and(|m| m.1 != f.args.len()) {
+            out.push(f);
+            continue;
+        }
+        let plain: Vec<usize> = (0..f.words.len())
+            .filter(|w| !marks.iter().any(|m| m.0 == *w))
+            .collect();
+        let mut from = 0;
+        for (k, &(w, upto)) in marks.iter().enumerate() {
+            if upto <= from {
+                continue;
+            }
+            let mut part = f.clone();
+            part.args = f.args[from..upto].to_vec();
+            part.words = plain.iter().map(|&i| f.words[i].clone()).collect();
+            part.words.push(f.words[w].clone());
+            part.words_at = vec![0; part.words.len()];
+            if k > 0 && from > 0 {
+                part.conns = part.args[0].conns;
+                part.args[0].conns = Conns::default();
+            }
+            out.push(part);
+            from = upto;
+        }
+    }
+    out
 }

@@ -343,9 +343,11 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
             && senses
                 .iter()
                 .all(|&(p, pat, first)| first && !lex.phrases[p].open_after[pat]);
+        let word = key(&items[k].text);
         if after_slot_only
             && (mention_follows(items, k)
-                || verb_takes_preposition(lex, &items[..k], &key(&items[k].text)))
+                || verb_takes_preposition(lex, &items[..k], &word)
+                || verb_has_particle(lex, &items[..k], &word))
         {
             items[k].it = It::Func(Function::Prep);
         }
@@ -382,6 +384,25 @@ fn verb_takes_preposition(lex: &Lexicon, before: &[Item], prep: &str) -> bool {
                     .any(|&(p, pat, _)| lex.phrases[p].trailing[pat].iter().any(|w| w == prep));
             }
             It::Mention { .. } | It::Unknown { .. } | It::Func(Function::Det) | It::Ignored => {}
+            _ => return false,
+        }
+    }
+    false
+}
+
+/// Whether the latest cue in `before`, past coordinated objects with their particles ("turn
+/// the faucet off and the TV …"), has a pattern ending in the particle `word` ("turn {x} on").
+fn verb_has_particle(lex: &Lexicon, before: &[Item], word: &str) -> bool {
+    for x in before.iter().rev() {
+        match &x.it {
+            It::Cue(senses) => {
+                return senses
+                    .iter()
+                    .any(|&(p, pat, _)| lex.phrases[p].particles[pat].iter().any(|w| w == word));
+            }
+            It::Mention { .. }
+            | It::Func(Function::Det | Function::Prep | Function::And)
+            | It::Ignored => {}
             _ => return false,
         }
     }

@@ -18,7 +18,8 @@
 //! time says when ("before opening"); a past participle after its object is the passive of a
 //! verb pattern ("the chairs wiped down"); a verb in the past after a subject narrates ("I
 //! dropped my cup"); "get" after "be" describes ("it's getting warm"); measures ("a sec", "a notch")
-//! name nothing; a modifier picks one object across a particle ("lights off in the hall").
+//! name nothing; a modifier picks one object across a particle ("lights off in the hall");
+//! coordinated objects with a particle each are a request each ("the faucet off and the TV on").
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -647,5 +648,29 @@ fn a_modifier_picks_one_object_across_a_particle() {
     assert_eq!(
         goal(&it, "Lights off in the hall, please."),
         "~Active(HallLight)"
+    );
+}
+
+#[test]
+fn coordinated_objects_each_with_a_particle_are_one_request_each() {
+    let vh = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "Turn the faucet off and the tv on."),
+        "IsSwitchedOff(faucet) & IsSwitchedOn(tv)"
+    );
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(
+            &it,
+            "Switch the tube light on and the AC off, then bring a coffee to table 1."
+        ),
+        "Active(TubeLight) & ~Active(AC) & On(Coffee,Table1)"
+    );
+    // One particle after both: both.
+    assert_eq!(
+        goal(&it, "Turn the AC and the hall light off."),
+        "~Active(AC) & ~Active(HallLight)"
     );
 }
