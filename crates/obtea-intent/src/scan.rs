@@ -326,7 +326,7 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
             && matches!(&items[k - 1].it, It::Mention { ids, .. }
                 if !ids.iter().any(|&o| takes_before(lex, senses, o)));
         if !mention_follows(items, k)
-            || verb_takes_preposition(lex, &items[..k], &key(&items[k].text))
+            || verb_takes_preposition(lex, &items[..k], &key(&items[k].text), true)
             || locates_before
         {
             items[k].it = It::Func(Function::Prep);
@@ -346,7 +346,7 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
         let word = key(&items[k].text);
         if after_slot_only
             && (mention_follows(items, k)
-                || verb_takes_preposition(lex, &items[..k], &word)
+                || verb_takes_preposition(lex, &items[..k], &word, false)
                 || verb_has_particle(lex, &items[..k], &word))
         {
             items[k].it = It::Func(Function::Prep);
@@ -372,7 +372,12 @@ fn mention_follows(items: &[Item], k: usize) -> bool {
 
 /// Whether the latest cue in `before` (in the same clause, with only mentions, determiners
 /// and unknown words after it) has a pattern with the word `prep` after its first slot.
-fn verb_takes_preposition(lex: &Lexicon, before: &[Item], prep: &str) -> bool {
+fn verb_takes_preposition(
+    lex: &Lexicon,
+    before: &[Item],
+    prep: &str,
+    across_pronouns: bool,
+) -> bool {
     for x in before.iter().rev() {
         match &x.it {
             It::Cue(senses) => {
@@ -384,6 +389,8 @@ fn verb_takes_preposition(lex: &Lexicon, before: &[Item], prep: &str) -> bool {
                     .any(|&(p, pat, _)| lex.phrases[p].trailing[pat].iter().any(|w| w == prep));
             }
             It::Mention { .. } | It::Unknown { .. } | It::Func(Function::Det) | It::Ignored => {}
+            // "put it back in the fridge"
+            It::Func(Function::Pronoun | Function::Filler) if across_pronouns => {}
             _ => return false,
         }
     }

@@ -19,7 +19,8 @@
 //! verb pattern ("the chairs wiped down"); a verb in the past after a subject narrates ("I
 //! dropped my cup"); "get" after "be" describes ("it's getting warm"); measures ("a sec", "a notch")
 //! name nothing; a modifier picks one object across a particle ("lights off in the hall");
-//! coordinated objects with a particle each are a request each ("the faucet off and the TV on").
+//! coordinated objects with a particle each are a request each ("the faucet off and the TV on");
+//! a verb's preposition reaches past a pronoun ("put it back in the fridge").
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -672,5 +673,22 @@ fn coordinated_objects_each_with_a_particle_are_one_request_each() {
     assert_eq!(
         goal(&it, "Turn the AC and the hall light off."),
         "~Active(AC) & ~Active(HallLight)"
+    );
+}
+
+#[test]
+fn the_verbs_preposition_reaches_past_a_pronoun_and_words_of_time_name_nothing() {
+    let vh = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    assert_eq!(
+        goal(
+            &it,
+            "The milk has been out all day, put it back in the fridge."
+        ),
+        "IsIn(milk,fridge)"
+    );
+    assert_eq!(
+        goal(&it, "I'm done with the computer, turn it off."),
+        "IsSwitchedOff(computer)"
     );
 }
