@@ -14,6 +14,10 @@
 //! tested against the initial state, and neither remains in the ground action. A negative
 //! precondition on a fluent atom that is never reached is always true and is dropped, as is a
 //! delete of such an atom; a ground action with `p` and `¬p` among its preconditions is dropped.
+//! So is one that changes no state: every atom it adds is among its preconditions and every atom
+//! it deletes it also adds (an add wins over a delete), e.g. `drive(t, l, l)` or Freecell's
+//! `move(c, x, x)`. Such an action is a self-loop in every state it applies to, so no plan needs
+//! it (costs are non-negative); Fast Downward's translator drops it too.
 //! Equality (`=` and its negation) is decided on the binding.
 //!
 //! Costs are required only of reachable ground actions: an unreachable one whose cost function
@@ -182,6 +186,7 @@ fn specs(
             pre.push(name_of(&s.join[j], &g));
             pos.insert((s.join[j].pred, g));
         }
+        let n_pos = pre.len();
         for x in &s.neg_fluent {
             let g = ground(x, args);
             let key = (x.pred, g);
@@ -201,6 +206,10 @@ fn specs(
             .filter(|(x, g)| ex.facts.contains(x.pred, g))
             .map(|(x, g)| name_of(x, &g))
             .collect();
+        // The positive preconditions are the first `n_pos` entries (see the module doc).
+        if add.iter().all(|x| pre[..n_pos].contains(x)) && del.iter().all(|x| add.contains(x)) {
+            continue;
+        }
         let name = action_name(objs, s.def, args);
         let cost = match &s.def.cost {
             _ if !pr.metric => 1,

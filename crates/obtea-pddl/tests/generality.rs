@@ -101,3 +101,40 @@ fn costs_with_a_zero_fraction_are_integers() {
         "{e}"
     );
 }
+
+/// A ground action that changes no state — its adds are among its preconditions and what it
+/// deletes it adds again (an add wins), as `drive(t, l, l)` or `move(c, x, x)` in IPC domains
+/// whose parameters may coincide — is dropped, as Fast Downward's translator drops it; an action
+/// that deletes something it does not add again, or adds something new, stays. The optimal cost
+/// is unchanged (only self-loops go).
+#[test]
+fn actions_that_change_no_state_are_dropped() {
+    let d = "(define (domain loops) (:requirements :typing :action-costs)
+      (:types place)
+      (:predicates (at ?p - place) (road ?a ?b - place) (seen ?p - place))
+      (:functions (total-cost) - number)
+      (:action drive :parameters (?a ?b - place)
+        :precondition (and (at ?a) (road ?a ?b))
+        :effect (and (not (at ?a)) (at ?b) (increase (total-cost) 2)))
+      (:action look :parameters (?a - place)
+        :precondition (and (at ?a) (seen ?a))
+        :effect (seen ?a))
+      (:action forget :parameters (?a - place)
+        :precondition (seen ?a)
+        :effect (and (not (seen ?a)) (seen ?a) (not (at ?a)))))";
+    let p = "(define (problem l) (:domain loops) (:objects x y - place)
+      (:init (at x) (seen x) (road x x) (road x y) (road y y) (= (total-cost) 0))
+      (:goal (at y)) (:metric minimize (total-cost)))";
+    let imp = import(d, p).unwrap();
+    // drive(x,x) and drive(y,y) re-add what they delete; look(x) only re-adds its precondition;
+    // forget(x) deletes at(x), which it does not add again, so it changes the state.
+    assert_eq!(action_names(&imp), ["drive(x,y)", "forget(x)"]);
+    assert_eq!(imp.stats.ground_actions, 2);
+    let sc = &imp.scenario;
+    let cfg = obtea_planner::PlannerConfig {
+        algorithm: obtea_planner::Algorithm::PDDL_DEFAULT,
+        ..Default::default()
+    };
+    let r = obtea_planner::plan(sc, &imp.goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg);
+    assert_eq!(r.unwrap().cost, 2);
+}
