@@ -98,6 +98,8 @@ pub struct Problem {
     pub file: String,
     pub name: String,
     pub domain: String,
+    /// Where `(:domain …)` is (the file's start if it has none).
+    pub domain_loc: Loc,
     pub objects: Vec<Typed>,
     pub init: Vec<AtomT>,
     pub values: HashMap<(String, Vec<String>), NumValue>,

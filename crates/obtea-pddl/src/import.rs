@@ -38,9 +38,10 @@ pub fn to_scenario_with(
     opt: &GroundOptions,
 ) -> Result<Imported, PddlError> {
     if !pr.domain.is_empty() && pr.domain != d.name {
-        return Err(PddlError::in_file(
+        return Err(PddlError::at(
             K::Invalid,
             &pr.file,
+            &pr.domain_loc,
             format!(
                 "the problem is for domain `{}`, not `{}`",
                 pr.domain, d.name

@@ -462,6 +462,7 @@ pub fn parse_problem(file: &str, text: &str) -> Result<Problem, PddlError> {
         file: file.into(),
         name,
         domain: String::new(),
+        domain_loc: top.loc().clone(),
         objects: vec![],
         init: vec![],
         values: HashMap::new(),
@@ -473,7 +474,10 @@ pub fn parse_problem(file: &str, text: &str) -> Result<Problem, PddlError> {
     for s in sections {
         let v = p.list(s, "a problem section `(:… )`")?;
         match s.head() {
-            Some(":domain") if v.len() == 2 => pr.domain = p.name(&v[1], "domain name")?,
+            Some(":domain") if v.len() == 2 => {
+                pr.domain = p.name(&v[1], "domain name")?;
+                pr.domain_loc = v[1].loc().clone();
+            }
             Some(":requirements") => {}
             Some(":objects") => pr.objects.extend(p.typed_list(&v[1..], "object name")?),
             Some(":init") => init(&p, &v[1..], &mut pr)?,

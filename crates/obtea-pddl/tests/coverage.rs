@@ -313,7 +313,7 @@ fn a_problem_for_another_domain_is_refused() {
     .unwrap();
     assert_eq!(
         e.to_string(),
-        "p.pddl: the problem is for domain `other`, not `shop`"
+        "p.pddl:1:30: the problem is for domain `other`, not `shop`"
     );
 }
 
