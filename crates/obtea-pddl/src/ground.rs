@@ -17,7 +17,9 @@
 //! So is one that changes no state: every atom it adds is among its preconditions and every atom
 //! it deletes it also adds (an add wins over a delete), e.g. `drive(t, l, l)` or Freecell's
 //! `move(c, x, x)`. Such an action is a self-loop in every state it applies to, so no plan needs
-//! it (costs are non-negative); Fast Downward's translator drops it too.
+//! it (costs are non-negative); Fast Downward's translator drops it too. Last, actions whose
+//! preconditions no reachable state satisfies together by a single-predicate invariant are
+//! dropped (`mutex.rs`).
 //! Equality (`=` and its negation) is decided on the binding.
 //!
 //! Costs are required only of reachable ground actions: an unreachable one whose cost function
@@ -30,6 +32,7 @@
 
 use crate::ast::*;
 use crate::error::{PddlError, PddlErrorKind as K};
+use crate::mutex::{self, ActAtoms};
 use crate::objects::{ObjId, Objects};
 use crate::parse::parse_cost;
 use crate::reach::{Explorer, Facts, GroundOptions};
@@ -101,6 +104,7 @@ pub(crate) fn ground(
             ));
         }
     }
+    let n_init = facts.atoms.len();
     let mut explore = Explorer {
         objs,
         file: &d.file,
@@ -133,7 +137,7 @@ pub(crate) fn ground(
         }
     }
     stats.reached_atoms = explore.facts.atoms.len();
-    let specs = specs(pr, objs, &schemas, &explore, &d.file)?;
+    let specs = specs(pr, objs, &schemas, &explore, n_init, &d.file)?;
     stats.ground_actions = specs.len();
     Ok((specs, stats))
 }
@@ -167,8 +171,10 @@ fn specs(
     objs: &Objects,
     schemas: &[Schema],
     ex: &Explorer,
+    n_init: usize,
     file: &str,
 ) -> Result<Vec<GroundSpec>, PddlError> {
+    let id = |pred: u32, g: &[ObjId]| ex.facts.ids.get(&(pred, g.into())).copied();
     let ground = |x: &SAtom, args: &[ObjId]| -> Vec<ObjId> {
         x.args.iter().map(|a| value(a, args)).collect()
     };
@@ -177,13 +183,20 @@ fn specs(
         ground_name(&x.src.predicate, &names)
     };
     let mut out = Vec::with_capacity(ex.found.len());
+    let mut atoms: Vec<ActAtoms> = Vec::with_capacity(ex.found.len());
     'actions: for (si, args) in &ex.found {
         let s = &schemas[*si as usize];
         let mut pre = Vec::new();
         let mut pos = HashSet::new();
+        let mut ids = ActAtoms {
+            pre: vec![],
+            add: vec![],
+            del: vec![],
+        };
         for &j in &s.fluent_join {
             let g = ground(&s.join[j], args);
             pre.push(name_of(&s.join[j], &g));
+            ids.pre.extend(id(s.join[j].pred, &g));
             pos.insert((s.join[j].pred, g));
         }
         let n_pos = pre.len();
@@ -198,14 +211,20 @@ fn specs(
                 pre.push(format!("~{}", name_of(x, &g)));
             }
         }
-        let add: Vec<String> = s.add.iter().map(|x| name_of(x, &ground(x, args))).collect();
-        let del: Vec<String> = s
-            .del
-            .iter()
-            .map(|x| (x, ground(x, args)))
-            .filter(|(x, g)| ex.facts.contains(x.pred, g))
-            .map(|(x, g)| name_of(x, &g))
-            .collect();
+        let mut add = Vec::with_capacity(s.add.len());
+        for x in &s.add {
+            let g = ground(x, args);
+            ids.add.extend(id(x.pred, &g));
+            add.push(name_of(x, &g));
+        }
+        let mut del = Vec::with_capacity(s.del.len());
+        for x in &s.del {
+            let g = ground(x, args);
+            if let Some(i) = id(x.pred, &g) {
+                ids.del.push(i);
+                del.push(name_of(x, &g));
+            }
+        }
         // The positive preconditions are the first `n_pos` entries (see the module doc).
         if add.iter().all(|x| pre[..n_pos].contains(x)) && del.iter().all(|x| add.contains(x)) {
             continue;
@@ -259,6 +278,12 @@ fn specs(
             del,
             cost,
         });
+        atoms.push(ids);
     }
-    Ok(out)
+    let keep = mutex::consistent(&ex.facts.atoms, n_init, &atoms);
+    Ok(out
+        .into_iter()
+        .zip(keep)
+        .filter_map(|(a, k)| k.then_some(a))
+        .collect())
 }

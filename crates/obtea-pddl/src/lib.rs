@@ -26,6 +26,7 @@ mod error;
 mod export;
 mod ground;
 mod import;
+mod mutex;
 mod objects;
 pub mod parse;
 mod reach;

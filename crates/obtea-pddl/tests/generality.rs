@@ -8,6 +8,23 @@ fn import(d: &str, p: &str) -> Result<Imported, PddlError> {
     to_scenario(&parse_domain("d.pddl", d)?, &parse_problem("p.pddl", p)?)
 }
 
+/// The cost the default PDDL planner finds from the start state.
+fn optimal_cost(imp: &Imported) -> u64 {
+    let sc = &imp.scenario;
+    let cfg = obtea_planner::PlannerConfig {
+        algorithm: obtea_planner::Algorithm::PDDL_DEFAULT,
+        ..Default::default()
+    };
+    obtea_planner::plan(
+        sc,
+        &imp.goal.subgoals(sc.n_atoms()),
+        &sc.initial_state,
+        &cfg,
+    )
+    .unwrap()
+    .cost
+}
+
 fn action_names(imp: &Imported) -> Vec<&str> {
     let mut v: Vec<&str> = imp
         .scenario
@@ -130,11 +147,65 @@ fn actions_that_change_no_state_are_dropped() {
     // forget(x) deletes at(x), which it does not add again, so it changes the state.
     assert_eq!(action_names(&imp), ["drive(x,y)", "forget(x)"]);
     assert_eq!(imp.stats.ground_actions, 2);
-    let sc = &imp.scenario;
-    let cfg = obtea_planner::PlannerConfig {
-        algorithm: obtea_planner::Algorithm::PDDL_DEFAULT,
-        ..Default::default()
+    assert_eq!(optimal_cost(&imp), 2);
+}
+
+/// A predicate that holds for one value per object in every reachable state — a car is `on` one
+/// segment: each move deletes the car's segment and adds another — makes a ground action that
+/// requires the same car on two segments impossible; such actions (here `swap(c, c, …)`) are
+/// dropped, as Fast Downward drops operators with mutex preconditions. When an action can put a
+/// car on a second segment without leaving the first (`clone`), `on` is no such invariant and
+/// nothing is dropped for it; the optimal cost is the same either way.
+#[test]
+fn actions_with_mutually_exclusive_preconditions_are_dropped() {
+    let d = |extra: &str| {
+        format!(
+            "(define (domain belt) (:requirements :typing :action-costs)
+      (:types car seg)
+      (:predicates (on ?c - car ?s - seg) (done ?c - car) (next ?a ?b - seg))
+      (:functions (total-cost) - number)
+      (:action swap :parameters (?c1 ?c2 - car ?s1 ?s2 - seg)
+        :precondition (and (on ?c1 ?s1) (on ?c2 ?s2) (next ?s1 ?s2))
+        :effect (and (not (on ?c1 ?s1)) (not (on ?c2 ?s2)) (on ?c1 ?s2) (on ?c2 ?s1)
+                     (done ?c1) (increase (total-cost) 1)))
+      {extra})"
+        )
     };
-    let r = obtea_planner::plan(sc, &imp.goal.subgoals(sc.n_atoms()), &sc.initial_state, &cfg);
-    assert_eq!(r.unwrap().cost, 2);
+    let p = "(define (problem b) (:domain belt) (:objects x y - car s t - seg)
+      (:init (on x s) (on y t) (next s t) (next t s) (= (total-cost) 0))
+      (:goal (and (done x) (done y))) (:metric minimize (total-cost)))";
+    let imp = import(&d(""), p).unwrap();
+    // swap(c,c,s,t) would need car c on both s and t.
+    assert_eq!(
+        action_names(&imp),
+        [
+            "swap(x,y,s,t)",
+            "swap(x,y,t,s)",
+            "swap(y,x,s,t)",
+            "swap(y,x,t,s)"
+        ]
+    );
+    assert_eq!(optimal_cost(&imp), 2);
+    let clone = "(:action clone :parameters (?c - car ?s ?t - seg)
+        :precondition (and (on ?c ?s) (next ?s ?t)) :effect (and (on ?c ?t) (increase (total-cost) 5)))";
+    let imp = import(&d(clone), p).unwrap();
+    assert!(imp.scenario.action_by_name("swap(x,x,s,t)").is_some());
+    assert_eq!(optimal_cost(&imp), 2);
+}
+
+/// The invariant must hold in the initial state: with a car on two segments at the start, the
+/// action needing it there is kept (and is what reaches the goal).
+#[test]
+fn an_invariant_the_initial_state_breaks_drops_nothing() {
+    let d = "(define (domain belt) (:requirements :typing)
+      (:types car seg)
+      (:predicates (on ?c - car ?s - seg) (done ?c - car) (next ?a ?b - seg))
+      (:action step :parameters (?c - car ?s1 ?s2 - seg)
+        :precondition (and (on ?c ?s1) (next ?s1 ?s2)) :effect (and (not (on ?c ?s1)) (on ?c ?s2)))
+      (:action stretch :parameters (?c - car ?s1 ?s2 - seg)
+        :precondition (and (on ?c ?s1) (on ?c ?s2) (next ?s1 ?s2)) :effect (done ?c)))";
+    let p = "(define (problem b) (:domain belt) (:objects x - car s t - seg)
+      (:init (on x s) (on x t) (next s t)) (:goal (done x)))";
+    let imp = import(d, p).unwrap();
+    assert!(imp.scenario.action_by_name("stretch(x,s,t)").is_some());
 }
