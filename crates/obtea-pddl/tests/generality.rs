@@ -8,6 +8,23 @@ fn import(d: &str, p: &str) -> Result<Imported, PddlError> {
     to_scenario(&parse_domain("d.pddl", d)?, &parse_problem("p.pddl", p)?)
 }
 
+/// The cost the default PDDL planner finds from the start state.
+fn optimal_cost(imp: &Imported) -> u64 {
+    let sc = &imp.scenario;
+    let cfg = obtea_planner::PlannerConfig {
+        algorithm: obtea_planner::Algorithm::PDDL_DEFAULT,
+        ..Default::default()
+    };
+    obtea_planner::plan(
+        sc,
+        &imp.goal.subgoals(sc.n_atoms()),
+        &sc.initial_state,
+        &cfg,
+    )
+    .unwrap()
+    .cost
+}
+
 fn action_names(imp: &Imported) -> Vec<&str> {
     let mut v: Vec<&str> = imp
         .scenario
@@ -100,4 +117,95 @@ fn costs_with_a_zero_fraction_are_integers() {
             .starts_with("p.pddl:2:33: `5.5` is not a cost"),
         "{e}"
     );
+}
+
+/// A ground action that changes no state — its adds are among its preconditions and what it
+/// deletes it adds again (an add wins), as `drive(t, l, l)` or `move(c, x, x)` in IPC domains
+/// whose parameters may coincide — is dropped, as Fast Downward's translator drops it; an action
+/// that deletes something it does not add again, or adds something new, stays. The optimal cost
+/// is unchanged (only self-loops go).
+#[test]
+fn actions_that_change_no_state_are_dropped() {
+    let d = "(define (domain loops) (:requirements :typing :action-costs)
+      (:types place)
+      (:predicates (at ?p - place) (road ?a ?b - place) (seen ?p - place))
+      (:functions (total-cost) - number)
+      (:action drive :parameters (?a ?b - place)
+        :precondition (and (at ?a) (road ?a ?b))
+        :effect (and (not (at ?a)) (at ?b) (increase (total-cost) 2)))
+      (:action look :parameters (?a - place)
+        :precondition (and (at ?a) (seen ?a))
+        :effect (seen ?a))
+      (:action forget :parameters (?a - place)
+        :precondition (seen ?a)
+        :effect (and (not (seen ?a)) (seen ?a) (not (at ?a)))))";
+    let p = "(define (problem l) (:domain loops) (:objects x y - place)
+      (:init (at x) (seen x) (road x x) (road x y) (road y y) (= (total-cost) 0))
+      (:goal (at y)) (:metric minimize (total-cost)))";
+    let imp = import(d, p).unwrap();
+    // drive(x,x) and drive(y,y) re-add what they delete; look(x) only re-adds its precondition;
+    // forget(x) deletes at(x), which it does not add again, so it changes the state.
+    assert_eq!(action_names(&imp), ["drive(x,y)", "forget(x)"]);
+    assert_eq!(imp.stats.ground_actions, 2);
+    assert_eq!(optimal_cost(&imp), 2);
+}
+
+/// A predicate that holds for one value per object in every reachable state — a car is `on` one
+/// segment: each move deletes the car's segment and adds another — makes a ground action that
+/// requires the same car on two segments impossible; such actions (here `swap(c, c, …)`) are
+/// dropped, as Fast Downward drops operators with mutex preconditions. When an action can put a
+/// car on a second segment without leaving the first (`clone`), `on` is no such invariant and
+/// nothing is dropped for it; the optimal cost is the same either way.
+#[test]
+fn actions_with_mutually_exclusive_preconditions_are_dropped() {
+    let d = |extra: &str| {
+        format!(
+            "(define (domain belt) (:requirements :typing :action-costs)
+      (:types car seg)
+      (:predicates (on ?c - car ?s - seg) (done ?c - car) (next ?a ?b - seg))
+      (:functions (total-cost) - number)
+      (:action swap :parameters (?c1 ?c2 - car ?s1 ?s2 - seg)
+        :precondition (and (on ?c1 ?s1) (on ?c2 ?s2) (next ?s1 ?s2))
+        :effect (and (not (on ?c1 ?s1)) (not (on ?c2 ?s2)) (on ?c1 ?s2) (on ?c2 ?s1)
+                     (done ?c1) (increase (total-cost) 1)))
+      {extra})"
+        )
+    };
+    let p = "(define (problem b) (:domain belt) (:objects x y - car s t - seg)
+      (:init (on x s) (on y t) (next s t) (next t s) (= (total-cost) 0))
+      (:goal (and (done x) (done y))) (:metric minimize (total-cost)))";
+    let imp = import(&d(""), p).unwrap();
+    // swap(c,c,s,t) would need car c on both s and t.
+    assert_eq!(
+        action_names(&imp),
+        [
+            "swap(x,y,s,t)",
+            "swap(x,y,t,s)",
+            "swap(y,x,s,t)",
+            "swap(y,x,t,s)"
+        ]
+    );
+    assert_eq!(optimal_cost(&imp), 2);
+    let clone = "(:action clone :parameters (?c - car ?s ?t - seg)
+        :precondition (and (on ?c ?s) (next ?s ?t)) :effect (and (on ?c ?t) (increase (total-cost) 5)))";
+    let imp = import(&d(clone), p).unwrap();
+    assert!(imp.scenario.action_by_name("swap(x,x,s,t)").is_some());
+    assert_eq!(optimal_cost(&imp), 2);
+}
+
+/// The invariant must hold in the initial state: with a car on two segments at the start, the
+/// action needing it there is kept (and is what reaches the goal).
+#[test]
+fn an_invariant_the_initial_state_breaks_drops_nothing() {
+    let d = "(define (domain belt) (:requirements :typing)
+      (:types car seg)
+      (:predicates (on ?c - car ?s - seg) (done ?c - car) (next ?a ?b - seg))
+      (:action step :parameters (?c - car ?s1 ?s2 - seg)
+        :precondition (and (on ?c ?s1) (next ?s1 ?s2)) :effect (and (not (on ?c ?s1)) (on ?c ?s2)))
+      (:action stretch :parameters (?c - car ?s1 ?s2 - seg)
+        :precondition (and (on ?c ?s1) (on ?c ?s2) (next ?s1 ?s2)) :effect (done ?c)))";
+    let p = "(define (problem b) (:domain belt) (:objects x - car s t - seg)
+      (:init (on x s) (on x t) (next s t)) (:goal (done x)))";
+    let imp = import(d, p).unwrap();
+    assert!(imp.scenario.action_by_name("stretch(x,s,t)").is_some());
 }
