@@ -579,6 +579,37 @@ fn stopping_is_negation(items: &mut [Item]) {
             items[k].it = It::Func(Function::Not);
         }
     }
+    not_yet_is_pending(items);
+}
+
+/// "table one hasn't got its dessert yet", "the floor isn't clean yet": what is not so *yet*
+/// is still wanted, so the statement asks for it, not against it.
+fn not_yet_is_pending(items: &mut [Item]) {
+    let boundary = |x: &Item| matches!(x.it, It::Stop | It::Comma);
+    let mut start = 0;
+    while start < items.len() {
+        let end = items[start..]
+            .iter()
+            .position(boundary)
+            .map_or(items.len(), |p| start + p);
+        let yet = items[start..end].iter().rposition(|x| x.text == "yet");
+        if let Some(y) = yet {
+            let nots: Vec<usize> = (start..start + y)
+                .filter(|&k| matches!(items[k].it, It::Func(Function::Not)))
+                .collect();
+            // Only in a statement about something ("the floor isn't …"), not in a command
+            // ("don't turn the AC on yet").
+            let said_of = nots.first().is_some_and(|&n| {
+                items[start..n]
+                    .iter()
+                    .any(|x| matches!(x.it, It::Mention { .. } | It::Func(Function::Pronoun)))
+            });
+            if nots.len() == 1 && said_of {
+                items[nots[0]].it = It::Ignored;
+            }
+        }
+        start = end + 1;
+    }
 }
 
 /// Verbs that lend their object to an action noun after them: "give the floor a mop", "the

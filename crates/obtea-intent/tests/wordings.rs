@@ -20,7 +20,8 @@
 //! dropped my cup"); "get" after "be" describes ("it's getting warm"); measures ("a sec", "a notch")
 //! name nothing; a modifier picks one object across a particle ("lights off in the hall");
 //! coordinated objects with a particle each are a request each ("the faucet off and the TV on");
-//! a verb's preposition reaches past a pronoun ("put it back in the fridge").
+//! a verb's preposition reaches past a pronoun ("put it back in the fridge"); what a statement
+//! says is not so yet is still wanted ("table one hasn't got its dessert yet").
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -691,4 +692,17 @@ fn the_verbs_preposition_reaches_past_a_pronoun_and_words_of_time_name_nothing()
         goal(&it, "I'm done with the computer, turn it off."),
         "IsSwitchedOff(computer)"
     );
+}
+
+#[test]
+fn what_is_not_so_yet_is_still_wanted() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "Table one hasn't got its dessert yet."),
+        "On(Dessert,Table1)"
+    );
+    assert_eq!(goal(&it, "The floor isn't clean yet."), "IsClean(Floor)");
+    // A command keeps its negation.
+    assert_eq!(goal(&it, "Don't turn the AC on yet."), "~Active(AC)");
 }
