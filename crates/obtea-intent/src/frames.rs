@@ -275,8 +275,10 @@ impl Builder<'_> {
         let weak = adjacent
             || (self.conns.comma && self.conns.is_list() && !self.conns.and && !self.conns.or);
         if !self.pending.is_empty() && weak {
-            // Mentions before the clause's cue belong to it ("the floor is clean").
-            f.neg = std::mem::take(&mut self.neg);
+            // Mentions before the clause's cue belong to it ("the floor is clean"); a negation
+            // said before them and a comma does not ("no TV tonight: make sure it's off").
+            let neg = std::mem::take(&mut self.neg);
+            f.neg = neg && !self.conns.comma;
             f.conns = self.pending_conns;
             f.args = std::mem::take(&mut self.pending);
             self.continues = None;

@@ -112,7 +112,8 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
         }
     }
     let mut units: Vec<(Join, bool, F)> = Vec::new();
-    let mut alternatives: Vec<(Vec<ObjectId>, F)> = Vec::new();
+    // (objects replaced, the alternative's own objects, its formula)
+    let mut alternatives: Vec<(Vec<ObjectId>, Vec<ObjectId>, F)> = Vec::new();
     let mut cued_atoms = Vec::new();
     let mut unused_count = 0;
     // The join of a frame that says nothing passes to the next one ("…, or the AC isn't set
@@ -197,7 +198,10 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
         };
         formula.atoms(&mut cued_atoms);
         match (&f.instead_of, f.senses.is_empty()) {
-            (Some(x), _) if !x.is_empty() => alternatives.push((x.clone(), formula)),
+            (Some(x), _) if !x.is_empty() => {
+                let own: Vec<ObjectId> = f.args.iter().flat_map(|a| a.ids.clone()).collect();
+                alternatives.push((x.clone(), own, formula));
+            }
             _ => {
                 let join = if units.is_empty() { Join::And } else { carry };
                 carry = Join::And;
@@ -210,7 +214,7 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
     } else {
         Some(combine(drop_steps(sc, units)))
     };
-    for (x, alt) in alternatives {
+    for (x, own, alt) in alternatives {
         // "if there is no X, Y": each literal about X also accepts the same with Y.
         goal_formula = Some(match goal_formula {
             None => alt,
@@ -230,8 +234,15 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
                     let subs: Vec<F> = alt_atoms
                         .iter()
                         .filter_map(|&b| {
+                            // The alternative's object in that atom: one it names
+                            // ("the milk" of `IsLeftHolding(self,milk)`), else its first.
                             let bi = &sc.atoms[b as usize];
-                            let o = *bi.args.first()?;
+                            let o = bi
+                                .args
+                                .iter()
+                                .copied()
+                                .find(|o| own.contains(o))
+                                .or_else(|| bi.args.first().copied())?;
                             let mut args = info.args.clone();
                             args[pos] = o;
                             sc.atom_id(info.predicate, &args).map(F::Lit)

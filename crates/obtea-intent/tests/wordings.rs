@@ -21,7 +21,8 @@
 //! name nothing; a modifier picks one object across a particle ("lights off in the hall");
 //! coordinated objects with a particle each are a request each ("the faucet off and the TV on");
 //! a verb's preposition reaches past a pronoun ("put it back in the fridge"); what a statement
-//! says is not so yet is still wanted ("table one hasn't got its dessert yet").
+//! says is not so yet is still wanted ("table one hasn't got its dessert yet"); an alternative
+//! takes its own object's place; a negation before a comma stays in its clause ("No TV tonight: …").
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -705,4 +706,33 @@ fn what_is_not_so_yet_is_still_wanted() {
     assert_eq!(goal(&it, "The floor isn't clean yet."), "IsClean(Floor)");
     // A command keeps its negation.
     assert_eq!(goal(&it, "Don't turn the AC on yet."), "~Active(AC)");
+}
+
+#[test]
+fn an_alternative_takes_its_own_object_where_the_first_atom_is_the_robot() {
+    let vh = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    // The bare "the milk" reads as holding it, `IsLeftHolding(self,milk)`: the milk, not the
+    // robot, takes the juice's place.
+    assert_eq!(
+        goal(
+            &it,
+            "Bring the juice to the kitchen table, or the milk if there's no juice."
+        ),
+        "IsOn(juice,kitchentable) | IsOn(milk,kitchentable)"
+    );
+}
+
+#[test]
+fn a_negation_before_a_comma_stays_in_its_clause() {
+    let vh = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "No TV tonight: make sure it's off."),
+        "IsSwitchedOff(tv)"
+    );
+    assert_eq!(
+        goal(&it, "Don't turn on the TV, just switch on the table lamp."),
+        "~IsSwitchedOn(tv) & IsSwitchedOn(tablelamp)"
+    );
 }
