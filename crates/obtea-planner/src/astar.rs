@@ -9,16 +9,16 @@
 //! admissible estimate that makes the first goal state popped an optimal one. Actions are
 //! found by a successor index: each action is filed under one of its positive preconditions
 //! (or in a list of always-candidates), so a state only tests actions one of whose
-//! preconditions it holds. A new state's estimate is either a fresh LM-cut or the incremental
-//! one from its parent (the expanded state's landmarks computed once at expansion, each
-//! successor keeping those its action is not in: `lmcut.rs`); [`EstimateMode`] picks the one
-//! that costs less LM-cut work per successor on this task, from short alternating samples.
+//! preconditions it holds. A state's LM-cut is computed when it is first popped, not when it
+//! is generated (see [`forward_astar`]), incrementally from its parent's landmarks
+//! (`lmcut.rs`) while those are kept (`landmarks.rs`).
 //! Path costs add saturating and a sum at `u64::MAX` ends the search
 //! with `Overflow`.
 
 use crate::budget::{Budget, Charge};
 use crate::context::{ones, Projection};
 use crate::hashing::hash_words;
+use crate::landmarks::{LandmarkStore, NO_ENTRY};
 use crate::lmcut::LmCut;
 use crate::Limit;
 use hashbrown::HashTable;
@@ -42,10 +42,73 @@ pub(crate) struct ForwardStats {
     pub expanded: usize,
     pub generated: usize,
     pub peak_bytes: usize,
+    /// LM-cut estimates computed (the start's included); read by the tests.
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub evaluated: usize,
+}
+
+/// At most this many bytes of landmarks are kept for the successors' incremental estimates.
+const LANDMARK_BYTES: usize = 64 << 20;
+
+/// The per-node arrays (index: node id; a state reached again more cheaply is a new node).
+#[derive(Default)]
+struct Nodes {
+    /// States, `w` words each.
+    states: Vec<u64>,
+    g: Vec<u64>,
+    /// The estimate once evaluated, else an admissible bound from the parent.
+    h: Vec<u64>,
+    evaluated: Vec<bool>,
+    /// The state's landmarks in the store ([`NO_ENTRY`]: none).
+    lms: Vec<u32>,
+    parent: Vec<u32>,
+    action: Vec<u32>,
+}
+
+impl Nodes {
+    fn push(
+        &mut self,
+        state: &[u64],
+        g: u64,
+        h: u64,
+        evaluated: bool,
+        lms: u32,
+        from: (u32, u32),
+    ) -> u32 {
+        let id = self.g.len() as u32;
+        self.states.extend_from_slice(state);
+        self.g.push(g);
+        self.h.push(h);
+        self.evaluated.push(evaluated);
+        self.lms.push(lms);
+        self.parent.push(from.0);
+        self.action.push(from.1);
+        id
+    }
+
+    fn len(&self) -> usize {
+        self.g.len()
+    }
+
+    fn bytes(&self) -> usize {
+        self.states.capacity() * 8
+            + (self.g.capacity() + self.h.capacity()) * 8
+            + self.evaluated.capacity()
+            + (self.lms.capacity() + self.parent.capacity() + self.action.capacity()) * 4
+    }
 }
 
 /// A* from `proj.start` to a state satisfying `goal` (projection words: positive, then
 /// negative). `max_expanded` bounds the expansions of this search.
+///
+/// Evaluation is deferred: a successor is queued with an admissible bound instead of its
+/// LM-cut, which is computed when it is popped, and if that raises its f it is queued again.
+/// On the instances with few expansions and many successors most successors are never popped,
+/// and a state evaluated late can start from its parent's landmarks (incremental LM-cut), so
+/// no state's LM-cut is computed twice (the eager search computed the expanded state's again
+/// to have its landmarks). The bound of a successor `s'` of `s` by `a`: the cost of the
+/// landmarks of `s` without `a` (still landmarks of `s'`, with a cost partitioning), and
+/// h(s) − c(a) (h*(s') ≥ h*(s) − c(a)), whichever is larger.
 pub(crate) fn forward_astar(
     proj: &Projection,
     goal: &[u64],
@@ -57,6 +120,7 @@ pub(crate) fn forward_astar(
     let w = proj.words;
     let (goal_pos, goal_neg) = goal.split_at(w);
     let mut lmcut = LmCut::new(&proj.actions, proj.atoms.len(), goal_pos);
+    let mut store = LandmarkStore::new(LANDMARK_BYTES);
     // Successor index: each action under its first positive precondition.
     let mut by_pre: Vec<Vec<u32>> = vec![Vec::new(); proj.atoms.len()];
     let mut always: Vec<u32> = Vec::new();
@@ -66,95 +130,120 @@ pub(crate) fn forward_astar(
             None => always.push(i as u32),
         }
     }
-    let mut states: Vec<u64> = Vec::new();
-    let mut g: Vec<u64> = Vec::new();
-    let mut hval: Vec<u64> = Vec::new();
-    let mut parent: Vec<u32> = Vec::new();
-    let mut action: Vec<u32> = Vec::new();
+    let mut nodes = Nodes::default();
     let mut table: HashTable<u32> = HashTable::new();
+    // (f, h, id): ties on f pop the lower h first, then the older node.
     let mut queue: BinaryHeap<Reverse<(u64, u64, u32)>> = BinaryHeap::new();
-    let state = |_: &Vec<u64>, i: u32| -> std::ops::Range<usize> {
+    let state = |i: u32| -> std::ops::Range<usize> {
         let s = i as usize * w;
         s..s + w
     };
-    let stats = |outcome, expanded, states: &Vec<u64>, peak: usize| ForwardStats {
+    let mut evaluated = 1usize;
+    let stats = |outcome, expanded, nodes: &Nodes, peak: usize, evaluated| ForwardStats {
         outcome,
         expanded,
-        generated: states.len() / w,
+        generated: nodes.len(),
         peak_bytes: peak,
+        evaluated,
     };
-    let Some(h0) = lmcut.estimate(&proj.start) else {
-        return stats(ForwardSearch::Unreachable, 0, &states, lmcut.bytes());
+    let Some(h0) = lmcut.evaluate(&proj.start, None) else {
+        return stats(ForwardSearch::Unreachable, 0, &nodes, lmcut.bytes(), 1);
     };
-    states.extend_from_slice(&proj.start);
-    g.push(0);
-    hval.push(h0);
-    parent.push(u32::MAX);
-    action.push(u32::MAX);
+    let lms0 = store.put(lmcut.landmarks());
+    nodes.push(&proj.start, 0, h0, true, lms0, (u32::MAX, u32::MAX));
     table.insert_unique(hash_words(&proj.start), 0, |&i| {
-        hash_words(&states[state(&states, i)])
+        hash_words(&nodes.states[state(i)])
     });
     queue.push(Reverse((h0, h0, 0)));
     let mut expanded = 0usize;
+    let mut popped = 0usize;
     let mut peak = 0usize;
     let mut cur = vec![0u64; w];
     let mut next = vec![0u64; w];
     let mut seen = vec![0u32; proj.actions.len()];
+    // Per action, the cost the expanded state's landmarks that hold it took (0 between uses).
+    let mut in_cuts = vec![0u64; proj.actions.len() + 1];
     let mut stamp = 0u32;
-    let mut mode = EstimateMode::default();
-    while let Some(Reverse((_, _, id))) = queue.pop() {
-        cur.copy_from_slice(&states[state(&states, id)]);
+    while let Some(Reverse((f, _, id))) = queue.pop() {
+        cur.copy_from_slice(&nodes.states[state(id)]);
         let best = *table
-            .find(hash_words(&cur), |&j| states[state(&states, j)] == cur[..])
+            .find(hash_words(&cur), |&j| nodes.states[state(j)] == cur[..])
             .expect("queued states are in the table");
         if best != id {
             continue; // reached again more cheaply later
         }
-        let cost = g[id as usize];
+        popped += 1;
+        if popped % 64 == 1 {
+            let bytes = nodes.bytes()
+                + table.capacity() * 4
+                + queue.capacity() * 24
+                + lmcut.bytes()
+                + store.bytes()
+                + in_cuts.len() * 8;
+            peak = peak.max(bytes);
+            charge.set(charged_before + bytes);
+            if budget.stopped() {
+                return stats(ForwardSearch::Stopped, expanded, &nodes, peak, evaluated);
+            }
+            if let Some(limit) = budget.exceeded() {
+                budget.stop();
+                let outcome = ForwardSearch::LimitReached(limit);
+                return stats(outcome, expanded, &nodes, peak, evaluated);
+            }
+        }
+        let cost = nodes.g[id as usize];
+        // A goal state needs no estimate: its bound is at most h* = 0, so f = g is the least.
         let holds = (0..w).all(|k| goal_pos[k] & !cur[k] == 0 && goal_neg[k] & cur[k] == 0);
         if holds {
             let mut plan = Vec::new();
             let mut at = id;
-            while parent[at as usize] != u32::MAX {
-                plan.push(action[at as usize]);
-                at = parent[at as usize];
+            while nodes.parent[at as usize] != u32::MAX {
+                plan.push(nodes.action[at as usize]);
+                at = nodes.parent[at as usize];
             }
             plan.reverse();
-            return stats(ForwardSearch::Found { cost, plan }, expanded, &states, peak);
+            let outcome = ForwardSearch::Found { cost, plan };
+            return stats(outcome, expanded, &nodes, peak, evaluated);
+        }
+        let i = id as usize;
+        if !nodes.evaluated[i] {
+            evaluated += 1;
+            let from = store
+                .get(nodes.lms[nodes.parent[i] as usize])
+                .map(|lms| (lms, nodes.action[i]));
+            nodes.evaluated[i] = true;
+            let Some(h) = lmcut.evaluate(&cur, from) else {
+                // A dead end: cost 0, so no path to it is queued again.
+                nodes.g[i] = 0;
+                nodes.h[i] = u64::MAX;
+                continue;
+            };
+            nodes.lms[i] = store.put(lmcut.landmarks());
+            let h = h.max(nodes.h[i]);
+            nodes.h[i] = h;
+            let f2 = cost.saturating_add(h);
+            if f2 > f {
+                queue.push(Reverse((f2, h, id)));
+                continue;
+            }
         }
         expanded += 1;
         if max_expanded.is_some_and(|m| expanded >= m) {
-            return stats(
-                ForwardSearch::LimitReached(Limit::Expanded),
-                expanded,
-                &states,
-                peak,
-            );
+            let outcome = ForwardSearch::LimitReached(Limit::Expanded);
+            return stats(outcome, expanded, &nodes, peak, evaluated);
         }
-        if expanded % 64 == 1 {
-            let bytes = states.capacity() * 8
-                + (g.capacity() + hval.capacity()) * 8
-                + (parent.capacity() + action.capacity()) * 4
-                + table.capacity() * 4
-                + queue.capacity() * 24
-                + lmcut.bytes();
-            peak = peak.max(bytes);
-            charge.set(charged_before + bytes);
-            if budget.stopped() {
-                return stats(ForwardSearch::Stopped, expanded, &states, peak);
+        let h_here = nodes.h[i];
+        // The cost of this state's landmarks without the successor's action, from the sum of
+        // all and the part of the ones with it.
+        let lms = store.get(nodes.lms[i]);
+        let lm_total = lms.map_or(0, |l| {
+            for (ops, c) in l.iter() {
+                for &o in ops {
+                    in_cuts[o as usize] += c;
+                }
             }
-            if let Some(limit) = budget.exceeded() {
-                budget.stop();
-                return stats(ForwardSearch::LimitReached(limit), expanded, &states, peak);
-            }
-        }
-        let incremental = mode.at(expanded);
-        let work_before = lmcut.work;
-        let mut estimated = 0u64;
-        if incremental {
-            // The parent's landmarks, for the successors' incremental estimates.
-            lmcut.estimate_parent(&cur);
-        }
+            l.total()
+        });
         stamp += 1;
         let candidates = ones(&cur)
             .flat_map(|p| by_pre[p].iter())
@@ -175,112 +264,132 @@ pub(crate) fn forward_astar(
             }
             let c2 = cost.saturating_add(act.cost);
             if c2 == u64::MAX {
-                return stats(ForwardSearch::Overflow, expanded, &states, peak);
+                return stats(ForwardSearch::Overflow, expanded, &nodes, peak, evaluated);
             }
+            let bound = h_here
+                .saturating_sub(act.cost)
+                .max(lm_total.saturating_sub(in_cuts[a as usize]));
             let hk = hash_words(&next);
             let existing = table
-                .find(hk, |&j| states[state(&states, j)] == next[..])
+                .find(hk, |&j| nodes.states[state(j)] == next[..])
                 .copied();
-            let h = match existing {
-                Some(j) if g[j as usize] <= c2 => continue,
-                Some(j) => hval[j as usize],
-                None => {
-                    estimated += 1;
-                    let estimate = if incremental {
-                        lmcut.estimate_child(&next, a)
-                    } else {
-                        lmcut.estimate(&next)
-                    };
-                    match estimate {
-                        Some(h) => h,
-                        None => {
-                            // A dead end: remembered at cost 0 so it is never estimated again.
-                            let nid = (states.len() / w) as u32;
-                            states.extend_from_slice(&next);
-                            g.push(0);
-                            hval.push(u64::MAX);
-                            parent.push(u32::MAX);
-                            action.push(u32::MAX);
-                            table.insert_unique(hk, nid, |&i| {
-                                hash_words(&states[state(&states, i)])
-                            });
-                            continue;
-                        }
-                    }
+            // A state queued before keeps what is known of it: its estimate, or the larger
+            // bound.
+            let (h, done, lms) = match existing {
+                Some(j) if nodes.g[j as usize] <= c2 => continue,
+                Some(j) => {
+                    let j = j as usize;
+                    (nodes.h[j].max(bound), nodes.evaluated[j], nodes.lms[j])
                 }
+                None => (bound, false, NO_ENTRY),
             };
-            let nid = (states.len() / w) as u32;
-            states.extend_from_slice(&next);
-            g.push(c2);
-            hval.push(h);
-            parent.push(id);
-            action.push(a);
-            match table.find_mut(hk, |&j| states[state(&states, j)] == next[..]) {
+            let nid = nodes.push(&next, c2, h, done, lms, (id, a));
+            match table.find_mut(hk, |&j| nodes.states[state(j)] == next[..]) {
                 Some(slot) => *slot = nid,
                 None => {
-                    table.insert_unique(hk, nid, |&i| hash_words(&states[state(&states, i)]));
+                    table.insert_unique(hk, nid, |&i| hash_words(&nodes.states[state(i)]));
                 }
             }
             queue.push(Reverse((c2.saturating_add(h), h, nid)));
         }
-        mode.record(incremental, lmcut.work - work_before, estimated);
-    }
-    stats(ForwardSearch::Unreachable, expanded, &states, peak)
-}
-
-/// Expansions of each sampling window, and how often a window starts.
-const SAMPLE: usize = 128;
-const PERIOD: usize = 8192;
-
-/// Fresh or incremental successor estimates, chosen by what they cost here: the incremental
-/// one pays a full LM-cut of the expanded state and saves rounds on each successor, which wins
-/// where states have many successors that keep many landmarks (depots, satellite) and loses
-/// where LM-cut is cheap and successors few (gripper). The first `SAMPLE` expansions of every
-/// `PERIOD` alternate the two and count LM-cut's work (list entries walked) per successor
-/// estimated; the cheaper one, the incremental one on a tie (its values are often higher),
-/// holds until the next window. Both are admissible, so the choice never changes the optimum.
-struct EstimateMode {
-    incremental: bool,
-    /// Work and successors estimated in the current window: fresh, incremental.
-    work: [u64; 2],
-    estimated: [u64; 2],
-}
-
-impl Default for EstimateMode {
-    fn default() -> Self {
-        EstimateMode {
-            incremental: true,
-            work: [0; 2],
-            estimated: [0; 2],
-        }
-    }
-}
-
-impl EstimateMode {
-    /// Whether expansion number `expanded` (from 1) estimates incrementally.
-    fn at(&mut self, expanded: usize) -> bool {
-        let k = (expanded - 1) % PERIOD;
-        if k == 0 {
-            (self.work, self.estimated) = ([0; 2], [0; 2]);
-        }
-        if k < SAMPLE {
-            return k % 2 == 1;
-        }
-        if k == SAMPLE {
-            let [wf, wi] = self.work;
-            let [ef, ei] = self.estimated;
-            if ef > 0 && ei > 0 {
-                // wi / ei <= wf / ef, in integers.
-                self.incremental =
-                    u128::from(wi) * u128::from(ef) <= u128::from(wf) * u128::from(ei);
+        if let Some(l) = lms {
+            for &o in l.ops {
+                in_cuts[o as usize] = 0;
             }
         }
-        self.incremental
     }
+    stats(
+        ForwardSearch::Unreachable,
+        expanded,
+        &nodes,
+        peak,
+        evaluated,
+    )
+}
 
-    fn record(&mut self, incremental: bool, work: u64, estimated: u64) {
-        let i = usize::from(incremental);
-        self.work[i] += work;
-        self.estimated[i] += estimated;
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random_tasks::{random_task, Shape};
+    use crate::{optimal_forward, PlanningContext};
+    use rand::SeedableRng;
+
+    /// Larger than the switch tests' tasks, with zero-cost actions and deletes, so that
+    /// successors are re-opened, evaluated and queued again, and dead ends are met.
+    const SHAPE: Shape = Shape {
+        actions: 6..30,
+        pre: 0..4,
+        pre_positive: 0.85,
+        add: 1..3,
+        del: 0..3,
+        init: 0..4,
+        goal: 1..5,
+        goal_positive: 0.9,
+    };
+
+    #[test]
+    fn deferred_evaluation_finds_the_exact_optimum_on_random_tasks() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
+        let (mut found, mut deferred, mut raised) = (0, 0, 0);
+        let (mut evaluated, mut generated) = (0, 0);
+        for case in 0..400 {
+            let Some((sc, goal)) = random_task(&mut rng, 10, &SHAPE) else {
+                continue;
+            };
+            let ctx = PlanningContext::per_goal(&sc, &sc.initial_state);
+            let budget = Budget::new(None, None);
+            for sub in goal.subgoals(sc.n_atoms()) {
+                let want =
+                    optimal_forward(&sc, std::slice::from_ref(&sub), &sc.initial_state, 1 << 20)
+                        .optimal_cost();
+                let proj = ctx
+                    .projection_for(&sc, &sub, false, false, &budget)
+                    .expect("no limit")
+                    .into_owned();
+                let goal_words = proj.project(&sub).expect("the goal's atoms are held");
+                let mut charge = Charge::new(&budget);
+                let fw = forward_astar(&proj, &goal_words, None, &budget, &mut charge, 0);
+                match (&fw.outcome, want) {
+                    (ForwardSearch::Found { cost, plan }, Some(want)) => {
+                        assert_eq!(*cost, want, "case {case}: deferred A* cost");
+                        // The plan runs from the start to the goal at that cost.
+                        let (w, mut s, mut paid) = (proj.words, proj.start.clone(), 0);
+                        for &a in plan {
+                            let act = &proj.actions[a as usize];
+                            assert!(
+                                (0..w)
+                                    .all(|k| act.pre_pos[k] & !s[k] == 0
+                                        && act.pre_neg[k] & s[k] == 0),
+                                "case {case}: inapplicable"
+                            );
+                            for k in 0..w {
+                                s[k] = (s[k] & !act.del[k]) | act.add[k];
+                            }
+                            paid += act.cost;
+                        }
+                        let (pos, neg) = goal_words.split_at(w);
+                        assert!((0..w).all(|k| pos[k] & !s[k] == 0 && neg[k] & s[k] == 0));
+                        assert_eq!(paid, want, "case {case}: the plan's cost");
+                        found += 1;
+                    }
+                    (ForwardSearch::Unreachable, None) => {}
+                    (_, want) => panic!("case {case}: deferred A* disagrees with h* {want:?}"),
+                }
+                evaluated += fw.evaluated;
+                generated += fw.generated;
+                deferred += usize::from(fw.evaluated < fw.generated);
+                // Evaluated but never expanded: queued again with a higher f, or a dead end.
+                raised += usize::from(fw.evaluated > fw.expanded);
+            }
+        }
+        assert!(found > 150, "only {found} plans");
+        assert!(
+            deferred > 50 && raised > 20,
+            "{deferred} deferred, {raised} raised"
+        );
+        assert!(
+            evaluated < generated,
+            "{evaluated} estimates for {generated} states"
+        );
     }
 }

@@ -49,6 +49,7 @@ mod context;
 mod dominance;
 mod forward;
 mod hashing;
+mod landmarks;
 mod lmcut;
 mod pool;
 mod radix;

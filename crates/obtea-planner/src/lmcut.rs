@@ -22,10 +22,10 @@
 //! cut's walk reads the justification graph by source: each round files the actions under
 //! their costliest precondition (a counting sort), so each action is met once, not once per
 //! precondition. For the search's successors there is an incremental form
-//! ([`LmCut::estimate_child`], Pommerening & Helmert, ICAPS 2013): the expanded state's cuts
-//! are kept, a successor keeps those without the action that reached it, and the rounds only
-//! cover the costs they left. All buffers live in [`LmCut`] and are reused from state to
-//! state.
+//! ([`LmCut::evaluate`], Pommerening & Helmert, ICAPS 2013): a state's cuts are kept
+//! ([`Landmarks`]), a successor starts from those without the action that reached it, and the
+//! rounds only cover the costs they left. All buffers live in [`LmCut`] and are reused from
+//! state to state.
 
 use crate::bits::IdLists;
 use crate::context::{ones, FastAction};
@@ -59,14 +59,42 @@ pub(crate) struct LmCut {
     /// atom p are `sup_items[sup_start[p + 1]..sup_start[p + 2]]`, ascending (rebuilt each round).
     sup_start: Vec<u32>,
     sup_items: Vec<u32>,
-    /// The last [`LmCut::estimate_parent`]'s landmarks: the cuts' actions, flat, and per cut
-    /// (end in `lm_ops`, cost).
+    /// The last [`LmCut::evaluate`]'s landmarks: the cuts' actions, flat, and per cut (end in
+    /// `lm_ops`, cost).
     record: bool,
     lm_ops: Vec<u32>,
     lm_ends: Vec<(u32, u64)>,
     /// Items visited (list entries walked), a machine-independent measure of the work done,
     /// which the search reads to choose between fresh and incremental estimates.
     pub work: u64,
+}
+
+/// Disjunctive action landmarks with their costs, as LM-cut found them: cut `i` is
+/// `ops[ends[i - 1].0..ends[i].0]` (from 0 for the first), of cost `ends[i].1`; the costs sum
+/// to the estimate they gave, and no action's cuts take more than its cost.
+#[derive(Clone, Copy)]
+pub(crate) struct Landmarks<'a> {
+    pub ops: &'a [u32],
+    pub ends: &'a [(u32, u64)],
+}
+
+impl<'a> Landmarks<'a> {
+    /// Each cut's actions and cost.
+    pub fn iter(self) -> impl Iterator<Item = (&'a [u32], u64)> {
+        let mut begin = 0usize;
+        self.ends.iter().map(move |&(end, c)| {
+            let cut = &self.ops[begin..end as usize];
+            begin = end as usize;
+            (cut, c)
+        })
+    }
+
+    /// The estimate they give: the sum of their costs.
+    pub fn total(self) -> u64 {
+        self.ends
+            .iter()
+            .fold(0u64, |h, &(_, c)| h.saturating_add(c))
+    }
 }
 
 impl LmCut {
@@ -196,43 +224,48 @@ impl LmCut {
         self.cuts(state, 0)
     }
 
-    /// [`LmCut::estimate`], keeping the cuts found (disjunctive action landmarks of `state`,
-    /// with their costs) for [`LmCut::estimate_child`] on the successors.
-    pub fn estimate_parent(&mut self, state: &[u64]) -> Option<u64> {
+    /// An admissible estimate for `state` that keeps the landmarks it rests on (disjunctive
+    /// action landmarks of `state`, each with the cost it took; [`LmCut::landmarks`]), so the
+    /// state's successors can start from them. With `from` = (the landmarks of a parent state,
+    /// the action `via` that leads from it to `state`) it is incremental LM-cut (Pommerening &
+    /// Helmert, ICAPS 2013): every plan from `state` prefixed by `via` is a plan from the
+    /// parent, so each parent landmark without `via` is still a landmark here. Their costs are
+    /// kept (a cost partitioning: LM-cut took each from every action of its cut, never more than
+    /// the action had, and kept landmarks of kept landmarks still are one), and LM-cut's rounds
+    /// on the costs left add what the move changed. Fewer rounds than a fresh estimate; the
+    /// value may differ from it either way. The landmarks kept are those of the result: the
+    /// parent's kept ones, then the new cuts.
+    pub fn evaluate(&mut self, state: &[u64], from: Option<(Landmarks<'_>, u32)>) -> Option<u64> {
         self.left.copy_from_slice(&self.cost);
         self.lm_ops.clear();
         self.lm_ends.clear();
+        let mut h = 0u64;
+        if let Some((parent, via)) = from {
+            self.work += parent.ops.len() as u64;
+            for (ops, c) in parent.iter() {
+                if ops.contains(&via) {
+                    continue;
+                }
+                for &o in ops {
+                    self.left[o as usize] -= c;
+                }
+                self.lm_ops.extend_from_slice(ops);
+                self.lm_ends.push((self.lm_ops.len() as u32, c));
+                h += c;
+            }
+        }
         self.record = true;
-        let h = self.cuts(state, 0);
+        let h = self.cuts(state, h);
         self.record = false;
         h
     }
 
-    /// An admissible estimate for `state`, reached by action `via` from the state of the last
-    /// [`LmCut::estimate_parent`] (incremental LM-cut, Pommerening & Helmert, ICAPS 2013): every
-    /// plan from `state` prefixed by `via` is a plan from the parent, so each parent landmark
-    /// without `via` is still a landmark here. Their costs are kept (a cost partitioning: LM-cut
-    /// took each from every action of its cut, never more than the action had), and LM-cut on
-    /// the costs left adds what the move changed. Fewer rounds than a fresh [`LmCut::estimate`];
-    /// the value may differ from it either way.
-    pub fn estimate_child(&mut self, state: &[u64], via: u32) -> Option<u64> {
-        self.left.copy_from_slice(&self.cost);
-        self.record = false;
-        let mut h = 0u64;
-        let mut begin = 0usize;
-        for i in 0..self.lm_ends.len() {
-            let (end, c) = self.lm_ends[i];
-            let cut = begin..end as usize;
-            begin = end as usize;
-            if self.lm_ops[cut.clone()].contains(&via) {
-                continue;
-            }
-            for j in cut {
-                self.left[self.lm_ops[j] as usize] -= c;
-            }
-            h += c;
+    /// The landmarks of the last [`LmCut::evaluate`] that found an estimate.
+    pub fn landmarks(&self) -> Landmarks<'_> {
+        Landmarks {
+            ops: &self.lm_ops,
+            ends: &self.lm_ends,
         }
-        self.cuts(state, h)
     }
 
     /// LM-cut's rounds from `state` under the costs in `left`, adding each cut's cost to `h`.
@@ -455,8 +488,15 @@ mod tests {
         let mut h = LmCut::new(&acts, 2, &words(&[0, 1]));
         assert_eq!(h.estimate(&words(&[])), Some(5));
         // Incremental: after the 2-cost action, its landmark is dropped and the other kept.
-        assert_eq!(h.estimate_parent(&words(&[])), Some(5));
-        assert_eq!(h.estimate_child(&words(&[0]), 0), Some(3));
+        assert_eq!(h.evaluate(&words(&[]), None), Some(5));
+        let (ops, ends) = (h.lm_ops.clone(), h.lm_ends.clone());
+        let parent = Landmarks {
+            ops: &ops,
+            ends: &ends,
+        };
+        assert_eq!(parent.total(), 5);
+        assert_eq!(h.evaluate(&words(&[0]), Some((parent, 0))), Some(3));
+        assert_eq!(h.landmarks().total(), 3);
         // Unreachable goal.
         let mut h = LmCut::new(&acts, 3, &words(&[2]));
         assert_eq!(h.estimate(&words(&[])), None);
@@ -511,9 +551,10 @@ mod tests {
             let goal = pick(&mut rng, 0.3);
             let gw = words(&goal);
             let mut h = LmCut::new(&acts, n, &gw);
+            let hs: Vec<Option<u64>> = (0..(1u64 << n)).map(|s| h_star(&acts, s, gw[0])).collect();
             for s in 0..(1u64 << n) {
                 let sw = Words::from_elem(s, 1);
-                let opt = h_star(&acts, s, gw[0]);
+                let opt = hs[s as usize];
                 let est = h.estimate(&sw);
                 match (est, opt) {
                     (Some(e), Some(o)) => assert!(e <= o, "LM-cut {e} above h* {o}"),
@@ -523,17 +564,52 @@ mod tests {
                 if est.is_none() {
                     continue;
                 }
-                assert_eq!(h.estimate_parent(&sw), est, "recording changes nothing");
+                assert_eq!(h.evaluate(&sw, None), est, "recording changes nothing");
+                let (ops, ends) = (h.lm_ops.clone(), h.lm_ends.clone());
+                let parent = Landmarks {
+                    ops: &ops,
+                    ends: &ends,
+                };
+                assert_eq!(
+                    Some(parent.total()),
+                    est,
+                    "the landmarks sum to the estimate"
+                );
                 for (i, a) in acts.iter().enumerate() {
                     if a.pre_pos[0] & !s != 0 {
                         continue;
                     }
                     let t = (s & !a.del[0]) | a.add[0];
-                    let child = h.estimate_child(&Words::from_elem(t, 1), i as u32);
-                    match (child, h_star(&acts, t, gw[0])) {
+                    let tw = Words::from_elem(t, 1);
+                    let opt = hs[t as usize];
+                    let child = h.evaluate(&tw, Some((parent, i as u32)));
+                    match (child, opt) {
                         (Some(e), Some(o)) => assert!(e <= o, "incremental {e} above h* {o}"),
                         (None, Some(o)) => panic!("incremental dead end, h* {o}"),
                         _ => {}
+                    }
+                    if child.is_none() {
+                        continue;
+                    }
+                    assert_eq!(Some(h.landmarks().total()), child);
+                    // A chain of incremental estimates (the lazy search's): the child's
+                    // landmarks, kept along each of its successors, stay admissible.
+                    let (cops, cends) = (h.lm_ops.clone(), h.lm_ends.clone());
+                    let kept = Landmarks {
+                        ops: &cops,
+                        ends: &cends,
+                    };
+                    for (j, b) in acts.iter().enumerate() {
+                        if b.pre_pos[0] & !t != 0 {
+                            continue;
+                        }
+                        let u = (t & !b.del[0]) | b.add[0];
+                        let e = h.evaluate(&Words::from_elem(u, 1), Some((kept, j as u32)));
+                        match (e, hs[u as usize]) {
+                            (Some(e), Some(o)) => assert!(e <= o, "chained {e} above h* {o}"),
+                            (None, Some(o)) => panic!("chained dead end, h* {o}"),
+                            _ => {}
+                        }
                     }
                 }
             }
