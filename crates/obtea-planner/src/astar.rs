@@ -50,6 +50,13 @@ pub(crate) struct ForwardStats {
 /// At most this many bytes of landmarks are kept for the successors' incremental estimates.
 const LANDMARK_BYTES: usize = 64 << 20;
 
+/// A node's h is only a bound from its parent.
+const BOUND: u8 = 0;
+/// Its LM-cut was computed from its parent's landmarks (or fresh, if those were gone).
+const CHAINED: u8 = 1;
+/// A fresh LM-cut of it was computed too (or instead), so no other is worth computing.
+const FRESH: u8 = 2;
+
 /// The per-node arrays (index: node id; a state reached again more cheaply is a new node).
 #[derive(Default)]
 struct Nodes {
@@ -58,7 +65,8 @@ struct Nodes {
     g: Vec<u64>,
     /// The estimate once evaluated, else an admissible bound from the parent.
     h: Vec<u64>,
-    evaluated: Vec<bool>,
+    /// What is known of the state: [`BOUND`], [`CHAINED`] or [`FRESH`].
+    known: Vec<u8>,
     /// The state's landmarks in the store ([`NO_ENTRY`]: none).
     lms: Vec<u32>,
     parent: Vec<u32>,
@@ -71,7 +79,7 @@ impl Nodes {
         state: &[u64],
         g: u64,
         h: u64,
-        evaluated: bool,
+        known: u8,
         lms: u32,
         from: (u32, u32),
     ) -> u32 {
@@ -79,7 +87,7 @@ impl Nodes {
         self.states.extend_from_slice(state);
         self.g.push(g);
         self.h.push(h);
-        self.evaluated.push(evaluated);
+        self.known.push(known);
         self.lms.push(lms);
         self.parent.push(from.0);
         self.action.push(from.1);
@@ -93,7 +101,7 @@ impl Nodes {
     fn bytes(&self) -> usize {
         self.states.capacity() * 8
             + (self.g.capacity() + self.h.capacity()) * 8
-            + self.evaluated.capacity()
+            + self.known.capacity()
             + (self.lms.capacity() + self.parent.capacity() + self.action.capacity()) * 4
     }
 }
@@ -150,7 +158,7 @@ pub(crate) fn forward_astar(
         return stats(ForwardSearch::Unreachable, 0, &nodes, lmcut.bytes(), 1);
     };
     let lms0 = store.put(lmcut.landmarks());
-    nodes.push(&proj.start, 0, h0, true, lms0, (u32::MAX, u32::MAX));
+    nodes.push(&proj.start, 0, h0, FRESH, lms0, (u32::MAX, u32::MAX));
     table.insert_unique(hash_words(&proj.start), 0, |&i| {
         hash_words(&nodes.states[state(i)])
     });
@@ -164,6 +172,7 @@ pub(crate) fn forward_astar(
     // Per action, the cost the expanded state's landmarks that hold it took (0 between uses).
     let mut in_cuts = vec![0u64; proj.actions.len() + 1];
     let mut stamp = 0u32;
+    let mut rule = FreshRule::default();
     while let Some(Reverse((f, _, id))) = queue.pop() {
         cur.copy_from_slice(&nodes.states[state(id)]);
         let best = *table
@@ -206,24 +215,49 @@ pub(crate) fn forward_astar(
             return stats(outcome, expanded, &nodes, peak, evaluated);
         }
         let i = id as usize;
-        if !nodes.evaluated[i] {
-            evaluated += 1;
+        if nodes.known[i] == BOUND {
+            // First popped: its estimate, from its parent's landmarks while those are kept.
             let from = store
                 .get(nodes.lms[nodes.parent[i] as usize])
                 .map(|lms| (lms, nodes.action[i]));
-            nodes.evaluated[i] = true;
+            nodes.known[i] = if from.is_some() { CHAINED } else { FRESH };
+            evaluated += 1;
             let Some(h) = lmcut.evaluate(&cur, from) else {
                 // A dead end: cost 0, so no path to it is queued again.
                 nodes.g[i] = 0;
                 nodes.h[i] = u64::MAX;
                 continue;
             };
+            // Kept even if it is queued again: a state whose f rose is often expanded later.
             nodes.lms[i] = store.put(lmcut.landmarks());
             let h = h.max(nodes.h[i]);
             nodes.h[i] = h;
-            let f2 = cost.saturating_add(h);
-            if f2 > f {
-                queue.push(Reverse((f2, h, id)));
+            if cost.saturating_add(h) > f {
+                queue.push(Reverse((cost.saturating_add(h), h, id)));
+                continue;
+            }
+        }
+        // Its successors start from its landmarks, and from a fresh LM-cut's where that is
+        // higher, when the rule says computing one for an expanded state is worth its cost.
+        if nodes.known[i] == CHAINED && rule.wanted() {
+            nodes.known[i] = FRESH;
+            evaluated += 1;
+            let kept = store.get(nodes.lms[i]).map_or(nodes.h[i], |l| l.total());
+            let Some(h) = lmcut.evaluate(&cur, None) else {
+                nodes.g[i] = 0;
+                nodes.h[i] = u64::MAX;
+                continue;
+            };
+            rule.record(h > kept);
+            // On a tie the chained landmarks stay while the rule is sampling from chains
+            // (handed down, they often grow stronger), the fresh ones once it is on.
+            if h > kept || (h == kept && rule.on) {
+                nodes.lms[i] = store.put(lmcut.landmarks());
+            }
+            let h = h.max(nodes.h[i]);
+            nodes.h[i] = h;
+            if cost.saturating_add(h) > f {
+                queue.push(Reverse((cost.saturating_add(h), h, id)));
                 continue;
             }
         }
@@ -275,15 +309,15 @@ pub(crate) fn forward_astar(
                 .copied();
             // A state queued before keeps what is known of it: its estimate, or the larger
             // bound.
-            let (h, done, lms) = match existing {
+            let (h, known, lms) = match existing {
                 Some(j) if nodes.g[j as usize] <= c2 => continue,
                 Some(j) => {
                     let j = j as usize;
-                    (nodes.h[j].max(bound), nodes.evaluated[j], nodes.lms[j])
+                    (nodes.h[j].max(bound), nodes.known[j], nodes.lms[j])
                 }
-                None => (bound, false, NO_ENTRY),
+                None => (bound, BOUND, NO_ENTRY),
             };
-            let nid = nodes.push(&next, c2, h, done, lms, (id, a));
+            let nid = nodes.push(&next, c2, h, known, lms, (id, a));
             match table.find_mut(hk, |&j| nodes.states[state(j)] == next[..]) {
                 Some(slot) => *slot = nid,
                 None => {
@@ -305,6 +339,59 @@ pub(crate) fn forward_astar(
         peak,
         evaluated,
     )
+}
+
+/// Expansions before the rule first samples: a small search never pays for the samples.
+const WARMUP: u32 = 256;
+/// Expansions of each sample, and how often one starts.
+const SAMPLE: u32 = 128;
+const PERIOD: u32 = 8192;
+
+/// Whether an expanded state whose estimate came from its parent's landmarks gets a fresh
+/// LM-cut too (its successors then start from the higher of the two). Chained landmarks are
+/// often better than fresh ones (depots p3: 9 164 expansions with chains alone, 32 997 with
+/// fresh estimates alone), but on some tasks they fall well behind (satellite p7: 128 553
+/// against 35 575 with a fresh LM-cut at each expansion), and the fresh LM-cut costs as much as
+/// several incremental ones. So after `WARMUP` expansions, the first `SAMPLE` of every `PERIOD`
+/// compute it and count how often it is higher; when it was higher at least once in four, it
+/// is computed at every expansion from then on. Once on, samples would compare fresh
+/// estimates with chains that start from fresh landmarks, which says little, so it stays on
+/// (satellite p7: 113 of the first 128 higher, then about 1 in 6). Both estimates are
+/// admissible: the rule only changes how fast the search is, never its result.
+#[derive(Default)]
+struct FreshRule {
+    asked: u32,
+    on: bool,
+    sampled: u32,
+    higher: u32,
+}
+
+impl FreshRule {
+    fn wanted(&mut self) -> bool {
+        if self.on {
+            return true;
+        }
+        self.asked = self.asked.saturating_add(1);
+        let Some(k) = self.asked.checked_sub(WARMUP + 1) else {
+            return false;
+        };
+        let phase = k % PERIOD;
+        if phase == 0 {
+            (self.sampled, self.higher) = (0, 0);
+        }
+        if phase < SAMPLE {
+            return true;
+        }
+        if phase == SAMPLE {
+            self.on = self.sampled > 0 && 4 * self.higher >= self.sampled;
+        }
+        self.on
+    }
+
+    fn record(&mut self, higher: bool) {
+        self.sampled += 1;
+        self.higher += u32::from(higher);
+    }
 }
 
 #[cfg(test)]

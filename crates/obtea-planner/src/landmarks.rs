@@ -75,6 +75,9 @@ impl LandmarkStore {
             ends: arena.ends.len() as u32,
             cuts: lms.ends.len() as u32,
         };
+        // Grown by doubling, but never past what half the bound can hold.
+        grow_within(&mut arena.ops, lms.ops.len(), self.half_bytes / 4);
+        grow_within(&mut arena.ends, lms.ends.len(), self.half_bytes / 16);
         arena.ops.extend_from_slice(lms.ops);
         arena.ends.extend_from_slice(lms.ends);
         self.entries.push(entry);
@@ -99,6 +102,16 @@ impl LandmarkStore {
     /// Bytes held.
     pub fn bytes(&self) -> usize {
         self.arenas[0].bytes() + self.arenas[1].bytes() + self.entries.capacity() * 16
+    }
+}
+
+/// Room in `v` for `extra` more items: double the capacity, but not past `max_len` (unless
+/// the items need it).
+fn grow_within<T>(v: &mut Vec<T>, extra: usize, max_len: usize) {
+    let need = v.len() + extra;
+    if need > v.capacity() {
+        let want = (2 * v.capacity()).min(max_len).max(need);
+        v.reserve_exact(want - v.len());
     }
 }
 
