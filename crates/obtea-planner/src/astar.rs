@@ -11,7 +11,8 @@
 //! (or in a list of always-candidates), so a state only tests actions one of whose
 //! preconditions it holds. A state's LM-cut is computed when it is first popped, not when it
 //! is generated (see [`forward_astar`]), incrementally from its parent's landmarks
-//! (`lmcut.rs`) while those are kept (`landmarks.rs`).
+//! (`lmcut.rs`) while those are kept (`landmarks.rs`); [`FreshRule`] decides per task whether
+//! an expanded state also gets a fresh LM-cut.
 //! Path costs add saturating and a sum at `u64::MAX` ends the search
 //! with `Overflow`.
 
@@ -112,11 +113,12 @@ impl Nodes {
 /// Evaluation is deferred: a successor is queued with an admissible bound instead of its
 /// LM-cut, which is computed when it is popped, and if that raises its f it is queued again.
 /// On the instances with few expansions and many successors most successors are never popped,
-/// and a state evaluated late can start from its parent's landmarks (incremental LM-cut), so
-/// no state's LM-cut is computed twice (the eager search computed the expanded state's again
-/// to have its landmarks). The bound of a successor `s'` of `s` by `a`: the cost of the
-/// landmarks of `s` without `a` (still landmarks of `s'`, with a cost partitioning), and
-/// h(s) − c(a) (h*(s') ≥ h*(s) − c(a)), whichever is larger.
+/// and a state evaluated late starts from its parent's landmarks (incremental LM-cut, chained
+/// from state to state), so unless [`FreshRule`] says otherwise no state's LM-cut is computed
+/// twice (the eager search computed the expanded state's again to have its landmarks). The
+/// bound of a successor `s'` of `s` by `a`: the cost of the landmarks of `s` without `a` (still
+/// landmarks of `s'`, with a cost partitioning), and h(s) − c(a) (h*(s') ≥ h*(s) − c(a)),
+/// whichever is larger.
 pub(crate) fn forward_astar(
     proj: &Projection,
     goal: &[u64],

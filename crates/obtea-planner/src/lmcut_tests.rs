@@ -1,0 +1,170 @@
+//! Tests of `lmcut.rs`: known values on hand-made tasks, and admissibility of the fresh,
+//! incremental and chained estimates against h* on random tasks.
+
+use super::*;
+use crate::bits::Words;
+use rand::{Rng, SeedableRng};
+use std::collections::{BinaryHeap, HashMap};
+
+fn words(atoms: &[usize]) -> Words {
+    let mut w = Words::from_elem(0, 1);
+    for &p in atoms {
+        w[0] |= 1 << p;
+    }
+    w
+}
+
+fn action(pre: &[usize], add: &[usize], del: &[usize], cost: u64) -> FastAction {
+    FastAction {
+        pre_pos: words(pre),
+        pre_neg: words(&[]),
+        add: words(add),
+        del: words(del),
+        cost,
+    }
+}
+
+#[test]
+fn known_values_on_tiny_tasks() {
+    // 0 -a(2)-> 1 -b(3)-> 2, or 0 -c(10)-> 2: two cuts, {b, c} at 3 then {a, c} at 2.
+    let acts = [
+        action(&[0], &[1], &[], 2),
+        action(&[1], &[2], &[], 3),
+        action(&[0], &[2], &[], 10),
+    ];
+    let mut h = LmCut::new(&acts, 3, &words(&[2]));
+    assert_eq!(h.estimate(&words(&[0])), Some(5));
+    assert_eq!(h.estimate(&words(&[1])), Some(3));
+    assert_eq!(h.estimate(&words(&[2])), Some(0));
+    // Two independent goal atoms: the costs add (h_max would say 3).
+    let acts = [action(&[], &[0], &[], 2), action(&[], &[1], &[], 3)];
+    let mut h = LmCut::new(&acts, 2, &words(&[0, 1]));
+    assert_eq!(h.estimate(&words(&[])), Some(5));
+    // Incremental: after the 2-cost action, its landmark is dropped and the other kept.
+    assert_eq!(h.evaluate(&words(&[]), None), Some(5));
+    let (ops, ends) = (h.lm_ops.clone(), h.lm_ends.clone());
+    let parent = Landmarks {
+        ops: &ops,
+        ends: &ends,
+    };
+    assert_eq!(parent.total(), 5);
+    assert_eq!(h.evaluate(&words(&[0]), Some((parent, 0))), Some(3));
+    assert_eq!(h.landmarks().total(), 3);
+    // Unreachable goal.
+    let mut h = LmCut::new(&acts, 3, &words(&[2]));
+    assert_eq!(h.estimate(&words(&[])), None);
+}
+
+/// Optimal cost from `s` to a state holding `goal` (bitmask states), by Dijkstra.
+fn h_star(acts: &[FastAction], s: u64, goal: u64) -> Option<u64> {
+    let mut best: HashMap<u64, u64> = HashMap::new();
+    let mut queue = BinaryHeap::new();
+    best.insert(s, 0);
+    queue.push(std::cmp::Reverse((0u64, s)));
+    while let Some(std::cmp::Reverse((c, x))) = queue.pop() {
+        if best[&x] < c {
+            continue;
+        }
+        if x & goal == goal {
+            return Some(c);
+        }
+        for a in acts {
+            if a.pre_pos[0] & !x == 0 {
+                let y = (x & !a.del[0]) | a.add[0];
+                let c2 = c + a.cost;
+                if best.get(&y).is_none_or(|&b| c2 < b) {
+                    best.insert(y, c2);
+                    queue.push(std::cmp::Reverse((c2, y)));
+                }
+            }
+        }
+    }
+    None
+}
+
+#[test]
+fn admissible_fresh_and_incremental_on_random_tasks() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+    for _ in 0..300 {
+        let n = rng.gen_range(3..9usize);
+        let k = rng.gen_range(2..12usize);
+        let pick = |rng: &mut rand_chacha::ChaCha8Rng, p: f64| -> Vec<usize> {
+            (0..n).filter(|_| rng.gen_bool(p)).collect()
+        };
+        let acts: Vec<FastAction> = (0..k)
+            .map(|_| {
+                let (pre, add, del) = (
+                    pick(&mut rng, 0.25),
+                    pick(&mut rng, 0.3),
+                    pick(&mut rng, 0.3),
+                );
+                action(&pre, &add, &del, rng.gen_range(0..6))
+            })
+            .collect();
+        let goal = pick(&mut rng, 0.3);
+        let gw = words(&goal);
+        let mut h = LmCut::new(&acts, n, &gw);
+        let hs: Vec<Option<u64>> = (0..(1u64 << n)).map(|s| h_star(&acts, s, gw[0])).collect();
+        for s in 0..(1u64 << n) {
+            let sw = Words::from_elem(s, 1);
+            let opt = hs[s as usize];
+            let est = h.estimate(&sw);
+            match (est, opt) {
+                (Some(e), Some(o)) => assert!(e <= o, "LM-cut {e} above h* {o}"),
+                (None, Some(o)) => panic!("dead end claimed, h* {o}"),
+                _ => {}
+            }
+            if est.is_none() {
+                continue;
+            }
+            assert_eq!(h.evaluate(&sw, None), est, "recording changes nothing");
+            let (ops, ends) = (h.lm_ops.clone(), h.lm_ends.clone());
+            let parent = Landmarks {
+                ops: &ops,
+                ends: &ends,
+            };
+            assert_eq!(
+                Some(parent.total()),
+                est,
+                "the landmarks sum to the estimate"
+            );
+            for (i, a) in acts.iter().enumerate() {
+                if a.pre_pos[0] & !s != 0 {
+                    continue;
+                }
+                let t = (s & !a.del[0]) | a.add[0];
+                let tw = Words::from_elem(t, 1);
+                let opt = hs[t as usize];
+                let child = h.evaluate(&tw, Some((parent, i as u32)));
+                match (child, opt) {
+                    (Some(e), Some(o)) => assert!(e <= o, "incremental {e} above h* {o}"),
+                    (None, Some(o)) => panic!("incremental dead end, h* {o}"),
+                    _ => {}
+                }
+                if child.is_none() {
+                    continue;
+                }
+                assert_eq!(Some(h.landmarks().total()), child);
+                // A chain of incremental estimates (the lazy search's): the child's
+                // landmarks, kept along each of its successors, stay admissible.
+                let (cops, cends) = (h.lm_ops.clone(), h.lm_ends.clone());
+                let kept = Landmarks {
+                    ops: &cops,
+                    ends: &cends,
+                };
+                for (j, b) in acts.iter().enumerate() {
+                    if b.pre_pos[0] & !t != 0 {
+                        continue;
+                    }
+                    let u = (t & !b.del[0]) | b.add[0];
+                    let e = h.evaluate(&Words::from_elem(u, 1), Some((kept, j as u32)));
+                    match (e, hs[u as usize]) {
+                        (Some(e), Some(o)) => assert!(e <= o, "chained {e} above h* {o}"),
+                        (None, Some(o)) => panic!("chained dead end, h* {o}"),
+                        _ => {}
+                    }
+                }
+            }
+        }
+    }
+}
