@@ -58,6 +58,16 @@ const CHAINED: u8 = 1;
 /// A fresh LM-cut of it was computed too (or instead), so no other is worth computing.
 const FRESH: u8 = 2;
 
+/// What follows a popped node's estimate.
+enum Next {
+    /// A dead end.
+    Drop,
+    /// Its f rose: queued again with this (f, h).
+    Requeue((u64, u64)),
+    /// Its f stands.
+    Expand,
+}
+
 /// The per-node arrays (index: node id; a state reached again more cheaply is a new node).
 #[derive(Default)]
 struct Nodes {
@@ -97,6 +107,24 @@ impl Nodes {
 
     fn len(&self) -> usize {
         self.g.len()
+    }
+
+    /// Records the estimate `h` of node `i`, popped with key `f` (the bound it had is kept if
+    /// higher), and says what comes next. A dead end (`None`) gets cost 0, so that no path to
+    /// it is queued again.
+    fn estimated(&mut self, i: usize, h: Option<u64>, f: u64) -> Next {
+        let Some(h) = h else {
+            (self.g[i], self.h[i]) = (0, u64::MAX);
+            return Next::Drop;
+        };
+        let h = self.h[i].max(h);
+        self.h[i] = h;
+        let f2 = self.g[i].saturating_add(h);
+        if f2 > f {
+            Next::Requeue((f2, h))
+        } else {
+            Next::Expand
+        }
     }
 
     fn bytes(&self) -> usize {
@@ -217,6 +245,7 @@ pub(crate) fn forward_astar(
             return stats(outcome, expanded, &nodes, peak, evaluated);
         }
         let i = id as usize;
+        let mut step = Next::Expand;
         if nodes.known[i] == BOUND {
             // First popped: its estimate, from its parent's landmarks while those are kept.
             let from = store
@@ -224,42 +253,35 @@ pub(crate) fn forward_astar(
                 .map(|lms| (lms, nodes.action[i]));
             nodes.known[i] = if from.is_some() { CHAINED } else { FRESH };
             evaluated += 1;
-            let Some(h) = lmcut.evaluate(&cur, from) else {
-                // A dead end: cost 0, so no path to it is queued again.
-                nodes.g[i] = 0;
-                nodes.h[i] = u64::MAX;
-                continue;
-            };
-            // Kept even if it is queued again: a state whose f rose is often expanded later.
-            nodes.lms[i] = store.put(lmcut.landmarks());
-            let h = h.max(nodes.h[i]);
-            nodes.h[i] = h;
-            if cost.saturating_add(h) > f {
-                queue.push(Reverse((cost.saturating_add(h), h, id)));
-                continue;
+            let h = lmcut.evaluate(&cur, from);
+            if h.is_some() {
+                // Kept even if it is queued again: a state whose f rose is often expanded later.
+                nodes.lms[i] = store.put(lmcut.landmarks());
             }
+            step = nodes.estimated(i, h, f);
         }
         // Its successors start from its landmarks, and from a fresh LM-cut's where that is
         // higher, when the rule says computing one for an expanded state is worth its cost.
-        if nodes.known[i] == CHAINED && rule.wanted() {
+        if matches!(step, Next::Expand) && nodes.known[i] == CHAINED && rule.wanted() {
             nodes.known[i] = FRESH;
             evaluated += 1;
             let kept = store.get(nodes.lms[i]).map_or(nodes.h[i], |l| l.total());
-            let Some(h) = lmcut.evaluate(&cur, None) else {
-                nodes.g[i] = 0;
-                nodes.h[i] = u64::MAX;
-                continue;
-            };
-            rule.record(h > kept);
-            // On a tie the chained landmarks stay while the rule is sampling from chains
-            // (handed down, they often grow stronger), the fresh ones once it is on.
-            if h > kept || (h == kept && rule.on) {
-                nodes.lms[i] = store.put(lmcut.landmarks());
+            let h = lmcut.evaluate(&cur, None);
+            if let Some(h) = h {
+                rule.record(h > kept);
+                // On a tie the chained landmarks stay while the rule is sampling from chains
+                // (handed down, they often grow stronger), the fresh ones once it is on.
+                if h > kept || (h == kept && rule.on) {
+                    nodes.lms[i] = store.put(lmcut.landmarks());
+                }
             }
-            let h = h.max(nodes.h[i]);
-            nodes.h[i] = h;
-            if cost.saturating_add(h) > f {
-                queue.push(Reverse((cost.saturating_add(h), h, id)));
+            step = nodes.estimated(i, h, f);
+        }
+        match step {
+            Next::Expand => {}
+            Next::Drop => continue,
+            Next::Requeue(key) => {
+                queue.push(Reverse((key.0, key.1, id)));
                 continue;
             }
         }

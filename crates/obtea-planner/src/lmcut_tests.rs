@@ -55,6 +55,15 @@ fn known_values_on_tiny_tasks() {
     assert_eq!(h.estimate(&words(&[])), None);
 }
 
+/// An estimate (`None`: a dead end) is at most h* (`None`: unreachable).
+fn assert_admissible(est: Option<u64>, opt: Option<u64>, what: &str) {
+    match (est, opt) {
+        (Some(e), Some(o)) => assert!(e <= o, "{what} {e} above h* {o}"),
+        (None, Some(o)) => panic!("{what} claims a dead end, h* {o}"),
+        _ => {}
+    }
+}
+
 /// Optimal cost from `s` to a state holding `goal` (bitmask states), by Dijkstra.
 fn h_star(acts: &[FastAction], s: u64, goal: u64) -> Option<u64> {
     let mut best: HashMap<u64, u64> = HashMap::new();
@@ -109,11 +118,7 @@ fn admissible_fresh_and_incremental_on_random_tasks() {
             let sw = Words::from_elem(s, 1);
             let opt = hs[s as usize];
             let est = h.estimate(&sw);
-            match (est, opt) {
-                (Some(e), Some(o)) => assert!(e <= o, "LM-cut {e} above h* {o}"),
-                (None, Some(o)) => panic!("dead end claimed, h* {o}"),
-                _ => {}
-            }
+            assert_admissible(est, opt, "LM-cut");
             if est.is_none() {
                 continue;
             }
@@ -136,11 +141,7 @@ fn admissible_fresh_and_incremental_on_random_tasks() {
                 let tw = Words::from_elem(t, 1);
                 let opt = hs[t as usize];
                 let child = h.evaluate(&tw, Some((parent, i as u32)));
-                match (child, opt) {
-                    (Some(e), Some(o)) => assert!(e <= o, "incremental {e} above h* {o}"),
-                    (None, Some(o)) => panic!("incremental dead end, h* {o}"),
-                    _ => {}
-                }
+                assert_admissible(child, opt, "incremental");
                 if child.is_none() {
                     continue;
                 }
@@ -158,11 +159,7 @@ fn admissible_fresh_and_incremental_on_random_tasks() {
                     }
                     let u = (t & !b.del[0]) | b.add[0];
                     let e = h.evaluate(&Words::from_elem(u, 1), Some((kept, j as u32)));
-                    match (e, hs[u as usize]) {
-                        (Some(e), Some(o)) => assert!(e <= o, "chained {e} above h* {o}"),
-                        (None, Some(o)) => panic!("chained dead end, h* {o}"),
-                        _ => {}
-                    }
+                    assert_admissible(e, hs[u as usize], "chained");
                 }
             }
         }
