@@ -473,8 +473,8 @@ mod tests {
                                         && act.pre_neg[k] & s[k] == 0),
                                 "case {case}: inapplicable"
                             );
-                            for k in 0..w {
-                                s[k] = (s[k] & !act.del[k]) | act.add[k];
+                            for (k, x) in s.iter_mut().enumerate() {
+                                *x = (*x & !act.del[k]) | act.add[k];
                             }
                             paid += act.cost;
                         }
