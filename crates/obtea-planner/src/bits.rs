@@ -201,7 +201,20 @@ impl Achievers {
         sets: impl Iterator<Item = &'a [u64]> + Clone,
     ) {
         self.small = count <= 64;
-        if self.small {
+        if self.small && words == 1 {
+            // One word of atoms too (n ≤ 64): the masks in a local array, each set a scalar,
+            // no bounds check per bit.
+            let mut local = [0u64; 64];
+            for (i, set) in sets.enumerate() {
+                let mut x = set[0];
+                while x != 0 {
+                    local[x.trailing_zeros() as usize & 63] |= 1 << i;
+                    x &= x - 1;
+                }
+            }
+            self.masks.clear();
+            self.masks.extend_from_slice(&local[..n]);
+        } else if self.small {
             let masks = &mut self.masks;
             masks.clear();
             masks.resize(n, 0);

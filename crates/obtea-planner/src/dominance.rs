@@ -61,6 +61,9 @@ impl Dominance {
     }
 
     pub fn insert(&mut self, id: u32, cond: &[u64], cost: u64) {
+        if let &[pos, neg] = cond {
+            return self.insert_one_word(id, pos, neg, cost);
+        }
         match literal_ids(self.n, self.w, cond).min_by_key(|&l| self.freq[l]) {
             Some(key) => {
                 self.lists[key].push(id);
@@ -75,6 +78,35 @@ impl Dominance {
         }
         for l in literal_ids(self.n, self.w, cond) {
             self.freq[l] += 1;
+        }
+    }
+
+    /// [`Dominance::insert`] for a condition of one word per half: the same key (the first
+    /// literal of least frequency, atoms true before atoms false) by scalar loops.
+    fn insert_one_word(&mut self, id: u32, pos: u64, neg: u64, cost: u64) {
+        let n = self.n;
+        let freq = &mut self.freq[..2 * n];
+        // (frequency, literal id, word of the filed mask, bit)
+        let mut best: Option<(u32, usize, usize, usize)> = None;
+        for (half, bits, base) in [(0, pos, 0), (1, neg, n)] {
+            let mut x = bits;
+            while x != 0 {
+                let b = x.trailing_zeros() as usize;
+                x &= x - 1;
+                let l = base + b;
+                let f = freq[l];
+                if best.map_or(true, |(bf, ..)| f < bf) {
+                    best = Some((f, l, half, b));
+                }
+                freq[l] = f + 1;
+            }
+        }
+        match best {
+            Some((_, key, k, b)) => {
+                self.lists[key].push(id);
+                self.filed[k] |= 1 << b;
+            }
+            None => self.empty = Some(self.empty.map_or(cost, |c| c.min(cost))),
         }
     }
 

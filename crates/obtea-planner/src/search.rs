@@ -11,7 +11,7 @@
 //! values, so a costlier tree can never be picked as a cheaper one.
 
 use crate::astar::{forward_astar, ForwardSearch};
-use crate::bits::{for_ones, Achievers};
+use crate::bits::for_ones;
 use crate::budget::{Budget, Charge};
 use crate::compact::{compact_items, Conjunction, Packed};
 use crate::context::{PlanningContext, Projection};
@@ -220,6 +220,7 @@ pub(crate) fn search_with(
     let mut scratch = Reused::<Vec<u64>>::take();
     scratch.resize(stride, 0);
     let mut current = reused_vec::<u64>(stride);
+    let possible = Possible::of(ctx);
     let mut peak = 0usize;
     // Candidate actions tried plus dominance candidates visited: the backward search's effort.
     let mut work = 0u64;
@@ -289,30 +290,44 @@ pub(crate) fn search_with(
         let (pos, neg) = cond.split_at(w);
         // Actions that add a required atom or delete a forbidden one, each once, in the order
         // first met (atoms true ascending, then atoms false); every one met counts as work.
-        candidates.clear();
-        let mut met = 0u64; // with masks: the actions already met
-        let mut gather = |bits: &[u64], by: &Achievers| match by.masks() {
-            Some(masks) => for_ones(bits, |p| {
-                let m = masks[p];
-                work += u64::from(m.count_ones());
-                let new = m & !met;
-                met |= new;
-                for_ones(&[new], |a| candidates.push(a as u32));
-            }),
-            None => for_ones(bits, |p| {
-                let list = by.list(p);
-                work += list.len() as u64;
-                for &a in list {
-                    if seen[a as usize] != stamp {
-                        seen[a as usize] = stamp;
-                        candidates.push(a);
-                    }
+        // With one word of actions per atom (≤ 64 actions) the list is built on the stack.
+        let mut few = [0u32; 64];
+        let list: &[u32] = match (ctx.adders.masks(), ctx.deleters.masks()) {
+            (Some(adds), Some(dels)) => {
+                let (mut met, mut len) = (0u64, 0usize); // the actions already met
+                for (bits, masks) in [(pos, adds), (neg, dels)] {
+                    for_ones(bits, |p| {
+                        let m = masks[p];
+                        work += u64::from(m.count_ones());
+                        let mut new = m & !met;
+                        met |= new;
+                        while new != 0 {
+                            few[len & 63] = new.trailing_zeros();
+                            len += 1;
+                            new &= new - 1;
+                        }
+                    });
                 }
-            }),
+                &few[..len]
+            }
+            _ => {
+                candidates.clear();
+                for (bits, by) in [(pos, &ctx.adders), (neg, &ctx.deleters)] {
+                    for_ones(bits, |p| {
+                        let list = by.list(p);
+                        work += list.len() as u64;
+                        for &a in list {
+                            if seen[a as usize] != stamp {
+                                seen[a as usize] = stamp;
+                                candidates.push(a);
+                            }
+                        }
+                    });
+                }
+                &candidates
+            }
         };
-        gather(pos, &ctx.adders);
-        gather(neg, &ctx.deleters);
-        for &a in candidates.iter() {
+        for &a in list {
             let act = &ctx.actions[a as usize];
             // Contradicts none of c: deletes no required atom, adds no forbidden one.
             let clash = (0..w).any(|k| act.del[k] & pos[k] != 0 || act.add[k] & neg[k] != 0);
@@ -328,7 +343,7 @@ pub(crate) fn search_with(
                 scratch[k] = p2;
                 scratch[w + k] = n2;
             }
-            if bad || !ctx.pos_possible(&scratch[..w]) {
+            if bad || !possible.test(&scratch[..w]) {
                 continue;
             }
             let c2_cost = cost.saturating_add(act.cost);
@@ -577,6 +592,46 @@ where
 
 /// Approximate bytes of one tree node besides its literals (enum, vector header, cost).
 const TREE_NODE_BYTES: usize = 64;
+
+/// [`Projection::pos_possible`], with the one-word case's reachable atoms and mutex rows
+/// looked up once per search instead of once per generated condition.
+enum Possible<'a> {
+    OneWord { reach: u64, mutex: &'a [u64] },
+    Any(&'a Projection),
+}
+
+impl<'a> Possible<'a> {
+    fn of(ctx: &'a Projection) -> Self {
+        match (&ctx.reachable[..], &ctx.mutex) {
+            (&[reach], Some(m)) if ctx.words == 1 => Possible::OneWord {
+                reach,
+                mutex: &m.data,
+            },
+            _ => Possible::Any(ctx),
+        }
+    }
+
+    #[inline(always)]
+    fn test(&self, pos: &[u64]) -> bool {
+        match *self {
+            Possible::OneWord { reach, mutex } => {
+                let x = pos[0];
+                if x & !reach != 0 {
+                    return false;
+                }
+                let mut y = x;
+                while y != 0 {
+                    if mutex[y.trailing_zeros() as usize] & x != 0 {
+                        return false;
+                    }
+                    y &= y - 1;
+                }
+                true
+            }
+            Possible::Any(p) => p.pos_possible(pos),
+        }
+    }
+}
 
 #[inline]
 fn holds(cond: &[u64], state: &[u64], w: usize) -> bool {
