@@ -99,23 +99,26 @@ impl Conjunction for Packed<'_> {
 
 /// Turns `(condition, body, cost-to-goal)` items, in tree order, into Fallback children.
 pub fn compact(items: Vec<(Condition, Node, u64)>, max_depth: usize) -> Vec<Node> {
-    compact_items(items, max_depth)
+    let mut out = Vec::with_capacity(items.len());
+    compact_into(items, max_depth, &mut out);
+    out
 }
 
-/// [`compact`] over any [`Conjunction`].
-pub(crate) fn compact_items<C: Conjunction>(
+/// [`compact`] over any [`Conjunction`], appending the children to `out`. Only the last group
+/// can still merge, so it alone is held back; every earlier one is final and goes straight to
+/// `out` (no list of groups).
+pub(crate) fn compact_into<C: Conjunction>(
     items: impl IntoIterator<Item = (C, Node, u64)>,
     max_depth: usize,
-) -> Vec<Node> {
-    let items = items.into_iter();
+    out: &mut Vec<Node>,
+) {
     // (shared condition, body, cost of the group's first item, merges so far)
-    let mut stack: Vec<(C, Node, u64, usize)> = Vec::with_capacity(items.size_hint().0);
+    let mut last: Option<(C, Node, u64, usize)> = None;
     for (c2, b2, cost2) in items {
-        if let Some((c1, _, _, depth)) = stack.last() {
-            if *depth < max_depth {
-                let inter = c1.meet(&c2);
-                if !inter.is_empty() {
-                    let (c1, b1, cost1, depth) = stack.pop().expect("checked");
+        if let Some((c1, b1, cost1, depth)) = last.take() {
+            let inter = (depth < max_depth).then(|| c1.meet(&c2));
+            match inter {
+                Some(inter) if !inter.is_empty() => {
                     let s1 = guarded(c1.minus(&inter), b1, cost1);
                     let s2 = guarded(c2.minus(&inter), b2, cost2);
                     // Fallback(Fallback(x, y), z) ticks as Fallback(x, y, z): keep the tree flat.
@@ -133,17 +136,17 @@ pub(crate) fn compact_items<C: Conjunction>(
                         children,
                         cost: None,
                     };
-                    stack.push((inter, body, cost1, depth + 1));
+                    last = Some((inter, body, cost1, depth + 1));
                     continue;
                 }
+                _ => out.push(guarded(c1, b1, cost1)),
             }
         }
-        stack.push((c2, b2, cost2, 0));
+        last = Some((c2, b2, cost2, 0));
     }
-    stack
-        .into_iter()
-        .map(|(c, b, cost, _)| guarded(c, b, cost))
-        .collect()
+    if let Some((c, b, cost, _)) = last {
+        out.push(guarded(c, b, cost));
+    }
 }
 
 /// `Sequence(c, body)`, or `body` alone when `c` is empty (it always holds).

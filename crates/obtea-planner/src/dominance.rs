@@ -4,7 +4,7 @@
 //! filed under its own literals instead of scanning them all.
 
 use crate::context::ones;
-use crate::pool::Reused;
+use crate::pool::RETAIN_BYTES;
 
 #[inline]
 fn is_subset(a: &[u64], b: &[u64]) -> bool {
@@ -20,10 +20,11 @@ fn literal_ids(n: usize, w: usize, cond: &[u64]) -> impl Iterator<Item = usize> 
 /// false = n + p), with a mask of the literals whose list is not empty, laid out as a condition
 /// (`w` words of atoms true, then `w` of atoms false): a query visits only the non-empty lists
 /// of its literals, in the same order and with the same visit count as walking all of them.
+#[derive(Default)]
 pub(crate) struct Dominance {
-    lists: Reused<Vec<Vec<u32>>>,
-    freq: Reused<Vec<u32>>,
-    filed: Reused<Vec<u64>>,
+    lists: Vec<Vec<u32>>,
+    freq: Vec<u32>,
+    filed: Vec<u64>,
     /// An expanded empty condition (it holds everywhere), with its cost.
     empty: Option<u64>,
     n: usize,
@@ -31,22 +32,27 @@ pub(crate) struct Dominance {
 }
 
 impl Dominance {
-    pub fn new(n: usize, w: usize) -> Self {
-        let mut lists = Reused::<Vec<Vec<u32>>>::take();
-        if lists.len() < 2 * n {
-            lists.resize_with(2 * n, Vec::new);
+    /// Empty, over `n` atoms of `w` words, in the buffers it has (a search's pooled kit).
+    pub fn reset(&mut self, n: usize, w: usize) {
+        if self.lists.len() < 2 * n {
+            self.lists.resize_with(2 * n, Vec::new);
         }
-        let mut freq = Reused::<Vec<u32>>::take();
-        freq.resize(2 * n, 0);
-        let mut filed = Reused::<Vec<u64>>::take();
-        filed.resize(2 * w, 0);
-        Dominance {
-            lists,
-            freq,
-            filed,
-            empty: None,
-            n,
-            w,
+        // Only the lists this search files under; `recycle` bounds what the others hold.
+        self.lists[..2 * n].iter_mut().for_each(Vec::clear);
+        self.freq.clear();
+        self.freq.resize(2 * n, 0);
+        self.filed.clear();
+        self.filed.resize(2 * w, 0);
+        self.empty = None;
+        self.n = n;
+        self.w = w;
+    }
+
+    /// Keeps the buffers for the next search, or frees them if they grew past
+    /// [`RETAIN_BYTES`].
+    pub fn recycle(&mut self) {
+        if self.bytes() + self.lists.capacity() * 24 > RETAIN_BYTES {
+            *self = Dominance::default();
         }
     }
 

@@ -1,86 +1,50 @@
-//! Per-thread pools of the backward search's buffers (condition arena, tables, queue, index
+//! Per-thread spares of the backward search's buffers (condition arena, tables, queue, index
 //! lists). On a tiny task a `plan()` call is a few expansions, and allocating and freeing a
-//! dozen vectors and tables per search cost more than the search; a [`Reused`] buffer is taken
-//! from its thread's pool (or made empty) and given back, cleared, when dropped, on every exit
-//! path. Buffers that grew past [`RETAIN_BYTES`] are freed instead, so a large search never
-//! leaves memory pinned in a thread; each pool keeps at most [`PER_KIND`] buffers.
+//! dozen vectors and tables per search cost more than the search; taking a dozen buffers from
+//! per-kind pools one by one still cost a thread-local look-up and a borrow each way per
+//! buffer. So a search's buffers travel together as one [`Recycle`] kit: taken from its
+//! thread's spare in one step (or made empty) and given back in one step by a [`Pooled`] guard,
+//! on every exit path. Buffers that grew past [`RETAIN_BYTES`] are freed instead of kept, so a
+//! large search never leaves memory pinned in a thread; a thread keeps one kit.
 
 use hashbrown::HashTable;
-use std::cell::RefCell;
+use std::cell::Cell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::thread::LocalKey;
 
 /// Largest buffer (bytes of capacity) a thread keeps for its next search.
-const RETAIN_BYTES: usize = 256 << 10;
-/// Buffers of one kind a thread keeps.
-const PER_KIND: usize = 8;
+pub(crate) const RETAIN_BYTES: usize = 256 << 10;
 
 /// A priority queue of (priority, insertion order), as the searches use.
 pub(crate) type Queue = BinaryHeap<Reverse<(u64, u32)>>;
 
-#[derive(Default)]
-pub(crate) struct Pools {
-    u64s: Vec<Vec<u64>>,
-    u32s: Vec<Vec<u32>>,
-    lists: Vec<Vec<Vec<u32>>>,
-    tables: Vec<HashTable<u32>>,
-    queues: Vec<Queue>,
-}
-
-thread_local! {
-    static POOLS: RefCell<Pools> = RefCell::new(Pools::default());
-}
-
-/// A buffer kind a pool holds.
+/// A buffer a kit holds.
 pub(crate) trait Poolable: Default {
-    fn slot(pools: &mut Pools) -> &mut Vec<Self>;
     /// Empties it, keeping its capacity.
     fn reset(&mut self);
     /// Approximate bytes of capacity held.
     fn bytes(&self) -> usize;
+    /// Emptied for the next search, or freed if it grew past [`RETAIN_BYTES`].
+    fn keep_or_free(&mut self) {
+        if self.bytes() > RETAIN_BYTES {
+            *self = Self::default();
+        } else {
+            self.reset();
+        }
+    }
 }
 
-impl Poolable for Vec<u64> {
-    fn slot(pools: &mut Pools) -> &mut Vec<Self> {
-        &mut pools.u64s
-    }
+impl<T> Poolable for Vec<T> {
     fn reset(&mut self) {
         self.clear();
     }
     fn bytes(&self) -> usize {
-        self.capacity() * 8
-    }
-}
-
-impl Poolable for Vec<u32> {
-    fn slot(pools: &mut Pools) -> &mut Vec<Self> {
-        &mut pools.u32s
-    }
-    fn reset(&mut self) {
-        self.clear();
-    }
-    fn bytes(&self) -> usize {
-        self.capacity() * 4
-    }
-}
-
-/// Lists of ids: the lists themselves stay (emptied), so their buffers are reused too.
-impl Poolable for Vec<Vec<u32>> {
-    fn slot(pools: &mut Pools) -> &mut Vec<Self> {
-        &mut pools.lists
-    }
-    fn reset(&mut self) {
-        self.iter_mut().for_each(Vec::clear);
-    }
-    fn bytes(&self) -> usize {
-        self.capacity() * 24 + self.iter().map(|l| l.capacity() * 4).sum::<usize>()
+        self.capacity() * std::mem::size_of::<T>()
     }
 }
 
 impl Poolable for HashTable<u32> {
-    fn slot(pools: &mut Pools) -> &mut Vec<Self> {
-        &mut pools.tables
-    }
     fn reset(&mut self) {
         self.clear();
     }
@@ -90,9 +54,6 @@ impl Poolable for HashTable<u32> {
 }
 
 impl Poolable for Queue {
-    fn slot(pools: &mut Pools) -> &mut Vec<Self> {
-        &mut pools.queues
-    }
     fn reset(&mut self) {
         self.clear();
     }
@@ -101,51 +62,44 @@ impl Poolable for Queue {
     }
 }
 
-/// A buffer from the thread's pool, empty, returned to it on drop.
-pub(crate) struct Reused<T: Poolable>(T);
+/// A set of buffers one search uses together, with its thread's spare.
+pub(crate) trait Recycle: Default + 'static {
+    /// The thread's spare kit.
+    fn spare() -> &'static LocalKey<Cell<Option<Box<Self>>>>;
+    /// Empties (or frees, past [`RETAIN_BYTES`]) every buffer, for the next search.
+    fn recycle(&mut self);
+}
 
-impl<T: Poolable> Reused<T> {
+/// A kit from the thread's spare (or a new one), given back to it on drop.
+pub(crate) struct Pooled<T: Recycle>(Option<Box<T>>);
+
+impl<T: Recycle> Pooled<T> {
     pub fn take() -> Self {
-        // A thread being torn down, or a pool already borrowed, just gives a new buffer.
-        let pooled = POOLS
-            .try_with(|p| {
-                p.try_borrow_mut()
-                    .ok()
-                    .and_then(|mut p| T::slot(&mut p).pop())
-            })
-            .ok()
-            .flatten();
-        Reused(pooled.unwrap_or_default())
+        // A thread being torn down, or a spare already taken (a nested search), just gives a
+        // new kit.
+        let spare = T::spare().try_with(Cell::take).ok().flatten();
+        Pooled(Some(spare.unwrap_or_default()))
     }
 }
 
-impl<T: Poolable> std::ops::Deref for Reused<T> {
+impl<T: Recycle> std::ops::Deref for Pooled<T> {
     type Target = T;
     fn deref(&self) -> &T {
-        &self.0
+        self.0.as_ref().expect("taken only on drop")
     }
 }
 
-impl<T: Poolable> std::ops::DerefMut for Reused<T> {
+impl<T: Recycle> std::ops::DerefMut for Pooled<T> {
     fn deref_mut(&mut self) -> &mut T {
-        &mut self.0
+        self.0.as_mut().expect("taken only on drop")
     }
 }
 
-impl<T: Poolable> Drop for Reused<T> {
+impl<T: Recycle> Drop for Pooled<T> {
     fn drop(&mut self) {
-        let mut v = std::mem::take(&mut self.0);
-        if v.bytes() > RETAIN_BYTES {
-            return;
+        if let Some(mut kit) = self.0.take() {
+            kit.recycle();
+            let _ = T::spare().try_with(|s| s.set(Some(kit)));
         }
-        v.reset();
-        let _ = POOLS.try_with(|p| {
-            if let Ok(mut p) = p.try_borrow_mut() {
-                let slot = T::slot(&mut p);
-                if slot.len() < PER_KIND {
-                    slot.push(v);
-                }
-            }
-        });
     }
 }

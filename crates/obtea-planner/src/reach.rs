@@ -196,25 +196,23 @@ fn reachability_one_word(
             if pre & !reach != 0 {
                 continue;
             }
-            // Applicable if every precondition pair is reachable; q: what can still hold after.
+            // q: the reachable atoms reachable together with every precondition. Applicable if
+            // every precondition pair is reachable, that is (pre ⊆ reach) if pre ⊆ q.
             let mut q = reach;
-            let mut pairs_ok = true;
-            for_ones(&[pre], |p| {
-                pairs_ok &= pre & !pair[p] == 0;
-                q &= pair[p];
-            });
-            if !pairs_ok {
+            for_ones(&[pre], |p| q &= pair[p]);
+            if pre & !q != 0 {
                 continue;
             }
             version += 1;
             applied[i] = version;
+            // What can still hold after the action.
             q = (q & !del & !add) | add;
+            if add & !reach != 0 {
+                reach |= add;
+                reach_version = version;
+                changed = true;
+            }
             for_ones(&[add], |p| {
-                if reach >> p & 1 == 0 {
-                    reach |= 1 << p;
-                    reach_version = version;
-                    changed = true;
-                }
                 let fresh = q & !pair[p];
                 pair[p] |= q;
                 if fresh != 0 {

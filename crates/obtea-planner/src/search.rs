@@ -13,11 +13,11 @@
 use crate::astar::{forward_astar, ForwardSearch};
 use crate::bits::for_ones;
 use crate::budget::{Budget, Charge};
-use crate::compact::{compact_items, Conjunction, Packed};
+use crate::compact::{compact_into, Conjunction, Packed};
 use crate::context::{PlanningContext, Projection};
 use crate::dominance::Dominance;
 use crate::hashing::hash_words;
-use crate::pool::{Poolable, Queue, Reused};
+use crate::pool::{Poolable, Pooled, Queue, Recycle};
 use crate::{Algorithm, Limit, PlannerConfig};
 use hashbrown::HashTable;
 use obtea_bt::Node;
@@ -74,17 +74,33 @@ pub fn regress(c: &Condition, a: &GroundAction) -> Option<Condition> {
 
 const ROOT: u32 = u32::MAX;
 
+#[derive(Default)]
 struct Nodes {
     /// Words per condition: `w` required-true words, then `w` required-false words.
     stride: usize,
     w: usize,
-    conds: Reused<Vec<u64>>,
-    cost: Reused<Vec<u64>>,
-    parent: Reused<Vec<u32>>,
-    action: Reused<Vec<ActionId>>,
+    conds: Vec<u64>,
+    cost: Vec<u64>,
+    parent: Vec<u32>,
+    action: Vec<ActionId>,
 }
 
 impl Nodes {
+    /// Empty, for conditions of `w` words per half, with room for a small search up front:
+    /// on tiny tasks growing these vectors one doubling at a time costs more than the search.
+    fn reset(&mut self, w: usize) {
+        self.w = w;
+        self.stride = 2 * w;
+        for v in [&mut self.conds, &mut self.cost] {
+            v.clear();
+        }
+        self.conds.reserve(INITIAL_NODES * self.stride);
+        self.cost.reserve(INITIAL_NODES);
+        for v in [&mut self.parent, &mut self.action] {
+            v.clear();
+            v.reserve(INITIAL_NODES);
+        }
+    }
     #[inline]
     fn cond(&self, i: u32) -> &[u64] {
         let s = i as usize * self.stride;
@@ -174,16 +190,20 @@ pub(crate) fn search_with(
     let m = ctx.atoms.len();
     let w = ctx.words;
     let stride = 2 * w;
-    // Room for a small search up front: on tiny tasks growing these vectors one doubling at
-    // a time costs more than the search itself.
-    let mut nodes = Nodes {
-        stride,
-        w,
-        conds: reused_vec(INITIAL_NODES * stride),
-        cost: reused_vec(INITIAL_NODES),
-        parent: reused_vec(INITIAL_NODES),
-        action: reused_vec(INITIAL_NODES),
-    };
+    // Every buffer of the search, from the thread's spare kit.
+    let mut kit = Pooled::<Buffers>::take();
+    let Buffers {
+        nodes,
+        dom,
+        table,
+        queue,
+        expanded,
+        seen,
+        candidates,
+        scratch,
+        current,
+    } = &mut *kit;
+    nodes.reset(w);
     let goal_words = ctx
         .project(goal)
         .expect("the projection holds the goal's atoms");
@@ -197,29 +217,25 @@ pub(crate) fn search_with(
     nodes.push(&goal_words, 0, ROOT, 0);
     // A goal no reachable state satisfies needs no search.
     if !ctx.pos_possible(&goal_words[..w]) || !goal.pos.is_disjoint(&goal.neg) {
-        return done(SearchOutcome::Unreachable, 0, &nodes, proj_bytes);
+        return done(SearchOutcome::Unreachable, 0, nodes, proj_bytes);
     }
     let fifo = cfg.algorithm == Algorithm::BtExpansion;
     // Cheapest known copy of each condition, by node id.
-    let mut table = Reused::<HashTable<u32>>::take();
     table.reserve(INITIAL_NODES, |&i| hash_words(nodes.cond(i)));
     table.insert_unique(hash_words(&goal_words), 0, |&i| hash_words(nodes.cond(i)));
     // (priority, insertion order): ties pop first-in-first-out, so runs are deterministic.
-    let mut queue = Reused::<Queue>::take();
     queue.reserve(INITIAL_NODES);
     queue.push(Reverse((
         if astar { ctx.h(&goal_words[..w]) } else { 0 },
         0,
     )));
-    let mut expanded = reused_vec::<u32>(INITIAL_NODES);
-    let mut dom = Dominance::new(m, w);
-    let mut seen = Reused::<Vec<u32>>::take();
+    expanded.reserve(INITIAL_NODES);
+    dom.reset(m, w);
+    seen.clear();
     seen.resize(ctx.actions.len(), 0);
-    let mut candidates = Reused::<Vec<u32>>::take();
     let mut stamp = 0u32;
-    let mut scratch = Reused::<Vec<u64>>::take();
+    scratch.clear();
     scratch.resize(stride, 0);
-    let mut current = reused_vec::<u64>(stride);
     let possible = Possible::of(ctx);
     let mut peak = 0usize;
     // Candidate actions tried plus dominance candidates visited: the backward search's effort.
@@ -262,7 +278,7 @@ pub(crate) fn search_with(
             return done(
                 SearchOutcome::LimitReached(Limit::Expanded),
                 expanded.len(),
-                &nodes,
+                nodes,
                 dom.bytes() + proj_bytes,
             );
         }
@@ -283,7 +299,7 @@ pub(crate) fn search_with(
                 })
             };
             if let Some(outcome) = outcome {
-                return done(outcome, expanded.len(), &nodes, dom.bytes() + proj_bytes);
+                return done(outcome, expanded.len(), nodes, dom.bytes() + proj_bytes);
             }
         }
         stamp += 1;
@@ -351,7 +367,7 @@ pub(crate) fn search_with(
                 return done(
                     SearchOutcome::CostOverflow,
                     expanded.len(),
-                    &nodes,
+                    nodes,
                     dom.bytes() + proj_bytes,
                 );
             }
@@ -399,7 +415,7 @@ pub(crate) fn search_with(
             let mut s = done(
                 SearchOutcome::Unreachable,
                 expanded.len(),
-                &nodes,
+                nodes,
                 dom.bytes(),
             );
             s.peak_bytes = peak_bytes;
@@ -420,10 +436,7 @@ pub(crate) fn search_with(
             // The forward search applies every action, so it runs on the goal's relevant
             // projection, as it always has: plan again on that one (its backward part is the
             // same up to here), charging the time spent so far.
-            drop((
-                dom, table, queue, nodes, expanded, seen, candidates, scratch, current,
-            ));
-            drop((charge, proj));
+            drop((kit, charge, proj));
             let mut s = search_with(sc, pc, goal, cfg, budget, forward_after, false);
             s.time = t0.elapsed();
             return s;
@@ -433,9 +446,12 @@ pub(crate) fn search_with(
             // that holds in the start state. The forward search gives the optimal plan, whose
             // regression supplies those conditions (see `chain`).
             let held = nodes.bytes() + dom.bytes() + proj_bytes;
-            drop(dom);
-            drop(table);
-            drop(queue);
+            // Freed, not kept: the forward search may need the memory.
+            drop((
+                std::mem::take(dom),
+                std::mem::take(table),
+                std::mem::take(queue),
+            ));
             let fw = forward_astar(
                 ctx,
                 &goal_words,
@@ -449,7 +465,7 @@ pub(crate) fn search_with(
             peak_bytes = peak_bytes.max(held + fw.peak_bytes);
             let outcome = match fw.outcome {
                 ForwardSearch::Found { cost, plan } => {
-                    order.extend(chain(&mut nodes, ctx, &plan));
+                    order.extend(chain(nodes, ctx, &plan));
                     let path = plan.iter().map(|&a| ctx.action_ids[a as usize]).collect();
                     Ok((cost, path))
                 }
@@ -505,7 +521,7 @@ pub(crate) fn search_with(
         });
         let mut children = Vec::with_capacity(order.len() + 1);
         children.push(goal_node);
-        children.extend(compact_items(items, cfg.compaction_depth));
+        compact_into(items, cfg.compaction_depth, &mut children);
         Node::Fallback {
             children,
             cost: Some(cost),
@@ -580,14 +596,48 @@ fn chain(nodes: &mut Nodes, ctx: &Projection, plan: &[u32]) -> Vec<u32> {
 /// Conditions the search's vectors and tables have room for before they first grow.
 const INITIAL_NODES: usize = 32;
 
-/// An empty vector from the thread's pool with room for `n` items.
-fn reused_vec<T>(n: usize) -> Reused<Vec<T>>
-where
-    Vec<T>: Poolable,
-{
-    let mut v = Reused::<Vec<T>>::take();
-    v.reserve(n);
-    v
+/// The buffers of one backward search, kept per thread between searches (`pool.rs`).
+#[derive(Default)]
+struct Buffers {
+    nodes: Nodes,
+    dom: Dominance,
+    /// Cheapest known copy of each condition, by node id.
+    table: HashTable<u32>,
+    /// (priority, insertion order): ties pop first-in-first-out, so runs are deterministic.
+    queue: Queue,
+    expanded: Vec<u32>,
+    /// Per action, the expansion that last met it (lists of achievers only).
+    seen: Vec<u32>,
+    candidates: Vec<u32>,
+    scratch: Vec<u64>,
+    /// A copy of the condition being expanded.
+    current: Vec<u64>,
+}
+
+thread_local! {
+    static SPARE_BUFFERS: std::cell::Cell<Option<Box<Buffers>>> =
+        const { std::cell::Cell::new(None) };
+}
+
+impl Recycle for Buffers {
+    fn spare() -> &'static std::thread::LocalKey<std::cell::Cell<Option<Box<Self>>>> {
+        &SPARE_BUFFERS
+    }
+    fn recycle(&mut self) {
+        let n = &mut self.nodes;
+        n.conds.keep_or_free();
+        n.cost.keep_or_free();
+        n.parent.keep_or_free();
+        n.action.keep_or_free();
+        self.dom.recycle();
+        self.table.keep_or_free();
+        self.queue.keep_or_free();
+        self.expanded.keep_or_free();
+        self.seen.keep_or_free();
+        self.candidates.keep_or_free();
+        self.scratch.keep_or_free();
+        self.current.keep_or_free();
+    }
 }
 
 /// Approximate bytes of one tree node besides its literals (enum, vector header, cost).
