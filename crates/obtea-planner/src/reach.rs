@@ -172,6 +172,22 @@ fn reachability_one_word(
     applied: &mut [u32],
 ) -> Result<u64, Limit> {
     debug_assert!(mutex.len() <= 64);
+    // The three words each pass reads of an action (pre+, add, del), gathered once: on the
+    // stack for up to 64 actions, so the passes read scalars instead of three small vectors.
+    let mut few = [[0u64; 3]; 64];
+    let many: Vec<[u64; 3]>;
+    let sets: &[[u64; 3]] = if actions.len() <= few.len() {
+        for (s, a) in few.iter_mut().zip(actions) {
+            *s = [a.pre_pos[0], a.add[0], a.del[0]];
+        }
+        &few[..actions.len()]
+    } else {
+        many = actions
+            .iter()
+            .map(|a| [a.pre_pos[0], a.add[0], a.del[0]])
+            .collect();
+        &many
+    };
     let mut reach = start;
     let mut pair = [0u64; 64];
     for_ones(&[start], |p| pair[p] = start);
@@ -183,8 +199,7 @@ fn reachability_one_word(
             return Err(limit);
         }
         let mut changed = false;
-        for (i, a) in actions.iter().enumerate() {
-            let (pre, add, del) = (a.pre_pos[0], a.add[0], a.del[0]);
+        for (i, &[pre, add, del]) in sets.iter().enumerate() {
             let last = applied[i];
             if last != 0 && reach_version < last && {
                 let mut stale = true;

@@ -107,7 +107,7 @@ impl Nodes {
         &self.conds[s..s + self.stride]
     }
     fn push(&mut self, cond: &[u64], cost: u64, parent: u32, action: ActionId) -> u32 {
-        self.conds.extend_from_slice(cond);
+        copy_words(&mut self.conds, cond);
         self.cost.push(cost);
         self.parent.push(parent);
         self.action.push(action);
@@ -247,7 +247,7 @@ pub(crate) fn search_with(
         let cost = nodes.cost[id as usize];
         let h = hash_words(nodes.cond(id));
         let best = *table
-            .find(h, |&j| nodes.cond(j) == nodes.cond(id))
+            .find(h, |&j| j == id || same(nodes.cond(j), nodes.cond(id)))
             .expect("queued conditions are in the table");
         if !fifo && best != id {
             continue; // a cheaper copy was queued later
@@ -265,7 +265,7 @@ pub(crate) fn search_with(
         expanded.push(id);
         // A copy, since `nodes` grows below; the buffer is reused, so no allocation here.
         current.clear();
-        current.extend_from_slice(nodes.cond(id));
+        copy_words(current, nodes.cond(id));
         let cond = current.as_slice();
         dom.insert(id, cond, cost);
         if holds(cond, &ctx.start, w) {
@@ -382,7 +382,7 @@ pub(crate) fn search_with(
             }
             let h2 = hash_words(&scratch);
             let existing = table
-                .find(h2, |&j| nodes.cond(j) == scratch.as_slice())
+                .find(h2, |&j| same(nodes.cond(j), &scratch[..]))
                 .copied();
             if let Some(j) = existing {
                 if fifo || nodes.cost[j as usize] <= c2_cost {
@@ -390,8 +390,11 @@ pub(crate) fn search_with(
                 }
             }
             let nid = nodes.push(&scratch, c2_cost, id, a);
-            match table.find_mut(h2, |&j| nodes.cond(j) == nodes.cond(nid)) {
-                Some(slot) => *slot = nid,
+            match existing {
+                Some(j) => {
+                    let slot = table.find_mut(h2, |&k| k == j).expect("found above");
+                    *slot = nid;
+                }
                 None => {
                     table.insert_unique(h2, nid, |&i| hash_words(nodes.cond(i)));
                 }
@@ -680,6 +683,28 @@ impl<'a> Possible<'a> {
             }
             Possible::Any(p) => p.pos_possible(pos),
         }
+    }
+}
+
+/// Whether two conditions are equal: word by word, not through `memcmp` (a call costs more
+/// than comparing the two or four words of a small task's conditions).
+#[inline]
+fn same(a: &[u64], b: &[u64]) -> bool {
+    match (a, b) {
+        ([a0, a1], [b0, b1]) => a0 == b0 && a1 == b1,
+        _ => a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x == y),
+    }
+}
+
+/// Appends `words` to `v`: one by one for a small condition, where a `memcpy` call costs more.
+#[inline]
+fn copy_words(v: &mut Vec<u64>, words: &[u64]) {
+    if let &[a, b] = words {
+        v.reserve(2);
+        v.push(a);
+        v.push(b);
+    } else {
+        v.extend_from_slice(words);
     }
 }
 
