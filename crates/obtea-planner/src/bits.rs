@@ -104,6 +104,17 @@ impl Atoms for obtea_scenario::AtomSet {
 /// otherwise spend most of its time in the allocator), larger ones spill to the heap.
 pub(crate) type Words = smallvec::SmallVec<[u64; 2]>;
 
+/// The words of a slice as [`Words`]: inline without `SmallVec`'s general copy for the one-
+/// and two-word sets of small projections.
+#[inline]
+pub(crate) fn words_of(x: &[u64]) -> Words {
+    match *x {
+        [a] => Words::from_buf_and_len([a, 0], 1),
+        [a, b] => Words::from_buf([a, b]),
+        _ => Words::from_slice(x),
+    }
+}
+
 /// Lists of ids stored flat (offsets into one vector): two allocations instead of one per
 /// list, and cache-friendly walks.
 #[derive(Clone, Debug, Default)]

@@ -9,7 +9,7 @@
 //! in their packed projection form (no scenario-wide bitset per condition and per merge) and
 //! callers with scenario conditions use the same code.
 
-use crate::bits::{for_ones, Words};
+use crate::bits::{for_ones, words_of, Words};
 use obtea_bt::Node;
 use obtea_scenario::{Condition, Literal};
 
@@ -56,7 +56,7 @@ pub(crate) struct Packed<'a> {
 impl Packed<'_> {
     fn with(&self, f: impl Fn(u64, u64) -> u64, other: &Self) -> Self {
         // Copied, then combined in place: cheaper than collecting an iterator into a SmallVec.
-        let mut words = Words::from_slice(&self.words);
+        let mut words = words_of(&self.words);
         for (a, &b) in words.iter_mut().zip(&other.words) {
             *a = f(*a, b);
         }

@@ -130,6 +130,27 @@ impl Dominance {
         if self.empty.is_some_and(|c| c <= max_cost) {
             return true;
         }
+        if let (&[p, n], &[filed_p, filed_n]) = (cond, &self.filed[..]) {
+            // One word per half (the common small case): scalar masks and subset tests, the
+            // same lists in the same order as below.
+            for (mut x, base) in [(p & filed_p, 0), (n & filed_n, self.n)] {
+                while x != 0 {
+                    let list = &self.lists[base + x.trailing_zeros() as usize];
+                    x &= x - 1;
+                    *work += list.len() as u64;
+                    for &e in list {
+                        let e = e as usize;
+                        if costs[e] <= max_cost
+                            && conds[2 * e] & !p == 0
+                            && conds[2 * e + 1] & !n == 0
+                        {
+                            return true;
+                        }
+                    }
+                }
+            }
+            return false;
+        }
         let s = cond.len();
         let cond_of = |e: u32| &conds[e as usize * s..(e as usize + 1) * s];
         // One word per half (the common small case): the subset test on two scalars.

@@ -289,11 +289,10 @@ pub fn plan(
     start: &State,
     cfg: &PlannerConfig,
 ) -> Result<PlanResult, PlanError> {
-    // The reported time covers the whole call, the per-goal analysis included.
+    // The reported time and the timeout cover the whole call, the per-goal analysis included.
     let t0 = Instant::now();
-    let mut r = plan_with_context(sc, &PlanningContext::per_goal(sc, start), subgoals, cfg)?;
-    r.time = t0.elapsed();
-    Ok(r)
+    let ctx = PlanningContext::per_goal(sc, start);
+    plan_from(sc, &ctx, subgoals, cfg, search::FORWARD_SWITCH, t0)
 }
 
 /// `plan` with a precomputed context, for planning many goals from the same start state.
@@ -315,10 +314,21 @@ pub(crate) fn plan_subgoals(
     cfg: &PlannerConfig,
     forward_after: usize,
 ) -> Result<PlanResult, PlanError> {
+    plan_from(sc, ctx, subgoals, cfg, forward_after, Instant::now())
+}
+
+/// [`plan_subgoals`] for a call that started at `t0` (its time and timeout count from there).
+fn plan_from(
+    sc: &Scenario,
+    ctx: &PlanningContext,
+    subgoals: &[Condition],
+    cfg: &PlannerConfig,
+    forward_after: usize,
+    t0: Instant,
+) -> Result<PlanResult, PlanError> {
     if subgoals.is_empty() {
         return Err(PlanError::EmptyGoal);
     }
-    let t0 = Instant::now();
     // `checked_add`: a timeout too large to add to the clock is no deadline at all.
     let deadline = cfg.timeout.and_then(|t| t0.checked_add(t));
     let budget = Budget::new(deadline, cfg.max_memory);

@@ -16,8 +16,53 @@ use std::thread::LocalKey;
 /// Largest buffer (bytes of capacity) a thread keeps for its next search.
 pub(crate) const RETAIN_BYTES: usize = 256 << 10;
 
-/// A priority queue of (priority, insertion order), as the searches use.
-pub(crate) type Queue = BinaryHeap<Reverse<(u64, u32)>>;
+/// The backward search's priority queue of (priority, insertion order): pops the least pair.
+/// Up to [`FEW`] items it is an unsorted list popped by a scan (a tiny task's search queues a
+/// dozen conditions, where a binary heap's sift costs more than the scan); past that, a binary
+/// heap. The two are never both non-empty, and both pop the least pair, so the order is the
+/// same whichever holds the items.
+#[derive(Default)]
+pub(crate) struct Queue {
+    few: Vec<(u64, u32)>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+}
+
+/// Items the scanned list holds before they move to the heap.
+const FEW: usize = 16;
+
+impl Queue {
+    #[inline]
+    pub fn push(&mut self, item: (u64, u32)) {
+        if self.heap.is_empty() && self.few.len() < FEW {
+            self.few.push(item);
+        } else {
+            self.heap.extend(self.few.drain(..).map(Reverse));
+            self.heap.push(Reverse(item));
+        }
+    }
+
+    #[inline]
+    pub fn pop(&mut self) -> Option<(u64, u32)> {
+        if self.few.is_empty() {
+            return self.heap.pop().map(|Reverse(x)| x);
+        }
+        let mut best = 0;
+        for (i, x) in self.few.iter().enumerate().skip(1) {
+            if *x < self.few[best] {
+                best = i;
+            }
+        }
+        Some(self.few.swap_remove(best))
+    }
+
+    pub fn reserve(&mut self, n: usize) {
+        self.few.reserve(n.min(FEW));
+    }
+
+    pub fn capacity(&self) -> usize {
+        self.few.capacity() + self.heap.capacity()
+    }
+}
 
 /// A buffer a kit holds.
 pub(crate) trait Poolable: Default {
@@ -55,7 +100,8 @@ impl Poolable for HashTable<u32> {
 
 impl Poolable for Queue {
     fn reset(&mut self) {
-        self.clear();
+        self.few.clear();
+        self.heap.clear();
     }
     fn bytes(&self) -> usize {
         self.capacity() * 16

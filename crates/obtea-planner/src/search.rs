@@ -11,7 +11,7 @@
 //! values, so a costlier tree can never be picked as a cheaper one.
 
 use crate::astar::{forward_astar, ForwardSearch};
-use crate::bits::for_ones;
+use crate::bits::{for_ones, words_of};
 use crate::budget::{Budget, Charge};
 use crate::compact::{compact_into, Conjunction, Packed};
 use crate::context::{PlanningContext, Projection};
@@ -22,7 +22,6 @@ use crate::{Algorithm, Limit, PlannerConfig};
 use hashbrown::HashTable;
 use obtea_bt::Node;
 use obtea_scenario::{ActionId, Condition, GroundAction, Scenario};
-use std::cmp::Reverse;
 use std::time::{Duration, Instant};
 
 pub(crate) enum SearchOutcome {
@@ -202,6 +201,7 @@ pub(crate) fn search_with(
         candidates,
         scratch,
         current,
+        order,
     } = &mut *kit;
     nodes.reset(w);
     let goal_words = ctx
@@ -225,10 +225,7 @@ pub(crate) fn search_with(
     table.insert_unique(hash_words(&goal_words), 0, |&i| hash_words(nodes.cond(i)));
     // (priority, insertion order): ties pop first-in-first-out, so runs are deterministic.
     queue.reserve(INITIAL_NODES);
-    queue.push(Reverse((
-        if astar { ctx.h(&goal_words[..w]) } else { 0 },
-        0,
-    )));
+    queue.push((if astar { ctx.h(&goal_words[..w]) } else { 0 }, 0));
     expanded.reserve(INITIAL_NODES);
     dom.reset(m, w);
     seen.clear();
@@ -241,7 +238,7 @@ pub(crate) fn search_with(
     // Candidate actions tried plus dominance candidates visited: the backward search's effort.
     let mut work = 0u64;
     let ended = 'search: loop {
-        let Some(Reverse((_, id))) = queue.pop() else {
+        let Some((_, id)) = queue.pop() else {
             break 'search Ended::Exhausted;
         };
         let cost = nodes.cost[id as usize];
@@ -406,11 +403,11 @@ pub(crate) fn search_with(
             } else {
                 c2_cost
             };
-            queue.push(Reverse((prio, nid)));
+            queue.push((prio, nid));
         }
     };
     let mut peak_bytes = peak.max(nodes.bytes() + dom.bytes() + proj_bytes);
-    let mut order: Vec<u32> = expanded[1..].to_vec();
+    order.extend_from_slice(&expanded[1..]);
     let mut total_expanded = expanded.len();
     let mut forward_generated = 0;
     let (cost, path) = match ended {
@@ -499,7 +496,7 @@ pub(crate) fn search_with(
     }
     // The goal's literals from its packed form: `Condition::literals`' order without a sort.
     let goal_packed = Packed {
-        words: goal_words.as_slice().into(),
+        words: words_of(&goal_words),
         atoms: &ctx.atoms,
     };
     let goal_node = Node::Condition(goal_packed.literals());
@@ -511,7 +508,7 @@ pub(crate) fn search_with(
         // Compacted in packed form: literals are made once per tree node, not per merge.
         let items = order.iter().map(|&e| {
             let c = Packed {
-                words: nodes.cond(e).into(),
+                words: words_of(nodes.cond(e)),
                 atoms: &ctx.atoms,
             };
             let len: u32 = c.words.iter().map(|x| x.count_ones()).sum();
@@ -615,6 +612,8 @@ struct Buffers {
     scratch: Vec<u64>,
     /// A copy of the condition being expanded.
     current: Vec<u64>,
+    /// The tree's conditions (node ids) in tree order.
+    order: Vec<u32>,
 }
 
 thread_local! {
@@ -640,6 +639,7 @@ impl Recycle for Buffers {
         self.candidates.keep_or_free();
         self.scratch.keep_or_free();
         self.current.keep_or_free();
+        self.order.keep_or_free();
     }
 }
 
