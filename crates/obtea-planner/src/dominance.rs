@@ -118,7 +118,9 @@ impl Dominance {
 
     /// Some expanded `e ⊆ cond` whose cost is at most `max_cost`, condition `e` being
     /// `conds[e * s..(e + 1) * s]` (`s = cond.len()`) and its cost `costs[e]`. Adds the number
-    /// of candidates visited to `work`.
+    /// of candidates visited to `work`. Inlined: on tiny tasks it is called for every
+    /// generated condition and usually finds no list to visit, so the call itself cost most.
+    #[inline(always)]
     pub fn dominated(
         &self,
         cond: &[u64],
@@ -151,6 +153,19 @@ impl Dominance {
             }
             return false;
         }
+        self.dominated_words(cond, conds, costs, max_cost, work)
+    }
+
+    /// [`Dominance::dominated`] for conditions of any width.
+    #[inline(never)]
+    fn dominated_words(
+        &self,
+        cond: &[u64],
+        conds: &[u64],
+        costs: &[u64],
+        max_cost: u64,
+        work: &mut u64,
+    ) -> bool {
         let s = cond.len();
         let cond_of = |e: u32| &conds[e as usize * s..(e as usize + 1) * s];
         // One word per half (the common small case): the subset test on two scalars.

@@ -105,6 +105,7 @@ impl Nodes {
         let s = i as usize * self.stride;
         &self.conds[s..s + self.stride]
     }
+    #[inline(always)]
     fn push(&mut self, cond: &[u64], cost: u64, parent: u32, action: ActionId) -> u32 {
         copy_words(&mut self.conds, cond);
         self.cost.push(cost);
@@ -234,6 +235,7 @@ pub(crate) fn search_with(
     scratch.clear();
     scratch.resize(stride, 0);
     let possible = Possible::of(ctx);
+    let mut few = [0u32; 64];
     let mut peak = 0usize;
     // Candidate actions tried plus dominance candidates visited: the backward search's effort.
     let mut work = 0u64;
@@ -304,7 +306,6 @@ pub(crate) fn search_with(
         // Actions that add a required atom or delete a forbidden one, each once, in the order
         // first met (atoms true ascending, then atoms false); every one met counts as work.
         // With one word of actions per atom (≤ 64 actions) the list is built on the stack.
-        let mut few = [0u32; 64];
         let list: &[u32] = match (ctx.adders.masks(), ctx.deleters.masks()) {
             (Some(adds), Some(dels)) => {
                 let (mut met, mut len) = (0u64, 0usize); // the actions already met
