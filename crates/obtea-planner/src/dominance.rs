@@ -23,6 +23,8 @@ fn literal_ids(n: usize, w: usize, cond: &[u64]) -> impl Iterator<Item = usize> 
 #[derive(Default)]
 pub(crate) struct Dominance {
     lists: Vec<Vec<u32>>,
+    /// Bytes of capacity of all `lists`, kept as they grow (no walk over them per look).
+    list_bytes: usize,
     freq: Vec<u32>,
     filed: Vec<u64>,
     /// An expanded empty condition (it holds everywhere), with its cost.
@@ -72,7 +74,7 @@ impl Dominance {
         }
         match literal_ids(self.n, self.w, cond).min_by_key(|&l| self.freq[l]) {
             Some(key) => {
-                self.lists[key].push(id);
+                self.file(key, id);
                 let (k, b) = if key < self.n {
                     (key / 64, key % 64)
                 } else {
@@ -109,7 +111,7 @@ impl Dominance {
         }
         match best {
             Some((_, key, k, b)) => {
-                self.lists[key].push(id);
+                self.file(key, id);
                 self.filed[k] |= 1 << b;
             }
             None => self.empty = Some(self.empty.map_or(cost, |c| c.min(cost))),
@@ -190,8 +192,21 @@ impl Dominance {
         false
     }
 
+    /// Files `id` under literal `key`.
+    #[inline]
+    fn file(&mut self, key: usize, id: u32) {
+        let list = &mut self.lists[key];
+        let before = list.capacity();
+        list.push(id);
+        self.list_bytes += (list.capacity() - before) * 4;
+    }
+
     pub fn bytes(&self) -> usize {
-        self.lists.iter().map(|l| l.capacity() * 4).sum::<usize>()
+        debug_assert_eq!(
+            self.list_bytes,
+            self.lists.iter().map(|l| l.capacity() * 4).sum::<usize>()
+        );
+        self.list_bytes
             + self.freq.capacity() * 4
             + self.filed.capacity() * 8
     }

@@ -343,20 +343,35 @@ pub(crate) fn search_with(
         };
         for &a in list {
             let act = &ctx.actions[a as usize];
-            // Contradicts none of c: deletes no required atom, adds no forbidden one.
-            let clash = (0..w).any(|k| act.del[k] & pos[k] != 0 || act.add[k] & neg[k] != 0);
-            if clash {
-                continue;
-            }
-            // c' = pre(a) ∪ (c \ effects(a)), consistent.
-            let mut bad = false;
-            for k in 0..w {
-                let p2 = (pos[k] & !act.add[k]) | act.pre_pos[k];
-                let n2 = (neg[k] & !act.del[k]) | act.pre_neg[k];
-                bad |= p2 & n2 != 0;
-                scratch[k] = p2;
-                scratch[w + k] = n2;
-            }
+            // Each set looked up once (a small vector checks where it lives on every index).
+            let (add, del) = (act.add.as_slice(), act.del.as_slice());
+            let (pre_pos, pre_neg) = (act.pre_pos.as_slice(), act.pre_neg.as_slice());
+            let bad = if let (&[p], &[n]) = (pos, neg) {
+                // One word: the same tests on scalars.
+                if del[0] & p != 0 || add[0] & n != 0 {
+                    continue;
+                }
+                let p2 = (p & !add[0]) | pre_pos[0];
+                let n2 = (n & !del[0]) | pre_neg[0];
+                scratch[0] = p2;
+                scratch[1] = n2;
+                p2 & n2 != 0
+            } else {
+                // Contradicts none of c: deletes no required atom, adds no forbidden one.
+                if (0..w).any(|k| del[k] & pos[k] != 0 || add[k] & neg[k] != 0) {
+                    continue;
+                }
+                // c' = pre(a) ∪ (c \ effects(a)), consistent.
+                let mut bad = false;
+                for k in 0..w {
+                    let p2 = (pos[k] & !add[k]) | pre_pos[k];
+                    let n2 = (neg[k] & !del[k]) | pre_neg[k];
+                    bad |= p2 & n2 != 0;
+                    scratch[k] = p2;
+                    scratch[w + k] = n2;
+                }
+                bad
+            };
             if bad || !possible.test(&scratch[..w]) {
                 continue;
             }
@@ -502,7 +517,9 @@ pub(crate) fn search_with(
     };
     let goal_node = Node::Condition(goal_packed.literals());
     let literal_bytes = std::mem::size_of::<obtea_scenario::Literal>();
-    let mut tree_bytes = TREE_NODE_BYTES + goal.len() * literal_bytes;
+    // The goal's literals, counted on its packed words (every one is in the projection).
+    let goal_len: u32 = goal_words.iter().map(|x| x.count_ones()).sum();
+    let mut tree_bytes = TREE_NODE_BYTES + goal_len as usize * literal_bytes;
     let tree = if order.is_empty() {
         goal_node
     } else {
