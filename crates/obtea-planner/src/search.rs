@@ -1,9 +1,9 @@
 //! The backward expansion over conditions, for one sub-goal.
 //!
 //! Conditions live in one flat arena of words (required-true bits, then required-false bits);
-//! a hash table over arena slices finds a condition's cheapest copy, and a dominance index
-//! (`dominance.rs`) finds an expanded condition that is a subset of a new one without scanning
-//! them all. The hot loop allocates nothing per condition.
+//! a hash table over arena slices (a scan of the arena while it holds few) finds a condition's
+//! cheapest copy, and a dominance index (`dominance.rs`) finds an expanded condition that is a
+//! subset of a new one without scanning them all. The hot loop allocates nothing per condition.
 //!
 //! Costs: every action the search may use costs at most `obtea_scenario::MAX_ACTION_COST`
 //! (checked before the search starts), and every sum is saturating; a sum that reaches
@@ -116,6 +116,18 @@ impl Nodes {
     fn len(&self) -> usize {
         self.cost.len()
     }
+    /// The latest node whose condition is `c`, by a scan down the arena.
+    #[inline]
+    fn latest(&self, c: &[u64]) -> Option<u32> {
+        let found = if let &[p, n] = c {
+            self.conds
+                .chunks_exact(2)
+                .rposition(|x| x[0] == p && x[1] == n)
+        } else {
+            self.conds.chunks_exact(self.stride).rposition(|x| x == c)
+        };
+        found.map(|i| i as u32)
+    }
     fn bytes(&self) -> usize {
         self.conds.capacity() * 8
             + self.cost.capacity() * 8
@@ -221,9 +233,9 @@ pub(crate) fn search_with(
         return done(SearchOutcome::Unreachable, 0, nodes, proj_bytes);
     }
     let fifo = cfg.algorithm == Algorithm::BtExpansion;
-    // Cheapest known copy of each condition, by node id.
-    table.reserve(INITIAL_NODES, |&i| hash_words(nodes.cond(i)));
-    table.insert_unique(hash_words(&goal_words), 0, |&i| hash_words(nodes.cond(i)));
+    // The cheapest known copy of each condition is its latest node (a copy is only added when
+    // cheaper). Up to `SCAN_NODES` nodes a scan of the arena finds it; past that, a hash table.
+    let mut scanning = true;
     // (priority, insertion order): ties pop first-in-first-out, so runs are deterministic.
     queue.reserve(INITIAL_NODES);
     queue.push((if astar { ctx.h(&goal_words[..w]) } else { 0 }, 0));
@@ -244,12 +256,18 @@ pub(crate) fn search_with(
             break 'search Ended::Exhausted;
         };
         let cost = nodes.cost[id as usize];
-        let h = hash_words(nodes.cond(id));
-        let best = *table
-            .find(h, |&j| j == id || same(nodes.cond(j), nodes.cond(id)))
-            .expect("queued conditions are in the table");
-        if !fifo && best != id {
-            continue; // a cheaper copy was queued later
+        if !fifo {
+            let best = if scanning {
+                nodes.latest(nodes.cond(id)).expect("a queued condition is its own copy")
+            } else {
+                let h = hash_words(nodes.cond(id));
+                *table
+                    .find(h, |&j| j == id || same(nodes.cond(j), nodes.cond(id)))
+                    .expect("queued conditions are in the table")
+            };
+            if best != id {
+                continue; // a cheaper copy was queued later
+            }
         }
         // Every state it covers is covered earlier in the tree (at no higher cost).
         if dom.dominated(
@@ -393,23 +411,44 @@ pub(crate) fn search_with(
             ) {
                 continue;
             }
-            let h2 = hash_words(&scratch);
-            let existing = table
-                .find(h2, |&j| same(nodes.cond(j), &scratch[..]))
-                .copied();
+            let h2 = if scanning { 0 } else { hash_words(scratch) };
+            let existing = if scanning {
+                nodes.latest(scratch)
+            } else {
+                table
+                    .find(h2, |&j| same(nodes.cond(j), &scratch[..]))
+                    .copied()
+            };
             if let Some(j) = existing {
                 if fifo || nodes.cost[j as usize] <= c2_cost {
                     continue;
                 }
             }
-            let nid = nodes.push(&scratch, c2_cost, id, a);
-            match existing {
-                Some(j) => {
-                    let slot = table.find_mut(h2, |&k| k == j).expect("found above");
-                    *slot = nid;
+            let nid = nodes.push(scratch, c2_cost, id, a);
+            if scanning {
+                if nodes.len() > SCAN_NODES {
+                    // Too many to scan: index every node, each condition by its latest copy.
+                    scanning = false;
+                    table.reserve(2 * nodes.len(), |&i| hash_words(nodes.cond(i)));
+                    for i in 0..nodes.len() as u32 {
+                        let h = hash_words(nodes.cond(i));
+                        match table.find_mut(h, |&k| same(nodes.cond(k), nodes.cond(i))) {
+                            Some(slot) => *slot = i,
+                            None => {
+                                table.insert_unique(h, i, |&k| hash_words(nodes.cond(k)));
+                            }
+                        }
+                    }
                 }
-                None => {
-                    table.insert_unique(h2, nid, |&i| hash_words(nodes.cond(i)));
+            } else {
+                match existing {
+                    Some(j) => {
+                        let slot = table.find_mut(h2, |&k| k == j).expect("found above");
+                        *slot = nid;
+                    }
+                    None => {
+                        table.insert_unique(h2, nid, |&i| hash_words(nodes.cond(i)));
+                    }
                 }
             }
             let prio = if fifo {
@@ -610,6 +649,10 @@ fn chain(nodes: &mut Nodes, ctx: &Projection, plan: &[u32]) -> Vec<u32> {
     }
     ids
 }
+
+/// Nodes up to which a condition's copies are found by a scan of the arena: on a tiny task's
+/// dozen conditions that costs less than hashing and probing a table.
+const SCAN_NODES: usize = 32;
 
 /// Conditions the search's vectors and tables have room for before they first grow.
 const INITIAL_NODES: usize = 32;
