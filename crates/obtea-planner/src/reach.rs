@@ -160,8 +160,9 @@ pub(crate) fn reachability(
 }
 
 /// [`reachability`] with pairs over at most 64 atoms (one word): the same passes in the same
-/// order, so the same fixpoint, with every set a scalar and the pair rows and their versions
-/// on the stack. On tiny tasks this analysis is most of a `plan()` call.
+/// order, so the same fixpoint, with every set a scalar and the pair rows on the stack; an
+/// action already applied is skipped when the atoms reachable with all its preconditions are
+/// those it was last applied with (instead of the word loop's versions). On tiny tasks this analysis is most of a `plan()` call.
 /// Writes the mutex rows into `mutex` (one word per atom, zeroed) and returns the reachable
 /// atoms.
 fn reachability_one_word(
@@ -172,42 +173,34 @@ fn reachability_one_word(
     applied: &mut [u32],
 ) -> Result<u64, Limit> {
     debug_assert!(mutex.len() <= 64);
-    // The three words each pass reads of an action (pre+, add, del), gathered once: on the
-    // stack for up to 64 actions, so the passes read scalars instead of three small vectors.
-    let mut few = [[0u64; 3]; 64];
-    let many: Vec<[u64; 3]>;
-    let sets: &[[u64; 3]] = if actions.len() <= few.len() {
+    // Per action the three words each pass reads (pre+, add, del), gathered once, and the
+    // q it was last applied with: on the stack for up to 64 actions, so the passes read
+    // scalars instead of three small vectors.
+    let mut few = [[0u64; 4]; 64];
+    let mut many: Vec<[u64; 4]>;
+    let sets: &mut [[u64; 4]] = if actions.len() <= few.len() {
         for (s, a) in few.iter_mut().zip(actions) {
-            *s = [a.pre_pos[0], a.add[0], a.del[0]];
+            *s = [a.pre_pos[0], a.add[0], a.del[0], 0];
         }
-        &few[..actions.len()]
+        &mut few[..actions.len()]
     } else {
         many = actions
             .iter()
-            .map(|a| [a.pre_pos[0], a.add[0], a.del[0]])
+            .map(|a| [a.pre_pos[0], a.add[0], a.del[0], 0])
             .collect();
-        &many
+        &mut many
     };
     let mut reach = start;
     let mut pair = [0u64; 64];
     for_ones(&[start], |p| pair[p] = start);
     let mut version = 0u32;
-    let mut reach_version = 0u32;
-    let mut row_version = [0u32; 64];
     loop {
         if let Some(limit) = budget.exceeded() {
             return Err(limit);
         }
         let mut changed = false;
-        for (i, &[pre, add, del]) in sets.iter().enumerate() {
-            let last = applied[i];
-            if last != 0 && reach_version < last && {
-                let mut stale = true;
-                for_ones(&[pre], |p| stale &= row_version[p] < last);
-                stale
-            } {
-                continue;
-            }
+        for (i, set) in sets.iter_mut().enumerate() {
+            let [pre, add, del, last_q] = *set;
             if pre & !reach != 0 {
                 continue;
             }
@@ -215,16 +208,22 @@ fn reachability_one_word(
             // every precondition pair is reachable, that is (pre ⊆ reach) if pre ⊆ q.
             let mut q = reach;
             for_ones(&[pre], |p| q &= pair[p]);
+            // Everything applying it writes follows from q, and rows only grow: with the q
+            // of its last application it would write nothing new (the word loop's version
+            // test, without versions to keep).
+            if applied[i] != 0 && q == last_q {
+                continue;
+            }
             if pre & !q != 0 {
                 continue;
             }
             version += 1;
             applied[i] = version;
+            set[3] = q;
             // What can still hold after the action.
             q = (q & !del & !add) | add;
             if add & !reach != 0 {
                 reach |= add;
-                reach_version = version;
                 changed = true;
             }
             for_ones(&[add], |p| {
@@ -232,11 +231,7 @@ fn reachability_one_word(
                 pair[p] |= q;
                 if fresh != 0 {
                     changed = true;
-                    row_version[p] = version;
-                    for_ones(&[fresh], |r| {
-                        pair[r] |= 1 << p;
-                        row_version[r] = version;
-                    });
+                    for_ones(&[fresh], |r| pair[r] |= 1 << p);
                 }
             });
         }
