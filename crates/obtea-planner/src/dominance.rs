@@ -103,7 +103,7 @@ impl Dominance {
                 x &= x - 1;
                 let l = base + b;
                 let f = freq[l];
-                if best.map_or(true, |(bf, ..)| f < bf) {
+                if !matches!(best, Some((bf, ..)) if f >= bf) {
                     best = Some((f, l, half, b));
                 }
                 freq[l] = f + 1;
@@ -170,11 +170,6 @@ impl Dominance {
     ) -> bool {
         let s = cond.len();
         let cond_of = |e: u32| &conds[e as usize * s..(e as usize + 1) * s];
-        // One word per half (the common small case): the subset test on two scalars.
-        let subset = |c: &[u64]| match (c, cond) {
-            ([c0, c1], [p, n]) => c0 & !p == 0 && c1 & !n == 0,
-            _ => is_subset(c, cond),
-        };
         for (k, (&x, &f)) in cond.iter().zip(self.filed.iter()).enumerate() {
             let mut x = x & f;
             while x != 0 {
@@ -183,7 +178,7 @@ impl Dominance {
                 *work += list.len() as u64;
                 if list
                     .iter()
-                    .any(|&e| costs[e as usize] <= max_cost && subset(cond_of(e)))
+                    .any(|&e| costs[e as usize] <= max_cost && is_subset(cond_of(e), cond))
                 {
                     return true;
                 }

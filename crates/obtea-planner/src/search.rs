@@ -356,7 +356,7 @@ pub(crate) fn search_with(
                         }
                     });
                 }
-                &candidates
+                candidates
             }
         };
         for &a in list {
@@ -403,7 +403,7 @@ pub(crate) fn search_with(
                 );
             }
             if dom.dominated(
-                &scratch,
+                scratch,
                 &nodes.conds,
                 &nodes.cost,
                 if fifo { u64::MAX } else { c2_cost },
