@@ -191,6 +191,9 @@ impl IdLists {
     }
 }
 
+/// Atoms × actions up to which [`Achievers::fill`] moves every bit without testing it.
+const BRANCHLESS_BITS: usize = 512;
+
 /// The compact actions that add (or delete) each compact atom, ascending. A projection of at
 /// most 64 actions keeps one word per atom (bit i: action i), cheaper to build and to walk than
 /// lists; larger ones keep flat lists.
@@ -212,7 +215,21 @@ impl Achievers {
         sets: impl Iterator<Item = &'a [u64]> + Clone,
     ) {
         self.small = count <= 64;
-        if self.small && words == 1 {
+        if self.small && words == 1 && n * count <= BRANCHLESS_BITS {
+            // Few atoms and actions: every (atom, action) bit moved without a test, in loops
+            // whose lengths are the same for every action. Walking each set's ones instead
+            // ends a loop of a different length per set, a mispredicted branch each time,
+            // which on a tiny task cost more time than the extra bit moves.
+            self.masks.clear();
+            self.masks.resize(n, 0);
+            let masks = &mut self.masks[..n];
+            for (i, set) in sets.enumerate() {
+                let x = set[0];
+                for (p, m) in masks.iter_mut().enumerate() {
+                    *m |= (x >> p & 1) << i;
+                }
+            }
+        } else if self.small && words == 1 {
             // One word of atoms too (n ≤ 64): the masks in a local array, each set a scalar,
             // no bounds check per bit.
             let mut local = [0u64; 64];
