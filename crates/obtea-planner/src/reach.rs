@@ -193,6 +193,8 @@ fn reachability_one_word(
     let mut reach = start;
     let mut pair = [0u64; 64];
     for_ones(&[start], |p| pair[p] = start);
+    let rows = &mut pair[..mutex.len()];
+    let few_atoms = rows.len() <= BRANCHLESS_ATOMS;
     let mut version = 0u32;
     loop {
         if let Some(limit) = budget.exceeded() {
@@ -207,7 +209,7 @@ fn reachability_one_word(
             // q: the reachable atoms reachable together with every precondition. Applicable if
             // every precondition pair is reachable, that is (pre ⊆ reach) if pre ⊆ q.
             let mut q = reach;
-            for_ones(&[pre], |p| q &= pair[p]);
+            for_ones(&[pre], |p| q &= rows[p]);
             // Everything applying it writes follows from q, and rows only grow: with the q
             // of its last application it would write nothing new (the word loop's version
             // test, without versions to keep).
@@ -226,26 +228,45 @@ fn reachability_one_word(
                 reach |= add;
                 changed = true;
             }
-            for_ones(&[add], |p| {
-                let fresh = q & !pair[p];
-                pair[p] |= q;
-                if fresh != 0 {
-                    changed = true;
-                    for_ones(&[fresh], |r| pair[r] |= 1 << p);
+            // Row p gets q for every p it adds, and (the matrix being symmetric) row r gets
+            // add for every r in q.
+            if few_atoms {
+                // Every row visited, without a test: loops over the ones of add and of each
+                // row's new bits end at a different length each time, a mispredicted branch,
+                // which on a tiny task cost more time than visiting the few rows.
+                let mut grew = 0u64;
+                for (r, row) in rows.iter_mut().enumerate() {
+                    let upd = (add & 0u64.wrapping_sub(q >> r & 1))
+                        | (q & 0u64.wrapping_sub(add >> r & 1));
+                    grew |= upd & !*row;
+                    *row |= upd;
                 }
-            });
+                changed |= grew != 0;
+            } else {
+                for_ones(&[add], |p| {
+                    let fresh = q & !rows[p];
+                    rows[p] |= q;
+                    if fresh != 0 {
+                        changed = true;
+                        for_ones(&[fresh], |r| rows[r] |= 1 << p);
+                    }
+                });
+            }
         }
         if !changed {
             break;
         }
     }
-    for (p, row) in mutex.iter_mut().enumerate() {
-        if reach >> p & 1 == 1 {
-            *row = reach & !pair[p] & !(1 << p);
-        }
+    for (p, (row, &pairs)) in mutex.iter_mut().zip(rows.iter()).enumerate() {
+        // Unreachable atoms keep their zero row.
+        *row = reach & !pairs & !(1 << p) & 0u64.wrapping_sub(reach >> p & 1);
     }
     Ok(reach)
 }
+
+/// Atoms up to which the one-word h² updates every pair row per applied action instead of
+/// walking the added atoms and new pairs.
+const BRANCHLESS_ATOMS: usize = 32;
 
 /// h¹ alone: atoms reachable ignoring deletes and negative preconditions.
 #[inline(never)]
