@@ -209,7 +209,13 @@ fn reachability_one_word(
             // q: the reachable atoms reachable together with every precondition. Applicable if
             // every precondition pair is reachable, that is (pre ⊆ reach) if pre ⊆ q.
             let mut q = reach;
-            for_ones(&[pre], |p| q &= rows[p]);
+            if few_atoms {
+                for (p, &row) in rows.iter().enumerate() {
+                    q &= row | !0u64.wrapping_sub(pre >> p & 1);
+                }
+            } else {
+                for_ones(&[pre], |p| q &= rows[p]);
+            }
             // Everything applying it writes follows from q, and rows only grow: with the q
             // of its last application it would write nothing new (the word loop's version
             // test, without versions to keep).

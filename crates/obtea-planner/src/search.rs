@@ -707,6 +707,9 @@ impl Recycle for Buffers {
 /// Approximate bytes of one tree node besides its literals (enum, vector header, cost).
 const TREE_NODE_BYTES: usize = 64;
 
+/// Atoms up to which the one-word h² test visits every mutex row instead of x's ones.
+const FEW_ATOMS: usize = 32;
+
 /// [`Projection::pos_possible`], with the one-word case's reachable atoms and mutex rows
 /// looked up once per search instead of once per generated condition.
 enum Possible<'a> {
@@ -732,6 +735,15 @@ impl<'a> Possible<'a> {
                 let x = pos[0];
                 if x & !reach != 0 {
                     return false;
+                }
+                if mutex.len() <= FEW_ATOMS {
+                    // Every row looked at, without a test per atom of x: a loop over x's ones
+                    // ends at a different length each time, a mispredicted branch.
+                    let mut clash = 0u64;
+                    for (p, &row) in mutex.iter().enumerate() {
+                        clash |= row & x & 0u64.wrapping_sub(x >> p & 1);
+                    }
+                    return clash == 0;
                 }
                 let mut y = x;
                 while y != 0 {
