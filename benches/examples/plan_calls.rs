@@ -7,30 +7,15 @@
 //! of every tree, path and expansion count (so two builds can be checked to plan alike), and
 //! with `OBTEA_PLANNER=obtea-astar` (or another planner name) plans with that planner.
 
-use obtea_planner::{plan, PlannerConfig};
+use obtea_planner::plan;
 use obtea_random::{generate_many, RandomSetting};
 use std::hash::{Hash, Hasher};
 
 fn main() {
-    let args: Vec<usize> = std::env::args()
-        .skip(1)
-        .map(|a| {
-            a.parse().unwrap_or_else(|e| {
-                eprintln!("usage: plan_calls [O PC PA MAC [PASSES]]: `{a}`: {e}");
-                std::process::exit(2)
-            })
-        })
-        .collect();
+    let (args, cfg) = obtea_benches::call_args("plan_calls [O PC PA MAC [PASSES]]");
     let arg = |i: usize, default: usize| args.get(i).copied().unwrap_or(default);
     let setting = RandomSetting::new(arg(0, 1), arg(1, 10), arg(2, 20), arg(3, 0));
     let problems = generate_many(&setting, 200, 1);
-    let mut cfg = PlannerConfig::default();
-    if let Ok(name) = std::env::var("OBTEA_PLANNER") {
-        cfg.algorithm = name.parse().unwrap_or_else(|e| {
-            eprintln!("OBTEA_PLANNER: {e}");
-            std::process::exit(2)
-        });
-    }
     let (mut calls, mut total) = (0usize, 0u64);
     let (mut expanded, mut explored) = (0usize, 0usize);
     let mut digest = std::collections::hash_map::DefaultHasher::new();

@@ -9,21 +9,13 @@
 //! `OBTEA_PROBLEMS=N` cycles N problems instead of 200 (fewer problems: their data stay in
 //! cache and their branches get learnt, which shows how much of a call's time those take).
 
-use obtea_planner::{plan, PlannerConfig};
+use obtea_planner::plan;
 use obtea_random::{generate_many, RandomSetting};
 use std::hint::black_box;
 use std::time::Instant;
 
 fn main() {
-    let args: Vec<usize> = std::env::args()
-        .skip(1)
-        .map(|a| {
-            a.parse().unwrap_or_else(|e| {
-                eprintln!("usage: time_calls [O PC PA MAC [PASSES]]: `{a}`: {e}");
-                std::process::exit(2)
-            })
-        })
-        .collect();
+    let (args, cfg) = obtea_benches::call_args("time_calls [O PC PA MAC [PASSES]]");
     let arg = |i: usize, default: usize| args.get(i).copied().unwrap_or(default);
     let setting = RandomSetting::new(arg(0, 1), arg(1, 10), arg(2, 20), arg(3, 0));
     let count = std::env::var("OBTEA_PROBLEMS")
@@ -32,13 +24,6 @@ fn main() {
         .unwrap_or(200)
         .max(1);
     let problems = generate_many(&setting, count, 1);
-    let mut cfg = PlannerConfig::default();
-    if let Ok(name) = std::env::var("OBTEA_PLANNER") {
-        cfg.algorithm = name.parse().unwrap_or_else(|e| {
-            eprintln!("OBTEA_PLANNER: {e}");
-            std::process::exit(2)
-        });
-    }
     let mut per_call: Vec<f64> = (0..arg(4, 500).max(1))
         .map(|_| {
             let t0 = Instant::now();
