@@ -64,9 +64,10 @@ pub(crate) fn for_ones(bits: &[u64], mut f: impl FnMut(usize)) {
     }
 }
 
-/// Calls `f` on every atom of a scenario bitset, ascending, walking its blocks directly:
-/// the analyses read every action's four sets, and this is the one place that knows how a
-/// scenario stores them.
+/// Calls `f` on every atom of a scenario bitset, in ascending order, walking its blocks
+/// directly: the analyses read every action's four sets, and this is the one place that knows
+/// how a scenario stores them. `f` may be called again with an atom it was just called with
+/// (see [`Atoms::each_atom`]): every caller marks or ORs, so a repeat changes nothing.
 #[inline]
 pub(crate) fn for_atoms(bits: &impl Atoms, f: impl FnMut(usize)) {
     bits.each_atom(f)
@@ -75,6 +76,10 @@ pub(crate) fn for_atoms(bits: &impl Atoms, f: impl FnMut(usize)) {
 /// A set of atom ids: the scenario's dense bitsets (states, goals) and its sparse lists (ground
 /// actions' preconditions and effects).
 pub(crate) trait Atoms {
+    /// Calls `f` on every atom, ascending; a list of at most four atoms is walked four times
+    /// long, its last atom repeated: a loop of the list's own length ends at a different point
+    /// for each of the many short lists a call reads, a mispredicted branch each time, which
+    /// cost a tiny task more time than the repeats.
     fn each_atom(&self, f: impl FnMut(usize));
 }
 
@@ -91,9 +96,21 @@ impl Atoms for fixedbitset::FixedBitSet {
     }
 }
 
+/// Atom lists up to this long are walked this long (see [`Atoms::each_atom`]).
+const SHORT_LIST: usize = 4;
+
 impl Atoms for obtea_scenario::AtomSet {
     fn each_atom(&self, mut f: impl FnMut(usize)) {
-        for a in self.iter() {
+        let s = self.as_slice();
+        if let Some(last) = s.len().checked_sub(1) {
+            if last < SHORT_LIST {
+                for k in 0..SHORT_LIST {
+                    f(s[k.min(last)] as usize);
+                }
+                return;
+            }
+        }
+        for &a in s {
             f(a as usize);
         }
     }
