@@ -201,8 +201,6 @@ impl Dominance {
             self.list_bytes,
             self.lists.iter().map(|l| l.capacity() * 4).sum::<usize>()
         );
-        self.list_bytes
-            + self.freq.capacity() * 4
-            + self.filed.capacity() * 8
+        self.list_bytes + self.freq.capacity() * 4 + self.filed.capacity() * 8
     }
 }

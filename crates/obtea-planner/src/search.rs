@@ -258,7 +258,9 @@ pub(crate) fn search_with(
         let cost = nodes.cost[id as usize];
         if !fifo {
             let best = if scanning {
-                nodes.latest(nodes.cond(id)).expect("a queued condition is its own copy")
+                nodes
+                    .latest(nodes.cond(id))
+                    .expect("a queued condition is its own copy")
             } else {
                 let h = hash_words(nodes.cond(id));
                 *table
