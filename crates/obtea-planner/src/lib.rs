@@ -41,6 +41,7 @@
 //! is never picked by a wrapped sum. The timeout and the memory bound cover the whole call
 //! (`budget.rs`): the sub-goal list, per-goal analyses, every search and the trees kept.
 
+mod arena;
 mod astar;
 mod bits;
 mod budget;
