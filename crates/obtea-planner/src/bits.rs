@@ -64,9 +64,10 @@ pub(crate) fn for_ones(bits: &[u64], mut f: impl FnMut(usize)) {
     }
 }
 
-/// Calls `f` on every atom of a scenario bitset, ascending, walking its blocks directly:
-/// the analyses read every action's four sets, and this is the one place that knows how a
-/// scenario stores them.
+/// Calls `f` on every atom of a scenario bitset, in ascending order, walking its blocks
+/// directly: the analyses read every action's four sets, and this is the one place that knows
+/// how a scenario stores them. `f` may be called again with an atom it was just called with
+/// (see [`Atoms::each_atom`]): every caller marks or ORs, so a repeat changes nothing.
 #[inline]
 pub(crate) fn for_atoms(bits: &impl Atoms, f: impl FnMut(usize)) {
     bits.each_atom(f)
@@ -75,6 +76,10 @@ pub(crate) fn for_atoms(bits: &impl Atoms, f: impl FnMut(usize)) {
 /// A set of atom ids: the scenario's dense bitsets (states, goals) and its sparse lists (ground
 /// actions' preconditions and effects).
 pub(crate) trait Atoms {
+    /// Calls `f` on every atom, ascending; a list of at most four atoms is walked four times
+    /// long, its last atom repeated: a loop of the list's own length ends at a different point
+    /// for each of the many short lists a call reads, a mispredicted branch each time, which
+    /// cost a tiny task more time than the repeats.
     fn each_atom(&self, f: impl FnMut(usize));
 }
 
@@ -91,9 +96,21 @@ impl Atoms for fixedbitset::FixedBitSet {
     }
 }
 
+/// Atom lists up to this long are walked this long (see [`Atoms::each_atom`]).
+const SHORT_LIST: usize = 4;
+
 impl Atoms for obtea_scenario::AtomSet {
     fn each_atom(&self, mut f: impl FnMut(usize)) {
-        for a in self.iter() {
+        let s = self.as_slice();
+        if let Some(last) = s.len().checked_sub(1) {
+            if last < SHORT_LIST {
+                for k in 0..SHORT_LIST {
+                    f(s[k.min(last)] as usize);
+                }
+                return;
+            }
+        }
+        for &a in s {
             f(a as usize);
         }
     }
@@ -103,6 +120,17 @@ impl Atoms for obtea_scenario::AtomSet {
 /// projection's actions then cost no allocation at all (a `plan()` call on a tiny task would
 /// otherwise spend most of its time in the allocator), larger ones spill to the heap.
 pub(crate) type Words = smallvec::SmallVec<[u64; 2]>;
+
+/// The words of a slice as [`Words`]: inline without `SmallVec`'s general copy for the one-
+/// and two-word sets of small projections.
+#[inline]
+pub(crate) fn words_of(x: &[u64]) -> Words {
+    match *x {
+        [a] => Words::from_buf_and_len([a, 0], 1),
+        [a, b] => Words::from_buf([a, b]),
+        _ => Words::from_slice(x),
+    }
+}
 
 /// Lists of ids stored flat (offsets into one vector): two allocations instead of one per
 /// list, and cache-friendly walks.
@@ -180,6 +208,9 @@ impl IdLists {
     }
 }
 
+/// Atoms × actions up to which [`Achievers::fill`] moves every bit without testing it.
+const BRANCHLESS_BITS: usize = 512;
+
 /// The compact actions that add (or delete) each compact atom, ascending. A projection of at
 /// most 64 actions keeps one word per atom (bit i: action i), cheaper to build and to walk than
 /// lists; larger ones keep flat lists.
@@ -201,7 +232,34 @@ impl Achievers {
         sets: impl Iterator<Item = &'a [u64]> + Clone,
     ) {
         self.small = count <= 64;
-        if self.small {
+        if self.small && words == 1 && n * count <= BRANCHLESS_BITS {
+            // Few atoms and actions: every (atom, action) bit moved without a test, in loops
+            // whose lengths are the same for every action. Walking each set's ones instead
+            // ends a loop of a different length per set, a mispredicted branch each time,
+            // which on a tiny task cost more time than the extra bit moves.
+            self.masks.clear();
+            self.masks.resize(n, 0);
+            let masks = &mut self.masks[..n];
+            for (i, set) in sets.enumerate() {
+                let x = set[0];
+                for (p, m) in masks.iter_mut().enumerate() {
+                    *m |= (x >> p & 1) << i;
+                }
+            }
+        } else if self.small && words == 1 {
+            // One word of atoms too (n ≤ 64): the masks in a local array, each set a scalar,
+            // no bounds check per bit.
+            let mut local = [0u64; 64];
+            for (i, set) in sets.enumerate() {
+                let mut x = set[0];
+                while x != 0 {
+                    local[x.trailing_zeros() as usize & 63] |= 1 << i;
+                    x &= x - 1;
+                }
+            }
+            self.masks.clear();
+            self.masks.extend_from_slice(&local[..n]);
+        } else if self.small {
             let masks = &mut self.masks;
             masks.clear();
             masks.resize(n, 0);

@@ -4,7 +4,7 @@
 //! filed under its own literals instead of scanning them all.
 
 use crate::context::ones;
-use crate::pool::Reused;
+use crate::pool::RETAIN_BYTES;
 
 #[inline]
 fn is_subset(a: &[u64], b: &[u64]) -> bool {
@@ -20,10 +20,13 @@ fn literal_ids(n: usize, w: usize, cond: &[u64]) -> impl Iterator<Item = usize> 
 /// false = n + p), with a mask of the literals whose list is not empty, laid out as a condition
 /// (`w` words of atoms true, then `w` of atoms false): a query visits only the non-empty lists
 /// of its literals, in the same order and with the same visit count as walking all of them.
+#[derive(Default)]
 pub(crate) struct Dominance {
-    lists: Reused<Vec<Vec<u32>>>,
-    freq: Reused<Vec<u32>>,
-    filed: Reused<Vec<u64>>,
+    lists: Vec<Vec<u32>>,
+    /// Bytes of capacity of all `lists`, kept as they grow (no walk over them per look).
+    list_bytes: usize,
+    freq: Vec<u32>,
+    filed: Vec<u64>,
     /// An expanded empty condition (it holds everywhere), with its cost.
     empty: Option<u64>,
     n: usize,
@@ -31,22 +34,27 @@ pub(crate) struct Dominance {
 }
 
 impl Dominance {
-    pub fn new(n: usize, w: usize) -> Self {
-        let mut lists = Reused::<Vec<Vec<u32>>>::take();
-        if lists.len() < 2 * n {
-            lists.resize_with(2 * n, Vec::new);
+    /// Empty, over `n` atoms of `w` words, in the buffers it has (a search's pooled kit).
+    pub fn reset(&mut self, n: usize, w: usize) {
+        if self.lists.len() < 2 * n {
+            self.lists.resize_with(2 * n, Vec::new);
         }
-        let mut freq = Reused::<Vec<u32>>::take();
-        freq.resize(2 * n, 0);
-        let mut filed = Reused::<Vec<u64>>::take();
-        filed.resize(2 * w, 0);
-        Dominance {
-            lists,
-            freq,
-            filed,
-            empty: None,
-            n,
-            w,
+        // Only the lists this search files under; `recycle` bounds what the others hold.
+        self.lists[..2 * n].iter_mut().for_each(Vec::clear);
+        self.freq.clear();
+        self.freq.resize(2 * n, 0);
+        self.filed.clear();
+        self.filed.resize(2 * w, 0);
+        self.empty = None;
+        self.n = n;
+        self.w = w;
+    }
+
+    /// Keeps the buffers for the next search, or frees them if they grew past
+    /// [`RETAIN_BYTES`].
+    pub fn recycle(&mut self) {
+        if self.bytes() + self.lists.capacity() * 24 > RETAIN_BYTES {
+            *self = Dominance::default();
         }
     }
 
@@ -61,9 +69,12 @@ impl Dominance {
     }
 
     pub fn insert(&mut self, id: u32, cond: &[u64], cost: u64) {
+        if let &[pos, neg] = cond {
+            return self.insert_one_word(id, pos, neg, cost);
+        }
         match literal_ids(self.n, self.w, cond).min_by_key(|&l| self.freq[l]) {
             Some(key) => {
-                self.lists[key].push(id);
+                self.file(key, id);
                 let (k, b) = if key < self.n {
                     (key / 64, key % 64)
                 } else {
@@ -78,9 +89,40 @@ impl Dominance {
         }
     }
 
+    /// [`Dominance::insert`] for a condition of one word per half: the same key (the first
+    /// literal of least frequency, atoms true before atoms false) by scalar loops.
+    fn insert_one_word(&mut self, id: u32, pos: u64, neg: u64, cost: u64) {
+        let n = self.n;
+        let freq = &mut self.freq[..2 * n];
+        // (frequency, literal id, word of the filed mask, bit)
+        let mut best: Option<(u32, usize, usize, usize)> = None;
+        for (half, bits, base) in [(0, pos, 0), (1, neg, n)] {
+            let mut x = bits;
+            while x != 0 {
+                let b = x.trailing_zeros() as usize;
+                x &= x - 1;
+                let l = base + b;
+                let f = freq[l];
+                if !matches!(best, Some((bf, ..)) if f >= bf) {
+                    best = Some((f, l, half, b));
+                }
+                freq[l] = f + 1;
+            }
+        }
+        match best {
+            Some((_, key, k, b)) => {
+                self.file(key, id);
+                self.filed[k] |= 1 << b;
+            }
+            None => self.empty = Some(self.empty.map_or(cost, |c| c.min(cost))),
+        }
+    }
+
     /// Some expanded `e ⊆ cond` whose cost is at most `max_cost`, condition `e` being
     /// `conds[e * s..(e + 1) * s]` (`s = cond.len()`) and its cost `costs[e]`. Adds the number
-    /// of candidates visited to `work`.
+    /// of candidates visited to `work`. Inlined: on tiny tasks it is called for every
+    /// generated condition and usually finds no list to visit, so the call itself cost most.
+    #[inline(always)]
     pub fn dominated(
         &self,
         cond: &[u64],
@@ -92,13 +134,42 @@ impl Dominance {
         if self.empty.is_some_and(|c| c <= max_cost) {
             return true;
         }
+        if let (&[p, n], &[filed_p, filed_n]) = (cond, &self.filed[..]) {
+            // One word per half (the common small case): scalar masks and subset tests, the
+            // same lists in the same order as below.
+            for (mut x, base) in [(p & filed_p, 0), (n & filed_n, self.n)] {
+                while x != 0 {
+                    let list = &self.lists[base + x.trailing_zeros() as usize];
+                    x &= x - 1;
+                    *work += list.len() as u64;
+                    for &e in list {
+                        let e = e as usize;
+                        if costs[e] <= max_cost
+                            && conds[2 * e] & !p == 0
+                            && conds[2 * e + 1] & !n == 0
+                        {
+                            return true;
+                        }
+                    }
+                }
+            }
+            return false;
+        }
+        self.dominated_words(cond, conds, costs, max_cost, work)
+    }
+
+    /// [`Dominance::dominated`] for conditions of any width.
+    #[inline(never)]
+    fn dominated_words(
+        &self,
+        cond: &[u64],
+        conds: &[u64],
+        costs: &[u64],
+        max_cost: u64,
+        work: &mut u64,
+    ) -> bool {
         let s = cond.len();
         let cond_of = |e: u32| &conds[e as usize * s..(e as usize + 1) * s];
-        // One word per half (the common small case): the subset test on two scalars.
-        let subset = |c: &[u64]| match (c, cond) {
-            ([c0, c1], [p, n]) => c0 & !p == 0 && c1 & !n == 0,
-            _ => is_subset(c, cond),
-        };
         for (k, (&x, &f)) in cond.iter().zip(self.filed.iter()).enumerate() {
             let mut x = x & f;
             while x != 0 {
@@ -107,7 +178,7 @@ impl Dominance {
                 *work += list.len() as u64;
                 if list
                     .iter()
-                    .any(|&e| costs[e as usize] <= max_cost && subset(cond_of(e)))
+                    .any(|&e| costs[e as usize] <= max_cost && is_subset(cond_of(e), cond))
                 {
                     return true;
                 }
@@ -116,9 +187,20 @@ impl Dominance {
         false
     }
 
+    /// Files `id` under literal `key`.
+    #[inline]
+    fn file(&mut self, key: usize, id: u32) {
+        let list = &mut self.lists[key];
+        let before = list.capacity();
+        list.push(id);
+        self.list_bytes += (list.capacity() - before) * 4;
+    }
+
     pub fn bytes(&self) -> usize {
-        self.lists.iter().map(|l| l.capacity() * 4).sum::<usize>()
-            + self.freq.capacity() * 4
-            + self.filed.capacity() * 8
+        debug_assert_eq!(
+            self.list_bytes,
+            self.lists.iter().map(|l| l.capacity() * 4).sum::<usize>()
+        );
+        self.list_bytes + self.freq.capacity() * 4 + self.filed.capacity() * 8
     }
 }

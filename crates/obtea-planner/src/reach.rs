@@ -160,8 +160,9 @@ pub(crate) fn reachability(
 }
 
 /// [`reachability`] with pairs over at most 64 atoms (one word): the same passes in the same
-/// order, so the same fixpoint, with every set a scalar and the pair rows and their versions
-/// on the stack. On tiny tasks this analysis is most of a `plan()` call.
+/// order, so the same fixpoint, with every set a scalar and the pair rows on the stack; an
+/// action already applied is skipped when the atoms reachable with all its preconditions are
+/// those it was last applied with (instead of the word loop's versions). On tiny tasks this analysis is most of a `plan()` call.
 /// Writes the mutex rows into `mutex` (one word per atom, zeroed) and returns the reachable
 /// atoms.
 fn reachability_one_word(
@@ -172,72 +173,106 @@ fn reachability_one_word(
     applied: &mut [u32],
 ) -> Result<u64, Limit> {
     debug_assert!(mutex.len() <= 64);
+    // Per action the three words each pass reads (pre+, add, del), gathered once, and the
+    // q it was last applied with: on the stack for up to 64 actions, so the passes read
+    // scalars instead of three small vectors.
+    let mut few = [[0u64; 4]; 64];
+    let mut many: Vec<[u64; 4]>;
+    let sets: &mut [[u64; 4]] = if actions.len() <= few.len() {
+        for (s, a) in few.iter_mut().zip(actions) {
+            *s = [a.pre_pos[0], a.add[0], a.del[0], 0];
+        }
+        &mut few[..actions.len()]
+    } else {
+        many = actions
+            .iter()
+            .map(|a| [a.pre_pos[0], a.add[0], a.del[0], 0])
+            .collect();
+        &mut many
+    };
     let mut reach = start;
     let mut pair = [0u64; 64];
     for_ones(&[start], |p| pair[p] = start);
+    let rows = &mut pair[..mutex.len()];
+    let few_atoms = rows.len() <= BRANCHLESS_ATOMS;
     let mut version = 0u32;
-    let mut reach_version = 0u32;
-    let mut row_version = [0u32; 64];
     loop {
         if let Some(limit) = budget.exceeded() {
             return Err(limit);
         }
         let mut changed = false;
-        for (i, a) in actions.iter().enumerate() {
-            let (pre, add, del) = (a.pre_pos[0], a.add[0], a.del[0]);
-            let last = applied[i];
-            if last != 0 && reach_version < last && {
-                let mut stale = true;
-                for_ones(&[pre], |p| stale &= row_version[p] < last);
-                stale
-            } {
-                continue;
-            }
+        for (i, set) in sets.iter_mut().enumerate() {
+            let [pre, add, del, last_q] = *set;
             if pre & !reach != 0 {
                 continue;
             }
-            // Applicable if every precondition pair is reachable; q: what can still hold after.
+            // q: the reachable atoms reachable together with every precondition. Applicable if
+            // every precondition pair is reachable, that is (pre ⊆ reach) if pre ⊆ q.
             let mut q = reach;
-            let mut pairs_ok = true;
-            for_ones(&[pre], |p| {
-                pairs_ok &= pre & !pair[p] == 0;
-                q &= pair[p];
-            });
-            if !pairs_ok {
+            if few_atoms {
+                for (p, &row) in rows.iter().enumerate() {
+                    q &= row | !0u64.wrapping_sub(pre >> p & 1);
+                }
+            } else {
+                for_ones(&[pre], |p| q &= rows[p]);
+            }
+            // Everything applying it writes follows from q, and rows only grow: with the q
+            // of its last application it would write nothing new (the word loop's version
+            // test, without versions to keep).
+            if applied[i] != 0 && q == last_q {
+                continue;
+            }
+            if pre & !q != 0 {
                 continue;
             }
             version += 1;
             applied[i] = version;
+            set[3] = q;
+            // What can still hold after the action.
             q = (q & !del & !add) | add;
-            for_ones(&[add], |p| {
-                if reach >> p & 1 == 0 {
-                    reach |= 1 << p;
-                    reach_version = version;
-                    changed = true;
+            if add & !reach != 0 {
+                reach |= add;
+                changed = true;
+            }
+            // Row p gets q for every p it adds, and (the matrix being symmetric) row r gets
+            // add for every r in q.
+            if few_atoms {
+                // Every row visited, without a test: loops over the ones of add and of each
+                // row's new bits end at a different length each time, a mispredicted branch,
+                // which on a tiny task cost more time than visiting the few rows.
+                let mut grew = 0u64;
+                for (r, row) in rows.iter_mut().enumerate() {
+                    let upd = (add & 0u64.wrapping_sub(q >> r & 1))
+                        | (q & 0u64.wrapping_sub(add >> r & 1));
+                    grew |= upd & !*row;
+                    *row |= upd;
                 }
-                let fresh = q & !pair[p];
-                pair[p] |= q;
-                if fresh != 0 {
-                    changed = true;
-                    row_version[p] = version;
-                    for_ones(&[fresh], |r| {
-                        pair[r] |= 1 << p;
-                        row_version[r] = version;
-                    });
-                }
-            });
+                changed |= grew != 0;
+            } else {
+                for_ones(&[add], |p| {
+                    let fresh = q & !rows[p];
+                    rows[p] |= q;
+                    if fresh != 0 {
+                        changed = true;
+                        for_ones(&[fresh], |r| rows[r] |= 1 << p);
+                    }
+                });
+            }
         }
         if !changed {
             break;
         }
     }
-    for (p, row) in mutex.iter_mut().enumerate() {
-        if reach >> p & 1 == 1 {
-            *row = reach & !pair[p] & !(1 << p);
-        }
+    for (p, (row, &pairs)) in mutex.iter_mut().zip(rows.iter()).enumerate() {
+        // Unreachable atoms keep their zero row.
+        *row = reach & !pairs & !(1 << p) & 0u64.wrapping_sub(reach >> p & 1);
     }
     Ok(reach)
 }
+
+/// Atoms up to which the one-word h² updates every pair row per applied action instead of
+/// walking the added atoms and new pairs.
+const BRANCHLESS_ATOMS: usize = 32;
 
 /// h¹ alone: atoms reachable ignoring deletes and negative preconditions.
 #[inline(never)]

@@ -1,28 +1,28 @@
 //! The backward expansion over conditions, for one sub-goal.
 //!
 //! Conditions live in one flat arena of words (required-true bits, then required-false bits);
-//! a hash table over arena slices finds a condition's cheapest copy, and a dominance index
-//! (`dominance.rs`) finds an expanded condition that is a subset of a new one without scanning
-//! them all. The hot loop allocates nothing per condition.
+//! a hash table over arena slices (a scan of the arena while it holds few) finds a condition's
+//! cheapest copy, and a dominance index (`dominance.rs`) finds an expanded condition that is a
+//! subset of a new one without scanning them all. The hot loop allocates nothing per condition.
 //!
 //! Costs: every action the search may use costs at most `obtea_scenario::MAX_ACTION_COST`
 //! (checked before the search starts), and every sum is saturating; a sum that reaches
 //! `u64::MAX` ends the search with `CostOverflow` instead of comparing wrapped or clipped
 //! values, so a costlier tree can never be picked as a cheaper one.
 
+use crate::arena::{
+    copy_words, holds, same, Buffers, Nodes, Possible, INITIAL_NODES, ROOT, SCAN_NODES,
+};
 use crate::astar::{forward_astar, ForwardSearch};
-use crate::bits::{for_ones, Achievers};
+use crate::bits::{for_ones, words_of};
 use crate::budget::{Budget, Charge};
-use crate::compact::{compact_items, Conjunction, Packed};
+use crate::compact::{compact_into, Conjunction, Packed};
 use crate::context::{PlanningContext, Projection};
-use crate::dominance::Dominance;
 use crate::hashing::hash_words;
-use crate::pool::{Poolable, Queue, Reused};
+use crate::pool::Pooled;
 use crate::{Algorithm, Limit, PlannerConfig};
-use hashbrown::HashTable;
 use obtea_bt::Node;
 use obtea_scenario::{ActionId, Condition, GroundAction, Scenario};
-use std::cmp::Reverse;
 use std::time::{Duration, Instant};
 
 pub(crate) enum SearchOutcome {
@@ -70,42 +70,6 @@ pub fn regress(c: &Condition, a: &GroundAction) -> Option<Condition> {
         return None;
     }
     Some(Condition { pos, neg })
-}
-
-const ROOT: u32 = u32::MAX;
-
-struct Nodes {
-    /// Words per condition: `w` required-true words, then `w` required-false words.
-    stride: usize,
-    w: usize,
-    conds: Reused<Vec<u64>>,
-    cost: Reused<Vec<u64>>,
-    parent: Reused<Vec<u32>>,
-    action: Reused<Vec<ActionId>>,
-}
-
-impl Nodes {
-    #[inline]
-    fn cond(&self, i: u32) -> &[u64] {
-        let s = i as usize * self.stride;
-        &self.conds[s..s + self.stride]
-    }
-    fn push(&mut self, cond: &[u64], cost: u64, parent: u32, action: ActionId) -> u32 {
-        self.conds.extend_from_slice(cond);
-        self.cost.push(cost);
-        self.parent.push(parent);
-        self.action.push(action);
-        (self.cost.len() - 1) as u32
-    }
-    fn len(&self) -> usize {
-        self.cost.len()
-    }
-    fn bytes(&self) -> usize {
-        self.conds.capacity() * 8
-            + self.cost.capacity() * 8
-            + self.parent.capacity() * 4
-            + self.action.capacity() * 4
-    }
 }
 
 /// Runs the expansion for one sub-goal and builds its tree, within the call's `budget`; after
@@ -174,16 +138,21 @@ pub(crate) fn search_with(
     let m = ctx.atoms.len();
     let w = ctx.words;
     let stride = 2 * w;
-    // Room for a small search up front: on tiny tasks growing these vectors one doubling at
-    // a time costs more than the search itself.
-    let mut nodes = Nodes {
-        stride,
-        w,
-        conds: reused_vec(INITIAL_NODES * stride),
-        cost: reused_vec(INITIAL_NODES),
-        parent: reused_vec(INITIAL_NODES),
-        action: reused_vec(INITIAL_NODES),
-    };
+    // Every buffer of the search, from the thread's spare kit.
+    let mut kit = Pooled::<Buffers>::take();
+    let Buffers {
+        nodes,
+        dom,
+        table,
+        queue,
+        expanded,
+        seen,
+        candidates,
+        scratch,
+        current,
+        order,
+    } = &mut *kit;
+    nodes.reset(w);
     let goal_words = ctx
         .project(goal)
         .expect("the projection holds the goal's atoms");
@@ -197,43 +166,46 @@ pub(crate) fn search_with(
     nodes.push(&goal_words, 0, ROOT, 0);
     // A goal no reachable state satisfies needs no search.
     if !ctx.pos_possible(&goal_words[..w]) || !goal.pos.is_disjoint(&goal.neg) {
-        return done(SearchOutcome::Unreachable, 0, &nodes, proj_bytes);
+        return done(SearchOutcome::Unreachable, 0, nodes, proj_bytes);
     }
     let fifo = cfg.algorithm == Algorithm::BtExpansion;
-    // Cheapest known copy of each condition, by node id.
-    let mut table = Reused::<HashTable<u32>>::take();
-    table.reserve(INITIAL_NODES, |&i| hash_words(nodes.cond(i)));
-    table.insert_unique(hash_words(&goal_words), 0, |&i| hash_words(nodes.cond(i)));
+    // The cheapest known copy of each condition is its latest node (a copy is only added when
+    // cheaper). Up to `SCAN_NODES` nodes a scan of the arena finds it; past that, a hash table.
+    let mut scanning = true;
     // (priority, insertion order): ties pop first-in-first-out, so runs are deterministic.
-    let mut queue = Reused::<Queue>::take();
     queue.reserve(INITIAL_NODES);
-    queue.push(Reverse((
-        if astar { ctx.h(&goal_words[..w]) } else { 0 },
-        0,
-    )));
-    let mut expanded = reused_vec::<u32>(INITIAL_NODES);
-    let mut dom = Dominance::new(m, w);
-    let mut seen = Reused::<Vec<u32>>::take();
+    queue.push((if astar { ctx.h(&goal_words[..w]) } else { 0 }, 0));
+    expanded.reserve(INITIAL_NODES);
+    dom.reset(m, w);
+    seen.clear();
     seen.resize(ctx.actions.len(), 0);
-    let mut candidates = Reused::<Vec<u32>>::take();
     let mut stamp = 0u32;
-    let mut scratch = Reused::<Vec<u64>>::take();
+    scratch.clear();
     scratch.resize(stride, 0);
-    let mut current = reused_vec::<u64>(stride);
+    let possible = Possible::of(ctx);
+    let mut few = [0u32; 64];
     let mut peak = 0usize;
     // Candidate actions tried plus dominance candidates visited: the backward search's effort.
     let mut work = 0u64;
     let ended = 'search: loop {
-        let Some(Reverse((_, id))) = queue.pop() else {
+        let Some((_, id)) = queue.pop() else {
             break 'search Ended::Exhausted;
         };
         let cost = nodes.cost[id as usize];
-        let h = hash_words(nodes.cond(id));
-        let best = *table
-            .find(h, |&j| nodes.cond(j) == nodes.cond(id))
-            .expect("queued conditions are in the table");
-        if !fifo && best != id {
-            continue; // a cheaper copy was queued later
+        if !fifo {
+            let best = if scanning {
+                nodes
+                    .latest(nodes.cond(id))
+                    .expect("a queued condition is its own copy")
+            } else {
+                let h = hash_words(nodes.cond(id));
+                *table
+                    .find(h, |&j| j == id || same(nodes.cond(j), nodes.cond(id)))
+                    .expect("queued conditions are in the table")
+            };
+            if best != id {
+                continue; // a cheaper copy was queued later
+            }
         }
         // Every state it covers is covered earlier in the tree (at no higher cost).
         if dom.dominated(
@@ -248,7 +220,7 @@ pub(crate) fn search_with(
         expanded.push(id);
         // A copy, since `nodes` grows below; the buffer is reused, so no allocation here.
         current.clear();
-        current.extend_from_slice(nodes.cond(id));
+        copy_words(current, nodes.cond(id));
         let cond = current.as_slice();
         dom.insert(id, cond, cost);
         if holds(cond, &ctx.start, w) {
@@ -261,7 +233,7 @@ pub(crate) fn search_with(
             return done(
                 SearchOutcome::LimitReached(Limit::Expanded),
                 expanded.len(),
-                &nodes,
+                nodes,
                 dom.bytes() + proj_bytes,
             );
         }
@@ -282,53 +254,81 @@ pub(crate) fn search_with(
                 })
             };
             if let Some(outcome) = outcome {
-                return done(outcome, expanded.len(), &nodes, dom.bytes() + proj_bytes);
+                return done(outcome, expanded.len(), nodes, dom.bytes() + proj_bytes);
             }
         }
         stamp += 1;
         let (pos, neg) = cond.split_at(w);
         // Actions that add a required atom or delete a forbidden one, each once, in the order
         // first met (atoms true ascending, then atoms false); every one met counts as work.
-        candidates.clear();
-        let mut met = 0u64; // with masks: the actions already met
-        let mut gather = |bits: &[u64], by: &Achievers| match by.masks() {
-            Some(masks) => for_ones(bits, |p| {
-                let m = masks[p];
-                work += u64::from(m.count_ones());
-                let new = m & !met;
-                met |= new;
-                for_ones(&[new], |a| candidates.push(a as u32));
-            }),
-            None => for_ones(bits, |p| {
-                let list = by.list(p);
-                work += list.len() as u64;
-                for &a in list {
-                    if seen[a as usize] != stamp {
-                        seen[a as usize] = stamp;
-                        candidates.push(a);
-                    }
+        // With one word of actions per atom (≤ 64 actions) the list is built on the stack.
+        let list: &[u32] = match (ctx.adders.masks(), ctx.deleters.masks()) {
+            (Some(adds), Some(dels)) => {
+                let (mut met, mut len) = (0u64, 0usize); // the actions already met
+                for (bits, masks) in [(pos, adds), (neg, dels)] {
+                    for_ones(bits, |p| {
+                        let m = masks[p];
+                        work += u64::from(m.count_ones());
+                        let mut new = m & !met;
+                        met |= new;
+                        while new != 0 {
+                            few[len & 63] = new.trailing_zeros();
+                            len += 1;
+                            new &= new - 1;
+                        }
+                    });
                 }
-            }),
+                &few[..len]
+            }
+            _ => {
+                candidates.clear();
+                for (bits, by) in [(pos, &ctx.adders), (neg, &ctx.deleters)] {
+                    for_ones(bits, |p| {
+                        let list = by.list(p);
+                        work += list.len() as u64;
+                        for &a in list {
+                            if seen[a as usize] != stamp {
+                                seen[a as usize] = stamp;
+                                candidates.push(a);
+                            }
+                        }
+                    });
+                }
+                candidates
+            }
         };
-        gather(pos, &ctx.adders);
-        gather(neg, &ctx.deleters);
-        for &a in candidates.iter() {
+        for &a in list {
             let act = &ctx.actions[a as usize];
-            // Contradicts none of c: deletes no required atom, adds no forbidden one.
-            let clash = (0..w).any(|k| act.del[k] & pos[k] != 0 || act.add[k] & neg[k] != 0);
-            if clash {
-                continue;
-            }
-            // c' = pre(a) ∪ (c \ effects(a)), consistent.
-            let mut bad = false;
-            for k in 0..w {
-                let p2 = (pos[k] & !act.add[k]) | act.pre_pos[k];
-                let n2 = (neg[k] & !act.del[k]) | act.pre_neg[k];
-                bad |= p2 & n2 != 0;
-                scratch[k] = p2;
-                scratch[w + k] = n2;
-            }
-            if bad || !ctx.pos_possible(&scratch[..w]) {
+            // Each set looked up once (a small vector checks where it lives on every index).
+            let (add, del) = (act.add.as_slice(), act.del.as_slice());
+            let (pre_pos, pre_neg) = (act.pre_pos.as_slice(), act.pre_neg.as_slice());
+            let bad = if let (&[p], &[n]) = (pos, neg) {
+                // One word: the same tests on scalars.
+                if del[0] & p != 0 || add[0] & n != 0 {
+                    continue;
+                }
+                let p2 = (p & !add[0]) | pre_pos[0];
+                let n2 = (n & !del[0]) | pre_neg[0];
+                scratch[0] = p2;
+                scratch[1] = n2;
+                p2 & n2 != 0
+            } else {
+                // Contradicts none of c: deletes no required atom, adds no forbidden one.
+                if (0..w).any(|k| del[k] & pos[k] != 0 || add[k] & neg[k] != 0) {
+                    continue;
+                }
+                // c' = pre(a) ∪ (c \ effects(a)), consistent.
+                let mut bad = false;
+                for k in 0..w {
+                    let p2 = (pos[k] & !add[k]) | pre_pos[k];
+                    let n2 = (neg[k] & !del[k]) | pre_neg[k];
+                    bad |= p2 & n2 != 0;
+                    scratch[k] = p2;
+                    scratch[w + k] = n2;
+                }
+                bad
+            };
+            if bad || !possible.test(&scratch[..w]) {
                 continue;
             }
             let c2_cost = cost.saturating_add(act.cost);
@@ -336,12 +336,12 @@ pub(crate) fn search_with(
                 return done(
                     SearchOutcome::CostOverflow,
                     expanded.len(),
-                    &nodes,
+                    nodes,
                     dom.bytes() + proj_bytes,
                 );
             }
             if dom.dominated(
-                &scratch,
+                scratch,
                 &nodes.conds,
                 &nodes.cost,
                 if fifo { u64::MAX } else { c2_cost },
@@ -349,20 +349,44 @@ pub(crate) fn search_with(
             ) {
                 continue;
             }
-            let h2 = hash_words(&scratch);
-            let existing = table
-                .find(h2, |&j| nodes.cond(j) == scratch.as_slice())
-                .copied();
+            let h2 = if scanning { 0 } else { hash_words(scratch) };
+            let existing = if scanning {
+                nodes.latest(scratch)
+            } else {
+                table
+                    .find(h2, |&j| same(nodes.cond(j), &scratch[..]))
+                    .copied()
+            };
             if let Some(j) = existing {
                 if fifo || nodes.cost[j as usize] <= c2_cost {
                     continue;
                 }
             }
-            let nid = nodes.push(&scratch, c2_cost, id, a);
-            match table.find_mut(h2, |&j| nodes.cond(j) == nodes.cond(nid)) {
-                Some(slot) => *slot = nid,
-                None => {
-                    table.insert_unique(h2, nid, |&i| hash_words(nodes.cond(i)));
+            let nid = nodes.push(scratch, c2_cost, id, a);
+            if scanning {
+                if nodes.len() > SCAN_NODES {
+                    // Too many to scan: index every node, each condition by its latest copy.
+                    scanning = false;
+                    table.reserve(2 * nodes.len(), |&i| hash_words(nodes.cond(i)));
+                    for i in 0..nodes.len() as u32 {
+                        let h = hash_words(nodes.cond(i));
+                        match table.find_mut(h, |&k| same(nodes.cond(k), nodes.cond(i))) {
+                            Some(slot) => *slot = i,
+                            None => {
+                                table.insert_unique(h, i, |&k| hash_words(nodes.cond(k)));
+                            }
+                        }
+                    }
+                }
+            } else {
+                match existing {
+                    Some(j) => {
+                        let slot = table.find_mut(h2, |&k| k == j).expect("found above");
+                        *slot = nid;
+                    }
+                    None => {
+                        table.insert_unique(h2, nid, |&i| hash_words(nodes.cond(i)));
+                    }
                 }
             }
             let prio = if fifo {
@@ -372,11 +396,11 @@ pub(crate) fn search_with(
             } else {
                 c2_cost
             };
-            queue.push(Reverse((prio, nid)));
+            queue.push((prio, nid));
         }
     };
     let mut peak_bytes = peak.max(nodes.bytes() + dom.bytes() + proj_bytes);
-    let mut order: Vec<u32> = expanded[1..].to_vec();
+    order.extend_from_slice(&expanded[1..]);
     let mut total_expanded = expanded.len();
     let mut forward_generated = 0;
     let (cost, path) = match ended {
@@ -384,7 +408,7 @@ pub(crate) fn search_with(
             let mut s = done(
                 SearchOutcome::Unreachable,
                 expanded.len(),
-                &nodes,
+                nodes,
                 dom.bytes(),
             );
             s.peak_bytes = peak_bytes;
@@ -405,10 +429,7 @@ pub(crate) fn search_with(
             // The forward search applies every action, so it runs on the goal's relevant
             // projection, as it always has: plan again on that one (its backward part is the
             // same up to here), charging the time spent so far.
-            drop((
-                dom, table, queue, nodes, expanded, seen, candidates, scratch, current,
-            ));
-            drop((charge, proj));
+            drop((kit, charge, proj));
             let mut s = search_with(sc, pc, goal, cfg, budget, forward_after, false);
             s.time = t0.elapsed();
             return s;
@@ -418,9 +439,12 @@ pub(crate) fn search_with(
             // that holds in the start state. The forward search gives the optimal plan, whose
             // regression supplies those conditions (see `chain`).
             let held = nodes.bytes() + dom.bytes() + proj_bytes;
-            drop(dom);
-            drop(table);
-            drop(queue);
+            // Freed, not kept: the forward search may need the memory.
+            drop((
+                std::mem::take(dom),
+                std::mem::take(table),
+                std::mem::take(queue),
+            ));
             let fw = forward_astar(
                 ctx,
                 &goal_words,
@@ -434,7 +458,7 @@ pub(crate) fn search_with(
             peak_bytes = peak_bytes.max(held + fw.peak_bytes);
             let outcome = match fw.outcome {
                 ForwardSearch::Found { cost, plan } => {
-                    order.extend(chain(&mut nodes, ctx, &plan));
+                    order.extend(chain(nodes, ctx, &plan));
                     let path = plan.iter().map(|&a| ctx.action_ids[a as usize]).collect();
                     Ok((cost, path))
                 }
@@ -465,19 +489,21 @@ pub(crate) fn search_with(
     }
     // The goal's literals from its packed form: `Condition::literals`' order without a sort.
     let goal_packed = Packed {
-        words: goal_words.as_slice().into(),
+        words: words_of(&goal_words),
         atoms: &ctx.atoms,
     };
     let goal_node = Node::Condition(goal_packed.literals());
     let literal_bytes = std::mem::size_of::<obtea_scenario::Literal>();
-    let mut tree_bytes = TREE_NODE_BYTES + goal.len() * literal_bytes;
+    // The goal's literals, counted on its packed words (every one is in the projection).
+    let goal_len: u32 = goal_words.iter().map(|x| x.count_ones()).sum();
+    let mut tree_bytes = TREE_NODE_BYTES + goal_len as usize * literal_bytes;
     let tree = if order.is_empty() {
         goal_node
     } else {
         // Compacted in packed form: literals are made once per tree node, not per merge.
         let items = order.iter().map(|&e| {
             let c = Packed {
-                words: nodes.cond(e).into(),
+                words: words_of(nodes.cond(e)),
                 atoms: &ctx.atoms,
             };
             let len: u32 = c.words.iter().map(|x| x.count_ones()).sum();
@@ -490,7 +516,7 @@ pub(crate) fn search_with(
         });
         let mut children = Vec::with_capacity(order.len() + 1);
         children.push(goal_node);
-        children.extend(compact_items(items, cfg.compaction_depth));
+        compact_into(items, cfg.compaction_depth, &mut children);
         Node::Fallback {
             children,
             cost: Some(cost),
@@ -562,23 +588,5 @@ fn chain(nodes: &mut Nodes, ctx: &Projection, plan: &[u32]) -> Vec<u32> {
     ids
 }
 
-/// Conditions the search's vectors and tables have room for before they first grow.
-const INITIAL_NODES: usize = 32;
-
-/// An empty vector from the thread's pool with room for `n` items.
-fn reused_vec<T>(n: usize) -> Reused<Vec<T>>
-where
-    Vec<T>: Poolable,
-{
-    let mut v = Reused::<Vec<T>>::take();
-    v.reserve(n);
-    v
-}
-
 /// Approximate bytes of one tree node besides its literals (enum, vector header, cost).
 const TREE_NODE_BYTES: usize = 64;
-
-#[inline]
-fn holds(cond: &[u64], state: &[u64], w: usize) -> bool {
-    (0..w).all(|k| cond[k] & !state[k] == 0 && cond[w + k] & state[k] == 0)
-}
