@@ -377,8 +377,9 @@ const PERIOD: u32 = 8192;
 /// fresh estimates alone), but on some tasks they fall well behind (satellite p7: 128 553
 /// against 35 575 with a fresh LM-cut at each expansion), and the fresh LM-cut costs as much as
 /// several incremental ones. So after `WARMUP` expansions, the first `SAMPLE` of every `PERIOD`
-/// compute it and count how often it is higher; when it was higher at least once in four, it
-/// is computed at every expansion from then on. Once on, samples would compare fresh
+/// compute it and count how often it is higher; when it was higher in at least half of them,
+/// it is computed at every expansion from then on (with one in four it also turned on where it
+/// costs more than it saves: tidybot p02 3.4 → 11.1 s, floortile p3 slower). Once on, samples would compare fresh
 /// estimates with chains that start from fresh landmarks, which says little, so it stays on
 /// (satellite p7: 113 of the first 128 higher, then about 1 in 6). Both estimates are
 /// admissible: the rule only changes how fast the search is, never its result.
@@ -407,7 +408,7 @@ impl FreshRule {
             return true;
         }
         if phase == SAMPLE {
-            self.on = self.sampled > 0 && 4 * self.higher >= self.sampled;
+            self.on = self.sampled > 0 && 2 * self.higher >= self.sampled;
         }
         self.on
     }

@@ -203,8 +203,10 @@ impl LmCut {
                 if *u != 0 {
                     continue;
                 }
-                // Atoms pop in ascending h_max: the last precondition is the costliest.
-                self.pcf[a as usize] = q;
+                // Atoms pop in ascending h_max, so q is a costliest precondition; among tied
+                // ones the last in the action's list is taken, as after every cut.
+                let supp = self.costliest_pre(a as usize, q);
+                self.pcf[a as usize] = supp;
                 let c2 = c.saturating_add(self.left[a as usize]);
                 for &r in self.add.get(a as usize) {
                     if c2 < self.hmax[r as usize] {
@@ -420,12 +422,13 @@ impl LmCut {
         }
     }
 
-    /// The precondition of action `a` with the highest h_max now, `from` on ties.
+    /// The precondition of action `a` with the highest h_max now, the last of the tied ones in
+    /// its list (`from` if it has none).
     #[inline]
     fn costliest_pre(&self, a: usize, from: u32) -> u32 {
         let mut supp = from;
         for &p in self.pre.get(a) {
-            if self.hmax[p as usize] > self.hmax[supp as usize] {
+            if self.hmax[p as usize] >= self.hmax[supp as usize] {
                 supp = p;
             }
         }
