@@ -296,9 +296,12 @@ fn detached_senses_dropped(
     let Some(short) = lex.shortened.get(cue) else {
         return senses;
     };
+    // Close after the verb ("head over to", "come right back to"), not anywhere in the
+    // clause: "would it be too much trouble to ask for water at table one" is no "be at".
     let moves = rest
         .iter()
         .take_while(|k| *k != "." && *k != ",")
+        .take(3)
         .any(|k| MOTION_PREPOSITIONS.contains(&k.as_str()));
     if moves {
         return senses;
@@ -322,14 +325,41 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
         let It::Cue(senses) = &items[k].it else {
             continue;
         };
+        // With a mention after it, only its patterns with a slot after it count ("{x} on
+        // {y}", not "{x} on").
+        let follows = mention_follows(items, k);
+        let open: Vec<CueSense> = senses
+            .iter()
+            .copied()
+            .filter(|&(p, pat, _)| lex.phrases[p].open_after[pat])
+            .collect();
+        let relevant: &[CueSense] = if follows && !open.is_empty() {
+            &open
+        } else {
+            senses
+        };
         let locates_before = k > 0
             && matches!(&items[k - 1].it, It::Mention { ids, .. }
-                if !ids.iter().any(|&o| takes_before(lex, senses, o)));
-        if !mention_follows(items, k)
-            || verb_takes_preposition(lex, &items[..k], &key(&items[k].text), true)
+                if !ids.iter().any(|&o| takes_before(lex, relevant, o)));
+        // "TV off, lamp on": right after its object, with no verb in the clause that has it as
+        // a particle, a pattern written "{x} on" is a request of its own.
+        let word = key(&items[k].text);
+        let own = k > 0
+            && matches!(items[k - 1].it, It::Mention { .. })
+            && !locates_before
+            && senses
+                .iter()
+                .any(|&(p, pat, first)| first && !lex.phrases[p].open_after[pat])
+            && !verb_has_particle(lex, &items[..k], &word);
+        if (!follows && !own)
+            || verb_takes_preposition(lex, &items[..k], &word, true)
             || locates_before
         {
             items[k].it = It::Func(Function::Prep);
+        } else if follows && !open.is_empty() {
+            // "… the book on the desk" puts the book there; it does not switch the book, or
+            // the TV before it, on.
+            items[k].it = It::Cue(open);
         }
     }
     // A one-word cue written after its slot ("{x} off") with a mention right after it is a
@@ -402,6 +432,12 @@ fn verb_takes_preposition(
 fn verb_has_particle(lex: &Lexicon, before: &[Item], word: &str) -> bool {
     for x in before.iter().rev() {
         match &x.it {
+            // Another particle-like cue ("… the faucet off and the TV on"): look past it.
+            It::Cue(senses)
+                if !x.text.contains(' ')
+                    && senses
+                        .iter()
+                        .all(|&(p, pat, first)| first && !lex.phrases[p].open_after[pat]) => {}
             It::Cue(senses) => {
                 return senses
                     .iter()
@@ -503,6 +539,15 @@ fn drop_unwanted(items: &mut [Item]) {
                     x.it = It::Ignored;
                 }
                 k = end.max(k + 1);
+                continue;
+            }
+            // "the hall light doesn't need to be on": said of its subject, it is a negation of
+            // what follows ("no need to close the curtain" withdraws a request instead).
+            It::Func(Function::Unneeded)
+                if k > 0 && matches!(items[k - 1].it, It::Mention { .. }) =>
+            {
+                items[k].it = It::Func(Function::Not);
+                k += 1;
                 continue;
             }
             It::Func(Function::Unneeded) => {

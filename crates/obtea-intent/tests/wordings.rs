@@ -22,7 +22,8 @@
 //! coordinated objects with a particle each are a request each ("the faucet off and the TV on");
 //! a verb's preposition reaches past a pronoun ("put it back in the fridge"); what a statement
 //! says is not so yet is still wanted ("table one hasn't got its dessert yet"); an alternative
-//! takes its own object's place; a negation before a comma stays in its clause ("No TV tonight: …").
+//! takes its own object's place; a negation before a comma stays in its clause ("No TV tonight: …");
+//! telegraphic requests ("AC on, curtains shut") and indirect ones ("any chance you could …").
 
 use obtea_intent::{IntentInterpreter, Mode};
 use obtea_scenario::Scenario;
@@ -734,5 +735,56 @@ fn a_negation_before_a_comma_stays_in_its_clause() {
     assert_eq!(
         goal(&it, "Don't turn on the TV, just switch on the table lamp."),
         "~IsSwitchedOn(tv) & IsSwitchedOn(tablelamp)"
+    );
+}
+
+#[test]
+fn telegraphic_requests_and_indirect_ones() {
+    let sc = scenario("cafe.toml");
+    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "AC on, curtains shut."),
+        "Active(AC) & Closed(Curtain)"
+    );
+    assert_eq!(
+        goal(&it, "Keep the curtains open and the AC on."),
+        "~Closed(Curtain) & Active(AC)"
+    );
+    // A shortened cue ("be … at") needs its preposition close: this asks for water there.
+    assert_eq!(
+        goal(
+            &it,
+            "Would it be too much trouble to ask for a glass of water at table one?"
+        ),
+        "On(Water,Table1)"
+    );
+    assert_eq!(
+        goal(
+            &it,
+            "Is there any chance you could lower the AC temperature?"
+        ),
+        "Low(ACTemperature)"
+    );
+    // Said of its subject, "doesn't need to" negates; said to the robot, it withdraws.
+    assert_eq!(
+        goal(&it, "The hall light doesn't need to be on."),
+        "~Active(HallLight)"
+    );
+    assert_eq!(
+        goal(
+            &it,
+            "No need to close the curtain, just turn on the hall light."
+        ),
+        "Active(HallLight)"
+    );
+    let vh = scenario("virtualhome.toml");
+    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    assert_eq!(
+        goal(&it, "TV off, lamp on."),
+        "IsSwitchedOff(tv) & IsSwitchedOn(tablelamp)"
+    );
+    assert_eq!(
+        goal(&it, "Turn the faucet off and the tv on."),
+        "IsSwitchedOff(faucet) & IsSwitchedOn(tv)"
     );
 }
