@@ -585,7 +585,7 @@ fn particles_distributed(lex: &Lexicon, frames: Vec<Frame>) -> Vec<Frame> {
             .filter(|w| !marks.iter().any(|m| m.0 == *w))
             .collect();
         let mut from = 0;
-        for (k, &(w, upto)) in marks.iter().enumerate() {
+        for &(w, upto) in &marks {
             if upto <= from {
                 continue;
             }
@@ -594,7 +594,7 @@ fn particles_distributed(lex: &Lexicon, frames: Vec<Frame>) -> Vec<Frame> {
             part.words = plain.iter().map(|&i| f.words[i].clone()).collect();
             part.words.push(f.words[w].clone());
             part.words_at = vec![0; part.words.len()];
-            if k > 0 && from > 0 {
+            if from > 0 {
                 part.conns = part.args[0].conns;
                 part.args[0].conns = Conns::default();
             }

@@ -180,6 +180,7 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     drop_unwanted(&mut items);
     light_verbs(lex, &mut items);
     stopping_is_negation(&mut items);
+    not_yet_is_pending(&mut items);
     time_gerunds_ignored(&mut items);
     copula_get_ignored(&mut items);
     mark_located(&mut items);
@@ -366,18 +367,13 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
     // preposition: "get the pan off the stove" does not switch the stove off. So is one the
     // clause's verb has a pattern with: "drop the coffee off at table 2".
     for k in 0..items.len() {
-        let It::Cue(senses) = &items[k].it else {
+        if !particle_like(lex, &items[k]) {
             continue;
-        };
-        let after_slot_only = items[k].text.split_whitespace().count() == 1
-            && senses
-                .iter()
-                .all(|&(p, pat, first)| first && !lex.phrases[p].open_after[pat]);
+        }
         let word = key(&items[k].text);
-        if after_slot_only
-            && (mention_follows(items, k)
-                || verb_takes_preposition(lex, &items[..k], &word, false)
-                || verb_has_particle(lex, &items[..k], &word))
+        if mention_follows(items, k)
+            || verb_takes_preposition(lex, &items[..k], &word, false)
+            || verb_has_particle(lex, &items[..k], &word)
         {
             items[k].it = It::Func(Function::Prep);
         }
@@ -427,17 +423,25 @@ fn verb_takes_preposition(
     false
 }
 
+/// Whether `x` is a one-word cue written only after its slot ("{x} off"), which may as well be
+/// a particle or a preposition.
+fn particle_like(lex: &Lexicon, x: &Item) -> bool {
+    let It::Cue(senses) = &x.it else {
+        return false;
+    };
+    !x.text.contains(' ')
+        && senses
+            .iter()
+            .all(|&(p, pat, first)| first && !lex.phrases[p].open_after[pat])
+}
+
 /// Whether the latest cue in `before`, past coordinated objects with their particles ("turn
 /// the faucet off and the TV …"), has a pattern ending in the particle `word` ("turn {x} on").
 fn verb_has_particle(lex: &Lexicon, before: &[Item], word: &str) -> bool {
     for x in before.iter().rev() {
         match &x.it {
             // Another particle-like cue ("… the faucet off and the TV on"): look past it.
-            It::Cue(senses)
-                if !x.text.contains(' ')
-                    && senses
-                        .iter()
-                        .all(|&(p, pat, first)| first && !lex.phrases[p].open_after[pat]) => {}
+            It::Cue(_) if particle_like(lex, x) => {}
             It::Cue(senses) => {
                 return senses
                     .iter()
@@ -624,7 +628,6 @@ fn stopping_is_negation(items: &mut [Item]) {
             items[k].it = It::Func(Function::Not);
         }
     }
-    not_yet_is_pending(items);
 }
 
 /// "table one hasn't got its dessert yet", "the floor isn't clean yet": what is not so *yet*
