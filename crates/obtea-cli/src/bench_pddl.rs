@@ -9,8 +9,8 @@
 //! A child's peak RSS includes the size of this (small) parent at the fork: Linux carries the
 //! parent's high-water mark into the child.
 //!
-//! Instances: in each directory, every `*.pddl` whose name does not start with `domain`, paired
-//! with `domain-NAME.pddl`, `NAME-domain.pddl` or else `domain.pddl`.
+//! Instances: in each directory, every `*.pddl` whose name does not start with `domain` (nor is `dN`), paired
+//! with `domain-NAME.pddl`, `NAME-domain.pddl`, `dN.pddl` for `pN.pddl`, or else `domain.pddl`.
 
 use crate::exit::{CliError, CliResult, Code};
 use crate::input::Inputs;
@@ -173,6 +173,12 @@ pub fn run_bench_pddl(a: BenchPddlArgs, inputs: &Inputs) -> CliResult {
 }
 
 /// The instances of one directory, in natural order (`p2` before `p10`).
+/// `dN`: the domain file of problem `pN` (the layout of the ipc-adl dataset).
+fn is_numbered_domain(stem: &str) -> bool {
+    stem.strip_prefix('d')
+        .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+}
+
 fn instances(dir: &Path) -> CliResult<Vec<Instance>> {
     let rd = std::fs::read_dir(dir).map_err(|e| {
         CliError::new(
@@ -184,9 +190,9 @@ fn instances(dir: &Path) -> CliResult<Vec<Instance>> {
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "pddl"))
         .filter(|p| {
-            p.file_stem()
-                .and_then(|s| s.to_str())
-                .is_some_and(|s| !s.starts_with("domain") && !s.ends_with("-domain"))
+            p.file_stem().and_then(|s| s.to_str()).is_some_and(|s| {
+                !s.starts_with("domain") && !s.ends_with("-domain") && !is_numbered_domain(s)
+            })
         })
         .collect();
     let key = |p: &PathBuf| {
@@ -215,20 +221,20 @@ fn instances(dir: &Path) -> CliResult<Vec<Instance>> {
                 .and_then(|s| s.to_str())
                 .unwrap_or_default()
                 .to_string();
-            let domain = [
-                format!("domain-{stem}.pddl"),
-                format!("{stem}-domain.pddl"),
-                "domain.pddl".into(),
-            ]
-            .into_iter()
-            .map(|n| dir.join(n))
-            .find(|d| d.is_file())
-            .ok_or_else(|| {
-                CliError::new(
-                    Code::InvalidInput,
-                    format!("no domain file for {}", p.display()),
-                )
-            })?;
+            let numbered = stem.strip_prefix('p').map(|n| format!("d{n}.pddl"));
+            let domain = [format!("domain-{stem}.pddl"), format!("{stem}-domain.pddl")]
+                .into_iter()
+                .chain(numbered)
+                .chain(["domain.pddl".to_string()])
+                .into_iter()
+                .map(|n| dir.join(n))
+                .find(|d| d.is_file())
+                .ok_or_else(|| {
+                    CliError::new(
+                        Code::InvalidInput,
+                        format!("no domain file for {}", p.display()),
+                    )
+                })?;
             Ok(Instance {
                 name: format!("{dir_name}/{stem}"),
                 domain,

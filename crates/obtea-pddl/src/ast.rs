@@ -38,6 +38,22 @@ pub enum Cond {
     Not(Box<Cond>),
     And(Vec<Cond>),
     Or(Vec<Cond>),
+    /// `(imply a b)`.
+    Imply(Box<Cond>, Box<Cond>),
+    /// `(forall (?x - t …) c)`, with where it was written.
+    Forall(Vec<Typed>, Box<Cond>, Loc),
+    /// `(exists (?x - t …) c)`.
+    Exists(Vec<Typed>, Box<Cond>, Loc),
+}
+
+/// An effect beyond a plain add or delete: `(forall (…) e)` or `(when c e)`, where `e` is a
+/// list of such effects and plain literals.
+#[derive(Clone, Debug)]
+pub enum Effect {
+    Add(AtomT),
+    Del(AtomT),
+    Forall(Vec<Typed>, Vec<Effect>, Loc),
+    When(Cond, Vec<Effect>, Loc),
 }
 
 /// One literal of a conjunctive precondition.
@@ -58,10 +74,18 @@ pub enum CostExpr {
 pub struct ActionDef {
     pub name: String,
     pub params: Vec<Typed>,
-    /// The precondition as a conjunction of literals (the only shape actions may have).
+    /// The precondition's top-level literals (all of it for a STRIPS action): grounding joins
+    /// on these.
     pub pre: Vec<PreLiteral>,
+    /// The whole precondition when it has more than literals (quantifiers, `or`, `imply`, a
+    /// negated conjunction, a derived predicate): the ground action must satisfy it, `pre`
+    /// being only a necessary part of it.
+    pub pre_full: Option<Cond>,
+    /// Unconditional adds and deletes.
     pub add: Vec<AtomT>,
     pub del: Vec<AtomT>,
+    /// Universal and conditional effects (`forall`, `when`).
+    pub effects: Vec<Effect>,
     /// The cost expression and where it was written.
     pub cost: Option<(CostExpr, Loc)>,
     pub loc: Loc,
@@ -71,6 +95,16 @@ pub struct ActionDef {
 pub struct PredicateDef {
     pub name: String,
     pub params: Vec<Typed>,
+    pub loc: Loc,
+}
+
+/// `(:derived (p ?x …) body)`: `p` holds exactly where `body` does, as the least fixpoint of
+/// all derived rules (negation as failure, stratified).
+#[derive(Clone, Debug)]
+pub struct DerivedDef {
+    pub predicate: String,
+    pub params: Vec<Typed>,
+    pub body: Cond,
     pub loc: Loc,
 }
 
@@ -84,6 +118,7 @@ pub struct Domain {
     pub constants: Vec<Typed>,
     pub predicates: Vec<PredicateDef>,
     pub actions: Vec<ActionDef>,
+    pub derived: Vec<DerivedDef>,
 }
 
 /// A numeric initial value `(= (f a b) N)`, kept as written; checked where it is used as a cost.
@@ -107,6 +142,13 @@ pub struct Problem {
     /// Where `(:goal …)` starts.
     pub goal_loc: Loc,
     pub metric: bool,
+}
+
+impl ActionDef {
+    /// Whether the action uses anything beyond STRIPS with negation and equality.
+    pub fn is_adl(&self) -> bool {
+        self.pre_full.is_some() || !self.effects.is_empty()
+    }
 }
 
 impl Term {

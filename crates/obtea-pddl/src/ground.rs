@@ -30,13 +30,17 @@
 //! which holds only these and the goal's) and the time spent; exceeding them is a
 //! [`PddlErrorKind::Limit`] error.
 
+use crate::adl::{Binding, Grounder, G};
 use crate::ast::*;
+use crate::derived::Derived;
 use crate::error::{PddlError, PddlErrorKind as K};
 use crate::mutex::{self, ActAtoms};
 use crate::objects::{ObjId, Objects};
 use crate::parse::parse_cost;
 use crate::reach::{Explorer, Facts, GroundOptions};
 use crate::schema::{action_name, schema, value, SAtom, Schema};
+use crate::variants::compile;
+use obtea_logic::{Atom, Formula, Span};
 use std::collections::{HashMap, HashSet};
 
 /// Counts of what grounding found.
@@ -65,7 +69,7 @@ pub(crate) fn ground(
     pr: &Problem,
     objs: &Objects,
     opt: &GroundOptions,
-) -> Result<(Vec<GroundSpec>, GroundStats), PddlError> {
+) -> Result<(Vec<GroundSpec>, GroundStats, Option<Formula>), PddlError> {
     let pred_ids: HashMap<&str, u32> = d
         .predicates
         .iter()
@@ -74,12 +78,15 @@ pub(crate) fn ground(
         .collect();
     let mut is_static = vec![true; d.predicates.len()];
     for a in &d.actions {
-        for x in a.add.iter().chain(&a.del) {
+        let mut written = Vec::new();
+        effect_atoms(&a.effects, &mut written);
+        for x in a.add.iter().chain(&a.del).chain(written) {
             if let Some(&p) = pred_ids.get(x.predicate.as_str()) {
                 is_static[p as usize] = false;
             }
         }
     }
+    let derived = Derived::new(d, &pred_ids, d.predicates.len())?;
     let schemas = d
         .actions
         .iter()
@@ -107,6 +114,7 @@ pub(crate) fn ground(
     let n_init = facts.atoms.len();
     let mut explore = Explorer {
         objs,
+        pred_ids: &pred_ids,
         file: &d.file,
         opt,
         facts,
@@ -137,9 +145,78 @@ pub(crate) fn ground(
         }
     }
     stats.reached_atoms = explore.facts.atoms.len();
-    let specs = specs(pr, objs, &schemas, &explore, n_init, &d.file)?;
+    let mut g = Grounder {
+        objs,
+        pred_ids: &pred_ids,
+        is_static: &is_static,
+        facts: &explore.facts,
+        file: &d.file,
+        deadline: opt.deadline,
+        max_terms: opt.max_dnf_terms,
+        derived,
+        work: 0,
+    };
+    let pred_names: Vec<String> = d.predicates.iter().map(|p| p.name.clone()).collect();
+    let specs = specs(pr, &schemas, &explore, &mut g, n_init, opt, &pred_names)?;
     stats.ground_actions = specs.len();
-    Ok((specs, stats))
+    let goal = if needs_grounding(&pr.goal, &g) {
+        g.file = &pr.file;
+        let gg = g.ground(&pr.goal, true, &mut Binding::new())?;
+        Some(formula_of(&gg, &explore.facts, objs, d))
+    } else {
+        None
+    };
+    Ok((specs, stats, goal))
+}
+
+/// The atoms `effects` may add or delete.
+fn effect_atoms<'d>(effects: &'d [Effect], out: &mut Vec<&'d AtomT>) {
+    for e in effects {
+        match e {
+            Effect::Add(a) | Effect::Del(a) => out.push(a),
+            Effect::Forall(_, v, _) | Effect::When(_, v, _) => effect_atoms(v, out),
+        }
+    }
+}
+
+/// Whether a goal uses quantifiers, `imply` or derived predicates (else it is taken as written).
+fn needs_grounding(c: &Cond, g: &Grounder) -> bool {
+    match c {
+        Cond::Atom(a) => g
+            .pred_ids
+            .get(a.predicate.as_str())
+            .is_some_and(|&p| g.derived.is_derived(p)),
+        Cond::Eq(..) => false,
+        Cond::Not(x) => needs_grounding(x, g),
+        Cond::And(v) | Cond::Or(v) => v.iter().any(|x| needs_grounding(x, g)),
+        Cond::Imply(..) | Cond::Forall(..) | Cond::Exists(..) => true,
+    }
+}
+
+/// A ground condition as an obtea goal formula (true: an empty `and`; false: an empty `or`).
+fn formula_of(g: &G, facts: &Facts, objs: &Objects, d: &Domain) -> Formula {
+    match g {
+        G::Const(true) => Formula::And(vec![]),
+        G::Const(false) => Formula::Or(vec![]),
+        G::Lit(pos, id) => {
+            let (pred, args) = &facts.atoms[*id as usize];
+            let atom = Formula::Atom(Atom {
+                predicate: d.predicates[*pred as usize].name.clone(),
+                args: args
+                    .iter()
+                    .map(|&o| objs.names[o as usize].clone())
+                    .collect(),
+                span: Span::default(),
+            });
+            if *pos {
+                atom
+            } else {
+                Formula::Not(Box::new(atom))
+            }
+        }
+        G::And(v) => Formula::And(v.iter().map(|x| formula_of(x, facts, objs, d)).collect()),
+        G::Or(v) => Formula::Or(v.iter().map(|x| formula_of(x, facts, objs, d)).collect()),
+    }
 }
 
 /// The object ids of a ground atom's arguments, checked (predicate, arity, objects, types).
@@ -165,15 +242,136 @@ fn ground_checked(objs: &Objects, a: &AtomT, file: &str) -> Result<Vec<ObjId>, P
 }
 
 /// The ground actions found as builder input: static and never-true literals dropped (see the
-/// module doc), costs resolved.
+/// module doc), costs resolved; an ADL action becomes its variants (`variants.rs`), named
+/// `name#k` when there are several.
 fn specs(
     pr: &Problem,
-    objs: &Objects,
     schemas: &[Schema],
     ex: &Explorer,
+    g: &mut Grounder,
     n_init: usize,
-    file: &str,
+    opt: &GroundOptions,
+    preds: &[String],
 ) -> Result<Vec<GroundSpec>, PddlError> {
+    let objs = g.objs;
+    let mut out = Vec::with_capacity(ex.found.len());
+    let mut atoms: Vec<ActAtoms> = Vec::with_capacity(ex.found.len());
+    for (si, args) in &ex.found {
+        let s = &schemas[*si as usize];
+        let name = action_name(objs, s.def, args);
+        let found = if s.def.is_adl() {
+            adl_specs(g, s.def, args, opt, preds)?
+        } else {
+            strips_spec(s, args, ex, objs).into_iter().collect()
+        };
+        if found.is_empty() {
+            continue;
+        }
+        let cost = cost_of(pr, objs, s.def, args, &name, g.file)?;
+        let several = found.len() > 1;
+        for (k, (mut spec, ids)) in found.into_iter().enumerate() {
+            spec.cost = cost;
+            spec.name = if several {
+                format!("{name}#{}", k + 1)
+            } else {
+                name.clone()
+            };
+            out.push(spec);
+            atoms.push(ids);
+            if out.len() > opt.max_ground_actions {
+                return Err(PddlError::at(
+                    K::Limit,
+                    g.file,
+                    &s.def.loc,
+                    format!(
+                        "grounding reached the limit of {} ground actions",
+                        opt.max_ground_actions
+                    ),
+                ));
+            }
+        }
+    }
+    let keep = mutex::consistent(&ex.facts.atoms, n_init, &atoms);
+    Ok(out
+        .into_iter()
+        .zip(keep)
+        .filter_map(|(a, k)| k.then_some(a))
+        .collect())
+}
+
+/// The atom's name as the builder takes it.
+fn fact_name(facts: &Facts, objs: &Objects, id: u32, preds: &[String]) -> String {
+    let (p, args) = &facts.atoms[id as usize];
+    let names: Vec<&str> = args
+        .iter()
+        .map(|&o| objs.names[o as usize].as_str())
+        .collect();
+    ground_name(&preds[*p as usize], &names)
+}
+
+/// The variants of an ADL ground action as builder input (name and cost set by the caller).
+fn adl_specs(
+    g: &mut Grounder,
+    def: &ActionDef,
+    args: &[ObjId],
+    opt: &GroundOptions,
+    preds: &[String],
+) -> Result<Vec<(GroundSpec, ActAtoms)>, PddlError> {
+    let mut b: Binding = def
+        .params
+        .iter()
+        .map(|p| p.name.clone())
+        .zip(args.iter().copied())
+        .collect();
+    let pre_cond = match &def.pre_full {
+        Some(c) => c.clone(),
+        None => Cond::And(def.pre.iter().map(crate::parse::literal_cond).collect()),
+    };
+    let pre = g.ground(&pre_cond, true, &mut b)?;
+    if pre == G::Const(false) {
+        return Ok(vec![]);
+    }
+    let facts = g.facts;
+    let variants = compile(g, def, args, &pre, opt.max_variants)?;
+    Ok(variants
+        .into_iter()
+        .map(|v| {
+            let name = |id: u32| fact_name(facts, g.objs, id, preds);
+            let spec = GroundSpec {
+                name: String::new(),
+                pre: v
+                    .pre
+                    .iter()
+                    .map(|&(a, pos)| {
+                        if pos {
+                            name(a)
+                        } else {
+                            format!("~{}", name(a))
+                        }
+                    })
+                    .collect(),
+                add: v.add.iter().map(|&a| name(a)).collect(),
+                del: v.del.iter().map(|&a| name(a)).collect(),
+                cost: 0,
+            };
+            let ids = ActAtoms {
+                pre: v.pre.iter().filter(|l| l.1).map(|l| l.0).collect(),
+                add: v.add,
+                del: v.del,
+            };
+            (spec, ids)
+        })
+        .collect())
+}
+
+/// A STRIPS ground action as builder input (name and cost set by the caller); `None` when it
+/// is never applicable or changes no state.
+fn strips_spec(
+    s: &Schema,
+    args: &[ObjId],
+    ex: &Explorer,
+    objs: &Objects,
+) -> Option<(GroundSpec, ActAtoms)> {
     let id = |pred: u32, g: &[ObjId]| ex.facts.ids.get(&(pred, g.into())).copied();
     let ground = |x: &SAtom, args: &[ObjId]| -> Vec<ObjId> {
         x.args.iter().map(|a| value(a, args)).collect()
@@ -182,82 +380,97 @@ fn specs(
         let names: Vec<&str> = g.iter().map(|&o| objs.names[o as usize].as_str()).collect();
         ground_name(&x.src.predicate, &names)
     };
-    let mut out = Vec::with_capacity(ex.found.len());
-    let mut atoms: Vec<ActAtoms> = Vec::with_capacity(ex.found.len());
-    'actions: for (si, args) in &ex.found {
-        let s = &schemas[*si as usize];
-        let mut pre = Vec::new();
-        let mut pos = HashSet::new();
-        let mut ids = ActAtoms {
-            pre: vec![],
-            add: vec![],
-            del: vec![],
-        };
-        for &j in &s.fluent_join {
-            let g = ground(&s.join[j], args);
-            pre.push(name_of(&s.join[j], &g));
-            ids.pre.extend(id(s.join[j].pred, &g));
-            pos.insert((s.join[j].pred, g));
+    let mut pre = Vec::new();
+    let mut pos = HashSet::new();
+    let mut ids = ActAtoms {
+        pre: vec![],
+        add: vec![],
+        del: vec![],
+    };
+    for &j in &s.fluent_join {
+        let g = ground(&s.join[j], args);
+        pre.push(name_of(&s.join[j], &g));
+        ids.pre.extend(id(s.join[j].pred, &g));
+        pos.insert((s.join[j].pred, g));
+    }
+    let n_pos = pre.len();
+    for x in &s.neg_fluent {
+        let g = ground(x, args);
+        let key = (x.pred, g);
+        if pos.contains(&key) {
+            return None;
         }
-        let n_pos = pre.len();
-        for x in &s.neg_fluent {
-            let g = ground(x, args);
-            let key = (x.pred, g);
-            if pos.contains(&key) {
-                continue 'actions;
-            }
-            let g = key.1;
-            if ex.facts.contains(x.pred, &g) {
-                pre.push(format!("~{}", name_of(x, &g)));
-            }
+        let g = key.1;
+        if ex.facts.contains(x.pred, &g) {
+            pre.push(format!("~{}", name_of(x, &g)));
         }
-        let mut add = Vec::with_capacity(s.add.len());
-        for x in &s.add {
-            let g = ground(x, args);
-            ids.add.extend(id(x.pred, &g));
-            add.push(name_of(x, &g));
+    }
+    let mut add = Vec::with_capacity(s.add.len());
+    for x in &s.add {
+        let g = ground(x, args);
+        ids.add.extend(id(x.pred, &g));
+        add.push(name_of(x, &g));
+    }
+    let mut del = Vec::with_capacity(s.del.len());
+    for x in &s.del {
+        let g = ground(x, args);
+        if let Some(i) = id(x.pred, &g) {
+            ids.del.push(i);
+            del.push(name_of(x, &g));
         }
-        let mut del = Vec::with_capacity(s.del.len());
-        for x in &s.del {
-            let g = ground(x, args);
-            if let Some(i) = id(x.pred, &g) {
-                ids.del.push(i);
-                del.push(name_of(x, &g));
-            }
-        }
-        // The positive preconditions are the first `n_pos` entries (see the module doc).
-        if add.iter().all(|x| pre[..n_pos].contains(x)) && del.iter().all(|x| add.contains(x)) {
-            continue;
-        }
-        let name = action_name(objs, s.def, args);
-        let cost = match &s.def.cost {
-            _ if !pr.metric => 1,
-            None => 0,
-            Some((CostExpr::Const(c), _)) => *c,
-            Some((CostExpr::Fn(f, fargs), loc)) => {
-                let key_args: Vec<String> = fargs
-                    .iter()
-                    .map(|t| match t {
-                        Term::Obj(o) => o.clone(),
-                        Term::Var(v) => {
-                            let i = s.def.params.iter().position(|p| &p.name == v).unwrap_or(0);
-                            objs.names[args[i] as usize].clone()
-                        }
-                    })
-                    .collect();
-                let key = (f.clone(), key_args);
-                let Some(v) = pr.values.get(&key) else {
-                    return Err(PddlError::at(
-                        K::Invalid,
-                        file,
-                        loc,
-                        format!(
-                            "no value for `{}` in :init (needed by the reachable action `{name}`)",
-                            ground_name(f, &key.1)
-                        ),
-                    ));
-                };
-                parse_cost(&v.text).ok_or_else(|| {
+    }
+    // The positive preconditions are the first `n_pos` entries (see the module doc).
+    if add.iter().all(|x| pre[..n_pos].contains(x)) && del.iter().all(|x| add.contains(x)) {
+        return None;
+    }
+    let spec = GroundSpec {
+        name: String::new(),
+        pre,
+        add,
+        del,
+        cost: 0,
+    };
+    Some((spec, ids))
+}
+
+/// The cost of the ground action `name` of `def` on `args` (see the module doc).
+fn cost_of(
+    pr: &Problem,
+    objs: &Objects,
+    def: &ActionDef,
+    args: &[ObjId],
+    name: &str,
+    file: &str,
+) -> Result<u64, PddlError> {
+    let s_def = def;
+    Ok(match &s_def.cost {
+        _ if !pr.metric => 1,
+        None => 0,
+        Some((CostExpr::Const(c), _)) => *c,
+        Some((CostExpr::Fn(f, fargs), loc)) => {
+            let key_args: Vec<String> = fargs
+                .iter()
+                .map(|t| match t {
+                    Term::Obj(o) => o.clone(),
+                    Term::Var(v) => {
+                        let i = s_def.params.iter().position(|p| &p.name == v).unwrap_or(0);
+                        objs.names[args[i] as usize].clone()
+                    }
+                })
+                .collect();
+            let key = (f.clone(), key_args);
+            let Some(v) = pr.values.get(&key) else {
+                return Err(PddlError::at(
+                    K::Invalid,
+                    file,
+                    loc,
+                    format!(
+                        "no value for `{}` in :init (needed by the reachable action `{name}`)",
+                        ground_name(f, &key.1)
+                    ),
+                ));
+            };
+            parse_cost(&v.text).ok_or_else(|| {
                     PddlError::at(
                         K::Invalid,
                         &pr.file,
@@ -269,21 +482,6 @@ fn specs(
                         ),
                     )
                 })?
-            }
-        };
-        out.push(GroundSpec {
-            name,
-            pre,
-            add,
-            del,
-            cost,
-        });
-        atoms.push(ids);
-    }
-    let keep = mutex::consistent(&ex.facts.atoms, n_init, &atoms);
-    Ok(out
-        .into_iter()
-        .zip(keep)
-        .filter_map(|(a, k)| k.then_some(a))
-        .collect())
+        }
+    })
 }

@@ -49,8 +49,11 @@ pub fn to_scenario_with(
         ));
     }
     let objs = Objects::new(d, pr)?;
-    let (actions, stats) = ground(d, pr, &objs, opt)?;
-    let formula = goal_formula(&pr.goal, &objs, &pr.file)?;
+    let (actions, stats, grounded_goal) = ground(d, pr, &objs, opt)?;
+    let formula = match grounded_goal {
+        Some(f) => f,
+        None => goal_formula(&pr.goal, &objs, &pr.file)?,
+    };
     let mut b = ScenarioBuilder::new(&pr.name);
     // Only the atoms that matter are held: the initial ones, those of the reachable ground
     // actions, and the goal's. Any other type-correct atom is never true, which the goal
@@ -167,6 +170,14 @@ fn goal_formula(c: &Cond, objs: &Objects, file: &str) -> Result<Formula, PddlErr
                 file,
                 loc,
                 "`=` in the goal is not supported",
+            ))
+        }
+        // Grounded before (`ground::needs_grounding`).
+        Cond::Imply(..) | Cond::Forall(..) | Cond::Exists(..) => {
+            return Err(PddlError::in_file(
+                K::Invalid,
+                file,
+                "internal: a quantified goal reached the literal goal conversion",
             ))
         }
     })

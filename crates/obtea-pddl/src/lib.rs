@@ -21,7 +21,9 @@
 //! - `export`: a scenario as PDDL ([`scenario_to_pddl`]): one parameterless action per ground
 //!   action, and a problem with its initial state and a goal in DNF.
 
+mod adl;
 pub mod ast;
+mod derived;
 mod error;
 mod export;
 mod ground;
@@ -33,6 +35,7 @@ mod reach;
 mod schema;
 pub mod sexp;
 mod validate;
+mod variants;
 
 pub use ast::{Domain, Problem};
 pub use error::{PddlError, PddlErrorKind};

@@ -1,12 +1,11 @@
 //! PDDL text → [`Domain`] / [`Problem`]: sections, typed lists, conditions and effects of the
-//! supported STRIPS fragment, every refusal located at `file:line:col`.
+//! supported fragment (STRIPS with negation, equality, costs; ADL; derived predicates), every refusal located at `file:line:col`.
 //!
 //! Requirement flags of the fragment (`:strips :typing :negative-preconditions :equality
-//! :action-costs :disjunctive-preconditions`, the last for the goal only) are accepted; so are
-//! `:adl` and the quantifier / conditional-effect flags it implies, because many STRIPS domains
-//! declare them without using them: each such construct is refused where it is written.
-//! Flags of features with no STRIPS reading (durative actions, numeric fluents, derived
-//! predicates, timed literals, preferences, constraints) are refused at the flag.
+//! :action-costs :disjunctive-preconditions`), ADL's (`:adl`, quantified preconditions, conditional
+//! effects) and `:derived-predicates` are accepted. Flags of features with no instantaneous
+//! propositional reading (durative actions, numeric fluents, timed literals, preferences,
+//! constraints) are refused at the flag.
 
 use crate::ast::*;
 use crate::error::{PddlError, PddlErrorKind as K};
@@ -26,6 +25,7 @@ const ACCEPTED: &[&str] = &[
     ":quantified-preconditions",
     ":existential-preconditions",
     ":universal-preconditions",
+    ":derived-predicates",
 ];
 
 struct P<'a> {
@@ -155,8 +155,8 @@ impl P<'_> {
             loc: e.loc().clone(),
         })
     }
-    /// A goal formula (`and`, `or`, `not`, atoms) or, with `in_goal` false, a precondition
-    /// (`and`, `not`, atoms, `=`).
+    /// A condition: `and`, `or`, `not`, `imply`, `forall`, `exists`, atoms, and with
+    /// `in_goal` false also `=`.
     fn cond(&self, e: &Sexp, in_goal: bool) -> Result<Cond, PddlError> {
         let v = self.list(e, "a condition")?;
         let subs = |v: &[Sexp]| -> Result<Vec<Cond>, PddlError> {
@@ -164,13 +164,27 @@ impl P<'_> {
         };
         match e.head() {
             Some("and") => Ok(Cond::And(subs(&v[1..])?)),
-            Some("or") if in_goal => Ok(Cond::Or(subs(&v[1..])?)),
-            Some("or") => self.unsupported(
-                e,
-                "`or` in an action precondition is not supported (only in the goal)",
-            ),
+            Some("or") => Ok(Cond::Or(subs(&v[1..])?)),
             Some("not") if v.len() == 2 => Ok(Cond::Not(Box::new(self.cond(&v[1], in_goal)?))),
             Some("not") => self.syntax(e, "`not` takes exactly one condition"),
+            Some("imply") if v.len() == 3 => Ok(Cond::Imply(
+                Box::new(self.cond(&v[1], in_goal)?),
+                Box::new(self.cond(&v[2], in_goal)?),
+            )),
+            Some("imply") => self.syntax(e, "`imply` takes exactly two conditions"),
+            Some(k @ ("forall" | "exists")) => {
+                let [_, vars, body] = v else {
+                    return self.syntax(e, format!("expected `({k} (?x - type …) condition)`"));
+                };
+                let vars = self.quantified(self.list(vars, "a variable list")?, k)?;
+                let body = Box::new(self.cond(body, in_goal)?);
+                let loc = e.loc().clone();
+                Ok(if k == "forall" {
+                    Cond::Forall(vars, body, loc)
+                } else {
+                    Cond::Exists(vars, body, loc)
+                })
+            }
             Some("=") if in_goal => self.unsupported(e, "`=` in the goal is not supported"),
             Some("=") if v.len() == 3 => Ok(Cond::Eq(
                 self.term(&v[1])?,
@@ -178,18 +192,42 @@ impl P<'_> {
                 e.loc().clone(),
             )),
             Some("=") => self.syntax(e, "`=` takes exactly two terms"),
-            Some(
-                k @ ("imply" | "forall" | "exists" | "when" | "preference" | ">" | "<" | ">="
-                | "<="),
-            ) => self.unsupported(
+            Some(k @ ("when" | "preference" | ">" | "<" | ">=" | "<=")) => self.unsupported(
                 e,
                 format!(
-                    "`{k}` is not supported (STRIPS with negative preconditions and equality only)"
+                    "`{k}` is not supported in a condition (no numeric or preference conditions)"
                 ),
             ),
             _ if v.is_empty() => Ok(Cond::And(vec![])),
             _ => Ok(Cond::Atom(self.atom(e)?)),
         }
+    }
+    /// The variable list of a quantifier: `(?x - t ?y)`, variables only, none twice.
+    fn quantified(&self, items: &[Sexp], what: &str) -> Result<Vec<Typed>, PddlError> {
+        let vars = self.typed_list(items, "variable")?;
+        let mut seen = HashSet::new();
+        for x in &vars {
+            if !x.name.starts_with('?') {
+                return Err(PddlError::at(
+                    K::Syntax,
+                    self.file,
+                    &x.loc,
+                    format!(
+                        "`{}` in the variables of `{what}` is not a variable",
+                        x.name
+                    ),
+                ));
+            }
+            if !seen.insert(x.name.as_str()) {
+                return Err(PddlError::at(
+                    K::Invalid,
+                    self.file,
+                    &x.loc,
+                    format!("variable `{}` declared twice", x.name),
+                ));
+            }
+        }
+        Ok(vars)
     }
 }
 
@@ -200,30 +238,53 @@ fn is_name(s: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
 }
 
-/// A precondition as a conjunction of literals; `at` locates a refusal.
-fn flatten_pre(
-    p: &P,
-    c: &Cond,
-    pos: bool,
-    at: &Sexp,
-    out: &mut Vec<PreLiteral>,
-) -> Result<(), PddlError> {
+/// Collects the top-level literals of a precondition (under `and`, and `not (or …)`); returns
+/// whether they are all of it.
+fn top_literals(c: &Cond, pos: bool, out: &mut Vec<PreLiteral>) -> bool {
     match c {
-        Cond::And(v) if pos => v.iter().try_for_each(|x| flatten_pre(p, x, pos, at, out)),
-        Cond::Not(x) => flatten_pre(p, x, !pos, at, out),
+        Cond::And(v) if pos => v
+            .iter()
+            .fold(true, |all, x| top_literals(x, pos, out) && all),
+        Cond::Or(v) if !pos => v
+            .iter()
+            .fold(true, |all, x| top_literals(x, pos, out) && all),
+        Cond::Not(x) => top_literals(x, !pos, out),
         Cond::Atom(a) => {
             out.push(PreLiteral::Atom(pos, a.clone()));
-            Ok(())
+            true
         }
         Cond::Eq(x, y, l) => {
             out.push(PreLiteral::Eq(pos, x.clone(), y.clone(), l.clone()));
-            Ok(())
+            true
         }
-        Cond::And(_) | Cond::Or(_) => p.unsupported(
-            at,
-            "a negated conjunction in a precondition is not supported (it is a disjunction)",
-        ),
+        _ => false,
     }
+}
+
+/// A literal as a condition.
+pub(crate) fn literal_cond(l: &PreLiteral) -> Cond {
+    let (pos, c) = match l {
+        PreLiteral::Atom(pos, a) => (*pos, Cond::Atom(a.clone())),
+        PreLiteral::Eq(pos, x, y, loc) => (*pos, Cond::Eq(x.clone(), y.clone(), loc.clone())),
+    };
+    if pos {
+        c
+    } else {
+        Cond::Not(Box::new(c))
+    }
+}
+
+/// A precondition literal on a derived predicate is not a fact grounding can join on: such an
+/// action keeps its whole precondition in `pre_full` and only its basic literals in `pre`.
+fn split_derived(a: &mut ActionDef, derived: &HashSet<&str>) {
+    let is_derived = |l: &PreLiteral| matches!(l, PreLiteral::Atom(_, x) if derived.contains(x.predicate.as_str()));
+    if !a.pre.iter().any(is_derived) {
+        return;
+    }
+    if a.pre_full.is_none() {
+        a.pre_full = Some(Cond::And(a.pre.iter().map(literal_cond).collect()));
+    }
+    a.pre.retain(|l| !is_derived(l));
 }
 
 /// Parses a domain file; `file` names it in error locations.
@@ -239,6 +300,7 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
         constants: vec![],
         predicates: vec![],
         actions: vec![],
+        derived: vec![],
     };
     let mut action_names: HashSet<String> = HashSet::new();
     for s in sections {
@@ -301,15 +363,99 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
                 }
                 d.actions.push(a);
             }
-            Some(
-                k @ (":durative-action" | ":derived" | ":axiom" | ":constraints" | ":process"
-                | ":event"),
-            ) => return p.unsupported(s, format!("`{k}` is not supported (STRIPS actions only)")),
+            Some(":derived") => d.derived.push(parse_derived(&p, s, v)?),
+            Some(k @ (":durative-action" | ":axiom" | ":constraints" | ":process" | ":event")) => {
+                return p.unsupported(
+                    s,
+                    format!("`{k}` is not supported (instantaneous actions only)"),
+                )
+            }
             Some(k) => return p.syntax(s, format!("unknown domain section `{k}`")),
             None => return p.syntax(s, "expected a section such as `(:action …)`"),
         }
     }
+    let derived: HashSet<&str> = d.derived.iter().map(|x| x.predicate.as_str()).collect();
+    for a in &mut d.actions {
+        split_derived(a, &derived);
+    }
     Ok(d)
+}
+
+/// `(:derived (p ?x - t …) body)`.
+fn parse_derived(p: &P, s: &Sexp, v: &[Sexp]) -> Result<DerivedDef, PddlError> {
+    let [_, head, body] = v else {
+        return p.syntax(s, "expected `(:derived (predicate ?x …) condition)`");
+    };
+    let hv = p.list(head, "`(predicate ?x …)`")?;
+    let Some(first) = hv.first() else {
+        return p.syntax(head, "empty derived predicate head");
+    };
+    let predicate = p.name(first, "predicate name")?;
+    let params = p.quantified(&hv[1..], ":derived")?;
+    let body = p.cond(body, false)?;
+    check_scope(
+        p,
+        &body,
+        &params.iter().map(|x| x.name.clone()).collect(),
+        &predicate,
+    )?;
+    Ok(DerivedDef {
+        predicate,
+        params,
+        body,
+        loc: s.loc().clone(),
+    })
+}
+
+/// An error at the first variable of `c` bound neither by `scope` nor by a quantifier around it.
+fn check_scope(p: &P, c: &Cond, scope: &Vec<String>, owner: &str) -> Result<(), PddlError> {
+    let unbound = |t: &Term, at: &Loc| match t {
+        Term::Var(x) if !scope.contains(x) => Err(PddlError::at(
+            K::Invalid,
+            p.file,
+            at,
+            format!("variable `{x}` is not bound in `{owner}`"),
+        )),
+        _ => Ok(()),
+    };
+    match c {
+        Cond::Atom(a) => a.args.iter().try_for_each(|t| unbound(t, &a.loc)),
+        Cond::Eq(x, y, l) => unbound(x, l).and_then(|_| unbound(y, l)),
+        Cond::Not(x) => check_scope(p, x, scope, owner),
+        Cond::Imply(x, y) => {
+            check_scope(p, x, scope, owner)?;
+            check_scope(p, y, scope, owner)
+        }
+        Cond::And(v) | Cond::Or(v) => v.iter().try_for_each(|x| check_scope(p, x, scope, owner)),
+        Cond::Forall(vars, body, _) | Cond::Exists(vars, body, _) => {
+            let mut inner = scope.clone();
+            inner.extend(vars.iter().map(|x| x.name.clone()));
+            check_scope(p, body, &inner, owner)
+        }
+    }
+}
+
+/// [`check_scope`] over effects: a `forall` binds its variables in its body.
+fn check_effect_scope(
+    p: &P,
+    e: &Effect,
+    scope: &Vec<String>,
+    owner: &str,
+) -> Result<(), PddlError> {
+    match e {
+        Effect::Add(a) | Effect::Del(a) => check_scope(p, &Cond::Atom(a.clone()), scope, owner),
+        Effect::Forall(vars, body, _) => {
+            let mut inner = scope.clone();
+            inner.extend(vars.iter().map(|x| x.name.clone()));
+            body.iter()
+                .try_for_each(|x| check_effect_scope(p, x, &inner, owner))
+        }
+        Effect::When(c, body, _) => {
+            check_scope(p, c, scope, owner)?;
+            body.iter()
+                .try_for_each(|x| check_effect_scope(p, x, scope, owner))
+        }
+    }
 }
 
 fn parse_action(p: &P, s: &Sexp, v: &[Sexp]) -> Result<ActionDef, PddlError> {
@@ -318,8 +464,10 @@ fn parse_action(p: &P, s: &Sexp, v: &[Sexp]) -> Result<ActionDef, PddlError> {
         name,
         params: vec![],
         pre: vec![],
+        pre_full: None,
         add: vec![],
         del: vec![],
+        effects: vec![],
         cost: None,
         loc: s.loc().clone(),
     };
@@ -344,7 +492,9 @@ fn parse_action(p: &P, s: &Sexp, v: &[Sexp]) -> Result<ActionDef, PddlError> {
             }
             ":precondition" => {
                 let c = p.cond(val, false)?;
-                flatten_pre(p, &c, true, val, &mut a.pre)?;
+                if !top_literals(&c, true, &mut a.pre) {
+                    a.pre_full = Some(c);
+                }
             }
             ":effect" => effect(p, val, &mut a)?,
             // PDDL 1.2's extra (existentially read) variables and action expansions.
@@ -379,6 +529,13 @@ fn parse_action(p: &P, s: &Sexp, v: &[Sexp]) -> Result<ActionDef, PddlError> {
     }
     if let Some((CostExpr::Fn(_, args), loc)) = &a.cost {
         args.iter().try_for_each(|t| check(t, loc))?;
+    }
+    let scope: Vec<String> = a.params.iter().map(|x| x.name.clone()).collect();
+    if let Some(c) = &a.pre_full {
+        check_scope(p, c, &scope, &a.name)?;
+    }
+    for e in &a.effects {
+        check_effect_scope(p, e, &scope, &a.name)?;
     }
     Ok(a)
 }
@@ -421,10 +578,11 @@ fn effect(p: &P, e: &Sexp, a: &mut ActionDef) -> Result<(), PddlError> {
             a.cost = Some((cost, v[2].loc().clone()));
             Ok(())
         }
-        Some(k @ ("forall" | "when")) => p.unsupported(
-            e,
-            format!("`{k}` effects are not supported (no conditional or universal effects)"),
-        ),
+        Some("forall" | "when") => {
+            let x = nested_effect(p, e)?;
+            a.effects.push(x);
+            Ok(())
+        }
         Some(k @ ("decrease" | "assign" | "scale-up" | "scale-down" | "increase" | "not")) => p
             .unsupported(
                 e,
@@ -435,6 +593,56 @@ fn effect(p: &P, e: &Sexp, a: &mut ActionDef) -> Result<(), PddlError> {
         _ if v.is_empty() => Ok(()),
         _ => {
             a.add.push(p.atom(e)?);
+            Ok(())
+        }
+    }
+}
+
+/// A `forall` or `when` effect and what it contains (plain literals, `and`, nested `forall`
+/// and `when`; no cost inside).
+fn nested_effect(p: &P, e: &Sexp) -> Result<Effect, PddlError> {
+    let v = p.list(e, "an effect")?;
+    let body = |x: &Sexp| -> Result<Vec<Effect>, PddlError> {
+        let mut out = vec![];
+        effect_list(p, x, &mut out)?;
+        Ok(out)
+    };
+    match (e.head(), v) {
+        (Some("forall"), [_, vars, inner]) => Ok(Effect::Forall(
+            p.quantified(p.list(vars, "a variable list")?, "forall")?,
+            body(inner)?,
+            e.loc().clone(),
+        )),
+        (Some("when"), [_, c, inner]) => Ok(Effect::When(
+            p.cond(c, false)?,
+            body(inner)?,
+            e.loc().clone(),
+        )),
+        (Some(k), _) => p.syntax(e, format!("expected `({k} … …)` with two parts")),
+        (None, _) => p.syntax(e, "expected an effect"),
+    }
+}
+
+fn effect_list(p: &P, e: &Sexp, out: &mut Vec<Effect>) -> Result<(), PddlError> {
+    let v = p.list(e, "an effect")?;
+    match e.head() {
+        Some("and") => v[1..].iter().try_for_each(|x| effect_list(p, x, out)),
+        Some("not") if v.len() == 2 => {
+            out.push(Effect::Del(p.atom(&v[1])?));
+            Ok(())
+        }
+        Some("forall" | "when") => {
+            out.push(nested_effect(p, e)?);
+            Ok(())
+        }
+        Some(k @ ("increase" | "decrease" | "assign" | "scale-up" | "scale-down" | "not")) => p
+            .unsupported(
+                e,
+                format!("`{k}` inside `forall`/`when` is not supported (costs are unconditional)"),
+            ),
+        _ if v.is_empty() => Ok(()),
+        _ => {
+            out.push(Effect::Add(p.atom(e)?));
             Ok(())
         }
     }

@@ -5,6 +5,7 @@
 use crate::error::{PddlError, PddlErrorKind as K};
 use crate::objects::{ObjId, Objects};
 use crate::schema::{action_name, value, Arg, Schema};
+use crate::variants::reach_cond_adds;
 use std::collections::{HashMap, HashSet};
 use std::time::Instant;
 
@@ -18,8 +19,13 @@ pub struct GroundOptions {
     pub max_atoms: usize,
     /// Stop with a limit error after this instant.
     pub deadline: Option<Instant>,
-    /// The goal's DNF term cap.
+    /// The goal's DNF term cap, also the cap on the DNF of any ADL condition of one ground
+    /// action (precondition, effect condition, derived atom).
     pub max_dnf_terms: usize,
+    /// Most STRIPS ground actions one ADL ground action may compile into (cases of its
+    /// disjunctive precondition and conditional effects); the ground-action limit bounds
+    /// their total.
+    pub max_variants: usize,
 }
 
 impl Default for GroundOptions {
@@ -29,6 +35,7 @@ impl Default for GroundOptions {
             max_atoms: 1_000_000,
             deadline: None,
             max_dnf_terms: obtea_logic::DEFAULT_MAX_DNF_TERMS,
+            max_variants: 4096,
         }
     }
 }
@@ -67,6 +74,7 @@ impl Facts {
 
 pub(crate) struct Explorer<'a> {
     pub objs: &'a Objects,
+    pub pred_ids: &'a HashMap<&'a str, u32>,
     /// The domain file, for locations.
     pub file: &'a str,
     pub opt: &'a GroundOptions,
@@ -112,6 +120,15 @@ impl Explorer<'_> {
                 }
                 self.facts.insert(x.pred, &g);
             }
+            reach_cond_adds(
+                &s.cond_adds,
+                &s.def.params,
+                &key.1,
+                self.objs,
+                self.pred_ids,
+                &mut self.facts,
+                self.file,
+            )?;
             self.check_atoms(s)?;
             self.seen.insert(key.clone());
             self.found.push(key);

@@ -5,6 +5,7 @@
 use crate::ast::*;
 use crate::error::{PddlError, PddlErrorKind as K};
 use crate::objects::{ObjId, Objects};
+use crate::variants::{cond_adds, CondAdd};
 use std::collections::HashMap;
 
 /// A schema argument after resolution: a parameter index or an object.
@@ -38,6 +39,8 @@ pub(crate) struct Schema<'d> {
     pub fluent_join: Vec<usize>,
     pub add: Vec<SAtom<'d>>,
     pub del: Vec<SAtom<'d>>,
+    /// Adds of universal and conditional effects, for the exploration.
+    pub cond_adds: Vec<CondAdd<'d>>,
 }
 
 /// Resolves one action schema.
@@ -93,7 +96,12 @@ pub(crate) fn schema<'d>(
         fluent_join: vec![],
         add: a.add.iter().map(satom).collect::<Result<_, _>>()?,
         del: a.del.iter().map(satom).collect::<Result<_, _>>()?,
+        cond_adds: vec![],
     };
+    cond_adds(&a.effects, objs, &[], &mut s.cond_adds);
+    for c in &s.cond_adds {
+        objs.check_atom(c.atom, &d.file)?;
+    }
     for l in &a.pre {
         match l {
             PreLiteral::Atom(true, x) => s.join.push(satom(x)?),
