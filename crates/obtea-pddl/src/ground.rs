@@ -325,7 +325,12 @@ fn adl_specs(
         .collect();
     let pre_cond = match &def.pre_full {
         Some(c) => c.clone(),
-        None => Cond::And(def.pre.iter().map(crate::parse::literal_cond).collect()),
+        None => Cond::And(
+            def.pre
+                .iter()
+                .map(crate::parse_action::literal_cond)
+                .collect(),
+        ),
     };
     let pre = g.ground(&pre_cond, true, &mut b)?;
     if pre == G::Const(false) {

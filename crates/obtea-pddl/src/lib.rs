@@ -31,6 +31,7 @@ mod import;
 mod mutex;
 mod objects;
 pub mod parse;
+mod parse_action;
 mod reach;
 mod schema;
 pub mod sexp;

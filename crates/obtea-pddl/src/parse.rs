@@ -9,6 +9,7 @@
 
 use crate::ast::*;
 use crate::error::{PddlError, PddlErrorKind as K};
+use crate::parse_action::{parse_action, parse_derived, split_derived};
 use crate::sexp::{self, Loc, Sexp};
 use std::collections::{HashMap, HashSet};
 
@@ -28,33 +29,33 @@ const ACCEPTED: &[&str] = &[
     ":derived-predicates",
 ];
 
-struct P<'a> {
-    file: &'a str,
+pub(crate) struct P<'a> {
+    pub file: &'a str,
 }
 
 impl P<'_> {
-    fn err<T>(&self, kind: K, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
+    pub(crate) fn err<T>(&self, kind: K, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
         Err(PddlError::at(kind, self.file, at.loc(), m))
     }
-    fn syntax<T>(&self, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
+    pub(crate) fn syntax<T>(&self, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
         self.err(K::Syntax, at, m)
     }
-    fn unsupported<T>(&self, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
+    pub(crate) fn unsupported<T>(&self, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
         self.err(K::Unsupported, at, m)
     }
-    fn list<'s>(&self, e: &'s Sexp, what: &str) -> Result<&'s [Sexp], PddlError> {
+    pub(crate) fn list<'s>(&self, e: &'s Sexp, what: &str) -> Result<&'s [Sexp], PddlError> {
         match e.list() {
             Some(v) => Ok(v),
             None => self.syntax(e, format!("expected {what}, found {}", e.describe())),
         }
     }
-    fn sym<'s>(&self, e: &'s Sexp, what: &str) -> Result<&'s str, PddlError> {
+    pub(crate) fn sym<'s>(&self, e: &'s Sexp, what: &str) -> Result<&'s str, PddlError> {
         match e.sym() {
             Some(s) => Ok(s),
             None => self.syntax(e, format!("expected {what}, found {}", e.describe())),
         }
     }
-    fn name(&self, e: &Sexp, what: &str) -> Result<String, PddlError> {
+    pub(crate) fn name(&self, e: &Sexp, what: &str) -> Result<String, PddlError> {
         let s = self.sym(e, what)?;
         if is_name(s) {
             Ok(s.to_string())
@@ -63,7 +64,11 @@ impl P<'_> {
         }
     }
     /// `(define (KIND name) …)`: returns name and the sections.
-    fn define<'s>(&self, top: &'s Sexp, kind: &str) -> Result<(String, &'s [Sexp]), PddlError> {
+    pub(crate) fn define<'s>(
+        &self,
+        top: &'s Sexp,
+        kind: &str,
+    ) -> Result<(String, &'s [Sexp]), PddlError> {
         let v = self.list(top, "`(define …)`")?;
         if v.first().and_then(Sexp::sym) != Some("define") {
             return self.syntax(top, "expected `(define …)`");
@@ -83,7 +88,7 @@ impl P<'_> {
         }
     }
     /// A type after `-`: a name or `(either a b …)`.
-    fn type_ref(&self, t: &Sexp) -> Result<TypeRef, PddlError> {
+    pub(crate) fn type_ref(&self, t: &Sexp) -> Result<TypeRef, PddlError> {
         if t.head() == Some("either") {
             let v = &self.list(t, "a type")?[1..];
             if v.is_empty() {
@@ -95,7 +100,7 @@ impl P<'_> {
         }
     }
     /// `a b - t c` → [(a,t),(b,t),(c,object)]; `?x` names for parameters.
-    fn typed_list(&self, items: &[Sexp], what: &str) -> Result<Vec<Typed>, PddlError> {
+    pub(crate) fn typed_list(&self, items: &[Sexp], what: &str) -> Result<Vec<Typed>, PddlError> {
         let mut out = Vec::new();
         let mut pending: Vec<(String, Loc)> = Vec::new();
         let mut i = 0;
@@ -131,7 +136,7 @@ impl P<'_> {
         }));
         Ok(out)
     }
-    fn term(&self, e: &Sexp) -> Result<Term, PddlError> {
+    pub(crate) fn term(&self, e: &Sexp) -> Result<Term, PddlError> {
         let s = self.sym(e, "a variable or an object")?;
         match s.strip_prefix('?') {
             Some(v) if is_name(v) => Ok(Term::Var(s.to_string())),
@@ -139,7 +144,7 @@ impl P<'_> {
             None => Ok(Term::Obj(self.name(e, "object name")?)),
         }
     }
-    fn atom(&self, e: &Sexp) -> Result<AtomT, PddlError> {
+    pub(crate) fn atom(&self, e: &Sexp) -> Result<AtomT, PddlError> {
         let v = self.list(e, "an atom `(predicate args…)`")?;
         let Some(first) = v.first() else {
             return self.syntax(e, "empty atom `()`");
@@ -157,7 +162,7 @@ impl P<'_> {
     }
     /// A condition: `and`, `or`, `not`, `imply`, `forall`, `exists`, atoms, and with
     /// `in_goal` false also `=`.
-    fn cond(&self, e: &Sexp, in_goal: bool) -> Result<Cond, PddlError> {
+    pub(crate) fn cond(&self, e: &Sexp, in_goal: bool) -> Result<Cond, PddlError> {
         let v = self.list(e, "a condition")?;
         let subs = |v: &[Sexp]| -> Result<Vec<Cond>, PddlError> {
             v.iter().map(|c| self.cond(c, in_goal)).collect()
@@ -203,7 +208,7 @@ impl P<'_> {
         }
     }
     /// The variable list of a quantifier: `(?x - t ?y)`, variables only, none twice.
-    fn quantified(&self, items: &[Sexp], what: &str) -> Result<Vec<Typed>, PddlError> {
+    pub(crate) fn quantified(&self, items: &[Sexp], what: &str) -> Result<Vec<Typed>, PddlError> {
         let vars = self.typed_list(items, "variable")?;
         let mut seen = HashSet::new();
         for x in &vars {
@@ -232,59 +237,10 @@ impl P<'_> {
 }
 
 /// PDDL names: a letter, then letters, digits, `-` and `_`.
-fn is_name(s: &str) -> bool {
+pub(crate) fn is_name(s: &str) -> bool {
     s.starts_with(|c: char| c.is_ascii_alphabetic())
         && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
-}
-
-/// Collects the top-level literals of a precondition (under `and`, and `not (or …)`); returns
-/// whether they are all of it.
-fn top_literals(c: &Cond, pos: bool, out: &mut Vec<PreLiteral>) -> bool {
-    match c {
-        Cond::And(v) if pos => v
-            .iter()
-            .fold(true, |all, x| top_literals(x, pos, out) && all),
-        Cond::Or(v) if !pos => v
-            .iter()
-            .fold(true, |all, x| top_literals(x, pos, out) && all),
-        Cond::Not(x) => top_literals(x, !pos, out),
-        Cond::Atom(a) => {
-            out.push(PreLiteral::Atom(pos, a.clone()));
-            true
-        }
-        Cond::Eq(x, y, l) => {
-            out.push(PreLiteral::Eq(pos, x.clone(), y.clone(), l.clone()));
-            true
-        }
-        _ => false,
-    }
-}
-
-/// A literal as a condition.
-pub(crate) fn literal_cond(l: &PreLiteral) -> Cond {
-    let (pos, c) = match l {
-        PreLiteral::Atom(pos, a) => (*pos, Cond::Atom(a.clone())),
-        PreLiteral::Eq(pos, x, y, loc) => (*pos, Cond::Eq(x.clone(), y.clone(), loc.clone())),
-    };
-    if pos {
-        c
-    } else {
-        Cond::Not(Box::new(c))
-    }
-}
-
-/// A precondition literal on a derived predicate is not a fact grounding can join on: such an
-/// action keeps its whole precondition in `pre_full` and only its basic literals in `pre`.
-fn split_derived(a: &mut ActionDef, derived: &HashSet<&str>) {
-    let is_derived = |l: &PreLiteral| matches!(l, PreLiteral::Atom(_, x) if derived.contains(x.predicate.as_str()));
-    if !a.pre.iter().any(is_derived) {
-        return;
-    }
-    if a.pre_full.is_none() {
-        a.pre_full = Some(Cond::And(a.pre.iter().map(literal_cond).collect()));
-    }
-    a.pre.retain(|l| !is_derived(l));
 }
 
 /// Parses a domain file; `file` names it in error locations.
@@ -379,273 +335,6 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
         split_derived(a, &derived);
     }
     Ok(d)
-}
-
-/// `(:derived (p ?x - t …) body)`.
-fn parse_derived(p: &P, s: &Sexp, v: &[Sexp]) -> Result<DerivedDef, PddlError> {
-    let [_, head, body] = v else {
-        return p.syntax(s, "expected `(:derived (predicate ?x …) condition)`");
-    };
-    let hv = p.list(head, "`(predicate ?x …)`")?;
-    let Some(first) = hv.first() else {
-        return p.syntax(head, "empty derived predicate head");
-    };
-    let predicate = p.name(first, "predicate name")?;
-    let params = p.quantified(&hv[1..], ":derived")?;
-    let body = p.cond(body, false)?;
-    check_scope(
-        p,
-        &body,
-        &params.iter().map(|x| x.name.clone()).collect(),
-        &predicate,
-    )?;
-    Ok(DerivedDef {
-        predicate,
-        params,
-        body,
-        loc: s.loc().clone(),
-    })
-}
-
-/// An error at the first variable of `c` bound neither by `scope` nor by a quantifier around it.
-fn check_scope(p: &P, c: &Cond, scope: &Vec<String>, owner: &str) -> Result<(), PddlError> {
-    let unbound = |t: &Term, at: &Loc| match t {
-        Term::Var(x) if !scope.contains(x) => Err(PddlError::at(
-            K::Invalid,
-            p.file,
-            at,
-            format!("variable `{x}` is not bound in `{owner}`"),
-        )),
-        _ => Ok(()),
-    };
-    match c {
-        Cond::Atom(a) => a.args.iter().try_for_each(|t| unbound(t, &a.loc)),
-        Cond::Eq(x, y, l) => unbound(x, l).and_then(|_| unbound(y, l)),
-        Cond::Not(x) => check_scope(p, x, scope, owner),
-        Cond::Imply(x, y) => {
-            check_scope(p, x, scope, owner)?;
-            check_scope(p, y, scope, owner)
-        }
-        Cond::And(v) | Cond::Or(v) => v.iter().try_for_each(|x| check_scope(p, x, scope, owner)),
-        Cond::Forall(vars, body, _) | Cond::Exists(vars, body, _) => {
-            let mut inner = scope.clone();
-            inner.extend(vars.iter().map(|x| x.name.clone()));
-            check_scope(p, body, &inner, owner)
-        }
-    }
-}
-
-/// [`check_scope`] over effects: a `forall` binds its variables in its body.
-fn check_effect_scope(
-    p: &P,
-    e: &Effect,
-    scope: &Vec<String>,
-    owner: &str,
-) -> Result<(), PddlError> {
-    match e {
-        Effect::Add(a) | Effect::Del(a) => check_scope(p, &Cond::Atom(a.clone()), scope, owner),
-        Effect::Forall(vars, body, _) => {
-            let mut inner = scope.clone();
-            inner.extend(vars.iter().map(|x| x.name.clone()));
-            body.iter()
-                .try_for_each(|x| check_effect_scope(p, x, &inner, owner))
-        }
-        Effect::When(c, body, _) => {
-            check_scope(p, c, scope, owner)?;
-            body.iter()
-                .try_for_each(|x| check_effect_scope(p, x, scope, owner))
-        }
-    }
-}
-
-fn parse_action(p: &P, s: &Sexp, v: &[Sexp]) -> Result<ActionDef, PddlError> {
-    let name = p.name(v.get(1).unwrap_or(s), "action name")?;
-    let mut a = ActionDef {
-        name,
-        params: vec![],
-        pre: vec![],
-        pre_full: None,
-        add: vec![],
-        del: vec![],
-        effects: vec![],
-        cost: None,
-        loc: s.loc().clone(),
-    };
-    let mut i = 2;
-    while i < v.len() {
-        let key = p.sym(&v[i], "`:parameters`, `:precondition` or `:effect`")?;
-        let Some(val) = v.get(i + 1) else {
-            return p.syntax(&v[i], format!("`{key}` without a value"));
-        };
-        match key {
-            ":parameters" => {
-                a.params = p.typed_list(p.list(val, "a parameter list")?, "parameter")?;
-                let mut seen = HashSet::new();
-                if let Some(dup) = a.params.iter().find(|x| !seen.insert(x.name.as_str())) {
-                    return Err(PddlError::at(
-                        K::Invalid,
-                        p.file,
-                        &dup.loc,
-                        format!("parameter `{}` declared twice", dup.name),
-                    ));
-                }
-            }
-            ":precondition" => {
-                let c = p.cond(val, false)?;
-                if !top_literals(&c, true, &mut a.pre) {
-                    a.pre_full = Some(c);
-                }
-            }
-            ":effect" => effect(p, val, &mut a)?,
-            // PDDL 1.2's extra (existentially read) variables and action expansions.
-            k @ (":vars" | ":expansion" | ":only-in-expansions") => {
-                return p.unsupported(&v[i], format!("`{k}` is not supported (PDDL 1.2 ADL)"))
-            }
-            k => return p.syntax(&v[i], format!("unknown action key `{k}`")),
-        }
-        i += 2;
-    }
-    let declared: HashSet<&str> = a.params.iter().map(|x| x.name.as_str()).collect();
-    let check = |t: &Term, at: &Loc| match t {
-        Term::Var(x) if !declared.contains(x.as_str()) => Err(PddlError::at(
-            K::Invalid,
-            p.file,
-            at,
-            format!("variable `{x}` is not a parameter of `{}`", a.name),
-        )),
-        _ => Ok(()),
-    };
-    for l in &a.pre {
-        match l {
-            PreLiteral::Atom(_, at) => at.args.iter().try_for_each(|t| check(t, &at.loc))?,
-            PreLiteral::Eq(_, x, y, loc) => {
-                check(x, loc)?;
-                check(y, loc)?
-            }
-        }
-    }
-    for at in a.add.iter().chain(&a.del) {
-        at.args.iter().try_for_each(|t| check(t, &at.loc))?;
-    }
-    if let Some((CostExpr::Fn(_, args), loc)) = &a.cost {
-        args.iter().try_for_each(|t| check(t, loc))?;
-    }
-    let scope: Vec<String> = a.params.iter().map(|x| x.name.clone()).collect();
-    if let Some(c) = &a.pre_full {
-        check_scope(p, c, &scope, &a.name)?;
-    }
-    for e in &a.effects {
-        check_effect_scope(p, e, &scope, &a.name)?;
-    }
-    Ok(a)
-}
-
-fn effect(p: &P, e: &Sexp, a: &mut ActionDef) -> Result<(), PddlError> {
-    let v = p.list(e, "an effect")?;
-    match e.head() {
-        Some("and") => v[1..].iter().try_for_each(|x| effect(p, x, a)),
-        Some("not") if v.len() == 2 => {
-            a.del.push(p.atom(&v[1])?);
-            Ok(())
-        }
-        Some("increase") if v.len() == 3 => {
-            if v[1].head() != Some("total-cost") || v[1].list().map(<[Sexp]>::len) != Some(1) {
-                return p.unsupported(
-                    &v[1],
-                    "only `(increase (total-cost) …)` is supported (:action-costs)",
-                );
-            }
-            if a.cost.is_some() {
-                return p.err(K::Invalid, e, "a second `increase` of total-cost");
-            }
-            let cost = match &v[2] {
-                Sexp::Sym(n, _) => CostExpr::Const(parse_cost(n).ok_or_else(|| {
-                    PddlError::at(
-                        K::Invalid,
-                        p.file,
-                        v[2].loc(),
-                        format!(
-                            "`{n}` is not a cost (a non-negative integer at most {})",
-                            obtea_scenario::MAX_ACTION_COST
-                        ),
-                    )
-                })?),
-                Sexp::List(..) => {
-                    let at = p.atom(&v[2])?;
-                    CostExpr::Fn(at.predicate, at.args)
-                }
-            };
-            a.cost = Some((cost, v[2].loc().clone()));
-            Ok(())
-        }
-        Some("forall" | "when") => {
-            let x = nested_effect(p, e)?;
-            a.effects.push(x);
-            Ok(())
-        }
-        Some(k @ ("decrease" | "assign" | "scale-up" | "scale-down" | "increase" | "not")) => p
-            .unsupported(
-                e,
-                format!(
-                "unsupported effect `{k}` (the only numeric effect is `(increase (total-cost) …)`)"
-            ),
-            ),
-        _ if v.is_empty() => Ok(()),
-        _ => {
-            a.add.push(p.atom(e)?);
-            Ok(())
-        }
-    }
-}
-
-/// A `forall` or `when` effect and what it contains (plain literals, `and`, nested `forall`
-/// and `when`; no cost inside).
-fn nested_effect(p: &P, e: &Sexp) -> Result<Effect, PddlError> {
-    let v = p.list(e, "an effect")?;
-    let body = |x: &Sexp| -> Result<Vec<Effect>, PddlError> {
-        let mut out = vec![];
-        effect_list(p, x, &mut out)?;
-        Ok(out)
-    };
-    match (e.head(), v) {
-        (Some("forall"), [_, vars, inner]) => Ok(Effect::Forall(
-            p.quantified(p.list(vars, "a variable list")?, "forall")?,
-            body(inner)?,
-            e.loc().clone(),
-        )),
-        (Some("when"), [_, c, inner]) => Ok(Effect::When(
-            p.cond(c, false)?,
-            body(inner)?,
-            e.loc().clone(),
-        )),
-        (Some(k), _) => p.syntax(e, format!("expected `({k} … …)` with two parts")),
-        (None, _) => p.syntax(e, "expected an effect"),
-    }
-}
-
-fn effect_list(p: &P, e: &Sexp, out: &mut Vec<Effect>) -> Result<(), PddlError> {
-    let v = p.list(e, "an effect")?;
-    match e.head() {
-        Some("and") => v[1..].iter().try_for_each(|x| effect_list(p, x, out)),
-        Some("not") if v.len() == 2 => {
-            out.push(Effect::Del(p.atom(&v[1])?));
-            Ok(())
-        }
-        Some("forall" | "when") => {
-            out.push(nested_effect(p, e)?);
-            Ok(())
-        }
-        Some(k @ ("increase" | "decrease" | "assign" | "scale-up" | "scale-down" | "not")) => p
-            .unsupported(
-                e,
-                format!("`{k}` inside `forall`/`when` is not supported (costs are unconditional)"),
-            ),
-        _ if v.is_empty() => Ok(()),
-        _ => {
-            out.push(Effect::Add(p.atom(e)?));
-            Ok(())
-        }
-    }
 }
 
 /// A cost as written: a non-negative integer (`5`, or with a zero fraction: `5.0`, `5.000`)

@@ -205,12 +205,9 @@ fn goal_type_errors_point_at_the_problem_goal() {
 #[test]
 fn beyond_the_fragment_is_refused_where_it_is_written() {
     let cases = [
-        ("(define (domain d) (:predicates (p ?x))\n (:action a :parameters (?x) :precondition (forall (?y) (p ?y)) :effect (p ?x)))", "d.pddl:2:44: `forall` is not supported"),
-        ("(define (domain d) (:predicates (p) (q))\n (:action a :precondition (or (p) (q)) :effect (p)))", "d.pddl:2:27: `or` in an action precondition is not supported"),
-        ("(define (domain d) (:predicates (p) (q))\n (:action a :precondition (not (and (p) (q))) :effect (p)))", "d.pddl:2:27: a negated conjunction"),
-        ("(define (domain d) (:predicates (p))\n (:derived (p) (p)))", "d.pddl:2:2: `:derived` is not supported"),
+        ("(define (domain d) (:predicates (p) (q))\n (:action a :precondition (when (p) (q)) :effect (p)))", "d.pddl:2:27: `when` is not supported in a condition"),
+        ("(define (domain d) (:predicates (p))\n (:action a :effect (when (p) (increase (total-cost) 1))))", "d.pddl:2:31: `increase` inside `forall`/`when` is not supported"),
         ("(define (domain d) (:requirements :adl)\n (:durative-action a))", "d.pddl:2:2: `:durative-action` is not supported"),
-        ("(define (domain d) (:predicates (p)) (:action a :effect (forall (?x) (p))))", "d.pddl:1:57: `forall` effects are not supported"),
         ("(define (domain d) (:requirements :numeric-fluents))", "d.pddl:1:35: unsupported requirement :numeric-fluents"),
     ];
     for (text, want) in cases {

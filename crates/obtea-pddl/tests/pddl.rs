@@ -81,7 +81,7 @@ fn malformed_inputs_give_located_errors_never_panics() {
         ("(define (domain d)\n (:action a :parameters (?x) :precondition (p ?y) :effect (p ?x)))", "d.pddl:2:"),
         ("(define (domain d)", "d.pddl:1:1: this `(` is never closed"),
         ("(define (problem d))", "expected `(domain NAME)`"),
-        ("(define (domain d) (:action a :effect (when (p) (q))))", "d.pddl:1:39: `when` effects are not supported"),
+        ("(define (domain d) (:action a :effect (when (p))))", "d.pddl:1:39: expected `(when … …)` with two parts"),
         ("(define (domain d) (:action a :effect (increase (fuel) 3)))", "total-cost"),
     ];
     for (text, want) in cases {
