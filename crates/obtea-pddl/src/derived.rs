@@ -32,6 +32,8 @@ pub(crate) struct Derived<'a> {
     /// The group being solved and the previous round's formulas of its atoms.
     solving: Option<usize>,
     round: HashMap<AtomKey, G>,
+    /// The atoms of the group being solved that the body being grounded read.
+    reads: Vec<AtomKey>,
     memo: HashMap<AtomKey, G>,
 }
 
@@ -155,6 +157,7 @@ impl<'a> Derived<'a> {
             recursive,
             solving: None,
             round: HashMap::new(),
+            reads: vec![],
             memo: HashMap::new(),
         })
     }
@@ -244,6 +247,7 @@ impl Grounder<'_> {
         }
         let group = self.derived.group[pred as usize].expect("a derived predicate");
         if self.derived.solving == Some(group) {
+            self.derived.reads.push(key.clone());
             return Ok(self
                 .derived
                 .round
@@ -309,49 +313,57 @@ impl Grounder<'_> {
         // Lower groups first, so that none is solved while this one is.
         self.prime_lower_groups(&preds, at)?;
         self.derived.solving = Some(group);
-        let mut result = Ok(());
-        for _ in 0..=atoms.len() {
-            let mut next: HashMap<AtomKey, G> = HashMap::with_capacity(atoms.len());
-            let mut changed = false;
-            for key in &atoms {
-                let g = match self.body(key.0, &key.1) {
-                    Ok(g) => g,
-                    Err(e) => {
-                        result = Err(e);
-                        break;
-                    }
-                };
-                let what = format!("derived atom `{}`", at.predicate);
-                let g = match self.dnf(&g, &at.loc, &what) {
-                    Ok(t) => from_dnf(&t),
-                    Err(e) => {
-                        result = Err(e);
-                        break;
-                    }
-                };
-                let old = self.derived.round.get(key).unwrap_or(&G::Const(false));
-                changed |= *old != g;
-                if g != G::Const(false) {
-                    next.insert(key.clone(), g);
-                }
-            }
-            if result.is_err() {
-                break;
-            }
-            self.derived.round = next;
-            if !changed {
-                break;
-            }
-        }
+        let result = self.rounds(&atoms);
         self.derived.solving = None;
-        result?;
-        let round = std::mem::take(&mut self.derived.round);
+        let round = result?;
         for key in atoms {
             let g = round.get(&key).cloned().unwrap_or(G::Const(false));
             self.derived.memo.insert(key, g);
         }
         self.derived.solved[group] = true;
         Ok(())
+    }
+
+    /// The Kleene rounds over a group's ground atoms (Jacobi: each round reads the previous
+    /// round's formulas). After the first round only the atoms that read a formula the last
+    /// round changed are grounded again: an atom's formula depends only on those it read.
+    fn rounds(&mut self, atoms: &[AtomKey]) -> Result<HashMap<AtomKey, G>, PddlError> {
+        let index: HashMap<&AtomKey, usize> =
+            atoms.iter().enumerate().map(|(i, k)| (k, i)).collect();
+        let mut readers: Vec<Vec<usize>> = vec![vec![]; atoms.len()];
+        let mut dirty: Vec<usize> = (0..atoms.len()).collect();
+        self.derived.round.clear();
+        for _ in 0..=atoms.len() {
+            if dirty.is_empty() {
+                break;
+            }
+            let mut updates = Vec::new();
+            for &i in &dirty {
+                let key = &atoms[i];
+                self.derived.reads.clear();
+                let g = self.body(key.0, &key.1)?;
+                let r = self.derived.rules[key.0 as usize].expect("derived");
+                let what = format!("derived atom `{}`", r.predicate);
+                let g = from_dnf(&self.dnf(&g, &r.loc, &what)?);
+                for read in std::mem::take(&mut self.derived.reads) {
+                    if let Some(&j) = index.get(&read) {
+                        if !readers[j].contains(&i) {
+                            readers[j].push(i);
+                        }
+                    }
+                }
+                if *self.derived.round.get(key).unwrap_or(&G::Const(false)) != g {
+                    updates.push((i, g));
+                }
+            }
+            let mut next = vec![false; atoms.len()];
+            for (i, g) in updates {
+                readers[i].iter().for_each(|&r| next[r] = true);
+                self.derived.round.insert(atoms[i].clone(), g);
+            }
+            dirty = (0..atoms.len()).filter(|&i| next[i]).collect();
+        }
+        Ok(std::mem::take(&mut self.derived.round))
     }
 
     /// Solves the recursive groups that `preds`' rules read (directly or not), lower first.
