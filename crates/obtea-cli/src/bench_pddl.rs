@@ -226,7 +226,6 @@ fn instances(dir: &Path) -> CliResult<Vec<Instance>> {
                 .into_iter()
                 .chain(numbered)
                 .chain(["domain.pddl".to_string()])
-                .into_iter()
                 .map(|n| dir.join(n))
                 .find(|d| d.is_file())
                 .ok_or_else(|| {

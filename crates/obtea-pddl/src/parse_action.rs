@@ -13,12 +13,14 @@ use std::collections::HashSet;
 /// whether they are all of it.
 pub(crate) fn top_literals(c: &Cond, pos: bool, out: &mut Vec<PreLiteral>) -> bool {
     match c {
-        Cond::And(v) if pos => v
-            .iter()
-            .fold(true, |all, x| top_literals(x, pos, out) && all),
-        Cond::Or(v) if !pos => v
-            .iter()
-            .fold(true, |all, x| top_literals(x, pos, out) && all),
+        // `and`, or a negated `or`: a conjunction; every part's literals are collected.
+        Cond::And(v) | Cond::Or(v) if pos == matches!(c, Cond::And(_)) => {
+            let mut all = true;
+            for x in v {
+                all &= top_literals(x, pos, out);
+            }
+            all
+        }
         Cond::Not(x) => top_literals(x, !pos, out),
         Cond::Atom(a) => {
             out.push(PreLiteral::Atom(pos, a.clone()));
