@@ -101,6 +101,15 @@ pub(crate) struct Grounder<'a> {
 /// Variable bindings in scope, innermost last.
 pub(crate) type Binding = Vec<(String, ObjId)>;
 
+/// The binding of a schema's (or rule's) parameters to a ground instance's arguments.
+pub(crate) fn bind(params: &[Typed], args: &[ObjId]) -> Binding {
+    params
+        .iter()
+        .map(|p| p.name.clone())
+        .zip(args.iter().copied())
+        .collect()
+}
+
 impl<'a> Grounder<'a> {
     fn tick(&mut self, loc: &Loc) -> Result<(), PddlError> {
         self.work += 1;

@@ -12,7 +12,7 @@
 //! no formula (kept as minimal DNF, so a repeated round is recognised). The formulas can grow
 //! exponentially (paths in a network); the DNF term limit and the deadline bound them.
 
-use crate::adl::{Binding, Conj, Grounder, G};
+use crate::adl::{bind, Binding, Conj, Grounder, G};
 use crate::ast::*;
 use crate::error::{PddlError, PddlErrorKind as K};
 use crate::objects::ObjId;
@@ -276,12 +276,7 @@ impl Grounder<'_> {
     /// The body of `pred`'s rule with its parameters bound to `args`.
     fn body(&mut self, pred: u32, args: &[ObjId]) -> Result<G, PddlError> {
         let r = self.derived.rules[pred as usize].expect("a derived predicate");
-        let mut b: Binding = r
-            .params
-            .iter()
-            .map(|p| p.name.clone())
-            .zip(args.iter().copied())
-            .collect();
+        let mut b = bind(&r.params, args);
         self.ground(&r.body, true, &mut b)
     }
 

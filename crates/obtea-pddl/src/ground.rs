@@ -30,7 +30,7 @@
 //! which holds only these and the goal's) and the time spent; exceeding them is a
 //! [`PddlErrorKind::Limit`] error.
 
-use crate::adl::{Binding, Grounder, G};
+use crate::adl::{bind, Binding, Grounder, G};
 use crate::ast::*;
 use crate::derived::Derived;
 use crate::error::{PddlError, PddlErrorKind as K};
@@ -317,12 +317,7 @@ fn adl_specs(
     opt: &GroundOptions,
     preds: &[String],
 ) -> Result<Vec<(GroundSpec, ActAtoms)>, PddlError> {
-    let mut b: Binding = def
-        .params
-        .iter()
-        .map(|p| p.name.clone())
-        .zip(args.iter().copied())
-        .collect();
+    let mut b = bind(&def.params, args);
     let pre_cond = match &def.pre_full {
         Some(c) => c.clone(),
         None => Cond::And(

@@ -25,7 +25,7 @@
 //!
 //! [`GroundOptions::max_variants`]: crate::GroundOptions::max_variants
 
-use crate::adl::{for_each_binding, merge, subsumes, Binding, Conj, Grounder, G};
+use crate::adl::{bind, for_each_binding, merge, subsumes, Binding, Conj, Grounder, G};
 use crate::ast::*;
 use crate::error::{PddlError, PddlErrorKind as K};
 use crate::objects::{ObjId, Objects};
@@ -84,11 +84,7 @@ pub(crate) fn reach_cond_adds(
     file: &str,
 ) -> Result<(), PddlError> {
     for c in adds {
-        let mut b: Binding = params
-            .iter()
-            .map(|p| p.name.clone())
-            .zip(args.iter().copied())
-            .collect();
+        let mut b = bind(params, args);
         let pred = pred_ids[c.atom.predicate.as_str()];
         for_each_binding(&c.domains, &c.vars, &mut b, &mut |b| {
             let g = c
@@ -176,12 +172,7 @@ pub(crate) fn compile(
     pre: &G,
     max_variants: usize,
 ) -> Result<Vec<Variant>, PddlError> {
-    let mut b: Binding = def
-        .params
-        .iter()
-        .map(|p| p.name.clone())
-        .zip(args.iter().copied())
-        .collect();
+    let mut b = bind(&def.params, args);
     let mut lits: Vec<(G, Lit)> = Vec::new();
     let plain: Vec<Effect> = def
         .add
