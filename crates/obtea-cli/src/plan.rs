@@ -19,7 +19,7 @@ pub struct PlanArgs {
     /// Scenario file (TOML; see docs/scenario-format.md). Omit it with --domain/--problem.
     #[arg(required_unless_present = "domain", conflicts_with = "domain")]
     pub scenario: Option<PathBuf>,
-    /// PDDL domain file (STRIPS, :typing, :negative-preconditions, :action-costs); needs --problem.
+    /// PDDL domain file (STRIPS with typing, negation, equality, action costs; ADL; derived predicates); needs --problem.
     #[arg(long, requires = "problem", value_name = "FILE")]
     pub domain: Option<PathBuf>,
     /// PDDL problem file; its :goal is the goal unless --goal is given.

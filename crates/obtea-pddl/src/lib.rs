@@ -4,19 +4,23 @@
 //! root, `(either …)` in `:types`, parameters and typed lists), domain `:constants` and objects
 //! typed in the domain, `:negative-preconditions`, `:equality` (`=` and its negation in
 //! preconditions), `:action-costs` (`(increase (total-cost) N)` or `(increase (total-cost) (f ?x
-//! …))` with `f`'s values from `:init`), `:init`, and a `:goal` with `and` / `or` / `not`.
-//! Anything beyond (conditional or universal effects, quantifiers, disjunctive preconditions,
-//! derived predicates, durative actions, numeric fluents) is a [`PddlErrorKind::Unsupported`]
-//! error at its `file:line:col`. Names are lower-cased.
+//! …))` with `f`'s values from `:init`), `:init`, and a `:goal`; and ADL: `forall`, `exists`,
+//! `imply`, `or` and negated conjunctions in preconditions, goals and effect conditions,
+//! universal and conditional effects, and `:derived` predicates, all compiled exactly into
+//! STRIPS-with-negation ground actions (`adl`, `derived`, `variants`). Durative actions,
+//! numeric fluents and the like are a [`PddlErrorKind::Unsupported`] error at their
+//! `file:line:col`. Names are lower-cased.
 //!
 //! The modules, in the order input flows through them:
 //! - [`sexp`]: text → located S-expressions;
-//! - [`parse`]: S-expressions → the [`ast`] ([`Domain`], [`Problem`]);
+//! - [`parse`], `parse_action`: S-expressions → the [`ast`] ([`Domain`], [`Problem`]);
 //! - `objects`: types, objects and predicates resolved;
 //! - `schema`, `reach`, `ground`: relaxed-reachability grounding (only what can happen; static predicates
 //!   evaluated away; costs required of reachable actions only; bounded by [`GroundOptions`]);
+//! - `adl`, `derived`, `variants`: an ADL ground action's conditions grounded (derived atoms
+//!   replaced by their formulas) and the action compiled into STRIPS-with-negation variants;
 //! - `import`: the obtea [`obtea_scenario::Scenario`] and the checked goal ([`Imported`]);
-//! - `validate`: replays a plan on the PDDL task itself ([`validate_plan`]), for tests and
+//! - `validate`: replays a plan on the PDDL task itself, with ADL semantics ([`validate_plan`]), for tests and
 //!   `obtea bench pddl`;
 //! - `export`: a scenario as PDDL ([`scenario_to_pddl`]): one parameterless action per ground
 //!   action, and a problem with its initial state and a goal in DNF.
