@@ -1,5 +1,5 @@
 //! Arbitrary text (up to 4 KiB, the size of a long typed instruction) as an instruction for
-//! the offline parser (`IntentInterpreter` in `Mode::Parser`) on the café and VirtualHome
+//! the offline parser (`obtea_intent::Parser`) on the café and VirtualHome
 //! scenarios. Besides "no panic, no hang": a goal comes only without a question and its text
 //! parses and checks against the scenario to the same formula; a complete parse has a goal;
 //! every byte range the parse reports lies inside the instruction on character boundaries; the
@@ -8,7 +8,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use obtea_intent::{IntentInterpreter, Mode};
+use obtea_intent::Parser;
 use obtea_scenario::Scenario;
 use std::ops::Range;
 
@@ -21,10 +21,10 @@ mod virtualhome;
 const MAX_LEN: usize = 4096;
 
 thread_local! {
-    // Per thread (libFuzzer runs one): an interpreter may hold a backend that is not `Sync`.
-    static INTERPRETERS: [IntentInterpreter<'static>; 2] = [
-        IntentInterpreter::new(cafe::cafe(), Mode::Parser, None),
-        IntentInterpreter::new(virtualhome::virtualhome(), Mode::Parser, None),
+    // Per thread (libFuzzer runs one): each parser's lexicon is built once.
+    static INTERPRETERS: [Parser<'static>; 2] = [
+        Parser::new(cafe::cafe()),
+        Parser::new(virtualhome::virtualhome()),
     ];
 }
 
@@ -39,9 +39,9 @@ fn check_range(text: &str, r: &Range<usize>, what: &str) {
     );
 }
 
-fn check(sc: &Scenario, it: &IntentInterpreter<'_>, text: &str) {
-    let out = it.interpret(text);
-    let p = &out.parse;
+fn check(sc: &Scenario, it: &Parser<'_>, text: &str) {
+    let p = it.parse(text);
+    let out = &p;
     assert!(
         (0.0..=1.0).contains(&p.confidence),
         "confidence {} is not a share",

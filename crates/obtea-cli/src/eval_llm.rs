@@ -7,7 +7,7 @@ use crate::llm::{client, examples, ConnArgs};
 use crate::output::{pretty_json, write_stdout, OutputError, ReportFormat};
 use crate::progress;
 use clap::Args;
-use obtea_llm::eval::{aggregate, score, RunScore, Table};
+use obtea_eval::llm::{aggregate, score, RunScore, Table};
 use obtea_llm::Interpreter;
 use obtea_scenario::Scenario;
 use serde_json::json;
@@ -310,7 +310,7 @@ fn run_intent_eval(
         if let Some(n) = a.limit {
             items.truncate(n);
         }
-        let mut it = obtea_intent::IntentInterpreter::new(
+        let mut it = obtea_llm::IntentInterpreter::new(
             sc,
             mode,
             client.as_ref().map(|c| c as &dyn obtea_llm::ChatBackend),
@@ -319,7 +319,7 @@ fn run_intent_eval(
         it.shots = a.shots.first().copied().unwrap_or(5);
         it.max_feedback = a.max_feedback;
         it.deadline = Some(a.conn.llm_deadline);
-        let mut scores: Vec<obtea_intent::eval::IntentScore> = Vec::new();
+        let mut scores: Vec<obtea_eval::intent::IntentScore> = Vec::new();
         for item in &items {
             let reference = sc.parse_goal(&item.goal).ok();
             let o = it.interpret(&item.instruction);
@@ -329,7 +329,7 @@ fn run_intent_eval(
                     format!("{}:{}: {e}", path.display(), item.line),
                 ));
             }
-            let s = obtea_intent::eval::score(sc, reference.as_ref(), &o);
+            let s = obtea_eval::intent::score(sc, reference.as_ref(), &o);
             if let Some(w) = out.as_mut() {
                 let line = json!({"dataset": path.display().to_string(), "line": item.line, "instruction": item.instruction,
                     "reference": item.goal, "score": s, "clarification": o.clarification});
@@ -343,7 +343,7 @@ fn run_intent_eval(
             || path.display().to_string(),
             |s| s.to_string_lossy().into_owned(),
         );
-        rows.push((name, obtea_intent::eval::aggregate(&scores)));
+        rows.push((name, obtea_eval::intent::aggregate(&scores)));
     }
     let backend = client
         .as_ref()

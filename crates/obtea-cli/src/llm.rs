@@ -118,11 +118,11 @@ pub enum Interpreter {
 
 impl Interpreter {
     /// The library's mode for this choice.
-    pub fn mode(self) -> obtea_intent::Mode {
+    pub fn mode(self) -> obtea_llm::Mode {
         match self {
-            Interpreter::Parser => obtea_intent::Mode::Parser,
-            Interpreter::Llm => obtea_intent::Mode::Llm,
-            Interpreter::Hybrid => obtea_intent::Mode::Hybrid,
+            Interpreter::Parser => obtea_llm::Mode::Parser,
+            Interpreter::Llm => obtea_llm::Mode::Llm,
+            Interpreter::Hybrid => obtea_llm::Mode::Hybrid,
         }
     }
 }

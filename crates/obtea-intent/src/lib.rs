@@ -5,19 +5,19 @@
 //!   scenario's `[lexicon]` synonyms) and phrase patterns for its predicates.
 //! - [`parse`]: the deterministic compositional parser (mentions, coordination, negation,
 //!   conditionals); its goal goes through the scenario's goal checker like any LLM answer.
-//! - [`IntentInterpreter`]: the modes `parser`, `llm` and `hybrid`; the LLM path (obtea-llm,
-//!   one backend of this crate) decodes with a grammar of the atoms the instruction's mentions
-//!   make plausible, and lists them in the prompt.
+//! - [`Parser`]: a scenario's lexicon built once, and the parser over it.
+//! - [`candidate_atoms`]: the atoms a parse makes plausible (what obtea-llm's hybrid mode lets
+//!   a constrained decoder choose among).
 //! - [`Clarification`]: asked when the instruction names something the scenario lacks or
 //!   stays ambiguous; no goal is produced then.
-//! - [`eval`]: scores of an outcome against a reference goal (GA, IA, IA≡, E2E, clarification).
 //!
-//! Data flows one way: obtea-scenario → obtea-llm → obtea-intent → CLI / Python.
+//! Offline and pure: no HTTP, no planner. Data flows one way: obtea-scenario → obtea-intent →
+//! obtea-llm (the LLM and hybrid modes) → obtea-eval (scores) → CLI / Python.
 
-pub mod eval;
+mod candidates;
 mod formula;
 mod frames;
-mod hybrid;
+mod interpreter;
 mod lexicon;
 mod parser;
 mod resolve;
@@ -25,6 +25,7 @@ mod scan;
 mod vocab;
 pub mod words;
 
-pub use hybrid::{candidate_atoms, IntentInterpreter, Mode, Outcome, Source};
+pub use candidates::candidate_atoms;
+pub use interpreter::Parser;
 pub use lexicon::{check_lexicon, Lexicon, LexiconIssue};
 pub use parser::{explain, parse, Clarification, ClarifyReason, Parse};

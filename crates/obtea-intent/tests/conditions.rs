@@ -3,7 +3,7 @@
 //! condition written after its alternative ("…, coffee if there is no yogurt"); and what the
 //! parser says when it cannot read a request: options for a bare object, unread cue words.
 
-use obtea_intent::{IntentInterpreter, Mode};
+use obtea_intent::Parser;
 use obtea_scenario::Scenario;
 
 fn cafe() -> Scenario {
@@ -11,7 +11,7 @@ fn cafe() -> Scenario {
     Scenario::from_file(path).expect("cafe scenario")
 }
 
-fn goal(it: &IntentInterpreter, text: &str) -> String {
+fn goal(it: &Parser, text: &str) -> String {
     let p = it.parse(text);
     assert!(p.clarification.is_none(), "{text}: {:?}", p.clarification);
     p.goal_text.unwrap_or_default()
@@ -20,7 +20,7 @@ fn goal(it: &IntentInterpreter, text: &str) -> String {
 #[test]
 fn unavailability_conditions_make_alternatives() {
     let sc = cafe();
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     let yogurt_or_coffee = "On(Yogurt,Table3) | On(Coffee,Table3)";
     for text in [
         "Bring yogurt to table 3. If there is no yogurt, coffee is fine.",
@@ -46,7 +46,7 @@ fn unavailability_conditions_make_alternatives() {
 #[test]
 fn an_if_without_unavailability_is_not_a_condition() {
     let sc = cafe();
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     // "if" alone carries no goal: both requests stay.
     assert_eq!(
         goal(
@@ -65,7 +65,7 @@ fn an_if_without_unavailability_is_not_a_condition() {
 #[test]
 fn a_bare_object_is_asked_back_with_goal_options() {
     let sc = cafe();
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     let p = it.parse("coffee");
     let c = p.clarification.expect("a bare object is a question");
     assert!(c.question.contains("Coffee"), "{}", c.question);
@@ -81,7 +81,7 @@ fn a_bare_object_is_asked_back_with_goal_options() {
 #[test]
 fn a_request_its_objects_do_not_fit_is_reported_not_hidden() {
     let sc = cafe();
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     let text = "Put the yogurt on table 3 and clean it";
     let p = it.parse(text);
     assert_eq!(p.goal_text.as_deref(), Some("On(Yogurt,Table3)"));
@@ -96,7 +96,7 @@ fn a_state_condition_the_goal_language_cannot_say_adds_no_request() {
         "/../../scenarios/virtualhome.toml"
     );
     let sc = Scenario::from_file(path).expect("virtualhome scenario");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     let text = "Put the book on the desk if the nightstand is full";
     let p = it.parse(text);
     assert_eq!(p.goal_text.as_deref(), Some("IsOn(book,desk)"));
@@ -107,7 +107,7 @@ fn a_state_condition_the_goal_language_cannot_say_adds_no_request() {
 #[test]
 fn a_request_a_later_one_uses_up_is_a_step_not_a_goal() {
     let sc = cafe();
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     // Putting the coffee down needs holding it and ends holding it.
     assert_eq!(
         goal(&it, "pick up the coffee and bring it to table 2"),
@@ -120,7 +120,7 @@ fn a_request_a_later_one_uses_up_is_a_step_not_a_goal() {
         "/../../scenarios/virtualhome.toml"
     );
     let vh = Scenario::from_file(path).expect("virtualhome scenario");
-    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    let it = Parser::new(&vh);
     assert_eq!(
         goal(&it, "grab the book and put it on the desk"),
         "IsOn(book,desk)"
@@ -130,7 +130,7 @@ fn a_request_a_later_one_uses_up_is_a_step_not_a_goal() {
 #[test]
 fn all_or_both_of_a_shared_name_means_every_object_it_fits() {
     let sc = cafe();
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     for text in [
         "turn off both lights",
         "switch off all of the lights",
@@ -165,6 +165,6 @@ say = ["{x} out"]
 "#,
     )
     .expect("valid scenario");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(goal(&it, "make sure the light is out"), "~Active(Light)");
 }

@@ -25,7 +25,7 @@
 //! takes its own object's place; a negation before a comma stays in its clause ("No TV tonight: …");
 //! telegraphic requests ("AC on, curtains shut") and indirect ones ("any chance you could …").
 
-use obtea_intent::{IntentInterpreter, Mode};
+use obtea_intent::Parser;
 use obtea_scenario::Scenario;
 
 fn scenario(name: &str) -> Scenario {
@@ -33,7 +33,7 @@ fn scenario(name: &str) -> Scenario {
     Scenario::from_file(&path).expect("scenario")
 }
 
-fn goal(it: &IntentInterpreter, text: &str) -> String {
+fn goal(it: &Parser, text: &str) -> String {
     let p = it.parse(text);
     assert!(p.clarification.is_none(), "{text}: {:?}", p.clarification);
     p.goal_text.unwrap_or_default()
@@ -42,7 +42,7 @@ fn goal(it: &IntentInterpreter, text: &str) -> String {
 #[test]
 fn a_relation_links_the_objects_of_a_request_without_a_verb() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(&it, "A coffee for table 3, please."),
         "On(Coffee,Table3)"
@@ -55,7 +55,7 @@ fn a_relation_links_the_objects_of_a_request_without_a_verb() {
 #[test]
 fn a_shortened_cue_needs_its_preposition_after_it() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     // "be at {x}" must not read "would be great" as "be at table one".
     assert_eq!(
         goal(&it, "Either coffee or water at table one would be great."),
@@ -70,7 +70,7 @@ fn a_shortened_cue_needs_its_preposition_after_it() {
 #[test]
 fn a_modifier_picks_one_of_several_objects() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(&it, "Turn on the lights in the hall."),
         "Active(HallLight)"
@@ -85,7 +85,7 @@ fn a_modifier_picks_one_of_several_objects() {
 #[test]
 fn a_place_said_before_the_request_is_where_it_goes() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     for text in [
         "I'm at table 1. Can I have a coffee?",
         "I'm at table 1. Coffee please.",
@@ -100,7 +100,7 @@ fn a_place_said_before_the_request_is_where_it_goes() {
 #[test]
 fn a_preposition_cue_locates_the_object_after_it() {
     let sc = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(&it, "Put the cupcake and the poundcake on the plate."),
         "IsOn(cupcake,plate) & IsOn(poundcake,plate)"
@@ -111,7 +111,7 @@ fn a_preposition_cue_locates_the_object_after_it() {
 #[test]
 fn a_bare_object_is_asked_about_only_with_meanings_that_involve_it() {
     let sc = scenario("robothow_small.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     let c = it.parse("the candle").clarification.expect("a question");
     assert!(!c.options.is_empty());
     assert!(
@@ -125,7 +125,7 @@ fn a_bare_object_is_asked_about_only_with_meanings_that_involve_it() {
 #[test]
 fn what_the_speaker_takes_back_is_not_requested() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     for text in [
         "Bring tea, I mean coffee, to table 2.",
         "Bring tea, sorry, coffee to table 2.",
@@ -159,7 +159,7 @@ fn what_the_speaker_takes_back_is_not_requested() {
 #[test]
 fn where_something_comes_from_is_not_where_it_goes() {
     let sc = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(
             &it,
@@ -173,7 +173,7 @@ fn where_something_comes_from_is_not_where_it_goes() {
     );
     // A pattern written with the source keeps it ("remove {x} from {y}").
     let cafe = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&cafe, Mode::Parser, None);
+    let it = Parser::new(&cafe);
     assert_eq!(
         goal(&it, "Remove the coffee from table 1."),
         "~On(Coffee,Table1)"
@@ -188,7 +188,7 @@ fn where_something_comes_from_is_not_where_it_goes() {
 #[test]
 fn a_verb_written_with_a_preposition_keeps_its_object_after_it() {
     let sc = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(&it, "Heat the chicken in the microwave."),
         "IsIn(chicken,microwave) & IsSwitchedOn(microwave)"
@@ -199,7 +199,7 @@ fn a_verb_written_with_a_preposition_keeps_its_object_after_it() {
     );
     // "wait by": a shortened cue with another motion preposition after it.
     let cafe = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&cafe, Mode::Parser, None);
+    let it = Parser::new(&cafe);
     assert_eq!(
         goal(&it, "Go wait by the water station."),
         "RobotNear(WaterStation)"
@@ -209,7 +209,7 @@ fn a_verb_written_with_a_preposition_keeps_its_object_after_it() {
 #[test]
 fn a_purpose_clause_does_not_take_the_objects_before_it() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     let p = it.parse("Please ensure there's no juice remaining on Table 2 to keep it tidy.");
     assert_eq!(p.goal_text.as_deref(), Some("~On(NFCJuice,Table2)"));
     assert_eq!(
@@ -221,7 +221,7 @@ fn a_purpose_clause_does_not_take_the_objects_before_it() {
 #[test]
 fn numbers_and_people_that_are_not_objects() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     // "five" is a duration, not table 5; a bare number continues a list only.
     assert_eq!(
         goal(&it, "Bring a coffee to table 2 in five minutes."),
@@ -249,7 +249,7 @@ fn numbers_and_people_that_are_not_objects() {
 #[test]
 fn a_place_that_fits_no_slot_is_not_a_second_request() {
     let sc = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     // The sofa is a seat, not a surface: "on the sofa" is not understood, not "leave the sofa".
     let p = it.parse("Leave the magazine on the sofa.");
     assert!(!p.complete);
@@ -269,7 +269,7 @@ fn a_place_that_fits_no_slot_is_not_a_second_request() {
 #[test]
 fn questions_quote_the_instruction_escaped() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     let text = "Bring`\u{8c}\u{97}\u{0}\u{14}t\u{9a}kie bar.";
     let p = it.parse(text);
     let c = p.clarification.expect("a question");
@@ -283,7 +283,7 @@ fn questions_quote_the_instruction_escaped() {
 #[test]
 fn a_withdrawn_request_is_dropped_not_negated() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(
             &it,
@@ -305,7 +305,7 @@ fn a_withdrawn_request_is_dropped_not_negated() {
 #[test]
 fn a_light_verb_lends_its_object_to_the_action_noun() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(goal(&it, "Give the floor a good mop."), "IsClean(Floor)");
     assert_eq!(goal(&it, "The chairs could use a wipe."), "IsClean(Chairs)");
     assert_eq!(
@@ -319,7 +319,7 @@ fn a_light_verb_lends_its_object_to_the_action_noun() {
 #[test]
 fn alternatives_under_a_denial_are_all_denied() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(&it, "I won't be needing the thermos or the juice."),
         "~Holding(VacuumCup) & ~Holding(NFCJuice)"
@@ -334,7 +334,7 @@ fn alternatives_under_a_denial_are_all_denied() {
 #[test]
 fn a_request_to_the_speaker_goes_where_they_later_say_they_are() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(&it, "Could you fetch me a coffee? I'm at table 3."),
         "On(Coffee,Table3)"
@@ -350,7 +350,7 @@ fn a_request_to_the_speaker_goes_where_they_later_say_they_are() {
 #[test]
 fn a_name_opening_a_clause_before_a_determiner_is_a_verb() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     // "pop" also names the soft drink.
     assert_eq!(
         goal(&it, "Pop a dessert over to table 2."),
@@ -365,7 +365,7 @@ fn a_name_opening_a_clause_before_a_determiner_is_a_verb() {
 #[test]
 fn everyday_phrasal_verbs_read_as_their_plain_form() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(goal(&it, "Swing by the bar."), "RobotNear(Bar)");
     assert_eq!(goal(&it, "Make your way to table 3."), "RobotNear(Table3)");
     assert_eq!(goal(&it, "Flick on the hall light."), "Active(HallLight)");
@@ -375,14 +375,14 @@ fn everyday_phrasal_verbs_read_as_their_plain_form() {
         "On(Coffee,Table2)"
     );
     let vh = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    let it = Parser::new(&vh);
     assert_eq!(goal(&it, "Flick on the TV."), "IsSwitchedOn(tv)");
 }
 
 #[test]
 fn a_word_after_a_preposition_names_the_one_object_with_it_in_its_name() {
     let vh = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    let it = Parser::new(&vh);
     // "counter": only the bathroom counter has the word.
     assert_eq!(
         goal(&it, "Put the chicken in the fridge, not on the counter."),
@@ -394,7 +394,7 @@ fn a_word_after_a_preposition_names_the_one_object_with_it_in_its_name() {
     );
     // After several objects it says which of them.
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(&it, "Turn on the lights in the hall."),
         "Active(HallLight)"
@@ -404,7 +404,7 @@ fn a_word_after_a_preposition_names_the_one_object_with_it_in_its_name() {
 #[test]
 fn a_reading_that_ignores_every_named_object_is_not_taken() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     // "close {x}" fits only the curtain; the tables named are not it.
     let p = it.parse("Could you move close the water table or coffee table?");
     assert!(p.goal_text.is_none(), "{:?}", p.goal_text);
@@ -418,7 +418,7 @@ fn a_reading_that_ignores_every_named_object_is_not_taken() {
 #[test]
 fn a_number_before_a_name_is_a_count() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(&it, "We're at table 3: two coffees and a dessert, please."),
         "On(Coffee,Table3) & On(Dessert,Table3)"
@@ -433,7 +433,7 @@ fn a_number_before_a_name_is_a_count() {
 #[test]
 fn stopping_an_action_negates_it() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(goal(&it, "Stop holding the chips."), "~Holding(Chips)");
     // "stop {x}" of the lexicon is untouched.
     assert_eq!(goal(&it, "Stop the AC."), "~Active(AC)");
@@ -442,7 +442,7 @@ fn stopping_an_action_negates_it() {
 #[test]
 fn what_the_speaker_asks_for_goes_where_they_are() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(&it, "I'm at table two. Could I get a milk drink?"),
         "On(MilkDrink,Table2)"
@@ -461,7 +461,7 @@ fn what_the_speaker_asks_for_goes_where_they_are() {
 #[test]
 fn a_preposition_after_an_object_it_cannot_take_says_where_that_object_is() {
     let vh = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    let it = Parser::new(&vh);
     // The lamp cannot be put on anything: "on the desk" says which lamp, not a request.
     assert_eq!(
         goal(&it, "Switch on the lamp on the desk."),
@@ -477,7 +477,7 @@ fn a_preposition_after_an_object_it_cannot_take_says_where_that_object_is() {
 #[test]
 fn a_definite_plural_of_a_shared_name_means_all_of_them() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(&it, "Turn off the lights."),
         "~Active(HallLight) & ~Active(TubeLight)"
@@ -494,7 +494,7 @@ fn a_definite_plural_of_a_shared_name_means_all_of_them() {
 #[test]
 fn a_word_that_is_both_verb_and_name_is_the_name_after_a_determiner() {
     let vh = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    let it = Parser::new(&vh);
     // "bin" is a verb ("bin the paper") and a name of the garbage can.
     assert_eq!(goal(&it, "Bin the paper."), "IsIn(paper,garbagecan)");
     assert_eq!(
@@ -510,7 +510,7 @@ fn a_word_that_is_both_verb_and_name_is_the_name_after_a_determiner() {
 #[test]
 fn a_particle_of_the_clause_verb_is_not_a_cue_of_its_own() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     // "off" is also "{x} off" (switched off); here it belongs to "drop {x} off at {y}".
     assert_eq!(
         goal(&it, "Drop the coffee off at table 2."),
@@ -523,7 +523,7 @@ fn a_particle_of_the_clause_verb_is_not_a_cue_of_its_own() {
 #[test]
 fn a_gerund_with_no_object_after_a_word_of_time_says_when() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     // Opening time, not the curtain.
     assert_eq!(
         goal(&it, "Wipe the chairs before opening."),
@@ -546,7 +546,7 @@ fn a_gerund_with_no_object_after_a_word_of_time_says_when() {
 #[test]
 fn a_past_participle_after_its_object_is_the_passive_of_a_verb_pattern() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     // The lexicon says "wipe down {x}" and "turn off {x}"; the passives are derived.
     assert_eq!(
         goal(&it, "We need the chairs wiped down."),
@@ -560,7 +560,7 @@ fn a_past_participle_after_its_object_is_the_passive_of_a_verb_pattern() {
         "Active(TubeLight) & IsClean(Chairs)"
     );
     let vh = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    let it = Parser::new(&vh);
     assert_eq!(
         goal(&it, "I'd like the milk put in the fridge."),
         "IsIn(milk,fridge)"
@@ -575,7 +575,7 @@ fn a_past_participle_after_its_object_is_the_passive_of_a_verb_pattern() {
 #[test]
 fn emptying_the_hands_holds_nothing() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     for text in [
         "Empty your hands.",
         "Drop whatever you are holding.",
@@ -588,7 +588,7 @@ fn emptying_the_hands_holds_nothing() {
 #[test]
 fn a_verb_in_the_past_after_a_subject_tells_what_happened() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(
             &it,
@@ -612,7 +612,7 @@ fn a_verb_in_the_past_after_a_subject_tells_what_happened() {
 #[test]
 fn get_after_a_form_of_be_describes() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     // "warm" is no object to get.
     assert_eq!(
         goal(&it, "It's getting warm; switch on the AC."),
@@ -631,7 +631,7 @@ fn get_after_a_form_of_be_describes() {
 #[test]
 fn measures_of_time_and_degree_name_nothing() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(
             &it,
@@ -648,7 +648,7 @@ fn measures_of_time_and_degree_name_nothing() {
 #[test]
 fn a_modifier_picks_one_object_across_a_particle() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(&it, "Lights off in the hall, please."),
         "~Active(HallLight)"
@@ -658,13 +658,13 @@ fn a_modifier_picks_one_object_across_a_particle() {
 #[test]
 fn coordinated_objects_each_with_a_particle_are_one_request_each() {
     let vh = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    let it = Parser::new(&vh);
     assert_eq!(
         goal(&it, "Turn the faucet off and the tv on."),
         "IsSwitchedOff(faucet) & IsSwitchedOn(tv)"
     );
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(
             &it,
@@ -682,7 +682,7 @@ fn coordinated_objects_each_with_a_particle_are_one_request_each() {
 #[test]
 fn the_verbs_preposition_reaches_past_a_pronoun_and_words_of_time_name_nothing() {
     let vh = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    let it = Parser::new(&vh);
     assert_eq!(
         goal(
             &it,
@@ -699,7 +699,7 @@ fn the_verbs_preposition_reaches_past_a_pronoun_and_words_of_time_name_nothing()
 #[test]
 fn what_is_not_so_yet_is_still_wanted() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(&it, "Table one hasn't got its dessert yet."),
         "On(Dessert,Table1)"
@@ -712,7 +712,7 @@ fn what_is_not_so_yet_is_still_wanted() {
 #[test]
 fn an_alternative_takes_its_own_object_where_the_first_atom_is_the_robot() {
     let vh = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    let it = Parser::new(&vh);
     // The bare "the milk" reads as holding it, `IsLeftHolding(self,milk)`: the milk, not the
     // robot, takes the juice's place.
     assert_eq!(
@@ -727,7 +727,7 @@ fn an_alternative_takes_its_own_object_where_the_first_atom_is_the_robot() {
 #[test]
 fn a_negation_before_a_comma_stays_in_its_clause() {
     let vh = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    let it = Parser::new(&vh);
     assert_eq!(
         goal(&it, "No TV tonight: make sure it's off."),
         "IsSwitchedOff(tv)"
@@ -741,7 +741,7 @@ fn a_negation_before_a_comma_stays_in_its_clause() {
 #[test]
 fn telegraphic_requests_and_indirect_ones() {
     let sc = scenario("cafe.toml");
-    let it = IntentInterpreter::new(&sc, Mode::Parser, None);
+    let it = Parser::new(&sc);
     assert_eq!(
         goal(&it, "AC on, curtains shut."),
         "Active(AC) & Closed(Curtain)"
@@ -778,7 +778,7 @@ fn telegraphic_requests_and_indirect_ones() {
         "Active(HallLight)"
     );
     let vh = scenario("virtualhome.toml");
-    let it = IntentInterpreter::new(&vh, Mode::Parser, None);
+    let it = Parser::new(&vh);
     assert_eq!(
         goal(&it, "TV off, lamp on."),
         "IsSwitchedOff(tv) & IsSwitchedOn(tablelamp)"

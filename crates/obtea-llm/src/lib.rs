@@ -10,7 +10,9 @@
 //! - [`check_answer`]: answer cleaning, then the scenario's syntax and semantic checks.
 //! - [`interpret`]: the reflective feedback loop, keeping the whole conversation.
 //! - [`gbnf`]: a grammar of the scenario's valid literals for constrained decoding.
-//! - [`eval`]: GA/IA as in the paper, strict IA by logical equivalence, and end-to-end success.
+//! - [`IntentInterpreter`] (`hybrid`): the modes `parser`, `llm` and `hybrid` over
+//!   obtea-intent's parser; the LLM decodes with a grammar of the atoms the parse makes
+//!   plausible. Scores of either live in obtea-eval.
 //!
 //! The planner is never handed an unchecked goal: [`Interpretation::result`] holds either a
 //! [`obtea_scenario::Goal`] that passed every check or an error.
@@ -19,9 +21,9 @@ mod check;
 mod clean;
 mod client;
 mod config;
-pub mod eval;
 mod feedback;
 mod grammar;
+pub mod hybrid;
 mod prompt;
 mod safe_text;
 
@@ -36,6 +38,7 @@ pub use feedback::{
     interpret, Accepted, Interpretation, LoopOptions, Round, Transcript, DEFAULT_DEADLINE,
     DEFAULT_MAX_ANSWER_BYTES, DEFAULT_MAX_FEEDBACK,
 };
+pub use hybrid::{IntentInterpreter, Mode, Outcome, Source};
 pub use grammar::{gbnf, gbnf_for_atoms, shape_fits, Grammar, GrammarOptions};
 pub use prompt::{
     candidates_block, example_goal, normalize_instruction, parse_examples, select_examples,

@@ -137,7 +137,7 @@ pub fn interpret(
     if api_key.is_some() {
         cfg = cfg.with_api_key(api_key);
     }
-    let mode: obtea_intent::Mode = interpreter.parse().map_err(PyValueError::new_err)?;
+    let mode: obtea_llm::Mode = interpreter.parse().map_err(PyValueError::new_err)?;
     cfg.temperature = temperature;
     cfg.seed = seed;
     cfg.max_tokens = if grammar {
@@ -149,21 +149,21 @@ pub fn interpret(
     cfg.retries = retries;
     let out = py.detach(|| {
         // The parser first: hybrid only contacts the server when the parse is incomplete.
-        let parsed = obtea_intent::IntentInterpreter::new(sc, obtea_intent::Mode::Parser, None)
+        let parsed = obtea_llm::IntentInterpreter::new(sc, obtea_llm::Mode::Parser, None)
             .parse(instruction);
-        let needs_llm = mode == obtea_intent::Mode::Llm
-            || (mode == obtea_intent::Mode::Hybrid && !parsed.complete);
+        let needs_llm = mode == obtea_llm::Mode::Llm
+            || (mode == obtea_llm::Mode::Hybrid && !parsed.complete);
         let client = if needs_llm {
             let c = Client::new(cfg)?;
             match (c.model(), mode) {
                 (Ok(_), _) => Some(c),
-                (Err(_), obtea_intent::Mode::Hybrid) => None,
+                (Err(_), obtea_llm::Mode::Hybrid) => None,
                 (Err(e), _) => return Err(e),
             }
         } else {
             None
         };
-        let mut it = obtea_intent::IntentInterpreter::new(
+        let mut it = obtea_llm::IntentInterpreter::new(
             sc,
             mode,
             client.as_ref().map(|c| c as &dyn obtea_llm::ChatBackend),
@@ -180,7 +180,7 @@ pub fn interpret(
     if let Some(c) = &out.clarification {
         return Err(errors::clarification(py, c));
     }
-    let rounds_json = |o: &obtea_intent::Outcome| -> PyResult<(String, String, String)> {
+    let rounds_json = |o: &obtea_llm::Outcome| -> PyResult<(String, String, String)> {
         let (rounds, messages, backend) = match &o.llm {
             Some(i) => (
                 serde_json::to_string(&i.transcript.rounds),
@@ -197,9 +197,9 @@ pub fn interpret(
     };
     let (transcript_json, messages_json, backend) = rounds_json(&out)?;
     let source = match out.source {
-        obtea_intent::Source::Parser => "parser",
-        obtea_intent::Source::Llm => "llm",
-        obtea_intent::Source::ParserFallback => "parser_fallback",
+        obtea_llm::Source::Parser => "parser",
+        obtea_llm::Source::Llm => "llm",
+        obtea_llm::Source::ParserFallback => "parser_fallback",
     };
     match out.goal.take() {
         Some(goal) => {

@@ -8,9 +8,8 @@
 //! used with a warning. In every mode, an
 //! instruction naming something the scenario lacks gets a clarification and no goal.
 
-use crate::lexicon::Lexicon;
-use crate::parser::{parse, Clarification, ClarifyReason, Parse};
-use obtea_llm::{ChatBackend, GrammarOptions, Interpretation, LlmError, LoopOptions, Syntax};
+use crate::{ChatBackend, GrammarOptions, Interpretation, LlmError, LoopOptions, Syntax};
+use obtea_intent::{candidate_atoms, parse, Clarification, ClarifyReason, Lexicon, Parse};
 use obtea_scenario::{AtomId, Example, Goal, ObjectId, Scenario};
 use std::time::{Duration, Instant};
 
@@ -99,9 +98,9 @@ impl<'a> IntentInterpreter<'a> {
             backend,
             examples: scenario.examples.clone(),
             shots: 5,
-            max_feedback: obtea_llm::DEFAULT_MAX_FEEDBACK,
+            max_feedback: crate::DEFAULT_MAX_FEEDBACK,
             grammar: true,
-            deadline: Some(obtea_llm::DEFAULT_DEADLINE),
+            deadline: Some(crate::DEFAULT_DEADLINE),
         }
     }
 
@@ -215,11 +214,11 @@ impl<'a> IntentInterpreter<'a> {
     ) -> Interpretation {
         let sc = self.scenario;
         let syntax = Syntax::for_scenario(sc);
-        let ex = obtea_llm::select_examples(&self.examples, self.shots, Some(instruction));
-        let mut system = obtea_llm::system_prompt(sc, &ex, syntax);
-        system.push_str(&obtea_llm::candidates_block(sc, candidates, syntax));
+        let ex = crate::select_examples(&self.examples, self.shots, Some(instruction));
+        let mut system = crate::system_prompt(sc, &ex, syntax);
+        system.push_str(&crate::candidates_block(sc, candidates, syntax));
         let grammar = self.grammar.then(|| {
-            obtea_llm::gbnf_for_atoms(sc, syntax, GrammarOptions::default(), candidates).text
+            crate::gbnf_for_atoms(sc, syntax, GrammarOptions::default(), candidates).text
         });
         let opts = LoopOptions {
             max_feedback: self.max_feedback,
@@ -229,32 +228,6 @@ impl<'a> IntentInterpreter<'a> {
             deadline: self.deadline,
             ..Default::default()
         };
-        obtea_llm::interpret(backend, sc, &system, instruction, &opts)
+        crate::interpret(backend, sc, &system, instruction, &opts)
     }
-}
-
-/// The atoms an instruction makes plausible: every atom whose arguments are all mentioned
-/// objects or the only object of their type, with at least one argument mentioned, plus the
-/// atoms of the parser's own reading (fixed-object phrases like "make it cooler").
-pub fn candidate_atoms(sc: &Scenario, p: &Parse) -> Vec<AtomId> {
-    let mut out: Vec<AtomId> = Vec::new();
-    for (i, a) in sc.atoms.iter().enumerate() {
-        let params = &sc.predicates[a.predicate as usize].params;
-        let mut any = false;
-        let ok = a.args.iter().zip(params).all(|(o, &t)| {
-            let m = p.mentioned.contains(o);
-            any |= m;
-            m || sc.types[t as usize].objects.len() == 1
-        });
-        if ok && any {
-            out.push(i as AtomId);
-        }
-    }
-    for &a in &p.cued_atoms {
-        if !out.contains(&a) {
-            out.push(a);
-        }
-    }
-    out.sort_unstable();
-    out
 }

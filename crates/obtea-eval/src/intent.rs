@@ -2,8 +2,8 @@
 //! the paper computes it, IA≡ (logical equivalence), E2E (the planned tree reaches the
 //! reference), clarification rate and latency; the figures reuse obtea-llm's definitions.
 
-use crate::hybrid::{Outcome, Source};
-use obtea_llm::eval::{end_to_end, equivalent, ia_paper, EQUIVALENCE_BUDGET};
+use crate::{end_to_end, equivalent, ia_paper, EQUIVALENCE_BUDGET};
+use obtea_llm::hybrid::{Outcome, Source};
 use obtea_scenario::{Goal, Scenario};
 
 /// The scores of one outcome.

@@ -3,8 +3,8 @@
 //! IA≡ ≥ 95 / 90 / 80 % (easy / medium / hard) with E2E ≥ IA≡, and instructions naming things
 //! the scenario lacks must all get a clarification and no goal.
 
-use obtea_intent::eval::{aggregate, score, IntentScore};
-use obtea_intent::{IntentInterpreter, Mode};
+use obtea_eval::intent::{aggregate, score, IntentScore};
+use obtea_llm::{IntentInterpreter, Mode};
 use obtea_scenario::datasets::parse_instruction_pairs;
 use obtea_scenario::Scenario;
 use std::path::PathBuf;

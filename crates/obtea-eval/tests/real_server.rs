@@ -10,8 +10,8 @@
 #[path = "../../obtea-llm/tests/common/mod.rs"]
 mod common;
 
-use obtea_intent::eval::{aggregate, score};
-use obtea_intent::{IntentInterpreter, Mode};
+use obtea_eval::intent::{aggregate, score};
+use obtea_llm::{IntentInterpreter, Mode};
 use obtea_llm::{ChatBackend, Client};
 use obtea_scenario::datasets::parse_instruction_pairs;
 use obtea_scenario::Scenario;
