@@ -35,6 +35,52 @@ pub enum Code {
 }
 
 impl Code {
+    /// Every failure code, in numeric order (0, success, is not a `Code`).
+    pub const ALL: [Code; 11] = [
+        Code::Internal,
+        Code::Usage,
+        Code::InvalidInput,
+        Code::Unreachable,
+        Code::LimitReached,
+        Code::SimulationFailed,
+        Code::LlmUnavailable,
+        Code::NoValidGoal,
+        Code::NeedsClarification,
+        Code::WorldProtocol,
+        Code::UnsupportedPddl,
+    ];
+
+    /// One line of `obtea --help` (the README's table says more).
+    pub fn summary(self) -> &'static str {
+        match self {
+            Code::Internal => "internal or environment error (e.g. output cannot be written)",
+            Code::Usage => "bad command line",
+            Code::InvalidInput => "invalid input (scenario, goal, file)",
+            Code::Unreachable => "goal unreachable",
+            Code::LimitReached => "limit reached",
+            Code::SimulationFailed => "simulation failed",
+            Code::LlmUnavailable => "LLM server unreachable or failing",
+            Code::NoValidGoal => "no valid goal from the LLM within the feedback rounds",
+            Code::NeedsClarification => "the instruction needs clarification",
+            Code::WorldProtocol => {
+                "the world (run --world stdio) broke the protocol or stopped answering"
+            }
+            Code::UnsupportedPddl => {
+                "PDDL beyond the supported fragment (the construct is named at file:line:col)"
+            }
+        }
+    }
+
+    /// The "Exit codes: …" paragraph of `obtea --help`, made from [`Code::ALL`].
+    pub fn help_paragraph() -> String {
+        let mut s = String::from("Exit codes: 0 ok");
+        for c in Code::ALL {
+            s.push_str(&format!(", {} {}", c as u8, c.summary()));
+        }
+        s.push('.');
+        s
+    }
+
     /// Rank used when one run has several failures (`plan --goals`): the exit code is the most
     /// severe one. Input the user must fix outranks a limit they may raise, which outranks a
     /// goal that cannot be reached at all; a planner bug or an environment failure outranks all.
@@ -186,5 +232,37 @@ impl From<obtea_llm::LlmError> for CliError {
             _ => "",
         };
         CliError::new(code, format!("{e}{hint}"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Code;
+
+    /// The README's exit-code table lists exactly 0 and the codes of [`Code::ALL`], in order.
+    #[test]
+    fn the_readme_table_lists_every_exit_code() {
+        let readme = include_str!("../../../README.md");
+        let table = readme
+            .split("## Exit codes")
+            .nth(1)
+            .expect("README has an Exit codes section");
+        let codes: Vec<u8> = table
+            .lines()
+            .skip_while(|l| !l.starts_with('|'))
+            .take_while(|l| l.starts_with('|'))
+            .filter_map(|l| l.trim_start_matches('|').split('|').next()?.trim().parse().ok())
+            .collect();
+        let mut expected = vec![0u8];
+        expected.extend(Code::ALL.iter().map(|&c| c as u8));
+        assert_eq!(codes, expected, "README's exit-code table and exit.rs disagree");
+    }
+
+    #[test]
+    fn codes_are_numbered_one_to_eleven_in_order() {
+        for (i, c) in Code::ALL.iter().enumerate() {
+            assert_eq!(*c as usize, i + 1);
+        }
+        assert!(Code::help_paragraph().contains("11 PDDL beyond"));
     }
 }

@@ -34,12 +34,11 @@ use std::process::ExitCode;
     name = "obtea",
     version,
     about = "Optimal, reactive behavior trees from goal formulas (OBTEA)",
-    long_about = "Plans behavior trees that reach a goal at minimal cost and stay reactive, by OBTEA \
-(Chen, Cai et al., IJCAI 2024).\n\nExit codes: 0 ok, 1 internal or environment error (e.g. output cannot be written), \
-2 bad command line, 3 invalid input (scenario, goal, file), 4 goal unreachable, 5 limit reached, \
-6 simulation failed, 7 LLM server unreachable or failing, 8 no valid goal from the LLM within the feedback rounds, 9 the instruction needs clarification, \
-10 the world (run --world stdio) broke the protocol or stopped answering, \
-11 PDDL beyond the supported STRIPS fragment (the construct is named at file:line:col)."
+    long_about = format!(
+        "Plans behavior trees that reach a goal at minimal cost and stay reactive, by OBTEA \
+         (Chen, Cai et al., IJCAI 2024).\n\n{}",
+        Code::help_paragraph()
+    )
 )]
 struct Cli {
     /// Largest input file accepted (scenario, PDDL, goal, dataset, demonstrations), in bytes.
