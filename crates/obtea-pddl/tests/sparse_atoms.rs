@@ -201,7 +201,11 @@ fn goals_on_never_true_atoms_get_the_dense_models_answers() {
     ));
     // A start state naming a never-true atom is refused with the reason.
     let e = sparse.state_from_names(["mark(o2,o3,o4)"]).unwrap_err();
-    assert!(e.contains("can never be true"), "{e}");
+    assert_eq!(
+        e,
+        obtea_scenario::AtomNameError::NeverTrue("mark(o2,o3,o4)".into())
+    );
+    assert!(e.to_string().contains("can never be true"), "{e}");
 }
 
 #[test]

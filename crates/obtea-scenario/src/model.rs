@@ -435,20 +435,21 @@ impl Scenario {
             .join(" & ")
     }
 
+    /// The state in which exactly the named atoms hold.
     pub fn state_from_names<'a>(
         &self,
         names: impl IntoIterator<Item = &'a str>,
-    ) -> Result<State, String> {
+    ) -> Result<State, AtomNameError> {
         let mut s = FixedBitSet::with_capacity(self.n_atoms());
         for n in names {
-            let a = self.atom_by_name(n).ok_or_else(|| {
-                match self.parse_atom_name(n) {
-                    Some((p, args)) if self.is_never_true(p, &args) => format!(
-                        "atom `{n}` can never be true here (it is not in the initial state and no action adds it)"
-                    ),
-                    _ => format!("unknown atom `{n}`"),
-                }
-            })?;
+            let a = self
+                .atom_by_name(n)
+                .ok_or_else(|| match self.parse_atom_name(n) {
+                    Some((p, args)) if self.is_never_true(p, &args) => {
+                        AtomNameError::NeverTrue(n.to_string())
+                    }
+                    _ => AtomNameError::Unknown(n.to_string()),
+                })?;
             s.insert(a as usize);
         }
         Ok(State(s))
@@ -471,4 +472,13 @@ impl Scenario {
         }
         Ok(cost)
     }
+}
+
+/// An atom name that does not name an atom the scenario holds.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum AtomNameError {
+    #[error("unknown atom `{}`", crate::echo(.0))]
+    Unknown(String),
+    #[error("atom `{}` can never be true here (it is not in the initial state and no action adds it)", crate::echo(.0))]
+    NeverTrue(String),
 }
