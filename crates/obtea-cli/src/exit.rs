@@ -251,11 +251,21 @@ mod tests {
             .lines()
             .skip_while(|l| !l.starts_with('|'))
             .take_while(|l| l.starts_with('|'))
-            .filter_map(|l| l.trim_start_matches('|').split('|').next()?.trim().parse().ok())
+            .filter_map(|l| {
+                l.trim_start_matches('|')
+                    .split('|')
+                    .next()?
+                    .trim()
+                    .parse()
+                    .ok()
+            })
             .collect();
         let mut expected = vec![0u8];
         expected.extend(Code::ALL.iter().map(|&c| c as u8));
-        assert_eq!(codes, expected, "README's exit-code table and exit.rs disagree");
+        assert_eq!(
+            codes, expected,
+            "README's exit-code table and exit.rs disagree"
+        );
     }
 
     #[test]

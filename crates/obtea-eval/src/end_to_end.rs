@@ -19,4 +19,3 @@ pub fn end_to_end(sc: &Scenario, answer: &Goal, reference: &Goal) -> Result<bool
     let sim = obtea_bt::simulate(&result.tree, sc, sc.initial_state.clone(), 1000);
     Ok(reference.dnf.eval(|&a| sim.final_state.contains(a)))
 }
-

@@ -77,4 +77,3 @@ pub fn equivalent(a: &Dnf, b: &Dnf, budget: usize) -> Option<bool> {
 
 /// Default budget of [`equivalent`].
 pub const EQUIVALENCE_BUDGET: usize = 1 << 20;
-

@@ -11,8 +11,8 @@
 mod common;
 
 use obtea_eval::intent::{aggregate, score};
-use obtea_llm::{IntentInterpreter, Mode};
 use obtea_llm::{ChatBackend, Client};
+use obtea_llm::{IntentInterpreter, Mode};
 use obtea_scenario::datasets::parse_instruction_pairs;
 use obtea_scenario::Scenario;
 

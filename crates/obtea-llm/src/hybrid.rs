@@ -217,9 +217,9 @@ impl<'a> IntentInterpreter<'a> {
         let ex = crate::select_examples(&self.examples, self.shots, Some(instruction));
         let mut system = crate::system_prompt(sc, &ex, syntax);
         system.push_str(&crate::candidates_block(sc, candidates, syntax));
-        let grammar = self.grammar.then(|| {
-            crate::gbnf_for_atoms(sc, syntax, GrammarOptions::default(), candidates).text
-        });
+        let grammar = self
+            .grammar
+            .then(|| crate::gbnf_for_atoms(sc, syntax, GrammarOptions::default(), candidates).text);
         let opts = LoopOptions {
             max_feedback: self.max_feedback,
             grammar,

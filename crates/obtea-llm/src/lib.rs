@@ -38,8 +38,8 @@ pub use feedback::{
     interpret, Accepted, Interpretation, LoopOptions, Round, Transcript, DEFAULT_DEADLINE,
     DEFAULT_MAX_ANSWER_BYTES, DEFAULT_MAX_FEEDBACK,
 };
-pub use hybrid::{IntentInterpreter, Mode, Outcome, Source};
 pub use grammar::{gbnf, gbnf_for_atoms, shape_fits, Grammar, GrammarOptions};
+pub use hybrid::{IntentInterpreter, Mode, Outcome, Source};
 pub use prompt::{
     candidates_block, example_goal, normalize_instruction, parse_examples, select_examples,
     system_prompt, user_prompt, Syntax,

@@ -149,10 +149,10 @@ pub fn interpret(
     cfg.retries = retries;
     let out = py.detach(|| {
         // The parser first: hybrid only contacts the server when the parse is incomplete.
-        let parsed = obtea_llm::IntentInterpreter::new(sc, obtea_llm::Mode::Parser, None)
-            .parse(instruction);
-        let needs_llm = mode == obtea_llm::Mode::Llm
-            || (mode == obtea_llm::Mode::Hybrid && !parsed.complete);
+        let parsed =
+            obtea_llm::IntentInterpreter::new(sc, obtea_llm::Mode::Parser, None).parse(instruction);
+        let needs_llm =
+            mode == obtea_llm::Mode::Llm || (mode == obtea_llm::Mode::Hybrid && !parsed.complete);
         let client = if needs_llm {
             let c = Client::new(cfg)?;
             match (c.model(), mode) {
