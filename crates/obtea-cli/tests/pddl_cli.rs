@@ -38,12 +38,17 @@ const PROBLEM: &str =
 
 #[test]
 fn beyond_the_fragment_exits_11_wrong_input_3_and_limits_5() {
+    // Conditional effects are compiled (ADL), durative actions are not.
     let when = "(define (domain d) (:requirements :adl) (:predicates (p ?x) (q ?x))
       (:action a :parameters (?x) :precondition (p ?x) :effect (when (p ?x) (q ?x))))";
     let (code, err) = plan(when, PROBLEM, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    let durative = "(define (domain d) (:requirements :adl) (:predicates (p ?x) (q ?x))
+      (:durative-action a))";
+    let (code, err) = plan(durative, PROBLEM, &[]);
     assert_eq!(code, Some(11), "{err}");
     assert!(
-        err.contains("domain.pddl:2:64: `when` effects are not supported"),
+        err.contains("domain.pddl:2:7: `:durative-action` is not supported"),
         "{err}"
     );
 
