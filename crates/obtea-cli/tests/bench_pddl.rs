@@ -1,4 +1,4 @@
-//! `obtea bench pddl`: instance discovery (`domain.pddl` and `domain-NAME.pddl` pairs), the child
+//! `obtea bench pddl`: instance discovery (`domain.pddl`, `domain-NAME.pddl` and `dN.pddl` pairs), the child
 //! run per instance, the plan's validation on the PDDL task, and the JSON/CSV outputs.
 
 use std::path::PathBuf;
@@ -20,6 +20,9 @@ fn bench_pddl_plans_validates_and_writes_tables() {
     std::fs::copy(pddl.join("travel-p1.pddl"), inst.join("p10.pddl")).unwrap();
     std::fs::copy(pddl.join("lights-domain.pddl"), inst.join("domain-p2.pddl")).unwrap();
     std::fs::copy(pddl.join("lights-p1.pddl"), inst.join("p2.pddl")).unwrap();
+    // The ipc-adl layout: `dN.pddl` is the domain of `pN.pddl`, not a problem.
+    std::fs::copy(pddl.join("lights-domain.pddl"), inst.join("d3.pddl")).unwrap();
+    std::fs::copy(pddl.join("lights-p1.pddl"), inst.join("p3.pddl")).unwrap();
     let (json, csv) = (dir.join("out.json"), dir.join("out.csv"));
     let out = Command::new(env!("CARGO_BIN_EXE_obtea"))
         .args(["bench", "pddl", "--no-fd", "--quiet", "--timeout", "30"])
@@ -42,8 +45,8 @@ fn bench_pddl_plans_validates_and_writes_tables() {
         .iter()
         .map(|r| r["instance"].as_str().unwrap())
         .collect();
-    assert_eq!(names, ["set/p1", "set/p2", "set/p10"]);
-    for (r, cost) in rows.iter().zip([8, 6, 8]) {
+    assert_eq!(names, ["set/p1", "set/p2", "set/p3", "set/p10"]);
+    for (r, cost) in rows.iter().zip([8, 6, 6, 8]) {
         assert_eq!(
             (r["status"].as_str(), r["valid"].as_str()),
             (Some("solved"), Some("ok")),
@@ -53,6 +56,6 @@ fn bench_pddl_plans_validates_and_writes_tables() {
         assert!(r["peak_mib"].as_f64().unwrap() > 0.0 && r["fd_cost"].is_null());
     }
     let table = std::fs::read_to_string(&csv).unwrap();
-    assert!(table.starts_with("instance,status,cost,valid,") && table.lines().count() == 4);
+    assert!(table.starts_with("instance,status,cost,valid,") && table.lines().count() == 5);
     let _ = std::fs::remove_dir_all(&dir);
 }
