@@ -218,17 +218,10 @@ pub fn interpret(
                 let errors = answer_errors(sc, &checked.cleaned, &e);
                 blacklists.add(&checked.cleaned, &e);
                 rec.blacklists = blacklists.clone();
-                let mut summary = errors
-                    .iter()
-                    .take(MAX_SUMMARISED_ERRORS)
-                    .map(|x| x.message.as_str())
-                    .collect::<Vec<_>>()
-                    .join("; ");
-                if errors.len() > MAX_SUMMARISED_ERRORS {
-                    let more = errors.len() - MAX_SUMMARISED_ERRORS;
-                    summary.push_str(&format!("; and {more} more error(s)"));
-                }
-                last = Some((excerpt(&checked.cleaned, MAX_QUOTED_ANSWER_CHARS), summary));
+                last = Some((
+                    excerpt(&checked.cleaned, MAX_QUOTED_ANSWER_CHARS),
+                    summarise(&errors),
+                ));
                 if round < opts.max_feedback {
                     let mut fb = String::new();
                     if let Some(n) = truncated_from {
@@ -247,7 +240,45 @@ pub fn interpret(
             }
         }
     }
-    let err = match (last, out_of_time) {
+    let err = give_up(
+        backend,
+        last,
+        out_of_time,
+        answered_rounds,
+        opts.max_feedback,
+    );
+    let t = transcript(messages, rounds, None, Some(err.to_string()));
+    Interpretation {
+        result: Err(err),
+        transcript: t,
+    }
+}
+
+/// The errors of a rejected answer in one line, at most [`MAX_SUMMARISED_ERRORS`] of them.
+fn summarise(errors: &[AnswerError]) -> String {
+    let mut summary = errors
+        .iter()
+        .take(MAX_SUMMARISED_ERRORS)
+        .map(|x| x.message.as_str())
+        .collect::<Vec<_>>()
+        .join("; ");
+    if errors.len() > MAX_SUMMARISED_ERRORS {
+        let more = errors.len() - MAX_SUMMARISED_ERRORS;
+        summary.push_str(&format!("; and {more} more error(s)"));
+    }
+    summary
+}
+
+/// Why the loop ended without an accepted goal: no answer before the deadline (a transport
+/// error), or the last rejected answer and what was wrong with it.
+fn give_up(
+    backend: &dyn ChatBackend,
+    last: Option<(String, String)>,
+    out_of_time: Option<Deadline>,
+    answered_rounds: usize,
+    max_feedback: usize,
+) -> LlmError {
+    match (last, out_of_time) {
         (None, Some(d)) => LlmError::Transport {
             url: backend.describe(),
             attempts: 0,
@@ -259,7 +290,7 @@ pub fn interpret(
                 rounds: if out_of_time.is_some() {
                     answered_rounds
                 } else {
-                    opts.max_feedback
+                    max_feedback
                 },
                 last_answer,
                 last_error: match out_of_time {
@@ -268,11 +299,6 @@ pub fn interpret(
                 },
             }
         }
-    };
-    let t = transcript(messages, rounds, None, Some(err.to_string()));
-    Interpretation {
-        result: Err(err),
-        transcript: t,
     }
 }
 
