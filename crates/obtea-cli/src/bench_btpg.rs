@@ -102,22 +102,17 @@ fn peak_rss_mib() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
-pub fn run(a: BtpgArgs, inputs: &Inputs) -> CliResult {
-    check_out_names(&a.out)?;
-    if a.repeat == 0 {
-        return Err(CliError::new(Code::Usage, "--repeat must be at least 1"));
-    }
-    let sc = inputs.scenario(&a.scenario)?;
-    let ctx_t = Instant::now();
-    let ctx = PlanningContext::new(&sc, &sc.initial_state);
-    let ctx_ms = ctx_t.elapsed().as_secs_f64() * 1e3;
+/// A goal file's checked goals, each with the cost of its listed optimal plan (if any).
+type GoalSet = (String, Vec<(Goal, Option<u64>)>);
+
+fn load_sets(a: &BtpgArgs, sc: &Scenario, inputs: &Inputs) -> CliResult<Vec<GoalSet>> {
     let mut sets = Vec::new();
     for p in &a.goals {
         let entries = inputs.goal_file(p)?;
         let mut parsed = Vec::new();
         for e in &entries {
-            let g = parse_goal_entry(&sc, p, e, &a.search.limits.dnf_limits())?;
-            let want = reference_cost(&sc, p, e, &g)?;
+            let g = parse_goal_entry(sc, p, e, &a.search.limits.dnf_limits())?;
+            let want = reference_cost(sc, p, e, &g)?;
             parsed.push((g, want));
         }
         sets.push((
@@ -128,9 +123,115 @@ pub fn run(a: BtpgArgs, inputs: &Inputs) -> CliResult {
             parsed,
         ));
     }
+    Ok(sets)
+}
+
+/// What one planner did on one goal set: the table row, its JSON object, and every goal not
+/// planned at the listed optimum (pushed to `failures`).
+fn bench_set(
+    a: &BtpgArgs,
+    sc: &Scenario,
+    ctx: &PlanningContext,
+    (name, goals): &GoalSet,
+    planner: Algorithm,
+    failures: &mut Vec<String>,
+    mut tick: impl FnMut(),
+) -> (Vec<String>, serde_json::Value) {
+    let cfg = a.search.config(planner);
+    let (mut times, mut expanded, mut nodes, mut peak) =
+        (Vec::new(), Vec::new(), Vec::new(), 0usize);
+    let (mut solved, mut optimal, mut with_ref) = (0, 0, 0);
+    for (i, (g, want)) in goals.iter().enumerate() {
+        let sub = g.subgoals(sc.n_atoms());
+        let mut best = f64::INFINITY;
+        let mut result = None;
+        for _ in 0..a.repeat {
+            let t = Instant::now();
+            let r = if a.one_shot {
+                plan_with_context(
+                    sc,
+                    &PlanningContext::per_goal(sc, &sc.initial_state),
+                    &sub,
+                    &cfg,
+                )
+            } else {
+                plan_with_context(sc, ctx, &sub, &cfg)
+            };
+            best = best.min(t.elapsed().as_secs_f64());
+            result = Some(r);
+        }
+        times.push(best * 1e3);
+        match result.expect("repeat >= 1") {
+            Ok(r) => {
+                solved += 1;
+                expanded.push(r.expanded);
+                nodes.push(r.tree.counts().nodes);
+                peak = peak.max(r.subgoals.iter().map(|s| s.peak_bytes).max().unwrap_or(0));
+                let sim = simulate(&r.tree, sc, sc.initial_state.clone(), DEFAULT_MAX_STEPS);
+                if let Some(w) = want {
+                    with_ref += 1;
+                    if sim.cost == *w && g.dnf.eval(|&x| sim.final_state.contains(x)) {
+                        optimal += 1;
+                    } else {
+                        failures.push(format!(
+                            "{name} #{} ({planner}): simulated cost {} vs listed {w}",
+                            i + 1,
+                            sim.cost
+                        ));
+                    }
+                }
+            }
+            Err(e) => failures.push(format!("{name} #{} ({planner}): {e}", i + 1)),
+        }
+        tick();
+    }
+    let mut sorted = times.clone();
+    sorted.sort_by(f64::total_cmp);
+    let mean = |v: &[usize]| {
+        if v.is_empty() {
+            0.0
+        } else {
+            v.iter().sum::<usize>() as f64 / v.len() as f64
+        }
+    };
+    let mean_ms = sorted.iter().sum::<f64>() / sorted.len().max(1) as f64;
+    let row = vec![
+        name.clone(),
+        planner.to_string(),
+        goals.len().to_string(),
+        solved.to_string(),
+        if with_ref > 0 {
+            format!("{optimal}/{with_ref}")
+        } else {
+            "n/a".into()
+        },
+        format!("{mean_ms:.3}"),
+        format!("{:.3}", percentile(&sorted, 0.5)),
+        format!("{:.3}", sorted.last().copied().unwrap_or(0.0)),
+        format!("{:.1}", mean(&expanded)),
+        expanded.iter().max().copied().unwrap_or(0).to_string(),
+        format!("{:.1}", mean(&nodes)),
+        format!("{:.2}", peak as f64 / (1 << 20) as f64),
+    ];
+    let json = json!({"goal_set": name, "planner": planner.to_string(), "goals": goals.len(), "solved": solved,
+        "optimal": optimal, "with_reference": with_ref, "mean_ms": mean_ms, "median_ms": percentile(&sorted, 0.5),
+        "max_ms": sorted.last(), "mean_expanded": mean(&expanded), "mean_tree_nodes": mean(&nodes), "max_search_bytes": peak, "times_ms": times});
+    (row, json)
+}
+
+pub fn run(a: BtpgArgs, inputs: &Inputs) -> CliResult {
+    check_out_names(&a.out)?;
+    if a.repeat == 0 {
+        return Err(CliError::new(Code::Usage, "--repeat must be at least 1"));
+    }
+    let sc = inputs.scenario(&a.scenario)?;
+    let ctx_t = Instant::now();
+    let ctx = PlanningContext::new(&sc, &sc.initial_state);
+    let ctx_ms = ctx_t.elapsed().as_secs_f64() * 1e3;
+    let sets = load_sets(&a, &sc, inputs)?;
     let total: usize = sets.iter().map(|(_, g)| g.len()).sum::<usize>() * a.planners.len();
     let bar = progress::bar("planning", total, a.quiet);
-    let mut done = 0;
+    let mut done = 0u64;
     let mut table = Table {
         header: [
             "goal set",
@@ -152,89 +253,13 @@ pub fn run(a: BtpgArgs, inputs: &Inputs) -> CliResult {
     };
     let mut json_rows = Vec::new();
     let mut failures = Vec::new();
-    for (name, goals) in &sets {
+    for set in &sets {
         for &planner in &a.planners {
-            let cfg = a.search.config(planner);
-            let (mut times, mut expanded, mut nodes, mut peak) =
-                (Vec::new(), Vec::new(), Vec::new(), 0usize);
-            let (mut solved, mut optimal, mut with_ref) = (0, 0, 0);
-            for (i, (g, want)) in goals.iter().enumerate() {
-                let sub = g.subgoals(sc.n_atoms());
-                let mut best = f64::INFINITY;
-                let mut result = None;
-                for _ in 0..a.repeat {
-                    let t = Instant::now();
-                    let r = if a.one_shot {
-                        plan_with_context(
-                            &sc,
-                            &PlanningContext::per_goal(&sc, &sc.initial_state),
-                            &sub,
-                            &cfg,
-                        )
-                    } else {
-                        plan_with_context(&sc, &ctx, &sub, &cfg)
-                    };
-                    best = best.min(t.elapsed().as_secs_f64());
-                    result = Some(r);
-                }
-                times.push(best * 1e3);
-                match result.expect("repeat >= 1") {
-                    Ok(r) => {
-                        solved += 1;
-                        expanded.push(r.expanded);
-                        nodes.push(r.tree.counts().nodes);
-                        peak = peak.max(r.subgoals.iter().map(|s| s.peak_bytes).max().unwrap_or(0));
-                        let sim =
-                            simulate(&r.tree, &sc, sc.initial_state.clone(), DEFAULT_MAX_STEPS);
-                        if let Some(w) = want {
-                            with_ref += 1;
-                            if sim.cost == *w && g.dnf.eval(|&x| sim.final_state.contains(x)) {
-                                optimal += 1;
-                            } else {
-                                failures.push(format!(
-                                    "{name} #{} ({planner}): simulated cost {} vs listed {w}",
-                                    i + 1,
-                                    sim.cost
-                                ));
-                            }
-                        }
-                    }
-                    Err(e) => failures.push(format!("{name} #{} ({planner}): {e}", i + 1)),
-                }
+            let (row, json) = bench_set(&a, &sc, &ctx, set, planner, &mut failures, || {
                 done += 1;
-                bar.set_position(done as u64);
-            }
-            let mut sorted = times.clone();
-            sorted.sort_by(f64::total_cmp);
-            let mean = |v: &[usize]| {
-                if v.is_empty() {
-                    0.0
-                } else {
-                    v.iter().sum::<usize>() as f64 / v.len() as f64
-                }
-            };
-            let mean_ms = sorted.iter().sum::<f64>() / sorted.len().max(1) as f64;
-            let row = vec![
-                name.clone(),
-                planner.to_string(),
-                goals.len().to_string(),
-                solved.to_string(),
-                if with_ref > 0 {
-                    format!("{optimal}/{with_ref}")
-                } else {
-                    "n/a".into()
-                },
-                format!("{mean_ms:.3}"),
-                format!("{:.3}", percentile(&sorted, 0.5)),
-                format!("{:.3}", sorted.last().copied().unwrap_or(0.0)),
-                format!("{:.1}", mean(&expanded)),
-                expanded.iter().max().copied().unwrap_or(0).to_string(),
-                format!("{:.1}", mean(&nodes)),
-                format!("{:.2}", peak as f64 / (1 << 20) as f64),
-            ];
-            json_rows.push(json!({"goal_set": name, "planner": planner.to_string(), "goals": goals.len(), "solved": solved,
-                "optimal": optimal, "with_reference": with_ref, "mean_ms": mean_ms, "median_ms": percentile(&sorted, 0.5),
-                "max_ms": sorted.last(), "mean_expanded": mean(&expanded), "mean_tree_nodes": mean(&nodes), "max_search_bytes": peak, "times_ms": times}));
+                bar.set_position(done);
+            });
+            json_rows.push(json);
             table.rows.push(row);
         }
     }
