@@ -36,17 +36,11 @@ impl LiveWorld for Recording<'_> {
 }
 
 fn goals(sc: &Scenario, prefix: &str) -> Vec<Goal> {
-    let mut out = Vec::new();
-    for set in ["single", "multi", "mix"] {
-        let path =
-            datasets::default_dir().join(format!("btpg/{prefix}_{set}_100_processed_data.txt"));
-        let text =
-            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        for g in datasets::parse_btpg_goals(&text).unwrap() {
-            out.push(sc.parse_goal(&g.goal).unwrap());
-        }
-    }
-    out
+    datasets::btpg_goals(&datasets::default_dir(), prefix)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .iter()
+        .map(|(_, g)| sc.parse_goal(&g.goal).unwrap())
+        .collect()
 }
 
 /// (sub-goals, observed state) of every failure-caused replan in disturbed runs of every goal.

@@ -17,18 +17,11 @@ fn scenario(file: &str) -> Scenario {
 }
 
 fn goals(sc: &Scenario, prefix: &str) -> Vec<(String, Goal)> {
-    let mut all = Vec::new();
-    for set in ["single", "multi", "mix"] {
-        let path =
-            datasets::default_dir().join(format!("btpg/{prefix}_{set}_100_processed_data.txt"));
-        let text = std::fs::read_to_string(&path)
-            .unwrap_or_else(|e| panic!("dataset {} missing: {e}", path.display()));
-        for g in datasets::parse_btpg_goals(&text).unwrap() {
-            let goal = sc.parse_goal(&g.goal).unwrap();
-            all.push((format!("{prefix}_{set}#{}", g.id), goal));
-        }
-    }
-    all
+    datasets::btpg_goals(&datasets::default_dir(), prefix)
+        .unwrap_or_else(|e| panic!("dataset missing: {e}"))
+        .into_iter()
+        .map(|(name, g)| (name, sc.parse_goal(&g.goal).unwrap()))
+        .collect()
 }
 
 fn exec_config(algorithm: Algorithm) -> ExecConfig {

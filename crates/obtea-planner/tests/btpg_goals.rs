@@ -20,17 +20,8 @@ fn scenario(file: &str) -> Scenario {
 }
 
 fn goals(prefix: &str) -> Vec<(String, datasets::BenchmarkGoal)> {
-    let mut all = Vec::new();
-    for set in ["single", "multi", "mix"] {
-        let path =
-            datasets::default_dir().join(format!("btpg/{prefix}_{set}_100_processed_data.txt"));
-        let text = std::fs::read_to_string(&path)
-            .unwrap_or_else(|e| panic!("dataset {} missing: {e}", path.display()));
-        for g in datasets::parse_btpg_goals(&text).unwrap() {
-            all.push((format!("{prefix}_{set}#{}", g.id), g));
-        }
-    }
-    all
+    datasets::btpg_goals(&datasets::default_dir(), prefix)
+        .unwrap_or_else(|e| panic!("dataset missing: {e}"))
 }
 
 fn rw_goals() -> Vec<(String, datasets::BenchmarkGoal)> {

@@ -1,7 +1,8 @@
-//! Readers for the reference datasets (BTPG benchmark goals, LLM-OBTEA instruction pairs). They
-//! take text, not paths, so the crate stays free of I/O; `default_dir` only computes a path.
+//! Readers for the reference datasets (BTPG benchmark goals, LLM-OBTEA instruction pairs). The
+//! parsers take text; `default_dir` and `btpg_goal_file` compute paths, and `btpg_goals` reads
+//! the goal files the tests and benchmarks share.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// What is wrong in a dataset file, and on which line (1-based).
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -12,15 +13,28 @@ pub enum DatasetError {
     GoalWithoutActions { line: usize },
     #[error("line {line}: `Goal` without `Instruction`")]
     GoalWithoutInstruction { line: usize },
+    #[error("{}: cannot read it: {kind}", path.display())]
+    Unreadable {
+        path: PathBuf,
+        kind: std::io::ErrorKind,
+    },
+    /// An error in the file at `path`.
+    #[error("{}: {error}", path.display())]
+    InFile {
+        path: PathBuf,
+        error: Box<DatasetError>,
+    },
 }
 
 impl DatasetError {
-    /// The 1-based line the error is about.
+    /// The 1-based line the error is about (0 for a file that could not be read).
     pub fn line(&self) -> usize {
         match self {
             DatasetError::ActionsWithoutGoal { line }
             | DatasetError::GoalWithoutActions { line }
             | DatasetError::GoalWithoutInstruction { line } => *line,
+            DatasetError::Unreadable { .. } => 0,
+            DatasetError::InFile { error, .. } => error.line(),
         }
     }
 }
@@ -113,9 +127,71 @@ pub fn default_dir() -> PathBuf {
     }
 }
 
+/// The three BTPG goal sets of each scenario, in the order the tests and benchmarks use.
+pub const BTPG_SETS: [&str; 3] = ["single", "multi", "mix"];
+
+/// BTPG's goal file of scenario `prefix` (`RW`, `VH`, `RHS`, …) and set `set` under `dir`.
+pub fn btpg_goal_file(dir: &Path, prefix: &str, set: &str) -> PathBuf {
+    dir.join("btpg")
+        .join(format!("{prefix}_{set}_100_processed_data.txt"))
+}
+
+/// The goals of scenario `prefix`'s set `set` under `dir`. Errors name the file.
+pub fn read_btpg_set(
+    dir: &Path,
+    prefix: &str,
+    set: &str,
+) -> Result<Vec<BenchmarkGoal>, DatasetError> {
+    let path = btpg_goal_file(dir, prefix, set);
+    let text = std::fs::read_to_string(&path).map_err(|e| DatasetError::Unreadable {
+        path: path.clone(),
+        kind: e.kind(),
+    })?;
+    parse_btpg_goals(&text).map_err(|error| DatasetError::InFile {
+        path,
+        error: Box::new(error),
+    })
+}
+
+/// Every goal of scenario `prefix`'s three sets under `dir`, in [`BTPG_SETS`] order, each named
+/// `<prefix>_<set>#<id>`. Errors name the file.
+pub fn btpg_goals(dir: &Path, prefix: &str) -> Result<Vec<(String, BenchmarkGoal)>, DatasetError> {
+    let mut all = Vec::new();
+    for set in BTPG_SETS {
+        let goals = read_btpg_set(dir, prefix, set)?;
+        all.extend(
+            goals
+                .into_iter()
+                .map(|g| (format!("{prefix}_{set}#{}", g.id), g)),
+        );
+    }
+    Ok(all)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn file_errors_name_the_file() {
+        let dir = std::env::temp_dir().join(format!("obtea-datasets-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("btpg")).unwrap();
+        let e = read_btpg_set(&dir, "XX", "single").unwrap_err();
+        let want = btpg_goal_file(&dir, "XX", "single");
+        assert!(
+            matches!(&e, DatasetError::Unreadable { path, .. } if *path == want),
+            "{e}"
+        );
+        std::fs::write(&want, "1\nGoals: A\n2\nGoals: B\nOptimal Actions: X\n").unwrap();
+        let e = btpg_goals(&dir, "XX").unwrap_err();
+        assert_eq!(e.line(), 2);
+        assert!(
+            e.to_string()
+                .starts_with(&format!("{}: line 2:", want.display())),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn errors_name_their_line() {
