@@ -3,7 +3,7 @@
 //! and a stop flag so that once one search hits a limit the others end at their next check
 //! instead of running on for an answer that will be discarded.
 
-use crate::Limit;
+use crate::types::Limit;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
@@ -93,6 +93,25 @@ impl<'a> Charge<'a> {
         }
         self.held = bytes;
     }
+
+    /// Sets this search's holding to `bytes`, then says why the search must end now, if it
+    /// must: another search stopped the call, or a limit is passed (then the call stops).
+    pub fn set_and_check(&mut self, bytes: usize) -> Option<Halt> {
+        self.set(bytes);
+        if self.budget.stopped() {
+            return Some(Halt::Stopped);
+        }
+        let limit = self.budget.exceeded()?;
+        self.budget.stop();
+        Some(Halt::Limit(limit))
+    }
+}
+
+/// Why a search ends before its result: see [`Charge::set_and_check`].
+pub(crate) enum Halt {
+    /// Another search of the same call hit a limit first.
+    Stopped,
+    Limit(Limit),
 }
 
 impl Drop for Charge<'_> {

@@ -4,13 +4,10 @@
 //! state reachable from the start satisfies, so optimal costs are kept. The per-goal analyses
 //! check the call's deadline as they go (a goal with many sub-goals analyses each of them).
 
-use crate::bits::{for_atoms, for_ones, set, Achievers, Atoms, BitRows, Words};
+use crate::analysis::reach::{h_max, reachability, FastAction, ReachOut};
+use crate::bits::{for_atoms, for_ones, ones, set, Achievers, Atoms, BitRows, Words};
 use crate::budget::Budget;
-// The searches and LM-cut import `ones` and `FastAction` from here.
-pub(crate) use crate::bits::ones;
-pub(crate) use crate::reach::FastAction;
-use crate::reach::{h_max, reachability, ReachOut};
-use crate::Limit;
+use crate::types::Limit;
 use obtea_scenario::{ActionId, Scenario, State};
 
 /// The search's view of a problem: only the atoms relevant to the goal (renumbered densely)

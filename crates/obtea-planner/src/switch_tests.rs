@@ -4,8 +4,11 @@
 //! states where any of their conditions holds. Checked on the café's 210 benchmark goals and
 //! on random small problems against the exact forward search.
 
+use crate::context::PlanningContext;
+use crate::plan::plan_subgoals;
 use crate::random_tasks::{random_task, Shape};
-use crate::{optimal_forward, plan_subgoals, Algorithm, PlannerConfig, PlanningContext};
+use crate::reference::optimal_forward;
+use crate::types::{Algorithm, PlannerConfig};
 use obtea_bt::{simulate, Node, SimOutcome};
 use obtea_scenario::{datasets, Scenario, State};
 use rand::{Rng, SeedableRng};
@@ -81,7 +84,7 @@ fn assert_reactive(
 /// conditions in ascending cost-to-goal, and is reactive.
 fn assert_good_tree(
     sc: &Scenario,
-    r: &crate::PlanResult,
+    r: &crate::types::PlanResult,
     goal: &obtea_scenario::Goal,
     want: u64,
     rng: &mut impl Rng,
@@ -114,32 +117,24 @@ fn forward_switch_keeps_rw_goals_optimal_ordered_and_reactive() {
     let ctx = PlanningContext::new(&sc, &sc.initial_state);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
     let mut switched = 0;
-    for set in ["single", "multi", "mix"] {
-        let path = datasets::default_dir().join(format!("btpg/RW_{set}_100_processed_data.txt"));
-        let text = std::fs::read_to_string(&path).unwrap();
-        for g in datasets::parse_btpg_goals(&text).unwrap() {
-            let goal = sc.parse_goal(&g.goal).unwrap();
-            let subgoals = goal.subgoals(sc.n_atoms());
-            let want = optimal_forward(&sc, &subgoals, &sc.initial_state, 1_000_000)
-                .optimal_cost()
-                .unwrap();
-            for algorithm in [
-                Algorithm::Obtea,
-                Algorithm::ObteaAstar,
-                Algorithm::ObteaForward,
-            ] {
-                let cfg = PlannerConfig {
-                    algorithm,
-                    compaction_depth: 0,
-                    ..Default::default()
-                };
-                let name = format!("RW_{set}#{} ({algorithm})", g.id);
-                for forward_after in [1, 3] {
-                    let r = plan_subgoals(&sc, &ctx, &subgoals, &cfg, forward_after)
-                        .unwrap_or_else(|e| panic!("{name}: {e}"));
-                    switched += usize::from(r.expanded > forward_after);
-                    assert_good_tree(&sc, &r, &goal, want, &mut rng, &name);
-                }
+    for (id, g) in datasets::btpg_goals(&datasets::default_dir(), "RW").unwrap() {
+        let goal = sc.parse_goal(&g.goal).unwrap();
+        let subgoals = goal.subgoals(sc.n_atoms());
+        let want = optimal_forward(&sc, &subgoals, &sc.initial_state, 1_000_000)
+            .optimal_cost()
+            .unwrap();
+        for algorithm in Algorithm::OPTIMAL {
+            let cfg = PlannerConfig {
+                algorithm,
+                compaction_depth: 0,
+                ..Default::default()
+            };
+            let name = format!("{id} ({algorithm})");
+            for forward_after in [1, 3] {
+                let r = plan_subgoals(&sc, &ctx, &subgoals, &cfg, forward_after)
+                    .unwrap_or_else(|e| panic!("{name}: {e}"));
+                switched += usize::from(r.expanded > forward_after);
+                assert_good_tree(&sc, &r, &goal, want, &mut rng, &name);
             }
         }
     }
@@ -163,11 +158,7 @@ fn forward_switch_matches_the_exact_optimum_on_random_problems() {
         }
         let forward = optimal_forward(&sc, &subgoals, &sc.initial_state, 100_000);
         let ctx = PlanningContext::per_goal(&sc, &sc.initial_state);
-        for algorithm in [
-            Algorithm::Obtea,
-            Algorithm::ObteaAstar,
-            Algorithm::ObteaForward,
-        ] {
+        for algorithm in Algorithm::OPTIMAL {
             let cfg = PlannerConfig {
                 algorithm,
                 compaction_depth: 0,
@@ -186,7 +177,7 @@ fn forward_switch_matches_the_exact_optimum_on_random_problems() {
                         &format!("case {case} {algorithm}"),
                     );
                 }
-                (None, Err(crate::PlanError::Unreachable { .. })) => {}
+                (None, Err(crate::types::PlanError::Unreachable { .. })) => {}
                 (f, r) => panic!(
                     "case {case} {algorithm}: forward {f:?}, planner {:?}",
                     r.map(|r| r.cost)

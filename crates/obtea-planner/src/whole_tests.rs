@@ -3,10 +3,11 @@
 //! with and without an early switch to the forward search (which then re-plans on the relevant
 //! projection). Checked on random small problems with negative preconditions and goals.
 
+use crate::backward::{search_with, SearchOutcome, SubgoalSearch};
 use crate::budget::Budget;
+use crate::context::PlanningContext;
 use crate::random_tasks::{random_task, Shape};
-use crate::search::{search_with, SearchOutcome, SubgoalSearch};
-use crate::{Algorithm, PlannerConfig, PlanningContext};
+use crate::types::{Algorithm, PlannerConfig};
 use obtea_bt::Node;
 use rand::{Rng, SeedableRng};
 
@@ -57,7 +58,7 @@ fn a_whole_tiny_scenario_plans_as_its_relevant_projection() {
                     algorithm,
                     ..Default::default()
                 };
-                for forward_after in [1, 3, crate::search::FORWARD_SWITCH] {
+                for forward_after in [1, 3, crate::backward::FORWARD_SWITCH] {
                     let run = |whole_ok| {
                         let budget = Budget::new(None, None);
                         summary(search_with(

@@ -6,7 +6,7 @@
 
 use crate::bits::{for_ones, get, ones, set, BitRows, Words};
 use crate::budget::Budget;
-use crate::Limit;
+use crate::types::Limit;
 
 /// A ground action as word slices (pre+, pre−, add, del), for the hot loop.
 #[derive(Clone, Debug)]

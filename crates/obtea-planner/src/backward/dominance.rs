@@ -3,8 +3,8 @@
 //! expanded condition is filed under its rarest literal, so a query visits only the conditions
 //! filed under its own literals instead of scanning them all.
 
-use crate::context::ones;
-use crate::pool::RETAIN_BYTES;
+use super::pool::RETAIN_BYTES;
+use crate::bits::ones;
 
 #[inline]
 fn is_subset(a: &[u64], b: &[u64]) -> bool {

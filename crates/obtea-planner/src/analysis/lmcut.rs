@@ -1,6 +1,6 @@
 //! The LM-cut heuristic (Helmert & Domshlak, ICAPS 2009) over a projection's actions: an
 //! admissible estimate of the cost from a state to the goal's positive atoms, for the forward
-//! A* search (`astar.rs`).
+//! A* search (`forward/astar.rs`).
 //!
 //! The relaxation drops deletes, negative preconditions and negative goal literals, each of
 //! which only makes the task easier, so the estimate never exceeds the true cost. Each round
@@ -27,9 +27,10 @@
 //! rounds only cover the costs they left. All buffers live in [`LmCut`] and are reused from
 //! state to state.
 
+use super::radix::RadixHeap;
+use super::reach::FastAction;
+use crate::bits::ones;
 use crate::bits::IdLists;
-use crate::context::{ones, FastAction};
-use crate::radix::RadixHeap;
 
 const NONE: u32 = u32::MAX;
 const INF: u64 = u64::MAX;

@@ -1,6 +1,6 @@
 //! Exact optimal planning by uniform-cost (Dijkstra) forward search over ground states: the
 //! reference the benchmarks check OBTEA's optimality against. Independent of the backward
-//! expansion on purpose (it shares no code with `search`).
+//! expansion on purpose (it shares no code with `backward` or `forward`).
 //!
 //! When no precondition and no goal literal is negative (STRIPS with positive conditions, as
 //! in the random problems), actions that cannot contribute to the goal are dropped first: an
@@ -67,19 +67,10 @@ fn holds(s: &FixedBitSet, pos: &[u32], neg: &[u32]) -> bool {
     pos.iter().all(|&p| s.contains(p as usize)) && neg.iter().all(|&p| !s.contains(p as usize))
 }
 
-/// Minimal-cost plan from `start` to a state where one of `goals` holds, expanding at most
-/// `max_expanded` states.
-pub fn optimal_forward(
-    sc: &Scenario,
-    goals: &[Condition],
-    start: &State,
-    max_expanded: usize,
-) -> ForwardResult {
+/// The relevant atoms and actions (all of them unless `positive`: see the module docs).
+fn relevant_part(sc: &Scenario, goals: &[Condition], positive: bool) -> (FixedBitSet, Vec<usize>) {
     let n = sc.n_atoms();
-    let positive =
-        goals.iter().all(|g| g.neg.is_clear()) && sc.actions.iter().all(|a| a.pre.neg.is_clear());
-    // Relevant atoms and actions.
-    let (relevant, rel_actions): (FixedBitSet, Vec<usize>) = if positive {
+    if positive {
         let mut adders: Vec<Vec<u32>> = vec![Vec::new(); n];
         for (i, a) in sc.actions.iter().enumerate() {
             for p in a.add.ones() {
@@ -113,7 +104,21 @@ pub fn optimal_forward(
         let mut all = FixedBitSet::with_capacity(n);
         all.insert_range(..);
         (all, (0..sc.actions.len()).collect())
-    };
+    }
+}
+
+/// Minimal-cost plan from `start` to a state where one of `goals` holds, expanding at most
+/// `max_expanded` states.
+pub fn optimal_forward(
+    sc: &Scenario,
+    goals: &[Condition],
+    start: &State,
+    max_expanded: usize,
+) -> ForwardResult {
+    let n = sc.n_atoms();
+    let positive =
+        goals.iter().all(|g| g.neg.is_clear()) && sc.actions.iter().all(|a| a.pre.neg.is_clear());
+    let (relevant, rel_actions) = relevant_part(sc, goals, positive);
     let mut dense_of = vec![u32::MAX; n];
     let mut m = 0u32;
     for p in relevant.ones() {

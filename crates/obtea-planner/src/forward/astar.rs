@@ -1,6 +1,6 @@
 //! Forward A* over a projection's states with LM-cut: the optimal cost C* from the start and
 //! one plan with that cost, for the sub-goals whose backward expansion grows too large (see
-//! the "switch to forward" part of `search.rs`).
+//! the "switch to forward" part of `backward/mod.rs`).
 //!
 //! States are the projection's atom words, stored flat in one arena and indexed by a hash
 //! table over slices, like the backward search's conditions. LM-cut is admissible but not
@@ -11,17 +11,18 @@
 //! (or in a list of always-candidates), so a state only tests actions one of whose
 //! preconditions it holds. A state's LM-cut is computed when it is first popped, not when it
 //! is generated (see [`forward_astar`]), incrementally from its parent's landmarks
-//! (`lmcut.rs`) while those are kept (`landmarks.rs`); [`FreshRule`] decides per task whether
+//! (`analysis/lmcut.rs`) while those are kept (`landmarks.rs`); [`FreshRule`] decides per task whether
 //! an expanded state also gets a fresh LM-cut.
 //! Path costs add saturating and a sum at `u64::MAX` ends the search
 //! with `Overflow`.
 
-use crate::budget::{Budget, Charge};
-use crate::context::{ones, Projection};
+use super::landmarks::{LandmarkStore, NO_ENTRY};
+use crate::analysis::lmcut::{Landmarks, LmCut};
+use crate::bits::ones;
+use crate::budget::{Charge, Halt};
+use crate::context::Projection;
 use crate::hashing::hash_words;
-use crate::landmarks::{LandmarkStore, NO_ENTRY};
-use crate::lmcut::LmCut;
-use crate::Limit;
+use crate::types::Limit;
 use hashbrown::HashTable;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -127,12 +128,97 @@ impl Nodes {
         }
     }
 
+    /// The estimate of popped state `i` (f-value `f`, words `cur`) where it has only a bound,
+    /// from its parent's landmarks while those are kept; then a fresh LM-cut where the
+    /// [`FreshRule`] says one for an expanded state is worth its cost. Counts the evaluations.
+    #[allow(clippy::too_many_arguments)] // the search's state, borrowed apart
+    fn evaluate(
+        &mut self,
+        i: usize,
+        f: u64,
+        cur: &[u64],
+        lmcut: &mut LmCut,
+        store: &mut LandmarkStore,
+        rule: &mut FreshRule,
+        evaluated: &mut usize,
+    ) -> Next {
+        let mut step = Next::Expand;
+        if self.known[i] == BOUND {
+            // First popped: its estimate, from its parent's landmarks while those are kept.
+            let from = store
+                .get(self.lms[self.parent[i] as usize])
+                .map(|lms| (lms, self.action[i]));
+            self.known[i] = if from.is_some() { CHAINED } else { FRESH };
+            *evaluated += 1;
+            let h = lmcut.evaluate(cur, from);
+            if h.is_some() {
+                // Kept even if it is queued again: a state whose f rose is often expanded later.
+                self.lms[i] = store.put(lmcut.landmarks());
+            }
+            step = self.estimated(i, h, f);
+        }
+        // Its successors start from its landmarks, and from a fresh LM-cut's where that is
+        // higher, when the rule says computing one for an expanded state is worth its cost.
+        if matches!(step, Next::Expand) && self.known[i] == CHAINED && rule.wanted() {
+            self.known[i] = FRESH;
+            *evaluated += 1;
+            let kept = store.get(self.lms[i]).map_or(self.h[i], |l| l.total());
+            let h = lmcut.evaluate(cur, None);
+            if let Some(h) = h {
+                rule.record(h > kept);
+                // On a tie the chained landmarks stay while the rule is sampling from chains
+                // (handed down, they often grow stronger), the fresh ones once it is on.
+                if h > kept || (h == kept && rule.on) {
+                    self.lms[i] = store.put(lmcut.landmarks());
+                }
+            }
+            step = self.estimated(i, h, f);
+        }
+        step
+    }
+
+    /// The actions from the start state to state `id`.
+    fn plan_to(&self, id: u32) -> Vec<u32> {
+        let mut plan = Vec::new();
+        let mut at = id;
+        while self.parent[at as usize] != u32::MAX {
+            plan.push(self.action[at as usize]);
+            at = self.parent[at as usize];
+        }
+        plan.reverse();
+        plan
+    }
+
     fn bytes(&self) -> usize {
         self.states.capacity() * 8
             + (self.g.capacity() + self.h.capacity()) * 8
             + self.known.capacity()
             + (self.lms.capacity() + self.parent.capacity() + self.action.capacity()) * 4
     }
+}
+
+/// Adds each landmark's cost to `in_cuts` of the actions in it; gives the landmarks' total.
+fn add_cut_costs(lms: Landmarks<'_>, in_cuts: &mut [u64]) -> u64 {
+    for (ops, c) in lms.iter() {
+        for &o in ops {
+            in_cuts[o as usize] += c;
+        }
+    }
+    lms.total()
+}
+
+/// Successor index: each action under its first positive precondition, and the actions with
+/// none.
+fn successor_index(proj: &Projection) -> (Vec<Vec<u32>>, Vec<u32>) {
+    let mut by_pre: Vec<Vec<u32>> = vec![Vec::new(); proj.atoms.len()];
+    let mut always: Vec<u32> = Vec::new();
+    for (i, a) in proj.actions.iter().enumerate() {
+        match ones(&a.pre_pos).next() {
+            Some(p) => by_pre[p].push(i as u32),
+            None => always.push(i as u32),
+        }
+    }
+    (by_pre, always)
 }
 
 /// A* from `proj.start` to a state satisfying `goal` (projection words: positive, then
@@ -147,11 +233,15 @@ impl Nodes {
 /// bound of a successor `s'` of `s` by `a`: the cost of the landmarks of `s` without `a` (still
 /// landmarks of `s'`, with a cost partitioning), and h(s) − c(a) (h*(s') ≥ h*(s) − c(a)),
 /// whichever is larger.
+///
+/// One piece (about 170 lines), and why: the loop's state — node arrays, table, queue,
+/// landmark store, per-action cut costs, stamps — is borrowed mutably by popping, evaluating
+/// and generating alike; the evaluation, the plan, the index and the budget check are
+/// functions, and splitting the successor loop off would pass ten of those borrows to it.
 pub(crate) fn forward_astar(
     proj: &Projection,
     goal: &[u64],
     max_expanded: Option<usize>,
-    budget: &Budget,
     charge: &mut Charge<'_>,
     charged_before: usize,
 ) -> ForwardStats {
@@ -159,15 +249,7 @@ pub(crate) fn forward_astar(
     let (goal_pos, goal_neg) = goal.split_at(w);
     let mut lmcut = LmCut::new(&proj.actions, proj.atoms.len(), goal_pos);
     let mut store = LandmarkStore::new(LANDMARK_BYTES);
-    // Successor index: each action under its first positive precondition.
-    let mut by_pre: Vec<Vec<u32>> = vec![Vec::new(); proj.atoms.len()];
-    let mut always: Vec<u32> = Vec::new();
-    for (i, a) in proj.actions.iter().enumerate() {
-        match ones(&a.pre_pos).next() {
-            Some(p) => by_pre[p].push(i as u32),
-            None => always.push(i as u32),
-        }
-    }
+    let (by_pre, always) = successor_index(proj);
     let mut nodes = Nodes::default();
     let mut table: HashTable<u32> = HashTable::new();
     // (f, h, id): ties on f pop the lower h first, then the older node.
@@ -220,13 +302,11 @@ pub(crate) fn forward_astar(
                 + store.bytes()
                 + in_cuts.len() * 8;
             peak = peak.max(bytes);
-            charge.set(charged_before + bytes);
-            if budget.stopped() {
-                return stats(ForwardSearch::Stopped, expanded, &nodes, peak, evaluated);
-            }
-            if let Some(limit) = budget.exceeded() {
-                budget.stop();
-                let outcome = ForwardSearch::LimitReached(limit);
+            if let Some(halt) = charge.set_and_check(charged_before + bytes) {
+                let outcome = match halt {
+                    Halt::Stopped => ForwardSearch::Stopped,
+                    Halt::Limit(l) => ForwardSearch::LimitReached(l),
+                };
                 return stats(outcome, expanded, &nodes, peak, evaluated);
             }
         }
@@ -234,49 +314,20 @@ pub(crate) fn forward_astar(
         // A goal state needs no estimate: its bound is at most h* = 0, so f = g is the least.
         let holds = (0..w).all(|k| goal_pos[k] & !cur[k] == 0 && goal_neg[k] & cur[k] == 0);
         if holds {
-            let mut plan = Vec::new();
-            let mut at = id;
-            while nodes.parent[at as usize] != u32::MAX {
-                plan.push(nodes.action[at as usize]);
-                at = nodes.parent[at as usize];
-            }
-            plan.reverse();
+            let plan = nodes.plan_to(id);
             let outcome = ForwardSearch::Found { cost, plan };
             return stats(outcome, expanded, &nodes, peak, evaluated);
         }
         let i = id as usize;
-        let mut step = Next::Expand;
-        if nodes.known[i] == BOUND {
-            // First popped: its estimate, from its parent's landmarks while those are kept.
-            let from = store
-                .get(nodes.lms[nodes.parent[i] as usize])
-                .map(|lms| (lms, nodes.action[i]));
-            nodes.known[i] = if from.is_some() { CHAINED } else { FRESH };
-            evaluated += 1;
-            let h = lmcut.evaluate(&cur, from);
-            if h.is_some() {
-                // Kept even if it is queued again: a state whose f rose is often expanded later.
-                nodes.lms[i] = store.put(lmcut.landmarks());
-            }
-            step = nodes.estimated(i, h, f);
-        }
-        // Its successors start from its landmarks, and from a fresh LM-cut's where that is
-        // higher, when the rule says computing one for an expanded state is worth its cost.
-        if matches!(step, Next::Expand) && nodes.known[i] == CHAINED && rule.wanted() {
-            nodes.known[i] = FRESH;
-            evaluated += 1;
-            let kept = store.get(nodes.lms[i]).map_or(nodes.h[i], |l| l.total());
-            let h = lmcut.evaluate(&cur, None);
-            if let Some(h) = h {
-                rule.record(h > kept);
-                // On a tie the chained landmarks stay while the rule is sampling from chains
-                // (handed down, they often grow stronger), the fresh ones once it is on.
-                if h > kept || (h == kept && rule.on) {
-                    nodes.lms[i] = store.put(lmcut.landmarks());
-                }
-            }
-            step = nodes.estimated(i, h, f);
-        }
+        let step = nodes.evaluate(
+            i,
+            f,
+            &cur,
+            &mut lmcut,
+            &mut store,
+            &mut rule,
+            &mut evaluated,
+        );
         match step {
             Next::Expand => {}
             Next::Drop => continue,
@@ -294,14 +345,7 @@ pub(crate) fn forward_astar(
         // The cost of this state's landmarks without the successor's action, from the sum of
         // all and the part of the ones with it.
         let lms = store.get(nodes.lms[i]);
-        let lm_total = lms.map_or(0, |l| {
-            for (ops, c) in l.iter() {
-                for &o in ops {
-                    in_cuts[o as usize] += c;
-                }
-            }
-            l.total()
-        });
+        let lm_total = lms.map_or(0, |l| add_cut_costs(l, &mut in_cuts));
         stamp += 1;
         let candidates = ones(&cur)
             .flat_map(|p| by_pre[p].iter())
@@ -422,8 +466,10 @@ impl FreshRule {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::budget::Budget;
+    use crate::context::PlanningContext;
     use crate::random_tasks::{random_task, Shape};
-    use crate::{optimal_forward, PlanningContext};
+    use crate::reference::optimal_forward;
     use rand::SeedableRng;
 
     /// Larger than the switch tests' tasks, with zero-cost actions and deletes, so that
@@ -460,7 +506,7 @@ mod tests {
                     .into_owned();
                 let goal_words = proj.project(&sub).expect("the goal's atoms are held");
                 let mut charge = Charge::new(&budget);
-                let fw = forward_astar(&proj, &goal_words, None, &budget, &mut charge, 0);
+                let fw = forward_astar(&proj, &goal_words, None, &mut charge, 0);
                 match (&fw.outcome, want) {
                     (ForwardSearch::Found { cost, plan }, Some(want)) => {
                         assert_eq!(*cost, want, "case {case}: deferred A* cost");

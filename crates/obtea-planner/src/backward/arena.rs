@@ -3,9 +3,9 @@
 //! search (`Buffers`, through `pool.rs`), and the small word tests of its inner loop (the
 //! one-word h² test, equality and copy of conditions, "holds in the start state").
 
+use super::dominance::Dominance;
+use super::pool::{Poolable, Queue, Recycle};
 use crate::context::Projection;
-use crate::dominance::Dominance;
-use crate::pool::{Poolable, Queue, Recycle};
 use hashbrown::HashTable;
 use obtea_scenario::ActionId;
 

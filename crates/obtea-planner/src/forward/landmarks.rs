@@ -7,7 +7,7 @@
 //! evaluations' landmarks are the ones kept, and a successor whose parent's entry is gone is
 //! estimated from scratch (admissible either way: only its cost may differ).
 
-use crate::lmcut::Landmarks;
+use crate::analysis::lmcut::Landmarks;
 
 /// No entry (a state not evaluated, or one whose landmarks were too large to keep).
 pub(crate) const NO_ENTRY: u32 = u32::MAX;

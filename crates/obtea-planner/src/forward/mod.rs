@@ -1,0 +1,7 @@
+//! The forward A* family: A* with LM-cut from the start state (`astar`), with a store of the
+//! landmarks it computes per state (`landmarks`) so re-opened states are not cut again.
+
+mod astar;
+mod landmarks;
+
+pub(crate) use astar::{forward_astar, ForwardSearch};
