@@ -68,10 +68,17 @@ impl Dominance {
         }
     }
 
+    /// Files expanded condition `id` (`cond`, of cost `cost`) under its rarest literal: the
+    /// first of least frequency, atoms true before atoms false.
     pub fn insert(&mut self, id: u32, cond: &[u64], cost: u64) {
         if let &[pos, neg] = cond {
             return self.insert_one_word(id, pos, neg, cost);
         }
+        self.insert_words(id, cond, cost);
+    }
+
+    /// [`Dominance::insert`] for conditions of any width.
+    fn insert_words(&mut self, id: u32, cond: &[u64], cost: u64) {
         match literal_ids(self.n, self.w, cond).min_by_key(|&l| self.freq[l]) {
             Some(key) => {
                 self.file(key, id);
@@ -202,5 +209,67 @@ impl Dominance {
             self.lists.iter().map(|l| l.capacity() * 4).sum::<usize>()
         );
         self.list_bytes + self.freq.capacity() * 4 + self.filed.capacity() * 8
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A condition over `n` atoms (one word per half) and a cost: sparse, so that subsets
+    /// occur, with its halves disjoint.
+    fn condition(n: usize) -> impl Strategy<Value = Cond> {
+        let mask = if n == 64 { u64::MAX } else { (1u64 << n) - 1 };
+        let sparse = || (any::<u64>(), any::<u64>()).prop_map(move |(a, b)| a & b & mask);
+        (sparse(), sparse(), 0u64..8).prop_map(|(pos, neg, cost)| (pos, neg & !pos, cost))
+    }
+
+    /// (true atoms, false atoms, cost) of one condition.
+    type Cond = (u64, u64, u64);
+
+    /// Atoms, the conditions inserted in turn, the queries asked before each insertion.
+    fn task() -> impl Strategy<Value = (usize, Vec<Cond>, Vec<Cond>)> {
+        prop_oneof![1usize..=8, 1usize..=64].prop_flat_map(|n| {
+            let c = || proptest::collection::vec(condition(n), 1..32);
+            (Just(n), c(), c())
+        })
+    }
+
+    proptest! {
+        /// The one-word fast paths (`insert_one_word`, the scalar loop of `dominated`) file
+        /// every condition under the same literal as the general paths, and answer every query
+        /// as they do and as a scan of all expanded conditions does, visiting as many
+        /// candidates.
+        #[test]
+        fn one_word_fast_path_agrees_with_the_general_path((n, inserted, queries) in task()) {
+            let (mut fast, mut general) = (Dominance::default(), Dominance::default());
+            fast.reset(n, 1);
+            general.reset(n, 1);
+            let (mut conds, mut costs) = (Vec::new(), Vec::new());
+            for (i, &(pos, neg, cost)) in inserted.iter().enumerate() {
+                for &(qp, qn, max_cost) in &queries {
+                    let q = [qp, qn];
+                    let (mut fast_work, mut general_work) = (0, 0);
+                    let by_fast = fast.dominated(&q, &conds, &costs, max_cost, &mut fast_work);
+                    let by_general = general.empty.is_some_and(|c| c <= max_cost)
+                        || general.dominated_words(&q, &conds, &costs, max_cost, &mut general_work);
+                    let by_scan = (0..costs.len()).any(|e| {
+                        costs[e] <= max_cost && conds[2 * e] & !qp == 0 && conds[2 * e + 1] & !qn == 0
+                    });
+                    prop_assert_eq!(by_fast, by_scan);
+                    prop_assert_eq!(by_general, by_scan);
+                    prop_assert_eq!(fast_work, general_work);
+                }
+                fast.insert(i as u32, &[pos, neg], cost);
+                general.insert_words(i as u32, &[pos, neg], cost);
+                conds.extend([pos, neg]);
+                costs.push(cost);
+                prop_assert_eq!(&fast.lists, &general.lists);
+                prop_assert_eq!(&fast.filed, &general.filed);
+                prop_assert_eq!(&fast.freq, &general.freq);
+                prop_assert_eq!(fast.empty, general.empty);
+            }
+        }
     }
 }
