@@ -37,11 +37,7 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     for (d, p) in INSTANCES {
         let (sc, subgoals) = instance(d, p);
-        for algorithm in [
-            Algorithm::Obtea,
-            Algorithm::ObteaAstar,
-            Algorithm::ObteaForward,
-        ] {
+        for algorithm in Algorithm::OPTIMAL {
             let cfg = PlannerConfig {
                 algorithm,
                 ..Default::default()

@@ -18,14 +18,6 @@ use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 use std::time::Duration;
 
-/// Every planner, in a fixed order.
-const PLANNERS: [Algorithm; 4] = [
-    Algorithm::Obtea,
-    Algorithm::ObteaAstar,
-    Algorithm::ObteaForward,
-    Algorithm::BtExpansion,
-];
-
 /// The digest of one set planned by one planner.
 struct SetDigest {
     calls: usize,
@@ -108,7 +100,7 @@ fn digest_set(
     problems: &[(String, &Scenario, Vec<Condition>, State)],
     base: &PlannerConfig,
 ) {
-    for algorithm in PLANNERS {
+    for algorithm in Algorithm::ALL {
         let cfg = PlannerConfig {
             algorithm,
             ..base.clone()
