@@ -252,40 +252,140 @@ pub struct SettingSummary {
     pub generate_ms: f64,
 }
 
+/// The means of one planner's executions over a setting's problems (NaN where a problem has
+/// no execution of it).
+#[derive(Clone, Copy, Debug)]
+pub struct ExecutionMeans {
+    pub cost: f64,
+    /// The paper's measure (all literals of each condition node ticked).
+    pub ticks: f64,
+    /// The tick engine's short-circuit literal counts.
+    pub engine_ticks: f64,
+    /// Condition nodes ticked.
+    pub node_ticks: f64,
+    pub tree_nodes: f64,
+    pub time_ms: f64,
+}
+
+impl ExecutionMeans {
+    /// The means over `rs` of the execution `of` picks from each.
+    pub fn over(rs: &[ProblemResult], of: impl Fn(&ProblemResult) -> &Option<Execution>) -> Self {
+        let n = rs.len().max(1) as f64;
+        let mean = |metric: fn(&Execution) -> f64| {
+            let total: f64 = rs
+                .iter()
+                .map(|r| of(r).as_ref().map_or(f64::NAN, metric))
+                .sum();
+            total / n
+        };
+        ExecutionMeans {
+            cost: mean(|e| e.cost as f64),
+            ticks: mean(|e| e.paper_condition_ticks as f64),
+            engine_ticks: mean(|e| e.condition_ticks as f64),
+            node_ticks: mean(|e| e.condition_node_ticks as f64),
+            tree_nodes: mean(|e| e.tree_nodes as f64),
+            time_ms: mean(|e| e.plan_time.as_secs_f64() * 1e3),
+        }
+    }
+}
+
 impl SettingSummary {
     pub fn from_results(setting: &RandomSetting, rs: &[ProblemResult], generate_ms: f64) -> Self {
         let n = rs.len().max(1) as f64;
-        let mean = |f: &dyn Fn(&ProblemResult) -> f64| rs.iter().map(f).sum::<f64>() / n;
-        let ex = |e: &Option<Execution>, f: &dyn Fn(&Execution) -> f64| {
-            e.as_ref().map(f).unwrap_or(f64::NAN)
-        };
+        let mean = |f: fn(&ProblemResult) -> usize| rs.iter().map(|r| f(r) as f64).sum::<f64>() / n;
+        let count = |f: &dyn Fn(&ProblemResult) -> bool| rs.iter().filter(|r| f(r)).count();
         let is_opt = |e: &Option<Execution>, o: Option<u64>| matches!((e, o), (Some(e), Some(o)) if e.success && e.cost == o);
+        let baseline = ExecutionMeans::over(rs, |r| &r.baseline);
+        let obtea = ExecutionMeans::over(rs, |r| &r.obtea);
+        let obtea_nc = ExecutionMeans::over(rs, |r| &r.obtea_nc);
+        // Flat fields, as the JSON output and its readers (scripts/peer-ratios.py) have them.
         SettingSummary {
             setting: setting.clone(),
             problems: rs.len(),
-            literals: mean(&|r| r.literals as f64),
-            states: mean(&|r| r.reached_states as f64),
-            actions: mean(&|r| r.actions as f64),
-            cost_baseline: mean(&|r| ex(&r.baseline, &|e| e.cost as f64)),
-            cost_obtea: mean(&|r| ex(&r.obtea, &|e| e.cost as f64)),
-            ticks_baseline: mean(&|r| ex(&r.baseline, &|e| e.paper_condition_ticks as f64)),
-            ticks_obtea: mean(&|r| ex(&r.obtea, &|e| e.paper_condition_ticks as f64)),
-            ticks_obtea_nc: mean(&|r| ex(&r.obtea_nc, &|e| e.paper_condition_ticks as f64)),
-            engine_ticks_baseline: mean(&|r| ex(&r.baseline, &|e| e.condition_ticks as f64)),
-            engine_ticks_obtea: mean(&|r| ex(&r.obtea, &|e| e.condition_ticks as f64)),
-            engine_ticks_obtea_nc: mean(&|r| ex(&r.obtea_nc, &|e| e.condition_ticks as f64)),
-            node_ticks_baseline: mean(&|r| ex(&r.baseline, &|e| e.condition_node_ticks as f64)),
-            node_ticks_obtea: mean(&|r| ex(&r.obtea, &|e| e.condition_node_ticks as f64)),
-            node_ticks_obtea_nc: mean(&|r| ex(&r.obtea_nc, &|e| e.condition_node_ticks as f64)),
-            tree_nodes_baseline: mean(&|r| ex(&r.baseline, &|e| e.tree_nodes as f64)),
-            tree_nodes_obtea: mean(&|r| ex(&r.obtea, &|e| e.tree_nodes as f64)),
-            time_ms_baseline: mean(&|r| ex(&r.baseline, &|e| e.plan_time.as_secs_f64() * 1e3)),
-            time_ms_obtea: mean(&|r| ex(&r.obtea, &|e| e.plan_time.as_secs_f64() * 1e3)),
-            optimal_baseline: rs.iter().filter(|r| is_opt(&r.baseline, r.optimum)).count(),
-            optimal_obtea: rs.iter().filter(|r| is_opt(&r.obtea, r.optimum)).count(),
-            forward_gave_up: rs.iter().filter(|r| r.forward_gave_up).count(),
-            violating_problems: rs.iter().filter(|r| !r.violations.is_empty()).count(),
+            literals: mean(|r| r.literals),
+            states: mean(|r| r.reached_states),
+            actions: mean(|r| r.actions),
+            cost_baseline: baseline.cost,
+            cost_obtea: obtea.cost,
+            ticks_baseline: baseline.ticks,
+            ticks_obtea: obtea.ticks,
+            ticks_obtea_nc: obtea_nc.ticks,
+            engine_ticks_baseline: baseline.engine_ticks,
+            engine_ticks_obtea: obtea.engine_ticks,
+            engine_ticks_obtea_nc: obtea_nc.engine_ticks,
+            node_ticks_baseline: baseline.node_ticks,
+            node_ticks_obtea: obtea.node_ticks,
+            node_ticks_obtea_nc: obtea_nc.node_ticks,
+            tree_nodes_baseline: baseline.tree_nodes,
+            tree_nodes_obtea: obtea.tree_nodes,
+            time_ms_baseline: baseline.time_ms,
+            time_ms_obtea: obtea.time_ms,
+            optimal_baseline: count(&|r| is_opt(&r.baseline, r.optimum)),
+            optimal_obtea: count(&|r| is_opt(&r.obtea, r.optimum)),
+            forward_gave_up: count(&|r| r.forward_gave_up),
+            violating_problems: count(&|r| !r.violations.is_empty()),
             generate_ms,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn execution(cost: u64, ms: u64) -> Execution {
+        Execution {
+            success: true,
+            cost,
+            steps: 1,
+            paper_condition_ticks: 2 * cost,
+            condition_ticks: cost,
+            condition_node_ticks: 1,
+            tree_nodes: 3,
+            expanded: 1,
+            plan_time: Duration::from_millis(ms),
+        }
+    }
+
+    fn result(obtea: Option<Execution>, baseline: Option<Execution>) -> ProblemResult {
+        ProblemResult {
+            seed: 0,
+            literals: 4,
+            reached_states: 2,
+            actions: 6,
+            baseline,
+            obtea,
+            obtea_nc: None,
+            optimum: Some(1),
+            forward_gave_up: false,
+            violations: vec![],
+        }
+    }
+
+    /// Each planner's means come from its own executions; a problem without one makes its
+    /// means NaN, not a smaller mean.
+    #[test]
+    fn means_are_per_planner_and_missing_runs_are_nan() {
+        let rs = [
+            result(Some(execution(1, 2)), Some(execution(3, 4))),
+            result(Some(execution(3, 6)), None),
+        ];
+        let obtea = ExecutionMeans::over(&rs, |r| &r.obtea);
+        assert_eq!(
+            (obtea.cost, obtea.ticks, obtea.engine_ticks),
+            (2.0, 4.0, 2.0)
+        );
+        assert_eq!(
+            (obtea.node_ticks, obtea.tree_nodes, obtea.time_ms),
+            (1.0, 3.0, 4.0)
+        );
+        assert!(ExecutionMeans::over(&rs, |r| &r.baseline).cost.is_nan());
+        let s = SettingSummary::from_results(&RandomSetting::new(1, 10, 20, 0), &rs, 0.5);
+        assert_eq!(
+            (s.cost_obtea, s.time_ms_obtea, s.optimal_obtea),
+            (2.0, 4.0, 1)
+        );
+        assert_eq!((s.literals, s.actions, s.problems), (4.0, 6.0, 2));
+        assert!(s.ticks_obtea_nc.is_nan());
     }
 }
