@@ -2,35 +2,11 @@
 //! distinct from malformed or wrong input (3), and a limit hit while importing the task is a
 //! limit (5), as for every other input.
 
-use std::path::PathBuf;
-use std::process::Command;
-
-fn write(dir: &std::path::Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
+mod common;
 
 fn plan(domain: &str, problem: &str, extra: &[&str]) -> (Option<i32>, String) {
-    let dir = std::env::temp_dir().join(format!(
-        "obtea-pddl-cli-{}-{}",
-        std::process::id(),
-        extra.len()
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
-    let d = write(&dir, "domain.pddl", domain);
-    let p = write(&dir, &format!("p{}.pddl", problem.len()), problem);
-    let out = Command::new(env!("CARGO_BIN_EXE_obtea"))
-        .args(["plan", "--domain"])
-        .arg(&d)
-        .arg("--problem")
-        .arg(&p)
-        .args(extra)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(!err.contains("panicked"), "{err}");
-    (out.status.code(), err)
+    let run = common::plan_pddl("pddl-cli", domain, problem, extra);
+    (run.code, run.stderr)
 }
 
 const PROBLEM: &str =

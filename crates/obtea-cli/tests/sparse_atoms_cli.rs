@@ -4,7 +4,7 @@
 //! matter. A `--goal` on a type-correct atom that is never true is refused with the reason;
 //! its negation is true.
 
-use std::process::Command;
+mod common;
 
 const DOMAIN: &str = "(define (domain quad)
   (:predicates (at ?x) (road ?a ?b ?c ?d) (seen ?a ?b ?c ?d))
@@ -29,23 +29,8 @@ fn problem(n: usize) -> String {
 
 /// Exit code, stdout and stderr of `obtea plan` on the 40-object task.
 fn plan(extra: &[&str]) -> (Option<i32>, String, String) {
-    let dir = std::env::temp_dir().join(format!("obtea-sparse-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let (d, p) = (dir.join("domain.pddl"), dir.join("p1.pddl"));
-    std::fs::write(&d, DOMAIN).unwrap();
-    std::fs::write(&p, problem(40)).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_obtea"))
-        .args(["plan", "--domain"])
-        .arg(&d)
-        .arg("--problem")
-        .arg(&p)
-        .args(extra)
-        .output()
-        .unwrap();
-    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
-    let err = text(&out.stderr);
-    assert!(!err.contains("panicked"), "{err}");
-    (out.status.code(), text(&out.stdout), err)
+    let run = common::plan_pddl("sparse-cli", DOMAIN, &problem(40), extra);
+    (run.code, run.stdout, run.stderr)
 }
 
 #[test]
