@@ -5,7 +5,10 @@ use obtea_bt::Node;
 use obtea_scenario::Scenario;
 use std::fmt::Write as _;
 
+/// `s` as XML attribute or text content. XML 1.0 forbids most control characters even as
+/// character references, so they (and bidi overrides) become visible escapes first.
 pub(crate) fn xml_escape(s: &str) -> String {
+    let s = obtea_logic::visible(s);
     let mut o = String::with_capacity(s.len());
     for c in s.chars() {
         match c {
@@ -53,7 +56,7 @@ pub fn to_btcpp_xml(root: &Node, sc: &Scenario, tree_id: &str) -> String {
         "<!-- Exported by obtea from scenario `{}`. Reactive semantics: ReactiveSequence/ReactiveFallback \
 re-tick from the first child. A condition over several literals is a ReactiveSequence of one-literal \
 Conditions; IDs are mangled ground names, the ground name is in `name`. -->",
-        xml_escape(&sc.name).replace("--", "- -")
+        xml_comment_text(&sc.name)
     );
     let _ = writeln!(
         out,
@@ -72,6 +75,21 @@ Conditions; IDs are mangled ground names, the ground name is in `name`. -->",
     }
     out.push_str("  </TreeNodesModel>\n</root>\n");
     out
+}
+
+/// `s` for the inside of an XML comment: escaped as text, and no `--` (which ends a comment's
+/// well-formedness): a space goes between every two adjacent `-`.
+fn xml_comment_text(s: &str) -> String {
+    let mut o = String::new();
+    let escaped = xml_escape(s);
+    let mut chars = escaped.chars().peekable();
+    while let Some(c) = chars.next() {
+        o.push(c);
+        if c == '-' && chars.peek() == Some(&'-') {
+            o.push(' ');
+        }
+    }
+    o
 }
 
 fn indent(out: &mut String, depth: usize) {

@@ -7,8 +7,12 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::process::{Command, Stdio};
 
+/// `s` inside a dot string: control and bidi characters become visible escapes (Graphviz would
+/// copy them into SVG, where XML forbids them), then `\\` and `"` are escaped.
 fn esc(s: &str) -> String {
-    s.replace('\\', "\\\\").replace('"', "\\\"")
+    obtea_logic::visible(s)
+        .replace('\\', "\\\\")
+        .replace('"', "\\\"")
 }
 
 /// The tree as a Graphviz digraph in the usual behavior-tree drawing: Sequence `→` and

@@ -31,7 +31,7 @@ pub fn to_py_trees_module(root: &Node, sc: &Scenario) -> String {
     let _ = writeln!(
         o,
         "\"\"\"Behavior tree for scenario {} exported by obtea (py_trees).",
-        py_str(&sc.name).trim_matches('"')
+        py_str(&obtea_logic::visible(&sc.name)).trim_matches('"')
     );
     o.push_str(
         "\nUsage: `root = create_root(check, act)`; then `root.tick_once()` until the root's status\n\

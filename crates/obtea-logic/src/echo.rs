@@ -56,8 +56,31 @@ pub fn echo(text: &str) -> String {
     excerpt(text, 1, MAX_ECHO_CHARS).text
 }
 
+/// All of `text` with control, line-separator and bidi-override characters escaped as
+/// [`excerpt`] does, never cut: for text that must stay whole (a name in an exported file's
+/// comment) yet may not carry a raw control character.
+pub fn visible(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        push_visible(&mut out, c);
+    }
+    out
+}
+
+/// Whether `c` is printed as an escape: C0/C1 controls and DEL, the line and paragraph
+/// separators, and the bidi embedding, override, isolate and mark characters (which reorder
+/// what a terminal shows).
+pub fn is_unsafe_char(c: char) -> bool {
+    c.is_control()
+        || matches!(
+            c,
+            '\u{2028}' | '\u{2029}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}'
+                | '\u{200e}' | '\u{200f}' | '\u{061c}' | '\u{feff}'
+        )
+}
+
 fn push_visible(out: &mut String, c: char) {
-    if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}' | '\u{202a}'..='\u{202e}') {
+    if is_unsafe_char(c) {
         // `escape_debug` gives `\t`, `\n`, `\r`, `\0` or `\u{…}` for these.
         out.extend(c.escape_debug());
     } else {
@@ -75,6 +98,11 @@ mod tests {
         assert_eq!(echo("x\ty\r\n"), "x\\ty\\r\\n");
         assert_eq!(echo("Café 🦀"), "Café 🦀");
         assert_eq!(echo("\u{202e}evil"), "\\u{202e}evil");
+        assert_eq!(
+            echo("a\u{7f}b\u{9b}c\u{2067}d"),
+            "a\\u{7f}b\\u{9b}c\\u{2067}d"
+        );
+        assert_eq!(visible(&"\u{1b}".repeat(300)).len(), 300 * 6);
     }
 
     #[test]

@@ -106,7 +106,7 @@ pub fn scenario_to_pddl(sc: &Scenario, goal: &Dnf<AtomId>) -> (String, String) {
     let _ = writeln!(
         d,
         "; Exported by obtea from scenario `{}`: one parameterless action per ground action.",
-        sc.name
+        comment_text(&sc.name)
     );
     let _ = writeln!(d, "(define (domain {dname})");
     let _ = writeln!(
@@ -132,7 +132,7 @@ pub fn scenario_to_pddl(sc: &Scenario, goal: &Dnf<AtomId>) -> (String, String) {
     }
     d.push_str(")\n  (:functions (total-cost) - number)\n");
     for (i, a) in sc.actions.iter().enumerate() {
-        let _ = writeln!(d, "  ; {}", a.name);
+        let _ = writeln!(d, "  ; {}", comment_text(&a.name));
         let _ = writeln!(d, "  (:action {}\n    :parameters ()", acts[i]);
         let pre: Vec<String> = a.pre.literals().into_iter().map(lit).collect();
         let _ = writeln!(d, "    :precondition (and {})", pre.join(" "));
@@ -144,7 +144,11 @@ pub fn scenario_to_pddl(sc: &Scenario, goal: &Dnf<AtomId>) -> (String, String) {
     d.push_str(")\n");
 
     let mut p = String::new();
-    let _ = writeln!(p, "; Exported by obtea from scenario `{}`.", sc.name);
+    let _ = writeln!(
+        p,
+        "; Exported by obtea from scenario `{}`.",
+        comment_text(&sc.name)
+    );
     let _ = writeln!(p, "(define (problem {dname}-problem)\n  (:domain {dname})");
     p.push_str("  (:init (= (total-cost) 0)");
     for a in sc.initial_state.atoms() {
@@ -167,6 +171,12 @@ pub fn scenario_to_pddl(sc: &Scenario, goal: &Dnf<AtomId>) -> (String, String) {
     };
     let _ = writeln!(p, "  (:goal {g})\n  (:metric minimize (total-cost)))");
     (d, p)
+}
+
+/// `s` for a `;` comment: one line (a line break in a name would end the comment and let the
+/// rest be read as PDDL), control and bidi characters escaped.
+fn comment_text(s: &str) -> String {
+    obtea_logic::visible(s)
 }
 
 /// `s` as a PDDL name: characters other than letters, digits, `-` and `_` become `_`, and a

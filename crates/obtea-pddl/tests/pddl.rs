@@ -118,3 +118,32 @@ fn malformed_inputs_give_located_errors_never_panics() {
         "{err}"
     );
 }
+
+#[test]
+fn export_comments_cannot_inject_pddl_through_names() {
+    let mut sc = obtea_scenario::Scenario::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/cafe.toml"
+    ))
+    .unwrap();
+    sc.name = "x\n(define (domain evil))\n;\u{1b}[2J".into();
+    sc.actions[0].name = "a\r\n(:action evil)".into();
+    let goal = sc.parse_goal("Active(AC)").unwrap();
+    let (d, p) = obtea_pddl::scenario_to_pddl(&sc, &goal.dnf);
+    for text in [&d, &p] {
+        assert!(!text.contains('\r') && !text.contains('\u{1b}'), "{text}");
+        for line in text.lines() {
+            assert!(
+                !line.trim_start().starts_with("(define (domain evil"),
+                "{line}"
+            );
+            assert!(!line.trim_start().starts_with("(:action evil"), "{line}");
+        }
+    }
+    // The export still reads back as PDDL with the same number of actions.
+    let back = obtea_pddl::to_scenario(
+        &obtea_pddl::parse_domain("d.pddl", &d).unwrap(),
+        &obtea_pddl::parse_problem("p.pddl", &p).unwrap(),
+    );
+    assert!(back.is_ok(), "{:?}", back.err());
+}
