@@ -4,7 +4,7 @@
 use crate::exit::{CliError, CliResult, Code};
 use crate::input::Inputs;
 use crate::llm::{client, examples, ConnArgs};
-use crate::output::{pretty_json, write_stdout, OutputError, ReportFormat};
+use crate::output::{json_line, pretty_json, write_stdout, OutputError, ReportFormat};
 use crate::progress;
 use clap::Args;
 use obtea_llm::eval::{aggregate, score, RunScore, Table};
@@ -179,7 +179,7 @@ pub fn run_eval_llm(a: EvalLlmArgs, inputs: &Inputs) -> CliResult {
                             "reference_valid": reference.is_ok(), "score": s, "transcript": interp.transcript,
                         });
                         // One flushed line per run, so an interrupted evaluation leaves usable data.
-                        writeln!(w, "{line}")
+                        writeln!(w, "{}", json_line(&line))
                             .and_then(|_| w.flush())
                             .map_err(|source| OutputError::File {
                                 path: a.out.clone().unwrap_or_default(),
@@ -333,7 +333,7 @@ fn run_intent_eval(
             if let Some(w) = out.as_mut() {
                 let line = json!({"dataset": path.display().to_string(), "line": item.line, "instruction": item.instruction,
                     "reference": item.goal, "score": s, "clarification": o.clarification});
-                writeln!(w, "{line}")
+                writeln!(w, "{}", json_line(&line))
                     .and_then(|_| w.flush())
                     .map_err(|e| CliError::new(Code::Internal, format!("cannot write: {e}")))?;
             }

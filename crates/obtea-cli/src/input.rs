@@ -59,9 +59,15 @@ impl Inputs {
     /// The text of `path`, which must be a regular file of at most `max_bytes` bytes. The file
     /// type and size are checked on its metadata before it is opened (opening a FIFO with no
     /// writer would block), and the read itself stops after `max_bytes + 1` bytes in case the
-    /// file grows meanwhile.
+    /// file grows meanwhile. A UTF-8 byte-order mark at the start (editors on Windows write one)
+    /// is not part of the text: without this, a goal file's line 1 was a syntax error, while the
+    /// TOML and PDDL readers accepted it.
     pub fn read(&self, path: &Path) -> Result<String, InputError> {
-        Ok(obtea_scenario::read_file_capped(path, self.max_bytes)?)
+        let mut text = obtea_scenario::read_file_capped(path, self.max_bytes)?;
+        if text.starts_with('\u{feff}') {
+            text.drain(..'\u{feff}'.len_utf8());
+        }
+        Ok(text)
     }
 
     /// A scenario file (TOML), validated.

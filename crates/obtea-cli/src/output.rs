@@ -86,7 +86,14 @@ pub fn render_tree(
 
 /// Pretty JSON text of a value (a `serde_json::Value` always serialises).
 pub fn pretty_json(v: &serde_json::Value) -> String {
-    serde_json::to_string_pretty(v).unwrap_or_else(|_| v.to_string())
+    let text = serde_json::to_string_pretty(v).unwrap_or_else(|_| v.to_string());
+    obtea_logic::terminal_safe(&text).into_owned()
+}
+
+/// One-line JSON text of a value, unsafe characters escaped as in [`pretty_json`] (serde_json
+/// writes DEL, C1 controls and bidi overrides raw).
+pub fn json_line(v: &serde_json::Value) -> String {
+    obtea_logic::terminal_safe(&v.to_string()).into_owned()
 }
 
 /// Writes `text` to standard output and flushes it.
@@ -94,6 +101,9 @@ pub fn write_stdout(text: &str) -> Result<(), OutputError> {
     if stdout_was_closed() {
         return Err(OutputError::StdoutClosed);
     }
+    // The last filter: whatever a command forgot to echo safely, no raw control or bidi
+    // character reaches the terminal (or the program reading it).
+    let text = obtea_logic::terminal_safe(text);
     let mut out = std::io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => end_on_broken_pipe(),
@@ -104,7 +114,12 @@ pub fn write_stdout(text: &str) -> Result<(), OutputError> {
 /// A line on stderr (progress notes, warnings); a failure to write it is ignored, since there
 /// is nowhere left to report it.
 pub fn note(message: impl std::fmt::Display) {
-    let _ = writeln!(std::io::stderr().lock(), "{message}");
+    let text = message.to_string();
+    let _ = writeln!(
+        std::io::stderr().lock(),
+        "{}",
+        obtea_logic::terminal_safe(&text)
+    );
 }
 
 /// The reader of our stdout went away: end as if killed by SIGPIPE (the default action other
@@ -155,9 +170,11 @@ fn stdout_was_closed() -> bool {
 
 /// Writes a whole file.
 pub fn write_file(path: &Path, text: &str) -> Result<(), OutputError> {
-    std::fs::write(path, text).map_err(|source| OutputError::File {
-        path: path.to_path_buf(),
-        source,
+    std::fs::write(path, obtea_logic::terminal_safe(text).as_bytes()).map_err(|source| {
+        OutputError::File {
+            path: path.to_path_buf(),
+            source,
+        }
     })
 }
 

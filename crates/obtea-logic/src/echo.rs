@@ -67,6 +67,42 @@ pub fn visible(text: &str) -> String {
     out
 }
 
+/// `text` with every unsafe character ([`is_unsafe_char`]) but `\n` and `\t` written as a
+/// four-digit `\uXXXX` escape: the last filter before a program's output leaves it, for text,
+/// XML and JSON alike (such characters occur in JSON output only inside strings, where
+/// `\uXXXX` is the same string, so a document stays valid and equal). Borrowed when nothing
+/// needs escaping, which is the usual case.
+pub fn terminal_safe(text: &str) -> std::borrow::Cow<'_, str> {
+    let unsafe_here = |c: char| is_unsafe_char(c) && c != '\n' && c != '\t';
+    if !text.chars().any(unsafe_here) {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 16);
+    for c in text.chars() {
+        if unsafe_here(c) {
+            // Every unsafe character is in the Basic Multilingual Plane: four digits suffice.
+            out.push_str(&format!("\\u{:04x}", c as u32));
+        } else {
+            out.push(c);
+        }
+    }
+    std::borrow::Cow::Owned(out)
+}
+
+/// `text` with unsafe characters escaped as [`visible`] does, except line breaks and tabs, which
+/// a multi-line message (a caret under a quoted goal) keeps.
+pub fn visible_lines(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c == '\n' || c == '\t' {
+            out.push(c);
+        } else {
+            push_visible(&mut out, c);
+        }
+    }
+    out
+}
+
 /// Whether `c` is printed as an escape: C0/C1 controls and DEL, the line and paragraph
 /// separators, and the bidi embedding, override, isolate and mark characters (which reorder
 /// what a terminal shows).
@@ -102,6 +138,13 @@ mod tests {
             echo("a\u{7f}b\u{9b}c\u{2067}d"),
             "a\\u{7f}b\\u{9b}c\\u{2067}d"
         );
+        assert_eq!(
+            terminal_safe("a\u{1b}[2J\n\tb\u{9b}"),
+            "a\\u001b[2J\n\tb\\u009b"
+        );
+        let doc = serde_json::json!({"name": "x\u{7f}\u{202e}y"}).to_string();
+        let back: serde_json::Value = serde_json::from_str(&terminal_safe(&doc)).unwrap();
+        assert_eq!(back["name"], "x\u{7f}\u{202e}y");
         assert_eq!(visible(&"\u{1b}".repeat(300)).len(), 300 * 6);
     }
 

@@ -25,7 +25,9 @@ mod formula;
 mod parse;
 
 pub use dnf::{Dnf, DnfError, DnfLimits, Literal, DEFAULT_MAX_DNF_LITERALS, DEFAULT_MAX_DNF_TERMS};
-pub use echo::{echo, excerpt, is_unsafe_char, visible, Excerpt, MAX_ECHO_CHARS};
+pub use echo::{
+    echo, excerpt, is_unsafe_char, terminal_safe, visible, visible_lines, Excerpt, MAX_ECHO_CHARS,
+};
 pub use expand::{to_dnf, to_dnf_limited};
 pub use formula::{Atom, Formula, Span};
 pub use parse::{parse_formula, ParseError, MAX_NESTING};

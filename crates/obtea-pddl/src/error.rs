@@ -44,7 +44,7 @@ impl PddlError {
             file: file.to_string(),
             line: Some(loc.line),
             column: Some(loc.col),
-            message: message.into(),
+            message: quoted_safely(&message.into()),
         }
     }
 
@@ -55,7 +55,7 @@ impl PddlError {
             file: file.to_string(),
             line: None,
             column: None,
-            message: message.into(),
+            message: quoted_safely(&message.into()),
         }
     }
 
@@ -67,6 +67,26 @@ impl PddlError {
             format!("cannot read {}: {e}", path.display()),
         )
     }
+}
+
+/// `message` with its user text made safe to print: this crate's messages quote every name,
+/// symbol and number from the input in backquotes, so each quoted piece goes through
+/// `obtea_logic::echo` (control and bidi characters escaped, cut to `MAX_ECHO_CHARS`: a
+/// 5 000-digit cost was quoted whole) and the rest through `obtea_logic::visible`. Applied
+/// where an error is made, so no message site can forget it.
+fn quoted_safely(message: &str) -> String {
+    let mut out = String::with_capacity(message.len().min(1024));
+    for (i, piece) in message.split('`').enumerate() {
+        if i > 0 {
+            out.push('`');
+        }
+        if i % 2 == 1 {
+            out.push_str(&obtea_logic::echo(piece));
+        } else {
+            out.push_str(&obtea_logic::visible(piece));
+        }
+    }
+    out
 }
 
 impl fmt::Display for PddlError {

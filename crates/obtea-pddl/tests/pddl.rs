@@ -147,3 +147,32 @@ fn export_comments_cannot_inject_pddl_through_names() {
     );
     assert!(back.is_ok(), "{:?}", back.err());
 }
+
+#[test]
+fn errors_quote_user_text_escaped_and_cut() {
+    let big = "9".repeat(5000);
+    let d = format!(
+        "(define (domain d) (:requirements :strips :action-costs) (:predicates (p))\n\
+         (:functions (total-cost) - number)\n\
+         (:action a :parameters () :precondition (and) :effect (and (p) (increase (total-cost) {big}))))"
+    );
+    let e = parse_domain("d.pddl", &d).unwrap_err().to_string();
+    assert!(
+        e.len() < 400 && e.starts_with("d.pddl:3:"),
+        "{} bytes: {e}",
+        e.len()
+    );
+    let d = "(define (domain d) (:predicates (p)) \
+             (:action a :parameters () :precondition (and (room\u{1b}[2Ja)) :effect (and (p))))";
+    let p = "(define (problem q) (:domain d) (:init) (:goal (p)))";
+    let e = match parse_domain("d.pddl", d) {
+        Err(e) => e,
+        Ok(dd) => to_scenario(&dd, &parse_problem("p.pddl", p).unwrap())
+            .err()
+            .expect("an unknown predicate is an error"),
+    };
+    assert!(
+        !e.to_string().contains('\u{1b}') && e.to_string().contains("room\\u{1b}[2"),
+        "{e}"
+    );
+}

@@ -113,7 +113,7 @@ impl PyDiagnostic {
         format!("{}:{}:{}", self.file, self.line, self.column)
     }
     fn __str__(&self) -> String {
-        format!("{}: {}", self.location(), self.message)
+        shown(&format!("{}: {}", self.location(), self.message))
     }
     fn __repr__(&self) -> String {
         format!(
@@ -145,7 +145,7 @@ pub struct PyGoalIssue {
 #[pymethods]
 impl PyGoalIssue {
     fn __str__(&self) -> String {
-        format!("column {}: {}", self.column, self.message)
+        shown(&format!("column {}: {}", self.column, self.message))
     }
     fn __repr__(&self) -> String {
         format!(
@@ -153,6 +153,12 @@ impl PyGoalIssue {
             self.column, self.kind, self.message
         )
     }
+}
+
+/// An exception's message: whatever a library message still carries raw (a scenario or type
+/// name, model text) is escaped, so printing the exception cannot drive the terminal.
+fn shown(message: &str) -> String {
+    obtea_logic::visible_lines(message)
 }
 
 fn with_attrs(py: Python<'_>, err: PyErr, attrs: &[(&str, Bound<'_, PyAny>)]) -> PyErr {
@@ -180,7 +186,7 @@ pub fn scenario_error(py: Python<'_>, e: RsScenarioError) -> PyErr {
         RsScenarioError::Read(r) => Some(r.path().to_string()),
         RsScenarioError::Invalid { .. } | RsScenarioError::Limit { .. } => None,
     };
-    let err = ScenarioError::new_err(e.to_string());
+    let err = ScenarioError::new_err(shown(&e.to_string()));
     let build = || -> PyResult<Vec<(&'static str, Bound<'_, PyAny>)>> {
         Ok(vec![
             ("diagnostics", PyList::new(py, diags)?.into_any()),
@@ -195,12 +201,12 @@ pub fn scenario_error(py: Python<'_>, e: RsScenarioError) -> PyErr {
 
 /// `ScenarioBuilder` errors: one message per problem, no file.
 pub fn builder_error(e: obtea_scenario::BuildError) -> PyErr {
-    ScenarioError::new_err(e.to_string())
+    ScenarioError::new_err(shown(&e.to_string()))
 }
 
 pub fn goal_error(py: Python<'_>, text: &str, e: &RsGoalError) -> PyErr {
     // The same report as `obtea plan --goal`, with `goal` as the source name.
-    let msg = e.report("goal", text);
+    let msg = shown(&e.report("goal", text));
     let semantic: &[obtea_scenario::GoalIssue] = match e {
         RsGoalError::Semantic(v) => v,
         _ => &[],
@@ -252,7 +258,7 @@ pub fn goal_error(py: Python<'_>, text: &str, e: &RsGoalError) -> PyErr {
 }
 
 pub fn plan_error(py: Python<'_>, sc: &Scenario, e: RsPlanError) -> PyErr {
-    let msg = e.to_string();
+    let msg = shown(&e.to_string());
     let build = || -> PyResult<PyErr> {
         Ok(match e {
             RsPlanError::Unreachable { subgoals } => {
@@ -326,7 +332,7 @@ pub fn pddl_error(py: Python<'_>, e: obtea_pddl::PddlError) -> PyErr {
         _ => vec![],
     };
     let path = (e.kind == obtea_pddl::PddlErrorKind::Io).then(|| std::path::PathBuf::from(&e.file));
-    let err = PddlError::new_err(e.to_string());
+    let err = PddlError::new_err(shown(&e.to_string()));
     let build = || -> PyResult<Vec<(&'static str, Bound<'_, PyAny>)>> {
         Ok(vec![
             ("kind", pddl_kind(e.kind).into_pyobject(py)?.into_any()),
@@ -345,7 +351,7 @@ pub fn pddl_error(py: Python<'_>, e: obtea_pddl::PddlError) -> PyErr {
 
 pub fn tree_import_error(py: Python<'_>, e: obtea_export::ImportError) -> PyErr {
     use obtea_export::ImportError as E;
-    let msg = e.to_string();
+    let msg = shown(&e.to_string());
     let (source, line, column, json_path) = match e {
         E::Syntax {
             source_name,
@@ -375,7 +381,7 @@ pub fn tree_import_error(py: Python<'_>, e: obtea_export::ImportError) -> PyErr 
 /// exception. Configuration errors (bad URL, temperature) are `ValueError`s.
 pub fn llm_error(py: Python<'_>, e: obtea_llm::LlmError, transcript: Bound<'_, PyAny>) -> PyErr {
     use obtea_llm::LlmError as E;
-    let msg = e.to_string();
+    let msg = shown(&e.to_string());
     let build = || -> PyResult<PyErr> {
         let none = || py.None().into_bound(py);
         Ok(match e {
@@ -421,7 +427,7 @@ pub fn llm_error(py: Python<'_>, e: obtea_llm::LlmError, transcript: Bound<'_, P
                     ("transcript", transcript),
                 ],
             ),
-            E::Config(m) => pyo3::exceptions::PyValueError::new_err(m),
+            E::Config(m) => pyo3::exceptions::PyValueError::new_err(shown(&m)),
         })
     };
     build().unwrap_or_else(|e| e)
@@ -431,9 +437,9 @@ pub fn llm_error(py: Python<'_>, e: obtea_llm::LlmError, transcript: Bound<'_, P
 pub fn exec_error(e: obtea_exec::ExecError) -> PyErr {
     match e {
         obtea_exec::ExecError::StateSize { .. } => {
-            pyo3::exceptions::PyValueError::new_err(e.to_string())
+            pyo3::exceptions::PyValueError::new_err(shown(&e.to_string()))
         }
-        _ => pyo3::exceptions::PyRuntimeError::new_err(e.to_string()),
+        _ => pyo3::exceptions::PyRuntimeError::new_err(shown(&e.to_string())),
     }
 }
 
@@ -448,11 +454,11 @@ pub fn clarification(py: Python<'_>, c: &obtea_intent::Clarification) -> PyErr {
     let build = || -> PyResult<PyErr> {
         Ok(with_attrs(
             py,
-            NeedsClarification::new_err(format!(
+            NeedsClarification::new_err(shown(&format!(
                 "{} (options: {})",
                 c.question,
                 c.options.join(", ")
-            )),
+            ))),
             &[
                 ("question", c.question.clone().into_pyobject(py)?.into_any()),
                 ("options", c.options.clone().into_pyobject(py)?.into_any()),

@@ -1,0 +1,121 @@
+//! Output that must not break its consumer: no raw control or bidi character reaches stdout or
+//! stderr whatever the scenario names, and a goal file's byte-order mark is not line 1's text.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn obtea(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_obtea"))
+        .args(args)
+        .current_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."))
+        .output()
+        .expect("run obtea")
+}
+
+fn tmp_file(name: &str, content: &[u8]) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("obtea-hostile-out-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, content).unwrap();
+    p
+}
+
+/// A valid scenario whose name and one type name carry ESC, CSI, DEL and a bidi override.
+const HOSTILE_TOML: &str = r#"
+[scenario]
+name = "Ev\u001b[2Jil--x\u202e\u007f\u009b"
+
+[types]
+"Ro\u001b[2Jom" = ["c"]
+Room = ["a", "b"]
+
+[predicates]
+At = ["Room"]
+
+[[action]]
+signature = "Go(x: Room)"
+cost = 1
+pre = []
+add = ["At(x)"]
+"#;
+
+fn assert_clean(what: &str, o: &Output) {
+    assert!(o.status.code().is_some(), "{what}: killed by a signal");
+    for (stream, bytes) in [("stdout", &o.stdout), ("stderr", &o.stderr)] {
+        let text = String::from_utf8_lossy(bytes);
+        assert!(!text.contains("panicked"), "{what}: {text}");
+        if let Some(c) = text
+            .chars()
+            .find(|&c| obtea_logic::is_unsafe_char(c) && c != '\n' && c != '\t')
+        {
+            panic!("{what}: raw {c:?} on {stream}: {text}");
+        }
+    }
+}
+
+#[test]
+fn hostile_names_never_reach_the_terminal_raw() {
+    let sc = tmp_file("hostile.toml", HOSTILE_TOML.as_bytes());
+    let sc = sc.to_str().unwrap();
+    for args in [
+        vec!["check", sc],
+        vec!["check", "--format", "json", sc],
+        vec!["plan", sc, "--goal", "At(a)"],
+        vec!["plan", sc, "--goal", "At(a)", "--format", "dot"],
+        vec!["plan", sc, "--goal", "At(a)", "--format", "btcpp"],
+        vec!["plan", sc, "--goal", "At(a)", "--format", "json"],
+        vec!["plan", sc, "--goal", "At(\u{1b}[2Jq)"],
+    ] {
+        let o = obtea(&args);
+        assert_clean(&args.join(" "), &o);
+    }
+    // JSON output stays JSON, with the same name (escaped as \uXXXX inside the string).
+    let o = obtea(&["check", "--format", "json", sc]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["name"], "Ev\u{1b}[2Jil--x\u{202e}\u{7f}\u{9b}");
+}
+
+#[test]
+fn pddl_errors_are_escaped_and_cut() {
+    let big = "9".repeat(5000);
+    let d = tmp_file(
+        "d.pddl",
+        format!(
+            "(define (domain d) (:requirements :strips :action-costs) (:predicates (room\u{1b}[2Ja))\n\
+             (:functions (total-cost) - number)\n\
+             (:action a :parameters () :precondition (and) :effect (and (p) (increase (total-cost) {big}))))"
+        )
+        .as_bytes(),
+    );
+    let p = tmp_file(
+        "p.pddl",
+        b"(define (problem q) (:domain d) (:init) (:goal (p)))",
+    );
+    let o = obtea(&[
+        "plan",
+        "--domain",
+        d.to_str().unwrap(),
+        "--problem",
+        p.to_str().unwrap(),
+    ]);
+    assert_clean("pddl", &o);
+    assert_ne!(o.status.code(), Some(0));
+    assert!(o.stderr.len() < 600, "{} bytes on stderr", o.stderr.len());
+}
+
+#[test]
+fn a_goal_file_may_start_with_a_byte_order_mark() {
+    let g = tmp_file(
+        "bom-goals.txt",
+        "\u{feff}Active(AC)\nOn(Coffee,Table1)\n".as_bytes(),
+    );
+    let o = obtea(&[
+        "plan",
+        "scenarios/cafe.toml",
+        "--goals",
+        g.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(err.contains("0 of 2 failed"), "{err}");
+}
