@@ -31,7 +31,10 @@ def test_full_state_run_reaches_the_goal():
     assert code == 0, err
     hello, done = w.sent[0], w.sent[-1]
     assert hello["protocol"] == "obtea-world" and hello["version"] == 1 and hello["scenario"] == "cafe"
-    assert done == {"type": "done", "outcome": "success", "ticks": len(w.executed) + 1, "replans": 0}
+    # `ticks` counts act messages; no action failed, so each was done once.
+    assert {k: done[k] for k in ("type", "outcome", "ticks", "replans", "actions_done")} == {
+        "type": "done", "outcome": "success", "ticks": len(w.executed), "replans": 0, "actions_done": len(w.executed)}
+    assert done["cost"] >= len(w.executed) and "halt" not in done
     assert w.sc.parse_goal(GOAL).holds(w.state)
     assert [m["seq"] for m in w.sent if m["type"] == "act"] == list(range(1, len(w.executed) + 1))
 

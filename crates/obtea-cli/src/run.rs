@@ -142,6 +142,8 @@ struct StdioWorld<'s> {
     timeout: Duration,
     /// A goal the world sent with its last result.
     new_goal: Option<String>,
+    /// A running action the executor preempted: named in the next `act` (or in `done`).
+    halt: Option<ActionId>,
 }
 
 impl<'s> StdioWorld<'s> {
@@ -167,6 +169,7 @@ impl<'s> StdioWorld<'s> {
             lines: rx,
             timeout,
             new_goal: None,
+            halt: None,
         }
     }
 
@@ -206,7 +209,7 @@ impl LiveWorld for StdioWorld<'_> {
     }
 
     fn act(&mut self, action: ActionId) -> Result<Status, ProtocolError> {
-        let m = self.session.act(action);
+        let m = self.session.act(action, self.halt.take());
         self.send(&m)?;
         let line = self.receive()?;
         let outcome = self.session.on_result(&line)?;
@@ -214,6 +217,11 @@ impl LiveWorld for StdioWorld<'_> {
             self.new_goal = outcome.goal;
         }
         Ok(outcome.status)
+    }
+
+    fn halt(&mut self, action: ActionId) -> Result<(), ProtocolError> {
+        self.halt = Some(action);
+        Ok(())
     }
 }
 
@@ -250,9 +258,19 @@ pub fn run_run(a: RunArgs, inputs: &Inputs) -> CliResult {
     }
     let mut ex = Executor::new(&sc, &goal, cfg);
     let log = a.events;
+    let mut warned_no_change = false;
     let mut on_event = |e: &obtea_exec::Event| {
         if log {
             crate::output::note(e.to_json(&sc));
+        }
+        if let obtea_exec::Event::NoChange { action, .. } = e {
+            // Once per run: the events (with --events) show every occurrence.
+            if !std::mem::replace(&mut warned_no_change, true) {
+                crate::output::note(format!(
+                    "warning: the world reported `{}` done but nothing changed in the observed state",
+                    sc.actions[*action as usize].name
+                ));
+            }
         }
     };
     let finish = loop {
@@ -287,17 +305,21 @@ pub fn run_run(a: RunArgs, inputs: &Inputs) -> CliResult {
     };
     let r = ex.report();
     let outcome = finish.name();
+    let still_running = world.halt.take().or(ex.running_action());
     let done = ToWorld::Done {
         outcome: outcome.to_string(),
-        ticks: r.ticks,
+        ticks: r.actions_sent,
         replans: r.replans,
+        actions_done: r.actions_done,
+        cost: r.cost_executed,
+        halt: still_running.map(|a| sc.actions[a as usize].name.clone()),
     };
     if let Err(e) = world.send(&done) {
         return Err(protocol_error(&mut world, e));
     }
     crate::output::note(format!(
-        "{outcome}: {} tick(s), {} action(s) done, {} failure(s), {} replan(s), {} goal change(s)",
-        r.ticks, r.actions_done, r.action_failures, r.replans, r.goal_changes
+        "{outcome}: {} action request(s), {} action(s) done at cost {}, {} failure(s), {} replan(s), {} goal change(s)",
+        r.actions_sent, r.actions_done, r.cost_executed, r.action_failures, r.replans, r.goal_changes
     ));
     match finish {
         Finish::Success => Ok(()),
@@ -309,6 +331,14 @@ pub fn run_run(a: RunArgs, inputs: &Inputs) -> CliResult {
             ),
         )),
         Finish::PlanLimit { message } => Err(CliError::new(Code::LimitReached, message)),
+        Finish::NoEffect { action, times } => Err(CliError::new(
+            Code::LimitReached,
+            format!(
+                "the world reported `{}` done {times} times in a row without any change to the \
+                 state: report its effects in the result's `state` or `changes`",
+                sc.actions[action as usize].name
+            ),
+        )),
         _ => Err(CliError::new(
             Code::LimitReached,
             format!("the run reached its bound ({outcome})"),

@@ -33,6 +33,10 @@ pub struct ExecConfig {
     /// Planning contexts kept, keyed by start state (a world that returns to a state it was
     /// in replans from it without redoing the analysis).
     pub context_cache: usize,
+    /// Times in a row the world may report one action done without any change to the observed
+    /// state before the run ends with [`Finish::NoEffect`]: the tree would choose that action
+    /// again forever (each such report is an [`Event::NoChange`] warning first).
+    pub no_change_bound: u32,
 }
 
 impl Default for ExecConfig {
@@ -44,6 +48,7 @@ impl Default for ExecConfig {
             max_replans: 100,
             time_limit: None,
             context_cache: 16,
+            no_change_bound: 3,
         }
     }
 }
@@ -88,6 +93,12 @@ pub enum Finish {
     PlanLimit {
         message: String,
     },
+    /// The world reported `action` done `times` times in a row without any change to the
+    /// observed state (more than [`ExecConfig::no_change_bound`]): its effects never arrive.
+    NoEffect {
+        action: ActionId,
+        times: u32,
+    },
 }
 
 impl Finish {
@@ -101,6 +112,7 @@ impl Finish {
             Finish::ReplanLimit => "replan_limit",
             Finish::TimeLimit => "time_limit",
             Finish::PlanLimit { .. } => "plan_limit",
+            Finish::NoEffect { .. } => "no_effect",
         }
     }
 }
@@ -120,6 +132,19 @@ pub enum Event {
     ActionStarted {
         tick: u64,
         action: ActionId,
+    },
+    /// The action ran on the previous tick was preempted: the tree chose another action (or
+    /// the goal changed, or the run ended) while the world still reported it running.
+    ActionHalted {
+        tick: u64,
+        action: ActionId,
+    },
+    /// A warning: the world reported `action` done but the observed state did not change;
+    /// `times` counts such reports in a row.
+    NoChange {
+        tick: u64,
+        action: ActionId,
+        times: u32,
     },
     /// What the world said about the action this tick.
     ActionResult {
@@ -141,6 +166,9 @@ pub enum Event {
         /// Cost from the observed state (`None` when planning failed).
         cost: Option<u64>,
         expanded: usize,
+        /// The action that failed past the retry bound was left out of this plan (false when
+        /// no plan without it exists, or the replan had another reason).
+        without_failed_action: bool,
     },
     GoalChanged {
         tick: u64,
@@ -205,6 +233,11 @@ pub struct RunReport {
     pub goal_changes: u32,
     /// Actions the world reported done.
     pub actions_done: u64,
+    /// Sum of the costs of the actions the world reported done (saturating).
+    pub cost_executed: u64,
+    /// `act` requests sent to the world (ticks that ran an action; the final tick that finds
+    /// the goal holding runs none).
+    pub actions_sent: u64,
     /// Action results that were Failure.
     pub action_failures: u64,
     /// Latency of every planning call, in order.
@@ -281,6 +314,9 @@ pub struct Executor<S: Deref<Target = Scenario>> {
     /// The action running on the previous tick, and its consecutive failures.
     running: Option<ActionId>,
     failures: (Option<ActionId>, u32),
+    /// The action reported done last, the state before it, and how many times in a row it was
+    /// reported done without a change.
+    done_without_change: Option<(ActionId, State, u32)>,
     started: Option<Instant>,
     report: RunReport,
 }
@@ -297,6 +333,7 @@ impl<S: Deref<Target = Scenario>> Executor<S> {
             pending_goal_change: false,
             running: None,
             failures: (None, 0),
+            done_without_change: None,
             started: None,
             report: RunReport::default(),
         }
@@ -313,6 +350,11 @@ impl<S: Deref<Target = Scenario>> Executor<S> {
 
     pub fn goal(&self) -> &str {
         &self.goal_text
+    }
+
+    /// The action the world last reported running, if any.
+    pub fn running_action(&self) -> Option<ActionId> {
+        self.running
     }
 
     pub fn report(&self) -> &RunReport {
@@ -366,6 +408,16 @@ impl<S: Deref<Target = Scenario>> Executor<S> {
                 expected: self.sc.n_atoms(),
             });
         }
+        self.note_done_without_change(&state, t, on_event);
+        if let Some((action, _, times)) = &self.done_without_change {
+            if *times > self.cfg.no_change_bound {
+                let f = Finish::NoEffect {
+                    action: *action,
+                    times: *times,
+                };
+                return Ok(Some(self.finish(f, on_event)));
+            }
+        }
         if std::mem::take(&mut self.pending_goal_change) {
             self.report.goal_changes += 1;
             on_event(&Event::GoalChanged {
@@ -398,6 +450,12 @@ impl<S: Deref<Target = Scenario>> Executor<S> {
             status,
             action: chosen,
         });
+        if let Some(r) = self.running.filter(|&r| chosen != Some(r)) {
+            // The tree moved on while the world still runs `r`: tell it to stop.
+            self.running = None;
+            on_event(&Event::ActionHalted { tick: t, action: r });
+            world.halt(r).map_err(|e| ExecError::World(Box::new(e)))?;
+        }
         let action = match (status, chosen) {
             (Status::Success, _) => return Ok(Some(self.finish(Finish::Success, on_event))),
             (Status::Running, Some(a)) => a,
@@ -411,6 +469,7 @@ impl<S: Deref<Target = Scenario>> Executor<S> {
         if self.running != Some(action) {
             on_event(&Event::ActionStarted { tick: t, action });
         }
+        self.report.actions_sent += 1;
         let result = world
             .act(action)
             .map_err(|e| ExecError::World(Box::new(e)))?;
@@ -423,7 +482,14 @@ impl<S: Deref<Target = Scenario>> Executor<S> {
         match result {
             Status::Success => {
                 self.report.actions_done += 1;
+                let cost = self.sc.actions[action as usize].cost;
+                self.report.cost_executed = self.report.cost_executed.saturating_add(cost);
                 self.failures = (None, 0);
+                let times = match &self.done_without_change {
+                    Some((a, _, n)) if *a == action => *n,
+                    _ => 0,
+                };
+                self.done_without_change = Some((action, state, times));
             }
             Status::Running => {}
             Status::Failure => {
@@ -452,6 +518,29 @@ impl<S: Deref<Target = Scenario>> Executor<S> {
             }
         }
         Ok(None)
+    }
+
+    /// After an action reported done: whether the state changed since. An unchanged state
+    /// is warned about and counted (the tree would choose the same action again); any change,
+    /// or another action, resets the count.
+    fn note_done_without_change(
+        &mut self,
+        state: &State,
+        t: u64,
+        on_event: &mut impl FnMut(&Event),
+    ) {
+        let Some((action, before, times)) = self.done_without_change.take() else {
+            return;
+        };
+        if &before == state {
+            let times = times + 1;
+            on_event(&Event::NoChange {
+                tick: t,
+                action,
+                times,
+            });
+            self.done_without_change = Some((action, before, times));
+        }
     }
 
     fn tick_tree(&mut self, state: &State) -> (Status, Option<ActionId>) {
@@ -489,15 +578,14 @@ impl<S: Deref<Target = Scenario>> Executor<S> {
             pcfg.timeout = Some(pcfg.timeout.map_or(left, |t| t.min(left)));
         }
         let t0 = Instant::now();
-        let ctx = self.contexts.get(&self.sc, state);
-        let result = plan_with_context(&self.sc, &ctx, &self.subgoals, &pcfg);
+        let (result, without_failed_action) = self.plan_from(state, &reason, &pcfg);
         let latency = t0.elapsed();
         self.report.plan_latencies.push(latency);
         if reason.is_failure() {
             self.report.replan_latencies.push(latency);
         }
-        self.running = None;
         self.failures = (None, 0);
+        self.done_without_change = None;
         let (cost, expanded, finish) = match result {
             Ok(r) => {
                 self.tree = Some(r.tree);
@@ -534,8 +622,34 @@ impl<S: Deref<Target = Scenario>> Executor<S> {
             latency,
             cost,
             expanded,
+            without_failed_action,
         });
         finish.map(|f| self.finish(f, on_event))
+    }
+
+    /// Plans from `state`. After an action failed past the retry bound, first without it (the
+    /// old tree would choose it again, and so would a tree planned with it from the same
+    /// state); only when no plan avoids it, with it. Says whether the plan left it out.
+    fn plan_from(
+        &mut self,
+        state: &State,
+        reason: &ReplanReason,
+        pcfg: &PlannerConfig,
+    ) -> (Result<obtea_planner::PlanResult, PlanError>, bool) {
+        if let ReplanReason::ActionFailed { action, .. } = reason {
+            let without = self.sc.without_actions(&[*action]);
+            // Its own context: the cached ones were built with the action.
+            let ctx = PlanningContext::per_goal(&without, state);
+            match plan_with_context(&without, &ctx, &self.subgoals, pcfg) {
+                Err(PlanError::Unreachable { .. }) => {}
+                r => return (r, true),
+            }
+        }
+        let ctx = self.contexts.get(&self.sc, state);
+        (
+            plan_with_context(&self.sc, &ctx, &self.subgoals, pcfg),
+            false,
+        )
     }
 
     fn finish(&mut self, f: Finish, on_event: &mut impl FnMut(&Event)) -> Finish {

@@ -43,4 +43,11 @@ pub trait LiveWorld {
     type Error: std::error::Error + Send + Sync + 'static;
     fn observe(&mut self) -> Result<State, Self::Error>;
     fn act(&mut self, action: ActionId) -> Result<Status, Self::Error>;
+    /// The tree preempted `action`, which the world last reported running: stop it. Called
+    /// before the next action starts (or the run ends); a world that cannot stop actions
+    /// ignores it, as the default does.
+    fn halt(&mut self, action: ActionId) -> Result<(), Self::Error> {
+        let _ = action;
+        Ok(())
+    }
 }

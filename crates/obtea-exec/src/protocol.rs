@@ -30,11 +30,22 @@ pub enum ToWorld {
     Act {
         seq: u64,
         action: String,
+        /// The action the world last reported running, which this tick preempts: stop it
+        /// before starting `action` (absent when nothing is preempted).
+        #[serde(skip_serializing_if = "Option::is_none")]
+        halt: Option<String>,
     },
     Done {
         outcome: String,
+        /// `act` messages sent (the last tick, which found the goal holding, sends none).
         ticks: u64,
         replans: u32,
+        /// Actions the world reported done, and the sum of their costs.
+        actions_done: u64,
+        cost: u64,
+        /// The action still running when the run ended, which the world should stop.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        halt: Option<String>,
     },
     Error {
         message: String,
@@ -198,13 +209,15 @@ impl<'s> Session<'s> {
         }
     }
 
-    /// The `act` message for `action`; the session then waits for its `result`.
-    pub fn act(&mut self, action: ActionId) -> ToWorld {
+    /// The `act` message for `action`, preempting `halt` if given; the session then waits for
+    /// its `result`.
+    pub fn act(&mut self, action: ActionId, halt: Option<ActionId>) -> ToWorld {
         self.seq += 1;
         self.expect = Expect::Result(self.seq);
         ToWorld::Act {
             seq: self.seq,
             action: self.sc.actions[action as usize].name.clone(),
+            halt: halt.map(|h| self.sc.actions[h as usize].name.clone()),
         }
     }
 

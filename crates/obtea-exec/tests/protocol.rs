@@ -33,10 +33,11 @@ fn hello_act_and_results_update_the_state() {
     assert_eq!(s.state().atoms().count(), 2);
     let make = sc.action_by_name("Make(Coffee)").unwrap();
     assert_eq!(
-        s.act(make),
+        s.act(make, None),
         ToWorld::Act {
             seq: 1,
-            action: "Make(Coffee)".into()
+            action: "Make(Coffee)".into(),
+            halt: None,
         }
     );
     let o = s
@@ -49,7 +50,7 @@ fn hello_act_and_results_update_the_state() {
     assert!(!s
         .state()
         .contains(sc.atom_by_name("Holding(Nothing)").unwrap()));
-    s.act(make);
+    s.act(make, None);
     let o = s
         .on_result(r#"{"type":"result","seq":2,"status":"success","state":["RobotNear(Bar)"],"goal":"Active(AC)"}"#)
         .unwrap();
@@ -117,7 +118,7 @@ fn every_protocol_error_is_reported_with_the_message_number() {
     ];
     for (line, ok) in cases {
         let mut s = started(&sc);
-        s.act(a);
+        s.act(a, None);
         let e = s.on_result(line).unwrap_err();
         assert!(ok(&e), "{line}: {e:?}");
         assert!(e.to_string().starts_with("world message "), "{e}");
@@ -169,7 +170,7 @@ fn errors_quote_the_worlds_text_escaped() {
             .to_string(),
         {
             let mut s = started(&sc);
-            s.act(0);
+            s.act(0, None);
             s.on_result("{\"type\":\"result\",\"seq\":1,\"status\":\"\\u001b]0;owned\\u0007\"}")
                 .unwrap_err()
                 .to_string()

@@ -295,6 +295,21 @@ impl Scenario {
         self.index.deleters = deleters;
     }
 
+    /// The scenario with the `excluded` actions made inert (no effects, so no search uses
+    /// them) and every id unchanged: a tree planned on it runs on `self`. The executor plans
+    /// without an action that kept failing this way.
+    pub fn without_actions(&self, excluded: &[ActionId]) -> Scenario {
+        let mut sc = self.clone();
+        for &a in excluded {
+            if let Some(act) = sc.actions.get_mut(a as usize) {
+                act.add = crate::sparse::AtomSet::new();
+                act.del = crate::sparse::AtomSet::new();
+            }
+        }
+        sc.finish_index();
+        sc
+    }
+
     /// The ground actions that add `atom`.
     pub fn adders(&self, atom: AtomId) -> &[ActionId] {
         &self.index.adders[atom as usize]
