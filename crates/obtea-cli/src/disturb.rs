@@ -68,10 +68,18 @@ struct SetRow {
     mean_replans: f64,
     replans_no_condition: u64,
     replans_action_failed: u64,
-    replan_latency_mean_ms: f64,
-    replan_latency_p99_ms: f64,
-    replan_latency_max_ms: f64,
+    /// Replan latencies the figures below rest on (every failure-caused replan of the set).
+    replan_latency_samples: usize,
+    /// `None` when there was no replan (not 0 ms); p99 also when fewer than
+    /// [`MIN_P99_SAMPLES`] replans, where it would only be the maximum again.
+    replan_latency_mean_ms: Option<f64>,
+    replan_latency_p50_ms: Option<f64>,
+    replan_latency_p99_ms: Option<f64>,
+    replan_latency_max_ms: Option<f64>,
 }
+
+/// Fewest samples a p99 is reported for: with fewer, the 99th percentile is the maximum.
+const MIN_P99_SAMPLES: usize = 100;
 
 fn percentile(sorted: &[Duration], q: f64) -> Duration {
     if sorted.is_empty() {
@@ -110,13 +118,28 @@ fn summarise(set: String, goals: usize, runs: &[DisturbedRun]) -> SetRow {
         mean_replans: runs.iter().map(|r| r.replans as u64).sum::<u64>() as f64 / n,
         replans_no_condition: runs.iter().map(|r| r.replans_no_condition as u64).sum(),
         replans_action_failed: runs.iter().map(|r| r.replans_action_failed as u64).sum(),
-        replan_latency_mean_ms: if lat.is_empty() {
-            0.0
-        } else {
-            ms(lat.iter().sum::<Duration>()) / lat.len() as f64
-        },
-        replan_latency_p99_ms: ms(percentile(&lat, 0.99)),
-        replan_latency_max_ms: ms(lat.last().copied().unwrap_or_default()),
+        replan_latency_samples: lat.len(),
+        replan_latency_mean_ms: (!lat.is_empty())
+            .then(|| ms(lat.iter().sum::<Duration>()) / lat.len() as f64),
+        replan_latency_p50_ms: (!lat.is_empty()).then(|| ms(percentile(&lat, 0.5))),
+        replan_latency_p99_ms: (lat.len() >= MIN_P99_SAMPLES).then(|| ms(percentile(&lat, 0.99))),
+        replan_latency_max_ms: lat.last().map(|&d| ms(d)),
+    }
+}
+
+/// The latency figures with the number of replans they rest on; "no replans" instead of a
+/// 0 ms that was never measured, and no p99 over fewer than [`MIN_P99_SAMPLES`] replans.
+fn latency_cell(r: &SetRow) -> String {
+    let f = |x: Option<f64>| x.map_or("–".to_string(), |v| format!("{v:.3}"));
+    match r.replan_latency_samples {
+        0 => "no replans".to_string(),
+        n => format!(
+            "n={n}: {} / {} / {} / {}",
+            f(r.replan_latency_mean_ms),
+            f(r.replan_latency_p50_ms),
+            f(r.replan_latency_p99_ms),
+            f(r.replan_latency_max_ms)
+        ),
     }
 }
 
@@ -131,8 +154,7 @@ fn table(rows: &[SetRow]) -> Table {
         "ticks/run",
         "replans/run",
         "replans (no condition / action failed)",
-        "replan mean ms",
-        "replan p99 ms",
+        "replan ms: n, mean / p50 / p99 / max",
     ];
     Table {
         header: header.iter().map(|h| h.to_string()).collect(),
@@ -162,8 +184,7 @@ fn table(rows: &[SetRow]) -> Table {
                     format!("{:.1}", r.mean_ticks),
                     format!("{:.2}", r.mean_replans),
                     format!("{} / {}", r.replans_no_condition, r.replans_action_failed),
-                    format!("{:.3}", r.replan_latency_mean_ms),
-                    format!("{:.3}", r.replan_latency_p99_ms),
+                    latency_cell(r),
                 ]
             })
             .collect(),

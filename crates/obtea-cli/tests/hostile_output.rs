@@ -119,3 +119,51 @@ fn a_goal_file_may_start_with_a_byte_order_mark() {
     assert_eq!(o.status.code(), Some(0), "{err}");
     assert!(err.contains("0 of 2 failed"), "{err}");
 }
+
+#[test]
+fn bench_disturb_says_no_replans_and_how_many_replans_a_latency_rests_on() {
+    let g = tmp_file(
+        "disturb-goals.txt",
+        b"On(Coffee,Table1)\nOn(Water,Table2)\n",
+    );
+    let g = g.to_str().unwrap();
+    let quiet = obtea(&[
+        "bench",
+        "disturb",
+        "scenarios/cafe.toml",
+        "--goals",
+        g,
+        "--event-rate",
+        "0",
+        "--failure-rate",
+        "0",
+    ]);
+    let out = String::from_utf8_lossy(&quiet.stdout);
+    assert_eq!(quiet.status.code(), Some(0), "{out}");
+    assert!(
+        out.contains("| no replans |") && !out.contains("0.000"),
+        "{out}"
+    );
+    let busy = obtea(&[
+        "bench",
+        "disturb",
+        "scenarios/cafe.toml",
+        "--goals",
+        g,
+        "--event-rate",
+        "0.5",
+        "--failure-rate",
+        "0.3",
+        "--runs",
+        "5",
+    ]);
+    let out = String::from_utf8_lossy(&busy.stdout);
+    let row = out.lines().last().unwrap();
+    let cell = row.trim_end_matches(" |").rsplit(" | ").next().unwrap();
+    // n=K: mean / p50 / p99 / max, p99 left out below 100 replans.
+    let (n, figures) = cell.strip_prefix("n=").unwrap().split_once(": ").unwrap();
+    let n: usize = n.parse().unwrap();
+    let parts: Vec<&str> = figures.split(" / ").collect();
+    assert_eq!(parts.len(), 4, "{cell}");
+    assert!(n > 0 && (n >= 100 || parts[2] == "–"), "{cell}");
+}
