@@ -57,7 +57,9 @@ def rw_goals():
 @functools.lru_cache(maxsize=None)
 def cafe_plan(goal):
     """(btcpp xml, py_trees module, tree-json document, reference simulation) for a café goal."""
-    xml = run_obtea("plan", CAFE, "--goal", goal, "--format", "btcpp").stdout
+    # The bare tree: these tests compare it tick for tick with obtea's simulator (the
+    # until-goal root of the default export adds the goal check; test_btcpp_tick_contract.py).
+    xml = run_obtea("plan", CAFE, "--goal", goal, "--format", "btcpp", "--bare-tree").stdout
     module = run_obtea("plan", CAFE, "--goal", goal, "--format", "py_trees").stdout
     doc = json.loads(run_obtea("plan", CAFE, "--goal", goal, "--format", "tree-json").stdout)
     ref = json.loads(run_obtea("plan", CAFE, "--goal", goal, "--format", "json", "--simulate").stdout)

@@ -59,14 +59,19 @@ pub enum ReportFormat {
 }
 
 /// The exported text of `tree` in `format`; `None` for text and json, which the plan command
-/// writes itself.
+/// writes itself. With `until_goal` (the goal's DNF terms), the BT.CPP export gets the root
+/// that returns SUCCESS only once the goal holds (docs: README, "Tick contract").
 pub fn render_tree(
     format: Format,
     tree: &Node,
     sc: &Scenario,
+    until_goal: Option<&[Vec<obtea_scenario::Literal>]>,
 ) -> Result<Option<String>, ExportError> {
     Ok(Some(match format {
-        Format::Btcpp => obtea_export::to_btcpp_xml(tree, sc, &sc.name),
+        Format::Btcpp => match until_goal {
+            Some(goal) => obtea_export::to_btcpp_xml_until_goal(tree, sc, &sc.name, goal),
+            None => obtea_export::to_btcpp_xml(tree, sc, &sc.name),
+        },
         Format::PyTrees => obtea_export::to_py_trees_module(tree, sc),
         Format::Dot => obtea_export::to_dot(tree, sc),
         Format::Svg => {

@@ -49,6 +49,11 @@ pub struct PlanArgs {
     pub max_steps: usize,
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+    /// With `--format btcpp`: write the bare OBTEA tree, without the root that returns SUCCESS
+    /// only once the goal holds (the bare tree returns SUCCESS after every action and must be
+    /// ticked again until the goal holds).
+    #[arg(long)]
+    pub bare_tree: bool,
 }
 
 /// The scenario of `plan`: a TOML file, or a PDDL domain and problem (with the problem's goal,
@@ -109,7 +114,8 @@ pub fn run_plan(mut a: PlanArgs, inputs: &Inputs) -> CliResult {
     let sim = a
         .simulate
         .then(|| simulate(&result.tree, &sc, sc.initial_state.clone(), a.max_steps));
-    let text = match render_tree(a.format, &result.tree, &sc)? {
+    let until_goal = (!a.bare_tree).then_some(goal.dnf.terms.as_slice());
+    let text = match render_tree(a.format, &result.tree, &sc, until_goal)? {
         Some(exported) => exported,
         None if a.format == Format::Json => {
             pretty_json(&plan_json(&sc, &goal, &a, &result, sim.as_ref())) + "\n"

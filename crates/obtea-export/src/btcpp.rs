@@ -2,7 +2,7 @@
 
 use crate::ids::{bt_ident, used_leaves, NodeIds};
 use obtea_bt::Node;
-use obtea_scenario::Scenario;
+use obtea_scenario::{Literal, Scenario};
 use std::fmt::Write as _;
 
 /// `s` as XML attribute or text content. XML 1.0 forbids most control characters even as
@@ -47,6 +47,36 @@ pub(crate) fn xml_escape(s: &str) -> String {
 /// Conditions.
 /// The behaviour tree's ID is `tree_id` mangled by [`bt_ident`].
 pub fn to_btcpp_xml(root: &Node, sc: &Scenario, tree_id: &str) -> String {
+    document(root, sc, tree_id, None)
+}
+
+/// [`to_btcpp_xml`] with the tree under a root that keeps the tick contract of an OBTEA tree
+/// for BT.CPP's usual idiom (synchronous actions, `tickWhileRunning()`):
+///
+/// ```xml
+/// <ReactiveFallback name="Until the goal holds">
+///   <goal: ReactiveFallback of the DNF terms, each a ReactiveSequence of its literals/>
+///   <KeepRunningUntilFailure name="Re-tick after each action">
+///     <the tree/>
+///   </KeepRunningUntilFailure>
+/// </ReactiveFallback>
+/// ```
+///
+/// An OBTEA tree returns SUCCESS after *each* action that succeeds (the Sequence `(c, a)` is
+/// done) and must be ticked again until its goal condition holds; BT.CPP's loop stops at the
+/// first SUCCESS. With the wrapper the root returns SUCCESS only when `goal` (in DNF) holds,
+/// RUNNING after an action (the tree is ticked again) or while one runs, and FAILURE when the
+/// tree fails (no condition holds). Condition ticks then include the goal check.
+pub fn to_btcpp_xml_until_goal(
+    root: &Node,
+    sc: &Scenario,
+    tree_id: &str,
+    goal: &[Vec<Literal>],
+) -> String {
+    document(root, sc, tree_id, Some(goal))
+}
+
+fn document(root: &Node, sc: &Scenario, tree_id: &str, goal: Option<&[Vec<Literal>]>) -> String {
     let ids = NodeIds::new(sc);
     let tree_id = bt_ident(tree_id);
     let mut out = String::new();
@@ -63,9 +93,29 @@ Conditions; IDs are mangled ground names, the ground name is in `name`. -->",
         "<root BTCPP_format=\"4\" main_tree_to_execute=\"{tree_id}\">"
     );
     let _ = writeln!(out, "  <BehaviorTree ID=\"{tree_id}\">");
-    node(root, sc, &ids, 2, &mut out);
+    let mut lits_in_goal = Vec::new();
+    match goal {
+        None => node(root, sc, &ids, 2, &mut out),
+        Some(terms) => {
+            out.push_str("    <ReactiveFallback name=\"Until the goal holds\">\n");
+            let goal_node = Node::Fallback {
+                children: terms.iter().map(|t| Node::Condition(t.clone())).collect(),
+                cost: None,
+            };
+            node(&goal_node, sc, &ids, 3, &mut out);
+            out.push_str("      <KeepRunningUntilFailure name=\"Re-tick after each action\">\n");
+            node(root, sc, &ids, 4, &mut out);
+            out.push_str("      </KeepRunningUntilFailure>\n    </ReactiveFallback>\n");
+            lits_in_goal = terms.iter().flatten().copied().collect();
+        }
+    }
     out.push_str("  </BehaviorTree>\n");
-    let (acts, lits) = used_leaves(root);
+    let (acts, mut lits) = used_leaves(root);
+    for l in lits_in_goal {
+        if !lits.contains(&l) {
+            lits.push(l);
+        }
+    }
     out.push_str("  <TreeNodesModel>\n");
     for a in acts {
         let _ = writeln!(out, "    <Action ID=\"{}\"/>", ids.action(a));

@@ -1,6 +1,8 @@
 //! Exports of obtea behavior trees to other tools, and a versioned JSON form that imports back.
 //!
-//! * [`to_btcpp_xml`] — BehaviorTree.CPP v4 XML (loads in BT.CPP, `behaviortreepy` and Groot2).
+//! * [`to_btcpp_xml`] — BehaviorTree.CPP v4 XML (loads in BT.CPP, `behaviortreepy` and Groot2);
+//!   [`to_btcpp_xml_until_goal`] adds the root that returns SUCCESS only once the goal holds
+//!   (what `obtea plan --format btcpp` writes by default).
 //! * [`to_py_trees_module`] — a Python module with `create_root()` building live py_trees
 //!   behaviours (the convention `py-trees-render module.create_root` expects).
 //! * [`to_dot`] / [`render_svg`] — Graphviz, in the usual behavior-tree shapes.
@@ -29,7 +31,7 @@ mod ids;
 mod json;
 mod pytrees;
 
-pub use btcpp::to_btcpp_xml;
+pub use btcpp::{to_btcpp_xml, to_btcpp_xml_until_goal};
 pub use dot::{render_svg, to_dot};
 pub use ids::{bt_ident, NodeIds};
 pub use json::{

@@ -107,3 +107,44 @@ fn svg_from_hostile_names_is_well_formed_xml() {
         Err(e) => panic!("{e}"),
     }
 }
+
+#[test]
+fn the_until_goal_root_checks_the_goal_then_reticks_the_tree() {
+    let (sc, tree) = cafe_tree();
+    let goal = sc
+        .parse_goal("On(Coffee,Table1) & Active(AC) | Closed(Curtain)")
+        .unwrap();
+    let xml = to_btcpp_xml_until_goal(&tree, &sc, "cafe", &goal.dnf.terms);
+    let doc = roxmltree::Document::parse(&xml).unwrap();
+    let bt = doc
+        .descendants()
+        .find(|n| n.has_tag_name("BehaviorTree"))
+        .unwrap();
+    let root = bt.children().find(|n| n.is_element()).unwrap();
+    assert_eq!(root.tag_name().name(), "ReactiveFallback");
+    let kids: Vec<_> = root.children().filter(|n| n.is_element()).collect();
+    assert_eq!(kids.len(), 2);
+    // The goal: one alternative per DNF term.
+    let terms = kids[0].children().filter(|n| n.is_element()).count();
+    assert_eq!(terms, goal.dnf.terms.len());
+    assert_eq!(kids[1].tag_name().name(), "KeepRunningUntilFailure");
+    // Every condition ID used (the goal's included) is declared once in the model.
+    let declared: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("Condition"))
+        .filter_map(|n| n.attribute("ID"))
+        .collect();
+    let closed = NodeIds::new(&sc)
+        .literal(obtea_scenario::Literal {
+            atom: sc.atom_by_name("Closed(Curtain)").unwrap(),
+            positive: true,
+        })
+        .to_string();
+    assert!(declared.contains(&closed.as_str()), "{xml}");
+    let mut unique = declared.clone();
+    unique.sort();
+    unique.dedup();
+    assert_eq!(unique.len(), declared.len());
+    // The bare export is the tree alone.
+    assert!(!to_btcpp_xml(&tree, &sc, "cafe").contains("KeepRunningUntilFailure"));
+}
