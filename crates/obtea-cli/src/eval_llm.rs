@@ -4,7 +4,7 @@
 use crate::exit::{CliError, CliResult, Code};
 use crate::input::Inputs;
 use crate::llm::{client, examples, ConnArgs};
-use crate::output::{json_line, pretty_json, write_stdout, OutputError, ReportFormat};
+use crate::output::{json_line, note, pretty_json, write_stdout, OutputError, ReportFormat};
 use crate::progress;
 use clap::Args;
 use obtea_eval::llm::{aggregate, score, RunScore, Table};
@@ -119,7 +119,11 @@ pub fn run_eval_llm(a: EvalLlmArgs, inputs: &Inputs) -> CliResult {
     let mut rows = Vec::new();
     let mut backend = String::new();
     let t_all = Instant::now();
+    let mut transport = TransportTally::default();
     for (name, file, items) in &sets {
+        if transport.server_down() {
+            break;
+        }
         for &shots in &a.shots {
             let t0 = Instant::now();
             let mut scores: Vec<RunScore> = Vec::new();
@@ -165,13 +169,8 @@ pub fn run_eval_llm(a: EvalLlmArgs, inputs: &Inputs) -> CliResult {
                             }
                         }
                     };
-                    if let Some(e) = &s.transport_error {
-                        // A dead server makes the rest of the evaluation meaningless: stop, exit 7.
-                        return Err(CliError::new(
-                            Code::LlmUnavailable,
-                            format!("{file}:{}: {e}", item.line),
-                        ));
-                    }
+                    let at = format!("{file}:{}", item.line);
+                    let down = transport.record(&at, s.transport_error.as_deref());
                     if let Some(w) = out.as_mut() {
                         let line = json!({
                             "dataset": file, "difficulty": name, "shots": shots, "repeat": rep, "seed": seed,
@@ -189,6 +188,12 @@ pub fn run_eval_llm(a: EvalLlmArgs, inputs: &Inputs) -> CliResult {
                     scores.push(s);
                     bar.set_message(format!("{name} shots={shots}"));
                     bar.inc(1);
+                    if down {
+                        break;
+                    }
+                }
+                if transport.server_down() {
+                    break;
                 }
             }
             rows.push(Row {
@@ -198,6 +203,9 @@ pub fn run_eval_llm(a: EvalLlmArgs, inputs: &Inputs) -> CliResult {
                 seconds: t0.elapsed().as_secs_f64(),
                 invalid_references,
             });
+            if transport.server_down() {
+                break;
+            }
         }
     }
     bar.finish_and_clear();
@@ -209,7 +217,63 @@ pub fn run_eval_llm(a: EvalLlmArgs, inputs: &Inputs) -> CliResult {
     }
     let text = render_rows(&a, &sc, &backend, &ks, &rows, t_all.elapsed().as_secs_f64())?;
     write_stdout(&text)?;
-    Ok(())
+    transport.finish()
+}
+
+/// Items whose request failed on the transport (deadline, server fault, connection). Each is
+/// that item's failure — it counts against GA/IA — and the evaluation goes on; only
+/// [`SERVER_DOWN_AFTER`] such items in a row stop it (the server is gone: the table so far is
+/// printed, then exit 7).
+#[derive(Default)]
+struct TransportTally {
+    in_a_row: usize,
+    total: usize,
+    last: Option<String>,
+}
+
+/// Consecutive transport failures after which the server counts as down.
+const SERVER_DOWN_AFTER: usize = 3;
+
+impl TransportTally {
+    /// Records one item's outcome (`error`: its transport error); says whether the server
+    /// now counts as down.
+    fn record(&mut self, at: &str, error: Option<&str>) -> bool {
+        match error {
+            Some(e) => {
+                self.in_a_row += 1;
+                self.total += 1;
+                let m = format!("{at}: {e}");
+                note(format!("warning: {m} (counted as a failure of this item)"));
+                self.last = Some(m);
+            }
+            None => self.in_a_row = 0,
+        }
+        self.server_down()
+    }
+
+    fn server_down(&self) -> bool {
+        self.in_a_row >= SERVER_DOWN_AFTER
+    }
+
+    /// The call's result once the table is printed.
+    fn finish(self) -> CliResult {
+        if self.server_down() {
+            return Err(CliError::new(
+                Code::LlmUnavailable,
+                format!(
+                    "stopped after {SERVER_DOWN_AFTER} items in a row failed to reach the server (last: {}); the table covers the items before",
+                    self.last.unwrap_or_default()
+                ),
+            ));
+        }
+        if self.total > 0 {
+            note(format!(
+                "{} item(s) failed to reach the server and are counted as failures",
+                self.total
+            ));
+        }
+        Ok(())
+    }
 }
 
 fn render_rows(
@@ -305,7 +369,12 @@ fn run_intent_eval(
         None => None,
     };
     let mut rows = Vec::new();
+    let mut transport = TransportTally::default();
+    let mut fallback_noted = false;
     for path in &a.dataset {
+        if transport.server_down() {
+            break;
+        }
         let mut items = inputs.instruction_pairs(path)?;
         if let Some(n) = a.limit {
             items.truncate(n);
@@ -321,13 +390,29 @@ fn run_intent_eval(
         it.deadline = Some(a.conn.llm_deadline);
         let mut scores: Vec<obtea_eval::intent::IntentScore> = Vec::new();
         for item in &items {
+            if transport.server_down() {
+                break;
+            }
             let reference = sc.parse_goal(&item.goal).ok();
             let o = it.interpret(&item.instruction);
-            if let Some(e) = o.llm_error.as_ref().filter(|e| e.is_transport()) {
-                return Err(CliError::new(
-                    Code::LlmUnavailable,
-                    format!("{}:{}: {e}", path.display(), item.line),
-                ));
+            let error = o
+                .llm_error
+                .as_ref()
+                .filter(|e| e.is_transport())
+                .map(|e| e.to_string());
+            let at = format!("{}:{}", path.display(), item.line);
+            match (&error, mode) {
+                // Hybrid answers with the parser then: not the item's failure, said once.
+                (Some(e), obtea_llm::Mode::Hybrid) => {
+                    if !std::mem::replace(&mut fallback_noted, true) {
+                        note(format!(
+                            "warning: {at}: LLM unavailable ({e}); hybrid uses the parser's reading (said once)"
+                        ));
+                    }
+                }
+                _ => {
+                    transport.record(&at, error.as_deref());
+                }
             }
             let s = obtea_eval::intent::score(sc, reference.as_ref(), &o);
             if let Some(w) = out.as_mut() {
@@ -358,7 +443,7 @@ fn run_intent_eval(
                 &json!({"scenario": sc.name, "interpreter": mode, "backend": backend, "rows": v}),
             ) + "\n"),
         )?;
-        return Ok(());
+        return transport.finish();
     }
     let mut s = String::new();
     writeln!(
@@ -388,5 +473,5 @@ fn run_intent_eval(
     }
     writeln!(s, "GA: a checked goal came out. IA: the paper's test (reference literals ⊆ answer literals). IA≡: logically equivalent to the reference. E2E: the planned tree reaches the reference goal. clarified: a question instead of a goal. All in % of runs; latency per instruction.")?;
     write_stdout(&s)?;
-    Ok(())
+    transport.finish()
 }

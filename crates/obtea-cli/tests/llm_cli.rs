@@ -312,3 +312,54 @@ fn real_server_plan_with_instruction_produces_a_tree() {
         assert!(out.contains("Tree: cost"), "{out}");
     }
 }
+
+#[test]
+fn eval_llm_counts_a_failed_item_and_goes_on_to_the_table() {
+    let dir = std::env::temp_dir().join(format!("obtea-llm-eval-fail-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let data = dir.join("three.txt");
+    std::fs::write(
+        &data,
+        "Instruction: Coffee to table 3.\nGoal: On_Coffee_Table3\n\n\
+         Instruction: AC on.\nGoal: Active_AC\n\n\
+         Instruction: Close the curtain.\nGoal: Closed_Curtain\n",
+    )
+    .unwrap();
+    let data = data.to_str().unwrap();
+    let fault = || Reply::Json(500, r#"{"error":"boom"}"#.into());
+    // Item 2 meets a server fault (no retries): its failure, and the run goes on.
+    let server = FakeServer::start(vec![
+        chat("On_Coffee_Table3"),
+        fault(),
+        chat("Closed_Curtain"),
+    ]);
+    let args = [
+        "eval-llm",
+        "scenarios/cafe.toml",
+        "--dataset",
+        data,
+        "--shots",
+        "1",
+        "--max-feedback",
+        "0",
+        "--llm-retries",
+        "0",
+    ];
+    let o = obtea(&args, &server.url);
+    let (out, err) = text(&o);
+    assert_eq!(o.status.code(), Some(0), "{out}\n{err}");
+    assert!(out.contains("| three | 1 | 3 | 66.7 |"), "{out}");
+    assert!(
+        err.contains("three.txt:4:") && err.contains("counted as a failure"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    // Every item fails: after 3 in a row the server counts as down; the table is still
+    // printed, and the exit code says the LLM was unavailable (7).
+    let server = FakeServer::start(vec![fault(), fault(), fault()]);
+    let o = obtea(&args, &server.url);
+    let (out, err) = text(&o);
+    assert_eq!(o.status.code(), Some(7), "{out}\n{err}");
+    assert!(out.contains("| three | 1 | 3 | 0.0 |"), "{out}");
+    assert!(err.contains("3 items in a row"), "{err}");
+}
