@@ -24,6 +24,7 @@ mod plan;
 mod plan_goals;
 mod progress;
 mod run;
+mod state_input;
 
 use clap::{Parser, Subcommand};
 use exit::Code;

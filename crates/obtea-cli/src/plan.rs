@@ -54,6 +54,11 @@ pub struct PlanArgs {
     /// ticked again until the goal holds).
     #[arg(long)]
     pub bare_tree: bool,
+    /// Plan (and --simulate) from this state instead of the scenario's initial one: a file, or
+    /// `-` for stdin; a JSON array of atom names, `{"state": [...]}`, or names one per line or
+    /// comma-separated (`#` comments). Unknown names are errors at file:line:col (exit 3).
+    #[arg(long, value_name = "FILE|-")]
+    pub state: Option<PathBuf>,
 }
 
 /// The scenario of `plan`: a TOML file, or a PDDL domain and problem (with the problem's goal,
@@ -110,10 +115,14 @@ pub fn run_plan(mut a: PlanArgs, inputs: &Inputs) -> CliResult {
         }
     };
     let subgoals = goal.subgoals(sc.n_atoms());
-    let result = plan(&sc, &subgoals, &sc.initial_state, &cfg)?;
+    let start = match &a.state {
+        Some(spec) => crate::state_input::read_state(inputs, &sc, spec)?,
+        None => sc.initial_state.clone(),
+    };
+    let result = plan(&sc, &subgoals, &start, &cfg)?;
     let sim = a
         .simulate
-        .then(|| simulate(&result.tree, &sc, sc.initial_state.clone(), a.max_steps));
+        .then(|| simulate(&result.tree, &sc, start.clone(), a.max_steps));
     let until_goal = (!a.bare_tree).then_some(goal.dnf.terms.as_slice());
     let text = match render_tree(a.format, &result.tree, &sc, until_goal)? {
         Some(exported) => exported,

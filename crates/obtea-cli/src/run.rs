@@ -63,6 +63,11 @@ pub struct RunArgs {
     /// Print every executor event to stderr as a JSON line.
     #[arg(long)]
     pub events: bool,
+    /// The start state to assume when the world's `ready` carries no `state` (instead of the
+    /// scenario's initial one): a file with a JSON array of atom names, `{"state": [...]}`, or
+    /// names one per line. Not `-`: stdin carries the world's messages.
+    #[arg(long, value_name = "FILE")]
+    pub state: Option<PathBuf>,
 }
 
 /// The executor's bounds and planner, shared by `obtea run` and `obtea bench disturb`.
@@ -251,8 +256,21 @@ pub fn run_run(a: RunArgs, inputs: &Inputs) -> CliResult {
                 )),
             },
         };
+    let start = match &a.state {
+        Some(p) if p.as_os_str() == "-" => {
+            return Err(CliError::new(
+                Code::Usage,
+                "--state -: stdin carries the world's messages; give the state in a file (or in the world's `ready`)",
+            ))
+        }
+        Some(p) => Some(crate::state_input::read_state(inputs, &sc, p)?),
+        None => None,
+    };
     let cfg = a.exec.config(time_limit);
     let mut world = StdioWorld::new(&sc, world_timeout, a.max_message_bytes);
+    if let Some(s) = start {
+        world.session.assume_state(s);
+    }
     if let Err(e) = world.start(&goal.formula.to_string()) {
         return Err(protocol_error(&mut world, e));
     }

@@ -167,3 +167,84 @@ fn bench_disturb_says_no_replans_and_how_many_replans_a_latency_rests_on() {
     assert_eq!(parts.len(), 4, "{cell}");
     assert!(n > 0 && (n >= 100 || parts[2] == "–"), "{cell}");
 }
+
+#[test]
+fn plan_from_a_given_state_file_or_stdin() {
+    // Holding the coffee next to table 1: one PutDown is left (cost 20 per the scenario).
+    let state = tmp_file(
+        "state.json",
+        br#"{"state": ["RobotNear(Table1)", "Holding(Coffee)"]}"#,
+    );
+    let o = obtea(&[
+        "plan",
+        "scenarios/cafe.toml",
+        "--goal",
+        "On(Coffee,Table1)",
+        "--state",
+        state.to_str().unwrap(),
+        "--format",
+        "json",
+        "--simulate",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(
+        v["simulation"]["actions"],
+        serde_json::json!(["PutDown(Coffee,Table1)"])
+    );
+    // The same from stdin, as text.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_obtea"))
+        .args([
+            "plan",
+            "scenarios/cafe.toml",
+            "--goal",
+            "On(Coffee,Table1)",
+            "--state",
+            "-",
+            "--simulate",
+        ])
+        .current_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."))
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write as _;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(b"RobotNear(Table1)\nHolding(Coffee)\n")
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("PutDown(Coffee,Table1)"));
+    // An unknown atom: located, exit 3.
+    let bad = tmp_file("bad-state.txt", b"Holding(Coffee)\n  RobotNear(Tabel1)\n");
+    let o = obtea(&[
+        "plan",
+        "scenarios/cafe.toml",
+        "--goal",
+        "On(Coffee,Table1)",
+        "--state",
+        bad.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(err.contains("bad-state.txt: 2:3:"), "{err}");
+    // run refuses `--state -` (stdin is the world's).
+    let o = obtea(&[
+        "run",
+        "scenarios/cafe.toml",
+        "--goal",
+        "Active(AC)",
+        "--state",
+        "-",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -178,6 +178,12 @@ impl<'s> Session<'s> {
         }
     }
 
+    /// The state assumed until the world reports one (its `ready` may omit `state`): the
+    /// scenario's initial state unless the caller knows better (`obtea run --state`).
+    pub fn assume_state(&mut self, state: State) {
+        self.state = state;
+    }
+
     /// The last observed state.
     pub fn state(&self) -> &State {
         &self.state
