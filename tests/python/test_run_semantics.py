@@ -14,39 +14,8 @@ import jsonschema
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from conftest import REPO, obtea_bin  # noqa: E402
 
-TWO_WAYS = """
-[scenario]
-name = "two-ways"
-
-[types]
-Thing = ["t"]
-
-[predicates]
-G = ["Thing"]
-P = ["Thing"]
-Q = ["Thing"]
-
-[[action]]
-signature = "Slow(x: Thing)"
-cost = 1
-pre = ["P(x)"]
-add = ["G(x)"]
-
-[[action]]
-signature = "MakeQ(x: Thing)"
-cost = 1
-pre = []
-add = ["Q(x)"]
-
-[[action]]
-signature = "Fast(x: Thing)"
-cost = 2
-pre = ["Q(x)"]
-add = ["G(x)"]
-
-[initial]
-state = ["P(t)"]
-"""
+# G(t) directly from P(t) by Slow (cost 1), or by MakeQ then Fast (cost 1 + 2).
+TWO_WAYS = (REPO / "crates" / "obtea-exec" / "tests" / "two_ways.toml").read_text()
 
 EFFECTS = {"Slow(t)": ["G(t)"], "MakeQ(t)": ["Q(t)"], "Fast(t)": ["G(t)"]}
 

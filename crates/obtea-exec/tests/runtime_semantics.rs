@@ -7,40 +7,7 @@ use obtea_bt::Status;
 use obtea_exec::{Event, ExecConfig, Executor, Finish, LiveWorld, ReplanReason};
 use obtea_scenario::{ActionId, Scenario, State};
 
-/// `G(t)` directly from `P(t)` by `Slow` (cost 1), or by `MakeQ` then `Fast` (cost 1 + 2).
-const TWO_WAYS: &str = r#"
-[scenario]
-name = "two-ways"
-
-[types]
-Thing = ["t"]
-
-[predicates]
-G = ["Thing"]
-P = ["Thing"]
-Q = ["Thing"]
-
-[[action]]
-signature = "Slow(x: Thing)"
-cost = 1
-pre = ["P(x)"]
-add = ["G(x)"]
-
-[[action]]
-signature = "MakeQ(x: Thing)"
-cost = 1
-pre = []
-add = ["Q(x)"]
-
-[[action]]
-signature = "Fast(x: Thing)"
-cost = 2
-pre = ["Q(x)"]
-add = ["G(x)"]
-
-[initial]
-state = ["P(t)"]
-"#;
+const TWO_WAYS: &str = include_str!("two_ways.toml");
 
 fn two_ways() -> Scenario {
     Scenario::from_toml("two-ways.toml", TWO_WAYS).unwrap()
