@@ -379,5 +379,9 @@ def progress_bar(progress, total: int | None, desc: str):
     try:
         from tqdm import tqdm
     except ImportError:
+        # progress=True asked for a bar: say why there is none rather than print nothing.
+        import warnings
+
+        warnings.warn("progress=True needs tqdm (pip install tqdm); running without a progress bar", RuntimeWarning, stacklevel=3)
         return None
     return tqdm(total=total, desc=desc, unit="item")

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import pickle
+import sys
 from pathlib import Path
 
 import pytest
@@ -172,3 +173,15 @@ def test_default_chunks_give_every_item_once_on_a_pool(cafe, rw):
         got = list(pool.plan_goals(texts))
     assert [r.index for r in got] == list(range(40)) and all(r.ok for r in got)
     assert [r.value.cost for r in got] == [obtea_rs.plan(cafe, t).cost for t in texts]
+
+
+def test_progress_true_without_tqdm_warns(monkeypatch):
+    import warnings
+
+    from obtea_rs import _workers
+
+    monkeypatch.setitem(sys.modules, "tqdm", None)  # `import tqdm` now fails
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert _workers.progress_bar(True, 3, "items") is None
+    assert any("needs tqdm" in str(w.message) for w in caught)
