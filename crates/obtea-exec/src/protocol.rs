@@ -30,11 +30,22 @@ pub enum ToWorld {
     Act {
         seq: u64,
         action: String,
+        /// The action the world last reported running, which this tick preempts: stop it
+        /// before starting `action` (absent when nothing is preempted).
+        #[serde(skip_serializing_if = "Option::is_none")]
+        halt: Option<String>,
     },
     Done {
         outcome: String,
+        /// `act` messages sent (the last tick, which found the goal holding, sends none).
         ticks: u64,
         replans: u32,
+        /// Actions the world reported done, and the sum of their costs.
+        actions_done: u64,
+        cost: u64,
+        /// The action still running when the run ended, which the world should stop.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        halt: Option<String>,
     },
     Error {
         message: String,
@@ -167,6 +178,12 @@ impl<'s> Session<'s> {
         }
     }
 
+    /// The state assumed until the world reports one (its `ready` may omit `state`): the
+    /// scenario's initial state unless the caller knows better (`obtea run --state`).
+    pub fn assume_state(&mut self, state: State) {
+        self.state = state;
+    }
+
     /// The last observed state.
     pub fn state(&self) -> &State {
         &self.state
@@ -198,13 +215,15 @@ impl<'s> Session<'s> {
         }
     }
 
-    /// The `act` message for `action`; the session then waits for its `result`.
-    pub fn act(&mut self, action: ActionId) -> ToWorld {
+    /// The `act` message for `action`, preempting `halt` if given; the session then waits for
+    /// its `result`.
+    pub fn act(&mut self, action: ActionId, halt: Option<ActionId>) -> ToWorld {
         self.seq += 1;
         self.expect = Expect::Result(self.seq);
         ToWorld::Act {
             seq: self.seq,
             action: self.sc.actions[action as usize].name.clone(),
+            halt: halt.map(|h| self.sc.actions[h as usize].name.clone()),
         }
     }
 
