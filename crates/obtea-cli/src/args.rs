@@ -3,6 +3,7 @@
 //! seconds-valued options, so every duration is checked once, at parse time (exit 2).
 
 use clap::Args;
+use obtea_exec::ExecConfig;
 use obtea_logic::DnfLimits;
 use obtea_planner::{Algorithm, PlannerConfig};
 use std::sync::OnceLock;
@@ -168,5 +169,40 @@ pub struct SearchArgs {
 impl SearchArgs {
     pub fn config(&self, algorithm: Algorithm) -> PlannerConfig {
         self.limits.config(algorithm, self.compaction_depth)
+    }
+}
+
+/// The executor's bounds and planner, shared by `obtea run` and `obtea bench disturb`.
+#[derive(Args)]
+pub struct ExecArgs {
+    /// Consecutive failures of one action retried before replanning.
+    #[arg(long, default_value_t = 2)]
+    pub retry_bound: u32,
+    /// Ticks per run at most (`run`: exit 5 when reached).
+    #[arg(long, default_value_t = 10_000)]
+    pub max_ticks: u64,
+    /// Replans per run at most (`run`: exit 5 when reached).
+    #[arg(long, default_value_t = 100)]
+    pub max_replans: u32,
+    /// Planner for every (re)plan: obtea (uniform cost: its trees are optimal from every state
+    /// a condition covers) or obtea-astar (h_max-guided: much faster replans, optimal from the
+    /// replanning state, fewer conditions per tree).
+    #[arg(long, default_value_t = Algorithm::Obtea, value_parser = |s: &str| s.parse::<Algorithm>())]
+    pub planner: Algorithm,
+}
+
+impl ExecArgs {
+    pub fn config(&self, time_limit: Option<Duration>) -> ExecConfig {
+        ExecConfig {
+            planner: PlannerConfig {
+                algorithm: self.planner,
+                ..Default::default()
+            },
+            retry_bound: self.retry_bound,
+            max_ticks: self.max_ticks,
+            max_replans: self.max_replans,
+            time_limit,
+            ..Default::default()
+        }
     }
 }

@@ -35,7 +35,7 @@ pub struct DisturbArgs {
     #[arg(long, default_value_t = 20)]
     pub max_disturbances: usize,
     #[command(flatten)]
-    pub exec: crate::run::ExecArgs,
+    pub exec: crate::args::ExecArgs,
     /// Expansion bound of the exact forward search that checks optimality.
     #[arg(long, default_value_t = 2_000_000)]
     pub forward_limit: usize,

@@ -6,14 +6,13 @@
 //! A world that breaks the protocol, closes the connection or stays silent longer than
 //! `--world-timeout` ends the run with exit code 10, after an `error` message to the world.
 
-use crate::args::parse_positive_seconds;
+use crate::args::{parse_positive_seconds, ExecArgs};
 use crate::exit::{CliError, CliResult, Code};
 use crate::input::{parse_goal, Inputs};
 use clap::{Args, ValueEnum};
 use obtea_bt::Status;
 use obtea_exec::protocol::{ProtocolError, Session, ToWorld};
-use obtea_exec::{ExecConfig, ExecError, Executor, Finish, LiveWorld};
-use obtea_planner::{Algorithm, PlannerConfig};
+use obtea_exec::{ExecError, Executor, Finish, LiveWorld};
 use obtea_scenario::{ActionId, Scenario, State};
 use std::io::{BufRead, Write};
 use std::path::PathBuf;
@@ -68,41 +67,6 @@ pub struct RunArgs {
     /// names one per line. Not `-`: stdin carries the world's messages.
     #[arg(long, value_name = "FILE")]
     pub state: Option<PathBuf>,
-}
-
-/// The executor's bounds and planner, shared by `obtea run` and `obtea bench disturb`.
-#[derive(Args)]
-pub struct ExecArgs {
-    /// Consecutive failures of one action retried before replanning.
-    #[arg(long, default_value_t = 2)]
-    pub retry_bound: u32,
-    /// Ticks per run at most (`run`: exit 5 when reached).
-    #[arg(long, default_value_t = 10_000)]
-    pub max_ticks: u64,
-    /// Replans per run at most (`run`: exit 5 when reached).
-    #[arg(long, default_value_t = 100)]
-    pub max_replans: u32,
-    /// Planner for every (re)plan: obtea (uniform cost: its trees are optimal from every state
-    /// a condition covers) or obtea-astar (h_max-guided: much faster replans, optimal from the
-    /// replanning state, fewer conditions per tree).
-    #[arg(long, default_value_t = Algorithm::Obtea, value_parser = |s: &str| s.parse::<Algorithm>())]
-    pub planner: Algorithm,
-}
-
-impl ExecArgs {
-    pub fn config(&self, time_limit: Option<Duration>) -> ExecConfig {
-        ExecConfig {
-            planner: PlannerConfig {
-                algorithm: self.planner,
-                ..Default::default()
-            },
-            retry_bound: self.retry_bound,
-            max_ticks: self.max_ticks,
-            max_replans: self.max_replans,
-            time_limit,
-            ..Default::default()
-        }
-    }
 }
 
 /// One line of `r` (without `\n` or `\r\n`), `None` at the end of input. Reads at most
