@@ -83,6 +83,8 @@ pub struct Domain {
     pub types: Vec<Typed>,
     pub constants: Vec<Typed>,
     pub predicates: Vec<PredicateDef>,
+    /// Declared `:functions`: name → number of arguments.
+    pub functions: HashMap<String, usize>,
     pub actions: Vec<ActionDef>,
 }
 

@@ -113,6 +113,8 @@ pub(crate) fn ground(
         seen: HashSet::new(),
         found: vec![],
         leaves: 0,
+        current: 0,
+        work: 0,
     };
     let mut stats = GroundStats::default();
     let (mut lo, mut hi) = (0u32, explore.facts.atoms.len() as u32);
@@ -184,8 +186,12 @@ fn specs(
     };
     let mut out = Vec::with_capacity(ex.found.len());
     let mut atoms: Vec<ActAtoms> = Vec::with_capacity(ex.found.len());
-    'actions: for (si, args) in &ex.found {
+    'actions: for (n, (si, args)) in ex.found.iter().enumerate() {
         let s = &schemas[*si as usize];
+        // Naming a million actions takes seconds: the deadline covers this step too.
+        if n & 1023 == 0 {
+            ex.check_deadline(s)?;
+        }
         let mut pre = Vec::new();
         let mut pos = HashSet::new();
         let mut ids = ActAtoms {

@@ -37,7 +37,17 @@ pub fn to_scenario_with(
     pr: &Problem,
     opt: &GroundOptions,
 ) -> Result<Imported, PddlError> {
-    if !pr.domain.is_empty() && pr.domain != d.name {
+    if pr.domain.is_empty() {
+        return Err(PddlError::in_file(
+            K::Invalid,
+            &pr.file,
+            format!(
+                "the problem has no `(:domain …)`: name its domain (`(:domain {})`)",
+                d.name
+            ),
+        ));
+    }
+    if pr.domain != d.name {
         return Err(PddlError::at(
             K::Invalid,
             &pr.file,
@@ -49,6 +59,7 @@ pub fn to_scenario_with(
         ));
     }
     let objs = Objects::new(d, pr)?;
+    check_values(d, pr, &objs)?;
     let (actions, stats) = ground(d, pr, &objs, opt)?;
     let formula = goal_formula(&pr.goal, &objs, &pr.file)?;
     let mut b = ScenarioBuilder::new(&pr.name);
@@ -114,7 +125,9 @@ pub fn to_scenario_with(
         .goal_from_formula(&text, formula, opt.max_dnf_terms)
         .map_err(|e| {
             let kind = match e {
-                GoalError::TooManyTerms(_) | GoalError::LimitReached(_) => K::Limit,
+                // Too many DNF terms is a property of the goal (exit 3, as for `--goal`);
+                // only running out of time or memory while expanding is a limit.
+                GoalError::LimitReached(_) => K::Limit,
                 _ => K::Invalid,
             };
             PddlError::at(kind, &pr.file, &pr.goal_loc, format!("the goal: {e}"))
@@ -125,6 +138,28 @@ pub fn to_scenario_with(
         goal,
         stats,
     })
+}
+
+/// Every `(= (f a …) N)` of `:init` names a declared function with its number of arguments,
+/// over declared objects: a misspelt one would otherwise be silently unused.
+fn check_values(d: &Domain, pr: &Problem, objs: &Objects) -> Result<(), PddlError> {
+    let mut values: Vec<_> = pr.values.iter().collect();
+    // The first offending line is reported, whatever the map's order.
+    values.sort_by_key(|(_, v)| (v.loc.line, v.loc.col));
+    for ((f, args), v) in values {
+        let message = match d.functions.get(f) {
+            None => format!("`{f}` is not a declared function (see the domain's :functions)"),
+            Some(&n) if n != args.len() => {
+                format!("`{f}` takes {n} argument(s), not {}", args.len())
+            }
+            Some(_) => match args.iter().find(|a| !objs.index.contains_key(*a)) {
+                Some(a) => format!("unknown object `{a}` in a value of `{f}`"),
+                None => continue,
+            },
+        };
+        return Err(PddlError::at(K::Invalid, &pr.file, &v.loc, message));
+    }
+    Ok(())
 }
 
 fn refs(v: &[String]) -> Vec<&str> {

@@ -238,6 +238,7 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
         types: vec![],
         constants: vec![],
         predicates: vec![],
+        functions: HashMap::new(),
         actions: vec![],
     };
     let mut action_names: HashSet<String> = HashSet::new();
@@ -291,7 +292,16 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
                     if f.sym() == Some("-") || f.sym() == Some("number") {
                         continue;
                     }
-                    p.list(f, "a function declaration")?;
+                    let fv = p.list(f, "a function declaration")?;
+                    let Some(head) = fv.first() else {
+                        return p.syntax(f, "expected a function declaration `(f ?x - t)`");
+                    };
+                    let name = p.name(head, "function name")?;
+                    let arity = fv[1..]
+                        .iter()
+                        .filter(|x| x.sym().is_some_and(|s| s.starts_with('?')))
+                        .count();
+                    d.functions.insert(name, arity);
                 }
             }
             Some(":action") => {
@@ -530,8 +540,22 @@ fn init(p: &P, facts: &[Sexp], pr: &mut Problem) -> Result<(), PddlError> {
                 let at = p.atom(lhs)?;
                 let args = ground(&at, f)?;
                 let text = p.sym(val, "a number")?.to_string();
+                let key = (at.predicate, args);
+                if let Some(first) = pr.values.get(&key) {
+                    // Keeping either value would make the cost depend on line order.
+                    return p.err(
+                        K::Invalid,
+                        f,
+                        format!(
+                            "a second value for `{}` in :init (the first, {}, is at line {})",
+                            ground_name(&key.0, &key.1),
+                            first.text,
+                            first.loc.line
+                        ),
+                    );
+                }
                 pr.values.insert(
-                    (at.predicate, args),
+                    key,
                     NumValue {
                         text,
                         loc: val.loc().clone(),

@@ -20,6 +20,9 @@ pub struct GroundOptions {
     pub deadline: Option<Instant>,
     /// The goal's DNF term cap.
     pub max_dnf_terms: usize,
+    /// Most candidate bindings the exploration may examine (each costs time even when a
+    /// filter such as `(not (= ?x ?y))` rejects it): bounds the work without a deadline.
+    pub max_bindings: u64,
 }
 
 impl Default for GroundOptions {
@@ -29,6 +32,7 @@ impl Default for GroundOptions {
             max_atoms: 1_000_000,
             deadline: None,
             max_dnf_terms: obtea_logic::DEFAULT_MAX_DNF_TERMS,
+            max_bindings: 100_000_000,
         }
     }
 }
@@ -74,7 +78,12 @@ pub(crate) struct Explorer<'a> {
     pub seen: HashSet<(u32, Box<[ObjId]>)>,
     /// Ground actions found: schema index and arguments.
     pub found: Vec<(u32, Box<[ObjId]>)>,
+    /// Candidate bindings examined so far (see [`GroundOptions::max_bindings`]).
     pub leaves: u64,
+    /// The schema `run` is exploring, so a leaf can skip bindings already found.
+    pub current: u32,
+    /// Join candidates examined, for checking the deadline every so often.
+    pub work: u64,
 }
 
 impl Explorer<'_> {
@@ -90,11 +99,19 @@ impl Explorer<'_> {
         hi: u32,
     ) -> Result<(), PddlError> {
         self.check_deadline(s)?;
+        if start.is_none() {
+            self.check_free_product(s)?;
+        }
+        self.current = si as u32;
         let mut new = Vec::new();
         let mut binding = vec![None; s.domains.len()];
         let order: &[usize] = start.map_or(&[], |k| &s.orders[k]);
         self.join(s, order, 0, &mut binding, lo, hi, &mut new)?;
-        for args in new {
+        for (n, args) in new.into_iter().enumerate() {
+            // Reaching a million add effects takes seconds: the deadline covers it.
+            if n & 1023 == 1023 {
+                self.check_deadline(s)?;
+            }
             let key = (si as u32, args);
             if self.seen.contains(&key) {
                 continue;
@@ -116,15 +133,7 @@ impl Explorer<'_> {
             self.seen.insert(key.clone());
             self.found.push(key);
             if self.found.len() > self.opt.max_ground_actions {
-                return Err(PddlError::at(
-                    K::Limit,
-                    self.file,
-                    &s.def.loc,
-                    format!(
-                        "grounding reached the limit of {} ground actions",
-                        self.opt.max_ground_actions
-                    ),
-                ));
+                return Err(self.ground_actions_limit(s));
             }
         }
         Ok(())
@@ -146,7 +155,46 @@ impl Explorer<'_> {
         ))
     }
 
-    fn check_deadline(&self, s: &Schema) -> Result<(), PddlError> {
+    /// With no join atom every parameter ranges over its type: the bindings are the product
+    /// of the type sizes, counted (checked) before any is built, so a schema with 20
+    /// parameters over 3 objects is refused at once instead of filling memory.
+    fn check_free_product(&self, s: &Schema) -> Result<(), PddlError> {
+        let product = s
+            .free
+            .iter()
+            .try_fold(1u64, |n, &v| n.checked_mul(s.domains[v].len() as u64));
+        let left = self.opt.max_bindings.saturating_sub(self.leaves);
+        match product {
+            Some(n) if n <= left => Ok(()),
+            _ => Err(self.bindings_limit(s)),
+        }
+    }
+
+    fn bindings_limit(&self, s: &Schema) -> PddlError {
+        PddlError::at(
+            K::Limit,
+            self.file,
+            &s.def.loc,
+            format!(
+                "grounding `{}` needs more than {} candidate bindings (the binding limit)",
+                s.def.name, self.opt.max_bindings
+            ),
+        )
+    }
+
+    fn ground_actions_limit(&self, s: &Schema) -> PddlError {
+        PddlError::at(
+            K::Limit,
+            self.file,
+            &s.def.loc,
+            format!(
+                "grounding reached the limit of {} ground actions",
+                self.opt.max_ground_actions
+            ),
+        )
+    }
+
+    pub(crate) fn check_deadline(&self, s: &Schema) -> Result<(), PddlError> {
         match self.opt.deadline {
             Some(t) if Instant::now() >= t => Err(PddlError::at(
                 K::Limit,
@@ -199,6 +247,10 @@ impl Explorer<'_> {
         let cands: Vec<u32> = list[from..to].to_vec();
         let mut newly = Vec::with_capacity(atom.args.len());
         for id in cands {
+            self.work += 1;
+            if self.work & 1023 == 0 {
+                self.check_deadline(s)?;
+            }
             newly.clear();
             let fact = self.facts.atoms[id as usize].1.clone();
             let mut ok = true;
@@ -245,10 +297,16 @@ impl Explorer<'_> {
             return Ok(());
         }
         self.leaves += 1;
+        if self.leaves > self.opt.max_bindings {
+            return Err(self.bindings_limit(s));
+        }
         if self.leaves & 1023 == 0 {
             self.check_deadline(s)?;
         }
         let args: Box<[ObjId]> = binding.iter().map(|b| b.unwrap_or(0)).collect();
+        if self.seen.contains(&(self.current, args.clone())) {
+            return Ok(());
+        }
         let eq_ok = s
             .eqs
             .iter()
@@ -258,6 +316,10 @@ impl Explorer<'_> {
             !self.facts.contains(x.pred, &g)
         });
         if eq_ok && static_ok {
+            // The cap holds before the allocation: `out` never outgrows it (each entry is new).
+            if self.found.len() + out.len() >= self.opt.max_ground_actions {
+                return Err(self.ground_actions_limit(s));
+            }
             out.push(args);
         }
         Ok(())
