@@ -21,6 +21,10 @@ fn call_started() -> Instant {
     *CALL_STARTED.get_or_init(Instant::now)
 }
 
+/// How long after `--timeout` the watchdog ends a call that is still running: time for a step
+/// that checks the deadline to notice it and report where it stopped.
+const WATCHDOG_GRACE: Duration = Duration::from_millis(250);
+
 /// Default of `--max-expanded`: conditions expanded per sub-goal before "limit reached".
 pub const DEFAULT_MAX_EXPANDED: usize = 1_000_000;
 
@@ -81,6 +85,27 @@ impl LimitArgs {
     /// The instant by which the whole call must end (`--timeout` counted from the start).
     pub fn deadline(&self) -> Option<Instant> {
         self.timeout.and_then(|t| call_started().checked_add(t))
+    }
+
+    /// Ends the process with exit 5 shortly after the deadline if the call is still running
+    /// then. Every step checks the deadline itself and stops with a located message; this
+    /// covers the few that cannot (parsing a huge TOML file, freeing a million grounded facts),
+    /// so `--timeout` bounds the whole call as documented.
+    pub fn arm_timeout_watchdog(&self) {
+        let (Some(deadline), Some(timeout)) = (self.deadline(), self.timeout) else {
+            return;
+        };
+        let Some(end) = deadline.checked_add(WATCHDOG_GRACE) else {
+            return;
+        };
+        std::thread::spawn(move || {
+            std::thread::sleep(end.saturating_duration_since(Instant::now()));
+            crate::output::note(format!(
+                "error: the call did not end within --timeout {} s",
+                timeout.as_secs_f64()
+            ));
+            std::process::exit(crate::exit::Code::LimitReached as i32);
+        });
     }
 
     /// What is left of `--timeout` now (zero once it has passed).

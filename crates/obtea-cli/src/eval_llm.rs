@@ -291,7 +291,7 @@ fn run_intent_eval(
     interp: crate::llm::Interpreter,
 ) -> CliResult {
     let mode = interp.mode();
-    let client = crate::intent::backend(&a.conn, mode, true, true)?;
+    let client = crate::intent::backend(&a.conn, mode, true, true, None)?;
     let pool = examples(sc, inputs, a.examples.as_deref())?;
     let mut out = match &a.out {
         Some(p) => Some(std::io::BufWriter::new(std::fs::File::create(p).map_err(

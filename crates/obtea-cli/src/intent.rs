@@ -30,18 +30,21 @@ pub fn check_lexicon(sc: &Scenario) -> CliResult {
 }
 
 /// A client when the mode may need one; in hybrid mode `None` (with a warning) when the server
-/// does not answer, so the parser decides.
+/// does not answer, so the parser decides. Model discovery stops at `deadline` (by default
+/// `--llm-deadline` from now), like every other request.
 pub fn backend(
     conn: &ConnArgs,
     mode: Mode,
     grammar: bool,
     warn: bool,
+    deadline: Option<obtea_llm::Deadline>,
 ) -> CliResult<Option<Client>> {
     if mode == Mode::Parser {
         return Ok(None);
     }
     let c = client(conn, grammar.then_some(2048), None)?;
-    match (c.model(), mode) {
+    let deadline = deadline.or_else(|| obtea_llm::Deadline::after(conn.llm_deadline));
+    match (c.model_by(deadline), mode) {
         (Ok(_), _) => Ok(Some(c)),
         (Err(e), Mode::Hybrid) => {
             if warn {
@@ -67,8 +70,10 @@ fn interpret_one(
     let probe = IntentInterpreter::new(sc, Mode::Parser, None);
     let needs_llm =
         mode == Mode::Llm || (mode == Mode::Hybrid && !probe.parse(instruction).complete);
+    // One deadline for the whole interpretation, model discovery included.
+    let deadline = obtea_llm::Deadline::after(a.conn.llm_deadline);
     let client = if needs_llm {
-        backend(&a.conn, mode, true, true)?
+        backend(&a.conn, mode, true, true, deadline)?
     } else {
         None
     };
@@ -77,7 +82,7 @@ fn interpret_one(
     it.shots = a.shots;
     it.max_feedback = a.max_feedback;
     it.grammar = true;
-    it.deadline = Some(a.conn.llm_deadline);
+    it.deadline = Some(deadline.map_or(a.conn.llm_deadline, |d| d.remaining()));
     let out = it.interpret(instruction);
     if let (Some(p), Some(t)) = (&a.transcript, out.llm.as_ref()) {
         let v = serde_json::to_value(&t.transcript).unwrap_or_default();

@@ -73,7 +73,14 @@ fn main() -> ExitCode {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() { Code::Usage as u8 } else { 0 };
-            let _ = e.print();
+            // `--help`/`--version` to a full device or a closed stdout did not reach anyone.
+            if e.print()
+                .and_then(|()| std::io::Write::flush(&mut std::io::stdout()))
+                .is_err()
+                && code == 0
+            {
+                return ExitCode::from(Code::Internal as u8);
+            }
             return ExitCode::from(code);
         }
     };

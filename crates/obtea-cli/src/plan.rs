@@ -74,6 +74,7 @@ pub fn load_plan_input(inputs: &Inputs, a: &PlanArgs) -> CliResult<(Scenario, Op
 }
 
 pub fn run_plan(mut a: PlanArgs, inputs: &Inputs) -> CliResult {
+    a.planner.search.limits.arm_timeout_watchdog();
     let (sc, pddl_goal) = load_plan_input(inputs, &a)?;
     a.planner.resolve(pddl_goal.is_some());
     let cfg = a.planner.config();

@@ -1,6 +1,6 @@
 //! Exit codes of PDDL input: a construct beyond the supported fragment has its own code (11),
-//! distinct from malformed or wrong input (3), and a limit hit while importing the task is a
-//! limit (5), as for every other input.
+//! distinct from malformed or wrong input (3, a goal over --max-dnf-terms included, as with
+//! --goal), and a limit hit while importing the task is a limit (5), as for every other input.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -53,9 +53,9 @@ fn beyond_the_fragment_exits_11_wrong_input_3_and_limits_5() {
     assert_eq!(code, Some(3), "{err}");
     assert!(err.contains("unknown predicate `r`"), "{err}");
 
-    // Two DNF terms against a cap of one: the goal's limit, reached while importing.
+    // Two DNF terms against a cap of one: the goal is refused as input (3), as with --goal.
     let fine = "(define (domain d) (:predicates (p ?x) (q ?x))
       (:action a :parameters (?x) :precondition (p ?x) :effect (q ?x)))";
     let (code, err) = plan(fine, PROBLEM, &["--max-dnf-terms", "1"]);
-    assert_eq!(code, Some(5), "{err}");
+    assert_eq!(code, Some(3), "{err}");
 }

@@ -12,7 +12,9 @@
 //! (sent as HTTP basic auth when there is no API key) and secret-looking query values are
 //! redacted from the URL wherever it is shown and from any text that came back from the server.
 
-use crate::config::{Deadline, LlmConfig, ENV_MODEL, MAX_BACKOFF, MAX_REQUEST_TIMEOUT};
+use crate::config::{
+    Deadline, LlmConfig, ENV_MODEL, MAX_BACKOFF, MAX_REQUEST_TIMEOUT, MIN_BACKOFF,
+};
 use crate::safe_text::{display_url, excerpt, Secrets, MAX_EXCERPT_CHARS};
 use reqwest::Url;
 use serde::{Deserialize, Serialize};
@@ -269,7 +271,9 @@ impl Client {
         self.model_by(None)
     }
 
-    fn model_by(&self, deadline: Option<Deadline>) -> Result<String, LlmError> {
+    /// [`Client::model`] within `deadline`: discovery (`GET /models`, with its retries) is
+    /// part of an interpretation's budget, not outside it.
+    pub fn model_by(&self, deadline: Option<Deadline>) -> Result<String, LlmError> {
         if let Some(m) = self.model.get() {
             return Ok(m.clone());
         }
@@ -400,7 +404,7 @@ impl Client {
         deadline: Option<Deadline>,
         mut once: impl FnMut(Duration) -> Result<T, Attempt>,
     ) -> Result<(T, u32), LlmError> {
-        let mut delay = self.cfg.backoff;
+        let mut delay = self.cfg.backoff.max(MIN_BACKOFF);
         let mut attempts = 0;
         let mut last = String::from("no attempt was made");
         let out_of_time = |attempts: u32, last: &str, d: &Deadline| LlmError::Transport {
@@ -429,7 +433,8 @@ impl Client {
                             last,
                         });
                     }
-                    let wait = retry_after.unwrap_or(delay).min(MAX_BACKOFF);
+                    // A server's Retry-After may lengthen our delay, never shorten it.
+                    let wait = retry_after.map_or(delay, |r| r.max(delay)).min(MAX_BACKOFF);
                     if let Some(d) = &deadline {
                         if d.remaining() <= wait {
                             return Err(out_of_time(attempts, &last, d));

@@ -44,6 +44,10 @@ pub struct LlmConfig {
 /// Upper bound of one backoff delay (also for a server's `Retry-After`).
 pub const MAX_BACKOFF: Duration = Duration::from_secs(10);
 
+/// Lower bound of the first backoff delay: with `Retry-After: 0` (or `backoff` zero) and many
+/// retries, the delays still double from here, so a failing server is never hammered.
+pub const MIN_BACKOFF: Duration = Duration::from_millis(50);
+
 impl Default for LlmConfig {
     fn default() -> Self {
         LlmConfig {
