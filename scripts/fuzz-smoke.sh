@@ -5,12 +5,17 @@
 # a target does not build or when any run finds a crash, a timeout (10 s per input) or an
 # out-of-memory (2 GB); the input is left in fuzz/artifacts/<target>/ (see fuzz/README.md).
 #
+# Inputs are at most FUZZ_SMOKE_MAX_LEN bytes (default 16 KiB: every seed fits, and no target
+# spends its time on megabyte inputs), and each run has libFuzzer's RSS (-rss_limit_mb), single
+# allocation (-malloc_limit_mb) and per-input time (-timeout) limits on.
+#
 # Environment: FUZZ_SMOKE_SECONDS (per target, default 30), FUZZ_SMOKE_TARGETS (space-separated
-# subset, default all).
+# subset, default all), FUZZ_SMOKE_MAX_LEN (bytes, default 16384).
 set -uo pipefail
 cd "$(dirname "$0")/../fuzz"
 
 seconds=${FUZZ_SMOKE_SECONDS:-30}
+max_len=${FUZZ_SMOKE_MAX_LEN:-16384}
 skip() { echo "fuzz-smoke: skipped: $*"; exit 0; }
 
 command -v cargo >/dev/null 2>&1 || skip "cargo is not installed"
@@ -43,7 +48,8 @@ for t in $targets; do
     echo "fuzz-smoke: $t for ${seconds} s"
     # New inputs go to the scratch corpus; the seeds are only read.
     if timeout $((seconds + 120)) cargo +nightly fuzz run -O "$t" "$scratch/$t" "${seeds[@]}" -- \
-        -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+        -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10 \
+        -max_len="$max_len" -print_final_stats=1 \
         >"$scratch/$t.log" 2>&1; then
         grep -E '^(Done|stat::number_of_executed_units)' "$scratch/$t.log" | sed "s/^/  $t: /"
     else

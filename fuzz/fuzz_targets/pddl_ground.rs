@@ -17,7 +17,17 @@ fuzz_target!(|data: &[u8]| {
     ) else {
         return;
     };
-    let Ok(imported) = obtea_pddl::to_scenario(&d, &p) else {
+    // Small caps and a deadline: the fuzzer looks for panics and wrong round trips, and an
+    // input that asks for a huge grounding must end in a limit error quickly, not in libFuzzer's
+    // timeout or RSS limit (the limits themselves are tested in obtea-cli/tests/limits_cli.rs).
+    let opt = obtea_pddl::GroundOptions {
+        max_ground_actions: 20_000,
+        max_atoms: 20_000,
+        max_bindings: 2_000_000,
+        deadline: std::time::Instant::now().checked_add(std::time::Duration::from_secs(2)),
+        ..Default::default()
+    };
+    let Ok(imported) = obtea_pddl::to_scenario_with(&d, &p, &opt) else {
         return;
     };
     let sc = &imported.scenario;
