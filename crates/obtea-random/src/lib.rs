@@ -75,25 +75,72 @@ impl RandomSetting {
         .collect()
     }
 
-    /// Checks the parameters make sense.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Checks the parameters make sense and that the problem they describe fits the
+    /// scenario's grounding caps, counted (checked arithmetic) before anything is generated:
+    /// `|Pc|·|O|` atoms, `|Pa|·max(|O|−1, 1) + depth·MAC` ground actions, and
+    /// [`MAX_ACTION_PREDICATES`] action predicates (the generator compares states pairwise).
+    pub fn validate(&self) -> Result<(), SettingError> {
         if self.objects == 0 {
-            return Err("need at least one object".into());
+            return Err(SettingError::NoObjects);
         }
         if self.cond_predicates == 0 {
-            return Err("need at least one condition predicate".into());
+            return Err(SettingError::NoConditionPredicates);
         }
         if self.depth == 0 {
-            return Err("the main path needs depth ≥ 1".into());
+            return Err(SettingError::NoDepth);
         }
         if self.action_predicates < self.depth {
-            return Err(format!(
-                "|Pa| = {} counts the {} main-path action predicates, so it must be ≥ the depth",
-                self.action_predicates, self.depth
-            ));
+            return Err(SettingError::DepthOverActionPredicates {
+                action_predicates: self.action_predicates,
+                depth: self.depth,
+            });
         }
-        Ok(())
+        let too_large = |what: &'static str, value: Option<usize>, max: usize| match value {
+            Some(v) if v <= max => Ok(()),
+            _ => Err(SettingError::TooLarge { what, max }),
+        };
+        too_large(
+            "action predicates |Pa|",
+            Some(self.action_predicates),
+            MAX_ACTION_PREDICATES,
+        )?;
+        too_large(
+            "atoms |Pc|·|O|",
+            self.cond_predicates.checked_mul(self.objects),
+            obtea_scenario::DEFAULT_MAX_ATOMS,
+        )?;
+        let actions = self
+            .action_predicates
+            .checked_mul(self.objects.saturating_sub(1).max(1))
+            .and_then(|n| n.checked_add(self.depth.checked_mul(self.max_action_copies)?));
+        too_large(
+            "ground actions |Pa|·(|O|−1) + depth·MAC",
+            actions,
+            obtea_scenario::DEFAULT_MAX_GROUND_ACTIONS,
+        )
     }
+}
+
+/// Most action predicates a setting may have (the generator compares each new state with the
+/// ones reached, so its time grows with the square of `|Pa|`).
+pub const MAX_ACTION_PREDICATES: usize = 1 << 16;
+
+/// Why a [`RandomSetting`] is refused.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum SettingError {
+    #[error("need at least one object")]
+    NoObjects,
+    #[error("need at least one condition predicate")]
+    NoConditionPredicates,
+    #[error("the main path needs depth ≥ 1")]
+    NoDepth,
+    #[error("|Pa| = {action_predicates} counts the {depth} main-path action predicates, so it must be ≥ the depth")]
+    DepthOverActionPredicates {
+        action_predicates: usize,
+        depth: usize,
+    },
+    #[error("the problem would have more than {max} {what}")]
+    TooLarge { what: &'static str, max: usize },
 }
 
 impl std::fmt::Display for RandomSetting {
