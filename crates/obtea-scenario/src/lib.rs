@@ -17,6 +17,7 @@ mod lexicon;
 mod literals;
 mod load;
 mod model;
+mod names;
 mod pattern;
 mod raw;
 mod read;
@@ -36,6 +37,7 @@ pub use ground::{
 pub use lexicon::{LexiconEntries, LexiconObject, LexiconPhrase, Spelled};
 pub use load::LoadLimits;
 pub use model::*;
+pub use names::{name_error, NameKind};
 pub use obtea_logic::{echo, excerpt, DnfLimits, Excerpt, MAX_ECHO_CHARS};
 pub use read::{read_file_capped, ReadError, DEFAULT_MAX_FILE_BYTES};
 pub use source::{Diagnostic, Location, SourceFile};

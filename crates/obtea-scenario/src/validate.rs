@@ -9,6 +9,7 @@ use crate::ground::{
 };
 use crate::literals::{compile_list, compile_literal, Scope};
 use crate::model::*;
+use crate::names::{name_error, NameKind};
 use crate::pattern::{parse_pattern, PatternArg};
 use crate::raw::{Name, RawScenario};
 use crate::source::{Diagnostic, Reporter, SourceFile};
@@ -129,13 +130,16 @@ impl<'a> Builder<'a> {
                 );
                 continue;
             }
+            if let Some(m) = name_error(NameKind::Type, tname.get_ref()) {
+                self.rep.error(tname.span().start, m);
+            }
             let tid = sc.types.len() as TypeId;
             sc.index.types.insert(tname.get_ref().clone(), tid);
             let mut objs = Vec::new();
             for m in members.get_ref() {
                 let name = m.get_ref();
-                if !is_identifier(name) {
-                    self.rep.error(m.span().start, format!("`{name}` is not a valid object name (letters, digits, `_`, `-`; starting with a letter)"));
+                if let Some(m_err) = name_error(NameKind::Object, name) {
+                    self.rep.error(m.span().start, m_err);
                     continue;
                 }
                 let oid = match sc.index.objects.get(name) {
@@ -172,6 +176,9 @@ impl<'a> Builder<'a> {
         }
         // Supertypes are unions of earlier-declared types or supertypes, so no cycles can form.
         for (tname, members) in &raw.supertypes {
+            if let Some(m) = name_error(NameKind::Type, tname.get_ref()) {
+                self.rep.error(tname.span().start, m);
+            }
             if sc.index.types.contains_key(tname.get_ref()) {
                 self.rep.error(
                     tname.span().start,
@@ -224,8 +231,8 @@ impl<'a> Builder<'a> {
 
     fn predicates(&mut self, raw: &RawScenario, sc: &mut Scenario) {
         for (pname, params) in &raw.predicates {
-            if !is_identifier(pname.get_ref()) || pname.get_ref().contains('_') {
-                self.rep.error(pname.span().start, format!("`{}` is not a valid predicate name (letters and digits, no `_`: the dataset form `On_Coffee_Table3` splits on `_`)", pname.get_ref()));
+            if let Some(m) = name_error(NameKind::Predicate, pname.get_ref()) {
+                self.rep.error(pname.span().start, m);
             }
             let mut tys = Vec::new();
             for p in params.get_ref() {
@@ -492,10 +499,4 @@ impl<'a> Builder<'a> {
         }
         sc.initial_state = State(s);
     }
-}
-
-fn is_identifier(s: &str) -> bool {
-    let mut cs = s.chars();
-    cs.next().is_some_and(|c| c.is_ascii_alphabetic())
-        && cs.all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
