@@ -476,7 +476,7 @@ def plan(
     compaction_depth: int = 4,
     max_expanded: int | None = 1000000,
     timeout: float | None = None,
-    max_memory: int | None = 4294967296,
+    max_memory: int | None = 4096,
     start: StateLike | None = None,
     max_dnf_terms: int = 4096,
 ) -> PlanResult:

@@ -88,13 +88,14 @@ def test_pddl_grounding_error_names_the_problem_file(repo):
     assert e.value.kind == "invalid"
 
 
-def test_pddl_limit_has_its_own_kind(repo):
-    """A goal whose DNF exceeds the cap is a limit (the input is valid), not invalid PDDL."""
+def test_pddl_goal_over_the_dnf_cap_is_invalid_like_a_goal_string(repo):
+    """A goal whose DNF exceeds the cap is refused as the goal's defect (`invalid`, the CLI's
+    exit 3), as the same goal given as a string is; only time or memory make a `limit`."""
     d = repo / "tests" / "pddl"
     dt, pt = (d / "lights-domain.pddl").read_text(), (d / "lights-p1.pddl").read_text()
     with pytest.raises(obtea_rs.PddlError) as e:
         obtea_rs.Scenario.from_pddl_text(dt, pt, max_dnf_terms=1)
-    assert e.value.kind == "limit" and e.value.file == "problem.pddl"
+    assert e.value.kind == "invalid" and e.value.file == "problem.pddl"
     obtea_rs.Scenario.from_pddl_text(dt, pt, max_dnf_terms=2)  # its goal has two terms
 
 

@@ -193,6 +193,11 @@ pub fn scenario_error(py: Python<'_>, e: RsScenarioError) -> PyErr {
     }
 }
 
+/// Names refused before building (`Scenario.build`): one line per problem, no file.
+pub fn name_errors(problems: &[String]) -> PyErr {
+    ScenarioError::new_err(problems.join("\n"))
+}
+
 /// `ScenarioBuilder` errors: one message per problem, no file.
 pub fn builder_error(e: obtea_scenario::BuildError) -> PyErr {
     ScenarioError::new_err(e.to_string())

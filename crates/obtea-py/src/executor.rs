@@ -34,6 +34,14 @@ impl LiveWorld for PyCallbacks {
     fn observe(&mut self) -> Result<State, CallbackRaised> {
         let r = Python::attach(|py| {
             let v = self.observe.bind(py).call0()?;
+            // `None` means "the initial state" to `plan(start=None)`, but from a live world
+            // it is a missing observation (a forgotten `return`): replanning from the
+            // initial state would act on a world that is elsewhere.
+            if v.is_none() {
+                return Err(pyo3::exceptions::PyTypeError::new_err(
+                    "observe() returned None: it must return the true atoms (an iterable of atom names)",
+                ));
+            }
             state_from_py(&self.scenario, Some(&v))
         });
         r.map_err(|e| {
@@ -145,14 +153,9 @@ impl PyExecutor {
                 return Err(PyTypeError::new_err("on_event must be a callable or None"));
             }
         }
-        let time_limit = match timeout {
-            Some(t) if !(t.is_finite() && t > 0.0) => {
-                return Err(PyValueError::new_err(format!(
-                    "timeout must be a positive number of seconds, not {t}"
-                )))
-            }
-            t => t.map(Duration::from_secs_f64),
-        };
+        let time_limit = timeout
+            .map(|t| crate::seconds::seconds("timeout", t, false))
+            .transpose()?;
         let algorithm: Algorithm = planner.parse().map_err(PyValueError::new_err)?;
         let scen = scenario.get();
         let goal = crate::scenario::goal_arg(py, scen, goal, obtea_logic::DEFAULT_MAX_DNF_TERMS)?

@@ -1,6 +1,7 @@
 //! The Python module `obtea_rs._obtea_rs` (re-exported by the `obtea_rs` package in `python/`).
 //! Errors are mapped to Python exceptions in `errors.rs` only.
 
+mod build_names;
 mod errors;
 mod executor;
 mod llm;
@@ -10,6 +11,7 @@ mod planning;
 mod random;
 mod scenario;
 mod scenario_document;
+mod seconds;
 mod subgoal;
 mod tree;
 

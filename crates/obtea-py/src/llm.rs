@@ -3,8 +3,6 @@
 //! candidate-constrained GBNF decoding, or both (hybrid); questions raise `NeedsClarification`.
 //! Connection settings come from obtea-llm's `LlmConfig::from_env`, overridden by the arguments.
 
-use std::time::Duration;
-
 use obtea_llm::{Client, LlmConfig};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -119,14 +117,7 @@ pub fn interpret(
 ) -> PyResult<PyInterpretation> {
     let scen = scenario.get();
     let sc = &*scen.inner;
-    let timeout = match Duration::try_from_secs_f64(timeout) {
-        Ok(d) if !d.is_zero() => d,
-        _ => {
-            return Err(PyValueError::new_err(format!(
-                "timeout must be a positive number of seconds, not {timeout}"
-            )))
-        }
-    };
+    let timeout = crate::seconds::seconds("timeout", timeout, false)?;
     let mut cfg = LlmConfig::from_env();
     if let Some(u) = url {
         cfg.base_url = u;

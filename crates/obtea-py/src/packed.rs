@@ -102,7 +102,12 @@ pub fn encode<T: Serialize>(what: &str, v: &T) -> PyResult<Vec<u8>> {
 }
 
 pub fn decode<'a, T: Deserialize<'a>>(what: &str, bytes: &'a [u8]) -> PyResult<T> {
-    postcard::from_bytes(bytes).map_err(|e| wire_error(what, e))
+    let (v, rest) = postcard::take_from_bytes(bytes).map_err(|e| wire_error(what, e))?;
+    // Bytes after the value mean a corrupted or spliced pickle, not a longer encoding.
+    if !rest.is_empty() {
+        return Err(wire_error(what, format!("{} trailing byte(s)", rest.len())));
+    }
+    Ok(v)
 }
 
 // ---------------------------------------------------------------- goals

@@ -1,7 +1,6 @@
 //! `plan(...)` and its result.
 
 use std::sync::Arc;
-use std::time::Duration;
 
 use obtea_planner::{self as planner, Algorithm, PlannerConfig};
 use obtea_scenario as sc;
@@ -162,7 +161,7 @@ macro_rules! plan_function {
         #[pyfunction]
         #[pyo3(name = $python_name, signature = (
             scenario, goal = None, *, planner = None, compaction_depth = obtea_planner::DEFAULT_COMPACTION_DEPTH,
-            max_expanded = Some(1_000_000), timeout = None, max_memory = Some(obtea_planner::DEFAULT_MAX_MEMORY), start = None,
+            max_expanded = Some(1_000_000), timeout = None, max_memory = Some(obtea_planner::DEFAULT_MAX_MEMORY >> 20), start = None,
             max_dnf_terms = obtea_logic::DEFAULT_MAX_DNF_TERMS
         ))]
         #[allow(clippy::too_many_arguments)]
@@ -200,8 +199,9 @@ plan_function!(
     /// None (the default) picks by the scenario's source as `obtea plan` does: obtea-forward
     /// (`Algorithm::PDDL_DEFAULT`) for one read from PDDL, obtea otherwise. compaction_depth
     /// 0 disables compaction; `max_expanded` bounds expanded conditions per sub-goal (None: no
-    /// bound); `timeout` is in seconds; `max_memory` bounds the bytes one sub-goal's search may hold
-    /// (None: no bound). The GIL is released while planning.
+    /// bound); `timeout` is in seconds; `max_memory` bounds the memory of the planning call in
+    /// MiB, as `--max-memory` does (None: no bound; a value of 2^20 or more is read as bytes,
+    /// the unit before 0.2, with a DeprecationWarning). The GIL is released while planning.
     plan,
     "plan",
     Form::Objects
@@ -220,6 +220,29 @@ plan_function!(
     "_plan_for_transfer",
     Form::Wire
 );
+
+/// Smallest `max_memory` read as bytes rather than MiB: 2^20 MiB would be a TiB, so such a
+/// value is a caller still using the old unit (bytes).
+const LEGACY_BYTES_FROM: usize = 1 << 20;
+
+/// `max_memory` (MiB, as on the command line) in bytes; see [`LEGACY_BYTES_FROM`].
+fn memory_bytes(py: Python<'_>, max_memory: usize) -> PyResult<usize> {
+    if max_memory < LEGACY_BYTES_FROM {
+        return Ok(max_memory.saturating_mul(1 << 20));
+    }
+    let msg = std::ffi::CString::new(format!(
+        "max_memory is in MiB, as --max-memory; {max_memory} is read as bytes (the old unit): pass {} instead",
+        max_memory >> 20
+    ))
+    .unwrap_or_default();
+    PyErr::warn(
+        py,
+        &py.get_type::<pyo3::exceptions::PyDeprecationWarning>(),
+        &msg,
+        1,
+    )?;
+    Ok(max_memory)
+}
 
 /// The keyword arguments of `plan`.
 struct Options<'a, 'py> {
@@ -251,14 +274,10 @@ fn plan_as(
         None if crate::scenario_document::is_pddl(&scen.inner) => Algorithm::PDDL_DEFAULT,
         None => Algorithm::Obtea,
     };
-    let timeout = match o.timeout {
-        Some(t) if !(t.is_finite() && t >= 0.0) => {
-            return Err(PyValueError::new_err(format!(
-                "timeout must be a non-negative number of seconds, not {t}"
-            )))
-        }
-        t => t.map(Duration::from_secs_f64),
-    };
+    let timeout = o
+        .timeout
+        .map(|t| crate::seconds::seconds("timeout", t, true))
+        .transpose()?;
     let goal: PyGoal = crate::scenario::goal_arg(py, scen, goal, o.max_dnf_terms)?;
     let checked = goal.for_scenario(py, scen)?;
     let start = state_from_py(&scen.inner, o.start)?;
@@ -267,7 +286,7 @@ fn plan_as(
         compaction_depth: o.compaction_depth,
         max_expanded: o.max_expanded,
         timeout,
-        max_memory: o.max_memory,
+        max_memory: o.max_memory.map(|m| memory_bytes(py, m)).transpose()?,
     };
     let s: &sc::Scenario = &scen.inner;
     let subgoals = checked.subgoals(s.n_atoms());

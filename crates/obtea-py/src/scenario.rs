@@ -260,14 +260,13 @@ impl PyScenario {
     /// Reads and validates a scenario TOML file (see docs/scenario-format.md).
     #[staticmethod]
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
-        // Read here rather than by `Scenario::from_file` so the text is kept for pickling;
-        // that function still makes the error when the file cannot be read.
-        match std::fs::read_to_string(&path) {
+        // Read here rather than by `Scenario::from_file` so the text is kept for pickling,
+        // through the CLI's reader: only a regular file of at most 64 MiB, checked before it
+        // is opened, so a FIFO, `/dev/zero` or a huge sparse file is refused at once.
+        let read = py.detach(|| sc::read_file_capped(&path, sc::DEFAULT_MAX_FILE_BYTES));
+        match read {
             Ok(text) => Self::from_toml(py, text, path.display().to_string()),
-            Err(_) => match py.detach(|| sc::Scenario::from_file(&path)) {
-                Ok(s) => Ok(PyScenario::new(Arc::new(s))),
-                Err(e) => Err(errors::scenario_error(py, e)),
-            },
+            Err(e) => Err(errors::scenario_error(py, sc::ScenarioError::Read(e))),
         }
     }
 
@@ -297,6 +296,7 @@ impl PyScenario {
         fn refs(v: &[String]) -> Vec<&str> {
             v.iter().map(String::as_str).collect()
         }
+        crate::build_names::check_build_names(&types, &predicates, &actions)?;
         let mut b = sc::ScenarioBuilder::new(&name);
         for (t, objs) in &types {
             b.add_type(t, &refs(objs));
@@ -331,9 +331,20 @@ impl PyScenario {
         max_dnf_terms: usize,
     ) -> PyResult<(Self, PyGoal)> {
         let (dn, pn) = (domain.display().to_string(), problem.display().to_string());
+        // The CLI's reader (see `from_file`): a FIFO or a device is refused, never read.
         let read = |p: &std::path::Path| {
-            std::fs::read_to_string(p)
-                .map_err(|e| errors::pddl_error(py, obtea_pddl::PddlError::io(p, &e)))
+            sc::read_file_capped(p, sc::DEFAULT_MAX_FILE_BYTES).map_err(|e| {
+                let kind = if e.is_limit() {
+                    obtea_pddl::PddlErrorKind::Limit
+                } else {
+                    obtea_pddl::PddlErrorKind::Io
+                };
+                let file = p.display().to_string();
+                errors::pddl_error(
+                    py,
+                    obtea_pddl::PddlError::in_file(kind, &file, e.to_string()),
+                )
+            })
         };
         let (dt, pt) = (read(&domain)?, read(&problem)?);
         Self::pddl(py, &dn, &dt, &pn, &pt, max_dnf_terms)
