@@ -31,6 +31,10 @@ pub struct SourceFile {
     pub name: String,
     text: String,
     line_starts: Vec<usize>,
+    /// Every multi-byte character: its byte offset and the extra bytes (beyond one per
+    /// character) of it and all before it, so a column is found without rescanning its line
+    /// (a 30 000-pattern array on one line made every location cost the line's length).
+    wide_chars: Vec<(usize, usize)>,
 }
 
 impl SourceFile {
@@ -38,10 +42,28 @@ impl SourceFile {
         let text = text.into();
         let mut line_starts = vec![0];
         line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        let mut extra = 0;
+        let wide_chars = text
+            .char_indices()
+            .filter(|(_, c)| c.len_utf8() > 1)
+            .map(|(i, c)| {
+                extra += c.len_utf8() - 1;
+                (i, extra)
+            })
+            .collect();
         SourceFile {
             name: name.into(),
             text,
             line_starts,
+            wide_chars,
+        }
+    }
+
+    /// Extra bytes of the multi-byte characters that start before `offset`.
+    fn extra_bytes_before(&self, offset: usize) -> usize {
+        match self.wide_chars.partition_point(|&(i, _)| i < offset) {
+            0 => 0,
+            k => self.wide_chars[k - 1].1,
         }
     }
 
@@ -55,11 +77,9 @@ impl SourceFile {
         let line = self.line_starts.partition_point(|&s| s <= offset) - 1;
         let start = self.line_starts[line];
         // Columns count characters, not bytes, so non-ASCII text points at the right place.
-        let column = self
-            .text
-            .get(start..offset)
-            .map_or(offset - start, |s| s.chars().count())
-            + 1;
+        let extra = self.extra_bytes_before(offset) - self.extra_bytes_before(start);
+        // Saturating: an offset inside a character counts that character whole.
+        let column = (offset - start).saturating_sub(extra) + 1;
         Location {
             file: self.name.clone(),
             line: line + 1,
@@ -123,5 +143,16 @@ mod tests {
         assert_eq!(src.location(3).to_string(), "f.toml:2:1");
         assert_eq!(src.location(7).to_string(), "f.toml:2:4"); // after the two-byte é
         assert_eq!(src.location(999).to_string(), "f.toml:3:2");
+    }
+
+    #[test]
+    fn columns_count_characters_on_a_long_mixed_line() {
+        let line = "é😀a".repeat(1000);
+        let src = SourceFile::new("f.toml", format!("x\n{line}"));
+        // 1 000 repeats of 3 characters (7 bytes) after the first line's 2 bytes.
+        assert_eq!(src.location(2 + 7 * 1000).to_string(), "f.toml:2:3001");
+        assert_eq!(src.location(2 + 7 * 500 + 2).to_string(), "f.toml:2:1502");
+        // Inside the 4-byte emoji: no underflow, a column on its character.
+        assert_eq!(src.location(2 + 3).column, 2);
     }
 }
