@@ -77,9 +77,13 @@ impl SourceFile {
         let line = self.line_starts.partition_point(|&s| s <= offset) - 1;
         let start = self.line_starts[line];
         // Columns count characters, not bytes, so non-ASCII text points at the right place.
-        let extra = self.extra_bytes_before(offset) - self.extra_bytes_before(start);
-        // Saturating: an offset inside a character counts that character whole.
-        let column = (offset - start).saturating_sub(extra) + 1;
+        // An offset inside a character points at that character.
+        let mut at = offset;
+        while !self.text.is_char_boundary(at) {
+            at -= 1;
+        }
+        let extra = self.extra_bytes_before(at) - self.extra_bytes_before(start);
+        let column = at - start - extra + 1;
         Location {
             file: self.name.clone(),
             line: line + 1,
