@@ -121,6 +121,8 @@ pub(crate) fn ground(
         seen: HashSet::new(),
         found: vec![],
         leaves: 0,
+        current: 0,
+        work: 0,
     };
     let mut stats = GroundStats::default();
     let (mut lo, mut hi) = (0u32, explore.facts.atoms.len() as u32);
@@ -256,8 +258,12 @@ fn specs(
     let objs = g.objs;
     let mut out = Vec::with_capacity(ex.found.len());
     let mut atoms: Vec<ActAtoms> = Vec::with_capacity(ex.found.len());
-    for (si, args) in &ex.found {
+    for (n, (si, args)) in ex.found.iter().enumerate() {
         let s = &schemas[*si as usize];
+        // Naming a million actions takes seconds: the deadline covers this step too.
+        if n & 1023 == 0 {
+            ex.check_deadline(s)?;
+        }
         let name = action_name(objs, s.def, args);
         let found = if s.def.is_adl() {
             adl_specs(g, s.def, args, opt, preds)?
