@@ -1,0 +1,181 @@
+//! Golden answers of the parser: every instruction of the repository's wording sets with the
+//! exact goal or question it gets, in `tests/golden/<set>.expect`. Any change of any line fails;
+//! `UPDATE_EXPECT=1 cargo test --release -p obtea-intent --test golden` rewrites the files, so
+//! the change is reviewed as a diff in the commit (`scripts/intent-golden-diff.sh` shows it).
+//! The newcomer sets (written for issue #22 before rules for them) are also scored against their
+//! reference: IA≡, asked back, and confident wrong goals, printed with `--nocapture`.
+
+use obtea_intent::{parse, Lexicon, Parse};
+use obtea_scenario::datasets::parse_instruction_pairs;
+use obtea_scenario::{Goal, Scenario};
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+}
+
+/// The wording sets: dataset file (under `datasets/`) and its scenario.
+const SETS: &[(&str, &str)] = &[
+    ("cafe-wordings.txt", "cafe.toml"),
+    ("cafe-heldout.txt", "cafe.toml"),
+    ("cafe-newcomers.txt", "cafe.toml"),
+    ("virtualhome-instructions.txt", "virtualhome.toml"),
+    ("virtualhome-wordings.txt", "virtualhome.toml"),
+    ("virtualhome-newcomers.txt", "virtualhome.toml"),
+    ("robothow-small-wordings.txt", "robothow_small.toml"),
+    ("robothow-small-newcomers.txt", "robothow_small.toml"),
+];
+
+/// One instruction's answer as one line: the goal, or the question with its options.
+fn answer_line(p: &Parse) -> String {
+    match (&p.clarification, &p.goal_text) {
+        (Some(c), _) => format!(
+            "ask {:?}: {} [{}]",
+            c.reason,
+            c.question,
+            c.options.join(" | ")
+        ),
+        (None, Some(g)) => format!("goal {g}"),
+        (None, None) => "nothing".to_string(),
+    }
+}
+
+/// Instructions of a set: the `Instruction:` lines of a pair file, or the instruction column
+/// of the tab-separated "not in scenario" list (with its scenario).
+fn instructions(file: &str) -> Vec<String> {
+    let text = std::fs::read_to_string(root().join("datasets").join(file))
+        .unwrap_or_else(|e| panic!("{file}: {e}"));
+    parse_instruction_pairs(&text)
+        .expect("dataset parses")
+        .into_iter()
+        .map(|p| p.instruction)
+        .collect()
+}
+
+fn check_golden(name: &str, lines: Vec<String>) -> Option<String> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(format!("{name}.expect"));
+    let actual = lines.join("\n") + "\n";
+    if std::env::var_os("UPDATE_EXPECT").is_some() {
+        std::fs::write(&path, &actual).expect("write golden file");
+        return None;
+    }
+    let expected = std::fs::read_to_string(&path).unwrap_or_default();
+    if expected == actual {
+        return None;
+    }
+    let exp: Vec<&str> = expected.lines().collect();
+    let act: Vec<&str> = actual.lines().collect();
+    let mut report = format!("{}: differs from the golden file\n", path.display());
+    for i in 0..exp.len().max(act.len()) {
+        let (e, a) = (exp.get(i).copied(), act.get(i).copied());
+        if e != a {
+            report += &format!(
+                "  line {}\n   - {}\n   + {}\n",
+                i + 1,
+                e.unwrap_or(""),
+                a.unwrap_or("")
+            );
+        }
+    }
+    Some(report)
+}
+
+#[test]
+fn every_wording_parses_as_the_golden_file_says() {
+    let mut failures = Vec::new();
+    for (file, scenario) in SETS {
+        let sc = Scenario::from_file(root().join("scenarios").join(scenario)).expect("scenario");
+        let (lex, _) = Lexicon::build(&sc);
+        let lines = instructions(file)
+            .iter()
+            .map(|t| format!("{t}\t=> {}", answer_line(&parse(&sc, &lex, t))))
+            .collect();
+        failures.extend(check_golden(file.trim_end_matches(".txt"), lines));
+    }
+    let text = std::fs::read_to_string(root().join("datasets/not-in-scenario.txt")).unwrap();
+    let mut lines = Vec::new();
+    for line in text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+    {
+        let (file, t) = line.split_once('\t').expect("scenario<TAB>instruction");
+        let sc = Scenario::from_file(root().join("scenarios").join(file)).expect("scenario");
+        let (lex, _) = Lexicon::build(&sc);
+        lines.push(format!(
+            "{file}\t{t}\t=> {}",
+            answer_line(&parse(&sc, &lex, t))
+        ));
+    }
+    failures.extend(check_golden("not-in-scenario", lines));
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// A goal as a set of conjunctions of literals: equal sets are the same goal.
+fn clauses(g: &Goal) -> BTreeSet<BTreeSet<String>> {
+    g.dnf
+        .terms
+        .iter()
+        .map(|t| t.iter().map(|l| format!("{l:?}")).collect())
+        .collect()
+}
+
+/// Counts of one newcomer set: (items, right goal, asked back, confident wrong goal, lacking
+/// items asked back, lacking items).
+fn score(file: &str, scenario: &str) -> [usize; 6] {
+    let sc = Scenario::from_file(root().join("scenarios").join(scenario)).expect("scenario");
+    let (lex, _) = Lexicon::build(&sc);
+    let text = std::fs::read_to_string(root().join("datasets").join(file)).unwrap();
+    let mut n = [0usize; 6];
+    for pair in parse_instruction_pairs(&text).expect("dataset parses") {
+        let p = parse(&sc, &lex, &pair.instruction);
+        let asked = p.clarification.is_some();
+        n[0] += 1;
+        if pair.goal == "ask" {
+            n[5] += 1;
+            n[4] += asked as usize;
+            n[1] += asked as usize;
+            n[2] += asked as usize;
+            n[3] += (!asked && p.goal.is_some()) as usize;
+            continue;
+        }
+        let reference = sc.parse_goal(&pair.goal).expect("reference goal checks");
+        let right = !asked && p.goal.as_ref().map(clauses) == Some(clauses(&reference));
+        n[1] += right as usize;
+        n[2] += asked as usize;
+        n[3] += (!asked && !right) as usize;
+        if !right {
+            println!(
+                "MISS {file}:{}: {}\n     {}",
+                pair.line,
+                pair.instruction,
+                answer_line(&p)
+            );
+        }
+    }
+    n
+}
+
+/// Prints the newcomer figures; the golden file pins every answer, this keeps the count of
+/// confident wrong goals from growing past what was measured.
+#[test]
+fn newcomer_sets_figures() {
+    let mut wrong = 0;
+    for (file, scenario) in SETS.iter().filter(|(f, _)| f.contains("newcomers")) {
+        let [n, right, asked, bad, lack_asked, lack] = score(file, scenario);
+        println!(
+            "{file}: {n} items, IA≡ {:.1} % ({right}), asked back {asked}, confident wrong {bad}, lacking asked {lack_asked}/{lack}",
+            100.0 * right as f64 / n as f64
+        );
+        wrong += bad;
+    }
+    assert!(
+        wrong <= MAX_CONFIDENT_WRONG,
+        "{wrong} confident wrong goals"
+    );
+}
+
+/// Confident wrong goals on the newcomer sets as last measured (lower it as they are fixed).
+const MAX_CONFIDENT_WRONG: usize = 16;
