@@ -19,6 +19,16 @@ if [ ! -d "${OBTEA_DATASETS:-$root/../shared/datasets}" ]; then
     exit 1
 fi
 
+if [ ! -f /usr/share/wordnet/index.noun ] || [ ! -f /usr/share/dict/american-english ]; then
+    step "WordNet 3.0 and the English word list (the parser's lexical knowledge; crates/obtea-intent)"
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+        (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq wordnet-base wamerican >/dev/null) ||
+            echo "warning: could not install wordnet-base and wamerican; the parser's golden test will fail"
+    else
+        echo "note: wordnet-base and wamerican are not installed; the parser's golden test will fail"
+    fi
+fi
+
 step "Python virtualenv and test packages ($venv)"
 [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r scripts/python-test-requirements.txt

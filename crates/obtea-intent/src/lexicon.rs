@@ -115,6 +115,8 @@ pub struct Lexicon {
     /// Cue senses reachable only by a shortened cue ("head" of "head to {x}"), per shortened
     /// key: a motion preposition must follow in the clause for them.
     pub(crate) shortened: HashMap<Vec<String>, Vec<CueSense>>,
+    /// The words a misspelling may be corrected to.
+    pub(crate) known_words: crate::knowledge::KnownWords,
 }
 
 /// Word-list variants of a form with a number in it: `table 3`, `table three`, `table number 3`,
@@ -358,6 +360,7 @@ impl Lexicon {
                     .then_with(|| a.keys.cmp(&b.keys))
             });
         }
+        lex.known_words = crate::knowledge::KnownWords::build(sc, &lex);
         (lex, issues)
     }
 

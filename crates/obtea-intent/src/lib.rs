@@ -18,11 +18,13 @@ pub mod eval;
 mod formula;
 mod frames;
 mod hybrid;
+pub mod knowledge;
 mod lexicon;
 mod parser;
 mod resolve;
 mod scan;
 mod vocab;
+pub mod wordnet;
 pub mod words;
 
 pub use hybrid::{candidate_atoms, IntentInterpreter, Mode, Outcome, Source};

@@ -268,6 +268,8 @@ const But_: Function = And;
 /// Words with no goal of their own (politeness, auxiliaries, hedges, generic nouns).
 const FILLERS: &[&str] = &[
     "please",
+    "pls",
+    "plz",
     "could",
     "would",
     "can",
@@ -539,3 +541,14 @@ pub(crate) fn is_past(word: &str) -> bool {
 /// Subjects before which a verb in the past narrates ("I dropped my cup").
 pub(crate) const NARRATING_SUBJECTS: &[&str] =
     &["i", "we", "he", "she", "they", "someone", "somebody"];
+
+/// Every single word of this vocabulary (what a misspelling may be corrected to).
+pub(crate) fn known_words() -> impl Iterator<Item = &'static str> {
+    PHRASES
+        .iter()
+        .map(|&(p, _)| p)
+        .chain(FILLERS.iter().copied())
+        .chain(VERB_SYNONYMS.iter().flat_map(|&(a, b)| [a, b]))
+        .chain(NARRATING_SUBJECTS.iter().copied())
+        .flat_map(|p| p.split(' '))
+}

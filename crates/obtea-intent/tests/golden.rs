@@ -29,7 +29,7 @@ const SETS: &[(&str, &str)] = &[
 
 /// One instruction's answer as one line: the goal, or the question with its options.
 fn answer_line(p: &Parse) -> String {
-    match (&p.clarification, &p.goal_text) {
+    let answer = match (&p.clarification, &p.goal_text) {
         (Some(c), _) => format!(
             "ask {:?}: {} [{}]",
             c.reason,
@@ -38,7 +38,12 @@ fn answer_line(p: &Parse) -> String {
         ),
         (None, Some(g)) => format!("goal {g}"),
         (None, None) => "nothing".to_string(),
+    };
+    if p.readings.is_empty() {
+        return answer;
     }
+    let readings: Vec<String> = p.readings.iter().map(|r| r.to_string()).collect();
+    format!("{answer}\t(read: {})", readings.join("; "))
 }
 
 /// Instructions of a set: the `Instruction:` lines of a pair file, or the instruction column
@@ -85,6 +90,9 @@ fn check_golden(name: &str, lines: Vec<String>) -> Option<String> {
 
 #[test]
 fn every_wording_parses_as_the_golden_file_says() {
+    // The golden answers are those with the lexical resources (scripts/test.sh installs them).
+    let missing = &obtea_intent::knowledge::resources().missing;
+    assert!(missing.is_empty(), "lexical resources missing: {missing:?}");
     let mut failures = Vec::new();
     for (file, scenario) in SETS {
         let sc = Scenario::from_file(root().join("scenarios").join(scenario)).expect("scenario");
