@@ -182,9 +182,15 @@ fn object_named(lex: &Lexicon, word: &str) -> Option<Vec<ObjectId>> {
         })
 }
 
-/// The objects `noun` is a kind or a synonym of, with the word that names each and the steps
-/// up WordNet's kinds (0: a synonym).
-fn kinds(wn: &WordNet, lex: &Lexicon, noun: &str) -> Vec<(ObjectId, String, usize)> {
+/// The objects `noun` is a kind or a synonym of (`towards` [`Relation::Hypernym`]), or that
+/// are kinds of it ([`Relation::Hyponym`]), with the word that names each and the steps through
+/// WordNet's kinds (0: a synonym).
+fn kinds(
+    wn: &WordNet,
+    lex: &Lexicon,
+    noun: &str,
+    towards: Relation,
+) -> Vec<(ObjectId, String, usize)> {
     let mut found: Vec<(ObjectId, String, usize)> = Vec::new();
     for base in wn.base_forms(PartOfSpeech::Noun, noun) {
         for &sense in wn.senses(PartOfSpeech::Noun, &base) {
@@ -208,7 +214,7 @@ fn kinds(wn: &WordNet, lex: &Lexicon, noun: &str) -> Vec<(ObjectId, String, usiz
                     next.extend(
                         s.pointers
                             .iter()
-                            .filter(|p| p.relation == Relation::Hypernym)
+                            .filter(|p| p.relation == towards)
                             .map(|p| p.target.1),
                     );
                 }
@@ -217,6 +223,21 @@ fn kinds(wn: &WordNet, lex: &Lexicon, noun: &str) -> Vec<(ObjectId, String, usiz
         }
     }
     found
+}
+
+/// The one object `noun` names by WordNet: the only object it is a kind or a synonym of, when
+/// no other object is a kind of it ("poultry" is no cutlet when there is chicken).
+fn object_by_kind(wn: &WordNet, lex: &Lexicon, noun: &str) -> Option<(ObjectId, String, usize)> {
+    let up = kinds(wn, lex, noun, Relation::Hypernym);
+    let ids: BTreeSet<ObjectId> = up.iter().map(|f| f.0).collect();
+    if ids.len() != 1 {
+        return None;
+    }
+    let down = kinds(wn, lex, noun, Relation::Hyponym);
+    if down.iter().any(|f| !ids.contains(&f.0)) {
+        return None;
+    }
+    up.into_iter().next()
 }
 
 /// The state words of the lexicon ("{x} clean") opposite to the adjective `adj`, directly or
@@ -410,18 +431,16 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
     let pair = (i + 1 < tokens.len() && !tokens[i + 1].is_punct())
         .then(|| format!("{} {}", raws[i], raws[i + 1]));
     for (noun, n) in pair.iter().map(|p| (p.as_str(), 2)).chain([(raws[i], 1)]) {
-        let k = kinds(wn, lex, noun);
-        let ids: BTreeSet<ObjectId> = k.iter().map(|f| f.0).collect();
-        if let ([(o, via, steps), ..], 1) = (k.as_slice(), ids.len()) {
+        if let Some((o, via, steps)) = object_by_kind(wn, lex, noun) {
             return Step::Read {
                 n,
-                with: lex.spoken(*o)[0].clone(),
-                basis: if *steps == 0 {
+                with: lex.spoken(o)[0].clone(),
+                basis: if steps == 0 {
                     Basis::Synonym
                 } else {
                     Basis::Kind
                 },
-                why: if *steps == 0 {
+                why: if steps == 0 {
                     format!("another word for {via} (WordNet)")
                 } else {
                     format!("a kind of {via} (WordNet)")

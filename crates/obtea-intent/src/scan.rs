@@ -826,12 +826,24 @@ fn mark_located(items: &mut [Item]) {
 
 /// "a cup of coffee", "a glass of water": a mention followed by `of` and another mention is a
 /// measure of the second; it is dropped. Unknown measure words ("a bag of") are fillers.
+/// A name before `of` and an unknown word ("a cup of tea") is the measure or container of
+/// what is asked for, which the scenario lacks: the name is dropped and `of` stands as a
+/// determiner, so the unknown word is where the object goes and is asked about.
 fn mark_measures(items: &mut [Item]) {
     for k in 0..items.len().saturating_sub(2) {
         let of = items[k + 1].text == "of";
         let next_is_mention = mention_follows(items, k + 1);
         if of && next_is_mention && matches!(items[k].it, It::Mention { .. } | It::Unknown { .. }) {
             items[k].it = It::Ignored;
+        }
+        let unknown_head = matches!(items[k + 2].it, It::Unknown { .. })
+            && !matches!(
+                items.get(k + 3).map(|x| &x.it),
+                Some(It::Unknown { .. } | It::Mention { .. })
+            );
+        if of && unknown_head && matches!(items[k].it, It::Mention { .. }) {
+            items[k].it = It::Ignored;
+            items[k + 1].it = It::Func(Function::Det);
         }
     }
 }

@@ -42,6 +42,8 @@ impl PartOfSpeech {
 pub enum Relation {
     /// `@`, `@i`: the target is a kind the synset belongs to.
     Hypernym,
+    /// `~`, `~i`: the target is a kind of the synset.
+    Hyponym,
     /// `!`: the opposite (of one word of the synset).
     Antonym,
     /// `&`: an adjective satellite's head ("filthy" is similar to "dirty").
@@ -233,6 +235,7 @@ impl WordNet {
                 let p = f.get(at + 1 + 4 * i..at + 5 + 4 * i)?;
                 let relation = match p[0] {
                     "@" | "@i" => Relation::Hypernym,
+                    "~" | "~i" => Relation::Hyponym,
                     "!" => Relation::Antonym,
                     "&" => Relation::Similar,
                     _ => Relation::Other,

@@ -186,4 +186,4 @@ fn newcomer_sets_figures() {
 }
 
 /// Confident wrong goals on the newcomer sets as last measured (lower it as they are fixed).
-const MAX_CONFIDENT_WRONG: usize = 16;
+const MAX_CONFIDENT_WRONG: usize = 14;

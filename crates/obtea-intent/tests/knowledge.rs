@@ -1,0 +1,111 @@
+//! Lexical knowledge (src/knowledge.rs) on the real WordNet 3.0 and word list (scripts/test.sh
+//! installs them): each rule, and the limits that keep a reading from being a confident guess.
+
+use obtea_intent::knowledge::{resources, Basis};
+use obtea_intent::Parser;
+use obtea_scenario::Scenario;
+
+fn scenario(name: &str) -> Scenario {
+    let path = format!("{}/../../scenarios/{name}", env!("CARGO_MANIFEST_DIR"));
+    Scenario::from_file(&path).expect("scenario")
+}
+
+fn with_resources() {
+    let missing = &resources().missing;
+    assert!(missing.is_empty(), "lexical resources missing: {missing:?}");
+}
+
+fn goal_and_basis(p: &Parser, text: &str) -> (Option<String>, Vec<Basis>) {
+    let parse = p.parse(text);
+    (
+        parse.goal_text.filter(|_| parse.clarification.is_none()),
+        parse.readings.iter().map(|r| r.basis).collect(),
+    )
+}
+
+#[test]
+fn a_kind_of_an_object_names_it_and_says_so() {
+    with_resources();
+    let sc = scenario("cafe.toml");
+    let p = Parser::new(&sc);
+    let parse = p.parse("A latte at table 2, please.");
+    assert_eq!(parse.goal_text.as_deref(), Some("On(Coffee,Table2)"));
+    let r = &parse.readings[0];
+    assert_eq!((r.said.as_str(), r.basis), ("latte", Basis::Kind));
+    assert!(r.to_string().contains("WordNet"), "{r}");
+}
+
+#[test]
+fn a_misspelling_is_corrected_but_a_real_word_never() {
+    with_resources();
+    let sc = scenario("virtualhome.toml");
+    let p = Parser::new(&sc);
+    assert_eq!(
+        goal_and_basis(&p, "Put the juice in the fride."),
+        (Some("IsIn(juice,fridge)".into()), vec![Basis::Spelling])
+    );
+    // "desert" is English: asked back with the dessert first, not read as it.
+    let cafe = scenario("cafe.toml");
+    let c = Parser::new(&cafe).parse("deliver the desert to table 3");
+    let q = c.clarification.expect("a question");
+    assert_eq!(q.options.first().map(String::as_str), Some("Dessert"));
+}
+
+#[test]
+fn a_described_state_becomes_the_goal_that_undoes_it() {
+    with_resources();
+    let sc = scenario("robothow_small.toml");
+    let p = Parser::new(&sc);
+    assert_eq!(
+        goal_and_basis(&p, "The window is filthy."),
+        (Some("IsClean(window)".into()), vec![Basis::Opposite])
+    );
+    // Denied, or not after a copula, it is no described state.
+    assert!(p.parse("The window is not filthy.").goal.is_none());
+}
+
+#[test]
+fn a_word_more_general_than_an_object_or_a_compound_asks() {
+    with_resources();
+    let sc = scenario("virtualhome.toml");
+    let p = Parser::new(&sc);
+    // Chicken is poultry too: "poultry" is not the cutlets the lexicon calls meat.
+    assert!(p
+        .parse("Stick the poultry in the fridge.")
+        .clarification
+        .is_some());
+    // "washing machine" is one thing the home lacks, not laundry and a coffee machine.
+    assert!(p
+        .parse("Turn on the washing machine.")
+        .clarification
+        .is_some());
+}
+
+#[test]
+fn a_verb_synonym_is_a_cue_only_in_a_verb_position() {
+    with_resources();
+    let sc = scenario("cafe.toml");
+    let p = Parser::new(&sc);
+    assert_eq!(
+        goal_and_basis(&p, "Sanitize table one."),
+        (Some("IsClean(Table1)".into()), vec![Basis::Verb])
+    );
+}
+
+#[test]
+fn what_a_cup_holds_is_the_object() {
+    let sc = scenario("cafe.toml");
+    let p = Parser::new(&sc);
+    let c = p.parse("A cup of tea at table 3, please.");
+    assert!(
+        c.goal.is_none() && c.clarification.is_some(),
+        "{:?}",
+        c.goal_text
+    );
+    assert_eq!(
+        p.parse("A cup of coffee at table 3, please.")
+            .goal_text
+            .as_deref(),
+        Some("On(Coffee,Table3)")
+    );
+}
