@@ -9,12 +9,15 @@
 //! - [`candidate_atoms`]: the atoms a parse makes plausible (what obtea-llm's hybrid mode lets
 //!   a constrained decoder choose among).
 //! - [`Clarification`]: asked when the instruction names something the scenario lacks or
-//!   stays ambiguous; no goal is produced then.
+//!   stays ambiguous; no goal is produced then. [`continue_with_answer`] reads the answer.
+//! - [`knowledge`]: unknown words read through WordNet and an English word list (spelling,
+//!   kinds and synonyms, described states, verb synonyms), each reading with its source.
 //!
 //! Offline and pure: no HTTP, no planner. Data flows one way: obtea-scenario → obtea-intent →
 //! obtea-llm (the LLM and hybrid modes) → obtea-eval (scores) → CLI / Python.
 
 mod candidates;
+mod dialogue;
 mod formula;
 mod frames;
 mod interpreter;
@@ -28,6 +31,7 @@ pub mod wordnet;
 pub mod words;
 
 pub use candidates::candidate_atoms;
+pub use dialogue::{continue_with_answer, AnswerError};
 pub use interpreter::Parser;
 pub use lexicon::{check_lexicon, Lexicon, LexiconIssue};
 pub use parser::{explain, parse, Clarification, ClarifyReason, Parse};

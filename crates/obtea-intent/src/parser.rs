@@ -63,6 +63,24 @@ pub struct Parse {
     pub readings: Vec<crate::knowledge::Reading>,
 }
 
+impl Parse {
+    /// A parse that is the checked `goal` (written `text`) and nothing else: a meaning the
+    /// user chose in answer to a question.
+    pub fn of_goal(text: String, goal: Goal) -> Parse {
+        Parse {
+            goal_text: Some(text),
+            goal: Some(goal),
+            clarification: None,
+            confidence: 1.0,
+            unaccounted: Vec::new(),
+            complete: true,
+            mentioned: Vec::new(),
+            cued_atoms: Vec::new(),
+            readings: Vec::new(),
+        }
+    }
+}
+
 /// Parses `text` for `sc`: as said, and when that leaves a question or words unused, once more
 /// with the words lexical knowledge reads ([`crate::knowledge`]). The second reading is kept
 /// when it has a goal and no question, and uses more of the instruction or the first had none;
