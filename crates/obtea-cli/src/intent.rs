@@ -86,6 +86,68 @@ fn interpret_one(
     if let Some(w) = &out.warning {
         note(format!("warning: {}", obtea_logic::echo(w)));
     }
+    dialogue(sc, instruction, a, out)
+}
+
+/// Questions asked in one dialogue before the last one is reported (exit 9).
+const MAX_QUESTIONS: usize = 5;
+
+/// On a terminal (and without `--no-input`): puts each clarification question, reads the
+/// answer (an option's number or free words, parsed with the same parser) and goes on until a
+/// goal comes out, the user answers nothing, or [`MAX_QUESTIONS`] were asked.
+fn dialogue(sc: &Scenario, instruction: &str, a: &LlmGoalArgs, out: Outcome) -> CliResult<Outcome> {
+    use std::io::{BufRead, IsTerminal, Write};
+    if a.no_input || !std::io::stdin().is_terminal() || !std::io::stderr().is_terminal() {
+        return Ok(out);
+    }
+    let parser = obtea_intent::Parser::new(sc);
+    let (mut out, mut text) = (out, instruction.to_string());
+    for _ in 0..MAX_QUESTIONS {
+        let Some(c) = out.clarification.clone() else {
+            break;
+        };
+        let mut ask = format!("{}\n", obtea_logic::echo(&c.question));
+        for (i, o) in c.options.iter().enumerate() {
+            writeln!(ask, "  {}. {o}", i + 1)?;
+        }
+        ask += "Answer (a number or words; nothing to stop): ";
+        let mut err = std::io::stderr().lock();
+        err.write_all(ask.as_bytes())
+            .and_then(|_| err.flush())
+            .map_err(|e| {
+                CliError::new(
+                    Code::Internal,
+                    format!("cannot write the question to stderr: {e}"),
+                )
+            })?;
+        let mut line = String::new();
+        let read = std::io::stdin().lock().read_line(&mut line).map_err(|e| {
+            CliError::new(
+                Code::Internal,
+                format!("cannot read the answer from stdin: {e}"),
+            )
+        })?;
+        if read == 0 || line.trim().is_empty() {
+            break;
+        }
+        match obtea_intent::continue_with_answer(&parser, &text, &c, &line) {
+            Err(e) => note(format!("{e}; asked again")),
+            Ok(next) => {
+                text = next.instruction;
+                let p = next.parse;
+                out = Outcome {
+                    goal: p.goal.clone(),
+                    clarification: p.clarification.clone(),
+                    source: Source::Parser,
+                    parse: p,
+                    llm: None,
+                    llm_error: None,
+                    warning: None,
+                    elapsed: out.elapsed,
+                };
+            }
+        }
+    }
     Ok(out)
 }
 
@@ -166,8 +228,14 @@ pub fn run_interpret(
     a: &LlmGoalArgs,
     as_json: bool,
 ) -> CliResult {
+    for m in &obtea_intent::knowledge::resources().missing {
+        note(format!(
+            "note: without {m}, unknown words are not read by spelling or WordNet"
+        ));
+    }
     let o = interpret_one(sc, inputs, instruction, a)?;
     let shown = obtea_logic::echo(instruction);
+    let readings: Vec<String> = o.parse.readings.iter().map(|r| r.to_string()).collect();
     let unaccounted: Vec<&str> = o
         .parse
         .unaccounted
@@ -180,7 +248,7 @@ pub fn run_interpret(
             "goal": o.goal.as_ref().map(|g| g.formula.to_string()),
             "dnf": o.goal.as_ref().map(|g| g.dnf.terms.iter().map(|t| t.iter().map(|&l| sc.literal_name(l)).collect::<Vec<_>>()).collect::<Vec<_>>()),
             "clarification": o.clarification, "confidence": o.parse.confidence, "unaccounted": unaccounted,
-            "rounds": o.rounds(), "warning": o.warning, "error": o.llm_error.as_ref().map(ToString::to_string),
+            "rounds": o.rounds(), "warning": o.warning, "readings": readings, "error": o.llm_error.as_ref().map(ToString::to_string),
         });
         write_stdout(&(pretty_json(&v) + "\n"))?;
     } else {
@@ -196,6 +264,9 @@ pub fn run_interpret(
             (Some(g), None) => {
                 writeln!(t, "Goal: {}", g.formula)?;
                 writeln!(t, "DNF: {}", dnf_line(sc, g))?;
+                for r in &readings {
+                    writeln!(t, "Read: {}", obtea_logic::echo(r))?;
+                }
                 if let Some(acc) = o.llm.as_ref().and_then(|i| i.result.as_ref().ok()) {
                     writeln!(t, "Answer: {}", obtea_logic::echo(&acc.answer))?;
                     writeln!(

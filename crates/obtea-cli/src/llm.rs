@@ -73,6 +73,9 @@ pub struct LlmGoalArgs {
     /// with a warning when no server answers).
     #[arg(long, value_enum, default_value_t = Interpreter::Hybrid)]
     pub interpreter: Interpreter,
+    /// Never ask a clarification question on the terminal: exit 9 with it, as in scripts.
+    #[arg(long)]
+    pub no_input: bool,
 }
 
 /// A client for `conn`; `grammar_chars` raises the token budget to fit the grammar's longest

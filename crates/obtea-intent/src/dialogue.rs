@@ -15,6 +15,16 @@ pub enum AnswerError {
     NoSuchOption { number: usize, count: usize },
 }
 
+/// The instruction as the answer completes it, and its interpretation.
+#[derive(Debug, Clone)]
+pub struct Answered {
+    /// The instruction with the answer in it (unchanged when a meaning was chosen): what a
+    /// further answer continues.
+    pub instruction: String,
+    /// A goal, or the next question.
+    pub parse: Parse,
+}
+
 /// The interpretation of `instruction` once `answer` is given to `clarification` (asked
 /// about that instruction): a goal, or the next question.
 pub fn continue_with_answer(
@@ -22,7 +32,7 @@ pub fn continue_with_answer(
     instruction: &str,
     clarification: &Clarification,
     answer: &str,
-) -> Result<Parse, AnswerError> {
+) -> Result<Answered, AnswerError> {
     let answer = answer.trim();
     if answer.is_empty() {
         return Err(AnswerError::Empty);
@@ -42,7 +52,10 @@ pub fn continue_with_answer(
     // A meaning chosen among several ("IsSwitchedOn(tv)") is the goal itself.
     if chosen.contains('(') {
         if let Ok(goal) = sc.parse_goal(&chosen) {
-            return Ok(Parse::of_goal(chosen, goal));
+            return Ok(Answered {
+                instruction: instruction.to_string(),
+                parse: Parse::of_goal(chosen, goal),
+            });
         }
     }
     let words = match sc.object_id(&chosen) {
@@ -69,7 +82,10 @@ pub fn continue_with_answer(
             instruction.trim_end_matches(['.', '!', '?', ' '])
         ),
     };
-    Ok(parser.parse(&text))
+    Ok(Answered {
+        parse: parser.parse(&text),
+        instruction: text,
+    })
 }
 
 #[cfg(test)]
@@ -94,7 +110,7 @@ mod tests {
             .position(|o| o == "Dessert")
             .expect("an option")
             + 1;
-        let next = continue_with_answer(&p, text, &c, &n.to_string()).unwrap();
+        let next = continue_with_answer(&p, text, &c, &n.to_string()).unwrap().parse;
         assert_eq!(next.goal_text.as_deref(), Some("On(Dessert,Table2)"));
     }
 
@@ -104,7 +120,7 @@ mod tests {
         let p = Parser::new(&sc);
         let text = "Bring me a pizza to table 2.";
         let c = p.parse(text).clarification.expect("a question");
-        let next = continue_with_answer(&p, text, &c, "a yoghurt").unwrap();
+        let next = continue_with_answer(&p, text, &c, "a yoghurt").unwrap().parse;
         assert_eq!(next.goal_text.as_deref(), Some("On(Yogurt,Table2)"));
     }
 
@@ -120,7 +136,7 @@ mod tests {
             .position(|o| o == "IsClean(Table1)")
             .expect("the meaning is offered")
             + 1;
-        let next = continue_with_answer(&p, text, &c, &n.to_string()).unwrap();
+        let next = continue_with_answer(&p, text, &c, &n.to_string()).unwrap().parse;
         assert_eq!(next.goal_text.as_deref(), Some("IsClean(Table1)"));
         assert!(next.clarification.is_none());
     }
