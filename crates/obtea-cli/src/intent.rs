@@ -228,12 +228,15 @@ pub fn run_interpret(
     a: &LlmGoalArgs,
     as_json: bool,
 ) -> CliResult {
-    for m in &obtea_intent::knowledge::resources().missing {
-        note(format!(
-            "note: without {m}, unknown words are not read by spelling or WordNet"
-        ));
-    }
     let o = interpret_one(sc, inputs, instruction, a)?;
+    // The resources are loaded only for a parse that needed them: say then what lacks.
+    if !o.parse.complete {
+        for m in &obtea_intent::knowledge::resources().missing {
+            note(format!(
+                "note: without {m}, unknown words are not read by spelling or WordNet"
+            ));
+        }
+    }
     let shown = obtea_logic::echo(instruction);
     let readings: Vec<String> = o.parse.readings.iter().map(|r| r.to_string()).collect();
     let unaccounted: Vec<&str> = o

@@ -110,7 +110,9 @@ mod tests {
             .position(|o| o == "Dessert")
             .expect("an option")
             + 1;
-        let next = continue_with_answer(&p, text, &c, &n.to_string()).unwrap().parse;
+        let next = continue_with_answer(&p, text, &c, &n.to_string())
+            .unwrap()
+            .parse;
         assert_eq!(next.goal_text.as_deref(), Some("On(Dessert,Table2)"));
     }
 
@@ -120,7 +122,9 @@ mod tests {
         let p = Parser::new(&sc);
         let text = "Bring me a pizza to table 2.";
         let c = p.parse(text).clarification.expect("a question");
-        let next = continue_with_answer(&p, text, &c, "a yoghurt").unwrap().parse;
+        let next = continue_with_answer(&p, text, &c, "a yoghurt")
+            .unwrap()
+            .parse;
         assert_eq!(next.goal_text.as_deref(), Some("On(Yogurt,Table2)"));
     }
 
@@ -136,7 +140,9 @@ mod tests {
             .position(|o| o == "IsClean(Table1)")
             .expect("the meaning is offered")
             + 1;
-        let next = continue_with_answer(&p, text, &c, &n.to_string()).unwrap().parse;
+        let next = continue_with_answer(&p, text, &c, &n.to_string())
+            .unwrap()
+            .parse;
         assert_eq!(next.goal_text.as_deref(), Some("IsClean(Table1)"));
         assert!(next.clarification.is_none());
     }

@@ -193,7 +193,7 @@ fn kinds(
 ) -> Vec<(ObjectId, String, usize)> {
     let mut found: Vec<(ObjectId, String, usize)> = Vec::new();
     for base in wn.base_forms(PartOfSpeech::Noun, noun) {
-        for &sense in wn.senses(PartOfSpeech::Noun, &base) {
+        for sense in wn.senses(PartOfSpeech::Noun, &base) {
             let mut frontier = vec![sense];
             for steps in 0..=MAX_KIND_STEPS {
                 let mut next = Vec::new();
@@ -251,7 +251,7 @@ fn opposites(wn: &WordNet, lex: &Lexicon, adj: &str) -> Vec<(String, String)> {
     };
     let mut out: Vec<(String, String)> = Vec::new();
     for base in wn.base_forms(PartOfSpeech::Adjective, adj) {
-        for &sense in wn.senses(PartOfSpeech::Adjective, &base) {
+        for sense in wn.senses(PartOfSpeech::Adjective, &base) {
             let Some(s) = wn.synset(PartOfSpeech::Adjective, sense) else {
                 continue;
             };
@@ -299,7 +299,7 @@ fn cue_verbs(wn: &WordNet, lex: &Lexicon, verb: &str) -> Vec<String> {
     };
     let mut out: Vec<String> = Vec::new();
     for base in wn.base_forms(PartOfSpeech::Verb, verb) {
-        for &sense in wn.senses(PartOfSpeech::Verb, &base) {
+        for sense in wn.senses(PartOfSpeech::Verb, &base) {
             let Some(s) = wn.synset(PartOfSpeech::Verb, sense) else {
                 continue;
             };

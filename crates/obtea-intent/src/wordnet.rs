@@ -68,8 +68,8 @@ pub struct Synset {
 }
 
 struct Part {
-    /// Lemma → synset offsets, most frequent sense first.
-    index: HashMap<String, Vec<u32>>,
+    /// The index file (sorted by lemma, `_` between words), searched by bisection.
+    index: Vec<u8>,
     data: Vec<u8>,
     /// Irregular form → base forms (`mice` → `mouse`).
     exceptions: HashMap<String, Vec<String>>,
@@ -87,22 +87,47 @@ fn read(path: &Path) -> Result<Vec<u8>, WordNetError> {
     })
 }
 
-fn parse_index(text: &str) -> HashMap<String, Vec<u32>> {
-    let mut index = HashMap::new();
-    // Lines: lemma pos synset_cnt p_cnt [ptr_symbol...] sense_cnt tagsense_cnt offset...
-    for line in text.lines().filter(|l| !l.starts_with(' ')) {
-        let f: Vec<&str> = line.split_whitespace().collect();
-        let Some(pointer_count) = f.get(3).and_then(|n| n.parse::<usize>().ok()) else {
-            continue;
-        };
-        let offsets = f
+/// The synset offsets of the index line of `lemma` (`_` between words) in the sorted index
+/// file, most frequent sense first.
+fn index_lookup(index: &[u8], lemma: &str) -> Option<Vec<u32>> {
+    let want = lemma.replace(' ', "_");
+    let line_at = |mid: usize| {
+        let start = index[..mid]
             .iter()
-            .skip(6 + pointer_count)
-            .filter_map(|o| o.parse().ok())
-            .collect();
-        index.insert(f[0].replace('_', " "), offsets);
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |p| p + 1);
+        let end = index[start..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(index.len(), |p| start + p);
+        (start, end)
+    };
+    // The licence header lines start with spaces and sort first: skip them.
+    let mut lo = 0;
+    while index.get(lo) == Some(&b' ') {
+        lo += index[lo..].iter().position(|&b| b == b'\n')? + 1;
     }
-    index
+    let mut hi = index.len();
+    while lo < hi {
+        let (start, end) = line_at(lo + (hi - lo) / 2);
+        let line = std::str::from_utf8(&index[start..end]).ok()?;
+        let word = line.split(' ').next()?;
+        match word.cmp(want.as_str()) {
+            std::cmp::Ordering::Equal => {
+                let f: Vec<&str> = line.split_whitespace().collect();
+                let pointer_count: usize = f.get(3)?.parse().ok()?;
+                return Some(
+                    f.iter()
+                        .skip(6 + pointer_count)
+                        .filter_map(|o| o.parse().ok())
+                        .collect(),
+                );
+            }
+            std::cmp::Ordering::Less => lo = end + 1,
+            std::cmp::Ordering::Greater => hi = start,
+        }
+    }
+    None
 }
 
 fn parse_exceptions(text: &str) -> HashMap<String, Vec<String>> {
@@ -162,7 +187,7 @@ impl WordNet {
             parts.insert(
                 pos,
                 Part {
-                    index: parse_index(&String::from_utf8_lossy(&index)),
+                    index,
                     data: read(&dir.join(format!("data.{s}")))?,
                     exceptions: parse_exceptions(&String::from_utf8_lossy(&exceptions)),
                 },
@@ -172,11 +197,8 @@ impl WordNet {
     }
 
     /// The synsets of `lemma` (a base form, `_` or space between words), most frequent first.
-    pub fn senses(&self, pos: PartOfSpeech, lemma: &str) -> &[u32] {
-        self.parts[&pos]
-            .index
-            .get(lemma)
-            .map_or(&[], |v| v.as_slice())
+    pub fn senses(&self, pos: PartOfSpeech, lemma: &str) -> Vec<u32> {
+        index_lookup(&self.parts[&pos].index, lemma).unwrap_or_default()
     }
 
     /// The base forms of `word` that are lemmas of `pos` (the word itself first when it is one).
@@ -184,7 +206,7 @@ impl WordNet {
         let part = &self.parts[&pos];
         let mut out: Vec<String> = Vec::new();
         let mut push = |w: String| {
-            if part.index.contains_key(&w) && !out.contains(&w) {
+            if !out.contains(&w) && index_lookup(&part.index, &w).is_some() {
                 out.push(w);
             }
         };
