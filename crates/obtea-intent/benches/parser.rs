@@ -1,4 +1,6 @@
-//! Parser latency per instruction (the ≤ 1 ms target): all 100 LLM-OBTEA café instructions.
+//! Parser latency per instruction (the ≤ 1 ms target): all 100 LLM-OBTEA café instructions,
+//! and the 67 café newcomer instructions of issue #22 (misspellings, kinds, described states:
+//! most go through the lexical knowledge, whose resources are loaded before timing).
 //! `cargo bench -p obtea-intent --bench parser`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -29,6 +31,26 @@ fn bench(c: &mut Criterion) {
             r
         })
     });
+    let newcomers = std::fs::read_to_string(format!("{root}/datasets/cafe-newcomers.txt"))
+        .expect("newcomer set");
+    let newcomers: Vec<String> = parse_instruction_pairs(&newcomers)
+        .expect("newcomer set parses")
+        .into_iter()
+        .map(|p| p.instruction)
+        .collect();
+    // Start-up (WordNet and the word list) is not part of an instruction's time.
+    let _ = obtea_intent::knowledge::resources();
+    c.bench_function(
+        "parse one café newcomer instruction (with lexical knowledge)",
+        |b| {
+            let mut i = 0;
+            b.iter(|| {
+                let r = parse(&sc, &lex, &newcomers[i % newcomers.len()]);
+                i += 1;
+                r
+            })
+        },
+    );
 }
 
 criterion_group!(benches, bench);
