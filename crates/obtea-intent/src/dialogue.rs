@@ -98,51 +98,37 @@ mod tests {
         Scenario::from_file(path).expect("scenario")
     }
 
-    #[test]
-    fn an_option_number_puts_that_object_where_the_question_was() {
+    /// The parse after answering `text`'s question with `answer`; `Err(option)` answers with
+    /// the number of that option.
+    fn answered(text: &str, answer: Result<&str, &str>) -> Parse {
         let sc = cafe();
         let p = Parser::new(&sc);
-        let text = "Bring me a pizza to table 2.";
         let c = p.parse(text).clarification.expect("a question");
-        let n = c
-            .options
-            .iter()
-            .position(|o| o == "Dessert")
-            .expect("an option")
-            + 1;
-        let next = continue_with_answer(&p, text, &c, &n.to_string())
-            .unwrap()
-            .parse;
+        let words = match answer {
+            Ok(w) => w.to_string(),
+            Err(option) => {
+                let n = c.options.iter().position(|o| o == option).expect("offered");
+                (n + 1).to_string()
+            }
+        };
+        continue_with_answer(&p, text, &c, &words).unwrap().parse
+    }
+
+    #[test]
+    fn an_option_number_puts_that_object_where_the_question_was() {
+        let next = answered("Bring me a pizza to table 2.", Err("Dessert"));
         assert_eq!(next.goal_text.as_deref(), Some("On(Dessert,Table2)"));
     }
 
     #[test]
     fn free_words_are_parsed_in_the_place_of_the_word_asked_about() {
-        let sc = cafe();
-        let p = Parser::new(&sc);
-        let text = "Bring me a pizza to table 2.";
-        let c = p.parse(text).clarification.expect("a question");
-        let next = continue_with_answer(&p, text, &c, "a yoghurt")
-            .unwrap()
-            .parse;
+        let next = answered("Bring me a pizza to table 2.", Ok("a yoghurt"));
         assert_eq!(next.goal_text.as_deref(), Some("On(Yogurt,Table2)"));
     }
 
     #[test]
     fn a_chosen_meaning_is_the_goal() {
-        let sc = cafe();
-        let p = Parser::new(&sc);
-        let text = "Table one.";
-        let c = p.parse(text).clarification.expect("a question");
-        let n = c
-            .options
-            .iter()
-            .position(|o| o == "IsClean(Table1)")
-            .expect("the meaning is offered")
-            + 1;
-        let next = continue_with_answer(&p, text, &c, &n.to_string())
-            .unwrap()
-            .parse;
+        let next = answered("Table one.", Err("IsClean(Table1)"));
         assert_eq!(next.goal_text.as_deref(), Some("IsClean(Table1)"));
         assert!(next.clarification.is_none());
     }
