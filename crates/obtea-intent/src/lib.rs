@@ -9,23 +9,29 @@
 //! - [`candidate_atoms`]: the atoms a parse makes plausible (what obtea-llm's hybrid mode lets
 //!   a constrained decoder choose among).
 //! - [`Clarification`]: asked when the instruction names something the scenario lacks or
-//!   stays ambiguous; no goal is produced then.
+//!   stays ambiguous; no goal is produced then. [`continue_with_answer`] reads the answer.
+//! - [`knowledge`]: unknown words read through WordNet and an English word list (spelling,
+//!   kinds and synonyms, described states, verb synonyms), each reading with its source.
 //!
 //! Offline and pure: no HTTP, no planner. Data flows one way: obtea-scenario → obtea-intent →
 //! obtea-llm (the LLM and hybrid modes) → obtea-eval (scores) → CLI / Python.
 
 mod candidates;
+mod dialogue;
 mod formula;
 mod frames;
 mod interpreter;
+pub mod knowledge;
 mod lexicon;
 mod parser;
 mod resolve;
 mod scan;
 mod vocab;
+pub mod wordnet;
 pub mod words;
 
 pub use candidates::candidate_atoms;
+pub use dialogue::{continue_with_answer, AnswerError, Answered};
 pub use interpreter::Parser;
 pub use lexicon::{check_lexicon, Lexicon, LexiconIssue};
 pub use parser::{explain, parse, Clarification, ClarifyReason, Parse};
