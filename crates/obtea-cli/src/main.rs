@@ -24,6 +24,7 @@ mod plan;
 mod plan_goals;
 mod progress;
 mod run;
+mod serve;
 
 use clap::{Parser, Subcommand};
 use exit::Code;
@@ -65,6 +66,8 @@ enum Command {
     EvalLlm(eval_llm::EvalLlmArgs),
     /// Run a goal against a live world (JSON lines on stdin/stdout), replanning when the tree cannot continue.
     Run(run::RunArgs),
+    /// Serve the web console and JSON API (default http://127.0.0.1:8080/).
+    Serve(serve::ServeArgs),
 }
 
 fn main() -> ExitCode {
@@ -88,6 +91,7 @@ fn main() -> ExitCode {
         Command::Interpret(a) => interpret::run_interpret(a, &inputs),
         Command::EvalLlm(a) => eval_llm::run_eval_llm(a, &inputs),
         Command::Run(a) => run::run_run(a, &inputs),
+        Command::Serve(a) => serve::run_serve(a, &inputs),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

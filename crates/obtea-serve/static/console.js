@@ -9,7 +9,7 @@ const SVG_NS = "http://www.w3.org/2000/svg";
 const ui = {
   scenarios: [], scenario: null, goal: null, tree: null, cost: null,
   state: [], initialState: [], changed: new Set(), collapsed: new Set(),
-  view: { x: 20, y: 20, k: 1 }, lastTick: null, running: false, done: false,
+  view: { x: 20, y: 20, k: 1 }, lastTick: null, running: false, done: false, ticks: 0,
 };
 
 async function api(path, body) {
@@ -64,7 +64,7 @@ function selectScenario(name) {
 function resetState() {
   ui.state = ui.initialState.slice();
   ui.changed.clear();
-  ui.lastTick = null; ui.done = false;
+  ui.lastTick = null; ui.done = false; ui.ticks = 0;
   $("log").replaceChildren();
   $("run-status").replaceChildren();
   renderAtoms();
@@ -193,7 +193,7 @@ async function step() {
     const t = r.ticks[0];
     ui.state = t.state;
     ui.lastTick = t;
-    const n = $("log").children.length + 1;
+    const n = ++ui.ticks;
     const line = t.action ? `${t.action}` : `tree returned ${t.status}`;
     const li = el("li", {}, line);
     if (t.replanned) {
