@@ -53,7 +53,17 @@ if ! command -v dot >/dev/null 2>&1; then
     fi
 fi
 
-step "Interoperability: BehaviorTree.CPP, py_trees, Fast Downward (pytest tests/python)"
+if ! { command -v chromium >/dev/null 2>&1 && command -v chromedriver >/dev/null 2>&1; }; then
+    step "Chromium and its driver (for the console's browser test, tests/python/test_console.py)"
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+        (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver >/dev/null) ||
+            echo "warning: could not install chromium; the console's browser test is then skipped"
+    else
+        echo "note: chromium is not installed and this is not root with apt-get; the console's browser test is skipped"
+    fi
+fi
+
+step "Interoperability and the web console: BehaviorTree.CPP, py_trees, Fast Downward, Chromium (pytest tests/python)"
 "$venv/bin/python" -m pytest tests/python -q
 
 step "Fuzz smoke run (scripts/fuzz-smoke.sh: every cargo-fuzz target, bounded; skipped without nightly + cargo-fuzz)"
