@@ -130,7 +130,7 @@ pub fn goal(sc: &Scenario, field: &str, text: &str, limits: &DnfLimits) -> Resul
     sc.parse_goal_with_limits(text, limits).map_err(|e| {
         let span = e.located().first().map(|l| {
             let end = text[l.offset.min(text.len())..]
-                .find(|c: char| matches!(c, ',' | ')' | '&' | '|' | ' '))
+                .find([',', ')', '&', '|', ' '])
                 .map_or(text.len(), |n| l.offset + n.max(1));
             Span {
                 column: Some(l.column),

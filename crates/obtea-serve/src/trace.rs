@@ -159,7 +159,7 @@ pub fn simulate(
             state: world.state.clone(),
             replanned: None,
         };
-        let goal_holds = goal.map_or(true, |g| g.dnf.eval(|&x| world.state.contains(x)));
+        let goal_holds = goal.is_none_or(|g| g.dnf.eval(|&x| world.state.contains(x)));
         let stop = match (status, goal) {
             (Status::Success, _) if goal_holds => Some(Outcome::Success),
             (Status::Failure, _) if world.inapplicable.is_some() => Some(Outcome::Inapplicable),
