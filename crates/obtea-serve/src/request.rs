@@ -152,15 +152,15 @@ pub fn state(sc: &Scenario, atoms: Option<&[String]>) -> Result<State, ApiError>
     };
     for (i, a) in atoms.iter().enumerate() {
         sc.state_from_names([a.as_str()])
-            .map_err(|message| ApiError::InvalidField {
+            .map_err(|e| ApiError::InvalidField {
                 field: format!("state[{i}]"),
-                message,
+                message: e.to_string(),
             })?;
     }
     sc.state_from_names(atoms.iter().map(String::as_str))
-        .map_err(|message| ApiError::InvalidField {
+        .map_err(|e| ApiError::InvalidField {
             field: "state".into(),
-            message,
+            message: e.to_string(),
         })
 }
 
