@@ -9,9 +9,9 @@ without them these tests are skipped with the reason printed.
 """
 
 import json
-import pathlib
 import shutil
 import subprocess
+import urllib.parse
 import urllib.request
 
 import pytest
@@ -150,3 +150,29 @@ def test_instruction_clarification_step_toggle_and_run(server, browser):
     log = d.find_element(By.ID, "log").text.splitlines()
     assert log[-2:] == ["PutDown(Coffee,Table2)", "tree returned Success"], log
     d.save_screenshot(str(DOCS / "console-run.png"))
+
+
+def test_a_virtualhome_size_tree_opens_folded_and_zooms(server, browser):
+    d = browser
+    goal = "IsIn_milk_microwave & IsClose_microwave & IsSwitchedOn_computer"
+    plan = api(server, "/api/plan", {"scenario": "virtualhome", "goal": goal})
+    assert plan["tree_size"]["nodes"] > 5000
+    d.get(f"{server}/?scenario=virtualhome&goal={urllib.parse.quote(goal)}")
+    count = "return document.querySelectorAll('#tree g.node').length"
+    wait(d, 30).until(lambda d: d.execute_script(count) > 0)
+    # Drawn folded: a few hundred nodes, the folded ones marked with what they hide.
+    shown = d.execute_script(count)
+    assert shown <= 400, shown
+    folded = d.find_elements(By.CSS_SELECTOR, "#tree text.collapsed-mark")
+    assert folded
+    # Opening one folded sub-tree draws its children.
+    d.execute_script("arguments[0].parentNode.dispatchEvent(new MouseEvent('click', {bubbles: true}))", folded[0])
+    assert d.execute_script(count) > shown
+    viewport = d.find_element(By.ID, "viewport")
+    d.find_element(By.ID, "fit").click()
+    fitted = viewport.get_attribute("transform")
+    d.find_element(By.ID, "zoom-in").click()
+    assert viewport.get_attribute("transform") != fitted
+    d.find_element(By.ID, "fit").click()
+    assert viewport.get_attribute("transform") == fitted
+    d.save_screenshot(str(DOCS / "console-virtualhome.png"))

@@ -168,12 +168,32 @@ async function plan() {
   if (!goal) return;
   try {
     const r = await api("/api/plan", { scenario: ui.scenario.name, goal });
-    ui.goal = goal; ui.tree = r.tree; ui.cost = r.cost; ui.collapsed.clear();
+    ui.goal = goal; ui.tree = r.tree; ui.cost = r.cost;
+    collapseLargeTree(r.tree);
     info.replaceChildren(el("div", {}, `cost ${r.cost} · ${r.tree_size.nodes} nodes (${r.tree_size.conditions} conditions, ${r.tree_size.actions} actions) · planned in ${(r.time_s * 1000).toFixed(2)} ms`));
     if (!$("instruction").value.trim()) setLink({ goal });
     resetState();
     fit();
   } catch (e) { showError(info, e); clearTree(); }
+}
+
+// Sub-trees collapsed so that a big tree opens readable: the deepest level at which at most
+// VISIBLE_NODES nodes show is drawn, the composites on it folded (click one to open it).
+const VISIBLE_NODES = 400;
+function collapseLargeTree(root) {
+  ui.collapsed.clear();
+  const levels = [];
+  let nextId = 0;
+  (function visit(n, depth) {
+    const id = nextId++;
+    (levels[depth] = levels[depth] || []).push({ id, composite: !!(n.children || n.child) });
+    for (const c of n.children || (n.child ? [n.child] : [])) visit(c, depth + 1);
+  })(root, 0);
+  let shown = 0, depth = 0;
+  while (depth + 1 < levels.length && shown + levels[depth].length + levels[depth + 1].length <= VISIBLE_NODES) {
+    shown += levels[depth].length; depth++;
+  }
+  if (depth + 1 < levels.length) for (const n of levels[depth]) if (n.composite) ui.collapsed.add(n.id);
 }
 
 function clearTree() {
@@ -197,7 +217,8 @@ async function step() {
     const line = t.action ? `${t.action}` : `tree returned ${t.status}`;
     const li = el("li", {}, line);
     if (t.replanned) {
-      ui.tree = t.replanned.tree; ui.collapsed.clear();
+      ui.tree = t.replanned.tree;
+      collapseLargeTree(ui.tree);
       li.className = "recovered";
       li.textContent = `no condition held: replanned (cost to goal ${t.replanned.cost})`;
       $("message").textContent = `No condition of the tree held in the changed world: a new tree was planned from this state (cost ${t.replanned.cost}).`;
@@ -211,6 +232,7 @@ async function step() {
     if (r.outcome === "success") {
       ui.done = true;
       status.replaceChildren(el("span", { class: "ok", id: "success" }, "✓ goal reached"));
+      $("message").textContent = `Goal reached: ${ui.goal} holds.`;
     } else if (r.outcome !== "steps") {
       ui.done = true;
       status.replaceChildren(el("span", { class: "error" }, `stopped: ${r.outcome}`));
@@ -329,7 +351,9 @@ function fit() {
   drawTree();
   const box = $("viewport").getBBox(), area = $("tree").getBoundingClientRect();
   if (!box.width || !area.width) return;
-  const k = Math.min(1.4, Math.max(0.15, Math.min((area.width - 40) / box.width, (area.height - 40) / (box.height + 20))));
+  // Whole tree when it fits at a readable size; a tall one is shown from its top at the
+  // smallest readable scale, to be panned (drag) or zoomed (wheel, +/−).
+  const k = Math.min(1.4, Math.max(0.6, Math.min((area.width - 40) / box.width, (area.height - 40) / (box.height + 20))));
   ui.view = { k, x: 20 - box.x * k, y: 24 - box.y * k };
   applyView();
 }

@@ -33,6 +33,12 @@ async fn post(c: &Client, base: &str, path: &str, body: Value) -> (StatusCode, V
     (status, r.json().await.unwrap())
 }
 
+async fn get(c: &Client, base: &str, path: &str) -> Value {
+    let r = c.get(format!("{base}{path}")).send().await.unwrap();
+    assert_eq!(r.status(), StatusCode::OK);
+    r.json().await.unwrap()
+}
+
 /// The server still plans the café goal at its optimal cost.
 async fn still_serving(c: &Client, base: &str) {
     let (s, v) = post(
@@ -83,24 +89,10 @@ async fn plan_interpret_and_the_catalog_answer_what_the_cli_answers() {
     assert_eq!(s, StatusCode::OK);
     assert_eq!(v["goal"], "On(Coffee,Table3)");
     assert_eq!(v["dnf"], json!([["On(Coffee,Table3)"]]));
-    let cat: Value = c
-        .get(format!("{base}/api/scenarios"))
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let cat = get(&c, &base, "/api/scenarios").await;
     assert_eq!(cat["scenarios"][0]["name"], "cafe");
     assert_eq!(cat["scenarios"][0]["counts"]["actions"], 174);
-    let doc: Value = c
-        .get(format!("{base}/api/openapi.json"))
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let doc = get(&c, &base, "/api/openapi.json").await;
     for p in [
         "/api/scenarios",
         "/api/interpret",
@@ -167,12 +159,11 @@ async fn bad_requests_are_located_4xx_and_the_server_goes_on() {
         .header("content-type", "application/json")
         .body(big)
         .send()
-        .await;
-    if let Ok(r) = r {
-        assert_eq!(r.status(), StatusCode::PAYLOAD_TOO_LARGE);
-        let v: Value = r.json().await.unwrap();
-        assert_eq!(v["limit"], "max_body_bytes");
-    }
+        .await
+        .unwrap();
+    assert_eq!(r.status(), StatusCode::PAYLOAD_TOO_LARGE);
+    let v: Value = r.json().await.unwrap();
+    assert_eq!(v["limit"], "max_body_bytes");
     still_serving(&c, &base).await;
     // An unknown object: the CLI's located report, and its span in the goal.
     let (s, v) = post(
