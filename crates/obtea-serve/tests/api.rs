@@ -149,21 +149,17 @@ async fn bad_requests_are_located_4xx_and_the_server_goes_on() {
     assert_eq!(v["kind"], "invalid_json");
     assert_eq!(v["span"]["line"], 2);
     still_serving(&c, &base).await;
-    // A 20 MB body.
-    let big = format!(
-        "{{\"scenario\":\"cafe\",\"goal\":\"{}\"}}",
-        "x".repeat(20 << 20)
-    );
-    let r = c
-        .post(format!("{base}/api/plan"))
-        .header("content-type", "application/json")
-        .body(big)
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), StatusCode::PAYLOAD_TOO_LARGE);
-    let v: Value = r.json().await.unwrap();
-    assert_eq!(v["limit"], "max_body_bytes");
+    // A 20 MB body. Sent over a plain socket that stops writing once it has sent more than the
+    // server takes and then reads: a client still writing when the server has answered and
+    // closed gets a reset, so an HTTP client would make this test racy.
+    let answer = tokio::task::spawn_blocking({
+        let addr = base.trim_start_matches("http://").to_string();
+        move || oversized_body(&addr, 20 << 20, 2 << 20)
+    })
+    .await
+    .unwrap();
+    assert!(answer.starts_with("HTTP/1.1 413"), "{answer}");
+    assert!(answer.contains("\"limit\":\"max_body_bytes\""), "{answer}");
     still_serving(&c, &base).await;
     // An unknown object: the CLI's located report, and its span in the goal.
     let (s, v) = post(
@@ -309,6 +305,22 @@ async fn a_hundred_concurrent_plans_are_all_answered_within_the_bounds() {
     // Bounded in time: every request has its answer long before the server's plan timeout.
     assert!(t0.elapsed() < Duration::from_secs(60));
     still_serving(&c, &base).await;
+}
+
+/// Announces a body of `declared` bytes, sends `sent` of them, and returns the server's answer.
+fn oversized_body(addr: &str, declared: usize, sent: usize) -> String {
+    use std::io::{Read, Write};
+    let mut s = std::net::TcpStream::connect(addr).unwrap();
+    s.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
+    let head = format!(
+        "POST /api/plan HTTP/1.1\r\nHost: {addr}\r\nContent-Type: application/json\r\nContent-Length: {declared}\r\n\r\n"
+    );
+    s.write_all(head.as_bytes()).unwrap();
+    // The server may answer and close before all of it is written: that is fine.
+    let _ = s.write_all(&vec![b' '; sent]);
+    let mut answer = Vec::new();
+    let _ = s.read_to_end(&mut answer);
+    String::from_utf8_lossy(&answer).into_owned()
 }
 
 async fn futures_join<T>(handles: Vec<tokio::task::JoinHandle<T>>) -> Vec<T> {
