@@ -25,6 +25,7 @@ mod plan_goals;
 mod progress;
 mod run;
 mod serve;
+mod state_input;
 
 use clap::{Parser, Subcommand};
 use exit::Code;
