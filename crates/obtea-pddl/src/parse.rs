@@ -1,15 +1,15 @@
 //! PDDL text → [`Domain`] / [`Problem`]: sections, typed lists, conditions and effects of the
-//! supported STRIPS fragment, every refusal located at `file:line:col`.
+//! supported fragment (STRIPS with negation, equality, costs; ADL; derived predicates), every refusal located at `file:line:col`.
 //!
 //! Requirement flags of the fragment (`:strips :typing :negative-preconditions :equality
-//! :action-costs :disjunctive-preconditions`, the last for the goal only) are accepted; so are
-//! `:adl` and the quantifier / conditional-effect flags it implies, because many STRIPS domains
-//! declare them without using them: each such construct is refused where it is written.
-//! Flags of features with no STRIPS reading (durative actions, numeric fluents, derived
-//! predicates, timed literals, preferences, constraints) are refused at the flag.
+//! :action-costs :disjunctive-preconditions`), ADL's (`:adl`, quantified preconditions, conditional
+//! effects) and `:derived-predicates` are accepted. Flags of features with no instantaneous
+//! propositional reading (durative actions, numeric fluents, timed literals, preferences,
+//! constraints) are refused at the flag.
 
 use crate::ast::*;
 use crate::error::{PddlError, PddlErrorKind as K};
+use crate::parse_action::{parse_action, parse_derived, split_derived};
 use crate::sexp::{self, Loc, Sexp};
 use std::collections::{HashMap, HashSet};
 
@@ -26,35 +26,36 @@ const ACCEPTED: &[&str] = &[
     ":quantified-preconditions",
     ":existential-preconditions",
     ":universal-preconditions",
+    ":derived-predicates",
 ];
 
-struct P<'a> {
-    file: &'a str,
+pub(crate) struct P<'a> {
+    pub file: &'a str,
 }
 
 impl P<'_> {
-    fn err<T>(&self, kind: K, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
+    pub(crate) fn err<T>(&self, kind: K, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
         Err(PddlError::at(kind, self.file, at.loc(), m))
     }
-    fn syntax<T>(&self, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
+    pub(crate) fn syntax<T>(&self, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
         self.err(K::Syntax, at, m)
     }
-    fn unsupported<T>(&self, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
+    pub(crate) fn unsupported<T>(&self, at: &Sexp, m: impl Into<String>) -> Result<T, PddlError> {
         self.err(K::Unsupported, at, m)
     }
-    fn list<'s>(&self, e: &'s Sexp, what: &str) -> Result<&'s [Sexp], PddlError> {
+    pub(crate) fn list<'s>(&self, e: &'s Sexp, what: &str) -> Result<&'s [Sexp], PddlError> {
         match e.list() {
             Some(v) => Ok(v),
             None => self.syntax(e, format!("expected {what}, found {}", e.describe())),
         }
     }
-    fn sym<'s>(&self, e: &'s Sexp, what: &str) -> Result<&'s str, PddlError> {
+    pub(crate) fn sym<'s>(&self, e: &'s Sexp, what: &str) -> Result<&'s str, PddlError> {
         match e.sym() {
             Some(s) => Ok(s),
             None => self.syntax(e, format!("expected {what}, found {}", e.describe())),
         }
     }
-    fn name(&self, e: &Sexp, what: &str) -> Result<String, PddlError> {
+    pub(crate) fn name(&self, e: &Sexp, what: &str) -> Result<String, PddlError> {
         let s = self.sym(e, what)?;
         if is_name(s) {
             Ok(s.to_string())
@@ -63,7 +64,11 @@ impl P<'_> {
         }
     }
     /// `(define (KIND name) …)`: returns name and the sections.
-    fn define<'s>(&self, top: &'s Sexp, kind: &str) -> Result<(String, &'s [Sexp]), PddlError> {
+    pub(crate) fn define<'s>(
+        &self,
+        top: &'s Sexp,
+        kind: &str,
+    ) -> Result<(String, &'s [Sexp]), PddlError> {
         let v = self.list(top, "`(define …)`")?;
         if v.first().and_then(Sexp::sym) != Some("define") {
             return self.syntax(top, "expected `(define …)`");
@@ -83,7 +88,7 @@ impl P<'_> {
         }
     }
     /// A type after `-`: a name or `(either a b …)`.
-    fn type_ref(&self, t: &Sexp) -> Result<TypeRef, PddlError> {
+    pub(crate) fn type_ref(&self, t: &Sexp) -> Result<TypeRef, PddlError> {
         if t.head() == Some("either") {
             let v = &self.list(t, "a type")?[1..];
             if v.is_empty() {
@@ -95,7 +100,7 @@ impl P<'_> {
         }
     }
     /// `a b - t c` → [(a,t),(b,t),(c,object)]; `?x` names for parameters.
-    fn typed_list(&self, items: &[Sexp], what: &str) -> Result<Vec<Typed>, PddlError> {
+    pub(crate) fn typed_list(&self, items: &[Sexp], what: &str) -> Result<Vec<Typed>, PddlError> {
         let mut out = Vec::new();
         let mut pending: Vec<(String, Loc)> = Vec::new();
         let mut i = 0;
@@ -131,7 +136,7 @@ impl P<'_> {
         }));
         Ok(out)
     }
-    fn term(&self, e: &Sexp) -> Result<Term, PddlError> {
+    pub(crate) fn term(&self, e: &Sexp) -> Result<Term, PddlError> {
         let s = self.sym(e, "a variable or an object")?;
         match s.strip_prefix('?') {
             Some(v) if is_name(v) => Ok(Term::Var(s.to_string())),
@@ -139,7 +144,7 @@ impl P<'_> {
             None => Ok(Term::Obj(self.name(e, "object name")?)),
         }
     }
-    fn atom(&self, e: &Sexp) -> Result<AtomT, PddlError> {
+    pub(crate) fn atom(&self, e: &Sexp) -> Result<AtomT, PddlError> {
         let v = self.list(e, "an atom `(predicate args…)`")?;
         let Some(first) = v.first() else {
             return self.syntax(e, "empty atom `()`");
@@ -155,22 +160,36 @@ impl P<'_> {
             loc: e.loc().clone(),
         })
     }
-    /// A goal formula (`and`, `or`, `not`, atoms) or, with `in_goal` false, a precondition
-    /// (`and`, `not`, atoms, `=`).
-    fn cond(&self, e: &Sexp, in_goal: bool) -> Result<Cond, PddlError> {
+    /// A condition: `and`, `or`, `not`, `imply`, `forall`, `exists`, atoms, and with
+    /// `in_goal` false also `=`.
+    pub(crate) fn cond(&self, e: &Sexp, in_goal: bool) -> Result<Cond, PddlError> {
         let v = self.list(e, "a condition")?;
         let subs = |v: &[Sexp]| -> Result<Vec<Cond>, PddlError> {
             v.iter().map(|c| self.cond(c, in_goal)).collect()
         };
         match e.head() {
             Some("and") => Ok(Cond::And(subs(&v[1..])?)),
-            Some("or") if in_goal => Ok(Cond::Or(subs(&v[1..])?)),
-            Some("or") => self.unsupported(
-                e,
-                "`or` in an action precondition is not supported (only in the goal)",
-            ),
+            Some("or") => Ok(Cond::Or(subs(&v[1..])?)),
             Some("not") if v.len() == 2 => Ok(Cond::Not(Box::new(self.cond(&v[1], in_goal)?))),
             Some("not") => self.syntax(e, "`not` takes exactly one condition"),
+            Some("imply") if v.len() == 3 => Ok(Cond::Imply(
+                Box::new(self.cond(&v[1], in_goal)?),
+                Box::new(self.cond(&v[2], in_goal)?),
+            )),
+            Some("imply") => self.syntax(e, "`imply` takes exactly two conditions"),
+            Some(k @ ("forall" | "exists")) => {
+                let [_, vars, body] = v else {
+                    return self.syntax(e, format!("expected `({k} (?x - type …) condition)`"));
+                };
+                let vars = self.quantified(self.list(vars, "a variable list")?, k)?;
+                let body = Box::new(self.cond(body, in_goal)?);
+                let loc = e.loc().clone();
+                Ok(if k == "forall" {
+                    Cond::Forall(vars, body, loc)
+                } else {
+                    Cond::Exists(vars, body, loc)
+                })
+            }
             Some("=") if in_goal => self.unsupported(e, "`=` in the goal is not supported"),
             Some("=") if v.len() == 3 => Ok(Cond::Eq(
                 self.term(&v[1])?,
@@ -178,52 +197,50 @@ impl P<'_> {
                 e.loc().clone(),
             )),
             Some("=") => self.syntax(e, "`=` takes exactly two terms"),
-            Some(
-                k @ ("imply" | "forall" | "exists" | "when" | "preference" | ">" | "<" | ">="
-                | "<="),
-            ) => self.unsupported(
+            Some(k @ ("when" | "preference" | ">" | "<" | ">=" | "<=")) => self.unsupported(
                 e,
                 format!(
-                    "`{k}` is not supported (STRIPS with negative preconditions and equality only)"
+                    "`{k}` is not supported in a condition (no numeric or preference conditions)"
                 ),
             ),
             _ if v.is_empty() => Ok(Cond::And(vec![])),
             _ => Ok(Cond::Atom(self.atom(e)?)),
         }
     }
+    /// The variable list of a quantifier: `(?x - t ?y)`, variables only, none twice.
+    pub(crate) fn quantified(&self, items: &[Sexp], what: &str) -> Result<Vec<Typed>, PddlError> {
+        let vars = self.typed_list(items, "variable")?;
+        let mut seen = HashSet::new();
+        for x in &vars {
+            if !x.name.starts_with('?') {
+                return Err(PddlError::at(
+                    K::Syntax,
+                    self.file,
+                    &x.loc,
+                    format!(
+                        "`{}` in the variables of `{what}` is not a variable",
+                        x.name
+                    ),
+                ));
+            }
+            if !seen.insert(x.name.as_str()) {
+                return Err(PddlError::at(
+                    K::Invalid,
+                    self.file,
+                    &x.loc,
+                    format!("variable `{}` declared twice", x.name),
+                ));
+            }
+        }
+        Ok(vars)
+    }
 }
 
 /// PDDL names: a letter, then letters, digits, `-` and `_`.
-fn is_name(s: &str) -> bool {
+pub(crate) fn is_name(s: &str) -> bool {
     s.starts_with(|c: char| c.is_ascii_alphabetic())
         && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
-}
-
-/// A precondition as a conjunction of literals; `at` locates a refusal.
-fn flatten_pre(
-    p: &P,
-    c: &Cond,
-    pos: bool,
-    at: &Sexp,
-    out: &mut Vec<PreLiteral>,
-) -> Result<(), PddlError> {
-    match c {
-        Cond::And(v) if pos => v.iter().try_for_each(|x| flatten_pre(p, x, pos, at, out)),
-        Cond::Not(x) => flatten_pre(p, x, !pos, at, out),
-        Cond::Atom(a) => {
-            out.push(PreLiteral::Atom(pos, a.clone()));
-            Ok(())
-        }
-        Cond::Eq(x, y, l) => {
-            out.push(PreLiteral::Eq(pos, x.clone(), y.clone(), l.clone()));
-            Ok(())
-        }
-        Cond::And(_) | Cond::Or(_) => p.unsupported(
-            at,
-            "a negated conjunction in a precondition is not supported (it is a disjunction)",
-        ),
-    }
 }
 
 /// Parses a domain file; `file` names it in error locations.
@@ -239,6 +256,7 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
         constants: vec![],
         predicates: vec![],
         actions: vec![],
+        derived: vec![],
     };
     let mut action_names: HashSet<String> = HashSet::new();
     for s in sections {
@@ -301,143 +319,22 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
                 }
                 d.actions.push(a);
             }
-            Some(
-                k @ (":durative-action" | ":derived" | ":axiom" | ":constraints" | ":process"
-                | ":event"),
-            ) => return p.unsupported(s, format!("`{k}` is not supported (STRIPS actions only)")),
+            Some(":derived") => d.derived.push(parse_derived(&p, s, v)?),
+            Some(k @ (":durative-action" | ":axiom" | ":constraints" | ":process" | ":event")) => {
+                return p.unsupported(
+                    s,
+                    format!("`{k}` is not supported (instantaneous actions only)"),
+                )
+            }
             Some(k) => return p.syntax(s, format!("unknown domain section `{k}`")),
             None => return p.syntax(s, "expected a section such as `(:action …)`"),
         }
     }
+    let derived: HashSet<&str> = d.derived.iter().map(|x| x.predicate.as_str()).collect();
+    for a in &mut d.actions {
+        split_derived(a, &derived);
+    }
     Ok(d)
-}
-
-fn parse_action(p: &P, s: &Sexp, v: &[Sexp]) -> Result<ActionDef, PddlError> {
-    let name = p.name(v.get(1).unwrap_or(s), "action name")?;
-    let mut a = ActionDef {
-        name,
-        params: vec![],
-        pre: vec![],
-        add: vec![],
-        del: vec![],
-        cost: None,
-        loc: s.loc().clone(),
-    };
-    let mut i = 2;
-    while i < v.len() {
-        let key = p.sym(&v[i], "`:parameters`, `:precondition` or `:effect`")?;
-        let Some(val) = v.get(i + 1) else {
-            return p.syntax(&v[i], format!("`{key}` without a value"));
-        };
-        match key {
-            ":parameters" => {
-                a.params = p.typed_list(p.list(val, "a parameter list")?, "parameter")?;
-                let mut seen = HashSet::new();
-                if let Some(dup) = a.params.iter().find(|x| !seen.insert(x.name.as_str())) {
-                    return Err(PddlError::at(
-                        K::Invalid,
-                        p.file,
-                        &dup.loc,
-                        format!("parameter `{}` declared twice", dup.name),
-                    ));
-                }
-            }
-            ":precondition" => {
-                let c = p.cond(val, false)?;
-                flatten_pre(p, &c, true, val, &mut a.pre)?;
-            }
-            ":effect" => effect(p, val, &mut a)?,
-            // PDDL 1.2's extra (existentially read) variables and action expansions.
-            k @ (":vars" | ":expansion" | ":only-in-expansions") => {
-                return p.unsupported(&v[i], format!("`{k}` is not supported (PDDL 1.2 ADL)"))
-            }
-            k => return p.syntax(&v[i], format!("unknown action key `{k}`")),
-        }
-        i += 2;
-    }
-    let declared: HashSet<&str> = a.params.iter().map(|x| x.name.as_str()).collect();
-    let check = |t: &Term, at: &Loc| match t {
-        Term::Var(x) if !declared.contains(x.as_str()) => Err(PddlError::at(
-            K::Invalid,
-            p.file,
-            at,
-            format!("variable `{x}` is not a parameter of `{}`", a.name),
-        )),
-        _ => Ok(()),
-    };
-    for l in &a.pre {
-        match l {
-            PreLiteral::Atom(_, at) => at.args.iter().try_for_each(|t| check(t, &at.loc))?,
-            PreLiteral::Eq(_, x, y, loc) => {
-                check(x, loc)?;
-                check(y, loc)?
-            }
-        }
-    }
-    for at in a.add.iter().chain(&a.del) {
-        at.args.iter().try_for_each(|t| check(t, &at.loc))?;
-    }
-    if let Some((CostExpr::Fn(_, args), loc)) = &a.cost {
-        args.iter().try_for_each(|t| check(t, loc))?;
-    }
-    Ok(a)
-}
-
-fn effect(p: &P, e: &Sexp, a: &mut ActionDef) -> Result<(), PddlError> {
-    let v = p.list(e, "an effect")?;
-    match e.head() {
-        Some("and") => v[1..].iter().try_for_each(|x| effect(p, x, a)),
-        Some("not") if v.len() == 2 => {
-            a.del.push(p.atom(&v[1])?);
-            Ok(())
-        }
-        Some("increase") if v.len() == 3 => {
-            if v[1].head() != Some("total-cost") || v[1].list().map(<[Sexp]>::len) != Some(1) {
-                return p.unsupported(
-                    &v[1],
-                    "only `(increase (total-cost) …)` is supported (:action-costs)",
-                );
-            }
-            if a.cost.is_some() {
-                return p.err(K::Invalid, e, "a second `increase` of total-cost");
-            }
-            let cost = match &v[2] {
-                Sexp::Sym(n, _) => CostExpr::Const(parse_cost(n).ok_or_else(|| {
-                    PddlError::at(
-                        K::Invalid,
-                        p.file,
-                        v[2].loc(),
-                        format!(
-                            "`{n}` is not a cost (a non-negative integer at most {})",
-                            obtea_scenario::MAX_ACTION_COST
-                        ),
-                    )
-                })?),
-                Sexp::List(..) => {
-                    let at = p.atom(&v[2])?;
-                    CostExpr::Fn(at.predicate, at.args)
-                }
-            };
-            a.cost = Some((cost, v[2].loc().clone()));
-            Ok(())
-        }
-        Some(k @ ("forall" | "when")) => p.unsupported(
-            e,
-            format!("`{k}` effects are not supported (no conditional or universal effects)"),
-        ),
-        Some(k @ ("decrease" | "assign" | "scale-up" | "scale-down" | "increase" | "not")) => p
-            .unsupported(
-                e,
-                format!(
-                "unsupported effect `{k}` (the only numeric effect is `(increase (total-cost) …)`)"
-            ),
-            ),
-        _ if v.is_empty() => Ok(()),
-        _ => {
-            a.add.push(p.atom(e)?);
-            Ok(())
-        }
-    }
 }
 
 /// A cost as written: a non-negative integer (`5`, or with a zero fraction: `5.0`, `5.000`)
