@@ -6,10 +6,11 @@
 //! a formula template over slots `{x}`, `{y}` (`means`) and the ways to say it (`say`).
 //! Building the lexicon validates the table: every problem is a [`LexiconIssue`] with the
 //! `file:line:col` of the string at fault, and the faulty entry is left out. (One job, derive
-//! and validate the vocabulary, at just over 600 lines.)
+//! and validate the vocabulary; a phrase's `means` becomes a [`Template`] in `template.rs`.)
 
+use crate::template::{build_template, Template, SLOT_PREFIX};
 use crate::words::{cardinal_value, key, number_words, split_name, tokenize};
-use obtea_scenario::{Location, ObjectId, PredicateId, Scenario, Spelled};
+use obtea_scenario::{Location, ObjectId, Scenario, Spelled};
 use std::collections::{BTreeSet, HashMap, HashSet};
 
 /// A problem in the `[lexicon]` table.
@@ -28,25 +29,6 @@ impl std::fmt::Display for LexiconIssue {
 pub(crate) const MOTION_PREPOSITIONS: &[&str] = &[
     "to", "over", "toward", "towards", "into", "onto", "at", "by", "near", "next",
 ];
-
-/// How slots are written while `means` goes through the formula parser.
-const SLOT_PREFIX: &str = "ZzSlot";
-
-/// An argument of a template atom.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub(crate) enum Arg {
-    Slot(usize),
-    Object(ObjectId),
-}
-
-/// A phrase's meaning: a formula over atoms whose arguments are slots or fixed objects.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub(crate) enum Template {
-    Atom(PredicateId, Vec<Arg>),
-    Not(Box<Template>),
-    And(Vec<Template>),
-    Or(Vec<Template>),
-}
 
 /// A `[[lexicon.phrase]]` entry once checked.
 #[derive(Clone, Debug)]
@@ -450,7 +432,8 @@ fn phrase(
         )
     })?;
     let mut slot_objects: Vec<Option<BTreeSet<ObjectId>>> = vec![None; slots.len()];
-    let template = template(sc, &f, &slots, &mut slot_objects).map_err(|m| err(&means.at, m))?;
+    let template = build_template(sc, &f, &slots, &mut slot_objects)
+        .map_err(|e| err(&means.at, e.to_string()))?;
     let slot_objects: Vec<BTreeSet<ObjectId>> = slot_objects
         .into_iter()
         .map(Option::unwrap_or_default)
@@ -581,70 +564,6 @@ fn phrase(
         },
         cues,
     ))
-}
-
-fn template(
-    sc: &Scenario,
-    f: &obtea_logic::Formula,
-    slots: &[String],
-    objs: &mut [Option<BTreeSet<ObjectId>>],
-) -> Result<Template, String> {
-    use obtea_logic::Formula as F;
-    Ok(match f {
-        F::Atom(a) => {
-            let p = sc
-                .predicate_id(&a.predicate)
-                .ok_or_else(|| format!("unknown predicate `{}` in `means`", a.predicate))?;
-            let params = &sc.predicates[p as usize].params;
-            if params.len() != a.args.len() {
-                return Err(format!(
-                    "`{}` takes {} argument(s), `means` gives {}",
-                    a.predicate,
-                    params.len(),
-                    a.args.len()
-                ));
-            }
-            let mut args = Vec::new();
-            for (arg, &t) in a.args.iter().zip(params) {
-                let fits: BTreeSet<ObjectId> =
-                    sc.types[t as usize].objects.iter().copied().collect();
-                if let Some(name) = arg.strip_prefix(SLOT_PREFIX) {
-                    let i = slots
-                        .iter()
-                        .position(|s| s == name)
-                        .ok_or_else(|| format!("unknown slot `{{{name}}}`"))?;
-                    objs[i] = Some(match objs[i].take() {
-                        None => fits,
-                        Some(prev) => prev.intersection(&fits).copied().collect(),
-                    });
-                    args.push(Arg::Slot(i));
-                } else {
-                    let o = sc
-                        .object_id(arg)
-                        .ok_or_else(|| format!("unknown object `{arg}` in `means`"))?;
-                    if !fits.contains(&o) {
-                        return Err(format!(
-                            "`{arg}` is not a `{}` (argument of `{}`)",
-                            sc.types[t as usize].name, a.predicate
-                        ));
-                    }
-                    args.push(Arg::Object(o));
-                }
-            }
-            Template::Atom(p, args)
-        }
-        F::Not(x) => Template::Not(Box::new(template(sc, x, slots, objs)?)),
-        F::And(v) => Template::And(
-            v.iter()
-                .map(|x| template(sc, x, slots, objs))
-                .collect::<Result<_, _>>()?,
-        ),
-        F::Or(v) => Template::Or(
-            v.iter()
-                .map(|x| template(sc, x, slots, objs))
-                .collect::<Result<_, _>>()?,
-        ),
-    })
 }
 
 /// The problems of a scenario's `[lexicon]` table (for `obtea check`).

@@ -26,6 +26,7 @@ mod lexicon;
 mod parser;
 mod resolve;
 mod scan;
+mod template;
 mod vocab;
 pub mod wordnet;
 pub mod words;

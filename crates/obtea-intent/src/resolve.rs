@@ -7,7 +7,8 @@
 
 use crate::formula::F;
 use crate::frames::{Arg, Frame, Join};
-use crate::lexicon::{Arg as TArg, Lexicon, Phrase, Template};
+use crate::lexicon::{Lexicon, Phrase};
+use crate::template::{Arg as TArg, Template};
 use obtea_scenario::{ObjectId, Scenario};
 use std::collections::BTreeSet;
 
