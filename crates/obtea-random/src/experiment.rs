@@ -10,7 +10,7 @@
 
 use crate::{RandomProblem, RandomSetting};
 use obtea_bt::{simulate, Node, SimOutcome};
-use obtea_planner::{optimal_forward, plan, Algorithm, ForwardOutcome, PlannerConfig};
+use obtea_planner::{optimal_forward, plan, Algorithm, ForwardOutcome, PlanError, PlannerConfig};
 use obtea_scenario::{Condition, Scenario, State};
 use std::time::Duration;
 
@@ -111,13 +111,14 @@ pub fn execute(
     }
 }
 
-/// Plans with `algorithm` at `compaction_depth` and executes the tree.
+/// Plans with `algorithm` at `compaction_depth` and executes the tree; a planning failure is
+/// the planner's error.
 pub fn plan_and_execute(
     p: &RandomProblem,
     algorithm: Algorithm,
     compaction_depth: usize,
     cfg: &ExperimentConfig,
-) -> Result<Execution, String> {
+) -> Result<Execution, PlanError> {
     let pc = PlannerConfig {
         algorithm,
         compaction_depth,
@@ -125,8 +126,7 @@ pub fn plan_and_execute(
         timeout: None,
         ..Default::default()
     };
-    let r = plan(&p.scenario, std::slice::from_ref(&p.goal), &p.start, &pc)
-        .map_err(|e| format!("{algorithm}: {e}"))?;
+    let r = plan(&p.scenario, std::slice::from_ref(&p.goal), &p.start, &pc)?;
     let mut e = execute(&r.tree, &p.scenario, &p.start, &p.goal, cfg.max_steps);
     e.plan_time = r.time;
     e.expanded = r.expanded;
@@ -145,8 +145,8 @@ pub fn run_problem(p: &RandomProblem, cfg: &ExperimentConfig) -> ProblemResult {
             }
             Some(e)
         }
-        Err(msg) => {
-            violations.push(format!("{what}: {msg}"));
+        Err(e) => {
+            violations.push(format!("{what}: {alg}: {e}"));
             None
         }
     };
