@@ -493,3 +493,31 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyGoalIssue>()?;
     Ok(())
 }
+
+/// A name that names no planner or interpreter mode (their `FromStr` says which are known).
+pub(crate) fn unknown_name(message: String) -> PyErr {
+    pyo3::exceptions::PyValueError::new_err(message)
+}
+
+/// A value that does not serialise to JSON (a tree, a transcript).
+pub(crate) fn json_error(e: serde_json::Error) -> PyErr {
+    pyo3::exceptions::PyValueError::new_err(format!("cannot write JSON: {e}"))
+}
+
+/// A random-problem setting that is out of range, with the setting it was.
+pub(crate) fn setting_error(
+    setting: &impl std::fmt::Display,
+    e: obtea_random::SettingError,
+) -> PyErr {
+    pyo3::exceptions::PyValueError::new_err(format!("invalid random setting {setting}: {e}"))
+}
+
+/// A BTPG or LLM-OBTEA dataset text that does not parse (the message has the line).
+pub(crate) fn dataset_error(e: obtea_scenario::datasets::DatasetError) -> PyErr {
+    pyo3::exceptions::PyValueError::new_err(e.to_string())
+}
+
+/// A builder document (a pickled built scenario) that is not a valid document.
+pub(crate) fn spec_error(e: obtea_scenario::SpecError) -> PyErr {
+    pyo3::exceptions::PyValueError::new_err(e.to_string())
+}

@@ -8,7 +8,7 @@ use std::time::Duration;
 use obtea_exec::{Event, ExecConfig, ExecError, Executor, Finish, LiveWorld};
 use obtea_planner::{Algorithm, PlannerConfig};
 use obtea_scenario::{self as sc, ActionId, State};
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 
 use crate::errors;
@@ -156,7 +156,7 @@ impl PyExecutor {
         let time_limit = timeout
             .map(|t| crate::seconds::seconds("timeout", t, false))
             .transpose()?;
-        let algorithm: Algorithm = planner.parse().map_err(PyValueError::new_err)?;
+        let algorithm: Algorithm = planner.parse().map_err(errors::unknown_name)?;
         let scen = scenario.get();
         let goal = crate::scenario::goal_arg(py, scen, goal, obtea_logic::DEFAULT_MAX_DNF_TERMS)?
             .for_scenario(py, scen)?;

@@ -4,7 +4,6 @@
 //! Connection settings come from obtea-llm's `LlmConfig::from_env`, overridden by the arguments.
 
 use obtea_llm::{Client, LlmConfig};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::errors;
@@ -15,7 +14,7 @@ pub(crate) fn to_py<'py>(
     py: Python<'py>,
     v: &impl serde::Serialize,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let text = serde_json::to_string(v).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let text = serde_json::to_string(v).map_err(errors::json_error)?;
     py.import("json")?.call_method1("loads", (text,))
 }
 
@@ -128,7 +127,7 @@ pub fn interpret(
     if api_key.is_some() {
         cfg = cfg.with_api_key(api_key);
     }
-    let mode: obtea_llm::Mode = interpreter.parse().map_err(PyValueError::new_err)?;
+    let mode: obtea_llm::Mode = interpreter.parse().map_err(errors::unknown_name)?;
     cfg.temperature = temperature;
     cfg.seed = seed;
     cfg.max_tokens = if grammar {
@@ -181,8 +180,8 @@ pub fn interpret(
             None => (Ok("[]".into()), Ok("[]".into()), "parser".into()),
         };
         Ok((
-            rounds.map_err(|e| PyValueError::new_err(e.to_string()))?,
-            messages.map_err(|e| PyValueError::new_err(e.to_string()))?,
+            rounds.map_err(errors::json_error)?,
+            messages.map_err(errors::json_error)?,
             backend,
         ))
     };

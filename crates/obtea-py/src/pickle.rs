@@ -112,8 +112,7 @@ fn goal_scenario_state(py: Python<'_>, g: &PyGoal) -> PyResult<Option<Py<PyTuple
 }
 
 fn tree_json(root: &Node, scen: &sc::Scenario) -> PyResult<String> {
-    serde_json::to_string(&obtea_export::to_document(root, scen))
-        .map_err(|e| PyValueError::new_err(e.to_string()))
+    serde_json::to_string(&obtea_export::to_document(root, scen)).map_err(errors::json_error)
 }
 
 fn tree_from_json(py: Python<'_>, scen: &sc::Scenario, json: &str) -> PyResult<Node> {

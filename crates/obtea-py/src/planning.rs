@@ -4,7 +4,6 @@ use std::sync::Arc;
 
 use obtea_planner::{self as planner, Algorithm, PlannerConfig};
 use obtea_scenario as sc;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
@@ -270,7 +269,7 @@ fn plan_as(
     form: Form,
 ) -> PyResult<PyPlanResult> {
     let algorithm: Algorithm = match o.planner {
-        Some(name) => name.parse().map_err(PyValueError::new_err)?,
+        Some(name) => name.parse().map_err(errors::unknown_name)?,
         None if crate::scenario_document::is_pddl(&scen.inner) => Algorithm::PDDL_DEFAULT,
         None => Algorithm::Obtea,
     };

@@ -6,7 +6,6 @@ use std::sync::Arc;
 use obtea_logic::{Dnf, Formula};
 use obtea_random::{self as rnd, RandomSetting};
 use obtea_scenario as sc;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyFrozenSet;
 
@@ -109,7 +108,7 @@ pub fn random_problems(
     };
     setting
         .validate()
-        .map_err(|e| PyValueError::new_err(format!("invalid random setting {setting}: {e}")))?;
+        .map_err(|e| crate::errors::setting_error(&setting, e))?;
     let problems: Vec<rnd::RandomProblem> = py.detach(|| {
         (first..first + count)
             .map(|i| rnd::generate(&setting, rnd::problem_seed(seed, i)))

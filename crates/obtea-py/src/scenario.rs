@@ -728,7 +728,7 @@ pub fn parse_btpg_goals(text: &str) -> PyResult<Vec<PyBenchmarkGoal>> {
                 })
                 .collect()
         })
-        .map_err(|e| PyValueError::new_err(e.to_string()))
+        .map_err(errors::dataset_error)
 }
 
 /// Parses LLM-OBTEA `Instruction:` / `Goal:` blocks into `(instruction, goal)` pairs.
@@ -736,5 +736,5 @@ pub fn parse_btpg_goals(text: &str) -> PyResult<Vec<PyBenchmarkGoal>> {
 pub fn parse_instruction_pairs(text: &str) -> PyResult<Vec<(String, String)>> {
     sc::datasets::parse_instruction_pairs(text)
         .map(|v| v.into_iter().map(|p| (p.instruction, p.goal)).collect())
-        .map_err(|e| PyValueError::new_err(e.to_string()))
+        .map_err(errors::dataset_error)
 }

@@ -201,8 +201,7 @@ fn ground(py: Python<'_>, document: Document) -> PyResult<Arc<sc::Scenario>> {
             Arc::new(imported.scenario)
         }
         Document::Built(json) => {
-            let builder = sc::ScenarioBuilder::from_json(json)
-                .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            let builder = sc::ScenarioBuilder::from_json(json).map_err(errors::spec_error)?;
             Arc::new(
                 py.detach(|| builder.finish())
                     .map_err(errors::builder_error)?,

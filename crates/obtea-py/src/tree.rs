@@ -491,7 +491,7 @@ impl PyBehaviorTree {
                     .map(|_| String::from_utf8(buf).unwrap_or_default())
             }
         };
-        r.map_err(|e| PyValueError::new_err(e.to_string()))
+        r.map_err(crate::errors::json_error)
     }
 
     /// The tree as a BehaviorTree.CPP v4 XML document (loads in BT.CPP, `behaviortreepy`,
