@@ -13,7 +13,8 @@ use pyo3::prelude::*;
 
 use crate::errors;
 use crate::llm::to_py;
-use crate::scenario::{state_from_py, PyScenario};
+use crate::scenario::PyScenario;
+use crate::state::state_from_py;
 use crate::tree::{status_from_py, PyBehaviorTree};
 
 /// A callback raised: its exception is kept in the world and re-raised by the caller.

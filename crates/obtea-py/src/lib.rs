@@ -2,6 +2,7 @@
 //! Errors are mapped to Python exceptions in `errors.rs` only.
 
 mod build_names;
+mod datasets;
 mod errors;
 mod executor;
 mod llm;
@@ -12,6 +13,7 @@ mod random;
 mod scenario;
 mod scenario_document;
 mod seconds;
+mod state;
 mod subgoal;
 mod tree;
 
@@ -25,10 +27,10 @@ fn _obtea_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scenario::PyPredicate>()?;
     m.add_class::<scenario::PyAction>()?;
     m.add_class::<scenario::PyGoal>()?;
-    m.add_class::<scenario::PyBenchmarkGoal>()?;
+    m.add_class::<datasets::PyBenchmarkGoal>()?;
     m.add_function(wrap_pyfunction!(scenario::parse_goal, m)?)?;
-    m.add_function(wrap_pyfunction!(scenario::parse_btpg_goals, m)?)?;
-    m.add_function(wrap_pyfunction!(scenario::parse_instruction_pairs, m)?)?;
+    m.add_function(wrap_pyfunction!(datasets::parse_btpg_goals, m)?)?;
+    m.add_function(wrap_pyfunction!(datasets::parse_instruction_pairs, m)?)?;
     m.add_class::<tree::PyStatus>()?;
     m.add_class::<tree::PyTreeNode>()?;
     m.add_class::<tree::PyTickResult>()?;

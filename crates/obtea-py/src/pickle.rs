@@ -18,11 +18,12 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyFrozenSet, PyTuple};
 use pyo3::IntoPyObjectExt;
 
+use crate::datasets::PyBenchmarkGoal;
 use crate::errors::{self, PyDiagnostic, PyGoalIssue};
 use crate::llm::PyInterpretation;
 use crate::planning::{PyPlanResult, PySubgoal};
 use crate::random::PyRandomProblem;
-use crate::scenario::{PyAction, PyBenchmarkGoal, PyGoal, PyPredicate, PyScenario};
+use crate::scenario::{PyAction, PyGoal, PyPredicate, PyScenario};
 use crate::scenario_document::{scenario_of, scenario_state};
 use crate::tree::{
     PyBehaviorTree, PyRunResult, PySimulationResult, PyStatus, PyTickResult, PyTreeNode,

@@ -9,7 +9,8 @@ use pyo3::types::PyBytes;
 
 use crate::errors;
 use crate::packed::{self, Lazy, SummaryWire};
-use crate::scenario::{state_from_py, PyGoal, PyScenario};
+use crate::scenario::{PyGoal, PyScenario};
+use crate::state::state_from_py;
 pub(crate) use crate::subgoal::PySubgoal;
 use crate::tree::PyBehaviorTree;
 

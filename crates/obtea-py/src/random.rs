@@ -9,7 +9,8 @@ use obtea_scenario as sc;
 use pyo3::prelude::*;
 use pyo3::types::PyFrozenSet;
 
-use crate::scenario::{state_to_py, PyGoal, PyScenario};
+use crate::scenario::{PyGoal, PyScenario};
+use crate::state::state_to_py;
 
 /// One generated problem: a scenario, a conjunctive goal and a start state.
 #[pyclass(frozen, module = "obtea_rs", name = "RandomProblem")]

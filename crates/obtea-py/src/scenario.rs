@@ -1,13 +1,12 @@
-//! `Scenario`, `Action`, `Predicate`, `Goal`, `parse_goal`, and the state conversions.
+//! `Scenario`, `Action`, `Predicate`, `Goal`, `parse_goal`.
 //!
 //! The Python face of one Rust type (`obtea_scenario::Scenario`) and its small companions, each
-//! method a conversion; the loaders (TOML, PDDL, builder) are what makes it over 600 lines.
+//! method a conversion; the state conversions are in `state.rs`, the dataset readers in `datasets.rs`.
 
 use std::sync::{Arc, Mutex};
 
 use obtea_planner::PlanningContext;
 
-use fixedbitset::FixedBitSet;
 use obtea_logic::{Dnf, Formula};
 use obtea_scenario as sc;
 use pyo3::exceptions::{PyKeyError, PyValueError};
@@ -16,58 +15,7 @@ use pyo3::types::{PyDict, PyFrozenSet};
 
 use crate::errors;
 use crate::scenario_document as document;
-
-/// A state as Python sees it: the set of true atom names.
-pub fn state_to_py<'py>(
-    py: Python<'py>,
-    sc: &sc::Scenario,
-    s: &sc::State,
-) -> PyResult<Bound<'py, PyFrozenSet>> {
-    PyFrozenSet::new(py, s.atoms().map(|a| sc.atom_name(a)))
-}
-
-fn unknown_atom(sc: &sc::Scenario, name: &str) -> PyErr {
-    let names = sc.atoms.iter().map(|a| &a.name);
-    match sc::closest(name, names) {
-        Some(s) => PyValueError::new_err(format!("unknown atom `{name}` (did you mean `{s}`?)")),
-        None => PyValueError::new_err(format!("unknown atom `{name}`")),
-    }
-}
-
-/// Resolves one atom written `On(Coffee,Table3)`, `On(Coffee, Table3)` or `On_Coffee_Table3`.
-pub fn atom_from_name(sc: &sc::Scenario, name: &str) -> PyResult<sc::AtomId> {
-    if let Some(a) = sc.atom_by_name(name) {
-        return Ok(a);
-    }
-    // The dataset form goes through the goal parser, which knows both syntaxes.
-    if let Ok(Formula::Atom(atom)) = obtea_logic::parse_formula(name) {
-        if let Some(a) = sc.atom_by_name(&atom.key()) {
-            return Ok(a);
-        }
-    }
-    Err(unknown_atom(sc, name))
-}
-
-/// A state from an iterable of atom names; `None` is the scenario's initial state.
-pub fn state_from_py(sc: &sc::Scenario, state: Option<&Bound<'_, PyAny>>) -> PyResult<sc::State> {
-    let Some(state) = state else {
-        return Ok(sc.initial_state.clone());
-    };
-    if state.is_none() {
-        return Ok(sc.initial_state.clone());
-    }
-    if state.is_instance_of::<pyo3::types::PyString>() {
-        return Err(pyo3::exceptions::PyTypeError::new_err(
-            "a state is an iterable of atom names, not one string",
-        ));
-    }
-    let mut bits = FixedBitSet::with_capacity(sc.n_atoms());
-    for item in state.try_iter()? {
-        let name: String = item?.extract()?;
-        bits.insert(atom_from_name(sc, &name)? as usize);
-    }
-    Ok(sc::State(bits))
-}
+use crate::state::{state_from_py, state_to_py};
 
 /// A ground condition predicate and its parameter types.
 #[pyclass(frozen, module = "obtea_rs", name = "Predicate")]
@@ -687,54 +635,4 @@ pub fn parse_goal(
         Some(s) => PyGoal::checked(py, s.get(), text, max_dnf_terms),
         None => PyGoal::unchecked(py, text, max_dnf_terms),
     }
-}
-
-/// One BTPG benchmark item.
-#[pyclass(frozen, module = "obtea_rs", name = "BenchmarkGoal")]
-#[derive(Clone)]
-pub struct PyBenchmarkGoal {
-    #[pyo3(get)]
-    pub(crate) id: usize,
-    #[pyo3(get)]
-    pub(crate) goal: String,
-    /// Ground action names in the dataset form (`PickUp_Coffee`).
-    #[pyo3(get)]
-    pub(crate) optimal_actions: Vec<String>,
-    #[pyo3(get)]
-    pub(crate) line: usize,
-}
-
-#[pymethods]
-impl PyBenchmarkGoal {
-    fn __repr__(&self) -> String {
-        format!(
-            "BenchmarkGoal(id={}, goal={:?}, optimal_actions={:?})",
-            self.id, self.goal, self.optimal_actions
-        )
-    }
-}
-
-/// Parses the text of a BTPG `*_processed_data.txt` file.
-#[pyfunction]
-pub fn parse_btpg_goals(text: &str) -> PyResult<Vec<PyBenchmarkGoal>> {
-    sc::datasets::parse_btpg_goals(text)
-        .map(|v| {
-            v.into_iter()
-                .map(|g| PyBenchmarkGoal {
-                    id: g.id,
-                    goal: g.goal,
-                    optimal_actions: g.optimal_actions,
-                    line: g.line,
-                })
-                .collect()
-        })
-        .map_err(errors::dataset_error)
-}
-
-/// Parses LLM-OBTEA `Instruction:` / `Goal:` blocks into `(instruction, goal)` pairs.
-#[pyfunction]
-pub fn parse_instruction_pairs(text: &str) -> PyResult<Vec<(String, String)>> {
-    sc::datasets::parse_instruction_pairs(text)
-        .map(|v| v.into_iter().map(|p| (p.instruction, p.goal)).collect())
-        .map_err(errors::dataset_error)
 }

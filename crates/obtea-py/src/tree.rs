@@ -13,7 +13,8 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyFrozenSet, PyString};
 
-use crate::scenario::{state_from_py, state_to_py, PyScenario};
+use crate::scenario::PyScenario;
+use crate::state::{state_from_py, state_to_py};
 
 /// What a tick returns.
 #[pyclass(eq, eq_int, frozen, hash, module = "obtea_rs", name = "Status")]
