@@ -20,13 +20,14 @@ fn tmp_file(name: &str, content: &[u8]) -> PathBuf {
     p
 }
 
-/// A valid scenario whose name and one type name carry ESC, CSI, DEL and a bidi override.
+/// A valid scenario whose free-text name carries ESC, CSI, DEL and a bidi override. (Names of
+/// types, objects and predicates must be identifiers: the test below checks that a hostile type
+/// name is refused with a clean message.)
 const HOSTILE_TOML: &str = r#"
 [scenario]
 name = "Ev\u001b[2Jil--x\u202e\u007f\u009b"
 
 [types]
-"Ro\u001b[2Jom" = ["c"]
 Room = ["a", "b"]
 
 [predicates]
@@ -69,6 +70,24 @@ fn hostile_names_never_reach_the_terminal_raw() {
         let o = obtea(&args);
         assert_clean(&args.join(" "), &o);
     }
+    // A hostile type name is refused (exit 3), and the refusal quotes it escaped.
+    let bad = tmp_file(
+        "hostile-type.toml",
+        HOSTILE_TOML
+            .replace(
+                "Room = [\"a\", \"b\"]",
+                "\"Ro\\u001b[2Jom\" = [\"c\"]\nRoom = [\"a\", \"b\"]",
+            )
+            .as_bytes(),
+    );
+    let o = obtea(&["check", bad.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_clean("check hostile-type.toml", &o);
     // JSON output stays JSON, with the same name (escaped as \uXXXX inside the string).
     let o = obtea(&["check", "--format", "json", sc]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
