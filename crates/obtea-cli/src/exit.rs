@@ -28,9 +28,9 @@ pub enum Code {
     NeedsClarification = 9,
     /// The world of `obtea run --world stdio` broke the protocol, closed it, or stopped answering.
     WorldProtocol = 10,
-    /// Valid PDDL beyond the supported STRIPS fragment (conditional or universal effects,
-    /// quantifiers, disjunctive preconditions, derived predicates, durative actions, numeric
-    /// fluents): the construct is named at `file:line:col`.
+    /// Valid PDDL beyond the supported fragment (STRIPS, ADL and derived predicates are read;
+    /// durative actions, numeric fluents, preferences and constraints are not): the construct
+    /// is named at `file:line:col`.
     UnsupportedPddl = 11,
 }
 
