@@ -13,7 +13,8 @@
 //! the state after the last disturbance (event or failure) and the cost executed since, which
 //! the experiment compares with the exact optimum from that state (`optimal_forward`).
 
-use crate::executor::{ExecConfig, ExecError, Executor, Finish, ReplanReason};
+use crate::events::{Finish, ReplanReason};
+use crate::executor::{ExecConfig, ExecError, Executor};
 use crate::{Event, LiveWorld};
 use obtea_bt::Status;
 use obtea_planner::{optimal_forward, ForwardOutcome};

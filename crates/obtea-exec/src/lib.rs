@@ -20,6 +20,7 @@
 //! The tick engine itself stays in `obtea-bt` (pure); this crate only drives it.
 
 mod disturb;
+mod events;
 mod executor;
 pub mod protocol;
 
@@ -27,9 +28,8 @@ pub use disturb::{
     run_disturbed, DisturbConfig, DisturbanceKind, DisturbanceModel, DisturbedRun, DisturbedWorld,
     OptimalityCheck,
 };
-pub use executor::{
-    ContextCache, Event, ExecConfig, ExecError, Executor, Finish, ReplanReason, RunReport,
-};
+pub use events::{Event, Finish, ReplanReason};
+pub use executor::{ContextCache, ExecConfig, ExecError, Executor, RunReport};
 
 use obtea_bt::Status;
 use obtea_scenario::{ActionId, State};
