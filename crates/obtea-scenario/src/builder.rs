@@ -168,6 +168,57 @@ impl ScenarioBuilder {
     pub fn finish(self) -> Result<Scenario, BuildError> {
         let mut errs: Vec<BuildIssue> = Vec::new();
         let mut sc = Scenario::empty(&self.name, &self.description, "");
+        self.add_types(&mut sc, &mut errs);
+        self.add_predicates(&mut sc, &mut errs);
+        // Aliases first: atom names may use them, and the held atoms are found by name.
+        for (alias, obj) in &self.aliases {
+            match sc.index.objects.get(obj) {
+                Some(&o) => sc.aliases.push((alias.clone(), o)),
+                None => errs.push(BuildIssue::UnknownAliasTarget {
+                    alias: alias.clone(),
+                    object: obj.clone(),
+                }),
+            }
+        }
+        match &self.held_atoms {
+            None => ground_all_atoms(&mut sc, &self.limits).map_err(|(_, limit)| stop(limit))?,
+            Some(extra) => {
+                let named = self.actions.iter().flat_map(|(_, pre, add, del, _)| {
+                    pre.iter().chain(add).chain(del).map(String::as_str)
+                });
+                let names = extra
+                    .iter()
+                    .map(String::as_str)
+                    .chain(named)
+                    .chain(self.initial.iter().map(String::as_str));
+                register_held_atoms(&mut sc, names, &self.limits).map_err(stop)?
+            }
+        }
+        let n = sc.n_atoms();
+        self.add_actions(&mut sc, &mut errs)?;
+        sc.finish_index();
+        let mut init = FixedBitSet::with_capacity(n);
+        for a in &self.initial {
+            if let Some((_, id)) = resolve(&sc, a, &mut errs, "initial state", false) {
+                init.insert(id as usize);
+            }
+        }
+        sc.initial_state = State(init);
+        if let Some(g) = &self.default_goal {
+            if let Err(e) = sc.parse_goal(g) {
+                errs.push(BuildIssue::DefaultGoal(e));
+            }
+            sc.default_goal = Some(g.clone());
+        }
+        if errs.is_empty() {
+            Ok(sc)
+        } else {
+            Err(BuildError { issues: errs })
+        }
+    }
+
+    /// The types and their objects (an object may be of several types).
+    fn add_types(&self, sc: &mut Scenario, errs: &mut Vec<BuildIssue>) {
         for (t, objs) in &self.types {
             if sc.index.types.contains_key(t) {
                 errs.push(BuildIssue::DuplicateType(t.clone()));
@@ -196,6 +247,10 @@ impl ScenarioBuilder {
                 objects: ids,
             });
         }
+    }
+
+    /// The predicates, their parameter types resolved.
+    fn add_predicates(&self, sc: &mut Scenario, errs: &mut Vec<BuildIssue>) {
         for (p, params) in &self.predicates {
             let tys: Result<Vec<TypeId>, BuildIssue> = params
                 .iter()
@@ -220,63 +275,11 @@ impl ScenarioBuilder {
                 Err(e) => errs.push(e),
             }
         }
-        let stop = |limit| BuildError {
-            issues: vec![BuildIssue::Limit(limit)],
-        };
-        // Aliases first: atom names may use them, and the held atoms are found by name.
-        for (alias, obj) in &self.aliases {
-            match sc.index.objects.get(obj) {
-                Some(&o) => sc.aliases.push((alias.clone(), o)),
-                None => errs.push(BuildIssue::UnknownAliasTarget {
-                    alias: alias.clone(),
-                    object: obj.clone(),
-                }),
-            }
-        }
-        match &self.held_atoms {
-            None => ground_all_atoms(&mut sc, &self.limits).map_err(|(_, limit)| stop(limit))?,
-            Some(extra) => {
-                let named = self.actions.iter().flat_map(|(_, pre, add, del, _)| {
-                    pre.iter().chain(add).chain(del).map(String::as_str)
-                });
-                let names = extra
-                    .iter()
-                    .map(String::as_str)
-                    .chain(named)
-                    .chain(self.initial.iter().map(String::as_str));
-                register_held_atoms(&mut sc, names, &self.limits).map_err(stop)?
-            }
-        }
-        let n = sc.n_atoms();
-        // A literal's polarity and atom; `~` only where `negation_allowed` (preconditions).
-        let resolve = |sc: &Scenario,
-                       name: &str,
-                       errs: &mut Vec<BuildIssue>,
-                       context: &str,
-                       negation_allowed: bool|
-         -> Option<(bool, AtomId)> {
-            let (positive, atom) = match name.trim().strip_prefix('~') {
-                Some(rest) => (false, rest.trim()),
-                None => (true, name.trim()),
-            };
-            if !positive && !negation_allowed {
-                errs.push(BuildIssue::NegatedAtom {
-                    context: context.to_string(),
-                    atom: atom.to_string(),
-                });
-                return None;
-            }
-            match sc.atom_by_name(atom) {
-                Some(a) => Some((positive, a)),
-                None => {
-                    errs.push(BuildIssue::UnknownAtom {
-                        context: context.to_string(),
-                        atom: atom.to_string(),
-                    });
-                    None
-                }
-            }
-        };
+    }
+
+    /// The ground actions with their literals resolved; the given-action budget stops the
+    /// build at once.
+    fn add_actions(&self, sc: &mut Scenario, errs: &mut Vec<BuildIssue>) -> Result<(), BuildError> {
         let mut budget = Budget::new(self.limits);
         let mut schema_of: HashMap<String, usize> = HashMap::new();
         for (name, pre, add, del, cost) in &self.actions {
@@ -290,7 +293,7 @@ impl ScenarioBuilder {
             }
             let (mut pos, mut neg) = (Vec::new(), Vec::new());
             for l in pre {
-                if let Some((positive, a)) = resolve(&sc, l, &mut errs, &what, true) {
+                if let Some((positive, a)) = resolve(sc, l, errs, &what, true) {
                     let v = if positive { &mut pos } else { &mut neg };
                     v.push(a);
                 }
@@ -301,11 +304,11 @@ impl ScenarioBuilder {
             };
             let atoms = |list: &[String], errs: &mut Vec<BuildIssue>| -> AtomSet {
                 list.iter()
-                    .filter_map(|l| resolve(&sc, l, errs, &what, false).map(|(_, a)| a))
+                    .filter_map(|l| resolve(sc, l, errs, &what, false).map(|(_, a)| a))
                     .collect()
             };
-            let a_set = atoms(add, &mut errs);
-            let d_set = atoms(del, &mut errs).difference(&a_set);
+            let a_set = atoms(add, errs);
+            let d_set = atoms(del, errs).difference(&a_set);
             if p.is_contradictory() {
                 errs.push(BuildIssue::ContradictoryPreconditions {
                     action: name.clone(),
@@ -339,24 +342,44 @@ impl ScenarioBuilder {
                 cost: *cost,
             });
         }
-        sc.finish_index();
-        let mut init = FixedBitSet::with_capacity(n);
-        for a in &self.initial {
-            if let Some((_, id)) = resolve(&sc, a, &mut errs, "initial state", false) {
-                init.insert(id as usize);
-            }
-        }
-        sc.initial_state = State(init);
-        if let Some(g) = &self.default_goal {
-            if let Err(e) = sc.parse_goal(g) {
-                errs.push(BuildIssue::DefaultGoal(e));
-            }
-            sc.default_goal = Some(g.clone());
-        }
-        if errs.is_empty() {
-            Ok(sc)
-        } else {
-            Err(BuildError { issues: errs })
+        Ok(())
+    }
+}
+
+/// The build error of a grounding limit: it stops the build at once.
+fn stop(limit: GroundingLimit) -> BuildError {
+    BuildError {
+        issues: vec![BuildIssue::Limit(limit)],
+    }
+}
+
+/// A literal's polarity and atom; `~` only where `negation_allowed` (preconditions).
+fn resolve(
+    sc: &Scenario,
+    name: &str,
+    errs: &mut Vec<BuildIssue>,
+    context: &str,
+    negation_allowed: bool,
+) -> Option<(bool, AtomId)> {
+    let (positive, atom) = match name.trim().strip_prefix('~') {
+        Some(rest) => (false, rest.trim()),
+        None => (true, name.trim()),
+    };
+    if !positive && !negation_allowed {
+        errs.push(BuildIssue::NegatedAtom {
+            context: context.to_string(),
+            atom: atom.to_string(),
+        });
+        return None;
+    }
+    match sc.atom_by_name(atom) {
+        Some(a) => Some((positive, a)),
+        None => {
+            errs.push(BuildIssue::UnknownAtom {
+                context: context.to_string(),
+                atom: atom.to_string(),
+            });
+            None
         }
     }
 }
