@@ -10,8 +10,8 @@ use crate::ground::{
 use crate::literals::{compile_list, compile_literal, Scope};
 use crate::model::*;
 use crate::names::{name_error, NameKind};
-use crate::pattern::{parse_pattern, PatternArg};
-use crate::raw::{Name, RawScenario};
+use crate::pattern::{parse_pattern, Pattern, PatternArg};
+use crate::raw::{Name, RawAction, RawScenario};
 use crate::source::{Diagnostic, Reporter, SourceFile};
 use crate::suggest::suggest;
 use crate::MAX_ACTION_COST;
@@ -334,58 +334,7 @@ impl<'a> Builder<'a> {
                 );
                 ok = false;
             }
-            for arg in &sig.args {
-                match arg {
-                    PatternArg::Typed {
-                        name,
-                        ty,
-                        offset,
-                        ty_offset,
-                    } => {
-                        if sc.index.objects.contains_key(name) {
-                            let o = self.rep.inner_offset(&ra.signature, *offset);
-                            self.rep.error(
-                                o,
-                                format!("variable `{name}` has the name of an object; rename it"),
-                            );
-                            ok = false;
-                        }
-                        if vars.iter().any(|(v, _)| v == name) {
-                            let o = self.rep.inner_offset(&ra.signature, *offset);
-                            self.rep
-                                .error(o, format!("variable `{name}` is declared twice"));
-                            ok = false;
-                        }
-                        match sc.index.types.get(ty) {
-                            Some(&t) => {
-                                slots.push(Slot::Var(vars.len()));
-                                vars.push((name.clone(), t));
-                            }
-                            None => {
-                                let hint = suggest(ty, sc.index.types.keys());
-                                let o = self.rep.inner_offset(&ra.signature, *ty_offset);
-                                self.rep.error(o, format!("unknown type `{ty}`{hint}"));
-                                self.broken_vars.push(name.clone());
-                                ok = false;
-                            }
-                        }
-                    }
-                    PatternArg::Name { name, offset } => match sc.index.objects.get(name) {
-                        Some(&o) => slots.push(Slot::Object(o)),
-                        None => {
-                            let hint = suggest(name, sc.index.objects.keys());
-                            let o = self.rep.inner_offset(&ra.signature, *offset);
-                            self.rep.error(o, format!("unknown object `{name}` in the signature (write `{name}: Type` for a parameter){hint}"));
-                            ok = false;
-                        }
-                    },
-                    PatternArg::Any { offset } => {
-                        let o = self.rep.inner_offset(&ra.signature, *offset);
-                        self.rep.error(o, "`*` is not allowed in a signature");
-                        ok = false;
-                    }
-                }
-            }
+            ok &= self.signature_slots(ra, &sig, sc, &mut vars, &mut slots);
             let scope = Scope {
                 sc,
                 vars: &vars,
@@ -446,6 +395,72 @@ impl<'a> Builder<'a> {
         }
         self.broken_vars.clear();
         Ok(())
+    }
+
+    /// The signature's slots: typed variables (into `vars`) or constant objects. Reports every
+    /// problem; false when one makes the action unusable.
+    fn signature_slots(
+        &mut self,
+        ra: &RawAction,
+        sig: &Pattern,
+        sc: &Scenario,
+        vars: &mut Vec<(String, TypeId)>,
+        slots: &mut Vec<Slot>,
+    ) -> bool {
+        let mut ok = true;
+        for arg in &sig.args {
+            match arg {
+                PatternArg::Typed {
+                    name,
+                    ty,
+                    offset,
+                    ty_offset,
+                } => {
+                    if sc.index.objects.contains_key(name) {
+                        let o = self.rep.inner_offset(&ra.signature, *offset);
+                        self.rep.error(
+                            o,
+                            format!("variable `{name}` has the name of an object; rename it"),
+                        );
+                        ok = false;
+                    }
+                    if vars.iter().any(|(v, _)| v == name) {
+                        let o = self.rep.inner_offset(&ra.signature, *offset);
+                        self.rep
+                            .error(o, format!("variable `{name}` is declared twice"));
+                        ok = false;
+                    }
+                    match sc.index.types.get(ty) {
+                        Some(&t) => {
+                            slots.push(Slot::Var(vars.len()));
+                            vars.push((name.clone(), t));
+                        }
+                        None => {
+                            let hint = suggest(ty, sc.index.types.keys());
+                            let o = self.rep.inner_offset(&ra.signature, *ty_offset);
+                            self.rep.error(o, format!("unknown type `{ty}`{hint}"));
+                            self.broken_vars.push(name.clone());
+                            ok = false;
+                        }
+                    }
+                }
+                PatternArg::Name { name, offset } => match sc.index.objects.get(name) {
+                    Some(&o) => slots.push(Slot::Object(o)),
+                    None => {
+                        let hint = suggest(name, sc.index.objects.keys());
+                        let o = self.rep.inner_offset(&ra.signature, *offset);
+                        self.rep.error(o, format!("unknown object `{name}` in the signature (write `{name}: Type` for a parameter){hint}"));
+                        ok = false;
+                    }
+                },
+                PatternArg::Any { offset } => {
+                    let o = self.rep.inner_offset(&ra.signature, *offset);
+                    self.rep.error(o, "`*` is not allowed in a signature");
+                    ok = false;
+                }
+            }
+        }
+        ok
     }
 
     fn initial(&mut self, raw: &RawScenario, sc: &mut Scenario) {
