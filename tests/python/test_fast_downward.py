@@ -103,7 +103,8 @@ MALFORMED = [
     ("(define (domain d)\n  (:predicates (p ?x))\n  (:action a :parameters (?x) :precondition (p ?y) :effect (p ?x))", r"d\.pddl:\d+:\d+: ", 3),
     ("(define (domain lights) (:types lamp) (:constants main - lamp)\n  (:action a :parameters () :effect (and (p))))", r"\.pddl:\d+:\d+: unknown predicate `", 3),
     ("(define (domain d) (:action a :parameters (?x) :precondition (q ?y) :effect (p ?x)))", r"d\.pddl:1:\d+: ", 3),
-    ("(define (domain d) (:action a :effect (forall (?x) (p ?x))))", r"d\.pddl:1:\d+: `forall` effects are not supported", 11),
+    # forall/when are imported since the ADL support; a durative action is still beyond it.
+    ("(define (domain lights) (:durative-action a))", r"d\.pddl:1:\d+: `:durative-action` is not supported", 11),
     ("", r"d\.pddl:1:1: empty input", 3),
     ("(define (domain d)) )", r"d\.pddl:1:\d+: unbalanced", 3),
     ("(" * 5000, r"d\.pddl:1:\d+: ", 3),

@@ -65,6 +65,26 @@ struct Row {
     invalid_references: usize,
 }
 
+/// The score of a run whose reference goal does not pass the checker: nothing can match it,
+/// but the answer, its round and a transport failure are still recorded.
+fn unchecked_reference_score(interp: &obtea_llm::Interpretation) -> RunScore {
+    let answer = interp.result.as_ref().ok();
+    RunScore {
+        accepted_round: answer.map(|x| x.rounds),
+        answer: answer.map(|x| x.goal.formula.to_string()),
+        ia_paper: false,
+        ia_strict: Some(false),
+        end_to_end: false,
+        end_to_end_note: Some("the reference goal does not pass the checker".into()),
+        transport_error: interp
+            .result
+            .as_ref()
+            .err()
+            .filter(|e| e.is_transport())
+            .map(|e| e.to_string()),
+    }
+}
+
 pub fn run_eval_llm(a: EvalLlmArgs, inputs: &Inputs) -> CliResult {
     let sc = inputs.scenario(&a.scenario)?;
     if let Some(mode) = a.interpreter {
@@ -147,26 +167,7 @@ pub fn run_eval_llm(a: EvalLlmArgs, inputs: &Inputs) -> CliResult {
                         Ok(r) => score(&sc, r, &interp),
                         Err(_) => {
                             invalid_references += 1;
-                            RunScore {
-                                accepted_round: interp.result.as_ref().ok().map(|x| x.rounds),
-                                answer: interp
-                                    .result
-                                    .as_ref()
-                                    .ok()
-                                    .map(|x| x.goal.formula.to_string()),
-                                ia_paper: false,
-                                ia_strict: Some(false),
-                                end_to_end: false,
-                                end_to_end_note: Some(
-                                    "the reference goal does not pass the checker".into(),
-                                ),
-                                transport_error: interp
-                                    .result
-                                    .as_ref()
-                                    .err()
-                                    .filter(|e| e.is_transport())
-                                    .map(|e| e.to_string()),
-                            }
+                            unchecked_reference_score(&interp)
                         }
                     };
                     let at = format!("{file}:{}", item.line);
