@@ -403,6 +403,11 @@ fn scenario_from(state: &Bound<'_, PyAny>) -> PyResult<Arc<sc::Scenario>> {
 }
 
 /// Rebuilds an object from what its `__reduce__` returned (not for direct use).
+///
+/// One piece on purpose, although over 150 lines: it is the table of every pickled class, one
+/// short arm per class that unpacks the tuple its `__reduce__` (in this file) packs. Kept as
+/// one `match`, a class added to pickling without an arm here is visible at a glance, and each
+/// arm sits next to the others it must agree with.
 #[pyfunction]
 #[pyo3(name = "_unpickle")]
 pub fn unpickle(py: Python<'_>, kind: &str, state: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
