@@ -5,8 +5,8 @@
 //! to the mentions after it: "but not on the bar"), and "if there is no X" marks the frames
 //! after it as alternatives to X.
 
+use crate::items::{It, Item};
 use crate::lexicon::Lexicon;
-use crate::scan::{It, Item};
 use crate::vocab::{is_past, Function, NARRATING_SUBJECTS};
 use obtea_scenario::ObjectId;
 use std::ops::Range;

@@ -5,10 +5,11 @@
 
 use crate::formula::{combine, F};
 use crate::frames::{frames, Join};
+use crate::items::It;
 use crate::knowledge::understand;
 use crate::lexicon::Lexicon;
 use crate::resolve::{is_context, resolve};
-use crate::scan::{scan, It};
+use crate::scan::scan;
 use crate::vocab::Function;
 use crate::words::tokenize;
 use obtea_scenario::{AtomId, Goal, ObjectId, Scenario};
@@ -443,8 +444,8 @@ fn drop_steps(sc: &Scenario, units: Vec<(Join, bool, F)>) -> Vec<(Join, bool, F)
 /// Whether the clause of item `k` (between sentence ends and commas) has a cue, a mention, a
 /// verb the lexicon lacks ("water the plants"), or a connective joining it to a request
 /// ("…. Also a pizza.").
-fn requests_in_clause(items: &[crate::scan::Item], k: usize) -> bool {
-    let boundary = |x: &crate::scan::Item| matches!(x.it, It::Stop | It::Comma);
+fn requests_in_clause(items: &[crate::items::Item], k: usize) -> bool {
+    let boundary = |x: &crate::items::Item| matches!(x.it, It::Stop | It::Comma);
     let start = items[..k].iter().rposition(boundary).map_or(0, |p| p + 1);
     let end = items[k..]
         .iter()
@@ -506,7 +507,7 @@ pub(crate) fn closest_objects(
 
 /// The objects the slots of the sentence's latest cue before an unknown word can take (the
 /// options worth offering for "bring me a pizza": items, not places).
-fn cue_objects(lex: &Lexicon, before: &[crate::scan::Item]) -> Option<BTreeSet<ObjectId>> {
+fn cue_objects(lex: &Lexicon, before: &[crate::items::Item]) -> Option<BTreeSet<ObjectId>> {
     let senses = before
         .iter()
         .rev()

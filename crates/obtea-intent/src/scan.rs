@@ -4,39 +4,16 @@
 //! mention ("tables 1 and 3") are resolved against the same head word. Words that match
 //! nothing are kept as unknown, with whether they sit where an object name would ("a pizza").
 
+use crate::items::{mention_follows, mention_group_end, It, Item};
 use crate::lexicon::{CueSense, Lexicon, Sense, MOTION_PREPOSITIONS};
-use crate::vocab::{function_at, is_participle, Function, VERB_SYNONYMS};
+use crate::light_verbs::{light_verbs, plain_verbs};
+use crate::marks::{
+    classify_unknowns, copula_get_ignored, mark_located, mark_measures, time_gerunds_ignored,
+    verbs_spelled_like_names,
+};
+use crate::vocab::{function_at, is_participle, Function};
 use crate::words::{cardinal_value, key, Token};
 use obtea_scenario::ObjectId;
-use std::ops::Range;
-
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) enum It {
-    Mention {
-        ids: Vec<ObjectId>,
-        numbered: Option<String>,
-        located: bool,
-    },
-    /// `(phrase, pattern, pattern starts with a slot)` for every phrase with these cue words.
-    Cue(Vec<(usize, usize, bool)>),
-    Func(Function),
-    /// A sentence end.
-    Stop,
-    Comma,
-    /// A word the lexicon does not know; `object`: in a noun position ("bring me a pizza").
-    Unknown {
-        object: bool,
-        action: bool,
-    },
-    Ignored,
-}
-
-#[derive(Clone, Debug)]
-pub(crate) struct Item {
-    pub it: It,
-    pub span: Range<usize>,
-    pub text: String,
-}
 
 /// The items of `tokens`.
 pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
@@ -174,23 +151,52 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
         items.push(Item { it, span, text });
         i += n;
     }
-    name_part_places(lex, &mut items);
-    demote_bare_prepositions(lex, &mut items);
-    narrow_by_modifier(lex, &mut items);
-    drop_unwanted(&mut items);
-    light_verbs(lex, &mut items);
-    stopping_is_negation(&mut items);
-    not_yet_is_pending(&mut items);
-    time_gerunds_ignored(&mut items);
-    copula_get_ignored(&mut items);
-    mark_located(&mut items);
-    mark_measures(&mut items);
-    verbs_spelled_like_names(&mut items);
-    classify_unknowns(&mut items);
-    ignore_beneficiaries(&mut items);
-    name_part_mentions(lex, &mut items);
+    for (_, pass) in PASSES {
+        pass(lex, &mut items);
+    }
     items
 }
+
+/// A rewrite of the scanned items by one rule family.
+pub(crate) type Pass = fn(&Lexicon, &mut Vec<Item>);
+
+/// The rewrite passes after the longest-match scan, in the order they run, by name. The order
+/// matters: a later pass reads what an earlier one decided (modifiers pick objects before the
+/// unwanted mentions are dropped; light verbs see the cues that survived; unknown words are
+/// classified once every other rule had its say; part-of-name mentions come last).
+pub(crate) static PASSES: &[(&str, Pass)] = &[
+    ("name_part_places", |lex, items| {
+        name_part_places(lex, items)
+    }),
+    ("demote_bare_prepositions", |lex, items| {
+        demote_bare_prepositions(lex, items)
+    }),
+    ("narrow_by_modifier", |lex, items| {
+        narrow_by_modifier(lex, items)
+    }),
+    ("drop_unwanted", |_, items| drop_unwanted(items)),
+    ("light_verbs", light_verbs),
+    ("stopping_is_negation", |_, items| {
+        stopping_is_negation(items)
+    }),
+    ("not_yet_is_pending", |_, items| not_yet_is_pending(items)),
+    ("time_gerunds_ignored", |_, items| {
+        time_gerunds_ignored(items)
+    }),
+    ("copula_get_ignored", |_, items| copula_get_ignored(items)),
+    ("mark_located", |_, items| mark_located(items)),
+    ("mark_measures", |_, items| mark_measures(items)),
+    ("verbs_spelled_like_names", |_, items| {
+        verbs_spelled_like_names(items)
+    }),
+    ("classify_unknowns", |_, items| classify_unknowns(items)),
+    ("ignore_beneficiaries", |_, items| {
+        ignore_beneficiaries(items)
+    }),
+    ("name_part_mentions", |lex, items| {
+        name_part_mentions(lex, items)
+    }),
+];
 
 /// "… for my friend", "for the lady": an unknown noun after `for` is who the request is for,
 /// not something to fetch; it asks nothing.
@@ -388,14 +394,6 @@ fn takes_before(lex: &Lexicon, senses: &[CueSense], o: ObjectId) -> bool {
     })
 }
 
-/// Whether the first item after `k` that is not a determiner is a mention.
-fn mention_follows(items: &[Item], k: usize) -> bool {
-    items[k + 1..]
-        .iter()
-        .find(|x| !matches!(x.it, It::Func(Function::Det)))
-        .is_some_and(|x| matches!(x.it, It::Mention { .. }))
-}
-
 /// Whether the latest cue in `before` (in the same clause, with only mentions, determiners
 /// and unknown words after it) has a pattern with the word `prep` after its first slot.
 fn verb_takes_preposition(
@@ -510,23 +508,6 @@ fn narrow_by_modifier(lex: &Lexicon, items: &mut [Item]) {
             x.it = It::Ignored;
         }
     }
-}
-
-/// The end of the mention group starting at `from` (determiners, and mentions joined by
-/// `and`/`or`), or `from` if no mention starts there.
-fn mention_group_end(items: &[Item], from: usize) -> usize {
-    let mut end = from;
-    let mut j = from;
-    while j < items.len() {
-        match items[j].it {
-            It::Func(Function::Det) => {}
-            It::Mention { .. } | It::Unknown { .. } => end = j + 1,
-            It::Func(Function::And | Function::Or) if end > from => {}
-            _ => break,
-        }
-        j += 1;
-    }
-    end
 }
 
 /// What the speaker takes back is not a request: "water instead of coffee" / "rather than
@@ -657,304 +638,5 @@ fn not_yet_is_pending(items: &mut [Item]) {
             }
         }
         start = end + 1;
-    }
-}
-
-/// Verbs that lend their object to an action noun after them: "give the floor a mop", "the
-/// chairs need a good wipe".
-const LIGHT_VERBS_BEFORE: &[&str] = &["give", "gives", "giving", "get", "gets", "getting"];
-const LIGHT_VERBS_AFTER: &[&str] = &[
-    "get", "gets", "need", "needs", "needed", "use", "deserve", "deserves", "want", "wants",
-];
-
-/// The senses of a cue that read as "VERB {x}": its words, then one slot, nothing after.
-fn verb_object_senses(lex: &Lexicon, senses: &[CueSense]) -> Vec<CueSense> {
-    senses
-        .iter()
-        .copied()
-        .filter(|&(p, q, slot_first)| {
-            let ph = &lex.phrases[p];
-            !slot_first
-                && ph.slot_objects.len() == 1
-                && ph.open_after[q]
-                && ph.particles[q].is_empty()
-                && ph.trailing[q].is_empty()
-        })
-        .collect()
-}
-
-/// `tokens` with each everyday phrasal verb the lexicon does not know replaced by its plain
-/// form ([`VERB_SYNONYMS`]); the plain words keep the span of what was said.
-fn plain_verbs(lex: &Lexicon, tokens: &[Token]) -> Vec<Token> {
-    let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
-    let mut out = Vec::with_capacity(tokens.len());
-    let mut i = 0;
-    while i < tokens.len() {
-        // The longest synonym said here, if the lexicon knows no phrase as long.
-        let said = VERB_SYNONYMS
-            .iter()
-            .map(|&(from, plain)| (from.split(' ').count(), from, plain))
-            .filter(|&(n, from, _)| {
-                i + n <= tokens.len() && from.split(' ').zip(&tokens[i..]).all(|(w, t)| w == t.text)
-            })
-            .max_by_key(|&(n, _, _)| n)
-            .filter(|&(n, _, _)| lex.longest(&keys[i..]).first().map_or(0, |f| f.keys.len()) < n);
-        match said {
-            Some((n, _, plain)) => {
-                let span = tokens[i].span.start..tokens[i + n - 1].span.end;
-                out.extend(plain.split(' ').map(|w| Token {
-                    text: w.to_string(),
-                    span: span.clone(),
-                }));
-                i += n;
-            }
-            None => {
-                out.push(tokens[i].clone());
-                i += 1;
-            }
-        }
-    }
-    out
-}
-
-/// A light-verb construction says an action as a noun after `a`/`an` (adjectives between) and
-/// its object elsewhere: "give the floor a (good) mop", "the chairs need a wipe". The action
-/// noun is moved to where a verb would stand, before the object, keeping only its verb-object
-/// senses; the light verb, the article and the adjectives carry nothing. A noun after `a` that
-/// is an object ("get table 3 a coffee") is no cue, so datives are untouched.
-fn light_verbs(lex: &Lexicon, items: &mut Vec<Item>) {
-    let is_article =
-        |x: &Item| matches!(x.it, It::Func(Function::Det)) && matches!(x.text.as_str(), "a" | "an");
-    let mut k = 0;
-    while k < items.len() {
-        // The object group, and where a light verb stands: before it (`give`) or after it.
-        let (group, verb) = if LIGHT_VERBS_BEFORE.contains(&items[k].text.as_str()) {
-            (k + 1, Some(k))
-        } else if matches!(
-            items[k].it,
-            It::Mention { .. } | It::Func(Function::Det | Function::Pronoun)
-        ) && (k == 0
-            || !matches!(
-                items[k - 1].it,
-                It::Mention { .. } | It::Func(Function::Det)
-            ))
-        {
-            (k, None)
-        } else {
-            k += 1;
-            continue;
-        };
-        // "give it a wipe": a pronoun stands for the object group.
-        let mut end = match items.get(group).map(|x| &x.it) {
-            Some(It::Func(Function::Pronoun)) => group + 1,
-            _ => mention_group_end(items, group),
-        };
-        if end == group {
-            k += 1;
-            continue;
-        }
-        if verb.is_none() {
-            // Auxiliaries between ("could use", "really needs").
-            while items
-                .get(end)
-                .is_some_and(|x| matches!(x.it, It::Func(Function::Filler) | It::Ignored))
-            {
-                end += 1;
-            }
-            if !items
-                .get(end)
-                .is_some_and(|x| LIGHT_VERBS_AFTER.contains(&x.text.as_str()))
-            {
-                k += 1;
-                continue;
-            }
-            end += 1;
-        }
-        let Some(article) = items.get(end).filter(|x| is_article(x)).map(|_| end) else {
-            k += 1;
-            continue;
-        };
-        let mut c = article + 1;
-        while items.get(c).is_some_and(|x| {
-            matches!(
-                x.it,
-                It::Unknown { .. } | It::Ignored | It::Func(Function::Filler)
-            )
-        }) {
-            c += 1;
-        }
-        let senses = match items.get(c).map(|x| &x.it) {
-            Some(It::Cue(s)) => verb_object_senses(lex, s),
-            _ => Vec::new(),
-        };
-        if senses.is_empty() {
-            k += 1;
-            continue;
-        }
-        let mut cue = items.remove(c);
-        cue.it = It::Cue(senses);
-        for x in &mut items[article..c] {
-            x.it = It::Ignored;
-        }
-        // The light verb: before the group, or the word after it.
-        items[verb.unwrap_or(end - 1)].it = It::Ignored;
-        items.insert(group, cue);
-        k = c + 1;
-    }
-}
-
-/// A mention right after a preposition (determiners and unknown modifiers between) names a
-/// place or container.
-fn mark_located(items: &mut [Item]) {
-    let mut after_prep = false;
-    for x in items.iter_mut() {
-        // A cue that is a bare preposition ("{x} on {y}") locates what follows like one.
-        let prep_cue = matches!(x.it, It::Cue(_))
-            && function_at(&[x.text.as_str()]) == Some((Function::Prep, 1));
-        match &mut x.it {
-            It::Func(Function::Prep | Function::OutOf) => after_prep = true,
-            It::Cue(_) if prep_cue => after_prep = true,
-            It::Func(Function::Det) | It::Unknown { .. } | It::Ignored => {}
-            It::Mention { located, .. } => {
-                *located = after_prep;
-                after_prep = false;
-            }
-            _ => after_prep = false,
-        }
-    }
-}
-
-/// "a cup of coffee", "a glass of water": a mention followed by `of` and another mention is a
-/// measure of the second; it is dropped. Unknown measure words ("a bag of") are fillers.
-/// A name before `of` and an unknown word ("a cup of tea") is the measure or container of
-/// what is asked for, which the scenario lacks: the name is dropped and `of` stands as a
-/// determiner, so the unknown word is where the object goes and is asked about.
-fn mark_measures(items: &mut [Item]) {
-    for k in 0..items.len().saturating_sub(2) {
-        let of = items[k + 1].text == "of";
-        let next_is_mention = mention_follows(items, k + 1);
-        if of && next_is_mention && matches!(items[k].it, It::Mention { .. } | It::Unknown { .. }) {
-            items[k].it = It::Ignored;
-        }
-        let unknown_head = matches!(items[k + 2].it, It::Unknown { .. })
-            && !matches!(
-                items.get(k + 3).map(|x| &x.it),
-                Some(It::Unknown { .. } | It::Mention { .. })
-            );
-        if of && unknown_head && matches!(items[k].it, It::Mention { .. }) {
-            items[k].it = It::Ignored;
-            items[k + 1].it = It::Func(Function::Det);
-        }
-    }
-}
-
-/// A one-word name that opens a clause and is followed by a determiner stands where a verb
-/// does ("Pop a dessert over to table 6", "Water the plants"): it is an unknown word there (so
-/// an action, if anything), not the object it spells. Numbered names ("Table 2 a coffee") and
-/// names of several words are left as they are.
-fn verbs_spelled_like_names(items: &mut [Item]) {
-    for k in 0..items.len() {
-        let one_word = matches!(
-            &items[k].it,
-            It::Mention {
-                numbered: None,
-                located: false,
-                ..
-            }
-        ) && !items[k].text.contains(' ');
-        if !one_word
-            || !matches!(
-                items.get(k + 1).map(|x| &x.it),
-                Some(It::Func(Function::Det))
-            )
-        {
-            continue;
-        }
-        let before = items[..k]
-            .iter()
-            .rev()
-            .find(|x| !matches!(x.it, It::Func(Function::Filler) | It::Ignored));
-        let opens = matches!(
-            before.map(|x| &x.it),
-            None | Some(It::Stop | It::Comma | It::Func(Function::Then | Function::And))
-        );
-        if opens {
-            items[k].it = It::Unknown {
-                object: false,
-                action: true,
-            };
-        }
-    }
-}
-
-/// "wipe the chairs before opening", "after closing": a gerund with no object after a word
-/// of time says when, not what (opening time, not the curtain). With an object ("before
-/// opening the curtain") it is a request like any other.
-fn time_gerunds_ignored(items: &mut [Item]) {
-    for k in 1..items.len() {
-        let when = matches!(
-            items[k - 1].text.as_str(),
-            "before" | "after" | "until" | "till"
-        );
-        let gerund = matches!(items[k].it, It::Cue(_))
-            && !items[k].text.contains(' ')
-            && items[k].text.ends_with("ing");
-        let bare = matches!(
-            items.get(k + 1).map(|x| &x.it),
-            None | Some(
-                It::Stop | It::Comma | It::Func(Function::And | Function::Or | Function::Then)
-            )
-        );
-        if when && gerund && bare {
-            items[k].it = It::Ignored;
-            items[k - 1].it = It::Ignored;
-        }
-    }
-}
-
-/// "it's getting warm", "the coffee is getting cold": "get" after a form of "be" links a
-/// description; it is not the request "get {x}". The word after it describes, asks nothing.
-fn copula_get_ignored(items: &mut [Item]) {
-    for k in 1..items.len() {
-        let prev = items[k - 1].text.as_str();
-        let be = matches!(prev, "is" | "are" | "am" | "was" | "were" | "be")
-            || prev.ends_with(" is")
-            || prev.ends_with(" are");
-        if be && matches!(items[k].it, It::Cue(_)) && items[k].text == "getting" {
-            items[k].it = It::Ignored;
-            if let Some(x) = items.get_mut(k + 1) {
-                if matches!(x.it, It::Unknown { .. }) {
-                    x.it = It::Ignored;
-                }
-            }
-        }
-    }
-}
-
-/// Unknown words in a noun position (the head after a determiner, or right after a cue) may
-/// name something the scenario lacks; unknown words before a determiner or pronoun may be an
-/// action the lexicon lacks.
-fn classify_unknowns(items: &mut [Item]) {
-    let n = items.len();
-    for k in 0..n {
-        if !matches!(items[k].it, It::Unknown { .. }) {
-            continue;
-        }
-        let mut j = k;
-        while j > 0 && matches!(items[j - 1].it, It::Unknown { .. }) {
-            j -= 1;
-        }
-        let opener = j > 0 && matches!(items[j - 1].it, It::Func(Function::Det) | It::Cue(_));
-        let next = items.get(k + 1).map(|x| &x.it);
-        let head = !matches!(
-            next,
-            Some(It::Unknown { .. } | It::Mention { .. } | It::Cue(_))
-        );
-        let action = matches!(next, Some(It::Func(Function::Det | Function::Pronoun)))
-            && !(j > 0 && matches!(items[j - 1].it, It::Func(Function::Det)));
-        items[k].it = It::Unknown {
-            object: opener && head,
-            action,
-        };
     }
 }

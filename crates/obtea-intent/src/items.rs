@@ -1,0 +1,58 @@
+//! The items a scan makes of an instruction's tokens, and the queries the rules ask of them.
+
+use crate::vocab::Function;
+use obtea_scenario::ObjectId;
+use std::ops::Range;
+
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum It {
+    Mention {
+        ids: Vec<ObjectId>,
+        numbered: Option<String>,
+        located: bool,
+    },
+    /// `(phrase, pattern, pattern starts with a slot)` for every phrase with these cue words.
+    Cue(Vec<(usize, usize, bool)>),
+    Func(Function),
+    /// A sentence end.
+    Stop,
+    Comma,
+    /// A word the lexicon does not know; `object`: in a noun position ("bring me a pizza").
+    Unknown {
+        object: bool,
+        action: bool,
+    },
+    Ignored,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Item {
+    pub it: It,
+    pub span: Range<usize>,
+    pub text: String,
+}
+
+/// Whether the first item after `k` that is not a determiner is a mention.
+pub(crate) fn mention_follows(items: &[Item], k: usize) -> bool {
+    items[k + 1..]
+        .iter()
+        .find(|x| !matches!(x.it, It::Func(Function::Det)))
+        .is_some_and(|x| matches!(x.it, It::Mention { .. }))
+}
+
+/// The end of the mention group starting at `from` (determiners, and mentions joined by
+/// `and`/`or`), or `from` if no mention starts there.
+pub(crate) fn mention_group_end(items: &[Item], from: usize) -> usize {
+    let mut end = from;
+    let mut j = from;
+    while j < items.len() {
+        match items[j].it {
+            It::Func(Function::Det) => {}
+            It::Mention { .. } | It::Unknown { .. } => end = j + 1,
+            It::Func(Function::And | Function::Or) if end > from => {}
+            _ => break,
+        }
+        j += 1;
+    }
+    end
+}

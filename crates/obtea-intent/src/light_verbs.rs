@@ -1,0 +1,150 @@
+//! Light verbs and plain verbs: "give the table a wipe" is "wipe the table"; an everyday
+//! phrasal verb the lexicon lacks is read as its plain one.
+
+use crate::items::{mention_group_end, It, Item};
+use crate::lexicon::{CueSense, Lexicon};
+use crate::vocab::{Function, VERB_SYNONYMS};
+use crate::words::{key, Token};
+
+/// Verbs that lend their object to an action noun after them: "give the floor a mop", "the
+/// chairs need a good wipe".
+const LIGHT_VERBS_BEFORE: &[&str] = &["give", "gives", "giving", "get", "gets", "getting"];
+const LIGHT_VERBS_AFTER: &[&str] = &[
+    "get", "gets", "need", "needs", "needed", "use", "deserve", "deserves", "want", "wants",
+];
+
+/// The senses of a cue that read as "VERB {x}": its words, then one slot, nothing after.
+fn verb_object_senses(lex: &Lexicon, senses: &[CueSense]) -> Vec<CueSense> {
+    senses
+        .iter()
+        .copied()
+        .filter(|&(p, q, slot_first)| {
+            let ph = &lex.phrases[p];
+            !slot_first
+                && ph.slot_objects.len() == 1
+                && ph.open_after[q]
+                && ph.particles[q].is_empty()
+                && ph.trailing[q].is_empty()
+        })
+        .collect()
+}
+
+/// `tokens` with each everyday phrasal verb the lexicon does not know replaced by its plain
+/// form ([`VERB_SYNONYMS`]); the plain words keep the span of what was said.
+pub(crate) fn plain_verbs(lex: &Lexicon, tokens: &[Token]) -> Vec<Token> {
+    let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
+    let mut out = Vec::with_capacity(tokens.len());
+    let mut i = 0;
+    while i < tokens.len() {
+        // The longest synonym said here, if the lexicon knows no phrase as long.
+        let said = VERB_SYNONYMS
+            .iter()
+            .map(|&(from, plain)| (from.split(' ').count(), from, plain))
+            .filter(|&(n, from, _)| {
+                i + n <= tokens.len() && from.split(' ').zip(&tokens[i..]).all(|(w, t)| w == t.text)
+            })
+            .max_by_key(|&(n, _, _)| n)
+            .filter(|&(n, _, _)| lex.longest(&keys[i..]).first().map_or(0, |f| f.keys.len()) < n);
+        match said {
+            Some((n, _, plain)) => {
+                let span = tokens[i].span.start..tokens[i + n - 1].span.end;
+                out.extend(plain.split(' ').map(|w| Token {
+                    text: w.to_string(),
+                    span: span.clone(),
+                }));
+                i += n;
+            }
+            None => {
+                out.push(tokens[i].clone());
+                i += 1;
+            }
+        }
+    }
+    out
+}
+
+/// A light-verb construction says an action as a noun after `a`/`an` (adjectives between) and
+/// its object elsewhere: "give the floor a (good) mop", "the chairs need a wipe". The action
+/// noun is moved to where a verb would stand, before the object, keeping only its verb-object
+/// senses; the light verb, the article and the adjectives carry nothing. A noun after `a` that
+/// is an object ("get table 3 a coffee") is no cue, so datives are untouched.
+pub(crate) fn light_verbs(lex: &Lexicon, items: &mut Vec<Item>) {
+    let is_article =
+        |x: &Item| matches!(x.it, It::Func(Function::Det)) && matches!(x.text.as_str(), "a" | "an");
+    let mut k = 0;
+    while k < items.len() {
+        // The object group, and where a light verb stands: before it (`give`) or after it.
+        let (group, verb) = if LIGHT_VERBS_BEFORE.contains(&items[k].text.as_str()) {
+            (k + 1, Some(k))
+        } else if matches!(
+            items[k].it,
+            It::Mention { .. } | It::Func(Function::Det | Function::Pronoun)
+        ) && (k == 0
+            || !matches!(
+                items[k - 1].it,
+                It::Mention { .. } | It::Func(Function::Det)
+            ))
+        {
+            (k, None)
+        } else {
+            k += 1;
+            continue;
+        };
+        // "give it a wipe": a pronoun stands for the object group.
+        let mut end = match items.get(group).map(|x| &x.it) {
+            Some(It::Func(Function::Pronoun)) => group + 1,
+            _ => mention_group_end(items, group),
+        };
+        if end == group {
+            k += 1;
+            continue;
+        }
+        if verb.is_none() {
+            // Auxiliaries between ("could use", "really needs").
+            while items
+                .get(end)
+                .is_some_and(|x| matches!(x.it, It::Func(Function::Filler) | It::Ignored))
+            {
+                end += 1;
+            }
+            if !items
+                .get(end)
+                .is_some_and(|x| LIGHT_VERBS_AFTER.contains(&x.text.as_str()))
+            {
+                k += 1;
+                continue;
+            }
+            end += 1;
+        }
+        let Some(article) = items.get(end).filter(|x| is_article(x)).map(|_| end) else {
+            k += 1;
+            continue;
+        };
+        let mut c = article + 1;
+        while items.get(c).is_some_and(|x| {
+            matches!(
+                x.it,
+                It::Unknown { .. } | It::Ignored | It::Func(Function::Filler)
+            )
+        }) {
+            c += 1;
+        }
+        let senses = match items.get(c).map(|x| &x.it) {
+            Some(It::Cue(s)) => verb_object_senses(lex, s),
+            _ => Vec::new(),
+        };
+        if senses.is_empty() {
+            k += 1;
+            continue;
+        }
+        let mut cue = items.remove(c);
+        cue.it = It::Cue(senses);
+        for x in &mut items[article..c] {
+            x.it = It::Ignored;
+        }
+        // The light verb: before the group, or the word after it.
+        items[verb.unwrap_or(end - 1)].it = It::Ignored;
+        items.insert(group, cue);
+        k = c + 1;
+    }
+}
