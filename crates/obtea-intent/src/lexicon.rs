@@ -386,12 +386,13 @@ impl Lexicon {
     }
 }
 
-/// One `means` template and its `say` patterns → a phrase and the cue keys of each pattern.
-fn phrase(
+/// A phrase's `means` as a template over its slots: `{x}` becomes a placeholder name while the
+/// formula parser reads it; returns the template, the slot names in order of first use, and per
+/// slot the objects that fit it.
+fn means_template(
     sc: &Scenario,
     means: &Spelled,
-    say: &[Spelled],
-) -> Result<(Phrase, Vec<PatternCue>), Vec<LexiconIssue>> {
+) -> Result<(Template, Vec<String>, Vec<BTreeSet<ObjectId>>), Vec<LexiconIssue>> {
     let err = |at: &Location, m: String| {
         vec![LexiconIssue {
             location: at.clone(),
@@ -438,6 +439,22 @@ fn phrase(
         .into_iter()
         .map(Option::unwrap_or_default)
         .collect();
+    Ok((template, slots, slot_objects))
+}
+
+/// One `means` template and its `say` patterns → a phrase and the cue keys of each pattern.
+fn phrase(
+    sc: &Scenario,
+    means: &Spelled,
+    say: &[Spelled],
+) -> Result<(Phrase, Vec<PatternCue>), Vec<LexiconIssue>> {
+    let err = |at: &Location, m: String| {
+        vec![LexiconIssue {
+            location: at.clone(),
+            message: m,
+        }]
+    };
+    let (template, slots, slot_objects) = means_template(sc, means)?;
     let mut cues = Vec::new();
     let mut trailing = Vec::new();
     let mut particles = Vec::new();
