@@ -294,12 +294,28 @@ impl Lexicon {
                 lex.ignore.insert(key(&k));
             }
         }
+        lex.add_phrases(sc, &mut issues);
+        for v in lex.forms.values_mut() {
+            v.sort_by(|a, b| {
+                b.keys
+                    .len()
+                    .cmp(&a.keys.len())
+                    .then_with(|| a.keys.cmp(&b.keys))
+            });
+        }
+        lex.known_words = crate::knowledge::KnownWords::build(sc, &lex);
+        (lex, issues)
+    }
+
+    /// The `[[lexicon.phrase]]` entries: each checked into a phrase, its patterns' cue words
+    /// filed as cue forms (with the shortened cues of patterns ending in a motion preposition).
+    fn add_phrases(&mut self, sc: &Scenario, issues: &mut Vec<LexiconIssue>) {
         let mut cues: HashMap<Vec<String>, Vec<(usize, usize, bool)>> = HashMap::new();
         for p in &sc.lexicon.phrases {
             match phrase(sc, &p.means, &p.say) {
                 Ok((ph, pattern_cues)) => {
-                    let idx = lex.phrases.len();
-                    lex.phrases.push(ph);
+                    let idx = self.phrases.len();
+                    self.phrases.push(ph);
                     for (pi, (keys, slot_first)) in pattern_cues.into_iter().enumerate() {
                         cues.entry(keys).or_default().push((idx, pi, slot_first));
                     }
@@ -324,26 +340,16 @@ impl Lexicon {
             for x in v {
                 if !e.contains(&x) {
                     e.push(x);
-                    lex.shortened.entry(k.clone()).or_default().push(x);
+                    self.shortened.entry(k.clone()).or_default().push(x);
                 }
             }
         }
         for (keys, v) in cues {
-            lex.push_form(Form {
+            self.push_form(Form {
                 keys,
                 sense: Sense::Cue(v),
             });
         }
-        for v in lex.forms.values_mut() {
-            v.sort_by(|a, b| {
-                b.keys
-                    .len()
-                    .cmp(&a.keys.len())
-                    .then_with(|| a.keys.cmp(&b.keys))
-            });
-        }
-        lex.known_words = crate::knowledge::KnownWords::build(sc, &lex);
-        (lex, issues)
     }
 
     fn push_form(&mut self, f: Form) {
