@@ -40,7 +40,9 @@ fuzz_target!(|data: &[u8]| {
     }
     for (k, line) in lines.enumerate() {
         let action = (k % sc.actions.len()) as u32;
-        s.act(action);
+        // Every third act also preempts another action (the protocol's optional `halt`).
+        let halt = (k % 3 == 2).then(|| ((k + 1) % sc.actions.len()) as u32);
+        s.act(action, halt);
         match s.on_result(line) {
             Ok(outcome) => {
                 if let Some(g) = outcome.goal {
