@@ -1,23 +1,13 @@
 //! Output that must not break its consumer: no raw control or bidi character reaches stdout or
 //! stderr whatever the scenario names, and a goal file's byte-order mark is not line 1's text.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn obtea(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_obtea"))
-        .args(args)
-        .current_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."))
-        .output()
-        .expect("run obtea")
-}
+use common::{obtea_at_root as obtea, Run};
+use std::path::PathBuf;
 
 fn tmp_file(name: &str, content: &[u8]) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("obtea-hostile-out-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, content).unwrap();
-    p
+    common::write_file(&common::fresh_dir("hostile-out"), name, content)
 }
 
 /// A valid scenario whose free-text name carries ESC, CSI, DEL and a bidi override. (Names of
@@ -40,10 +30,9 @@ pre = []
 add = ["At(x)"]
 "#;
 
-fn assert_clean(what: &str, o: &Output) {
-    assert!(o.status.code().is_some(), "{what}: killed by a signal");
-    for (stream, bytes) in [("stdout", &o.stdout), ("stderr", &o.stderr)] {
-        let text = String::from_utf8_lossy(bytes);
+fn assert_clean(what: &str, o: &Run) {
+    assert!(o.code.is_some(), "{what}: killed by a signal");
+    for (stream, text) in [("stdout", &o.stdout), ("stderr", &o.stderr)] {
         assert!(!text.contains("panicked"), "{what}: {text}");
         if let Some(c) = text
             .chars()
@@ -80,17 +69,12 @@ fn hostile_names_never_reach_the_terminal_raw() {
             )
             .as_bytes(),
     );
-    let o = obtea(&["check", bad.to_str().unwrap()]);
-    assert_eq!(
-        o.status.code(),
-        Some(3),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let o = obtea(["check", bad.to_str().unwrap()]);
+    assert_eq!(o.code, Some(3), "{}", o.stderr.clone());
     assert_clean("check hostile-type.toml", &o);
     // JSON output stays JSON, with the same name (escaped as \uXXXX inside the string).
-    let o = obtea(&["check", "--format", "json", sc]);
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let o = obtea(["check", "--format", "json", sc]);
+    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
     assert_eq!(v["name"], "Ev\u{1b}[2Jil--x\u{202e}\u{7f}\u{9b}");
 }
 
@@ -110,7 +94,7 @@ fn pddl_errors_are_escaped_and_cut() {
         "p.pddl",
         b"(define (problem q) (:domain d) (:init) (:goal (p)))",
     );
-    let o = obtea(&[
+    let o = obtea([
         "plan",
         "--domain",
         d.to_str().unwrap(),
@@ -118,7 +102,7 @@ fn pddl_errors_are_escaped_and_cut() {
         p.to_str().unwrap(),
     ]);
     assert_clean("pddl", &o);
-    assert_ne!(o.status.code(), Some(0));
+    assert_ne!(o.code, Some(0));
     assert!(o.stderr.len() < 600, "{} bytes on stderr", o.stderr.len());
 }
 
@@ -128,14 +112,14 @@ fn a_goal_file_may_start_with_a_byte_order_mark() {
         "bom-goals.txt",
         "\u{feff}Active(AC)\nOn(Coffee,Table1)\n".as_bytes(),
     );
-    let o = obtea(&[
+    let o = obtea([
         "plan",
         "scenarios/cafe.toml",
         "--goals",
         g.to_str().unwrap(),
     ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(0), "{err}");
+    let err = o.stderr.clone();
+    assert_eq!(o.code, Some(0), "{err}");
     assert!(err.contains("0 of 2 failed"), "{err}");
 }
 
@@ -146,7 +130,7 @@ fn bench_disturb_says_no_replans_and_how_many_replans_a_latency_rests_on() {
         b"On(Coffee,Table1)\nOn(Water,Table2)\n",
     );
     let g = g.to_str().unwrap();
-    let quiet = obtea(&[
+    let quiet = obtea([
         "bench",
         "disturb",
         "scenarios/cafe.toml",
@@ -157,13 +141,13 @@ fn bench_disturb_says_no_replans_and_how_many_replans_a_latency_rests_on() {
         "--failure-rate",
         "0",
     ]);
-    let out = String::from_utf8_lossy(&quiet.stdout);
-    assert_eq!(quiet.status.code(), Some(0), "{out}");
+    let out = quiet.stdout.clone();
+    assert_eq!(quiet.code, Some(0), "{out}");
     assert!(
         out.contains("| no replans |") && !out.contains("0.000"),
         "{out}"
     );
-    let busy = obtea(&[
+    let busy = obtea([
         "bench",
         "disturb",
         "scenarios/cafe.toml",
@@ -176,7 +160,7 @@ fn bench_disturb_says_no_replans_and_how_many_replans_a_latency_rests_on() {
         "--runs",
         "5",
     ]);
-    let out = String::from_utf8_lossy(&busy.stdout);
+    let out = busy.stdout.clone();
     let row = out.lines().last().unwrap();
     let cell = row.trim_end_matches(" |").rsplit(" | ").next().unwrap();
     // n=K: mean / p50 / p99 / max, p99 left out below 100 replans.
@@ -194,7 +178,7 @@ fn plan_from_a_given_state_file_or_stdin() {
         "state.json",
         br#"{"state": ["RobotNear(Table1)", "Holding(Coffee)"]}"#,
     );
-    let o = obtea(&[
+    let o = obtea([
         "plan",
         "scenarios/cafe.toml",
         "--goal",
@@ -205,20 +189,15 @@ fn plan_from_a_given_state_file_or_stdin() {
         "json",
         "--simulate",
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(o.code, Some(0), "{}", o.stderr.clone());
+    let v: serde_json::Value = serde_json::from_str(&o.stdout).unwrap();
     assert_eq!(
         v["simulation"]["actions"],
         serde_json::json!(["PutDown(Coffee,Table1)"])
     );
     // The same from stdin, as text.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_obtea"))
-        .args([
+    let o = common::obtea_at_root_fed(
+        [
             "plan",
             "scenarios/cafe.toml",
             "--goal",
@@ -226,26 +205,14 @@ fn plan_from_a_given_state_file_or_stdin() {
             "--state",
             "-",
             "--simulate",
-        ])
-        .current_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."))
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    use std::io::Write as _;
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"RobotNear(Table1)\nHolding(Coffee)\n")
-        .unwrap();
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(0));
-    assert!(String::from_utf8_lossy(&o.stdout).contains("PutDown(Coffee,Table1)"));
+        ],
+        b"RobotNear(Table1)\nHolding(Coffee)\n",
+    );
+    assert_eq!(o.code, Some(0));
+    assert!(o.stdout.contains("PutDown(Coffee,Table1)"));
     // An unknown atom: located, exit 3.
     let bad = tmp_file("bad-state.txt", b"Holding(Coffee)\n  RobotNear(Tabel1)\n");
-    let o = obtea(&[
+    let o = obtea([
         "plan",
         "scenarios/cafe.toml",
         "--goal",
@@ -253,11 +220,11 @@ fn plan_from_a_given_state_file_or_stdin() {
         "--state",
         bad.to_str().unwrap(),
     ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(3), "{err}");
+    let err = o.stderr.clone();
+    assert_eq!(o.code, Some(3), "{err}");
     assert!(err.contains("bad-state.txt: 2:3:"), "{err}");
     // run refuses `--state -` (stdin is the world's).
-    let o = obtea(&[
+    let o = obtea([
         "run",
         "scenarios/cafe.toml",
         "--goal",
@@ -265,5 +232,5 @@ fn plan_from_a_given_state_file_or_stdin() {
         "--state",
         "-",
     ]);
-    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(o.code, Some(2));
 }

@@ -3,62 +3,18 @@
 //! (where `--max-memory` is given) that its peak RSS stayed within it + 64 MiB. The bar is the
 //! limit itself, so wall time and RSS are measured here rather than in a benchmark.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+mod common;
 
-struct Run {
-    code: Option<i32>,
-    wall: Duration,
-    peak_rss_mib: f64,
-    stderr: String,
-}
+use common::{fresh_dir as scratch, obtea_measured as run, repo_root};
+use std::path::Path;
+use std::process::Command;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("obtea-limits-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn scenario(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenarios/{name}"))
-}
-
-/// Runs `obtea args…` with stdout and stderr to files; peak RSS from `wait4`'s rusage.
-// The child is reaped by `wait4` (for its rusage), not by `Child::wait`.
-#[allow(clippy::zombie_processes)]
-fn run(dir: &Path, args: &[&str]) -> Run {
-    let err_path = dir.join("stderr.txt");
-    let t = Instant::now();
-    let child = Command::new(env!("CARGO_BIN_EXE_obtea"))
-        .args(args)
-        .stdout(Stdio::from(
-            std::fs::File::create(dir.join("stdout.txt")).unwrap(),
-        ))
-        .stderr(Stdio::from(std::fs::File::create(&err_path).unwrap()))
-        .spawn()
-        .unwrap();
-    let mut status = 0;
-    // SAFETY: rusage is plain data, and the pid is our own child, waited for once.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    let pid = unsafe { libc::wait4(child.id() as libc::pid_t, &mut status, 0, &mut usage) };
-    assert_eq!(pid, child.id() as libc::pid_t);
-    let wall = t.elapsed();
-    let stderr = std::fs::read_to_string(&err_path).unwrap();
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    assert!(!libc::WIFSIGNALED(status), "killed by a signal: {stderr}");
-    Run {
-        code: libc::WIFEXITED(status).then(|| libc::WEXITSTATUS(status)),
-        wall,
-        peak_rss_mib: usage.ru_maxrss as f64 / 1024.0,
-        stderr,
-    }
+fn scenario(name: &str) -> std::path::PathBuf {
+    repo_root().join("scenarios").join(name)
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.display().to_string()
+    common::write_file(dir, name, text).display().to_string()
 }
 
 fn objects(n: usize) -> String {
