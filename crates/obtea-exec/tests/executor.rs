@@ -22,6 +22,20 @@ struct Scripted<'s, F> {
     calls: u32,
 }
 
+impl<'s, F: FnMut(u32, &Scenario, &mut State) -> Result<(), Offline>> Scripted<'s, F> {
+    /// A world at `sc`'s initial state whose first `fail_first` actions fail; `after` runs after
+    /// each action.
+    fn new(sc: &'s Scenario, fail_first: u32, after: F) -> Self {
+        Scripted {
+            sc,
+            state: sc.initial_state.clone(),
+            fail_first,
+            after,
+            calls: 0,
+        }
+    }
+}
+
 #[derive(Debug, thiserror::Error)]
 #[error("sensor offline")]
 struct Offline;
@@ -68,19 +82,13 @@ fn replans_only_when_the_old_tree_fails_on_the_observed_state() {
     let coffee_on = sc.atom_by_name("On(Coffee,Table1)").unwrap() as usize;
     // Once the coffee is on the table it vanishes (once): no condition covers that state.
     let mut removed = false;
-    let mut w = Scripted {
-        sc: &sc,
-        state: sc.initial_state.clone(),
-        fail_first: 0,
-        calls: 0,
-        after: |_, _: &Scenario, s: &mut State| {
-            if !removed && s.0.contains(coffee_on) {
-                s.0.set(coffee_on, false);
-                removed = true;
-            }
-            Ok(())
-        },
-    };
+    let mut w = Scripted::new(&sc, 0, |_, _: &Scenario, s: &mut State| {
+        if !removed && s.0.contains(coffee_on) {
+            s.0.set(coffee_on, false);
+            removed = true;
+        }
+        Ok(())
+    });
     let mut ex = Executor::new(&sc, &goal, ExecConfig::default());
     let mut trees: Vec<Node> = Vec::new();
     let mut replans = 0;
@@ -121,13 +129,7 @@ fn retry_bound_then_replan() {
     let sc = cafe();
     let goal = sc.parse_goal("Active(AC)").unwrap();
     for (fails, bound, replans) in [(2, 2, 0), (3, 2, 1), (1, 0, 1), (6, 2, 2)] {
-        let mut w = Scripted {
-            sc: &sc,
-            state: sc.initial_state.clone(),
-            fail_first: fails,
-            calls: 0,
-            after: |_, _: &Scenario, _: &mut State| Ok(()),
-        };
+        let mut w = Scripted::new(&sc, fails, |_, _: &Scenario, _: &mut State| Ok(()));
         let cfg = ExecConfig {
             retry_bound: bound,
             ..Default::default()
@@ -145,13 +147,7 @@ fn bounds_preemption_and_errors() {
     let goal = sc.parse_goal("On(Coffee,Table1)").unwrap();
     let quiet = |_, _: &Scenario, _: &mut State| Ok(());
     // Tick bound.
-    let mut w = Scripted {
-        sc: &sc,
-        state: sc.initial_state.clone(),
-        fail_first: 0,
-        calls: 0,
-        after: quiet,
-    };
+    let mut w = Scripted::new(&sc, 0, quiet);
     let cfg = ExecConfig {
         max_ticks: 2,
         ..Default::default()
@@ -159,13 +155,7 @@ fn bounds_preemption_and_errors() {
     let r = Executor::new(&sc, &goal, cfg).run(&mut w, |_| {}).unwrap();
     assert_eq!(r.finish, Some(Finish::TickLimit));
     // Replan bound: every action fails.
-    let mut w = Scripted {
-        sc: &sc,
-        state: sc.initial_state.clone(),
-        fail_first: u32::MAX,
-        calls: 0,
-        after: quiet,
-    };
+    let mut w = Scripted::new(&sc, u32::MAX, quiet);
     let cfg = ExecConfig {
         retry_bound: 0,
         max_replans: 4,
@@ -174,13 +164,7 @@ fn bounds_preemption_and_errors() {
     let r = Executor::new(&sc, &goal, cfg).run(&mut w, |_| {}).unwrap();
     assert_eq!((r.finish, r.replans), (Some(Finish::ReplanLimit), 4));
     // Preemption: after one step the goal changes; the new one is reached.
-    let mut w = Scripted {
-        sc: &sc,
-        state: sc.initial_state.clone(),
-        fail_first: 0,
-        calls: 0,
-        after: quiet,
-    };
+    let mut w = Scripted::new(&sc, 0, quiet);
     let mut ex = Executor::new(&sc, &goal, ExecConfig::default());
     assert_eq!(ex.step(&mut w, &mut |_| {}).unwrap(), None);
     let ac = sc.parse_goal("Active(AC)").unwrap();
@@ -198,13 +182,11 @@ fn bounds_preemption_and_errors() {
         Err(ExecError::Finished(Finish::Success))
     ));
     // A world error ends the run with that error.
-    let mut w = Scripted {
-        sc: &sc,
-        state: sc.initial_state.clone(),
-        fail_first: 0,
-        calls: 0,
-        after: |n, _: &Scenario, _: &mut State| if n == 2 { Err(Offline) } else { Ok(()) },
-    };
+    let mut w = Scripted::new(
+        &sc,
+        0,
+        |n, _: &Scenario, _: &mut State| if n == 2 { Err(Offline) } else { Ok(()) },
+    );
     let e = Executor::new(&sc, &goal, ExecConfig::default())
         .run(&mut w, |_| {})
         .unwrap_err();
