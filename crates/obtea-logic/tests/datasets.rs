@@ -1,7 +1,8 @@
 //! Every goal of the bundled datasets parses, and its DNF is equivalent to it.
 //!
-//! The datasets live outside the repository, in `shared/` beside its checkout; a missing
-//! folder fails the test rather than silently testing nothing.
+//! The datasets live outside the repository, in `shared/` beside its checkout (or where
+//! `$OBTEA_DATASETS` says, as for every other crate); a missing folder fails the test rather
+//! than silently testing nothing.
 
 use std::collections::BTreeSet;
 use std::path::PathBuf;
@@ -9,10 +10,15 @@ use std::path::PathBuf;
 use obtea_logic::{parse_formula, DEFAULT_MAX_DNF_TERMS};
 
 fn datasets() -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/datasets");
+    // obtea-scenario's `datasets::default_dir` is the same rule; this crate sits below it.
+    let dir = match std::env::var_os("OBTEA_DATASETS") {
+        Some(d) => PathBuf::from(d),
+        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/datasets"),
+    };
     assert!(
         dir.is_dir(),
-        "dataset folder {} not found: the tests expect `shared/datasets` beside the repository checkout",
+        "dataset folder {} not found: the tests expect `shared/datasets` beside the repository \
+         checkout, or $OBTEA_DATASETS",
         dir.display()
     );
     dir
