@@ -1,18 +1,22 @@
 """The web console of `obtea serve` in headless Chromium (Debian `chromium` + `chromium-driver`,
 driven by Selenium): a shareable link draws the planned tree; an instruction, a clarification
 answered by clicking an option, stepping, toggling an atom and recovering, running to success.
-The diagram's action nodes are checked against the API's own tree. Screenshots go to
-docs/console-*.png.
+The diagram's action nodes are checked against the API's own tree. Screenshots go to a
+temporary folder; with UPDATE_SCREENSHOTS=1 they replace docs/console-*.png (so a plain test
+run leaves the working tree clean).
 
 scripts/test.sh installs Chromium and its driver with apt-get when they are missing (as root);
 without them these tests are skipped with the reason printed.
 """
 
 import json
+import os
 import shutil
 import subprocess
+import tempfile
 import urllib.parse
 import urllib.request
+from pathlib import Path
 
 import pytest
 from selenium import webdriver
@@ -25,6 +29,7 @@ from selenium.webdriver.support.ui import WebDriverWait
 from conftest import REPO, obtea_bin
 
 DOCS = REPO / "docs"
+SHOTS = DOCS if os.environ.get("UPDATE_SCREENSHOTS") == "1" else Path(tempfile.mkdtemp(prefix="obtea-console-"))
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 DRIVER = shutil.which("chromedriver")
 
@@ -101,7 +106,7 @@ def test_a_shared_link_draws_the_planned_tree(server, browser):
     assert len(d.find_elements(By.CSS_SELECTOR, "#tree g.node")) == 1
     d.find_element(By.ID, "expand").click()
     assert sorted(drawn_actions(d)) == sorted(drawn)
-    d.save_screenshot(str(DOCS / "console-tree.png"))
+    d.save_screenshot(str(SHOTS / "console-tree.png"))
 
 
 def test_instruction_clarification_step_toggle_and_run(server, browser):
@@ -114,7 +119,7 @@ def test_instruction_clarification_step_toggle_and_run(server, browser):
     d.find_element(By.ID, "interpret").click()
     option = wait(d).until(EC.element_to_be_clickable((By.CSS_SELECTOR, '#clarification button[data-option="Table2"]')))
     assert "Which" in d.find_element(By.ID, "clarification").text
-    d.save_screenshot(str(DOCS / "console-clarification.png"))
+    d.save_screenshot(str(SHOTS / "console-clarification.png"))
     option.click()
     wait(d).until(EC.text_to_be_present_in_element((By.ID, "interpreted-goal"), "On(Coffee,Table2)"))
     wait(d).until(lambda d: "PutDown(Coffee,Table2)" in drawn_actions(d))
@@ -143,13 +148,13 @@ def test_instruction_clarification_step_toggle_and_run(server, browser):
     ], log
     d.find_element(By.ID, "atom-filter").send_keys(Keys.CONTROL + "a", Keys.DELETE)
     assert "tick 2: Running" in d.find_element(By.ID, "run-status").text
-    d.save_screenshot(str(DOCS / "console-recovery.png"))
+    d.save_screenshot(str(SHOTS / "console-recovery.png"))
     # Run to the goal.
     d.find_element(By.ID, "run").click()
     wait(d, 60).until(EC.presence_of_element_located((By.ID, "success")))
     log = d.find_element(By.ID, "log").text.splitlines()
     assert log[-2:] == ["PutDown(Coffee,Table2)", "tree returned Success"], log
-    d.save_screenshot(str(DOCS / "console-run.png"))
+    d.save_screenshot(str(SHOTS / "console-run.png"))
 
 
 def test_a_virtualhome_size_tree_opens_folded_and_zooms(server, browser):
@@ -175,4 +180,4 @@ def test_a_virtualhome_size_tree_opens_folded_and_zooms(server, browser):
     assert viewport.get_attribute("transform") != fitted
     d.find_element(By.ID, "fit").click()
     assert viewport.get_attribute("transform") == fitted
-    d.save_screenshot(str(DOCS / "console-virtualhome.png"))
+    d.save_screenshot(str(SHOTS / "console-virtualhome.png"))
