@@ -2,6 +2,14 @@
 //! neither, then, also, but), negation (not, no, avoid, without), withdrawals (no need to), conditionals (if
 //! there is no …, if not, otherwise), determiners, pronouns, prepositions, and words that carry
 //! no goal (politeness, hedges, auxiliaries). The scenario's words are in the lexicon.
+//!
+//! The words themselves are data: `data/vocab.toml`, embedded at build time and parsed once
+//! per process. This module says what each list means and how the lists are consulted.
+
+use std::collections::BTreeMap;
+use std::sync::LazyLock;
+
+use serde::Deserialize;
 
 /// What a scenario-independent word or phrase does in an instruction.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -48,507 +56,315 @@ pub(crate) enum Function {
 
 use Function::*;
 
-/// Multi-word entries first matter only for length; lookup takes the longest.
-const PHRASES: &[(&str, Function)] = &[
+/// The lists of `[phrases]` in `data/vocab.toml`, in the order [`function_at`] consults them:
+/// of two phrases of the same length that both match, the one consulted first wins, so a
+/// phrase listed again under a later name could never match (the tests refuse that).
+const FUNCTIONS: &[(&str, Function)] = &[
     ("and", And),
-    ("but", But_),
-    ("as well as", And),
-    ("along with", And),
-    ("along with it", And),
-    ("together with", And),
-    ("with it", And),
-    ("while", And),
-    ("plus", And),
-    ("&", And),
     ("or", Or),
-    ("nor", Or),
-    ("or else", Or),
-    ("alternatively", Or),
-    ("or alternatively", Or),
-    ("or perhaps", Or),
-    ("or maybe", Or),
-    ("or at least", Or),
-    ("at least", Filler),
     ("then", Then),
-    ("and then", Then),
-    ("afterwards", Then),
-    ("afterward", Then),
-    ("after that", Then),
-    ("also", Then),
-    ("and also", Then),
-    ("in addition", Then),
-    ("additionally", Then),
-    ("besides", Then),
-    ("next", Then),
-    ("finally", Then),
-    ("after which", Then),
-    ("meanwhile", Then),
-    ("as well", Filler),
-    ("if not", Otherwise),
     ("otherwise", Otherwise),
-    ("failing that", Otherwise),
-    ("if not possible", Otherwise),
-    ("if that is not possible", Otherwise),
-    ("if you can not", Otherwise),
-    ("if you cannot", Otherwise),
     ("either", Either),
     ("neither", Neither),
     ("not", Not),
-    ("no", Not),
-    ("never", Not),
-    ("avoid", Not),
-    ("without", Not),
-    ("no need to", Unneeded),
-    ("there is no need to", Unneeded),
-    ("do not need to", Unneeded),
-    ("does not need to", Unneeded),
-    ("need not", Unneeded),
-    ("refrain from", Not),
-    ("no longer", Not),
-    ("none of", Not),
-    ("do not forget to", Filler),
-    ("do not forget", Filler),
-    ("never forget to", Filler),
-    ("remember to", Filler),
-    ("if there is no", IfNo),
-    ("if there are no", IfNo),
-    ("if there is not any", IfNo),
-    ("if there are not any", IfNo),
-    ("if there is none of", IfNo),
-    ("if you do not have", IfNo),
-    ("if you do not have any", IfNo),
-    ("if you can not find", IfNo),
-    ("if you cannot find", IfNo),
-    ("in case there is no", IfNo),
-    ("if you are out of", IfNo),
-    ("if we are out of", IfNo),
-    ("if there is not", IfNo),
-    ("if no", IfNo),
+    ("unneeded", Unneeded),
+    ("if_no", IfNo),
     ("if", If),
-    ("unless", If),
-    ("in case", If),
-    ("sold out", Unavailable),
-    ("out of stock", Unavailable),
-    ("not in stock", Unavailable),
     ("unavailable", Unavailable),
-    ("not available", Unavailable),
-    ("no longer available", Unavailable),
-    ("none left", Unavailable),
-    ("nothing left", Unavailable),
-    ("not any left", Unavailable),
-    ("no more", Unavailable),
-    ("none", Unavailable),
-    // Bare "out", not "is out": a scenario phrase with "out" ("put {x} out") must still win,
-    // and the lexicon wins ties of length only when both start at the same word.
-    ("out", Unavailable),
-    ("out of", OutOf),
-    ("run out", Unavailable),
-    ("runs out", Unavailable),
-    ("ran out", Unavailable),
-    ("running out", Unavailable),
-    ("gone", Unavailable),
-    ("all gone", Unavailable),
-    ("missing", Unavailable),
-    ("not there", Unavailable),
-    ("can not be found", Unavailable),
-    ("cannot be found", Unavailable),
-    ("can not find", Unavailable),
-    ("cannot find", Unavailable),
-    ("can not get", Unavailable),
-    ("cannot get", Unavailable),
-    ("do not have", Unavailable),
-    ("does not have", Unavailable),
-    ("have no", Unavailable),
-    ("has no", Unavailable),
-    ("instead", Filler),
-    ("instead of that", Filler),
-    ("instead of", Instead),
-    ("rather than", Instead),
-    ("in place of", Instead),
-    ("i mean", Correction),
-    ("i meant", Correction),
-    ("or rather", Correction),
-    ("sorry", Correction),
-    ("in that case", Filler),
-    ("in which case", Filler),
-    ("a", Det),
-    ("an", Det),
-    ("the", Det),
-    ("some", Det),
-    ("any", Det),
-    ("my", Det),
-    ("your", Det),
-    ("our", Det),
-    ("their", Det),
-    ("his", Det),
-    ("her", Det),
-    ("this", Det),
-    ("that", Det),
-    ("these", Det),
-    ("those", Det),
-    ("another", Det),
-    ("more", Det),
-    ("each", Det),
-    ("every", Det),
-    ("all", Det),
-    ("both", Det),
-    ("it", Pronoun),
-    ("them", Pronoun),
-    ("they", Pronoun),
-    ("one", Pronoun),
-    ("to", Prep),
-    ("at", Prep),
-    ("on", Prep),
-    ("onto", Prep),
-    ("in", Prep),
-    ("into", Prep),
-    ("inside", Prep),
-    ("by", Prep),
-    ("near", Prep),
-    ("beside", Prep),
-    ("from", Prep),
-    ("over", Prep),
-    ("under", Prep),
-    ("towards", Prep),
-    ("toward", Prep),
-    ("within", Prep),
-    ("next to", Prep),
-    ("up to", Prep),
-    ("on top of", Prep),
+    ("out_of", OutOf),
+    ("instead", Instead),
+    ("correction", Correction),
+    ("det", Det),
+    ("pronoun", Pronoun),
+    ("prep", Prep),
+    ("filler", Filler),
 ];
+
+/// The vocabulary file, as built into the crate.
+const VOCAB_TOML: &str = include_str!("../data/vocab.toml");
+
+/// `data/vocab.toml` as written.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawVocab {
+    phrases: BTreeMap<String, Vec<String>>,
+    verb_synonyms: BTreeMap<String, String>,
+    verbs: RawVerbs,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawVerbs {
+    narrating_subjects: Vec<String>,
+    irregular_participles: Vec<String>,
+    irregular_past: Vec<String>,
+}
+
+/// One entry of a `[phrases]` list.
+#[derive(Debug)]
+pub(crate) struct Phrase {
+    /// As written: lower-case words separated by one space.
+    pub(crate) text: String,
+    /// `text` split into its words, which [`function_at`] compares.
+    words: Vec<String>,
+    pub(crate) function: Function,
+    /// The name of its list in the file (what the tests report).
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub(crate) list: &'static str,
+}
+
+/// The vocabulary, read from `data/vocab.toml`.
+#[derive(Debug)]
+pub(crate) struct Vocab {
+    /// Every phrase, list by list in [`FUNCTIONS`] order, each list in file order.
+    pub(crate) phrases: Vec<Phrase>,
+    verb_synonyms: Vec<(String, String)>,
+    pub(crate) narrating_subjects: Vec<String>,
+    pub(crate) irregular_participles: Vec<String>,
+    pub(crate) irregular_past: Vec<String>,
+}
+
+/// Why a vocabulary file cannot be read.
+#[derive(Debug, thiserror::Error)]
+pub(crate) enum VocabError {
+    #[error("vocabulary file: {0}")]
+    Toml(#[from] toml::de::Error),
+    #[error("vocabulary file: [phrases] has a list {0:?}, which is no function")]
+    UnknownList(String),
+}
+
+impl Vocab {
+    /// Reads a vocabulary file's text.
+    pub(crate) fn from_toml(text: &str) -> Result<Vocab, VocabError> {
+        let mut raw: RawVocab = toml::from_str(text)?;
+        if let Some(name) = raw
+            .phrases
+            .keys()
+            .find(|k| !FUNCTIONS.iter().any(|(n, _)| n == k))
+        {
+            return Err(VocabError::UnknownList(name.clone()));
+        }
+        let mut phrases = Vec::new();
+        for &(list, function) in FUNCTIONS {
+            for text in raw.phrases.remove(list).unwrap_or_default() {
+                let words = text.split(' ').map(str::to_string).collect();
+                phrases.push(Phrase {
+                    text,
+                    words,
+                    function,
+                    list,
+                });
+            }
+        }
+        Ok(Vocab {
+            phrases,
+            verb_synonyms: raw.verb_synonyms.into_iter().collect(),
+            narrating_subjects: raw.verbs.narrating_subjects,
+            irregular_participles: raw.verbs.irregular_participles,
+            irregular_past: raw.verbs.irregular_past,
+        })
+    }
+}
+
+/// The built-in vocabulary. The file is part of the crate and the tests read it, so it cannot
+/// fail here unless the crate was built broken.
+pub(crate) static VOCAB: LazyLock<Vocab> = LazyLock::new(|| {
+    Vocab::from_toml(VOCAB_TOML).unwrap_or_else(|e| panic!("data/vocab.toml is built in: {e}"))
+});
 
 /// Everyday ways of saying a common action, and the plain phrase scenario lexicons are written
-/// with. A phrase is read as its plain form only where the scenario's lexicon does not know it
-/// (so a lexicon that gives "swing by" a meaning of its own keeps it).
-pub(crate) const VERB_SYNONYMS: &[(&str, &str)] = &[
-    // Going somewhere.
-    ("swing by", "go to"),
-    ("stop by", "go to"),
-    ("drop by", "go to"),
-    ("pop by", "go to"),
-    ("pop over to", "go to"),
-    ("nip over to", "go to"),
-    ("nip to", "go to"),
-    ("hop over to", "go to"),
-    ("run over to", "go to"),
-    ("get over to", "go to"),
-    ("get yourself to", "go to"),
-    ("get yourself over to", "go to"),
-    ("make your way to", "go to"),
-    ("make your way over to", "go to"),
-    ("navigate to", "go to"),
-    ("travel to", "go to"),
-    ("drive to", "go to"),
-    ("roll over to", "go to"),
-    ("wander over to", "go to"),
-    // Switching.
-    ("flick on", "switch on"),
-    ("flip on", "switch on"),
-    ("flick off", "switch off"),
-    ("flip off", "switch off"),
-    ("knock off", "switch off"),
-    ("fire up", "turn on"),
-    ("power up", "turn on"),
-    ("boot up", "turn on"),
-    ("crank up", "turn up"),
-    ("crank down", "turn down"),
-    ("dial up", "turn up"),
-    ("dial down", "turn down"),
-    ("bump up", "turn up"),
-    ("flick", "switch"),
-    ("flip", "switch"),
-    ("crank", "turn"),
-    ("dial", "turn"),
-];
+/// with (`[verb_synonyms]`). A phrase is read as its plain form only where the scenario's
+/// lexicon does not know it (so a lexicon that gives "swing by" a meaning of its own keeps it).
+pub(crate) static VERB_SYNONYMS: LazyLock<Vec<(&'static str, &'static str)>> =
+    LazyLock::new(|| {
+        VOCAB
+            .verb_synonyms
+            .iter()
+            .map(|(a, b)| (a.as_str(), b.as_str()))
+            .collect()
+    });
 
-/// `but` joins like `and`.
-#[allow(non_upper_case_globals)]
-const But_: Function = And;
-
-/// Words with no goal of their own (politeness, auxiliaries, hedges, generic nouns).
-const FILLERS: &[&str] = &[
-    "please",
-    "pls",
-    "plz",
-    "could",
-    "would",
-    "can",
-    "cannot",
-    "will",
-    "shall",
-    "should",
-    "might",
-    "may",
-    "must",
-    "you",
-    "i",
-    "me",
-    "we",
-    "us",
-    "he",
-    "she",
-    "kindly",
-    "mind",
-    "appreciate",
-    "thanks",
-    "thank",
-    "hey",
-    "oh",
-    "okay",
-    "ok",
-    "so",
-    "well",
-    "just",
-    "really",
-    "quite",
-    "very",
-    "too",
-    "now",
-    "right",
-    "soon",
-    "here",
-    "there",
-    "is",
-    "are",
-    "am",
-    "be",
-    "been",
-    "being",
-    "was",
-    "were",
-    "do",
-    "does",
-    "did",
-    "doing",
-    "done",
-    "have",
-    "has",
-    "had",
-    "of",
-    "for",
-    "with",
-    "about",
-    "whether",
-    "when",
-    "once",
-    "as",
-    "sure",
-    "make sure",
-    "ensure",
-    "check",
-    "verify",
-    "confirm",
-    "see",
-    "let",
-    "go ahead",
-    "try",
-    "able",
-    "possible",
-    "thing",
-    "things",
-    "something",
-    "anything",
-    "everything",
-    "bit",
-    "little",
-    "lot",
-    "notch",
-    "chance",
-    "any chance",
-    "trouble",
-    "too much trouble",
-    "tad",
-    "touch",
-    "sec",
-    "secs",
-    "jiffy",
-    "good",
-    "nice",
-    "great",
-    "thorough",
-    "quick",
-    "quickly",
-    "moment",
-    "time",
-    "while",
-    "way",
-    "again",
-    "already",
-    "still",
-    "yet",
-    "enough",
-    "much",
-    "many",
-    "other",
-    "such",
-    "what",
-    "which",
-    "who",
-    "how",
-    "why",
-    "where",
-    "place",
-    "area",
-    "spot",
-    "room",
-    "inside",
-    "around",
-    "all",
-    "up",
-    "down",
-    "out",
-    "off",
-    "away",
-    "back",
-    "over",
-    "alright",
-    "perhaps",
-    "maybe",
-    "probably",
-    "anymore",
-    "today",
-    "tonight",
-    "later",
-    "first",
-    "like to",
-    "would like to",
-    "want to",
-    "need to",
-    "going to",
-    "gonna",
-    "wanna",
-    "since",
-    "because",
-    "it is",
-    "that is",
-    "everyone",
-    "someone",
-    "somebody",
-    "anyone",
-    "here",
-    "yourself",
-    "myself",
-    "currently",
-    "immediately",
-    "asap",
-    "again",
-    "by the way",
-    "when you have a moment",
-    "when you have a chance",
-    "when you get a chance",
-    "when you get the chance",
-    "if you get a chance",
-    "when you can",
-    "at your convenience",
-    "possibly",
-    "minute",
-    "minutes",
-    "seconds",
-    "hour",
-    "hours",
-    "day",
-    "days",
-    "all day",
-    "all night",
-    "all morning",
-    "night",
-    "morning",
-    "afternoon",
-    "evening",
-    "week",
-    "yesterday",
-    "tomorrow",
-    "for now",
-    "look",
-    "looks",
-    "seems",
-    "seem",
-    "in here",
-    "kind",
-    "kinds",
-    "sort",
-    "very",
-    "really",
-    "actually",
-    "definitely",
-    "also",
-    "the",
-    "only",
-    "even",
-    "especially",
-    "too",
-    "lovely",
-    "nicely",
-    "properly",
-    "fine",
-    "alright",
-    "acceptable",
-];
+/// Subjects before which a verb in the past narrates ("I dropped my cup").
+pub(crate) static NARRATING_SUBJECTS: LazyLock<Vec<&'static str>> = LazyLock::new(|| {
+    VOCAB
+        .narrating_subjects
+        .iter()
+        .map(String::as_str)
+        .collect()
+});
 
 /// The function of the longest phrase at the start of `words` (raw lower-case tokens), with
 /// its length in words.
 pub(crate) fn function_at(words: &[&str]) -> Option<(Function, usize)> {
     let mut best: Option<(Function, usize)> = None;
-    let mut consider = |phrase: &str, f: Function| {
-        let n = phrase.split(' ').count();
+    for p in &VOCAB.phrases {
+        let n = p.words.len();
         if n <= words.len()
-            && phrase.split(' ').zip(words).all(|(a, b)| a == *b)
+            && p.words.iter().zip(words).all(|(a, b)| a == b)
             && best.is_none_or(|(_, m)| n > m)
         {
-            best = Some((f, n));
+            best = Some((p.function, n));
         }
-    };
-    for &(p, f) in PHRASES {
-        consider(p, f);
-    }
-    for &p in FILLERS {
-        consider(p, Filler);
     }
     best
 }
-
-/// Past participles that do not end in -ed (those spelled like their verb, "shut", "put",
-/// are left out: "shut the fridge" is no passive).
-const IRREGULAR_PARTICIPLES: &[&str] = &[
-    "brought", "made", "kept", "left", "swept", "held", "lit", "drawn", "thrown", "taken", "given",
-    "gotten", "got", "done", "hung", "frozen", "hidden", "sent", "bought", "caught", "dealt",
-    "fed", "built", "laid", "shaken", "broken", "chosen", "spun", "wound", "stuck",
-];
-
-/// Simple past forms that do not end in -ed (those spelled like their verb, "put", "shut",
-/// are left out: "can we put …" asks).
-const IRREGULAR_PAST: &[&str] = &[
-    "brought", "made", "kept", "left", "swept", "held", "lit", "drew", "threw", "took", "gave",
-    "got", "did", "hung", "froze", "hid", "sent", "bought", "caught", "fed", "built", "laid",
-    "shook", "broke", "chose", "spun", "stuck", "ran", "spilt",
-];
 
 /// Whether `word` ends in the regular past ending: "wiped", not "need", "feed" or "shed".
 fn regular_past(word: &str) -> bool {
     word.ends_with("ed") && !word.ends_with("eed") && !matches!(word, "shed" | "bed" | "red")
 }
 
-/// Whether `word` may be a past participle ("wiped", "brought"), which a passive needs.
+/// Whether `word` may be a past participle ("wiped", "brought"), which a passive needs. The
+/// irregular ones that do not end in -ed are listed (`irregular_participles`).
 pub(crate) fn is_participle(word: &str) -> bool {
-    regular_past(word) || IRREGULAR_PARTICIPLES.contains(&word)
+    regular_past(word) || VOCAB.irregular_participles.iter().any(|w| w == word)
 }
 
-/// Whether `word` may be a verb in the simple past ("dropped", "took").
+/// Whether `word` may be a verb in the simple past ("dropped", "took"); the irregular ones
+/// are listed (`irregular_past`).
 pub(crate) fn is_past(word: &str) -> bool {
-    regular_past(word) || IRREGULAR_PAST.contains(&word)
+    regular_past(word) || VOCAB.irregular_past.iter().any(|w| w == word)
 }
-
-/// Subjects before which a verb in the past narrates ("I dropped my cup").
-pub(crate) const NARRATING_SUBJECTS: &[&str] =
-    &["i", "we", "he", "she", "they", "someone", "somebody"];
 
 /// Every single word of this vocabulary (what a misspelling may be corrected to).
 pub(crate) fn known_words() -> impl Iterator<Item = &'static str> {
-    PHRASES
+    let v: &'static Vocab = &VOCAB;
+    v.phrases
         .iter()
-        .map(|&(p, _)| p)
-        .chain(FILLERS.iter().copied())
-        .chain(VERB_SYNONYMS.iter().flat_map(|&(a, b)| [a, b]))
-        .chain(NARRATING_SUBJECTS.iter().copied())
+        .map(|p| p.text.as_str())
+        .chain(
+            v.verb_synonyms
+                .iter()
+                .flat_map(|(a, b)| [a.as_str(), b.as_str()]),
+        )
+        .chain(v.narrating_subjects.iter().map(String::as_str))
         .flat_map(|p| p.split(' '))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashMap;
+
+    /// What is wrong with a vocabulary: a phrase twice in one list, a phrase another list
+    /// consulted first already holds (it can never match: [`function_at`] keeps the first of
+    /// equal length), a word list with a word twice, an irregular form the regular rule
+    /// already accepts, and text that cannot meet a token (upper case, stray spaces).
+    fn problems(v: &Vocab) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut first: HashMap<&str, &str> = HashMap::new();
+        for p in &v.phrases {
+            match first.get(p.text.as_str()) {
+                Some(&l) if l == p.list => out.push(format!("{:?} twice in [{}]", p.text, l)),
+                Some(&l) => out.push(format!(
+                    "{:?} in [{}] never matches: [{}] holds it and is consulted first",
+                    p.text, p.list, l
+                )),
+                None => {
+                    first.insert(&p.text, p.list);
+                }
+            }
+        }
+        let lists = [
+            ("narrating_subjects", &v.narrating_subjects),
+            ("irregular_participles", &v.irregular_participles),
+            ("irregular_past", &v.irregular_past),
+        ];
+        for (name, list) in lists {
+            let mut seen = HashMap::new();
+            for w in list {
+                if seen.insert(w.as_str(), ()).is_some() {
+                    out.push(format!("{w:?} twice in {name}"));
+                }
+                if name != "narrating_subjects" && regular_past(w) {
+                    out.push(format!(
+                        "{w:?} in {name} is regular: the -ed rule takes it first"
+                    ));
+                }
+            }
+        }
+        let texts = v
+            .phrases
+            .iter()
+            .map(|p| p.text.as_str())
+            .chain(
+                v.verb_synonyms
+                    .iter()
+                    .flat_map(|(a, b)| [a.as_str(), b.as_str()]),
+            )
+            .chain(lists.iter().flat_map(|(_, l)| l.iter().map(String::as_str)));
+        for t in texts {
+            if t.is_empty() || t.split(' ').any(str::is_empty) || t != t.to_lowercase() {
+                out.push(format!(
+                    "{t:?} is not lower-case words separated by one space"
+                ));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn the_built_in_vocabulary_has_no_duplicate_or_shadowed_entry() {
+        let v = Vocab::from_toml(VOCAB_TOML).expect("data/vocab.toml reads");
+        assert_eq!(problems(&v), Vec::<String>::new());
+        assert!(v.phrases.len() > 300, "{} phrases", v.phrases.len());
+    }
+
+    #[test]
+    fn duplicates_and_shadowed_entries_are_found() {
+        let v = Vocab::from_toml(
+            r#"
+            [phrases]
+            and = ["and", "plus", "and"]
+            filler = ["please", "plus", "Kindly", "thank  you"]
+            [verb_synonyms]
+            "flick" = "switch"
+            [verbs]
+            narrating_subjects = ["i", "i"]
+            irregular_participles = ["made", "wiped"]
+            irregular_past = []
+            "#,
+        )
+        .expect("reads");
+        assert_eq!(
+            problems(&v),
+            [
+                r#""and" twice in [and]"#,
+                r#""plus" in [filler] never matches: [and] holds it and is consulted first"#,
+                r#""i" twice in narrating_subjects"#,
+                r#""wiped" in irregular_participles is regular: the -ed rule takes it first"#,
+                r#""Kindly" is not lower-case words separated by one space"#,
+                r#""thank  you" is not lower-case words separated by one space"#,
+            ]
+        );
+    }
+
+    #[test]
+    fn a_list_that_is_no_function_or_a_verb_synonym_given_twice_is_refused() {
+        let verbs =
+            "[verbs]\nnarrating_subjects = []\nirregular_participles = []\nirregular_past = []\n";
+        let unknown = format!("[phrases]\nconj = [\"and\"]\n[verb_synonyms]\n{verbs}");
+        assert!(matches!(
+            Vocab::from_toml(&unknown),
+            Err(VocabError::UnknownList(n)) if n == "conj"
+        ));
+        let twice =
+            format!("[phrases]\n[verb_synonyms]\nflick = \"switch\"\nflick = \"turn\"\n{verbs}");
+        assert!(matches!(Vocab::from_toml(&twice), Err(VocabError::Toml(_))));
+    }
+
+    #[test]
+    fn lookup_takes_the_longest_phrase() {
+        assert_eq!(function_at(&["or"]), Some((Or, 1)));
+        assert_eq!(function_at(&["or", "rather", "tea"]), Some((Correction, 2)));
+        assert_eq!(function_at(&["if", "there", "is", "no"]), Some((IfNo, 4)));
+        assert_eq!(function_at(&["out", "of"]), Some((OutOf, 2)));
+        assert_eq!(function_at(&["the"]), Some((Det, 1)));
+        assert_eq!(function_at(&["please"]), Some((Filler, 1)));
+        assert_eq!(function_at(&["coffee"]), None);
+        assert!(is_participle("brought") && is_participle("wiped") && !is_participle("need"));
+        assert!(is_past("took") && !is_past("take"));
+        assert!(VERB_SYNONYMS.contains(&("swing by", "go to")));
+        assert!(known_words().any(|w| w == "alternatively"));
+    }
 }
