@@ -232,8 +232,12 @@ pub fn run_interpret(
     instruction: &str,
     a: &LlmGoalArgs,
     as_json: bool,
+    explain: bool,
 ) -> CliResult {
     let o = interpret_one(sc, inputs, instruction, a)?;
+    // The parser is deterministic: parsing again under the recorder shows the parse it made.
+    let scans =
+        explain.then(|| obtea_intent::explain_parse(&obtea_intent::Parser::new(sc), instruction).1);
     // The resources are loaded only for a parse that needed them: say then what lacks.
     if !o.parse.complete {
         for m in &obtea_intent::knowledge::resources().missing {
@@ -258,9 +262,13 @@ pub fn run_interpret(
             "clarification": o.clarification, "confidence": o.parse.confidence, "unaccounted": unaccounted,
             "rounds": o.rounds(), "warning": o.warning, "readings": readings, "error": o.llm_error.as_ref().map(ToString::to_string),
         });
+        let mut v = v;
+        if let Some(s) = &scans {
+            v["explain"] = json!(s);
+        }
         write_stdout(&(pretty_json(&v) + "\n"))?;
     } else {
-        let mut t = String::new();
+        let mut t = scans.as_deref().map(explanation).unwrap_or_default();
         writeln!(t, "Instruction: {shown}")?;
         writeln!(
             t,
@@ -312,6 +320,45 @@ pub fn run_interpret(
     } else {
         Err(outcome_error(o))
     }
+}
+
+/// `interpret --explain`'s text: per scan of the parse, its words, the items the longest match
+/// made of them, and each pass that changed them (where, items before → after).
+fn explanation(scans: &[obtea_intent::ScanTrace]) -> String {
+    let mut t = String::new();
+    for (k, s) in scans.iter().enumerate() {
+        let _ = writeln!(
+            t,
+            "Scan {} of {}: {}",
+            k + 1,
+            scans.len(),
+            obtea_logic::visible(&s.words)
+        );
+        let _ = writeln!(t, "  items: {}", obtea_logic::visible(&s.scanned.join(" ")));
+        for c in &s.changes {
+            let side = |v: &[String]| {
+                if v.is_empty() {
+                    "(nothing)".to_string()
+                } else {
+                    obtea_logic::visible(&v.join(" "))
+                }
+            };
+            let _ = writeln!(
+                t,
+                "  {} at item {} ({} → {} items): {} → {}",
+                c.pass,
+                c.at + 1,
+                c.items_before,
+                c.items_after,
+                side(&c.before),
+                side(&c.after)
+            );
+        }
+        if s.changes.is_empty() {
+            let _ = writeln!(t, "  no pass changed anything");
+        }
+    }
+    t
 }
 
 #[cfg(test)]

@@ -10,6 +10,8 @@
 //!   a constrained decoder choose among).
 //! - [`Clarification`]: asked when the instruction names something the scenario lacks or
 //!   stays ambiguous; no goal is produced then. [`continue_with_answer`] reads the answer.
+//! - [`explain_parse`]: a parse with what each rewrite pass of the scan changed
+//!   (`obtea interpret --explain`).
 //! - [`knowledge`]: unknown words read through WordNet and an English word list (spelling,
 //!   kinds and synonyms, described states, verb synonyms), each reading with its source.
 //!
@@ -30,6 +32,7 @@ mod parser;
 mod resolve;
 mod scan;
 mod template;
+mod trace;
 mod vocab;
 pub mod wordnet;
 pub mod words;
@@ -39,3 +42,4 @@ pub use dialogue::{continue_with_answer, AnswerError, Answered};
 pub use interpreter::Parser;
 pub use lexicon::{check_lexicon, Lexicon, LexiconIssue};
 pub use parser::{explain, parse, Clarification, ClarifyReason, Parse};
+pub use trace::{explain_parse, PassChange, ScanTrace};

@@ -11,13 +11,35 @@ use crate::marks::{
     classify_unknowns, copula_get_ignored, mark_located, mark_measures, time_gerunds_ignored,
     verbs_spelled_like_names,
 };
+use crate::trace::Recording;
 use crate::vocab::{function_at, is_participle, Function};
 use crate::words::{cardinal_value, key, Token};
 use obtea_scenario::ObjectId;
 
-/// The items of `tokens`.
+/// The items of `tokens`: the longest match, then every pass of [`PASSES`] in order.
 pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     let tokens = &plain_verbs(lex, tokens);
+    let mut items = longest_match(lex, tokens);
+    let mut recording = Recording::start(tokens, &items);
+    for &(name, pass) in PASSES {
+        match recording.as_mut() {
+            None => pass(lex, &mut items),
+            Some(r) => {
+                let before = items.clone();
+                pass(lex, &mut items);
+                r.pass(name, before, &items);
+            }
+        }
+    }
+    if let Some(r) = recording {
+        r.finish();
+    }
+    items
+}
+
+/// The items of `tokens` by longest match over the lexicon and the vocabulary, before any
+/// pass (what each pass of [`PASSES`] can be tested on alone).
+pub(crate) fn longest_match(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
     let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
     let mut items: Vec<Item> = Vec::new();
@@ -150,9 +172,6 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
         let text = raws[i..i + n].join(" ");
         items.push(Item { it, span, text });
         i += n;
-    }
-    for (_, pass) in PASSES {
-        pass(lex, &mut items);
     }
     items
 }
