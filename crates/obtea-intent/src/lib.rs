@@ -29,6 +29,8 @@ mod lexicon;
 mod light_verbs;
 mod marks;
 mod parser;
+#[cfg(test)]
+mod pass_tests;
 mod resolve;
 mod scan;
 mod template;

@@ -1,0 +1,294 @@
+//! Each rewrite pass of [`crate::scan::PASSES`] alone, called by its table entry on the items
+//! the longest match makes of a short instruction of the café scenario (set by hand where a
+//! pass reads a mark an earlier pass makes), with what it must make of them and a case it must
+//! leave alone. Items are written as `interpret --explain` shows them.
+
+use crate::items::{It, Item};
+use crate::lexicon::Lexicon;
+use crate::light_verbs::plain_verbs;
+use crate::scan::{longest_match, PASSES};
+use crate::trace::describe;
+use crate::words::tokenize;
+use obtea_scenario::Scenario;
+use std::sync::OnceLock;
+
+fn cafe() -> &'static (Scenario, Lexicon) {
+    static CAFE: OnceLock<(Scenario, Lexicon)> = OnceLock::new();
+    CAFE.get_or_init(|| {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/cafe.toml");
+        let sc = Scenario::from_file(path).expect("the café scenario loads");
+        let lex = Lexicon::build(&sc).0;
+        (sc, lex)
+    })
+}
+
+/// The items of `text` before any pass.
+fn matched(text: &str) -> Vec<Item> {
+    let lex = &cafe().1;
+    longest_match(lex, &plain_verbs(lex, &tokenize(text)))
+}
+
+fn shown(items: &[Item]) -> String {
+    let (sc, lex) = cafe();
+    let words: Vec<String> = items.iter().map(|x| describe(sc, lex, x)).collect();
+    words.join(" ")
+}
+
+/// `items` after the pass named `pass` alone.
+fn run(pass: &str, mut items: Vec<Item>) -> String {
+    let (_, f) = PASSES
+        .iter()
+        .find(|(name, _)| *name == pass)
+        .unwrap_or_else(|| panic!("no pass {pass} in PASSES"));
+    f(&cafe().1, &mut items);
+    shown(&items)
+}
+
+/// What the pass makes of `text`'s items.
+fn after(pass: &str, text: &str) -> String {
+    run(pass, matched(text))
+}
+
+/// Asserts that the pass leaves `text`'s items as they are.
+fn untouched(pass: &str, text: &str) {
+    let items = matched(text);
+    assert_eq!(
+        run(pass, items.clone()),
+        shown(&items),
+        "{pass} on {text:?}"
+    );
+}
+
+/// `text`'s items with the unknown word at `k` marked as an earlier pass
+/// (`classify_unknowns`) would: in an object position.
+fn with_object_position(text: &str, k: usize) -> Vec<Item> {
+    let mut items = matched(text);
+    assert!(
+        matches!(items[k].it, It::Unknown { .. }),
+        "{}",
+        shown(&items)
+    );
+    items[k].it = It::Unknown {
+        object: true,
+        action: false,
+    };
+    items
+}
+
+/// The passes this file tests; [`every_pass_is_tested`] keeps it equal to `PASSES`.
+const TESTED: &[&str] = &[
+    "name_part_places",
+    "demote_bare_prepositions",
+    "narrow_by_modifier",
+    "drop_unwanted",
+    "light_verbs",
+    "stopping_is_negation",
+    "not_yet_is_pending",
+    "time_gerunds_ignored",
+    "copula_get_ignored",
+    "mark_located",
+    "mark_measures",
+    "verbs_spelled_like_names",
+    "classify_unknowns",
+    "ignore_beneficiaries",
+    "name_part_mentions",
+];
+
+#[test]
+fn every_pass_is_tested() {
+    let names: Vec<&str> = PASSES.iter().map(|(n, _)| *n).collect();
+    assert_eq!(
+        names, TESTED,
+        "a pass was added, renamed or moved: test it here"
+    );
+}
+
+#[test]
+fn name_part_places() {
+    assert_eq!(
+        after("name_part_places", "put the yogurt at the window"),
+        "[put: cue On|Holding] [the: Det] [yogurt: Yogurt] [at: Prep] [the: Det] \
+         [window: BrightTable6]"
+    );
+    // After a mention of several objects the word tells which one (narrow_by_modifier's job).
+    untouched("name_part_places", "turn on the light in the hall");
+}
+
+#[test]
+fn demote_bare_prepositions() {
+    // "put {x} on {y}" is written with "on": here it is put's preposition, not "{x} on".
+    assert_eq!(
+        after("demote_bare_prepositions", "put the coffee on table 2"),
+        "[put: cue On|Holding] [the: Det] [coffee: Coffee] [on: Prep] [table 2: Table2]"
+    );
+    // With no mention after it, "on" is the particle of "keep {x} on".
+    assert_eq!(
+        after("demote_bare_prepositions", "keep the coffee on"),
+        "[keep: cue Active] [the: Det] [coffee: Coffee] [on: Prep]"
+    );
+    // Right after its object, with no verb that has the particle, "{x} on" is a request.
+    untouched("demote_bare_prepositions", "the AC off, the hall light on");
+}
+
+#[test]
+fn narrow_by_modifier() {
+    assert_eq!(
+        after("narrow_by_modifier", "turn on the light in the hall"),
+        "[turn on: cue Active] [the: Det] [light: HallLight] [in: ignored] [the: ignored] \
+         [hall: ignored]"
+    );
+    // No light has "kitchen" in its name: both stay.
+    untouched("narrow_by_modifier", "turn on the light in the kitchen");
+}
+
+#[test]
+fn drop_unwanted() {
+    assert_eq!(
+        after("drop_unwanted", "tea, I mean coffee to table 3"),
+        "[tea: ignored] [,: ignored] [i mean: ignored] [coffee: Coffee] [to: Prep] \
+         [table 3: Table3]"
+    );
+    assert_eq!(
+        after("drop_unwanted", "water instead of coffee"),
+        "[water: Water] [instead of: ignored] [coffee: ignored]"
+    );
+    assert_eq!(
+        after(
+            "drop_unwanted",
+            "no need to close the curtain, make a coffee"
+        ),
+        "[no need to: ignored] [close: ignored] [the: ignored] [curtain: ignored] [,] \
+         [make: cue Exists] [a: Det] [coffee: Coffee]"
+    );
+    // A negation inside a request is no taking back.
+    untouched("drop_unwanted", "do not close the curtain");
+}
+
+#[test]
+fn light_verbs() {
+    assert_eq!(
+        after("light_verbs", "give the floor a good mop"),
+        "[give: ignored] [mop: cue IsClean] [the: Det] [floor: Floor] [a: ignored] \
+         [good: ignored]"
+    );
+    // A noun after "a" that is an object is a dative, not an action.
+    untouched("light_verbs", "get table 3 a coffee");
+}
+
+#[test]
+fn stopping_is_negation() {
+    assert_eq!(
+        after("stopping_is_negation", "stop holding the chips"),
+        "[stop: Not] [holding: cue Holding] [the: Det] [chips: Chips]"
+    );
+    untouched("stopping_is_negation", "stop at the bar");
+}
+
+#[test]
+fn not_yet_is_pending() {
+    assert_eq!(
+        after("not_yet_is_pending", "the floor is not clean yet"),
+        "[the: Det] [floor: Floor] [is: Filler] [not: ignored] [clean: cue IsClean] \
+         [yet: Filler]"
+    );
+    // A command, not a statement about something: the negation stands.
+    untouched("not_yet_is_pending", "do not turn the AC on yet");
+}
+
+#[test]
+fn time_gerunds_ignored() {
+    assert_eq!(
+        after("time_gerunds_ignored", "wipe the floor before opening"),
+        "[wipe: cue IsClean] [the: Det] [floor: Floor] [before: ignored] [opening: ignored]"
+    );
+    untouched(
+        "time_gerunds_ignored",
+        "wipe the floor before opening the curtain",
+    );
+}
+
+#[test]
+fn copula_get_ignored() {
+    assert_eq!(
+        after("copula_get_ignored", "it is getting warm"),
+        "[it is: Filler] [getting: ignored] [warm: ignored]"
+    );
+    untouched("copula_get_ignored", "getting the coffee would be nice");
+}
+
+#[test]
+fn mark_located() {
+    assert_eq!(
+        after("mark_located", "leave the dessert at the coffee station"),
+        "[leave: cue On|RobotNear|Active] [the: Det] [dessert: Dessert] [at: Prep] [the: Det] \
+         [coffee station: CoffeeStation, located]"
+    );
+    untouched("mark_located", "make a coffee");
+}
+
+#[test]
+fn mark_measures() {
+    assert_eq!(
+        after("mark_measures", "a cup of coffee to table 2"),
+        "[a: Det] [cup: ignored] [of: Filler] [coffee: Coffee] [to: Prep] [table 2: Table2]"
+    );
+    // The scenario lacks what the cup holds: "of" stands where a determiner would, so the
+    // unknown word is where the object goes.
+    assert_eq!(
+        after("mark_measures", "a cup of tea"),
+        "[a: Det] [cup: ignored] [of: Det] [tea: unknown]"
+    );
+    untouched("mark_measures", "a coffee to table 2");
+}
+
+#[test]
+fn verbs_spelled_like_names() {
+    assert_eq!(
+        after(
+            "verbs_spelled_like_names",
+            "water the plants then make a coffee"
+        ),
+        "[water: unknown, action position] [the: Det] [plants: unknown] [then: Then] \
+         [make: cue Exists] [a: Det] [coffee: Coffee]"
+    );
+    untouched("verbs_spelled_like_names", "bring water to table 2");
+}
+
+#[test]
+fn classify_unknowns() {
+    assert_eq!(
+        after("classify_unknowns", "bring a pizza to table 2"),
+        "[bring: cue On] [a: Det] [pizza: unknown, object position] [to: Prep] \
+         [table 2: Table2]"
+    );
+    assert_eq!(
+        after("classify_unknowns", "zap the coffee"),
+        "[zap: unknown, action position] [the: Det] [coffee: Coffee]"
+    );
+    assert_eq!(after("classify_unknowns", "hmm"), "[hmm: unknown]");
+}
+
+#[test]
+fn ignore_beneficiaries() {
+    let items = with_object_position("bring a coffee for my friend", 5);
+    assert_eq!(
+        run("ignore_beneficiaries", items),
+        "[bring: cue On] [a: Det] [coffee: Coffee] [for: Filler] [my: Det] [friend: ignored]"
+    );
+    let items = with_object_position("bring a pizza to table 2", 2);
+    let before = shown(&items);
+    assert_eq!(run("ignore_beneficiaries", items), before);
+}
+
+#[test]
+fn name_part_mentions() {
+    let items = with_object_position("light up the hall", 2);
+    assert_eq!(
+        run("name_part_mentions", items),
+        "[light up: cue Active] [the: Det] [hall: HallLight]"
+    );
+    // No appliance has "kitchen" in its name.
+    let items = with_object_position("light up the kitchen", 2);
+    let before = shown(&items);
+    assert_eq!(run("name_part_mentions", items), before);
+}
