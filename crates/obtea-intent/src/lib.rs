@@ -40,7 +40,7 @@ pub mod wordnet;
 pub mod words;
 
 pub use candidates::candidate_atoms;
-pub use dialogue::{continue_with_answer, AnswerError, Answered};
+pub use dialogue::{continue_with_answer, continue_with_answer_in, AnswerError, Answered};
 pub use interpreter::Parser;
 pub use lexicon::{check_lexicon, Lexicon, LexiconIssue};
 pub use parser::{explain, parse, Clarification, ClarifyReason, Parse};
