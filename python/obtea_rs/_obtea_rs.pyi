@@ -74,12 +74,21 @@ class NoValidGoal(ObteaError):
     """Every round: answer, errors, feedback sent back."""
 
 class NeedsClarification(ObteaError):
-    """The instruction names something the scenario lacks, or stays ambiguous: no goal was made."""
+    """The instruction names something the scenario lacks, or stays ambiguous: no goal was made.
+    Raised by :func:`interpret`, it takes the user's answer: ``e.answer("2")``."""
 
     question: str
     options: list[str]
     """The closest choices the scenario offers."""
     reason: Literal["unknown_object", "missing_argument", "ambiguous", "no_goal"]
+    instruction: str
+    """The instruction the question is about (what an answer continues)."""
+    def answer(self, answer: str) -> Interpretation:
+        """The interpretation once `answer` is given: an option's number ("2") or words ("a
+        yogurt"), read by the offline parser (the CLI's dialogue). Returns an Interpretation
+        (``source == "parser"``, ``.instruction`` the instruction with the answer in it), or
+        raises the next NeedsClarification, answered the same way. Raises ValueError for an
+        empty answer or a number no option has."""
 
 class GoalError(ObteaError):
     """A goal cannot be planned for (raised itself for contradictory goals and DNF blow-ups)."""
@@ -548,7 +557,7 @@ def interpret(
     reflective feedback and candidate-constrained decoding, or hybrid (default: the parser when
     it accounts for the whole instruction, else the LLM; the parser alone when no server
     answers). Raises NeedsClarification when the instruction names something the scenario
-    lacks or stays ambiguous.
+    lacks or stays ambiguous; its ``.answer(text)`` gives the next interpretation.
 
     `url` / `model` default to $OBTEA_LLM_URL / $OBTEA_LLM_MODEL; the key to `api_key`, else
     $OBTEA_API_KEY or $OPENAI_API_KEY. Releases the GIL. Raises LlmError (server unusable),

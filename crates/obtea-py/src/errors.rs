@@ -46,7 +46,7 @@ pyo3::create_exception!(
     obtea_rs,
     NeedsClarification,
     ObteaError,
-    "The instruction names something the scenario lacks, or stays ambiguous: no goal was made. `.question` is what to ask the user, `.options` the closest choices the scenario offers, `.reason` one of 'unknown_object', 'missing_argument', 'ambiguous', 'no_goal'."
+    "The instruction names something the scenario lacks, or stays ambiguous: no goal was made. `.question` is what to ask the user, `.options` the closest choices the scenario offers, `.reason` one of 'unknown_object', 'missing_argument', 'ambiguous', 'no_goal'. Raised by `interpret`, it also has `.instruction` (what was asked about) and `.answer(text)`: an option's number or words, read by the offline parser; it returns the next Interpretation or raises the next NeedsClarification."
 );
 pyo3::create_exception!(
     obtea_rs,
@@ -448,15 +448,22 @@ pub fn exec_error(e: obtea_exec::ExecError) -> PyErr {
     }
 }
 
-/// A clarification question of obtea-intent as a `NeedsClarification` exception.
-pub fn clarification(py: Python<'_>, c: &obtea_intent::Clarification) -> PyErr {
-    let reason = match c.reason {
-        obtea_intent::ClarifyReason::UnknownObject => "unknown_object",
-        obtea_intent::ClarifyReason::MissingArgument => "missing_argument",
-        obtea_intent::ClarifyReason::Ambiguous => "ambiguous",
-        obtea_intent::ClarifyReason::NoGoal => "no_goal",
-    };
+/// A clarification question of obtea-intent as a `NeedsClarification` exception, with `extra`
+/// attributes besides `.question`, `.options` and `.reason` (`dialogue.rs` adds `.instruction`
+/// and `.answer`).
+pub fn clarification(
+    py: Python<'_>,
+    c: &obtea_intent::Clarification,
+    extra: &[(&str, Bound<'_, PyAny>)],
+) -> PyErr {
+    let reason = crate::dialogue::reason_name(c.reason);
     let build = || -> PyResult<PyErr> {
+        let mut attrs = vec![
+            ("question", c.question.clone().into_pyobject(py)?.into_any()),
+            ("options", c.options.clone().into_pyobject(py)?.into_any()),
+            ("reason", reason.into_pyobject(py)?.into_any()),
+        ];
+        attrs.extend(extra.iter().cloned());
         Ok(with_attrs(
             py,
             NeedsClarification::new_err(shown(&format!(
@@ -464,14 +471,24 @@ pub fn clarification(py: Python<'_>, c: &obtea_intent::Clarification) -> PyErr {
                 c.question,
                 c.options.join(", ")
             ))),
-            &[
-                ("question", c.question.clone().into_pyobject(py)?.into_any()),
-                ("options", c.options.clone().into_pyobject(py)?.into_any()),
-                ("reason", reason.into_pyobject(py)?.into_any()),
-            ],
+            &attrs,
         ))
     };
     build().unwrap_or_else(|e| e)
+}
+
+/// An answer to a clarification that cannot be used (empty, or a number no option has).
+pub fn answer_error(e: obtea_intent::AnswerError) -> PyErr {
+    pyo3::exceptions::PyValueError::new_err(shown(&e.to_string()))
+}
+
+/// An interpretation that ends with neither a goal nor a question.
+pub fn no_goal(py: Python<'_>) -> PyErr {
+    llm_error(
+        py,
+        obtea_llm::LlmError::Config("no goal for this instruction".into()),
+        py.None().into_bound(py),
+    )
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -3,6 +3,7 @@
 
 mod build_names;
 mod datasets;
+mod dialogue;
 mod errors;
 mod executor;
 mod llm;
@@ -43,6 +44,7 @@ fn _obtea_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(planning::plan_for_transfer, m)?)?;
     m.add_class::<llm::PyInterpretation>()?;
     m.add_function(wrap_pyfunction!(llm::interpret, m)?)?;
+    m.add_class::<dialogue::PyDialogue>()?;
     m.add_class::<random::PyRandomProblem>()?;
     m.add_function(wrap_pyfunction!(random::random_problems, m)?)?;
     m.add_function(wrap_pyfunction!(random::paper_settings, m)?)?;

@@ -6,8 +6,10 @@
 use obtea_llm::{Client, LlmConfig};
 use pyo3::prelude::*;
 
+use crate::dialogue::PyDialogue;
 use crate::errors;
 use crate::scenario::{PyGoal, PyScenario};
+use std::sync::Arc;
 
 /// JSON-serialisable Rust value → Python (dicts, lists, str, numbers, None).
 pub(crate) fn to_py<'py>(
@@ -83,7 +85,8 @@ impl PyInterpretation {
 /// parser when it accounts for the whole instruction, else the LLM; the parser, with `.warning`
 /// set, when no server answers). Returns an Interpretation whose `.goal` passed every check.
 /// Raises NeedsClarification (with `.question` and `.options`) when the instruction names
-/// something the scenario lacks or stays ambiguous.
+/// something the scenario lacks or stays ambiguous; its `.answer(text)` (an option's number or
+/// words) returns the next Interpretation or raises the next question.
 ///
 /// `url` (base URL up to `/v1`) and `model` default to `$OBTEA_LLM_URL` / `$OBTEA_LLM_MODEL`
 /// (then the local `scripts/llm-server.sh` server and the first model it lists); the API key
@@ -168,7 +171,8 @@ pub fn interpret(
         Err(e) => return Err(errors::llm_error(py, e, py.None().into_bound(py))),
     };
     if let Some(c) = &out.clarification {
-        return Err(errors::clarification(py, c));
+        let text = instruction.to_string();
+        return Err(PyDialogue::raise(py, scen.inner.clone(), text, c));
     }
     let rounds_json = |o: &obtea_llm::Outcome| -> PyResult<(String, String, String)> {
         let (rounds, messages, backend) = match &o.llm {
@@ -225,11 +229,39 @@ pub fn interpret(
                 e,
                 to_py(py, &out.llm.as_ref().map(|i| i.transcript.rounds.clone()))?,
             )),
-            None => Err(errors::llm_error(
-                py,
-                obtea_llm::LlmError::Config("no goal for this instruction".into()),
-                py.None().into_bound(py),
-            )),
+            None => Err(errors::no_goal(py)),
         },
     }
+}
+
+/// The Interpretation of a goal the offline parser found for `instruction` (an answered
+/// question's: `dialogue.rs`).
+pub(crate) fn parser_interpretation(
+    py: Python<'_>,
+    scenario: &Arc<obtea_scenario::Scenario>,
+    goal: obtea_scenario::Goal,
+    instruction: String,
+    confidence: f64,
+) -> PyResult<PyInterpretation> {
+    let text = goal.formula.to_string();
+    let py_goal = PyGoal {
+        text: text.clone(),
+        formula: goal.formula.clone(),
+        checked: Some((scenario.clone(), goal)),
+        raw_dnf: None,
+        max_dnf_terms: obtea_logic::DEFAULT_MAX_DNF_TERMS,
+    };
+    Ok(PyInterpretation {
+        goal: Py::new(py, py_goal)?,
+        rounds: 0,
+        answer: text,
+        instruction,
+        backend: "parser".into(),
+        grammar: false,
+        source: "parser".into(),
+        confidence,
+        warning: None,
+        transcript_json: "[]".into(),
+        messages_json: "[]".into(),
+    })
 }
