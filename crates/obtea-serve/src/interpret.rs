@@ -1,33 +1,23 @@
 //! `POST /api/interpret`: an instruction through obtea-intent's offline parser — goal, DNF,
 //! confidence, the words it did not account for, or a clarification with options.
 //!
-//! An `answer` continues a clarification. obtea-intent has no dialogue API yet, so the answer
-//! is resolved here: it must be one of the question's options, by number (1-based) or by text
-//! (case and spaces ignored). An option that is itself a goal formula is the goal. An object
-//! option is put into the instruction: its spoken form replaces a run of one to three words
-//! (runs of words the option's spoken forms share — the mention that was ambiguous — first,
-//! then every other run in order), or is added after a word with a preposition; the first
-//! rewrite the parser reads as a complete goal that mentions the object, with no question of
-//! its own, is the answer, and the rewritten instruction is returned beside it.
+//! An `answer` continues a clarification. It must be one of the question's options (the page
+//! offers them as buttons), by number (1-based) or by text (case and spaces ignored); the
+//! option then goes through obtea-intent's dialogue (`continue_with_answer_in`, the CLI's and
+//! Python's too): an option that is a goal formula is the goal, an object is put into the
+//! instruction where the parser reads it as a goal. The rewritten instruction is returned
+//! beside its interpretation — a goal, or the next question.
 
 use crate::error::{ApiError, Span};
 use crate::state::{App, Loaded};
 use axum::extract::State;
 use axum::response::{IntoResponse, Response};
-use obtea_intent::{parse, Clarification, Parse};
+use obtea_intent::{continue_with_answer_in, parse, Clarification, Parse};
 use obtea_scenario::Scenario;
 use serde::Deserialize;
 use serde_json::{json, Value};
-use std::ops::Range;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-
-/// Longest run of words an object option may replace.
-const MAX_REPLACED_WORDS: usize = 3;
-/// Words of an instruction searched for a place to put an answer (bounds the parses).
-const MAX_SEARCHED_WORDS: usize = 64;
-/// Prepositions an answered object may be added with, where the instruction left it out.
-const PREPOSITIONS: [&str; 5] = ["to", "on", "in", "at", "into"];
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -65,93 +55,21 @@ fn chosen_option(c: &Clarification, answer: &str) -> Result<usize, ApiError> {
         })
 }
 
-/// Byte ranges of the instruction's words.
-fn word_ranges(text: &str) -> Vec<Range<usize>> {
-    let mut out = Vec::new();
-    let mut start = None;
-    for (i, ch) in text.char_indices() {
-        let inside = ch.is_alphanumeric() || ch == '\'' || ch == '-';
-        match (inside, start) {
-            (true, None) => start = Some(i),
-            (false, Some(s)) => {
-                out.push(s..i);
-                start = None;
-            }
-            _ => {}
-        }
-    }
-    if let Some(s) = start {
-        out.push(s..text.len());
-    }
-    out
-}
-
-/// The rewrites of `text` that put `spoken` in it, most likely first.
-fn rewrites(text: &str, spoken: &[String]) -> Vec<String> {
-    let words: Vec<Range<usize>> = word_ranges(text)
-        .into_iter()
-        .take(MAX_SEARCHED_WORDS)
-        .collect();
-    let said = spoken.first().map(String::as_str).unwrap_or_default();
-    let shared: Vec<String> = spoken
-        .iter()
-        .flat_map(|s| s.split_whitespace().map(str::to_lowercase))
-        .collect();
-    let mut runs: Vec<(bool, Range<usize>)> = Vec::new();
-    for len in 1..=MAX_REPLACED_WORDS {
-        for w in words.windows(len) {
-            let all_shared = w
-                .iter()
-                .all(|r| shared.contains(&text[r.clone()].to_lowercase()));
-            runs.push((!all_shared, w[0].start..w[len - 1].end));
-        }
-    }
-    // Stable: within each group, shorter runs and earlier ones first.
-    runs.sort_by_key(|(other, _)| *other);
-    let mut out: Vec<String> = runs
-        .into_iter()
-        .map(|(_, r)| format!("{}{said}{}", &text[..r.start], &text[r.end..]))
-        .collect();
-    for w in &words {
-        for p in PREPOSITIONS {
-            out.push(format!("{} {p} {said}{}", &text[..w.end], &text[w.end..]));
-        }
-    }
-    out
-}
-
-/// The parse an answer leads to, and the instruction it was read from.
+/// The parse the chosen option leads to, and the instruction it was read from: obtea-intent's
+/// dialogue, given the option's number.
 fn answered(
     loaded: &Loaded,
     text: &str,
     c: &Clarification,
     option: usize,
-    deadline: Instant,
 ) -> Result<(String, Parse), ApiError> {
-    let sc = &loaded.scenario;
-    let chosen = &c.options[option];
-    if let Ok(goal) = sc.parse_goal(chosen) {
-        let mut p = parse(sc, &loaded.lexicon, text);
-        p.goal_text = Some(goal.formula.to_string());
-        p.goal = Some(goal);
-        p.clarification = None;
-        return Ok((text.to_string(), p));
-    }
-    let not_found = || ApiError::InvalidField {
-        field: "answer".into(),
-        message: format!("cannot place `{chosen}` in the instruction; rephrase it instead"),
-    };
-    let object = sc.object_id(chosen).ok_or_else(not_found)?;
-    for candidate in rewrites(text, loaded.lexicon.spoken(object)) {
-        if Instant::now() > deadline {
-            break;
-        }
-        let p = parse(sc, &loaded.lexicon, &candidate);
-        if p.goal.is_some() && p.clarification.is_none() && p.mentioned.contains(&object) {
-            return Ok((candidate, p));
-        }
-    }
-    Err(not_found())
+    let number = (option + 1).to_string();
+    let next = continue_with_answer_in(&loaded.scenario, &loaded.lexicon, text, c, &number)
+        .map_err(|e| ApiError::InvalidField {
+            field: "answer".into(),
+            message: e.to_string(),
+        })?;
+    Ok((next.instruction, next.parse))
 }
 
 fn parse_json(sc: &Scenario, text: &str, p: &Parse) -> Value {
@@ -177,18 +95,14 @@ fn parse_json(sc: &Scenario, text: &str, p: &Parse) -> Value {
     })
 }
 
-fn interpret_blocking(
-    loaded: &Loaded,
-    req: &InterpretRequest,
-    deadline: Instant,
-) -> Result<Value, ApiError> {
+fn interpret_blocking(loaded: &Loaded, req: &InterpretRequest) -> Result<Value, ApiError> {
     let sc = &loaded.scenario;
     let first = parse(sc, &loaded.lexicon, &req.instruction);
     let (Some(answer), Some(c)) = (&req.answer, &first.clarification) else {
         return Ok(parse_json(sc, &req.instruction, &first));
     };
     let option = chosen_option(c, answer)?;
-    let (text, p) = answered(loaded, &req.instruction, c, option, deadline)?;
+    let (text, p) = answered(loaded, &req.instruction, c, option)?;
     let mut out = parse_json(sc, &text, &p);
     out["answered"] = json!({"option": c.options[option], "question": c.question,
         "original_instruction": req.instruction});
@@ -210,9 +124,7 @@ pub async fn interpret(
     }
     let deadline = Instant::now() + app.config.timeout.min(Duration::from_secs(30));
     let out = app
-        .run_blocking(deadline, move || {
-            interpret_blocking(&loaded, &req, deadline)
-        })
+        .run_blocking(deadline, move || interpret_blocking(&loaded, &req))
         .await?;
     Ok(axum::Json(out).into_response())
 }
@@ -233,15 +145,5 @@ mod tests {
         assert_eq!(chosen_option(&c, " table1 ").unwrap(), 0);
         assert!(chosen_option(&c, "3").is_err());
         assert!(chosen_option(&c, "Table").is_err());
-    }
-
-    #[test]
-    fn words_and_rewrites_keep_the_text_around_them() {
-        let t = "Bring it to the table.";
-        let w: Vec<&str> = word_ranges(t).into_iter().map(|r| &t[r]).collect();
-        assert_eq!(w, ["Bring", "it", "to", "the", "table"]);
-        let r = rewrites(t, &["table 1".into()]);
-        assert_eq!(r[0], "Bring it to the table 1.");
-        assert!(r.contains(&"Bring it to table 1.".to_string()));
     }
 }
