@@ -55,7 +55,7 @@ pub enum ApiError {
         line: usize,
         column: usize,
     },
-    #[error("the request body is larger than the server accepts ({limit} bytes)")]
+    #[error("the request body is over the server's limit {limit} bytes (max_body_bytes)")]
     BodyTooLarge { limit: usize },
     #[error("unknown scenario `{}`; this server has: {}", echo(name), known.join(", "))]
     UnknownScenario { name: String, known: Vec<String> },

@@ -160,6 +160,11 @@ async fn bad_requests_are_located_4xx_and_the_server_goes_on() {
     .unwrap();
     assert!(answer.starts_with("HTTP/1.1 413"), "{answer}");
     assert!(answer.contains("\"limit\":\"max_body_bytes\""), "{answer}");
+    // The message names the limit and its value as the other limits' messages do.
+    assert!(
+        answer.contains("over the server's limit 1048576 bytes (max_body_bytes)"),
+        "{answer}"
+    );
     still_serving(&c, &base).await;
     // An unknown object: the CLI's located report, and its span in the goal.
     let (s, v) = post(
