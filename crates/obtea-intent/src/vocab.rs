@@ -166,6 +166,17 @@ impl Vocab {
     }
 }
 
+impl Vocab {
+    /// Every phrase and both sides of every verb synonym, as written.
+    fn texts(&self) -> impl Iterator<Item = &str> {
+        self.phrases.iter().map(|p| p.text.as_str()).chain(
+            self.verb_synonyms
+                .iter()
+                .flat_map(|(a, b)| [a.as_str(), b.as_str()]),
+        )
+    }
+}
+
 /// The built-in vocabulary. The file is part of the crate and the tests read it, so it cannot
 /// fail here unless the crate was built broken.
 pub(crate) static VOCAB: LazyLock<Vocab> = LazyLock::new(|| {
@@ -229,14 +240,7 @@ pub(crate) fn is_past(word: &str) -> bool {
 /// Every single word of this vocabulary (what a misspelling may be corrected to).
 pub(crate) fn known_words() -> impl Iterator<Item = &'static str> {
     let v: &'static Vocab = &VOCAB;
-    v.phrases
-        .iter()
-        .map(|p| p.text.as_str())
-        .chain(
-            v.verb_synonyms
-                .iter()
-                .flat_map(|(a, b)| [a.as_str(), b.as_str()]),
-        )
+    v.texts()
         .chain(v.narrating_subjects.iter().map(String::as_str))
         .flat_map(|p| p.split(' '))
 }
@@ -284,14 +288,7 @@ mod tests {
             }
         }
         let texts = v
-            .phrases
-            .iter()
-            .map(|p| p.text.as_str())
-            .chain(
-                v.verb_synonyms
-                    .iter()
-                    .flat_map(|(a, b)| [a.as_str(), b.as_str()]),
-            )
+            .texts()
             .chain(lists.iter().flat_map(|(_, l)| l.iter().map(String::as_str)));
         for t in texts {
             if t.is_empty() || t.split(' ').any(str::is_empty) || t != t.to_lowercase() {
