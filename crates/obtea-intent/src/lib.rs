@@ -20,6 +20,7 @@
 
 mod candidates;
 mod dialogue;
+mod explain;
 mod formula;
 mod frames;
 mod interpreter;
@@ -41,7 +42,7 @@ pub mod words;
 
 pub use candidates::candidate_atoms;
 pub use dialogue::{continue_with_answer, continue_with_answer_in, AnswerError, Answered};
+pub use explain::{explain_parse, PassChange, ScanTrace};
 pub use interpreter::Parser;
 pub use lexicon::{check_lexicon, Lexicon, LexiconIssue};
 pub use parser::{explain, parse, Clarification, ClarifyReason, Parse};
-pub use trace::{explain_parse, PassChange, ScanTrace};

@@ -3,11 +3,11 @@
 //! pass reads a mark an earlier pass makes), with what it must make of them and a case it must
 //! leave alone. Items are written as `interpret --explain` shows them.
 
+use crate::explain::describe;
 use crate::items::{It, Item};
 use crate::lexicon::Lexicon;
 use crate::light_verbs::plain_verbs;
 use crate::scan::{longest_match, PASSES};
-use crate::trace::describe;
 use crate::words::tokenize;
 use obtea_scenario::Scenario;
 use std::sync::OnceLock;

@@ -11,7 +11,7 @@ use crate::marks::{
     classify_unknowns, copula_get_ignored, mark_located, mark_measures, time_gerunds_ignored,
     verbs_spelled_like_names,
 };
-use crate::trace::Recording;
+use crate::trace::{run_passes, Pass};
 use crate::vocab::{function_at, is_participle, Function};
 use crate::words::{cardinal_value, key, Token};
 use obtea_scenario::ObjectId;
@@ -19,22 +19,8 @@ use obtea_scenario::ObjectId;
 /// The items of `tokens`: the longest match, then every pass of [`PASSES`] in order.
 pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     let tokens = &plain_verbs(lex, tokens);
-    let mut items = longest_match(lex, tokens);
-    let mut recording = Recording::start(tokens, &items);
-    for &(name, pass) in PASSES {
-        match recording.as_mut() {
-            None => pass(lex, &mut items),
-            Some(r) => {
-                let before = items.clone();
-                pass(lex, &mut items);
-                r.pass(name, before, &items);
-            }
-        }
-    }
-    if let Some(r) = recording {
-        r.finish();
-    }
-    items
+    let items = longest_match(lex, tokens);
+    run_passes(lex, tokens, items, PASSES)
 }
 
 /// The items of `tokens` by longest match over the lexicon and the vocabulary, before any
@@ -175,9 +161,6 @@ pub(crate) fn longest_match(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     }
     items
 }
-
-/// A rewrite of the scanned items by one rule family.
-pub(crate) type Pass = fn(&Lexicon, &mut Vec<Item>);
 
 /// The rewrite passes after the longest-match scan, in the order they run, by name. The order
 /// matters: a later pass reads what an earlier one decided (modifiers pick objects before the

@@ -1,51 +1,49 @@
-//! What the scan's rewrite passes ([`crate::scan::PASSES`]) did to one instruction, for
-//! `obtea interpret --explain` and for whoever changes a pass. Recording is per thread and
-//! only inside [`explain_parse`]: otherwise the scan reads one flag per instruction and keeps
-//! no copy of its items.
+//! The recorder of the scan's rewrite passes: [`run_passes`] runs [`crate::scan::PASSES`] and,
+//! only inside [`recorded`] (what `explain.rs` calls), keeps a copy of the items after each
+//! pass that changed them. Otherwise the scan reads one flag per instruction and copies
+//! nothing. A leaf module: it knows items, not the parser.
 
-use crate::items::{It, Item};
+use crate::items::Item;
 use crate::lexicon::Lexicon;
-use crate::parser::Parse;
-use crate::template::Template;
 use crate::words::Token;
-use crate::Parser;
-use obtea_scenario::Scenario;
-use serde::Serialize;
 use std::cell::{Cell, RefCell};
 
-/// What one pass changed in one scan: the items from position `at` that it rewrote, as they
-/// were and as they are (the items before `at` and after the window are the same).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PassChange {
-    /// The pass's name in [`crate::scan::PASSES`].
-    pub pass: &'static str,
-    /// Where the rewritten items start (0-based).
-    pub at: usize,
-    pub before: Vec<String>,
-    pub after: Vec<String>,
-    /// How many items the whole sequence had before the pass and after it.
-    pub items_before: usize,
-    pub items_after: usize,
-}
+/// One of the scan's rewrite passes (`scan::PASSES` lists them by name).
+pub(crate) type Pass = fn(&Lexicon, &mut Vec<Item>);
 
-/// One scan of an instruction's words: the items the longest match made, and each pass that
-/// changed them, in the order the passes ran. A parse scans the words as said, and again when
-/// lexical knowledge read some of them otherwise, so one instruction may have several scans.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ScanTrace {
-    /// The words scanned (after lexical knowledge's rewrites, if any), separated by spaces.
-    pub words: String,
-    /// The items before the first pass.
-    pub scanned: Vec<String>,
-    /// Only the passes that changed something.
-    pub changes: Vec<PassChange>,
+/// `items` (scanned from `tokens`) through `passes` (`scan::PASSES`) in order; recorded, pass
+/// by pass, only inside [`recorded`].
+pub(crate) fn run_passes(
+    lex: &Lexicon,
+    tokens: &[Token],
+    mut items: Vec<Item>,
+    passes: &[(&'static str, Pass)],
+) -> Vec<Item> {
+    let mut recording = Recording::start(tokens, &items);
+    for &(name, pass) in passes {
+        match recording.as_mut() {
+            None => pass(lex, &mut items),
+            Some(r) => {
+                let before = items.clone();
+                pass(lex, &mut items);
+                r.pass(name, before, &items);
+            }
+        }
+    }
+    if let Some(r) = recording {
+        r.finish();
+    }
+    items
 }
 
 /// A scan being recorded: items kept as they are, named once the parse is over.
 pub(crate) struct Recording {
-    words: String,
-    scanned: Vec<Item>,
-    changes: Vec<(&'static str, Vec<Item>, Vec<Item>)>,
+    /// The words scanned, separated by spaces.
+    pub(crate) words: String,
+    /// The items before the first pass.
+    pub(crate) scanned: Vec<Item>,
+    /// Per pass that changed something: its name, the items before it and after it.
+    pub(crate) changes: Vec<(&'static str, Vec<Item>, Vec<Item>)>,
 }
 
 thread_local! {
@@ -55,8 +53,8 @@ thread_local! {
 
 impl Recording {
     /// A recording of the scan of `tokens`, which the longest match made `items` of; `None`
-    /// (and nothing copied) unless [`explain_parse`] is running on this thread.
-    pub(crate) fn start(tokens: &[Token], items: &[Item]) -> Option<Recording> {
+    /// (and nothing copied) unless [`recorded`] is running on this thread.
+    fn start(tokens: &[Token], items: &[Item]) -> Option<Recording> {
         RECORDING.get().then(|| Recording {
             words: tokens
                 .iter()
@@ -69,132 +67,31 @@ impl Recording {
     }
 
     /// Notes what pass `name` made of `before` (kept only when it changed something).
-    pub(crate) fn pass(&mut self, name: &'static str, before: Vec<Item>, after: &[Item]) {
+    fn pass(&mut self, name: &'static str, before: Vec<Item>, after: &[Item]) {
         if !same_items(&before, after) {
             self.changes.push((name, before, after.to_vec()));
         }
     }
 
-    /// Keeps the finished recording for [`explain_parse`].
-    pub(crate) fn finish(self) {
+    /// Keeps the finished recording for [`recorded`].
+    fn finish(self) {
         SCANS.with_borrow_mut(|s| s.push(self));
     }
 }
 
-fn same_items(a: &[Item], b: &[Item]) -> bool {
+/// Whether two item sequences are the same (kind, span and words of each item).
+pub(crate) fn same_items(a: &[Item], b: &[Item]) -> bool {
     a.len() == b.len()
         && a.iter()
             .zip(b)
             .all(|(x, y)| x.it == y.it && x.span == y.span && x.text == y.text)
 }
 
-/// Parses `text` with `parser` as [`Parser::parse`] does, recording every scan of the parse
-/// and what each pass changed in it.
-pub fn explain_parse(parser: &Parser, text: &str) -> (Parse, Vec<ScanTrace>) {
+/// `f()`, with every scan it runs on this thread recorded (nested calls keep theirs apart).
+pub(crate) fn recorded<T>(f: impl FnOnce() -> T) -> (T, Vec<Recording>) {
     let outer = RECORDING.replace(true);
     let kept = SCANS.take();
-    let parse = parser.parse(text);
+    let out = f();
     RECORDING.set(outer);
-    let scans = SCANS.replace(kept);
-    let (sc, lex) = (parser.scenario, &parser.lexicon);
-    let traces = scans
-        .into_iter()
-        .map(|r| ScanTrace {
-            words: r.words,
-            scanned: r.scanned.iter().map(|x| describe(sc, lex, x)).collect(),
-            changes: r
-                .changes
-                .iter()
-                .map(|(pass, before, after)| change(sc, lex, pass, before, after))
-                .collect(),
-        })
-        .collect();
-    (parse, traces)
-}
-
-/// The window of `before` that `pass` rewrote into `after`: what lies between their common
-/// start and their common end.
-fn change(
-    sc: &Scenario,
-    lex: &Lexicon,
-    pass: &'static str,
-    before: &[Item],
-    after: &[Item],
-) -> PassChange {
-    let same = |x: &Item, y: &Item| same_items(std::slice::from_ref(x), std::slice::from_ref(y));
-    let shorter = before.len().min(after.len());
-    let head = (0..shorter)
-        .take_while(|&i| same(&before[i], &after[i]))
-        .count();
-    let tail = (0..shorter - head)
-        .take_while(|&i| same(&before[before.len() - 1 - i], &after[after.len() - 1 - i]))
-        .count();
-    let show = |items: &[Item]| items.iter().map(|x| describe(sc, lex, x)).collect();
-    PassChange {
-        pass,
-        at: head,
-        before: show(&before[head..before.len() - tail]),
-        after: show(&after[head..after.len() - tail]),
-        items_before: before.len(),
-        items_after: after.len(),
-    }
-}
-
-/// One item as `[words: what]`: the objects a mention may be, the predicates a cue's phrases
-/// mean, a connective's function, an unknown word's position.
-pub(crate) fn describe(sc: &Scenario, lex: &Lexicon, x: &Item) -> String {
-    let what = match &x.it {
-        It::Stop | It::Comma => return format!("[{}]", x.text),
-        It::Mention { ids, located, .. } => {
-            let names: Vec<&str> = ids
-                .iter()
-                .map(|&o| {
-                    sc.objects
-                        .get(o as usize)
-                        .map_or("?", |ob| ob.name.as_str())
-                })
-                .collect();
-            format!(
-                "{}{}",
-                names.join("|"),
-                if *located { ", located" } else { "" }
-            )
-        }
-        It::Cue(senses) => {
-            let mut preds: Vec<&str> = Vec::new();
-            for &(p, _, _) in senses {
-                if let Some(ph) = lex.phrases.get(p) {
-                    heads(sc, &ph.template, &mut preds);
-                }
-            }
-            format!("cue {}", preds.join("|"))
-        }
-        It::Func(f) => format!("{f:?}"),
-        It::Unknown { object, action } => match (object, action) {
-            (true, _) => "unknown, object position".into(),
-            (false, true) => "unknown, action position".into(),
-            (false, false) => "unknown".into(),
-        },
-        It::Ignored => "ignored".into(),
-    };
-    format!("[{}: {what}]", x.text)
-}
-
-/// The predicates `t` is about, each once.
-fn heads<'s>(sc: &'s Scenario, t: &Template, out: &mut Vec<&'s str>) {
-    match t {
-        Template::Atom(p, _) => {
-            if let Some(pr) = sc.predicates.get(*p as usize) {
-                if !out.contains(&pr.name.as_str()) {
-                    out.push(&pr.name);
-                }
-            }
-        }
-        Template::Not(inner) => heads(sc, inner, out),
-        Template::And(ts) | Template::Or(ts) => {
-            for t in ts {
-                heads(sc, t, out);
-            }
-        }
-    }
+    (out, SCANS.replace(kept))
 }
