@@ -10,6 +10,8 @@
 //!   a constrained decoder choose among).
 //! - [`Clarification`]: asked when the instruction names something the scenario lacks or
 //!   stays ambiguous; no goal is produced then. [`continue_with_answer`] reads the answer.
+//! - [`explain_parse`]: a parse with what each rewrite pass of the scan changed
+//!   (`obtea interpret --explain`).
 //! - [`knowledge`]: unknown words read through WordNet and an English word list (spelling,
 //!   kinds and synonyms, described states, verb synonyms), each reading with its source.
 //!
@@ -18,6 +20,7 @@
 
 mod candidates;
 mod dialogue;
+mod explain;
 mod formula;
 mod frames;
 mod interpreter;
@@ -27,15 +30,19 @@ mod lexicon;
 mod light_verbs;
 mod marks;
 mod parser;
+#[cfg(test)]
+mod pass_tests;
 mod resolve;
 mod scan;
 mod template;
+mod trace;
 mod vocab;
 pub mod wordnet;
 pub mod words;
 
 pub use candidates::candidate_atoms;
-pub use dialogue::{continue_with_answer, AnswerError, Answered};
+pub use dialogue::{continue_with_answer, continue_with_answer_in, AnswerError, Answered};
+pub use explain::{explain_parse, PassChange, ScanTrace};
 pub use interpreter::Parser;
 pub use lexicon::{check_lexicon, Lexicon, LexiconIssue};
 pub use parser::{explain, parse, Clarification, ClarifyReason, Parse};

@@ -11,13 +11,21 @@ use crate::marks::{
     classify_unknowns, copula_get_ignored, mark_located, mark_measures, time_gerunds_ignored,
     verbs_spelled_like_names,
 };
+use crate::trace::{run_passes, Pass};
 use crate::vocab::{function_at, is_participle, Function};
 use crate::words::{cardinal_value, key, Token};
 use obtea_scenario::ObjectId;
 
-/// The items of `tokens`.
+/// The items of `tokens`: the longest match, then every pass of [`PASSES`] in order.
 pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     let tokens = &plain_verbs(lex, tokens);
+    let items = longest_match(lex, tokens);
+    run_passes(lex, tokens, items, PASSES)
+}
+
+/// The items of `tokens` by longest match over the lexicon and the vocabulary, before any
+/// pass (what each pass of [`PASSES`] can be tested on alone).
+pub(crate) fn longest_match(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
     let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
     let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
     let mut items: Vec<Item> = Vec::new();
@@ -151,14 +159,8 @@ pub(crate) fn scan(lex: &Lexicon, tokens: &[Token]) -> Vec<Item> {
         items.push(Item { it, span, text });
         i += n;
     }
-    for (_, pass) in PASSES {
-        pass(lex, &mut items);
-    }
     items
 }
-
-/// A rewrite of the scanned items by one rule family.
-pub(crate) type Pass = fn(&Lexicon, &mut Vec<Item>);
 
 /// The rewrite passes after the longest-match scan, in the order they run, by name. The order
 /// matters: a later pass reads what an earlier one decided (modifiers pick objects before the
