@@ -2,8 +2,9 @@
 //! exact goal or question it gets, in `tests/golden/<set>.expect`. Any change of any line fails;
 //! `UPDATE_EXPECT=1 cargo test --release -p obtea-intent --test golden` rewrites the files, so
 //! the change is reviewed as a diff in the commit (`scripts/intent-golden-diff.sh` shows it).
-//! The newcomer sets (written for issue #22 before rules for them) are also scored against their
-//! reference: IA≡, asked back, and confident wrong goals, printed with `--nocapture`.
+//! The newcomer and lexical sets (written for issue #22 before rules for them) are also scored
+//! against their reference: IA≡, asked back, and confident wrong goals, printed with
+//! `--nocapture`.
 
 use obtea_intent::{parse, Lexicon, Parse};
 use obtea_scenario::datasets::parse_instruction_pairs;
@@ -20,11 +21,14 @@ const SETS: &[(&str, &str)] = &[
     ("cafe-wordings.txt", "cafe.toml"),
     ("cafe-heldout.txt", "cafe.toml"),
     ("cafe-newcomers.txt", "cafe.toml"),
+    ("cafe-lexical.txt", "cafe.toml"),
     ("virtualhome-instructions.txt", "virtualhome.toml"),
     ("virtualhome-wordings.txt", "virtualhome.toml"),
     ("virtualhome-newcomers.txt", "virtualhome.toml"),
+    ("virtualhome-lexical.txt", "virtualhome.toml"),
     ("robothow-small-wordings.txt", "robothow_small.toml"),
     ("robothow-small-newcomers.txt", "robothow_small.toml"),
+    ("robothow-small-lexical.txt", "robothow_small.toml"),
 ];
 
 /// One instruction's answer as one line: the goal, or the question with its options.
@@ -166,12 +170,13 @@ fn score(file: &str, scenario: &str) -> [usize; 6] {
     n
 }
 
-/// Prints the newcomer figures; the golden file pins every answer, this keeps the count of
-/// confident wrong goals from growing past what was measured.
+/// Prints the newcomer and lexical figures; the golden file pins every answer, this keeps the
+/// count of confident wrong goals from growing past what was measured.
 #[test]
 fn newcomer_sets_figures() {
     let mut wrong = 0;
-    for (file, scenario) in SETS.iter().filter(|(f, _)| f.contains("newcomers")) {
+    let scored = |f: &str| f.contains("newcomers") || f.contains("lexical");
+    for (file, scenario) in SETS.iter().filter(|(f, _)| scored(f)) {
         let [n, right, asked, bad, lack_asked, lack] = score(file, scenario);
         println!(
             "{file}: {n} items, IA≡ {:.1} % ({right}), asked back {asked}, confident wrong {bad}, lacking asked {lack_asked}/{lack}",
@@ -185,5 +190,6 @@ fn newcomer_sets_figures() {
     );
 }
 
-/// Confident wrong goals on the newcomer sets as last measured (lower it as they are fixed).
-const MAX_CONFIDENT_WRONG: usize = 14;
+/// Confident wrong goals on the newcomer and lexical sets as last measured (lower it as they are
+/// fixed).
+const MAX_CONFIDENT_WRONG: usize = 20;
