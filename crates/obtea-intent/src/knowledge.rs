@@ -13,22 +13,18 @@
 //! The lexicon stays the authority: a word it knows is never rewritten. Every rewrite is a
 //! [`Reading`] that says where it came from.
 
+use crate::kinds::{object_by_kind, KindReading};
 use crate::lexicon::{Lexicon, Sense};
+use crate::spelling::correct_spelling;
 use crate::vocab::{function_at, known_words, Function};
 use crate::wordnet::{PartOfSpeech, Relation, WordNet};
 use crate::words::{key, Token};
 use obtea_scenario::{ObjectId, Scenario};
-use std::collections::{BTreeSet, HashSet};
+use std::collections::HashSet;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-/// How far up WordNet's kinds a noun may go to reach an object ("latte" → espresso → coffee).
-pub const MAX_KIND_STEPS: usize = 2;
-
-/// WordNet noun files about physical things (`man 5 lexnames`): artifact, food, object,
-/// substance. Senses about people, acts or feelings never name a scenario object ("pop" the
-/// father is no soft drink).
-const THING_FILES: [u8; 4] = [6, 13, 17, 27];
+pub use crate::kinds::MAX_KIND_STEPS;
 
 /// The data the knowledge comes from, loaded once per process.
 pub struct Resources {
@@ -106,138 +102,26 @@ impl std::fmt::Display for Reading {
     }
 }
 
-/// The words the parser knows in one scenario: what a misspelling may be corrected to.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct KnownWords {
-    words: BTreeSet<String>,
-}
-
-impl KnownWords {
-    pub(crate) fn build(sc: &Scenario, lex: &Lexicon) -> KnownWords {
-        let mut words: BTreeSet<String> = known_words().map(str::to_string).collect();
-        for o in 0..sc.objects.len() {
-            for s in lex.spoken(o as ObjectId) {
-                words.extend(s.split_whitespace().map(str::to_string));
-            }
-        }
-        for p in &sc.lexicon.phrases {
-            for s in &p.say {
-                words.extend(
-                    s.text
-                        .split_whitespace()
-                        .filter(|w| !w.starts_with('{'))
-                        .map(str::to_lowercase),
-                );
-            }
-        }
-        words.retain(|w| w.len() >= 2 && w.chars().all(|c| c.is_ascii_alphabetic()));
-        KnownWords { words }
-    }
-}
-
-/// The tokens with the words read by knowledge replaced, the readings, and per verb read by
-/// knowledge (token index in the output) its other candidate verbs, best first.
+/// The tokens with the words read by knowledge replaced, the readings, per verb read by
+/// knowledge (token index in the output) its other candidate verbs, best first, and per word
+/// knowledge is unsure of (byte range) the objects it may name, nearest first.
 pub(crate) struct Understood {
     pub tokens: Vec<Token>,
     pub readings: Vec<Reading>,
     pub verb_choices: Vec<(usize, Vec<String>)>,
+    pub offers: Vec<(std::ops::Range<usize>, Vec<ObjectId>)>,
+    /// Per non-word as close to several lexicon words (index in the tokens given), those words.
+    pub spelling_choices: Vec<(usize, Vec<String>)>,
 }
 
 /// Whether the parser reads `keys[i..]` without help: a lexicon form, a function word, an
 /// ignored word, a number or a word of the English vocabulary the parser uses.
-fn parser_knows(lex: &Lexicon, keys: &[String], raws: &[&str], i: usize) -> bool {
+pub(crate) fn parser_knows(lex: &Lexicon, keys: &[String], raws: &[&str], i: usize) -> bool {
     !lex.longest(&keys[i..]).is_empty()
         || function_at(&raws[i..]).is_some()
         || lex.ignore.contains(&keys[i])
         || known_words().any(|w| w == raws[i])
         || !raws[i].chars().all(|c| c.is_ascii_alphabetic())
-}
-
-/// The nearest known word to the non-word `w`, when close (one edit up to five letters, two
-/// beyond) and the only one that close.
-fn spelling(known: &KnownWords, w: &str) -> Option<String> {
-    let limit = if w.chars().count() <= 5 { 1 } else { 2 };
-    let mut best: Vec<(usize, &String)> = known
-        .words
-        .iter()
-        .map(|k| (strsim::damerau_levenshtein(w, k), k))
-        .filter(|&(d, _)| d <= limit)
-        .collect();
-    best.sort();
-    match best.as_slice() {
-        [(d, k), rest @ ..] if rest.first().is_none_or(|(d2, _)| d2 > d) => Some(k.to_string()),
-        _ => None,
-    }
-}
-
-/// The one object of the lexicon a word of a WordNet synset names in full.
-fn object_named(lex: &Lexicon, word: &str) -> Option<Vec<ObjectId>> {
-    let keys: Vec<String> = word.split_whitespace().map(key).collect();
-    lex.longest(&keys)
-        .into_iter()
-        .filter(|f| f.keys.len() == keys.len())
-        .find_map(|f| match &f.sense {
-            Sense::Objects { ids, .. } => Some(ids.clone()),
-            _ => None,
-        })
-}
-
-/// The objects `noun` is a kind or a synonym of (`towards` [`Relation::Hypernym`]), or that
-/// are kinds of it ([`Relation::Hyponym`]), with the word that names each and the steps through
-/// WordNet's kinds (0: a synonym).
-fn kinds(
-    wn: &WordNet,
-    lex: &Lexicon,
-    noun: &str,
-    towards: Relation,
-) -> Vec<(ObjectId, String, usize)> {
-    let mut found: Vec<(ObjectId, String, usize)> = Vec::new();
-    for base in wn.base_forms(PartOfSpeech::Noun, noun) {
-        for sense in wn.senses(PartOfSpeech::Noun, &base) {
-            let mut frontier = vec![sense];
-            for steps in 0..=MAX_KIND_STEPS {
-                let mut next = Vec::new();
-                for off in frontier {
-                    let Some(s) = wn.synset(PartOfSpeech::Noun, off) else {
-                        continue;
-                    };
-                    if !THING_FILES.contains(&s.lexicographer_file) {
-                        continue;
-                    }
-                    for w in s.words.iter().filter(|w| **w != base) {
-                        for o in object_named(lex, w).into_iter().flatten() {
-                            if !found.iter().any(|f| f.0 == o) {
-                                found.push((o, w.clone(), steps));
-                            }
-                        }
-                    }
-                    next.extend(
-                        s.pointers
-                            .iter()
-                            .filter(|p| p.relation == towards)
-                            .map(|p| p.target.1),
-                    );
-                }
-                frontier = next;
-            }
-        }
-    }
-    found
-}
-
-/// The one object `noun` names by WordNet: the only object it is a kind or a synonym of, when
-/// no other object is a kind of it ("poultry" is no cutlet when there is chicken).
-fn object_by_kind(wn: &WordNet, lex: &Lexicon, noun: &str) -> Option<(ObjectId, String, usize)> {
-    let up = kinds(wn, lex, noun, Relation::Hypernym);
-    let ids: BTreeSet<ObjectId> = up.iter().map(|f| f.0).collect();
-    if ids.len() != 1 {
-        return None;
-    }
-    let down = kinds(wn, lex, noun, Relation::Hyponym);
-    if down.iter().any(|f| !ids.contains(&f.0)) {
-        return None;
-    }
-    up.into_iter().next()
 }
 
 /// The state words of the lexicon ("{x} clean") opposite to the adjective `adj`, directly or
@@ -323,7 +207,7 @@ fn cue_verbs(wn: &WordNet, lex: &Lexicon, verb: &str) -> Vec<String> {
     out
 }
 
-fn replaced(t: &Token, with: &str) -> Vec<Token> {
+pub(crate) fn replaced(t: &Token, with: &str) -> Vec<Token> {
     with.split_whitespace()
         .map(|w| Token {
             text: w.to_string(),
@@ -401,6 +285,9 @@ fn head_of_form(
 enum Step {
     /// Left as said, this many tokens.
     Keep(usize),
+    /// Left as said (`n` tokens), with the objects it may name, nearest first: the options a
+    /// question about it offers first.
+    Offer { n: usize, objects: Vec<ObjectId> },
     /// Read as `with` (words), covering `n` tokens; a verb also lists its other candidates.
     Read {
         n: usize,
@@ -431,22 +318,26 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
     let pair = (i + 1 < tokens.len() && !tokens[i + 1].is_punct())
         .then(|| format!("{} {}", raws[i], raws[i + 1]));
     for (noun, n) in pair.iter().map(|p| (p.as_str(), 2)).chain([(raws[i], 1)]) {
-        if let Some((o, via, steps)) = object_by_kind(wn, lex, noun) {
-            return Step::Read {
-                n,
-                with: lex.spoken(o)[0].clone(),
-                basis: if steps == 0 {
-                    Basis::Synonym
-                } else {
-                    Basis::Kind
-                },
-                why: if steps == 0 {
-                    format!("another word for {via} (WordNet)")
-                } else {
-                    format!("a kind of {via} (WordNet)")
-                },
-                verbs: Vec::new(),
-            };
+        match object_by_kind(wn, lex, noun) {
+            KindReading::One(o, via, steps) => {
+                return Step::Read {
+                    n,
+                    with: lex.spoken(o)[0].clone(),
+                    basis: if steps == 0 {
+                        Basis::Synonym
+                    } else {
+                        Basis::Kind
+                    },
+                    why: if steps == 0 {
+                        format!("another word for {via} (WordNet)")
+                    } else {
+                        format!("a kind of {via} (WordNet)")
+                    },
+                    verbs: Vec::new(),
+                }
+            }
+            KindReading::Uncertain(objects) => return Step::Offer { n, objects },
+            KindReading::Nothing => {}
         }
         // A compound noun WordNet knows ("washing machine") is one thing: its words are not
         // read one by one.
@@ -487,18 +378,21 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
 /// The tokens with every word the parser would not know read through knowledge.
 pub(crate) fn understand(lex: &Lexicon, tokens: &[Token]) -> Understood {
     let r = resources();
-    let (tokens, mut readings) = correct_spelling(lex, r, tokens);
+    let (tokens, mut readings, spelling_choices) = correct_spelling(lex, r, tokens);
     let Some(wn) = &r.wordnet else {
         return Understood {
             tokens,
             readings,
             verb_choices: Vec::new(),
+            offers: Vec::new(),
+            spelling_choices,
         };
     };
     let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
     let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
     let mut out: Vec<Token> = Vec::with_capacity(tokens.len());
     let mut verb_choices = Vec::new();
+    let mut offers = Vec::new();
     let mut i = 0;
     while i < tokens.len() {
         let step = if tokens[i].is_punct() || parser_knows(lex, &keys, &raws, i) {
@@ -508,6 +402,11 @@ pub(crate) fn understand(lex: &Lexicon, tokens: &[Token]) -> Understood {
         };
         match step {
             Step::Keep(n) => {
+                out.extend(tokens[i..i + n].iter().cloned());
+                i += n;
+            }
+            Step::Offer { n, objects } => {
+                offers.push((tokens[i].span.start..tokens[i + n - 1].span.end, objects));
                 out.extend(tokens[i..i + n].iter().cloned());
                 i += n;
             }
@@ -544,40 +443,40 @@ pub(crate) fn understand(lex: &Lexicon, tokens: &[Token]) -> Understood {
         tokens: out,
         readings,
         verb_choices,
+        offers,
+        spelling_choices,
     }
 }
 
-/// The tokens with each non-word corrected to the one known word close to it.
-fn correct_spelling(lex: &Lexicon, r: &Resources, tokens: &[Token]) -> (Vec<Token>, Vec<Reading>) {
-    let mut readings = Vec::new();
-    // Without a word list nothing tells a misspelling from a rare word: correct nothing.
-    let Some(english) = &r.english else {
-        return (tokens.to_vec(), readings);
+/// A question about a word knowledge is unsure of offers the objects it may name first
+/// ("saucepan": the frying pan, then the closest names).
+pub(crate) fn offer_first(
+    sc: &Scenario,
+    p: &mut crate::parser::Parse,
+    offers: &[(std::ops::Range<usize>, Vec<ObjectId>)],
+) {
+    let Some(c) = p.clarification.as_mut() else {
+        return;
     };
-    let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
-    let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
-    let mut out = Vec::with_capacity(tokens.len());
-    for (i, t) in tokens.iter().enumerate() {
-        let w = raws[i];
-        let non_word = !t.is_punct()
-            && w.len() >= 3
-            && !english.contains(w)
-            && !r.wordnet.as_ref().is_some_and(|wn| wn.knows(w))
-            && !parser_knows(lex, &keys, &raws, i);
-        let fix = non_word.then(|| spelling(&lex.known_words, w)).flatten();
-        match fix {
-            Some(k) => {
-                readings.push(Reading {
-                    said: w.to_string(),
-                    read_as: k.clone(),
-                    basis: Basis::Spelling,
-                    why: format!("the only known word this close to \"{w}\" (spelling)"),
-                    span: t.span.clone(),
-                });
-                out.extend(replaced(t, &k));
-            }
-            None => out.push(t.clone()),
+    let Some(at) = c.span.clone() else {
+        return;
+    };
+    let Some((_, objects)) = offers
+        .iter()
+        .find(|(s, _)| s.start < at.end && at.start < s.end)
+    else {
+        return;
+    };
+    let mut options: Vec<String> = objects
+        .iter()
+        .map(|&o| sc.objects[o as usize].name.clone())
+        .collect();
+    let keep = c.options.len().max(options.len()).min(5);
+    for n in c.options.drain(..) {
+        if !options.contains(&n) {
+            options.push(n);
         }
     }
-    (out, readings)
+    options.truncate(keep);
+    c.options = options;
 }

@@ -98,7 +98,7 @@ pub struct Lexicon {
     /// key: a motion preposition must follow in the clause for them.
     pub(crate) shortened: HashMap<Vec<String>, Vec<CueSense>>,
     /// The words a misspelling may be corrected to.
-    pub(crate) known_words: crate::knowledge::KnownWords,
+    pub(crate) known_words: crate::spelling::KnownWords,
 }
 
 /// Word-list variants of a form with a number in it: `table 3`, `table three`, `table number 3`,
@@ -303,7 +303,7 @@ impl Lexicon {
                     .then_with(|| a.keys.cmp(&b.keys))
             });
         }
-        lex.known_words = crate::knowledge::KnownWords::build(sc, &lex);
+        lex.known_words = crate::spelling::KnownWords::build(sc, &lex);
         (lex, issues)
     }
 
@@ -392,13 +392,13 @@ impl Lexicon {
     }
 }
 
+/// A phrase's template, its slot names in order of first use, and per slot the objects that fit.
+type MeansTemplate = (Template, Vec<String>, Vec<BTreeSet<ObjectId>>);
+
 /// A phrase's `means` as a template over its slots: `{x}` becomes a placeholder name while the
 /// formula parser reads it; returns the template, the slot names in order of first use, and per
 /// slot the objects that fit it.
-fn means_template(
-    sc: &Scenario,
-    means: &Spelled,
-) -> Result<(Template, Vec<String>, Vec<BTreeSet<ObjectId>>), Vec<LexiconIssue>> {
+fn means_template(sc: &Scenario, means: &Spelled) -> Result<MeansTemplate, Vec<LexiconIssue>> {
     let err = |at: &Location, m: String| {
         vec![LexiconIssue {
             location: at.clone(),

@@ -6,7 +6,6 @@
 use crate::formula::{combine, F};
 use crate::frames::{frames, Join};
 use crate::items::It;
-use crate::knowledge::understand;
 use crate::lexicon::Lexicon;
 use crate::resolve::{is_context, resolve};
 use crate::scan::scan;
@@ -83,56 +82,23 @@ impl Parse {
 }
 
 /// Parses `text` for `sc`: as said, and when that leaves a question or words unused, once more
-/// with the words lexical knowledge reads ([`crate::knowledge`]). The second reading is kept
-/// when it has a goal and no question, and uses more of the instruction or the first had none;
-/// of several verbs knowledge offers for one word, the first that gives such a reading wins.
+/// with the words lexical knowledge reads ([`crate::reread`]).
 pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
     let tokens = tokenize(text);
     let plain = parse_tokens(sc, lex, text, &tokens);
     if plain.complete {
         return plain;
     }
-    let u = understand(lex, &tokens);
-    if u.readings.is_empty() {
-        return plain;
-    }
-    let mut variants = vec![(u.tokens.clone(), None)];
-    if let Some((at, verbs)) = u.verb_choices.first() {
-        for v in verbs.iter().skip(1).take(MAX_VERB_CHOICES - 1) {
-            let mut t = u.tokens.clone();
-            t[*at].text = v.clone();
-            variants.push((t, Some((t_span(&u.tokens[*at]), v.clone()))));
-        }
-    }
-    for (tokens, verb) in variants {
-        let mut p = parse_tokens(sc, lex, text, &tokens);
-        let better = p.complete
-            || plain.clarification.is_some()
-            || plain.goal.is_none()
-            || p.confidence > plain.confidence;
-        if p.clarification.is_none() && p.goal.is_some() && better {
-            p.readings = u.readings.clone();
-            if let Some((span, v)) = verb {
-                for r in p.readings.iter_mut().filter(|r| r.span == span) {
-                    r.why = format!("a verb like {v} (WordNet)");
-                    r.read_as = v.clone();
-                }
-            }
-            return p;
-        }
-    }
-    plain
-}
-
-/// How many of the verbs knowledge offers for one unknown verb are tried.
-const MAX_VERB_CHOICES: usize = 4;
-
-fn t_span(t: &crate::words::Token) -> Range<usize> {
-    t.span.clone()
+    crate::reread::with_knowledge(sc, lex, text, &tokens, plain)
 }
 
 /// Parses the (possibly rewritten) `tokens` of `text`.
-fn parse_tokens(sc: &Scenario, lex: &Lexicon, text: &str, tokens: &[crate::words::Token]) -> Parse {
+pub(crate) fn parse_tokens(
+    sc: &Scenario,
+    lex: &Lexicon,
+    text: &str,
+    tokens: &[crate::words::Token],
+) -> Parse {
     let items = scan(lex, tokens);
     let fr = frames(lex, &items);
     let mut mentioned: Vec<ObjectId> = Vec::new();

@@ -109,3 +109,65 @@ fn what_a_cup_holds_is_the_object() {
         Some("On(Coffee,Table3)")
     );
 }
+
+#[test]
+fn the_nearest_kind_wins_over_a_shared_head_further_up() {
+    with_resources();
+    let sc = scenario("cafe.toml");
+    let p = Parser::new(&sc);
+    // espresso → coffee (one step) → beverage, drink (two): "drink" heads several names.
+    for (text, goal) in [
+        ("An espresso for table 2, please.", "On(Coffee,Table2)"),
+        ("Could I get a cappuccino at table 1?", "On(Coffee,Table1)"),
+        ("Serve a root beer at table 3.", "On(Softdrink,Table3)"),
+    ] {
+        assert_eq!(
+            goal_and_basis(&p, text),
+            (Some(goal.into()), vec![Basis::Kind]),
+            "{text}"
+        );
+    }
+    // A lemonade is a fruit drink: nothing nearer than the drinks, so a question, drinks first.
+    let q = p.parse("Could table three have a lemonade?").clarification;
+    let q = q.expect("a question");
+    assert!(q.options[0].ends_with("Drink"), "{:?}", q.options);
+}
+
+#[test]
+fn a_sibling_of_an_object_is_asked_about_with_it_first() {
+    with_resources();
+    let sc = scenario("virtualhome.toml");
+    let p = Parser::new(&sc);
+    // A saucepan is a pan; the frying pan is another kind of pan.
+    let c = p.parse("Put the saucepan on the stove.");
+    assert!(c.goal.is_none());
+    assert_eq!(c.clarification.expect("a question").options[0], "fryingpan");
+}
+
+#[test]
+fn a_misspelling_close_to_several_words_is_settled_by_meaning() {
+    with_resources();
+    let (vh, cafe, rhs) = (
+        scenario("virtualhome.toml"),
+        scenario("cafe.toml"),
+        scenario("robothow_small.toml"),
+    );
+    let (vh, cafe, rhs) = (Parser::new(&vh), Parser::new(&cafe), Parser::new(&rhs));
+    // "toastr": toaster or toast; only the toaster can be switched on.
+    assert_eq!(
+        goal_and_basis(&vh, "Turn on the toastr."),
+        (Some("IsSwitchedOn(toaster)".into()), vec![Basis::Spelling])
+    );
+    // "flor" is the floor before the function word "for".
+    assert_eq!(
+        goal_and_basis(&cafe, "Clean the flor please"),
+        (Some("IsClean(Floor)".into()), vec![Basis::Spelling])
+    );
+    // "house" is English: asked back, never the mouse.
+    let h = rhs.parse("Unplug the house.");
+    assert!(
+        h.goal.is_none() && h.readings.is_empty(),
+        "{:?}",
+        h.goal_text
+    );
+}

@@ -1,0 +1,125 @@
+//! The second reading of an instruction, with the words lexical knowledge reads
+//! ([`crate::knowledge`]), when the instruction as said leaves a question or words unused.
+//!
+//! The second reading is kept when it has a goal and no question, and uses more of the
+//! instruction or the first had none. Of several verbs knowledge offers for one word, the first
+//! (in WordNet's sense order) that gives such a reading wins. Of several words a misspelling is
+//! as close to, the reading is kept only when every one that gives a reading gives the same
+//! goal ("trun on the hall light": turn and run both switch it on); otherwise the question stands,
+//! with the objects knowledge is unsure of offered first.
+
+use crate::knowledge::{offer_first, understand, Basis, Reading};
+use crate::lexicon::Lexicon;
+use crate::parser::{parse_tokens, Parse};
+use crate::words::Token;
+use obtea_scenario::Scenario;
+use std::ops::Range;
+
+/// How many of the verbs knowledge offers for one unknown verb are tried.
+const MAX_VERB_CHOICES: usize = 4;
+
+/// How many of the words a misspelling is as close to are tried.
+const MAX_SPELLING_CHOICES: usize = 4;
+
+/// `plain`, the parse of `tokens` as said, or a better one with the words knowledge reads.
+pub(crate) fn with_knowledge(
+    sc: &Scenario,
+    lex: &Lexicon,
+    text: &str,
+    tokens: &[Token],
+    mut plain: Parse,
+) -> Parse {
+    let u = understand(lex, tokens);
+    offer_first(sc, &mut plain, &u.offers);
+    if let Some(p) = reread(sc, lex, text, &u, &plain) {
+        return p;
+    }
+    let Some((at, words)) = u.spelling_choices.first() else {
+        return plain;
+    };
+    let mut found: Vec<(String, Parse)> = Vec::new();
+    for w in words.iter().take(MAX_SPELLING_CHOICES) {
+        let mut t = tokens.to_vec();
+        t[*at].text = w.clone();
+        let p = parse_tokens(sc, lex, text, &t);
+        let p = if p.complete {
+            Some(p)
+        } else {
+            reread(sc, lex, text, &understand(lex, &t), &plain)
+        };
+        if let Some(p) = p.filter(|p| better(p, &plain)) {
+            found.push((w.clone(), p));
+        }
+    }
+    let same = found
+        .windows(2)
+        .all(|w| w[0].1.goal_text == w[1].1.goal_text);
+    match found.into_iter().next() {
+        Some((w, mut p)) if same => {
+            let said = &tokens[*at];
+            p.readings.insert(
+                0,
+                Reading {
+                    said: said.text.clone(),
+                    read_as: w.clone(),
+                    basis: Basis::Spelling,
+                    why: format!(
+                        "the known word this close to \"{}\" that gives a reading (spelling)",
+                        said.text
+                    ),
+                    span: said.span.clone(),
+                },
+            );
+            p
+        }
+        _ => plain,
+    }
+}
+
+/// Whether `p` (a reading with knowledge) is kept over `plain`.
+fn better(p: &Parse, plain: &Parse) -> bool {
+    p.clarification.is_none()
+        && p.goal.is_some()
+        && (p.complete
+            || plain.clarification.is_some()
+            || plain.goal.is_none()
+            || p.confidence > plain.confidence)
+}
+
+/// A verb knowledge offered in place of its first choice: the word's span and the verb.
+type VerbChoice = (Range<usize>, String);
+
+/// The first reading of `u`'s tokens (and of its other verb choices) better than `plain`.
+fn reread(
+    sc: &Scenario,
+    lex: &Lexicon,
+    text: &str,
+    u: &crate::knowledge::Understood,
+    plain: &Parse,
+) -> Option<Parse> {
+    if u.readings.is_empty() {
+        return None;
+    }
+    let mut variants: Vec<(Vec<Token>, Option<VerbChoice>)> = vec![(u.tokens.clone(), None)];
+    if let Some((at, verbs)) = u.verb_choices.first() {
+        for v in verbs.iter().skip(1).take(MAX_VERB_CHOICES - 1) {
+            let mut t = u.tokens.clone();
+            t[*at].text = v.clone();
+            variants.push((t, Some((u.tokens[*at].span.clone(), v.clone()))));
+        }
+    }
+    for (tokens, verb) in variants {
+        let mut p = parse_tokens(sc, lex, text, &tokens);
+        if better(&p, plain) {
+            p.readings = u.readings.clone();
+            if let Some((span, v)) = verb {
+                for r in p.readings.iter_mut().filter(|r| r.span == span) {
+                    r.why = format!("a verb like {v} (WordNet)");
+                    r.read_as = v.clone();
+                }
+            }
+            return Some(p);
+        }
+    }
+    None
+}
