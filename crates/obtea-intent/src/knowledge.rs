@@ -124,14 +124,34 @@ pub(crate) fn parser_knows(lex: &Lexicon, keys: &[String], raws: &[&str], i: usi
         || !raws[i].chars().all(|c| c.is_ascii_alphabetic())
 }
 
-/// The state words of the lexicon ("{x} clean") opposite to the adjective `adj`, directly or
-/// through the head adjective it is similar to, with that head.
+/// The state words of the lexicon ("{x} clean", as written: no passive derived from a verb)
+/// opposite to the adjective `adj`, directly or through the head adjective it is similar to,
+/// with that head; one word per phrase they say ("shut" and "closed" are one).
 fn opposites(wn: &WordNet, lex: &Lexicon, adj: &str) -> Vec<(String, String)> {
-    let is_state = |w: &str| {
+    let state_phrases = |w: &str| -> Vec<usize> {
         let keys = vec![key(w)];
-        lex.longest(&keys).iter().any(|f| {
-            f.keys.len() == 1 && matches!(&f.sense, Sense::Cue(v) if v.iter().any(|c| c.2))
-        })
+        let mut ps: Vec<usize> = Vec::new();
+        for f in lex.longest(&keys).iter().filter(|f| f.keys.len() == 1) {
+            if let Sense::Cue(v) = &f.sense {
+                ps.extend(
+                    v.iter()
+                        .filter(|&&(p, pi, first)| first && !lex.phrases[p].passive[pi])
+                        .map(|c| c.0),
+                );
+            }
+        }
+        ps.sort_unstable();
+        ps.dedup();
+        ps
+    };
+    let mut said: Vec<Vec<usize>> = Vec::new();
+    let mut is_state = |w: &str| {
+        let ps = state_phrases(w);
+        let new = !ps.is_empty() && !said.contains(&ps);
+        if new {
+            said.push(ps);
+        }
+        new
     };
     let mut out: Vec<(String, String)> = Vec::new();
     for base in wn.base_forms(PartOfSpeech::Adjective, adj) {

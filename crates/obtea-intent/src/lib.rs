@@ -32,6 +32,7 @@ mod reread;
 mod resolve;
 mod scan;
 mod spelling;
+mod states;
 mod template;
 mod vocab;
 pub mod wordnet;

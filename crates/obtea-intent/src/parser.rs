@@ -81,10 +81,14 @@ impl Parse {
     }
 }
 
-/// Parses `text` for `sc`: as said, and when that leaves a question or words unused, once more
-/// with the words lexical knowledge reads ([`crate::reread`]).
+/// Parses `text` for `sc`: a described state as the goal that undoes it, else as said, and when
+/// that leaves a question or words unused, once more with the words lexical knowledge reads
+/// ([`crate::reread`]).
 pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
     let tokens = tokenize(text);
+    if let Some(p) = crate::reread::described_state(sc, lex, text, &tokens) {
+        return p;
+    }
     let plain = parse_tokens(sc, lex, text, &tokens);
     if plain.complete {
         return plain;

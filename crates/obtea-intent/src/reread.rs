@@ -15,6 +15,23 @@ use crate::words::Token;
 use obtea_scenario::Scenario;
 use std::ops::Range;
 
+/// The parse of an instruction that describes a state ("The stove is still on."), with the
+/// state word read as its opposite ([`crate::states`]), when that gives a goal and no question.
+pub(crate) fn described_state(
+    sc: &Scenario,
+    lex: &Lexicon,
+    text: &str,
+    tokens: &[Token],
+) -> Option<Parse> {
+    let wn = crate::knowledge::resources().wordnet.as_ref();
+    let (t, reading) = crate::states::undo_described(wn, lex, tokens)?;
+    let mut p = parse_tokens(sc, lex, text, &t);
+    (p.goal.is_some() && p.clarification.is_none()).then(|| {
+        p.readings.push(reading);
+        p
+    })
+}
+
 /// How many of the verbs knowledge offers for one unknown verb are tried.
 const MAX_VERB_CHOICES: usize = 4;
 

@@ -171,3 +171,44 @@ fn a_misspelling_close_to_several_words_is_settled_by_meaning() {
         h.goal_text
     );
 }
+
+#[test]
+fn a_state_said_as_it_is_becomes_the_goal_that_undoes_it() {
+    with_resources();
+    let (vh, rhs) = (
+        scenario("virtualhome.toml"),
+        scenario("robothow_small.toml"),
+    );
+    let (vh, rhs) = (Parser::new(&vh), Parser::new(&rhs));
+    for (p, text, goal) in [
+        (&vh, "The stove is still on.", "IsSwitchedOff(stove)"),
+        (&vh, "The dishwasher is open.", "IsClose(dishwasher)"),
+        // "running" has no antonym; the phrase's "on" has: off.
+        (&vh, "The faucet is still running.", "IsSwitchedOff(faucet)"),
+        (
+            &vh,
+            "The lamp is off and I can't read.",
+            "IsSwitchedOn(tablelamp)",
+        ),
+        // No antonym in WordNet: the negative prefix.
+        (&rhs, "The fridge is unplugged.", "IsPlugged(fridge)"),
+        (&rhs, "The candle is unlit.", "IsSwitchedOn(candle)"),
+    ] {
+        assert_eq!(
+            goal_and_basis(p, text),
+            (Some(goal.into()), vec![Basis::Opposite]),
+            "{text}"
+        );
+    }
+    // Asked for, the state is the goal itself.
+    for (text, goal) in [
+        ("Make sure the stove is on.", "IsSwitchedOn(stove)"),
+        ("Leave the dishwasher open.", "IsOpen(dishwasher)"),
+    ] {
+        assert_eq!(
+            goal_and_basis(&vh, text),
+            (Some(goal.into()), vec![]),
+            "{text}"
+        );
+    }
+}

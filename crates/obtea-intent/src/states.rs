@@ -1,0 +1,219 @@
+//! Described states: "The hall light is still on.", "The dishwasher is open.", "The fridge is
+//! unplugged." say how a thing is, not how it should be. A sentence that opens with an object,
+//! a copula and a state word of the lexicon (`{x} on`), and asks nothing else of that object,
+//! describes the state; the goal is the one that undoes it: the opposite state word, found by
+//! WordNet's adjective antonyms ("on" vs "off", "open" vs "closed"), or by the English negative
+//! prefixes "un-" and "dis-" ("unplugged", "plugged") where WordNet has none, among the other
+//! one-slot state phrases of the lexicon that fit the object. The phrase's other state words are
+//! tried when the said one has no antonym ("running" is the phrase of "on").
+//!
+//! Inside a request ("make sure the light is on", "either the chairs are clean or …") the state
+//! is what is asked for, not described: only a sentence that starts with the object is read so.
+
+use crate::knowledge::{Basis, Reading};
+use crate::lexicon::{Lexicon, Sense};
+use crate::vocab::{function_at, Function};
+use crate::wordnet::{PartOfSpeech, Relation, WordNet};
+use crate::words::{key, Token};
+use obtea_scenario::ObjectId;
+
+const COPULAS: &[&str] = &["is", "are", "was", "were"];
+
+/// Words between the copula and the state that keep it a description: "still on", "wide open",
+/// "left open", "already off".
+const STATE_ADVERBS: &[&str] = &[
+    "still",
+    "already",
+    "wide",
+    "left",
+    "now",
+    "all",
+    "completely",
+    "totally",
+    "just",
+    "again",
+];
+
+/// Words after the state that end its clause ("… is on and nobody is watching").
+const CLAUSE_ENDS: &[&str] = &["and", "but", "so", "again", "now", "still", "already"];
+
+/// The state phrases of one slot: per phrase, the cue keys of its slot-first patterns.
+fn state_words(lex: &Lexicon, phrase: usize) -> Vec<Vec<String>> {
+    let mut out: Vec<Vec<String>> = Vec::new();
+    for forms in lex.forms.values() {
+        for f in forms {
+            if let Sense::Cue(v) = &f.sense {
+                let written = v
+                    .iter()
+                    .any(|&(p, pi, first)| p == phrase && first && !lex.phrases[p].passive[pi]);
+                if written && !out.contains(&f.keys) {
+                    out.push(f.keys.clone());
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The one-slot state phrases whose slot `o` fits and one of whose slot-first cues (as written,
+/// not derived passives) is `keys`.
+fn state_phrases(lex: &Lexicon, keys: &[String], o: ObjectId) -> Vec<usize> {
+    let mut out = Vec::new();
+    for f in lex.longest(keys) {
+        if f.keys.len() != keys.len() {
+            continue;
+        }
+        if let Sense::Cue(v) = &f.sense {
+            for &(p, pattern, first) in v {
+                let ph = &lex.phrases[p];
+                // A passive derived from a verb ("{x} stand by") is no state word.
+                if first
+                    && !ph.passive[pattern]
+                    && ph.slot_objects.len() == 1
+                    && ph.slot_objects[0].contains(&o)
+                    && !out.contains(&p)
+                {
+                    out.push(p);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The opposites of the adjective `w`: WordNet's antonyms of its senses and of the heads they
+/// are similar to, then the word with or without a negative prefix.
+fn antonyms(wn: Option<&WordNet>, w: &str) -> Vec<(String, &'static str)> {
+    let mut out: Vec<(String, &'static str)> = Vec::new();
+    if let Some(wn) = wn {
+        for sense in wn.senses(PartOfSpeech::Adjective, w) {
+            let Some(s) = wn.synset(PartOfSpeech::Adjective, sense) else {
+                continue;
+            };
+            for p in s
+                .pointers
+                .iter()
+                .filter(|p| p.relation == Relation::Antonym)
+            {
+                if let Some(a) = wn.synset(PartOfSpeech::Adjective, p.target.1) {
+                    out.extend(
+                        a.words
+                            .into_iter()
+                            .filter(|a| !a.contains(' '))
+                            .map(|a| (a, "WordNet")),
+                    );
+                }
+            }
+        }
+    }
+    for prefix in ["un", "dis"] {
+        match w.strip_prefix(prefix) {
+            Some(rest) if rest.len() >= 3 => out.push((rest.to_string(), "a negative prefix")),
+            _ => out.push((format!("{prefix}{w}"), "a negative prefix")),
+        }
+    }
+    out.dedup();
+    out
+}
+
+/// The phrase opposite to `phrase` for `o`: the state word it was reached from (the said one, or
+/// else another of the phrase), the word that says the opposite and the source of the antonym.
+fn opposite(
+    wn: Option<&WordNet>,
+    lex: &Lexicon,
+    phrase: usize,
+    said: &str,
+    o: ObjectId,
+) -> Option<(String, String, &'static str)> {
+    let from_word = |w: &str| -> Option<(String, &'static str)> {
+        let mut found: Vec<(usize, String, &'static str)> = Vec::new();
+        for (a, source) in antonyms(wn, w) {
+            for q in state_phrases(lex, &[key(&a)], o) {
+                if q != phrase && !found.iter().any(|f| f.0 == q) {
+                    found.push((q, a.clone(), source));
+                }
+            }
+        }
+        match found.as_slice() {
+            [(_, a, source)] => Some((a.clone(), *source)),
+            _ => None,
+        }
+    };
+    if let Some((a, source)) = from_word(said) {
+        return Some((said.to_string(), a, source));
+    }
+    state_words(lex, phrase)
+        .into_iter()
+        .filter(|k| k.len() == 1 && k[0] != said)
+        .find_map(|k| from_word(&k[0]).map(|(a, source)| (k[0].clone(), a, source)))
+}
+
+/// Whether `i` starts a sentence, maybe after determiners.
+fn sentence_start(raws: &[&str], mut i: usize) -> bool {
+    while i > 0 && matches!(function_at(&raws[i - 1..]), Some((Function::Det, _))) {
+        i -= 1;
+    }
+    i == 0 || raws[i - 1] == "."
+}
+
+/// The tokens with a described state's word replaced by its opposite, and the reading, when
+/// the instruction's first sentence that opens with an object describes one.
+pub(crate) fn undo_described(
+    wn: Option<&WordNet>,
+    lex: &Lexicon,
+    tokens: &[Token],
+) -> Option<(Vec<Token>, Reading)> {
+    let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
+    let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
+    for i in 0..tokens.len() {
+        if !sentence_start(&raws, i) {
+            continue;
+        }
+        let Some((m, ids)) = lex.longest(&keys[i..]).iter().find_map(|f| match &f.sense {
+            Sense::Objects { ids, .. } if ids.len() == 1 => Some((f.keys.len(), ids.clone())),
+            _ => None,
+        }) else {
+            continue;
+        };
+        let mut k = i + m;
+        if !raws.get(k).is_some_and(|w| COPULAS.contains(w)) {
+            continue;
+        }
+        k += 1;
+        while raws.get(k).is_some_and(|w| STATE_ADVERBS.contains(w)) {
+            k += 1;
+        }
+        let Some(&said) = raws.get(k) else { continue };
+        let ends = raws
+            .get(k + 1)
+            .is_none_or(|w| *w == "." || *w == "," || CLAUSE_ENDS.contains(w));
+        let Some(&phrase) = state_phrases(lex, &keys[k..=k], ids[0]).first() else {
+            continue;
+        };
+        if !ends {
+            continue;
+        }
+        let Some((via, anti, source)) = opposite(wn, lex, phrase, said, ids[0]) else {
+            continue;
+        };
+        let mut out = tokens.to_vec();
+        out[k].text = anti.clone();
+        let like = if via == said {
+            String::new()
+        } else {
+            format!(", like \"{via}\"")
+        };
+        let why = format!(
+            "a described state{like}: the goal undoes it ({anti} is the opposite of {via}, {source})"
+        );
+        let reading = Reading {
+            said: said.to_string(),
+            read_as: anti,
+            basis: Basis::Opposite,
+            why,
+            span: tokens[k].span.clone(),
+        };
+        return Some((out, reading));
+    }
+    None
+}
