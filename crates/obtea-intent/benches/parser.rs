@@ -1,6 +1,7 @@
 //! Parser latency per instruction (the ≤ 1 ms target): all 100 LLM-OBTEA café instructions,
-//! and the 67 café newcomer instructions of issue #22 (misspellings, kinds, described states:
-//! most go through the lexical knowledge, whose resources are loaded before timing).
+//! and the 67 café newcomer and 33 lexical instructions of issue #22 (misspellings, kinds,
+//! described states: most go through the lexical knowledge, whose resources are loaded before
+//! timing); and the start-up cost of reading WordNet 3.0 (`/usr/share/wordnet`).
 //! `cargo bench -p obtea-intent --bench parser`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -31,17 +32,21 @@ fn bench(c: &mut Criterion) {
             r
         })
     });
-    let newcomers = std::fs::read_to_string(format!("{root}/datasets/cafe-newcomers.txt"))
-        .expect("newcomer set");
-    let newcomers: Vec<String> = parse_instruction_pairs(&newcomers)
-        .expect("newcomer set parses")
-        .into_iter()
-        .map(|p| p.instruction)
-        .collect();
+    let mut newcomers: Vec<String> = Vec::new();
+    for set in ["cafe-newcomers", "cafe-lexical"] {
+        let text =
+            std::fs::read_to_string(format!("{root}/datasets/{set}.txt")).expect("newcomer set");
+        newcomers.extend(
+            parse_instruction_pairs(&text)
+                .expect("newcomer set parses")
+                .into_iter()
+                .map(|p| p.instruction),
+        );
+    }
     // Start-up (WordNet and the word list) is not part of an instruction's time.
     let _ = obtea_intent::knowledge::resources();
     c.bench_function(
-        "parse one café newcomer instruction (with lexical knowledge)",
+        "parse one café newcomer or lexical instruction (with lexical knowledge)",
         |b| {
             let mut i = 0;
             b.iter(|| {
@@ -51,6 +56,12 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
+    let wordnet = std::path::Path::new("/usr/share/wordnet");
+    if wordnet.join("index.noun").exists() {
+        c.bench_function("load WordNet 3.0 (start-up, once per process)", |b| {
+            b.iter(|| obtea_intent::wordnet::WordNet::load(wordnet).expect("WordNet"))
+        });
+    }
 }
 
 criterion_group!(benches, bench);

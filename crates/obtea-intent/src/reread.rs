@@ -23,8 +23,8 @@ pub(crate) fn described_state(
     text: &str,
     tokens: &[Token],
 ) -> Option<Parse> {
-    let wn = crate::knowledge::resources().wordnet.as_ref();
-    let (t, reading) = crate::states::undo_described(wn, lex, tokens)?;
+    let wn = || crate::knowledge::resources().wordnet.as_ref();
+    let (t, reading) = crate::states::undo_described(&wn, lex, tokens)?;
     let mut p = parse_tokens(sc, lex, text, &t);
     (p.goal.is_some() && p.clarification.is_none()).then(|| {
         p.readings.push(reading);

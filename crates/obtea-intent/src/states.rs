@@ -12,7 +12,6 @@
 
 use crate::knowledge::{Basis, Reading};
 use crate::lexicon::{Lexicon, Sense};
-use crate::vocab::{function_at, Function};
 use crate::wordnet::{PartOfSpeech, Relation, WordNet};
 use crate::words::{key, Token};
 use obtea_scenario::ObjectId;
@@ -116,10 +115,13 @@ fn antonyms(wn: Option<&WordNet>, w: &str) -> Vec<(String, &'static str)> {
     out
 }
 
+/// WordNet when installed, loaded on first use (most instructions describe no state).
+pub(crate) type LazyWordNet<'a> = &'a dyn Fn() -> Option<&'static WordNet>;
+
 /// The phrase opposite to `phrase` for `o`: the state word it was reached from (the said one, or
 /// else another of the phrase), the word that says the opposite and the source of the antonym.
 fn opposite(
-    wn: Option<&WordNet>,
+    wn: LazyWordNet,
     lex: &Lexicon,
     phrase: usize,
     said: &str,
@@ -127,7 +129,7 @@ fn opposite(
 ) -> Option<(String, String, &'static str)> {
     let from_word = |w: &str| -> Option<(String, &'static str)> {
         let mut found: Vec<(usize, String, &'static str)> = Vec::new();
-        for (a, source) in antonyms(wn, w) {
+        for (a, source) in antonyms(wn(), w) {
             for q in state_phrases(lex, &[key(&a)], o) {
                 if q != phrase && !found.iter().any(|f| f.0 == q) {
                     found.push((q, a.clone(), source));
@@ -148,9 +150,14 @@ fn opposite(
         .find_map(|k| from_word(&k[0]).map(|(a, source)| (k[0].clone(), a, source)))
 }
 
+/// Words that may open a sentence before the object it describes.
+const DETERMINERS: &[&str] = &[
+    "the", "a", "an", "my", "your", "our", "their", "this", "that", "these", "those", "his", "her",
+];
+
 /// Whether `i` starts a sentence, maybe after determiners.
 fn sentence_start(raws: &[&str], mut i: usize) -> bool {
-    while i > 0 && matches!(function_at(&raws[i - 1..]), Some((Function::Det, _))) {
+    while i > 0 && DETERMINERS.contains(&raws[i - 1]) {
         i -= 1;
     }
     i == 0 || raws[i - 1] == "."
@@ -159,7 +166,7 @@ fn sentence_start(raws: &[&str], mut i: usize) -> bool {
 /// The tokens with a described state's word replaced by its opposite, and the reading, when
 /// the instruction's first sentence that opens with an object describes one.
 pub(crate) fn undo_described(
-    wn: Option<&WordNet>,
+    wn: LazyWordNet,
     lex: &Lexicon,
     tokens: &[Token],
 ) -> Option<(Vec<Token>, Reading)> {
