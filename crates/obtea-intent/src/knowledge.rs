@@ -17,7 +17,7 @@ use crate::kinds::{object_by_kind, KindReading};
 use crate::lexicon::{Lexicon, Sense};
 use crate::spelling::correct_spelling;
 use crate::vocab::{function_at, known_words, Function};
-use crate::wordnet::{PartOfSpeech, Relation, WordNet};
+use crate::wordnet::{PartOfSpeech, Relation, Synset, WordNet};
 use crate::words::{key, Token};
 use obtea_scenario::{ObjectId, Scenario};
 use std::collections::HashSet;
@@ -191,9 +191,9 @@ fn opposites(wn: &WordNet, lex: &Lexicon, adj: &str) -> Vec<(String, String)> {
     out
 }
 
-/// The cue verbs of the lexicon that `verb` is a synonym (first) or a kind of, in WordNet's
-/// sense order.
-fn cue_verbs(wn: &WordNet, lex: &Lexicon, verb: &str) -> Vec<String> {
+/// The cue verbs of the lexicon that `verb` is a synonym (first) or a kind of (one step up, then
+/// two when `deep`: "snatch" → seize → take), in WordNet's sense order.
+fn cue_verbs(wn: &WordNet, lex: &Lexicon, verb: &str, deep: bool) -> Vec<String> {
     let is_cue = |w: &str| {
         !w.contains(' ')
             && lex
@@ -202,19 +202,30 @@ fn cue_verbs(wn: &WordNet, lex: &Lexicon, verb: &str) -> Vec<String> {
                 .is_some_and(|fs| fs.iter().any(|f| matches!(f.sense, Sense::Cue(_))))
     };
     let mut out: Vec<String> = Vec::new();
+    // Synonyms and the kinds one step up first, in sense order; then two steps up.
+    let mut further: Vec<String> = Vec::new();
     for base in wn.base_forms(PartOfSpeech::Verb, verb) {
         for sense in wn.senses(PartOfSpeech::Verb, &base) {
             let Some(s) = wn.synset(PartOfSpeech::Verb, sense) else {
                 continue;
             };
             let mut words: Vec<String> = s.words.clone();
-            for p in s
+            let up: Vec<Synset> = s
                 .pointers
                 .iter()
                 .filter(|p| p.relation == Relation::Hypernym)
-            {
-                if let Some(h) = wn.synset(PartOfSpeech::Verb, p.target.1) {
-                    words.extend(h.words);
+                .filter_map(|p| wn.synset(PartOfSpeech::Verb, p.target.1))
+                .collect();
+            for h in &up {
+                words.extend(h.words.iter().cloned());
+                for p in h
+                    .pointers
+                    .iter()
+                    .filter(|p| p.relation == Relation::Hypernym)
+                {
+                    if let Some(h2) = wn.synset(PartOfSpeech::Verb, p.target.1) {
+                        further.extend(h2.words);
+                    }
                 }
             }
             for w in words {
@@ -222,6 +233,11 @@ fn cue_verbs(wn: &WordNet, lex: &Lexicon, verb: &str) -> Vec<String> {
                     out.push(w);
                 }
             }
+        }
+    }
+    for w in further.into_iter().filter(|_| deep) {
+        if w != verb && is_cue(&w) && !out.contains(&w) {
+            out.push(w);
         }
     }
     out
@@ -318,6 +334,48 @@ enum Step {
     },
 }
 
+/// The word at `i` (with the next, for a phrasal verb WordNet knows: "snuff out", "hook up")
+/// read as the cue verbs it is like, best first. Two steps up WordNet's verb kinds only where a
+/// request opens (`deep`): elsewhere a verb is more often the scene's ("the customer ordered").
+fn verb_at(
+    wn: &WordNet,
+    lex: &Lexicon,
+    tokens: &[Token],
+    raws: &[&str],
+    i: usize,
+    deep: bool,
+) -> Option<Step> {
+    // A phrasal verb WordNet knows first ("snuff out", "hook up").
+    let pair = (i + 1 < tokens.len() && !tokens[i + 1].is_punct())
+        .then(|| format!("{} {}", raws[i], raws[i + 1]))
+        .filter(|p| !wn.senses(PartOfSpeech::Verb, p).is_empty());
+    let said: Vec<(String, usize)> = pair
+        .into_iter()
+        .map(|p| (p, 2))
+        .chain([(raws[i].to_string(), 1)])
+        .collect();
+    for (verb, n) in said {
+        // A request says its verb in the plain form: "ordered", "arrives" narrate.
+        if wn.senses(PartOfSpeech::Verb, &verb).is_empty() {
+            continue;
+        }
+        let verbs = cue_verbs(wn, lex, &verb, deep);
+        if let Some(first) = verbs.first() {
+            return Some(Step::Read {
+                n,
+                with: first.clone(),
+                basis: Basis::Verb,
+                why: format!("a verb like {first} (WordNet)"),
+                verbs,
+            });
+        }
+    }
+    None
+}
+
+/// Words after which an imperative verb starts a request ("please dust the TV").
+const REQUEST_OPENERS: &[&str] = &["please", "pls", "plz", "and", "then", "now", "just", "also"];
+
 /// What knowledge makes of the word at `i` (which the parser does not know).
 fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usize) -> Step {
     // "air conditioning" said in full is no head said alone.
@@ -334,6 +392,14 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
             verbs: Vec::new(),
         };
     }
+    // Opening a request, a word is its verb before it is a noun ("dust the TV").
+    let opens = i == 0 || tokens[i - 1].is_punct() || REQUEST_OPENERS.contains(&raws[i - 1]);
+    if opens {
+        if let Some(read) = verb_at(wn, lex, tokens, raws, i, true) {
+            return read;
+        }
+    }
+    let mut offer: Option<Step> = None;
     // A two-word noun first ("soda pop", "window blinds").
     let pair = (i + 1 < tokens.len() && !tokens[i + 1].is_punct())
         .then(|| format!("{} {}", raws[i], raws[i + 1]));
@@ -356,7 +422,9 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
                     verbs: Vec::new(),
                 }
             }
-            KindReading::Uncertain(objects) => return Step::Offer { n, objects },
+            // A compound is one thing; a word alone may still be a verb ("dust the TV").
+            KindReading::Uncertain(objects) if n == 2 => return Step::Offer { n, objects },
+            KindReading::Uncertain(objects) => offer = Some(Step::Offer { n, objects }),
             KindReading::Nothing => {}
         }
         // A compound noun WordNet knows ("washing machine") is one thing: its words are not
@@ -379,20 +447,14 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
     // A request says its verb in the plain form, not after a determiner: "deliver the desert"
     // has no verb "desert", "the customer ordered" narrates.
     let after_det = i > 0 && matches!(function_at(&raws[i - 1..]), Some((Function::Det, _)));
-    if after_det || wn.senses(PartOfSpeech::Verb, raws[i]).is_empty() {
-        return Step::Keep(1);
+    let kept = || offer.unwrap_or(Step::Keep(1));
+    if after_det {
+        return kept();
     }
-    let verbs = cue_verbs(wn, lex, raws[i]);
-    match verbs.first() {
-        Some(first) => Step::Read {
-            n: 1,
-            with: first.clone(),
-            basis: Basis::Verb,
-            why: format!("a verb like {first} (WordNet)"),
-            verbs,
-        },
-        None => Step::Keep(1),
+    if let Some(read) = verb_at(wn, lex, tokens, raws, i, false) {
+        return read;
     }
+    kept()
 }
 
 /// The tokens with every word the parser would not know read through knowledge.

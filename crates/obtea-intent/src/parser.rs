@@ -91,7 +91,7 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
     }
     let plain = parse_tokens(sc, lex, text, &tokens);
     if plain.complete {
-        return plain;
+        return crate::reread::respelled(sc, lex, text, &tokens, plain);
     }
     crate::reread::with_knowledge(sc, lex, text, &tokens, plain)
 }

@@ -32,6 +32,72 @@ pub(crate) fn described_state(
     })
 }
 
+/// A complete parse that left words unused, parsed again with its misspellings corrected
+/// ("to the secnd bar": the second one), kept when that uses more of the instruction, gives
+/// another goal and asks nothing. Only spelling: a non-word cannot be a scene word, while a
+/// noun or a verb outside the request may be one ("my guests arrive").
+pub(crate) fn respelled(
+    sc: &Scenario,
+    lex: &Lexicon,
+    text: &str,
+    tokens: &[Token],
+    plain: Parse,
+) -> Parse {
+    if plain.unaccounted.is_empty() {
+        return plain;
+    }
+    let (t, mut readings, choices) =
+        crate::spelling::correct_spelling(lex, crate::knowledge::resources(), tokens);
+    // Several words as close: each is tried, and kept only when all that read give one goal.
+    let mut variants: Vec<(Vec<Token>, Option<Reading>)> = Vec::new();
+    match choices.first() {
+        Some((at, words)) => {
+            for w in words.iter().take(MAX_SPELLING_CHOICES) {
+                let mut v = t.clone();
+                v[*at].text = w.clone();
+                let said = &tokens[*at];
+                let why = format!(
+                    "the known word this close to \"{}\" that gives a reading (spelling)",
+                    said.text
+                );
+                let r = Reading {
+                    said: said.text.clone(),
+                    read_as: w.clone(),
+                    basis: Basis::Spelling,
+                    why,
+                    span: said.span.clone(),
+                };
+                variants.push((v, Some(r)));
+            }
+        }
+        None if !readings.is_empty() => variants.push((t, None)),
+        None => return plain,
+    }
+    let mut found: Vec<(Parse, Option<Reading>)> = Vec::new();
+    for (v, r) in variants {
+        let p = parse_tokens(sc, lex, text, &v);
+        if p.complete
+            && p.clarification.is_none()
+            && p.goal_text != plain.goal_text
+            && p.unaccounted.len() < plain.unaccounted.len()
+        {
+            found.push((p, r));
+        }
+    }
+    let same = found
+        .windows(2)
+        .all(|w| w[0].0.goal_text == w[1].0.goal_text);
+    match found.into_iter().next() {
+        Some((mut p, r)) if same => {
+            readings.extend(r);
+            readings.sort_by_key(|r| r.span.start);
+            p.readings = readings;
+            p
+        }
+        _ => plain,
+    }
+}
+
 /// How many of the verbs knowledge offers for one unknown verb are tried.
 const MAX_VERB_CHOICES: usize = 4;
 

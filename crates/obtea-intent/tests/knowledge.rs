@@ -212,3 +212,34 @@ fn a_state_said_as_it_is_becomes_the_goal_that_undoes_it() {
         );
     }
 }
+
+#[test]
+fn a_request_opening_verb_may_be_phrasal_or_two_kinds_up() {
+    with_resources();
+    let rhs = scenario("robothow_small.toml");
+    let p = Parser::new(&rhs);
+    for (text, goal) in [
+        // A noun too ("dust"), but a request opens with its verb.
+        ("Dust the TV.", "IsClean(tv)"),
+        // Phrasal verbs WordNet knows.
+        ("Snuff out the candle.", "IsSwitchedOff(candle)"),
+        ("Hook up the TV.", "IsPlugged(tv)"),
+        // snatch → seize → take.
+        (
+            "Snatch the apple.",
+            "IsLeftHolding(self,apple) | IsRightHolding(self,apple)",
+        ),
+    ] {
+        assert_eq!(
+            goal_and_basis(&p, text),
+            (Some(goal.into()), vec![Basis::Verb]),
+            "{text}"
+        );
+    }
+    // A verb in the past narrates: "ordered" is not read as a cue.
+    let cafe = scenario("cafe.toml");
+    let c =
+        Parser::new(&cafe).parse("The customer at table three ordered a dessert; please serve it.");
+    assert_eq!(c.goal_text.as_deref(), Some("On(Dessert,Table3)"));
+    assert!(c.readings.is_empty(), "{:?}", c.readings);
+}
