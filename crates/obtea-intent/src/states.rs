@@ -7,6 +7,8 @@
 //! one-slot state phrases of the lexicon that fit the object. The phrase's other state words are
 //! tried when the said one has no antonym ("running" is the phrase of "on").
 //!
+//! A part of the object may come between ("the fridge door is hanging open").
+//!
 //! Inside a request ("make sure the light is on", "either the chairs are clean or …") the state
 //! is what is asked for, not described: only a sentence that starts with the object is read so.
 
@@ -22,6 +24,10 @@ const COPULAS: &[&str] = &["is", "are", "was", "were"];
 /// "left open", "already off".
 const STATE_ADVERBS: &[&str] = &[
     "still",
+    "hanging",
+    "sitting",
+    "standing",
+    "lying",
     "already",
     "wide",
     "left",
@@ -183,6 +189,16 @@ pub(crate) fn undo_described(
             continue;
         };
         let mut k = i + m;
+        // A part of the object may be named: "the fridge door is hanging open".
+        let part = |w: &str| {
+            lex.longest(&keys[k..=k]).is_empty()
+                && wn().is_some_and(|wn| !wn.senses(PartOfSpeech::Noun, w).is_empty())
+        };
+        if raws.get(k + 1).is_some_and(|w| COPULAS.contains(w))
+            && raws.get(k).is_some_and(|w| part(w))
+        {
+            k += 1;
+        }
         if !raws.get(k).is_some_and(|w| COPULAS.contains(w)) {
             continue;
         }

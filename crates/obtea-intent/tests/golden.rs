@@ -192,4 +192,4 @@ fn newcomer_sets_figures() {
 
 /// Confident wrong goals on the newcomer and lexical sets as last measured (lower it as they are
 /// fixed).
-const MAX_CONFIDENT_WRONG: usize = 9;
+const MAX_CONFIDENT_WRONG: usize = 8;

@@ -183,6 +183,8 @@ fn a_state_said_as_it_is_becomes_the_goal_that_undoes_it() {
     for (p, text, goal) in [
         (&vh, "The stove is still on.", "IsSwitchedOff(stove)"),
         (&vh, "The dishwasher is open.", "IsClose(dishwasher)"),
+        // A part of the object may be named.
+        (&vh, "The fridge door is hanging open.", "IsClose(fridge)"),
         // "running" has no antonym; the phrase's "on" has: off.
         (&vh, "The faucet is still running.", "IsSwitchedOff(faucet)"),
         (
