@@ -5,8 +5,8 @@
 //! fewer steps than any other object, by a word that names it alone. When two objects are about
 //! as near (reached in as many steps, or by a head word several objects share: "drink"), when
 //! the word is more general than another object ("poultry" where there is chicken), or when it
-//! is a sibling of the object rather than a kind of it ("saucepan" reaches "pan", the head of
-//! the frying pan's name), the reading is uncertain: a question with those objects first, never
+//! is a sibling of the object rather than a kind of it ("saucepan" reaches "pan", a word of the
+//! frying pan's name), the reading is uncertain: a question with those objects first, never
 //! a guess.
 
 use crate::lexicon::{Lexicon, Sense};
@@ -44,14 +44,24 @@ struct Reach {
     shared: bool,
 }
 
-/// The objects of the lexicon a word of a WordNet synset names in full.
+/// The objects of the lexicon a word of a WordNet synset names in full: one of their spoken
+/// forms, its plural or singular ("blind" of "blinds"), or its last word ("drink" of "milk
+/// drink"); the matching keys alone would make a "pane" a "pan".
 fn objects_named(lex: &Lexicon, word: &str) -> Vec<ObjectId> {
     let keys: Vec<String> = word.split_whitespace().map(key).collect();
+    let said = |o: &ObjectId| {
+        lex.spoken(*o).iter().any(|s| {
+            let head = s.rsplit(' ').next().unwrap_or(s);
+            [s.as_str(), head].iter().any(|s| {
+                *s == word || s.strip_suffix('s') == Some(word) || word.strip_suffix('s') == Some(s)
+            })
+        })
+    };
     lex.longest(&keys)
         .into_iter()
         .filter(|f| f.keys.len() == keys.len())
         .find_map(|f| match &f.sense {
-            Sense::Objects { ids, .. } => Some(ids.clone()),
+            Sense::Objects { ids, .. } => Some(ids.iter().copied().filter(said).collect()),
             _ => None,
         })
         .unwrap_or_default()
@@ -135,15 +145,15 @@ fn reached(wn: &WordNet, lex: &Lexicon, noun: &str, towards: Relation) -> Vec<Re
     found
 }
 
-/// Whether `via` is the head of the object's name, so more general than the object: the frying
-/// pan is one pan, and a saucepan, another kind of pan, is not it ("fryingpan" ends with "pan").
-fn head_of_name(lex: &Lexicon, o: ObjectId, via: &str) -> bool {
-    let name: String = lex
-        .spoken(o)
-        .first()
-        .map_or(String::new(), |s| s.replace(' ', ""));
-    let via: String = via.replace(' ', "");
-    name.len() > via.len() && name.ends_with(&via)
+/// Whether `via` is a word of the object's name, so more general than the object: the frying
+/// pan is one pan, and a saucepan, another kind of pan, is not it ("fryingpan" ends with "pan");
+/// a bread slice is some bread, and a bagel is not it.
+fn in_name(lex: &Lexicon, o: ObjectId, via: &str) -> bool {
+    // Keys, so that the chairs are no kind of chair.
+    let keyed = |s: &str| s.split_whitespace().map(key).collect::<String>();
+    let name = lex.spoken(o).first().map_or(String::new(), |s| keyed(s));
+    let via = keyed(via);
+    name.len() > via.len() && name.contains(&via)
 }
 
 /// The object `noun` names by WordNet, or the objects it may name.
@@ -174,7 +184,7 @@ pub(crate) fn object_by_kind(wn: &WordNet, lex: &Lexicon, noun: &str) -> KindRea
     if down.iter().any(|r| r.object != best.object) {
         return options(&down);
     }
-    if best.steps > 0 && head_of_name(lex, best.object, &best.via) {
+    if best.steps > 0 && in_name(lex, best.object, &best.via) {
         return options(&[]);
     }
     KindReading::One(best.object, best.via.clone(), best.steps)

@@ -142,6 +142,18 @@ fn a_sibling_of_an_object_is_asked_about_with_it_first() {
     let c = p.parse("Put the saucepan on the stove.");
     assert!(c.goal.is_none());
     assert_eq!(c.clarification.expect("a question").options[0], "fryingpan");
+    // A bagel is bread; the bread slice is some bread, not every kind of it.
+    let b = p.parse("Put the bagel on the plate.");
+    assert!(b.goal.is_none());
+    assert_eq!(
+        b.clarification.expect("a question").options[0],
+        "breadslice"
+    );
+    // A novel is a book, and the book's name is no more than "book".
+    assert_eq!(
+        goal_and_basis(&p, "Put the novel on the desk."),
+        (Some("IsOn(book,desk)".into()), vec![Basis::Kind])
+    );
 }
 
 #[test]
