@@ -295,6 +295,37 @@ fn describes_state(raws: &[&str], i: usize) -> bool {
         && !matches!(raws[i - 1], "not" | "no" | "never")
 }
 
+/// Words between a copula and a noun that says how something is ("is a total mess", "is a bit
+/// of a mess", "is such a mess").
+const NOUN_STATE_LEADS: &[&str] = &[
+    "a", "an", "total", "complete", "real", "right", "big", "huge", "bit", "of", "such",
+    "absolute", "proper",
+];
+
+/// Whether the noun at `i` says how something is: after a copula, "a" and degree words.
+fn describes_by_noun(raws: &[&str], i: usize) -> bool {
+    let mut j = i;
+    let mut article = false;
+    while j > 0 && NOUN_STATE_LEADS.contains(&raws[j - 1]) {
+        article |= matches!(raws[j - 1], "a" | "an");
+        j -= 1;
+    }
+    article && j > 0 && matches!(raws[j - 1], "is" | "are" | "was" | "were")
+}
+
+/// The adjectives English makes of a noun with -y: mess → messy, dirt → dirty, grime → grimy,
+/// mud → muddy.
+fn adjectives_of(noun: &str) -> Vec<String> {
+    let mut out = vec![format!("{noun}y")];
+    if let Some(stem) = noun.strip_suffix('e') {
+        out.push(format!("{stem}y"));
+    }
+    if let Some(last) = noun.chars().last() {
+        out.push(format!("{noun}{last}y"));
+    }
+    out
+}
+
 /// The one object whose spoken form ends with `word` ("counter" of "bathroom counter"), which
 /// names it better than any kind WordNet knows.
 fn head_of_form(
@@ -431,6 +462,23 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
         // read one by one.
         if n == 2 && !wn.base_forms(PartOfSpeech::Noun, noun).is_empty() {
             return Step::Keep(2);
+        }
+    }
+    // "The floor's a total mess": a state said with a noun, through its adjective (messy).
+    if describes_by_noun(raws, i) {
+        for adj in adjectives_of(raws[i]) {
+            if let [(state, head)] = opposites(wn, lex, &adj).as_slice() {
+                return Step::Read {
+                    n: 1,
+                    with: state.clone(),
+                    basis: Basis::Opposite,
+                    why: format!(
+                        "a {} is {adj}; {state} is the opposite of {head}: the goal undoes it (WordNet)",
+                        raws[i]
+                    ),
+                    verbs: Vec::new(),
+                };
+            }
         }
     }
     if let [(state, head)] = opposites(wn, lex, raws[i]).as_slice() {

@@ -60,6 +60,12 @@ fn a_described_state_becomes_the_goal_that_undoes_it() {
         goal_and_basis(&p, "The window is filthy."),
         (Some("IsClean(window)".into()), vec![Basis::Opposite])
     );
+    // Said with a noun: a mess is messy, the opposite of tidy.
+    let cafe = scenario("cafe.toml");
+    assert_eq!(
+        goal_and_basis(&Parser::new(&cafe), "The chairs are a bit of a mess."),
+        (Some("IsClean(Chairs)".into()), vec![Basis::Opposite])
+    );
     // Denied, or not after a copula, it is no described state.
     assert!(p.parse("The window is not filthy.").goal.is_none());
 }
