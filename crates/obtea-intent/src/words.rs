@@ -50,7 +50,8 @@ pub fn split_name(name: &str) -> Vec<String> {
 }
 
 /// Tokens of an instruction. Contractions become words (`don't` → `do not`, `there's` →
-/// `there is`), `’` counts as `'`, ordinals like `3rd` stay one token, `?`, `!` and `;` are
+/// `there is`, `the floor's a mess` → `the floor is a mess` but `yesterday's paper` → `yesterday
+/// paper`), `’` counts as `'`, ordinals like `3rd` stay one token, `?`, `!` and `;` are
 /// sentence ends like `.` (but not the `.` of `No. 6`), other symbols are dropped.
 pub fn tokenize(text: &str) -> Vec<Token> {
     let mut out = Vec::new();
@@ -94,7 +95,7 @@ pub fn tokenize(text: &str) -> Vec<Token> {
     if let Some(s) = chunk_start {
         flush(&mut out, s, text.len());
     }
-    out
+    resolve_s(out)
 }
 
 fn push_word(out: &mut Vec<Token>, raw: &str, start: usize) {
@@ -142,8 +143,75 @@ fn push_word(out: &mut Vec<Token>, raw: &str, start: usize) {
         }
         "re" => push("are", out),
         "m" => push("am", out),
+        // "the floor's" is a possessive or "the floor is": the next word decides (`resolve_s`).
+        "s" => push(MAYBE_IS, out),
         _ => {}
     }
+}
+
+/// The `'s` of a noun until the next word tells a possessive from "is".
+const MAYBE_IS: &str = "'s";
+
+/// Words that follow "is" but never a possessive: "the floor's a mess", "the TV's still on".
+const AFTER_IS: &[&str] = &[
+    "a",
+    "an",
+    "the",
+    "still",
+    "too",
+    "so",
+    "very",
+    "really",
+    "not",
+    "all",
+    "getting",
+    "been",
+    "being",
+    "already",
+    "always",
+    "never",
+    "just",
+    "now",
+    "wide",
+    "quite",
+    "pretty",
+    "completely",
+    "totally",
+    "on",
+    "off",
+    "in",
+    "at",
+    "left",
+    "open",
+    "closed",
+    "broken",
+    "dirty",
+    "filthy",
+    "empty",
+    "full",
+    "cold",
+    "hot",
+    "dark",
+];
+
+/// Each `'s` becomes "is" before a word only "is" is followed by, and is dropped otherwise
+/// ("yesterday's newspaper").
+fn resolve_s(tokens: Vec<Token>) -> Vec<Token> {
+    let mut out: Vec<Token> = Vec::with_capacity(tokens.len());
+    for i in 0..tokens.len() {
+        if tokens[i].text != MAYBE_IS {
+            out.push(tokens[i].clone());
+        } else if tokens
+            .get(i + 1)
+            .is_some_and(|n| AFTER_IS.contains(&n.text.as_str()))
+        {
+            out.push(Token {
+                text: "is".into(),
+                span: tokens[i].span.clone(),
+            });
+        }
+    }
+    out
 }
 
 /// The matching key of a word: plural `-s`/`-es`/`-ies`, then `-ing`/`-ed`, then a final
@@ -298,6 +366,22 @@ pub fn number_words(n: u32) -> (Vec<String>, Vec<String>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_apostrophe_s_is_is_only_before_what_follows_is() {
+        let words = |t: &str| -> Vec<String> { tokenize(t).into_iter().map(|t| t.text).collect() };
+        assert_eq!(
+            words("the floor's a mess"),
+            ["the", "floor", "is", "a", "mess"]
+        );
+        assert_eq!(
+            words("the TV's still on"),
+            ["the", "tv", "is", "still", "on"]
+        );
+        assert_eq!(words("yesterday's newspaper"), ["yesterday", "newspaper"]);
+        assert_eq!(words("grandpa's"), ["grandpa"]);
+        assert_eq!(words("there's"), ["there", "is"]);
+    }
 
     #[test]
     fn names_split_at_case_and_digits() {
