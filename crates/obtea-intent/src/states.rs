@@ -60,9 +60,9 @@ fn state_words(lex: &Lexicon, phrase: usize) -> Vec<Vec<String>> {
     out
 }
 
-/// The one-slot state phrases whose slot `o` fits and one of whose slot-first cues (as written,
+/// The one-slot state phrases whose slot all `objects` fit and one of whose slot-first cues (as written,
 /// not derived passives) is `keys`.
-fn state_phrases(lex: &Lexicon, keys: &[String], o: ObjectId) -> Vec<usize> {
+fn state_phrases(lex: &Lexicon, keys: &[String], objects: &[ObjectId]) -> Vec<usize> {
     let mut out = Vec::new();
     for f in lex.longest(keys) {
         if f.keys.len() != keys.len() {
@@ -75,7 +75,7 @@ fn state_phrases(lex: &Lexicon, keys: &[String], o: ObjectId) -> Vec<usize> {
                 if first
                     && !ph.passive[pattern]
                     && ph.slot_objects.len() == 1
-                    && ph.slot_objects[0].contains(&o)
+                    && objects.iter().all(|o| ph.slot_objects[0].contains(o))
                     && !out.contains(&p)
                 {
                     out.push(p);
@@ -131,12 +131,12 @@ fn opposite(
     lex: &Lexicon,
     phrase: usize,
     said: &str,
-    o: ObjectId,
+    objects: &[ObjectId],
 ) -> Option<(String, String, &'static str)> {
     let from_word = |w: &str| -> Option<(String, &'static str)> {
         let mut found: Vec<(usize, String, &'static str)> = Vec::new();
         for (a, source) in antonyms(wn(), w) {
-            for q in state_phrases(lex, &[key(&a)], o) {
+            for q in state_phrases(lex, &[key(&a)], objects) {
                 if q != phrase && !found.iter().any(|f| f.0 == q) {
                     found.push((q, a.clone(), source));
                 }
@@ -182,13 +182,31 @@ pub(crate) fn undo_described(
         if !sentence_start(&raws, i) {
             continue;
         }
-        let Some((m, ids)) = lex.longest(&keys[i..]).iter().find_map(|f| match &f.sense {
-            Sense::Objects { ids, .. } if ids.len() == 1 => Some((f.keys.len(), ids.clone())),
-            _ => None,
-        }) else {
+        // The objects described: one mention, or several joined by "and" ("the TV and the
+        // lamp"); a mention may name several objects ("the lights").
+        let mention = |at: usize| {
+            lex.longest(&keys[at..])
+                .iter()
+                .find_map(|f| match &f.sense {
+                    Sense::Objects { ids, .. } => Some((f.keys.len(), ids.clone())),
+                    _ => None,
+                })
+        };
+        let Some((m, mut ids)) = mention(i) else {
             continue;
         };
         let mut k = i + m;
+        while raws.get(k) == Some(&"and") {
+            let mut at = k + 1;
+            while raws.get(at).is_some_and(|w| DETERMINERS.contains(w)) {
+                at += 1;
+            }
+            let Some((m, more)) = (at < tokens.len()).then(|| mention(at)).flatten() else {
+                break;
+            };
+            ids.extend(more);
+            k = at + m;
+        }
         // A part of the object may be named: "the fridge door is hanging open".
         let part = |w: &str| {
             lex.longest(&keys[k..=k]).is_empty()
@@ -210,13 +228,13 @@ pub(crate) fn undo_described(
         let ends = raws
             .get(k + 1)
             .is_none_or(|w| *w == "." || *w == "," || CLAUSE_ENDS.contains(w));
-        let Some(&phrase) = state_phrases(lex, &keys[k..=k], ids[0]).first() else {
+        let Some(&phrase) = state_phrases(lex, &keys[k..=k], &ids).first() else {
             continue;
         };
         if !ends {
             continue;
         }
-        let Some((via, anti, source)) = opposite(wn, lex, phrase, said, ids[0]) else {
+        let Some((via, anti, source)) = opposite(wn, lex, phrase, said, &ids) else {
             continue;
         };
         let mut out = tokens.to_vec();

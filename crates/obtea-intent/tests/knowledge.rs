@@ -60,8 +60,15 @@ fn a_described_state_becomes_the_goal_that_undoes_it() {
         goal_and_basis(&p, "The window is filthy."),
         (Some("IsClean(window)".into()), vec![Basis::Opposite])
     );
-    // Said with a noun: a mess is messy, the opposite of tidy.
     let cafe = scenario("cafe.toml");
+    assert_eq!(
+        goal_and_basis(&Parser::new(&cafe), "The lights are still on."),
+        (
+            Some("~Active(HallLight) & ~Active(TubeLight)".into()),
+            vec![Basis::Opposite]
+        )
+    );
+    // Said with a noun: a mess is messy, the opposite of tidy.
     assert_eq!(
         goal_and_basis(&Parser::new(&cafe), "The chairs are a bit of a mess."),
         (Some("IsClean(Chairs)".into()), vec![Basis::Opposite])
@@ -201,6 +208,12 @@ fn a_state_said_as_it_is_becomes_the_goal_that_undoes_it() {
     for (p, text, goal) in [
         (&vh, "The stove is still on.", "IsSwitchedOff(stove)"),
         (&vh, "The dishwasher is open.", "IsClose(dishwasher)"),
+        // Several objects: a shared name, or joined by "and".
+        (
+            &vh,
+            "The TV and the lamp are still on.",
+            "IsSwitchedOff(tv) & IsSwitchedOff(tablelamp)",
+        ),
         // A part of the object may be named.
         (&vh, "The fridge door is hanging open.", "IsClose(fridge)"),
         // "running" has no antonym; the phrase's "on" has: off.
