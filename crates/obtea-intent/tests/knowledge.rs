@@ -60,6 +60,19 @@ fn a_described_state_becomes_the_goal_that_undoes_it() {
         goal_and_basis(&p, "The window is filthy."),
         (Some("IsClean(window)".into()), vec![Basis::Opposite])
     );
+    let cafe = scenario("cafe.toml");
+    assert_eq!(
+        goal_and_basis(&Parser::new(&cafe), "The lights are still on."),
+        (
+            Some("~Active(HallLight) & ~Active(TubeLight)".into()),
+            vec![Basis::Opposite]
+        )
+    );
+    // Said with a noun: a mess is messy, the opposite of tidy.
+    assert_eq!(
+        goal_and_basis(&Parser::new(&cafe), "The chairs are a bit of a mess."),
+        (Some("IsClean(Chairs)".into()), vec![Basis::Opposite])
+    );
     // Denied, or not after a copula, it is no described state.
     assert!(p.parse("The window is not filthy.").goal.is_none());
 }
@@ -108,4 +121,158 @@ fn what_a_cup_holds_is_the_object() {
             .as_deref(),
         Some("On(Coffee,Table3)")
     );
+}
+
+#[test]
+fn the_nearest_kind_wins_over_a_shared_head_further_up() {
+    with_resources();
+    let sc = scenario("cafe.toml");
+    let p = Parser::new(&sc);
+    // espresso → coffee (one step) → beverage, drink (two): "drink" heads several names.
+    for (text, goal) in [
+        ("An espresso for table 2, please.", "On(Coffee,Table2)"),
+        ("Could I get a cappuccino at table 1?", "On(Coffee,Table1)"),
+        ("Serve a root beer at table 3.", "On(Softdrink,Table3)"),
+    ] {
+        assert_eq!(
+            goal_and_basis(&p, text),
+            (Some(goal.into()), vec![Basis::Kind]),
+            "{text}"
+        );
+    }
+    // A lemonade is a fruit drink: nothing nearer than the drinks, so a question, drinks first.
+    let q = p.parse("Could table three have a lemonade?").clarification;
+    let q = q.expect("a question");
+    assert!(q.options[0].ends_with("Drink"), "{:?}", q.options);
+}
+
+#[test]
+fn a_sibling_of_an_object_is_asked_about_with_it_first() {
+    with_resources();
+    let sc = scenario("virtualhome.toml");
+    let p = Parser::new(&sc);
+    // A saucepan is a pan; the frying pan is another kind of pan.
+    let c = p.parse("Put the saucepan on the stove.");
+    assert!(c.goal.is_none());
+    assert_eq!(c.clarification.expect("a question").options[0], "fryingpan");
+    // A bagel is bread; the bread slice is some bread, not every kind of it.
+    let b = p.parse("Put the bagel on the plate.");
+    assert!(b.goal.is_none());
+    assert_eq!(
+        b.clarification.expect("a question").options[0],
+        "breadslice"
+    );
+    // A novel is a book, and the book's name is no more than "book".
+    assert_eq!(
+        goal_and_basis(&p, "Put the novel on the desk."),
+        (Some("IsOn(book,desk)".into()), vec![Basis::Kind])
+    );
+}
+
+#[test]
+fn a_misspelling_close_to_several_words_is_settled_by_meaning() {
+    with_resources();
+    let (vh, cafe, rhs) = (
+        scenario("virtualhome.toml"),
+        scenario("cafe.toml"),
+        scenario("robothow_small.toml"),
+    );
+    let (vh, cafe, rhs) = (Parser::new(&vh), Parser::new(&cafe), Parser::new(&rhs));
+    // "toastr": toaster or toast; only the toaster can be switched on.
+    assert_eq!(
+        goal_and_basis(&vh, "Turn on the toastr."),
+        (Some("IsSwitchedOn(toaster)".into()), vec![Basis::Spelling])
+    );
+    // "flor" is the floor before the function word "for".
+    assert_eq!(
+        goal_and_basis(&cafe, "Clean the flor please"),
+        (Some("IsClean(Floor)".into()), vec![Basis::Spelling])
+    );
+    // "house" is English: asked back, never the mouse.
+    let h = rhs.parse("Unplug the house.");
+    assert!(
+        h.goal.is_none() && h.readings.is_empty(),
+        "{:?}",
+        h.goal_text
+    );
+}
+
+#[test]
+fn a_state_said_as_it_is_becomes_the_goal_that_undoes_it() {
+    with_resources();
+    let (vh, rhs) = (
+        scenario("virtualhome.toml"),
+        scenario("robothow_small.toml"),
+    );
+    let (vh, rhs) = (Parser::new(&vh), Parser::new(&rhs));
+    for (p, text, goal) in [
+        (&vh, "The stove is still on.", "IsSwitchedOff(stove)"),
+        (&vh, "The dishwasher is open.", "IsClose(dishwasher)"),
+        // Several objects: a shared name, or joined by "and".
+        (
+            &vh,
+            "The TV and the lamp are still on.",
+            "IsSwitchedOff(tv) & IsSwitchedOff(tablelamp)",
+        ),
+        // A part of the object may be named.
+        (&vh, "The fridge door is hanging open.", "IsClose(fridge)"),
+        // "running" has no antonym; the phrase's "on" has: off.
+        (&vh, "The faucet is still running.", "IsSwitchedOff(faucet)"),
+        (
+            &vh,
+            "The lamp is off and I can't read.",
+            "IsSwitchedOn(tablelamp)",
+        ),
+        // No antonym in WordNet: the negative prefix.
+        (&rhs, "The fridge is unplugged.", "IsPlugged(fridge)"),
+        (&rhs, "The candle is unlit.", "IsSwitchedOn(candle)"),
+    ] {
+        assert_eq!(
+            goal_and_basis(p, text),
+            (Some(goal.into()), vec![Basis::Opposite]),
+            "{text}"
+        );
+    }
+    // Asked for, the state is the goal itself.
+    for (text, goal) in [
+        ("Make sure the stove is on.", "IsSwitchedOn(stove)"),
+        ("Leave the dishwasher open.", "IsOpen(dishwasher)"),
+    ] {
+        assert_eq!(
+            goal_and_basis(&vh, text),
+            (Some(goal.into()), vec![]),
+            "{text}"
+        );
+    }
+}
+
+#[test]
+fn a_request_opening_verb_may_be_phrasal_or_two_kinds_up() {
+    with_resources();
+    let rhs = scenario("robothow_small.toml");
+    let p = Parser::new(&rhs);
+    for (text, goal) in [
+        // A noun too ("dust"), but a request opens with its verb.
+        ("Dust the TV.", "IsClean(tv)"),
+        // Phrasal verbs WordNet knows.
+        ("Snuff out the candle.", "IsSwitchedOff(candle)"),
+        ("Hook up the TV.", "IsPlugged(tv)"),
+        // snatch → seize → take.
+        (
+            "Snatch the apple.",
+            "IsLeftHolding(self,apple) | IsRightHolding(self,apple)",
+        ),
+    ] {
+        assert_eq!(
+            goal_and_basis(&p, text),
+            (Some(goal.into()), vec![Basis::Verb]),
+            "{text}"
+        );
+    }
+    // A verb in the past narrates: "ordered" is not read as a cue.
+    let cafe = scenario("cafe.toml");
+    let c =
+        Parser::new(&cafe).parse("The customer at table three ordered a dessert; please serve it.");
+    assert_eq!(c.goal_text.as_deref(), Some("On(Dessert,Table3)"));
+    assert!(c.readings.is_empty(), "{:?}", c.readings);
 }
