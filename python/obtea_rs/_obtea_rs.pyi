@@ -395,8 +395,14 @@ class BehaviorTree:
     def to_json(self, *, indent: int | None = None) -> str: ...
     def to_dict(self) -> dict[str, Any]: ...
     def to_text(self) -> str: ...
-    def to_btcpp(self, tree_id: str | None = None) -> str:
-        """BehaviorTree.CPP v4 XML (ReactiveSequence/ReactiveFallback, one Condition per literal)."""
+    def to_btcpp(
+        self, tree_id: str | None = None, *, goal: Goal | str | None = None, bare_tree: bool = False
+    ) -> str:
+        """BehaviorTree.CPP v4 XML (ReactiveSequence/ReactiveFallback, one Condition per literal).
+        By default under a root that returns SUCCESS only once the goal holds and RUNNING otherwise
+        (as `obtea plan --format btcpp`), so `tick_while_running()` with synchronous actions runs
+        the tree to its goal: the goal it was planned for, or `goal` (needed for a tree read by
+        `from_json_document`, else ValueError). `bare_tree=True`: the tree alone (`--bare-tree`)."""
     def to_dot(self) -> str:
         """Graphviz dot text."""
     def to_json_document(self) -> str:

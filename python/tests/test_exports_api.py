@@ -57,7 +57,8 @@ class World:
 def test_btcpp_runs_in_behaviortreepy_like_simulate(cafe, trees, goal):
     btp = pytest.importorskip("behaviortreepy")
     tree = trees[goal]
-    xml = tree.to_btcpp()
+    # The bare tree, compared tick for tick with simulate() (the default adds the goal root).
+    xml = tree.to_btcpp(bare_tree=True)
     root = ET.fromstring(xml)
     assert root.get("BTCPP_format") == "4" and root.get("main_tree_to_execute") == "cafe"
     tags = {e.tag for e in root.find("BehaviorTree").iter()}

@@ -7,8 +7,13 @@ every RW goal. The bare tree (`--bare-tree`) stops after its first action on a m
 import json
 import xml.etree.ElementTree as ET
 
-import behaviortreepy as btp  # required: a missing package fails the run
+import pickle
 
+import behaviortreepy as btp  # required: a missing package fails the run
+import pytest
+
+import obtea_rs
+from obtea_rs._obtea_rs import _plan_for_transfer
 from conftest import CAFE, SymbolicState, run_obtea, rw_goals
 
 GOALS = rw_goals()
@@ -20,6 +25,13 @@ def run_sync(goal, *flags):
     xml = run_obtea("plan", CAFE, "--goal", goal, "--format", "btcpp", *flags).stdout
     doc = json.loads(run_obtea("plan", CAFE, "--goal", goal, "--format", "tree-json").stdout)
     dnf = json.loads(run_obtea("plan", CAFE, "--goal", goal, "--format", "json").stdout)["dnf"]
+    status, world = tick_while_running(xml, doc)
+    return status, world, dnf
+
+
+def tick_while_running(xml, doc):
+    """Loads `xml` in BT.CPP with synchronous actions over the symbolic world of the tree-json
+    document `doc` and runs tick_while_running(); returns (final status, world)."""
     root = ET.fromstring(xml)
     world = SymbolicState(doc)
     factory = btp.BehaviorTreeFactory()
@@ -32,8 +44,7 @@ def run_sync(goal, *flags):
     for node_id in world.actions:
         factory.register_simple_action(node_id, lambda node, aid=node_id: S.SUCCESS if world.execute(aid) else S.FAILURE)
     tree = factory.create_tree_from_text(xml)
-    status = tree.tick_while_running()
-    return status, world, dnf
+    return tree.tick_while_running(), world
 
 
 def goal_holds(world, dnf):
@@ -57,3 +68,67 @@ def test_the_bare_tree_stops_after_one_action_under_that_idiom():
             assert len(world.executed) == 1, item
             stopped_early += 1
     assert stopped_early > 0
+
+
+# ---------------------------------------------------------------- the Python export, tree.to_btcpp()
+
+
+@pytest.fixture(scope="module")
+def cafe():
+    return obtea_rs.Scenario.from_file(str(CAFE))
+
+
+def test_python_to_btcpp_has_the_goal_root_by_default_and_reaches_every_rw_goal(cafe):
+    for item, goal in GOALS:
+        result = obtea_rs.plan(cafe, goal)
+        status, world = tick_while_running(result.tree.to_btcpp(), json.loads(result.tree.to_json_document()))
+        assert status == btp.NodeStatus.SUCCESS, item
+        assert result.goal.holds(world.atoms), (item, world.executed)
+        assert world.inapplicable is None, item
+
+
+def test_python_to_btcpp_writes_what_the_cli_writes(cafe):
+    for item, goal in GOALS[::25]:
+        tree = obtea_rs.plan(cafe, goal).tree
+        assert tree.to_btcpp() == run_obtea("plan", CAFE, "--goal", goal, "--format", "btcpp").stdout, item
+        bare = run_obtea("plan", CAFE, "--goal", goal, "--format", "btcpp", "--bare-tree").stdout
+        assert tree.to_btcpp(bare_tree=True) == bare, item
+
+
+def test_python_bare_tree_stops_after_one_action_under_that_idiom(cafe):
+    stopped_early = 0
+    for item, goal in GOALS[:40]:
+        result = obtea_rs.plan(cafe, goal)
+        xml = result.tree.to_btcpp(bare_tree=True)
+        status, world = tick_while_running(xml, json.loads(result.tree.to_json_document()))
+        if status == btp.NodeStatus.SUCCESS and not result.goal.holds(world.atoms):
+            assert len(world.executed) == 1, item
+            stopped_early += 1
+    assert stopped_early > 0
+
+
+def test_the_goal_root_survives_pickling_the_wire_form_and_the_executor(cafe):
+    goal = next(g for _, g in GOALS if "&" in g)
+    expected = obtea_rs.plan(cafe, goal).tree.to_btcpp()
+    assert "Until the goal holds" in expected
+    result = obtea_rs.plan(cafe, goal)
+    assert pickle.loads(pickle.dumps(result.tree)).to_btcpp() == expected
+    assert pickle.loads(pickle.dumps(result)).tree.to_btcpp() == expected
+    # What WorkerPool's workers return: the tree and goal travel as wire bytes.
+    assert _plan_for_transfer(cafe, goal).tree.to_btcpp() == expected
+    executor = obtea_rs.Executor(cafe, goal, observe=lambda: cafe.initial_state, act=lambda a: "running")
+    executor.step()
+    assert executor.tree.to_btcpp() == expected
+
+
+def test_a_tree_read_from_a_json_document_needs_goal_or_bare_tree(cafe):
+    goal = GOALS[0][1]
+    tree = obtea_rs.plan(cafe, goal).tree
+    read = obtea_rs.BehaviorTree.from_json_document(cafe, tree.to_json_document())
+    with pytest.raises(ValueError, match="does not know its goal"):
+        read.to_btcpp()
+    assert read.to_btcpp(goal=goal) == tree.to_btcpp()
+    assert read.to_btcpp(goal=obtea_rs.plan(cafe, goal).goal) == tree.to_btcpp()
+    assert read.to_btcpp(bare_tree=True) == tree.to_btcpp(bare_tree=True)
+    with pytest.raises(ValueError, match="bare_tree"):
+        tree.to_btcpp(goal=goal, bare_tree=True)

@@ -194,6 +194,11 @@ impl<S: Deref<Target = Scenario>> Executor<S> {
         &self.goal_text
     }
 
+    /// The goal's DNF terms as conditions (what the trees are planned for).
+    pub fn subgoals(&self) -> &[Condition] {
+        &self.subgoals
+    }
+
     /// The action the world last reported running, if any.
     pub fn running_action(&self) -> Option<ActionId> {
         self.running

@@ -218,9 +218,11 @@ impl PyExecutor {
     /// The tree being run (None before the first step or after a failed plan).
     #[getter]
     fn tree(&self) -> Option<PyBehaviorTree> {
+        let goal = self.inner.subgoals().iter().map(|c| c.literals()).collect();
         self.inner.tree().map(|t| PyBehaviorTree {
             scenario: self.scenario.clone(),
             root: Arc::new(t.clone()),
+            goal: Some(goal),
         })
     }
 

@@ -16,6 +16,7 @@ mod seconds;
 mod state;
 mod subgoal;
 mod tree;
+mod tree_export;
 
 use pyo3::prelude::*;
 

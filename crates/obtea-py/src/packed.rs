@@ -219,6 +219,7 @@ pub fn decode_tree(scen: &Arc<sc::Scenario>, bytes: &[u8]) -> PyResult<PyBehavio
     Ok(PyBehaviorTree {
         scenario: scen.clone(),
         root: Arc::new(root),
+        goal: None,
     })
 }
 

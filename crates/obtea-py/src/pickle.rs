@@ -304,11 +304,12 @@ impl PyRunResult {
 #[pymethods]
 impl PyBehaviorTree {
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
-        let state = (
-            scenario_state(py, &self.scenario)?,
-            tree_json(&self.root, &self.scenario)?,
-        );
-        reduced(py, "BehaviorTree", state)
+        let (scen, goal) = (scenario_state(py, &self.scenario)?, self.goal_names());
+        reduced(
+            py,
+            "BehaviorTree",
+            (scen, tree_json(&self.root, &self.scenario)?, goal),
+        )
     }
 }
 
@@ -548,9 +549,12 @@ pub fn unpickle(py: Python<'_>, kind: &str, state: &Bound<'_, PyAny>) -> PyResul
         "BehaviorTree" => {
             let scenario = scenario_from(&item(0)?)?;
             let root = tree_from_json(py, &scenario, &item(1)?.extract::<String>()?)?;
+            let goal = crate::tree_export::goal_from_names(&scenario, item(2)?.extract()?)?;
+            let root = Arc::new(root);
             let t = PyBehaviorTree {
                 scenario,
-                root: Arc::new(root),
+                root,
+                goal,
             };
             Ok(Py::new(py, t)?.into_any())
         }

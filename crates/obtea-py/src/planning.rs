@@ -43,8 +43,19 @@ pub struct PyPlanResult {
 }
 
 impl PyPlanResult {
+    /// The tree, knowing the goal it was planned for (decoded from the wire form the first
+    /// time, the goal's terms with it).
     pub fn tree_object(&self, py: Python<'_>) -> PyResult<Py<PyBehaviorTree>> {
-        self.tree.get_or_decode(py, packed::decode_tree)
+        self.tree.get_or_decode(py, |scen, bytes| {
+            let mut tree = packed::decode_tree(scen, bytes)?;
+            let goal = self.goal_object(py)?;
+            tree.goal = goal
+                .get()
+                .checked
+                .as_ref()
+                .map(|(_, g)| g.dnf.terms.clone().into());
+            Ok(tree)
+        })
     }
 
     pub fn goal_object(&self, py: Python<'_>) -> PyResult<Py<PyGoal>> {
@@ -290,6 +301,7 @@ fn plan_as(
     };
     let s: &sc::Scenario = &scen.inner;
     let subgoals = checked.subgoals(s.n_atoms());
+    let goal_terms = Some(checked.dnf.terms.clone().into());
     let goal = PyGoal {
         checked: Some((scen.inner.clone(), checked)),
         raw_dnf: None,
@@ -318,6 +330,7 @@ fn plan_as(
                 PyBehaviorTree {
                     scenario: scen.inner.clone(),
                     root: Arc::new(result.tree),
+                    goal: goal_terms,
                 },
             )?),
             Lazy::ready(Py::new(py, goal)?),

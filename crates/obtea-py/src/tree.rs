@@ -332,6 +332,9 @@ impl World for PyWorld<'_, '_> {
 pub struct PyBehaviorTree {
     pub scenario: Arc<sc::Scenario>,
     pub root: Arc<Node>,
+    /// The DNF terms of the goal the tree was planned for (None for a tree read from a JSON
+    /// document): what `to_btcpp`'s goal-checking root tests.
+    pub goal: Option<Arc<[Vec<Literal>]>>,
 }
 
 impl PyBehaviorTree {
@@ -473,97 +476,6 @@ impl PyBehaviorTree {
             action_ticks: c.action_ticks,
             actions: world.actions,
         })
-    }
-
-    /// The tree as JSON text, with scenario names (`{"type": "fallback", "children": [...]}`).
-    #[pyo3(signature = (*, indent = None))]
-    fn to_json(&self, indent: Option<usize>) -> PyResult<String> {
-        let j = obtea_export::tree_node(&self.root, &self.scenario);
-        let r = match indent {
-            None => serde_json::to_string(&j),
-            Some(n) => {
-                let ind = " ".repeat(n);
-                let mut buf = Vec::new();
-                let mut ser = serde_json::Serializer::with_formatter(
-                    &mut buf,
-                    serde_json::ser::PrettyFormatter::with_indent(ind.as_bytes()),
-                );
-                serde::Serialize::serialize(&j, &mut ser)
-                    .map(|_| String::from_utf8(buf).unwrap_or_default())
-            }
-        };
-        r.map_err(crate::errors::json_error)
-    }
-
-    /// The tree as a BehaviorTree.CPP v4 XML document (loads in BT.CPP, `behaviortreepy`,
-    /// Groot2). Sequences and Fallbacks become `ReactiveSequence` / `ReactiveFallback`, a
-    /// condition over several literals a `ReactiveSequence` of one-literal Conditions; leaf IDs
-    /// are mangled ground names (`PickUp_Coffee`), declared in `TreeNodesModel`. The behaviour
-    /// tree's ID is `tree_id` (default: the scenario name), mangled to an identifier.
-    #[pyo3(signature = (tree_id = None))]
-    fn to_btcpp(&self, tree_id: Option<&str>) -> String {
-        let id = tree_id.unwrap_or(&self.scenario.name);
-        obtea_export::to_btcpp_xml(&self.root, &self.scenario, id)
-    }
-
-    /// The tree as Graphviz `dot` text, in the usual behavior-tree shapes.
-    fn to_dot(&self) -> String {
-        obtea_export::to_dot(&self.root, &self.scenario)
-    }
-
-    /// The versioned `obtea-tree` JSON document (schema, version, scenario name, the tree, the
-    /// actions and conditions it uses, the initial state), as `obtea plan --format tree-json`
-    /// writes it. `BehaviorTree.from_json_document` reads it back.
-    fn to_json_document(&self) -> String {
-        obtea_export::to_json_string(&self.root, &self.scenario)
-    }
-
-    /// Reads an `obtea-tree` JSON document written for `scenario` (see `to_json_document`).
-    /// Raises TreeImportError with the location (`source:line:col`, or the JSON path of the
-    /// bad node) when the text is malformed or does not fit the scenario.
-    #[staticmethod]
-    #[pyo3(signature = (scenario, text, *, source = "<string>".to_string()))]
-    fn from_json_document(
-        py: Python<'_>,
-        scenario: &Bound<'_, PyScenario>,
-        text: &str,
-        source: String,
-    ) -> PyResult<Self> {
-        let scen = scenario.get().inner.clone();
-        let root = obtea_export::from_json(&source, text, &scen)
-            .map_err(|e| crate::errors::tree_import_error(py, e))?;
-        Ok(PyBehaviorTree {
-            scenario: scen,
-            root: Arc::new(root),
-        })
-    }
-
-    /// The tree as a Python module for py_trees 2.x: `create_root(check, act)` builds it
-    /// (composites with `memory=False`, one Condition leaf per literal). Save it as a file for
-    /// `py-trees-render module.create_root`; `to_py_trees` builds the live tree directly.
-    fn to_py_trees_module(&self) -> String {
-        obtea_export::to_py_trees_module(&self.root, &self.scenario)
-    }
-
-    /// A live py_trees root behaviour (py_trees 2.x must be installed), built from
-    /// `to_py_trees_module()`: `condition_fn(atom: str) -> bool` answers the conditions,
-    /// `action_fn(action: str)` runs an action and returns what `tick_with` accepts (a Status,
-    /// 'success'/'failure'/'running', a bool, None for RUNNING, or a py_trees Status). Tick it
-    /// with `root.tick_once()` until `root.status` is SUCCESS or FAILURE.
-    fn to_py_trees<'py>(
-        slf: &Bound<'py, Self>,
-        condition_fn: &Bound<'py, PyAny>,
-        action_fn: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        slf.py()
-            .import("obtea_rs._py_trees")?
-            .call_method1("build", (slf, condition_fn, action_fn))
-    }
-
-    /// The tree as nested dicts and lists (what `json.loads(tree.to_json())` gives).
-    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let text = self.to_json(None)?;
-        py.import("json")?.call_method1("loads", (text,))
     }
 
     /// An indented drawing, as `obtea plan` prints it.
