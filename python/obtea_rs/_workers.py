@@ -11,6 +11,7 @@ import itertools
 import multiprocessing
 import os
 import pickle
+import sys
 import time
 import traceback
 from collections.abc import Iterable, Iterator
@@ -109,6 +110,29 @@ class Lost(Exception):
     """The worker running a chunk died; the chunk may be submitted again."""
 
 
+class WorkerStartError(RuntimeError):
+    """The process pool's workers die while starting, before they run any item: most often a
+    script that creates the pool at its top level without ``if __name__ == "__main__":`` (each
+    worker imports the main module again and tries to start a pool of its own)."""
+
+
+def _importing_main_in_worker() -> bool:
+    """True inside a worker process that multiprocessing's 'spawn' or 'forkserver' start method
+    is still bootstrapping, i.e. while it re-imports the parent's main module (the flag
+    multiprocessing's own "bootstrapping phase" check reads)."""
+    return bool(getattr(multiprocessing.current_process(), "_inheriting", False))
+
+
+def _guard_advice(method: str, module: str) -> str:
+    """What to do, naming the main module's file (`module`: its name in this process)."""
+    path = getattr(sys.modules.get(module), "__file__", None) or "the main module"
+    return (
+        f"Workers are started with multiprocessing's {method!r} method, which imports the main module "
+        f"({path}) again in every worker: put the code that creates the pool under "
+        '`if __name__ == "__main__":`.'
+    )
+
+
 class Pool(Protocol):
     """What the driver needs of a backend: `submit` a task's chunk, `wait` for at least one,
     where each finished handle maps to what `WorkerState.run_chunk` returned, or to Lost (the
@@ -146,20 +170,50 @@ class ProcessPool:
     name = "process"
     isolates_failures = False
 
+    # Pools in a row whose every worker died before its initializer ran: past this many, the
+    # workers cannot start (a missing main guard does it every time) and the run stops with
+    # WorkerStartError. Two, so one worker killed from outside while starting is retried.
+    START_FAILURES_BOUND = 2
+
     def __init__(self, scenarios, workers: int | None, mp_context=None):
-        self.workers = workers or os.cpu_count() or 1
         self._ctx = mp_context or multiprocessing.get_context("spawn")
+        if _importing_main_in_worker():
+            # This process is a worker re-importing a script that creates a pool at its top
+            # level: say so here (this worker's stderr) instead of starting workers of its own.
+            raise WorkerStartError(
+                'WorkerPool(backend="process") was created while a worker process imports the main module. '
+                # In the worker, the script being imported is `__mp_main__` (multiprocessing.spawn).
+                + _guard_advice("spawn", "__mp_main__")
+            )
+        self.workers = workers or os.cpu_count() or 1
         self._scenarios = scenarios
         self._pool: cf.ProcessPoolExecutor | None = None
         self._owner: dict[cf.Future, cf.ProcessPoolExecutor] = {}
+        self._started = None  # the current pool's count of workers through their initializer
+        self._start_failures = 0
 
     def _executor(self) -> cf.ProcessPoolExecutor:
         if self._pool is None:
-            counter = self._ctx.Value("i", 0)
+            self._started = self._ctx.Value("i", 0)
             self._pool = cf.ProcessPoolExecutor(
-                self.workers, mp_context=self._ctx, initializer=_init_process_worker, initargs=(self._scenarios, counter)
+                self.workers, mp_context=self._ctx, initializer=_init_process_worker, initargs=(self._scenarios, self._started)
             )
         return self._pool
+
+    def _broke(self, pool):
+        """The current `pool` broke: raises WorkerStartError when the pools keep breaking before
+        any worker of theirs started, else forgets the pool (the driver resubmits)."""
+        if pool is not self._pool:
+            return
+        started = self._started.value
+        self._drop(pool)
+        self._start_failures = 0 if started else self._start_failures + 1
+        if self._start_failures >= self.START_FAILURES_BOUND:
+            raise WorkerStartError(
+                f'WorkerPool(backend="process"): every worker process died while starting, before running any item '
+                f"({self._start_failures} pools in a row; the workers' own errors are on stderr). "
+                + _guard_advice(self._ctx.get_start_method(), "__main__")
+            )
 
     def submit(self, task, chunk):
         try:
@@ -185,7 +239,7 @@ class ProcessPool:
             e = f.exception()
             pool = self._owner.pop(f)
             if isinstance(e, cf.process.BrokenProcessPool):
-                self._drop(pool)
+                self._broke(pool)
                 out.append((f, Lost(str(e) or "a worker process died")))
             else:
                 out.append((f, e if e is not None else f.result()))

@@ -50,6 +50,7 @@ from ._workers import (  # noqa: F401 - part of this module's API
     ProcessPool,
     SerialPool,
     Task,
+    WorkerStartError,
     WorkerState,
     default_chunk_size,
     drive,
@@ -60,7 +61,7 @@ BACKENDS = ("serial", "process", "ray")
 
 __all__ = [
     "BACKENDS", "InterpretRecord", "InterpretTask", "ItemError", "ItemResult", "Lost", "PlanRecord",
-    "PlanTask", "Task", "WorkerPool", "WorkerState", "interpret_instructions", "map_items", "plan_goals",
+    "PlanTask", "Task", "WorkerPool", "WorkerStartError", "WorkerState", "interpret_instructions", "map_items", "plan_goals",
 ]
 
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import pickle
+import subprocess
 import sys
 from pathlib import Path
 
@@ -135,6 +136,44 @@ def test_an_item_that_always_kills_its_worker_is_given_up():
     assert [r.index for r in got] == list(range(6))
     assert [r.ok for r in got] == [True, True, False, True, True, True]
     assert got[2].error.type == "WorkerLost"
+
+
+SCRIPT = """
+import obtea_rs
+from obtea_rs import parallel
+cafe = obtea_rs.Scenario.from_file({cafe!r})
+{guard}with parallel.WorkerPool({{"RW": cafe}}, backend="process", workers=2) as pool:
+{indent}    for r in pool.plan_goals([("RW", "On(Coffee,Table1)"), ("RW", "Active(AC)")]):
+{indent}        print(r.index, r.value.cost if r.ok else r.error)
+"""
+
+
+def run_pool_script(tmp_path, guarded: bool):
+    cafe = str(HERE.parents[1] / "scenarios" / "cafe.toml")
+    guard, indent = ('if __name__ == "__main__":\n    ', "    ") if guarded else ("", "")
+    script = tmp_path / "pool_script.py"
+    script.write_text(SCRIPT.format(cafe=cafe, guard=guard, indent=indent))
+    return subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120), script
+
+
+def test_a_script_without_the_main_guard_gets_a_clear_error_not_worker_lost(tmp_path):
+    # The README's snippet pasted into a script without `if __name__ == "__main__":`: every
+    # spawned worker re-imports the script and dies; it used to return WorkerLost per item, exit 0.
+    p, script = run_pool_script(tmp_path, guarded=False)
+    assert p.returncode != 0
+    assert "WorkerLost" not in p.stdout
+    last = p.stderr.strip().splitlines()[-1]
+    assert last.startswith("obtea_rs._workers.WorkerStartError: "), p.stderr[-2000:]
+    assert 'if __name__ == "__main__":' in last and str(script) in last
+    # Each worker says it too, on its own stderr (shared with the parent's here).
+    assert "was created while a worker process imports the main module" in p.stderr
+
+
+def test_the_same_script_with_the_guard_plans(tmp_path, cafe):
+    p, _ = run_pool_script(tmp_path, guarded=True)
+    assert p.returncode == 0, p.stderr[-2000:]
+    want = [obtea_rs.plan(cafe, g).cost for g in ("On(Coffee,Table1)", "Active(AC)")]
+    assert p.stdout.split() == ["0", str(want[0]), "1", str(want[1])]
 
 
 def test_records_pickle(cafe, rw):
