@@ -40,9 +40,15 @@ def start_local(**options) -> None:
 
 
 # Errors meaning "the worker (or the object holding its result) is gone", not "the item failed".
+# OutOfMemoryError is what `ray.get` raises when Ray's memory monitor killed the actor's worker
+# (the node ran low on memory): its chunk is resubmitted item by item like any lost worker's,
+# and an item that runs its actor out of memory every time is given up after `max_attempts`.
 _LOST = tuple(
     getattr(ray.exceptions, n)
-    for n in ("RayActorError", "ActorDiedError", "ActorUnavailableError", "WorkerCrashedError", "ObjectLostError", "NodeDiedError")
+    for n in (
+        "RayActorError", "ActorDiedError", "ActorUnavailableError", "WorkerCrashedError", "ObjectLostError", "NodeDiedError",
+        "OutOfMemoryError",
+    )
     if hasattr(ray.exceptions, n)
 )
 

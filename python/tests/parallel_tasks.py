@@ -49,6 +49,39 @@ class DieOn:
         return item * 2
 
 
+@dataclass
+class HogOn:
+    """Allocates and touches `nbytes` on item `target`, then holds them `hold` seconds (long
+    enough for Ray's memory monitor to kill the worker): once (while `marker` does not exist)
+    or, without a marker, every time."""
+
+    target: int
+    nbytes: int
+    marker: str | None = None
+    hold: float = 30.0
+
+    def setup(self, scenarios, worker):
+        return None
+
+    def run(self, state, item):
+        if item == self.target and (self.marker is None or not Path(self.marker).exists()):
+            if self.marker is not None:
+                Path(self.marker).write_text("ran out of memory once")
+            block = bytearray(self.nbytes)
+            for i in range(0, self.nbytes, 4096):
+                block[i] = 1
+            time.sleep(self.hold)
+            return "not killed"
+        return item * 2
+
+
+def memory_in_use() -> tuple[int, int]:
+    """(bytes in use, total bytes) of this machine, as Ray's memory monitor counts them."""
+    info = dict(line.split(":", 1) for line in Path("/proc/meminfo").read_text().splitlines())
+    kib = {k: int(v.split()[0]) * 1024 for k, v in info.items() if k in ("MemTotal", "MemAvailable")}
+    return kib["MemTotal"] - kib["MemAvailable"], kib["MemTotal"]
+
+
 def kill_first_worker(results) -> tuple[list, int]:
     """Consumes `results` of an Echo run, SIGKILLing the worker of the first result as soon
     as it arrives; returns every result and the killed pid."""

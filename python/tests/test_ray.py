@@ -69,6 +69,49 @@ def test_an_item_that_kills_its_actor_is_retried_then_given_up(local_ray, tmp_pa
     assert [r.ok for r in always] == [True, False, True, True, True] and always[1].error.type == "WorkerLost"
 
 
+OOM_RUN = """
+import json, sys
+import ray
+from obtea_rs import ray as obtea_ray
+from parallel_tasks import HogOn, memory_in_use
+
+here, marker = sys.argv[1], sys.argv[2]
+hog = 2 << 30
+used, total = memory_in_use()
+# Ray's memory monitor kills a worker once the machine's memory in use passes the threshold:
+# set it above what is in use now plus Ray's own processes (~0.6 GiB), below that plus half of
+# what the item allocates, so the item (and only it) runs its actor out of memory.
+threshold = (used + 0.6 * (1 << 30) + hog / 2) / total
+ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False,
+         runtime_env={"env_vars": {"PYTHONPATH": here}},
+         _system_config={"memory_usage_threshold": threshold, "memory_monitor_refresh_ms": 100})
+once = list(obtea_ray.map_items(HogOn(2, hog, marker), {}, list(range(6)), workers=2, chunk_size=2))
+always = list(obtea_ray.map_items(HogOn(1, hog), {}, list(range(4)), workers=2, chunk_size=4, max_attempts=2))
+print(json.dumps([[(r.index, r.ok, r.value, r.attempts, str(r.error or "")) for r in rs] for rs in (once, always)]))
+"""
+
+
+def test_an_actor_ray_kills_for_memory_is_replaced_and_its_chunk_resubmitted(tmp_path):
+    # Real Ray, its memory monitor armed low in a runtime of its own (a subprocess): the item
+    # that allocates 2 GiB gets its actor killed, and `ray.get` raises OutOfMemoryError. That
+    # used to end the whole run; now it is a lost worker: retried, and given up when it
+    # happens on every attempt.
+    p = subprocess.run(
+        [sys.executable, "-c", OOM_RUN, str(HERE), str(tmp_path / "hogged")],
+        capture_output=True, text=True, timeout=300, env={**os.environ, "PYTHONPATH": str(HERE)}, check=False,
+    )
+    assert p.returncode == 0, p.stderr[-3000:]
+    import json
+
+    once, always = json.loads(p.stdout.strip().splitlines()[-1])
+    assert [r[0] for r in once] == list(range(6))
+    assert all(ok and value == 2 * index for index, ok, value, _, _ in once), once
+    assert once[2][3] > 1, "the item that ran out of memory was not resubmitted"
+    assert [r[0] for r in always] == list(range(4))
+    assert [r[1] for r in always] == [True, False, True, True], always
+    assert always[1][4].startswith("WorkerLost: ") and "OutOfMemoryError" in always[1][4], always[1]
+
+
 def test_a_value_plain_pickle_refuses_comes_back_through_cloudpickle(local_ray):
     got = list(obtea_ray.map_items(Closure(), {}, [1, 2, 3], workers=2, chunk_size=1))
     assert [r.value(10) for r in got] == [11, 12, 13]
