@@ -10,10 +10,18 @@
 //! `max_items` literals (bare or parenthesised). With the default 3 that is at most 9 literals,
 //! three times the largest reference goal of the LLM-OBTEA dataset (3 literals). Operators are
 //! written with single spaces: ` & `, ` | `.
+//!
+//! An atom is its predicate's name, then per argument position an alternation over groups of
+//! the objects that may stand there (objects grouped by what may follow them; a group that is
+//! a whole type is that type's one shared rule), never one alternative per grounded literal
+//! ([`AtomRules`]): a grammar sampler keeps one path per group, and the grammar of a scenario
+//! whose predicates are only partly grounded (a candidate atom set, a PDDL import) stays about
+//! as small as its object lists instead of growing with its atoms.
 
 use crate::prompt::{aliases_of, Syntax};
 use obtea_scenario::Scenario;
-use std::collections::BTreeSet;
+use obtea_scenario::{ObjectId, TypeId};
+use std::collections::{BTreeMap, BTreeSet};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct GrammarOptions {
@@ -85,6 +93,113 @@ pub fn gbnf_for_atoms(
     gbnf_where(sc, syntax, opts, &|a| atoms.contains(&a))
 }
 
+/// Builds the atom rules of a grammar: one rule per predicate, its name then, per argument
+/// position, the objects that can stand there. Objects are grouped by what may follow them, so
+/// each position is an alternation over object groups (a group that is a whole type is that
+/// type's shared rule), never one alternative per grounded literal: a grammar sampler matching
+/// a prefix keeps one path per group instead of one per literal. The language is exactly the
+/// grounded atoms kept, each argument written as its object's name or an alias.
+/// The arguments from some position on: the parameter types there and the argument suffixes.
+type Rest = (Vec<TypeId>, BTreeSet<Vec<ObjectId>>);
+
+struct AtomRules<'a> {
+    sc: &'a Scenario,
+    rules: Vec<String>,
+    /// Type → (rule, longest name).
+    types: BTreeMap<TypeId, (String, usize)>,
+    /// Object set → (expression, longest name).
+    objects: BTreeMap<BTreeSet<ObjectId>, (String, usize)>,
+    /// Arguments from a position on → (expression, longest text).
+    rests: BTreeMap<Rest, (String, usize)>,
+}
+
+impl<'a> AtomRules<'a> {
+    fn names_of(&self, o: ObjectId) -> Vec<String> {
+        let mut v = vec![self.sc.objects[o as usize].name.clone()];
+        v.extend(aliases_of(self.sc, o).into_iter().map(String::from));
+        v
+    }
+
+    /// An alternation of the names of `objs` as a rule (inline when it is one literal).
+    fn names_rule(&mut self, rule: String, objs: &BTreeSet<ObjectId>) -> (String, usize) {
+        let names: BTreeSet<String> = objs.iter().flat_map(|&o| self.names_of(o)).collect();
+        let longest = names.iter().map(String::len).max().unwrap_or(0);
+        if names.len() == 1 {
+            return (names.iter().map(|n| lit(n)).collect(), longest);
+        }
+        let alts: Vec<String> = names.iter().map(|n| lit(n)).collect();
+        self.rules.push(format!("{rule} ::= {}", alts.join(" | ")));
+        (rule, longest)
+    }
+
+    /// The objects `objs` at a position of type `t`: the type's rule when they are all of it.
+    fn objects_expr(&mut self, t: TypeId, objs: &BTreeSet<ObjectId>) -> (String, usize) {
+        let of_type = &self.sc.types[t as usize].objects;
+        if objs.len() == of_type.len() && of_type.iter().all(|o| objs.contains(o)) {
+            if let Some(r) = self.types.get(&t) {
+                return r.clone();
+            }
+            let name = rule_name("t", &self.sc.types[t as usize].name, t as usize);
+            let r = self.names_rule(name, objs);
+            self.types.insert(t, r.clone());
+            return r;
+        }
+        if let Some(r) = self.objects.get(objs) {
+            return r.clone();
+        }
+        let r = self.names_rule(format!("o-{}", self.objects.len()), objs);
+        self.objects.insert(objs.clone(), r.clone());
+        r
+    }
+
+    /// The arguments from a position on, for parameter types `params` and the argument
+    /// `suffixes` grounded there (all of one length, at least 1): an expression, inline when it
+    /// is one object group, else a rule of its own (shared by every position with the same
+    /// types and suffixes).
+    fn rest(
+        &mut self,
+        params: &[TypeId],
+        suffixes: &BTreeSet<Vec<ObjectId>>,
+        sep: &str,
+    ) -> (String, usize) {
+        let key = (params.to_vec(), suffixes.clone());
+        if let Some(r) = self.rests.get(&key) {
+            return r.clone();
+        }
+        // Objects at this position with what follows each, then objects grouped by that.
+        let mut follow: BTreeMap<ObjectId, BTreeSet<Vec<ObjectId>>> = BTreeMap::new();
+        for s in suffixes {
+            follow.entry(s[0]).or_default().insert(s[1..].to_vec());
+        }
+        let mut groups: BTreeMap<BTreeSet<Vec<ObjectId>>, BTreeSet<ObjectId>> = BTreeMap::new();
+        for (o, f) in follow {
+            groups.entry(f).or_default().insert(o);
+        }
+        let mut alts = Vec::new();
+        let mut longest = 0;
+        for (after, objs) in groups {
+            let (head, hl) = self.objects_expr(params[0], &objs);
+            if params.len() == 1 {
+                alts.push(head);
+                longest = longest.max(hl);
+            } else {
+                let (tail, tl) = self.rest(&params[1..], &after, sep);
+                alts.push(format!("{head} {} {tail}", lit(sep)));
+                longest = longest.max(hl + sep.len() + tl);
+            }
+        }
+        let expr = if alts.len() == 1 {
+            alts.pop().unwrap_or_default()
+        } else {
+            let rule = format!("a-{}", self.rests.len());
+            self.rules.push(format!("{rule} ::= {}", alts.join(" | ")));
+            rule
+        };
+        self.rests.insert(key, (expr.clone(), longest));
+        (expr, longest)
+    }
+}
+
 fn gbnf_where(
     sc: &Scenario,
     syntax: Syntax,
@@ -92,108 +207,44 @@ fn gbnf_where(
     keep: &dyn Fn(obtea_scenario::AtomId) -> bool,
 ) -> Grammar {
     let n = opts.max_items.max(2);
-    let mut rules: Vec<String> = Vec::new();
-    let mut type_rules: Vec<(u32, String, usize)> = Vec::new(); // (type, rule, longest name)
-    let mut atom_alts: Vec<(String, usize)> = Vec::new(); // (rule body, longest length)
-
-    // Names an object can be written as: its name and its aliases.
-    let names_of = |o: u32| -> Vec<String> {
-        let mut v = vec![sc.objects[o as usize].name.clone()];
-        v.extend(aliases_of(sc, o).into_iter().map(String::from));
-        v
+    let mut atom_alts: Vec<(String, usize)> = Vec::new(); // (rule, longest length)
+    let mut built = AtomRules {
+        sc,
+        rules: Vec::new(),
+        types: BTreeMap::new(),
+        objects: BTreeMap::new(),
+        rests: BTreeMap::new(),
     };
-
+    let (open, sep, close) = match syntax {
+        Syntax::Underscore => ("_", "_", ""),
+        Syntax::Call => ("(", ",", ")"),
+    };
     for (pi, p) in sc.predicates.iter().enumerate() {
-        let atoms: Vec<&obtea_scenario::AtomInfo> = sc
+        let args: BTreeSet<Vec<ObjectId>> = sc
             .atoms
             .iter()
             .enumerate()
             .filter(|&(i, a)| a.predicate as usize == pi && keep(i as obtea_scenario::AtomId))
-            .map(|(_, a)| a)
+            .map(|(_, a)| a.args.clone())
             .collect();
-        if atoms.is_empty() {
+        if args.is_empty() {
             continue;
         }
-        let product: usize = p
-            .params
-            .iter()
-            .map(|&t| sc.types[t as usize].objects.len())
-            .product();
-        let (open, sep, close) = match syntax {
-            Syntax::Underscore => ("_", "_", ""),
-            Syntax::Call => ("(", ",", ")"),
-        };
         let prule = rule_name("p", &p.name, pi);
         if p.params.is_empty() {
-            rules.push(format!("{prule} ::= {}", lit(&p.name)));
+            built.rules.push(format!("{prule} ::= {}", lit(&p.name)));
             atom_alts.push((prule, p.name.len()));
-        } else if atoms.len() == product {
-            // Every typed combination is an atom: one rule per parameter type.
-            let mut body = vec![lit(&format!("{}{open}", p.name))];
-            let mut longest = p.name.len() + open.len() + close.len();
-            for (i, &t) in p.params.iter().enumerate() {
-                if i > 0 {
-                    body.push(lit(sep));
-                    longest += sep.len();
-                }
-                let (trule, tlen) = match type_rules.iter().find(|(tt, _, _)| *tt == t) {
-                    Some((_, r, l)) => (r.clone(), *l),
-                    None => {
-                        let names: BTreeSet<String> = sc.types[t as usize]
-                            .objects
-                            .iter()
-                            .flat_map(|&o| names_of(o))
-                            .collect();
-                        let r = rule_name("t", &sc.types[t as usize].name, t as usize);
-                        let l = names.iter().map(String::len).max().unwrap_or(0);
-                        rules.push(format!(
-                            "{r} ::= {}",
-                            names.iter().map(|s| lit(s)).collect::<Vec<_>>().join(" | ")
-                        ));
-                        type_rules.push((t, r.clone(), l));
-                        (r, l)
-                    }
-                };
-                body.push(trule);
-                longest += tlen;
-            }
-            if !close.is_empty() {
-                body.push(lit(close));
-            }
-            rules.push(format!("{prule} ::= {}", body.join(" ")));
-            atom_alts.push((prule, longest));
-        } else {
-            // Only some combinations are grounded: list them (each argument with its aliases).
-            let mut alts: BTreeSet<String> = BTreeSet::new();
-            let mut longest = 0;
-            for a in atoms {
-                let mut texts = vec![String::new()];
-                for &o in &a.args {
-                    texts = texts
-                        .iter()
-                        .flat_map(|t| names_of(o).into_iter().map(move |nm| (t.clone(), nm)))
-                        .map(|(t, nm)| {
-                            if t.is_empty() {
-                                nm
-                            } else {
-                                format!("{t}{sep}{nm}")
-                            }
-                        })
-                        .collect();
-                }
-                for t in texts {
-                    let s = format!("{}{open}{t}{close}", p.name);
-                    longest = longest.max(s.len());
-                    alts.insert(lit(&s));
-                }
-            }
-            rules.push(format!(
-                "{prule} ::= {}",
-                alts.into_iter().collect::<Vec<_>>().join(" | ")
-            ));
-            atom_alts.push((prule, longest));
+            continue;
         }
+        let (rest, longest) = built.rest(&p.params, &args, sep);
+        let mut body = vec![lit(&format!("{}{open}", p.name)), rest];
+        if !close.is_empty() {
+            body.push(lit(close));
+        }
+        built.rules.push(format!("{prule} ::= {}", body.join(" ")));
+        atom_alts.push((prule, p.name.len() + open.len() + longest + close.len()));
     }
+    let rules = built.rules;
 
     let atom_max = atom_alts.iter().map(|(_, l)| *l).max().unwrap_or(0);
     let lit_max = atom_max + usize::from(opts.negation);
