@@ -49,6 +49,11 @@ pub struct ServeArgs {
     /// Largest request body, in bytes (larger: 413).
     #[arg(long, value_name = "BYTES", default_value_t = 1 << 20)]
     pub max_body_bytes: usize,
+    /// Seconds a client has to send a request's headers (from the connection's opening or the
+    /// previous answer), and again its body: a slower client's connection is closed (headers)
+    /// or answered 408 (body), so it cannot hold the connection open.
+    #[arg(long, value_name = "SECONDS", default_value = "10", value_parser = crate::args::parse_positive_seconds)]
+    pub read_timeout: Duration,
     /// Limits of one plan (a request may ask for less, never more); --timeout defaults to 10 s
     /// here and counts from the request's arrival.
     #[command(flatten)]
@@ -87,6 +92,7 @@ pub fn run_serve(a: ServeArgs, inputs: &Inputs) -> CliResult {
         workers: a.workers.unwrap_or(defaults.workers),
         max_queued: a.max_queued,
         max_body_bytes: a.max_body_bytes,
+        read_timeout: a.read_timeout,
         timeout: a.limits.timeout.unwrap_or(DEFAULT_PLAN_TIMEOUT),
         max_memory: a.limits.max_memory_mib.saturating_mul(1 << 20),
         max_expanded: a.limits.max_expanded,

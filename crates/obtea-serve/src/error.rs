@@ -57,6 +57,9 @@ pub enum ApiError {
     },
     #[error("the request body is larger than the server accepts ({limit} bytes)")]
     BodyTooLarge { limit: usize },
+    /// The body did not arrive within the server's read timeout.
+    #[error("the request body did not arrive within {} s (limit read_timeout)", .timeout.as_secs_f64())]
+    BodyTimeout { timeout: std::time::Duration },
     #[error("unknown scenario `{}`; this server has: {}", echo(name), known.join(", "))]
     UnknownScenario { name: String, known: Vec<String> },
     /// A goal that did not check: `report` is the located report the CLI prints.
@@ -132,6 +135,12 @@ impl ApiError {
                 "limit",
                 None,
                 Some("max_body_bytes"),
+            ),
+            BodyTimeout { .. } => (
+                StatusCode::REQUEST_TIMEOUT,
+                "limit",
+                None,
+                Some("read_timeout"),
             ),
             UnknownScenario { .. } => (
                 StatusCode::NOT_FOUND,

@@ -65,9 +65,31 @@ pub fn router(app: App) -> Router {
         .with_state(Arc::new(app))
 }
 
-/// Serves the console on `listener` until the process ends.
+/// Serves the console on `listener` until the process ends: one task per connection (HTTP/1),
+/// each closed when a request's headers take longer than `read_timeout` to arrive.
 pub async fn serve(listener: tokio::net::TcpListener, app: App) -> std::io::Result<()> {
-    axum::serve(listener, router(app)).await
+    let read_timeout = app.config.read_timeout;
+    let router = router(app);
+    loop {
+        let stream = match listener.accept().await {
+            Ok((stream, _)) => stream,
+            // Out of file descriptors and the like: wait a little instead of spinning (as
+            // axum::serve does); the connections already open go on.
+            Err(_) => {
+                tokio::time::sleep(std::time::Duration::from_millis(50)).await;
+                continue;
+            }
+        };
+        let service = hyper_util::service::TowerToHyperService::new(router.clone());
+        tokio::spawn(async move {
+            let mut http = hyper::server::conn::http1::Builder::new();
+            http.timer(hyper_util::rt::TokioTimer::new())
+                .header_read_timeout(read_timeout);
+            let io = hyper_util::rt::TokioIo::new(stream);
+            // A connection that fails (closed, too slow, malformed) ends alone.
+            let _ = http.serve_connection(io, service).await;
+        });
+    }
 }
 
 /// Binds `addr`, calls `ready` with the address bound (port 0 picks a free one), and serves

@@ -33,6 +33,11 @@ pub struct ServeConfig {
     pub max_steps: usize,
     /// Characters of an instruction.
     pub max_instruction_chars: usize,
+    /// Time a client has to send a request's headers (from the connection's opening, or the
+    /// previous answer on a kept-alive one), and then again its body: past it the connection
+    /// is closed (headers) or the request answered 408 (body). A slow client cannot hold a
+    /// connection open for longer.
+    pub read_timeout: Duration,
 }
 
 impl Default for ServeConfig {
@@ -47,6 +52,7 @@ impl Default for ServeConfig {
             max_dnf_terms: obtea_logic::DEFAULT_MAX_DNF_TERMS,
             max_steps: 10_000,
             max_instruction_chars: 2_000,
+            read_timeout: Duration::from_secs(10),
         }
     }
 }

@@ -425,3 +425,75 @@ async fn exports_name_their_files() {
     .await;
     assert_eq!(s, StatusCode::BAD_REQUEST);
 }
+
+/// Connects, sends `parts` one after the other `gap` apart (stopping when the server has
+/// closed), then reads to the end; returns (the answer, seconds from connecting until the
+/// server closed the connection).
+fn slow_client(addr: &str, parts: &[&str], gap: Duration) -> (String, f64) {
+    use std::io::{Read, Write};
+    let t0 = Instant::now();
+    let mut s = std::net::TcpStream::connect(addr).unwrap();
+    s.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
+    for (i, p) in parts.iter().enumerate() {
+        if i > 0 {
+            std::thread::sleep(gap);
+        }
+        if s.write_all(p.as_bytes()).is_err() {
+            break;
+        }
+    }
+    let mut answer = Vec::new();
+    let _ = s.read_to_end(&mut answer);
+    (
+        String::from_utf8_lossy(&answer).into_owned(),
+        t0.elapsed().as_secs_f64(),
+    )
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_slow_client_is_cut_off_at_the_read_timeout() {
+    let timeout = Duration::from_millis(800);
+    let base = start(ServeConfig {
+        read_timeout: timeout,
+        ..ServeConfig::default()
+    })
+    .await;
+    let addr = base.trim_start_matches("http://").to_string();
+    let c = Client::new();
+    let bound = timeout.as_secs_f64() + 0.5;
+    let run = |parts: Vec<String>, gap_ms: u64| {
+        let addr = addr.clone();
+        tokio::task::spawn_blocking(move || {
+            let refs: Vec<&str> = parts.iter().map(String::as_str).collect();
+            slow_client(&addr, &refs, Duration::from_millis(gap_ms))
+        })
+    };
+    // Headers one byte every 300 ms (the request line alone would take 6 s): closed at the
+    // timeout, counted from the connection's opening, never answered.
+    let head = format!("POST /api/plan HTTP/1.1\r\nHost: {addr}\r\n\r\n");
+    let bytes: Vec<String> = head.chars().map(String::from).collect();
+    // A connection that sends nothing, and a body that stalls 11 bytes into its 100.
+    let body_head = format!(
+        "POST /api/plan HTTP/1.1\r\nHost: {addr}\r\nContent-Type: application/json\r\nContent-Length: 100\r\n\r\n{{\"scenario\""
+    );
+    let (slow_head, idle, slow_body) = (
+        run(bytes, 300),
+        run(vec![String::new()], 0),
+        run(vec![body_head], 0),
+    );
+    // Meanwhile the server answers others.
+    still_serving(&c, &base).await;
+    for (what, h) in [("slow headers", slow_head), ("idle", idle)] {
+        let (answer, secs) = h.await.unwrap();
+        assert!(!answer.contains("200 OK"), "{what}: {answer}");
+        assert!(
+            secs >= timeout.as_secs_f64() * 0.9 && secs <= bound,
+            "{what}: closed after {secs:.2} s (timeout {timeout:?})"
+        );
+    }
+    let (answer, secs) = slow_body.await.unwrap();
+    assert!(answer.starts_with("HTTP/1.1 408"), "{answer}");
+    assert!(answer.contains("\"limit\":\"read_timeout\""), "{answer}");
+    assert!(secs <= bound, "slow body: answered after {secs:.2} s");
+    still_serving(&c, &base).await;
+}
