@@ -132,3 +132,10 @@ def test_a_tree_read_from_a_json_document_needs_goal_or_bare_tree(cafe):
     assert read.to_btcpp(bare_tree=True) == tree.to_btcpp(bare_tree=True)
     with pytest.raises(ValueError, match="bare_tree"):
         tree.to_btcpp(goal=goal, bare_tree=True)
+    # A pickle from before trees kept their goal (two items of state) loads without one.
+    unpickle, (kind, state) = tree.__reduce__()
+    assert len(state) == 3 and state[2] is not None
+    old = unpickle(kind, state[:2])
+    assert old == tree and old.to_btcpp(bare_tree=True) == tree.to_btcpp(bare_tree=True)
+    with pytest.raises(ValueError, match="does not know its goal"):
+        old.to_btcpp()

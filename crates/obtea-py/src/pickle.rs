@@ -305,11 +305,8 @@ impl PyRunResult {
 impl PyBehaviorTree {
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Reduced<'py>> {
         let (scen, goal) = (scenario_state(py, &self.scenario)?, self.goal_names());
-        reduced(
-            py,
-            "BehaviorTree",
-            (scen, tree_json(&self.root, &self.scenario)?, goal),
-        )
+        let state = (scen, tree_json(&self.root, &self.scenario)?, goal);
+        reduced(py, "BehaviorTree", state)
     }
 }
 
@@ -549,13 +546,9 @@ pub fn unpickle(py: Python<'_>, kind: &str, state: &Bound<'_, PyAny>) -> PyResul
         "BehaviorTree" => {
             let scenario = scenario_from(&item(0)?)?;
             let root = tree_from_json(py, &scenario, &item(1)?.extract::<String>()?)?;
-            let goal = crate::tree_export::goal_from_names(&scenario, item(2)?.extract()?)?;
-            let root = Arc::new(root);
-            let t = PyBehaviorTree {
-                scenario,
-                root,
-                goal,
-            };
+            // A pickle written before trees kept their goal has two items: no goal then.
+            let names = item(2).ok().map(|g| g.extract()).transpose()?.flatten();
+            let t = PyBehaviorTree::with_goal_names(scenario, root, names)?;
             Ok(Py::new(py, t)?.into_any())
         }
         "Subgoal" => {

@@ -23,8 +23,24 @@ impl PyBehaviorTree {
     }
 }
 
+impl PyBehaviorTree {
+    /// A tree of `scenario` with the goal of [`PyBehaviorTree::goal_names`] (an unpickled one).
+    pub(crate) fn with_goal_names(
+        scenario: Arc<sc::Scenario>,
+        root: obtea_bt::Node,
+        names: Option<Vec<Vec<String>>>,
+    ) -> PyResult<Self> {
+        let goal = goal_from_names(&scenario, names)?;
+        Ok(PyBehaviorTree {
+            scenario,
+            root: Arc::new(root),
+            goal,
+        })
+    }
+}
+
 /// The goal terms of [`PyBehaviorTree::goal_names`] back over `scen`'s atoms.
-pub(crate) fn goal_from_names(
+fn goal_from_names(
     scen: &sc::Scenario,
     names: Option<Vec<Vec<String>>>,
 ) -> PyResult<Option<Arc<[Vec<Literal>]>>> {
