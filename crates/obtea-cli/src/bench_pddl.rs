@@ -127,8 +127,10 @@ pub fn run_bench_pddl(a: BenchPddlArgs, inputs: &Inputs) -> CliResult {
         "wall_s",
         "expanded",
         "peak_mib",
+        "bytes_per_state",
         "fd_status",
         "fd_cost",
+        "fd_expanded",
         "fd_search_s",
         "fd_wall_s",
         "fd_peak_mib",
@@ -325,8 +327,15 @@ fn run_one(domain: &Path, problem: &Path, a: &BenchPddlArgs, inputs: &Inputs) ->
         .iter()
         .map(|&x| sc.actions[x as usize].name.as_str())
         .collect();
+    // The search that held the most: its peak bytes (states, nodes, queue, table, landmarks)
+    // over the states it stored.
+    let bytes_per_state = r
+        .subgoals
+        .iter()
+        .max_by_key(|s| s.peak_bytes)
+        .map(|s| s.peak_bytes as f64 / s.explored.max(1) as f64);
     let out = json!({"cost": r.cost, "expanded": r.expanded, "time_s": r.time.as_secs_f64(),
-        "simulated_cost": sim.cost, "actions": actions});
+        "bytes_per_state": bytes_per_state, "simulated_cost": sim.cost, "actions": actions});
     Ok(write_stdout(&format!("{out}\n"))?)
 }
 
@@ -375,12 +384,7 @@ fn fd_driver(python: &Path) -> Option<(PathBuf, PathBuf)> {
     (out.status.success() && driver.is_file()).then_some((python, driver))
 }
 
-fn run_fd(
-    python: &Path,
-    driver: &Path,
-    inst: &Instance,
-    a: &BenchPddlArgs,
-) -> CliResult<(ChildRun, Option<u64>, Option<f64>)> {
+fn run_fd(python: &Path, driver: &Path, inst: &Instance, a: &BenchPddlArgs) -> CliResult<FdRun> {
     // FD writes `sas_plan` and `output.sas` into its working directory: one of our own.
     let work = std::env::temp_dir().join(format!("obtea-bench-pddl-{}", std::process::id()));
     std::fs::create_dir_all(&work).map_err(|e| {
@@ -403,7 +407,26 @@ fn run_fd(
     let cost = log_value(&run.stdout, "Plan cost: ").and_then(|s| s.parse().ok());
     let search = log_value(&run.stdout, "] Search time: ")
         .and_then(|s| s.trim_end_matches('s').parse().ok());
-    Ok((run, cost, search))
+    // The last "Expanded N state(s)." (not the "Expanded until last jump: N" after it).
+    let expanded = run.stdout.lines().rev().find_map(|l| {
+        let (_, v) = l.split_once("] Expanded ")?;
+        v.split_whitespace().next()?.parse().ok()
+    });
+    Ok(FdRun {
+        run,
+        cost,
+        search,
+        expanded,
+    })
+}
+
+/// One Fast Downward call: the process, and what its log says (`Plan cost`, `Search time`,
+/// `Expanded N state(s)`).
+struct FdRun {
+    run: ChildRun,
+    cost: Option<u64>,
+    search: Option<f64>,
+    expanded: Option<u64>,
 }
 
 /// The text after `key` on the last log line that has it.
@@ -429,7 +452,7 @@ fn status(code: Option<i32>) -> String {
 fn row(
     inst: &Instance,
     ours: (ChildRun, Option<Value>),
-    fd: Option<(ChildRun, Option<u64>, Option<f64>)>,
+    fd: Option<FdRun>,
     inputs: &Inputs,
 ) -> Value {
     let (run, out) = ours;
@@ -448,10 +471,17 @@ fn row(
     let mut r = json!({
         "instance": inst.name, "status": status(run.code), "cost": out["cost"], "valid": valid,
         "plan_s": plan_s, "wall_s": run.wall.as_secs_f64(), "expanded": out["expanded"],
-        "peak_mib": run.peak_rss_mib, "fd_status": null, "fd_cost": null, "fd_search_s": null,
+        "peak_mib": run.peak_rss_mib, "bytes_per_state": out["bytes_per_state"],
+        "fd_status": null, "fd_cost": null, "fd_expanded": null, "fd_search_s": null,
         "fd_wall_s": null, "fd_peak_mib": null, "time_ratio": null,
     });
-    if let Some((fr, cost, search)) = fd {
+    if let Some(FdRun {
+        run: fr,
+        cost,
+        search,
+        expanded,
+    }) = fd
+    {
         let solved = cost.is_some();
         // Fast Downward's exit codes: 10/11 proved unsolvable, 20–24 out of memory and/or
         // time, 34 a feature its search does not support (e.g. conditional effects in LM-cut).
@@ -463,6 +493,7 @@ fn row(
             code => status(code.filter(|&c| c != 0)),
         });
         r["fd_cost"] = json!(cost);
+        r["fd_expanded"] = json!(expanded);
         r["fd_search_s"] = json!(search);
         r["fd_wall_s"] = json!(fr.wall.as_secs_f64());
         r["fd_peak_mib"] = json!(fr.peak_rss_mib);

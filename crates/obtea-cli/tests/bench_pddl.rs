@@ -54,6 +54,9 @@ fn bench_pddl_plans_validates_and_writes_tables() {
         );
         assert_eq!(r["cost"], cost);
         assert!(r["peak_mib"].as_f64().unwrap() > 0.0 && r["fd_cost"].is_null());
+        // The search's bytes over the states it stored: some, and not a whole MiB each.
+        let per_state = r["bytes_per_state"].as_f64().unwrap();
+        assert!(per_state > 0.0 && per_state < 1e6, "{r}");
     }
     let table = std::fs::read_to_string(&csv).unwrap();
     assert!(table.starts_with("instance,status,cost,valid,") && table.lines().count() == 5);

@@ -2,10 +2,13 @@
 //! one plan with that cost, for the sub-goals whose backward expansion grows too large (see
 //! the "switch to forward" part of `backward/mod.rs`).
 //!
-//! States are the projection's atom words, stored flat in one arena and indexed by a hash
-//! table over slices, like the backward search's conditions. LM-cut is admissible but not
-//! consistent, so a state reached again more cheaply is re-opened (a new node; the stale
-//! queue entry is skipped when popped); the goal test is made when a state is popped. With an
+//! States are packed (`packing.rs`: one field per group of mutually exclusive atoms), stored
+//! once each, flat in one arena of words, and referred to by u32 ids; a hash table of ids
+//! over their words finds a state again, and the queue holds node ids only
+//! ([`StateRegistry`]). LM-cut is admissible but not consistent, so a state reached again
+//! more cheaply is re-opened (a new node on the same state id; the stale queue entry is
+//! skipped when popped: it is not the state's best node); the goal test is made when a state
+//! is popped. With an
 //! admissible estimate that makes the first goal state popped an optimal one. Actions are
 //! found by a successor index: each action is filed under one of its positive preconditions
 //! (or in a list of always-candidates), so a state only tests actions one of whose
@@ -17,6 +20,7 @@
 //! with `Overflow`.
 
 use super::landmarks::{LandmarkStore, NO_ENTRY};
+use super::packing::Packing;
 use crate::analysis::lmcut::{Landmarks, LmCut};
 use crate::bits::ones;
 use crate::budget::{Charge, Halt};
@@ -44,6 +48,11 @@ pub(crate) struct ForwardStats {
     pub expanded: usize,
     pub generated: usize,
     pub peak_bytes: usize,
+    /// Distinct states stored, and the bytes of one packed state; read by the tests.
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub states: usize,
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub state_bytes: usize,
     /// LM-cut estimates computed (the start's included); read by the tests.
     #[cfg_attr(not(test), allow(dead_code))]
     pub evaluated: usize,
@@ -69,11 +78,63 @@ enum Next {
     Expand,
 }
 
-/// The per-node arrays (index: node id; a state reached again more cheaply is a new node).
+/// The states met, each stored once: packed words in one arena, found again by a hash table
+/// of state ids, with the node that reached it most cheaply.
+struct StateRegistry {
+    /// Words of a packed state.
+    words: usize,
+    packed: Vec<u64>,
+    /// Per state id: its best node.
+    best: Vec<u32>,
+    table: HashTable<u32>,
+}
+
+impl StateRegistry {
+    fn new(words: usize) -> Self {
+        StateRegistry {
+            words,
+            packed: Vec::new(),
+            best: Vec::new(),
+            table: HashTable::new(),
+        }
+    }
+
+    fn get(&self, id: u32) -> &[u64] {
+        let s = id as usize * self.words;
+        &self.packed[s..s + self.words]
+    }
+
+    /// The id of the state `packed` if stored, else stores it (best node: `node`) and gives
+    /// its new id as `Err`.
+    fn find_or_insert(&mut self, packed: &[u64], node: u32) -> Result<u32, u32> {
+        let (w, arena) = (self.words, &self.packed);
+        let words = |i: u32| &arena[i as usize * w..i as usize * w + w];
+        let hk = hash_words(packed);
+        if let Some(&id) = self.table.find(hk, |&i| words(i) == packed) {
+            return Ok(id);
+        }
+        let id = self.best.len() as u32;
+        self.table.insert_unique(hk, id, |&i| hash_words(words(i)));
+        self.packed.extend_from_slice(packed);
+        self.best.push(node);
+        Err(id)
+    }
+
+    fn len(&self) -> usize {
+        self.best.len()
+    }
+
+    fn bytes(&self) -> usize {
+        self.packed.capacity() * 8 + self.best.capacity() * 4 + self.table.capacity() * 5
+    }
+}
+
+/// The per-node arrays (index: node id; a state reached again more cheaply is a new node on
+/// the same state).
 #[derive(Default)]
 struct Nodes {
-    /// States, `w` words each.
-    states: Vec<u64>,
+    /// The state's id in the [`StateRegistry`].
+    state: Vec<u32>,
     g: Vec<u64>,
     /// The estimate once evaluated, else an admissible bound from the parent.
     h: Vec<u64>,
@@ -86,17 +147,9 @@ struct Nodes {
 }
 
 impl Nodes {
-    fn push(
-        &mut self,
-        state: &[u64],
-        g: u64,
-        h: u64,
-        known: u8,
-        lms: u32,
-        from: (u32, u32),
-    ) -> u32 {
+    fn push(&mut self, state: u32, g: u64, h: u64, known: u8, lms: u32, from: (u32, u32)) -> u32 {
         let id = self.g.len() as u32;
-        self.states.extend_from_slice(state);
+        self.state.push(state);
         self.g.push(g);
         self.h.push(h);
         self.known.push(known);
@@ -190,7 +243,7 @@ impl Nodes {
     }
 
     fn bytes(&self) -> usize {
-        self.states.capacity() * 8
+        self.state.capacity() * 4
             + (self.g.capacity() + self.h.capacity()) * 8
             + self.known.capacity()
             + (self.lms.capacity() + self.parent.capacity() + self.action.capacity()) * 4
@@ -233,11 +286,6 @@ fn successor_index(proj: &Projection) -> (Vec<Vec<u32>>, Vec<u32>) {
 /// bound of a successor `s'` of `s` by `a`: the cost of the landmarks of `s` without `a` (still
 /// landmarks of `s'`, with a cost partitioning), and h(s) − c(a) (h*(s') ≥ h*(s) − c(a)),
 /// whichever is larger.
-///
-/// One piece (about 170 lines), and why: the loop's state — node arrays, table, queue,
-/// landmark store, per-action cut costs, stamps — is borrowed mutably by popping, evaluating
-/// and generating alike; the evaluation, the plan, the index and the budget check are
-/// functions, and splitting the successor loop off would pass ten of those borrows to it.
 pub(crate) fn forward_astar(
     proj: &Projection,
     goal: &[u64],
@@ -245,35 +293,78 @@ pub(crate) fn forward_astar(
     charge: &mut Charge<'_>,
     charged_before: usize,
 ) -> ForwardStats {
+    let packing = Packing::new(proj);
+    match search(proj, &packing, goal, max_expanded, charge, charged_before) {
+        Some(stats) => stats,
+        // A state broke a mutex group (never, while h² is sound): one bit an atom instead.
+        None => {
+            let identity = Packing::identity(proj.atoms.len());
+            search(proj, &identity, goal, max_expanded, charge, charged_before)
+                .unwrap_or_else(unreachable_without_groups)
+        }
+    }
+}
+
+/// The identity packing has no group of two atoms, so it never refuses a state.
+fn unreachable_without_groups() -> ForwardStats {
+    ForwardStats {
+        outcome: ForwardSearch::Unreachable,
+        expanded: 0,
+        generated: 0,
+        peak_bytes: 0,
+        states: 0,
+        state_bytes: 0,
+        evaluated: 0,
+    }
+}
+
+/// [`forward_astar`] with states packed by `packing`; `None` if a state does not fit it.
+///
+/// One piece (about 170 lines), and why: the loop's state — node arrays, registry, queue,
+/// landmark store, per-action cut costs, stamps — is borrowed mutably by popping, evaluating
+/// and generating alike; the evaluation, the plan, the index and the budget check are
+/// functions, and splitting the successor loop off would pass ten of those borrows to it.
+fn search(
+    proj: &Projection,
+    packing: &Packing,
+    goal: &[u64],
+    max_expanded: Option<usize>,
+    charge: &mut Charge<'_>,
+    charged_before: usize,
+) -> Option<ForwardStats> {
     let w = proj.words;
     let (goal_pos, goal_neg) = goal.split_at(w);
     let mut lmcut = LmCut::new(&proj.actions, proj.atoms.len(), goal_pos);
     let mut store = LandmarkStore::new(LANDMARK_BYTES);
     let (by_pre, always) = successor_index(proj);
     let mut nodes = Nodes::default();
-    let mut table: HashTable<u32> = HashTable::new();
+    let mut states = StateRegistry::new(packing.words);
     // (f, h, id): ties on f pop the lower h first, then the older node.
     let mut queue: BinaryHeap<Reverse<(u64, u64, u32)>> = BinaryHeap::new();
-    let state = |i: u32| -> std::ops::Range<usize> {
-        let s = i as usize * w;
-        s..s + w
-    };
     let mut evaluated = 1usize;
-    let stats = |outcome, expanded, nodes: &Nodes, peak: usize, evaluated| ForwardStats {
-        outcome,
-        expanded,
-        generated: nodes.len(),
-        peak_bytes: peak,
-        evaluated,
+    let state_bytes = packing.words * 8;
+    let stats = |outcome, expanded, nodes: &Nodes, states: &StateRegistry, peak, evaluated| {
+        Some(ForwardStats {
+            outcome,
+            expanded,
+            generated: nodes.len(),
+            peak_bytes: peak,
+            states: states.len(),
+            state_bytes,
+            evaluated,
+        })
     };
     let Some(h0) = lmcut.evaluate(&proj.start, None) else {
-        return stats(ForwardSearch::Unreachable, 0, &nodes, lmcut.bytes(), 1);
+        let peak = lmcut.bytes();
+        return stats(ForwardSearch::Unreachable, 0, &nodes, &states, peak, 1);
     };
     let lms0 = store.put(lmcut.landmarks());
-    nodes.push(&proj.start, 0, h0, FRESH, lms0, (u32::MAX, u32::MAX));
-    table.insert_unique(hash_words(&proj.start), 0, |&i| {
-        hash_words(&nodes.states[state(i)])
-    });
+    let mut packed = vec![0u64; packing.words];
+    if !packing.pack(&proj.start, &mut packed) {
+        return None;
+    }
+    let _ = states.find_or_insert(&packed, 0);
+    nodes.push(0, 0, h0, FRESH, lms0, (u32::MAX, u32::MAX));
     queue.push(Reverse((h0, h0, 0)));
     let mut expanded = 0usize;
     let mut popped = 0usize;
@@ -286,20 +377,19 @@ pub(crate) fn forward_astar(
     let mut stamp = 0u32;
     let mut rule = FreshRule::default();
     while let Some(Reverse((f, _, id))) = queue.pop() {
-        cur.copy_from_slice(&nodes.states[state(id)]);
-        let best = *table
-            .find(hash_words(&cur), |&j| nodes.states[state(j)] == cur[..])
-            .expect("queued states are in the table");
-        if best != id {
+        let sid = nodes.state[id as usize];
+        if states.best[sid as usize] != id {
             continue; // reached again more cheaply later
         }
+        packing.unpack(states.get(sid), &mut cur);
         popped += 1;
         if popped % 64 == 1 {
             let bytes = nodes.bytes()
-                + table.capacity() * 4
+                + states.bytes()
                 + queue.capacity() * 24
                 + lmcut.bytes()
                 + store.bytes()
+                + packing.bytes()
                 + in_cuts.len() * 8;
             peak = peak.max(bytes);
             if let Some(halt) = charge.set_and_check(charged_before + bytes) {
@@ -307,7 +397,7 @@ pub(crate) fn forward_astar(
                     Halt::Stopped => ForwardSearch::Stopped,
                     Halt::Limit(l) => ForwardSearch::LimitReached(l),
                 };
-                return stats(outcome, expanded, &nodes, peak, evaluated);
+                return stats(outcome, expanded, &nodes, &states, peak, evaluated);
             }
         }
         let cost = nodes.g[id as usize];
@@ -316,7 +406,7 @@ pub(crate) fn forward_astar(
         if holds {
             let plan = nodes.plan_to(id);
             let outcome = ForwardSearch::Found { cost, plan };
-            return stats(outcome, expanded, &nodes, peak, evaluated);
+            return stats(outcome, expanded, &nodes, &states, peak, evaluated);
         }
         let i = id as usize;
         let step = nodes.evaluate(
@@ -339,7 +429,7 @@ pub(crate) fn forward_astar(
         expanded += 1;
         if max_expanded.is_some_and(|m| expanded >= m) {
             let outcome = ForwardSearch::LimitReached(Limit::Expanded);
-            return stats(outcome, expanded, &nodes, peak, evaluated);
+            return stats(outcome, expanded, &nodes, &states, peak, evaluated);
         }
         let h_here = nodes.h[i];
         // The cost of this state's landmarks without the successor's action, from the sum of
@@ -366,32 +456,30 @@ pub(crate) fn forward_astar(
             }
             let c2 = cost.saturating_add(act.cost);
             if c2 == u64::MAX {
-                return stats(ForwardSearch::Overflow, expanded, &nodes, peak, evaluated);
+                let outcome = ForwardSearch::Overflow;
+                return stats(outcome, expanded, &nodes, &states, peak, evaluated);
             }
             let bound = h_here
                 .saturating_sub(act.cost)
                 .max(lm_total.saturating_sub(in_cuts[a as usize]));
-            let hk = hash_words(&next);
-            let existing = table
-                .find(hk, |&j| nodes.states[state(j)] == next[..])
-                .copied();
+            if !packing.pack(&next, &mut packed) {
+                return None;
+            }
+            let nid = nodes.len() as u32;
             // A state queued before keeps what is known of it: its estimate, or the larger
             // bound.
-            let (h, known, lms) = match existing {
-                Some(j) if nodes.g[j as usize] <= c2 => continue,
-                Some(j) => {
-                    let j = j as usize;
-                    (nodes.h[j].max(bound), nodes.known[j], nodes.lms[j])
+            let (sid, h, known, lms) = match states.find_or_insert(&packed, nid) {
+                Ok(sid) => {
+                    let j = states.best[sid as usize] as usize;
+                    if nodes.g[j] <= c2 {
+                        continue;
+                    }
+                    states.best[sid as usize] = nid;
+                    (sid, nodes.h[j].max(bound), nodes.known[j], nodes.lms[j])
                 }
-                None => (bound, BOUND, NO_ENTRY),
+                Err(sid) => (sid, bound, BOUND, NO_ENTRY),
             };
-            let nid = nodes.push(&next, c2, h, known, lms, (id, a));
-            match table.find_mut(hk, |&j| nodes.states[state(j)] == next[..]) {
-                Some(slot) => *slot = nid,
-                None => {
-                    table.insert_unique(hk, nid, |&i| hash_words(&nodes.states[state(i)]));
-                }
-            }
+            nodes.push(sid, c2, h, known, lms, (id, a));
             queue.push(Reverse((c2.saturating_add(h), h, nid)));
         }
         if let Some(l) = lms {
@@ -400,13 +488,8 @@ pub(crate) fn forward_astar(
             }
         }
     }
-    stats(
-        ForwardSearch::Unreachable,
-        expanded,
-        &nodes,
-        peak,
-        evaluated,
-    )
+    let outcome = ForwardSearch::Unreachable;
+    stats(outcome, expanded, &nodes, &states, peak, evaluated)
 }
 
 /// Expansions before the rule first samples: a small search never pays for the samples.
@@ -535,6 +618,8 @@ mod tests {
                 }
                 evaluated += fw.evaluated;
                 generated += fw.generated;
+                // Each state stored once, packed into no more words than its bitset.
+                assert!(fw.states <= fw.generated && fw.state_bytes <= 8 * proj.words);
                 deferred += usize::from(fw.evaluated < fw.generated);
                 // Evaluated but never expanded: queued again with a higher f, or a dead end.
                 raised += usize::from(fw.evaluated > fw.expanded);

@@ -6,6 +6,15 @@
 //! fills up, the other (the older entries) is emptied and written next. So the most recent
 //! evaluations' landmarks are the ones kept, and a successor whose parent's entry is gone is
 //! estimated from scratch (admissible either way: only its cost may differ).
+//!
+//! The bound counts each entry at its decoded size (4 bytes an action, 16 a cut), so which
+//! entries are kept does not depend on the encoding; an entry is stored compressed, which is
+//! what most of a long search's memory was (hiking p04: 82 MB of 78 MB peak RSS's search
+//! bytes were landmarks, about 1 KB a state). Each cut is its length and cost, then its actions
+//! sorted, as LEB128 varints of the differences: about one byte an action where cuts are
+//! dense in the actions, instead of four. The cuts are sets for every reader (LM-cut takes
+//! each cut's cost from each of its actions, the search sums them per action), so the order
+//! of the actions inside a cut is not kept.
 
 use crate::analysis::lmcut::Landmarks;
 
@@ -13,43 +22,41 @@ use crate::analysis::lmcut::Landmarks;
 pub(crate) const NO_ENTRY: u32 = u32::MAX;
 
 pub(crate) struct LandmarkStore {
-    arenas: [Arena; 2],
+    /// Encoded entries, one arena per generation parity.
+    arenas: [Vec<u8>; 2],
+    /// Decoded bytes written into each arena: what the bound is measured in.
+    used: [usize; 2],
     /// The generation written now, into `arenas[generation % 2]`; an entry is kept while its
     /// generation is this one or the one before.
     generation: u32,
     half_bytes: usize,
     entries: Vec<Entry>,
-}
-
-#[derive(Default)]
-struct Arena {
+    /// The last entry [`LandmarkStore::get`] decoded, and a cut being sorted.
     ops: Vec<u32>,
-    /// Per cut: end (relative to its entry's first op) and cost, as [`Landmarks::ends`].
     ends: Vec<(u32, u64)>,
-}
-
-impl Arena {
-    fn bytes(&self) -> usize {
-        self.ops.capacity() * 4 + self.ends.capacity() * 16
-    }
+    sorted: Vec<u32>,
 }
 
 #[derive(Clone, Copy)]
 struct Entry {
     generation: u32,
-    ops: u32,
-    ends: u32,
-    cuts: u32,
+    /// Its first byte in its arena.
+    start: u32,
 }
 
 impl LandmarkStore {
-    /// A store holding at most about `max_bytes` of landmarks (plus 16 bytes per entry made).
+    /// A store holding at most about `max_bytes` of landmarks, counted decoded (plus 8 bytes
+    /// per entry made).
     pub fn new(max_bytes: usize) -> Self {
         LandmarkStore {
-            arenas: [Arena::default(), Arena::default()],
+            arenas: [Vec::new(), Vec::new()],
+            used: [0, 0],
             generation: 0,
             half_bytes: max_bytes / 2,
             entries: Vec::new(),
+            ops: Vec::new(),
+            ends: Vec::new(),
+            sorted: Vec::new(),
         }
     }
 
@@ -59,60 +66,110 @@ impl LandmarkStore {
         if need > self.half_bytes || self.entries.len() >= NO_ENTRY as usize {
             return NO_ENTRY;
         }
-        let written = &self.arenas[self.generation as usize % 2];
-        let used = written.ops.len() * 4 + written.ends.len() * 16;
-        if used + need > self.half_bytes {
+        if self.used[self.generation as usize % 2] + need > self.half_bytes {
             // The other arena holds the generation before the one written: drop it.
             self.generation += 1;
-            let next = &mut self.arenas[self.generation as usize % 2];
-            next.ops.clear();
-            next.ends.clear();
+            let k = self.generation as usize % 2;
+            self.arenas[k].clear();
+            self.used[k] = 0;
         }
-        let arena = &mut self.arenas[self.generation as usize % 2];
+        let k = self.generation as usize % 2;
+        let arena = &mut self.arenas[k];
+        // Offsets are u32: an arena past 4 GiB (far over any bound this search uses) keeps no
+        // more.
+        let Ok(start) = u32::try_from(arena.len()) else {
+            return NO_ENTRY;
+        };
+        self.used[k] += need;
         let entry = Entry {
             generation: self.generation,
-            ops: arena.ops.len() as u32,
-            ends: arena.ends.len() as u32,
-            cuts: lms.ends.len() as u32,
+            start,
         };
-        // Grown by doubling, but never past what half the bound can hold.
-        grow_within(&mut arena.ops, lms.ops.len(), self.half_bytes / 4);
-        grow_within(&mut arena.ends, lms.ends.len(), self.half_bytes / 16);
-        arena.ops.extend_from_slice(lms.ops);
-        arena.ends.extend_from_slice(lms.ends);
+        // Grown by doubling, but never past what half the bound can hold (unless it needs it).
+        let room = need + 10;
+        if arena.len() + room > arena.capacity() {
+            let want = (2 * arena.capacity())
+                .min(self.half_bytes)
+                .max(arena.len() + room);
+            arena.reserve_exact(want - arena.len());
+        }
+        put_varint(arena, lms.ends.len() as u64);
+        for (ops, cost) in lms.iter() {
+            put_varint(arena, ops.len() as u64);
+            put_varint(arena, cost);
+            self.sorted.clear();
+            self.sorted.extend_from_slice(ops);
+            self.sorted.sort_unstable();
+            let mut last = 0u32;
+            for &o in &self.sorted {
+                put_varint(arena, u64::from(o - last));
+                last = o;
+            }
+        }
         self.entries.push(entry);
         (self.entries.len() - 1) as u32
     }
 
-    /// The landmarks of entry `id`, unless it is [`NO_ENTRY`] or was dropped.
-    pub fn get(&self, id: u32) -> Option<Landmarks<'_>> {
+    /// The landmarks of entry `id`, unless it is [`NO_ENTRY`] or was dropped (each cut's
+    /// actions in ascending order).
+    pub fn get(&mut self, id: u32) -> Option<Landmarks<'_>> {
         let e = *self.entries.get(id as usize)?;
         if e.generation + 1 < self.generation {
             return None;
         }
         let arena = &self.arenas[e.generation as usize % 2];
-        let ends = &arena.ends[e.ends as usize..(e.ends + e.cuts) as usize];
-        let len = ends.last().map_or(0, |&(end, _)| end as usize);
+        let mut at = e.start as usize;
+        self.ops.clear();
+        self.ends.clear();
+        let cuts = get_varint(arena, &mut at);
+        for _ in 0..cuts {
+            let len = get_varint(arena, &mut at);
+            let cost = get_varint(arena, &mut at);
+            let mut op = 0u64;
+            for _ in 0..len {
+                op += get_varint(arena, &mut at);
+                self.ops.push(op as u32);
+            }
+            self.ends.push((self.ops.len() as u32, cost));
+        }
         Some(Landmarks {
-            ops: &arena.ops[e.ops as usize..e.ops as usize + len],
-            ends,
+            ops: &self.ops,
+            ends: &self.ends,
         })
     }
 
     /// Bytes held.
     pub fn bytes(&self) -> usize {
-        self.arenas[0].bytes() + self.arenas[1].bytes() + self.entries.capacity() * 16
+        self.arenas[0].capacity()
+            + self.arenas[1].capacity()
+            + self.entries.capacity() * 8
+            + (self.ops.capacity() + self.sorted.capacity()) * 4
+            + self.ends.capacity() * 16
     }
 }
 
-/// Room in `v` for `extra` more items: double the capacity, but not past `max_len` (unless
-/// the items need it).
-fn grow_within<T>(v: &mut Vec<T>, extra: usize, max_len: usize) {
-    let need = v.len() + extra;
-    if need > v.capacity() {
-        let want = (2 * v.capacity()).min(max_len).max(need);
-        v.reserve_exact(want - v.len());
+/// Appends `x` as an LEB128 varint (7 bits a byte, low first, high bit: more follow).
+fn put_varint(out: &mut Vec<u8>, mut x: u64) {
+    while x >= 0x80 {
+        out.push((x as u8) | 0x80);
+        x >>= 7;
     }
+    out.push(x as u8);
+}
+
+/// The varint at `*at` in `bytes` (written by [`put_varint`]); moves `*at` past it.
+fn get_varint(bytes: &[u8], at: &mut usize) -> u64 {
+    let mut x = 0u64;
+    let mut shift = 0;
+    while let Some(&b) = bytes.get(*at) {
+        *at += 1;
+        x |= u64::from(b & 0x7f) << shift;
+        if b & 0x80 == 0 {
+            break;
+        }
+        shift += 7;
+    }
+    x
 }
 
 #[cfg(test)]
@@ -148,5 +205,44 @@ mod tests {
         // Too large for half the bound: not kept.
         let mut small = LandmarkStore::new(40);
         assert_eq!(small.put(lms), NO_ENTRY);
+    }
+
+    #[test]
+    fn entries_come_back_as_sets_of_the_same_cuts_and_costs() {
+        // Unsorted cuts, actions past one and two varint bytes, costs past u32, an empty
+        // entry (a goal state's) between.
+        let ops = [900u32, 3, 70_000, 5, 1 << 30, 0, 128];
+        let ends = [(3u32, 1u64), (4, u64::MAX / 3), (7, 1)];
+        let mut store = LandmarkStore::new(1 << 20);
+        let a = store.put(Landmarks {
+            ops: &ops,
+            ends: &ends,
+        });
+        let none = store.put(Landmarks {
+            ops: &[],
+            ends: &[],
+        });
+        let got = store.get(a).expect("kept");
+        let cuts: Vec<(Vec<u32>, u64)> = got.iter().map(|(o, c)| (o.to_vec(), c)).collect();
+        assert_eq!(
+            cuts,
+            vec![
+                (vec![3, 900, 70_000], 1),
+                (vec![5], u64::MAX / 3),
+                (vec![0, 128, 1 << 30], 1)
+            ]
+        );
+        assert_eq!(got.total(), 2 + u64::MAX / 3);
+        let empty = store.get(none).expect("kept");
+        assert!(empty.ops.is_empty() && empty.ends.is_empty());
+        // Dense cuts (a cut's actions close together) take about a byte an action.
+        let dense: Vec<u32> = (0..400).map(|i| 2 * i + 1000).collect();
+        let ends = [(200u32, 1u64), (400, 1)];
+        let before = store.arenas[0].len();
+        store.put(Landmarks {
+            ops: &dense,
+            ends: &ends,
+        });
+        assert!(store.arenas[0].len() - before < 420);
     }
 }

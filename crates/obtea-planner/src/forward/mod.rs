@@ -3,5 +3,6 @@
 
 mod astar;
 mod landmarks;
+mod packing;
 
 pub(crate) use astar::{forward_astar, ForwardSearch};
