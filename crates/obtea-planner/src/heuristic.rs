@@ -25,7 +25,12 @@ impl LmCutHeuristic {
         let goal_words = proj
             .project(goal)
             .expect("the projection holds the goal's atoms");
-        let lmcut = LmCut::new(&proj.actions, proj.atoms.len(), &goal_words[..proj.words]);
+        let lmcut = LmCut::new(
+            &proj.actions,
+            proj.atoms.len(),
+            &goal_words[..proj.words],
+            &goal_words[proj.words..],
+        );
         LmCutHeuristic { proj, lmcut }
     }
 

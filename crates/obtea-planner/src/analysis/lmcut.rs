@@ -29,16 +29,22 @@
 
 use super::radix::RadixHeap;
 use super::reach::FastAction;
-use crate::bits::ones;
 use crate::bits::IdLists;
+use crate::bits::{get, ones, set};
 
 const NONE: u32 = u32::MAX;
 const INF: u64 = u64::MAX;
 
 /// The relaxed task and the reusable buffers of the computation.
 pub(crate) struct LmCut {
-    /// Atoms of the projection, then `TRUE` (always reached) and `GOAL`.
+    /// Atoms of the projection, then one "p is false" fact per atom p some action requires
+    /// false or the goal does (`negated`), then `TRUE` (always reached) and `GOAL`.
     n: usize,
+    n_atoms: usize,
+    /// The atom whose falsity fact `n_atoms + k` is.
+    negated: Vec<u32>,
+    /// A state with its falsity facts (when there are any).
+    ext: Vec<u64>,
     pre: IdLists,
     add: IdLists,
     cost: Vec<u64>,
@@ -99,24 +105,54 @@ impl<'a> Landmarks<'a> {
 }
 
 impl LmCut {
-    /// The relaxation of `actions` towards the positive atoms `goal_pos` (projection words).
-    pub fn new(actions: &[FastAction], n_atoms: usize, goal_pos: &[u64]) -> Self {
-        let t = n_atoms as u32; // TRUE
+    /// The relaxation of `actions` towards the goal `goal_pos` true, `goal_neg` false
+    /// (projection words). A negative precondition or goal literal "p false" is a fact of its
+    /// own, true in a state without p and added by the actions that delete p (and do not add
+    /// it) — the STRIPS compilation of negative conditions, which is exact, so LM-cut on it
+    /// stays admissible; Fast Downward's finite-domain translation gives its LM-cut the same
+    /// facts. Ignoring those literals instead let every action that needs a cell free count
+    /// the freeing as done (snake, whose moves need `(not (blocked ?c))`).
+    pub fn new(actions: &[FastAction], n_atoms: usize, goal_pos: &[u64], goal_neg: &[u64]) -> Self {
+        let mut needed = vec![0u64; n_atoms.div_ceil(64)];
+        for words in actions.iter().map(|a| &a.pre_neg[..]).chain([goal_neg]) {
+            for (x, &w) in needed.iter_mut().zip(words) {
+                *x |= w;
+            }
+        }
+        let negated: Vec<u32> = ones(&needed).map(|q| q as u32).collect();
+        let mut fact_of = vec![u32::MAX; n_atoms];
+        for (k, &q) in negated.iter().enumerate() {
+            fact_of[q as usize] = (n_atoms + k) as u32;
+        }
+        let falsity = |words: &[u64]| -> Vec<u32> {
+            ones(words)
+                .filter(|&q| q < n_atoms && fact_of[q] != u32::MAX)
+                .map(|q| fact_of[q])
+                .collect()
+        };
+        let t = (n_atoms + negated.len()) as u32; // TRUE
         let g = t + 1; // GOAL
-        let n = n_atoms + 2;
+        let n = t as usize + 2;
         let mut pre: Vec<Vec<u32>> = Vec::with_capacity(actions.len() + 1);
         let mut add: Vec<Vec<u32>> = Vec::with_capacity(actions.len() + 1);
         let mut cost = Vec::with_capacity(actions.len() + 1);
         for a in actions {
             let mut p: Vec<u32> = ones(&a.pre_pos).map(|q| q as u32).collect();
+            p.extend(falsity(&a.pre_neg));
             if p.is_empty() {
                 p.push(t);
             }
             pre.push(p);
-            add.push(ones(&a.add).map(|q| q as u32).collect());
+            let mut e: Vec<u32> = ones(&a.add).map(|q| q as u32).collect();
+            let deleted: Vec<u64> = (a.del.iter().zip(a.add.iter()))
+                .map(|(&d, &ad)| d & !ad)
+                .collect();
+            e.extend(falsity(&deleted));
+            add.push(e);
             cost.push(a.cost);
         }
         let mut gp: Vec<u32> = ones(goal_pos).map(|q| q as u32).collect();
+        gp.extend(falsity(goal_neg));
         if gp.is_empty() {
             gp.push(t);
         }
@@ -136,6 +172,16 @@ impl LmCut {
         let k = pre.len();
         LmCut {
             n,
+            n_atoms,
+            ext: vec![
+                0;
+                if negated.is_empty() {
+                    0
+                } else {
+                    (n - 2).div_ceil(64)
+                }
+            ],
+            negated,
             pre: IdLists::from_lists(&pre),
             add: IdLists::from_lists(&add),
             cost,
@@ -224,7 +270,27 @@ impl LmCut {
     pub fn estimate(&mut self, state: &[u64]) -> Option<u64> {
         self.left.copy_from_slice(&self.cost);
         self.record = false;
-        self.cuts(state, 0)
+        self.cuts_from(state, 0)
+    }
+
+    /// [`LmCut::cuts`] from `state` with its falsity facts added.
+    fn cuts_from(&mut self, state: &[u64], h: u64) -> Option<u64> {
+        if self.negated.is_empty() {
+            return self.cuts(state, h);
+        }
+        let mut ext = std::mem::take(&mut self.ext);
+        ext.fill(0);
+        for (x, &w) in ext.iter_mut().zip(state) {
+            *x = w;
+        }
+        for (k, &q) in self.negated.iter().enumerate() {
+            if !get(state, q as usize) {
+                set(&mut ext, self.n_atoms + k);
+            }
+        }
+        let h = self.cuts(&ext, h);
+        self.ext = ext;
+        h
     }
 
     /// An admissible estimate for `state` that keeps the landmarks it rests on (disjunctive
@@ -258,7 +324,7 @@ impl LmCut {
             }
         }
         self.record = true;
-        let h = self.cuts(state, h);
+        let h = self.cuts_from(state, h);
         self.record = false;
         h
     }

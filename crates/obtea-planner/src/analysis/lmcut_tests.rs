@@ -32,13 +32,13 @@ fn known_values_on_tiny_tasks() {
         action(&[1], &[2], &[], 3),
         action(&[0], &[2], &[], 10),
     ];
-    let mut h = LmCut::new(&acts, 3, &words(&[2]));
+    let mut h = LmCut::new(&acts, 3, &words(&[2]), &[]);
     assert_eq!(h.estimate(&words(&[0])), Some(5));
     assert_eq!(h.estimate(&words(&[1])), Some(3));
     assert_eq!(h.estimate(&words(&[2])), Some(0));
     // Two independent goal atoms: the costs add (h_max would say 3).
     let acts = [action(&[], &[0], &[], 2), action(&[], &[1], &[], 3)];
-    let mut h = LmCut::new(&acts, 2, &words(&[0, 1]));
+    let mut h = LmCut::new(&acts, 2, &words(&[0, 1]), &[]);
     assert_eq!(h.estimate(&words(&[])), Some(5));
     // Incremental: after the 2-cost action, its landmark is dropped and the other kept.
     assert_eq!(h.evaluate(&words(&[]), None), Some(5));
@@ -51,7 +51,7 @@ fn known_values_on_tiny_tasks() {
     assert_eq!(h.evaluate(&words(&[0]), Some((parent, 0))), Some(3));
     assert_eq!(h.landmarks().total(), 3);
     // Unreachable goal.
-    let mut h = LmCut::new(&acts, 3, &words(&[2]));
+    let mut h = LmCut::new(&acts, 3, &words(&[2]), &[]);
     assert_eq!(h.estimate(&words(&[])), None);
 }
 
@@ -112,7 +112,7 @@ fn admissible_fresh_and_incremental_on_random_tasks() {
             .collect();
         let goal = pick(&mut rng, 0.3);
         let gw = words(&goal);
-        let mut h = LmCut::new(&acts, n, &gw);
+        let mut h = LmCut::new(&acts, n, &gw, &[]);
         let hs: Vec<Option<u64>> = (0..(1u64 << n)).map(|s| h_star(&acts, s, gw[0])).collect();
         for s in 0..(1u64 << n) {
             let sw = Words::from_elem(s, 1);
@@ -164,4 +164,107 @@ fn admissible_fresh_and_incremental_on_random_tasks() {
             }
         }
     }
+}
+
+/// Optimal cost from `s` to a state holding `pos` and none of `neg`, with negative
+/// preconditions, by Dijkstra.
+fn h_star_neg(acts: &[FastAction], s: u64, pos: u64, neg: u64) -> Option<u64> {
+    let mut best: HashMap<u64, u64> = HashMap::new();
+    let mut queue = BinaryHeap::new();
+    best.insert(s, 0);
+    queue.push(std::cmp::Reverse((0u64, s)));
+    while let Some(std::cmp::Reverse((c, x))) = queue.pop() {
+        if best[&x] < c {
+            continue;
+        }
+        if x & pos == pos && x & neg == 0 {
+            return Some(c);
+        }
+        for a in acts {
+            if a.pre_pos[0] & !x == 0 && a.pre_neg[0] & x == 0 {
+                let y = (x & !a.del[0]) | a.add[0];
+                let c2 = c + a.cost;
+                if best.get(&y).is_none_or(|&b| c2 < b) {
+                    best.insert(y, c2);
+                    queue.push(std::cmp::Reverse((c2, y)));
+                }
+            }
+        }
+    }
+    None
+}
+
+#[test]
+fn negative_conditions_are_facts_of_their_own() {
+    // Atom 0 (a cell blocked) must be freed (cost 5) before the move (cost 1) reaches 1:
+    // ignoring the negative precondition gave 1, h* is 6.
+    let mut mv = action(&[], &[1], &[], 1);
+    mv.pre_neg = words(&[0]);
+    let acts = [mv, action(&[], &[], &[0], 5)];
+    let mut h = LmCut::new(&acts, 2, &words(&[1]), &words(&[]));
+    assert_eq!(h.estimate(&words(&[0])), Some(6));
+    assert_eq!(h.estimate(&words(&[])), Some(1));
+    // A negative goal: 0 false, from a state with 0.
+    let mut h = LmCut::new(&acts, 2, &words(&[]), &words(&[0]));
+    assert_eq!(h.estimate(&words(&[0])), Some(5));
+    assert_eq!(h.estimate(&words(&[])), Some(0));
+    // An action that deletes and adds 0 does not free it.
+    let acts = [acts[0].clone(), action(&[], &[0], &[0], 1)];
+    let mut h = LmCut::new(&acts, 2, &words(&[1]), &words(&[]));
+    assert_eq!(h.estimate(&words(&[0])), None);
+}
+
+#[test]
+fn admissible_with_negative_preconditions_and_goals_on_random_tasks() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+    let mut stronger = 0;
+    for _ in 0..300 {
+        let n = rng.gen_range(3..8usize);
+        let k = rng.gen_range(2..12usize);
+        let pick = |rng: &mut rand_chacha::ChaCha8Rng, p: f64| -> Vec<usize> {
+            (0..n).filter(|_| rng.gen_bool(p)).collect()
+        };
+        let acts: Vec<FastAction> = (0..k)
+            .map(|_| {
+                let mut a = action(
+                    &pick(&mut rng, 0.2),
+                    &pick(&mut rng, 0.3),
+                    &pick(&mut rng, 0.3),
+                    rng.gen_range(0..6),
+                );
+                a.pre_neg = words(&pick(&mut rng, 0.2));
+                a.pre_neg[0] &= !a.pre_pos[0];
+                a
+            })
+            .collect();
+        let (pos, neg) = (words(&pick(&mut rng, 0.3)), words(&pick(&mut rng, 0.2)));
+        let neg = Words::from_elem(neg[0] & !pos[0], 1);
+        let mut h = LmCut::new(&acts, n, &pos, &neg);
+        let mut weak = LmCut::new(&acts, n, &pos, &[]);
+        for s in 0..(1u64 << n) {
+            let sw = Words::from_elem(s, 1);
+            let opt = h_star_neg(&acts, s, pos[0], neg[0]);
+            let est = h.estimate(&sw);
+            assert_admissible(est, opt, "LM-cut with negative conditions");
+            let Some(e) = est else { continue };
+            // The positive-only relaxation is weaker or equal (it relaxes more).
+            let w = weak.estimate(&sw).unwrap_or(u64::MAX);
+            stronger += usize::from(e > w);
+            assert_eq!(h.evaluate(&sw, None), est, "recording changes nothing");
+            let (ops, ends) = (h.lm_ops.clone(), h.lm_ends.clone());
+            let parent = Landmarks {
+                ops: &ops,
+                ends: &ends,
+            };
+            for (i, a) in acts.iter().enumerate() {
+                if a.pre_pos[0] & !s != 0 || a.pre_neg[0] & s != 0 {
+                    continue;
+                }
+                let t = (s & !a.del[0]) | a.add[0];
+                let child = h.evaluate(&Words::from_elem(t, 1), Some((parent, i as u32)));
+                assert_admissible(child, h_star_neg(&acts, t, pos[0], neg[0]), "incremental");
+            }
+        }
+    }
+    assert!(stronger > 100, "only {stronger} estimates rose");
 }

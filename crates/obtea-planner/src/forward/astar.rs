@@ -334,7 +334,7 @@ fn search(
 ) -> Option<ForwardStats> {
     let w = proj.words;
     let (goal_pos, goal_neg) = goal.split_at(w);
-    let mut lmcut = LmCut::new(&proj.actions, proj.atoms.len(), goal_pos);
+    let mut lmcut = LmCut::new(&proj.actions, proj.atoms.len(), goal_pos, goal_neg);
     let mut store = LandmarkStore::new(LANDMARK_BYTES);
     let (by_pre, always) = successor_index(proj);
     let mut nodes = Nodes::default();
