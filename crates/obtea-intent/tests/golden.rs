@@ -20,11 +20,14 @@ const SETS: &[(&str, &str)] = &[
     ("cafe-wordings.txt", "cafe.toml"),
     ("cafe-heldout.txt", "cafe.toml"),
     ("cafe-newcomers.txt", "cafe.toml"),
+    ("cafe-clauses.txt", "cafe.toml"),
     ("virtualhome-instructions.txt", "virtualhome.toml"),
     ("virtualhome-wordings.txt", "virtualhome.toml"),
     ("virtualhome-newcomers.txt", "virtualhome.toml"),
+    ("virtualhome-clauses.txt", "virtualhome.toml"),
     ("robothow-small-wordings.txt", "robothow_small.toml"),
     ("robothow-small-newcomers.txt", "robothow_small.toml"),
+    ("robothow-small-clauses.txt", "robothow_small.toml"),
 ];
 
 /// One instruction's answer as one line: the goal, or the question with its options.
@@ -147,6 +150,14 @@ fn score(file: &str, scenario: &str) -> [usize; 6] {
             n[1] += asked as usize;
             n[2] += asked as usize;
             n[3] += (!asked && p.goal.is_some()) as usize;
+            if !asked {
+                println!(
+                    "MISS {file}:{}: {}\n     {}",
+                    pair.line,
+                    pair.instruction,
+                    answer_line(&p)
+                );
+            }
             continue;
         }
         let reference = sc.parse_goal(&pair.goal).expect("reference goal checks");
@@ -166,12 +177,11 @@ fn score(file: &str, scenario: &str) -> [usize; 6] {
     n
 }
 
-/// Prints the newcomer figures; the golden file pins every answer, this keeps the count of
-/// confident wrong goals from growing past what was measured.
-#[test]
-fn newcomer_sets_figures() {
+/// Prints the figures of the sets whose file name contains `kind`; returns the number of
+/// confident wrong goals.
+fn figures(kind: &str) -> usize {
     let mut wrong = 0;
-    for (file, scenario) in SETS.iter().filter(|(f, _)| f.contains("newcomers")) {
+    for (file, scenario) in SETS.iter().filter(|(f, _)| f.contains(kind)) {
         let [n, right, asked, bad, lack_asked, lack] = score(file, scenario);
         println!(
             "{file}: {n} items, IA≡ {:.1} % ({right}), asked back {asked}, confident wrong {bad}, lacking asked {lack_asked}/{lack}",
@@ -179,11 +189,33 @@ fn newcomer_sets_figures() {
         );
         wrong += bad;
     }
+    wrong
+}
+
+/// Prints the newcomer figures; the golden file pins every answer, this keeps the count of
+/// confident wrong goals from growing past what was measured.
+#[test]
+fn newcomer_sets_figures() {
+    let wrong = figures("newcomers");
     assert!(
         wrong <= MAX_CONFIDENT_WRONG,
         "{wrong} confident wrong goals"
     );
 }
 
+/// The clause-structure sets (issue #22 item 3, written before rules for them), scored the
+/// same way.
+#[test]
+fn newcomer_clause_sets_figures() {
+    let wrong = figures("clauses");
+    assert!(
+        wrong <= MAX_CONFIDENT_WRONG_CLAUSES,
+        "{wrong} confident wrong goals"
+    );
+}
+
 /// Confident wrong goals on the newcomer sets as last measured (lower it as they are fixed).
 const MAX_CONFIDENT_WRONG: usize = 14;
+
+/// Confident wrong goals on the clause sets as last measured.
+const MAX_CONFIDENT_WRONG_CLAUSES: usize = 6;
