@@ -131,199 +131,31 @@ fn t_span(t: &crate::words::Token) -> Range<usize> {
     t.span.clone()
 }
 
-/// Parses the (possibly rewritten) `tokens` of `text`.
+/// Parses the (possibly rewritten) `tokens` of `text`: the items' unknown words and
+/// mentions, each frame's resolved formula, the alternatives folded in, then the goal checked.
 fn parse_tokens(sc: &Scenario, lex: &Lexicon, text: &str, tokens: &[crate::words::Token]) -> Parse {
     let items = scan(lex, tokens);
     let fr = frames(lex, &items);
-    let mut mentioned: Vec<ObjectId> = Vec::new();
-    let mut unaccounted: Vec<Range<usize>> = Vec::new();
-    let mut clarification: Option<Clarification> = None;
-    let mut content = 0usize;
-    let mut blocking = false;
-    for (k, x) in items.iter().enumerate() {
-        match &x.it {
-            It::Mention { ids, .. } => {
-                content += 1;
-                for &o in ids {
-                    if !mentioned.contains(&o) {
-                        mentioned.push(o);
-                    }
-                }
-            }
-            It::Cue(_) => content += 1,
-            It::Unknown { object, action } => {
-                content += 1;
-                unaccounted.push(x.span.clone());
-                if *action {
-                    blocking = true;
-                }
-                // Only in a clause that asks for something (a cue or an object in it): "it's a
-                // mess, clean the floor" describes, "bring me a pizza" asks. The word stays
-                // unaccounted either way.
-                if *object && clarification.is_none() && requests_in_clause(&items, k) {
-                    clarification = Some(Clarification {
-                        reason: ClarifyReason::UnknownObject,
-                        question: format!(
-                            "This scenario has nothing called \"{}\". Which of these did you mean?",
-                            obtea_logic::echo(&x.text)
-                        ),
-                        options: closest_objects(
-                            sc,
-                            lex,
-                            &x.text,
-                            cue_objects(lex, &items[..k]).as_ref(),
-                            5,
-                        ),
-                        span: Some(x.span.clone()),
-                    });
-                }
-            }
-            _ => {}
-        }
-    }
-    let mut units: Vec<(Join, bool, F)> = Vec::new();
-    // (objects replaced, the alternative's own objects, its formula)
-    let mut alternatives: Vec<(Vec<ObjectId>, Vec<ObjectId>, F)> = Vec::new();
-    let mut cued_atoms = Vec::new();
-    let mut unused_count = 0;
-    // The join of a frame that says nothing passes to the next one ("…, or the AC isn't set
-    // low": the `or` was written before the frame that took no meaning).
-    let mut carry = Join::And;
-    for (fi, f) in fr.iter().enumerate() {
-        carry = carry.min(f.conns.join());
-        // "I'm at table 6": a place with no request is context (kept for ellipsis).
-        let context = is_context(f) || (f.senses.is_empty() && f.args.is_empty() && !f.neg);
-        if f.merged || f.narrated || context {
-            continue;
-        }
-        let mut r = resolve(sc, lex, &fr, fi);
-        if r.formula.is_none() && f.instead_of.as_ref().is_some_and(|x| !x.is_empty()) {
-            // An alternative whose words read as a cue its objects do not fit ("if you're out
-            // of yogurt, coffee works"): the alternative is its objects alone.
-            let mut bare = fr.clone();
-            bare[fi].senses.clear();
-            bare[fi].cue_span = None;
-            let rb = resolve(sc, lex, &bare, fi);
-            if rb.formula.is_some() {
-                r = rb;
-            }
-        }
-        unused_count += r.unused.len();
-        unaccounted.extend(r.unused.iter().cloned());
-        if r.empty {
-            if let Some(s) = &f.cue_span {
-                unaccounted.push(s.clone());
-            }
-            continue;
-        }
-        if clarification.is_none() && f.instead_of.is_none() {
-            if r.meanings.len() > 1 {
-                let mut names: Vec<&str> = Vec::new();
-                for &o in &r.used_objects {
-                    let name = sc.objects[o as usize].name.as_str();
-                    if !names.contains(&name) {
-                        names.push(name);
-                    }
-                }
-                clarification = Some(Clarification {
-                    reason: ClarifyReason::Ambiguous,
-                    question: format!("What should be done with {}?", names.join(" and ")),
-                    options: r.meanings.iter().map(|m| m.text(sc)).collect(),
-                    span: f.args.first().map(|a| a.span.clone()),
-                });
-            } else if let Some(ids) = &r.ambiguous {
-                clarification = Some(Clarification {
-                    reason: ClarifyReason::Ambiguous,
-                    question: "Which one do you mean?".into(),
-                    options: ids
-                        .iter()
-                        .map(|&o| sc.objects[o as usize].name.clone())
-                        .collect(),
-                    span: f.args.first().map(|a| a.span.clone()),
-                });
-            } else if let (Some(ids), None) = (&r.missing, &r.formula) {
-                clarification = Some(Clarification {
-                    reason: ClarifyReason::MissingArgument,
-                    question: format!(
-                        "Part of the request (\"{}\") lacks an object. Which one?",
-                        obtea_logic::echo(span_text(text, f))
-                    ),
-                    options: ids
-                        .iter()
-                        .map(|&o| sc.objects[o as usize].name.clone())
-                        .collect(),
-                    span: f.cue_span.clone(),
-                });
-            }
-        }
-        let Some(formula) = r.formula else {
-            // A request whose objects fit none of its meanings ("clean it" where "it" is the
-            // yogurt) is reported as not understood rather than dropped unseen. It does not
-            // make the parse incomplete: such cue words are often incidental ("it looks like
-            // it could use …", "keep it tidy").
-            if let Some(s) = &f.cue_span {
-                unaccounted.push(s.clone());
-            }
-            continue;
-        };
-        formula.atoms(&mut cued_atoms);
-        match (&f.instead_of, f.senses.is_empty()) {
-            (Some(x), _) if !x.is_empty() => {
-                let own: Vec<ObjectId> = f.args.iter().flat_map(|a| a.ids.clone()).collect();
-                alternatives.push((x.clone(), own, formula));
-            }
-            _ => {
-                let join = if units.is_empty() { Join::And } else { carry };
-                carry = Join::And;
-                units.push((join, f.either, formula));
-            }
-        }
-    }
-    let mut goal_formula = if units.is_empty() {
+    let mut survey = survey_items(sc, lex, &items);
+    let mut units = resolve_frames(sc, lex, text, &fr, &mut survey);
+    let mut goal_formula = if units.requests.is_empty() {
         None
     } else {
-        Some(combine(drop_steps(sc, units)))
+        Some(combine(drop_steps(sc, std::mem::take(&mut units.requests))))
     };
-    for (x, own, alt) in alternatives {
-        // "if there is no X, Y": each literal about X also accepts the same with Y.
+    for (x, own, alt) in units.alternatives {
         goal_formula = Some(match goal_formula {
             None => alt,
-            Some(g) => {
-                let alt_atoms = {
-                    let mut v = Vec::new();
-                    alt.atoms(&mut v);
-                    v
-                };
-                let only_objects = alt_atoms
-                    .iter()
-                    .all(|&a| sc.atoms[a as usize].args.iter().any(|o| !x.contains(o)));
-                let widen = |a: AtomId| -> Option<F> {
-                    let info = &sc.atoms[a as usize];
-                    let pos = info.args.iter().position(|o| x.contains(o))?;
-                    // The alternative's objects in X's place ("coffee is fine").
-                    let subs: Vec<F> = alt_atoms
-                        .iter()
-                        .filter_map(|&b| {
-                            // The alternative's object in that atom: one it names
-                            // ("the milk" of `IsLeftHolding(self,milk)`), else its first.
-                            let bi = &sc.atoms[b as usize];
-                            let o = bi
-                                .args
-                                .iter()
-                                .copied()
-                                .find(|o| own.contains(o))
-                                .or_else(|| bi.args.first().copied())?;
-                            let mut args = info.args.clone();
-                            args[pos] = o;
-                            sc.atom_id(info.predicate, &args).map(F::Lit)
-                        })
-                        .collect();
-                    (!subs.is_empty() && only_objects).then(|| F::or(subs))
-                };
-                g.widen(&widen)
-            }
+            Some(g) => widen_by_alternative(sc, g, &x, &own, &alt),
         });
     }
+    let Survey {
+        mentioned,
+        mut unaccounted,
+        mut clarification,
+        content,
+        blocking,
+    } = survey;
     if goal_formula.is_none() && clarification.is_none() {
         clarification = Some(Clarification {
             reason: ClarifyReason::NoGoal,
@@ -360,7 +192,8 @@ fn parse_tokens(sc: &Scenario, lex: &Lexicon, text: &str, tokens: &[crate::words
     };
     unaccounted.sort_by_key(|r| r.start);
     unaccounted.dedup();
-    let complete = clarification.is_none() && goal.is_some() && unused_count == 0 && !blocking;
+    let complete =
+        clarification.is_none() && goal.is_some() && units.unused_count == 0 && !blocking;
     Parse {
         goal: if clarification.is_none() { goal } else { None },
         goal_text,
@@ -369,9 +202,247 @@ fn parse_tokens(sc: &Scenario, lex: &Lexicon, text: &str, tokens: &[crate::words
         unaccounted,
         complete,
         mentioned,
-        cued_atoms,
+        cued_atoms: units.cued_atoms,
         readings: Vec::new(),
     }
+}
+
+/// What the items say before any frame is resolved: the objects mentioned, the unknown words
+/// (unaccounted), a question about an unknown object word, how many content items there are,
+/// and whether an unknown word stands where the action goes.
+struct Survey {
+    mentioned: Vec<ObjectId>,
+    unaccounted: Vec<Range<usize>>,
+    clarification: Option<Clarification>,
+    content: usize,
+    blocking: bool,
+}
+
+fn survey_items(sc: &Scenario, lex: &Lexicon, items: &[crate::items::Item]) -> Survey {
+    let mut out = Survey {
+        mentioned: Vec::new(),
+        unaccounted: Vec::new(),
+        clarification: None,
+        content: 0,
+        blocking: false,
+    };
+    for (k, x) in items.iter().enumerate() {
+        match &x.it {
+            It::Mention { ids, .. } => {
+                out.content += 1;
+                for &o in ids {
+                    if !out.mentioned.contains(&o) {
+                        out.mentioned.push(o);
+                    }
+                }
+            }
+            It::Cue(_) => out.content += 1,
+            It::Unknown { object, action } => {
+                out.content += 1;
+                out.unaccounted.push(x.span.clone());
+                if *action {
+                    out.blocking = true;
+                }
+                // Only in a clause that asks for something (a cue or an object in it): "it's a
+                // mess, clean the floor" describes, "bring me a pizza" asks. The word stays
+                // unaccounted either way.
+                if *object && out.clarification.is_none() && requests_in_clause(items, k) {
+                    out.clarification = Some(Clarification {
+                        reason: ClarifyReason::UnknownObject,
+                        question: format!(
+                            "This scenario has nothing called \"{}\". Which of these did you mean?",
+                            obtea_logic::echo(&x.text)
+                        ),
+                        options: closest_objects(
+                            sc,
+                            lex,
+                            &x.text,
+                            cue_objects(lex, &items[..k]).as_ref(),
+                            5,
+                        ),
+                        span: Some(x.span.clone()),
+                    });
+                }
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// The frames' formulas: requests with their joins, alternatives ("if there is no X, Y": the
+/// objects replaced, the alternative's own objects, its formula), the atoms cued, and how many
+/// mentions fit no slot.
+struct Resolution {
+    requests: Vec<(Join, bool, F)>,
+    alternatives: Vec<(Vec<ObjectId>, Vec<ObjectId>, F)>,
+    cued_atoms: Vec<AtomId>,
+    unused_count: usize,
+}
+
+/// Resolves every frame that asks for something; a frame's question (ambiguous meaning or
+/// object, missing argument) goes to `survey.clarification` unless one is there already.
+fn resolve_frames(
+    sc: &Scenario,
+    lex: &Lexicon,
+    text: &str,
+    fr: &[crate::frames::Frame],
+    survey: &mut Survey,
+) -> Resolution {
+    let mut out = Resolution {
+        requests: Vec::new(),
+        alternatives: Vec::new(),
+        cued_atoms: Vec::new(),
+        unused_count: 0,
+    };
+    // The join of a frame that says nothing passes to the next one ("…, or the AC isn't set
+    // low": the `or` was written before the frame that took no meaning).
+    let mut carry = Join::And;
+    for (fi, f) in fr.iter().enumerate() {
+        carry = carry.min(f.conns.join());
+        // "I'm at table 6": a place with no request is context (kept for ellipsis).
+        let context = is_context(f) || (f.senses.is_empty() && f.args.is_empty() && !f.neg);
+        if f.merged || f.narrated || context {
+            continue;
+        }
+        let mut r = resolve(sc, lex, fr, fi);
+        if r.formula.is_none() && f.instead_of.as_ref().is_some_and(|x| !x.is_empty()) {
+            // An alternative whose words read as a cue its objects do not fit ("if you're out
+            // of yogurt, coffee works"): the alternative is its objects alone.
+            let mut bare = fr.to_vec();
+            bare[fi].senses.clear();
+            bare[fi].cue_span = None;
+            let rb = resolve(sc, lex, &bare, fi);
+            if rb.formula.is_some() {
+                r = rb;
+            }
+        }
+        out.unused_count += r.unused.len();
+        survey.unaccounted.extend(r.unused.iter().cloned());
+        if r.empty {
+            if let Some(s) = &f.cue_span {
+                survey.unaccounted.push(s.clone());
+            }
+            continue;
+        }
+        if survey.clarification.is_none() && f.instead_of.is_none() {
+            survey.clarification = frame_question(sc, text, f, &r);
+        }
+        let Some(formula) = r.formula else {
+            // A request whose objects fit none of its meanings ("clean it" where "it" is the
+            // yogurt) is reported as not understood rather than dropped unseen. It does not
+            // make the parse incomplete: such cue words are often incidental ("it looks like
+            // it could use …", "keep it tidy").
+            if let Some(s) = &f.cue_span {
+                survey.unaccounted.push(s.clone());
+            }
+            continue;
+        };
+        formula.atoms(&mut out.cued_atoms);
+        match &f.instead_of {
+            Some(x) if !x.is_empty() => {
+                let own: Vec<ObjectId> = f.args.iter().flat_map(|a| a.ids.clone()).collect();
+                out.alternatives.push((x.clone(), own, formula));
+            }
+            _ => {
+                let join = if out.requests.is_empty() {
+                    Join::And
+                } else {
+                    carry
+                };
+                carry = Join::And;
+                out.requests.push((join, f.either, formula));
+            }
+        }
+    }
+    out
+}
+
+/// The question a resolved frame leaves: several meanings, an ambiguous object, or a slot
+/// nothing filled.
+fn frame_question(
+    sc: &Scenario,
+    text: &str,
+    f: &crate::frames::Frame,
+    r: &crate::resolve::Resolved,
+) -> Option<Clarification> {
+    let names_of = |ids: &[ObjectId]| -> Vec<String> {
+        ids.iter()
+            .map(|&o| sc.objects[o as usize].name.clone())
+            .collect()
+    };
+    if r.meanings.len() > 1 {
+        let mut names: Vec<&str> = Vec::new();
+        for &o in &r.used_objects {
+            let name = sc.objects[o as usize].name.as_str();
+            if !names.contains(&name) {
+                names.push(name);
+            }
+        }
+        return Some(Clarification {
+            reason: ClarifyReason::Ambiguous,
+            question: format!("What should be done with {}?", names.join(" and ")),
+            options: r.meanings.iter().map(|m| m.text(sc)).collect(),
+            span: f.args.first().map(|a| a.span.clone()),
+        });
+    }
+    if let Some(ids) = &r.ambiguous {
+        return Some(Clarification {
+            reason: ClarifyReason::Ambiguous,
+            question: "Which one do you mean?".into(),
+            options: names_of(ids),
+            span: f.args.first().map(|a| a.span.clone()),
+        });
+    }
+    if let (Some(ids), None) = (&r.missing, &r.formula) {
+        return Some(Clarification {
+            reason: ClarifyReason::MissingArgument,
+            question: format!(
+                "Part of the request (\"{}\") lacks an object. Which one?",
+                obtea_logic::echo(span_text(text, f))
+            ),
+            options: names_of(ids),
+            span: f.cue_span.clone(),
+        });
+    }
+    None
+}
+
+/// "if there is no X, Y": each literal of `g` about X also accepts the same with Y's objects
+/// (`own`: the objects the alternative names) in X's place.
+fn widen_by_alternative(sc: &Scenario, g: F, x: &[ObjectId], own: &[ObjectId], alt: &F) -> F {
+    let alt_atoms = {
+        let mut v = Vec::new();
+        alt.atoms(&mut v);
+        v
+    };
+    let only_objects = alt_atoms
+        .iter()
+        .all(|&a| sc.atoms[a as usize].args.iter().any(|o| !x.contains(o)));
+    let widen = |a: AtomId| -> Option<F> {
+        let info = &sc.atoms[a as usize];
+        let pos = info.args.iter().position(|o| x.contains(o))?;
+        // The alternative's objects in X's place ("coffee is fine").
+        let subs: Vec<F> = alt_atoms
+            .iter()
+            .filter_map(|&b| {
+                // The alternative's object in that atom: one it names ("the milk" of
+                // `IsLeftHolding(self,milk)`), else its first.
+                let bi = &sc.atoms[b as usize];
+                let o = bi
+                    .args
+                    .iter()
+                    .copied()
+                    .find(|o| own.contains(o))
+                    .or_else(|| bi.args.first().copied())?;
+                let mut args = info.args.clone();
+                args[pos] = o;
+                sc.atom_id(info.predicate, &args).map(F::Lit)
+            })
+            .collect();
+        (!subs.is_empty() && only_objects).then(|| F::or(subs))
+    };
+    g.widen(&widen)
 }
 
 /// Drops requests that are steps towards a later one: a unit of positive literals that every

@@ -130,6 +130,9 @@ pub(crate) fn resolve(sc: &Scenario, lex: &Lexicon, all: &[Frame], fi: usize) ->
     }
 }
 
+/// One reading of `frame` with phrase `p` (pattern `pat`, `None` without a cue): the mentions'
+/// slots, their segments, empty slots filled, then the formula and the score that ranks it
+/// among the frame's other readings.
 fn attempt(
     sc: &Scenario,
     all: &[Frame],
@@ -145,21 +148,78 @@ fn attempt(
     }
     let n = p.slot_objects.len();
     let mut resolved = Resolved::default();
-    // A source ("from the fridge") fills a slot only of a pattern that says where from.
-    let says_source = pat.is_some_and(|pi| {
+    let (mut roles, pronoun_groups) = roles(all, fi, p, pat);
+    let seg = segments(frame, p, pat, &mut roles, &pronoun_groups, &mut resolved);
+    let Segmented {
+        mut segments,
+        used,
+        splits,
+    } = seg;
+    let fill = fill_empty_slots(all, fi, p, pat, &mut segments, used, &mut resolved);
+    let mut complete = fill.complete;
+    // A mention after a preposition in the last of several slots ("not on the bar").
+    let located_last = frame
+        .args
+        .iter()
+        .zip(&roles)
+        .filter(|(a, r)| a.located && n >= 2 && **r == Some(n - 1))
+        .count();
+    let trailing_hits = pat.map_or(0, |pi| {
         p.trailing[pi]
             .iter()
-            .chain(&p.particles[pi])
-            .any(|w| SOURCE_WORDS.contains(&w.as_str()))
+            .filter(|w| frame.words.contains(w))
+            .count()
     });
-    // A source this pattern does not take: it fills no slot and is not reported unused.
-    let stray_source = |a: &Arg| a.source && !says_source;
-    // Roles of explicit mentions.
+    // An ellipsis is a guess, so a reading without one is preferred; but objects named with no
+    // request of their own before a request without a cue ("I'm at table 1. A coffee, please")
+    // were said for it: there the reading that uses them is preferred.
+    let ellipsis_score =
+        if (frame.senses.is_empty() || for_speaker(frame)) && all[..fi].iter().any(is_context) {
+            fill.ellipsis
+        } else {
+            -fill.ellipsis
+        } + fill.spoken_place as i64;
+    if used == 0 && n > 0 && takes_none_named(sc, frame, p) {
+        complete = false;
+    }
+    if !complete {
+        resolved.empty = used == 0 && frame.args.iter().all(|a| !a.pronoun);
+        let score = (false, used, trailing_hits, 0, -fill.ellipsis, -splits);
+        return Some(Attempt { score, resolved });
+    }
+    let denial = pat.is_some_and(|pi| p.denies[pi]);
+    let formula = instantiate_segments(sc, frame, p, denial, &segments, &mut resolved)?;
+    resolved.formula = Some(formula);
+    let fixed = if n > 0 { 0 } else { 1 };
+    Some(Attempt {
+        score: (
+            true,
+            used + fixed,
+            trailing_hits,
+            located_last,
+            ellipsis_score,
+            -splits,
+        ),
+        resolved,
+    })
+}
+
+/// The slot each argument of frame `fi` takes in `p` (`None`: none), and for a pronoun that
+/// takes one, its antecedent group.
+fn roles(
+    all: &[Frame],
+    fi: usize,
+    p: &Phrase,
+    pat: Option<usize>,
+) -> (Vec<Option<usize>>, Vec<Option<Group>>) {
+    let frame = &all[fi];
+    let n = p.slot_objects.len();
+    let says_source = says_source(p, pat);
     let mut roles: Vec<Option<usize>> = frame
         .args
         .iter()
         .map(|a| {
-            if a.pronoun || stray_source(a) {
+            if a.pronoun || (a.source && !says_source) {
                 None
             } else {
                 slot_of(p, a)
@@ -182,11 +242,44 @@ fn attempt(
             }
         }
     }
-    // Groups of consecutive arguments with the same slot, then segments.
+    (roles, pronoun_groups)
+}
+
+/// Whether pattern `pat` of `p` says where something comes from: a source ("from the fridge")
+/// fills a slot only of such a pattern.
+fn says_source(p: &Phrase, pat: Option<usize>) -> bool {
+    pat.is_some_and(|pi| {
+        p.trailing[pi]
+            .iter()
+            .chain(&p.particles[pi])
+            .any(|w| SOURCE_WORDS.contains(&w.as_str()))
+    })
+}
+
+/// The arguments grouped into segments (one request each), with how many took a slot and how
+/// many segments started with nothing between the mentions to mark them.
+struct Segmented {
+    segments: Vec<Segment>,
+    used: usize,
+    splits: i64,
+}
+
+/// Groups of consecutive arguments with the same slot, then segments; arguments that take no
+/// slot go to `resolved.unused` (a source the pattern does not take is understood, not unused).
+fn segments(
+    frame: &Frame,
+    p: &Phrase,
+    pat: Option<usize>,
+    roles: &mut [Option<usize>],
+    pronoun_groups: &[Option<Group>],
+    resolved: &mut Resolved,
+) -> Segmented {
+    let n = p.slot_objects.len();
+    let says_source = says_source(p, pat);
+    let stray_source = |a: &Arg| a.source && !says_source;
     let mut segments: Vec<Segment> = Vec::new();
     let mut used = 0;
     let mut last_role: Option<usize> = None;
-    let mut ellipsis = 0i64;
     let mut splits = 0i64;
     for (k, a) in frame.args.iter().enumerate() {
         // A place after a preposition whose slot is already filled, with no `and`/`or` before
@@ -223,6 +316,7 @@ fn attempt(
         } else {
             ids
         };
+        let or = pronoun_groups[k].as_ref().is_some_and(|g| g.or);
         let same_group =
             last_role == Some(s) && a.conns.any() && a.conns.is_list() && !segments.is_empty();
         if same_group {
@@ -239,7 +333,6 @@ fn attempt(
                 splits += 1;
             }
             let mut slots = vec![None; n];
-            let or = pronoun_groups[k].as_ref().is_some_and(|g| g.or);
             slots[s] = Some(Group { ids, or });
             segments.push(Segment {
                 slots,
@@ -252,7 +345,6 @@ fn attempt(
             });
         } else {
             let seg = segments.last_mut().unwrap();
-            let or = pronoun_groups[k].as_ref().is_some_and(|g| g.or);
             seg.slots[s] = Some(Group { ids, or });
             seg.either |= a.either;
         }
@@ -265,9 +357,40 @@ fn attempt(
             either: false,
         });
     }
-    // Fill empty slots: neighbouring segment, the only object that fits, an earlier mention.
-    let mut complete = true;
-    let mut spoken_place = 0;
+    Segmented {
+        segments,
+        used,
+        splits,
+    }
+}
+
+/// How the empty slots were filled: all of them (`complete`), by how many ellipses, and how
+/// many with the place the speaker said they are at.
+struct Filled {
+    complete: bool,
+    ellipsis: i64,
+    spoken_place: usize,
+}
+
+/// Fills empty slots: from a neighbouring segment, the only object that fits, an earlier
+/// mention (ellipsis) or the speaker's place. A slot left empty after a mention took another
+/// one is reported in `resolved.missing`.
+fn fill_empty_slots(
+    all: &[Frame],
+    fi: usize,
+    p: &Phrase,
+    pat: Option<usize>,
+    segments: &mut [Segment],
+    used: usize,
+    resolved: &mut Resolved,
+) -> Filled {
+    let frame = &all[fi];
+    let n = p.slot_objects.len();
+    let mut out = Filled {
+        complete: true,
+        ellipsis: 0,
+        spoken_place: 0,
+    };
     let elided_subject = |s: usize| {
         frame.args.is_empty()
             && frame.conns.is_plain_and()
@@ -293,12 +416,12 @@ fn attempt(
                 None if used > 0 || elided_subject(s) => {
                     match antecedent(all, fi, 0, &p.slot_objects[s]) {
                         Some(g) => {
-                            ellipsis += 1;
+                            out.ellipsis += 1;
                             Some(g)
                         }
                         None => {
                             let g = speaker_place(all, fi, &p.slot_objects[s]);
-                            spoken_place += usize::from(g.is_some());
+                            out.spoken_place += usize::from(g.is_some());
                             g
                         }
                     }
@@ -308,7 +431,7 @@ fn attempt(
             match fill {
                 Some(g) => segments[si].slots[s] = Some(g),
                 None => {
-                    complete = false;
+                    out.complete = false;
                     if used > 0 {
                         resolved.missing = Some(p.slot_objects[s].iter().copied().collect());
                     }
@@ -316,56 +439,42 @@ fn attempt(
             }
         }
     }
-    // A mention after a preposition in the last of several slots ("not on the bar").
-    let located_last = frame
-        .args
-        .iter()
-        .zip(&roles)
-        .filter(|(a, r)| a.located && n >= 2 && **r == Some(n - 1))
-        .count();
-    let trailing_hits = pat.map_or(0, |pi| {
-        p.trailing[pi]
+    out
+}
+
+/// A reading that takes none of the objects the request names, and fills its slots only with
+/// the one object that fits them, is not what was asked ("move close the water table" is not
+/// "close the curtain") unless that object is named after one of them, as a part or setting of
+/// it ("turn the air conditioning down": the AC's temperature).
+fn takes_none_named(sc: &Scenario, frame: &Frame, p: &Phrase) -> bool {
+    if !frame.args.iter().any(|a| !a.pronoun && !a.source) {
+        return false;
+    }
+    let name = |o: ObjectId| sc.objects[o as usize].name.to_lowercase();
+    let named_after = p.slot_objects.iter().flatten().any(|&d| {
+        frame
+            .args
             .iter()
-            .filter(|w| frame.words.contains(w))
-            .count()
+            .flat_map(|a| &a.ids)
+            .any(|&o| o != d && name(d).contains(&name(o)))
     });
-    let has_slots = n > 0;
-    // An ellipsis is a guess, so a reading without one is preferred; but objects named with no
-    // request of their own before a request without a cue ("I'm at table 1. A coffee, please")
-    // were said for it: there the reading that uses them is preferred.
-    let ellipsis_score =
-        if (frame.senses.is_empty() || for_speaker(frame)) && all[..fi].iter().any(is_context) {
-            ellipsis
-        } else {
-            -ellipsis
-        } + spoken_place as i64;
-    // A reading that takes none of the objects the request names, and fills its slots only
-    // with the one object that fits them, is not what was asked ("move close the water table"
-    // is not "close the curtain") unless that object is named after one of them, as a part or
-    // setting of it ("turn the air conditioning down": the AC's temperature).
-    if used == 0 && n > 0 && frame.args.iter().any(|a| !a.pronoun && !a.source) {
-        let name = |o: ObjectId| sc.objects[o as usize].name.to_lowercase();
-        let named_after = p.slot_objects.iter().flatten().any(|&d| {
-            frame
-                .args
-                .iter()
-                .flat_map(|a| &a.ids)
-                .any(|&o| o != d && name(d).contains(&name(o)))
-        });
-        if !named_after {
-            complete = false;
-        }
-    }
-    if !complete {
-        resolved.empty = used == 0 && frame.args.iter().all(|a| !a.pronoun);
-        let score = (false, used, trailing_hits, 0, -ellipsis, -splits);
-        return Some(Attempt { score, resolved });
-    }
-    // Instantiate.
-    let denial = pat.is_some_and(|pi| p.denies[pi]);
+    !named_after
+}
+
+/// The formula of the filled segments: each instantiated and combined by its join; a negated
+/// frame or a denying pattern ("I won't need …") negates each combination. `None` when no
+/// combination instantiates.
+fn instantiate_segments(
+    sc: &Scenario,
+    frame: &Frame,
+    p: &Phrase,
+    denial: bool,
+    segments: &[Segment],
+    resolved: &mut Resolved,
+) -> Option<F> {
     let mut units: Vec<(Join, bool, F)> = Vec::new();
     let mut negated: Vec<F> = Vec::new();
-    for seg in &segments {
+    for seg in segments {
         let groups: Vec<Group> = seg.slots.iter().map(|g| g.clone().unwrap()).collect();
         for g in &groups {
             resolved.used_objects.extend(g.ids.iter().copied());
@@ -386,22 +495,7 @@ fn attempt(
     } else {
         crate::formula::combine(units)
     };
-    if formula.is_empty() {
-        return None;
-    }
-    resolved.formula = Some(formula);
-    let fixed = if has_slots { 0 } else { 1 };
-    Some(Attempt {
-        score: (
-            true,
-            used + fixed,
-            trailing_hits,
-            located_last,
-            ellipsis_score,
-            -splits,
-        ),
-        resolved,
-    })
+    (!formula.is_empty()).then_some(formula)
 }
 
 /// A frame of places only, without a cue or negation ("I'm at table 6"): context, not a request.
