@@ -256,6 +256,7 @@ pub fn run_interpret(
             "goal": o.goal.as_ref().map(|g| g.formula.to_string()),
             "dnf": o.goal.as_ref().map(|g| g.dnf.terms.iter().map(|t| t.iter().map(|&l| sc.literal_name(l)).collect::<Vec<_>>()).collect::<Vec<_>>()),
             "clarification": o.clarification, "confidence": o.parse.confidence, "unaccounted": unaccounted,
+            "not_understood": o.parse.not_understood.iter().filter_map(|r| instruction.get(r.clone())).collect::<Vec<_>>(),
             "rounds": o.rounds(), "warning": o.warning, "readings": readings, "error": o.llm_error.as_ref().map(ToString::to_string),
         });
         write_stdout(&(pretty_json(&v) + "\n"))?;
@@ -291,9 +292,13 @@ pub fn run_interpret(
             }
             _ => {}
         }
-        let not_understood = unaccounted
+        // The parts of the instruction the goal does not cover, a phrase per clause.
+        let not_understood = o
+            .parse
+            .not_understood
             .iter()
-            .map(|u| obtea_logic::echo(u))
+            .filter_map(|r| instruction.get(r.clone()))
+            .map(obtea_logic::echo)
             .collect::<Vec<_>>();
         writeln!(
             t,

@@ -127,9 +127,24 @@ struct Builder<'l> {
     /// The objects of the latest mention not after a preposition: what "it" in "if it is sold
     /// out" stands for.
     last_thing: Vec<ObjectId>,
+    /// A condition on the state being read: the first of its frames, and the item it ends at.
+    state_condition: Option<(usize, usize)>,
 }
 
 impl Builder<'_> {
+    /// Ends a condition on the state: its frames narrate (they ask for nothing) and what follows
+    /// is a clause of its own.
+    fn end_state_condition(&mut self) {
+        self.flush();
+        if let Some((from, _)) = self.state_condition.take() {
+            for f in &mut self.frames[from..] {
+                f.narrated = true;
+            }
+        }
+        self.cur = None;
+        self.neg = false;
+    }
+
     /// Gives the pending mentions a home: the frame they continue, or a frame of their own.
     fn flush(&mut self) {
         if self.pending.is_empty() {
@@ -433,9 +448,13 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
         continues: None,
         condition: None,
         last_thing: Vec::new(),
+        state_condition: None,
     };
     let mut k = 0;
     while k < items.len() {
+        if b.state_condition.is_some_and(|(_, end)| k == end) {
+            b.end_state_condition();
+        }
         let x = &items[k];
         k += 1;
         match &x.it {
@@ -477,6 +496,13 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                         // state the goal language cannot say; its objects are not requests.
                         // Its unknown words stay unaccounted.
                         k = end;
+                    } else if let Some(end) = state_condition_end(items, k, !b.frames.is_empty()) {
+                        // "If the hall light is on, switch it off", "put them down if you're
+                        // holding the chips": a condition on the state, not a request; its
+                        // frames narrate, their mentions stay what "it" refers to.
+                        b.flush();
+                        b.cur = None;
+                        b.state_condition = Some((b.frames.len(), end));
                     }
                 }
                 Function::Unavailable => {}
@@ -523,9 +549,17 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                 }
                 b.cue(senses, x.span.clone());
                 let verb = x.text.split(' ').next().unwrap_or_default();
-                let narrated = k >= 2
-                    && is_past(verb)
-                    && NARRATING_SUBJECTS.contains(&items[k - 2].text.as_str());
+                // "The guests at table 1 are leaving soon": a verb-first cue in the progressive
+                // after a subject other than the robot narrates too.
+                let progressive = k >= 3
+                    && verb.ends_with("ing")
+                    && matches!(items[k - 2].text.as_str(), "is" | "are" | "was" | "were")
+                    && matches!(items[k - 3].it, It::Mention { .. } | It::Unknown { .. })
+                    && senses.iter().all(|&(_, _, slot_first)| !slot_first);
+                let narrated = progressive
+                    || (k >= 2
+                        && is_past(verb)
+                        && NARRATING_SUBJECTS.contains(&items[k - 2].text.as_str()));
                 if let (true, Some(c)) = (narrated, b.cur) {
                     b.frames[c].narrated = true;
                 }
@@ -555,7 +589,37 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
         }
     }
     b.flush();
+    if b.state_condition.is_some() {
+        b.end_state_condition();
+    }
     particles_distributed(lex, b.frames)
+}
+
+/// Where the state condition opened by the `if` before item `from` ends: the first sentence
+/// end, comma or `then` after it, when a request follows it there (a leading condition) or one
+/// came before it (`after_request`: a trailing one). `None` for an `if` that conditions
+/// nothing ("if you can, …" has no object).
+fn state_condition_end(items: &[Item], from: usize, after_request: bool) -> Option<usize> {
+    let end = items[from..]
+        .iter()
+        .position(|x| {
+            matches!(
+                x.it,
+                It::Stop | It::Comma | It::Func(Function::Then | Function::Otherwise)
+            )
+        })
+        .map_or(items.len(), |p| from + p);
+    let window = &items[from..end];
+    let about = window
+        .iter()
+        .any(|w| matches!(w.it, It::Mention { .. } | It::Func(Function::Pronoun)));
+    let states = window.iter().any(|w| matches!(w.it, It::Cue(_)));
+    let leading = items[end..]
+        .iter()
+        .take_while(|x| !matches!(x.it, It::Stop))
+        .any(|x| matches!(x.it, It::Cue(_)));
+    let at_sentence_end = end == items.len() || matches!(items[end].it, It::Stop);
+    (about && states && (leading || (after_request && at_sentence_end))).then_some(end)
 }
 
 /// "turn the faucet off and the TV on": a verb whose coordinated objects each have their own

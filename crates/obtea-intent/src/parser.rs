@@ -53,6 +53,10 @@ pub struct Parse {
     pub confidence: f64,
     /// Spans of words the parse did not use (byte ranges into the instruction).
     pub unaccounted: Vec<Range<usize>>,
+    /// The parts of the instruction the goal does not cover, one phrase per clause (byte
+    /// ranges): each unused word with the words between it and the clause's other unused
+    /// ones, and a negation right before them ("don't make it too cold").
+    pub not_understood: Vec<Range<usize>>,
     /// Whether the parse accounts for the whole request: no question, no unused mention, no
     /// unknown word in an object or action position.
     pub complete: bool,
@@ -74,6 +78,7 @@ impl Parse {
             clarification: None,
             confidence: 1.0,
             unaccounted: Vec::new(),
+            not_understood: Vec::new(),
             complete: true,
             mentioned: Vec::new(),
             cued_atoms: Vec::new(),
@@ -153,9 +158,23 @@ fn parse_tokens(sc: &Scenario, lex: &Lexicon, text: &str, tokens: &[crate::words
         mentioned,
         mut unaccounted,
         mut clarification,
+        fallback,
         content,
         blocking,
     } = survey;
+    if clarification.is_none() {
+        let guessed = |k: usize| {
+            let clause = clause_of(&items, k);
+            units
+                .guessed
+                .iter()
+                .any(|span| clause_of_span(&items, span) == Some(clause.clone()))
+        };
+        clarification = fallback
+            .iter()
+            .find(|&&k| goal_formula.is_none() || guessed(k))
+            .map(|&k| unknown_object_question(sc, lex, &items, k));
+    }
     if goal_formula.is_none() && clarification.is_none() {
         clarification = Some(Clarification {
             reason: ClarifyReason::NoGoal,
@@ -192,6 +211,16 @@ fn parse_tokens(sc: &Scenario, lex: &Lexicon, text: &str, tokens: &[crate::words
     };
     unaccounted.sort_by_key(|r| r.start);
     unaccounted.dedup();
+    // A word the goal does say after all is understood: a mention of an object in it ("I'm
+    // done with the computer, turn it off"), a cue split from its particle whose predicate is
+    // in it ("switch it off").
+    let in_goal = goal_formula.as_ref().map_or_else(Vec::new, |f| {
+        let mut v = Vec::new();
+        f.atoms(&mut v);
+        v
+    });
+    let said = |x: &crate::items::Item| said_by_goal(sc, lex, &in_goal, x);
+    let not_understood = not_understood(&items, &unaccounted, &said);
     let complete =
         clarification.is_none() && goal.is_some() && units.unused_count == 0 && !blocking;
     Parse {
@@ -200,6 +229,7 @@ fn parse_tokens(sc: &Scenario, lex: &Lexicon, text: &str, tokens: &[crate::words
         clarification,
         confidence,
         unaccounted,
+        not_understood,
         complete,
         mentioned,
         cued_atoms: units.cued_atoms,
@@ -208,13 +238,18 @@ fn parse_tokens(sc: &Scenario, lex: &Lexicon, text: &str, tokens: &[crate::words
 }
 
 /// What the items say before any frame is resolved: the objects mentioned, the unknown words
-/// (unaccounted), a question about an unknown object word, how many content items there are,
-/// and whether an unknown word stands where the action goes.
+/// (unaccounted), a question about an unknown word in an object slot, how many content items
+/// there are.
 struct Survey {
     mentioned: Vec<ObjectId>,
     unaccounted: Vec<Range<usize>>,
     clarification: Option<Clarification>,
+    /// Unknown object words outside every slot of a cue, in a clause that asks for something:
+    /// asked about when the instruction gives no goal, or when their clause's reading is only
+    /// guessed from its mentions (no cue).
+    fallback: Vec<usize>,
     content: usize,
+    /// An unknown word stands where the action goes: the parse is not complete.
     blocking: bool,
 }
 
@@ -223,9 +258,11 @@ fn survey_items(sc: &Scenario, lex: &Lexicon, items: &[crate::items::Item]) -> S
         mentioned: Vec::new(),
         unaccounted: Vec::new(),
         clarification: None,
+        fallback: Vec::new(),
         content: 0,
         blocking: false,
     };
+    let in_slot = unknowns_in_slots(items);
     for (k, x) in items.iter().enumerate() {
         match &x.it {
             It::Mention { ids, .. } => {
@@ -243,31 +280,200 @@ fn survey_items(sc: &Scenario, lex: &Lexicon, items: &[crate::items::Item]) -> S
                 if *action {
                     out.blocking = true;
                 }
-                // Only in a clause that asks for something (a cue or an object in it): "it's a
-                // mess, clean the floor" describes, "bring me a pizza" asks. The word stays
-                // unaccounted either way.
-                if *object && out.clarification.is_none() && requests_in_clause(items, k) {
-                    out.clarification = Some(Clarification {
-                        reason: ClarifyReason::UnknownObject,
-                        question: format!(
-                            "This scenario has nothing called \"{}\". Which of these did you mean?",
-                            obtea_logic::echo(&x.text)
-                        ),
-                        options: closest_objects(
-                            sc,
-                            lex,
-                            &x.text,
-                            cue_objects(lex, &items[..k]).as_ref(),
-                            5,
-                        ),
-                        span: Some(x.span.clone()),
-                    });
+                // Only a word where an object of a request goes asks ("bring me a pizza"); a
+                // word of the scene around a request ("my friend just arrived at table 2,
+                // bring her a coffee") is reported as not understood and the reading stands.
+                // When the instruction gives no goal at all, the first unknown word in a clause
+                // that asks for something is what to ask about.
+                let slot = in_slot[k];
+                let fallback = !slot && *object && requests_in_clause(items, k);
+                if slot && out.clarification.is_none() {
+                    out.clarification = Some(unknown_object_question(sc, lex, items, k));
+                } else if fallback {
+                    out.fallback.push(k);
                 }
             }
             _ => {}
         }
     }
     out
+}
+
+/// "This scenario has nothing called …": the question about the unknown word at item `k`.
+fn unknown_object_question(
+    sc: &Scenario,
+    lex: &Lexicon,
+    items: &[crate::items::Item],
+    k: usize,
+) -> Clarification {
+    let x = &items[k];
+    Clarification {
+        reason: ClarifyReason::UnknownObject,
+        question: format!(
+            "This scenario has nothing called \"{}\". Which of these did you mean?",
+            obtea_logic::echo(&x.text)
+        ),
+        options: closest_objects(sc, lex, &x.text, cue_objects(lex, &items[..k]).as_ref(), 5),
+        span: Some(x.span.clone()),
+    }
+}
+
+/// One phrase per clause (between sentence ends, commas and "but") that has unaccounted
+/// words: from its first unaccounted item to its last, with a negation (and the "do" of
+/// "don't") right before it.
+fn not_understood(
+    items: &[crate::items::Item],
+    unaccounted: &[Range<usize>],
+    said: &dyn Fn(&crate::items::Item) -> bool,
+) -> Vec<Range<usize>> {
+    let unused = |x: &crate::items::Item| {
+        !said(x)
+            && unaccounted
+                .iter()
+                .any(|u| u.start <= x.span.start && x.span.end <= u.end)
+    };
+    let boundary = |x: &crate::items::Item| {
+        matches!(x.it, It::Stop | It::Comma) || x.text.eq_ignore_ascii_case("but")
+    };
+    let mut out: Vec<Range<usize>> = Vec::new();
+    let mut start = 0;
+    while start < items.len() {
+        let end = items[start..]
+            .iter()
+            .position(boundary)
+            .map_or(items.len(), |p| start + p);
+        let clause = &items[start..end];
+        if let (Some(a), Some(b)) = (
+            clause.iter().position(unused),
+            clause.iter().rposition(unused),
+        ) {
+            let mut a = a;
+            let negation = |x: &crate::items::Item| matches!(x.it, It::Func(Function::Not));
+            let auxiliary = |x: &crate::items::Item| {
+                matches!(x.text.to_lowercase().as_str(), "do" | "does" | "did")
+            };
+            // "not too high": a negation before the words that qualify the unused one.
+            let mut q = a;
+            while q > 0 && matches!(clause[q - 1].it, It::Func(Function::Filler | Function::Det)) {
+                q -= 1;
+            }
+            if q > 0 && negation(&clause[q - 1]) {
+                a = q;
+            }
+            while a > 0
+                && (negation(&clause[a - 1]) || (auxiliary(&clause[a - 1]) && negation(&clause[a])))
+            {
+                a -= 1;
+            }
+            out.push(clause[a].span.start..clause[b].span.end);
+        }
+        start = end + 1;
+    }
+    out
+}
+
+/// Whether the goal's atoms (`in_goal`) say what item `x` says: an object it mentions, or the
+/// predicate of one of its cue's phrases.
+fn said_by_goal(sc: &Scenario, lex: &Lexicon, in_goal: &[AtomId], x: &crate::items::Item) -> bool {
+    match &x.it {
+        It::Mention { ids, .. } => in_goal
+            .iter()
+            .any(|&a| sc.atoms[a as usize].args.iter().any(|o| ids.contains(o))),
+        It::Cue(senses) => senses.iter().any(|&(p, _, _)| {
+            let mut preds = Vec::new();
+            lex.phrases[p].template.predicates(&mut preds);
+            in_goal
+                .iter()
+                .any(|&a| preds.contains(&sc.atoms[a as usize].predicate))
+        }),
+        _ => false,
+    }
+}
+
+/// The items of the clause of item `k`: between sentence ends and commas.
+fn clause_of(items: &[crate::items::Item], k: usize) -> Range<usize> {
+    let boundary = |x: &crate::items::Item| matches!(x.it, It::Stop | It::Comma);
+    let start = items[..k].iter().rposition(boundary).map_or(0, |p| p + 1);
+    let end = items[k..]
+        .iter()
+        .position(boundary)
+        .map_or(items.len(), |p| k + p);
+    start..end
+}
+
+/// The clause of the item that starts at `span`'s start.
+fn clause_of_span(items: &[crate::items::Item], span: &Range<usize>) -> Option<Range<usize>> {
+    let k = items.iter().position(|x| x.span.start == span.start)?;
+    Some(clause_of(items, k))
+}
+
+/// Which unknown words stand where an object of a request goes: in the noun phrases that
+/// follow a cue (after its determiners and words like "me", "over"), joined by determiners,
+/// prepositions, "of" and list connectives ("bring a croissant and a coffee", "a cup of tea at
+/// table 3", "a coffee to the patio"); and in a clause without a cue that is only such noun
+/// phrases up to its end ("A pizza and a coffee for table 2."). An unknown word that is the
+/// subject of a clause ("the sun is in my eyes", "the guests at table 1 are leaving") is none.
+fn unknowns_in_slots(items: &[crate::items::Item]) -> Vec<bool> {
+    let mut in_slot = vec![false; items.len()];
+    let boundary = |x: &crate::items::Item| matches!(x.it, It::Stop | It::Comma);
+    let passable = |x: &crate::items::Item| match &x.it {
+        It::Mention { .. } | It::Unknown { .. } | It::Ignored => true,
+        // "but" starts a clause of its own ("… but the guests are cold").
+        It::Func(Function::And) => !x.text.eq_ignore_ascii_case("but"),
+        It::Func(Function::Det | Function::Prep | Function::Or | Function::Either) => true,
+        _ => false,
+    };
+    // The noun phrases from `from`: the unknown object words in them, and where they end.
+    let chain = |from: usize| -> (Vec<usize>, usize) {
+        let mut found = Vec::new();
+        let mut j = from;
+        while j < items.len() && passable(&items[j]) {
+            if matches!(items[j].it, It::Unknown { object: true, .. }) {
+                found.push(j);
+            }
+            j += 1;
+        }
+        (found, j)
+    };
+    let mut clause_start = 0;
+    let mut clause_has_cue = false;
+    for k in 0..items.len() {
+        if boundary(&items[k]) {
+            clause_start = k + 1;
+            clause_has_cue = false;
+            continue;
+        }
+        if matches!(items[k].it, It::Cue(_)) {
+            clause_has_cue = true;
+            let mut j = k + 1;
+            while j < items.len()
+                && matches!(
+                    items[j].it,
+                    It::Func(Function::Det | Function::Filler) | It::Ignored
+                )
+            {
+                j += 1;
+            }
+            for u in chain(j).0 {
+                in_slot[u] = true;
+            }
+        }
+        if k == clause_start {
+            // A clause of noun phrases only, without a cue anywhere in it.
+            let (found, end) = chain(k);
+            let ends_clause = end == items.len() || boundary(&items[end]);
+            let cue_in_clause = items[k..]
+                .iter()
+                .take_while(|x| !boundary(x))
+                .any(|x| matches!(x.it, It::Cue(_)));
+            if ends_clause && !cue_in_clause && !clause_has_cue {
+                for u in found {
+                    in_slot[u] = true;
+                }
+            }
+        }
+    }
+    in_slot
 }
 
 /// The frames' formulas: requests with their joins, alternatives ("if there is no X, Y": the
@@ -278,6 +484,9 @@ struct Resolution {
     alternatives: Vec<(Vec<ObjectId>, Vec<ObjectId>, F)>,
     cued_atoms: Vec<AtomId>,
     unused_count: usize,
+    /// Spans of the mentions of frames without a cue that gave a formula: readings guessed
+    /// from the mentions alone.
+    guessed: Vec<Range<usize>>,
 }
 
 /// Resolves every frame that asks for something; a frame's question (ambiguous meaning or
@@ -294,6 +503,7 @@ fn resolve_frames(
         alternatives: Vec::new(),
         cued_atoms: Vec::new(),
         unused_count: 0,
+        guessed: Vec::new(),
     };
     // The join of a frame that says nothing passes to the next one ("…, or the AC isn't set
     // low": the `or` was written before the frame that took no meaning).
@@ -339,6 +549,9 @@ fn resolve_frames(
             continue;
         };
         formula.atoms(&mut out.cued_atoms);
+        if f.senses.is_empty() {
+            out.guessed.extend(f.args.iter().map(|a| a.span.clone()));
+        }
         match &f.instead_of {
             Some(x) if !x.is_empty() => {
                 let own: Vec<ObjectId> = f.args.iter().flat_map(|a| a.ids.clone()).collect();
@@ -516,13 +729,7 @@ fn drop_steps(sc: &Scenario, units: Vec<(Join, bool, F)>) -> Vec<(Join, bool, F)
 /// verb the lexicon lacks ("water the plants"), or a connective joining it to a request
 /// ("…. Also a pizza.").
 fn requests_in_clause(items: &[crate::items::Item], k: usize) -> bool {
-    let boundary = |x: &crate::items::Item| matches!(x.it, It::Stop | It::Comma);
-    let start = items[..k].iter().rposition(boundary).map_or(0, |p| p + 1);
-    let end = items[k..]
-        .iter()
-        .position(boundary)
-        .map_or(items.len(), |p| k + p);
-    items[start..end].iter().any(|x| {
+    items[clause_of(items, k)].iter().any(|x| {
         matches!(
             x.it,
             It::Cue(_)

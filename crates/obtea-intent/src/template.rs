@@ -23,6 +23,17 @@ pub(crate) enum Template {
     Or(Vec<Template>),
 }
 
+impl Template {
+    /// The predicates of the template's atoms.
+    pub(crate) fn predicates(&self, out: &mut Vec<PredicateId>) {
+        match self {
+            Template::Atom(p, _) => out.push(*p),
+            Template::Not(t) => t.predicates(out),
+            Template::And(v) | Template::Or(v) => v.iter().for_each(|t| t.predicates(out)),
+        }
+    }
+}
+
 /// Why a `means` formula does not fit the scenario (reported at the `means` string).
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub(crate) enum MeansError {

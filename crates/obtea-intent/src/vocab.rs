@@ -287,6 +287,7 @@ const FILLERS: &[&str] = &[
     "us",
     "he",
     "she",
+    "him",
     "kindly",
     "mind",
     "appreciate",

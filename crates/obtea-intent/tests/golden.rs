@@ -31,7 +31,7 @@ const SETS: &[(&str, &str)] = &[
 ];
 
 /// One instruction's answer as one line: the goal, or the question with its options.
-fn answer_line(p: &Parse) -> String {
+fn answer_line(text: &str, p: &Parse) -> String {
     let answer = match (&p.clarification, &p.goal_text) {
         (Some(c), _) => format!(
             "ask {:?}: {} [{}]",
@@ -42,11 +42,16 @@ fn answer_line(p: &Parse) -> String {
         (None, Some(g)) => format!("goal {g}"),
         (None, None) => "nothing".to_string(),
     };
-    if p.readings.is_empty() {
-        return answer;
+    let mut line = answer;
+    if !p.readings.is_empty() {
+        let readings: Vec<String> = p.readings.iter().map(|r| r.to_string()).collect();
+        line = format!("{line}\t(read: {})", readings.join("; "));
     }
-    let readings: Vec<String> = p.readings.iter().map(|r| r.to_string()).collect();
-    format!("{answer}\t(read: {})", readings.join("; "))
+    if p.goal.is_some() && !p.not_understood.is_empty() {
+        let parts: Vec<&str> = p.not_understood.iter().map(|r| &text[r.clone()]).collect();
+        line = format!("{line}\t(not understood: {})", parts.join("; "));
+    }
+    line
 }
 
 /// Instructions of a set: the `Instruction:` lines of a pair file, or the instruction column
@@ -102,7 +107,7 @@ fn every_wording_parses_as_the_golden_file_says() {
         let (lex, _) = Lexicon::build(&sc);
         let lines = instructions(file)
             .iter()
-            .map(|t| format!("{t}\t=> {}", answer_line(&parse(&sc, &lex, t))))
+            .map(|t| format!("{t}\t=> {}", answer_line(t, &parse(&sc, &lex, t))))
             .collect();
         failures.extend(check_golden(file.trim_end_matches(".txt"), lines));
     }
@@ -117,7 +122,7 @@ fn every_wording_parses_as_the_golden_file_says() {
         let (lex, _) = Lexicon::build(&sc);
         lines.push(format!(
             "{file}\t{t}\t=> {}",
-            answer_line(&parse(&sc, &lex, t))
+            answer_line(t, &parse(&sc, &lex, t))
         ));
     }
     failures.extend(check_golden("not-in-scenario", lines));
@@ -155,7 +160,7 @@ fn score(file: &str, scenario: &str) -> [usize; 6] {
                     "MISS {file}:{}: {}\n     {}",
                     pair.line,
                     pair.instruction,
-                    answer_line(&p)
+                    answer_line(&pair.instruction, &p)
                 );
             }
             continue;
@@ -170,7 +175,7 @@ fn score(file: &str, scenario: &str) -> [usize; 6] {
                 "MISS {file}:{}: {}\n     {}",
                 pair.line,
                 pair.instruction,
-                answer_line(&p)
+                answer_line(&pair.instruction, &p)
             );
         }
     }

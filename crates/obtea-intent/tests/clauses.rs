@@ -1,0 +1,92 @@
+//! Clause structure (issue #22 item 3): a scene word outside every slot does not block the
+//! request and is reported; an unknown word in an object slot asks; a clause that maps to
+//! nothing (a negated one included) is in the "not understood" report; a condition on the
+//! state is not a request. Wordings here are not in the datasets.
+
+use obtea_intent::{ClarifyReason, Parse, Parser};
+use obtea_scenario::Scenario;
+
+fn scenario(file: &str) -> Scenario {
+    let path = format!("{}/../../scenarios/{file}", env!("CARGO_MANIFEST_DIR"));
+    Scenario::from_file(path).expect("scenario")
+}
+
+fn not_understood<'a>(text: &'a str, p: &Parse) -> Vec<&'a str> {
+    p.not_understood.iter().map(|r| &text[r.clone()]).collect()
+}
+
+#[test]
+fn scene_words_are_reported_and_the_request_stands() {
+    let sc = scenario("cafe.toml");
+    let it = Parser::new(&sc);
+    for (text, goal, unread) in [
+        (
+            "My cousin finally showed up at table 3, take him a yogurt.",
+            "On(Yogurt,Table3)",
+            "cousin finally showed",
+        ),
+        (
+            "The neighbours are complaining again, so close the curtain.",
+            "Closed(Curtain)",
+            "neighbours are complaining",
+        ),
+    ] {
+        let p = it.parse(text);
+        assert!(p.clarification.is_none(), "{text}: {:?}", p.clarification);
+        assert_eq!(p.goal_text.as_deref(), Some(goal), "{text}");
+        assert_eq!(not_understood(text, &p), vec![unread], "{text}");
+    }
+}
+
+#[test]
+fn unknown_words_in_an_object_slot_ask() {
+    let sc = scenario("cafe.toml");
+    let it = Parser::new(&sc);
+    for (text, word) in [
+        ("Bring a bagel and a coffee to table 1.", "bagel"),
+        ("Could you take a coffee to the terrace?", "terrace"),
+        ("A bagel and a coffee for table 2.", "bagel"),
+        ("Serve a coffee or a smoothie at table 3.", "smoothie"),
+    ] {
+        let p = it.parse(text);
+        let c = p
+            .clarification
+            .unwrap_or_else(|| panic!("{text}: no question"));
+        assert_eq!(c.reason, ClarifyReason::UnknownObject, "{text}");
+        assert!(c.question.contains(word), "{text}: {}", c.question);
+    }
+}
+
+#[test]
+fn a_clause_that_maps_to_nothing_is_reported_not_dropped() {
+    let sc = scenario("virtualhome.toml");
+    let it = Parser::new(&sc);
+    let text = "Switch on the computer, but don't make it too noisy.";
+    let p = it.parse(text);
+    assert_eq!(p.goal_text.as_deref(), Some("IsSwitchedOn(computer)"));
+    assert_eq!(not_understood(text, &p), vec!["don't make it too noisy"]);
+}
+
+#[test]
+fn a_condition_on_the_state_is_not_a_request() {
+    let sc = scenario("virtualhome.toml");
+    let it = Parser::new(&sc);
+    for (text, goal) in [
+        (
+            "If the dishwasher is open, close it.",
+            "IsClose(dishwasher)",
+        ),
+        (
+            "If you are holding the book, put it on the desk.",
+            "IsOn(book,desk)",
+        ),
+        (
+            "Put the juice down if you're holding it.",
+            "~IsLeftHolding(self,juice) & ~IsRightHolding(self,juice)",
+        ),
+    ] {
+        let p = it.parse(text);
+        assert!(p.clarification.is_none(), "{text}: {:?}", p.clarification);
+        assert_eq!(p.goal_text.as_deref(), Some(goal), "{text}");
+    }
+}
