@@ -56,6 +56,10 @@ impl Conns {
     pub fn is_or(&self) -> bool {
         self.or || self.otherwise
     }
+    /// An `and` (commas aside) and no `or`.
+    pub fn is_and(&self) -> bool {
+        self.and && !self.is_or()
+    }
     /// Only `and` between (no comma, stop or other connective): one clause's coordination.
     pub fn is_plain_and(&self) -> bool {
         self.and && !(self.or || self.comma || self.then || self.stop || self.otherwise)
@@ -101,6 +105,10 @@ pub(crate) struct Frame {
     /// Whether mentions after the cue are its own ("turn on {x}"), or start a new clause
     /// ("the light is off, or the AC …").
     pub takes_after: bool,
+    /// A sentence that states a state of its subject ("The microwave is still open."), not a
+    /// request: `Some(complaint)`, where `complaint` says the speaker gave a sign the state is
+    /// unwanted ("still", "again", or a reason after it: "… and I can't read").
+    pub described: Option<bool>,
 }
 
 /// Whether a mention with objects `ids` fits the slot a cue's patterns write before the cue.
@@ -563,6 +571,9 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                 if let (true, Some(c)) = (narrated, b.cur) {
                     b.frames[c].narrated = true;
                 }
+                if let Some(c) = b.cur {
+                    b.frames[c].described = described_state(lex, items, k - 1);
+                }
                 // "Could I get a coffee": the speaker asks for themself; kept as the word "i"
                 // for the resolver (a place they said they are at is where it goes).
                 let speaker = items[..k - 1]
@@ -593,6 +604,73 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
         b.end_state_condition();
     }
     particles_distributed(lex, b.frames)
+}
+
+/// Words between a subject and its state that keep the sentence a statement of the state:
+/// the copula and adverbs of time.
+const STATE_COPULA: &[&str] = &[
+    "is", "are", "was", "were", "still", "already", "now", "again",
+];
+
+/// Adverbs that say a stated state should not be so.
+const STILL_WORDS: &[&str] = &["still", "again"];
+
+/// Whether the cue at item `k` states a state of the sentence's subject: a one-slot pattern
+/// written after its slot ("{x} open", "{x} unplugged", "{x} is on") and no object after the
+/// cue, its subject a mention at
+/// the start of the sentence, only the copula and adverbs of time between them, and no cue
+/// before it in the sentence. `Some(complaint)` (see [`Frame::described`]), else `None`.
+fn described_state(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
+    let It::Cue(senses) = &items[k].it else {
+        return None;
+    };
+    let one_slot_after = senses
+        .iter()
+        .any(|&(p, _, slot_first)| slot_first && lex.phrases[p].slot_objects.len() == 1);
+    let object_follows = items[k + 1..]
+        .iter()
+        .find(|x| !matches!(x.it, It::Func(Function::Det)))
+        .is_some_and(|x| matches!(x.it, It::Mention { .. } | It::Func(Function::Pronoun)));
+    if !one_slot_after || object_follows {
+        return None;
+    }
+    let mut j = k;
+    while j > 0 && STATE_COPULA.contains(&items[j - 1].text.to_lowercase().as_str()) {
+        j -= 1;
+    }
+    let copula_in_cue = items[k].text.starts_with("is ") || items[k].text.starts_with("are ");
+    if j == k && !copula_in_cue {
+        return None;
+    }
+    // The subject: a mention (and unknown words of its name, "the fridge door"), first in the
+    // sentence after determiners.
+    let mut s = j;
+    while s > 0 && matches!(items[s - 1].it, It::Unknown { .. }) {
+        s -= 1;
+    }
+    if s == 0 || !matches!(items[s - 1].it, It::Mention { .. }) {
+        return None;
+    }
+    let mut start = s - 1;
+    while start > 0 && matches!(items[start - 1].it, It::Func(Function::Det)) {
+        start -= 1;
+    }
+    if start > 0 && !matches!(items[start - 1].it, It::Stop) {
+        return None;
+    }
+    let still = items[j..k]
+        .iter()
+        .any(|x| STILL_WORDS.contains(&x.text.to_lowercase().as_str()));
+    let reason = items[k + 1..]
+        .iter()
+        .take_while(|x| !matches!(x.it, It::Stop))
+        .any(|x| {
+            !matches!(
+                x.it,
+                It::Func(Function::Filler | Function::Det) | It::Ignored
+            )
+        });
+    Some(still || reason)
 }
 
 /// Where the state condition opened by the `if` before item `from` ends: the first sentence

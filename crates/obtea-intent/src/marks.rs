@@ -50,8 +50,9 @@ pub(crate) fn mark_measures(items: &mut [Item]) {
     }
 }
 
-/// A one-word name that opens a clause and is followed by a determiner stands where a verb
-/// does ("Pop a dessert over to table 6", "Water the plants"): it is an unknown word there (so
+/// A one-word name that opens a clause and is followed by a determiner or a pronoun stands
+/// where a verb does ("Pop a dessert over to table 6", "Water the plants", "… and pop it on
+/// table 1"): it is an unknown word there (so
 /// an action, if anything), not the object it spells. Numbered names ("Table 2 a coffee") and
 /// names of several words are left as they are.
 pub(crate) fn verbs_spelled_like_names(items: &mut [Item]) {
@@ -67,7 +68,7 @@ pub(crate) fn verbs_spelled_like_names(items: &mut [Item]) {
         if !one_word
             || !matches!(
                 items.get(k + 1).map(|x| &x.it),
-                Some(It::Func(Function::Det))
+                Some(It::Func(Function::Det | Function::Pronoun))
             )
         {
             continue;

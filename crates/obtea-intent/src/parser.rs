@@ -93,7 +93,7 @@ impl Parse {
 /// of several verbs knowledge offers for one word, the first that gives such a reading wins.
 pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
     let tokens = tokenize(text);
-    let plain = parse_tokens(sc, lex, text, &tokens);
+    let plain = parse_tokens(sc, lex, text, &tokens, true);
     if plain.complete {
         return plain;
     }
@@ -110,7 +110,9 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
         }
     }
     for (tokens, verb) in variants {
-        let mut p = parse_tokens(sc, lex, text, &tokens);
+        // Knowledge writes a described state as the state that undoes it ("filthy" → "clean"):
+        // that sentence is read as the request it now says.
+        let mut p = parse_tokens(sc, lex, text, &tokens, false);
         let better = p.complete
             || plain.clarification.is_some()
             || plain.goal.is_none()
@@ -138,9 +140,18 @@ fn t_span(t: &crate::words::Token) -> Range<usize> {
 
 /// Parses the (possibly rewritten) `tokens` of `text`: the items' unknown words and
 /// mentions, each frame's resolved formula, the alternatives folded in, then the goal checked.
-fn parse_tokens(sc: &Scenario, lex: &Lexicon, text: &str, tokens: &[crate::words::Token]) -> Parse {
+fn parse_tokens(
+    sc: &Scenario,
+    lex: &Lexicon,
+    text: &str,
+    tokens: &[crate::words::Token],
+    stated: bool,
+) -> Parse {
     let items = scan(lex, tokens);
-    let fr = frames(lex, &items);
+    let mut fr = frames(lex, &items);
+    if !stated {
+        fr.iter_mut().for_each(|f| f.described = None);
+    }
     let mut survey = survey_items(sc, lex, &items);
     let mut units = resolve_frames(sc, lex, text, &fr, &mut survey);
     let mut goal_formula = if units.requests.is_empty() {
@@ -221,6 +232,34 @@ fn parse_tokens(sc: &Scenario, lex: &Lexicon, text: &str, tokens: &[crate::words
     });
     let said = |x: &crate::items::Item| said_by_goal(sc, lex, &in_goal, x);
     let not_understood = not_understood(&items, &unaccounted, &said);
+    // "… and pop it on table 1": an imperative whose verb is unknown and whose objects went
+    // into no goal is a request not understood, not a scene word: ask rather than plan the rest.
+    if clarification.is_none() && goal.is_some() {
+        let unread_request = not_understood.iter().find(|r| {
+            let inside = |x: &crate::items::Item| r.start <= x.span.start && x.span.end <= r.end;
+            let verb = items.iter().enumerate().any(|(k, x)| {
+                inside(x)
+                    && matches!(x.it, It::Unknown { action: true, .. })
+                    && !crate::vocab::is_past(&x.text.to_lowercase())
+                    && opens_clause(&items, k)
+            });
+            let object = items.iter().any(|x| {
+                inside(x) && matches!(x.it, It::Mention { .. } | It::Func(Function::Pronoun))
+            });
+            verb && object
+        });
+        if let Some(r) = unread_request {
+            clarification = Some(Clarification {
+                reason: ClarifyReason::NoGoal,
+                question: format!(
+                    "I do not know what \"{}\" asks for. What should the robot achieve?",
+                    obtea_logic::echo(&text[r.clone()])
+                ),
+                options: vec![],
+                span: Some(r.clone()),
+            });
+        }
+    }
     let complete =
         clarification.is_none() && goal.is_some() && units.unused_count == 0 && !blocking;
     Parse {
@@ -390,6 +429,26 @@ fn said_by_goal(sc: &Scenario, lex: &Lexicon, in_goal: &[AtomId], x: &crate::ite
     }
 }
 
+/// Whether item `k` opens an imperative clause: only fillers and ignored words before it
+/// since the last sentence end, comma, `and` or `then`, and none of them a subject other than
+/// the robot ("I think the fridge …" states).
+fn opens_clause(items: &[crate::items::Item], k: usize) -> bool {
+    let before = items[..k].iter().rev().take_while(|x| {
+        !matches!(
+            x.it,
+            It::Stop | It::Comma | It::Func(Function::And | Function::Then)
+        )
+    });
+    let mut before = before.peekable();
+    let subject = |x: &crate::items::Item| {
+        matches!(
+            x.text.to_lowercase().as_str(),
+            "i" | "we" | "he" | "she" | "they" | "it"
+        )
+    };
+    before.all(|x| matches!(x.it, It::Func(Function::Filler) | It::Ignored) && !subject(x))
+}
+
 /// The items of the clause of item `k`: between sentence ends and commas.
 fn clause_of(items: &[crate::items::Item], k: usize) -> Range<usize> {
     let boundary = |x: &crate::items::Item| matches!(x.it, It::Stop | It::Comma);
@@ -505,10 +564,20 @@ fn resolve_frames(
         unused_count: 0,
         guessed: Vec::new(),
     };
+    // A stated state ("The microwave is still open.") beside a request is its setting; alone,
+    // it is what the speaker wants undone (or, with no sign it is unwanted, a question).
+    let requests = |f: &crate::frames::Frame| {
+        !(f.merged || f.narrated || is_context(f) || f.described.is_some())
+            && !(f.senses.is_empty() && f.args.is_empty() && !f.neg)
+    };
+    let alone = !fr.iter().any(requests);
     // The join of a frame that says nothing passes to the next one ("…, or the AC isn't set
     // low": the `or` was written before the frame that took no meaning).
     let mut carry = Join::And;
     for (fi, f) in fr.iter().enumerate() {
+        if f.described.is_some() && !alone {
+            continue;
+        }
         carry = carry.min(f.conns.join());
         // "I'm at table 6": a place with no request is context (kept for ellipsis).
         let context = is_context(f) || (f.senses.is_empty() && f.args.is_empty() && !f.neg);
@@ -548,6 +617,33 @@ fn resolve_frames(
             }
             continue;
         };
+        let formula = match f.described {
+            None => formula,
+            Some(complaint) => {
+                let undone = undo(sc, &formula);
+                match undone {
+                    Some(u) if complaint => u,
+                    _ => {
+                        if survey.clarification.is_none() {
+                            survey.clarification = Some(Clarification {
+                                reason: ClarifyReason::Ambiguous,
+                                question: format!(
+                                    "You said \"{}\". Should the robot change that?",
+                                    obtea_logic::echo(stated_text(text, f))
+                                ),
+                                options: undone
+                                    .iter()
+                                    .chain([&formula])
+                                    .map(|g| g.text(sc))
+                                    .collect(),
+                                span: f.cue_span.clone(),
+                            });
+                        }
+                        continue;
+                    }
+                }
+            }
+        };
         formula.atoms(&mut out.cued_atoms);
         if f.senses.is_empty() {
             out.guessed.extend(f.args.iter().map(|a| a.span.clone()));
@@ -569,6 +665,40 @@ fn resolve_frames(
         }
     }
     out
+}
+
+/// The goal that undoes a stated state: for a literal, what every action that ends it makes
+/// true of the same objects instead ("open" → `IsClose(x)`), else its negation; for a negated
+/// literal, the literal. `None` for a compound formula.
+fn undo(sc: &Scenario, f: &F) -> Option<F> {
+    match f {
+        F::Not(g) => match g.as_ref() {
+            F::Lit(a) => Some(F::Lit(*a)),
+            _ => None,
+        },
+        F::Lit(a) => {
+            let args = &sc.atoms[*a as usize].args;
+            let mut enders = sc.actions.iter().filter(|x| x.del.contains(*a)).peekable();
+            enders.peek()?;
+            let mut common: Option<Vec<AtomId>> = None;
+            for x in enders {
+                let made: Vec<AtomId> = x
+                    .add
+                    .iter()
+                    .filter(|&b| &sc.atoms[b as usize].args == args)
+                    .collect();
+                common = Some(match common {
+                    None => made,
+                    Some(c) => c.into_iter().filter(|b| made.contains(b)).collect(),
+                });
+            }
+            Some(match common.unwrap_or_default().as_slice() {
+                [b] => F::Lit(*b),
+                _ => F::not(F::Lit(*a)),
+            })
+        }
+        _ => None,
+    }
 }
 
 /// The question a resolved frame leaves: several meanings, an ambiguous object, or a slot
@@ -680,17 +810,32 @@ fn drop_steps(sc: &Scenario, units: Vec<(Join, bool, F)>) -> Vec<(Join, bool, F)
             f => as_lit(f).into_iter().collect(),
         }
     };
+    let achievers = |b: AtomId| sc.actions.iter().filter(move |a| a.add.contains(b));
+    // Every way of making `c` true ends `e` (and `c` does not hold at the start).
+    let always_ends = |c: AtomId, e: AtomId| {
+        !sc.initial_state.contains(c)
+            && achievers(c).next().is_some()
+            && achievers(c).all(|x| x.del.contains(e))
+    };
     let consumed_by = |earlier: &[AtomId], later: AtomId| {
-        let mut achievers = sc
-            .actions
-            .iter()
-            .filter(|a| a.add.contains(later))
-            .peekable();
-        achievers.peek().is_some()
-            && achievers.all(|a| {
+        let direct = achievers(later).next().is_some()
+            && achievers(later).all(|a| {
                 earlier
                     .iter()
                     .any(|&e| a.pre.pos.contains(e) && a.del.contains(e))
+            });
+        // One step further, for a literal about objects of the later one: "make a coffee and take it
+        // to table 2" — taking it needs holding it, and picking it up ends its being there.
+        let shares_object = |e: AtomId| {
+            let b = &sc.atoms[later as usize].args;
+            sc.atoms[e as usize].args.iter().all(|o| b.contains(o))
+        };
+        direct
+            || earlier.iter().any(|&e| {
+                shares_object(e)
+                    && achievers(later).next().is_some()
+                    && achievers(later)
+                        .all(|a| a.del.contains(e) || a.pre.pos.iter().any(|c| always_ends(c, e)))
             })
     };
     let sequential = |j: &Join| matches!(j, Join::And | Join::Then);
@@ -755,6 +900,14 @@ fn span_text<'a>(text: &'a str, f: &crate::frames::Frame) -> &'a str {
         .chain(f.cue_span.as_ref().map(|s| s.end))
         .max()
         .unwrap_or(text.len());
+    text.get(start..end).unwrap_or(text)
+}
+
+/// The words of a stated state, from its subject to its state word ("fridge is unplugged").
+fn stated_text<'a>(text: &'a str, f: &crate::frames::Frame) -> &'a str {
+    let spans = f.args.iter().map(|a| &a.span).chain(f.cue_span.as_ref());
+    let start = spans.clone().map(|s| s.start).min().unwrap_or(0);
+    let end = spans.map(|s| s.end).max().unwrap_or(text.len());
     text.get(start..end).unwrap_or(text)
 }
 

@@ -317,9 +317,26 @@ fn segments(
             ids
         };
         let or = pronoun_groups[k].as_ref().is_some_and(|g| g.or);
-        let same_group =
+        let listed =
             last_role == Some(s) && a.conns.any() && a.conns.is_list() && !segments.is_empty();
-        if same_group {
+        // "a dessert plus either a yogurt or a coffee": "either" opens a coordination of its
+        // own; "either the TV or the computer, plus the lamp": an `and` after an `or` list
+        // ends it. Either way a new segment, joined by the connective.
+        let or_group = segments
+            .last()
+            .and_then(|seg| seg.slots[s].as_ref())
+            .is_some_and(|g| g.or);
+        let opens = listed && (a.either || (or_group && a.conns.is_and()));
+        let same_group = listed && !opens;
+        if opens {
+            let mut slots = vec![None; n];
+            slots[s] = Some(Group { ids, or });
+            segments.push(Segment {
+                slots,
+                join: a.conns.join(),
+                either: a.either,
+            });
+        } else if same_group {
             let g = segments.last_mut().unwrap().slots[s].as_mut().unwrap();
             g.ids.extend(ids);
             g.or |= a.conns.is_or();
