@@ -504,7 +504,9 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                         // state the goal language cannot say; its objects are not requests.
                         // Its unknown words stay unaccounted.
                         k = end;
-                    } else if let Some(end) = state_condition_end(items, k, !b.frames.is_empty()) {
+                    } else if let Some(end) = state_condition_end(items, k, !b.frames.is_empty())
+                        .filter(|_| is_condition(items, k - 1))
+                    {
                         // "If the hall light is on, switch it off", "put them down if you're
                         // holding the chips": a condition on the state, not a request; its
                         // frames narrate, their mentions stay what "it" refers to.
@@ -559,11 +561,17 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                 let verb = x.text.split(' ').next().unwrap_or_default();
                 // "The guests at table 1 are leaving soon": a verb-first cue in the progressive
                 // after a subject other than the robot narrates too.
+                // A person as the subject ("we're closing soon") can be no slot of a pattern
+                // written after its slot; a thing only of a verb-first one.
+                let person = k >= 3
+                    && NARRATING_SUBJECTS.contains(&items[k - 3].text.to_lowercase().as_str());
+                let thing = k >= 3
+                    && matches!(items[k - 3].it, It::Mention { .. } | It::Unknown { .. })
+                    && senses.iter().all(|&(_, _, slot_first)| !slot_first);
                 let progressive = k >= 3
                     && verb.ends_with("ing")
                     && matches!(items[k - 2].text.as_str(), "is" | "are" | "was" | "were")
-                    && matches!(items[k - 3].it, It::Mention { .. } | It::Unknown { .. })
-                    && senses.iter().all(|&(_, _, slot_first)| !slot_first);
+                    && (person || thing);
                 let narrated = progressive
                     || (k >= 2
                         && is_past(verb)
@@ -671,6 +679,43 @@ fn described_state(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
             )
         });
     Some(still || reason)
+}
+
+/// Modals that make "if you …" a polite request ("I'd appreciate it if you could deliver …").
+const POLITE_MODALS: &[&str] = &["could", "would", "can", "will", "might", "mind"];
+
+/// Whether the `if` at item `k` opens a condition: after the start of a clause, a connective,
+/// or the end of a request (its object, or a particle after it), not after a verb ("check if the
+/// AC is on", "see if there is dessert": a complement); and not a polite request ("… if you
+/// could bring …").
+fn is_condition(items: &[Item], k: usize) -> bool {
+    let opens = k == 0
+        || matches!(
+            items[k - 1].it,
+            It::Stop
+                | It::Comma
+                | It::Mention { .. }
+                | It::Func(
+                    Function::And
+                        | Function::Then
+                        | Function::Otherwise
+                        | Function::Or
+                        | Function::Pronoun
+                        | Function::Prep
+                )
+        );
+    // A particle after the request's object ("put the chips down if …").
+    let particle = k >= 2
+        && matches!(items[k - 1].it, It::Func(Function::Filler))
+        && matches!(
+            items[k - 2].it,
+            It::Mention { .. } | It::Func(Function::Pronoun)
+        );
+    let opens = opens || particle;
+    let word = |i: usize| items.get(i).map(|x| x.text.to_lowercase());
+    let polite = word(k + 1).as_deref() == Some("you")
+        && word(k + 2).is_some_and(|w| POLITE_MODALS.contains(&w.as_str()));
+    opens && !polite
 }
 
 /// Where the state condition opened by the `if` before item `from` ends: the first sentence

@@ -115,6 +115,24 @@ pub(crate) fn time_gerunds_ignored(items: &mut [Item]) {
     }
 }
 
+/// "Before bed, put the clock on the nightstand", "after lunch, …": a name right after a word
+/// of time, ending its clause, says when, not what (bedtime, not the bed). "before the bed"
+/// inside a request ("put it before the bed") is left alone: only a clause of its own.
+pub(crate) fn time_mentions_ignored(items: &mut [Item]) {
+    for k in 1..items.len() {
+        let when = matches!(
+            items[k - 1].text.to_lowercase().as_str(),
+            "before" | "after" | "until" | "till" | "during"
+        );
+        let opens = k < 2 || matches!(items[k - 2].it, It::Stop | It::Comma);
+        let ends = matches!(items.get(k + 1).map(|x| &x.it), Some(It::Comma));
+        if when && opens && ends && matches!(items[k].it, It::Mention { .. }) {
+            items[k].it = It::Ignored;
+            items[k - 1].it = It::Ignored;
+        }
+    }
+}
+
 /// "it's getting warm", "the coffee is getting cold": "get" after a form of "be" links a
 /// description; it is not the request "get {x}". The word after it describes, asks nothing.
 pub(crate) fn copula_get_ignored(items: &mut [Item]) {

@@ -620,7 +620,7 @@ fn resolve_frames(
         let formula = match f.described {
             None => formula,
             Some(complaint) => {
-                let undone = undo(sc, &formula);
+                let undone = crate::formula::undo(sc, &formula);
                 match undone {
                     Some(u) if complaint => u,
                     _ => {
@@ -665,40 +665,6 @@ fn resolve_frames(
         }
     }
     out
-}
-
-/// The goal that undoes a stated state: for a literal, what every action that ends it makes
-/// true of the same objects instead ("open" → `IsClose(x)`), else its negation; for a negated
-/// literal, the literal. `None` for a compound formula.
-fn undo(sc: &Scenario, f: &F) -> Option<F> {
-    match f {
-        F::Not(g) => match g.as_ref() {
-            F::Lit(a) => Some(F::Lit(*a)),
-            _ => None,
-        },
-        F::Lit(a) => {
-            let args = &sc.atoms[*a as usize].args;
-            let mut enders = sc.actions.iter().filter(|x| x.del.contains(*a)).peekable();
-            enders.peek()?;
-            let mut common: Option<Vec<AtomId>> = None;
-            for x in enders {
-                let made: Vec<AtomId> = x
-                    .add
-                    .iter()
-                    .filter(|&b| &sc.atoms[b as usize].args == args)
-                    .collect();
-                common = Some(match common {
-                    None => made,
-                    Some(c) => c.into_iter().filter(|b| made.contains(b)).collect(),
-                });
-            }
-            Some(match common.unwrap_or_default().as_slice() {
-                [b] => F::Lit(*b),
-                _ => F::not(F::Lit(*a)),
-            })
-        }
-        _ => None,
-    }
 }
 
 /// The question a resolved frame leaves: several meanings, an ambiguous object, or a slot

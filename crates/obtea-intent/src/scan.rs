@@ -9,7 +9,7 @@ use crate::lexicon::{CueSense, Lexicon, Sense, MOTION_PREPOSITIONS};
 use crate::light_verbs::{light_verbs, plain_verbs};
 use crate::marks::{
     classify_unknowns, copula_get_ignored, mark_located, mark_measures, time_gerunds_ignored,
-    verbs_spelled_like_names,
+    time_mentions_ignored, verbs_spelled_like_names,
 };
 use crate::vocab::{function_at, is_participle, Function};
 use crate::words::{cardinal_value, key, Token};
@@ -182,6 +182,9 @@ pub(crate) static PASSES: &[(&str, Pass)] = &[
     ("not_yet_is_pending", |_, items| not_yet_is_pending(items)),
     ("time_gerunds_ignored", |_, items| {
         time_gerunds_ignored(items)
+    }),
+    ("time_mentions_ignored", |_, items| {
+        time_mentions_ignored(items)
     }),
     ("copula_get_ignored", |_, items| copula_get_ignored(items)),
     ("mark_located", |_, items| mark_located(items)),

@@ -90,3 +90,23 @@ fn a_condition_on_the_state_is_not_a_request() {
         assert_eq!(p.goal_text.as_deref(), Some(goal), "{text}");
     }
 }
+
+#[test]
+fn an_if_after_a_verb_or_in_a_polite_request_is_no_condition() {
+    let sc = scenario("cafe.toml");
+    let it = Parser::new(&sc);
+    for (text, goal) in [
+        (
+            "Bring a coffee to table 2 and see if the hall light is on.",
+            "On(Coffee,Table2) & Active(HallLight)",
+        ),
+        (
+            "It would be lovely if you could bring a dessert to table 1.",
+            "On(Dessert,Table1)",
+        ),
+    ] {
+        let p = it.parse(text);
+        assert!(p.clarification.is_none(), "{text}: {:?}", p.clarification);
+        assert_eq!(p.goal_text.as_deref(), Some(goal), "{text}");
+    }
+}
