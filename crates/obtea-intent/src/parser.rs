@@ -325,8 +325,11 @@ fn survey_items(sc: &Scenario, lex: &Lexicon, items: &[crate::items::Item]) -> S
                 // When the instruction gives no goal at all, the first unknown word in a clause
                 // that asks for something is what to ask about.
                 let slot = in_slot[k];
+                if slot && !*object && out.clarification.is_none() {
+                    out.clarification = modifier_question(sc, lex, items, k);
+                }
                 let fallback = !slot && *object && requests_in_clause(items, k);
-                if slot && out.clarification.is_none() {
+                if slot && *object && out.clarification.is_none() {
                     out.clarification = Some(unknown_object_question(sc, lex, items, k));
                 } else if fallback {
                     out.fallback.push(k);
@@ -336,6 +339,45 @@ fn survey_items(sc: &Scenario, lex: &Lexicon, items: &[crate::items::Item]) -> S
         }
     }
     out
+}
+
+/// "the secnd bar": an unknown modifier in an object slot, before a name that other objects'
+/// names end with too ("second bar", "bar"), may pick any of them: which one?
+fn modifier_question(
+    sc: &Scenario,
+    lex: &Lexicon,
+    items: &[crate::items::Item],
+    k: usize,
+) -> Option<Clarification> {
+    let next = items.get(k + 1)?;
+    let It::Mention {
+        ids,
+        numbered: None,
+        ..
+    } = &next.it
+    else {
+        return None;
+    };
+    let head = format!(" {}", next.text.to_lowercase());
+    let mut options: Vec<ObjectId> = ids.clone();
+    for o in 0..sc.objects.len() as ObjectId {
+        if !options.contains(&o) && lex.spoken(o).iter().any(|f| f.ends_with(&head)) {
+            options.push(o);
+        }
+    }
+    (options.len() > 1).then(|| Clarification {
+        reason: ClarifyReason::Ambiguous,
+        question: format!(
+            "Which one is \"{} {}\"?",
+            obtea_logic::echo(&items[k].text),
+            obtea_logic::echo(&next.text)
+        ),
+        options: options
+            .iter()
+            .map(|&o| sc.objects[o as usize].name.clone())
+            .collect(),
+        span: Some(items[k].span.start..next.span.end),
+    })
 }
 
 /// "This scenario has nothing called …": the question about the unknown word at item `k`.
@@ -487,7 +529,7 @@ fn unknowns_in_slots(items: &[crate::items::Item]) -> Vec<bool> {
         let mut found = Vec::new();
         let mut j = from;
         while j < items.len() && passable(&items[j]) {
-            if matches!(items[j].it, It::Unknown { object: true, .. }) {
+            if matches!(items[j].it, It::Unknown { .. }) {
                 found.push(j);
             }
             j += 1;

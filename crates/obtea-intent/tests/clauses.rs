@@ -110,3 +110,18 @@ fn an_if_after_a_verb_or_in_a_polite_request_is_no_condition() {
         assert_eq!(p.goal_text.as_deref(), Some(goal), "{text}");
     }
 }
+
+#[test]
+fn an_unknown_modifier_of_a_shared_name_asks_which_one() {
+    let sc = scenario("cafe.toml");
+    let it = Parser::new(&sc);
+    let p = it.parse("Take the yogurt to the zqx bar.");
+    let c = p.clarification.expect("a question");
+    assert_eq!(c.reason, ClarifyReason::Ambiguous);
+    assert!(c.options.contains(&"Bar2".to_string()), "{:?}", c.options);
+    // A name only one object has: the modifier does not choose, the request stands.
+    let vh = scenario("virtualhome.toml");
+    let it = Parser::new(&vh);
+    let p = it.parse("Put the zqx pillow on the bed.");
+    assert_eq!(p.goal_text.as_deref(), Some("IsOn(pillow,bed)"));
+}
