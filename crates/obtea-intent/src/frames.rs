@@ -477,7 +477,19 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                 b.either = false;
                 b.condition = None;
             }
-            It::Comma => b.conns.comma = true,
+            It::Comma => {
+                // "The laundry is piling up, put the clothes …": mentions that a verb the
+                // lexicon lacks describes are a clause of their own, not the next cue's objects.
+                if !b.pending.is_empty() && described_by_unknown_verb(items, k - 1) {
+                    let before = b.frames.len();
+                    b.flush();
+                    if b.frames.len() > before {
+                        b.frames[before].narrated = true;
+                    }
+                    b.cur = None;
+                }
+                b.conns.comma = true;
+            }
             It::Func(f) => match f {
                 Function::And => b.conns.and = true,
                 Function::Or => b.conns.or = true,
@@ -615,7 +627,7 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
 }
 
 /// Words between a subject and its state that keep the sentence a statement of the state:
-/// the copula and adverbs of time.
+/// the copula (the first four) and adverbs of time.
 const STATE_COPULA: &[&str] = &[
     "is", "are", "was", "were", "still", "already", "now", "again",
 ];
@@ -623,9 +635,9 @@ const STATE_COPULA: &[&str] = &[
 /// Adverbs that say a stated state should not be so.
 const STILL_WORDS: &[&str] = &["still", "again"];
 
-/// Whether the cue at item `k` states a state of the sentence's subject: a one-slot pattern
-/// written after its slot ("{x} open", "{x} unplugged", "{x} is on") and no object after the
-/// cue, its subject a mention at
+/// Whether the cue at item `k` states a state of the sentence's subject: a pattern written
+/// after its slot ("{x} open", "{x} unplugged", "{x} is on", "{x} sitting on {y}") and no
+/// object right after the cue, its subject a mention at
 /// the start of the sentence, only the copula and adverbs of time between them, and no cue
 /// before it in the sentence. `Some(complaint)` (see [`Frame::described`]), else `None`.
 fn described_state(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
@@ -634,7 +646,7 @@ fn described_state(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
     };
     let one_slot_after = senses
         .iter()
-        .any(|&(p, _, slot_first)| slot_first && lex.phrases[p].slot_objects.len() == 1);
+        .any(|&(p, _, slot_first)| slot_first && !lex.phrases[p].slot_objects.is_empty());
     let object_follows = items[k + 1..]
         .iter()
         .find(|x| !matches!(x.it, It::Func(Function::Det)))
@@ -642,12 +654,22 @@ fn described_state(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
     if !one_slot_after || object_follows {
         return None;
     }
+    // The copula, adverbs of time, and a verb the lexicon lacks in the progressive ("is
+    // hanging open").
+    let linking = |x: &Item| {
+        let w = x.text.to_lowercase();
+        STATE_COPULA.contains(&w.as_str())
+            || (matches!(x.it, It::Unknown { .. }) && w.ends_with("ing"))
+    };
     let mut j = k;
-    while j > 0 && STATE_COPULA.contains(&items[j - 1].text.to_lowercase().as_str()) {
+    while j > 0 && linking(&items[j - 1]) {
         j -= 1;
     }
+    let copula = items[j..k]
+        .iter()
+        .any(|x| STATE_COPULA[..4].contains(&x.text.to_lowercase().as_str()));
     let copula_in_cue = items[k].text.starts_with("is ") || items[k].text.starts_with("are ");
-    if j == k && !copula_in_cue {
+    if !(copula || copula_in_cue) {
         return None;
     }
     // The subject: a mention (and unknown words of its name, "the fridge door"), first in the
@@ -679,6 +701,32 @@ fn described_state(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
             )
         });
     Some(still || reason)
+}
+
+/// Whether the clause before the comma at item `k` is its subject mention, a form of "be" and a
+/// verb the lexicon lacks ("the laundry is piling up").
+fn described_by_unknown_verb(items: &[Item], k: usize) -> bool {
+    let Some(m) = items[..k]
+        .iter()
+        .rposition(|x| matches!(x.it, It::Mention { .. }))
+    else {
+        return false;
+    };
+    let tail = &items[m + 1..k];
+    let be = tail.iter().position(|x| {
+        matches!(
+            x.text.to_lowercase().as_str(),
+            "is" | "are" | "was" | "were"
+        )
+    });
+    be.is_some_and(|b| {
+        tail[b + 1..]
+            .iter()
+            .any(|x| matches!(x.it, It::Unknown { .. }))
+            && tail
+                .iter()
+                .all(|x| !matches!(x.it, It::Cue(_) | It::Func(Function::Pronoun)))
+    })
 }
 
 /// Modals that make "if you …" a polite request ("I'd appreciate it if you could deliver …").

@@ -220,7 +220,7 @@ fn newcomer_clause_sets_figures() {
 }
 
 /// Confident wrong goals on the newcomer sets as last measured (lower it as they are fixed).
-const MAX_CONFIDENT_WRONG: usize = 7;
+const MAX_CONFIDENT_WRONG: usize = 5;
 
 /// Confident wrong goals on the clause sets as last measured.
 const MAX_CONFIDENT_WRONG_CLAUSES: usize = 3;
