@@ -7,7 +7,11 @@
 
 use crate::items::{It, Item};
 use crate::lexicon::Lexicon;
-use crate::vocab::{is_past, Function, NARRATING_SUBJECTS};
+use crate::particles::particles_distributed;
+use crate::statements::{
+    described_by_unknown_verb, described_state, is_condition, narrates, state_condition_end,
+};
+use crate::vocab::Function;
 use obtea_scenario::ObjectId;
 use std::ops::Range;
 
@@ -59,6 +63,10 @@ impl Conns {
     /// An `and` (commas aside) and no `or`.
     pub fn is_and(&self) -> bool {
         self.and && !self.is_or()
+    }
+    /// An `and` and no `or` (an `otherwise` aside).
+    pub fn and_without_or(&self) -> bool {
+        self.and && !self.or
     }
     /// Only `and` between (no comma, stop or other connective): one clause's coordination.
     pub fn is_plain_and(&self) -> bool {
@@ -140,6 +148,35 @@ struct Builder<'l> {
 }
 
 impl Builder<'_> {
+    /// "Could I get a coffee": the speaker asks for themself; kept as the word "i" of the cue's
+    /// frame (at item `k`) for the resolver (a place they said they are at is where it goes).
+    fn mark_speaker(&mut self, items: &[Item], k: usize) {
+        let speaker = items[..k]
+            .iter()
+            .rev()
+            .take_while(|y| !matches!(y.it, It::Stop | It::Cue(_)))
+            .any(|y| matches!(y.text.as_str(), "i" | "we"));
+        if let (true, Some(c)) = (speaker, self.cur) {
+            let f = &mut self.frames[c];
+            f.words.push("i".into());
+            f.words_at.push(f.args.len());
+        }
+    }
+
+    /// A comma at item `k`. "The laundry is piling up, put the clothes …": mentions that a
+    /// verb the lexicon lacks describes are a clause of their own, not the next cue's objects.
+    fn comma(&mut self, items: &[Item], k: usize) {
+        if !self.pending.is_empty() && described_by_unknown_verb(items, k) {
+            let before = self.frames.len();
+            self.flush();
+            if self.frames.len() > before {
+                self.frames[before].narrated = true;
+            }
+            self.cur = None;
+        }
+        self.conns.comma = true;
+    }
+
     /// Ends a condition on the state: its frames narrate (they ask for nothing) and what follows
     /// is a clause of its own.
     fn end_state_condition(&mut self) {
@@ -477,19 +514,7 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                 b.either = false;
                 b.condition = None;
             }
-            It::Comma => {
-                // "The laundry is piling up, put the clothes …": mentions that a verb the
-                // lexicon lacks describes are a clause of their own, not the next cue's objects.
-                if !b.pending.is_empty() && described_by_unknown_verb(items, k - 1) {
-                    let before = b.frames.len();
-                    b.flush();
-                    if b.frames.len() > before {
-                        b.frames[before].narrated = true;
-                    }
-                    b.cur = None;
-                }
-                b.conns.comma = true;
-            }
+            It::Comma => b.comma(items, k - 1),
             It::Func(f) => match f {
                 Function::And => b.conns.and = true,
                 Function::Or => b.conns.or = true,
@@ -570,42 +595,14 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     b.flush();
                 }
                 b.cue(senses, x.span.clone());
-                let verb = x.text.split(' ').next().unwrap_or_default();
-                // "The guests at table 1 are leaving soon": a verb-first cue in the progressive
-                // after a subject other than the robot narrates too.
-                // A person as the subject ("we're closing soon") can be no slot of a pattern
-                // written after its slot; a thing only of a verb-first one.
-                let person = k >= 3
-                    && NARRATING_SUBJECTS.contains(&items[k - 3].text.to_lowercase().as_str());
-                let thing = k >= 3
-                    && matches!(items[k - 3].it, It::Mention { .. } | It::Unknown { .. })
-                    && senses.iter().all(|&(_, _, slot_first)| !slot_first);
-                let progressive = k >= 3
-                    && verb.ends_with("ing")
-                    && matches!(items[k - 2].text.as_str(), "is" | "are" | "was" | "were")
-                    && (person || thing);
-                let narrated = progressive
-                    || (k >= 2
-                        && is_past(verb)
-                        && NARRATING_SUBJECTS.contains(&items[k - 2].text.as_str()));
+                let narrated = narrates(items, k - 1, senses);
                 if let (true, Some(c)) = (narrated, b.cur) {
                     b.frames[c].narrated = true;
                 }
                 if let Some(c) = b.cur {
                     b.frames[c].described = described_state(lex, items, k - 1);
                 }
-                // "Could I get a coffee": the speaker asks for themself; kept as the word "i"
-                // for the resolver (a place they said they are at is where it goes).
-                let speaker = items[..k - 1]
-                    .iter()
-                    .rev()
-                    .take_while(|y| !matches!(y.it, It::Stop | It::Cue(_)))
-                    .any(|y| matches!(y.text.as_str(), "i" | "we"));
-                if let (true, Some(c)) = (speaker, b.cur) {
-                    let f = &mut b.frames[c];
-                    f.words.push("i".into());
-                    f.words_at.push(f.args.len());
-                }
+                b.mark_speaker(items, k - 1);
             }
             It::Unknown { .. } | It::Ignored => {}
         }
@@ -624,218 +621,4 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
         b.end_state_condition();
     }
     particles_distributed(lex, b.frames)
-}
-
-/// Words between a subject and its state that keep the sentence a statement of the state:
-/// the copula (the first four) and adverbs of time.
-const STATE_COPULA: &[&str] = &[
-    "is", "are", "was", "were", "still", "already", "now", "again",
-];
-
-/// Adverbs that say a stated state should not be so.
-const STILL_WORDS: &[&str] = &["still", "again"];
-
-/// Whether the cue at item `k` states a state of the sentence's subject: a pattern written
-/// after its slot ("{x} open", "{x} unplugged", "{x} is on", "{x} sitting on {y}") and no
-/// object right after the cue, its subject a mention at
-/// the start of the sentence, only the copula and adverbs of time between them, and no cue
-/// before it in the sentence. `Some(complaint)` (see [`Frame::described`]), else `None`.
-fn described_state(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
-    let It::Cue(senses) = &items[k].it else {
-        return None;
-    };
-    let one_slot_after = senses
-        .iter()
-        .any(|&(p, _, slot_first)| slot_first && !lex.phrases[p].slot_objects.is_empty());
-    let object_follows = items[k + 1..]
-        .iter()
-        .find(|x| !matches!(x.it, It::Func(Function::Det)))
-        .is_some_and(|x| matches!(x.it, It::Mention { .. } | It::Func(Function::Pronoun)));
-    if !one_slot_after || object_follows {
-        return None;
-    }
-    // The copula, adverbs of time, and a verb the lexicon lacks in the progressive ("is
-    // hanging open").
-    let linking = |x: &Item| {
-        let w = x.text.to_lowercase();
-        STATE_COPULA.contains(&w.as_str())
-            || (matches!(x.it, It::Unknown { .. }) && w.ends_with("ing"))
-    };
-    let mut j = k;
-    while j > 0 && linking(&items[j - 1]) {
-        j -= 1;
-    }
-    let copula = items[j..k]
-        .iter()
-        .any(|x| STATE_COPULA[..4].contains(&x.text.to_lowercase().as_str()));
-    let copula_in_cue = items[k].text.starts_with("is ") || items[k].text.starts_with("are ");
-    if !(copula || copula_in_cue) {
-        return None;
-    }
-    // The subject: a mention (and unknown words of its name, "the fridge door"), first in the
-    // sentence after determiners.
-    let mut s = j;
-    while s > 0 && matches!(items[s - 1].it, It::Unknown { .. }) {
-        s -= 1;
-    }
-    if s == 0 || !matches!(items[s - 1].it, It::Mention { .. }) {
-        return None;
-    }
-    let mut start = s - 1;
-    while start > 0 && matches!(items[start - 1].it, It::Func(Function::Det)) {
-        start -= 1;
-    }
-    if start > 0 && !matches!(items[start - 1].it, It::Stop) {
-        return None;
-    }
-    let still = items[j..k]
-        .iter()
-        .any(|x| STILL_WORDS.contains(&x.text.to_lowercase().as_str()));
-    let reason = items[k + 1..]
-        .iter()
-        .take_while(|x| !matches!(x.it, It::Stop))
-        .any(|x| {
-            !matches!(
-                x.it,
-                It::Func(Function::Filler | Function::Det) | It::Ignored
-            )
-        });
-    Some(still || reason)
-}
-
-/// Whether the clause before the comma at item `k` is its subject mention, a form of "be" and a
-/// verb the lexicon lacks ("the laundry is piling up").
-fn described_by_unknown_verb(items: &[Item], k: usize) -> bool {
-    let Some(m) = items[..k]
-        .iter()
-        .rposition(|x| matches!(x.it, It::Mention { .. }))
-    else {
-        return false;
-    };
-    let tail = &items[m + 1..k];
-    let be = tail.iter().position(|x| {
-        matches!(
-            x.text.to_lowercase().as_str(),
-            "is" | "are" | "was" | "were"
-        )
-    });
-    be.is_some_and(|b| {
-        tail[b + 1..]
-            .iter()
-            .any(|x| matches!(x.it, It::Unknown { .. }))
-            && tail
-                .iter()
-                .all(|x| !matches!(x.it, It::Cue(_) | It::Func(Function::Pronoun)))
-    })
-}
-
-/// Modals that make "if you …" a polite request ("I'd appreciate it if you could deliver …").
-const POLITE_MODALS: &[&str] = &["could", "would", "can", "will", "might", "mind"];
-
-/// Whether the `if` at item `k` opens a condition: after the start of a clause, a connective,
-/// or the end of a request (its object, or a particle after it), not after a verb ("check if the
-/// AC is on", "see if there is dessert": a complement); and not a polite request ("… if you
-/// could bring …").
-fn is_condition(items: &[Item], k: usize) -> bool {
-    let opens = k == 0
-        || matches!(
-            items[k - 1].it,
-            It::Stop
-                | It::Comma
-                | It::Mention { .. }
-                | It::Func(
-                    Function::And
-                        | Function::Then
-                        | Function::Otherwise
-                        | Function::Or
-                        | Function::Pronoun
-                        | Function::Prep
-                )
-        );
-    // A particle after the request's object ("put the chips down if …").
-    let particle = k >= 2
-        && matches!(items[k - 1].it, It::Func(Function::Filler))
-        && matches!(
-            items[k - 2].it,
-            It::Mention { .. } | It::Func(Function::Pronoun)
-        );
-    let opens = opens || particle;
-    let word = |i: usize| items.get(i).map(|x| x.text.to_lowercase());
-    let polite = word(k + 1).as_deref() == Some("you")
-        && word(k + 2).is_some_and(|w| POLITE_MODALS.contains(&w.as_str()));
-    opens && !polite
-}
-
-/// Where the state condition opened by the `if` before item `from` ends: the first sentence
-/// end, comma or `then` after it, when a request follows it there (a leading condition) or one
-/// came before it (`after_request`: a trailing one). `None` for an `if` that conditions
-/// nothing ("if you can, …" has no object).
-fn state_condition_end(items: &[Item], from: usize, after_request: bool) -> Option<usize> {
-    let end = items[from..]
-        .iter()
-        .position(|x| {
-            matches!(
-                x.it,
-                It::Stop | It::Comma | It::Func(Function::Then | Function::Otherwise)
-            )
-        })
-        .map_or(items.len(), |p| from + p);
-    let window = &items[from..end];
-    let about = window
-        .iter()
-        .any(|w| matches!(w.it, It::Mention { .. } | It::Func(Function::Pronoun)));
-    let states = window.iter().any(|w| matches!(w.it, It::Cue(_)));
-    let leading = items[end..]
-        .iter()
-        .take_while(|x| !matches!(x.it, It::Stop))
-        .any(|x| matches!(x.it, It::Cue(_)));
-    let at_sentence_end = end == items.len() || matches!(items[end].it, It::Stop);
-    (about && states && (leading || (after_request && at_sentence_end))).then_some(end)
-}
-
-/// "turn the faucet off and the TV on": a verb whose coordinated objects each have their own
-/// particle is one request per object, each with its particle.
-fn particles_distributed(lex: &Lexicon, frames: Vec<Frame>) -> Vec<Frame> {
-    let mut out = Vec::with_capacity(frames.len());
-    for f in frames {
-        let particles: Vec<&String> = f
-            .senses
-            .iter()
-            .flat_map(|&(p, pat, _)| lex.phrases[p].particles[pat].iter())
-            .collect();
-        // (word index, arguments before it) of each particle written after an argument.
-        let marks: Vec<(usize, usize)> = (0..f.words.len())
-            .filter(|&w| f.words_at[w] > 0 && particles.contains(&&f.words[w]))
-            .map(|w| (w, f.words_at[w]))
-            .collect();
-        let distinct = marks
-            .windows(2)
-            .any(|m| m[0].1 < m[1].1 && f.words[m[0].0] != f.words[m[1].0]);
-        let coordinated = f.args.iter().skip(1).all(|a| a.conns.and && !a.conns.or);
-        if !distinct || !coordinated || marks.last().is_some_and(|m| m.1 != f.args.len()) {
-            out.push(f);
-            continue;
-        }
-        let plain: Vec<usize> = (0..f.words.len())
-            .filter(|w| !marks.iter().any(|m| m.0 == *w))
-            .collect();
-        let mut from = 0;
-        for &(w, upto) in &marks {
-            if upto <= from {
-                continue;
-            }
-            let mut part = f.clone();
-            part.args = f.args[from..upto].to_vec();
-            part.words = plain.iter().map(|&i| f.words[i].clone()).collect();
-            part.words.push(f.words[w].clone());
-            part.words_at = vec![0; part.words.len()];
-            if from > 0 {
-                part.conns = part.args[0].conns;
-                part.args[0].conns = Conns::default();
-            }
-            out.push(part);
-            from = upto;
-        }
-    }
-    out
 }

@@ -1,0 +1,197 @@
+//! Kinds of clause that ask for nothing by themselves: a sentence stating its subject's state
+//! ("The microwave is still open."), a subject a verb the lexicon lacks describes ("the laundry
+//! is piling up"), and a condition on the state ("if the light is on, …"), told from an `if`
+//! that is a complement ("check if …") or politeness ("if you could …").
+
+use crate::items::{It, Item};
+use crate::lexicon::Lexicon;
+use crate::vocab::{is_past, Function, NARRATING_SUBJECTS};
+
+/// Whether the cue at item `k` narrates, asking for nothing: a verb in the past after a
+/// subject ("I dropped my cup"), or in the progressive after a subject other than the robot
+/// ("the guests at table 1 are leaving soon", "we're closing soon"). A person as the subject
+/// can be no slot of a pattern written after its slot; a thing only of a verb-first one.
+pub(crate) fn narrates(items: &[Item], k: usize, senses: &[(usize, usize, bool)]) -> bool {
+    let verb = items[k].text.split(' ').next().unwrap_or_default();
+    let person = k >= 2 && NARRATING_SUBJECTS.contains(&items[k - 2].text.to_lowercase().as_str());
+    let thing = k >= 2
+        && matches!(items[k - 2].it, It::Mention { .. } | It::Unknown { .. })
+        && senses.iter().all(|&(_, _, slot_first)| !slot_first);
+    let progressive = k >= 2
+        && verb.ends_with("ing")
+        && matches!(items[k - 1].text.as_str(), "is" | "are" | "was" | "were")
+        && (person || thing);
+    progressive
+        || (k >= 1 && is_past(verb) && NARRATING_SUBJECTS.contains(&items[k - 1].text.as_str()))
+}
+
+/// Words between a subject and its state that keep the sentence a statement of the state:
+/// the copula (the first four) and adverbs of time.
+const STATE_COPULA: &[&str] = &[
+    "is", "are", "was", "were", "still", "already", "now", "again",
+];
+
+/// Adverbs that say a stated state should not be so.
+const STILL_WORDS: &[&str] = &["still", "again"];
+
+/// Whether the cue at item `k` states a state of the sentence's subject: a pattern written
+/// after its slot ("{x} open", "{x} unplugged", "{x} is on", "{x} sitting on {y}") and no
+/// object right after the cue, its subject a mention at
+/// the start of the sentence, only the copula and adverbs of time between them, and no cue
+/// before it in the sentence. `Some(complaint)` (see [`Frame::described`]), else `None`.
+pub(crate) fn described_state(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
+    let It::Cue(senses) = &items[k].it else {
+        return None;
+    };
+    let one_slot_after = senses
+        .iter()
+        .any(|&(p, _, slot_first)| slot_first && !lex.phrases[p].slot_objects.is_empty());
+    let object_follows = items[k + 1..]
+        .iter()
+        .find(|x| !matches!(x.it, It::Func(Function::Det)))
+        .is_some_and(|x| matches!(x.it, It::Mention { .. } | It::Func(Function::Pronoun)));
+    if !one_slot_after || object_follows {
+        return None;
+    }
+    // The copula, adverbs of time, and a verb the lexicon lacks in the progressive ("is
+    // hanging open").
+    let linking = |x: &Item| {
+        let w = x.text.to_lowercase();
+        STATE_COPULA.contains(&w.as_str())
+            || (matches!(x.it, It::Unknown { .. }) && w.ends_with("ing"))
+    };
+    let mut j = k;
+    while j > 0 && linking(&items[j - 1]) {
+        j -= 1;
+    }
+    let copula = items[j..k]
+        .iter()
+        .any(|x| STATE_COPULA[..4].contains(&x.text.to_lowercase().as_str()));
+    let copula_in_cue = items[k].text.starts_with("is ") || items[k].text.starts_with("are ");
+    if !(copula || copula_in_cue) {
+        return None;
+    }
+    // The subject: a mention (and unknown words of its name, "the fridge door"), first in the
+    // sentence after determiners.
+    let mut s = j;
+    while s > 0 && matches!(items[s - 1].it, It::Unknown { .. }) {
+        s -= 1;
+    }
+    if s == 0 || !matches!(items[s - 1].it, It::Mention { .. }) {
+        return None;
+    }
+    let mut start = s - 1;
+    while start > 0 && matches!(items[start - 1].it, It::Func(Function::Det)) {
+        start -= 1;
+    }
+    if start > 0 && !matches!(items[start - 1].it, It::Stop) {
+        return None;
+    }
+    let still = items[j..k]
+        .iter()
+        .any(|x| STILL_WORDS.contains(&x.text.to_lowercase().as_str()));
+    let reason = items[k + 1..]
+        .iter()
+        .take_while(|x| !matches!(x.it, It::Stop))
+        .any(|x| {
+            !matches!(
+                x.it,
+                It::Func(Function::Filler | Function::Det) | It::Ignored
+            )
+        });
+    Some(still || reason)
+}
+
+/// Whether the clause before the comma at item `k` is its subject mention, a form of "be" and a
+/// verb the lexicon lacks ("the laundry is piling up").
+pub(crate) fn described_by_unknown_verb(items: &[Item], k: usize) -> bool {
+    let Some(m) = items[..k]
+        .iter()
+        .rposition(|x| matches!(x.it, It::Mention { .. }))
+    else {
+        return false;
+    };
+    let tail = &items[m + 1..k];
+    let be = tail.iter().position(|x| {
+        matches!(
+            x.text.to_lowercase().as_str(),
+            "is" | "are" | "was" | "were"
+        )
+    });
+    be.is_some_and(|b| {
+        tail[b + 1..]
+            .iter()
+            .any(|x| matches!(x.it, It::Unknown { .. }))
+            && tail
+                .iter()
+                .all(|x| !matches!(x.it, It::Cue(_) | It::Func(Function::Pronoun)))
+    })
+}
+
+/// Modals that make "if you …" a polite request ("I'd appreciate it if you could deliver …").
+const POLITE_MODALS: &[&str] = &["could", "would", "can", "will", "might", "mind"];
+
+/// Whether the `if` at item `k` opens a condition: after the start of a clause, a connective,
+/// or the end of a request (its object, or a particle after it), not after a verb ("check if the
+/// AC is on", "see if there is dessert": a complement); and not a polite request ("… if you
+/// could bring …").
+pub(crate) fn is_condition(items: &[Item], k: usize) -> bool {
+    let opens = k == 0
+        || matches!(
+            items[k - 1].it,
+            It::Stop
+                | It::Comma
+                | It::Mention { .. }
+                | It::Func(
+                    Function::And
+                        | Function::Then
+                        | Function::Otherwise
+                        | Function::Or
+                        | Function::Pronoun
+                        | Function::Prep
+                )
+        );
+    // A particle after the request's object ("put the chips down if …").
+    let particle = k >= 2
+        && matches!(items[k - 1].it, It::Func(Function::Filler))
+        && matches!(
+            items[k - 2].it,
+            It::Mention { .. } | It::Func(Function::Pronoun)
+        );
+    let opens = opens || particle;
+    let word = |i: usize| items.get(i).map(|x| x.text.to_lowercase());
+    let polite = word(k + 1).as_deref() == Some("you")
+        && word(k + 2).is_some_and(|w| POLITE_MODALS.contains(&w.as_str()));
+    opens && !polite
+}
+
+/// Where the state condition opened by the `if` before item `from` ends: the first sentence
+/// end, comma or `then` after it, when a request follows it there (a leading condition) or one
+/// came before it (`after_request`: a trailing one). `None` for an `if` that conditions
+/// nothing ("if you can, …" has no object).
+pub(crate) fn state_condition_end(
+    items: &[Item],
+    from: usize,
+    after_request: bool,
+) -> Option<usize> {
+    let end = items[from..]
+        .iter()
+        .position(|x| {
+            matches!(
+                x.it,
+                It::Stop | It::Comma | It::Func(Function::Then | Function::Otherwise)
+            )
+        })
+        .map_or(items.len(), |p| from + p);
+    let window = &items[from..end];
+    let about = window
+        .iter()
+        .any(|w| matches!(w.it, It::Mention { .. } | It::Func(Function::Pronoun)));
+    let states = window.iter().any(|w| matches!(w.it, It::Cue(_)));
+    let leading = items[end..]
+        .iter()
+        .take_while(|x| !matches!(x.it, It::Stop))
+        .any(|x| matches!(x.it, It::Cue(_)));
+    let at_sentence_end = end == items.len() || matches!(items[end].it, It::Stop);
+    (about && states && (leading || (after_request && at_sentence_end))).then_some(end)
+}
