@@ -7,7 +7,11 @@
 
 use crate::items::{It, Item};
 use crate::lexicon::Lexicon;
-use crate::vocab::{is_past, Function, NARRATING_SUBJECTS};
+use crate::particles::particles_distributed;
+use crate::statements::{
+    described_by_unknown_verb, described_state, is_condition, narrates, state_condition_end,
+};
+use crate::vocab::Function;
 use obtea_scenario::ObjectId;
 use std::ops::Range;
 
@@ -56,6 +60,14 @@ impl Conns {
     pub fn is_or(&self) -> bool {
         self.or || self.otherwise
     }
+    /// An `and` (commas aside) and no `or`.
+    pub fn is_and(&self) -> bool {
+        self.and && !self.is_or()
+    }
+    /// An `and` and no `or` (an `otherwise` aside).
+    pub fn and_without_or(&self) -> bool {
+        self.and && !self.or
+    }
     /// Only `and` between (no comma, stop or other connective): one clause's coordination.
     pub fn is_plain_and(&self) -> bool {
         self.and && !(self.or || self.comma || self.then || self.stop || self.otherwise)
@@ -101,6 +113,10 @@ pub(crate) struct Frame {
     /// Whether mentions after the cue are its own ("turn on {x}"), or start a new clause
     /// ("the light is off, or the AC …").
     pub takes_after: bool,
+    /// A sentence that states a state of its subject ("The microwave is still open."), not a
+    /// request: `Some(complaint)`, where `complaint` says the speaker gave a sign the state is
+    /// unwanted ("still", "again", or a reason after it: "… and I can't read").
+    pub described: Option<bool>,
 }
 
 /// Whether a mention with objects `ids` fits the slot a cue's patterns write before the cue.
@@ -127,9 +143,53 @@ struct Builder<'l> {
     /// The objects of the latest mention not after a preposition: what "it" in "if it is sold
     /// out" stands for.
     last_thing: Vec<ObjectId>,
+    /// A condition on the state being read: the first of its frames, and the item it ends at.
+    state_condition: Option<(usize, usize)>,
 }
 
 impl Builder<'_> {
+    /// "Could I get a coffee": the speaker asks for themself; kept as the word "i" of the cue's
+    /// frame (at item `k`) for the resolver (a place they said they are at is where it goes).
+    fn mark_speaker(&mut self, items: &[Item], k: usize) {
+        let speaker = items[..k]
+            .iter()
+            .rev()
+            .take_while(|y| !matches!(y.it, It::Stop | It::Cue(_)))
+            .any(|y| matches!(y.text.as_str(), "i" | "we"));
+        if let (true, Some(c)) = (speaker, self.cur) {
+            let f = &mut self.frames[c];
+            f.words.push("i".into());
+            f.words_at.push(f.args.len());
+        }
+    }
+
+    /// A comma at item `k`. "The laundry is piling up, put the clothes …": mentions that a
+    /// verb the lexicon lacks describes are a clause of their own, not the next cue's objects.
+    fn comma(&mut self, items: &[Item], k: usize) {
+        if !self.pending.is_empty() && described_by_unknown_verb(items, k) {
+            let before = self.frames.len();
+            self.flush();
+            if self.frames.len() > before {
+                self.frames[before].narrated = true;
+            }
+            self.cur = None;
+        }
+        self.conns.comma = true;
+    }
+
+    /// Ends a condition on the state: its frames narrate (they ask for nothing) and what follows
+    /// is a clause of its own.
+    fn end_state_condition(&mut self) {
+        self.flush();
+        if let Some((from, _)) = self.state_condition.take() {
+            for f in &mut self.frames[from..] {
+                f.narrated = true;
+            }
+        }
+        self.cur = None;
+        self.neg = false;
+    }
+
     /// Gives the pending mentions a home: the frame they continue, or a frame of their own.
     fn flush(&mut self) {
         if self.pending.is_empty() {
@@ -433,9 +493,13 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
         continues: None,
         condition: None,
         last_thing: Vec::new(),
+        state_condition: None,
     };
     let mut k = 0;
     while k < items.len() {
+        if b.state_condition.is_some_and(|(_, end)| k == end) {
+            b.end_state_condition();
+        }
         let x = &items[k];
         k += 1;
         match &x.it {
@@ -450,7 +514,7 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                 b.either = false;
                 b.condition = None;
             }
-            It::Comma => b.conns.comma = true,
+            It::Comma => b.comma(items, k - 1),
             It::Func(f) => match f {
                 Function::And => b.conns.and = true,
                 Function::Or => b.conns.or = true,
@@ -477,6 +541,15 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                         // state the goal language cannot say; its objects are not requests.
                         // Its unknown words stay unaccounted.
                         k = end;
+                    } else if let Some(end) = state_condition_end(items, k, !b.frames.is_empty())
+                        .filter(|_| is_condition(items, k - 1))
+                    {
+                        // "If the hall light is on, switch it off", "put them down if you're
+                        // holding the chips": a condition on the state, not a request; its
+                        // frames narrate, their mentions stay what "it" refers to.
+                        b.flush();
+                        b.cur = None;
+                        b.state_condition = Some((b.frames.len(), end));
                     }
                 }
                 Function::Unavailable => {}
@@ -522,25 +595,14 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     b.flush();
                 }
                 b.cue(senses, x.span.clone());
-                let verb = x.text.split(' ').next().unwrap_or_default();
-                let narrated = k >= 2
-                    && is_past(verb)
-                    && NARRATING_SUBJECTS.contains(&items[k - 2].text.as_str());
+                let narrated = narrates(items, k - 1, senses);
                 if let (true, Some(c)) = (narrated, b.cur) {
                     b.frames[c].narrated = true;
                 }
-                // "Could I get a coffee": the speaker asks for themself; kept as the word "i"
-                // for the resolver (a place they said they are at is where it goes).
-                let speaker = items[..k - 1]
-                    .iter()
-                    .rev()
-                    .take_while(|y| !matches!(y.it, It::Stop | It::Cue(_)))
-                    .any(|y| matches!(y.text.as_str(), "i" | "we"));
-                if let (true, Some(c)) = (speaker, b.cur) {
-                    let f = &mut b.frames[c];
-                    f.words.push("i".into());
-                    f.words_at.push(f.args.len());
+                if let Some(c) = b.cur {
+                    b.frames[c].described = described_state(lex, items, k - 1);
                 }
+                b.mark_speaker(items, k - 1);
             }
             It::Unknown { .. } | It::Ignored => {}
         }
@@ -555,52 +617,8 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
         }
     }
     b.flush();
-    particles_distributed(lex, b.frames)
-}
-
-/// "turn the faucet off and the TV on": a verb whose coordinated objects each have their own
-/// particle is one request per object, each with its particle.
-fn particles_distributed(lex: &Lexicon, frames: Vec<Frame>) -> Vec<Frame> {
-    let mut out = Vec::with_capacity(frames.len());
-    for f in frames {
-        let particles: Vec<&String> = f
-            .senses
-            .iter()
-            .flat_map(|&(p, pat, _)| lex.phrases[p].particles[pat].iter())
-            .collect();
-        // (word index, arguments before it) of each particle written after an argument.
-        let marks: Vec<(usize, usize)> = (0..f.words.len())
-            .filter(|&w| f.words_at[w] > 0 && particles.contains(&&f.words[w]))
-            .map(|w| (w, f.words_at[w]))
-            .collect();
-        let distinct = marks
-            .windows(2)
-            .any(|m| m[0].1 < m[1].1 && f.words[m[0].0] != f.words[m[1].0]);
-        let coordinated = f.args.iter().skip(1).all(|a| a.conns.and && !a.conns.or);
-        if !distinct || !coordinated || marks.last().is_some_and(|m| m.1 != f.args.len()) {
-            out.push(f);
-            continue;
-        }
-        let plain: Vec<usize> = (0..f.words.len())
-            .filter(|w| !marks.iter().any(|m| m.0 == *w))
-            .collect();
-        let mut from = 0;
-        for &(w, upto) in &marks {
-            if upto <= from {
-                continue;
-            }
-            let mut part = f.clone();
-            part.args = f.args[from..upto].to_vec();
-            part.words = plain.iter().map(|&i| f.words[i].clone()).collect();
-            part.words.push(f.words[w].clone());
-            part.words_at = vec![0; part.words.len()];
-            if from > 0 {
-                part.conns = part.args[0].conns;
-                part.args[0].conns = Conns::default();
-            }
-            out.push(part);
-            from = upto;
-        }
+    if b.state_condition.is_some() {
+        b.end_state_condition();
     }
-    out
+    particles_distributed(lex, b.frames)
 }

@@ -50,8 +50,9 @@ pub(crate) fn mark_measures(items: &mut [Item]) {
     }
 }
 
-/// A one-word name that opens a clause and is followed by a determiner stands where a verb
-/// does ("Pop a dessert over to table 6", "Water the plants"): it is an unknown word there (so
+/// A one-word name that opens a clause and is followed by a determiner or a pronoun stands
+/// where a verb does ("Pop a dessert over to table 6", "Water the plants", "… and pop it on
+/// table 1"): it is an unknown word there (so
 /// an action, if anything), not the object it spells. Numbered names ("Table 2 a coffee") and
 /// names of several words are left as they are.
 pub(crate) fn verbs_spelled_like_names(items: &mut [Item]) {
@@ -67,7 +68,7 @@ pub(crate) fn verbs_spelled_like_names(items: &mut [Item]) {
         if !one_word
             || !matches!(
                 items.get(k + 1).map(|x| &x.it),
-                Some(It::Func(Function::Det))
+                Some(It::Func(Function::Det | Function::Pronoun))
             )
         {
             continue;
@@ -108,6 +109,24 @@ pub(crate) fn time_gerunds_ignored(items: &mut [Item]) {
             )
         );
         if when && gerund && bare {
+            items[k].it = It::Ignored;
+            items[k - 1].it = It::Ignored;
+        }
+    }
+}
+
+/// "Before bed, put the clock on the nightstand", "after lunch, …": a name right after a word
+/// of time, ending its clause, says when, not what (bedtime, not the bed). "before the bed"
+/// inside a request ("put it before the bed") is left alone: only a clause of its own.
+pub(crate) fn time_mentions_ignored(items: &mut [Item]) {
+    for k in 1..items.len() {
+        let when = matches!(
+            items[k - 1].text.to_lowercase().as_str(),
+            "before" | "after" | "until" | "till" | "during"
+        );
+        let opens = k < 2 || matches!(items[k - 2].it, It::Stop | It::Comma);
+        let ends = matches!(items.get(k + 1).map(|x| &x.it), Some(It::Comma));
+        if when && opens && ends && matches!(items[k].it, It::Mention { .. }) {
             items[k].it = It::Ignored;
             items[k - 1].it = It::Ignored;
         }

@@ -9,6 +9,11 @@ use crate::items::It;
 use crate::lexicon::Lexicon;
 use crate::resolve::{is_context, resolve};
 use crate::scan::scan;
+use crate::steps::drop_steps;
+use crate::unread::{
+    clause_of, clause_of_span, not_understood, opens_clause, said_by_goal, survey_items,
+    unknown_object_question, Survey,
+};
 use crate::vocab::Function;
 use crate::words::tokenize;
 use obtea_scenario::{AtomId, Goal, ObjectId, Scenario};
@@ -52,6 +57,10 @@ pub struct Parse {
     pub confidence: f64,
     /// Spans of words the parse did not use (byte ranges into the instruction).
     pub unaccounted: Vec<Range<usize>>,
+    /// The parts of the instruction the goal does not cover, one phrase per clause (byte
+    /// ranges): each unused word with the words between it and the clause's other unused
+    /// ones, and a negation right before them ("don't make it too cold").
+    pub not_understood: Vec<Range<usize>>,
     /// Whether the parse accounts for the whole request: no question, no unused mention, no
     /// unknown word in an object or action position.
     pub complete: bool,
@@ -73,6 +82,7 @@ impl Parse {
             clarification: None,
             confidence: 1.0,
             unaccounted: Vec::new(),
+            not_understood: Vec::new(),
             complete: true,
             mentioned: Vec::new(),
             cued_atoms: Vec::new(),
@@ -89,210 +99,62 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
     if let Some(p) = crate::reread::described_state(sc, lex, text, &tokens) {
         return p;
     }
-    let plain = parse_tokens(sc, lex, text, &tokens);
+    let plain = parse_tokens(sc, lex, text, &tokens, true);
     if plain.complete {
         return crate::reread::respelled(sc, lex, text, &tokens, plain);
     }
     crate::reread::with_knowledge(sc, lex, text, &tokens, plain)
 }
 
-/// Parses the (possibly rewritten) `tokens` of `text`.
+/// Parses the (possibly rewritten) `tokens` of `text`: the items' unknown words and
+/// mentions, each frame's resolved formula, the alternatives folded in, then the goal checked.
+/// `stated`: whether a sentence stating a state is read as such (not after knowledge rewrote a
+/// described state into the request it says).
 pub(crate) fn parse_tokens(
     sc: &Scenario,
     lex: &Lexicon,
     text: &str,
     tokens: &[crate::words::Token],
+    stated: bool,
 ) -> Parse {
     let items = scan(lex, tokens);
-    let fr = frames(lex, &items);
-    let mut mentioned: Vec<ObjectId> = Vec::new();
-    let mut unaccounted: Vec<Range<usize>> = Vec::new();
-    let mut clarification: Option<Clarification> = None;
-    let mut content = 0usize;
-    let mut blocking = false;
-    for (k, x) in items.iter().enumerate() {
-        match &x.it {
-            It::Mention { ids, .. } => {
-                content += 1;
-                for &o in ids {
-                    if !mentioned.contains(&o) {
-                        mentioned.push(o);
-                    }
-                }
-            }
-            It::Cue(_) => content += 1,
-            It::Unknown { object, action } => {
-                content += 1;
-                unaccounted.push(x.span.clone());
-                if *action {
-                    blocking = true;
-                }
-                // Only in a clause that asks for something (a cue or an object in it): "it's a
-                // mess, clean the floor" describes, "bring me a pizza" asks. The word stays
-                // unaccounted either way.
-                if *object && clarification.is_none() && requests_in_clause(&items, k) {
-                    clarification = Some(Clarification {
-                        reason: ClarifyReason::UnknownObject,
-                        question: format!(
-                            "This scenario has nothing called \"{}\". Which of these did you mean?",
-                            obtea_logic::echo(&x.text)
-                        ),
-                        options: closest_objects(
-                            sc,
-                            lex,
-                            &x.text,
-                            cue_objects(lex, &items[..k]).as_ref(),
-                            5,
-                        ),
-                        span: Some(x.span.clone()),
-                    });
-                }
-            }
-            _ => {}
-        }
+    let mut fr = frames(lex, &items);
+    if !stated {
+        fr.iter_mut().for_each(|f| f.described = None);
     }
-    let mut units: Vec<(Join, bool, F)> = Vec::new();
-    // (objects replaced, the alternative's own objects, its formula)
-    let mut alternatives: Vec<(Vec<ObjectId>, Vec<ObjectId>, F)> = Vec::new();
-    let mut cued_atoms = Vec::new();
-    let mut unused_count = 0;
-    // The join of a frame that says nothing passes to the next one ("…, or the AC isn't set
-    // low": the `or` was written before the frame that took no meaning).
-    let mut carry = Join::And;
-    for (fi, f) in fr.iter().enumerate() {
-        carry = carry.min(f.conns.join());
-        // "I'm at table 6": a place with no request is context (kept for ellipsis).
-        let context = is_context(f) || (f.senses.is_empty() && f.args.is_empty() && !f.neg);
-        if f.merged || f.narrated || context {
-            continue;
-        }
-        let mut r = resolve(sc, lex, &fr, fi);
-        if r.formula.is_none() && f.instead_of.as_ref().is_some_and(|x| !x.is_empty()) {
-            // An alternative whose words read as a cue its objects do not fit ("if you're out
-            // of yogurt, coffee works"): the alternative is its objects alone.
-            let mut bare = fr.clone();
-            bare[fi].senses.clear();
-            bare[fi].cue_span = None;
-            let rb = resolve(sc, lex, &bare, fi);
-            if rb.formula.is_some() {
-                r = rb;
-            }
-        }
-        unused_count += r.unused.len();
-        unaccounted.extend(r.unused.iter().cloned());
-        if r.empty {
-            if let Some(s) = &f.cue_span {
-                unaccounted.push(s.clone());
-            }
-            continue;
-        }
-        if clarification.is_none() && f.instead_of.is_none() {
-            if r.meanings.len() > 1 {
-                let mut names: Vec<&str> = Vec::new();
-                for &o in &r.used_objects {
-                    let name = sc.objects[o as usize].name.as_str();
-                    if !names.contains(&name) {
-                        names.push(name);
-                    }
-                }
-                clarification = Some(Clarification {
-                    reason: ClarifyReason::Ambiguous,
-                    question: format!("What should be done with {}?", names.join(" and ")),
-                    options: r.meanings.iter().map(|m| m.text(sc)).collect(),
-                    span: f.args.first().map(|a| a.span.clone()),
-                });
-            } else if let Some(ids) = &r.ambiguous {
-                clarification = Some(Clarification {
-                    reason: ClarifyReason::Ambiguous,
-                    question: "Which one do you mean?".into(),
-                    options: ids
-                        .iter()
-                        .map(|&o| sc.objects[o as usize].name.clone())
-                        .collect(),
-                    span: f.args.first().map(|a| a.span.clone()),
-                });
-            } else if let (Some(ids), None) = (&r.missing, &r.formula) {
-                clarification = Some(Clarification {
-                    reason: ClarifyReason::MissingArgument,
-                    question: format!(
-                        "Part of the request (\"{}\") lacks an object. Which one?",
-                        obtea_logic::echo(span_text(text, f))
-                    ),
-                    options: ids
-                        .iter()
-                        .map(|&o| sc.objects[o as usize].name.clone())
-                        .collect(),
-                    span: f.cue_span.clone(),
-                });
-            }
-        }
-        let Some(formula) = r.formula else {
-            // A request whose objects fit none of its meanings ("clean it" where "it" is the
-            // yogurt) is reported as not understood rather than dropped unseen. It does not
-            // make the parse incomplete: such cue words are often incidental ("it looks like
-            // it could use …", "keep it tidy").
-            if let Some(s) = &f.cue_span {
-                unaccounted.push(s.clone());
-            }
-            continue;
-        };
-        formula.atoms(&mut cued_atoms);
-        match (&f.instead_of, f.senses.is_empty()) {
-            (Some(x), _) if !x.is_empty() => {
-                let own: Vec<ObjectId> = f.args.iter().flat_map(|a| a.ids.clone()).collect();
-                alternatives.push((x.clone(), own, formula));
-            }
-            _ => {
-                let join = if units.is_empty() { Join::And } else { carry };
-                carry = Join::And;
-                units.push((join, f.either, formula));
-            }
-        }
-    }
-    let mut goal_formula = if units.is_empty() {
+    let mut survey = survey_items(sc, lex, &items);
+    let mut units = resolve_frames(sc, lex, text, &fr, &mut survey);
+    let mut goal_formula = if units.requests.is_empty() {
         None
     } else {
-        Some(combine(drop_steps(sc, units)))
+        Some(combine(drop_steps(sc, std::mem::take(&mut units.requests))))
     };
-    for (x, own, alt) in alternatives {
-        // "if there is no X, Y": each literal about X also accepts the same with Y.
+    for (x, own, alt) in units.alternatives {
         goal_formula = Some(match goal_formula {
             None => alt,
-            Some(g) => {
-                let alt_atoms = {
-                    let mut v = Vec::new();
-                    alt.atoms(&mut v);
-                    v
-                };
-                let only_objects = alt_atoms
-                    .iter()
-                    .all(|&a| sc.atoms[a as usize].args.iter().any(|o| !x.contains(o)));
-                let widen = |a: AtomId| -> Option<F> {
-                    let info = &sc.atoms[a as usize];
-                    let pos = info.args.iter().position(|o| x.contains(o))?;
-                    // The alternative's objects in X's place ("coffee is fine").
-                    let subs: Vec<F> = alt_atoms
-                        .iter()
-                        .filter_map(|&b| {
-                            // The alternative's object in that atom: one it names
-                            // ("the milk" of `IsLeftHolding(self,milk)`), else its first.
-                            let bi = &sc.atoms[b as usize];
-                            let o = bi
-                                .args
-                                .iter()
-                                .copied()
-                                .find(|o| own.contains(o))
-                                .or_else(|| bi.args.first().copied())?;
-                            let mut args = info.args.clone();
-                            args[pos] = o;
-                            sc.atom_id(info.predicate, &args).map(F::Lit)
-                        })
-                        .collect();
-                    (!subs.is_empty() && only_objects).then(|| F::or(subs))
-                };
-                g.widen(&widen)
-            }
+            Some(g) => widen_by_alternative(sc, g, &x, &own, &alt),
         });
+    }
+    let Survey {
+        mentioned,
+        mut unaccounted,
+        mut clarification,
+        fallback,
+        content,
+        blocking,
+    } = survey;
+    if clarification.is_none() {
+        let guessed = |k: usize| {
+            let clause = clause_of(&items, k);
+            units
+                .guessed
+                .iter()
+                .any(|span| clause_of_span(&items, span) == Some(clause.clone()))
+        };
+        clarification = fallback
+            .iter()
+            .find(|&&k| goal_formula.is_none() || guessed(k))
+            .map(|&k| unknown_object_question(sc, lex, &items, k));
     }
     if goal_formula.is_none() && clarification.is_none() {
         clarification = Some(Clarification {
@@ -330,106 +192,277 @@ pub(crate) fn parse_tokens(
     };
     unaccounted.sort_by_key(|r| r.start);
     unaccounted.dedup();
-    let complete = clarification.is_none() && goal.is_some() && unused_count == 0 && !blocking;
+    // A word the goal does say after all is understood: a mention of an object in it ("I'm
+    // done with the computer, turn it off"), a cue split from its particle whose predicate is
+    // in it ("switch it off").
+    let in_goal = goal_formula.as_ref().map_or_else(Vec::new, |f| {
+        let mut v = Vec::new();
+        f.atoms(&mut v);
+        v
+    });
+    let said = |x: &crate::items::Item| said_by_goal(sc, lex, &in_goal, x);
+    let not_understood = not_understood(&items, &unaccounted, &said);
+    // "… and pop it on table 1": an imperative whose verb is unknown and whose objects went
+    // into no goal is a request not understood, not a scene word: ask rather than plan the rest.
+    if clarification.is_none() && goal.is_some() {
+        let unread_request = not_understood.iter().find(|r| {
+            let inside = |x: &crate::items::Item| r.start <= x.span.start && x.span.end <= r.end;
+            let verb = items.iter().enumerate().any(|(k, x)| {
+                inside(x)
+                    && matches!(x.it, It::Unknown { action: true, .. })
+                    && !crate::vocab::is_past(&x.text.to_lowercase())
+                    && opens_clause(&items, k)
+            });
+            let object = items.iter().any(|x| {
+                inside(x) && matches!(x.it, It::Mention { .. } | It::Func(Function::Pronoun))
+            });
+            verb && object
+        });
+        if let Some(r) = unread_request {
+            clarification = Some(Clarification {
+                reason: ClarifyReason::NoGoal,
+                question: format!(
+                    "I do not know what \"{}\" asks for. What should the robot achieve?",
+                    obtea_logic::echo(&text[r.clone()])
+                ),
+                options: vec![],
+                span: Some(r.clone()),
+            });
+        }
+    }
+    let complete =
+        clarification.is_none() && goal.is_some() && units.unused_count == 0 && !blocking;
     Parse {
         goal: if clarification.is_none() { goal } else { None },
         goal_text,
         clarification,
         confidence,
         unaccounted,
+        not_understood,
         complete,
         mentioned,
-        cued_atoms,
+        cued_atoms: units.cued_atoms,
         readings: Vec::new(),
     }
 }
 
-/// Drops requests that are steps towards a later one: a unit of positive literals that every
-/// way of making a later literal true needs and uses up ("grab the water and put it on table
-/// 2": putting it down needs holding it and ends it, so holding is the way, not the goal).
-fn drop_steps(sc: &Scenario, units: Vec<(Join, bool, F)>) -> Vec<(Join, bool, F)> {
-    let as_lit = |f: &F| match f {
-        F::Lit(a) => Some(*a),
-        _ => None,
+/// The frames' formulas: requests with their joins, alternatives ("if there is no X, Y": the
+/// objects replaced, the alternative's own objects, its formula), the atoms cued, and how many
+/// mentions fit no slot.
+struct Resolution {
+    requests: Vec<(Join, bool, F)>,
+    alternatives: Vec<(Vec<ObjectId>, Vec<ObjectId>, F)>,
+    cued_atoms: Vec<AtomId>,
+    unused_count: usize,
+    /// Spans of the mentions of frames without a cue that gave a formula: readings guessed
+    /// from the mentions alone.
+    guessed: Vec<Range<usize>>,
+}
+
+/// Resolves every frame that asks for something; a frame's question (ambiguous meaning or
+/// object, missing argument) goes to `survey.clarification` unless one is there already.
+fn resolve_frames(
+    sc: &Scenario,
+    lex: &Lexicon,
+    text: &str,
+    fr: &[crate::frames::Frame],
+    survey: &mut Survey,
+) -> Resolution {
+    let mut out = Resolution {
+        requests: Vec::new(),
+        alternatives: Vec::new(),
+        cued_atoms: Vec::new(),
+        unused_count: 0,
+        guessed: Vec::new(),
     };
-    // A unit of positive literals: one, or a disjunction of them ("in the left or right hand").
-    let positive = |f: &F| -> Option<Vec<AtomId>> {
-        match f {
-            F::Or(v) => v.iter().map(as_lit).collect(),
-            f => as_lit(f).map(|a| vec![a]),
-        }
+    // A stated state ("The microwave is still open.") beside a request is its setting; alone,
+    // it is what the speaker wants undone (or, with no sign it is unwanted, a question).
+    let requests = |f: &crate::frames::Frame| {
+        !(f.merged || f.narrated || is_context(f) || f.described.is_some())
+            && !(f.senses.is_empty() && f.args.is_empty() && !f.neg)
     };
-    // The positive literals a unit asks for together.
-    let literals = |f: &F| -> Vec<AtomId> {
-        match f {
-            F::And(v) => v.iter().filter_map(as_lit).collect(),
-            f => as_lit(f).into_iter().collect(),
-        }
-    };
-    let consumed_by = |earlier: &[AtomId], later: AtomId| {
-        let mut achievers = sc
-            .actions
-            .iter()
-            .filter(|a| a.add.contains(later))
-            .peekable();
-        achievers.peek().is_some()
-            && achievers.all(|a| {
-                earlier
-                    .iter()
-                    .any(|&e| a.pre.pos.contains(e) && a.del.contains(e))
-            })
-    };
-    let sequential = |j: &Join| matches!(j, Join::And | Join::Then);
-    let step: Vec<bool> = (0..units.len())
-        .map(|i| {
-            let Some(earlier) = positive(&units[i].2) else {
-                return false;
-            };
-            (i + 1..units.len())
-                .take_while(|&j| sequential(&units[j].0))
-                .any(|j| {
-                    literals(&units[j].2)
-                        .into_iter()
-                        .any(|b| consumed_by(&earlier, b))
-                })
-        })
-        .collect();
-    if step.iter().all(|&s| s) {
-        return units;
-    }
-    let mut out: Vec<(Join, bool, F)> = Vec::new();
-    let mut carry: Option<Join> = None;
-    for (u, s) in units.into_iter().zip(step) {
-        if s {
-            // The dropped unit's join passes to the next one, like a frame that says nothing.
-            carry = Some(carry.map_or(u.0, |c| c.min(u.0)));
+    let alone = !fr.iter().any(requests);
+    // The join of a frame that says nothing passes to the next one ("…, or the AC isn't set
+    // low": the `or` was written before the frame that took no meaning).
+    let mut carry = Join::And;
+    for (fi, f) in fr.iter().enumerate() {
+        if f.described.is_some() && !alone {
             continue;
         }
-        let join = carry.take().map_or(u.0, |c| c.min(u.0));
-        out.push((if out.is_empty() { Join::And } else { join }, u.1, u.2));
+        carry = carry.min(f.conns.join());
+        // "I'm at table 6": a place with no request is context (kept for ellipsis).
+        let context = is_context(f) || (f.senses.is_empty() && f.args.is_empty() && !f.neg);
+        if f.merged || f.narrated || context {
+            continue;
+        }
+        let mut r = resolve(sc, lex, fr, fi);
+        if r.formula.is_none() && f.instead_of.as_ref().is_some_and(|x| !x.is_empty()) {
+            // An alternative whose words read as a cue its objects do not fit ("if you're out
+            // of yogurt, coffee works"): the alternative is its objects alone.
+            let mut bare = fr.to_vec();
+            bare[fi].senses.clear();
+            bare[fi].cue_span = None;
+            let rb = resolve(sc, lex, &bare, fi);
+            if rb.formula.is_some() {
+                r = rb;
+            }
+        }
+        out.unused_count += r.unused.len();
+        survey.unaccounted.extend(r.unused.iter().cloned());
+        if r.empty {
+            if let Some(s) = &f.cue_span {
+                survey.unaccounted.push(s.clone());
+            }
+            continue;
+        }
+        if survey.clarification.is_none() && f.instead_of.is_none() {
+            survey.clarification = frame_question(sc, text, f, &r);
+        }
+        let Some(formula) = r.formula else {
+            // A request whose objects fit none of its meanings ("clean it" where "it" is the
+            // yogurt) is reported as not understood rather than dropped unseen. It does not
+            // make the parse incomplete: such cue words are often incidental ("it looks like
+            // it could use …", "keep it tidy").
+            if let Some(s) = &f.cue_span {
+                survey.unaccounted.push(s.clone());
+            }
+            continue;
+        };
+        let formula = match f.described {
+            None => formula,
+            Some(complaint) => {
+                let undone = crate::formula::undo(sc, &formula);
+                match undone {
+                    Some(u) if complaint => u,
+                    _ => {
+                        if survey.clarification.is_none() {
+                            survey.clarification = Some(Clarification {
+                                reason: ClarifyReason::Ambiguous,
+                                question: format!(
+                                    "You said \"{}\". Should the robot change that?",
+                                    obtea_logic::echo(stated_text(text, f))
+                                ),
+                                options: undone
+                                    .iter()
+                                    .chain([&formula])
+                                    .map(|g| g.text(sc))
+                                    .collect(),
+                                span: f.cue_span.clone(),
+                            });
+                        }
+                        continue;
+                    }
+                }
+            }
+        };
+        formula.atoms(&mut out.cued_atoms);
+        if f.senses.is_empty() {
+            out.guessed.extend(f.args.iter().map(|a| a.span.clone()));
+        }
+        match &f.instead_of {
+            Some(x) if !x.is_empty() => {
+                let own: Vec<ObjectId> = f.args.iter().flat_map(|a| a.ids.clone()).collect();
+                out.alternatives.push((x.clone(), own, formula));
+            }
+            _ => {
+                let join = if out.requests.is_empty() {
+                    Join::And
+                } else {
+                    carry
+                };
+                carry = Join::And;
+                out.requests.push((join, f.either, formula));
+            }
+        }
     }
     out
 }
 
-/// Whether the clause of item `k` (between sentence ends and commas) has a cue, a mention, a
-/// verb the lexicon lacks ("water the plants"), or a connective joining it to a request
-/// ("…. Also a pizza.").
-fn requests_in_clause(items: &[crate::items::Item], k: usize) -> bool {
-    let boundary = |x: &crate::items::Item| matches!(x.it, It::Stop | It::Comma);
-    let start = items[..k].iter().rposition(boundary).map_or(0, |p| p + 1);
-    let end = items[k..]
+/// The question a resolved frame leaves: several meanings, an ambiguous object, or a slot
+/// nothing filled.
+fn frame_question(
+    sc: &Scenario,
+    text: &str,
+    f: &crate::frames::Frame,
+    r: &crate::resolve::Resolved,
+) -> Option<Clarification> {
+    let names_of = |ids: &[ObjectId]| -> Vec<String> {
+        ids.iter()
+            .map(|&o| sc.objects[o as usize].name.clone())
+            .collect()
+    };
+    if r.meanings.len() > 1 {
+        let mut names: Vec<&str> = Vec::new();
+        for &o in &r.used_objects {
+            let name = sc.objects[o as usize].name.as_str();
+            if !names.contains(&name) {
+                names.push(name);
+            }
+        }
+        return Some(Clarification {
+            reason: ClarifyReason::Ambiguous,
+            question: format!("What should be done with {}?", names.join(" and ")),
+            options: r.meanings.iter().map(|m| m.text(sc)).collect(),
+            span: f.args.first().map(|a| a.span.clone()),
+        });
+    }
+    if let Some(ids) = &r.ambiguous {
+        return Some(Clarification {
+            reason: ClarifyReason::Ambiguous,
+            question: "Which one do you mean?".into(),
+            options: names_of(ids),
+            span: f.args.first().map(|a| a.span.clone()),
+        });
+    }
+    if let (Some(ids), None) = (&r.missing, &r.formula) {
+        return Some(Clarification {
+            reason: ClarifyReason::MissingArgument,
+            question: format!(
+                "Part of the request (\"{}\") lacks an object. Which one?",
+                obtea_logic::echo(span_text(text, f))
+            ),
+            options: names_of(ids),
+            span: f.cue_span.clone(),
+        });
+    }
+    None
+}
+
+/// "if there is no X, Y": each literal of `g` about X also accepts the same with Y's objects
+/// (`own`: the objects the alternative names) in X's place.
+fn widen_by_alternative(sc: &Scenario, g: F, x: &[ObjectId], own: &[ObjectId], alt: &F) -> F {
+    let alt_atoms = {
+        let mut v = Vec::new();
+        alt.atoms(&mut v);
+        v
+    };
+    let only_objects = alt_atoms
         .iter()
-        .position(boundary)
-        .map_or(items.len(), |p| k + p);
-    items[start..end].iter().any(|x| {
-        matches!(
-            x.it,
-            It::Cue(_)
-                | It::Mention { .. }
-                | It::Unknown { action: true, .. }
-                | It::Func(Function::And | Function::Or | Function::Then | Function::Otherwise)
-        )
-    })
+        .all(|&a| sc.atoms[a as usize].args.iter().any(|o| !x.contains(o)));
+    let widen = |a: AtomId| -> Option<F> {
+        let info = &sc.atoms[a as usize];
+        let pos = info.args.iter().position(|o| x.contains(o))?;
+        // The alternative's objects in X's place ("coffee is fine").
+        let subs: Vec<F> = alt_atoms
+            .iter()
+            .filter_map(|&b| {
+                // The alternative's object in that atom: one it names ("the milk" of
+                // `IsLeftHolding(self,milk)`), else its first.
+                let bi = &sc.atoms[b as usize];
+                let o = bi
+                    .args
+                    .iter()
+                    .copied()
+                    .find(|o| own.contains(o))
+                    .or_else(|| bi.args.first().copied())?;
+                let mut args = info.args.clone();
+                args[pos] = o;
+                sc.atom_id(info.predicate, &args).map(F::Lit)
+            })
+            .collect();
+        (!subs.is_empty() && only_objects).then(|| F::or(subs))
+    };
+    g.widen(&widen)
 }
 
 fn span_text<'a>(text: &'a str, f: &crate::frames::Frame) -> &'a str {
@@ -447,6 +480,14 @@ fn span_text<'a>(text: &'a str, f: &crate::frames::Frame) -> &'a str {
         .chain(f.cue_span.as_ref().map(|s| s.end))
         .max()
         .unwrap_or(text.len());
+    text.get(start..end).unwrap_or(text)
+}
+
+/// The words of a stated state, from its subject to its state word ("fridge is unplugged").
+fn stated_text<'a>(text: &'a str, f: &crate::frames::Frame) -> &'a str {
+    let spans = f.args.iter().map(|a| &a.span).chain(f.cue_span.as_ref());
+    let start = spans.clone().map(|s| s.start).min().unwrap_or(0);
+    let end = spans.map(|s| s.end).max().unwrap_or(text.len());
     text.get(start..end).unwrap_or(text)
 }
 
@@ -473,26 +514,6 @@ pub(crate) fn closest_objects(
     scored.sort();
     scored.dedup_by(|a, b| a.1 == b.1);
     scored.into_iter().take(k).map(|(_, n)| n).collect()
-}
-
-/// The objects the slots of the sentence's latest cue before an unknown word can take (the
-/// options worth offering for "bring me a pizza": items, not places).
-fn cue_objects(lex: &Lexicon, before: &[crate::items::Item]) -> Option<BTreeSet<ObjectId>> {
-    let senses = before
-        .iter()
-        .rev()
-        .take_while(|x| !matches!(x.it, It::Stop))
-        .find_map(|x| match &x.it {
-            It::Cue(s) => Some(s),
-            _ => None,
-        })?;
-    let first: BTreeSet<ObjectId> = senses
-        .iter()
-        .filter_map(|&(p, _, _)| lex.phrases[p].slot_objects.first())
-        .flatten()
-        .copied()
-        .collect();
-    (!first.is_empty()).then_some(first)
 }
 
 /// The scanned items and frames of `text`, for debugging the parser.

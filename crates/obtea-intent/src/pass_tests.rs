@@ -85,6 +85,7 @@ const TESTED: &[&str] = &[
     "stopping_is_negation",
     "not_yet_is_pending",
     "time_gerunds_ignored",
+    "time_mentions_ignored",
     "copula_get_ignored",
     "mark_located",
     "mark_measures",
@@ -204,6 +205,18 @@ fn time_gerunds_ignored() {
     untouched(
         "time_gerunds_ignored",
         "wipe the floor before opening the curtain",
+    );
+}
+
+#[test]
+fn time_mentions_ignored() {
+    assert_eq!(
+        after("time_mentions_ignored", "before coffee, wipe the floor"),
+        "[before: ignored] [coffee: ignored] [,] [wipe: cue IsClean] [the: Det] [floor: Floor]"
+    );
+    untouched(
+        "time_mentions_ignored",
+        "put the coffee before the bar, then go",
     );
 }
 

@@ -25,7 +25,7 @@ pub(crate) fn described_state(
 ) -> Option<Parse> {
     let wn = || crate::knowledge::resources().wordnet.as_ref();
     let (t, reading) = crate::states::undo_described(&wn, lex, tokens)?;
-    let mut p = parse_tokens(sc, lex, text, &t);
+    let mut p = parse_tokens(sc, lex, text, &t, false);
     (p.goal.is_some() && p.clarification.is_none()).then(|| {
         p.readings.push(reading);
         p
@@ -75,7 +75,7 @@ pub(crate) fn respelled(
     }
     let mut found: Vec<(Parse, Option<Reading>)> = Vec::new();
     for (v, r) in variants {
-        let p = parse_tokens(sc, lex, text, &v);
+        let p = parse_tokens(sc, lex, text, &v, true);
         if p.complete
             && p.clarification.is_none()
             && p.goal_text != plain.goal_text
@@ -124,7 +124,7 @@ pub(crate) fn with_knowledge(
     for w in words.iter().take(MAX_SPELLING_CHOICES) {
         let mut t = tokens.to_vec();
         t[*at].text = w.clone();
-        let p = parse_tokens(sc, lex, text, &t);
+        let p = parse_tokens(sc, lex, text, &t, true);
         let p = if p.complete {
             Some(p)
         } else {
@@ -192,7 +192,7 @@ fn reread(
         }
     }
     for (tokens, verb) in variants {
-        let mut p = parse_tokens(sc, lex, text, &tokens);
+        let mut p = parse_tokens(sc, lex, text, &tokens, false);
         if better(&p, plain) {
             p.readings = u.readings.clone();
             if let Some((span, v)) = verb {

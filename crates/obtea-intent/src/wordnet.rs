@@ -282,7 +282,11 @@ mod tests {
 
     /// A two-synset database in the real format: latte is a kind of coffee.
     fn tiny() -> WordNet {
-        let dir = std::env::temp_dir().join(format!("obtea-wn-{}", std::process::id()));
+        // One folder per call: the tests of this module run on parallel threads, and one
+        // writing the files while another reads them made the reader fail now and then.
+        static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!("obtea-wn-{}-{n}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let coffee = "00000000 13 n 02 coffee 0 java 0 000 | a beverage\n";
         let latte = format!(

@@ -2,9 +2,8 @@
 //! exact goal or question it gets, in `tests/golden/<set>.expect`. Any change of any line fails;
 //! `UPDATE_EXPECT=1 cargo test --release -p obtea-intent --test golden` rewrites the files, so
 //! the change is reviewed as a diff in the commit (`scripts/intent-golden-diff.sh` shows it).
-//! The newcomer and lexical sets (written for issue #22 before rules for them) are also scored
-//! against their reference: IA≡, asked back, and confident wrong goals, printed with
-//! `--nocapture`.
+//! The newcomer, lexical and clause sets (written for issue #22 before rules for them) are also
+//! scored against their reference: IA≡, asked back, and confident wrong goals, printed with `--nocapture`.
 
 use obtea_intent::{parse, Lexicon, Parse};
 use obtea_scenario::datasets::parse_instruction_pairs;
@@ -22,17 +21,20 @@ const SETS: &[(&str, &str)] = &[
     ("cafe-heldout.txt", "cafe.toml"),
     ("cafe-newcomers.txt", "cafe.toml"),
     ("cafe-lexical.txt", "cafe.toml"),
+    ("cafe-clauses.txt", "cafe.toml"),
     ("virtualhome-instructions.txt", "virtualhome.toml"),
     ("virtualhome-wordings.txt", "virtualhome.toml"),
     ("virtualhome-newcomers.txt", "virtualhome.toml"),
     ("virtualhome-lexical.txt", "virtualhome.toml"),
+    ("virtualhome-clauses.txt", "virtualhome.toml"),
     ("robothow-small-wordings.txt", "robothow_small.toml"),
     ("robothow-small-newcomers.txt", "robothow_small.toml"),
     ("robothow-small-lexical.txt", "robothow_small.toml"),
+    ("robothow-small-clauses.txt", "robothow_small.toml"),
 ];
 
 /// One instruction's answer as one line: the goal, or the question with its options.
-fn answer_line(p: &Parse) -> String {
+fn answer_line(text: &str, p: &Parse) -> String {
     let answer = match (&p.clarification, &p.goal_text) {
         (Some(c), _) => format!(
             "ask {:?}: {} [{}]",
@@ -43,11 +45,16 @@ fn answer_line(p: &Parse) -> String {
         (None, Some(g)) => format!("goal {g}"),
         (None, None) => "nothing".to_string(),
     };
-    if p.readings.is_empty() {
-        return answer;
+    let mut line = answer;
+    if !p.readings.is_empty() {
+        let readings: Vec<String> = p.readings.iter().map(|r| r.to_string()).collect();
+        line = format!("{line}\t(read: {})", readings.join("; "));
     }
-    let readings: Vec<String> = p.readings.iter().map(|r| r.to_string()).collect();
-    format!("{answer}\t(read: {})", readings.join("; "))
+    if p.goal.is_some() && !p.not_understood.is_empty() {
+        let parts: Vec<&str> = p.not_understood.iter().map(|r| &text[r.clone()]).collect();
+        line = format!("{line}\t(not understood: {})", parts.join("; "));
+    }
+    line
 }
 
 /// Instructions of a set: the `Instruction:` lines of a pair file, or the instruction column
@@ -103,7 +110,7 @@ fn every_wording_parses_as_the_golden_file_says() {
         let (lex, _) = Lexicon::build(&sc);
         let lines = instructions(file)
             .iter()
-            .map(|t| format!("{t}\t=> {}", answer_line(&parse(&sc, &lex, t))))
+            .map(|t| format!("{t}\t=> {}", answer_line(t, &parse(&sc, &lex, t))))
             .collect();
         failures.extend(check_golden(file.trim_end_matches(".txt"), lines));
     }
@@ -118,7 +125,7 @@ fn every_wording_parses_as_the_golden_file_says() {
         let (lex, _) = Lexicon::build(&sc);
         lines.push(format!(
             "{file}\t{t}\t=> {}",
-            answer_line(&parse(&sc, &lex, t))
+            answer_line(t, &parse(&sc, &lex, t))
         ));
     }
     failures.extend(check_golden("not-in-scenario", lines));
@@ -151,6 +158,14 @@ fn score(file: &str, scenario: &str) -> [usize; 6] {
             n[1] += asked as usize;
             n[2] += asked as usize;
             n[3] += (!asked && p.goal.is_some()) as usize;
+            if !asked {
+                println!(
+                    "MISS {file}:{}: {}\n     {}",
+                    pair.line,
+                    pair.instruction,
+                    answer_line(&pair.instruction, &p)
+                );
+            }
             continue;
         }
         let reference = sc.parse_goal(&pair.goal).expect("reference goal checks");
@@ -163,20 +178,18 @@ fn score(file: &str, scenario: &str) -> [usize; 6] {
                 "MISS {file}:{}: {}\n     {}",
                 pair.line,
                 pair.instruction,
-                answer_line(&p)
+                answer_line(&pair.instruction, &p)
             );
         }
     }
     n
 }
 
-/// Prints the newcomer and lexical figures; the golden file pins every answer, this keeps the
-/// count of confident wrong goals from growing past what was measured.
-#[test]
-fn newcomer_sets_figures() {
+/// Prints the figures of the sets whose file name contains `kind`; returns the number of
+/// confident wrong goals.
+fn figures(kind: &str) -> usize {
     let mut wrong = 0;
-    let scored = |f: &str| f.contains("newcomers") || f.contains("lexical");
-    for (file, scenario) in SETS.iter().filter(|(f, _)| scored(f)) {
+    for (file, scenario) in SETS.iter().filter(|(f, _)| f.contains(kind)) {
         let [n, right, asked, bad, lack_asked, lack] = score(file, scenario);
         println!(
             "{file}: {n} items, IA≡ {:.1} % ({right}), asked back {asked}, confident wrong {bad}, lacking asked {lack_asked}/{lack}",
@@ -184,12 +197,33 @@ fn newcomer_sets_figures() {
         );
         wrong += bad;
     }
+    wrong
+}
+
+/// Prints the newcomer and lexical figures; the golden file pins every answer, this keeps the
+/// count of confident wrong goals from growing past what was measured.
+#[test]
+fn newcomer_sets_figures() {
+    let wrong = figures("newcomers") + figures("lexical");
     assert!(
         wrong <= MAX_CONFIDENT_WRONG,
         "{wrong} confident wrong goals"
     );
 }
 
-/// Confident wrong goals on the newcomer and lexical sets as last measured (lower it as they are
-/// fixed).
-const MAX_CONFIDENT_WRONG: usize = 8;
+/// The clause-structure sets (issue #22 item 3, written before rules for them), scored the
+/// same way.
+#[test]
+fn newcomer_clause_sets_figures() {
+    let wrong = figures("clauses");
+    assert!(
+        wrong <= MAX_CONFIDENT_WRONG_CLAUSES,
+        "{wrong} confident wrong goals"
+    );
+}
+
+/// Confident wrong goals on the newcomer and lexical sets as last measured (lower it as they are fixed).
+const MAX_CONFIDENT_WRONG: usize = 5;
+
+/// Confident wrong goals on the clause sets as last measured.
+const MAX_CONFIDENT_WRONG_CLAUSES: usize = 2;
