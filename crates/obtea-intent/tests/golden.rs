@@ -22,15 +22,18 @@ const SETS: &[(&str, &str)] = &[
     ("cafe-newcomers.txt", "cafe.toml"),
     ("cafe-lexical.txt", "cafe.toml"),
     ("cafe-clauses.txt", "cafe.toml"),
+    ("cafe-unseen.txt", "cafe.toml"),
     ("virtualhome-instructions.txt", "virtualhome.toml"),
     ("virtualhome-wordings.txt", "virtualhome.toml"),
     ("virtualhome-newcomers.txt", "virtualhome.toml"),
     ("virtualhome-lexical.txt", "virtualhome.toml"),
     ("virtualhome-clauses.txt", "virtualhome.toml"),
+    ("virtualhome-unseen.txt", "virtualhome.toml"),
     ("robothow-small-wordings.txt", "robothow_small.toml"),
     ("robothow-small-newcomers.txt", "robothow_small.toml"),
     ("robothow-small-lexical.txt", "robothow_small.toml"),
     ("robothow-small-clauses.txt", "robothow_small.toml"),
+    ("robothow-small-unseen.txt", "robothow_small.toml"),
 ];
 
 /// One instruction's answer as one line: the goal, or the question with its options.
@@ -221,6 +224,20 @@ fn newcomer_clause_sets_figures() {
         "{wrong} confident wrong goals"
     );
 }
+
+/// The sets written by someone who did not write the rules, kept out of the repository until
+/// their first contact was measured, scored the same way.
+#[test]
+fn unseen_sets_figures() {
+    let wrong = figures("unseen");
+    assert!(
+        wrong <= MAX_CONFIDENT_WRONG_UNSEEN,
+        "{wrong} confident wrong goals"
+    );
+}
+
+/// Confident wrong goals on the unseen sets at their first contact.
+const MAX_CONFIDENT_WRONG_UNSEEN: usize = 1;
 
 /// Confident wrong goals on the newcomer and lexical sets as last measured (lower it as they are fixed).
 const MAX_CONFIDENT_WRONG: usize = 5;
