@@ -203,44 +203,29 @@ fn figures(kind: &str) -> usize {
     wrong
 }
 
-/// Prints the newcomer and lexical figures; the golden file pins every answer, this keeps the
-/// count of confident wrong goals from growing past what was measured.
-#[test]
-fn newcomer_sets_figures() {
-    let wrong = figures("newcomers") + figures("lexical");
-    assert!(
-        wrong <= MAX_CONFIDENT_WRONG,
-        "{wrong} confident wrong goals"
-    );
+/// Prints the figures of the sets of each kind and asserts that their confident wrong goals
+/// have not grown past `max`, the count last measured: the golden files pin every answer, this
+/// keeps a regression from being written into them unnoticed.
+fn assert_figures(kinds: &[&str], max: usize) {
+    let wrong: usize = kinds.iter().map(|k| figures(k)).sum();
+    assert!(wrong <= max, "{wrong} confident wrong goals on {kinds:?}");
 }
 
-/// The clause-structure sets (issue #22 item 3, written before rules for them), scored the
-/// same way.
+/// The newcomer and lexical sets (issue #22, written before rules for them).
+#[test]
+fn newcomer_sets_figures() {
+    assert_figures(&["newcomers", "lexical"], 5);
+}
+
+/// The clause-structure sets (issue #22 item 3, written before rules for them).
 #[test]
 fn newcomer_clause_sets_figures() {
-    let wrong = figures("clauses");
-    assert!(
-        wrong <= MAX_CONFIDENT_WRONG_CLAUSES,
-        "{wrong} confident wrong goals"
-    );
+    assert_figures(&["clauses"], 2);
 }
 
 /// The sets written by someone who did not write the rules, kept out of the repository until
-/// their first contact was measured, scored the same way.
+/// their first contact was measured.
 #[test]
 fn unseen_sets_figures() {
-    let wrong = figures("unseen");
-    assert!(
-        wrong <= MAX_CONFIDENT_WRONG_UNSEEN,
-        "{wrong} confident wrong goals"
-    );
+    assert_figures(&["unseen"], 1);
 }
-
-/// Confident wrong goals on the unseen sets at their first contact.
-const MAX_CONFIDENT_WRONG_UNSEEN: usize = 1;
-
-/// Confident wrong goals on the newcomer and lexical sets as last measured (lower it as they are fixed).
-const MAX_CONFIDENT_WRONG: usize = 5;
-
-/// Confident wrong goals on the clause sets as last measured.
-const MAX_CONFIDENT_WRONG_CLAUSES: usize = 2;

@@ -66,29 +66,7 @@ fn assert_admissible(est: Option<u64>, opt: Option<u64>, what: &str) {
 
 /// Optimal cost from `s` to a state holding `goal` (bitmask states), by Dijkstra.
 fn h_star(acts: &[FastAction], s: u64, goal: u64) -> Option<u64> {
-    let mut best: HashMap<u64, u64> = HashMap::new();
-    let mut queue = BinaryHeap::new();
-    best.insert(s, 0);
-    queue.push(std::cmp::Reverse((0u64, s)));
-    while let Some(std::cmp::Reverse((c, x))) = queue.pop() {
-        if best[&x] < c {
-            continue;
-        }
-        if x & goal == goal {
-            return Some(c);
-        }
-        for a in acts {
-            if a.pre_pos[0] & !x == 0 {
-                let y = (x & !a.del[0]) | a.add[0];
-                let c2 = c + a.cost;
-                if best.get(&y).is_none_or(|&b| c2 < b) {
-                    best.insert(y, c2);
-                    queue.push(std::cmp::Reverse((c2, y)));
-                }
-            }
-        }
-    }
-    None
+    h_star_neg(acts, s, goal, 0)
 }
 
 #[test]
