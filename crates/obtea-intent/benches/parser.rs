@@ -15,14 +15,20 @@ fn bench(c: &mut Criterion) {
     let mut items = Vec::new();
     for d in ["easy", "medium", "hard"] {
         let p = obtea_scenario::datasets::default_dir().join(format!("llm-obtea/{d}.txt"));
-        if let Ok(t) = std::fs::read_to_string(p) {
-            items.extend(
-                parse_instruction_pairs(&t)
-                    .unwrap_or_default()
-                    .into_iter()
-                    .map(|p| p.instruction),
-            );
-        }
+        // A missing dataset is an error with its path, not a silently smaller bench (or a
+        // division by zero below when all three are missing).
+        let t = std::fs::read_to_string(&p).unwrap_or_else(|e| {
+            panic!(
+                "{}: {e} (set OBTEA_DATASETS to the shared datasets folder)",
+                p.display()
+            )
+        });
+        items.extend(
+            parse_instruction_pairs(&t)
+                .unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+                .into_iter()
+                .map(|p| p.instruction),
+        );
     }
     c.bench_function("parse one café instruction (mean over the dataset)", |b| {
         let mut i = 0;
