@@ -32,6 +32,22 @@ pub(crate) struct Item {
     pub text: String,
 }
 
+/// The runs of `items` between the items `boundary` accepts (the boundaries left out), in
+/// order, empty runs included: the clauses a rule looks at one by one.
+pub(crate) fn clauses(items: &[Item], boundary: impl Fn(&Item) -> bool) -> Vec<Range<usize>> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    while start < items.len() {
+        let end = items[start..]
+            .iter()
+            .position(&boundary)
+            .map_or(items.len(), |p| start + p);
+        out.push(start..end);
+        start = end + 1;
+    }
+    out
+}
+
 /// Whether the first item after `k` that is not a determiner is a mention.
 pub(crate) fn mention_follows(items: &[Item], k: usize) -> bool {
     items[k + 1..]

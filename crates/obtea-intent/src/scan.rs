@@ -620,12 +620,8 @@ fn stopping_is_negation(items: &mut [Item]) {
 /// is still wanted, so the statement asks for it, not against it.
 fn not_yet_is_pending(items: &mut [Item]) {
     let boundary = |x: &Item| matches!(x.it, It::Stop | It::Comma);
-    let mut start = 0;
-    while start < items.len() {
-        let end = items[start..]
-            .iter()
-            .position(boundary)
-            .map_or(items.len(), |p| start + p);
+    for run in crate::items::clauses(items, boundary) {
+        let (start, end) = (run.start, run.end);
         let yet = items[start..end].iter().rposition(|x| x.text == "yet");
         if let Some(y) = yet {
             let nots: Vec<usize> = (start..start + y)
@@ -642,6 +638,5 @@ fn not_yet_is_pending(items: &mut [Item]) {
                 items[nots[0]].it = It::Ignored;
             }
         }
-        start = end + 1;
     }
 }

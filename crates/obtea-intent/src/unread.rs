@@ -150,13 +150,8 @@ pub(crate) fn not_understood(
     let boundary =
         |x: &Item| matches!(x.it, It::Stop | It::Comma) || x.text.eq_ignore_ascii_case("but");
     let mut out: Vec<Range<usize>> = Vec::new();
-    let mut start = 0;
-    while start < items.len() {
-        let end = items[start..]
-            .iter()
-            .position(boundary)
-            .map_or(items.len(), |p| start + p);
-        let clause = &items[start..end];
+    for run in crate::items::clauses(items, boundary) {
+        let clause = &items[run];
         if let (Some(a), Some(b)) = (
             clause.iter().position(unused),
             clause.iter().rposition(unused),
@@ -180,7 +175,6 @@ pub(crate) fn not_understood(
             }
             out.push(clause[a].span.start..clause[b].span.end);
         }
-        start = end + 1;
     }
     out
 }
