@@ -155,27 +155,19 @@ fn score(file: &str, scenario: &str) -> [usize; 6] {
         let p = parse(&sc, &lex, &pair.instruction);
         let asked = p.clarification.is_some();
         n[0] += 1;
-        if pair.goal == "ask" {
+        // Right and confident wrong: an `ask` item is right when asked, wrong with a goal.
+        let (right, wrong) = if pair.goal == "ask" {
             n[5] += 1;
             n[4] += asked as usize;
-            n[1] += asked as usize;
-            n[2] += asked as usize;
-            n[3] += (!asked && p.goal.is_some()) as usize;
-            if !asked {
-                println!(
-                    "MISS {file}:{}: {}\n     {}",
-                    pair.line,
-                    pair.instruction,
-                    answer_line(&pair.instruction, &p)
-                );
-            }
-            continue;
-        }
-        let reference = sc.parse_goal(&pair.goal).expect("reference goal checks");
-        let right = !asked && p.goal.as_ref().map(clauses) == Some(clauses(&reference));
+            (asked, !asked && p.goal.is_some())
+        } else {
+            let reference = sc.parse_goal(&pair.goal).expect("reference goal checks");
+            let right = !asked && p.goal.as_ref().map(clauses) == Some(clauses(&reference));
+            (right, !asked && !right)
+        };
         n[1] += right as usize;
         n[2] += asked as usize;
-        n[3] += (!asked && !right) as usize;
+        n[3] += wrong as usize;
         if !right {
             println!(
                 "MISS {file}:{}: {}\n     {}",
