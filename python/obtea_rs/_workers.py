@@ -284,6 +284,10 @@ class _Chunk:
     attempts: int = 1
     solo: bool = False
     """Submitted while nothing else ran, so a loss is its own doing."""
+    deaths: int = 0
+    """Losses blamed on this (single) item: those while it ran alone, or on a pool that
+    isolates failures. A loss shared with other items is nobody's yet: it sends them to run
+    alone, where the one that kills its worker is found, without charging its neighbours."""
 
 
 def drive(
@@ -362,13 +366,14 @@ def drive(
             for handle, outcome in pool.wait(list(pending)) if pending else []:
                 chunk = pending.pop(handle)
                 if isinstance(outcome, Lost):
-                    blamed = precise or chunk.solo
-                    if len(chunk.items) == 1 and blamed and chunk.attempts >= max_attempts:
+                    blamed = len(chunk.items) == 1 and (precise or chunk.solo)
+                    deaths = chunk.deaths + blamed
+                    if blamed and deaths >= max_attempts:
                         (index, item), = chunk.items
-                        err = ItemError("WorkerLost", f"the worker died {chunk.attempts} times while running this item ({outcome})")
+                        err = ItemError("WorkerLost", f"the worker died {deaths} times while running this item alone ({outcome})")
                         finish(ItemResult(index, item, error=err, attempts=chunk.attempts))
                     else:  # again, item by item, to isolate the one that kills its worker
-                        again = [_Chunk([it], chunk.attempts + 1) for it in chunk.items]
+                        again = [_Chunk([it], chunk.attempts + 1, deaths=deaths) for it in chunk.items]
                         (retry if precise else suspects).extendleft(reversed(again))
                 elif isinstance(outcome, BaseException):
                     err = ItemError.from_exception(outcome)

@@ -21,11 +21,12 @@ worker's share and later ones shrink, down to an eighth of that, so per-call ove
 rarely and the workers still finish together) and results come back as :class:`ItemResult` records, in submission
 order (``ordered=True``) or as they finish. A failing item gives an :class:`ItemError` record
 and the run goes on. A worker that dies (killed, out of memory) loses nothing: the chunks it
-held are submitted again, item by item, and each item is reported exactly once. An item whose
-worker died ``max_attempts`` times while running it (such items run alone after a death, since
-a broken process pool or a dead actor also fails the work queued with it, to tell which one
-it was) is given up with an error record of type
-``"WorkerLost"``.
+held are submitted again, item by item, and each item is reported exactly once. Items in
+flight at a death run alone afterwards (a broken process pool or a dead actor also fails the
+work queued with it), to tell which one it was; an item whose worker died ``max_attempts``
+times while it ran alone is given up with an error record of type ``"WorkerLost"``. A death
+shared with other items charges none of them, so an innocent neighbour is never given up for
+the item that killed its worker.
 
 Work is described by a *task*, a picklable object with ``setup(scenarios, worker) -> state``
 (run once per worker; ``worker`` is its index) and ``run(state, item) -> value``;

@@ -103,3 +103,27 @@ class Closure:
 
     def run(self, state, item):
         return lambda x: x + item
+
+
+@dataclass
+class DieAlwaysAndOnItsSecondRun:
+    """Kills its worker process on item `always`, every time, and on item `second` the second
+    time it runs (counted in `counter`, a file): a neighbour that dies once while running alone."""
+
+    always: int
+    second: int
+    counter: str
+
+    def setup(self, scenarios, worker):
+        return None
+
+    def run(self, state, item):
+        if item == self.always:
+            os._exit(3)
+        if item == self.second:
+            path = Path(self.counter)
+            runs = int(path.read_text()) + 1 if path.exists() else 1
+            path.write_text(str(runs))
+            if runs == 2:
+                os._exit(3)
+        return item * 2

@@ -15,7 +15,7 @@ import pytest
 import obtea_rs
 from obtea_rs import parallel
 from conftest import datasets_dir
-from parallel_tasks import DieOn, Echo, kill_first_worker
+from parallel_tasks import DieAlwaysAndOnItsSecondRun, DieOn, Echo, kill_first_worker
 
 HERE = Path(__file__).resolve().parent
 
@@ -136,6 +136,17 @@ def test_an_item_that_always_kills_its_worker_is_given_up():
     assert [r.index for r in got] == list(range(6))
     assert [r.ok for r in got] == [True, True, False, True, True, True]
     assert got[2].error.type == "WorkerLost"
+
+
+def test_a_neighbour_of_the_item_that_kills_its_worker_is_not_charged_for_it(tmp_path):
+    # Item 1 kills the worker running the chunk [0, 1, 2]; then each runs alone, and item 0
+    # dies once there too. It used to be charged for the chunk's death as well and given up at
+    # max_attempts=2 although it had died alone only once.
+    task = DieAlwaysAndOnItsSecondRun(always=1, second=0, counter=str(tmp_path / "runs"))
+    got = list(parallel.map_items(task, {}, [0, 1, 2], backend="process", workers=2, chunk_size=3, max_attempts=2))
+    assert [r.ok for r in got] == [True, False, True], got
+    assert got[0].value == 0 and got[0].attempts == 3
+    assert got[1].error.type == "WorkerLost" and "2 times" in got[1].error.message
 
 
 SCRIPT = """

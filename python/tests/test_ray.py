@@ -116,12 +116,10 @@ def test_an_actor_ray_kills_for_memory_is_replaced_and_its_chunk_resubmitted(tmp
     assert once[2][3] > 1, "the item that ran out of memory was not resubmitted"
     assert [r[0] for r in always] == list(range(4))
     assert not always[1][1], always
-    # Known defect, left open: when the actor of a chunk is killed, the chunk's other items
-    # that had not finished are charged an attempt too, so with max_attempts=2 the other items
-    # of item 1's chunk are sometimes given up beside it. They must then name the same cause;
-    # they must never come back with a wrong value.
-    for index, ok, value, _, error in always[:1] + always[2:]:
-        assert (ok and value == 2 * index) or "OutOfMemoryError" in error, always
+    # The other items of item 1's chunk died with it once, but not alone: they are not charged
+    # for that death, so they come back with their values (they used to be given up beside it).
+    for index, ok, value, _, _ in always[:1] + always[2:]:
+        assert ok and value == 2 * index, always
     assert always[1][4].startswith("WorkerLost: ") and "OutOfMemoryError" in always[1][4], always[1]
 
 
