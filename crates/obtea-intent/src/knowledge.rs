@@ -114,6 +114,15 @@ pub(crate) struct Understood {
     pub spelling_choices: Vec<(usize, Vec<String>)>,
 }
 
+/// Whether WordNet has `word` (lower case) as a verb or an inflection of one; true when WordNet
+/// is not installed, so a reading that needs "not a verb" is not made without it.
+pub(crate) fn may_be_verb(word: &str) -> bool {
+    match &resources().wordnet {
+        Some(wn) => !wn.base_forms(PartOfSpeech::Verb, &word.to_lowercase()).is_empty(),
+        None => true,
+    }
+}
+
 /// Whether the parser reads `keys[i..]` without help: a lexicon form, a function word, an
 /// ignored word, a number or a word of the English vocabulary the parser uses.
 pub(crate) fn parser_knows(lex: &Lexicon, keys: &[String], raws: &[&str], i: usize) -> bool {

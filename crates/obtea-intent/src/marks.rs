@@ -152,9 +152,9 @@ pub(crate) fn copula_get_ignored(items: &mut [Item]) {
     }
 }
 
-/// Unknown words in a noun position (the head after a determiner, or right after a cue) may
-/// name something the scenario lacks; unknown words before a determiner or pronoun may be an
-/// action the lexicon lacks.
+/// Unknown words in a noun position (the head after a determiner, a quantity "one", or a cue;
+/// or the thing of a verbless delivery, "<x> to table 2") may name something the scenario
+/// lacks; unknown words before a determiner or pronoun may be an action the lexicon lacks.
 pub(crate) fn classify_unknowns(items: &mut [Item]) {
     let n = items.len();
     for k in 0..n {
@@ -165,7 +165,13 @@ pub(crate) fn classify_unknowns(items: &mut [Item]) {
         while j > 0 && matches!(items[j - 1].it, It::Unknown { .. }) {
             j -= 1;
         }
-        let opener = j > 0 && matches!(items[j - 1].it, It::Func(Function::Det) | It::Cue(_));
+        // "one" right before a noun counts it ("one tiramisu"); elsewhere it stands for a
+        // mention ("bring me one").
+        let quantity = |x: &Item| matches!(x.it, It::Func(Function::Pronoun)) && x.text == "one";
+        let opener = j > 0
+            && (matches!(items[j - 1].it, It::Func(Function::Det) | It::Cue(_))
+                || quantity(&items[j - 1]));
+        let opener = opener || verbless_delivery(items, j, k);
         let next = items.get(k + 1).map(|x| &x.it);
         let head = !matches!(
             next,
@@ -178,4 +184,28 @@ pub(crate) fn classify_unknowns(items: &mut [Item]) {
             action,
         };
     }
+}
+
+/// The unknown words `j..=k` open their clause (after its determiners or a quantity), no
+/// request verb is in it, and "to"/"for" and a mention follow: a request said without its
+/// verb, as on a menu or an order pad ("one tiramisu to table 3", "OJ for table two"), whose
+/// thing the unknown words name. A word that English also uses as a verb ("hurry to table
+/// 2") may be that missing verb, so it stays where it was.
+fn verbless_delivery(items: &[Item], j: usize, k: usize) -> bool {
+    let mut start = j;
+    while start > 0 && matches!(items[start - 1].it, It::Func(Function::Det | Function::Pronoun))
+    {
+        start -= 1;
+    }
+    let opens = start == 0 || matches!(items[start - 1].it, It::Stop | It::Comma);
+    let to = items.get(k + 1).is_some_and(|x| x.text == "to" || x.text == "for");
+    let place = matches!(items.get(k + 2).map(|x| &x.it), Some(It::Mention { .. }));
+    let clause_end = items[k..]
+        .iter()
+        .position(|x| matches!(x.it, It::Stop))
+        .map_or(items.len(), |p| k + p);
+    let no_cue = !items[start..clause_end]
+        .iter()
+        .any(|x| matches!(x.it, It::Cue(_)));
+    opens && to && place && no_cue && !(j..=k).any(|i| crate::knowledge::may_be_verb(&items[i].text))
 }

@@ -279,6 +279,25 @@ fn classify_unknowns() {
         "[zap: unknown, action position] [the: Det] [coffee: Coffee]"
     );
     assert_eq!(after("classify_unknowns", "hmm"), "[hmm: unknown]");
+    // A quantity "one" before a noun is its determiner.
+    assert_eq!(
+        after("classify_unknowns", "one tiramisu to table 3"),
+        "[one: Pronoun] [tiramisu: unknown, object position] [to: Prep] [table 3: Table3]"
+    );
+}
+
+#[test]
+fn classify_unknowns_verbless_delivery() {
+    // A request said without its verb, as on an order pad: the unknown word is its thing.
+    assert_eq!(
+        after("classify_unknowns", "pizza for table 2"),
+        "[pizza: unknown, object position] [for: Filler] [table 2: Table2]"
+    );
+    // Not when a verb is there, and not for a word English uses as a verb (it may be the verb).
+    assert_eq!(
+        after("classify_unknowns", "quick, hurry to table 2"),
+        "[quick: Filler] [,] [hurry: unknown] [to: Prep] [table 2: Table2]"
+    );
 }
 
 #[test]
