@@ -123,6 +123,16 @@ pub(crate) fn may_be_verb(word: &str) -> bool {
     }
 }
 
+/// Whether WordNet has `first second` (or an inflection of it) as one noun ("cereal bowl",
+/// "coffee bar"); false without WordNet.
+pub(crate) fn is_compound_noun(first: &str, second: &str) -> bool {
+    let lemma = format!("{first} {second}").to_lowercase().replace(' ', "_");
+    resources()
+        .wordnet
+        .as_ref()
+        .is_some_and(|wn| !wn.base_forms(PartOfSpeech::Noun, &lemma).is_empty())
+}
+
 /// Whether the parser reads `keys[i..]` without help: a lexicon form, a function word, an
 /// ignored word, a number or a word of the English vocabulary the parser uses.
 pub(crate) fn parser_knows(lex: &Lexicon, keys: &[String], raws: &[&str], i: usize) -> bool {

@@ -172,7 +172,11 @@ pub(crate) fn classify_unknowns(items: &mut [Item]) {
             && (matches!(items[j - 1].it, It::Func(Function::Det) | It::Cue(_))
                 || quantity(&items[j - 1]));
         let opener = opener || verbless_delivery(items, j, k);
-        let next = items.get(k + 1).map(|x| &x.it);
+        // A modifier set aside ("cereal" of "the dirty cereal bowl") does not end the phrase.
+        let next = items[k + 1..]
+            .iter()
+            .find(|x| !matches!(x.it, It::Ignored))
+            .map(|x| &x.it);
         let head = !matches!(
             next,
             Some(It::Unknown { .. } | It::Mention { .. } | It::Cue(_))
@@ -208,4 +212,18 @@ fn verbless_delivery(items: &[Item], j: usize, k: usize) -> bool {
         .iter()
         .any(|x| matches!(x.it, It::Cue(_)));
     opens && to && place && no_cue && !(j..=k).any(|i| crate::knowledge::may_be_verb(&items[i].text))
+}
+
+/// "the cereal bowl", "a soup bowl": two mentions side by side that English joins into one
+/// noun (WordNet has the compound) name one thing, the second; the first only says which kind
+/// (it is not a second thing to move). Without WordNet, or for a pair that is no compound
+/// ("coffee milk" said without its "and"), both stay.
+pub(crate) fn compound_nouns(items: &mut [Item]) {
+    for k in 0..items.len().saturating_sub(1) {
+        let pair = matches!(items[k].it, It::Mention { numbered: None, .. })
+            && matches!(items[k + 1].it, It::Mention { .. });
+        if pair && crate::knowledge::is_compound_noun(&items[k].text, &items[k + 1].text) {
+            items[k].it = It::Ignored;
+        }
+    }
 }

@@ -80,6 +80,7 @@ const TESTED: &[&str] = &[
     "name_part_places",
     "demote_bare_prepositions",
     "narrow_by_modifier",
+    "compound_nouns",
     "drop_unwanted",
     "light_verbs",
     "stopping_is_negation",
@@ -140,6 +141,18 @@ fn narrow_by_modifier() {
     );
     // No light has "kitchen" in its name: both stay.
     untouched("narrow_by_modifier", "turn on the light in the kitchen");
+}
+
+#[test]
+fn compound_nouns() {
+    // WordNet has "coffee cup": one thing, the cup; the coffee only says which kind.
+    assert_eq!(
+        after("compound_nouns", "bring the coffee cup to table 2"),
+        "[bring: cue On] [the: Det] [coffee: ignored] [cup: VacuumCup] [to: Prep] \
+         [table 2: Table2]"
+    );
+    // No such compound: two things, said without their "and".
+    untouched("compound_nouns", "bring coffee milk to table 2");
 }
 
 #[test]

@@ -8,7 +8,7 @@ use crate::items::{mention_follows, mention_group_end, It, Item};
 use crate::lexicon::{CueSense, Lexicon, Sense, MOTION_PREPOSITIONS};
 use crate::light_verbs::{light_verbs, plain_verbs};
 use crate::marks::{
-    classify_unknowns, copula_get_ignored, mark_located, mark_measures, time_gerunds_ignored,
+    classify_unknowns, compound_nouns, copula_get_ignored, mark_located, mark_measures, time_gerunds_ignored,
     time_mentions_ignored, verbs_spelled_like_names,
 };
 use crate::trace::{run_passes, Pass};
@@ -176,6 +176,7 @@ pub(crate) static PASSES: &[(&str, Pass)] = &[
     ("narrow_by_modifier", |lex, items| {
         narrow_by_modifier(lex, items)
     }),
+    ("compound_nouns", |_, items| compound_nouns(items)),
     ("drop_unwanted", |_, items| drop_unwanted(items)),
     ("light_verbs", light_verbs),
     ("stopping_is_negation", |_, items| {

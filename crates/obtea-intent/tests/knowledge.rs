@@ -276,3 +276,25 @@ fn a_request_opening_verb_may_be_phrasal_or_two_kinds_up() {
     assert_eq!(c.goal_text.as_deref(), Some("On(Dessert,Table3)"));
     assert!(c.readings.is_empty(), "{:?}", c.readings);
 }
+
+#[test]
+fn a_compound_noun_names_one_thing_and_an_order_without_a_verb_keeps_its_thing() {
+    with_resources();
+    let vh = scenario("virtualhome.toml");
+    let p = Parser::new(&vh);
+    // "soup bowl" is one noun in WordNet: the bowl, with an adjective before it.
+    assert_eq!(
+        goal_and_basis(&p, "Put the greasy soup bowl in the dishwasher.").0.as_deref(),
+        Some("IsIn(dishbowl,dishwasher)")
+    );
+    let cafe = scenario("cafe.toml");
+    let p = Parser::new(&cafe);
+    // An order with no verb: the kind is read, not dropped for "go to table 1".
+    assert_eq!(
+        goal_and_basis(&p, "One cheesecake to table 1.").0.as_deref(),
+        Some("On(Dessert,Table1)")
+    );
+    // A thing WordNet does not know, in the same place: asked, not left out.
+    let q = p.parse("Zorblax for table 2.");
+    assert!(q.clarification.is_some(), "{:?}", q.goal_text);
+}
