@@ -8,9 +8,7 @@
 use crate::items::{It, Item};
 use crate::lexicon::Lexicon;
 use crate::particles::particles_distributed;
-use crate::statements::{
-    described_by_unknown_verb, described_state, is_condition, narrates, state_condition_end,
-};
+use crate::statements::{described_by_unknown_verb, is_condition, narrates, state_condition_end};
 use crate::vocab::Function;
 use obtea_scenario::ObjectId;
 use std::ops::Range;
@@ -600,7 +598,7 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                     b.frames[c].narrated = true;
                 }
                 if let Some(c) = b.cur {
-                    b.frames[c].described = described_state(lex, items, k - 1);
+                    b.frames[c].described = crate::declaratives::described(lex, items, k - 1);
                 }
                 b.mark_speaker(items, k - 1);
             }
@@ -620,5 +618,6 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
     if b.state_condition.is_some() {
         b.end_state_condition();
     }
+    crate::declaratives::locating_statements(items, &mut b.frames);
     particles_distributed(lex, b.frames)
 }

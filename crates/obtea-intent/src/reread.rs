@@ -191,8 +191,10 @@ fn reread(
             variants.push((t, Some((u.tokens[*at].span.clone(), v.clone()))));
         }
     }
+    // A stated state stays one unless knowledge read it as the state that undoes it.
+    let stated = !u.readings.iter().any(|r| r.basis == Basis::Opposite);
     for (tokens, verb) in variants {
-        let mut p = parse_tokens(sc, lex, text, &tokens, false);
+        let mut p = parse_tokens(sc, lex, text, &tokens, stated);
         if better(&p, plain) {
             p.readings = u.readings.clone();
             if let Some((span, v)) = verb {

@@ -231,7 +231,7 @@ pub(crate) fn undo_described(
         let Some(&phrase) = state_phrases(lex, &keys[k..=k], &ids).first() else {
             continue;
         };
-        if !ends {
+        if !ends || crate::declaratives::concessive(&raws, k + 1) {
             continue;
         }
         let Some((via, anti, source)) = opposite(wn, lex, phrase, said, &ids) else {

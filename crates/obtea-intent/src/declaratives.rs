@@ -1,0 +1,376 @@
+//! Declarative clauses: a clause in the indicative that says how things are, not how they should
+//! be. Its subject is a thing of the scenario ("the microwave is not plugged in", "my apple is over
+//! on the kitchen table", "the cutlets have been left out on the table"), "there is/are" ("there is
+//! no coffee made yet"), or someone who left it so ("someone left the fridge open"), and no
+//! request cue comes before it in its sentence (a verb, "could you", "please", "I want/need").
+//! Its state is never the goal: alone it is what the speaker wants undone, when that is clear (a
+//! negated state, something left so, "still", a reason after it), else a question; beside a
+//! request it is context (its mentions stay what a pronoun stands for).
+//!
+//! A location said of a thing ("{x} on {y}") is never undone by a guess: "not on the table" says
+//! nowhere the thing should go, so alone it is a question.
+//!
+//! A concessive clause after the state ("the AC is running but it is still too warm") says the
+//! state is not what is wrong: it is no complaint about that state either.
+
+use crate::items::{It, Item};
+use crate::lexicon::Lexicon;
+use crate::statements::described_state;
+use crate::vocab::{is_participle, is_past, Function, NARRATING_SUBJECTS};
+
+/// Forms of "be" and "have" that make a clause about a thing a statement.
+const AUX: &[&str] = &[
+    "is", "are", "was", "were", "has", "have", "had", "been", "be",
+];
+
+/// Words between the subject and its state that keep the clause a statement: auxiliaries,
+/// negation, "left", and adverbs of place and time.
+const LINKING: &[&str] = &[
+    "is", "are", "was", "were", "has", "have", "had", "been", "be", "not", "never", "left",
+    "still", "already", "now", "again", "just", "all", "over", "out", "back", "up", "down",
+    "there", "here", "sitting", "lying", "standing", "hanging", "wide", "got", "gotten",
+];
+
+/// Words that open a clause without asking anything ("so", "oh", "and").
+const OPENERS: &[&str] = &[
+    "and", "but", "so", "oh", "hey", "well", "also", "look", "um", "uh", "hmm", "now",
+];
+
+/// Words that make the sentence a request when they come before the state.
+const REQUEST_WORDS: &[&str] = &[
+    "please",
+    "could",
+    "can",
+    "would",
+    "will",
+    "want",
+    "need",
+    "needs",
+    "like",
+    "must",
+    "should",
+    "let",
+    "make sure",
+    "ensure",
+    "sure",
+    "kindly",
+    "wish",
+    "hope",
+    "to",
+];
+
+/// Subjects that leave a thing in a state besides the narrating ones ("you left it on").
+const AGENTS: &[&str] = &["you", "everyone", "somebody", "someone", "the kids"];
+
+/// Words after "but" that make its clause concessive: the state said before did not help.
+const CONCESSIVE: &[&str] = &["still", "even"];
+
+/// Words that make a statement a complaint about the state.
+const COMPLAINT_WORDS: &[&str] = &["still", "again", "yet", "left"];
+
+fn word(x: &Item) -> String {
+    x.text.to_lowercase()
+}
+
+/// Whether the words from `from` on, up to the sentence end, say that the state before them is
+/// not what is wrong: "but" followed in its clause by "still" or "even", or "although"/"though".
+pub(crate) fn concessive(words: &[&str], from: usize) -> bool {
+    let rest: Vec<&str> = words[from.min(words.len())..]
+        .iter()
+        .copied()
+        .take_while(|w| *w != ".")
+        .collect();
+    rest.iter().enumerate().any(|(i, w)| {
+        (*w == "but"
+            && rest[i + 1..]
+                .iter()
+                .take_while(|w| **w != "," && **w != "but")
+                .any(|w| CONCESSIVE.contains(w)))
+            || *w == "although"
+            || *w == "though"
+    })
+}
+
+/// Whether the cue at item `k` states a state (see the module doc): `Some(complaint)` as
+/// [`crate::frames::Frame::described`], else `None`. The sentence-opening statements of
+/// [`described_state`] first, then the other declarative clauses.
+pub(crate) fn described(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
+    let words: Vec<String> = items.iter().map(word).collect();
+    let words: Vec<&str> = words.iter().map(String::as_str).collect();
+    let conceded = concessive(&words, k + 1);
+    described_state(lex, items, k)
+        .or_else(|| declared(lex, items, k))
+        .map(|complaint| complaint && !conceded)
+}
+
+/// Whether `x` asks for something: a request word, or a cue (a verb: "make sure", "bring").
+fn requests(x: &Item) -> bool {
+    REQUEST_WORDS.contains(&word(x).as_str()) || matches!(x.it, It::Cue(_))
+}
+
+/// The declarative clauses [`described_state`] does not read: the cue at item `k`, written after
+/// its slot, with its subject and the words between them.
+fn declared(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
+    let It::Cue(senses) = &items[k].it else {
+        return None;
+    };
+    let after_slot = senses
+        .iter()
+        .any(|&(p, _, first)| first && !lex.phrases[p].slot_objects.is_empty());
+    if !after_slot {
+        return None;
+    }
+    let boundary = |x: &Item| matches!(x.it, It::Stop | It::Comma);
+    let sentence = items[..k]
+        .iter()
+        .rposition(|x| matches!(x.it, It::Stop))
+        .map_or(0, |p| p + 1);
+    let clause = items[..k].iter().rposition(boundary).map_or(0, |p| p + 1);
+    let end = items[k + 1..]
+        .iter()
+        .position(boundary)
+        .map_or(items.len(), |p| k + 1 + p);
+    let sentence_end = items[k + 1..]
+        .iter()
+        .position(|x| matches!(x.it, It::Stop))
+        .map_or(items.len(), |p| k + 1 + p);
+    // "the floor is not clean yet": the scan made it a request of what is still wanted.
+    let pending = items[clause..end]
+        .iter()
+        .any(|x| matches!(x.it, It::Ignored) && matches!(word(x).as_str(), "not" | "no"));
+    if pending || items[clause..end].iter().any(|x| word(x) == "please") {
+        return None;
+    }
+    // The words between the subject and the state.
+    let linking = |x: &Item| {
+        !matches!(x.it, It::Mention { .. }) && LINKING.contains(&word(x).as_str())
+            || matches!(x.it, It::Func(Function::Not))
+    };
+    let mut j = k;
+    while j > clause && linking(&items[j - 1]) {
+        j -= 1;
+    }
+    let linked = &items[j..k];
+    // The subject: a mention, with unknown words of its name after it ("the fridge door").
+    let mut s = j;
+    while s > clause && matches!(items[s - 1].it, It::Unknown { .. }) {
+        s -= 1;
+    }
+    if s == clause || !matches!(items[s - 1].it, It::Mention { .. }) {
+        return None;
+    }
+    let (agent, about_thing) = subject(items, sentence, clause, s - 1)?;
+    // A request before the subject's verb ("someone, please …") was ruled out; a verb cue between
+    // the subject and the state makes it no statement ("the fridge needs to be …").
+    // The copula may be the cue's first word ("{x} is on {y}").
+    let cue_be = AUX.contains(&word(&items[k]).split(' ').next().unwrap_or_default());
+    let aux = cue_be || linked.iter().any(|x| AUX.contains(&word(x).as_str()));
+    if about_thing && !aux {
+        return None;
+    }
+    if linked
+        .iter()
+        .any(|x| matches!(x.it, It::Cue(_)) && !AUX.contains(&word(x).as_str()))
+    {
+        return None;
+    }
+    let located = items[k + 1..end]
+        .iter()
+        .find(|x| !matches!(x.it, It::Func(Function::Det)))
+        .is_some_and(|x| matches!(x.it, It::Mention { .. } | It::Func(Function::Pronoun)));
+    let negated = linked
+        .iter()
+        .chain(&items[clause..s])
+        .any(|x| matches!(x.it, It::Func(Function::Not)));
+    let said = items[clause..end]
+        .iter()
+        .any(|x| COMPLAINT_WORDS.contains(&word(x).as_str()));
+    let reason = items[end..sentence_end].iter().any(|x| {
+        !matches!(
+            x.it,
+            It::Func(Function::Filler | Function::Det) | It::Ignored | It::Comma
+        )
+    });
+    Some(!located && (agent || negated || said || reason))
+}
+
+/// Who or what the clause from item `clause` (in the sentence from `sentence`) is about, its
+/// subject's mention at item `m`: `(agent, thing)`, whether someone left the thing so ("someone
+/// left the fridge open") and whether the mention is the subject itself ("the microwave is …";
+/// neither: "there is no coffee …"). `None` when the clause is no statement of that shape or a
+/// request comes before it.
+fn subject(items: &[Item], sentence: usize, clause: usize, m: usize) -> Option<(bool, bool)> {
+    let mut b = m;
+    while b > clause && matches!(items[b - 1].it, It::Func(Function::Det | Function::Not)) {
+        b -= 1;
+    }
+    let mut a = clause;
+    while a < b && OPENERS.contains(&word(&items[a]).as_str()) {
+        a += 1;
+    }
+    if items[sentence..a].iter().any(requests) {
+        return None;
+    }
+    let before: Vec<String> = items[a..b].iter().map(word).collect();
+    let person = |w: &str| NARRATING_SUBJECTS.contains(&w) || AGENTS.contains(&w);
+    let past = |w: &str| is_past(w) || is_participle(w);
+    match before.iter().map(String::as_str).collect::<Vec<_>>()[..] {
+        // "the microwave is not plugged in"
+        [] => Some((false, true)),
+        // "there is no coffee made yet"
+        ["there", be] if AUX.contains(&be) => Some((false, false)),
+        // "someone left the fridge open", "you have left the light on"
+        [who, verb] if person(who) && past(verb) => Some((true, false)),
+        [who, have, verb] if person(who) && AUX.contains(&have) && past(verb) => {
+            Some((true, false))
+        }
+        _ => None,
+    }
+}
+
+/// Marks the frames without a cue that locate a thing in a statement ("my apple is over on the
+/// kitchen table"): their subject, a form of "be" and a preposition before the place. Such a
+/// frame is context beside a request, and a question alone (never a located goal guessed from
+/// its mentions).
+pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::Frame]) {
+    for f in frames.iter_mut() {
+        if !f.senses.is_empty() || f.neg || f.described.is_some() {
+            continue;
+        }
+        let (Some(first), Some(place)) = (f.args.first(), f.args.iter().find(|a| a.located)) else {
+            continue;
+        };
+        if first.located || first.pronoun {
+            continue;
+        }
+        let at = |span: &std::ops::Range<usize>| items.iter().position(|x| x.span == *span);
+        let (Some(m), Some(l)) = (at(&first.span), at(&place.span)) else {
+            continue;
+        };
+        if l <= m + 1 {
+            continue;
+        }
+        let between = &items[m + 1..l];
+        let linking = between.iter().all(|x| {
+            LINKING.contains(&word(x).as_str())
+                || matches!(
+                    x.it,
+                    It::Func(Function::Prep | Function::Det | Function::Not)
+                )
+        });
+        let aux = between.iter().any(|x| AUX.contains(&word(x).as_str()));
+        let sentence = items[..m]
+            .iter()
+            .rposition(|x| matches!(x.it, It::Stop))
+            .map_or(0, |p| p + 1);
+        let clause = items[..m]
+            .iter()
+            .rposition(|x| matches!(x.it, It::Stop | It::Comma))
+            .map_or(0, |p| p + 1);
+        let thing = subject(items, sentence, clause, m).is_some_and(|(_, thing)| thing);
+        if linking && aux && thing {
+            f.described = Some(false);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::interpreter::Parser;
+    use obtea_scenario::Scenario;
+
+    fn parser(name: &str) -> Parser<'static> {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
+        let sc = Scenario::from_file(format!("{path}{name}.toml")).expect("scenario loads");
+        Parser::new(Box::leak(Box::new(sc)))
+    }
+
+    /// The goal, or "ask" for a question.
+    fn answer(p: &Parser, text: &str) -> String {
+        let parse = p.parse(text);
+        match (&parse.clarification, parse.goal_text) {
+            (None, Some(g)) => g,
+            _ => "ask".into(),
+        }
+    }
+
+    #[test]
+    fn something_left_in_a_state_is_undone() {
+        let home = parser("robothow_small");
+        assert_eq!(
+            answer(&home, "Somebody left the fridge open again."),
+            "IsClose(fridge)"
+        );
+        assert_eq!(
+            answer(&home, "You left the microwave open."),
+            "IsClose(microwave)"
+        );
+        let cafe = parser("cafe");
+        assert_eq!(
+            answer(&cafe, "Someone left the curtains open."),
+            "Closed(Curtain)"
+        );
+    }
+
+    #[test]
+    fn a_negated_state_is_undone_by_the_state() {
+        let home = parser("robothow_small");
+        assert_eq!(
+            answer(&home, "The fridge isn't plugged in, so nothing stays cold."),
+            "IsPlugged(fridge)"
+        );
+        assert_eq!(
+            answer(&home, "The TV hasn't been plugged in."),
+            "IsPlugged(tv)"
+        );
+        let cafe = parser("cafe");
+        assert_eq!(
+            answer(&cafe, "There's no dessert made yet."),
+            "Exists(Dessert)"
+        );
+    }
+
+    #[test]
+    fn a_located_thing_alone_asks_and_beside_a_request_is_context() {
+        let home = parser("robothow_small");
+        assert_eq!(
+            answer(
+                &home,
+                "The apple has been left out on the kitchen table, it'll go brown."
+            ),
+            "ask"
+        );
+        let cafe = parser("cafe");
+        let goal = answer(
+            &cafe,
+            "My yogurt is over on table 2; could you pick it up and hold it?",
+        );
+        assert_eq!(goal, "Holding(Yogurt)");
+        let goal = answer(&home, "The rag is on the kitchen table. Could you grab it?");
+        assert_eq!(goal, "IsLeftHolding(self,rag) | IsRightHolding(self,rag)");
+    }
+
+    #[test]
+    fn a_state_conceded_is_no_complaint() {
+        let cafe = parser("cafe");
+        assert_eq!(answer(&cafe, "The AC is on but it's still stuffy."), "ask");
+        let home = parser("robothow_small");
+        assert_eq!(
+            answer(&home, "The TV is running but even so nobody can hear it."),
+            "ask"
+        );
+    }
+
+    #[test]
+    fn a_request_stays_a_request() {
+        let home = parser("robothow_small");
+        assert_eq!(
+            answer(&home, "Could you make sure the fridge is plugged in?"),
+            "IsPlugged(fridge)"
+        );
+        assert_eq!(
+            answer(&home, "Please leave the fridge open."),
+            "IsOpen(fridge)"
+        );
+    }
+}
