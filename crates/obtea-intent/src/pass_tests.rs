@@ -88,6 +88,7 @@ const TESTED: &[&str] = &[
     "time_mentions_ignored",
     "copula_get_ignored",
     "mark_located",
+    "instrument_adjuncts",
     "mark_measures",
     "verbs_spelled_like_names",
     "classify_unknowns",
@@ -227,6 +228,17 @@ fn copula_get_ignored() {
         "[it is: Filler] [getting: ignored] [warm: ignored]"
     );
     untouched("copula_get_ignored", "getting the coffee would be nice");
+}
+
+#[test]
+fn instrument_adjuncts() {
+    let mut items = matched("wipe the floor with the chips");
+    crate::marks::mark_located(&mut items);
+    assert_eq!(
+        run("instrument_adjuncts", items),
+        "[wipe: cue IsClean] [the: Det] [floor: Floor] [with: Filler] [the: Det] [chips: Chips, located]"
+    );
+    untouched("instrument_adjuncts", "a coffee with milk");
 }
 
 #[test]

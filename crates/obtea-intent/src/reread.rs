@@ -183,6 +183,17 @@ fn reread(
     if u.readings.is_empty() {
         return None;
     }
+    // Knowledge reads the words the parse as said left unused, never one a rule of the scan
+    // already read ("give" of "give the rag a rinse" is the light verb, not "hold").
+    let unused = |r: &Reading| {
+        plain
+            .unaccounted
+            .iter()
+            .any(|u| u.start < r.span.end && r.span.start < u.end)
+    };
+    if !u.readings.iter().all(unused) {
+        return None;
+    }
     let mut variants: Vec<(Vec<Token>, Option<VerbChoice>)> = vec![(u.tokens.clone(), None)];
     if let Some((at, verbs)) = u.verb_choices.first() {
         for v in verbs.iter().skip(1).take(MAX_VERB_CHOICES - 1) {

@@ -190,6 +190,9 @@ pub(crate) static PASSES: &[(&str, Pass)] = &[
     }),
     ("copula_get_ignored", |_, items| copula_get_ignored(items)),
     ("mark_located", |_, items| mark_located(items)),
+    ("instrument_adjuncts", |_, items| {
+        crate::adjuncts::instrument_adjuncts(items)
+    }),
     ("mark_measures", |_, items| mark_measures(items)),
     ("verbs_spelled_like_names", |_, items| {
         verbs_spelled_like_names(items)
