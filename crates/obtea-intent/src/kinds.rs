@@ -21,7 +21,7 @@ pub const MAX_KIND_STEPS: usize = 2;
 /// WordNet noun files about physical things (`man 5 lexnames`): artifact, food, object,
 /// substance. Senses about people, acts or feelings never name a scenario object ("pop" the
 /// father is no soft drink).
-const THING_FILES: [u8; 4] = [6, 13, 17, 27];
+pub(crate) const THING_FILES: [u8; 4] = [6, 13, 17, 27];
 
 /// What WordNet makes of a noun the lexicon does not know.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -42,6 +42,9 @@ struct Reach {
     via: String,
     steps: usize,
     shared: bool,
+    /// Reached through a sense of its word that is not the kind of thing the object is
+    /// ([`crate::kind_senses`]).
+    remote: bool,
 }
 
 /// The objects of the lexicon a word of a WordNet synset names in full: one of their spoken
@@ -137,6 +140,7 @@ fn reached(wn: &WordNet, lex: &Lexicon, noun: &str, towards: Relation) -> Vec<Re
                         via: w.clone(),
                         steps,
                         shared: ids.len() > 1,
+                        remote: !crate::kind_senses::meant(wn, lex, o, off),
                     });
                 }
             }
@@ -177,7 +181,7 @@ pub(crate) fn object_by_kind(wn: &WordNet, lex: &Lexicon, noun: &str) -> KindRea
     let [best] = at_nearest.as_slice() else {
         return options(&[]);
     };
-    if best.shared {
+    if best.shared || best.remote {
         return options(&[]);
     }
     let down = reached(wn, lex, noun, Relation::Hyponym);

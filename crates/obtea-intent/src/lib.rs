@@ -27,6 +27,7 @@ mod formula;
 mod frames;
 mod interpreter;
 mod items;
+mod kind_senses;
 mod kinds;
 pub mod knowledge;
 mod lexicon;
