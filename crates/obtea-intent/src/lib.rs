@@ -34,6 +34,7 @@ mod lexicon;
 mod light_verbs;
 mod marks;
 mod parser;
+mod participles;
 mod particles;
 #[cfg(test)]
 mod pass_tests;

@@ -82,6 +82,7 @@ const TESTED: &[&str] = &[
     "narrow_by_modifier",
     "drop_unwanted",
     "light_verbs",
+    "participle_requests",
     "stopping_is_negation",
     "not_yet_is_pending",
     "time_gerunds_ignored",
@@ -228,6 +229,18 @@ fn copula_get_ignored() {
         "[it is: Filler] [getting: ignored] [warm: ignored]"
     );
     untouched("copula_get_ignored", "getting the coffee would be nice");
+}
+
+#[test]
+fn participle_requests() {
+    if crate::knowledge::resources().wordnet.is_none() {
+        return;
+    }
+    assert_eq!(
+        after("participle_requests", "the chips taken over to the bar"),
+        "[the: Det] [chips: Chips] [taken: cue On] [over: Prep] [to: Prep] [the: Det] [bar: Bar]"
+    );
+    untouched("participle_requests", "the chips taken");
 }
 
 #[test]

@@ -178,6 +178,9 @@ pub(crate) static PASSES: &[(&str, Pass)] = &[
     }),
     ("drop_unwanted", |_, items| drop_unwanted(items)),
     ("light_verbs", light_verbs),
+    ("participle_requests", |lex, items| {
+        crate::participles::participle_requests(lex, items)
+    }),
     ("stopping_is_negation", |_, items| {
         stopping_is_negation(items)
     }),
