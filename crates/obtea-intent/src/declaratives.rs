@@ -228,6 +228,38 @@ fn subject(items: &[Item], sentence: usize, clause: usize, m: usize) -> Option<(
     }
 }
 
+/// Whether the clause before the comma at item `k` locates a thing in a statement and asks
+/// nothing ("there are chips on table 1, please take them …", "my cup is over on the bar, …"):
+/// its subject (a thing with a form of "be", or "there is/are"), then only linking words,
+/// prepositions and the place. Its mentions are then a clause of their own, not the next cue's.
+pub(crate) fn locates_before_comma(items: &[Item], k: usize) -> bool {
+    let clause = items[..k]
+        .iter()
+        .rposition(|x| matches!(x.it, It::Stop | It::Comma))
+        .map_or(0, |p| p + 1);
+    let sentence = items[..k]
+        .iter()
+        .rposition(|x| matches!(x.it, It::Stop))
+        .map_or(0, |p| p + 1);
+    let Some(m) = (clause..k).find(|&i| matches!(items[i].it, It::Mention { .. })) else {
+        return false;
+    };
+    let Some((false, thing)) = subject(items, sentence, clause, m) else {
+        return false;
+    };
+    let rest = &items[m + 1..k];
+    let fits = rest.iter().all(|x| match &x.it {
+        It::Mention { located, .. } => *located,
+        It::Func(Function::Prep | Function::Det | Function::Not) => true,
+        _ => LINKING.contains(&word(x).as_str()),
+    });
+    let place = rest
+        .iter()
+        .any(|x| matches!(x.it, It::Mention { located: true, .. }));
+    let aux = !thing || rest.iter().any(|x| AUX.contains(&word(x).as_str()));
+    fits && place && aux
+}
+
 /// Marks the frames without a cue that locate a thing in a statement ("my apple is over on the
 /// kitchen table"): their subject, a form of "be" and a preposition before the place. Such a
 /// frame is context beside a request, and a question alone (never a located goal guessed from
@@ -267,8 +299,11 @@ pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::F
             .iter()
             .rposition(|x| matches!(x.it, It::Stop | It::Comma))
             .map_or(0, |p| p + 1);
-        let thing = subject(items, sentence, clause, m).is_some_and(|(_, thing)| thing);
-        if linking && aux && thing {
+        // "my apple is over on the table", "there are chips on table 1"
+        let Some((false, thing)) = subject(items, sentence, clause, m) else {
+            continue;
+        };
+        if linking && (aux || !thing) {
             f.described = Some(false);
         }
     }
@@ -348,6 +383,19 @@ mod tests {
         assert_eq!(goal, "Holding(Yogurt)");
         let goal = answer(&home, "The rag is on the kitchen table. Could you grab it?");
         assert_eq!(goal, "IsLeftHolding(self,rag) | IsRightHolding(self,rag)");
+    }
+
+    #[test]
+    fn there_is_a_thing_somewhere_is_context() {
+        let cafe = parser("cafe");
+        assert_eq!(
+            answer(
+                &cafe,
+                "There are chips on table 1, please take them to table 2."
+            ),
+            "On(Chips,Table2)"
+        );
+        assert_eq!(answer(&cafe, "There's a yogurt on the bar."), "ask");
     }
 
     #[test]

@@ -164,7 +164,10 @@ impl Builder<'_> {
     /// A comma at item `k`. "The laundry is piling up, put the clothes …": mentions that a
     /// verb the lexicon lacks describes are a clause of their own, not the next cue's objects.
     fn comma(&mut self, items: &[Item], k: usize) {
-        if !self.pending.is_empty() && described_by_unknown_verb(items, k) {
+        if !self.pending.is_empty()
+            && (described_by_unknown_verb(items, k)
+                || crate::declaratives::locates_before_comma(items, k))
+        {
             let before = self.frames.len();
             self.flush();
             if self.frames.len() > before {
