@@ -100,7 +100,34 @@ pub(crate) fn described(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool>
     let conceded = concessive(&words, k + 1);
     described_state(lex, items, k)
         .or_else(|| declared(lex, items, k))
+        .or_else(|| done_by_someone(items, k))
         .map(|complaint| complaint && !conceded)
+}
+
+/// "Someone has switched the TV on", "you have opened the fridge": a verb cue in the present
+/// perfect after a person says what was done, not what to do; whether it is unwanted is not
+/// said, so it is no complaint (a question when alone). The simple past narrates already
+/// ([`crate::statements::narrates`]).
+fn done_by_someone(items: &[Item], k: usize) -> Option<bool> {
+    let verb = word(&items[k]);
+    let verb = verb.split(' ').next().unwrap_or_default();
+    if !(is_participle(verb) || is_past(verb)) || k < 2 {
+        return None;
+    }
+    let clause = items[..k]
+        .iter()
+        .rposition(|x| matches!(x.it, It::Stop | It::Comma))
+        .map_or(0, |p| p + 1);
+    let mut a = clause;
+    while a < k && OPENERS.contains(&word(&items[a]).as_str()) {
+        a += 1;
+    }
+    let before: Vec<String> = items[a..k].iter().map(word).collect();
+    let person = |w: &str| NARRATING_SUBJECTS.contains(&w) || AGENTS.contains(&w);
+    match before.iter().map(String::as_str).collect::<Vec<_>>()[..] {
+        [who, "has" | "have" | "had"] if person(who) => Some(false),
+        _ => None,
+    }
 }
 
 /// Whether `x` asks for something: a request word, or a cue (a verb: "make sure", "bring").
@@ -184,7 +211,7 @@ fn declared(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
         .any(|x| matches!(x.it, It::Func(Function::Not)));
     let said = items[clause..end]
         .iter()
-        .any(|x| COMPLAINT_WORDS.contains(&word(x).as_str()));
+        .any(|x| word(x).split(' ').any(|w| COMPLAINT_WORDS.contains(&w)));
     let reason = items[end..sentence_end].iter().any(|x| {
         !matches!(
             x.it,
@@ -396,6 +423,18 @@ mod tests {
             "On(Chips,Table2)"
         );
         assert_eq!(answer(&cafe, "There's a yogurt on the bar."), "ask");
+    }
+
+    #[test]
+    fn what_someone_has_done_is_no_request() {
+        let home = parser("robothow_small");
+        assert_eq!(answer(&home, "Someone has switched the TV on."), "ask");
+        assert_eq!(answer(&home, "You have opened the fridge."), "ask");
+        let vh = parser("virtualhome");
+        assert_eq!(
+            answer(&vh, "The microwave has been left open."),
+            "IsClose(microwave)"
+        );
     }
 
     #[test]
