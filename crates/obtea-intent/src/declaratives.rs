@@ -293,18 +293,32 @@ pub(crate) fn locates_before_comma(items: &[Item], k: usize) -> bool {
 /// its mentions).
 pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::Frame]) {
     for f in frames.iter_mut() {
-        if !f.senses.is_empty() || f.neg || f.described.is_some() {
+        // An alternative ("…, water is fine") accepts; it states nothing.
+        if !f.senses.is_empty() || f.neg || f.described.is_some() || f.instead_of.is_some() {
             continue;
         }
-        let (Some(first), Some(place)) = (f.args.first(), f.args.iter().find(|a| a.located)) else {
+        let Some(first) = f.args.first() else {
             continue;
         };
         if first.located || first.pronoun {
             continue;
         }
         let at = |span: &std::ops::Range<usize>| items.iter().position(|x| x.span == *span);
-        let (Some(m), Some(l)) = (at(&first.span), at(&place.span)) else {
+        let Some(m) = at(&first.span) else {
             continue;
+        };
+        // Up to the place; without one, up to the clause's end: "the AC has been on all day"
+        // (a state word the scan read as a preposition) says its state with no cue.
+        let l = match f.args.iter().find(|a| a.located) {
+            Some(place) => match at(&place.span) {
+                Some(l) => l,
+                None => continue,
+            },
+            None if f.args.len() == 1 => items[m + 1..]
+                .iter()
+                .position(|x| matches!(x.it, It::Stop | It::Comma | It::Func(Function::And)))
+                .map_or(items.len(), |p| m + 1 + p),
+            None => continue,
         };
         if l <= m + 1 {
             continue;
@@ -314,10 +328,18 @@ pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::F
             LINKING.contains(&word(x).as_str())
                 || matches!(
                     x.it,
-                    It::Func(Function::Prep | Function::Det | Function::Not)
+                    It::Func(Function::Prep | Function::Det | Function::Not | Function::Filler)
                 )
         });
         let aux = between.iter().any(|x| AUX.contains(&word(x).as_str()));
+        // Without a place, the state is a word the scan read as a preposition ("on").
+        let placeless = !f.args.iter().any(|a| a.located);
+        let state_word = between
+            .iter()
+            .any(|x| matches!(x.it, It::Func(Function::Prep)));
+        if placeless && !state_word {
+            continue;
+        }
         let sentence = items[..m]
             .iter()
             .rposition(|x| matches!(x.it, It::Stop))
@@ -440,6 +462,10 @@ mod tests {
     #[test]
     fn a_state_conceded_is_no_complaint() {
         let cafe = parser("cafe");
+        assert_eq!(
+            answer(&cafe, "The AC's been on all afternoon but it's still hot."),
+            "ask"
+        );
         assert_eq!(answer(&cafe, "The AC is on but it's still stuffy."), "ask");
         let home = parser("robothow_small");
         assert_eq!(
