@@ -353,7 +353,11 @@ pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::F
             continue;
         };
         if linking && (aux || !thing) {
-            f.described = Some(false);
+            // "still", "again": unwanted, so undone (a location never is, see the module doc).
+            let said = between
+                .iter()
+                .any(|x| COMPLAINT_WORDS.contains(&word(x).as_str()));
+            f.described = Some(placeless && said);
         }
     }
 }

@@ -28,9 +28,10 @@ fn without_the_resources_the_parser_reads_as_said_and_says_what_lacks() {
         assert!(q.goal.is_none() && q.clarification.is_some(), "{text}");
         assert!(q.readings.is_empty(), "{text}: {:?}", q.readings);
     }
-    // A described state needs WordNet's antonyms for "on": read as said, as before.
+    // A described state needs WordNet's antonyms for "on" to be read as "off"; without them it
+    // is still a statement, undone through the scenario's actions (no state word read).
     let state = p.parse("The hall light is still on.");
-    assert_eq!(state.goal_text.as_deref(), Some("Active(HallLight)"));
+    assert_eq!(state.goal_text.as_deref(), Some("~Active(HallLight)"));
     assert!(state.readings.is_empty());
     // The negative prefix is English, not WordNet: it still undoes "unplugged".
     let rhs_path = format!(
