@@ -36,6 +36,23 @@ const OPENERS: &[&str] = &[
     "and", "but", "so", "oh", "hey", "well", "also", "look", "um", "uh", "hmm", "now",
 ];
 
+/// Words that say the speaker only reports what follows ("I see the chips are on table 3").
+const EVIDENTIALS: &[&[&str]] = &[
+    &["i", "see"],
+    &["i", "can", "see"],
+    &["i", "noticed"],
+    &["i", "notice"],
+    &["i", "think"],
+    &["i", "believe"],
+    &["it", "looks", "like"],
+    &["looks", "like"],
+    &["it", "seems"],
+    &["seems", "like"],
+    &["apparently"],
+    &["just", "so", "you", "know"],
+    &["fyi"],
+];
+
 /// Words that make the sentence a request when they come before the state.
 const REQUEST_WORDS: &[&str] = &[
     "please",
@@ -238,6 +255,16 @@ fn subject(items: &[Item], sentence: usize, clause: usize, m: usize) -> Option<(
     if items[sentence..a].iter().any(requests) {
         return None;
     }
+    // "I see (that) …": what is reported is still a statement.
+    let said: Vec<String> = items[a..b].iter().map(word).collect();
+    if let Some(e) = EVIDENTIALS.iter().find(|e| {
+        said.len() >= e.len() && said[..e.len()].iter().zip(e.iter()).all(|(w, v)| w == v)
+    }) {
+        a += e.len();
+        if a < b && word(&items[a]) == "that" {
+            a += 1;
+        }
+    }
     let before: Vec<String> = items[a..b].iter().map(word).collect();
     let person = |w: &str| NARRATING_SUBJECTS.contains(&w) || AGENTS.contains(&w);
     let past = |w: &str| is_past(w) || is_participle(w);
@@ -436,6 +463,26 @@ mod tests {
         assert_eq!(goal, "Holding(Yogurt)");
         let goal = answer(&home, "The rag is on the kitchen table. Could you grab it?");
         assert_eq!(goal, "IsLeftHolding(self,rag) | IsRightHolding(self,rag)");
+    }
+
+    #[test]
+    fn a_reported_location_is_context() {
+        let cafe = parser("cafe");
+        assert_eq!(
+            answer(
+                &cafe,
+                "I see the chips are on table 3; bring them back to the bar."
+            ),
+            "On(Chips,Bar)"
+        );
+        let home = parser("robothow_small");
+        assert_eq!(
+            answer(
+                &home,
+                "Looks like the apple is on the bed. Put it in the fridge."
+            ),
+            "IsIn(apple,fridge)"
+        );
     }
 
     #[test]
