@@ -5,14 +5,16 @@
 //! after a filled slot unused, as it does for "under the tap").
 
 use crate::items::{It, Item};
+use crate::lexicon::Lexicon;
 use crate::vocab::Function;
 
 /// Words that introduce the instrument of an action.
 const INSTRUMENT_WORDS: &[&str] = &["with", "using"];
 
 /// Marks as located each mention right after an instrument word (determiners and unknown
-/// modifiers between) that follows a verb cue and a mention or pronoun of the same clause.
-pub(crate) fn instrument_adjuncts(items: &mut [Item]) {
+/// modifiers between) that follows a verb cue acting on one thing and a mention or pronoun of the
+/// same clause.
+pub(crate) fn instrument_adjuncts(lex: &Lexicon, items: &mut [Item]) {
     for k in 0..items.len() {
         if !INSTRUMENT_WORDS.contains(&items[k].text.to_lowercase().as_str())
             || !matches!(
@@ -34,10 +36,21 @@ pub(crate) fn instrument_adjuncts(items: &mut [Item]) {
             .collect();
         // What a verb of the clause acts on was named: "scrub the plate with …", not "a coffee
         // with milk".
-        let named_before = clause
-            .iter()
-            .any(|x| matches!(x.it, It::Mention { .. } | It::Func(Function::Pronoun)))
-            && clause.iter().any(|x| matches!(x.it, It::Cue(_)));
+        // Only of a verb that acts on one thing: with a verb that takes a thing somewhere
+        // ("bring a coffee with the chips to table 2") "with" brings that along too.
+        let verb = clause.iter().find_map(|x| match &x.it {
+            It::Cue(senses) => Some(senses),
+            _ => None,
+        });
+        let acts_on_one = verb.is_some_and(|senses| {
+            senses
+                .iter()
+                .all(|&(p, _, _)| lex.phrases[p].slot_objects.len() == 1)
+        });
+        let named_before = acts_on_one
+            && clause
+                .iter()
+                .any(|x| matches!(x.it, It::Mention { .. } | It::Func(Function::Pronoun)));
         if !named_before {
             continue;
         }
@@ -98,6 +111,9 @@ mod tests {
 
     #[test]
     fn with_still_joins_what_is_brought_together() {
+        let cafe = parser("cafe");
+        let g = goal(&cafe, "Bring a coffee with the chips to table 2.");
+        assert_eq!(g.as_deref(), Some("On(Coffee,Table2) & On(Chips,Table2)"));
         let home = parser("robothow_small");
         let g = goal(&home, "Put the apple in the fridge.");
         assert_eq!(g.as_deref(), Some("IsIn(apple,fridge)"));

@@ -193,8 +193,8 @@ pub(crate) static PASSES: &[(&str, Pass)] = &[
     }),
     ("copula_get_ignored", |_, items| copula_get_ignored(items)),
     ("mark_located", |_, items| mark_located(items)),
-    ("instrument_adjuncts", |_, items| {
-        crate::adjuncts::instrument_adjuncts(items)
+    ("instrument_adjuncts", |lex, items| {
+        crate::adjuncts::instrument_adjuncts(lex, items)
     }),
     ("mark_measures", |_, items| mark_measures(items)),
     ("verbs_spelled_like_names", |_, items| {
