@@ -18,19 +18,23 @@
 //! Offline and pure: no HTTP, no planner. Data flows one way: obtea-scenario → obtea-intent →
 //! obtea-llm (the LLM and hybrid modes) → obtea-eval (scores) → CLI / Python.
 
+mod adjuncts;
 mod candidates;
+mod declaratives;
 mod dialogue;
 mod explain;
 mod formula;
 mod frames;
 mod interpreter;
 mod items;
+mod kind_senses;
 mod kinds;
 pub mod knowledge;
 mod lexicon;
 mod light_verbs;
 mod marks;
 mod parser;
+mod participles;
 mod particles;
 #[cfg(test)]
 mod pass_tests;

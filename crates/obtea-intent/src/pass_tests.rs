@@ -83,12 +83,14 @@ const TESTED: &[&str] = &[
     "compound_nouns",
     "drop_unwanted",
     "light_verbs",
+    "participle_requests",
     "stopping_is_negation",
     "not_yet_is_pending",
     "time_gerunds_ignored",
     "time_mentions_ignored",
     "copula_get_ignored",
     "mark_located",
+    "instrument_adjuncts",
     "mark_measures",
     "verbs_spelled_like_names",
     "classify_unknowns",
@@ -240,6 +242,29 @@ fn copula_get_ignored() {
         "[it is: Filler] [getting: ignored] [warm: ignored]"
     );
     untouched("copula_get_ignored", "getting the coffee would be nice");
+}
+
+#[test]
+fn participle_requests() {
+    if crate::knowledge::resources().wordnet.is_none() {
+        return;
+    }
+    assert_eq!(
+        after("participle_requests", "the chips taken over to the bar"),
+        "[the: Det] [chips: Chips] [taken: cue On] [over: Prep] [to: Prep] [the: Det] [bar: Bar]"
+    );
+    untouched("participle_requests", "the chips taken");
+}
+
+#[test]
+fn instrument_adjuncts() {
+    let mut items = matched("wipe the floor with the chips");
+    crate::marks::mark_located(&mut items);
+    assert_eq!(
+        run("instrument_adjuncts", items),
+        "[wipe: cue IsClean] [the: Det] [floor: Floor] [with: Filler] [the: Det] [chips: Chips, located]"
+    );
+    untouched("instrument_adjuncts", "a coffee with milk");
 }
 
 #[test]

@@ -179,6 +179,9 @@ pub(crate) static PASSES: &[(&str, Pass)] = &[
     ("compound_nouns", |_, items| compound_nouns(items)),
     ("drop_unwanted", |_, items| drop_unwanted(items)),
     ("light_verbs", light_verbs),
+    ("participle_requests", |lex, items| {
+        crate::participles::participle_requests(lex, items)
+    }),
     ("stopping_is_negation", |_, items| {
         stopping_is_negation(items)
     }),
@@ -191,6 +194,9 @@ pub(crate) static PASSES: &[(&str, Pass)] = &[
     }),
     ("copula_get_ignored", |_, items| copula_get_ignored(items)),
     ("mark_located", |_, items| mark_located(items)),
+    ("instrument_adjuncts", |lex, items| {
+        crate::adjuncts::instrument_adjuncts(lex, items)
+    }),
     ("mark_measures", |_, items| mark_measures(items)),
     ("verbs_spelled_like_names", |_, items| {
         verbs_spelled_like_names(items)
