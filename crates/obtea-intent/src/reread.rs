@@ -159,6 +159,26 @@ pub(crate) fn with_knowledge(
     }
 }
 
+/// `tokens` with the words of `readings` put back as the instruction says them.
+fn as_said(text: &str, tokens: &[Token], readings: &[&Reading]) -> Vec<Token> {
+    let original = crate::words::tokenize(text);
+    let within = |t: &Token, r: &Range<usize>| r.start <= t.span.start && t.span.end <= r.end;
+    let mut out: Vec<Token> = Vec::with_capacity(tokens.len());
+    let mut done: Vec<&Range<usize>> = Vec::new();
+    for t in tokens {
+        match readings.iter().map(|r| &r.span).find(|r| within(t, r)) {
+            // The replacement's tokens all stand for the span: the words said, once.
+            Some(r) if !done.contains(&r) => {
+                done.push(r);
+                out.extend(original.iter().filter(|o| within(o, r)).cloned());
+            }
+            Some(_) => {}
+            None => out.push(t.clone()),
+        }
+    }
+    out
+}
+
 /// Whether `p` (a reading with knowledge) is kept over `plain`.
 fn better(p: &Parse, plain: &Parse) -> bool {
     p.clarification.is_none()
@@ -191,11 +211,20 @@ fn reread(
             .iter()
             .any(|u| u.start < r.span.end && r.span.start < u.end)
     };
-    if !u.readings.iter().all(unused) {
+    // The words a rule already read keep their own form ("give"), the others are read with
+    // knowledge ("icebox" of "give the icebox a wipe" is the fridge).
+    let (kept, said): (Vec<&Reading>, Vec<&Reading>) = u.readings.iter().partition(|r| unused(r));
+    if kept.is_empty() {
         return None;
     }
-    let mut variants: Vec<(Vec<Token>, Option<VerbChoice>)> = vec![(u.tokens.clone(), None)];
-    if let Some((at, verbs)) = u.verb_choices.first() {
+    let tokens = if said.is_empty() {
+        u.tokens.clone()
+    } else {
+        as_said(text, &u.tokens, &said)
+    };
+    let mut variants: Vec<(Vec<Token>, Option<VerbChoice>)> = vec![(tokens, None)];
+    // Verb choices index the tokens; with words put back as said, only the first choice.
+    if let Some((at, verbs)) = u.verb_choices.first().filter(|_| said.is_empty()) {
         for v in verbs.iter().skip(1).take(MAX_VERB_CHOICES - 1) {
             let mut t = u.tokens.clone();
             t[*at].text = v.clone();
@@ -207,7 +236,7 @@ fn reread(
     for (tokens, verb) in variants {
         let mut p = parse_tokens(sc, lex, text, &tokens, stated);
         if better(&p, plain) {
-            p.readings = u.readings.clone();
+            p.readings = kept.iter().map(|r| (*r).clone()).collect();
             if let Some((span, v)) = verb {
                 for r in p.readings.iter_mut().filter(|r| r.span == span) {
                     r.why = format!("a verb like {v} (WordNet)");

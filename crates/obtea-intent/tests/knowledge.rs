@@ -298,3 +298,15 @@ fn a_compound_noun_names_one_thing_and_an_order_without_a_verb_keeps_its_thing()
     let q = p.parse("Zorblax for table 2.");
     assert!(q.clarification.is_some(), "{:?}", q.goal_text);
 }
+
+#[test]
+fn a_kind_is_read_inside_a_light_verb_phrase() {
+    with_resources();
+    let rhs = scenario("robothow_small.toml");
+    let p = Parser::new(&rhs);
+    // "give" is the light verb the scan read; "icebox" is still read with knowledge.
+    assert_eq!(
+        goal_and_basis(&p, "Could you give the icebox a quick wipe?").0.as_deref(),
+        Some("IsClean(fridge)")
+    );
+}
