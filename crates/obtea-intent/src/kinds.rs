@@ -187,5 +187,10 @@ pub(crate) fn object_by_kind(wn: &WordNet, lex: &Lexicon, noun: &str) -> KindRea
     if best.steps > 0 && in_name(lex, best.object, &best.via) {
         return options(&[]);
     }
+    // A compound WordNet files apart from the object's own compound name ("hot chocolate",
+    // cocoa, reaches "chocolate" while the café's is a chocolate bar) is not it.
+    if crate::compounds::names_other_thing(wn, lex, best.object, noun, false) {
+        return options(&[]);
+    }
     KindReading::One(best.object, best.via.clone(), best.steps)
 }

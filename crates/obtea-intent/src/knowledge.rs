@@ -329,12 +329,17 @@ fn adjectives_of(noun: &str) -> Vec<String> {
 /// The one object whose spoken form ends with `word` ("counter" of "bathroom counter"), which
 /// names it better than any kind WordNet knows.
 fn head_of_form(
+    wn: &WordNet,
     lex: &Lexicon,
     word: &str,
     said_in_full: impl Fn(&str) -> bool,
 ) -> Option<(ObjectId, String)> {
     let mut found: Option<(ObjectId, String)> = None;
     for o in 0..lex.spoken.len() {
+        // "oven" of "microwave oven" names another thing (crate::compounds).
+        if crate::compounds::names_other_thing(wn, lex, o as ObjectId, word, true) {
+            continue;
+        }
         for s in lex.spoken(o as ObjectId) {
             if s.contains(' ') && s.rsplit(' ').next() == Some(word) && !said_in_full(s) {
                 match &found {
@@ -414,7 +419,7 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
         let words: Vec<&str> = form.split(' ').collect();
         i + 1 >= words.len() && raws[i + 1 - words.len()..=i] == words[..]
     };
-    if let Some((o, form)) = head_of_form(lex, raws[i], said_in_full) {
+    if let Some((o, form)) = head_of_form(wn, lex, raws[i], said_in_full) {
         return Step::Read {
             n: 1,
             with: lex.spoken(o)[0].clone(),

@@ -19,6 +19,7 @@
 //! obtea-llm (the LLM and hybrid modes) → obtea-eval (scores) → CLI / Python.
 
 mod candidates;
+mod compounds;
 mod dialogue;
 mod explain;
 mod formula;

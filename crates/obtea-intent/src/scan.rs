@@ -284,7 +284,14 @@ fn name_part_places(lex: &Lexicon, items: &mut [Item]) {
 /// Makes `item` a mention of the one object among `candidates` whose spoken name has its word.
 fn name_by_part(lex: &Lexicon, item: &mut Item, candidates: impl Iterator<Item = ObjectId>) {
     let word = [key(&item.text)];
-    let mut fitting: Vec<ObjectId> = candidates.filter(|&o| lex.spoken_has(o, &word)).collect();
+    // A part WordNet files as another thing ("oven" of "microwave oven") does not name it.
+    let wn = || crate::knowledge::resources().wordnet.as_ref();
+    let other = |o: ObjectId| {
+        wn().is_some_and(|wn| crate::compounds::names_other_thing(wn, lex, o, &item.text, true))
+    };
+    let mut fitting: Vec<ObjectId> = candidates
+        .filter(|&o| lex.spoken_has(o, &word) && !other(o))
+        .collect();
     fitting.sort_unstable();
     fitting.dedup();
     if let [o] = fitting[..] {
