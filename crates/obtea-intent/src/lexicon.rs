@@ -51,6 +51,10 @@ pub(crate) struct Phrase {
     /// down" from "wipe down {x}"), which only a past participle says ("the chairs wiped
     /// down").
     pub passive: Vec<bool>,
+    /// Per `say` pattern: the object its last words name when it was written with them instead
+    /// of a slot ("pick up knife"), for the pattern made of its other words, which a mention of
+    /// that object completes however it is said ("pick up the kitchen knife").
+    pub fixed: Vec<Option<ObjectId>>,
 }
 
 /// Words that make a pattern a denial.
@@ -313,8 +317,9 @@ impl Lexicon {
         let mut cues: HashMap<Vec<String>, Vec<(usize, usize, bool)>> = HashMap::new();
         for p in &sc.lexicon.phrases {
             match phrase(sc, &p.means, &p.say) {
-                Ok((ph, pattern_cues)) => {
+                Ok((mut ph, mut pattern_cues)) => {
                     let idx = self.phrases.len();
+                    self.fixed_object_patterns(&mut ph, &mut pattern_cues);
                     self.phrases.push(ph);
                     for (pi, (keys, slot_first)) in pattern_cues.into_iter().enumerate() {
                         cues.entry(keys).or_default().push((idx, pi, slot_first));
@@ -349,6 +354,45 @@ impl Lexicon {
                 keys,
                 sense: Sense::Cue(v),
             });
+        }
+    }
+
+    /// For each pattern of a phrase without slots whose last words are an object's name
+    /// ("pick up knife", "grab rag"), a pattern of its other words ("pick up") that names that
+    /// object in [`Phrase::fixed`]: the mention after it may have a determiner or be another of
+    /// the object's names ("pick up the knife", "grab a cloth"), and stays a mention a later
+    /// pronoun refers to.
+    fn fixed_object_patterns(&self, ph: &mut Phrase, cues: &mut Vec<PatternCue>) {
+        if !ph.slot_objects.is_empty() {
+            return;
+        }
+        let object_of = |keys: &[String]| -> Option<ObjectId> {
+            self.forms.get(&keys[0])?.iter().find_map(|f| match &f.sense {
+                Sense::Objects { ids, .. } if f.keys == keys && ids.len() == 1 => Some(ids[0]),
+                _ => None,
+            })
+        };
+        for pi in 0..cues.len() {
+            let (keys, slot_first) = cues[pi].clone();
+            if slot_first || ph.passive[pi] {
+                continue;
+            }
+            let Some((j, o)) = (1..keys.len()).find_map(|j| object_of(&keys[j..]).map(|o| (j, o)))
+            else {
+                continue;
+            };
+            let cue = (keys[..j].to_vec(), false);
+            if cues.contains(&cue) {
+                continue;
+            }
+            cues.push(cue);
+            ph.trailing.push(Vec::new());
+            ph.particles.push(Vec::new());
+            ph.open_after.push(true);
+            ph.pre_slot.push(None);
+            ph.denies.push(ph.denies[pi]);
+            ph.passive.push(false);
+            ph.fixed.push(Some(o));
         }
     }
 
@@ -574,6 +618,7 @@ fn phrase(
         denies.push(false);
         passive.push(true);
     }
+    let fixed = vec![None; cues.len()];
     Ok((
         Phrase {
             template,
@@ -584,6 +629,7 @@ fn phrase(
             pre_slot,
             denies,
             passive,
+            fixed,
         },
         cues,
     ))
@@ -614,5 +660,27 @@ mod tests {
         ] {
             assert!(v.contains(&s.to_string()), "{s} missing from {v:?}");
         }
+    }
+
+    /// A pattern written with an object's name instead of a slot ("take knife") is also said
+    /// with a determiner, or with another name of the object, and the mention stays one.
+    #[test]
+    fn a_pattern_with_an_object_name_takes_any_mention_of_it() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/robothow_small.toml");
+        let sc = Scenario::from_file(path).expect("scenario");
+        let (lex, _) = Lexicon::build(&sc);
+        let goal = |t: &str| crate::parser::parse(&sc, &lex, t).goal_text;
+        for t in ["Take the kitchen knife.", "Hold your knife."] {
+            assert_eq!(goal(t).as_deref(), Some("IsHoldingKnife(self)"), "{t}");
+        }
+        assert_eq!(
+            goal("Hold the cleaning cloth, then rinse it.").as_deref(),
+            Some("IsHoldingCleaningTool(self) & IsClean(rag)")
+        );
+        // Another object keeps the pattern with a slot.
+        assert_eq!(
+            goal("Take the plate.").as_deref(),
+            Some("IsLeftHolding(self,plate) | IsRightHolding(self,plate)")
+        );
     }
 }

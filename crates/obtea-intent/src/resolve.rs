@@ -146,10 +146,19 @@ fn attempt(
             return None;
         }
     }
+    // A pattern written with its object's name ("pick up knife"), said with a determiner or
+    // another name of it: the mention of that object is the pattern's word, said.
+    let fixed = match pat.and_then(|pi| p.fixed[pi]) {
+        Some(o) => Some(frame.args.iter().find(|a| !a.pronoun && a.ids == [o])?.span.clone()),
+        None => None,
+    };
     let n = p.slot_objects.len();
     let mut resolved = Resolved::default();
     let (mut roles, pronoun_groups) = roles(all, fi, p, pat);
     let seg = segments(frame, p, pat, &mut roles, &pronoun_groups, &mut resolved);
+    if let Some(span) = &fixed {
+        resolved.unused.retain(|u| u != span);
+    }
     let Segmented {
         mut segments,
         used,
@@ -169,7 +178,7 @@ fn attempt(
             .iter()
             .filter(|w| frame.words.contains(w))
             .count()
-    });
+    }) + fixed.is_some() as usize;
     // An ellipsis is a guess, so a reading without one is preferred; but objects named with no
     // request of their own before a request without a cue ("I'm at table 1. A coffee, please")
     // were said for it: there the reading that uses them is preferred.
