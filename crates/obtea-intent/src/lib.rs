@@ -18,6 +18,7 @@
 //! Offline and pure: no HTTP, no planner. Data flows one way: obtea-scenario → obtea-intent →
 //! obtea-llm (the LLM and hybrid modes) → obtea-eval (scores) → CLI / Python.
 
+mod ambient;
 mod candidates;
 mod compounds;
 mod dialogue;

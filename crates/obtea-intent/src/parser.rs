@@ -103,6 +103,15 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
         return p;
     }
     let plain = parse_tokens(sc, lex, text, &tokens, true);
+    // A sentence about the place alone ("it's freezing in here"): what the scenario offers
+    // against it ([`crate::ambient`]).
+    if plain.goal.is_none() {
+        if let Some(wn) = &crate::knowledge::resources().wordnet {
+            if let Some(p) = crate::ambient::ambient_goal(sc, lex, wn, &tokens) {
+                return p;
+            }
+        }
+    }
     if plain.complete {
         return crate::reread::respelled(sc, lex, text, &tokens, plain);
     }

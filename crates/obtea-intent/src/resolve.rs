@@ -619,7 +619,7 @@ fn expand(
     }
 }
 
-fn instantiate(sc: &Scenario, t: &Template, objs: &[ObjectId]) -> Option<F> {
+pub(crate) fn instantiate(sc: &Scenario, t: &Template, objs: &[ObjectId]) -> Option<F> {
     Some(match t {
         Template::Atom(p, args) => {
             let ids: Vec<ObjectId> = args

@@ -62,7 +62,7 @@ fn state_words(lex: &Lexicon, phrase: usize) -> Vec<Vec<String>> {
 
 /// The one-slot state phrases whose slot all `objects` fit and one of whose slot-first cues (as written,
 /// not derived passives) is `keys`.
-fn state_phrases(lex: &Lexicon, keys: &[String], objects: &[ObjectId]) -> Vec<usize> {
+pub(crate) fn state_phrases(lex: &Lexicon, keys: &[String], objects: &[ObjectId]) -> Vec<usize> {
     let mut out = Vec::new();
     for f in lex.longest(keys) {
         if f.keys.len() != keys.len() {

@@ -48,6 +48,8 @@ pub enum Relation {
     Antonym,
     /// `&`: an adjective satellite's head ("filthy" is similar to "dirty").
     Similar,
+    /// `^`: a related adjective of another cluster ("cold" also see "cool").
+    AlsoSee,
     Other,
 }
 
@@ -65,6 +67,8 @@ pub struct Synset {
     pub lexicographer_file: u8,
     pub words: Vec<String>,
     pub pointers: Vec<Pointer>,
+    /// The definition and examples after `|`.
+    pub gloss: String,
 }
 
 struct Part {
@@ -260,6 +264,7 @@ impl WordNet {
                     "~" | "~i" => Relation::Hyponym,
                     "!" => Relation::Antonym,
                     "&" => Relation::Similar,
+                    "^" => Relation::AlsoSee,
                     _ => Relation::Other,
                 };
                 Some(Pointer {
@@ -268,10 +273,12 @@ impl WordNet {
                 })
             })
             .collect();
+        let gloss = line.split_once(" | ").map_or("", |g| g.1).trim().to_string();
         Some(Synset {
             lexicographer_file,
             words,
             pointers,
+            gloss,
         })
     }
 }
