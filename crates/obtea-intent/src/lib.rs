@@ -46,6 +46,7 @@ mod steps;
 mod template;
 mod trace;
 mod unread;
+mod uses;
 mod vocab;
 pub mod wordnet;
 pub mod words;

@@ -105,9 +105,13 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
     let plain = parse_tokens(sc, lex, text, &tokens, true);
     // A sentence about the place alone ("it's freezing in here"): what the scenario offers
     // against it ([`crate::ambient`]).
-    if plain.goal.is_none() {
+    // A use of an appliance the parse asks about ("I want to watch TV"): it on
+    // ([`crate::uses`]).
+    if plain.goal.is_none() || plain.clarification.is_some() {
         if let Some(wn) = &crate::knowledge::resources().wordnet {
-            if let Some(p) = crate::ambient::ambient_goal(sc, lex, wn, &tokens) {
+            let read = crate::ambient::ambient_goal(sc, lex, wn, &tokens)
+                .or_else(|| crate::uses::use_goal(sc, lex, wn, &tokens));
+            if let Some(p) = read {
                 return p;
             }
         }
