@@ -31,12 +31,16 @@ const STATE_COPULA: &[&str] = &[
     "is", "are", "was", "were", "still", "already", "now", "again",
 ];
 
+/// Adverbs of place between a verb of position and its place ("sitting out on the table",
+/// "lying around on the floor").
+const STATE_PLACE_ADVERBS: &[&str] = &["out", "around", "about", "there", "here"];
+
 /// Adverbs that say a stated state should not be so.
 const STILL_WORDS: &[&str] = &["still", "again"];
 
 /// Whether the cue at item `k` states a state of the sentence's subject: a pattern written
 /// after its slot ("{x} open", "{x} unplugged", "{x} is on", "{x} sitting on {y}") and no
-/// object right after the cue, its subject a mention at
+/// object right after the cue but the place of a two-slot one, its subject a mention at
 /// the start of the sentence, only the copula and adverbs of time between them, and no cue
 /// before it in the sentence. `Some(complaint)` (see [`Frame::described`]), else `None`.
 pub(crate) fn described_state(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
@@ -50,7 +54,12 @@ pub(crate) fn described_state(lex: &Lexicon, items: &[Item], k: usize) -> Option
         .iter()
         .find(|x| !matches!(x.it, It::Func(Function::Det)))
         .is_some_and(|x| matches!(x.it, It::Mention { .. } | It::Func(Function::Pronoun)));
-    if !one_slot_after || object_follows {
+    // "{x} is on {y}": where its subject is, the place after the cue ("the milk is sitting
+    // on the kitchen table").
+    let place_after = senses
+        .iter()
+        .any(|&(p, _, slot_first)| slot_first && lex.phrases[p].slot_objects.len() >= 2);
+    if !one_slot_after || (object_follows && !place_after) {
         return None;
     }
     // The copula, adverbs of time, and a verb the lexicon lacks in the progressive ("is
@@ -58,7 +67,8 @@ pub(crate) fn described_state(lex: &Lexicon, items: &[Item], k: usize) -> Option
     let linking = |x: &Item| {
         let w = x.text.to_lowercase();
         STATE_COPULA.contains(&w.as_str())
-            || (matches!(x.it, It::Unknown { .. }) && w.ends_with("ing"))
+            || (matches!(x.it, It::Unknown { .. } | It::Ignored) && w.ends_with("ing"))
+            || STATE_PLACE_ADVERBS.contains(&w.as_str())
     };
     let mut j = k;
     while j > 0 && linking(&items[j - 1]) {
@@ -194,4 +204,36 @@ pub(crate) fn state_condition_end(
         .any(|x| matches!(x.it, It::Cue(_)));
     let at_sentence_end = end == items.len() || matches!(items[end].it, It::Stop);
     (about && states && (leading || (after_request && at_sentence_end))).then_some(end)
+}
+
+#[cfg(test)]
+mod tests {
+    use obtea_scenario::Scenario;
+
+    fn goal(text: &str) -> Option<String> {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/virtualhome.toml");
+        let sc = Scenario::from_file(path).expect("scenario");
+        let lex = crate::lexicon::Lexicon::build(&sc).0;
+        let p = crate::parser::parse(&sc, &lex, text);
+        p.goal_text.filter(|_| p.clarification.is_none())
+    }
+
+    /// Where a thing is, said before a request, is the request's setting, not a second one.
+    #[test]
+    fn a_stated_place_beside_a_request_is_its_setting() {
+        assert_eq!(
+            goal("The plate is on the kitchen table, put it in the dishwasher.").as_deref(),
+            Some("IsIn(plate,dishwasher)")
+        );
+        assert_eq!(
+            goal("The chicken is lying around on the kitchen table; put it in the fridge.")
+                .as_deref(),
+            Some("IsIn(chicken,fridge)")
+        );
+        // A request to put it there stays one.
+        assert_eq!(
+            goal("Put the plate on the kitchen table.").as_deref(),
+            Some("IsOn(plate,kitchentable)")
+        );
+    }
 }
