@@ -148,3 +148,90 @@ pub(crate) fn light_verbs(lex: &Lexicon, items: &mut Vec<Item>) {
         k = c + 1;
     }
 }
+
+/// Verbs that say carrying something to a place, tried in order for "go to {y} with {x}".
+const CARRYING_VERBS: &[&str] = &["bring", "take", "carry"];
+
+/// "Go to table 3 with a dessert", "head over to the bar with the chips": a motion to a place
+/// with a thing is carrying the thing there. A cue whose phrases all have one slot and whose
+/// words end with a motion preposition, its place, `with` and a mention that ends the clause
+/// become the lexicon's "bring {x} to {y}" (the first of [`CARRYING_VERBS`] it has with two
+/// slots and "to", whose slots the thing and the place fit) with the thing before the place.
+pub(crate) fn carry_with(lex: &Lexicon, items: &mut Vec<Item>) {
+    let det = |x: &Item| matches!(x.it, It::Func(Function::Det));
+    let ids = |x: &Item| match &x.it {
+        It::Mention { ids, .. } => Some(ids.clone()),
+        _ => None,
+    };
+    let mut k = 0;
+    while k < items.len() {
+        let It::Cue(senses) = &items[k].it else {
+            k += 1;
+            continue;
+        };
+        let motion = items[k]
+            .text
+            .rsplit(' ')
+            .next()
+            .is_some_and(|w| crate::lexicon::MOTION_PREPOSITIONS.contains(&w))
+            && senses
+                .iter()
+                .all(|&(p, _, _)| lex.phrases[p].slot_objects.len() == 1);
+        let mut a = k + 1;
+        while items.get(a).is_some_and(det) {
+            a += 1;
+        }
+        let place = items.get(a).and_then(ids);
+        let with = items.get(a + 1).is_some_and(|x| x.text == "with");
+        let mut b = a + 2;
+        while items.get(b).is_some_and(det) {
+            b += 1;
+        }
+        let thing = items.get(b).and_then(ids);
+        let ends = items
+            .get(b + 1)
+            .is_none_or(|x| matches!(x.it, It::Stop | It::Comma));
+        let (Some(place), Some(thing), true, true, true) = (place, thing, motion, with, ends)
+        else {
+            k += 1;
+            continue;
+        };
+        let fits = |&(p, pi, first): &CueSense| {
+            let ph = &lex.phrases[p];
+            !first
+                && ph.slot_objects.len() == 2
+                && ph.trailing[pi].iter().any(|w| w == "to")
+                && thing.iter().all(|o| ph.slot_objects[0].contains(o))
+                && place.iter().all(|o| ph.slot_objects[1].contains(o))
+        };
+        let carrying = CARRYING_VERBS.iter().find_map(|v| {
+            let f = lex.longest(&[key(v)]).into_iter().find(|f| f.keys.len() == 1)?;
+            let crate::lexicon::Sense::Cue(s) = &f.sense else {
+                return None;
+            };
+            let s: Vec<CueSense> = s.iter().copied().filter(fits).collect();
+            (!s.is_empty()).then(|| (v.to_string(), s))
+        });
+        let Some((verb, s)) = carrying else {
+            k += 1;
+            continue;
+        };
+        let cue = Item {
+            it: It::Cue(s),
+            span: items[k].span.clone(),
+            text: verb,
+        };
+        let to = Item {
+            it: It::Func(Function::Prep),
+            span: items[a + 1].span.clone(),
+            text: "to".to_string(),
+        };
+        let mut rebuilt: Vec<Item> = vec![cue];
+        rebuilt.extend(items[a + 2..=b].iter().cloned());
+        rebuilt.push(to);
+        rebuilt.extend(items[k + 1..=a].iter().cloned());
+        let n = rebuilt.len();
+        items.splice(k..=b, rebuilt);
+        k += n;
+    }
+}

@@ -82,6 +82,7 @@ const TESTED: &[&str] = &[
     "narrow_by_modifier",
     "drop_unwanted",
     "light_verbs",
+    "carry_with",
     "stopping_is_negation",
     "not_yet_is_pending",
     "time_gerunds_ignored",
@@ -304,4 +305,15 @@ fn name_part_mentions() {
     let items = with_object_position("light up the kitchen", 2);
     let before = shown(&items);
     assert_eq!(run("name_part_mentions", items), before);
+}
+
+#[test]
+fn carry_with() {
+    assert_eq!(
+        after("carry_with", "walk to the bar with the chips"),
+        "[bring: cue On] [the: Det] [chips: Chips] [to: Prep] [the: Det] [bar: Bar]"
+    );
+    // Not at the end of the clause: "with" may say how, or start something else.
+    untouched("carry_with", "walk to the bar with the chips and wait");
+    untouched("carry_with", "bring the chips to the bar");
 }

@@ -6,7 +6,7 @@
 
 use crate::items::{mention_follows, mention_group_end, It, Item};
 use crate::lexicon::{CueSense, Lexicon, Sense, MOTION_PREPOSITIONS};
-use crate::light_verbs::{light_verbs, plain_verbs};
+use crate::light_verbs::{carry_with, light_verbs, plain_verbs};
 use crate::marks::{
     classify_unknowns, copula_get_ignored, mark_located, mark_measures, time_gerunds_ignored,
     time_mentions_ignored, verbs_spelled_like_names,
@@ -178,6 +178,7 @@ pub(crate) static PASSES: &[(&str, Pass)] = &[
     }),
     ("drop_unwanted", |_, items| drop_unwanted(items)),
     ("light_verbs", light_verbs),
+    ("carry_with", carry_with),
     ("stopping_is_negation", |_, items| {
         stopping_is_negation(items)
     }),
