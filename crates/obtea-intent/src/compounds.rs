@@ -41,10 +41,16 @@ fn object_senses(wn: &WordNet, lex: &Lexicon, o: ObjectId) -> Vec<u32> {
         lex.spoken(o).iter().partition(|s| s.contains(' '));
     let multi: Vec<u32> = multi.iter().flat_map(|s| noun_senses(wn, s)).collect();
     let single: Vec<u32> = single.iter().flat_map(|s| noun_senses(wn, s)).collect();
+    let up_multi = with_kinds(wn, &multi, MAX_COMPOUND_STEPS);
     let pinned: Vec<u32> = single
         .iter()
         .copied()
-        .filter(|&s| related(wn, &[s], &multi))
+        .filter(|&s| {
+            up_multi.contains(&s) || {
+                let up = with_kinds(wn, &[s], MAX_COMPOUND_STEPS);
+                multi.iter().any(|m| up.contains(m))
+            }
+        })
         .collect();
     if pinned.is_empty() {
         [single, multi].concat()
@@ -93,10 +99,6 @@ pub(crate) fn names_other_thing(
     said: &str,
     part: bool,
 ) -> bool {
-    let said_senses = noun_senses(wn, said);
-    if said_senses.is_empty() {
-        return false;
-    }
     // A part said alone is judged as the head of a compound name WordNet knows ("oven" of
     // "microwave oven"); "window" of "window seat" or "table by the window" is not one.
     let head_of_known = || {
@@ -107,11 +109,20 @@ pub(crate) fn names_other_thing(
     if part && !head_of_known() {
         return false;
     }
-    let own = object_senses(wn, lex, o);
+    let said_senses = noun_senses(wn, said);
+    if said_senses.is_empty() {
+        return false;
+    }
+    let all = lex.object_senses.get_or_init(|| {
+        (0..lex.spoken.len() as ObjectId)
+            .map(|o| object_senses(wn, lex, o))
+            .collect()
+    });
+    let own = &all[o as usize];
     if own.is_empty() {
         return false;
     }
-    !related(wn, &said_senses, &own)
+    !related(wn, &said_senses, own)
 }
 
 /// The tokens with every two-word compound noun WordNet knows that names none of the objects

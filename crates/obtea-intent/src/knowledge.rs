@@ -336,12 +336,13 @@ fn head_of_form(
 ) -> Option<(ObjectId, String)> {
     let mut found: Option<(ObjectId, String)> = None;
     for o in 0..lex.spoken.len() {
-        // "oven" of "microwave oven" names another thing (crate::compounds).
-        if crate::compounds::names_other_thing(wn, lex, o as ObjectId, word, true) {
-            continue;
-        }
         for s in lex.spoken(o as ObjectId) {
-            if s.contains(' ') && s.rsplit(' ').next() == Some(word) && !said_in_full(s) {
+            // "oven" of "microwave oven" names another thing (crate::compounds).
+            if s.contains(' ')
+                && s.rsplit(' ').next() == Some(word)
+                && !said_in_full(s)
+                && !crate::compounds::names_other_thing(wn, lex, o as ObjectId, word, true)
+            {
                 match &found {
                     Some((p, _)) if *p != o as ObjectId => return None,
                     Some(_) => {}

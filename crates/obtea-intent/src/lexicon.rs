@@ -103,6 +103,8 @@ pub struct Lexicon {
     pub(crate) shortened: HashMap<Vec<String>, Vec<CueSense>>,
     /// The words a misspelling may be corrected to.
     pub(crate) known_words: crate::spelling::KnownWords,
+    /// Per object, its WordNet noun senses ([`crate::compounds`]), worked out on first use.
+    pub(crate) object_senses: std::sync::OnceLock<Vec<Vec<u32>>>,
 }
 
 /// Word-list variants of a form with a number in it: `table 3`, `table three`, `table number 3`,

@@ -206,18 +206,18 @@ fn assert_figures(kinds: &[&str], max: usize) {
 /// The newcomer and lexical sets (issue #22, written before rules for them).
 #[test]
 fn newcomer_sets_figures() {
-    assert_figures(&["newcomers", "lexical"], 5);
+    assert_figures(&["newcomers", "lexical"], 1);
 }
 
 /// The clause-structure sets (issue #22 item 3, written before rules for them).
 #[test]
 fn newcomer_clause_sets_figures() {
-    assert_figures(&["clauses"], 2);
+    assert_figures(&["clauses"], 0);
 }
 
 /// The sets written by someone who did not write the rules, kept out of the repository until
 /// their first contact was measured.
 #[test]
 fn unseen_sets_figures() {
-    assert_figures(&["unseen"], 1);
+    assert_figures(&["unseen"], 0);
 }
