@@ -6,8 +6,8 @@
 //! What an appliance is for comes from WordNet: the words of its names and the glosses of
 //! their senses about artifacts ("air conditioner: a system that keeps air cool and dry";
 //! "lamp: an artificial source of visible illumination"). The adjective said is widened to its
-//! cluster: the head it is similar to ("freezing" → cold), that head's satellites and the
-//! clusters it refers to ("cold" also see "cool"); its opposite is the antonym head's cluster
+//! head: the head it is similar to ("freezing" → cold) and the clusters that head refers to
+//! ("cold" also see "cool"); its opposite is the antonym head's cluster with its satellites
 //! ("dark" → light, lit, illuminated). An appliance whose words meet the opposite counters
 //! the state: switched on ("dark" → the lights on, any one of them). One whose words meet the
 //! state said makes it: switched off ("freezing" → the AC off), only when it is the only one
@@ -88,18 +88,21 @@ fn adjective_of_verb(wn: &WordNet, verb: &str) -> Option<String> {
     None
 }
 
-/// The words of the adjective clusters of `adj`'s senses (the said state) and of their
-/// antonyms (its opposite).
+/// The words of the adjective heads of `adj`'s commonest sense and the clusters they refer
+/// to (the said state), and of their antonyms' clusters with satellites (its opposite).
 fn clusters(wn: &WordNet, adj: &str) -> (HashSet<String>, HashSet<String>) {
     let mut same: HashSet<String> = HashSet::new();
     let mut opposite: HashSet<String> = HashSet::new();
-    let cluster = |head: u32, out: &mut HashSet<String>| {
+    // With its satellites ("dark" → light, lit, illuminated), or only the head and the
+    // clusters it refers to ("cold" → cool): an appliance that makes the state said must say
+    // so plainly ("baking", a satellite of hot, is what an oven is used for, not its heat).
+    let cluster = |head: u32, out: &mut HashSet<String>, satellites: bool| {
         let Some(h) = wn.synset(PartOfSpeech::Adjective, head) else {
             return;
         };
         out.extend(h.words.iter().cloned());
         for p in &h.pointers {
-            if matches!(p.relation, Relation::Similar | Relation::AlsoSee) {
+            if p.relation == Relation::AlsoSee || (satellites && p.relation == Relation::Similar) {
                 if let Some(s) = wn.synset(PartOfSpeech::Adjective, p.target.1) {
                     out.extend(s.words);
                 }
@@ -112,21 +115,25 @@ fn clusters(wn: &WordNet, adj: &str) -> (HashSet<String>, HashSet<String>) {
             let Some(s) = wn.synset(PartOfSpeech::Adjective, sense) else {
                 continue;
             };
-            let heads: Vec<u32> = std::iter::once(sense)
-                .chain(
-                    s.pointers
-                        .iter()
-                        .filter(|p| p.relation == Relation::Similar)
-                        .map(|p| p.target.1),
-                )
-                .collect();
+            // A head has an antonym ("hot" vs "cold"); a satellite points to its head
+            // ("freezing" → cold), a head to its satellites.
+            let head = s.pointers.iter().any(|p| p.relation == Relation::Antonym);
+            let heads: Vec<u32> = if head {
+                vec![sense]
+            } else {
+                s.pointers
+                    .iter()
+                    .filter(|p| p.relation == Relation::Similar)
+                    .map(|p| p.target.1)
+                    .collect()
+            };
             for h in heads {
-                cluster(h, &mut same);
+                cluster(h, &mut same, false);
                 let Some(head) = wn.synset(PartOfSpeech::Adjective, h) else {
                     continue;
                 };
                 for p in head.pointers.iter().filter(|p| p.relation == Relation::Antonym) {
-                    cluster(p.target.1, &mut opposite);
+                    cluster(p.target.1, &mut opposite, true);
                 }
             }
         }
@@ -291,6 +298,8 @@ mod tests {
     fn anything_but_one_ambient_sentence_is_left_to_the_parser() {
         assert_eq!(goal("cafe.toml", "It's late."), None);
         assert_eq!(goal("cafe.toml", "It's hot, bring me a water."), None);
+        // An oven is used for "baking" (a satellite of hot): it does not make the heat.
+        assert_eq!(goal("virtualhome.toml", "It's getting hot in here."), None);
         // Nothing in RobotHow-small switches against the cold.
         assert_eq!(goal("robothow_small.toml", "It is freezing in here."), None);
     }

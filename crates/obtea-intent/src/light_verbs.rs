@@ -154,7 +154,7 @@ const CARRYING_VERBS: &[&str] = &["bring", "take", "carry"];
 
 /// "Go to table 3 with a dessert", "head over to the bar with the chips": a motion to a place
 /// with a thing is carrying the thing there. A cue whose phrases all have one slot and whose
-/// words end with a motion preposition, its place, `with` and a mention that ends the clause
+/// words end with a motion preposition (or are followed by some), its place, `with` and a mention that ends the clause
 /// become the lexicon's "bring {x} to {y}" (the first of [`CARRYING_VERBS`] it has with two
 /// slots and "to", whose slots the thing and the place fit) with the thing before the place.
 pub(crate) fn carry_with(lex: &Lexicon, items: &mut Vec<Item>) {
@@ -169,15 +169,20 @@ pub(crate) fn carry_with(lex: &Lexicon, items: &mut Vec<Item>) {
             k += 1;
             continue;
         };
-        let motion = items[k]
-            .text
-            .rsplit(' ')
-            .next()
-            .is_some_and(|w| crate::lexicon::MOTION_PREPOSITIONS.contains(&w))
+        let motion_word = |w: &str| crate::lexicon::MOTION_PREPOSITIONS.contains(&w);
+        // The motion preposition ends the cue ("go to") or follows it ("head over to").
+        let mut a = k + 1;
+        while items
+            .get(a)
+            .is_some_and(|x| matches!(x.it, It::Func(Function::Prep)) && motion_word(&x.text))
+        {
+            a += 1;
+        }
+        let motion = (a > k + 1 || items[k].text.rsplit(' ').next().is_some_and(motion_word))
             && senses
                 .iter()
                 .all(|&(p, _, _)| lex.phrases[p].slot_objects.len() == 1);
-        let mut a = k + 1;
+        let after_cue = a;
         while items.get(a).is_some_and(det) {
             a += 1;
         }
@@ -229,7 +234,7 @@ pub(crate) fn carry_with(lex: &Lexicon, items: &mut Vec<Item>) {
         let mut rebuilt: Vec<Item> = vec![cue];
         rebuilt.extend(items[a + 2..=b].iter().cloned());
         rebuilt.push(to);
-        rebuilt.extend(items[k + 1..=a].iter().cloned());
+        rebuilt.extend(items[after_cue..=a].iter().cloned());
         let n = rebuilt.len();
         items.splice(k..=b, rebuilt);
         k += n;

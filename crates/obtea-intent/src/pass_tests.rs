@@ -313,6 +313,10 @@ fn carry_with() {
         after("carry_with", "walk to the bar with the chips"),
         "[bring: cue On] [the: Det] [chips: Chips] [to: Prep] [the: Det] [bar: Bar]"
     );
+    assert_eq!(
+        after("carry_with", "head over to table 1 with a water"),
+        "[bring: cue On] [a: Det] [water: Water] [to: Prep] [table 1: Table1]"
+    );
     // Not at the end of the clause: "with" may say how, or start something else.
     untouched("carry_with", "walk to the bar with the chips and wait");
     untouched("carry_with", "bring the chips to the bar");
