@@ -118,7 +118,9 @@ pub(crate) struct Understood {
 /// is not installed, so a reading that needs "not a verb" is not made without it.
 pub(crate) fn may_be_verb(word: &str) -> bool {
     match &resources().wordnet {
-        Some(wn) => !wn.base_forms(PartOfSpeech::Verb, &word.to_lowercase()).is_empty(),
+        Some(wn) => !wn
+            .base_forms(PartOfSpeech::Verb, &word.to_lowercase())
+            .is_empty(),
         None => true,
     }
 }
@@ -348,6 +350,7 @@ fn adjectives_of(noun: &str) -> Vec<String> {
 /// The one object whose spoken form ends with `word` ("counter" of "bathroom counter"), which
 /// names it better than any kind WordNet knows.
 fn head_of_form(
+    wn: &WordNet,
     lex: &Lexicon,
     word: &str,
     said_in_full: impl Fn(&str) -> bool,
@@ -355,7 +358,12 @@ fn head_of_form(
     let mut found: Option<(ObjectId, String)> = None;
     for o in 0..lex.spoken.len() {
         for s in lex.spoken(o as ObjectId) {
-            if s.contains(' ') && s.rsplit(' ').next() == Some(word) && !said_in_full(s) {
+            // "oven" of "microwave oven" names another thing (crate::compounds).
+            if s.contains(' ')
+                && s.rsplit(' ').next() == Some(word)
+                && !said_in_full(s)
+                && !crate::compounds::names_other_thing(wn, lex, o as ObjectId, word, true)
+            {
                 match &found {
                     Some((p, _)) if *p != o as ObjectId => return None,
                     Some(_) => {}
@@ -433,7 +441,7 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
         let words: Vec<&str> = form.split(' ').collect();
         i + 1 >= words.len() && raws[i + 1 - words.len()..=i] == words[..]
     };
-    if let Some((o, form)) = head_of_form(lex, raws[i], said_in_full) {
+    if let Some((o, form)) = head_of_form(wn, lex, raws[i], said_in_full) {
         return Step::Read {
             n: 1,
             with: lex.spoken(o)[0].clone(),

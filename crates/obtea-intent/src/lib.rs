@@ -19,7 +19,9 @@
 //! obtea-llm (the LLM and hybrid modes) → obtea-eval (scores) → CLI / Python.
 
 mod adjuncts;
+mod ambient;
 mod candidates;
+mod compounds;
 mod declaratives;
 mod dialogue;
 mod explain;
@@ -48,6 +50,7 @@ mod steps;
 mod template;
 mod trace;
 mod unread;
+mod uses;
 mod vocab;
 pub mod wordnet;
 pub mod words;

@@ -197,12 +197,18 @@ pub(crate) fn classify_unknowns(items: &mut [Item]) {
 /// 2") may be that missing verb, so it stays where it was.
 fn verbless_delivery(items: &[Item], j: usize, k: usize) -> bool {
     let mut start = j;
-    while start > 0 && matches!(items[start - 1].it, It::Func(Function::Det | Function::Pronoun))
+    while start > 0
+        && matches!(
+            items[start - 1].it,
+            It::Func(Function::Det | Function::Pronoun)
+        )
     {
         start -= 1;
     }
     let opens = start == 0 || matches!(items[start - 1].it, It::Stop | It::Comma);
-    let to = items.get(k + 1).is_some_and(|x| x.text == "to" || x.text == "for");
+    let to = items
+        .get(k + 1)
+        .is_some_and(|x| x.text == "to" || x.text == "for");
     let place = matches!(items.get(k + 2).map(|x| &x.it), Some(It::Mention { .. }));
     let clause_end = items[k..]
         .iter()
@@ -211,7 +217,11 @@ fn verbless_delivery(items: &[Item], j: usize, k: usize) -> bool {
     let no_cue = !items[start..clause_end]
         .iter()
         .any(|x| matches!(x.it, It::Cue(_)));
-    opens && to && place && no_cue && !(j..=k).any(|i| crate::knowledge::may_be_verb(&items[i].text))
+    opens
+        && to
+        && place
+        && no_cue
+        && !(j..=k).any(|i| crate::knowledge::may_be_verb(&items[i].text))
 }
 
 /// "the cereal bowl", "a soup bowl": two mentions side by side that English joins into one

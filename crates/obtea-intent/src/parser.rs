@@ -95,11 +95,27 @@ impl Parse {
 /// that leaves a question or words unused, once more with the words lexical knowledge reads
 /// ([`crate::reread`]).
 pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
-    let tokens = tokenize(text);
+    let mut tokens = tokenize(text);
+    if let Some(wn) = &crate::knowledge::resources().wordnet {
+        tokens = crate::compounds::join_other_compounds(wn, lex, tokens);
+    }
     if let Some(p) = crate::reread::described_state(sc, lex, text, &tokens) {
         return p;
     }
     let plain = parse_tokens(sc, lex, text, &tokens, true);
+    // A sentence about the place alone ("it's freezing in here"): what the scenario offers
+    // against it ([`crate::ambient`]).
+    // A use of an appliance the parse asks about ("I want to watch TV"): it on
+    // ([`crate::uses`]).
+    if plain.goal.is_none() || plain.clarification.is_some() {
+        if let Some(wn) = &crate::knowledge::resources().wordnet {
+            let read = crate::ambient::ambient_goal(sc, lex, wn, &tokens)
+                .or_else(|| crate::uses::use_goal(sc, lex, wn, &tokens));
+            if let Some(p) = read {
+                return p;
+            }
+        }
+    }
     if plain.complete {
         return crate::reread::respelled(sc, lex, text, &tokens, plain);
     }

@@ -83,6 +83,7 @@ const TESTED: &[&str] = &[
     "compound_nouns",
     "drop_unwanted",
     "light_verbs",
+    "carry_with",
     "participle_requests",
     "stopping_is_negation",
     "not_yet_is_pending",
@@ -361,4 +362,19 @@ fn name_part_mentions() {
     let items = with_object_position("light up the kitchen", 2);
     let before = shown(&items);
     assert_eq!(run("name_part_mentions", items), before);
+}
+
+#[test]
+fn carry_with() {
+    assert_eq!(
+        after("carry_with", "walk to the bar with the chips"),
+        "[bring: cue On] [the: Det] [chips: Chips] [to: Prep] [the: Det] [bar: Bar]"
+    );
+    assert_eq!(
+        after("carry_with", "head over to table 1 with a water"),
+        "[bring: cue On] [a: Det] [water: Water] [to: Prep] [table 1: Table1]"
+    );
+    // Not at the end of the clause: "with" may say how, or start something else.
+    untouched("carry_with", "walk to the bar with the chips and wait");
+    untouched("carry_with", "bring the chips to the bar");
 }

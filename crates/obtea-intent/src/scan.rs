@@ -6,10 +6,10 @@
 
 use crate::items::{mention_follows, mention_group_end, It, Item};
 use crate::lexicon::{CueSense, Lexicon, Sense, MOTION_PREPOSITIONS};
-use crate::light_verbs::{light_verbs, plain_verbs};
+use crate::light_verbs::{carry_with, light_verbs, plain_verbs};
 use crate::marks::{
-    classify_unknowns, compound_nouns, copula_get_ignored, mark_located, mark_measures, time_gerunds_ignored,
-    time_mentions_ignored, verbs_spelled_like_names,
+    classify_unknowns, compound_nouns, copula_get_ignored, mark_located, mark_measures,
+    time_gerunds_ignored, time_mentions_ignored, verbs_spelled_like_names,
 };
 use crate::trace::{run_passes, Pass};
 use crate::vocab::{function_at, is_participle, Function};
@@ -179,6 +179,7 @@ pub(crate) static PASSES: &[(&str, Pass)] = &[
     ("compound_nouns", |_, items| compound_nouns(items)),
     ("drop_unwanted", |_, items| drop_unwanted(items)),
     ("light_verbs", light_verbs),
+    ("carry_with", carry_with),
     ("participle_requests", |lex, items| {
         crate::participles::participle_requests(lex, items)
     }),
@@ -291,7 +292,14 @@ fn name_part_places(lex: &Lexicon, items: &mut [Item]) {
 /// Makes `item` a mention of the one object among `candidates` whose spoken name has its word.
 fn name_by_part(lex: &Lexicon, item: &mut Item, candidates: impl Iterator<Item = ObjectId>) {
     let word = [key(&item.text)];
-    let mut fitting: Vec<ObjectId> = candidates.filter(|&o| lex.spoken_has(o, &word)).collect();
+    // A part WordNet files as another thing ("oven" of "microwave oven") does not name it.
+    let wn = || crate::knowledge::resources().wordnet.as_ref();
+    let other = |o: ObjectId| {
+        wn().is_some_and(|wn| crate::compounds::names_other_thing(wn, lex, o, &item.text, true))
+    };
+    let mut fitting: Vec<ObjectId> = candidates
+        .filter(|&o| lex.spoken_has(o, &word) && !other(o))
+        .collect();
     fitting.sort_unstable();
     fitting.dedup();
     if let [o] = fitting[..] {

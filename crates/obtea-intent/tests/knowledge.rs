@@ -284,14 +284,18 @@ fn a_compound_noun_names_one_thing_and_an_order_without_a_verb_keeps_its_thing()
     let p = Parser::new(&vh);
     // "soup bowl" is one noun in WordNet: the bowl, with an adjective before it.
     assert_eq!(
-        goal_and_basis(&p, "Put the greasy soup bowl in the dishwasher.").0.as_deref(),
+        goal_and_basis(&p, "Put the greasy soup bowl in the dishwasher.")
+            .0
+            .as_deref(),
         Some("IsIn(dishbowl,dishwasher)")
     );
     let cafe = scenario("cafe.toml");
     let p = Parser::new(&cafe);
     // An order with no verb: the kind is read, not dropped for "go to table 1".
     assert_eq!(
-        goal_and_basis(&p, "One cheesecake to table 1.").0.as_deref(),
+        goal_and_basis(&p, "One cheesecake to table 1.")
+            .0
+            .as_deref(),
         Some("On(Dessert,Table1)")
     );
     // A thing WordNet does not know, in the same place: asked, not left out.
@@ -306,7 +310,9 @@ fn a_kind_is_read_inside_a_light_verb_phrase() {
     let p = Parser::new(&rhs);
     // "give" is the light verb the scan read; "icebox" is still read with knowledge.
     assert_eq!(
-        goal_and_basis(&p, "Could you give the icebox a quick wipe?").0.as_deref(),
+        goal_and_basis(&p, "Could you give the icebox a quick wipe?")
+            .0
+            .as_deref(),
         Some("IsClean(fridge)")
     );
 }
