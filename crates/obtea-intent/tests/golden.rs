@@ -23,17 +23,23 @@ const SETS: &[(&str, &str)] = &[
     ("cafe-lexical.txt", "cafe.toml"),
     ("cafe-clauses.txt", "cafe.toml"),
     ("cafe-unseen.txt", "cafe.toml"),
+    ("cafe-blind1.txt", "cafe.toml"),
+    ("cafe-blind2.txt", "cafe.toml"),
     ("virtualhome-instructions.txt", "virtualhome.toml"),
     ("virtualhome-wordings.txt", "virtualhome.toml"),
     ("virtualhome-newcomers.txt", "virtualhome.toml"),
     ("virtualhome-lexical.txt", "virtualhome.toml"),
     ("virtualhome-clauses.txt", "virtualhome.toml"),
     ("virtualhome-unseen.txt", "virtualhome.toml"),
+    ("virtualhome-blind1.txt", "virtualhome.toml"),
+    ("virtualhome-blind2.txt", "virtualhome.toml"),
     ("robothow-small-wordings.txt", "robothow_small.toml"),
     ("robothow-small-newcomers.txt", "robothow_small.toml"),
     ("robothow-small-lexical.txt", "robothow_small.toml"),
     ("robothow-small-clauses.txt", "robothow_small.toml"),
     ("robothow-small-unseen.txt", "robothow_small.toml"),
+    ("robothow-small-blind1.txt", "robothow_small.toml"),
+    ("robothow-small-blind2.txt", "robothow_small.toml"),
 ];
 
 /// One instruction's answer as one line: the goal, or the question with its options.
@@ -220,4 +226,11 @@ fn newcomer_clause_sets_figures() {
 #[test]
 fn unseen_sets_figures() {
     assert_figures(&["unseen"], 0);
+}
+
+/// The blind sets: written by writers who never saw the parser or its rules, measured before
+/// they joined the repository (docs/results.md, "Blind sets").
+#[test]
+fn blind_sets_figures() {
+    assert_figures(&["blind"], 9);
 }
