@@ -246,3 +246,192 @@ fn admissible_with_negative_preconditions_and_goals_on_random_tasks() {
     }
     assert!(stronger > 100, "only {stronger} estimates rose");
 }
+
+/// Cuts, each sorted, with their costs.
+type Cuts = Vec<(Vec<u32>, u64)>;
+
+/// LM-cut the plain way on the relaxed task `h` holds (its actions, facts and costs), from the
+/// facts `start` with costs `left`: h_max by a fixpoint each round, the costliest
+/// preconditions (the last of the tied ones), zone, reached facts and cut as fixpoints. The
+/// estimate and its cuts (each sorted, in the order found).
+#[allow(clippy::needless_range_loop)] // actions index several arrays, as in the definition
+fn plain_lmcut(h: &LmCut, start: &[u32], mut left: Vec<u64>) -> Option<(u64, Cuts)> {
+    let (k, goal) = (left.len(), h.goal());
+    let mut cuts = Vec::new();
+    let mut total = 0u64;
+    loop {
+        let mut hm = vec![INF; h.n];
+        for &q in start {
+            hm[q as usize] = 0;
+        }
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for a in 0..k {
+                let v = h
+                    .pre
+                    .get(a)
+                    .iter()
+                    .map(|&p| hm[p as usize])
+                    .max()
+                    .unwrap_or(0);
+                if v == INF {
+                    continue;
+                }
+                for &r in h.add.get(a) {
+                    if v + left[a] < hm[r as usize] {
+                        hm[r as usize] = v + left[a];
+                        changed = true;
+                    }
+                }
+            }
+        }
+        match hm[goal] {
+            INF => return None,
+            0 => return Some((total, cuts)),
+            _ => {}
+        }
+        let pcf: Vec<Option<u32>> = (0..k)
+            .map(|a| {
+                let pre = h.pre.get(a);
+                let v = pre.iter().map(|&p| hm[p as usize]).max().unwrap_or(0);
+                (v != INF).then(|| *pre.iter().rev().find(|&&p| hm[p as usize] == v).unwrap())
+            })
+            .collect();
+        let mut zone = vec![false; h.n];
+        zone[goal] = true;
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for a in 0..k {
+                if let Some(p) = pcf[a] {
+                    let into = h.add.get(a).iter().any(|&r| zone[r as usize]);
+                    if left[a] == 0 && into && !zone[p as usize] {
+                        zone[p as usize] = true;
+                        changed = true;
+                    }
+                }
+            }
+        }
+        let mut reached = vec![false; h.n];
+        for &q in start {
+            reached[q as usize] = true;
+        }
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for a in 0..k {
+                let from_reached = pcf[a].is_some_and(|p| reached[p as usize]);
+                if from_reached && !h.add.get(a).iter().any(|&r| zone[r as usize]) {
+                    for &r in h.add.get(a) {
+                        changed |= !reached[r as usize];
+                        reached[r as usize] = true;
+                    }
+                }
+            }
+        }
+        let cut: Vec<u32> = (0..k as u32)
+            .filter(|&a| {
+                pcf[a as usize].is_some_and(|p| reached[p as usize])
+                    && h.add.get(a as usize).iter().any(|&r| zone[r as usize])
+            })
+            .collect();
+        let m = cut.iter().map(|&a| left[a as usize]).min().expect("a cut");
+        assert!(m > 0, "a cut action with no cost left");
+        for &a in &cut {
+            left[a as usize] -= m;
+        }
+        total += m;
+        cuts.push((cut, m));
+    }
+}
+
+/// The cuts of the last `evaluate`, each sorted.
+fn found_cuts(h: &LmCut) -> Cuts {
+    h.landmarks()
+        .iter()
+        .map(|(ops, c)| {
+            let mut ops = ops.to_vec();
+            ops.sort_unstable();
+            (ops, c)
+        })
+        .collect()
+}
+
+#[test]
+fn same_cuts_as_plain_lmcut_on_random_tasks() {
+    // The incremental h_max, the support lists, the zero-cost lists and the walks give the
+    // values and cuts of the definition, fresh and from a parent's landmarks.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
+    let (mut compared, mut rounds) = (0, 0);
+    for _ in 0..250 {
+        let n = rng.gen_range(3..10usize);
+        let k = rng.gen_range(2..24usize);
+        let pick = |rng: &mut rand_chacha::ChaCha8Rng, p: f64| -> Vec<usize> {
+            (0..n).filter(|_| rng.gen_bool(p)).collect()
+        };
+        let acts: Vec<FastAction> = (0..k)
+            .map(|_| {
+                let mut a = action(
+                    &pick(&mut rng, 0.25),
+                    &pick(&mut rng, 0.3),
+                    &pick(&mut rng, 0.3),
+                    rng.gen_range(0..4),
+                );
+                a.pre_neg = words(&pick(&mut rng, 0.1));
+                a.pre_neg[0] &= !a.pre_pos[0];
+                a.del[0] &= !a.add[0];
+                a
+            })
+            .collect();
+        let (pos, neg) = (words(&pick(&mut rng, 0.3)), words(&pick(&mut rng, 0.1)));
+        let neg = Words::from_elem(neg[0] & !pos[0], 1);
+        let mut h = LmCut::new(&acts, n, &pos, &neg);
+        for s in 0..(1u64 << n) {
+            let sw = Words::from_elem(s, 1);
+            let est = h.evaluate(&sw, None);
+            let start = h.facts.clone();
+            let want = plain_lmcut(&h, &start, h.cost.clone());
+            assert_eq!(est, want.as_ref().map(|w| w.0), "fresh estimate");
+            let Some((_, cuts)) = want else { continue };
+            assert_eq!(found_cuts(&h), cuts, "fresh cuts");
+            compared += 1;
+            rounds += cuts.len();
+            let (ops, ends) = (h.lm_ops.clone(), h.lm_ends.clone());
+            let parent = Landmarks {
+                ops: &ops,
+                ends: &ends,
+            };
+            for via in 0..k as u32 {
+                let t = rng.gen_range(0..(1u64 << n));
+                let child = h.evaluate(&Words::from_elem(t, 1), Some((parent, via)));
+                let mut left = h.cost.clone();
+                let mut kept = Vec::new();
+                for (ops, c) in parent.iter().filter(|(ops, _)| !ops.contains(&via)) {
+                    for &o in ops {
+                        left[o as usize] -= c;
+                    }
+                    let mut ops = ops.to_vec();
+                    ops.sort_unstable();
+                    kept.push((ops, c));
+                }
+                let h0: u64 = kept.iter().map(|x| x.1).sum();
+                let start = h.facts.clone();
+                let want = plain_lmcut(&h, &start, left);
+                assert_eq!(
+                    child,
+                    want.as_ref().map(|w| h0 + w.0),
+                    "incremental estimate"
+                );
+                if let Some((_, cuts)) = want {
+                    kept.extend(cuts);
+                    assert_eq!(found_cuts(&h), kept, "incremental cuts");
+                }
+            }
+        }
+    }
+    assert!(
+        compared > 2000 && rounds > 2000,
+        "{compared} states, {rounds} cuts"
+    );
+}
