@@ -10,6 +10,12 @@
 //! A location said of a thing ("{x} on {y}") is never undone by a guess: "not on the table" says
 //! nowhere the thing should go, so alone it is a question.
 //!
+//! A negated state is wanted ("the hall light still isn't on", "the AC isn't even on"); a thing
+//! not at a place is wanted there only when awaited ("the chips never arrived at table 1"). A
+//! thing that did something or had it done ("my coffee hasn't come to table 3", "the AC is set
+//! far too low": a setting verb in the passive is the copula) and a part of a thing ("the lid of
+//! the bin is open") are said of the thing, so they are statements too.
+//!
 //! A concessive clause after the state ("the AC is running but it is still too warm") says the
 //! state is not what is wrong: it is no complaint about that state either.
 
@@ -24,11 +30,13 @@ const AUX: &[&str] = &[
 ];
 
 /// Words between the subject and its state that keep the clause a statement: auxiliaries,
-/// negation, "left", and adverbs of place and time.
+/// negation, "left", adverbs of place and time, and of degree ("the AC is way too low", "the
+/// light isn't even on").
 const LINKING: &[&str] = &[
     "is", "are", "was", "were", "has", "have", "had", "been", "be", "not", "never", "left",
     "still", "already", "now", "again", "just", "all", "over", "out", "back", "up", "down",
-    "there", "here", "sitting", "lying", "standing", "hanging", "wide", "got", "gotten",
+    "there", "here", "sitting", "lying", "standing", "hanging", "wide", "got", "gotten", "far",
+    "way", "much", "so", "very", "really", "even", "quite", "rather", "pretty", "totally",
 ];
 
 /// Words that open a clause without asking anything ("so", "oh", "and").
@@ -84,6 +92,9 @@ const CONCESSIVE: &[&str] = &["still", "even"];
 
 /// Words that make a statement a complaint about the state.
 const COMPLAINT_WORDS: &[&str] = &["still", "again", "yet", "left"];
+
+/// Words that make a negated statement say the state is awaited: wanted, not yet so.
+const PENDING_WORDS: &[&str] = &["still", "yet", "never", "even"];
 
 fn word(x: &Item) -> String {
     x.text.to_lowercase()
@@ -162,7 +173,7 @@ fn declared(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
         .iter()
         .any(|&(p, _, first)| first && !lex.phrases[p].slot_objects.is_empty());
     if !after_slot {
-        return None;
+        return verb_of_a_thing(items, k);
     }
     let boundary = |x: &Item| matches!(x.it, It::Stop | It::Comma);
     let sentence = items[..k]
@@ -190,8 +201,18 @@ fn declared(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
         !matches!(x.it, It::Mention { .. }) && LINKING.contains(&word(x).as_str())
             || matches!(x.it, It::Func(Function::Not))
     };
+    // A verb that sets the state, in the passive, is its copula: "the temperature is set far
+    // too low", "the AC was turned way up".
+    let setting = |i: usize| {
+        i > clause
+            && matches!(items[i].it, It::Cue(_))
+            && matches!(
+                word(&items[i - 1]).as_str(),
+                "is" | "are" | "was" | "were" | "been"
+            )
+    };
     let mut j = k;
-    while j > clause && linking(&items[j - 1]) {
+    while j > clause && (linking(&items[j - 1]) || setting(j - 1)) {
         j -= 1;
     }
     let linked = &items[j..k];
@@ -212,10 +233,9 @@ fn declared(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
     if about_thing && !aux {
         return None;
     }
-    if linked
-        .iter()
-        .any(|x| matches!(x.it, It::Cue(_)) && !AUX.contains(&word(x).as_str()))
-    {
+    if (j..k).any(|i| {
+        matches!(items[i].it, It::Cue(_)) && !AUX.contains(&word(&items[i]).as_str()) && !setting(i)
+    }) {
         return None;
     }
     let located = items[k + 1..end]
@@ -236,6 +256,45 @@ fn declared(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
         )
     });
     Some(!located && (agent || negated || said || reason))
+}
+
+/// "My coffee still hasn't come to table 3", "the chips have gone to table 1": a verb cue whose
+/// slots follow it, in the perfect or the passive, after a thing of the scenario as its subject,
+/// says what the thing did or had done to it, not what to do. What is wanted of it is not said:
+/// a question (`Some(false)`).
+fn verb_of_a_thing(items: &[Item], k: usize) -> Option<bool> {
+    let verb = word(&items[k]);
+    let verb = verb.split(' ').next().unwrap_or_default();
+    let sentence = items[..k]
+        .iter()
+        .rposition(|x| matches!(x.it, It::Stop))
+        .map_or(0, |p| p + 1);
+    let clause = items[..k]
+        .iter()
+        .rposition(|x| matches!(x.it, It::Stop | It::Comma))
+        .map_or(0, |p| p + 1);
+    let linking = |x: &Item| {
+        !matches!(x.it, It::Mention { .. }) && LINKING.contains(&word(x).as_str())
+            || matches!(x.it, It::Func(Function::Not))
+    };
+    let mut j = k;
+    while j > clause && linking(&items[j - 1]) {
+        j -= 1;
+    }
+    // The perfect takes any verb ("has come": a participle spelled like the verb), the passive
+    // a participle.
+    let perfect = items[j..k]
+        .iter()
+        .any(|x| matches!(word(x).as_str(), "has" | "have" | "had"));
+    let aux = items[j..k].iter().any(|x| AUX.contains(&word(x).as_str()));
+    let verb_form = perfect || is_participle(verb) || is_past(verb);
+    if !aux || !verb_form || j == clause || !matches!(items[j - 1].it, It::Mention { .. }) {
+        return None;
+    }
+    match subject(items, sentence, clause, j - 1)? {
+        (false, true) => Some(false),
+        _ => None,
+    }
 }
 
 /// Who or what the clause from item `clause` (in the sentence from `sentence`) is about, its
@@ -265,6 +324,7 @@ fn subject(items: &[Item], sentence: usize, clause: usize, m: usize) -> Option<(
             a += 1;
         }
     }
+    let a = a + part_of(&items[a..b]);
     let before: Vec<String> = items[a..b].iter().map(word).collect();
     let person = |w: &str| NARRATING_SUBJECTS.contains(&w) || AGENTS.contains(&w);
     let past = |w: &str| is_past(w) || is_participle(w);
@@ -279,6 +339,26 @@ fn subject(items: &[Item], sentence: usize, clause: usize, m: usize) -> Option<(
             Some((true, false))
         }
         _ => None,
+    }
+}
+
+/// How many items a part of the thing named before it takes ("the lid of the bin", "the door
+/// of the fridge"): determiners, a noun that names no object of the scenario, "of". Its state
+/// is the thing's. 0 when `before` (the words before the mention) ends otherwise.
+pub(crate) fn part_of(before: &[Item]) -> usize {
+    let n = before.len();
+    let noun = |x: &Item| matches!(x.it, It::Unknown { .. } | It::Ignored) && !is_past(&word(x));
+    if n < 2 || word(&before[n - 1]) != "of" || !noun(&before[n - 2]) {
+        return 0;
+    }
+    let mut a = n - 2;
+    while a > 0 && matches!(before[a - 1].it, It::Func(Function::Det)) {
+        a -= 1;
+    }
+    if a == 0 {
+        n
+    } else {
+        0
     }
 }
 
@@ -321,7 +401,7 @@ pub(crate) fn locates_before_comma(items: &[Item], k: usize) -> bool {
 pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::Frame]) {
     for f in frames.iter_mut() {
         // An alternative ("…, water is fine") accepts; it states nothing.
-        if !f.senses.is_empty() || f.neg || f.described.is_some() || f.instead_of.is_some() {
+        if !f.senses.is_empty() || f.described.is_some() || f.instead_of.is_some() {
             continue;
         }
         let Some(first) = f.args.first() else {
@@ -351,14 +431,50 @@ pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::F
             continue;
         }
         let between = &items[m + 1..l];
+        // Only a plain negation says the state is not so; "does not need to" negates a request.
+        let negated = f.neg
+            && between.iter().any(|x| {
+                matches!(x.it, It::Func(Function::Not))
+                    && matches!(word(x).as_str(), "not" | "never" | "no")
+            });
+        // "the chips never arrived at table 1": a verb the lexicon lacks, in the past, is the
+        // negated statement's own verb.
+        let own_verb = |x: &Item| {
+            negated
+                && matches!(x.it, It::Unknown { .. })
+                && (is_past(&word(x)) || is_participle(&word(x)))
+        };
         let linking = between.iter().all(|x| {
             LINKING.contains(&word(x).as_str())
+                || own_verb(x)
                 || matches!(
                     x.it,
                     It::Func(Function::Prep | Function::Det | Function::Not | Function::Filler)
                 )
         });
-        let aux = between.iter().any(|x| AUX.contains(&word(x).as_str()));
+        let aux = between
+            .iter()
+            .any(|x| AUX.contains(&word(x).as_str()) || own_verb(x));
+        // "the light isn't on yet": the scan made it a request of what is still wanted.
+        let clause_end = items[m + 1..]
+            .iter()
+            .position(|x| matches!(x.it, It::Stop | It::Comma))
+            .map_or(items.len(), |p| m + 1 + p);
+        if items[m + 1..clause_end]
+            .iter()
+            .any(|x| matches!(x.it, It::Ignored) && matches!(word(x).as_str(), "not" | "no"))
+        {
+            continue;
+        }
+        // "the hall light doesn't need to be on": what is negated is a request, not a state.
+        if f.neg
+            && (!negated
+                || between
+                    .iter()
+                    .any(|x| REQUEST_WORDS.contains(&word(x).as_str())))
+        {
+            continue;
+        }
         // Without a place, the state is a word the scan read as a preposition ("on").
         let placeless = !f.args.iter().any(|a| a.located);
         let state_word = between
@@ -384,7 +500,17 @@ pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::F
             let said = between
                 .iter()
                 .any(|x| COMPLAINT_WORDS.contains(&word(x).as_str()));
-            f.described = Some(placeless && said);
+            // Negated, its state is wanted ("the hall light still isn't on", "the AC isn't even
+            // on"); a thing not at a place is wanted there only when it is awaited ("never",
+            // "still", "yet": "the chips never arrived at table 1"), else a question.
+            let awaited = items[m + 1..clause_end]
+                .iter()
+                .any(|x| PENDING_WORDS.contains(&word(x).as_str()));
+            f.described = Some(if negated {
+                placeless || awaited
+            } else {
+                placeless && said
+            });
         }
     }
 }
@@ -523,6 +649,70 @@ mod tests {
             answer(&home, "The TV is running but even so nobody can hear it."),
             "ask"
         );
+    }
+
+    #[test]
+    fn an_awaited_delivery_is_wanted_or_asked_never_negated() {
+        let cafe = parser("cafe");
+        assert_eq!(
+            answer(&cafe, "The chips never arrived at table 1."),
+            "On(Chips,Table1)"
+        );
+        assert_eq!(
+            answer(&cafe, "My coffee still hasn't come to table 3."),
+            "ask"
+        );
+        assert_eq!(answer(&cafe, "My cup isn't on table 2."), "ask");
+    }
+
+    #[test]
+    fn a_negated_state_with_a_complaint_around_it_is_wanted() {
+        let cafe = parser("cafe");
+        assert_eq!(answer(&cafe, "The aircon isn't even on!"), "Active(AC)");
+        assert_eq!(
+            answer(&cafe, "The hall light still isn't on."),
+            "Active(HallLight)"
+        );
+        assert_eq!(
+            answer(&cafe, "The tube light isn't on yet!"),
+            "Active(TubeLight)"
+        );
+        // What is negated is a request: no state is said.
+        assert_eq!(
+            answer(&cafe, "The tube light doesn't need to be on."),
+            "~Active(TubeLight)"
+        );
+    }
+
+    #[test]
+    fn a_state_set_too_far_is_no_request_of_it() {
+        let cafe = parser("cafe");
+        for text in [
+            "The thermostat is set far too low, I'm shivering.",
+            "The temperature is set too low and we're freezing.",
+            "The aircon was turned way down, it's cold.",
+            "The thermostat is way too low.",
+        ] {
+            let got = answer(&cafe, text);
+            assert!(
+                got == "ask" || got == "~Low(ACTemperature)",
+                "{text}: {got}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_part_of_a_thing_says_the_things_state() {
+        let home = parser("robothow_small");
+        assert_eq!(
+            answer(&home, "The lid of the fridge is open and it stinks."),
+            "IsClose(fridge)"
+        );
+        assert_eq!(
+            answer(&home, "The door of the fridge is still open."),
+            "IsClose(fridge)"
+        );
+        assert_eq!(answer(&home, "The door of the microwave is open."), "ask");
     }
 
     #[test]

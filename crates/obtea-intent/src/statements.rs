@@ -94,7 +94,13 @@ pub(crate) fn described_state(lex: &Lexicon, items: &[Item], k: usize) -> Option
     while start > 0 && matches!(items[start - 1].it, It::Func(Function::Det)) {
         start -= 1;
     }
-    if start > 0 && !matches!(items[start - 1].it, It::Stop) {
+    // A part of the thing may come first: "the lid of the bin is open".
+    let sentence = items[..start]
+        .iter()
+        .rposition(|x| matches!(x.it, It::Stop))
+        .map_or(0, |p| p + 1);
+    if start > sentence && crate::declaratives::part_of(&items[sentence..start]) != start - sentence
+    {
         return None;
     }
     let still = items[j..k]
