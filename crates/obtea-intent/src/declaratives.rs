@@ -411,9 +411,15 @@ pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::F
             continue;
         }
         let at = |span: &std::ops::Range<usize>| items.iter().position(|x| x.span == *span);
-        let Some(m) = at(&first.span) else {
+        let Some(owner) = at(&first.span) else {
             continue;
         };
+        // "table 2's dessert still hasn't arrived": the thing said of is the one named right
+        // after its owner.
+        let owned = f.args.get(1).is_some_and(|a| {
+            !a.located && !a.pronoun && items.get(owner + 1).is_some_and(|x| x.span == a.span)
+        });
+        let m = owner + usize::from(owned);
         // Up to the place; without one, up to the clause's end: "the AC has been on all day"
         // (a state word the scan read as a preposition) says its state with no cue.
         let l = match f.args.iter().find(|a| a.located) {
@@ -421,7 +427,7 @@ pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::F
                 Some(l) => l,
                 None => continue,
             },
-            None if f.args.len() == 1 => items[m + 1..]
+            None if f.args.len() == 1 + usize::from(owned) => items[m + 1..]
                 .iter()
                 .position(|x| matches!(x.it, It::Stop | It::Comma | It::Func(Function::And)))
                 .map_or(items.len(), |p| m + 1 + p),
@@ -477,9 +483,10 @@ pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::F
         }
         // Without a place, the state is a word the scan read as a preposition ("on").
         let placeless = !f.args.iter().any(|a| a.located);
+        // Negated, a verb of its own says it too ("the dessert still hasn't arrived").
         let state_word = between
             .iter()
-            .any(|x| matches!(x.it, It::Func(Function::Prep)));
+            .any(|x| matches!(x.it, It::Func(Function::Prep)) || own_verb(x));
         if placeless && !state_word {
             continue;
         }
@@ -492,7 +499,7 @@ pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::F
             .rposition(|x| matches!(x.it, It::Stop | It::Comma))
             .map_or(0, |p| p + 1);
         // "my apple is over on the table", "there are chips on table 1"
-        let Some((false, thing)) = subject(items, sentence, clause, m) else {
+        let Some((false, thing)) = subject(items, sentence, clause, owner) else {
             continue;
         };
         if linking && (aux || !thing) {
@@ -663,6 +670,10 @@ mod tests {
             "ask"
         );
         assert_eq!(answer(&cafe, "My cup isn't on table 2."), "ask");
+        assert_eq!(
+            answer(&cafe, "Table 2's dessert still hasn't arrived."),
+            "On(Dessert,Table2)"
+        );
     }
 
     #[test]
