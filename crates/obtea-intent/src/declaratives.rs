@@ -674,6 +674,10 @@ mod tests {
             answer(&cafe, "Table 2's dessert still hasn't arrived."),
             "On(Dessert,Table2)"
         );
+        assert_eq!(
+            answer(&cafe, "Table 3's coffee never came."),
+            "On(Coffee,Table3)"
+        );
     }
 
     #[test]
