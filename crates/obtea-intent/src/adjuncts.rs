@@ -69,23 +69,7 @@ pub(crate) fn instrument_adjuncts(lex: &Lexicon, items: &mut [Item]) {
 
 #[cfg(test)]
 mod tests {
-    use crate::interpreter::Parser;
-    use obtea_scenario::Scenario;
-
-    fn parser(name: &str) -> Parser<'static> {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
-        let sc = Scenario::from_file(format!("{path}{name}.toml")).expect("scenario loads");
-        Parser::new(Box::leak(Box::new(sc)))
-    }
-
-    fn goal(p: &Parser, text: &str) -> Option<String> {
-        let parse = p.parse(text);
-        parse
-            .clarification
-            .is_none()
-            .then_some(parse.goal_text)
-            .flatten()
-    }
+    use crate::test_support::{goal, parser};
 
     #[test]
     fn an_instrument_is_no_second_object() {

@@ -525,13 +525,7 @@ pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::F
 #[cfg(test)]
 mod tests {
     use crate::interpreter::Parser;
-    use obtea_scenario::Scenario;
-
-    fn parser(name: &str) -> Parser<'static> {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
-        let sc = Scenario::from_file(format!("{path}{name}.toml")).expect("scenario loads");
-        Parser::new(Box::leak(Box::new(sc)))
-    }
+    use crate::test_support::parser;
 
     /// The goal, or "ask" for a question.
     fn answer(p: &Parser, text: &str) -> String {

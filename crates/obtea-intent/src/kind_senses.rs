@@ -54,13 +54,7 @@ pub(crate) fn meant(wn: &WordNet, lex: &Lexicon, o: ObjectId, offset: u32) -> bo
 #[cfg(test)]
 mod tests {
     use crate::interpreter::Parser;
-    use obtea_scenario::Scenario;
-
-    fn parser(name: &str) -> Parser<'static> {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
-        let sc = Scenario::from_file(format!("{path}{name}.toml")).expect("scenario loads");
-        Parser::new(Box::leak(Box::new(sc)))
-    }
+    use crate::test_support::{parser, wordnet};
 
     /// The goal, or the question's options.
     fn answer(p: &Parser, text: &str) -> Result<String, Vec<String>> {
@@ -70,10 +64,6 @@ mod tests {
             (Some(c), _) => Err(c.options),
             (None, None) => Err(vec![]),
         }
-    }
-
-    fn wordnet() -> bool {
-        crate::knowledge::resources().wordnet.is_some()
     }
 
     #[test]

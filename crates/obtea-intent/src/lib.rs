@@ -48,6 +48,8 @@ mod statements;
 mod states;
 mod steps;
 mod template;
+#[cfg(test)]
+mod test_support;
 mod trace;
 mod unread;
 mod uses;

@@ -67,27 +67,7 @@ pub(crate) fn participle_requests(lex: &Lexicon, items: &mut [Item]) {
 
 #[cfg(test)]
 mod tests {
-    use crate::interpreter::Parser;
-    use obtea_scenario::Scenario;
-
-    fn parser(name: &str) -> Parser<'static> {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/");
-        let sc = Scenario::from_file(format!("{path}{name}.toml")).expect("scenario loads");
-        Parser::new(Box::leak(Box::new(sc)))
-    }
-
-    fn goal(p: &Parser, text: &str) -> Option<String> {
-        let parse = p.parse(text);
-        parse
-            .clarification
-            .is_none()
-            .then_some(parse.goal_text)
-            .flatten()
-    }
-
-    fn wordnet() -> bool {
-        crate::knowledge::resources().wordnet.is_some()
-    }
+    use crate::test_support::{goal, parser, wordnet};
 
     #[test]
     fn a_participle_phrase_is_a_request_of_its_own() {
