@@ -214,17 +214,10 @@ pub(crate) fn state_condition_end(
 
 #[cfg(test)]
 mod tests {
-    use obtea_scenario::Scenario;
+    use crate::test_support::parser;
 
     fn goal(text: &str) -> Option<String> {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../scenarios/virtualhome.toml"
-        );
-        let sc = Scenario::from_file(path).expect("scenario");
-        let lex = crate::lexicon::Lexicon::build(&sc).0;
-        let p = crate::parser::parse(&sc, &lex, text);
-        p.goal_text.filter(|_| p.clarification.is_none())
+        crate::test_support::goal(&parser("virtualhome"), text)
     }
 
     /// Where a thing is, said before a request, is the request's setting, not a second one.

@@ -125,17 +125,12 @@ mod tests {
     use crate::words::tokenize;
 
     fn goal(text: &str) -> Option<String> {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../scenarios/virtualhome.toml"
-        );
-        let sc = Scenario::from_file(path).expect("scenario");
-        let lex = Lexicon::build(&sc).0;
+        let p = crate::test_support::parser("virtualhome");
         let wn = crate::knowledge::resources()
             .wordnet
             .as_ref()
             .expect("WordNet installed (scripts/test.sh)");
-        use_goal(&sc, &lex, wn, &tokenize(text)).and_then(|p| p.goal_text)
+        use_goal(p.scenario, &p.lexicon, wn, &tokenize(text)).and_then(|p| p.goal_text)
     }
 
     #[test]
