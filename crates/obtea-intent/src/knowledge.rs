@@ -128,7 +128,9 @@ pub(crate) fn may_be_verb(word: &str) -> bool {
 /// Whether WordNet has `first second` (or an inflection of it) as one noun ("cereal bowl",
 /// "coffee bar"); false without WordNet.
 pub(crate) fn is_compound_noun(first: &str, second: &str) -> bool {
-    let lemma = format!("{first} {second}").to_lowercase().replace(' ', "_");
+    // Spaces as the word list and the exception files have them; the index lookup turns
+    // them into WordNet's underscores.
+    let lemma = format!("{first} {second}").to_lowercase();
     resources()
         .wordnet
         .as_ref()
