@@ -73,17 +73,6 @@ impl<'a> Derived<'a> {
                     ),
                 ));
             };
-            if rules[p as usize].is_some() {
-                return Err(PddlError::at(
-                    K::Unsupported,
-                    &d.file,
-                    &r.loc,
-                    format!(
-                        "a second `:derived` rule for `{}` is not supported (write one rule with `or`)",
-                        r.predicate
-                    ),
-                ));
-            }
             let declared = d.predicates.iter().find(|x| x.name == r.predicate);
             if declared.is_some_and(|x| x.params.len() != r.params.len()) {
                 return Err(PddlError::at(
@@ -92,6 +81,17 @@ impl<'a> Derived<'a> {
                     &r.loc,
                     format!(
                         "derived predicate `{}`: wrong number of parameters",
+                        r.predicate
+                    ),
+                ));
+            }
+            if rules[p as usize].is_some() {
+                return Err(PddlError::at(
+                    K::Unsupported,
+                    &d.file,
+                    &r.loc,
+                    format!(
+                        "a second `:derived` rule for `{}` (rules of one predicate are merged at parsing; this one was not)",
                         r.predicate
                     ),
                 ));

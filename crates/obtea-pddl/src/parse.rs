@@ -9,7 +9,7 @@
 
 use crate::ast::*;
 use crate::error::{PddlError, PddlErrorKind as K};
-use crate::parse_action::{parse_action, parse_derived, split_derived};
+use crate::parse_action::{merge_derived_rules, parse_action, parse_derived, split_derived};
 use crate::sexp::{self, Loc, Sexp};
 use std::collections::{HashMap, HashSet};
 
@@ -340,6 +340,7 @@ pub fn parse_domain(file: &str, text: &str) -> Result<Domain, PddlError> {
             None => return p.syntax(s, "expected a section such as `(:action …)`"),
         }
     }
+    d.derived = merge_derived_rules(std::mem::take(&mut d.derived), &d.predicates);
     let derived: HashSet<&str> = d.derived.iter().map(|x| x.predicate.as_str()).collect();
     for a in &mut d.actions {
         split_derived(a, &derived);

@@ -86,6 +86,74 @@ pub(crate) fn parse_derived(p: &P, s: &Sexp, v: &[Sexp]) -> Result<DerivedDef, P
     })
 }
 
+/// Several `:derived` rules for one predicate as one rule: `p` holds where some rule's body
+/// does (the least fixpoint of a set of rules is that of their disjunction). The merged rule's
+/// parameters are fresh variables of the declared predicate's types; each rule becomes
+/// `(exists (its parameters) (and (= its-param fresh-param)… body))`, so a rule whose
+/// parameter types are narrower than the declaration's applies only to those objects, and no
+/// rule's variable names can capture another's. Rules of an undeclared predicate or with the
+/// wrong number of parameters are left apart for [`crate::derived`] to report.
+pub(crate) fn merge_derived_rules(
+    rules: Vec<DerivedDef>,
+    predicates: &[PredicateDef],
+) -> Vec<DerivedDef> {
+    let mut out: Vec<DerivedDef> = Vec::with_capacity(rules.len());
+    let mut groups: Vec<Vec<DerivedDef>> = Vec::new();
+    for r in rules {
+        match groups.iter_mut().find(|g| g[0].predicate == r.predicate) {
+            Some(g) => g.push(r),
+            None => groups.push(vec![r]),
+        }
+    }
+    for mut g in groups {
+        let declared = predicates.iter().find(|x| x.name == g[0].predicate);
+        let mergeable = g.len() > 1
+            && declared.is_some_and(|x| g.iter().all(|r| r.params.len() == x.params.len()));
+        let Some(declared) = declared.filter(|_| mergeable) else {
+            out.append(&mut g);
+            continue;
+        };
+        let fresh: Vec<Typed> = declared
+            .params
+            .iter()
+            .enumerate()
+            .map(|(i, t)| Typed {
+                name: format!("?derived-rule-param-{i}"),
+                ty: t.ty.clone(),
+                loc: g[0].loc.clone(),
+            })
+            .collect();
+        let loc = g[0].loc.clone();
+        let predicate = g[0].predicate.clone();
+        let disjuncts = g
+            .into_iter()
+            .map(|r| {
+                let mut conj: Vec<Cond> = r
+                    .params
+                    .iter()
+                    .zip(&fresh)
+                    .map(|(p, f)| {
+                        Cond::Eq(
+                            Term::Var(p.name.clone()),
+                            Term::Var(f.name.clone()),
+                            r.loc.clone(),
+                        )
+                    })
+                    .collect();
+                conj.push(r.body);
+                Cond::Exists(r.params, Box::new(Cond::And(conj)), r.loc)
+            })
+            .collect();
+        out.push(DerivedDef {
+            predicate,
+            params: fresh,
+            body: Cond::Or(disjuncts),
+            loc,
+        });
+    }
+    out
+}
+
 /// An error at the first variable of `c` bound neither by `scope` nor by a quantifier around it.
 fn check_scope(p: &P, c: &Cond, scope: &Vec<String>, owner: &str) -> Result<(), PddlError> {
     let unbound = |t: &Term, at: &Loc| match t {

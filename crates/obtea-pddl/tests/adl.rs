@@ -170,6 +170,40 @@ fn recursive_and_negated_derived_predicates_keep_the_optimum() {
     assert_eq!(same_optimum(NETWORK, p, 5), 4);
 }
 
+/// NETWORK with each disjunction written as separate rules, as many IPC domains do
+/// (optical-telegraphs, philosophers): other variable names, and one rule whose parameter is of
+/// a narrower type than the declaration's.
+const NETWORK_RULES: &str = "(define (domain net) (:requirements :adl :derived-predicates)
+ (:types node - object hub - node)
+ (:predicates (link ?a - node ?b - node) (open ?a - node ?b - node) (reach ?a - node ?b - node)
+              (cut ?a - node) (src ?a - node) (lit ?a - node))
+ (:derived (reach ?a - node ?b - node) (and (link ?a ?b) (open ?a ?b)))
+ (:derived (reach ?x - node ?y - node)
+   (exists (?c - node) (and (link ?x ?c) (open ?x ?c) (reach ?c ?y))))
+ (:derived (lit ?n - node) (exists (?s - node) (and (src ?s) (reach ?s ?n))))
+ (:derived (lit ?h - hub) (src ?h))
+ (:derived (cut ?a - node) (and (not (lit ?a)) (not (src ?a))))
+ (:action open :parameters (?a - node ?b - node) :precondition (and (link ?a ?b) (not (open ?a ?b)))
+   :effect (open ?a ?b))
+ (:action close :parameters (?a - node ?b - node) :precondition (open ?a ?b)
+   :effect (not (open ?a ?b))))";
+
+#[test]
+fn several_rules_for_one_derived_predicate_are_their_disjunction() {
+    let p = "(define (problem p) (:domain net) (:objects s a b c - node)
+     (:init (src s) (link s a) (link a b) (link b c) (link s c) (open s c) (open b c))
+     (:goal (and (lit b) (cut c))))";
+    assert_eq!(same_optimum(NETWORK_RULES, p, 5), 4);
+    // `lit ?h - hub` applies to hubs only: a source that is a plain node is lit only by a
+    // path to itself, a source hub is lit at once.
+    let node = "(define (problem p) (:domain net) (:objects s - node t - hub)
+     (:init (src s) (link s t) (link t s)) (:goal (and (lit s))))";
+    assert_eq!(same_optimum(NETWORK_RULES, node, 4), 2);
+    let hub = "(define (problem p) (:domain net) (:objects s - hub t - node)
+     (:init (src s) (link s t) (link t s)) (:goal (and (lit s))))";
+    assert_eq!(same_optimum(NETWORK_RULES, hub, 4), 0);
+}
+
 #[test]
 fn the_compiled_variants_carry_the_conditions_and_names() {
     let p = "(define (problem p) (:domain lamps) (:objects a b - lamp r - room)
