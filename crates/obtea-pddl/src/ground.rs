@@ -33,6 +33,7 @@
 use crate::adl::{bind, Binding, Grounder, G};
 use crate::ast::*;
 use crate::derived::Derived;
+use crate::disjuncts;
 use crate::error::{PddlError, PddlErrorKind as K};
 use crate::mutex::{self, ActAtoms};
 use crate::objects::{ObjId, Objects};
@@ -87,11 +88,24 @@ pub(crate) fn ground(
         }
     }
     let derived = Derived::new(d, &pred_ids, d.predicates.len())?;
-    let schemas = d
+    // Actions with a disjunctive precondition are explored per disjunct (`disjuncts.rs`).
+    let derived_names: HashSet<&str> = d.derived.iter().map(|r| r.predicate.as_str()).collect();
+    let splits: Vec<Option<Vec<ActionDef>>> = d
         .actions
         .iter()
-        .map(|a| schema(a, d, objs, &pred_ids, &is_static))
-        .collect::<Result<Vec<_>, _>>()?;
+        .map(|a| disjuncts::split(a, &derived_names))
+        .collect();
+    let mut schemas = Vec::with_capacity(d.actions.len());
+    for (i, (a, split)) in d.actions.iter().zip(&splits).enumerate() {
+        match split {
+            None => schemas.push(schema(a, i as u32, d, objs, &pred_ids, &is_static)?),
+            Some(alts) => {
+                for b in alts {
+                    schemas.push(schema(b, i as u32, d, objs, &pred_ids, &is_static)?);
+                }
+            }
+        }
+    }
     let mut facts = Facts {
         by_pred: vec![vec![]; d.predicates.len()],
         ..Default::default()

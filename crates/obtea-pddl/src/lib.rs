@@ -15,8 +15,8 @@
 //! - [`sexp`]: text → located S-expressions;
 //! - [`parse`], `parse_action`: S-expressions → the [`ast`] ([`Domain`], [`Problem`]);
 //! - `objects`: types, objects and predicates resolved;
-//! - `schema`, `reach`, `ground`: relaxed-reachability grounding (only what can happen; static predicates
-//!   evaluated away; costs required of reachable actions only; bounded by [`GroundOptions`]);
+//! - `schema`, `disjuncts`, `reach`, `ground`: relaxed-reachability grounding (only what can happen; static predicates
+//!   evaluated away; a disjunctive precondition explored per disjunct; costs required of reachable actions only; bounded by [`GroundOptions`]);
 //! - `adl`, `derived`, `variants`: an ADL ground action's conditions grounded (derived atoms
 //!   replaced by their formulas) and the action compiled into STRIPS-with-negation variants;
 //! - `import`: the obtea [`obtea_scenario::Scenario`] and the checked goal ([`Imported`]);
@@ -28,6 +28,7 @@
 mod adl;
 pub mod ast;
 mod derived;
+mod disjuncts;
 mod error;
 mod export;
 mod ground;

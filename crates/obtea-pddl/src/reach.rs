@@ -83,12 +83,14 @@ pub(crate) struct Explorer<'a> {
     pub file: &'a str,
     pub opt: &'a GroundOptions,
     pub facts: Facts,
+    /// Ground actions found, by domain action ([`Schema::action`]) and arguments.
     pub seen: HashSet<(u32, Box<[ObjId]>)>,
     /// Ground actions found: schema index and arguments.
     pub found: Vec<(u32, Box<[ObjId]>)>,
     /// Candidate bindings examined so far (see [`GroundOptions::max_bindings`]).
     pub leaves: u64,
-    /// The schema `run` is exploring, so a leaf can skip bindings already found.
+    /// The domain action of the schema `run` is exploring, so a leaf can skip bindings
+    /// already found.
     pub current: u32,
     /// Join candidates examined, for checking the deadline every so often.
     pub work: u64,
@@ -110,7 +112,7 @@ impl Explorer<'_> {
         if start.is_none() {
             self.check_free_product(s)?;
         }
-        self.current = si as u32;
+        self.current = s.action;
         let mut new = Vec::new();
         let mut binding = vec![None; s.domains.len()];
         let order: &[usize] = start.map_or(&[], |k| &s.orders[k]);
@@ -120,10 +122,10 @@ impl Explorer<'_> {
             if n & 1023 == 1023 {
                 self.check_deadline(s)?;
             }
-            let key = (si as u32, args);
-            if self.seen.contains(&key) {
+            if self.seen.contains(&(s.action, args.clone())) {
                 continue;
             }
+            let key = (si as u32, args);
             for x in &s.add {
                 let g: Vec<ObjId> = x.args.iter().map(|a| value(a, &key.1)).collect();
                 if let Some(m) = self.objs.type_error(&x.src.predicate, &g) {
@@ -147,7 +149,7 @@ impl Explorer<'_> {
                 self.file,
             )?;
             self.check_atoms(s)?;
-            self.seen.insert(key.clone());
+            self.seen.insert((s.action, key.1.clone()));
             self.found.push(key);
             if self.found.len() > self.opt.max_ground_actions {
                 return Err(self.ground_actions_limit(s));

@@ -23,6 +23,10 @@ pub(crate) struct SAtom<'d> {
 
 pub(crate) struct Schema<'d> {
     pub def: &'d ActionDef,
+    /// The domain action this schema explores (several schemas explore one action whose
+    /// disjunctive precondition was split, `disjuncts.rs`): ground actions are found once per
+    /// action and arguments.
+    pub action: u32,
     /// Per parameter: the objects of its type, and membership by object id.
     pub domains: Vec<Vec<ObjId>>,
     pub member: Vec<Vec<bool>>,
@@ -46,6 +50,7 @@ pub(crate) struct Schema<'d> {
 /// Resolves one action schema.
 pub(crate) fn schema<'d>(
     a: &'d ActionDef,
+    action: u32,
     d: &Domain,
     objs: &Objects,
     pred_ids: &HashMap<&str, u32>,
@@ -85,6 +90,7 @@ pub(crate) fn schema<'d>(
     };
     let mut s = Schema {
         def: a,
+        action,
         domains,
         member,
         join: vec![],

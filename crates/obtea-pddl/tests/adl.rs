@@ -284,3 +284,32 @@ fn too_many_effect_cases_are_a_limit() {
     let imp = to_scenario(&d, &pr).unwrap();
     assert_eq!(imp.scenario.actions.len(), 256);
 }
+
+#[test]
+fn a_disjunctive_precondition_is_explored_per_disjunct() {
+    // Moves up or right on a 40 × 40 grid, the direction in an `or`. Joined on `(at ?x ?y)`
+    // alone the exploration would examine 1600 × 1600 bindings; per disjunct, 2 × 1600 × 40.
+    let d = "(define (domain grid) (:requirements :adl)
+ (:predicates (at ?x ?y) (inc ?a ?b))
+ (:action move :parameters (?x ?y ?nx ?ny)
+   :precondition (and (at ?x ?y) (or (and (= ?nx ?x) (inc ?y ?ny)) (and (= ?ny ?y) (inc ?x ?nx))))
+   :effect (and (not (at ?x ?y)) (at ?nx ?ny))))";
+    let coords: Vec<String> = (1..=40).map(|i| format!("c{i}")).collect();
+    let inc: String = coords
+        .windows(2)
+        .map(|w| format!("(inc {} {})", w[0], w[1]))
+        .collect();
+    let p = format!(
+        "(define (problem p) (:domain grid) (:objects {}) (:init (at c1 c1) {inc})
+         (:goal (at c3 c2)))",
+        coords.join(" ")
+    );
+    let (d, pr) = parsed(d, &p);
+    let opt = GroundOptions {
+        max_bindings: 1_000_000,
+        ..Default::default()
+    };
+    let imp = to_scenario_with(&d, &pr, &opt).unwrap();
+    assert_eq!(imp.scenario.actions.len(), 2 * 40 * 39);
+    assert_eq!(planned_cost(&d, &pr), 3);
+}
