@@ -59,27 +59,87 @@ const PLACE_ENDS: &[&str] = &[
 /// WordNet's lexicographer file of artifacts (`noun.artifact`).
 const ARTIFACT_FILE: u8 = 6;
 
-/// The adjective of an instruction that is one ambient sentence: "it is", degree words, the
-/// adjective, then the place or a purpose ("in here", "to read"), then the end.
-fn ambient_adjective(tokens: &[Token]) -> Option<(usize, &str)> {
+/// Words that open a result clause after "so" and the adjective ("so dark I can't see").
+const RESULT_SUBJECTS: &[&str] = &["i", "we", "you", "nobody", "no"];
+
+/// Prepositions before the place a sentence is about ("dark in the hallway").
+const PLACE_PREPOSITIONS: &[&str] = &["in", "inside", "at"];
+
+/// An ambient sentence: the adjective's token and the adjective, and the token of the place it
+/// names, if any ("in the hallway", "the hallway is so dark"), which must then narrow the
+/// appliances when it is the sentence's subject (`subject`).
+struct Ambient<'a> {
+    at: usize,
+    adj: &'a str,
+    place: Option<usize>,
+    subject: bool,
+}
+
+/// The adjective of an instruction that is one ambient sentence: "it is" (or "the {place} is"),
+/// degree words, the adjective, then the place or a purpose ("in here", "to read", "in the
+/// hallway"), a result clause after "so" ("so dark I can't see"), or the end.
+fn ambient_adjective(tokens: &[Token]) -> Option<Ambient<'_>> {
     let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
-    if raws.iter().filter(|w| **w == ".").count() > 1
-        || raws.contains(&",")
-        || raws.first() != Some(&"it")
-        || !matches!(raws.get(1), Some(&"is" | &"was" | &"gets" | &"feels"))
-    {
+    if raws.iter().filter(|w| **w == ".").count() > 1 || raws.contains(&",") {
         return None;
     }
-    let mut i = 2;
+    let be = |w: Option<&&str>| matches!(w, Some(&"is" | &"was" | &"gets" | &"feels"));
+    let (mut i, subject) = if raws.first() == Some(&"it") && be(raws.get(1)) {
+        (2, None)
+    } else if raws.first() == Some(&"the") && be(raws.get(2)) {
+        (3, Some(1))
+    } else {
+        return None;
+    };
+    let mut so = false;
     while raws.get(i).is_some_and(|w| DEGREE.contains(w)) {
+        so |= raws[i] == "so";
         i += 1;
     }
     let adj = *raws.get(i)?;
     let rest = &raws[i + 1..];
     let ends = rest
         .first()
-        .is_none_or(|w| *w == "." || PLACE_ENDS.contains(w));
-    ends.then_some((i, adj))
+        .is_none_or(|w| *w == "." || PLACE_ENDS.contains(w) || (so && RESULT_SUBJECTS.contains(w)));
+    if !ends {
+        return None;
+    }
+    // "in the hallway": a noun after the preposition and determiners.
+    let place = subject.or_else(|| {
+        let mut j = i + 1;
+        if !raws.get(j).is_some_and(|w| PLACE_PREPOSITIONS.contains(w)) {
+            return None;
+        }
+        j += 1;
+        while raws
+            .get(j)
+            .is_some_and(|w| matches!(*w, "the" | "this" | "that" | "my" | "our"))
+        {
+            j += 1;
+        }
+        raws.get(j)
+            .is_some_and(|w| !matches!(*w, "here" | "there" | "."))
+            .then_some(j)
+    });
+    Some(Ambient {
+        at: i,
+        adj,
+        place,
+        subject: subject.is_some(),
+    })
+}
+
+/// The words of the place noun `word` and its WordNet synonyms ("hallway": hall).
+fn place_words(wn: &WordNet, word: &str) -> Vec<String> {
+    let mut out = vec![word.to_string()];
+    for base in wn.base_forms(PartOfSpeech::Noun, word) {
+        for sense in wn.senses(PartOfSpeech::Noun, &base) {
+            if let Some(s) = wn.synset(PartOfSpeech::Noun, sense) {
+                out.extend(s.words.into_iter().filter(|w| !w.contains(' ')));
+            }
+        }
+    }
+    out
 }
 
 /// WordNet's lexicographer files of verbs of bodily states, stative verbs and weather
@@ -178,6 +238,16 @@ fn clusters(wn: &WordNet, adj: &str) -> (HashSet<String>, HashSet<String>) {
 /// The words that say what object `o` is and does: those of its names, and of the definition
 /// of each name's commonest sense about artifacts.
 fn purpose_words(wn: &WordNet, lex: &Lexicon, o: ObjectId) -> Vec<String> {
+    words_of_purpose(wn, lex, o, 4)
+}
+
+/// [`purpose_words`] with the definitions' words of `min` letters or more.
+pub(crate) fn words_of_purpose(
+    wn: &WordNet,
+    lex: &Lexicon,
+    o: ObjectId,
+    min: usize,
+) -> Vec<String> {
     let mut out: Vec<String> = Vec::new();
     for name in lex.spoken(o) {
         out.extend(name.split_whitespace().map(str::to_string));
@@ -194,7 +264,7 @@ fn purpose_words(wn: &WordNet, lex: &Lexicon, o: ObjectId) -> Vec<String> {
                 out.extend(
                     definition
                         .split(|c: char| !c.is_ascii_alphabetic())
-                        .filter(|w| w.len() >= 4)
+                        .filter(|w| w.len() >= min)
                         .map(str::to_lowercase),
                 );
             }
@@ -233,7 +303,27 @@ pub(crate) fn ambient_goal(
     wn: &WordNet,
     tokens: &[Token],
 ) -> Option<Parse> {
-    let (at, said) = ambient_adjective(tokens)?;
+    // "The AC is running but it's still way too warm in here": the ambient sentence after a
+    // concession that the appliances it names are on already.
+    let (from, already) = match ambient_adjective(tokens) {
+        Some(_) => (0, Vec::new()),
+        None => conceded(lex, tokens)?,
+    };
+    let tokens = &tokens[from..];
+    let Ambient {
+        at,
+        adj: said,
+        place,
+        subject,
+    } = ambient_adjective(tokens)?;
+    // The place as the subject must be no thing of the scenario ("the soup is cold").
+    if let Some(p) = place.filter(|_| subject) {
+        let k = [key(&tokens[p].text)];
+        if !lex.longest(&k).is_empty() || wn.senses(PartOfSpeech::Noun, &tokens[p].text).is_empty()
+        {
+            return None;
+        }
+    }
     let adj = if wn.base_forms(PartOfSpeech::Adjective, said).is_empty() {
         adjective_of_verb(wn, said)?
     } else {
@@ -243,6 +333,9 @@ pub(crate) fn ambient_goal(
     let (same, opposite) = clusters(wn, adj);
     if same.is_empty() {
         return None;
+    }
+    if !already.is_empty() {
+        return setting_goal(sc, lex, &same, &opposite, tokens, at, adj);
     }
     let state = |o: ObjectId, word: &str| {
         crate::states::state_phrases(lex, &[key(word)], &[o])
@@ -260,6 +353,25 @@ pub(crate) fn ambient_goal(
             (Some(w), None) => on.push((o, switched_on, w)),
             (None, Some(w)) => off.push((o, switched_off, w)),
             _ => {}
+        }
+    }
+    // A place named narrows them to the appliances whose names say it ("dark in the hallway":
+    // the hall light); one named as the subject must.
+    if let Some(p) = place {
+        let words = place_words(wn, &tokens[p].text.to_lowercase());
+        let there = |o: ObjectId| {
+            lex.spoken(o)
+                .iter()
+                .any(|s| s.split(' ').any(|w| words.iter().any(|p| p == w)))
+        };
+        let (mut on_there, mut off_there) = (on.clone(), off.clone());
+        on_there.retain(|x| there(x.0));
+        off_there.retain(|x| there(x.0));
+        if !on_there.is_empty() || !off_there.is_empty() {
+            on = on_there;
+            off = off_there;
+        } else if subject {
+            return None;
         }
     }
     let name = |o: ObjectId| lex.spoken(o)[0].clone();
@@ -299,6 +411,182 @@ pub(crate) fn ambient_goal(
     Some(p)
 }
 
+/// WordNet's lexicographer file of verbs of weather (`verb.weather`: shine, blow, pour).
+const WEATHER_FILE: u8 = 43;
+
+/// "The sun is shining right into my eyes through the window": weather coming in through an
+/// opening, with a verb WordNet files as weather in the progressive. The goal closes what the
+/// opening names: the opening itself, or the one thing whose WordNet definition says it is for
+/// it ("curtain: hanging cloth used as a blind (especially for a window)"), in the state
+/// opposite to its "open" (of `[discourse] working_states`). Anything else named, or no such
+/// thing, is no reading.
+pub(crate) fn through_goal(
+    sc: &Scenario,
+    lex: &Lexicon,
+    wn: &WordNet,
+    tokens: &[Token],
+) -> Option<Parse> {
+    let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
+    if raws.iter().filter(|w| **w == ".").count() > 1 {
+        return None;
+    }
+    let weather = raws.iter().any(|w| {
+        w.ends_with("ing")
+            && wn
+                .base_forms(PartOfSpeech::Verb, w)
+                .iter()
+                .flat_map(|b| wn.senses(PartOfSpeech::Verb, b))
+                .filter_map(|s| wn.synset(PartOfSpeech::Verb, s))
+                .any(|s| s.lexicographer_file == WEATHER_FILE)
+    });
+    let t = raws.iter().position(|w| *w == "through")?;
+    let mut at = t + 1;
+    while raws
+        .get(at)
+        .is_some_and(|w| matches!(*w, "the" | "a" | "that" | "this" | "my"))
+    {
+        at += 1;
+    }
+    let opening = *raws.get(at)?;
+    let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
+    // The opening may be a thing of the scenario; nothing else may be.
+    let mut named: Vec<ObjectId> = Vec::new();
+    for i in 0..keys.len() {
+        for f in lex.longest(&keys[i..]) {
+            if let crate::lexicon::Sense::Objects { ids, .. } = &f.sense {
+                if i != at {
+                    return None;
+                }
+                named.extend(ids);
+            }
+        }
+    }
+    if !weather {
+        return None;
+    }
+    let lazy = || crate::knowledge::resources().wordnet.as_ref();
+    let open = &crate::vocab::discourse().working_states;
+    let closed = |o: ObjectId| {
+        open.iter().find_map(|w| {
+            let p = crate::states::opposite_phrase(&lazy, lex, &w[0], o)?;
+            crate::resolve::instantiate(sc, &lex.phrases[p].template, &[o])
+        })
+    };
+    let covers: Vec<ObjectId> = if named.is_empty() {
+        (0..lex.spoken.len() as ObjectId)
+            .filter(|&o| words_of_purpose(wn, lex, o, 3).iter().any(|w| w == opening))
+            .filter(|&o| closed(o).is_some())
+            .collect()
+    } else {
+        named
+    };
+    let [o] = covers[..] else {
+        return None;
+    };
+    let f = closed(o)?;
+    let goal_text = f.text(sc);
+    let goal = sc.parse_goal(&goal_text).ok()?;
+    let mut parse = Parse::of_goal(goal_text, goal);
+    parse.readings.push(Reading {
+        said: opening.to_string(),
+        read_as: lex.spoken(o)[0].clone(),
+        basis: Basis::Opposite,
+        why: format!(
+            "weather through the {opening}: the {} closed against it (its names and WordNet definition)",
+            lex.spoken(o)[0]
+        ),
+        span: tokens[at].span.clone(),
+    });
+    Some(parse)
+}
+
+/// Where the ambient sentence after "but" starts, and the appliances the clause before it
+/// says are on ("the AC is running but …"), when it says so of one at least.
+fn conceded(lex: &Lexicon, tokens: &[Token]) -> Option<(usize, Vec<ObjectId>)> {
+    let b = tokens.iter().position(|t| t.text == "but")?;
+    ambient_adjective(&tokens[b + 1..])?;
+    let keys: Vec<String> = tokens[..b].iter().map(|t| key(&t.text)).collect();
+    let mut on: Vec<ObjectId> = Vec::new();
+    for i in 0..keys.len() {
+        for f in lex.longest(&keys[i..]) {
+            if let crate::lexicon::Sense::Objects { ids, .. } = &f.sense {
+                for &o in ids {
+                    let phrase = crate::states::state_phrases(lex, &[key("on")], &[o]);
+                    let said = keys.iter().any(|k| {
+                        crate::states::state_phrases(lex, std::slice::from_ref(k), &[o])
+                            .iter()
+                            .any(|p| phrase.contains(p))
+                    });
+                    if said && !phrase.is_empty() {
+                        on.push(o);
+                    }
+                }
+            }
+        }
+    }
+    (!on.is_empty()).then_some((b + 1, on))
+}
+
+/// With the appliances on already, what is left against the state: the one phrase of a single
+/// object (a setting) whose words meet the state's opposite and not the state ("too warm" with
+/// the AC on: "cool {x}", the temperature low).
+fn setting_goal(
+    sc: &Scenario,
+    lex: &Lexicon,
+    same: &HashSet<String>,
+    opposite: &HashSet<String>,
+    tokens: &[Token],
+    at: usize,
+    adj: &str,
+) -> Option<Parse> {
+    let keyed = |c: &HashSet<String>| -> HashSet<String> {
+        c.iter()
+            .filter(|w| !w.contains(' '))
+            .map(|w| key(w))
+            .collect()
+    };
+    let (same, opposite) = (keyed(same), keyed(opposite));
+    let mut found: Vec<(usize, String)> = Vec::new();
+    for (p, ph) in lex.phrases.iter().enumerate() {
+        if ph.slot_objects.len() != 1 || ph.slot_objects[0].len() != 1 {
+            continue;
+        }
+        let mut words: Vec<&String> = Vec::new();
+        for forms in lex.forms.values() {
+            for f in forms {
+                if let crate::lexicon::Sense::Cue(v) = &f.sense {
+                    if v.iter().any(|c| c.0 == p) {
+                        words.extend(&f.keys);
+                    }
+                }
+            }
+        }
+        let meets = |c: &HashSet<String>| words.iter().find(|w| c.contains(w.as_str()));
+        if let (Some(w), None) = (meets(&opposite), meets(&same)) {
+            found.push((p, (*w).clone()));
+        }
+    }
+    let [(p, via)] = &found[..] else {
+        return None;
+    };
+    let o = *lex.phrases[*p].slot_objects[0].iter().next()?;
+    let f = crate::resolve::instantiate(sc, &lex.phrases[*p].template, &[o])?;
+    let goal_text = f.text(sc);
+    let goal = sc.parse_goal(&goal_text).ok()?;
+    let mut parse = Parse::of_goal(goal_text, goal);
+    parse.readings.push(Reading {
+        said: tokens[at].text.clone(),
+        read_as: "the setting that undoes it".to_string(),
+        basis: Basis::Opposite,
+        why: format!(
+            "an ambient state with the appliances on already: the {} setting (\"{via}\" is like the opposite of \"{adj}\", WordNet)",
+            lex.spoken(o)[0]
+        ),
+        span: tokens[at].span.clone(),
+    });
+    Some(parse)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -336,6 +624,69 @@ mod tests {
         assert_eq!(
             dark.as_deref(),
             Some("IsSwitchedOn(lightswitch) | IsSwitchedOn(tablelamp)")
+        );
+    }
+
+    #[test]
+    fn a_place_named_narrows_the_appliances() {
+        // The hall light's names say the hallway (WordNet: hallway, hall); the tube light's do not.
+        assert_eq!(
+            goal("cafe.toml", "It's so dark in the hallway I nearly tripped.").as_deref(),
+            Some("Active(HallLight)")
+        );
+        assert_eq!(
+            goal("cafe.toml", "The hallway is so dark I can't see a thing.").as_deref(),
+            Some("Active(HallLight)")
+        );
+        // A place no name says leaves them all; as the subject, no reading.
+        assert_eq!(
+            goal("virtualhome.toml", "It's very dim in the kitchen.").as_deref(),
+            Some("IsSwitchedOn(lightswitch) | IsSwitchedOn(tablelamp)")
+        );
+        assert_eq!(goal("virtualhome.toml", "The kitchen is very dim."), None);
+        assert_eq!(goal("cafe.toml", "The coffee is so cold."), None);
+    }
+
+    #[test]
+    fn weather_through_an_opening_closes_what_covers_it() {
+        let through = |scenario: &str, text: &str| {
+            let p = crate::test_support::parser(scenario);
+            let wn = crate::knowledge::resources().wordnet.as_ref()?;
+            through_goal(p.scenario, &p.lexicon, wn, &tokenize(text)).and_then(|p| p.goal_text)
+        };
+        assert_eq!(
+            through(
+                "cafe",
+                "The sun is shining right into my eyes through the window."
+            )
+            .as_deref(),
+            Some("Closed(Curtain)")
+        );
+        assert_eq!(
+            through("robothow_small", "The sun is shining through the window.").as_deref(),
+            Some("IsClose(window)")
+        );
+        // No weather; another thing named.
+        assert_eq!(
+            through("cafe", "I can see the bar through the window."),
+            None
+        );
+    }
+
+    #[test]
+    fn with_the_appliance_on_already_its_setting_is_left() {
+        assert_eq!(
+            goal(
+                "cafe.toml",
+                "The AC is running but it's still way too warm in here."
+            )
+            .as_deref(),
+            Some("Low(ACTemperature)")
+        );
+        // Nothing said on: no concession.
+        assert_eq!(
+            goal("cafe.toml", "The AC is broken but it's still warm."),
+            None
         );
     }
 

@@ -119,13 +119,41 @@ pub(crate) fn concessive(words: &[&str], from: usize) -> bool {
     })
 }
 
+/// Whether the words from `from` on, up to the sentence end, say the state before them is
+/// wanted as it is: the speaker uses the thing now ("the TV is on and I'm watching it": a use
+/// verb, [`crate::uses`]) or asks to leave it so ("the window is open, leave it").
+pub(crate) fn kept(words: &[&str], from: usize) -> bool {
+    let rest: Vec<&str> = words[from.min(words.len())..]
+        .iter()
+        .copied()
+        .take_while(|w| *w != ".")
+        .collect();
+    let using = |i: usize| {
+        matches!(rest[i], "i" | "we")
+            && rest[i + 1..]
+                .iter()
+                .find(|w| !matches!(**w, "am" | "are" | "m" | "re" | "still" | "just"))
+                .is_some_and(|v| {
+                    v.ends_with("ing")
+                        && crate::knowledge::resources()
+                            .wordnet
+                            .as_ref()
+                            .is_some_and(|wn| crate::uses::is_use(wn, v))
+                })
+    };
+    let leave = |i: usize| {
+        matches!(rest[i], "leave" | "keep") && matches!(rest.get(i + 1), Some(&"it" | &"them"))
+    };
+    (0..rest.len()).any(|i| using(i) || leave(i))
+}
+
 /// Whether the cue at item `k` states a state (see the module doc): `Some(complaint)` as
 /// [`crate::frames::Frame::described`], else `None`. The sentence-opening statements of
 /// [`described_state`] first, then the other declarative clauses.
 pub(crate) fn described(lex: &Lexicon, items: &[Item], k: usize) -> Option<bool> {
     let words: Vec<String> = items.iter().map(word).collect();
     let words: Vec<&str> = words.iter().map(String::as_str).collect();
-    let conceded = concessive(&words, k + 1);
+    let conceded = concessive(&words, k + 1) || kept(&words, k + 1);
     described_state(lex, items, k)
         .or_else(|| declared(lex, items, k))
         .or_else(|| done_by_someone(items, k))
@@ -303,6 +331,21 @@ fn verb_of_a_thing(items: &[Item], k: usize) -> Option<bool> {
 /// neither: "there is no coffee …"). `None` when the clause is no statement of that shape or a
 /// request comes before it.
 fn subject(items: &[Item], sentence: usize, clause: usize, m: usize) -> Option<(bool, bool)> {
+    subject_from(items, sentence, clause, m).or_else(|| {
+        // "It's boiling in here and the aircon isn't even on": a statement after "and"/"but",
+        // when what comes before it asks nothing.
+        let and = items[clause..m]
+            .iter()
+            .rposition(|x| matches!(x.it, It::Func(Function::And)))
+            .map(|p| clause + p + 1)?;
+        (and > clause)
+            .then(|| subject_from(items, sentence, and, m))
+            .flatten()
+    })
+}
+
+/// [`subject`] of the clause from item `clause` as given.
+fn subject_from(items: &[Item], sentence: usize, clause: usize, m: usize) -> Option<(bool, bool)> {
     let mut b = m;
     while b > clause && matches!(items[b - 1].it, It::Func(Function::Det | Function::Not)) {
         b -= 1;
@@ -394,6 +437,26 @@ pub(crate) fn locates_before_comma(items: &[Item], k: usize) -> bool {
     fits && place && aux
 }
 
+/// Whether the place at item `l` is where the speaker says they are: its clause opens with a
+/// narrating subject ("I", "we") and has only words of no request between it and the place
+/// ("I've been sitting at table 3", "we are at table 2").
+fn speaker_at(items: &[Item], l: usize) -> bool {
+    let clause = items[..l]
+        .iter()
+        .rposition(|x| matches!(x.it, It::Stop | It::Comma | It::Func(Function::And)))
+        .map_or(0, |p| p + 1);
+    let Some(who) = items.get(clause) else {
+        return false;
+    };
+    NARRATING_SUBJECTS.contains(&word(who).as_str())
+        && items[clause + 1..l].iter().all(|x| {
+            matches!(
+                x.it,
+                It::Func(Function::Filler | Function::Prep | Function::Det) | It::Unknown { .. }
+            )
+        })
+}
+
 /// Marks the frames without a cue that locate a thing in a statement ("my apple is over on the
 /// kitchen table"): their subject, a form of "be" and a preposition before the place. Such a
 /// frame is context beside a request, and a question alone (never a located goal guessed from
@@ -404,13 +467,21 @@ pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::F
         if !f.senses.is_empty() || f.described.is_some() || f.instead_of.is_some() {
             continue;
         }
-        let Some(first) = f.args.first() else {
+        let at = |span: &std::ops::Range<usize>| items.iter().position(|x| x.span == *span);
+        // "I've been sitting at table 3 and my latte still hasn't come": the place the speaker
+        // says they are at, then the thing awaited there.
+        let speaker_place = match &f.args[..] {
+            [place, thing] if place.located && !thing.located && !thing.pronoun => {
+                at(&place.span).is_some_and(|l| speaker_at(items, l))
+            }
+            _ => false,
+        };
+        let Some(first) = f.args.get(usize::from(speaker_place)) else {
             continue;
         };
         if first.located || first.pronoun {
             continue;
         }
-        let at = |span: &std::ops::Range<usize>| items.iter().position(|x| x.span == *span);
         let Some(owner) = at(&first.span) else {
             continue;
         };
@@ -422,15 +493,19 @@ pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::F
         let m = owner + usize::from(owned);
         // Up to the place; without one, up to the clause's end: "the AC has been on all day"
         // (a state word the scan read as a preposition) says its state with no cue.
+        let clause_end_of = |m: usize| {
+            items[m + 1..]
+                .iter()
+                .position(|x| matches!(x.it, It::Stop | It::Comma | It::Func(Function::And)))
+                .map_or(items.len(), |p| m + 1 + p)
+        };
         let l = match f.args.iter().find(|a| a.located) {
+            Some(_) if speaker_place => clause_end_of(m),
             Some(place) => match at(&place.span) {
                 Some(l) => l,
                 None => continue,
             },
-            None if f.args.len() == 1 + usize::from(owned) => items[m + 1..]
-                .iter()
-                .position(|x| matches!(x.it, It::Stop | It::Comma | It::Func(Function::And)))
-                .map_or(items.len(), |p| m + 1 + p),
+            None if f.args.len() == 1 + usize::from(owned) => clause_end_of(m),
             None => continue,
         };
         if l <= m + 1 {
@@ -445,10 +520,18 @@ pub(crate) fn locating_statements(items: &[Item], frames: &mut [crate::frames::F
             });
         // "the chips never arrived at table 1": a verb the lexicon lacks, in the past, is the
         // negated statement's own verb.
+        // A verb after "has not" is its participle however spelled ("hasn't come").
+        let perfect = |x: &Item| {
+            let i = items.iter().position(|y| y.span == x.span).unwrap_or(0);
+            i >= 2
+                && matches!(word(&items[i - 1]).as_str(), "not" | "never")
+                && matches!(word(&items[i - 2]).as_str(), "has" | "have" | "had")
+        };
         let own_verb = |x: &Item| {
             negated
-                && matches!(x.it, It::Unknown { .. })
-                && (is_past(&word(x)) || is_participle(&word(x)))
+                && (matches!(x.it, It::Unknown { .. })
+                    && (is_past(&word(x)) || is_participle(&word(x)))
+                    || matches!(x.it, It::Unknown { .. } | It::Ignored) && perfect(x))
         };
         let linking = between.iter().all(|x| {
             LINKING.contains(&word(x).as_str())
@@ -640,9 +723,10 @@ mod tests {
     #[test]
     fn a_state_conceded_is_no_complaint() {
         let cafe = parser("cafe");
+        // The AC on is not what is wrong: its setting is what is left ([`crate::ambient`]).
         assert_eq!(
             answer(&cafe, "The AC's been on all afternoon but it's still hot."),
-            "ask"
+            "Low(ACTemperature)"
         );
         assert_eq!(answer(&cafe, "The AC is on but it's still stuffy."), "ask");
         let home = parser("robothow_small");
@@ -690,6 +774,41 @@ mod tests {
         assert_eq!(
             answer(&cafe, "The tube light doesn't need to be on."),
             "~Active(TubeLight)"
+        );
+    }
+
+    #[test]
+    fn a_statement_after_and_is_read_as_one() {
+        let cafe = parser("cafe");
+        assert_eq!(
+            answer(&cafe, "It's boiling in here and the aircon isn't even on!"),
+            "Active(AC)"
+        );
+        // The place the speaker is at, then the thing awaited there.
+        assert_eq!(
+            answer(
+                &cafe,
+                "I've been sitting at table three for ages and my coffee still hasn't come."
+            ),
+            "On(Coffee,Table3)"
+        );
+        // A clause that narrates asks nothing: the statement is alone.
+        assert_eq!(
+            answer(
+                &cafe,
+                "There's no dessert made yet and the lunch rush starts soon."
+            ),
+            "Exists(Dessert)"
+        );
+    }
+
+    #[test]
+    fn a_state_the_speaker_keeps_is_not_undone() {
+        let home = parser("robothow_small");
+        assert_eq!(answer(&home, "The TV is on and I'm watching it."), "ask");
+        assert_eq!(
+            answer(&home, "The TV is still on and nobody is watching it."),
+            "IsSwitchedOff(tv)"
         );
     }
 

@@ -150,7 +150,7 @@ pub(crate) fn parser_knows(lex: &Lexicon, keys: &[String], raws: &[&str], i: usi
 /// The state words of the lexicon ("{x} clean", as written: no passive derived from a verb)
 /// opposite to the adjective `adj`, directly or through the head adjective it is similar to,
 /// with that head; one word per phrase they say ("shut" and "closed" are one).
-fn opposites(wn: &WordNet, lex: &Lexicon, adj: &str) -> Vec<(String, String)> {
+pub(crate) fn opposites(wn: &WordNet, lex: &Lexicon, adj: &str) -> Vec<(String, String)> {
     let state_phrases = |w: &str| -> Vec<usize> {
         let keys = vec![key(w)];
         let mut ps: Vec<usize> = Vec::new();
@@ -338,7 +338,7 @@ fn describes_by_noun(raws: &[&str], i: usize) -> bool {
 
 /// The adjectives English makes of a noun with -y: mess → messy, dirt → dirty, grime → grimy,
 /// mud → muddy.
-fn adjectives_of(noun: &str) -> Vec<String> {
+pub(crate) fn adjectives_of(noun: &str) -> Vec<String> {
     let mut out = vec![format!("{noun}y")];
     if let Some(stem) = noun.strip_suffix('e') {
         out.push(format!("{stem}y"));

@@ -43,6 +43,7 @@ mod pass_tests;
 mod reread;
 mod resolve;
 mod scan;
+mod soiling;
 mod spelling;
 mod statements;
 mod states;

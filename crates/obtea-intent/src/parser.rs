@@ -105,12 +105,14 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
     let plain = parse_tokens(sc, lex, text, &tokens, true);
     // A sentence about the place alone ("it's freezing in here"): what the scenario offers
     // against it ([`crate::ambient`]).
-    // A use of an appliance the parse asks about ("I want to watch TV"): it on
-    // ([`crate::uses`]).
+    // A use of an appliance the parse asks about ("I want to watch TV"): it on; a want of
+    // what one gives ("I'm dying for a coffee"): it on ([`crate::uses`]).
     if plain.goal.is_none() || plain.clarification.is_some() {
         if let Some(wn) = &crate::knowledge::resources().wordnet {
             let read = crate::ambient::ambient_goal(sc, lex, wn, &tokens)
-                .or_else(|| crate::uses::use_goal(sc, lex, wn, &tokens));
+                .or_else(|| crate::uses::use_goal(sc, lex, wn, &tokens))
+                .or_else(|| crate::uses::wanted_goal(sc, lex, wn, &tokens))
+                .or_else(|| crate::ambient::through_goal(sc, lex, wn, &tokens));
             if let Some(p) = read {
                 return p;
             }
@@ -119,7 +121,17 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
     if plain.complete {
         return crate::reread::respelled(sc, lex, text, &tokens, plain);
     }
-    crate::reread::with_knowledge(sc, lex, text, &tokens, plain)
+    let read = crate::reread::with_knowledge(sc, lex, text, &tokens, plain);
+    // A soiled surface knowledge left a question ("the table is covered in crumbs"): it clean
+    // ([`crate::soiling`]).
+    if read.goal.is_none() || read.clarification.is_some() {
+        if let Some(wn) = &crate::knowledge::resources().wordnet {
+            if let Some(p) = crate::soiling::soiled_goal(sc, lex, wn, &tokens) {
+                return p;
+            }
+        }
+    }
+    read
 }
 
 /// Parses the (possibly rewritten) `tokens` of `text`: the items' unknown words and

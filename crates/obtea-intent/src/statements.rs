@@ -19,9 +19,21 @@ pub(crate) fn narrates(items: &[Item], k: usize, senses: &[(usize, usize, bool)]
         && senses.iter().all(|&(_, _, slot_first)| !slot_first);
     let progressive = k >= 2
         && verb.ends_with("ing")
-        && matches!(items[k - 1].text.as_str(), "is" | "are" | "was" | "were")
+        && matches!(
+            items[k - 1].text.as_str(),
+            "is" | "are" | "was" | "were" | "am"
+        )
         && (person || thing);
+    // "the lunch rush starts soon": a verb in the third person after a noun the lexicon lacks.
+    let noun = |x: &Item| matches!(x.it, It::Unknown { .. });
+    let third_person = k >= 2
+        && verb.ends_with('s')
+        && !verb.ends_with("ss")
+        && noun(&items[k - 1])
+        && (noun(&items[k - 2]) || matches!(items[k - 2].it, It::Func(Function::Det)))
+        && senses.iter().all(|&(_, _, slot_first)| !slot_first);
     progressive
+        || third_person
         || (k >= 1 && is_past(verb) && NARRATING_SUBJECTS.contains(&items[k - 1].text.as_str()))
 }
 
@@ -231,6 +243,11 @@ mod tests {
             goal("The chicken is lying around on the kitchen table; put it in the fridge.")
                 .as_deref(),
             Some("IsIn(chicken,fridge)")
+        );
+        // A verb in the third person after a noun narrates: the request stands alone.
+        assert_eq!(
+            goal("The show starts soon, please switch on the TV.").as_deref(),
+            Some("IsSwitchedOn(tv)")
         );
         // A request to put it there stays one.
         assert_eq!(

@@ -14,6 +14,7 @@
 
 use crate::knowledge::{Basis, Reading};
 use crate::lexicon::{Lexicon, Sense};
+use crate::vocab::{discourse, Discourse};
 use crate::wordnet::{PartOfSpeech, Relation, WordNet};
 use crate::words::{key, Token};
 use obtea_scenario::ObjectId;
@@ -37,6 +38,7 @@ const STATE_ADVERBS: &[&str] = &[
     "totally",
     "just",
     "again",
+    "been",
 ];
 
 /// Words after the state that end its clause ("… is on and nobody is watching").
@@ -156,6 +158,98 @@ fn opposite(
         .find_map(|k| from_word(&k[0]).map(|(a, source)| (k[0].clone(), a, source)))
 }
 
+/// The one-slot state phrases (as written, no derived passive) whose slot all `objects` fit.
+fn fitting_phrases(lex: &Lexicon, objects: &[ObjectId]) -> Vec<usize> {
+    (0..lex.phrases.len())
+        .filter(|&p| {
+            let ph = &lex.phrases[p];
+            ph.slot_objects.len() == 1
+                && objects.iter().all(|o| ph.slot_objects[0].contains(o))
+                && !state_words(lex, p).is_empty()
+        })
+        .collect()
+}
+
+/// The one state phrase of `objects` a word the lexicon lacks says, with a persistence cue:
+/// a phrase one of whose state words WordNet defines with it ("lit: set afire or burning"
+/// for "the candle is still burning"), else, for a verb in the progressive, the one phrase
+/// whose state word is one of its own verbs ("{x} running" beside "run {x}": "the TV's been
+/// blaring all night" says it is doing what it does).
+fn read_state(wn: LazyWordNet, lex: &Lexicon, said: &str, objects: &[ObjectId]) -> Option<usize> {
+    let wn = wn()?;
+    let phrases = fitting_phrases(lex, objects);
+    let single = |p: usize| -> Vec<String> {
+        state_words(lex, p)
+            .into_iter()
+            .filter(|k| k.len() == 1)
+            .map(|k| k[0].clone())
+            .collect()
+    };
+    let defined_with = |w: &str| {
+        wn.senses(PartOfSpeech::Adjective, w)
+            .into_iter()
+            .filter_map(|s| wn.synset(PartOfSpeech::Adjective, s))
+            .any(|s| {
+                let definition = s.gloss.split(';').next().unwrap_or("");
+                definition
+                    .split(|c: char| !c.is_ascii_alphabetic())
+                    .any(|d| d == said)
+            })
+    };
+    let unique = |v: Vec<usize>| match v[..] {
+        [p] => Some(p),
+        _ => None,
+    };
+    let by_definition: Vec<usize> = phrases
+        .iter()
+        .copied()
+        .filter(|&p| single(p).iter().any(|w| defined_with(w)))
+        .collect();
+    if !by_definition.is_empty() {
+        return unique(by_definition);
+    }
+    let progressive = said.ends_with("ing") && !wn.base_forms(PartOfSpeech::Verb, said).is_empty();
+    if !progressive {
+        return None;
+    }
+    // "{x} running" beside "run {x}": a state word that is the phrase's own verb.
+    let verbs = |p: usize| -> Vec<String> {
+        let mut out = Vec::new();
+        for forms in lex.forms.values() {
+            for f in forms {
+                if let Sense::Cue(v) = &f.sense {
+                    if v.iter().any(|&(q, _, first)| q == p && !first) {
+                        out.push(f.keys[0].clone());
+                    }
+                }
+            }
+        }
+        out
+    };
+    unique(
+        phrases
+            .into_iter()
+            .filter(|&p| {
+                let verbs = verbs(p);
+                single(p).iter().any(|w| verbs.contains(w))
+            })
+            .collect(),
+    )
+}
+
+/// The state phrase of `o` opposite to its phrase of the state word `word` ("open" →
+/// "closed", WordNet antonyms), when there is one.
+pub(crate) fn opposite_phrase(
+    wn: LazyWordNet,
+    lex: &Lexicon,
+    word: &str,
+    o: ObjectId,
+) -> Option<usize> {
+    let &phrase = state_phrases(lex, &[key(word)], &[o]).first()?;
+    let (_, anti, _) = opposite(wn, lex, phrase, word, &[o])?;
+    state_phrases(lex, &[key(&anti)], &[o]).first().copied()
+}
+
 /// Words that may open a sentence before the object it describes.
 const DETERMINERS: &[&str] = &[
     "the", "a", "an", "my", "your", "our", "their", "this", "that", "these", "those", "his", "her",
@@ -217,7 +311,12 @@ pub(crate) fn undo_described(
         {
             k += 1;
         }
-        if !raws.get(k).is_some_and(|w| COPULAS.contains(w)) {
+        // "has been on since this morning"
+        if matches!(raws.get(k), Some(&"has" | &"have" | &"had"))
+            && raws.get(k + 1) == Some(&"been")
+        {
+            k += 1;
+        } else if !raws.get(k).is_some_and(|w| COPULAS.contains(w)) {
             continue;
         }
         k += 1;
@@ -225,13 +324,33 @@ pub(crate) fn undo_described(
             k += 1;
         }
         let Some(&said) = raws.get(k) else { continue };
+        // A state that has lasted ("still", "all night", "since this morning"), said anywhere
+        // in the sentence.
+        let sentence_end = raws[k..]
+            .iter()
+            .position(|w| *w == ".")
+            .map_or(raws.len(), |p| k + p);
+        let persists = |at: usize| Discourse::at(&discourse().persistence, &raws[at..]).is_some();
+        let persistent = (i..sentence_end).any(persists);
         let ends = raws
             .get(k + 1)
-            .is_none_or(|w| *w == "." || *w == "," || CLAUSE_ENDS.contains(w));
-        let Some(&phrase) = state_phrases(lex, &keys[k..=k], &ids).first() else {
-            continue;
+            .is_none_or(|w| *w == "." || *w == "," || CLAUSE_ENDS.contains(w))
+            || persists(k + 1);
+        // A word the lexicon lacks is a state of the thing only when it is said to persist
+        // ("the candle is still burning"), read through WordNet or the lexicon's own
+        // progressive ([`read_state`]).
+        let phrase = match state_phrases(lex, &keys[k..=k], &ids).first() {
+            Some(&p) => p,
+            None if persistent => match read_state(wn, lex, said, &ids) {
+                Some(p) => p,
+                None => continue,
+            },
+            None => continue,
         };
-        if !ends || crate::declaratives::concessive(&raws, k + 1) {
+        if !ends
+            || crate::declaratives::concessive(&raws, k + 1)
+            || crate::declaratives::kept(&raws, k + 1)
+        {
             continue;
         }
         let Some((via, anti, source)) = opposite(wn, lex, phrase, said, &ids) else {
@@ -257,4 +376,39 @@ pub(crate) fn undo_described(
         return Some((out, reading));
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::test_support::{goal, parser, wordnet};
+
+    #[test]
+    fn a_state_word_the_lexicon_lacks_is_read_when_it_persists() {
+        if !wordnet() {
+            return;
+        }
+        let home = parser("robothow_small");
+        // WordNet: lit is "set afire or burning".
+        assert_eq!(
+            goal(&home, "The candle is still burning and I'm heading out.").as_deref(),
+            Some("IsSwitchedOff(candle)")
+        );
+        // Without a persistence cue it stays a question.
+        assert_eq!(goal(&home, "The candle is burning."), None);
+        let vh = parser("virtualhome");
+        // A progressive like the lexicon's own ("{x} running" beside "run {x}").
+        assert_eq!(
+            goal(
+                &vh,
+                "The TV's been blaring all night and nobody's even watching it."
+            )
+            .as_deref(),
+            Some("IsSwitchedOff(tv)")
+        );
+        // The persistence may follow the state.
+        assert_eq!(
+            goal(&vh, "The coffee maker's still on from this morning.").as_deref(),
+            Some("IsSwitchedOff(coffeemaker)")
+        );
+    }
 }

@@ -90,6 +90,24 @@ struct RawVocab {
     phrases: BTreeMap<String, Vec<String>>,
     verb_synonyms: BTreeMap<String, String>,
     verbs: RawVerbs,
+    #[serde(default)]
+    discourse: RawDiscourse,
+}
+
+/// `[discourse]`: cues that say how a described state stands with the speaker.
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawDiscourse {
+    #[serde(default)]
+    persistence: Vec<String>,
+    #[serde(default)]
+    no_use: Vec<String>,
+    #[serde(default)]
+    coverings: Vec<String>,
+    #[serde(default)]
+    wants: Vec<String>,
+    #[serde(default)]
+    working_states: Vec<String>,
 }
 
 #[derive(Deserialize)]
@@ -122,6 +140,34 @@ pub(crate) struct Vocab {
     pub(crate) narrating_subjects: Vec<String>,
     pub(crate) irregular_participles: Vec<String>,
     pub(crate) irregular_past: Vec<String>,
+    /// `[discourse]` lists, each phrase split into its words.
+    pub(crate) discourse: Discourse,
+}
+
+/// Discourse cues of described states (`[discourse]` in `data/vocab.toml`), each phrase as its
+/// words.
+#[derive(Debug, Default)]
+pub(crate) struct Discourse {
+    /// A state that has lasted and should not have: "still", "all night", "since this morning".
+    pub(crate) persistence: Vec<Vec<String>>,
+    /// Nobody uses the thing: "nobody is", "no one is".
+    pub(crate) no_use: Vec<Vec<String>>,
+    /// Participles that say a surface is coated with something: "covered", "smeared".
+    pub(crate) coverings: Vec<Vec<String>>,
+    /// A need said as a want: "dying for", "craving".
+    pub(crate) wants: Vec<Vec<String>>,
+    /// The states in which a thing does what it is for, first that applies: "on", "open".
+    pub(crate) working_states: Vec<Vec<String>>,
+}
+
+impl Discourse {
+    /// The length in words of the phrase of `list` that `words` starts with (the longest).
+    pub(crate) fn at(list: &[Vec<String>], words: &[&str]) -> Option<usize> {
+        list.iter()
+            .filter(|p| p.len() <= words.len() && p.iter().zip(words).all(|(a, b)| a == b))
+            .map(Vec::len)
+            .max()
+    }
 }
 
 /// Why a vocabulary file cannot be read.
@@ -162,6 +208,21 @@ impl Vocab {
             narrating_subjects: raw.verbs.narrating_subjects,
             irregular_participles: raw.verbs.irregular_participles,
             irregular_past: raw.verbs.irregular_past,
+            discourse: {
+                let split = |l: Vec<String>| -> Vec<Vec<String>> {
+                    l.iter()
+                        .map(|p| p.split(' ').map(str::to_string).collect())
+                        .collect()
+                };
+                let d = raw.discourse;
+                Discourse {
+                    persistence: split(d.persistence),
+                    no_use: split(d.no_use),
+                    coverings: split(d.coverings),
+                    wants: split(d.wants),
+                    working_states: split(d.working_states),
+                }
+            },
         })
     }
 }
@@ -203,6 +264,11 @@ pub(crate) static NARRATING_SUBJECTS: LazyLock<Vec<&'static str>> = LazyLock::ne
         .map(String::as_str)
         .collect()
 });
+
+/// The `[discourse]` cues of `data/vocab.toml`.
+pub(crate) fn discourse() -> &'static Discourse {
+    &VOCAB.discourse
+}
 
 /// The function of the longest phrase at the start of `words` (raw lower-case tokens), with
 /// its length in words.
@@ -283,6 +349,27 @@ mod tests {
                 if name != "narrating_subjects" && regular_past(w) {
                     out.push(format!(
                         "{w:?} in {name} is regular: the -ed rule takes it first"
+                    ));
+                }
+            }
+        }
+        let d = &v.discourse;
+        let discourse = [
+            ("persistence", &d.persistence),
+            ("no_use", &d.no_use),
+            ("coverings", &d.coverings),
+            ("wants", &d.wants),
+            ("working_states", &d.working_states),
+        ];
+        for (name, list) in discourse {
+            for (i, p) in list.iter().enumerate() {
+                if list[..i].contains(p) {
+                    out.push(format!("{:?} twice in {name}", p.join(" ")));
+                }
+                if p.iter().any(|w| w.is_empty() || *w != w.to_lowercase()) {
+                    out.push(format!(
+                        "{:?} is not lower-case words separated by one space",
+                        p.join(" ")
                     ));
                 }
             }
