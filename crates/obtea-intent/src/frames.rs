@@ -622,5 +622,6 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
         b.end_state_condition();
     }
     crate::declaratives::locating_statements(items, &mut b.frames);
+    crate::statements::narrated_without_cue(items, &mut b.frames);
     particles_distributed(lex, b.frames)
 }

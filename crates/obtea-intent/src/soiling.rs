@@ -390,6 +390,12 @@ mod tests {
             goal("cafe", "Somebody spilled a milkshake all over the floor.").as_deref(),
             Some("IsClean(Floor)")
         );
+        // The thing spilled is named by the scenario; table 2 is no cleanable surface there.
+        assert_eq!(
+            goal("cafe", "Someone spilled coffee on table 1.").as_deref(),
+            Some("IsClean(Table1)")
+        );
+        assert_eq!(goal("cafe", "Someone spilled coffee on table 2."), None);
         assert_eq!(
             goal("cafe", "The chairs are all sticky.").as_deref(),
             Some("IsClean(Chairs)")

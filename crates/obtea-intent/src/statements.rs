@@ -37,6 +37,35 @@ pub(crate) fn narrates(items: &[Item], k: usize, senses: &[(usize, usize, bool)]
         || (k >= 1 && is_past(verb) && NARRATING_SUBJECTS.contains(&items[k - 1].text.as_str()))
 }
 
+/// Marks the frames without a cue whose clause narrates what a person did with a verb the
+/// lexicon lacks ("someone spilled coffee on table 2", "I knocked the cup over"): their
+/// mentions are no request guessed from the mentions alone.
+pub(crate) fn narrated_without_cue(items: &[Item], frames: &mut [crate::frames::Frame]) {
+    for f in frames.iter_mut().filter(|f| f.senses.is_empty()) {
+        let Some(first) = f.args.first() else {
+            continue;
+        };
+        let Some(m) = items.iter().position(|x| x.span == first.span) else {
+            continue;
+        };
+        let clause = items[..m]
+            .iter()
+            .rposition(|x| matches!(x.it, It::Stop | It::Comma | It::Func(Function::And)))
+            .map_or(0, |p| p + 1);
+        let said = &items[clause..m];
+        let narrates = said.len() >= 2
+            && NARRATING_SUBJECTS.contains(&said[0].text.to_lowercase().as_str())
+            && matches!(said[1].it, It::Unknown { .. })
+            && is_past(&said[1].text.to_lowercase())
+            && said[2..]
+                .iter()
+                .all(|x| matches!(x.it, It::Func(Function::Det)));
+        if narrates {
+            f.narrated = true;
+        }
+    }
+}
+
 /// Words between a subject and its state that keep the sentence a statement of the state:
 /// the copula (the first four) and adverbs of time.
 const STATE_COPULA: &[&str] = &[
@@ -249,6 +278,8 @@ mod tests {
             goal("The show starts soon, please switch on the TV.").as_deref(),
             Some("IsSwitchedOn(tv)")
         );
+        // What a person did with a verb the lexicon lacks narrates: no guessed request.
+        assert_eq!(goal("Someone spilled milk on the kitchen table."), None);
         // A request to put it there stays one.
         assert_eq!(
             goal("Put the plate on the kitchen table.").as_deref(),

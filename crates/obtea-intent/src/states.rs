@@ -170,6 +170,10 @@ fn fitting_phrases(lex: &Lexicon, objects: &[ObjectId]) -> Vec<usize> {
         .collect()
 }
 
+/// WordNet's lexicographer files of verbs of perception and weather (`verb.perception`,
+/// `verb.weather`).
+const PERCEIVED_FILES: [u8; 2] = [39, 43];
+
 /// The one state phrase of `objects` a word the lexicon lacks says, with a persistence cue:
 /// a phrase one of whose state words WordNet defines with it ("lit: set afire or burning"
 /// for "the candle is still burning"), else, for a verb in the progressive, the one phrase
@@ -208,7 +212,16 @@ fn read_state(wn: LazyWordNet, lex: &Lexicon, said: &str, objects: &[ObjectId]) 
     if !by_definition.is_empty() {
         return unique(by_definition);
     }
-    let progressive = said.ends_with("ing") && !wn.base_forms(PartOfSpeech::Verb, said).is_empty();
+    // A verb of what people perceive a working thing do: a sound, a light (`verb.perception`,
+    // `verb.weather`: "blaring", "humming", "flickering"), not "the TV is still working".
+    // Of its commoner senses: "work" has one of perception among its 27.
+    let perceived = wn
+        .base_forms(PartOfSpeech::Verb, said)
+        .iter()
+        .flat_map(|b| wn.senses(PartOfSpeech::Verb, b).into_iter().take(2))
+        .filter_map(|s| wn.synset(PartOfSpeech::Verb, s))
+        .any(|s| PERCEIVED_FILES.contains(&s.lexicographer_file));
+    let progressive = said.ends_with("ing") && perceived;
     if !progressive {
         return None;
     }
@@ -405,6 +418,8 @@ mod tests {
             .as_deref(),
             Some("IsSwitchedOff(tv)")
         );
+        // Not a verb of what is perceived: "working" may mean it is not broken.
+        assert_eq!(goal(&vh, "The TV is still working."), None);
         // The persistence may follow the state.
         assert_eq!(
             goal(&vh, "The coffee maker's still on from this morning.").as_deref(),
