@@ -341,9 +341,14 @@ pub(crate) fn soiled_goal(
     let goal_text = f.text(sc);
     let goal = sc.parse_goal(&goal_text).ok()?;
     let mut p = Parse::of_goal(goal_text, goal);
-    let said = raws[*word];
+    // "all over" is said as one.
+    let from = if *word > 0 && raws[*word - 1] == "all" && raws[*word] == "over" {
+        *word - 1
+    } else {
+        *word
+    };
     p.readings.push(Reading {
-        said: said.to_string(),
+        said: raws[from..=*word].join(" "),
         read_as: soil.clean[0].clone(),
         basis: Basis::Opposite,
         why: format!(
@@ -351,7 +356,7 @@ pub(crate) fn soiled_goal(
             lex.spoken(*o)[0],
             soil.clean[0]
         ),
-        span: tokens[*word].span.clone(),
+        span: tokens[from].span.start..tokens[*word].span.end,
     });
     Some(p)
 }
