@@ -158,12 +158,12 @@ fn expand_node<A: Ord + Clone>(f: &Nnf<A>, b: &Budget) -> Result<Vec<Term<A>>, D
 fn simplify<A: Ord>(terms: Vec<Term<A>>, b: &Budget) -> Result<Vec<Term<A>>, DnfError> {
     b.tick(terms.len())?;
     let mut order: Vec<usize> = (0..terms.len()).collect();
-    // After the deadline the comparator answers `Equal` at once, so the sort ends quickly and
-    // the error below is returned.
+    // The comparator counts its work but always answers the true order: a comparator that
+    // changed its answers once the deadline passed (as this one did, answering `Equal`) is no
+    // total order, and the standard sort panics when it notices one. The sort itself is
+    // bounded by the term cap (n log n comparisons); the deadline is checked right after it.
     order.sort_by(|&i, &j| {
-        if b.spend(terms[i].len().min(terms[j].len()) + 1) {
-            return Ordering::Equal;
-        }
+        b.spend(terms[i].len().min(terms[j].len()) + 1);
         (terms[i].len(), &terms[i], i).cmp(&(terms[j].len(), &terms[j], j))
     });
     b.tick(0)?;
@@ -415,6 +415,45 @@ mod tests {
         assert_eq!(simplify(terms, &b).unwrap(), vec![t(&[2, 3]), t(&[4])]);
         let with_empty: Vec<Term<u8>> = vec![t(&[1]), t(&[]), t(&[2, 1])];
         assert_eq!(simplify(with_empty, &b).unwrap(), vec![t(&[])]);
+    }
+
+    #[test]
+    fn a_deadline_read_during_the_sort_is_an_error() {
+        // Many distinct terms, and a deadline already past that the budget first reads in the
+        // sort's first comparison (its work counter starts one unit under a check after the
+        // tick for the terms). (The old comparator's panic depended on the sort's inputs and
+        // did not show here; this pins that the deadline still ends the call.)
+        let terms: Vec<Term<u16>> = (0..5_000u16)
+            .map(|i| {
+                vec![
+                    Literal {
+                        atom: i % 97,
+                        positive: true,
+                    },
+                    Literal {
+                        atom: 100 + i % 89,
+                        positive: i % 3 == 0,
+                    },
+                    Literal {
+                        atom: 200 + i,
+                        positive: true,
+                    },
+                ]
+            })
+            .collect();
+        let limits = DnfLimits {
+            deadline: Some(std::time::Instant::now()),
+            ..DnfLimits::terms(100_000)
+        };
+        let b = Budget {
+            limits: &limits,
+            work: Cell::new(CHECK_EVERY - 5_000 - 1),
+            expired: Cell::new(false),
+        };
+        assert!(matches!(
+            simplify(terms, &b),
+            Err(DnfError::DeadlineReached)
+        ));
     }
 
     #[test]
