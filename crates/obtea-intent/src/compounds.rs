@@ -113,7 +113,14 @@ pub(crate) fn names_other_thing(
     if part && !head_of_known() {
         return false;
     }
-    let said_senses = noun_senses(wn, said);
+    // Only a thing names another thing: "chicken breast" the deformity of the chest is none.
+    let said_senses: Vec<u32> = noun_senses(wn, said)
+        .into_iter()
+        .filter(|&s| {
+            wn.synset(PartOfSpeech::Noun, s)
+                .is_some_and(|s| crate::kinds::THING_FILES.contains(&s.lexicographer_file))
+        })
+        .collect();
     if said_senses.is_empty() {
         return false;
     }

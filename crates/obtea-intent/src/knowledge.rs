@@ -83,6 +83,8 @@ pub enum Basis {
     Synonym,
     Opposite,
     Verb,
+    /// A part noun read as the object it is a part of.
+    Part,
 }
 
 /// One word read as another, and why ("latte → coffee: a kind of coffee (WordNet)").
@@ -217,12 +219,14 @@ fn opposites(wn: &WordNet, lex: &Lexicon, adj: &str) -> Vec<(String, String)> {
 /// The cue verbs of the lexicon that `verb` is a synonym (first) or a kind of (one step up, then
 /// two when `deep`: "snatch" → seize → take), in WordNet's sense order.
 fn cue_verbs(wn: &WordNet, lex: &Lexicon, verb: &str, deep: bool) -> Vec<String> {
+    // A phrasal verb WordNet files as one lemma ("switch off", the kind "kill" the engine is)
+    // is a cue when the lexicon has its words as one cue.
     let is_cue = |w: &str| {
-        !w.contains(' ')
-            && lex
-                .forms
-                .get(&key(w))
-                .is_some_and(|fs| fs.iter().any(|f| matches!(f.sense, Sense::Cue(_))))
+        let keys: Vec<String> = w.split(' ').map(key).collect();
+        lex.forms.get(&keys[0]).is_some_and(|fs| {
+            fs.iter()
+                .any(|f| f.keys == keys && matches!(f.sense, Sense::Cue(_)))
+        })
     };
     let mut out: Vec<String> = Vec::new();
     // Synonyms and the kinds one step up first, in sense order; then two steps up.
@@ -233,10 +237,13 @@ fn cue_verbs(wn: &WordNet, lex: &Lexicon, verb: &str, deep: bool) -> Vec<String>
                 continue;
             };
             let mut words: Vec<String> = s.words.clone();
+            // Microwaving is cooking in a microwave: without one, a request to "nuke" is not
+            // just cooking.
+            let lacks_instrument = deep && crate::instruments::lacks_instrument(wn, lex, &s);
             let up: Vec<Synset> = s
                 .pointers
                 .iter()
-                .filter(|p| p.relation == Relation::Hypernym)
+                .filter(|p| p.relation == Relation::Hypernym && !lacks_instrument)
                 .filter_map(|p| wn.synset(PartOfSpeech::Verb, p.target.1))
                 .collect();
             for h in &up {
@@ -251,15 +258,24 @@ fn cue_verbs(wn: &WordNet, lex: &Lexicon, verb: &str, deep: bool) -> Vec<String>
                     }
                 }
             }
+            // "warm up" is "warm" itself with its particle, no other verb.
             for w in words {
-                if w != base && is_cue(&w) && !out.contains(&w) {
-                    out.push(w);
+                let own = w.split(' ').any(|x| x == base);
+                if own || !is_cue(&w) {
+                    continue;
+                }
+                // A verb made of an instrument's noun ("microwave", "nuke"): the cue verb in it.
+                let with = crate::instruments::with_instrument(wn, lex, &s, &w);
+                for w in with.into_iter().chain([w]) {
+                    if !out.contains(&w) {
+                        out.push(w);
+                    }
                 }
             }
         }
     }
     for w in further.into_iter().filter(|_| deep) {
-        if w != verb && is_cue(&w) && !out.contains(&w) {
+        if !w.split(' ').any(|x| x == verb) && is_cue(&w) && !out.contains(&w) {
             out.push(w);
         }
     }
@@ -384,6 +400,8 @@ enum Step {
     /// Left as said (`n` tokens), with the objects it may name, nearest first: the options a
     /// question about it offers first.
     Offer { n: usize, objects: Vec<ObjectId> },
+    /// Left out, one token: a part said right after the name of its `whole` ("chicken breast").
+    Drop { whole: String, why: String },
     /// Read as `with` (words), covering `n` tokens; a verb also lists its other candidates.
     Read {
         n: usize,
@@ -443,6 +461,25 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
         let words: Vec<&str> = form.split(' ').collect();
         i + 1 >= words.len() && raws[i + 1 - words.len()..=i] == words[..]
     };
+    // A part of an object ("chicken breast", "shut the door" of the fridge just named).
+    if let Some((o, adjacent)) = crate::parts::whole_of_part(wn, lex, raws, i) {
+        let whole = lex.spoken(o)[0].clone();
+        let why = format!(
+            "a {} is a part of a thing (WordNet): the {whole}'s",
+            raws[i]
+        );
+        // Right after the whole's name, the part adds nothing to it.
+        if adjacent {
+            return Step::Drop { whole, why };
+        }
+        return Step::Read {
+            n: 1,
+            with: whole,
+            basis: Basis::Part,
+            why,
+            verbs: Vec::new(),
+        };
+    }
     if let Some((o, form)) = head_of_form(wn, lex, raws[i], said_in_full) {
         return Step::Read {
             n: 1,
@@ -528,8 +565,11 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
     if after_det {
         return kept();
     }
-    if let Some(read) = verb_at(wn, lex, tokens, raws, i, false) {
-        return read;
+    // Opening a request the verb was read above, with more kinds than here.
+    if !opens {
+        if let Some(read) = verb_at(wn, lex, tokens, raws, i, false) {
+            return read;
+        }
     }
     kept()
 }
@@ -563,6 +603,16 @@ pub(crate) fn understand(lex: &Lexicon, tokens: &[Token]) -> Understood {
             Step::Keep(n) => {
                 out.extend(tokens[i..i + n].iter().cloned());
                 i += n;
+            }
+            Step::Drop { whole, why } => {
+                readings.push(Reading {
+                    said: raws[i].to_string(),
+                    read_as: whole,
+                    basis: Basis::Part,
+                    why,
+                    span: tokens[i].span.clone(),
+                });
+                i += 1;
             }
             Step::Offer { n, objects } => {
                 offers.push((tokens[i].span.start..tokens[i + n - 1].span.end, objects));

@@ -27,6 +27,7 @@ mod dialogue;
 mod explain;
 mod formula;
 mod frames;
+mod instruments;
 mod interpreter;
 mod items;
 mod kind_senses;
@@ -38,8 +39,10 @@ mod marks;
 mod parser;
 mod participles;
 mod particles;
+mod parts;
 #[cfg(test)]
 mod pass_tests;
+mod real_words;
 mod reread;
 mod resolve;
 mod scan;

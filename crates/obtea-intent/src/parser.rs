@@ -99,6 +99,14 @@ pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
     if let Some(wn) = &crate::knowledge::resources().wordnet {
         tokens = crate::compounds::join_other_compounds(wn, lex, tokens);
     }
+    let read = |t: &[crate::words::Token]| read_tokens(sc, lex, text, t);
+    crate::real_words::reread_real_words(lex, &tokens, read(&tokens), read)
+}
+
+/// [`parse`] of the tokens after the compounds are joined: a described state, else as said,
+/// else with knowledge.
+fn read_tokens(sc: &Scenario, lex: &Lexicon, text: &str, tokens: &[crate::words::Token]) -> Parse {
+    let tokens = tokens.to_vec();
     if let Some(p) = crate::reread::described_state(sc, lex, text, &tokens) {
         return p;
     }

@@ -99,7 +99,7 @@ pub(crate) fn respelled(
 }
 
 /// How many of the verbs knowledge offers for one unknown verb are tried.
-const MAX_VERB_CHOICES: usize = 4;
+const MAX_VERB_CHOICES: usize = 12;
 
 /// How many of the words a misspelling is as close to are tried.
 const MAX_SPELLING_CHOICES: usize = 4;
@@ -225,9 +225,12 @@ fn reread(
     let mut variants: Vec<(Vec<Token>, Option<VerbChoice>)> = vec![(tokens, None)];
     // Verb choices index the tokens; with words put back as said, only the first choice.
     if let Some((at, verbs)) = u.verb_choices.first().filter(|_| said.is_empty()) {
+        // The first choice may be a phrasal verb of several tokens ("switch off").
+        let first = verbs.first().map_or(1, |v| v.split_whitespace().count());
         for v in verbs.iter().skip(1).take(MAX_VERB_CHOICES - 1) {
             let mut t = u.tokens.clone();
-            t[*at].text = v.clone();
+            let with = crate::knowledge::replaced(&t[*at], v);
+            t.splice(*at..(*at + first).min(t.len()), with);
             variants.push((t, Some((u.tokens[*at].span.clone(), v.clone()))));
         }
     }

@@ -1,6 +1,8 @@
 //! Misspellings: a word that is neither English (Debian `wamerican`, WordNet's lemmas) nor known
 //! to the parser is read as the known word nearest to it by edit distance (`strsim`'s
-//! Damerau–Levenshtein: a swap of two letters is one edit), when that one is close and unique.
+//! Damerau–Levenshtein: a swap of two letters is one edit), when that one is close and unique;
+//! of words as far, one that differs by a doubled letter only is nearer ("papper" paper, not
+//! pepper).
 //!
 //! The words of the scenario's lexicon (its objects and phrases) come before the parser's
 //! function words: "flor" is the floor before it is "for", "wien" the wine before "when". Two
@@ -12,6 +14,7 @@
 use crate::knowledge::{parser_knows, replaced, Basis, Reading, Resources};
 use crate::lexicon::Lexicon;
 use crate::vocab::known_words;
+use crate::wordnet::{PartOfSpeech, WordNet};
 use crate::words::{key, Token};
 use obtea_scenario::{ObjectId, Scenario};
 use std::collections::BTreeSet;
@@ -22,6 +25,8 @@ use std::collections::BTreeSet;
 pub(crate) struct KnownWords {
     scenario: BTreeSet<String>,
     function: BTreeSet<String>,
+    /// The one-word names of the objects.
+    alone: BTreeSet<String>,
 }
 
 fn spellable(w: &str) -> bool {
@@ -31,25 +36,38 @@ fn spellable(w: &str) -> bool {
 impl KnownWords {
     pub(crate) fn build(sc: &Scenario, lex: &Lexicon) -> KnownWords {
         let mut scenario: BTreeSet<String> = BTreeSet::new();
+        let mut alone: BTreeSet<String> = BTreeSet::new();
         for o in 0..sc.objects.len() {
             for s in lex.spoken(o as ObjectId) {
                 scenario.extend(s.split_whitespace().map(str::to_string));
+                if !s.contains(' ') {
+                    alone.insert(s.clone());
+                }
             }
         }
         for p in &sc.lexicon.phrases {
             for s in &p.say {
-                scenario.extend(
-                    s.text
-                        .split_whitespace()
-                        .filter(|w| !w.starts_with('{'))
-                        .map(str::to_lowercase),
-                );
+                let words = s
+                    .text
+                    .split_whitespace()
+                    .filter(|w| !w.starts_with('{'))
+                    .map(str::to_lowercase);
+                scenario.extend(words);
             }
         }
         scenario.retain(|w| spellable(w));
         let mut function: BTreeSet<String> = known_words().map(str::to_string).collect();
         function.retain(|w| spellable(w) && !scenario.contains(w));
-        KnownWords { scenario, function }
+        KnownWords {
+            scenario,
+            function,
+            alone,
+        }
+    }
+
+    /// Whether `w` is a one-word name of an object.
+    pub(crate) fn names_alone(&self, w: &str) -> bool {
+        self.alone.contains(w)
     }
 }
 
@@ -71,21 +89,87 @@ fn edit_limit(w: &str) -> usize {
     }
 }
 
+/// Whether `a` and `b` differ by one letter doubled or undoubled ("papper" paper, "hal" hall):
+/// the commonest slip of all, nearer than another one-letter edit ("papper" pepper).
+pub(crate) fn doubling(a: &str, b: &str) -> bool {
+    let (long, short) = if a.len() > b.len() { (a, b) } else { (b, a) };
+    let l = long.as_bytes();
+    long.is_ascii()
+        && long.len() == short.len() + 1
+        && (1..l.len())
+            .any(|i| l[i] == l[i - 1] && format!("{}{}", &long[..i], &long[i + 1..]) == short)
+}
+
+/// The words of the scenario a real English word `w` may be a slip for. A word WordNet does not
+/// know (a name, "hal"; a function word, "of") may be one edit from the word meant (a doubled
+/// letter first), and a word of three letters or fewer only by a doubled letter ("of" off,
+/// "hal" hall: a two-letter word is one edit from too many). A word WordNet knows is a slip
+/// only for a variant spelling WordNet files in one synset with it ("lite" light: same first
+/// letter, at most three edits, not one of its own base forms). Only [`crate::real_words`]
+/// tries them, when nothing else reads the sentence.
+pub(crate) fn real_word_candidates(known: &KnownWords, wn: &WordNet, w: &str) -> Vec<String> {
+    const POS: [PartOfSpeech; 3] = [
+        PartOfSpeech::Noun,
+        PartOfSpeech::Verb,
+        PartOfSpeech::Adjective,
+    ];
+    if !wn.knows(w) {
+        let short = w.chars().count() <= 3;
+        let mut near: Vec<(bool, &String)> = known
+            .scenario
+            .iter()
+            .filter(|k| k.as_str() != w && strsim::damerau_levenshtein(w, k) == 1)
+            .map(|k| (!doubling(w, k), k))
+            .filter(|(other, _)| !(short && *other))
+            .collect();
+        near.sort();
+        return near.into_iter().map(|(_, k)| k.clone()).collect();
+    }
+    // Inflections and their lemmas are the word itself ("opened", open).
+    let lemmas =
+        |x: &str| -> Vec<String> { POS.iter().flat_map(|&p| wn.base_forms(p, x)).collect() };
+    let own = lemmas(w);
+    let mut out: Vec<String> = Vec::new();
+    for pos in POS {
+        let bases = wn.base_forms(pos, w);
+        for base in &bases {
+            for s in wn
+                .senses(pos, base)
+                .into_iter()
+                .filter_map(|o| wn.synset(pos, o))
+            {
+                for v in s.words {
+                    let variant = v != w
+                        && !own.contains(&v)
+                        && !lemmas(&v).iter().any(|l| own.contains(l))
+                        && v.chars().next() == w.chars().next()
+                        && strsim::damerau_levenshtein(w, &v) <= 3
+                        && known.scenario.contains(&v);
+                    if variant && !out.contains(&v) {
+                        out.push(v);
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
 /// The nearest known word(s) to the non-word `w`, within [`edit_limit`]: the scenario's words
 /// first, the function words when none of those is as close.
 pub(crate) fn spelling(known: &KnownWords, w: &str) -> Spelled {
     let limit = edit_limit(w);
     let nearest = |words: &BTreeSet<String>| -> (usize, Vec<String>) {
-        let mut best = (limit + 1, Vec::new());
+        let mut best = ((limit + 1, true), Vec::new());
         for k in words {
-            let d = strsim::damerau_levenshtein(w, k);
+            let d = (strsim::damerau_levenshtein(w, k), !doubling(w, k));
             if d < best.0 {
                 best = (d, vec![k.clone()]);
             } else if d == best.0 {
                 best.1.push(k.clone());
             }
         }
-        best
+        (best.0 .0, best.1)
     };
     let (ds, scenario) = nearest(&known.scenario);
     let (df, function) = nearest(&known.function);
@@ -161,6 +245,7 @@ mod tests {
         KnownWords {
             scenario: scenario.iter().map(|s| s.to_string()).collect(),
             function: function.iter().map(|s| s.to_string()).collect(),
+            alone: BTreeSet::new(),
         }
     }
 

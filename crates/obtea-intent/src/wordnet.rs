@@ -50,6 +50,11 @@ pub enum Relation {
     Similar,
     /// `^`: a related adjective of another cluster ("cold" also see "cool").
     AlsoSee,
+    /// `#p`: the target is a whole the synset is a part of ("breast" of a chicken).
+    PartOf,
+    /// `+`: a word of another part of speech derived from the same root ("microwave" the verb
+    /// and the oven).
+    Derivation,
     Other,
 }
 
@@ -265,6 +270,8 @@ impl WordNet {
                     "!" => Relation::Antonym,
                     "&" => Relation::Similar,
                     "^" => Relation::AlsoSee,
+                    "+" => Relation::Derivation,
+                    "#p" => Relation::PartOf,
                     _ => Relation::Other,
                 };
                 Some(Pointer {
