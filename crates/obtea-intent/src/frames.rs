@@ -622,5 +622,5 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
         b.end_state_condition();
     }
     crate::declaratives::locating_statements(items, &mut b.frames);
-    particles_distributed(lex, b.frames)
+    crate::elided::verbs_elided(particles_distributed(lex, b.frames))
 }

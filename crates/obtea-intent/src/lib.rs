@@ -24,6 +24,7 @@ mod candidates;
 mod compounds;
 mod declaratives;
 mod dialogue;
+mod elided;
 mod explain;
 mod formula;
 mod frames;
