@@ -216,8 +216,8 @@ fn opposites(wn: &WordNet, lex: &Lexicon, adj: &str) -> Vec<(String, String)> {
     out
 }
 
-/// The cue verbs of the lexicon that `verb` is a synonym (first) or a kind of (one step up, then
-/// two when `deep`: "snatch" → seize → take), in WordNet's sense order.
+/// The cue verbs of the lexicon that `verb` is a synonym (first, in any of its senses) or a kind
+/// of (one step up, then two when `deep`: "snatch" → seize → take), in WordNet's sense order.
 fn cue_verbs(wn: &WordNet, lex: &Lexicon, verb: &str, deep: bool) -> Vec<String> {
     // A phrasal verb WordNet files as one lemma ("switch off", the kind "kill" the engine is)
     // is a cue when the lexicon has its words as one cue.
@@ -231,11 +231,13 @@ fn cue_verbs(wn: &WordNet, lex: &Lexicon, verb: &str, deep: bool) -> Vec<String>
     let mut out: Vec<String> = Vec::new();
     // Synonyms and the kinds one step up first, in sense order; then two steps up.
     let mut further: Vec<String> = Vec::new();
+    let mut synonyms: Vec<String> = Vec::new();
     for base in wn.base_forms(PartOfSpeech::Verb, verb) {
         for sense in wn.senses(PartOfSpeech::Verb, &base) {
             let Some(s) = wn.synset(PartOfSpeech::Verb, sense) else {
                 continue;
             };
+            synonyms.extend(s.words.iter().cloned());
             let mut words: Vec<String> = s.words.clone();
             // Microwaving is cooking in a microwave: without one, a request to "nuke" is not
             // just cooking.
@@ -274,6 +276,9 @@ fn cue_verbs(wn: &WordNet, lex: &Lexicon, verb: &str, deep: bool) -> Vec<String>
             }
         }
     }
+    // A synonym in any sense before a kind in an earlier one ("fix" a meal is "make" it before
+    // "fix" anything is a kind of "take"); sense order within each.
+    out.sort_by_key(|w| !synonyms.contains(w));
     for w in further.into_iter().filter(|_| deep) {
         if !w.split(' ').any(|x| x == verb) && is_cue(&w) && !out.contains(&w) {
             out.push(w);

@@ -269,8 +269,19 @@ fn a_request_opening_verb_may_be_phrasal_or_two_kinds_up() {
             "{text}"
         );
     }
-    // A verb in the past narrates: "ordered" is not read as a cue.
+    // A phrasal cue WordNet has as one lemma: kill (the engine) is a kind of "switch off".
+    let vh = scenario("virtualhome.toml");
+    assert_eq!(
+        goal_and_basis(&Parser::new(&vh), "Kill the stove."),
+        (Some("IsSwitchedOff(stove)".into()), vec![Basis::Verb])
+    );
+    // A synonym in a later sense before a kind of an earlier one: fix (a meal) is make.
     let cafe = scenario("cafe.toml");
+    assert_eq!(
+        goal_and_basis(&Parser::new(&cafe), "Fix me a coffee."),
+        (Some("Exists(Coffee)".into()), vec![Basis::Verb])
+    );
+    // A verb in the past narrates: "ordered" is not read as a cue.
     let c =
         Parser::new(&cafe).parse("The customer at table three ordered a dessert; please serve it.");
     assert_eq!(c.goal_text.as_deref(), Some("On(Dessert,Table3)"));
