@@ -122,15 +122,49 @@ pub(crate) fn unknown_object_question(
     k: usize,
 ) -> Clarification {
     let x = &items[k];
+    let mut options = closest_objects(sc, lex, &x.text, cue_objects(lex, &items[..k]).as_ref(), 5);
+    // "the hall lite": an object named with the word said beside it, and one like it, fits best.
+    let partners = compound_partners(sc, lex, items, k);
+    options.retain(|o| !partners.contains(o));
+    options.splice(0..0, partners);
+    options.truncate(5);
     Clarification {
         reason: ClarifyReason::UnknownObject,
         question: format!(
             "This scenario has nothing called \"{}\". Which of these did you mean?",
             obtea_logic::echo(&x.text)
         ),
-        options: closest_objects(sc, lex, &x.text, cue_objects(lex, &items[..k]).as_ref(), 5),
+        options,
         span: Some(x.span.clone()),
     }
+}
+
+/// The objects (names) one of whose two-word spoken names has the word said right before or
+/// after the unknown item `k` and, in the unknown word's place, a word spelled like it ("hall
+/// lite": the hall light; a "ceiling fan" is no ceiling light), in order.
+fn compound_partners(sc: &Scenario, lex: &Lexicon, items: &[Item], k: usize) -> Vec<String> {
+    let said = items[k].text.to_lowercase();
+    let word = |j: Option<usize>| {
+        j.and_then(|j| items.get(j))
+            .filter(|y| matches!(y.it, It::Unknown { .. }) && !y.text.contains(' '))
+            .map(|y| y.text.to_lowercase())
+    };
+    let (before, after) = (word(k.checked_sub(1)), word(Some(k + 1)));
+    let like = |w: &str| strsim::damerau_levenshtein(w, &said) <= 3;
+    (0..sc.objects.len())
+        .filter(|&o| {
+            lex.spoken(o as ObjectId)
+                .iter()
+                .any(|s| match s.split(' ').collect::<Vec<_>>()[..] {
+                    [a, h] => {
+                        (before.as_deref() == Some(a) && like(h))
+                            || (after.as_deref() == Some(h) && like(a))
+                    }
+                    _ => false,
+                })
+        })
+        .map(|o| sc.objects[o].name.clone())
+        .collect()
 }
 
 /// One phrase per clause (between sentence ends, commas and "but") that has unaccounted
@@ -336,4 +370,21 @@ fn cue_objects(lex: &Lexicon, before: &[Item]) -> Option<BTreeSet<ObjectId>> {
         .copied()
         .collect();
     (!first.is_empty()).then_some(first)
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::test_support::parser;
+
+    #[test]
+    fn an_unknown_word_beside_a_word_of_a_name_offers_that_object_first() {
+        let cafe = parser("cafe");
+        let p = cafe.parse("switch off the hall lint");
+        let c = p.clarification.expect("asks about the lint");
+        assert_eq!(c.options.first().map(String::as_str), Some("HallLight"));
+        // A word unlike the name's other word gets no such preference.
+        let p = cafe.parse("Could you turn on the ceiling fan?");
+        let c = p.clarification.expect("asks about the fan");
+        assert_eq!(c.options.first().map(String::as_str), Some("AC"));
+    }
 }
