@@ -497,6 +497,16 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
     // Opening a request, a word is its verb before it is a noun ("dust the TV").
     let opens = i == 0 || tokens[i - 1].is_punct() || REQUEST_OPENERS.contains(&raws[i - 1]);
     if opens {
+        // "pull the plug on": the words a verb of the lexicon is defined with.
+        if let Some((v, n, def)) = crate::glosses::defined_verb(wn, lex, raws, i) {
+            return Step::Read {
+                n,
+                with: v.clone(),
+                basis: Basis::Verb,
+                why: format!("{v} is to \"{def} …\" (WordNet)"),
+                verbs: Vec::new(),
+            };
+        }
         if let Some(read) = verb_at(wn, lex, tokens, raws, i, true) {
             return read;
         }

@@ -28,6 +28,7 @@ mod elided;
 mod explain;
 mod formula;
 mod frames;
+mod glosses;
 mod instruments;
 mod interpreter;
 mod items;

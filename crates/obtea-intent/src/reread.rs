@@ -99,7 +99,7 @@ pub(crate) fn respelled(
 }
 
 /// How many of the verbs knowledge offers for one unknown verb are tried.
-const MAX_VERB_CHOICES: usize = 12;
+const MAX_VERB_CHOICES: usize = 4;
 
 /// How many of the words a misspelling is as close to are tried.
 const MAX_SPELLING_CHOICES: usize = 4;

@@ -27,6 +27,8 @@ pub(crate) struct KnownWords {
     function: BTreeSet<String>,
     /// The one-word names of the objects.
     alone: BTreeSet<String>,
+    /// The verbs of patterns that open with one word and a slot ("unplug {x}").
+    opening_verbs: BTreeSet<String>,
 }
 
 fn spellable(w: &str) -> bool {
@@ -37,6 +39,7 @@ impl KnownWords {
     pub(crate) fn build(sc: &Scenario, lex: &Lexicon) -> KnownWords {
         let mut scenario: BTreeSet<String> = BTreeSet::new();
         let mut alone: BTreeSet<String> = BTreeSet::new();
+        let mut opening_verbs: BTreeSet<String> = BTreeSet::new();
         for o in 0..sc.objects.len() {
             for s in lex.spoken(o as ObjectId) {
                 scenario.extend(s.split_whitespace().map(str::to_string));
@@ -53,6 +56,12 @@ impl KnownWords {
                     .filter(|w| !w.starts_with('{'))
                     .map(str::to_lowercase);
                 scenario.extend(words);
+                let said: Vec<&str> = s.text.split_whitespace().collect();
+                if let [v, slot, ..] = said[..] {
+                    if !v.starts_with('{') && slot.starts_with('{') {
+                        opening_verbs.insert(v.to_lowercase());
+                    }
+                }
             }
         }
         scenario.retain(|w| spellable(w));
@@ -62,7 +71,13 @@ impl KnownWords {
             scenario,
             function,
             alone,
+            opening_verbs,
         }
+    }
+
+    /// The verbs of patterns that open with one word and a slot ("unplug {x}").
+    pub(crate) fn opening_verbs(&self) -> impl Iterator<Item = &String> {
+        self.opening_verbs.iter()
     }
 
     /// Whether `w` is a one-word name of an object.
@@ -246,6 +261,7 @@ mod tests {
             scenario: scenario.iter().map(|s| s.to_string()).collect(),
             function: function.iter().map(|s| s.to_string()).collect(),
             alone: BTreeSet::new(),
+            opening_verbs: BTreeSet::new(),
         }
     }
 
