@@ -136,6 +136,44 @@ pub(crate) fn names_other_thing(
     !related(wn, &said_senses, own)
 }
 
+/// The tokens with the pieces of one written word split at its capitals joined again ("MacBook",
+/// "mac" and "book": one word the lexicon does not know), unless the lexicon reads them as one
+/// of its forms ("VacuumCup", "NFCJuice"): an unknown capitalised word before a known noun is
+/// no reason to read the noun inside it.
+pub(crate) fn join_split_words(lex: &Lexicon, text: &str, tokens: Vec<Token>) -> Vec<Token> {
+    let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
+    let mut out: Vec<Token> = Vec::with_capacity(tokens.len());
+    let mut i = 0;
+    while i < tokens.len() {
+        // The tokenizer gives the pieces of one written word that word's span.
+        let mut j = i + 1;
+        while j < tokens.len() && tokens[j].span == tokens[i].span {
+            j += 1;
+        }
+        let joined: String = tokens[i..j].iter().map(|t| t.text.as_str()).collect();
+        // Only letters split at capitals: no contraction ("do not" of "don't").
+        let split = j - i > 1
+            && joined.chars().all(|c| c.is_ascii_alphabetic())
+            && text
+                .get(tokens[i].span.clone())
+                .is_some_and(|w| w.eq_ignore_ascii_case(&joined));
+        let read_whole = lex
+            .longest(&keys[i..j])
+            .iter()
+            .any(|f| f.keys.len() >= j - i);
+        if split && !read_whole && lex.longest(&keys[i..i + 1]).is_empty() {
+            out.push(Token {
+                text: joined,
+                span: tokens[i].span.clone(),
+            });
+        } else {
+            out.extend(tokens[i..j].iter().cloned());
+        }
+        i = j;
+    }
+    out
+}
+
 /// The tokens with every two-word compound noun WordNet knows that names none of the objects
 /// its words name joined into one word ("hot chocolate"), which the lexicon does not know.
 pub(crate) fn join_other_compounds(wn: &WordNet, lex: &Lexicon, tokens: Vec<Token>) -> Vec<Token> {
@@ -215,6 +253,21 @@ mod tests {
         // Iced coffee is coffee; the lexicon's own "soft drink" and "table 2" stay as said.
         assert!(!joined(&lex, "an iced coffee").contains(&"iced coffee".into()));
         assert_eq!(joined(&lex, "a soft drink to table 2").len(), 6);
+    }
+
+    #[test]
+    fn a_word_split_at_its_capitals_is_one_unless_the_lexicon_reads_it() {
+        let (_, lex) = scenario("virtualhome.toml");
+        let words = |text: &str| -> Vec<String> {
+            join_split_words(&lex, text, tokenize(text))
+                .into_iter()
+                .map(|t| t.text)
+                .collect()
+        };
+        assert!(words("Power down my MacBook.").contains(&"macbook".into()));
+        let (_, cafe) = scenario("cafe.toml");
+        let split = join_split_words(&cafe, "a VacuumCup", tokenize("a VacuumCup"));
+        assert_eq!(split.len(), 3);
     }
 
     #[test]

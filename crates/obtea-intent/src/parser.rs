@@ -95,7 +95,7 @@ impl Parse {
 /// that leaves a question or words unused, once more with the words lexical knowledge reads
 /// ([`crate::reread`]).
 pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
-    let mut tokens = tokenize(text);
+    let mut tokens = crate::compounds::join_split_words(lex, text, tokenize(text));
     if let Some(wn) = &crate::knowledge::resources().wordnet {
         tokens = crate::compounds::join_other_compounds(wn, lex, tokens);
     }
