@@ -95,10 +95,18 @@ impl Parse {
 /// that leaves a question or words unused, once more with the words lexical knowledge reads
 /// ([`crate::reread`]).
 pub fn parse(sc: &Scenario, lex: &Lexicon, text: &str) -> Parse {
-    let mut tokens = tokenize(text);
+    let mut tokens = crate::compounds::join_split_words(lex, text, tokenize(text));
     if let Some(wn) = &crate::knowledge::resources().wordnet {
         tokens = crate::compounds::join_other_compounds(wn, lex, tokens);
     }
+    let read = |t: &[crate::words::Token]| read_tokens(sc, lex, text, t);
+    crate::real_words::reread_real_words(lex, &tokens, read(&tokens), read)
+}
+
+/// [`parse`] of the tokens after the compounds are joined: a described state, else as said,
+/// else with knowledge.
+fn read_tokens(sc: &Scenario, lex: &Lexicon, text: &str, tokens: &[crate::words::Token]) -> Parse {
+    let tokens = tokens.to_vec();
     if let Some(p) = crate::reread::described_state(sc, lex, text, &tokens) {
         return p;
     }
