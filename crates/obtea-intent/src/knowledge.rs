@@ -574,8 +574,9 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
         }
     }
     // A request says its verb in the plain form, not after a determiner: "deliver the desert"
-    // has no verb "desert", "the customer ordered" narrates.
-    let after_det = i > 0 && matches!(function_at(&raws[i - 1..]), Some((Function::Det, _)));
+    // has no verb "desert", "the customer ordered" narrates; nor inside the noun phrase a
+    // determiner opens ("make me a cheese sandwich": no verb "sandwich").
+    let after_det = in_noun_phrase(wn, lex, tokens, raws, i);
     let kept = || offer.unwrap_or(Step::Keep(1));
     if after_det {
         return kept();
@@ -587,6 +588,40 @@ fn step_at(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usiz
         }
     }
     kept()
+}
+
+/// Content words a determiner's noun phrase may hold before its head ("a cheese sandwich",
+/// "the big red mug").
+const NOUN_PHRASE_MODIFIERS: usize = 3;
+
+/// Whether the word at `i` follows a determiner with only modifiers between (at most
+/// [`NOUN_PHRASE_MODIFIERS`]): it is in the noun phrase the determiner opens, not a verb. A
+/// modifier is a word the parser does not know that is an adjective or a noun in the
+/// singular, as English noun modifiers are ("a cheese sandwich"); a plural noun ends the
+/// phrase, so the next word may be its verb ("the guests arrive"), and a word the lexicon
+/// reads ("the mop bucket") leaves the word to the rules that read it with it.
+fn in_noun_phrase(wn: &WordNet, lex: &Lexicon, tokens: &[Token], raws: &[&str], i: usize) -> bool {
+    for j in (i.saturating_sub(NOUN_PHRASE_MODIFIERS + 1)..i).rev() {
+        if tokens[j].is_punct() {
+            return false;
+        }
+        match function_at(&raws[j..]) {
+            Some((Function::Det, _)) => return true,
+            Some(_) => return false,
+            None => {}
+        }
+        if !lex.longest(&[key(raws[j])]).is_empty() {
+            return false;
+        }
+        // As said, not as the lexicon's key (which takes a plural to its singular).
+        let w = raws[j].to_lowercase();
+        let adjective = !wn.senses(PartOfSpeech::Adjective, &w).is_empty();
+        let singular_noun = wn.base_forms(PartOfSpeech::Noun, &w).first() == Some(&w);
+        if !adjective && !singular_noun {
+            return false;
+        }
+    }
+    false
 }
 
 /// The tokens with every word the parser would not know read through knowledge.

@@ -327,3 +327,17 @@ fn a_kind_is_read_inside_a_light_verb_phrase() {
         Some("IsClean(fridge)")
     );
 }
+
+#[test]
+fn a_word_inside_a_noun_phrase_is_no_verb() {
+    with_resources();
+    // "sandwich" is also a verb in WordNet; after "a tuna" it is the phrase's head, so the
+    // scenario lacking it is asked about, not read as the verb (it was "get up").
+    let rhs = scenario("robothow_small.toml");
+    let q = Parser::new(&rhs).parse("Would you make me a tuna sandwich?");
+    assert!(q.clarification.is_some(), "{:?}", q.goal_text);
+    // A plural noun ends the phrase: the next word may be its verb ("the guests arrive").
+    let cafe = scenario("cafe.toml");
+    let p = Parser::new(&cafe).parse("When the guests arrive, wipe table one.");
+    assert_eq!(p.goal_text.as_deref(), Some("IsClean(Table1)"));
+}
