@@ -25,6 +25,7 @@ const SETS: &[(&str, &str)] = &[
     ("cafe-unseen.txt", "cafe.toml"),
     ("cafe-blind1.txt", "cafe.toml"),
     ("cafe-blind2.txt", "cafe.toml"),
+    ("cafe-blind3.txt", "cafe.toml"),
     ("virtualhome-instructions.txt", "virtualhome.toml"),
     ("virtualhome-wordings.txt", "virtualhome.toml"),
     ("virtualhome-newcomers.txt", "virtualhome.toml"),
@@ -33,6 +34,7 @@ const SETS: &[(&str, &str)] = &[
     ("virtualhome-unseen.txt", "virtualhome.toml"),
     ("virtualhome-blind1.txt", "virtualhome.toml"),
     ("virtualhome-blind2.txt", "virtualhome.toml"),
+    ("virtualhome-blind3.txt", "virtualhome.toml"),
     ("robothow-small-wordings.txt", "robothow_small.toml"),
     ("robothow-small-newcomers.txt", "robothow_small.toml"),
     ("robothow-small-lexical.txt", "robothow_small.toml"),
@@ -40,6 +42,7 @@ const SETS: &[(&str, &str)] = &[
     ("robothow-small-unseen.txt", "robothow_small.toml"),
     ("robothow-small-blind1.txt", "robothow_small.toml"),
     ("robothow-small-blind2.txt", "robothow_small.toml"),
+    ("robothow-small-blind3.txt", "robothow_small.toml"),
 ];
 
 /// One instruction's answer as one line: the goal, or the question with its options.
@@ -232,5 +235,5 @@ fn unseen_sets_figures() {
 /// they joined the repository (docs/results.md, "Blind sets").
 #[test]
 fn blind_sets_figures() {
-    assert_figures(&["blind"], 4);
+    assert_figures(&["blind"], 17);
 }
