@@ -429,6 +429,33 @@ fn condition_end(items: &[Item], from: usize) -> usize {
         .map_or(items.len(), |p| from + p)
 }
 
+/// Where a condition of courtesy after `if` at `from - 1` ends (its comma): "if it's not too
+/// much trouble, …", "if you don't mind, …" — function words only up to a comma (no word the
+/// lexicon ignores either: it may be a verb the scenario lacks), so it names no thing, state or
+/// action.
+fn courtesy_end(items: &[Item], from: usize) -> Option<usize> {
+    let comma = from
+        + items[from..]
+            .iter()
+            .position(|x| !matches!(x.it, It::Func(_)))?;
+    let courteous = matches!(items[comma].it, It::Comma)
+        && comma > from
+        && !items[from..comma].iter().any(|x| {
+            matches!(
+                x.it,
+                It::Func(
+                    Function::Unavailable
+                        | Function::OutOf
+                        | Function::Then
+                        | Function::Otherwise
+                        | Function::If
+                        | Function::IfNo
+                )
+            )
+        });
+    courteous.then_some(comma)
+}
+
 /// Whether the mention after `before` follows a preposition of source (`from`, `off`, `out of`),
 /// determiners and unknown modifiers between.
 fn after_source(before: &[Item]) -> bool {
@@ -534,7 +561,12 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
                         .iter()
                         .any(|w| matches!(w.it, It::Func(Function::Unavailable | Function::OutOf)));
                     let mentions = window.iter().any(|w| matches!(w.it, It::Mention { .. }));
-                    if *f == Function::IfNo || unavailable {
+                    // "if it's not too much trouble", "if you don't mind": a condition of
+                    // courtesy names nothing, no state and no action; its negation is not
+                    // the request's.
+                    if let Some(end) = courtesy_end(items, k).filter(|_| *f == Function::If) {
+                        k = end;
+                    } else if *f == Function::IfNo || unavailable {
                         b.condition_clause(window, trailing(items, end));
                         k = end;
                     } else if mentions && trailing(items, end) {

@@ -125,3 +125,23 @@ fn an_unknown_modifier_of_a_shared_name_asks_which_one() {
     let p = it.parse("Put the zqx pillow on the bed.");
     assert_eq!(p.goal_text.as_deref(), Some("IsOn(pillow,bed)"));
 }
+
+#[test]
+fn a_condition_of_courtesy_does_not_negate_the_request() {
+    let sc = scenario("cafe.toml");
+    let it = Parser::new(&sc);
+    for (text, goal) in [
+        (
+            "Bring a coffee to table 2, and if you don't mind, switch the tube light on.",
+            "On(Coffee,Table2) & Active(TubeLight)",
+        ),
+        (
+            "If it's not too much trouble, could you mop the floor?",
+            "IsClean(Floor)",
+        ),
+    ] {
+        let p = it.parse(text);
+        assert!(p.clarification.is_none(), "{text}: {:?}", p.clarification);
+        assert_eq!(p.goal_text.as_deref(), Some(goal), "{text}");
+    }
+}
