@@ -369,11 +369,17 @@ fn demote_bare_prepositions(lex: &Lexicon, items: &mut [Item]) {
             && matches!(&items[k - 1].it, It::Mention { ids, .. }
                 if !ids.iter().any(|&o| takes_before(lex, relevant, o)));
         // "TV off, lamp on": right after its object, with no verb in the clause that has it as
-        // a particle, a pattern written "{x} on" is a request of its own.
+        // a particle, a pattern written "{x} on" is a request of its own — unless a
+        // determiner follows: "switch off the hall light on your way past" says where, not on.
         let word = key(&items[k].text);
+        let det_after = matches!(
+            items.get(k + 1).map(|x| &x.it),
+            Some(It::Func(Function::Det))
+        );
         let own = k > 0
             && matches!(items[k - 1].it, It::Mention { .. })
             && !locates_before
+            && !det_after
             && senses
                 .iter()
                 .any(|&(p, pat, first)| first && !lex.phrases[p].open_after[pat])

@@ -145,3 +145,24 @@ fn a_condition_of_courtesy_does_not_negate_the_request() {
         assert_eq!(p.goal_text.as_deref(), Some(goal), "{text}");
     }
 }
+
+#[test]
+fn on_before_a_determiner_says_where_not_on() {
+    let sc = scenario("cafe.toml");
+    let it = Parser::new(&sc);
+    for (text, goal) in [
+        (
+            "Turn off the tube light on your way out.",
+            "~Active(TubeLight)",
+        ),
+        // Right after its object and before nothing, "on" is still a request of its own.
+        (
+            "Switch the AC off and the tube light on, please.",
+            "~Active(AC) & Active(TubeLight)",
+        ),
+    ] {
+        let p = it.parse(text);
+        assert!(p.clarification.is_none(), "{text}: {:?}", p.clarification);
+        assert_eq!(p.goal_text.as_deref(), Some(goal), "{text}");
+    }
+}
