@@ -99,6 +99,13 @@ fn read(path: &Path) -> Result<Vec<u8>, WordNetError> {
 /// The synset offsets of the index line of `lemma` (`_` between words) in the sorted index
 /// file, most frequent sense first.
 fn index_lookup(index: &[u8], lemma: &str) -> Option<Vec<u32>> {
+    index_entry(index, lemma).map(|(offsets, _)| offsets)
+}
+
+/// A lemma's index line: its synset offsets, commonest sense first, and how many of those
+/// senses are tagged in WordNet's semantic concordance (`tagsense_cnt`, `man 5 wndb`: the
+/// senses with a frequency; the others were never seen in the tagged texts).
+fn index_entry(index: &[u8], lemma: &str) -> Option<(Vec<u32>, usize)> {
     let want = lemma.replace(' ', "_");
     let line_at = |mid: usize| {
         let start = index[..mid]
@@ -125,12 +132,13 @@ fn index_lookup(index: &[u8], lemma: &str) -> Option<Vec<u32>> {
             std::cmp::Ordering::Equal => {
                 let f: Vec<&str> = line.split_whitespace().collect();
                 let pointer_count: usize = f.get(3)?.parse().ok()?;
-                return Some(
-                    f.iter()
-                        .skip(6 + pointer_count)
-                        .filter_map(|o| o.parse().ok())
-                        .collect(),
-                );
+                let tagged: usize = f.get(5 + pointer_count)?.parse().ok()?;
+                let offsets = f
+                    .iter()
+                    .skip(6 + pointer_count)
+                    .filter_map(|o| o.parse().ok())
+                    .collect();
+                return Some((offsets, tagged));
             }
             std::cmp::Ordering::Less => lo = end + 1,
             std::cmp::Ordering::Greater => hi = start,
@@ -208,6 +216,12 @@ impl WordNet {
     /// The synsets of `lemma` (a base form, `_` or space between words), most frequent first.
     pub fn senses(&self, pos: PartOfSpeech, lemma: &str) -> Vec<u32> {
         index_lookup(&self.parts[&pos].index, lemma).unwrap_or_default()
+    }
+
+    /// How many of `lemma`'s senses (the first ones) WordNet's tagged texts saw (0 when none
+    /// or when it is no lemma).
+    pub fn tagged_senses(&self, pos: PartOfSpeech, lemma: &str) -> usize {
+        index_entry(&self.parts[&pos].index, lemma).map_or(0, |(_, tagged)| tagged)
     }
 
     /// The base forms of `word` that are lemmas of `pos` (the word itself first when it is one).

@@ -341,3 +341,17 @@ fn a_word_inside_a_noun_phrase_is_no_verb() {
     let p = Parser::new(&cafe).parse("When the guests arrive, wipe table one.");
     assert_eq!(p.goal_text.as_deref(), Some("IsClean(Table1)"));
 }
+
+#[test]
+fn a_word_seen_only_as_a_living_being_is_no_kind_of_food() {
+    with_resources();
+    // WordNet's tagged texts saw "dog" only as the animal; its fifth sense (a hot dog, a kind
+    // of meat) is no reason to read the cutlets.
+    let home = scenario("virtualhome.toml");
+    let q = Parser::new(&home).parse("Pick up the dog.");
+    assert!(q.clarification.is_some(), "{:?}", q.goal_text);
+    // "brownie" has no tagged sense (an elf, a Girl Scout, a cake): the cake reading stands.
+    let cafe = scenario("cafe.toml");
+    let p = Parser::new(&cafe).parse("A brownie for table 3, please.");
+    assert_eq!(p.goal_text.as_deref(), Some("On(Dessert,Table3)"));
+}
