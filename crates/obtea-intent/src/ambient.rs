@@ -593,34 +593,29 @@ mod tests {
     use crate::words::tokenize;
 
     fn goal(scenario: &str, text: &str) -> Option<String> {
-        let path = format!("{}/../../scenarios/{scenario}", env!("CARGO_MANIFEST_DIR"));
-        let sc = Scenario::from_file(&path).expect("scenario");
-        let lex = Lexicon::build(&sc).0;
-        let wn = crate::knowledge::resources()
-            .wordnet
-            .as_ref()
-            .expect("WordNet installed (scripts/test.sh)");
-        ambient_goal(&sc, &lex, wn, &tokenize(text)).and_then(|p| p.goal_text)
+        let p = crate::test_support::parser(scenario);
+        let wn = crate::test_support::installed_wordnet();
+        ambient_goal(p.scenario, &p.lexicon, wn, &tokenize(text)).and_then(|p| p.goal_text)
     }
 
     #[test]
     fn an_ambient_state_is_undone_by_what_the_scenario_offers() {
         // Heat: the AC keeps air cool; cold: the AC makes it, so off.
         assert_eq!(
-            goal("cafe.toml", "It's getting hot.").as_deref(),
+            goal("cafe", "It's getting hot.").as_deref(),
             Some("Active(AC)")
         );
         assert_eq!(
-            goal("cafe.toml", "it is so chilly in here").as_deref(),
+            goal("cafe", "it is so chilly in here").as_deref(),
             Some("~Active(AC)")
         );
         // A stative verb WordNet defines by its adjective: swelter is "be uncomfortably hot".
         assert_eq!(
-            goal("cafe.toml", "It's sweltering.").as_deref(),
+            goal("cafe", "It's sweltering.").as_deref(),
             Some("Active(AC)")
         );
         // Darkness: any one light.
-        let dark = goal("virtualhome.toml", "It's very dim in here.");
+        let dark = goal("virtualhome", "It's very dim in here.");
         assert_eq!(
             dark.as_deref(),
             Some("IsSwitchedOn(lightswitch) | IsSwitchedOn(tablelamp)")
@@ -631,20 +626,20 @@ mod tests {
     fn a_place_named_narrows_the_appliances() {
         // The hall light's names say the hallway (WordNet: hallway, hall); the tube light's do not.
         assert_eq!(
-            goal("cafe.toml", "It's so dark in the hallway I nearly tripped.").as_deref(),
+            goal("cafe", "It's so dark in the hallway I nearly tripped.").as_deref(),
             Some("Active(HallLight)")
         );
         assert_eq!(
-            goal("cafe.toml", "The hallway is so dark I can't see a thing.").as_deref(),
+            goal("cafe", "The hallway is so dark I can't see a thing.").as_deref(),
             Some("Active(HallLight)")
         );
         // A place no name says leaves them all; as the subject, no reading.
         assert_eq!(
-            goal("virtualhome.toml", "It's very dim in the kitchen.").as_deref(),
+            goal("virtualhome", "It's very dim in the kitchen.").as_deref(),
             Some("IsSwitchedOn(lightswitch) | IsSwitchedOn(tablelamp)")
         );
-        assert_eq!(goal("virtualhome.toml", "The kitchen is very dim."), None);
-        assert_eq!(goal("cafe.toml", "The coffee is so cold."), None);
+        assert_eq!(goal("virtualhome", "The kitchen is very dim."), None);
+        assert_eq!(goal("cafe", "The coffee is so cold."), None);
     }
 
     #[test]
@@ -677,26 +672,23 @@ mod tests {
     fn with_the_appliance_on_already_its_setting_is_left() {
         assert_eq!(
             goal(
-                "cafe.toml",
+                "cafe",
                 "The AC is running but it's still way too warm in here."
             )
             .as_deref(),
             Some("Low(ACTemperature)")
         );
         // Nothing said on: no concession.
-        assert_eq!(
-            goal("cafe.toml", "The AC is broken but it's still warm."),
-            None
-        );
+        assert_eq!(goal("cafe", "The AC is broken but it's still warm."), None);
     }
 
     #[test]
     fn anything_but_one_ambient_sentence_is_left_to_the_parser() {
-        assert_eq!(goal("cafe.toml", "It's late."), None);
-        assert_eq!(goal("cafe.toml", "It's hot, bring me a water."), None);
+        assert_eq!(goal("cafe", "It's late."), None);
+        assert_eq!(goal("cafe", "It's hot, bring me a water."), None);
         // An oven is used for "baking" (a satellite of hot): it does not make the heat.
-        assert_eq!(goal("virtualhome.toml", "It's getting hot in here."), None);
+        assert_eq!(goal("virtualhome", "It's getting hot in here."), None);
         // Nothing in RobotHow-small switches against the cold.
-        assert_eq!(goal("robothow_small.toml", "It is freezing in here."), None);
+        assert_eq!(goal("robothow_small", "It is freezing in here."), None);
     }
 }

@@ -219,18 +219,13 @@ mod tests {
     use crate::words::tokenize;
     use obtea_scenario::Scenario;
 
-    fn scenario(name: &str) -> (Scenario, Lexicon) {
-        let path = format!("{}/../../scenarios/{name}", env!("CARGO_MANIFEST_DIR"));
-        let sc = Scenario::from_file(&path).expect("scenario");
-        let lex = Lexicon::build(&sc).0;
-        (sc, lex)
+    fn scenario(name: &str) -> (&'static Scenario, Lexicon) {
+        let p = crate::test_support::parser(name);
+        (p.scenario, p.lexicon)
     }
 
     fn wordnet() -> &'static WordNet {
-        crate::knowledge::resources()
-            .wordnet
-            .as_ref()
-            .expect("WordNet installed (scripts/test.sh)")
+        crate::test_support::installed_wordnet()
     }
 
     fn joined(lex: &Lexicon, text: &str) -> Vec<String> {
@@ -246,7 +241,7 @@ mod tests {
 
     #[test]
     fn a_compound_of_another_kind_is_one_unknown_word() {
-        let (_, lex) = scenario("cafe.toml");
+        let (_, lex) = scenario("cafe");
         // Cocoa, a drink, is no chocolate bar; a coffee cup is no coffee.
         assert!(joined(&lex, "a mug of hot chocolate please").contains(&"hot chocolate".into()));
         assert!(joined(&lex, "wash the coffee cups").contains(&"coffee cups".into()));
@@ -257,7 +252,7 @@ mod tests {
 
     #[test]
     fn a_word_split_at_its_capitals_is_one_unless_the_lexicon_reads_it() {
-        let (_, lex) = scenario("virtualhome.toml");
+        let (_, lex) = scenario("virtualhome");
         let words = |text: &str| -> Vec<String> {
             join_split_words(&lex, text, tokenize(text))
                 .into_iter()
@@ -265,27 +260,27 @@ mod tests {
                 .collect()
         };
         assert!(words("Power down my MacBook.").contains(&"macbook".into()));
-        let (_, cafe) = scenario("cafe.toml");
+        let (_, cafe) = scenario("cafe");
         let split = join_split_words(&cafe, "a VacuumCup", tokenize("a VacuumCup"));
         assert_eq!(split.len(), 3);
     }
 
     #[test]
     fn a_name_part_names_the_object_only_when_wordnet_files_it_so() {
-        let (sc, lex) = scenario("robothow_small.toml");
+        let (sc, lex) = scenario("robothow_small");
         let wn = wordnet();
         // A microwave oven is a kitchen appliance, not an oven; a kitchen table is a table.
         assert!(names_other_thing(
             wn,
             &lex,
-            object(&sc, "microwave"),
+            object(sc, "microwave"),
             "oven",
             true
         ));
         assert!(!names_other_thing(
             wn,
             &lex,
-            object(&sc, "kitchentable"),
+            object(sc, "kitchentable"),
             "table",
             true
         ));
@@ -293,7 +288,7 @@ mod tests {
         assert!(!names_other_thing(
             wn,
             &lex,
-            object(&sc, "cutlets"),
+            object(sc, "cutlets"),
             "meat",
             true
         ));

@@ -21,6 +21,14 @@ pub(crate) fn goal(p: &Parser, text: &str) -> Option<String> {
         .flatten()
 }
 
+/// The installed WordNet, for tests of one rule's readings (scripts/test.sh installs it).
+pub(crate) fn installed_wordnet() -> &'static crate::wordnet::WordNet {
+    crate::knowledge::resources()
+        .wordnet
+        .as_ref()
+        .expect("WordNet installed (scripts/test.sh)")
+}
+
 /// Whether WordNet is installed (tests of its readings are skipped without it).
 pub(crate) fn wordnet() -> bool {
     crate::knowledge::resources().wordnet.is_some()

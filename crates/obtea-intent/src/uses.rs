@@ -276,10 +276,7 @@ mod tests {
 
     fn goal(text: &str) -> Option<String> {
         let p = crate::test_support::parser("virtualhome");
-        let wn = crate::knowledge::resources()
-            .wordnet
-            .as_ref()
-            .expect("WordNet installed (scripts/test.sh)");
+        let wn = crate::test_support::installed_wordnet();
         use_goal(p.scenario, &p.lexicon, wn, &tokenize(text)).and_then(|p| p.goal_text)
     }
 
