@@ -122,10 +122,11 @@ impl Explorer<'_> {
             if n & 1023 == 1023 {
                 self.check_deadline(s)?;
             }
-            if self.seen.contains(&(s.action, args.clone())) {
+            // Found once per domain action, whichever of its schemas found it.
+            let key = (s.action, args);
+            if self.seen.contains(&key) {
                 continue;
             }
-            let key = (si as u32, args);
             for x in &s.add {
                 let g: Vec<ObjId> = x.args.iter().map(|a| value(a, &key.1)).collect();
                 if let Some(m) = self.objs.type_error(&x.src.predicate, &g) {
@@ -149,8 +150,8 @@ impl Explorer<'_> {
                 self.file,
             )?;
             self.check_atoms(s)?;
-            self.seen.insert((s.action, key.1.clone()));
-            self.found.push(key);
+            self.found.push((si as u32, key.1.clone()));
+            self.seen.insert(key);
             if self.found.len() > self.opt.max_ground_actions {
                 return Err(self.ground_actions_limit(s));
             }
