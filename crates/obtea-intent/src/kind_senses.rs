@@ -11,17 +11,44 @@ use crate::lexicon::Lexicon;
 use crate::wordnet::{PartOfSpeech, WordNet};
 use obtea_scenario::ObjectId;
 
-/// The lexicographer file of the commonest sense about things of `word` (or of its base form).
-fn first_thing_file(wn: &WordNet, word: &str) -> Option<u8> {
+/// WordNet's lexicographer files of living beings (`noun.animal`, `noun.person`).
+const LIVING_FILES: [u8; 2] = [5, 18];
+
+/// `word`, then its base forms as nouns: where its senses are looked up.
+fn noun_lemmas(wn: &WordNet, word: &str) -> Vec<String> {
     let mut lemmas = vec![word.to_string()];
     lemmas.extend(wn.base_forms(PartOfSpeech::Noun, word));
-    lemmas.iter().find_map(|w| {
+    lemmas
+}
+
+/// The lexicographer file of the commonest sense about things of `word` (or of its base form).
+fn first_thing_file(wn: &WordNet, word: &str) -> Option<u8> {
+    noun_lemmas(wn, word).iter().find_map(|w| {
         wn.senses(PartOfSpeech::Noun, w)
             .into_iter()
             .filter_map(|s| wn.synset(PartOfSpeech::Noun, s))
             .map(|s| s.lexicographer_file)
             .find(|f| THING_FILES.contains(f))
     })
+}
+
+/// Whether every noun sense of `noun` (or of its first base form that is a lemma) that
+/// WordNet's tagged texts saw is a living being, and there is one ("dog": the animal; its
+/// fifth sense, the frankfurter, was never seen). A reading through such a word reaches a
+/// thing only through a sense nobody uses.
+pub(crate) fn mostly_living(wn: &WordNet, noun: &str) -> bool {
+    let Some((lemma, senses)) = noun_lemmas(wn, noun).into_iter().find_map(|w| {
+        let senses = wn.senses(PartOfSpeech::Noun, &w);
+        (!senses.is_empty()).then_some((w, senses))
+    }) else {
+        return false;
+    };
+    let tagged = wn.tagged_senses(PartOfSpeech::Noun, &lemma);
+    tagged > 0
+        && senses.iter().take(tagged).all(|&off| {
+            wn.synset(PartOfSpeech::Noun, off)
+                .is_some_and(|s| LIVING_FILES.contains(&s.lexicographer_file))
+        })
 }
 
 /// The kind of thing object `o` is: the lexicographer file most of its spoken forms name in their

@@ -122,11 +122,8 @@ fn levels(wn: &WordNet, noun: &str, towards: Relation) -> Vec<Vec<(String, u32)>
 /// it ([`Relation::Hyponym`]), at its nearest.
 fn reached(wn: &WordNet, lex: &Lexicon, noun: &str, towards: Relation) -> Vec<Reach> {
     let mut found: Vec<Reach> = Vec::new();
-    // A word whose senses seen in WordNet's tagged texts are all living beings ("dog": the
-    // animal; "a hot dog" is its fifth, never seen) reaches a thing only through a sense
-    // nobody uses: remote, asked about. A word with no tagged sense ("brownie": an elf, a
-    // Girl Scout, a cake) says nothing either way.
-    let living = mostly_living(wn, noun);
+    // A word seen only as a living being ("dog") reaches things remotely: asked about.
+    let living = crate::kind_senses::mostly_living(wn, noun);
     for (steps, words) in levels(wn, noun, towards).into_iter().enumerate() {
         for (w, off) in words {
             let common = wn
@@ -152,29 +149,6 @@ fn reached(wn: &WordNet, lex: &Lexicon, noun: &str, towards: Relation) -> Vec<Re
         }
     }
     found
-}
-
-/// WordNet's lexicographer files of living beings (`noun.animal`, `noun.person`).
-const LIVING_FILES: [u8; 2] = [5, 18];
-
-/// Whether every tagged noun sense of `noun` (or of its first base form that is a lemma) is a
-/// living being, and there is one.
-fn mostly_living(wn: &WordNet, noun: &str) -> bool {
-    let mut lemmas = vec![noun.to_string()];
-    lemmas.extend(wn.base_forms(PartOfSpeech::Noun, noun));
-    let Some(lemma) = lemmas
-        .iter()
-        .find(|w| !wn.senses(PartOfSpeech::Noun, w).is_empty())
-    else {
-        return false;
-    };
-    let tagged = wn.tagged_senses(PartOfSpeech::Noun, lemma);
-    let senses = wn.senses(PartOfSpeech::Noun, lemma);
-    tagged > 0
-        && senses.iter().take(tagged).all(|&off| {
-            wn.synset(PartOfSpeech::Noun, off)
-                .is_some_and(|s| LIVING_FILES.contains(&s.lexicographer_file))
-        })
 }
 
 /// Whether `via` is a word of the object's name, so more general than the object: the frying
