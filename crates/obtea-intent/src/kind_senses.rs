@@ -37,13 +37,13 @@ fn first_thing_file(wn: &WordNet, word: &str) -> Option<u8> {
 /// fifth sense, the frankfurter, was never seen). A reading through such a word reaches a
 /// thing only through a sense nobody uses.
 pub(crate) fn mostly_living(wn: &WordNet, noun: &str) -> bool {
-    let Some((lemma, senses)) = noun_lemmas(wn, noun).into_iter().find_map(|w| {
-        let senses = wn.senses(PartOfSpeech::Noun, &w);
-        (!senses.is_empty()).then_some((w, senses))
-    }) else {
+    let Some((senses, tagged)) = noun_lemmas(wn, noun)
+        .iter()
+        .map(|w| wn.senses_tagged(PartOfSpeech::Noun, w))
+        .find(|(senses, _)| !senses.is_empty())
+    else {
         return false;
     };
-    let tagged = wn.tagged_senses(PartOfSpeech::Noun, &lemma);
     tagged > 0
         && senses.iter().take(tagged).all(|&off| {
             wn.synset(PartOfSpeech::Noun, off)

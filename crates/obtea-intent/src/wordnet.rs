@@ -218,10 +218,10 @@ impl WordNet {
         index_lookup(&self.parts[&pos].index, lemma).unwrap_or_default()
     }
 
-    /// How many of `lemma`'s senses (the first ones) WordNet's tagged texts saw (0 when none
-    /// or when it is no lemma).
-    pub fn tagged_senses(&self, pos: PartOfSpeech, lemma: &str) -> usize {
-        index_entry(&self.parts[&pos].index, lemma).map_or(0, |(_, tagged)| tagged)
+    /// [`WordNet::senses`] of `lemma`, with how many of them (the first ones) WordNet's tagged
+    /// texts saw (none and 0 when it is no lemma).
+    pub fn senses_tagged(&self, pos: PartOfSpeech, lemma: &str) -> (Vec<u32>, usize) {
+        index_entry(&self.parts[&pos].index, lemma).unwrap_or_default()
     }
 
     /// The base forms of `word` that are lemmas of `pos` (the word itself first when it is one).
