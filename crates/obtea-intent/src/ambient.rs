@@ -80,7 +80,7 @@ struct Ambient<'a> {
 /// hallway"), a result clause after "so" ("so dark I can't see"), or the end.
 fn ambient_adjective(tokens: &[Token]) -> Option<Ambient<'_>> {
     let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
-    if raws.iter().filter(|w| **w == ".").count() > 1 || raws.contains(&",") {
+    if crate::words::several_sentences(&raws) || raws.contains(&",") {
         return None;
     }
     let be = |w: Option<&&str>| matches!(w, Some(&"is" | &"was" | &"gets" | &"feels"));
@@ -427,7 +427,7 @@ pub(crate) fn through_goal(
     tokens: &[Token],
 ) -> Option<Parse> {
     let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
-    if raws.iter().filter(|w| **w == ".").count() > 1 {
+    if crate::words::several_sentences(&raws) {
         return None;
     }
     let weather = raws.iter().any(|w| {

@@ -55,7 +55,7 @@ pub(crate) fn use_goal(
     tokens: &[Token],
 ) -> Option<Parse> {
     let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
-    if raws.iter().filter(|w| **w == ".").count() > 1 || raws.contains(&",") {
+    if crate::words::several_sentences(&raws) || raws.contains(&",") {
         return None;
     }
     let opens = |list: &[&[&str]]| {

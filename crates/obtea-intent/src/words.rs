@@ -363,6 +363,12 @@ pub fn number_words(n: u32) -> (Vec<String>, Vec<String>) {
     (card, ord)
 }
 
+/// Whether the tokens (as said) hold more than one sentence: the whole-instruction readings of
+/// a described state or a use stand only for one.
+pub(crate) fn several_sentences(raws: &[&str]) -> bool {
+    raws.iter().filter(|w| **w == ".").count() > 1
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
