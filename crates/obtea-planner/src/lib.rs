@@ -46,6 +46,7 @@ mod backward;
 mod bits;
 mod budget;
 mod compact;
+pub mod conditional;
 mod context;
 mod forward;
 mod hashing;

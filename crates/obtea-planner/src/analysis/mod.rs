@@ -2,5 +2,5 @@
 //! (`reach`), and the LM-cut heuristic (`lmcut`, over a radix heap) the forward A* uses.
 
 pub(crate) mod lmcut;
-mod radix;
+pub(crate) mod radix;
 pub(crate) mod reach;
