@@ -88,15 +88,17 @@ def test_pddl_grounding_error_names_the_problem_file(repo):
     assert e.value.kind == "invalid"
 
 
-def test_pddl_goal_over_the_dnf_cap_is_invalid_like_a_goal_string(repo):
-    """A goal whose DNF exceeds the cap is refused as the goal's defect (`invalid`, the CLI's
-    exit 3), as the same goal given as a string is; only time or memory make a `limit`."""
+def test_pddl_goal_over_the_dnf_cap_is_planned_as_a_formula(repo):
+    """A goal whose DNF exceeds the cap is planned as a formula at import: the scenario holds
+    the optimal plan's steps and its goal is the conjunction that plan reaches, which implies
+    the problem's goal; the cost is the one found with the DNF written out."""
     d = repo / "tests" / "pddl"
     dt, pt = (d / "lights-domain.pddl").read_text(), (d / "lights-p1.pddl").read_text()
-    with pytest.raises(obtea_rs.PddlError) as e:
-        obtea_rs.Scenario.from_pddl_text(dt, pt, max_dnf_terms=1)
-    assert e.value.kind == "invalid" and e.value.file == "problem.pddl"
-    obtea_rs.Scenario.from_pddl_text(dt, pt, max_dnf_terms=2)  # its goal has two terms
+    whole, _ = obtea_rs.Scenario.from_pddl_text(dt, pt, max_dnf_terms=2)  # its goal has two terms
+    sc, goal = obtea_rs.Scenario.from_pddl_text(dt, pt, max_dnf_terms=1)
+    assert "planned as a formula" in sc.description
+    assert "|" not in goal.text and "lit(main)" in goal.text and "~lit(desk)" in goal.text
+    assert obtea_rs.plan(sc, goal).cost == obtea_rs.plan(whole).cost
 
 
 def test_pddl_error_kind_survives_pickling():

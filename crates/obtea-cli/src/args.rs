@@ -126,11 +126,13 @@ impl LimitArgs {
         }
     }
 
-    /// Bounds on grounding a PDDL task: the call's deadline and the DNF term cap of its goal.
+    /// Bounds on grounding a PDDL task: the call's deadline, the DNF term cap of its goal and
+    /// `--max-memory` for the search at import of actions kept with conditional effects.
     pub fn ground_options(&self) -> obtea_pddl::GroundOptions {
         obtea_pddl::GroundOptions {
             deadline: self.deadline(),
             max_dnf_terms: self.max_dnf_terms,
+            max_search_bytes: self.max_memory_mib.saturating_mul(1 << 20),
             ..Default::default()
         }
     }

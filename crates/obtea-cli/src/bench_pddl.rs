@@ -305,7 +305,12 @@ fn run_one(domain: &Path, problem: &Path, a: &BenchPddlArgs, inputs: &Inputs) ->
         deadline: Instant::now().checked_add(timeout),
         ..Default::default()
     };
-    let (sc, goal) = inputs.pddl(domain, problem, &opt)?;
+    let imported = inputs.pddl(domain, problem, &opt)?;
+    let (sc, goal) = (imported.scenario, imported.goal);
+    // With ground actions kept native, the search happens at import: count it as planning
+    // (grounding is not, as for every other task).
+    let import_expanded = imported.stats.conditional_expanded.unwrap_or(0);
+    let import_time = imported.stats.conditional_search_time.unwrap_or_default();
     let algorithm = match &a.planner {
         Some(p) => p
             .parse()
@@ -334,7 +339,8 @@ fn run_one(domain: &Path, problem: &Path, a: &BenchPddlArgs, inputs: &Inputs) ->
         .iter()
         .max_by_key(|s| s.peak_bytes)
         .map(|s| s.peak_bytes as f64 / s.explored.max(1) as f64);
-    let out = json!({"cost": r.cost, "expanded": r.expanded, "time_s": r.time.as_secs_f64(),
+    let out = json!({"cost": r.cost, "expanded": r.expanded as u64 + import_expanded,
+        "time_s": (r.time + import_time).as_secs_f64(),
         "bytes_per_state": bytes_per_state, "simulated_cost": sim.cost, "actions": actions});
     Ok(write_stdout(&format!("{out}\n"))?)
 }

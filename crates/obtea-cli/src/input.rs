@@ -96,12 +96,11 @@ impl Inputs {
         domain: &Path,
         problem: &Path,
         opt: &obtea_pddl::GroundOptions,
-    ) -> Result<(Scenario, Goal), InputError> {
+    ) -> Result<obtea_pddl::Imported, InputError> {
         let (dt, pt) = (self.read(domain)?, self.read(problem)?);
         let d = obtea_pddl::parse_domain(&domain.display().to_string(), &dt)?;
         let p = obtea_pddl::parse_problem(&problem.display().to_string(), &pt)?;
-        let imported = obtea_pddl::to_scenario_with(&d, &p, opt)?;
-        Ok((imported.scenario, imported.goal))
+        Ok(obtea_pddl::to_scenario_with(&d, &p, opt)?)
     }
 
     /// The goals of a goal file. A file with a line starting with `Goals:` is a BTPG

@@ -66,8 +66,18 @@ pub struct PlanArgs {
 pub fn load_plan_input(inputs: &Inputs, a: &PlanArgs) -> CliResult<(Scenario, Option<Goal>)> {
     match (&a.scenario, &a.domain, &a.problem) {
         (_, Some(d), Some(p)) => {
-            let (sc, g) = inputs.pddl(d, p, &a.planner.search.limits.ground_options())?;
-            Ok((sc, Some(g)))
+            // Another goal or start state: the task must not be planned at import for the
+            // problem's goal (obtea-pddl's `native.rs`), whose scenario holds that plan only.
+            let other = a.goal.is_some()
+                || a.instruction.is_some()
+                || a.goals_file.is_some()
+                || a.state.is_some();
+            let opt = obtea_pddl::GroundOptions {
+                plan_at_import: !other,
+                ..a.planner.search.limits.ground_options()
+            };
+            let imported = inputs.pddl(d, p, &opt)?;
+            Ok((imported.scenario, Some(imported.goal)))
         }
         (Some(s), _, _) => {
             let limits = obtea_scenario::GroundingLimits {

@@ -183,7 +183,7 @@ fn a_goal_line_stopped_by_a_dnf_limit_counts_as_a_limit_not_invalid() {
 }
 
 #[test]
-fn a_pddl_goal_over_the_dnf_term_cap_exits_3_like_goal() {
+fn a_pddl_goal_over_the_dnf_term_cap_is_planned_as_a_formula_and_with_goal_exits_3() {
     let dir = scratch("pddldnf");
     let d = write(
         &dir,
@@ -202,7 +202,7 @@ fn a_pddl_goal_over_the_dnf_term_cap_exits_3_like_goal() {
         ),
     );
     let r = run(&dir, &["plan", "--domain", &d, "--problem", &p]);
-    assert_eq!(r.code, Some(3), "{}", r.stderr);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
     let goal: Vec<String> = (0..13).map(|i| format!("(p(o{i}) | q(o{i}))")).collect();
     let r = run(
         &dir,

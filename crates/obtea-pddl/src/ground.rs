@@ -40,7 +40,7 @@ use crate::objects::{ObjId, Objects};
 use crate::parse::parse_cost;
 use crate::reach::{Explorer, Facts, GroundOptions};
 use crate::schema::{action_name, schema, value, SAtom, Schema};
-use crate::variants::compile;
+use crate::variants::{compile, Compiled, Native};
 use obtea_logic::{Atom, Formula, Span};
 use std::collections::{HashMap, HashSet};
 
@@ -53,6 +53,16 @@ pub struct GroundStats {
     pub ground_actions: usize,
     /// Rounds of the relaxed exploration.
     pub rounds: usize,
+    /// Ground actions kept with their conditional effects (too many cases to compile).
+    pub conditional_actions: usize,
+    /// The task was planned at import (actions kept with their conditional effects, or a
+    /// goal whose DNF is over the cap: `native.rs`), so the scenario holds only the steps of
+    /// the optimal plan for the problem's goal from its initial state.
+    pub planned_at_import: bool,
+    /// States the import's search expanded, when it ran (`obtea_planner::conditional`).
+    pub conditional_expanded: Option<u64>,
+    /// The time that search took (grounding excluded).
+    pub conditional_search_time: Option<std::time::Duration>,
 }
 
 /// A ground action as obtea's builder takes it: names of atoms, `~` for negated preconditions.
@@ -64,13 +74,43 @@ pub(crate) struct GroundSpec {
     pub cost: u64,
 }
 
+/// A ground action kept with its conditional effects, over fact ids.
+pub(crate) struct NativeSpec {
+    pub name: String,
+    pub cost: u64,
+    pub native: Native,
+}
+
+/// What grounding found.
+pub(crate) struct Grounded {
+    pub specs: Vec<GroundSpec>,
+    pub natives: Vec<NativeSpec>,
+    /// The facts reached (ids are indices), for [`Grounded::fact_names`].
+    pub facts: Facts,
+    pub pred_names: Vec<String>,
+    /// The initial state is the facts `0..initial_atoms`.
+    pub initial_atoms: usize,
+    pub stats: GroundStats,
+    /// The goal grounded, when it has quantifiers or derived atoms.
+    pub goal: Option<Formula>,
+}
+
+impl Grounded {
+    /// Each fact's name, by id.
+    pub fn fact_names(&self, objs: &Objects) -> Vec<String> {
+        (0..self.facts.atoms.len() as u32)
+            .map(|id| fact_name(&self.facts, objs, id, &self.pred_names))
+            .collect()
+    }
+}
+
 /// The reachable ground actions of a domain + problem (see the module doc).
 pub(crate) fn ground(
     d: &Domain,
     pr: &Problem,
     objs: &Objects,
     opt: &GroundOptions,
-) -> Result<(Vec<GroundSpec>, GroundStats, Option<Formula>), PddlError> {
+) -> Result<Grounded, PddlError> {
     let pred_ids: HashMap<&str, u32> = d
         .predicates
         .iter()
@@ -173,8 +213,10 @@ pub(crate) fn ground(
         work: 0,
     };
     let pred_names: Vec<String> = d.predicates.iter().map(|p| p.name.clone()).collect();
-    let specs = specs(pr, &schemas, &explore, &mut g, n_init, opt, &pred_names)?;
-    stats.ground_actions = specs.len();
+    let (specs, natives) = specs(pr, &schemas, &explore, &mut g, n_init, opt, &pred_names)?;
+    stats.ground_actions = specs.len() + natives.len();
+    stats.conditional_actions = natives.len();
+
     let goal = if needs_grounding(&pr.goal, &g) {
         g.file = &pr.file;
         let gg = g.ground(&pr.goal, true, &mut Binding::new())?;
@@ -182,7 +224,15 @@ pub(crate) fn ground(
     } else {
         None
     };
-    Ok((specs, stats, goal))
+    Ok(Grounded {
+        specs,
+        natives,
+        facts: explore.facts,
+        pred_names,
+        initial_atoms: n_init,
+        stats,
+        goal,
+    })
 }
 
 /// The atoms `effects` may add or delete.
@@ -259,7 +309,7 @@ fn ground_checked(objs: &Objects, a: &AtomT, file: &str) -> Result<Vec<ObjId>, P
 
 /// The ground actions found as builder input: static and never-true literals dropped (see the
 /// module doc), costs resolved; an ADL action becomes its variants (`variants.rs`), named
-/// `name#k` when there are several.
+/// `name#k` when there are several, or is kept with its conditional effects.
 fn specs(
     pr: &Problem,
     schemas: &[Schema],
@@ -268,9 +318,10 @@ fn specs(
     n_init: usize,
     opt: &GroundOptions,
     preds: &[String],
-) -> Result<Vec<GroundSpec>, PddlError> {
+) -> Result<(Vec<GroundSpec>, Vec<NativeSpec>), PddlError> {
     let objs = g.objs;
     let mut out = Vec::with_capacity(ex.found.len());
+    let mut natives = Vec::new();
     let mut atoms: Vec<ActAtoms> = Vec::with_capacity(ex.found.len());
     for (n, (si, args)) in ex.found.iter().enumerate() {
         let s = &schemas[*si as usize];
@@ -280,7 +331,14 @@ fn specs(
         }
         let name = action_name(objs, s.def, args);
         let found = if s.def.is_adl() {
-            adl_specs(g, s.def, args, opt, preds)?
+            match adl_specs(g, s.def, args, opt, preds)? {
+                Ok(found) => found,
+                Err(native) => {
+                    let cost = cost_of(pr, objs, s.def, args, &name, g.file)?;
+                    natives.push(NativeSpec { name, cost, native });
+                    continue;
+                }
+            }
         } else {
             strips_spec(s, args, ex, objs).into_iter().collect()
         };
@@ -298,7 +356,7 @@ fn specs(
             };
             out.push(spec);
             atoms.push(ids);
-            if out.len() > opt.max_ground_actions {
+            if out.len() + natives.len() > opt.max_ground_actions {
                 return Err(PddlError::at(
                     K::Limit,
                     g.file,
@@ -312,11 +370,12 @@ fn specs(
         }
     }
     let keep = mutex::consistent(&ex.facts.atoms, n_init, &atoms);
-    Ok(out
+    let out = out
         .into_iter()
         .zip(keep)
         .filter_map(|(a, k)| k.then_some(a))
-        .collect())
+        .collect();
+    Ok((out, natives))
 }
 
 /// The atom's name as the builder takes it.
@@ -329,14 +388,16 @@ fn fact_name(facts: &Facts, objs: &Objects, id: u32, preds: &[String]) -> String
     ground_name(&preds[*p as usize], &names)
 }
 
-/// The variants of an ADL ground action as builder input (name and cost set by the caller).
+/// The variants of an ADL ground action as builder input (name and cost set by the caller),
+/// or the action kept native when it has too many.
+#[allow(clippy::type_complexity)]
 fn adl_specs(
     g: &mut Grounder,
     def: &ActionDef,
     args: &[ObjId],
     opt: &GroundOptions,
     preds: &[String],
-) -> Result<Vec<(GroundSpec, ActAtoms)>, PddlError> {
+) -> Result<Result<Vec<(GroundSpec, ActAtoms)>, Native>, PddlError> {
     let mut b = bind(&def.params, args);
     let pre_cond = match &def.pre_full {
         Some(c) => c.clone(),
@@ -349,11 +410,14 @@ fn adl_specs(
     };
     let pre = g.ground(&pre_cond, true, &mut b)?;
     if pre == G::Const(false) {
-        return Ok(vec![]);
+        return Ok(Ok(vec![]));
     }
     let facts = g.facts;
-    let variants = compile(g, def, args, &pre, opt.max_variants)?;
-    Ok(variants
+    let variants = match compile(g, def, args, &pre, opt.max_variants)? {
+        Compiled::Variants(v) => v,
+        Compiled::Native(n) => return Ok(Err(n)),
+    };
+    Ok(Ok(variants
         .into_iter()
         .map(|v| {
             let name = |id: u32| fact_name(facts, g.objs, id, preds);
@@ -381,7 +445,7 @@ fn adl_specs(
             };
             (spec, ids)
         })
-        .collect())
+        .collect()))
 }
 
 /// A STRIPS ground action as builder input (name and cost set by the caller); `None` when it

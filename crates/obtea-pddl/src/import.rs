@@ -60,11 +60,36 @@ pub fn to_scenario_with(
     }
     let objs = Objects::new(d, pr)?;
     check_values(d, pr, &objs)?;
-    let (actions, stats, grounded_goal) = ground(d, pr, &objs, opt)?;
-    let formula = match grounded_goal {
+    let mut grounded = ground(d, pr, &objs, opt)?;
+    let formula = match grounded.goal.take() {
         Some(f) => f,
         None => goal_formula(&pr.goal, &objs, &pr.file)?,
     };
+    // A goal whose DNF is over the cap is planned as a formula at import (`native.rs`).
+    let big_goal = opt.plan_at_import
+        && matches!(
+            formula.dnf(opt.max_dnf_terms),
+            Err(obtea_logic::DnfError::TooManyTerms { .. })
+        );
+    if let (false, Some(n)) = (opt.plan_at_import, grounded.natives.first()) {
+        return Err(PddlError::in_file(
+            K::Unsupported,
+            &pr.file,
+            format!(
+                "`{}` (and {} more ground actions) has too many cases of conditional effects to compile; such a task is planned at import, for the problem's goal from its initial state only",
+                n.name,
+                grounded.natives.len() - 1
+            ),
+        ));
+    }
+    let (actions, formula) = if grounded.natives.is_empty() && !big_goal {
+        (std::mem::take(&mut grounded.specs), formula)
+    } else {
+        let (specs, reached) =
+            crate::native::plan_steps(&mut grounded, &objs, &formula, big_goal, opt, &pr.file)?;
+        (specs, reached.unwrap_or(formula))
+    };
+    let stats = grounded.stats;
     let mut b = ScenarioBuilder::new(&pr.name);
     // Only the atoms that matter are held: the initial ones, those of the reachable ground
     // actions, and the goal's. Any other type-correct atom is never true, which the goal
@@ -78,7 +103,19 @@ pub fn to_scenario_with(
         deadline: opt.deadline,
         ..Default::default()
     });
-    b.description(&format!("PDDL domain `{}`, problem `{}`", d.name, pr.name));
+    let mut description = format!("PDDL domain `{}`, problem `{}`", d.name, pr.name);
+    if big_goal {
+        description.push_str(&format!(
+            "; the goal's DNF has more than {} terms, so it was planned as a formula at import and the goal here is the conjunction the optimal plan reaches, which implies it",
+            opt.max_dnf_terms
+        ));
+    } else if stats.conditional_actions > 0 {
+        description.push_str(&format!(
+            "; {} ground actions kept with their conditional effects, so only the steps of the optimal plan for the problem's goal from its initial state (planned at import)",
+            stats.conditional_actions
+        ));
+    }
+    b.description(&description);
     for (t, members) in &objs.members {
         let names: Vec<&str> = members
             .iter()

@@ -7,7 +7,9 @@
 //! …))` with `f`'s values from `:init`), `:init`, and a `:goal`; and ADL: `forall`, `exists`,
 //! `imply`, `or` and negated conjunctions in preconditions, goals and effect conditions,
 //! universal and conditional effects, and `:derived` predicates, all compiled exactly into
-//! STRIPS-with-negation ground actions (`adl`, `derived`, `variants`). Durative actions,
+//! STRIPS-with-negation ground actions (`adl`, `derived`, `variants`) — or, for an action with
+//! more cases of its conditional effects than [`GroundOptions::max_variants`], kept native and
+//! planned at import, the scenario holding the optimal plan's specialised steps (`native`). Durative actions,
 //! numeric fluents and the like are a [`PddlErrorKind::Unsupported`] error at their
 //! `file:line:col`. Names are lower-cased.
 //!
@@ -19,6 +21,7 @@
 //!   evaluated away; a disjunctive precondition explored per disjunct; costs required of reachable actions only; bounded by [`GroundOptions`]);
 //! - `adl`, `derived`, `variants`: an ADL ground action's conditions grounded (derived atoms
 //!   replaced by their formulas) and the action compiled into STRIPS-with-negation variants;
+//! - `native`: a task with actions kept native planned at import, its plan's steps specialised;
 //! - `import`: the obtea [`obtea_scenario::Scenario`] and the checked goal ([`Imported`]);
 //! - `validate`: replays a plan on the PDDL task itself, with ADL semantics ([`validate_plan`]), for tests and
 //!   `obtea bench pddl`;
@@ -34,6 +37,7 @@ mod export;
 mod ground;
 mod import;
 mod mutex;
+mod native;
 mod objects;
 pub mod parse;
 mod parse_action;

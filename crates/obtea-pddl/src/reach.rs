@@ -23,24 +23,39 @@ pub struct GroundOptions {
     /// action (precondition, effect condition, derived atom).
     pub max_dnf_terms: usize,
     /// Most STRIPS ground actions one ADL ground action may compile into (cases of its
-    /// disjunctive precondition and conditional effects); the ground-action limit bounds
-    /// their total.
+    /// disjunctive precondition and conditional effects); an action with more is kept with
+    /// its conditional effects and the task is planned at import (`native.rs`). The
+    /// ground-action limit bounds their total.
     pub max_variants: usize,
     /// Most candidate bindings the exploration may examine (each costs time even when a
     /// filter such as `(not (= ?x ?y))` rejects it): bounds the work without a deadline.
     pub max_bindings: u64,
+    /// Bytes the search at import may take when ground actions are kept with their conditional
+    /// effects (`native.rs`).
+    pub max_search_bytes: usize,
+    /// Whether a task that needs it may be planned at import (`native.rs`). Off when the
+    /// caller will plan another goal or from another state: then an action with too many
+    /// cases is refused (`Unsupported`) and a goal over the DNF cap is an error, as before.
+    pub plan_at_import: bool,
+}
+
+impl GroundOptions {
+    /// The defaults, usable in constants (`..GroundOptions::DEFAULT`).
+    pub const DEFAULT: GroundOptions = GroundOptions {
+        max_ground_actions: 1_000_000,
+        max_atoms: 1_000_000,
+        deadline: None,
+        max_dnf_terms: obtea_logic::DEFAULT_MAX_DNF_TERMS,
+        max_variants: 4096,
+        max_bindings: 100_000_000,
+        max_search_bytes: obtea_planner::DEFAULT_MAX_MEMORY,
+        plan_at_import: true,
+    };
 }
 
 impl Default for GroundOptions {
     fn default() -> Self {
-        GroundOptions {
-            max_ground_actions: 1_000_000,
-            max_atoms: 1_000_000,
-            deadline: None,
-            max_dnf_terms: obtea_logic::DEFAULT_MAX_DNF_TERMS,
-            max_variants: 4096,
-            max_bindings: 100_000_000,
-        }
+        GroundOptions::DEFAULT
     }
 }
 

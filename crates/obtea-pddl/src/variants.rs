@@ -115,7 +115,7 @@ pub(crate) fn reach_cond_adds(
 }
 
 /// A ground effect literal: (add?, atom id).
-type Lit = (bool, u32);
+pub(crate) type Lit = (bool, u32);
 
 /// Grounds effects under `cond`, pushing `(condition, literal)` pairs.
 fn ground_effects(
@@ -163,15 +163,94 @@ fn ground_effects(
     Ok(())
 }
 
-/// The variants of the ground action of `def` on `args` (see the module doc); `pre` is its
-/// grounded precondition.
+/// A ground action compiled: its variants, or — when their cases would pass
+/// [`GroundOptions::max_variants`](crate::GroundOptions::max_variants) — the action kept with
+/// its conditional effects ([`Native`]).
+pub(crate) enum Compiled {
+    Variants(Vec<Variant>),
+    Native(Native),
+}
+
+/// A ground action with conditional effects kept: one case per disjunct of its precondition's
+/// DNF, effects under their conditions' DNFs (an unconditional one under one empty term), the
+/// conditions simplified as for variants.
+pub(crate) struct Native {
+    pub cases: Vec<Conj>,
+    pub effects: Vec<(Vec<Conj>, Vec<Lit>)>,
+}
+
+/// The ground action of `def` on `args` compiled (see the module doc); `pre` is its grounded
+/// precondition.
 pub(crate) fn compile(
     g: &mut Grounder,
     def: &ActionDef,
     args: &[ObjId],
     pre: &G,
     max_variants: usize,
-) -> Result<Vec<Variant>, PddlError> {
+) -> Result<Compiled, PddlError> {
+    let (always, conds) = effect_conditions(g, def, args)?;
+    let what = format!("the precondition of `{}`", def.name);
+    let cases = g.dnf(pre, &def.loc, &what)?;
+    let mut split: Vec<(Conj, Vec<bool>)> = cases.iter().map(|c| (c.clone(), vec![])).collect();
+    for (c, _) in &conds {
+        let yes = g.dnf(c, &def.loc, "an effect condition")?;
+        let no = g.dnf(&c.negate(), &def.loc, "an effect condition's negation")?;
+        let mut next = Vec::new();
+        for (t, held) in &split {
+            for (terms, holds) in [(&yes, true), (&no, false)] {
+                for u in terms {
+                    if let Some(m) = merge(t, u) {
+                        let mut h = held.clone();
+                        h.push(holds);
+                        next.push((m, h));
+                    }
+                }
+            }
+            if next.len() > max_variants {
+                return native(g, def, cases, always, conds).map(Compiled::Native);
+            }
+        }
+        split = next;
+    }
+    let mut out: Vec<Variant> = Vec::with_capacity(split.len());
+    for (pre, held) in split {
+        let mut set: Vec<Lit> = always.clone();
+        for ((_, ls), &h) in conds.iter().zip(&held) {
+            if h {
+                set.extend(ls);
+            }
+        }
+        let requires = |id: u32, v: bool| {
+            pre.binary_search_by_key(&id, |l| l.0)
+                .is_ok_and(|i| pre[i].1 == v)
+        };
+        let mut add: Vec<u32> = set.iter().filter(|l| l.0).map(|l| l.1).collect();
+        add.sort_unstable();
+        add.dedup();
+        let mut del: Vec<u32> = set
+            .iter()
+            .filter(|l| !l.0 && add.binary_search(&l.1).is_err())
+            .map(|l| l.1)
+            .collect();
+        del.sort_unstable();
+        del.dedup();
+        add.retain(|&a| !requires(a, true));
+        del.retain(|&a| !requires(a, false));
+        if !add.is_empty() || !del.is_empty() {
+            out.push(Variant { pre, add, del });
+        }
+    }
+    Ok(Compiled::Variants(undominated(out)))
+}
+
+/// The action's effect literals: the unconditional ones, and the rest grouped by their
+/// (simplified, never constant) condition. A condition that cannot change the state is dropped.
+#[allow(clippy::type_complexity)]
+fn effect_conditions(
+    g: &mut Grounder,
+    def: &ActionDef,
+    args: &[ObjId],
+) -> Result<(Vec<Lit>, Vec<(G, Vec<Lit>)>), PddlError> {
     let mut b = bind(&def.params, args);
     let mut lits: Vec<(G, Lit)> = Vec::new();
     let plain: Vec<Effect> = def
@@ -213,66 +292,25 @@ pub(crate) fn compile(
         !ls.iter()
             .all(|&(add, id)| always.contains(&(add, id)) && (add || !added(id, &all_conds)))
     });
-    let what = format!("the precondition of `{}`", def.name);
-    let cases = g.dnf(pre, &def.loc, &what)?;
-    let mut split: Vec<(Conj, Vec<bool>)> = cases.into_iter().map(|c| (c, vec![])).collect();
-    for (c, _) in &conds {
-        let yes = g.dnf(c, &def.loc, "an effect condition")?;
-        let no = g.dnf(&c.negate(), &def.loc, "an effect condition's negation")?;
-        let mut next = Vec::new();
-        for (t, held) in &split {
-            for (terms, holds) in [(&yes, true), (&no, false)] {
-                for u in terms {
-                    if let Some(m) = merge(t, u) {
-                        let mut h = held.clone();
-                        h.push(holds);
-                        next.push((m, h));
-                    }
-                }
-            }
-            if next.len() > max_variants {
-                return Err(PddlError::at(
-                    K::Limit,
-                    g.file,
-                    &def.loc,
-                    format!(
-                        "`{}` has more than {max_variants} cases of its conditional effects and disjunctive precondition on one ground action (the variant limit)",
-                        def.name
-                    ),
-                ));
-            }
-        }
-        split = next;
+    Ok((always, conds))
+}
+
+/// The action with its conditional effects kept, each condition in DNF.
+fn native(
+    g: &mut Grounder,
+    def: &ActionDef,
+    cases: Vec<Conj>,
+    always: Vec<Lit>,
+    conds: Vec<(G, Vec<Lit>)>,
+) -> Result<Native, PddlError> {
+    let mut effects = Vec::with_capacity(conds.len() + 1);
+    if !always.is_empty() {
+        effects.push((vec![vec![]], always));
     }
-    let mut out: Vec<Variant> = Vec::with_capacity(split.len());
-    for (pre, held) in split {
-        let mut set: Vec<Lit> = always.clone();
-        for ((_, ls), &h) in conds.iter().zip(&held) {
-            if h {
-                set.extend(ls);
-            }
-        }
-        let requires = |id: u32, v: bool| {
-            pre.binary_search_by_key(&id, |l| l.0)
-                .is_ok_and(|i| pre[i].1 == v)
-        };
-        let mut add: Vec<u32> = set.iter().filter(|l| l.0).map(|l| l.1).collect();
-        add.sort_unstable();
-        add.dedup();
-        let mut del: Vec<u32> = set
-            .iter()
-            .filter(|l| !l.0 && add.binary_search(&l.1).is_err())
-            .map(|l| l.1)
-            .collect();
-        del.sort_unstable();
-        del.dedup();
-        add.retain(|&a| !requires(a, true));
-        del.retain(|&a| !requires(a, false));
-        if !add.is_empty() || !del.is_empty() {
-            out.push(Variant { pre, add, del });
-        }
+    for (c, ls) in conds {
+        effects.push((g.dnf(&c, &def.loc, "an effect condition")?, ls));
     }
-    Ok(undominated(out))
+    Ok(Native { cases, effects })
 }
 
 /// Drops variants whose precondition includes another's with the same effects.

@@ -72,8 +72,8 @@ fn brute_force_optimum(d: &Domain, pr: &Problem, max_len: usize) -> Option<u64> 
 
 /// Plans the compiled task with both optimal planners; checks the simulated tree against the
 /// original task and returns its cost.
-fn planned_cost(d: &Domain, pr: &Problem) -> u64 {
-    let imp = to_scenario(d, pr).unwrap();
+fn planned_cost(d: &Domain, pr: &Problem, opt: &GroundOptions) -> u64 {
+    let imp = to_scenario_with(d, pr, opt).unwrap();
     let sc = &imp.scenario;
     let subgoals = imp.goal.subgoals(sc.n_atoms());
     let mut costs = vec![];
@@ -97,10 +97,19 @@ fn planned_cost(d: &Domain, pr: &Problem) -> u64 {
     costs[0]
 }
 
+/// Every ADL action with more than one case kept with its conditional effects, so the task is
+/// planned at import (`native.rs`) and the scenario holds the plan's specialised steps.
+const NATIVE: GroundOptions = GroundOptions {
+    max_variants: 1,
+    ..GroundOptions::DEFAULT
+};
+
+/// The optimum found compiled and kept native equals the brute-force one.
 fn same_optimum(domain: &str, problem: &str, max_len: usize) -> u64 {
     let (d, pr) = parsed(domain, problem);
     let want = brute_force_optimum(&d, &pr, max_len).expect("solvable within max_len");
-    assert_eq!(planned_cost(&d, &pr), want);
+    assert_eq!(planned_cost(&d, &pr, &GroundOptions::default()), want);
+    assert_eq!(planned_cost(&d, &pr, &NATIVE), want, "kept native");
     want
 }
 
@@ -267,7 +276,7 @@ fn bad_adl_is_refused_at_its_location() {
 }
 
 #[test]
-fn too_many_effect_cases_are_a_limit() {
+fn too_many_effect_cases_are_kept_native() {
     // Eight independent toggles on one ground action: 256 cases.
     let d = "(define (domain t) (:requirements :adl) (:predicates (on ?x) (done))
  (:action flip :effect (and (done) (forall (?x) (and (when (on ?x) (not (on ?x)))
@@ -278,11 +287,44 @@ fn too_many_effect_cases_are_a_limit() {
         max_variants: 100,
         ..Default::default()
     };
-    let e = to_scenario_with(&d, &pr, &opt).err().unwrap();
-    assert_eq!(e.kind, PddlErrorKind::Limit, "{e}");
-    assert!(e.to_string().contains("variant limit"), "{e}");
+    let imp = to_scenario_with(&d, &pr, &opt).unwrap();
+    assert_eq!(imp.stats.conditional_actions, 1);
+    assert_eq!(imp.stats.conditional_expanded, Some(1));
+    // The one step of the plan, specialised to the initial state: every `on` false there.
+    let names: Vec<&str> = imp
+        .scenario
+        .actions
+        .iter()
+        .map(|a| a.name.as_str())
+        .collect();
+    assert_eq!(names, ["flip"]);
+    assert_eq!(planned_cost(&d, &pr, &opt), 1);
+    assert!(imp.scenario.description.contains("conditional effects"));
     let imp = to_scenario(&d, &pr).unwrap();
+    assert_eq!(imp.stats.conditional_actions, 0);
     assert_eq!(imp.scenario.actions.len(), 256);
+}
+
+#[test]
+fn a_goal_over_the_dnf_cap_is_planned_as_a_formula() {
+    // Three independent choices: 8 DNF terms against a cap of 4.
+    let d = "(define (domain s) (:requirements :adl) (:predicates (p ?x) (q ?x))
+ (:action set :parameters (?x) :precondition (not (q ?x)) :effect (p ?x))
+ (:action block :parameters (?x) :effect (q ?x)))";
+    let p = "(define (problem p) (:domain s) (:objects a1 a2 b1 b2 c1 c2) (:init (q a1))
+ (:goal (and (or (p a1) (p a2)) (or (p b1) (p b2)) (or (p c1) (p c2)))))";
+    let (d, pr) = parsed(d, p);
+    let opt = GroundOptions {
+        max_dnf_terms: 4,
+        ..Default::default()
+    };
+    let imp = to_scenario_with(&d, &pr, &opt).unwrap();
+    assert!(imp.stats.planned_at_import);
+    assert_eq!(imp.goal.dnf.terms.len(), 1, "{}", imp.goal.text);
+    assert!(imp.goal.text.contains("p(a2)"), "{}", imp.goal.text);
+    // `planned_cost` validates the simulated tree against the original goal.
+    assert_eq!(planned_cost(&d, &pr, &opt), 3);
+    assert_eq!(brute_force_optimum(&d, &pr, 3), Some(3));
 }
 
 #[test]
@@ -311,5 +353,5 @@ fn a_disjunctive_precondition_is_explored_per_disjunct() {
     };
     let imp = to_scenario_with(&d, &pr, &opt).unwrap();
     assert_eq!(imp.scenario.actions.len(), 2 * 40 * 39);
-    assert_eq!(planned_cost(&d, &pr), 3);
+    assert_eq!(planned_cost(&d, &pr, &GroundOptions::default()), 3);
 }

@@ -269,7 +269,9 @@ impl PyScenario {
     /// action costs; see the obtea-pddl docs) and grounds them. Returns `(scenario, goal)`: the
     /// problem's goal, checked against the scenario. The scenario's `default_goal` is the goal's
     /// text (so `plan(scenario)` plans for it), set by obtea-pddl. Raises PddlError with
-    /// `file`, `line`, `column`.
+    /// `file`, `line`, `column`. When ground actions have too many cases of conditional effects
+    /// to compile, the task is planned at import and the scenario holds only the steps of that
+    /// plan (its `description` says so): plan it for the problem's goal from its initial state.
     #[staticmethod]
     #[pyo3(signature = (domain, problem, *, max_dnf_terms = obtea_logic::DEFAULT_MAX_DNF_TERMS))]
     fn from_pddl(
