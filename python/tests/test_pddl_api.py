@@ -99,6 +99,9 @@ def test_pddl_goal_over_the_dnf_cap_is_planned_as_a_formula(repo):
     assert "planned as a formula" in sc.description
     assert "|" not in goal.text and "lit(main)" in goal.text and "~lit(desk)" in goal.text
     assert obtea_rs.plan(sc, goal).cost == obtea_rs.plan(whole).cost
+    # Another goal would look unreachable on a scenario holding one plan: refused instead.
+    with pytest.raises(obtea_rs.GoalError, match="holds only the steps of the plan"):
+        obtea_rs.plan(sc, "lit(main)")
 
 
 def test_pddl_error_kind_survives_pickling():

@@ -172,6 +172,9 @@ pub fn to_scenario_with(
             };
             PddlError::at(kind, &pr.file, &pr.goal_loc, format!("the goal: {e}"))
         })?;
+    if stats.planned_at_import {
+        scenario.planned_only_for = Some(text.clone());
+    }
     scenario.default_goal = Some(text);
     Ok(Imported {
         scenario,

@@ -292,6 +292,14 @@ fn plan_as(
     let goal: PyGoal = crate::scenario::goal_arg(py, scen, goal, o.max_dnf_terms)?;
     let checked = goal.for_scenario(py, scen)?;
     let start = state_from_py(&scen.inner, o.start)?;
+    if let Some(only) = &scen.inner.planned_only_for {
+        let same = |a: &str, b: &str| a.split_whitespace().eq(b.split_whitespace());
+        if !same(&checked.text, only) || start != scen.inner.initial_state {
+            return Err(errors::GoalError::new_err(format!(
+                "this scenario holds only the steps of the plan for `{only}` from its initial state (a PDDL task planned at import: too many cases of conditional effects, or a goal over the DNF cap); plan that goal from there, or import the problem with this goal"
+            )));
+        }
+    }
     let cfg = PlannerConfig {
         algorithm,
         compaction_depth: o.compaction_depth,

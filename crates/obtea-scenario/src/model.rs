@@ -223,6 +223,11 @@ pub struct Scenario {
     pub actions: Vec<GroundAction>,
     pub initial_state: State,
     pub default_goal: Option<String>,
+    /// Set when the scenario holds only the steps of one plan, for this goal (the default
+    /// goal's text) from `initial_state` (a PDDL task planned at import, obtea-pddl's
+    /// `native.rs`): any other goal or start state would look unreachable, so callers refuse
+    /// them.
+    pub planned_only_for: Option<String>,
     /// Alternative object names (e.g. the dataset's `WindowTable6` for `BrightTable6`).
     pub aliases: Vec<(String, ObjectId)>,
     pub examples: Vec<Example>,
@@ -267,6 +272,7 @@ impl Scenario {
             actions: vec![],
             initial_state: State(FixedBitSet::new()),
             default_goal: None,
+            planned_only_for: None,
             aliases: vec![],
             examples: vec![],
             lexicon: Default::default(),
