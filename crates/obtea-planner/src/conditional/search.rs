@@ -156,10 +156,12 @@ pub fn search(task: &CondTask, limits: &CondLimits) -> Result<CondOutcome, CondE
             });
         }
         expanded += 1;
+        // An expansion evaluates every action and may evaluate h_max on many states, so the
+        // clock is read each time (tens of nanoseconds against microseconds or more).
+        if limits.deadline.is_some_and(|d| Instant::now() >= d) {
+            return Err(CondError::Timeout { expanded });
+        }
         if expanded & 255 == 0 {
-            if limits.deadline.is_some_and(|d| Instant::now() >= d) {
-                return Err(CondError::Timeout { expanded });
-            }
             let bytes =
                 reg.bytes() + nodes.capacity() * std::mem::size_of::<Node>() + open.capacity() * 24;
             if bytes > limits.max_bytes {
