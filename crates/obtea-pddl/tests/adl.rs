@@ -105,6 +105,10 @@ const NATIVE: GroundOptions = GroundOptions {
 };
 
 /// The optimum found compiled and kept native equals the brute-force one.
+fn action_names(sc: &obtea_scenario::Scenario) -> Vec<&str> {
+    sc.actions.iter().map(|a| a.name.as_str()).collect()
+}
+
 fn same_optimum(domain: &str, problem: &str, max_len: usize) -> u64 {
     let (d, pr) = parsed(domain, problem);
     let want = brute_force_optimum(&d, &pr, max_len).expect("solvable within max_len");
@@ -219,12 +223,7 @@ fn the_compiled_variants_carry_the_conditions_and_names() {
      (:init (on a) (in a r)) (:goal (left r)))";
     let (d, pr) = parsed(LAMPS, p);
     let imp = to_scenario(&d, &pr).unwrap();
-    let names: Vec<&str> = imp
-        .scenario
-        .actions
-        .iter()
-        .map(|a| a.name.as_str())
-        .collect();
+    let names = action_names(&imp.scenario);
     // switch(a) is on→off or off→on; fix(b)'s `or` and leave(r)'s negated `and` give two
     // disjuncts each.
     for n in [
@@ -291,12 +290,7 @@ fn too_many_effect_cases_are_kept_native() {
     assert_eq!(imp.stats.conditional_actions, 1);
     assert_eq!(imp.stats.conditional_expanded, Some(1));
     // The one step of the plan, specialised to the initial state: every `on` false there.
-    let names: Vec<&str> = imp
-        .scenario
-        .actions
-        .iter()
-        .map(|a| a.name.as_str())
-        .collect();
+    let names = action_names(&imp.scenario);
     assert_eq!(names, ["flip"]);
     assert_eq!(planned_cost(&d, &pr, &opt), 1);
     assert!(imp.scenario.description.contains("conditional effects"));
