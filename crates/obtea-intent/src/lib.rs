@@ -48,6 +48,7 @@ mod real_words;
 mod reread;
 mod resolve;
 mod scan;
+mod scope;
 mod soiling;
 mod spelling;
 mod statements;

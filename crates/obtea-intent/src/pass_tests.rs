@@ -95,6 +95,8 @@ const TESTED: &[&str] = &[
     "mark_measures",
     "verbs_spelled_like_names",
     "classify_unknowns",
+    "negation_kept_in_clause",
+    "time_clauses_ignored",
     "ignore_beneficiaries",
     "name_part_mentions",
 ];
@@ -337,6 +339,36 @@ fn classify_unknowns_verbless_delivery() {
         after("classify_unknowns", "quick, hurry to table 2"),
         "[quick: Filler] [,] [hurry: unknown] [to: Prep] [table 2: Table2]"
     );
+}
+
+#[test]
+fn negation_kept_in_clause() {
+    // The negation says the unknown verb of its own clause; the request after it is not negated.
+    assert_eq!(
+        after(
+            "negation_kept_in_clause",
+            "the radio is not responding, switch the AC on"
+        ),
+        "[the: Det] [radio: unknown] [is: Filler] [not: ignored] [responding: unknown] [,] \
+         [switch: cue Active] [the: Det] [ac: AC] [on: cue Active]"
+    );
+    // A negation of the request's own cue, or of a mention, stands.
+    untouched("negation_kept_in_clause", "do not switch the AC on");
+    untouched("negation_kept_in_clause", "not the coffee, the juice");
+}
+
+#[test]
+fn time_clauses_ignored() {
+    assert_eq!(
+        after(
+            "time_clauses_ignored",
+            "wipe the floor before you go to the bar"
+        ),
+        "[wipe: cue IsClean] [the: Det] [floor: Floor] [before: unknown] [you: Filler] \
+         [go to: unknown] [the: Det] [bar: unknown]"
+    );
+    // A word of time before a thing, no subject after it, is left to the other rules.
+    untouched("time_clauses_ignored", "put the coffee before the bar");
 }
 
 #[test]

@@ -203,6 +203,12 @@ pub(crate) static PASSES: &[(&str, Pass)] = &[
         verbs_spelled_like_names(items)
     }),
     ("classify_unknowns", |_, items| classify_unknowns(items)),
+    ("negation_kept_in_clause", |_, items| {
+        crate::scope::negation_kept_in_clause(items)
+    }),
+    ("time_clauses_ignored", |_, items| {
+        crate::scope::time_clauses_ignored(items)
+    }),
     ("ignore_beneficiaries", |_, items| {
         ignore_beneficiaries(items)
     }),

@@ -108,6 +108,10 @@ struct RawDiscourse {
     wants: Vec<String>,
     #[serde(default)]
     working_states: Vec<String>,
+    #[serde(default)]
+    time_clauses: Vec<String>,
+    #[serde(default)]
+    clause_subjects: Vec<String>,
 }
 
 #[derive(Deserialize)]
@@ -158,6 +162,10 @@ pub(crate) struct Discourse {
     pub(crate) wants: Vec<Vec<String>>,
     /// The states in which a thing does what it is for, first that applies: "on", "open".
     pub(crate) working_states: Vec<Vec<String>>,
+    /// Words of time that open a clause when a subject follows: "before", "until", "once".
+    pub(crate) time_clauses: Vec<Vec<String>>,
+    /// The subjects that make them do so: "you", "we", "it".
+    pub(crate) clause_subjects: Vec<Vec<String>>,
 }
 
 impl Discourse {
@@ -221,6 +229,8 @@ impl Vocab {
                     coverings: split(d.coverings),
                     wants: split(d.wants),
                     working_states: split(d.working_states),
+                    time_clauses: split(d.time_clauses),
+                    clause_subjects: split(d.clause_subjects),
                 }
             },
         })
@@ -360,6 +370,8 @@ mod tests {
             ("coverings", &d.coverings),
             ("wants", &d.wants),
             ("working_states", &d.working_states),
+            ("time_clauses", &d.time_clauses),
+            ("clause_subjects", &d.clause_subjects),
         ];
         for (name, list) in discourse {
             for (i, p) in list.iter().enumerate() {

@@ -1,0 +1,112 @@
+//! The reach of a clause's words: what one clause says does not leak into another. A negation
+//! said of a verb the lexicon lacks stays with that verb ("my computer isn't responding, plug
+//! the mouse in": the mouse plugged in, not unplugged); a clause of time with a subject of its
+//! own ("before you go to bed", "once you're done") says when, and its verb and things are no
+//! request and no place of the request beside it.
+//!
+//! Both passes run after `classify_unknowns`: the words they set aside are unknown words outside
+//! every slot, so they are reported as not understood and block nothing.
+
+use crate::items::{It, Item};
+use crate::vocab::{discourse, Function};
+
+/// Whether `x` ends the clause a negation or a clause of time is in.
+fn ends_clause(x: &Item) -> bool {
+    matches!(
+        x.it,
+        It::Stop
+            | It::Comma
+            | It::Func(Function::And | Function::Or | Function::Then | Function::Otherwise)
+    )
+}
+
+/// Where the clause that item `from` is in ends (the boundary's index, or the end).
+fn clause_end(items: &[Item], from: usize) -> usize {
+    items[from..]
+        .iter()
+        .position(ends_clause)
+        .map_or(items.len(), |p| from + p)
+}
+
+/// How many items from `k` spell a phrase of `list` (one word an item), if any does.
+fn phrase_at(items: &[Item], k: usize, list: &[Vec<String>]) -> Option<usize> {
+    let words: Vec<String> = items[k..]
+        .iter()
+        .take(4)
+        .take_while(|x| !x.text.contains(' '))
+        .map(|x| x.text.to_lowercase())
+        .collect();
+    let words: Vec<&str> = words.iter().map(String::as_str).collect();
+    crate::vocab::Discourse::at(list, &words)
+}
+
+/// "My computer isn't responding, can you plug the mouse in?", "the TV doesn't work, so …": a
+/// negation whose clause has a word the lexicon lacks after it and no cue, mention or pronoun
+/// negates that word (a verb the scenario has no phrase for); another clause follows, which the
+/// negation must not reach. It is set aside.
+pub(crate) fn negation_kept_in_clause(items: &mut [Item]) {
+    for k in 0..items.len() {
+        if !matches!(items[k].it, It::Func(Function::Not)) {
+            continue;
+        }
+        let end = clause_end(items, k + 1);
+        let own = &items[k + 1..end];
+        let unknown = own.iter().any(|x| matches!(x.it, It::Unknown { .. }));
+        let governs = own.iter().any(|x| {
+            matches!(
+                x.it,
+                It::Cue(_) | It::Mention { .. } | It::Func(Function::Pronoun)
+            )
+        });
+        let more = items[end..]
+            .iter()
+            .take_while(|x| !matches!(x.it, It::Stop))
+            .any(|x| matches!(x.it, It::Cue(_) | It::Mention { .. }));
+        if unknown && !governs && more {
+            items[k].it = It::Ignored;
+        }
+    }
+}
+
+/// "Put the candle out before you go to bed", "when you're done, …", "wait here until I get
+/// back": a word of time (`[discourse] time_clauses`) followed by a subject (`clause_subjects`)
+/// and more words opens a clause that says when. Up to its end (a comma, the sentence's end or
+/// a connective) its cues, mentions and pronouns are unknown words outside every slot and its
+/// negation, conditions and connectives within are set aside: none is a request, a place or a
+/// thing of another clause.
+pub(crate) fn time_clauses_ignored(items: &mut [Item]) {
+    let d = discourse();
+    let mut k = 0;
+    while k < items.len() {
+        let Some(n) = phrase_at(items, k, &d.time_clauses) else {
+            k += 1;
+            continue;
+        };
+        let subject = k + n;
+        let is_subject = subject < items.len()
+            && phrase_at(items, subject, &d.clause_subjects) == Some(1)
+            && !matches!(items[subject].it, It::Mention { .. } | It::Cue(_));
+        let end = clause_end(items, subject.min(items.len()));
+        if !is_subject || end <= subject + 1 {
+            k += 1;
+            continue;
+        }
+        for x in &mut items[subject..end] {
+            match x.it {
+                It::Cue(_)
+                | It::Mention { .. }
+                | It::Func(Function::Pronoun)
+                | It::Unknown { .. } => {
+                    x.it = It::Unknown {
+                        object: false,
+                        action: false,
+                    }
+                }
+                It::Func(Function::Det | Function::Prep | Function::Filler) | It::Ignored => {}
+                It::Func(_) => x.it = It::Ignored,
+                It::Stop | It::Comma => {}
+            }
+        }
+        k = end;
+    }
+}
