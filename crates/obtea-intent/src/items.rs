@@ -72,3 +72,21 @@ pub(crate) fn mention_group_end(items: &[Item], from: usize) -> usize {
     }
     end
 }
+
+/// How many items from `k` spell a phrase of `list` (the longest), if any does: the phrase's
+/// words are the items' words, and it ends where an item does.
+pub(crate) fn phrase_at(items: &[Item], k: usize, list: &[Vec<String>]) -> Option<usize> {
+    let mut words: Vec<String> = Vec::new();
+    let mut ends = Vec::new();
+    for x in items[k..].iter().take(6) {
+        if matches!(x.it, It::Stop | It::Comma) {
+            break;
+        }
+        words.extend(x.text.to_lowercase().split(' ').map(str::to_string));
+        ends.push(words.len());
+    }
+    list.iter()
+        .filter(|p| p.len() <= words.len() && p.iter().zip(&words).all(|(a, b)| a == b))
+        .filter_map(|p| ends.iter().position(|&e| e == p.len()).map(|i| i + 1))
+        .max()
+}

@@ -82,6 +82,7 @@ const TESTED: &[&str] = &[
     "narrow_by_modifier",
     "compound_nouns",
     "drop_unwanted",
+    "left_as_is",
     "light_verbs",
     "carry_with",
     "participle_requests",
@@ -95,6 +96,7 @@ const TESTED: &[&str] = &[
     "mark_measures",
     "verbs_spelled_like_names",
     "classify_unknowns",
+    "failure_conditions",
     "negation_kept_in_clause",
     "time_clauses_ignored",
     "ignore_beneficiaries",
@@ -181,6 +183,22 @@ fn drop_unwanted() {
     );
     // A negation inside a request is no taking back.
     untouched("drop_unwanted", "do not close the curtain");
+}
+
+#[test]
+fn left_as_is() {
+    assert_eq!(
+        after("left_as_is", "wipe the bar but leave the chairs alone"),
+        "[wipe: cue IsClean] [the: Det] [bar: Bar] [but: And] [leave: ignored] [the: ignored] \
+         [chairs: ignored] [alone: ignored]"
+    );
+    assert_eq!(
+        after("left_as_is", "the AC is on, leave it"),
+        "[the: Det] [ac: AC] [is on: cue On|Active] [,] [leave: ignored] [it: ignored]"
+    );
+    // Leaving a thing somewhere, or in a state, is a request.
+    untouched("left_as_is", "leave it on the bar");
+    untouched("left_as_is", "leave the AC on");
 }
 
 #[test]
@@ -338,6 +356,29 @@ fn classify_unknowns_verbless_delivery() {
     assert_eq!(
         after("classify_unknowns", "quick, hurry to table 2"),
         "[quick: Filler] [,] [hurry: unknown] [to: Prep] [table 2: Table2]"
+    );
+}
+
+#[test]
+fn failure_conditions() {
+    // A condition that the request fails offers what follows as its alternative.
+    assert_eq!(
+        after(
+            "failure_conditions",
+            "put the coffee on table 2, and if it does not fit, table 3 will do"
+        ),
+        "[put: cue On|Holding] [the: Det] [coffee: Coffee] [on: cue Active] [table 2: Table2] \
+         [,] [and: And] [if: Otherwise] [it: ignored] [does: ignored] [not: ignored] \
+         [fit: ignored] [,] [table 3: Table3] [will: Filler] [do: Filler]"
+    );
+    // A condition on a thing, or one of courtesy, is left to the clause rules.
+    untouched(
+        "failure_conditions",
+        "put the coffee on table 2, and if the bar is not clean, wipe it",
+    );
+    untouched(
+        "failure_conditions",
+        "if it is not too much trouble, put the coffee on table 2",
     );
 }
 

@@ -178,6 +178,7 @@ pub(crate) static PASSES: &[(&str, Pass)] = &[
     }),
     ("compound_nouns", |_, items| compound_nouns(items)),
     ("drop_unwanted", |_, items| drop_unwanted(items)),
+    ("left_as_is", |_, items| left_as_is(items)),
     ("light_verbs", light_verbs),
     ("carry_with", carry_with),
     ("participle_requests", |lex, items| {
@@ -203,6 +204,9 @@ pub(crate) static PASSES: &[(&str, Pass)] = &[
         verbs_spelled_like_names(items)
     }),
     ("classify_unknowns", |_, items| classify_unknowns(items)),
+    ("failure_conditions", |_, items| {
+        crate::scope::failure_conditions(items)
+    }),
     ("negation_kept_in_clause", |_, items| {
         crate::scope::negation_kept_in_clause(items)
     }),
@@ -537,6 +541,61 @@ fn narrow_by_modifier(lex: &Lexicon, items: &mut [Item]) {
             *ids = fitting;
         }
         for x in &mut items[k + 1 + gap..end] {
+            x.it = It::Ignored;
+        }
+    }
+}
+
+/// "leave the fridge alone", "leave the hall light as it is", "let it be", "the window is
+/// open, leave it": a verb of leaving (`[discourse] leaving`), its object, and what says the
+/// thing stays as it is (`left_as_is`) or, for a pronoun, nothing more in the clause. The
+/// clause asks nothing of the thing — not to move away from it, not its state negated — so its
+/// items are [`It::Ignored`], as a request taken back is.
+fn left_as_is(items: &mut [Item]) {
+    let d = crate::vocab::discourse();
+    let ends = |x: Option<&Item>| {
+        x.is_none_or(|x| {
+            matches!(
+                x.it,
+                It::Stop
+                    | It::Comma
+                    | It::Func(Function::And | Function::Then | Function::Or | Function::Otherwise)
+            )
+        })
+    };
+    for k in 0..items.len() {
+        if crate::items::phrase_at(items, k, &d.leaving) != Some(1) {
+            continue;
+        }
+        let pronoun = matches!(
+            items.get(k + 1).map(|x| &x.it),
+            Some(It::Func(Function::Pronoun))
+        );
+        // The object: a pronoun, or the mentions of a noun group (unknown words in it may be
+        // a part the scenario lacks, "the fridge door", or the word that says "as it is").
+        let group = if pronoun {
+            k + 2
+        } else {
+            mention_group_end(items, k + 1)
+        };
+        let Some(last) = items[k + 1..group]
+            .iter()
+            .rposition(|x| matches!(x.it, It::Mention { .. } | It::Func(Function::Pronoun)))
+            .map(|p| k + 1 + p)
+        else {
+            continue;
+        };
+        let as_is = (last + 1..=group).find_map(|j| {
+            crate::items::phrase_at(items, j, &d.left_as_is)
+                .map(|n| j + n)
+                .filter(|&e| ends(items.get(e)))
+        });
+        let end = match as_is {
+            Some(e) => e,
+            None if pronoun && ends(items.get(group)) => group,
+            None => continue,
+        };
+        for x in &mut items[k..end] {
             x.it = It::Ignored;
         }
     }

@@ -7,7 +7,7 @@
 //! Both passes run after `classify_unknowns`: the words they set aside are unknown words outside
 //! every slot, so they are reported as not understood and block nothing.
 
-use crate::items::{It, Item};
+use crate::items::{phrase_at, It, Item};
 use crate::vocab::{discourse, Function};
 
 /// Whether `x` ends the clause a negation or a clause of time is in.
@@ -28,16 +28,42 @@ fn clause_end(items: &[Item], from: usize) -> usize {
         .map_or(items.len(), |p| from + p)
 }
 
-/// How many items from `k` spell a phrase of `list` (one word an item), if any does.
-fn phrase_at(items: &[Item], k: usize, list: &[Vec<String>]) -> Option<usize> {
-    let words: Vec<String> = items[k..]
-        .iter()
-        .take(4)
-        .take_while(|x| !x.text.contains(' '))
-        .map(|x| x.text.to_lowercase())
-        .collect();
-    let words: Vec<&str> = words.iter().map(String::as_str).collect();
-    crate::vocab::Discourse::at(list, &words)
+/// "if it won't fit there, the desk will do", "if that doesn't work, …": an `if` clause that
+/// says the request before it fails — a negation right before a verb the lexicon lacks, no cue
+/// and no mention, a comma after it — offers what follows as an alternative, as "if not" does.
+/// It becomes that `otherwise`; its negation is not the alternative's.
+pub(crate) fn failure_conditions(items: &mut [Item]) {
+    for k in 0..items.len() {
+        let is_if = matches!(items[k].it, It::Func(Function::If))
+            && items[k].text.eq_ignore_ascii_case("if");
+        if !is_if {
+            continue;
+        }
+        let end = clause_end(items, k + 1);
+        if !matches!(items.get(end).map(|x| &x.it), Some(It::Comma)) {
+            continue;
+        }
+        let cond = &items[k + 1..end];
+        let content = cond
+            .iter()
+            .any(|x| matches!(x.it, It::Cue(_) | It::Mention { .. }));
+        let fails = cond.windows(2).any(|w| {
+            matches!(w[0].it, It::Func(Function::Not))
+                && matches!(w[1].it, It::Unknown { .. } | It::Ignored)
+        });
+        let thing = |x: &Item| matches!(x.it, It::Cue(_) | It::Mention { .. });
+        let request_before = items[..k].iter().any(thing);
+        let alternative_after = items[end..]
+            .iter()
+            .take_while(|x| !matches!(x.it, It::Stop))
+            .any(|x| matches!(x.it, It::Mention { .. }));
+        if !content && fails && request_before && alternative_after {
+            items[k].it = It::Func(Function::Otherwise);
+            for x in &mut items[k + 1..end] {
+                x.it = It::Ignored;
+            }
+        }
+    }
 }
 
 /// "My computer isn't responding, can you plug the mouse in?", "the TV doesn't work, so …": a

@@ -112,6 +112,10 @@ struct RawDiscourse {
     time_clauses: Vec<String>,
     #[serde(default)]
     clause_subjects: Vec<String>,
+    #[serde(default)]
+    leaving: Vec<String>,
+    #[serde(default)]
+    left_as_is: Vec<String>,
 }
 
 #[derive(Deserialize)]
@@ -166,6 +170,10 @@ pub(crate) struct Discourse {
     pub(crate) time_clauses: Vec<Vec<String>>,
     /// The subjects that make them do so: "you", "we", "it".
     pub(crate) clause_subjects: Vec<Vec<String>>,
+    /// Verbs of leaving a thing as it is: "leave", "let".
+    pub(crate) leaving: Vec<Vec<String>>,
+    /// What after their object says so: "alone", "as it is", "for later".
+    pub(crate) left_as_is: Vec<Vec<String>>,
 }
 
 impl Discourse {
@@ -231,6 +239,8 @@ impl Vocab {
                     working_states: split(d.working_states),
                     time_clauses: split(d.time_clauses),
                     clause_subjects: split(d.clause_subjects),
+                    leaving: split(d.leaving),
+                    left_as_is: split(d.left_as_is),
                 }
             },
         })
@@ -372,6 +382,8 @@ mod tests {
             ("working_states", &d.working_states),
             ("time_clauses", &d.time_clauses),
             ("clause_subjects", &d.clause_subjects),
+            ("leaving", &d.leaving),
+            ("left_as_is", &d.left_as_is),
         ];
         for (name, list) in discourse {
             for (i, p) in list.iter().enumerate() {
