@@ -152,8 +152,8 @@ pub(crate) fn light_verbs(lex: &Lexicon, items: &mut Vec<Item>) {
 /// Verbs that say carrying something to a place, tried in order for "go to {y} with {x}".
 const CARRYING_VERBS: &[&str] = &["bring", "take", "carry"];
 
-/// "Go to table 3 with a dessert", "head over to the bar with the chips": a motion to a place
-/// with a thing is carrying the thing there. A cue whose phrases all have one slot and whose
+/// "Go to table 3 with a dessert", "head over to the bar with the chips", "swing by table two
+/// with a slice of cheesecake": a motion to a place with a thing is carrying the thing there. A cue whose phrases all have one slot and whose
 /// words end with a motion preposition (or are followed by some), its place, `with` and a mention that ends the clause
 /// become the lexicon's "bring {x} to {y}" (the first of [`CARRYING_VERBS`] it has with two
 /// slots and "to", whose slots the thing and the place fit) with the thing before the place.
@@ -192,15 +192,29 @@ pub(crate) fn carry_with(lex: &Lexicon, items: &mut Vec<Item>) {
         while items.get(b).is_some_and(det) {
             b += 1;
         }
-        let thing = items.get(b).and_then(ids);
+        // The thing: a noun group to the clause's end, "the chips", or one the scenario may
+        // lack after a determiner, "a slice of cheesecake" (its words are then what the
+        // request carries, asked about or read with knowledge like any object word).
+        let b = b.min(items.len());
+        let mut e = b;
+        while items.get(e).is_some_and(|x| {
+            matches!(x.it, It::Mention { .. } | It::Unknown { .. })
+                || (e > b && (x.text == "of" || det(x)))
+        }) {
+            e += 1;
+        }
+        let headed = e > b && matches!(items[e - 1].it, It::Mention { .. } | It::Unknown { .. });
+        let named: Vec<_> = items[b..e].iter().filter_map(ids).flatten().collect();
+        let thing = (headed && (!named.is_empty() || b > a + 2)).then_some(named);
         let ends = items
-            .get(b + 1)
+            .get(e)
             .is_none_or(|x| matches!(x.it, It::Stop | It::Comma));
         let (Some(place), Some(thing), true, true, true) = (place, thing, motion, with, ends)
         else {
             k += 1;
             continue;
         };
+        let b = e - 1;
         let fits = |&(p, pi, first): &CueSense| {
             let ph = &lex.phrases[p];
             !first

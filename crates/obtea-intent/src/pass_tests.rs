@@ -447,7 +447,15 @@ fn carry_with() {
         after("carry_with", "head over to table 1 with a water"),
         "[bring: cue On] [a: Det] [water: Water] [to: Prep] [table 1: Table1]"
     );
+    // A thing the scenario lacks, after its determiner, is carried too (and asked about).
+    assert_eq!(
+        after("carry_with", "go to table 2 with a slice of pizza"),
+        "[bring: cue On] [a: Det] [slice: unknown] [of: Filler] [pizza: unknown] [to: Prep] \
+         [table 2: Table2]"
+    );
     // Not at the end of the clause: "with" may say how, or start something else.
     untouched("carry_with", "walk to the bar with the chips and wait");
+    untouched("carry_with", "walk to the bar with care");
+    untouched("carry_with", "walk to the bar with");
     untouched("carry_with", "bring the chips to the bar");
 }
