@@ -401,6 +401,14 @@ impl Builder<'_> {
         }
         let lex = self.lex;
         let before = f.args.iter().any(|a| !a.pronoun);
+        // A cue with nothing before it that opens its clause (not joined by `and`/`or` to a
+        // coordinated one, "… plugged in and switched on") is an imperative ("…, then go wait
+        // by the coffee table"), whose subject is the robot: a pattern whose slot comes before
+        // the cue ("{x} waiting at {y}") would take its subject from another clause.
+        let opens = !(f.conns.and || f.conns.or);
+        if opens && f.args.is_empty() && f.senses.iter().any(|s| !s.2) {
+            f.senses.retain(|s| !s.2);
+        }
         f.takes_after = senses
             .iter()
             .any(|&(p, pat, first)| lex.phrases[p].open_after[pat] && (first || !before));

@@ -166,3 +166,22 @@ fn on_before_a_determiner_says_where_not_on() {
         assert_eq!(p.goal_text.as_deref(), Some(goal), "{text}");
     }
 }
+
+#[test]
+fn a_cue_that_opens_its_clause_is_an_imperative() {
+    // "{x} waiting at {y}" would take the chips of the clause before as its subject.
+    let sc = scenario("cafe.toml");
+    let it = Parser::new(&sc);
+    for (text, goal) in [
+        (
+            "Bring the chips to table 2, then wait by the bar.",
+            "On(Chips,Table2) & RobotNear(Bar)",
+        ),
+        (
+            "Make a coffee, then go wait by the bar.",
+            "Exists(Coffee) & RobotNear(Bar)",
+        ),
+    ] {
+        assert_eq!(it.parse(text).goal_text.as_deref(), Some(goal), "{text}");
+    }
+}
