@@ -276,6 +276,14 @@ fn sentence_start(raws: &[&str], mut i: usize) -> bool {
     i == 0 || raws[i - 1] == "."
 }
 
+/// Whether `i` starts a clause after "but", "and" or a comma, maybe after determiners.
+fn after_clause_start(raws: &[&str], mut i: usize) -> bool {
+    while i > 0 && DETERMINERS.contains(&raws[i - 1]) {
+        i -= 1;
+    }
+    i > 0 && matches!(raws[i - 1], "but" | "and" | ",")
+}
+
 /// The tokens with a described state's word replaced by its opposite, and the reading, when
 /// the instruction's first sentence that opens with an object describes one.
 pub(crate) fn undo_described(
@@ -286,7 +294,10 @@ pub(crate) fn undo_described(
     let keys: Vec<String> = tokens.iter().map(|t| key(&t.text)).collect();
     let raws: Vec<&str> = tokens.iter().map(|t| t.text.as_str()).collect();
     for i in 0..tokens.len() {
-        if !sentence_start(&raws, i) {
+        // A clause after "but"/"and" or a comma may describe one too, when the state is said
+        // to persist: "nobody's in the hall anymore but the hall light is still on".
+        let opens = sentence_start(&raws, i);
+        if !opens && !after_clause_start(&raws, i) {
             continue;
         }
         // The objects described: one mention, or several joined by "and" ("the TV and the
@@ -345,6 +356,9 @@ pub(crate) fn undo_described(
             .map_or(raws.len(), |p| k + p);
         let persists = |at: usize| Discourse::at(&discourse().persistence, &raws[at..]).is_some();
         let persistent = (i..sentence_end).any(persists);
+        if !opens && !persistent {
+            continue;
+        }
         let ends = raws
             .get(k + 1)
             .is_none_or(|w| *w == "." || *w == "," || CLAUSE_ENDS.contains(w))
@@ -354,7 +368,9 @@ pub(crate) fn undo_described(
         // progressive ([`read_state`]).
         let phrase = match state_phrases(lex, &keys[k..=k], &ids).first() {
             Some(&p) => p,
-            None if persistent => match read_state(wn, lex, said, &ids) {
+            // After "but"/"and" only a state the lexicon says, not negated ("… and the aircon
+            // isn't even on" is the declaratives' awaited state).
+            None if persistent && opens => match read_state(wn, lex, said, &ids) {
                 Some(p) => p,
                 None => continue,
             },
@@ -420,6 +436,12 @@ mod tests {
         );
         // Not a verb of what is perceived: "working" may mean it is not broken.
         assert_eq!(goal(&vh, "The TV is still working."), None);
+        // A clause after "but" may describe it, when it persists.
+        let cafe = parser("cafe");
+        assert_eq!(
+            goal(&cafe, "The bar is empty now but the AC is still on.").as_deref(),
+            Some("~Active(AC)")
+        );
         // The persistence may follow the state.
         assert_eq!(
             goal(&vh, "The coffee maker's still on from this morning.").as_deref(),
