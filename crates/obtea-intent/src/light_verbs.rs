@@ -45,6 +45,25 @@ pub(crate) fn plain_verbs(lex: &Lexicon, tokens: &[Token]) -> Vec<Token> {
             })
             .max_by_key(|&(n, _, _)| n)
             .filter(|&(n, _, _)| lex.longest(&keys[i..]).first().map_or(0, |f| f.keys.len()) < n);
+        let shifted = said
+            .is_none()
+            .then(|| shifted_particle(lex, tokens, &keys, i))
+            .flatten();
+        if let Some((p, plain)) = shifted {
+            // "bump the temperature up": the verb and its particle, each replaced where said.
+            let (verb, particle) = plain.split_once(' ').unwrap_or((plain, ""));
+            out.push(Token {
+                text: verb.to_string(),
+                span: tokens[i].span.clone(),
+            });
+            out.extend(tokens[i + 1..p].iter().cloned());
+            out.push(Token {
+                text: particle.to_string(),
+                span: tokens[p].span.clone(),
+            });
+            i = p + 1;
+            continue;
+        }
         match said {
             Some((n, _, plain)) => {
                 let span = tokens[i].span.start..tokens[i + n - 1].span.end;
@@ -61,6 +80,45 @@ pub(crate) fn plain_verbs(lex: &Lexicon, tokens: &[Token]) -> Vec<Token> {
         }
     }
     out
+}
+
+/// How many words may stand between a phrasal verb and its particle said after the object.
+const MAX_SHIFTED_OBJECT: usize = 4;
+
+/// "bump the temperature up", "flick the hall light off": a two-word synonym of
+/// [`VERB_SYNONYMS`] said with its object between its verb and its particle (English moves
+/// the particle after the object), the particle ending its clause or followed by a word of no
+/// content ("up a notch"). Returns the particle's index and the plain form. Not when the
+/// particle starts a place ("knock the cup off the table") or the lexicon knows the verb.
+fn shifted_particle(
+    lex: &Lexicon,
+    tokens: &[Token],
+    keys: &[String],
+    i: usize,
+) -> Option<(usize, &'static str)> {
+    if !lex.longest(&keys[i..=i]).is_empty() {
+        return None;
+    }
+    let boundary = |t: &Token| matches!(t.text.as_str(), "." | "," | "and" | "then" | "or");
+    VERB_SYNONYMS.iter().find_map(|&(from, plain)| {
+        let (verb, particle) = from.split_once(' ')?;
+        if verb != tokens[i].text || particle.contains(' ') || !plain.contains(' ') {
+            return None;
+        }
+        let p = (i + 2..tokens.len().min(i + 2 + MAX_SHIFTED_OBJECT))
+            .take_while(|&p| !boundary(&tokens[p - 1]))
+            .find(|&p| tokens[p].text == particle)?;
+        let next = tokens.get(p + 1).map(|t| t.text.as_str());
+        let no_content = |w: &str| {
+            crate::vocab::function_at(&[w]) == Some((Function::Filler, 1))
+                || (w == "a"
+                    && tokens.get(p + 2).is_some_and(|t| {
+                        crate::vocab::function_at(&[t.text.as_str()]) == Some((Function::Filler, 1))
+                    }))
+        };
+        let ends = next.is_none_or(|w| matches!(w, "." | ",") || no_content(w));
+        ends.then_some((p, plain))
+    })
 }
 
 /// A light-verb construction says an action as a noun after `a`/`an` (adjectives between) and

@@ -459,3 +459,18 @@ fn carry_with() {
     untouched("carry_with", "walk to the bar with");
     untouched("carry_with", "bring the chips to the bar");
 }
+
+#[test]
+fn plain_verbs_with_the_particle_after_the_object() {
+    // Read before the longest match: "flick off" is "switch off", its particle after the object.
+    assert_eq!(
+        shown(&matched("flick the hall light off a bit")),
+        "[switch: cue Active] [the: Det] [hall light: HallLight] [off: cue Active] [a: Det] \
+         [bit: Filler]"
+    );
+    // "off the bar" is a place: no particle.
+    assert_eq!(
+        shown(&matched("knock the chips off the bar")),
+        "[knock: unknown] [the: Det] [chips: Chips] [off: cue Active] [the: Det] [bar: Bar]"
+    );
+}
