@@ -127,6 +127,31 @@ pub(crate) fn may_be_verb(word: &str) -> bool {
     }
 }
 
+/// Whether WordNet has `word` as a noun or an inflection of one; true when WordNet is not
+/// installed, so a reading that needs "no English noun" is not made without it. WordNet's lemmas are ASCII: a loanword's accents ("rosé", "café") are looked up without them.
+pub(crate) fn may_be_noun(word: &str) -> bool {
+    let plain: String = word.to_lowercase().chars().map(without_accent).collect();
+    match &resources().wordnet {
+        Some(wn) => !wn.base_forms(PartOfSpeech::Noun, &plain).is_empty(),
+        None => true,
+    }
+}
+
+/// A Latin letter without its accent ("é" → "e"); any other character as it is.
+fn without_accent(c: char) -> char {
+    match c {
+        'à' | 'á' | 'â' | 'ã' | 'ä' | 'å' => 'a',
+        'ç' => 'c',
+        'è' | 'é' | 'ê' | 'ë' => 'e',
+        'ì' | 'í' | 'î' | 'ï' => 'i',
+        'ñ' => 'n',
+        'ò' | 'ó' | 'ô' | 'õ' | 'ö' => 'o',
+        'ù' | 'ú' | 'û' | 'ü' => 'u',
+        'ý' | 'ÿ' => 'y',
+        c => c,
+    }
+}
+
 /// Whether WordNet has `first second` (or an inflection of it) as one noun ("cereal bowl",
 /// "coffee bar"); false without WordNet.
 pub(crate) fn is_compound_noun(first: &str, second: &str) -> bool {

@@ -30,7 +30,8 @@ pub(crate) fn mark_located(items: &mut [Item]) {
 /// measure of the second; it is dropped. Unknown measure words ("a bag of") are fillers.
 /// A name before `of` and an unknown word ("a cup of tea") is the measure or container of
 /// what is asked for, which the scenario lacks: the name is dropped and `of` stands as a
-/// determiner, so the unknown word is where the object goes and is asked about.
+/// determiner, so the unknown word is where the object goes and is asked about; so is an
+/// unknown word before `of` and a word no English noun ("a glass of OJ").
 pub(crate) fn mark_measures(items: &mut [Item]) {
     for k in 0..items.len().saturating_sub(2) {
         let of = items[k + 1].text == "of";
@@ -43,7 +44,14 @@ pub(crate) fn mark_measures(items: &mut [Item]) {
                 items.get(k + 3).map(|x| &x.it),
                 Some(It::Unknown { .. } | It::Mention { .. })
             );
-        if of && unknown_head && matches!(items[k].it, It::Mention { .. }) {
+        // The measure word may be one the lexicon lacks too ("a glass of OJ"): when what it
+        // holds is no English noun (an abbreviation, a brand), the container's word says
+        // nothing of which thing it is (not the water a name part "glass" may give); the word
+        // after `of` is asked about. An English noun ("a bottle of red") is left to the name
+        // parts and to knowledge.
+        let unknown_measure = matches!(items[k].it, It::Unknown { .. })
+            && !crate::knowledge::may_be_noun(&items[k + 2].text);
+        if of && unknown_head && (matches!(items[k].it, It::Mention { .. }) || unknown_measure) {
             items[k].it = It::Ignored;
             items[k + 1].it = It::Func(Function::Det);
         }

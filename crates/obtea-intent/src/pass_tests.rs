@@ -310,6 +310,15 @@ fn mark_measures() {
         after("mark_measures", "a cup of tea"),
         "[a: Det] [cup: ignored] [of: Det] [tea: unknown]"
     );
+    // So when the measure is a word the lexicon lacks too and what it holds no English noun
+    // (with WordNet); an English noun is left to the name parts and to knowledge.
+    if crate::test_support::wordnet() {
+        assert_eq!(
+            after("mark_measures", "a jug of OJ"),
+            "[a: Det] [jug: ignored] [of: Det] [oj: unknown]"
+        );
+        untouched("mark_measures", "a jug of tea");
+    }
     untouched("mark_measures", "a coffee to table 2");
 }
 
