@@ -402,6 +402,12 @@ fn negation_kept_in_clause() {
         "[the: Det] [radio: unknown] [is: Filler] [not: ignored] [responding: unknown] [,] \
          [switch: cue Active] [the: Det] [ac: AC] [on: cue Active]"
     );
+    // So when its clause has no word of content at all.
+    assert_eq!(
+        after("negation_kept_in_clause", "I can not see, switch the AC on"),
+        "[i: Filler] [can: Filler] [not: ignored] [see: Filler] [,] [switch: cue Active] \
+         [the: Det] [ac: AC] [on: cue Active]"
+    );
     // A negation of the request's own cue, or of a mention, stands.
     untouched("negation_kept_in_clause", "do not switch the AC on");
     untouched("negation_kept_in_clause", "not the coffee, the juice");

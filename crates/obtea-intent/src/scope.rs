@@ -66,10 +66,10 @@ pub(crate) fn failure_conditions(items: &mut [Item]) {
     }
 }
 
-/// "My computer isn't responding, can you plug the mouse in?", "the TV doesn't work, so …": a
-/// negation whose clause has a word the lexicon lacks after it and no cue, mention or pronoun
-/// negates that word (a verb the scenario has no phrase for); another clause follows, which the
-/// negation must not reach. It is set aside.
+/// "My computer isn't responding, can you plug the mouse in?", "I can't see, turn on the
+/// light", "never mind, …": a negation whose clause has no cue, mention or pronoun after it
+/// negates what its own clause says (a verb the scenario has no phrase for, or nothing: "no,
+/// …"); another clause follows, which the negation must not reach. It is set aside.
 pub(crate) fn negation_kept_in_clause(items: &mut [Item]) {
     for k in 0..items.len() {
         if !matches!(items[k].it, It::Func(Function::Not)) {
@@ -77,7 +77,6 @@ pub(crate) fn negation_kept_in_clause(items: &mut [Item]) {
         }
         let end = clause_end(items, k + 1);
         let own = &items[k + 1..end];
-        let unknown = own.iter().any(|x| matches!(x.it, It::Unknown { .. }));
         let governs = own.iter().any(|x| {
             matches!(
                 x.it,
@@ -88,7 +87,7 @@ pub(crate) fn negation_kept_in_clause(items: &mut [Item]) {
             .iter()
             .take_while(|x| !matches!(x.it, It::Stop))
             .any(|x| matches!(x.it, It::Cue(_) | It::Mention { .. }));
-        if unknown && !governs && more {
+        if !governs && more {
             items[k].it = It::Ignored;
         }
     }
