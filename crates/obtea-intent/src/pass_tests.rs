@@ -181,6 +181,12 @@ fn drop_unwanted() {
         "[no need to: ignored] [close: ignored] [the: ignored] [curtain: ignored] [,] \
          [make: cue Exists] [a: Det] [coffee: Coffee]"
     );
+    // A thing let go: nothing is asked of it.
+    assert_eq!(
+        after("drop_unwanted", "never mind the chairs, mop the floor"),
+        "[never mind: ignored] [the: ignored] [chairs: ignored] [,] [mop: cue IsClean] \
+         [the: Det] [floor: Floor]"
+    );
     // A negation inside a request is no taking back.
     untouched("drop_unwanted", "do not close the curtain");
 }

@@ -9,7 +9,8 @@ use crate::vocab::{is_past, Function, NARRATING_SUBJECTS};
 
 /// Whether the cue at item `k` narrates, asking for nothing: a verb in the past after a
 /// subject ("I dropped my cup"), or in the progressive after a subject other than the robot
-/// ("the guests at table 1 are leaving soon", "we're closing soon"). A person as the subject
+/// ("the guests at table 1 are leaving soon", "we're closing soon"), or negated after a thing
+/// and an auxiliary ("the TV doesn't turn on"). A person as the subject
 /// can be no slot of a pattern written after its slot; a thing only of a verb-first one.
 pub(crate) fn narrates(items: &[Item], k: usize, senses: &[(usize, usize, bool)]) -> bool {
     let verb = items[k].text.split(' ').next().unwrap_or_default();
@@ -32,8 +33,27 @@ pub(crate) fn narrates(items: &[Item], k: usize, senses: &[(usize, usize, bool)]
         && noun(&items[k - 1])
         && (noun(&items[k - 2]) || matches!(items[k - 2].it, It::Func(Function::Det)))
         && senses.iter().all(|&(_, _, slot_first)| !slot_first);
+    // "the TV doesn't turn on", "it won't open": a thing (or a pronoun for one) opening its
+    // clause, an auxiliary and a negation before the verb: what the thing does not do, a
+    // complaint, not a request of the robot.
+    let refuses = k >= 3
+        && matches!(items[k - 1].it, It::Func(Function::Not))
+        && crate::vocab::VOCAB
+            .auxiliaries
+            .iter()
+            .any(|a| a == &items[k - 2].text.to_lowercase())
+        && matches!(
+            items[k - 3].it,
+            It::Mention { .. } | It::Func(Function::Pronoun)
+        )
+        && (k == 3
+            || matches!(
+                items[k - 4].it,
+                It::Stop | It::Comma | It::Func(Function::Det | Function::And)
+            ));
     progressive
         || third_person
+        || refuses
         || (k >= 1 && is_past(verb) && NARRATING_SUBJECTS.contains(&items[k - 1].text.as_str()))
 }
 

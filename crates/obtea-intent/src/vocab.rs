@@ -122,6 +122,8 @@ struct RawDiscourse {
 #[serde(deny_unknown_fields)]
 struct RawVerbs {
     narrating_subjects: Vec<String>,
+    #[serde(default)]
+    auxiliaries: Vec<String>,
     irregular_participles: Vec<String>,
     irregular_past: Vec<String>,
 }
@@ -146,6 +148,8 @@ pub(crate) struct Vocab {
     pub(crate) phrases: Vec<Phrase>,
     verb_synonyms: Vec<(String, String)>,
     pub(crate) narrating_subjects: Vec<String>,
+    /// Auxiliaries of a negated verb after a thing ("the TV doesn't turn on").
+    pub(crate) auxiliaries: Vec<String>,
     pub(crate) irregular_participles: Vec<String>,
     pub(crate) irregular_past: Vec<String>,
     /// `[discourse]` lists, each phrase split into its words.
@@ -222,6 +226,7 @@ impl Vocab {
             phrases,
             verb_synonyms: raw.verb_synonyms.into_iter().collect(),
             narrating_subjects: raw.verbs.narrating_subjects,
+            auxiliaries: raw.verbs.auxiliaries,
             irregular_participles: raw.verbs.irregular_participles,
             irregular_past: raw.verbs.irregular_past,
             discourse: {
@@ -357,6 +362,7 @@ mod tests {
         }
         let lists = [
             ("narrating_subjects", &v.narrating_subjects),
+            ("auxiliaries", &v.auxiliaries),
             ("irregular_participles", &v.irregular_participles),
             ("irregular_past", &v.irregular_past),
         ];
@@ -366,7 +372,7 @@ mod tests {
                 if seen.insert(w.as_str(), ()).is_some() {
                     out.push(format!("{w:?} twice in {name}"));
                 }
-                if name != "narrating_subjects" && regular_past(w) {
+                if !matches!(name, "narrating_subjects" | "auxiliaries") && regular_past(w) {
                     out.push(format!(
                         "{w:?} in {name} is regular: the -ed rule takes it first"
                     ));

@@ -185,3 +185,20 @@ fn a_cue_that_opens_its_clause_is_an_imperative() {
         assert_eq!(it.parse(text).goal_text.as_deref(), Some(goal), "{text}");
     }
 }
+
+#[test]
+fn what_a_thing_does_not_do_is_no_request() {
+    // "doesn't turn on" says what the TV does, a complaint: not ~IsSwitchedOn(tv).
+    let sc = scenario("robothow_small.toml");
+    let it = Parser::new(&sc);
+    for (text, goal) in [
+        ("The TV doesn't turn on, plug it in.", "IsPlugged(tv)"),
+        (
+            "The microwave won't switch on, can you plug it in?",
+            "IsPlugged(microwave)",
+        ),
+        ("Don't turn on the TV.", "~IsSwitchedOn(tv)"),
+    ] {
+        assert_eq!(it.parse(text).goal_text.as_deref(), Some(goal), "{text}");
+    }
+}
