@@ -406,9 +406,9 @@ pub(crate) fn part_of(before: &[Item]) -> usize {
 }
 
 /// Whether the clause before the comma at item `k` locates a thing in a statement and asks
-/// nothing ("there are chips on table 1, please take them …", "my cup is over on the bar, …"):
-/// its subject (a thing with a form of "be", or "there is/are"), then only linking words,
-/// prepositions and the place. Its mentions are then a clause of their own, not the next cue's.
+/// nothing ("there are chips on table 1, please take them …", "my cup is over on the bar, …",
+/// "the apple rolled onto the bed, …"): its subject (a thing with a form of "be" or a verb in
+/// the past, or "there is/are"), then only linking words, prepositions and the place. Its mentions are then a clause of their own, not the next cue's.
 pub(crate) fn locates_before_comma(items: &[Item], k: usize) -> bool {
     let clause = items[..k]
         .iter()
@@ -425,16 +425,29 @@ pub(crate) fn locates_before_comma(items: &[Item], k: usize) -> bool {
         return false;
     };
     let rest = &items[m + 1..k];
-    let fits = rest.iter().all(|x| match &x.it {
+    // "the apple rolled onto the bed, …": a verb in the past the lexicon lacks says how the
+    // thing got there (statements::narrates reads it before a preposition the lexicon has as a
+    // cue), and words the lexicon lacks after the place say how or when ("… somehow").
+    let moved = |x: &Item| {
+        matches!(x.it, It::Unknown { .. }) && {
+            let w = word(x);
+            crate::vocab::is_past(&w) || crate::vocab::is_participle(&w)
+        }
+    };
+    let place_at = rest
+        .iter()
+        .position(|x| matches!(x.it, It::Mention { located: true, .. }));
+    let fits = rest.iter().enumerate().all(|(i, x)| match &x.it {
         It::Mention { located, .. } => *located,
         It::Func(Function::Prep | Function::Det | Function::Not) => true,
-        _ => LINKING.contains(&word(x).as_str()),
+        It::Unknown { .. } if place_at.is_some_and(|p| i > p) => true,
+        _ => LINKING.contains(&word(x).as_str()) || moved(x),
     });
-    let place = rest
-        .iter()
-        .any(|x| matches!(x.it, It::Mention { located: true, .. }));
-    let aux = !thing || rest.iter().any(|x| AUX.contains(&word(x).as_str()));
-    fits && place && aux
+    let aux = !thing
+        || rest
+            .iter()
+            .any(|x| AUX.contains(&word(x).as_str()) || moved(x));
+    fits && place_at.is_some() && aux
 }
 
 /// Whether the place at item `l` is where the speaker says they are: its clause opens with a

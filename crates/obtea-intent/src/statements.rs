@@ -54,7 +54,33 @@ pub(crate) fn narrates(items: &[Item], k: usize, senses: &[(usize, usize, bool)]
     progressive
         || third_person
         || refuses
+        || moved_there(items, k)
         || (k >= 1 && is_past(verb) && NARRATING_SUBJECTS.contains(&items[k - 1].text.as_str()))
+}
+
+/// "The plate's ended up on the bed somehow", "the pillow fell on the floor": a preposition the
+/// lexicon reads as a cue ("{x} on {y}") after a thing and a verb in the past the lexicon lacks
+/// (particles between) says where the thing got to, not where it is to go.
+fn moved_there(items: &[Item], k: usize) -> bool {
+    let prep = crate::vocab::function_at(&[items[k].text.to_lowercase().as_str()])
+        == Some((Function::Prep, 1));
+    let mut j = k;
+    while j > 0 && matches!(items[j - 1].it, It::Func(Function::Filler)) {
+        j -= 1;
+    }
+    let past = j >= 2
+        && matches!(items[j - 1].it, It::Unknown { .. })
+        && {
+            let w = items[j - 1].text.to_lowercase();
+            is_past(&w) || crate::vocab::is_participle(&w)
+        }
+        && matches!(items[j - 2].it, It::Mention { located: false, .. });
+    let opens = j < 3
+        || matches!(
+            items[j - 3].it,
+            It::Stop | It::Comma | It::Func(Function::Det | Function::And)
+        );
+    prep && past && opens
 }
 
 /// Marks the frames without a cue whose clause narrates what a person did with a verb the

@@ -202,3 +202,16 @@ fn what_a_thing_does_not_do_is_no_request() {
         assert_eq!(it.parse(text).goal_text.as_deref(), Some(goal), "{text}");
     }
 }
+
+#[test]
+fn where_a_thing_got_to_is_no_request() {
+    // "{x} on {y}" after a verb in the past says where the thing is now, not where it goes.
+    let sc = scenario("robothow_small.toml");
+    let it = Parser::new(&sc);
+    let text = "The apple rolled onto the bed, put it in the fridge.";
+    assert_eq!(
+        it.parse(text).goal_text.as_deref(),
+        Some("IsIn(apple,fridge)"),
+        "{text}"
+    );
+}
