@@ -266,6 +266,24 @@ pub(crate) fn parse_tokens(
             });
         }
     }
+    // "Sweep the floors, and the chairs need doing too": a thing a request names that the goal
+    // does not use is a request not understood; ask rather than plan the rest. (A described
+    // state read as the request that undoes it, `!stated`, says the other things as its
+    // setting: "the bar is empty now but the AC is still on".)
+    if stated && clarification.is_none() && goal.is_some() {
+        let lost = crate::unread::lost_thing(sc, &items, &units.unused, &in_goal);
+        if let Some(r) = lost {
+            clarification = Some(Clarification {
+                reason: ClarifyReason::NoGoal,
+                question: format!(
+                    "I do not know what to do with \"{}\". What should the robot achieve?",
+                    obtea_logic::echo(&text[r.clone()])
+                ),
+                options: vec![],
+                span: Some(r),
+            });
+        }
+    }
     let complete =
         clarification.is_none() && goal.is_some() && units.unused_count == 0 && !blocking;
     Parse {
@@ -290,6 +308,8 @@ struct Resolution {
     alternatives: Vec<(Vec<ObjectId>, Vec<ObjectId>, F)>,
     cued_atoms: Vec<AtomId>,
     unused_count: usize,
+    /// Spans of the mentions of request frames with a cue that fit none of its slots.
+    unused: Vec<Range<usize>>,
     /// Spans of the mentions of frames without a cue that gave a formula: readings guessed
     /// from the mentions alone.
     guessed: Vec<Range<usize>>,
@@ -309,6 +329,7 @@ fn resolve_frames(
         alternatives: Vec::new(),
         cued_atoms: Vec::new(),
         unused_count: 0,
+        unused: Vec::new(),
         guessed: Vec::new(),
     };
     // A stated state ("The microwave is still open.") beside a request is its setting; alone,
@@ -344,6 +365,9 @@ fn resolve_frames(
             }
         }
         out.unused_count += r.unused.len();
+        if !f.senses.is_empty() {
+            out.unused.extend(r.unused.iter().cloned());
+        }
         survey.unaccounted.extend(r.unused.iter().cloned());
         if r.empty {
             if let Some(s) = &f.cue_span {

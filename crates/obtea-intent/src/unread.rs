@@ -231,6 +231,53 @@ pub(crate) fn said_by_goal(sc: &Scenario, lex: &Lexicon, in_goal: &[AtomId], x: 
     }
 }
 
+/// The first of the `unused` mention spans (mentions of request frames with a cue that fit none
+/// of its slots) that
+/// names a thing, not a place ("the chairs" of "…, and the chairs need doing too"), and that
+/// the goal's atoms `in_goal` do not say: neither the thing nor a setting named after it
+/// ("the air con" of `Low(ACTemperature)`: a goal object whose name is the thing's name and
+/// another word).
+pub(crate) fn lost_thing(
+    sc: &Scenario,
+    items: &[Item],
+    unused: &[Range<usize>],
+    in_goal: &[AtomId],
+) -> Option<Range<usize>> {
+    let goal_objects: Vec<&str> = in_goal
+        .iter()
+        .flat_map(|&a| sc.atoms[a as usize].args.iter())
+        .map(|&o| sc.objects[o as usize].name.as_str())
+        .collect();
+    let setting_of = |name: &str| {
+        goal_objects.iter().any(|g| {
+            g.len() > name.len()
+                && g.starts_with(name)
+                && g[name.len()..].starts_with(|c: char| c.is_uppercase())
+        })
+    };
+    unused
+        .iter()
+        .find(|span| {
+            items
+                .iter()
+                .find(|x| x.span == **span)
+                .is_some_and(|x| match &x.it {
+                    It::Mention {
+                        ids,
+                        located: false,
+                        ..
+                    } => ids.iter().all(|&o| {
+                        let in_it = in_goal
+                            .iter()
+                            .any(|&a| sc.atoms[a as usize].args.contains(&o));
+                        !in_it && !setting_of(&sc.objects[o as usize].name)
+                    }),
+                    _ => false,
+                })
+        })
+        .cloned()
+}
+
 /// Whether item `k` opens an imperative clause: only fillers and ignored words before it
 /// since the last sentence end, comma, `and` or `then`, and none of them a subject other than
 /// the robot ("I think the fridge …" states).

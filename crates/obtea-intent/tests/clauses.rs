@@ -215,3 +215,23 @@ fn where_a_thing_got_to_is_no_request() {
         "{text}"
     );
 }
+
+#[test]
+fn a_thing_a_request_names_but_the_goal_does_not_use_asks() {
+    // "need" has no reading with the chairs alone: not IsClean(Floor) with the chairs dropped.
+    let sc = scenario("cafe.toml");
+    let it = Parser::new(&sc);
+    let p = it.parse("Mop the floor, and the chairs need doing too.");
+    assert!(p.goal.is_none(), "{:?}", p.goal_text);
+    assert_eq!(
+        p.clarification.map(|c| c.reason),
+        Some(ClarifyReason::NoGoal)
+    );
+    // A setting named after the thing is its use: "the air con" of Low(ACTemperature).
+    assert_eq!(
+        it.parse("Would you mind turning the air con down a notch?")
+            .goal_text
+            .as_deref(),
+        Some("Low(ACTemperature)")
+    );
+}
