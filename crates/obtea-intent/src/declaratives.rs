@@ -428,12 +428,7 @@ pub(crate) fn locates_before_comma(items: &[Item], k: usize) -> bool {
     // "the apple rolled onto the bed, …": a verb in the past the lexicon lacks says how the
     // thing got there (statements::narrates reads it before a preposition the lexicon has as a
     // cue), and words the lexicon lacks after the place say how or when ("… somehow").
-    let moved = |x: &Item| {
-        matches!(x.it, It::Unknown { .. }) && {
-            let w = word(x);
-            crate::vocab::is_past(&w) || crate::vocab::is_participle(&w)
-        }
-    };
+    let moved = crate::statements::unknown_past;
     let place_at = rest
         .iter()
         .position(|x| matches!(x.it, It::Mention { located: true, .. }));

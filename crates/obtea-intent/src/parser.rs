@@ -255,15 +255,11 @@ pub(crate) fn parse_tokens(
             verb && object
         });
         if let Some(r) = unread_request {
-            clarification = Some(Clarification {
-                reason: ClarifyReason::NoGoal,
-                question: format!(
-                    "I do not know what \"{}\" asks for. What should the robot achieve?",
-                    obtea_logic::echo(&text[r.clone()])
-                ),
-                options: vec![],
-                span: Some(r.clone()),
-            });
+            clarification = Some(not_understood_question(
+                text,
+                r.clone(),
+                "I do not know what \"{}\" asks for.",
+            ));
         }
     }
     // "Sweep the floors, and the chairs need doing too": a thing a request names that the goal
@@ -273,15 +269,11 @@ pub(crate) fn parse_tokens(
     if stated && clarification.is_none() && goal.is_some() {
         let lost = crate::unread::lost_thing(sc, &items, &units.unused, &in_goal);
         if let Some(r) = lost {
-            clarification = Some(Clarification {
-                reason: ClarifyReason::NoGoal,
-                question: format!(
-                    "I do not know what to do with \"{}\". What should the robot achieve?",
-                    obtea_logic::echo(&text[r.clone()])
-                ),
-                options: vec![],
-                span: Some(r),
-            });
+            clarification = Some(not_understood_question(
+                text,
+                r,
+                "I do not know what to do with \"{}\".",
+            ));
         }
     }
     let complete =
@@ -297,6 +289,21 @@ pub(crate) fn parse_tokens(
         mentioned,
         cued_atoms: units.cued_atoms,
         readings: Vec::new(),
+    }
+}
+
+/// The question for the part `r` of `text` a request did not make understood: `what` with
+/// that part in place of its `{}`, then what the robot should achieve.
+fn not_understood_question(text: &str, r: Range<usize>, what: &str) -> Clarification {
+    let said = obtea_logic::echo(&text[r.clone()]);
+    Clarification {
+        reason: ClarifyReason::NoGoal,
+        question: format!(
+            "{} What should the robot achieve?",
+            what.replacen("{}", &said, 1)
+        ),
+        options: vec![],
+        span: Some(r),
     }
 }
 

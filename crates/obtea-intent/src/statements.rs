@@ -58,6 +58,12 @@ pub(crate) fn narrates(items: &[Item], k: usize, senses: &[(usize, usize, bool)]
         || (k >= 1 && is_past(verb) && NARRATING_SUBJECTS.contains(&items[k - 1].text.as_str()))
 }
 
+/// Whether `x` is a word the lexicon lacks in the past or a past participle ("ended", "fell").
+pub(crate) fn unknown_past(x: &Item) -> bool {
+    let w = x.text.to_lowercase();
+    matches!(x.it, It::Unknown { .. }) && (is_past(&w) || crate::vocab::is_participle(&w))
+}
+
 /// "The plate's ended up on the bed somehow", "the pillow fell on the floor": a preposition the
 /// lexicon reads as a cue ("{x} on {y}") after a thing and a verb in the past the lexicon lacks
 /// (particles between) says where the thing got to, not where it is to go.
@@ -69,11 +75,7 @@ fn moved_there(items: &[Item], k: usize) -> bool {
         j -= 1;
     }
     let past = j >= 2
-        && matches!(items[j - 1].it, It::Unknown { .. })
-        && {
-            let w = items[j - 1].text.to_lowercase();
-            is_past(&w) || crate::vocab::is_participle(&w)
-        }
+        && unknown_past(&items[j - 1])
         && matches!(items[j - 2].it, It::Mention { located: false, .. });
     let opens = j < 3
         || matches!(
