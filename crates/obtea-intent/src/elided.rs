@@ -3,13 +3,17 @@
 //! fridge, or in the bin if the fridge is full" (the bin gets the same verb and things: an
 //! alternative). A frame of mentions with no cue of its own —
 //! - only things, joined by "and": the previous request's cue, with these things and its places;
-//! - only places, joined by "or": the previous request's cue, with its things and these places.
+//! - only places, joined by "or": the previous request's cue, with its things and these places
+//!   (also a place said without its preposition, "…; if not, table 3 is fine": a mention that
+//!   fits the slot the previous places fill and its things do not).
 //!
 //! The previous request is the nearest frame before with a cue, not negated, that asks for
 //! something, and with things of its own. Anything else stays as it was (a frame without a cue
 //! is then read by the meanings its mentions fit, or asked about).
 
 use crate::frames::{Arg, Conns, Frame};
+use crate::lexicon::Lexicon;
+use obtea_scenario::ObjectId;
 
 /// Whether `f` is a request with a cue whose mentions may be lent.
 fn lends(f: &Frame) -> bool {
@@ -34,7 +38,29 @@ fn bare(f: &Frame) -> bool {
 }
 
 /// The frames with each verbless request given the verb of the request before it.
-pub(crate) fn verbs_elided(mut frames: Vec<Frame>) -> Vec<Frame> {
+/// Whether every object of `f`'s mentions fits a slot of `prev`'s phrases that its places fill
+/// and its things do not: "table 3" of "…; if not, table 3 is fine" is another place of "put
+/// the yogurt on table 2", said without its preposition.
+fn places_of(lex: &Lexicon, prev: &Frame, f: &Frame) -> bool {
+    let ids = |located: bool, of: &Frame| -> Vec<ObjectId> {
+        of.args
+            .iter()
+            .filter(|a| a.located == located)
+            .flat_map(|a| a.ids.iter().copied())
+            .collect()
+    };
+    let (places, things, own) = (ids(true, prev), ids(false, prev), ids(false, f));
+    !places.is_empty()
+        && prev.senses.iter().any(|&(p, _, _)| {
+            lex.phrases[p].slot_objects.iter().any(|slot| {
+                places.iter().all(|o| slot.contains(o))
+                    && own.iter().all(|o| slot.contains(o))
+                    && !things.iter().any(|o| slot.contains(o))
+            })
+        })
+}
+
+pub(crate) fn verbs_elided(lex: &Lexicon, mut frames: Vec<Frame>) -> Vec<Frame> {
     for k in 1..frames.len() {
         if !bare(&frames[k]) {
             continue;
@@ -50,11 +76,12 @@ pub(crate) fn verbs_elided(mut frames: Vec<Frame>) -> Vec<Frame> {
             let mut args = f.args.clone();
             args.extend(prev.args.iter().filter(|a| a.located).cloned());
             args
-        } else if places && f.conns.is_or() {
+        } else if f.conns.is_or() && (places || (things && places_of(lex, prev, f))) {
             // The previous things, these places.
             let mut args: Vec<Arg> = prev.args.iter().filter(|a| !a.located).cloned().collect();
             let mut own = f.args.clone();
             own[0].conns = Conns::default();
+            own.iter_mut().for_each(|a| a.located = true);
             args.extend(own);
             args
         } else {
@@ -97,6 +124,15 @@ mod tests {
             )
             .as_deref(),
             Some("IsIn(cutlets,fridge) | IsIn(cutlets,garbagecan)")
+        );
+        // A place said without its preposition, where only a place fits.
+        assert_eq!(
+            goal(
+                &small,
+                "Put the apple in the fridge; if not, the kitchen cabinet is fine."
+            )
+            .as_deref(),
+            Some("IsIn(apple,fridge) | IsIn(apple,kitchencabinet)")
         );
     }
 }

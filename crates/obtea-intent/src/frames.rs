@@ -663,5 +663,5 @@ pub(crate) fn frames(lex: &Lexicon, items: &[Item]) -> Vec<Frame> {
     }
     crate::declaratives::locating_statements(items, &mut b.frames);
     crate::statements::narrated_without_cue(items, &mut b.frames);
-    crate::elided::verbs_elided(particles_distributed(lex, b.frames))
+    crate::elided::verbs_elided(lex, particles_distributed(lex, b.frames))
 }
