@@ -442,6 +442,9 @@ enum Step {
     },
 }
 
+/// Particles that make a phrasal verb with the verb before them ("rustle up", "hook up").
+const PARTICLES: &[&str] = &["up", "down", "out", "off", "away", "over", "back"];
+
 /// The word at `i` (with the next, for a phrasal verb WordNet knows: "snuff out", "hook up")
 /// read as the cue verbs it is like, best first. Two steps up WordNet's verb kinds only where a
 /// request opens (`deep`): elsewhere a verb is more often the scene's ("the customer ordered").
@@ -457,10 +460,17 @@ fn verb_at(
     let pair = (i + 1 < tokens.len() && !tokens[i + 1].is_punct())
         .then(|| format!("{} {}", raws[i], raws[i + 1]))
         .filter(|p| !wn.senses(PartOfSpeech::Verb, p).is_empty());
+    // "rustle up a dessert": a particle after the verb that WordNet has no phrasal verb for
+    // makes a verb of its own ("rustle up" is to make); the bare verb's senses ("rustle"
+    // cattle, so take them) are not it.
+    let particle = raws
+        .get(i + 1)
+        .is_some_and(|w| PARTICLES.contains(&w.to_lowercase().as_str()));
+    let bare = pair.is_some() || !particle;
     let said: Vec<(String, usize)> = pair
         .into_iter()
         .map(|p| (p, 2))
-        .chain([(raws[i].to_string(), 1)])
+        .chain(bare.then(|| (raws[i].to_string(), 1)))
         .collect();
     for (verb, n) in said {
         // A request says its verb in the plain form: "ordered", "arrives" narrate.

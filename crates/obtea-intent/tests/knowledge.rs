@@ -355,3 +355,20 @@ fn a_word_seen_only_as_a_living_being_is_no_kind_of_food() {
     let p = Parser::new(&cafe).parse("A brownie for table 3, please.");
     assert_eq!(p.goal_text.as_deref(), Some("On(Dessert,Table3)"));
 }
+
+#[test]
+fn a_verb_with_a_particle_wordnet_lacks_is_not_its_bare_verb() {
+    with_resources();
+    let sc = scenario("cafe.toml");
+    let p = Parser::new(&sc);
+    // "rustle up" (make quickly) is no phrasal verb of WordNet's; "rustle" alone (cattle) is
+    // "take": not Holding(Coffee), a question.
+    assert_eq!(goal_and_basis(&p, "Rustle up a coffee, please.").0, None);
+    // A phrasal verb WordNet has is read ("snuff out" the candle).
+    let small = scenario("robothow_small.toml");
+    let home = Parser::new(&small);
+    assert_eq!(
+        goal_and_basis(&home, "Snuff out the candle.").0.as_deref(),
+        Some("IsSwitchedOff(candle)")
+    );
+}
