@@ -127,6 +127,31 @@ pub(crate) fn may_be_verb(word: &str) -> bool {
     }
 }
 
+/// Whether WordNet has `word` as a noun or an inflection of one; true when WordNet is not
+/// installed, so a reading that needs "no English noun" is not made without it. WordNet's lemmas are ASCII: a loanword's accents ("rosé", "café") are looked up without them.
+pub(crate) fn may_be_noun(word: &str) -> bool {
+    let plain: String = word.to_lowercase().chars().map(without_accent).collect();
+    match &resources().wordnet {
+        Some(wn) => !wn.base_forms(PartOfSpeech::Noun, &plain).is_empty(),
+        None => true,
+    }
+}
+
+/// A Latin letter without its accent ("é" → "e"); any other character as it is.
+fn without_accent(c: char) -> char {
+    match c {
+        'à' | 'á' | 'â' | 'ã' | 'ä' | 'å' => 'a',
+        'ç' => 'c',
+        'è' | 'é' | 'ê' | 'ë' => 'e',
+        'ì' | 'í' | 'î' | 'ï' => 'i',
+        'ñ' => 'n',
+        'ò' | 'ó' | 'ô' | 'õ' | 'ö' => 'o',
+        'ù' | 'ú' | 'û' | 'ü' => 'u',
+        'ý' | 'ÿ' => 'y',
+        c => c,
+    }
+}
+
 /// Whether WordNet has `first second` (or an inflection of it) as one noun ("cereal bowl",
 /// "coffee bar"); false without WordNet.
 pub(crate) fn is_compound_noun(first: &str, second: &str) -> bool {
@@ -417,6 +442,9 @@ enum Step {
     },
 }
 
+/// Particles that make a phrasal verb with the verb before them ("rustle up", "hook up").
+const PARTICLES: &[&str] = &["up", "down", "out", "off", "away", "over", "back"];
+
 /// The word at `i` (with the next, for a phrasal verb WordNet knows: "snuff out", "hook up")
 /// read as the cue verbs it is like, best first. Two steps up WordNet's verb kinds only where a
 /// request opens (`deep`): elsewhere a verb is more often the scene's ("the customer ordered").
@@ -432,10 +460,17 @@ fn verb_at(
     let pair = (i + 1 < tokens.len() && !tokens[i + 1].is_punct())
         .then(|| format!("{} {}", raws[i], raws[i + 1]))
         .filter(|p| !wn.senses(PartOfSpeech::Verb, p).is_empty());
+    // "rustle up a dessert": a particle after the verb that WordNet has no phrasal verb for
+    // makes a verb of its own ("rustle up" is to make); the bare verb's senses ("rustle"
+    // cattle, so take them) are not it.
+    let particle = raws
+        .get(i + 1)
+        .is_some_and(|w| PARTICLES.contains(&w.to_lowercase().as_str()));
+    let bare = pair.is_some() || !particle;
     let said: Vec<(String, usize)> = pair
         .into_iter()
         .map(|p| (p, 2))
-        .chain([(raws[i].to_string(), 1)])
+        .chain(bare.then(|| (raws[i].to_string(), 1)))
         .collect();
     for (verb, n) in said {
         // A request says its verb in the plain form: "ordered", "arrives" narrate.

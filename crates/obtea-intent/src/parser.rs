@@ -255,15 +255,25 @@ pub(crate) fn parse_tokens(
             verb && object
         });
         if let Some(r) = unread_request {
-            clarification = Some(Clarification {
-                reason: ClarifyReason::NoGoal,
-                question: format!(
-                    "I do not know what \"{}\" asks for. What should the robot achieve?",
-                    obtea_logic::echo(&text[r.clone()])
-                ),
-                options: vec![],
-                span: Some(r.clone()),
-            });
+            clarification = Some(not_understood_question(
+                text,
+                r.clone(),
+                "I do not know what \"{}\" asks for.",
+            ));
+        }
+    }
+    // "Sweep the floors, and the chairs need doing too": a thing a request names that the goal
+    // does not use is a request not understood; ask rather than plan the rest. (A described
+    // state read as the request that undoes it, `!stated`, says the other things as its
+    // setting: "the bar is empty now but the AC is still on".)
+    if stated && clarification.is_none() && goal.is_some() {
+        let lost = crate::unread::lost_thing(sc, &items, &units.unused, &in_goal);
+        if let Some(r) = lost {
+            clarification = Some(not_understood_question(
+                text,
+                r,
+                "I do not know what to do with \"{}\".",
+            ));
         }
     }
     let complete =
@@ -282,6 +292,21 @@ pub(crate) fn parse_tokens(
     }
 }
 
+/// The question for the part `r` of `text` a request did not make understood: `what` with
+/// that part in place of its `{}`, then what the robot should achieve.
+fn not_understood_question(text: &str, r: Range<usize>, what: &str) -> Clarification {
+    let said = obtea_logic::echo(&text[r.clone()]);
+    Clarification {
+        reason: ClarifyReason::NoGoal,
+        question: format!(
+            "{} What should the robot achieve?",
+            what.replacen("{}", &said, 1)
+        ),
+        options: vec![],
+        span: Some(r),
+    }
+}
+
 /// The frames' formulas: requests with their joins, alternatives ("if there is no X, Y": the
 /// objects replaced, the alternative's own objects, its formula), the atoms cued, and how many
 /// mentions fit no slot.
@@ -290,6 +315,8 @@ struct Resolution {
     alternatives: Vec<(Vec<ObjectId>, Vec<ObjectId>, F)>,
     cued_atoms: Vec<AtomId>,
     unused_count: usize,
+    /// Spans of the mentions of request frames with a cue that fit none of its slots.
+    unused: Vec<Range<usize>>,
     /// Spans of the mentions of frames without a cue that gave a formula: readings guessed
     /// from the mentions alone.
     guessed: Vec<Range<usize>>,
@@ -309,6 +336,7 @@ fn resolve_frames(
         alternatives: Vec::new(),
         cued_atoms: Vec::new(),
         unused_count: 0,
+        unused: Vec::new(),
         guessed: Vec::new(),
     };
     // A stated state ("The microwave is still open.") beside a request is its setting; alone,
@@ -344,6 +372,9 @@ fn resolve_frames(
             }
         }
         out.unused_count += r.unused.len();
+        if !f.senses.is_empty() {
+            out.unused.extend(r.unused.iter().cloned());
+        }
         survey.unaccounted.extend(r.unused.iter().cloned());
         if r.empty {
             if let Some(s) = &f.cue_span {

@@ -82,6 +82,7 @@ const TESTED: &[&str] = &[
     "narrow_by_modifier",
     "compound_nouns",
     "drop_unwanted",
+    "left_as_is",
     "light_verbs",
     "carry_with",
     "participle_requests",
@@ -95,6 +96,9 @@ const TESTED: &[&str] = &[
     "mark_measures",
     "verbs_spelled_like_names",
     "classify_unknowns",
+    "failure_conditions",
+    "negation_kept_in_clause",
+    "time_clauses_ignored",
     "ignore_beneficiaries",
     "name_part_mentions",
 ];
@@ -177,8 +181,30 @@ fn drop_unwanted() {
         "[no need to: ignored] [close: ignored] [the: ignored] [curtain: ignored] [,] \
          [make: cue Exists] [a: Det] [coffee: Coffee]"
     );
+    // A thing let go: nothing is asked of it.
+    assert_eq!(
+        after("drop_unwanted", "never mind the chairs, mop the floor"),
+        "[never mind: ignored] [the: ignored] [chairs: ignored] [,] [mop: cue IsClean] \
+         [the: Det] [floor: Floor]"
+    );
     // A negation inside a request is no taking back.
     untouched("drop_unwanted", "do not close the curtain");
+}
+
+#[test]
+fn left_as_is() {
+    assert_eq!(
+        after("left_as_is", "wipe the bar but leave the chairs alone"),
+        "[wipe: cue IsClean] [the: Det] [bar: Bar] [but: And] [leave: ignored] [the: ignored] \
+         [chairs: ignored] [alone: ignored]"
+    );
+    assert_eq!(
+        after("left_as_is", "the AC is on, leave it"),
+        "[the: Det] [ac: AC] [is on: cue On|Active] [,] [leave: ignored] [it: ignored]"
+    );
+    // Leaving a thing somewhere, or in a state, is a request.
+    untouched("left_as_is", "leave it on the bar");
+    untouched("left_as_is", "leave the AC on");
 }
 
 #[test]
@@ -290,6 +316,15 @@ fn mark_measures() {
         after("mark_measures", "a cup of tea"),
         "[a: Det] [cup: ignored] [of: Det] [tea: unknown]"
     );
+    // So when the measure is a word the lexicon lacks too and what it holds no English noun
+    // (with WordNet); an English noun is left to the name parts and to knowledge.
+    if crate::test_support::wordnet() {
+        assert_eq!(
+            after("mark_measures", "a jug of OJ"),
+            "[a: Det] [jug: ignored] [of: Det] [oj: unknown]"
+        );
+        untouched("mark_measures", "a jug of tea");
+    }
     untouched("mark_measures", "a coffee to table 2");
 }
 
@@ -340,6 +375,65 @@ fn classify_unknowns_verbless_delivery() {
 }
 
 #[test]
+fn failure_conditions() {
+    // A condition that the request fails offers what follows as its alternative.
+    assert_eq!(
+        after(
+            "failure_conditions",
+            "put the coffee on table 2, and if it does not fit, table 3 will do"
+        ),
+        "[put: cue On|Holding] [the: Det] [coffee: Coffee] [on: cue Active] [table 2: Table2] \
+         [,] [and: And] [if: Otherwise] [it: ignored] [does: ignored] [not: ignored] \
+         [fit: ignored] [,] [table 3: Table3] [will: Filler] [do: Filler]"
+    );
+    // A condition on a thing, or one of courtesy, is left to the clause rules.
+    untouched(
+        "failure_conditions",
+        "put the coffee on table 2, and if the bar is not clean, wipe it",
+    );
+    untouched(
+        "failure_conditions",
+        "if it is not too much trouble, put the coffee on table 2",
+    );
+}
+
+#[test]
+fn negation_kept_in_clause() {
+    // The negation says the unknown verb of its own clause; the request after it is not negated.
+    assert_eq!(
+        after(
+            "negation_kept_in_clause",
+            "the radio is not responding, switch the AC on"
+        ),
+        "[the: Det] [radio: unknown] [is: Filler] [not: ignored] [responding: unknown] [,] \
+         [switch: cue Active] [the: Det] [ac: AC] [on: cue Active]"
+    );
+    // So when its clause has no word of content at all.
+    assert_eq!(
+        after("negation_kept_in_clause", "I can not see, switch the AC on"),
+        "[i: Filler] [can: Filler] [not: ignored] [see: Filler] [,] [switch: cue Active] \
+         [the: Det] [ac: AC] [on: cue Active]"
+    );
+    // A negation of the request's own cue, or of a mention, stands.
+    untouched("negation_kept_in_clause", "do not switch the AC on");
+    untouched("negation_kept_in_clause", "not the coffee, the juice");
+}
+
+#[test]
+fn time_clauses_ignored() {
+    assert_eq!(
+        after(
+            "time_clauses_ignored",
+            "wipe the floor before you go to the bar"
+        ),
+        "[wipe: cue IsClean] [the: Det] [floor: Floor] [before: unknown] [you: Filler] \
+         [go to: unknown] [the: Det] [bar: unknown]"
+    );
+    // A word of time before a thing, no subject after it, is left to the other rules.
+    untouched("time_clauses_ignored", "put the coffee before the bar");
+}
+
+#[test]
 fn ignore_beneficiaries() {
     let items = with_object_position("bring a coffee for my friend", 5);
     assert_eq!(
@@ -374,7 +468,30 @@ fn carry_with() {
         after("carry_with", "head over to table 1 with a water"),
         "[bring: cue On] [a: Det] [water: Water] [to: Prep] [table 1: Table1]"
     );
+    // A thing the scenario lacks, after its determiner, is carried too (and asked about).
+    assert_eq!(
+        after("carry_with", "go to table 2 with a slice of pizza"),
+        "[bring: cue On] [a: Det] [slice: unknown] [of: Filler] [pizza: unknown] [to: Prep] \
+         [table 2: Table2]"
+    );
     // Not at the end of the clause: "with" may say how, or start something else.
     untouched("carry_with", "walk to the bar with the chips and wait");
+    untouched("carry_with", "walk to the bar with care");
+    untouched("carry_with", "walk to the bar with");
     untouched("carry_with", "bring the chips to the bar");
+}
+
+#[test]
+fn plain_verbs_with_the_particle_after_the_object() {
+    // Read before the longest match: "flick off" is "switch off", its particle after the object.
+    assert_eq!(
+        shown(&matched("flick the hall light off a bit")),
+        "[switch: cue Active] [the: Det] [hall light: HallLight] [off: cue Active] [a: Det] \
+         [bit: Filler]"
+    );
+    // "off the bar" is a place: no particle.
+    assert_eq!(
+        shown(&matched("knock the chips off the bar")),
+        "[knock: unknown] [the: Det] [chips: Chips] [off: cue Active] [the: Det] [bar: Bar]"
+    );
 }

@@ -108,12 +108,22 @@ struct RawDiscourse {
     wants: Vec<String>,
     #[serde(default)]
     working_states: Vec<String>,
+    #[serde(default)]
+    time_clauses: Vec<String>,
+    #[serde(default)]
+    clause_subjects: Vec<String>,
+    #[serde(default)]
+    leaving: Vec<String>,
+    #[serde(default)]
+    left_as_is: Vec<String>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawVerbs {
     narrating_subjects: Vec<String>,
+    #[serde(default)]
+    auxiliaries: Vec<String>,
     irregular_participles: Vec<String>,
     irregular_past: Vec<String>,
 }
@@ -138,6 +148,8 @@ pub(crate) struct Vocab {
     pub(crate) phrases: Vec<Phrase>,
     verb_synonyms: Vec<(String, String)>,
     pub(crate) narrating_subjects: Vec<String>,
+    /// Auxiliaries of a negated verb after a thing ("the TV doesn't turn on").
+    pub(crate) auxiliaries: Vec<String>,
     pub(crate) irregular_participles: Vec<String>,
     pub(crate) irregular_past: Vec<String>,
     /// `[discourse]` lists, each phrase split into its words.
@@ -158,6 +170,14 @@ pub(crate) struct Discourse {
     pub(crate) wants: Vec<Vec<String>>,
     /// The states in which a thing does what it is for, first that applies: "on", "open".
     pub(crate) working_states: Vec<Vec<String>>,
+    /// Words of time that open a clause when a subject follows: "before", "until", "once".
+    pub(crate) time_clauses: Vec<Vec<String>>,
+    /// The subjects that make them do so: "you", "we", "it".
+    pub(crate) clause_subjects: Vec<Vec<String>>,
+    /// Verbs of leaving a thing as it is: "leave", "let".
+    pub(crate) leaving: Vec<Vec<String>>,
+    /// What after their object says so: "alone", "as it is", "for later".
+    pub(crate) left_as_is: Vec<Vec<String>>,
 }
 
 impl Discourse {
@@ -206,6 +226,7 @@ impl Vocab {
             phrases,
             verb_synonyms: raw.verb_synonyms.into_iter().collect(),
             narrating_subjects: raw.verbs.narrating_subjects,
+            auxiliaries: raw.verbs.auxiliaries,
             irregular_participles: raw.verbs.irregular_participles,
             irregular_past: raw.verbs.irregular_past,
             discourse: {
@@ -221,6 +242,10 @@ impl Vocab {
                     coverings: split(d.coverings),
                     wants: split(d.wants),
                     working_states: split(d.working_states),
+                    time_clauses: split(d.time_clauses),
+                    clause_subjects: split(d.clause_subjects),
+                    leaving: split(d.leaving),
+                    left_as_is: split(d.left_as_is),
                 }
             },
         })
@@ -337,6 +362,7 @@ mod tests {
         }
         let lists = [
             ("narrating_subjects", &v.narrating_subjects),
+            ("auxiliaries", &v.auxiliaries),
             ("irregular_participles", &v.irregular_participles),
             ("irregular_past", &v.irregular_past),
         ];
@@ -346,7 +372,7 @@ mod tests {
                 if seen.insert(w.as_str(), ()).is_some() {
                     out.push(format!("{w:?} twice in {name}"));
                 }
-                if name != "narrating_subjects" && regular_past(w) {
+                if !matches!(name, "narrating_subjects" | "auxiliaries") && regular_past(w) {
                     out.push(format!(
                         "{w:?} in {name} is regular: the -ed rule takes it first"
                     ));
@@ -360,6 +386,10 @@ mod tests {
             ("coverings", &d.coverings),
             ("wants", &d.wants),
             ("working_states", &d.working_states),
+            ("time_clauses", &d.time_clauses),
+            ("clause_subjects", &d.clause_subjects),
+            ("leaving", &d.leaving),
+            ("left_as_is", &d.left_as_is),
         ];
         for (name, list) in discourse {
             for (i, p) in list.iter().enumerate() {

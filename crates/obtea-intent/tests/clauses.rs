@@ -166,3 +166,72 @@ fn on_before_a_determiner_says_where_not_on() {
         assert_eq!(p.goal_text.as_deref(), Some(goal), "{text}");
     }
 }
+
+#[test]
+fn a_cue_that_opens_its_clause_is_an_imperative() {
+    // "{x} waiting at {y}" would take the chips of the clause before as its subject.
+    let sc = scenario("cafe.toml");
+    let it = Parser::new(&sc);
+    for (text, goal) in [
+        (
+            "Bring the chips to table 2, then wait by the bar.",
+            "On(Chips,Table2) & RobotNear(Bar)",
+        ),
+        (
+            "Make a coffee, then go wait by the bar.",
+            "Exists(Coffee) & RobotNear(Bar)",
+        ),
+    ] {
+        assert_eq!(it.parse(text).goal_text.as_deref(), Some(goal), "{text}");
+    }
+}
+
+#[test]
+fn what_a_thing_does_not_do_is_no_request() {
+    // "doesn't turn on" says what the TV does, a complaint: not ~IsSwitchedOn(tv).
+    let sc = scenario("robothow_small.toml");
+    let it = Parser::new(&sc);
+    for (text, goal) in [
+        ("The TV doesn't turn on, plug it in.", "IsPlugged(tv)"),
+        (
+            "The microwave won't switch on, can you plug it in?",
+            "IsPlugged(microwave)",
+        ),
+        ("Don't turn on the TV.", "~IsSwitchedOn(tv)"),
+    ] {
+        assert_eq!(it.parse(text).goal_text.as_deref(), Some(goal), "{text}");
+    }
+}
+
+#[test]
+fn where_a_thing_got_to_is_no_request() {
+    // "{x} on {y}" after a verb in the past says where the thing is now, not where it goes.
+    let sc = scenario("robothow_small.toml");
+    let it = Parser::new(&sc);
+    let text = "The apple rolled onto the bed, put it in the fridge.";
+    assert_eq!(
+        it.parse(text).goal_text.as_deref(),
+        Some("IsIn(apple,fridge)"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_thing_a_request_names_but_the_goal_does_not_use_asks() {
+    // "need" has no reading with the chairs alone: not IsClean(Floor) with the chairs dropped.
+    let sc = scenario("cafe.toml");
+    let it = Parser::new(&sc);
+    let p = it.parse("Mop the floor, and the chairs need doing too.");
+    assert!(p.goal.is_none(), "{:?}", p.goal_text);
+    assert_eq!(
+        p.clarification.map(|c| c.reason),
+        Some(ClarifyReason::NoGoal)
+    );
+    // A setting named after the thing is its use: "the air con" of Low(ACTemperature).
+    assert_eq!(
+        it.parse("Would you mind turning the air con down a notch?")
+            .goal_text
+            .as_deref(),
+        Some("Low(ACTemperature)")
+    );
+}
