@@ -26,6 +26,7 @@ const SETS: &[(&str, &str)] = &[
     ("cafe-blind1.txt", "cafe.toml"),
     ("cafe-blind2.txt", "cafe.toml"),
     ("cafe-blind3.txt", "cafe.toml"),
+    ("cafe-blind4.txt", "cafe.toml"),
     ("virtualhome-instructions.txt", "virtualhome.toml"),
     ("virtualhome-wordings.txt", "virtualhome.toml"),
     ("virtualhome-newcomers.txt", "virtualhome.toml"),
@@ -35,6 +36,7 @@ const SETS: &[(&str, &str)] = &[
     ("virtualhome-blind1.txt", "virtualhome.toml"),
     ("virtualhome-blind2.txt", "virtualhome.toml"),
     ("virtualhome-blind3.txt", "virtualhome.toml"),
+    ("virtualhome-blind4.txt", "virtualhome.toml"),
     ("robothow-small-wordings.txt", "robothow_small.toml"),
     ("robothow-small-newcomers.txt", "robothow_small.toml"),
     ("robothow-small-lexical.txt", "robothow_small.toml"),
@@ -43,6 +45,7 @@ const SETS: &[(&str, &str)] = &[
     ("robothow-small-blind1.txt", "robothow_small.toml"),
     ("robothow-small-blind2.txt", "robothow_small.toml"),
     ("robothow-small-blind3.txt", "robothow_small.toml"),
+    ("robothow-small-blind4.txt", "robothow_small.toml"),
 ];
 
 /// One instruction's answer as one line: the goal, or the question with its options.
@@ -235,5 +238,5 @@ fn unseen_sets_figures() {
 /// they joined the repository (docs/results.md, "Blind sets").
 #[test]
 fn blind_sets_figures() {
-    assert_figures(&["blind"], 1);
+    assert_figures(&["blind"], 6);
 }
