@@ -204,6 +204,7 @@ fn resolve_s(tokens: Vec<Token>) -> Vec<Token> {
         } else if tokens
             .get(i + 1)
             .is_some_and(|n| AFTER_IS.contains(&n.text.as_str()))
+            || progressive(&tokens[i + 1..])
         {
             out.push(Token {
                 text: "is".into(),
@@ -212,6 +213,21 @@ fn resolve_s(tokens: Vec<Token>) -> Vec<Token> {
         }
     }
     out
+}
+
+/// A progressive after `'s`: a word in `-ing` that ends its clause or comes before a word only
+/// "is" is followed by ("the door's hanging open", "the tap's dripping."), not one that names a
+/// kind of thing ("grandpa's walking stick").
+fn progressive(rest: &[Token]) -> bool {
+    let Some(w) = rest.first() else {
+        return false;
+    };
+    let ends = |t: Option<&Token>| {
+        t.is_none_or(|n| {
+            !n.text.chars().any(char::is_alphanumeric) || AFTER_IS.contains(&n.text.as_str())
+        })
+    };
+    w.text.len() > 5 && w.text.ends_with("ing") && ends(rest.get(1))
 }
 
 /// The matching key of a word: plural `-s`/`-es`/`-ies`, then `-ing`/`-ed`, then a final
@@ -387,6 +403,15 @@ mod tests {
         assert_eq!(words("yesterday's newspaper"), ["yesterday", "newspaper"]);
         assert_eq!(words("grandpa's"), ["grandpa"]);
         assert_eq!(words("there's"), ["there", "is"]);
+        assert_eq!(
+            words("the door's hanging open"),
+            ["the", "door", "is", "hanging", "open"]
+        );
+        assert_eq!(words("the tap's dripping."), ["the", "tap", "is", "dripping", "."]);
+        assert_eq!(
+            words("grandpa's walking stick"),
+            ["grandpa", "walking", "stick"]
+        );
     }
 
     #[test]
