@@ -99,6 +99,7 @@ const TESTED: &[&str] = &[
     "failure_conditions",
     "negation_kept_in_clause",
     "time_clauses_ignored",
+    "people_clauses_ignored",
     "ignore_beneficiaries",
     "name_part_mentions",
 ];
@@ -431,6 +432,23 @@ fn time_clauses_ignored() {
     );
     // A word of time before a thing, no subject after it, is left to the other rules.
     untouched("time_clauses_ignored", "put the coffee before the bar");
+}
+
+#[test]
+fn people_clauses_ignored() {
+    assert_eq!(
+        after(
+            "people_clauses_ignored",
+            "we open soon, so switch the AC on"
+        ),
+        "[we: Filler] [open: unknown] [soon: Filler] [,] [so: Filler] [switch: cue Active] \
+         [the: Det] [ac: AC] [on: cue Active]"
+    );
+    // Alone it is what there is to read; a want has no verb after its subject.
+    untouched("people_clauses_ignored", "we open the curtains");
+    untouched("people_clauses_ignored", "I need the AC on, switch it on");
+    untouched("people_clauses_ignored", "I dropped the coffee, pick it up");
+    untouched("people_clauses_ignored", "I am at table 1, can I get a coffee");
 }
 
 #[test]

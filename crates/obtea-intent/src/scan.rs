@@ -213,6 +213,9 @@ pub(crate) static PASSES: &[(&str, Pass)] = &[
     ("time_clauses_ignored", |_, items| {
         crate::scope::time_clauses_ignored(items)
     }),
+    ("people_clauses_ignored", |_, items| {
+        crate::scope::people_clauses_ignored(items)
+    }),
     ("ignore_beneficiaries", |_, items| {
         ignore_beneficiaries(items)
     }),

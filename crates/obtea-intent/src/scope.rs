@@ -116,22 +116,91 @@ pub(crate) fn time_clauses_ignored(items: &mut [Item]) {
             k += 1;
             continue;
         }
-        for x in &mut items[subject..end] {
-            match x.it {
-                It::Cue(_)
-                | It::Mention { .. }
-                | It::Func(Function::Pronoun)
-                | It::Unknown { .. } => {
-                    x.it = It::Unknown {
-                        object: false,
-                        action: false,
-                    }
-                }
-                It::Func(Function::Det | Function::Prep | Function::Filler) | It::Ignored => {}
-                It::Func(_) => x.it = It::Ignored,
-                It::Stop | It::Comma => {}
-            }
-        }
+        set_aside(&mut items[subject..end]);
         k = end;
+    }
+}
+
+/// The words of a clause that asks nothing: its cues, mentions and pronouns become unknown words
+/// outside every slot, its negation, conditions and connectives are set aside.
+fn set_aside(clause: &mut [Item]) {
+    for x in clause {
+        match x.it {
+            It::Cue(_) | It::Mention { .. } | It::Func(Function::Pronoun) | It::Unknown { .. } => {
+                x.it = It::Unknown {
+                    object: false,
+                    action: false,
+                }
+            }
+            It::Func(Function::Det | Function::Prep | Function::Filler) | It::Ignored => {}
+            It::Func(_) => x.it = It::Ignored,
+            It::Stop | It::Comma => {}
+        }
+    }
+}
+
+/// "We open in five minutes, so turn on all the lights", "turn on the light, I can't read the
+/// menu": a clause that opens with a person other than the robot as its subject
+/// (`[discourse] people_subjects`), then only auxiliaries, negation or adverbs
+/// (`people_auxiliaries`), then a verb (a cue, or a negated verb the lexicon lacks), and no
+/// thing of the scenario, says what people do. When a request stands in another clause of the
+/// sentence, the clause is set aside as a clause of time is: its verb and negation are none of
+/// the request's. A want ("I need …", "I'd like …") is no cue and stays.
+pub(crate) fn people_clauses_ignored(items: &mut [Item]) {
+    let d = discourse();
+    let mut k = 0;
+    while k < items.len() {
+        // Only openers before the subject: an auxiliary there asks ("can I get a coffee").
+        let opens = items[..k]
+            .iter()
+            .enumerate()
+            .rev()
+            .take_while(|(_, x)| !ends_clause(x))
+            .all(|(i, x)| {
+                matches!(x.it, It::Func(Function::Filler))
+                    && phrase_at(items, i, &d.people_auxiliaries).is_none()
+            });
+        if !opens
+            || phrase_at(items, k, &d.people_subjects) != Some(1)
+            || matches!(items[k].it, It::Mention { .. } | It::Cue(_))
+        {
+            k += 1;
+            continue;
+        }
+        let mut verb = k + 1;
+        while let Some(n) = phrase_at(items, verb, &d.people_auxiliaries) {
+            verb += n;
+        }
+        // A cue of the lexicon, or a negated verb it lacks ("I can't read").
+        let negated = items[k + 1..verb]
+            .iter()
+            .any(|x| matches!(x.it, It::Func(Function::Not)));
+        let is_verb = items.get(verb).is_some_and(|x| match x.it {
+            It::Cue(_) => true,
+            It::Unknown { .. } => negated,
+            _ => false,
+        });
+        let end = clause_end(items, k);
+        // A thing of the scenario in it stays what a pronoun or a place may stand for ("I
+        // dropped my thermos, pick it up", "I'm sitting at table three").
+        let things = items[k..end]
+            .iter()
+            .any(|x| matches!(x.it, It::Mention { .. }));
+        let start = items[..k]
+            .iter()
+            .rposition(|x| matches!(x.it, It::Stop))
+            .map_or(0, |p| p + 1);
+        let stop = items[end..]
+            .iter()
+            .position(|x| matches!(x.it, It::Stop))
+            .map_or(items.len(), |p| end + p);
+        let request_elsewhere = items[start..k]
+            .iter()
+            .chain(&items[end..stop])
+            .any(|x| matches!(x.it, It::Cue(_) | It::Mention { .. }));
+        if is_verb && verb < end && !things && request_elsewhere {
+            set_aside(&mut items[k..end]);
+        }
+        k = end.max(k + 1);
     }
 }

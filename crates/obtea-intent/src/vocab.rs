@@ -113,6 +113,10 @@ struct RawDiscourse {
     #[serde(default)]
     clause_subjects: Vec<String>,
     #[serde(default)]
+    people_subjects: Vec<String>,
+    #[serde(default)]
+    people_auxiliaries: Vec<String>,
+    #[serde(default)]
     leaving: Vec<String>,
     #[serde(default)]
     left_as_is: Vec<String>,
@@ -174,6 +178,10 @@ pub(crate) struct Discourse {
     pub(crate) time_clauses: Vec<Vec<String>>,
     /// The subjects that make them do so: "you", "we", "it".
     pub(crate) clause_subjects: Vec<Vec<String>>,
+    /// Subjects that are people other than the robot: "we", "I".
+    pub(crate) people_subjects: Vec<Vec<String>>,
+    /// Words between such a subject and its verb: "can", "not", "usually".
+    pub(crate) people_auxiliaries: Vec<Vec<String>>,
     /// Verbs of leaving a thing as it is: "leave", "let".
     pub(crate) leaving: Vec<Vec<String>>,
     /// What after their object says so: "alone", "as it is", "for later".
@@ -244,6 +252,8 @@ impl Vocab {
                     working_states: split(d.working_states),
                     time_clauses: split(d.time_clauses),
                     clause_subjects: split(d.clause_subjects),
+                    people_subjects: split(d.people_subjects),
+                    people_auxiliaries: split(d.people_auxiliaries),
                     leaving: split(d.leaving),
                     left_as_is: split(d.left_as_is),
                 }
@@ -388,6 +398,8 @@ mod tests {
             ("working_states", &d.working_states),
             ("time_clauses", &d.time_clauses),
             ("clause_subjects", &d.clause_subjects),
+            ("people_subjects", &d.people_subjects),
+            ("people_auxiliaries", &d.people_auxiliaries),
             ("leaving", &d.leaving),
             ("left_as_is", &d.left_as_is),
         ];
