@@ -199,7 +199,8 @@ pub(crate) fn classify_unknowns(items: &mut [Item]) {
 }
 
 /// The unknown words `j..=k` open their clause (after its determiners or a quantity), no
-/// request verb is in it, and "to"/"for" and a mention follow: a request said without its
+/// request verb is in that clause (one in the next, "espresso for table 3, then mop the
+/// floor", is another request's), and "to"/"for" and a mention follow: a request said without its
 /// verb, as on a menu or an order pad ("one tiramisu to table 3", "OJ for table two"), whose
 /// thing the unknown words name. A word that English also uses as a verb ("hurry to table
 /// 2") may be that missing verb, so it stays where it was.
@@ -218,9 +219,11 @@ fn verbless_delivery(items: &[Item], j: usize, k: usize) -> bool {
         .get(k + 1)
         .is_some_and(|x| x.text == "to" || x.text == "for");
     let place = matches!(items.get(k + 2).map(|x| &x.it), Some(It::Mention { .. }));
+    // Its clause ends at a comma or connective: a request after it ("…, then mop the floor")
+    // has a verb of its own.
     let clause_end = items[k..]
         .iter()
-        .position(|x| matches!(x.it, It::Stop))
+        .position(crate::scope::ends_clause)
         .map_or(items.len(), |p| k + p);
     let no_cue = !items[start..clause_end]
         .iter()

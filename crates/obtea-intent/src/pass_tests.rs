@@ -368,6 +368,12 @@ fn classify_unknowns_verbless_delivery() {
         after("classify_unknowns", "pizza for table 2"),
         "[pizza: unknown, object position] [for: Filler] [table 2: Table2]"
     );
+    // A verb in the next clause is another request's.
+    assert_eq!(
+        after("classify_unknowns", "pizza for table 2, then mop the floor"),
+        "[pizza: unknown, object position] [for: Filler] [table 2: Table2] [,] [then: Then] \
+         [mop: cue IsClean] [the: Det] [floor: Floor]"
+    );
     // Not when a verb is there, and not for a word English uses as a verb (it may be the verb).
     assert_eq!(
         after("classify_unknowns", "quick, hurry to table 2"),

@@ -11,7 +11,7 @@ use crate::items::{phrase_at, It, Item};
 use crate::vocab::{discourse, Function};
 
 /// Whether `x` ends the clause a negation or a clause of time is in.
-fn ends_clause(x: &Item) -> bool {
+pub(crate) fn ends_clause(x: &Item) -> bool {
     matches!(
         x.it,
         It::Stop

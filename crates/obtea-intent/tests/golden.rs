@@ -238,5 +238,5 @@ fn unseen_sets_figures() {
 /// they joined the repository (docs/results.md, "Blind sets").
 #[test]
 fn blind_sets_figures() {
-    assert_figures(&["blind"], 3);
+    assert_figures(&["blind"], 2);
 }
