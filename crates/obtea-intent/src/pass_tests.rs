@@ -454,7 +454,10 @@ fn people_clauses_ignored() {
     untouched("people_clauses_ignored", "we open the curtains");
     untouched("people_clauses_ignored", "I need the AC on, switch it on");
     untouched("people_clauses_ignored", "I dropped the coffee, pick it up");
-    untouched("people_clauses_ignored", "I am at table 1, can I get a coffee");
+    untouched(
+        "people_clauses_ignored",
+        "I am at table 1, can I get a coffee",
+    );
 }
 
 #[test]

@@ -392,26 +392,26 @@ mod tests {
     #[test]
     fn an_apostrophe_s_is_is_only_before_what_follows_is() {
         let words = |t: &str| -> Vec<String> { tokenize(t).into_iter().map(|t| t.text).collect() };
-        assert_eq!(
-            words("the floor's a mess"),
-            ["the", "floor", "is", "a", "mess"]
-        );
-        assert_eq!(
-            words("the TV's still on"),
-            ["the", "tv", "is", "still", "on"]
-        );
-        assert_eq!(words("yesterday's newspaper"), ["yesterday", "newspaper"]);
-        assert_eq!(words("grandpa's"), ["grandpa"]);
-        assert_eq!(words("there's"), ["there", "is"]);
-        assert_eq!(
-            words("the door's hanging open"),
-            ["the", "door", "is", "hanging", "open"]
-        );
-        assert_eq!(words("the tap's dripping."), ["the", "tap", "is", "dripping", "."]);
-        assert_eq!(
-            words("grandpa's walking stick"),
-            ["grandpa", "walking", "stick"]
-        );
+        let cases: &[(&str, &[&str])] = &[
+            ("the floor's a mess", &["the", "floor", "is", "a", "mess"]),
+            ("the TV's still on", &["the", "tv", "is", "still", "on"]),
+            ("yesterday's newspaper", &["yesterday", "newspaper"]),
+            ("grandpa's", &["grandpa"]),
+            ("there's", &["there", "is"]),
+            // A progressive at its clause's end, or before what follows "is".
+            (
+                "the door's hanging open",
+                &["the", "door", "is", "hanging", "open"],
+            ),
+            (
+                "the tap's dripping.",
+                &["the", "tap", "is", "dripping", "."],
+            ),
+            ("grandpa's walking stick", &["grandpa", "walking", "stick"]),
+        ];
+        for (text, expected) in cases {
+            assert_eq!(words(text), *expected, "{text}");
+        }
     }
 
     #[test]
