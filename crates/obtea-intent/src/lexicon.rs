@@ -414,9 +414,19 @@ impl Lexicon {
         let Some(cands) = self.forms.get(first) else {
             return vec![];
         };
+        // A determiner inside a form stands for any determiner ("empty your hands": "empty
+        // both hands"); a form's first word is never one.
+        // Not a number: it names which one ("table three").
+        let det = |w: &str| {
+            matches!(
+                crate::vocab::function_at(&[w]),
+                Some((crate::vocab::Function::Det, 1))
+            ) && cardinal_value(w).is_none()
+        };
+        let same = |a: &String, b: &String| a == b || (det(a) && det(b));
         let mut best: Vec<&Form> = Vec::new();
         for f in cands {
-            if f.keys.len() <= keys.len() && f.keys[..] == keys[..f.keys.len()] {
+            if f.keys.len() <= keys.len() && f.keys.iter().zip(keys).all(|(a, b)| same(a, b)) {
                 if best.first().is_some_and(|b| b.keys.len() > f.keys.len()) {
                     break;
                 }
@@ -665,6 +675,17 @@ mod tests {
         ] {
             assert!(v.contains(&s.to_string()), "{s} missing from {v:?}");
         }
+    }
+
+    /// A determiner inside a phrase stands for any other ("empty your hands": "empty both
+    /// hands"), never a number ("table three" stays the third table).
+    #[test]
+    fn a_determiner_in_a_phrase_is_any_determiner() {
+        let p = crate::test_support::parser("robothow_small");
+        let goal = |t: &str| crate::test_support::goal(&p, t);
+        let both = Some("IsLeftHandEmpty(self) & IsRightHandEmpty(self)".to_string());
+        assert_eq!(goal("Empty your hands."), both);
+        assert_eq!(goal("Empty both hands, please."), both);
     }
 
     /// A pattern written with an object's name instead of a slot ("take knife") is also said
