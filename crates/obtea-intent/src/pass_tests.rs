@@ -522,3 +522,19 @@ fn plain_verbs_with_the_particle_after_the_object() {
         "[knock: unknown] [the: Det] [chips: Chips] [off: cue Active] [the: Det] [bar: Bar]"
     );
 }
+
+#[test]
+fn plain_verbs_read_what_is_held() {
+    // "whatever you've got in your hand" is the lexicon's "whatever you are holding".
+    let p = crate::test_support::parser("cafe");
+    for t in [
+        "Put down whatever you've got in your hand.",
+        "Put down what you are carrying.",
+    ] {
+        assert_eq!(
+            crate::test_support::goal(&p, t).as_deref(),
+            Some("Holding(Nothing)"),
+            "{t}"
+        );
+    }
+}
