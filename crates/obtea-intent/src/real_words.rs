@@ -5,7 +5,9 @@
 //! - the word is one the parse left unread (any word, when the parse found no goal at all) and
 //!   no lexicon form reads as written ("too" of "{x} too low"), not
 //!   a one-word name of an object and not a noun WordNet knows: a noun in an object's place names a
-//!   thing, and a thing the scenario lacks is asked about ("house" never becomes "mouse");
+//!   thing, and a thing the scenario lacks is asked about ("house" never becomes "mouse"); a
+//!   noun in a verb's place (opening its clause, a particle and a determiner after it: "tun on
+//!   the tube light") is no thing named, and may be a verb the lexicon says with that particle;
 //! - the scenario word is one edit from a word WordNet lacks (only a doubled letter for a short
 //!   one) or a variant spelling WordNet files with the word
 //!   ([`crate::spelling::real_word_candidates`]);
@@ -74,11 +76,49 @@ fn suspects(lex: &Lexicon, r: &Resources, tokens: &[Token], plain: &Parse) -> Ve
                 && (english.contains(w) || wn.knows(w))
                 && !read_as_written[i]
                 && !lex.known_words.names_alone(w)
-                && wn.base_forms(PartOfSpeech::Noun, w).is_empty()
+                && (wn.base_forms(PartOfSpeech::Noun, w).is_empty() || in_verb_place(tokens, i))
                 && within(&tokens[i])
         })
         .take(MAX_WORDS)
         .collect()
+}
+
+/// Whether token `i` stands where an imperative's verb does, so a noun there is no thing
+/// named: it opens its clause and a particle and a determiner follow ("tun on the tube light":
+/// a cask cannot be "on the tube light" as a request). Its correction must still give the one
+/// complete reading.
+fn in_verb_place(tokens: &[Token], i: usize) -> bool {
+    use crate::vocab::{function_at, Function};
+    let is = |j: usize, f: Function| {
+        tokens
+            .get(j)
+            .is_some_and(|t| matches!(function_at(&[t.text.as_str()]), Some((g, 1)) if g == f))
+    };
+    let opens = i == 0 || matches!(tokens[i - 1].text.as_str(), "." | "," | "and" | "then");
+    let particle = tokens
+        .get(i + 1)
+        .is_some_and(|t| matches!(t.text.as_str(), "on" | "off" | "up" | "down" | "out"));
+    opens && particle && is(i + 2, Function::Det)
+}
+
+/// The scenario's verbs one edit from `w` that the lexicon says with `particle` ("tun" before
+/// "on": "turn", of "turn on"), for a word in a verb's place.
+fn verbs_with_particle(lex: &Lexicon, w: &str, particle: &str) -> Vec<String> {
+    let mut near: Vec<String> = lex
+        .known_words
+        .scenario
+        .iter()
+        .filter(|k| k.as_str() != w && strsim::damerau_levenshtein(w, k) == 1)
+        .filter(|k| {
+            let keys = [key(k), key(particle)];
+            lex.longest(&keys)
+                .iter()
+                .any(|f| f.keys.len() == 2 && matches!(f.sense, crate::lexicon::Sense::Cue(_)))
+        })
+        .cloned()
+        .collect();
+    near.sort();
+    near
 }
 
 /// `plain` (the parse of `tokens` with everything else knowledge reads), or the one reading
@@ -107,7 +147,10 @@ pub(crate) fn reread_real_words(
     let mut found: Vec<(usize, String, Parse)> = Vec::new();
     for i in suspects(lex, r, tokens, &plain) {
         let w = &tokens[i].text;
-        let candidates = crate::spelling::real_word_candidates(&lex.known_words, wn, w);
+        let mut candidates = crate::spelling::real_word_candidates(&lex.known_words, wn, w);
+        if candidates.is_empty() && in_verb_place(tokens, i) {
+            candidates = verbs_with_particle(lex, w, &tokens[i + 1].text);
+        }
         for c in candidates.into_iter().take(MAX_CANDIDATES) {
             let mut t = tokens.to_vec();
             t[i].text = c.clone();
@@ -152,6 +195,12 @@ mod tests {
             return;
         }
         let cafe = parser("cafe");
+        // A noun where the verb stands, a particle and a determiner after it: the verb the
+        // lexicon says with that particle.
+        assert_eq!(
+            goal(&cafe, "tun on the tube light").as_deref(),
+            Some("Active(TubeLight)")
+        );
         assert_eq!(
             goal(&cafe, "turn of the tube ligth").as_deref(),
             Some("~Active(TubeLight)")

@@ -23,7 +23,8 @@ use std::collections::BTreeSet;
 /// scenario's own words apart from the parser's function words.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct KnownWords {
-    scenario: BTreeSet<String>,
+    /// The words of the scenario's names and phrases.
+    pub(crate) scenario: BTreeSet<String>,
     function: BTreeSet<String>,
     /// The one-word names of the objects.
     alone: BTreeSet<String>,
