@@ -99,6 +99,7 @@ const TESTED: &[&str] = &[
     "failure_conditions",
     "negation_kept_in_clause",
     "time_clauses_ignored",
+    "people_clauses_ignored",
     "ignore_beneficiaries",
     "name_part_mentions",
 ];
@@ -367,6 +368,12 @@ fn classify_unknowns_verbless_delivery() {
         after("classify_unknowns", "pizza for table 2"),
         "[pizza: unknown, object position] [for: Filler] [table 2: Table2]"
     );
+    // A verb in the next clause is another request's.
+    assert_eq!(
+        after("classify_unknowns", "pizza for table 2, then mop the floor"),
+        "[pizza: unknown, object position] [for: Filler] [table 2: Table2] [,] [then: Then] \
+         [mop: cue IsClean] [the: Det] [floor: Floor]"
+    );
     // Not when a verb is there, and not for a word English uses as a verb (it may be the verb).
     assert_eq!(
         after("classify_unknowns", "quick, hurry to table 2"),
@@ -434,6 +441,26 @@ fn time_clauses_ignored() {
 }
 
 #[test]
+fn people_clauses_ignored() {
+    assert_eq!(
+        after(
+            "people_clauses_ignored",
+            "we open soon, so switch the AC on"
+        ),
+        "[we: Filler] [open: unknown] [soon: Filler] [,] [so: Filler] [switch: cue Active] \
+         [the: Det] [ac: AC] [on: cue Active]"
+    );
+    // Alone it is what there is to read; a want has no verb after its subject.
+    untouched("people_clauses_ignored", "we open the curtains");
+    untouched("people_clauses_ignored", "I need the AC on, switch it on");
+    untouched("people_clauses_ignored", "I dropped the coffee, pick it up");
+    untouched(
+        "people_clauses_ignored",
+        "I am at table 1, can I get a coffee",
+    );
+}
+
+#[test]
 fn ignore_beneficiaries() {
     let items = with_object_position("bring a coffee for my friend", 5);
     assert_eq!(
@@ -494,4 +521,20 @@ fn plain_verbs_with_the_particle_after_the_object() {
         shown(&matched("knock the chips off the bar")),
         "[knock: unknown] [the: Det] [chips: Chips] [off: cue Active] [the: Det] [bar: Bar]"
     );
+}
+
+#[test]
+fn plain_verbs_read_what_is_held() {
+    // "whatever you've got in your hand" is the lexicon's "whatever you are holding".
+    let p = crate::test_support::parser("cafe");
+    for t in [
+        "Put down whatever you've got in your hand.",
+        "Put down what you are carrying.",
+    ] {
+        assert_eq!(
+            crate::test_support::goal(&p, t).as_deref(),
+            Some("Holding(Nothing)"),
+            "{t}"
+        );
+    }
 }
