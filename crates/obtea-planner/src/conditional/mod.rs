@@ -24,11 +24,6 @@ mod search;
 
 pub use search::{search, CondError, CondLimits, CondOutcome, CondPlan};
 
-/// An atom's bit in a state.
-pub fn atom_holds(s: &[u64], atom: u32) -> bool {
-    holds(s, (atom, true))
-}
-
 /// A literal: an atom id and the value it must have (or is set to, in an effect).
 pub type Lit = (u32, bool);
 
@@ -151,7 +146,18 @@ impl CondTask {
     }
 
     /// The state `plan` (applicable in turn from the initial state) ends in, or `None`.
-    pub fn final_state(&self, plan: &[usize]) -> Option<Vec<u64>> {
+    pub fn final_state(&self, plan: &[usize]) -> Option<State> {
+        self.replay(plan, |_, _, _| Some(()))
+    }
+
+    /// Applies `plan` from the initial state, showing `visit` each step (its index, action and
+    /// the state it is applied in); the last state, or `None` if a step does not apply or
+    /// `visit` says so.
+    fn replay(
+        &self,
+        plan: &[usize],
+        mut visit: impl FnMut(usize, &CondAction, &[u64]) -> Option<()>,
+    ) -> Option<State> {
         let mut s = self.initial_state();
         let (mut next, mut scratch) = (Vec::new(), Vec::new());
         for &i in plan {
@@ -159,6 +165,7 @@ impl CondTask {
             if !all_hold(&s, &a.pre) {
                 return None;
             }
+            visit(i, a, &s)?;
             self.apply(a, &s, &mut next, &mut scratch);
             std::mem::swap(&mut s, &mut next);
         }
@@ -177,8 +184,7 @@ impl CondTask {
         out.clear();
         out.extend_from_slice(s);
         // Deletes first: an add wins over a delete of the same atom.
-        for &(x, v) in scratch.iter().filter(|l| !l.1) {
-            debug_assert!(!v);
+        for &(x, _) in scratch.iter().filter(|l| !l.1) {
             out[x as usize >> 6] &= !(1 << (x & 63));
         }
         for &(x, _) in scratch.iter().filter(|l| l.1) {
@@ -190,19 +196,12 @@ impl CondTask {
 /// The steps of `plan` (action indices, applicable in turn from the initial state) as ground
 /// actions restricted to the states they are applied in; `None` if a step does not apply.
 pub fn specialise(task: &CondTask, plan: &[usize]) -> Option<Vec<Specialised>> {
-    let mut s = task.initial_state();
-    let mut next = Vec::new();
-    let mut scratch = Vec::new();
     let mut out = Vec::with_capacity(plan.len());
-    for &i in plan {
-        let a = task.actions.get(i)?;
-        if !all_hold(&s, &a.pre) {
-            return None;
-        }
+    task.replay(plan, |i, a, s| {
         let mut pre = a.pre.clone();
         let mut fired: Vec<Lit> = Vec::new();
         for e in &a.effects {
-            match e.cond.iter().find(|t| all_hold(&s, t)) {
+            match e.cond.iter().find(|t| all_hold(s, t)) {
                 Some(t) => {
                     pre.extend_from_slice(t);
                     fired.extend_from_slice(&e.lits);
@@ -210,7 +209,7 @@ pub fn specialise(task: &CondTask, plan: &[usize]) -> Option<Vec<Specialised>> {
                 None => {
                     // Every term has a literal false here; its negation keeps the effect off.
                     for t in &e.cond {
-                        let &(x, v) = t.iter().find(|&&l| !holds(&s, l))?;
+                        let &(x, v) = t.iter().find(|&&l| !holds(s, l))?;
                         pre.push((x, !v));
                     }
                 }
@@ -232,15 +231,14 @@ pub fn specialise(task: &CondTask, plan: &[usize]) -> Option<Vec<Specialised>> {
         // wherever the step applies.
         add.retain(|&x| pre.binary_search(&(x, true)).is_err());
         del.retain(|&x| pre.binary_search(&(x, false)).is_err());
-        task.apply(a, &s, &mut next, &mut scratch);
-        std::mem::swap(&mut s, &mut next);
         out.push(Specialised {
             action: i,
             pre,
             add,
             del,
         });
-    }
+        Some(())
+    })?;
     Some(out)
 }
 
